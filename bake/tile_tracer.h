@@ -1,0 +1,48 @@
+// Ray queries against the infinite periodic tiling of one grass tile, through
+// Embree. A ray is traced in chunks of at most one tile of horizontal travel;
+// before each chunk its origin is wrapped back into the home tile, so a
+// fixed 5 x 5 ring of instances is enough for any direction, grazing ones
+// included (DESIGN.md §8: at 75 degrees a ray crosses 3.7 x h sideways).
+#pragma once
+
+#include <embree3/rtcore.h>
+#include <glm/vec3.hpp>
+
+#include "bake/tile.h"
+
+namespace turf {
+
+struct SlabHit {
+    enum Kind { Blade, Soil, Sky, Limit } kind = Limit;
+    float t = 0;           // distance from the ray origin
+    glm::vec3 position{};  // in the home tile (wrapped)
+    glm::vec3 normal{};    // unit, faced toward the incoming ray (blades) or +z (soil)
+    unsigned blade = 0;
+};
+
+class TileTracer {
+public:
+    explicit TileTracer(const TileMesh& mesh);
+    ~TileTracer();
+    TileTracer(const TileTracer&) = delete;
+    TileTracer& operator=(const TileTracer&) = delete;
+
+    // First surface along o + t d, t in [tnear, maxTravel]: a blade, the soil
+    // (z = 0), the sky (leaving z = h upward) or the travel limit.
+    SlabHit intersect(glm::vec3 o, glm::vec3 d, float tnear, float maxTravel) const;
+    // True when anything blocks o + t d before the ray leaves the layer.
+    bool occluded(glm::vec3 o, glm::vec3 d, float tnear) const;
+
+    float layerHeight() const { return h_; }
+
+private:
+    template <bool AnyHit>
+    SlabHit trace(glm::vec3 o, glm::vec3 d, float tnear, float maxTravel) const;
+
+    RTCDevice device_ = nullptr;
+    RTCScene tile_ = nullptr, world_ = nullptr;
+    float h_ = 0;
+    const TileMesh& mesh_;
+};
+
+}  // namespace turf

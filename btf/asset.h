@@ -1,0 +1,55 @@
+// The BTF asset: a folder NAME.btf/ with a JSON manifest and OpenEXR data
+// files (DESIGN.md §1.3, docs/asset-format.md). Everything the renderers need
+// lives here, already validated.
+#pragma once
+
+#include <array>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "btf/direction_set.h"
+
+namespace turf {
+
+inline constexpr const char* kAssetFormat = "turf-btf";
+inline constexpr int kAssetVersion = 1;
+inline constexpr const char* kChannelNames[3] = {"Y", "Cb", "Cr"};
+
+// One colour channel's PCA (paper §3.2, eq. 2-4): F ~ mean + U F'.
+struct ChannelBasis {
+    int count = 0;                // eigen-textures kept (c)
+    std::vector<float> eigen;     // texels x count: eigen-texture i at [i * texels]
+    std::vector<float> weights;   // images x count: F' of image m at [m * count]
+    std::vector<double> spectrum; // singular values, all of them, descending
+    double rmse = 0;              // RMS reconstruction error over all texels and images
+    double energy = 0;            // fraction of the variance the kept eigen-textures hold
+};
+
+struct BtfAsset {
+    int width = 0, height = 0;  // texels of one BTF image
+    DirectionSet views, lights;
+    std::vector<float> mean;                // texels x 3 (Y, Cb, Cr)
+    std::array<ChannelBasis, 3> channels;   // Y, Cb, Cr
+    std::vector<float> depth;               // views x texels, -1 = no blade (silhouette)
+    std::vector<float> images;              // optional: images x texels x 3, linear RGB
+    nlohmann::json tile;                    // tile parameters the bake used
+    nlohmann::json bake;                    // bake config, effects included
+
+    int texels() const { return width * height; }
+    int numImages() const { return views.size() * lights.size(); }
+    // Column of F for the (light, view) pair (DESIGN.md §1.2).
+    int imageIndex(int light, int view) const { return light * views.size() + view; }
+};
+
+// Writes the asset folder atomically (a temporary folder renamed into place).
+void saveAsset(const BtfAsset& asset, const std::filesystem::path& dir);
+// Loads and validates everything: format, version, sizes, checksums, finite
+// values, zero-mean weights. Throws InputError naming the file and the field.
+BtfAsset loadAsset(const std::filesystem::path& dir, bool withImages = false);
+// The manifest only (for `turf info`), validated the same way.
+nlohmann::json loadManifest(const std::filesystem::path& dir);
+
+}  // namespace turf

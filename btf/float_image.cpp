@@ -1,0 +1,85 @@
+#include "btf/float_image.h"
+
+#include <cmath>
+
+#include <OpenImageIO/imageio.h>
+
+#include "btf/error.h"
+#include "btf/files.h"
+
+namespace turf {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+void writeWith(const fs::path& path, const std::string& format, const OIIO::ImageSpec& spec,
+               const void* data) {
+    fs::path tmp = temporarySibling(path);
+    auto out = OIIO::ImageOutput::create(format);
+    if (!out) throw InputError(path.string(), "(file)", "no " + format + " writer available");
+    bool ok = out->open(tmp.string(), spec) && out->write_image(spec.format, data) && out->close();
+    if (!ok) {
+        std::error_code ec;
+        fs::remove(tmp, ec);
+        throw InputError(path.string(), "(file)", "cannot be written: " + out->geterror());
+    }
+    commitPath(tmp, path);
+}
+
+}  // namespace
+
+void writeExr(const fs::path& path, const FloatImage& img) {
+    TURF_CHECK(img.pixels.size() == std::size_t(img.width) * img.height * img.channels.size(),
+               "pixel count does not match the image size");
+    OIIO::ImageSpec spec(img.width, img.height, int(img.channels.size()), OIIO::TypeDesc::FLOAT);
+    spec.channelnames = img.channels;
+    spec.attribute("compression", "zip");
+    // No timestamps: the same data must give the same bytes. (OpenImageIO
+    // stamps the time of writing unless DateTime is set.)
+    spec.attribute("DateTime", "2005:01:01 00:00:00");
+    writeWith(path, "openexr", spec, img.pixels.data());
+}
+
+FloatImage readExr(const fs::path& path, int width, int height, int channels,
+                   const std::string& field) {
+    auto in = OIIO::ImageInput::open(path.string());
+    if (!in) throw InputError(path.string(), field, "is not a readable EXR image");
+    const OIIO::ImageSpec& spec = in->spec();
+    if (spec.width != width || spec.height != height || spec.nchannels != channels)
+        throw InputError(path.string(), field,
+                         "has size " + std::to_string(spec.width) + "x" +
+                             std::to_string(spec.height) + "x" + std::to_string(spec.nchannels) +
+                             ", expected " + std::to_string(width) + "x" +
+                             std::to_string(height) + "x" + std::to_string(channels));
+    FloatImage img;
+    img.width = width;
+    img.height = height;
+    img.channels = spec.channelnames;
+    img.pixels.resize(std::size_t(width) * height * channels);
+    if (!in->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, img.pixels.data()))
+        throw InputError(path.string(), field, "cannot be decoded: " + in->geterror());
+    for (std::size_t i = 0; i < img.pixels.size(); ++i)
+        if (!std::isfinite(img.pixels[i]))
+            throw InputError(path.string(), field,
+                             "holds a non-finite value at element " + std::to_string(i));
+    return img;
+}
+
+unsigned char encodeSrgb8(float linear) {
+    float c = std::isfinite(linear) ? std::fmin(std::fmax(linear, 0.0f), 1.0f) : 0.0f;
+    float s = c <= 0.0031308f ? 12.92f * c : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f;
+    return static_cast<unsigned char>(std::lround(s * 255.0f));
+}
+
+void writePngSrgb(const fs::path& path, const FloatImage& img) {
+    const int nc = int(img.channels.size());
+    TURF_CHECK(nc >= 3, "a PNG needs three colour channels");
+    std::vector<unsigned char> rgb(std::size_t(img.width) * img.height * 3);
+    for (std::size_t p = 0; p < std::size_t(img.width) * img.height; ++p)
+        for (int c = 0; c < 3; ++c) rgb[p * 3 + c] = encodeSrgb8(img.pixels[p * nc + c]);
+    OIIO::ImageSpec spec(img.width, img.height, 3, OIIO::TypeDesc::UINT8);
+    writeWith(path, "png", spec, rgb.data());
+}
+
+}  // namespace turf

@@ -1,0 +1,191 @@
+#include "btf/json_reader.h"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <sstream>
+
+#include "btf/error.h"
+#include "btf/files.h"
+
+namespace turf {
+
+using nlohmann::json;
+
+JsonReader::JsonReader(const json& j, std::string file, std::string path)
+    : j_(j), file_(std::move(file)), path_(std::move(path)) {
+    if (j_.is_null()) j_ = json::object();
+    if (!j_.is_object())
+        throw InputError(file_, path_.empty() ? "(top level)" : path_, "must be a JSON object");
+}
+
+bool JsonReader::has(const std::string& key) const { return j_.contains(key); }
+
+const json* JsonReader::lookup(const std::string& key) {
+    read_.insert(key);
+    auto it = j_.find(key);
+    return it == j_.end() ? nullptr : &*it;
+}
+
+const json* JsonReader::raw(const std::string& key) { return lookup(key); }
+
+void JsonReader::fail(const std::string& key, const std::string& what) const {
+    throw InputError(file_, field(key), what);
+}
+
+namespace {
+
+std::string rangeText(double lo, double hi) {
+    std::ostringstream s;
+    s << "[" << lo << ", " << hi << "]";
+    return s.str();
+}
+
+double checkedNumber(const json& v, double lo, double hi, const std::function<void(std::string)>& fail) {
+    if (!v.is_number()) fail("must be a number");
+    double x = v.get<double>();
+    if (!std::isfinite(x)) fail("must be finite");
+    if (x < lo || x > hi) {
+        std::ostringstream s;
+        s << "is " << x << ", outside " << rangeText(lo, hi);
+        fail(s.str());
+    }
+    return x;
+}
+
+}  // namespace
+
+double JsonReader::number(const std::string& key, double fallback, double lo, double hi) {
+    const json* v = lookup(key);
+    if (!v) return fallback;
+    return checkedNumber(*v, lo, hi, [&](const std::string& w) { fail(key, w); });
+}
+
+double JsonReader::requiredNumber(const std::string& key, double lo, double hi) {
+    if (!has(key)) fail(key, "missing");
+    return number(key, 0, lo, hi);
+}
+
+int JsonReader::integer(const std::string& key, int fallback, int lo, int hi) {
+    const json* v = lookup(key);
+    if (!v) return fallback;
+    if (!v->is_number_integer() && !v->is_number_unsigned()) {
+        if (v->is_number()) fail(key, "must be a whole number");
+        fail(key, "must be an integer");
+    }
+    double x = v->get<double>();
+    if (x < lo || x > hi) {
+        std::ostringstream s;
+        s << "is " << x << ", outside " << rangeText(lo, hi);
+        fail(key, s.str());
+    }
+    return int(x);
+}
+
+bool JsonReader::boolean(const std::string& key, bool fallback) {
+    const json* v = lookup(key);
+    if (!v) return fallback;
+    if (!v->is_boolean()) fail(key, "must be true or false");
+    return v->get<bool>();
+}
+
+std::string JsonReader::string(const std::string& key, const std::string& fallback) {
+    const json* v = lookup(key);
+    if (!v) return fallback;
+    if (!v->is_string()) fail(key, "must be a string");
+    return v->get<std::string>();
+}
+
+std::string JsonReader::requiredString(const std::string& key) {
+    if (!has(key)) fail(key, "missing");
+    return string(key, "");
+}
+
+std::string JsonReader::choice(const std::string& key, const std::string& fallback,
+                               const std::vector<std::string>& choices) {
+    std::string s = string(key, fallback);
+    if (std::find(choices.begin(), choices.end(), s) == choices.end()) {
+        std::string list;
+        for (const auto& c : choices) list += (list.empty() ? "\"" : ", \"") + c + "\"";
+        fail(key, "is \"" + s + "\", expected one of " + list);
+    }
+    return s;
+}
+
+std::vector<double> JsonReader::numberArray(const std::string& key, std::size_t n, double lo,
+                                            double hi) {
+    const json* v = lookup(key);
+    if (!v->is_array() || v->size() != n)
+        fail(key, "must be an array of " + std::to_string(n) + " numbers");
+    std::vector<double> out;
+    for (std::size_t i = 0; i < n; ++i)
+        out.push_back(checkedNumber((*v)[i], lo, hi, [&](const std::string& w) {
+            fail(key + "[" + std::to_string(i) + "]", w);
+        }));
+    return out;
+}
+
+JsonReader JsonReader::object(const std::string& key) {
+    const json* v = lookup(key);
+    return JsonReader(v ? *v : json::object(), file_, field(key));
+}
+
+std::vector<JsonReader> JsonReader::objects(const std::string& key) {
+    const json* v = lookup(key);
+    std::vector<JsonReader> out;
+    if (!v) return out;
+    if (!v->is_array()) fail(key, "must be an array");
+    if (v->size() > 100000) fail(key, "has more than 100000 entries");
+    for (std::size_t i = 0; i < v->size(); ++i)
+        out.emplace_back((*v)[i], file_, field(key) + "[" + std::to_string(i) + "]");
+    return out;
+}
+
+void JsonReader::finish() const {
+    for (auto it = j_.begin(); it != j_.end(); ++it) {
+        if (read_.count(it.key())) continue;
+        std::string best;
+        int bestD = 1 << 30;
+        for (const std::string& k : read_) {
+            int d = editDistance(it.key(), k);
+            if (d < bestD) bestD = d, best = k;
+        }
+        std::string hint = (!best.empty() && bestD <= std::max<int>(2, int(best.size()) / 2))
+                               ? " (did you mean \"" + best + "\"?)"
+                               : "";
+        throw InputError(file_, field(it.key()), "unknown key" + hint);
+    }
+}
+
+json parseJsonFile(const std::string& path) {
+    std::string text = readFileBytes(path);
+    try {
+        return json::parse(text);
+    } catch (const json::parse_error& e) {
+        // Turn the byte offset into line:column for the message.
+        std::size_t off = std::min<std::size_t>(e.byte, text.size());
+        int line = 1, col = 1;
+        for (std::size_t i = 0; i + 1 < off; ++i) {
+            if (text[i] == '\n') ++line, col = 1;
+            else ++col;
+        }
+        std::string msg = e.what();
+        auto pos = msg.find("; ");
+        throw InputError(path + ":" + std::to_string(line) + ":" + std::to_string(col), "(json)",
+                         "syntax error" + (pos == std::string::npos ? "" : ": " + msg.substr(pos + 2)));
+    }
+}
+
+int editDistance(const std::string& a, const std::string& b) {
+    std::vector<int> prev(b.size() + 1), cur(b.size() + 1);
+    for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = int(j);
+    for (std::size_t i = 1; i <= a.size(); ++i) {
+        cur[0] = int(i);
+        for (std::size_t j = 1; j <= b.size(); ++j)
+            cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] != b[j - 1])});
+        std::swap(prev, cur);
+    }
+    return prev[b.size()];
+}
+
+}  // namespace turf

@@ -1,0 +1,8 @@
+# The one source of the vertex and fragment stages (DESIGN.md §3). The GL back
+# end loads the .glsl files as text; the CPU back end #includes them after the
+# C++ prelude in glsl_cpu.h. Header-only: an INTERFACE target.
+add_library(turf_shaders INTERFACE)
+target_include_directories(turf_shaders INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(turf_shaders INTERFACE glm::glm)
+target_compile_definitions(turf_shaders INTERFACE
+  TURF_SHADER_DIR="${CMAKE_CURRENT_SOURCE_DIR}")

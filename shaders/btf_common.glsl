@@ -1,0 +1,149 @@
+// Shared by both back ends (DESIGN.md §3): written in the GLSL subset that also
+// compiles as C++ over shaders/glsl_cpu.h. Rules: explicit evaluation order,
+// no swizzles beyond one component, no transcendental functions, float
+// literals with an f suffix, array parameters read-only.
+
+// ---- Small vector helpers with a fixed evaluation order -------------------
+// GLSL's dot() and normalize() leave the order of operations to the driver;
+// these spell it out so the CPU oracle can reproduce every bit.
+float dot3(vec3 a, vec3 b) { return (a.x * b.x + a.y * b.y) + a.z * b.z; }
+
+vec3 normalize3(vec3 v) { return v * (1.0f / sqrt(dot3(v, v))); }
+
+vec3 cross3(vec3 a, vec3 b) {
+    return vec3(a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x);
+}
+
+// m * (p, 1), column by column, in this order.
+vec4 transformPoint(mat4 m, vec3 p) {
+    return ((m[0] * p.x + m[1] * p.y) + m[2] * p.z) + m[3];
+}
+
+// ---- YCbCr (DESIGN.md §1.3; paper §3.2) ------------------------------------
+// BT.709 luma weights on linear RGB, no offsets: Y = Kr R + Kg G + Kb B,
+// Cb = (B - Y) / (2 (1 - Kb)), Cr = (R - Y) / (2 (1 - Kr)). The forward matrix
+// lives in btf/ycbcr.h; this is its inverse, the only one in turf.
+const float YCBCR_KR = 0.2126f;
+const float YCBCR_KB = 0.0722f;
+const float YCBCR_KG = 0.7152f;
+
+vec3 ycbcrToRgb(float y, float cb, float cr) {
+    float r = y + (2.0f - 2.0f * YCBCR_KR) * cr;
+    float b = y + (2.0f - 2.0f * YCBCR_KB) * cb;
+    float g = (y - YCBCR_KR * r - YCBCR_KB * b) / YCBCR_KG;
+    return vec3(r, g, b);
+}
+
+// ---- Three-direction interpolation (DESIGN.md §2; paper §3.3) --------------
+// A direction set ships as two textures, both TOPOLOGY_WIDTH texels wide:
+//   points   (RGBA32F): sample i -> its paraboloid point (px, py, 0, 0)
+//   topology (RGBA32I): [0] = (triangles, hull vertices, grid size, 0)
+//                       [1] = (triangle, hull, cell, list offsets)
+//                       triangles (i0, i1, i2, 0), hull loop (v, 0, 0, 0),
+//                       grid cells (first, count, 0, 0), cell lists (tri, ...)
+// The layout is written by btf/direction_textures.cpp, the one packer.
+const int TOPOLOGY_WIDTH = 1024;
+// A point counts as inside its best triangle down to this barycentric.
+const float HULL_EPSILON = 1.0e-6f;
+
+struct DirectionWeights {
+    ivec3 ids;
+    vec3 w;
+};
+
+ivec4 topologyAt(isampler2D topology, int i) {
+    return texelFetch(topology, ivec2(i % TOPOLOGY_WIDTH, i / TOPOLOGY_WIDTH), 0);
+}
+
+vec2 pointAt(sampler2D points, int i) {
+    vec4 t = texelFetch(points, ivec2(i % TOPOLOGY_WIDTH, i / TOPOLOGY_WIDTH), 0);
+    return vec2(t.x, t.y);
+}
+
+// The paraboloid map (x, y) / (1 + z) of a direction. Defined for every
+// input: non-finite or zero vectors map to the pole; directions below the
+// horizon map to the horizon circle at their azimuth (straight down: the
+// pole). Scaling by the largest component first keeps tiny vectors exact.
+vec2 paraboloidPoint(vec3 d) {
+    float m = max(abs(d.x), max(abs(d.y), abs(d.z)));
+    if (!(m > 0.0f) || !(m <= 3.0e38f)) return vec2(0.0f, 0.0f);
+    vec3 u = d / m;
+    vec3 n = normalize3(u);
+    if (n.z < 0.0f) {
+        float h2 = n.x * n.x + n.y * n.y;
+        if (!(h2 > 0.0f)) return vec2(0.0f, 0.0f);
+        float s = 1.0f / sqrt(h2);
+        return vec2(n.x * s, n.y * s);
+    }
+    float k = 1.0f / (1.0f + n.z);
+    return vec2(n.x * k, n.y * k);
+}
+
+vec3 barycentric(vec2 p, vec2 a, vec2 b, vec2 c) {
+    float den = (b.y - c.y) * (a.x - c.x) + (c.x - b.x) * (a.y - c.y);
+    float w0 = ((b.y - c.y) * (p.x - c.x) + (c.x - b.x) * (p.y - c.y)) / den;
+    float w1 = ((c.y - a.y) * (p.x - c.x) + (a.x - c.x) * (p.y - c.y)) / den;
+    return vec3(w0, w1, 1.0f - w0 - w1);
+}
+
+// Barycentric weights of d in the enclosing triangle of the set's Delaunay
+// triangulation. Outside the hull (steeper than the last ring, below the
+// horizon) the point is projected onto the nearest hull edge and gets the
+// edge's two linear weights: this meets the inside rule on the hull, so the
+// weights stay continuous everywhere. Weights are >= 0 and sum to 1.
+DirectionWeights directionWeights(vec3 d, isampler2D topology, sampler2D points) {
+    vec2 p = paraboloidPoint(d);
+    ivec4 head = topologyAt(topology, 0);
+    ivec4 offsets = topologyAt(topology, 1);
+    int g = head.z;
+    int cx = clamp(int(floor((p.x + 1.0f) * 0.5f * float(g))), 0, g - 1);
+    int cy = clamp(int(floor((p.y + 1.0f) * 0.5f * float(g))), 0, g - 1);
+    ivec4 cell = topologyAt(topology, offsets.z + cy * g + cx);
+
+    // The triangle in which p is deepest: near a shared edge either neighbour
+    // gives the same weights to within rounding, so the choice is harmless.
+    float bestMin = -3.0e38f;
+    ivec3 bestIds = ivec3(0, 0, 0);
+    vec3 bestW = vec3(1.0f, 0.0f, 0.0f);
+    for (int k = 0; k < cell.y; ++k) {
+        int t = topologyAt(topology, offsets.w + cell.x + k).x;
+        ivec4 tri = topologyAt(topology, offsets.x + t);
+        vec3 b = barycentric(p, pointAt(points, tri.x), pointAt(points, tri.y),
+                             pointAt(points, tri.z));
+        float m = min(b.x, min(b.y, b.z));
+        if (m > bestMin) {
+            bestMin = m;
+            bestIds = ivec3(tri.x, tri.y, tri.z);
+            bestW = b;
+        }
+    }
+    if (bestMin >= -HULL_EPSILON) {
+        vec3 w = max(bestW, vec3(0.0f, 0.0f, 0.0f));
+        float s = (w.x + w.y) + w.z;
+        return DirectionWeights(bestIds, w / s);
+    }
+
+    // Outside the hull: nearest point on the hull boundary.
+    float bestD2 = 3.0e38f;
+    ivec3 edgeIds = ivec3(0, 0, 0);
+    float edgeT = 0.0f;
+    int n = head.y;
+    for (int j = 0; j < n; ++j) {
+        int ia = topologyAt(topology, offsets.y + j).x;
+        int ib = topologyAt(topology, offsets.y + (j + 1) % n).x;
+        vec2 a = pointAt(points, ia);
+        vec2 b = pointAt(points, ib);
+        float ex = b.x - a.x;
+        float ey = b.y - a.y;
+        float t = clamp(((p.x - a.x) * ex + (p.y - a.y) * ey) / (ex * ex + ey * ey), 0.0f, 1.0f);
+        float qx = p.x - (a.x + t * ex);
+        float qy = p.y - (a.y + t * ey);
+        float d2 = qx * qx + qy * qy;
+        if (d2 < bestD2) {
+            bestD2 = d2;
+            edgeIds = ivec3(ia, ib, ib);
+            edgeT = t;
+        }
+    }
+    return DirectionWeights(edgeIds, vec3(1.0f - edgeT, edgeT, 0.0f));
+}

@@ -1,0 +1,69 @@
+// The C++ side of the shared shader subset (DESIGN.md §3): maps GLSL names
+// onto GLM and onto CPU texture objects, so that the files in shaders/ compile
+// unchanged as C++. Only integer fetches exist (texelFetch); filtering is done
+// in the shader itself, so both back ends do the same arithmetic.
+#pragma once
+
+#include <cstdint>
+#include <glm/glm.hpp>
+
+namespace turf::glsl {
+
+using glm::ivec2;
+using glm::ivec3;
+using glm::ivec4;
+using glm::mat4;
+using glm::vec2;
+using glm::vec3;
+using glm::vec4;
+
+// The builtins the subset allows. sqrt and division are correctly rounded in
+// IEEE float on both sides; nothing transcendental is used.
+using glm::abs;
+using glm::floor;
+using glm::max;
+using glm::min;
+using std::sqrt;
+inline float clamp(float x, float lo, float hi) { return min(max(x, lo), hi); }
+inline int clamp(int x, int lo, int hi) { return min(max(x, lo), hi); }
+
+// GLSL's `precise` forbids contraction; the CPU build already compiles with
+// -ffp-contract=off, so the qualifier has nothing to do here.
+#define precise
+
+// A float texture read by integer coordinates: 2D or 3D (depth = layers),
+// 1 to 4 channels; missing channels read as (0, 0, 0, 1) as in GL.
+struct FloatTexture {
+    const float* texels = nullptr;
+    int width = 0, height = 0, depth = 1, channels = 4;
+};
+struct IntTexture {
+    const std::int32_t* texels = nullptr;
+    int width = 0, height = 0, depth = 1, channels = 4;
+};
+using sampler2D = FloatTexture;
+using sampler3D = FloatTexture;
+using isampler2D = IntTexture;
+
+template <class Texel, class Vec, class Texture>
+inline Vec fetchTexel(const Texture& t, int x, int y, int z) {
+    Vec v(0);
+    v[3] = 1;
+    // Out-of-range fetches are undefined in GL; here they read as zero so a
+    // bug shows as black rather than as a crash. Tests assert none happen.
+    if (x < 0 || y < 0 || z < 0 || x >= t.width || y >= t.height || z >= t.depth) return Vec(0);
+    const Texel* p = t.texels + ((std::size_t(z) * t.height + y) * t.width + x) * t.channels;
+    for (int c = 0; c < t.channels; ++c) v[c] = p[c];
+    return v;
+}
+inline vec4 texelFetch(const FloatTexture& t, ivec2 p, int) {
+    return fetchTexel<float, vec4>(t, p.x, p.y, 0);
+}
+inline vec4 texelFetch(const FloatTexture& t, ivec3 p, int) {
+    return fetchTexel<float, vec4>(t, p.x, p.y, p.z);
+}
+inline ivec4 texelFetch(const IntTexture& t, ivec2 p, int) {
+    return fetchTexel<std::int32_t, ivec4>(t, p.x, p.y, 0);
+}
+
+}  // namespace turf::glsl
