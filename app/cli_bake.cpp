@@ -67,16 +67,16 @@ void addBakeCommands(CLI::App& app, std::function<void(std::function<int()>)> se
                         fx.value("sun", false) ? "on" : "off", fx.value("shadows", false) ? "on" : "off",
                         fx.value("translucency", false) ? "on" : "off", fx.value("soil", false) ? "on" : "off",
                         fx.value("bounces", 0), fx.value("sky", false) ? "on" : "off");
-            std::printf("  samples     %d per texel, %.2f Mrays traced\n", a.bake.value("samples_per_texel", 0),
-                        a.bake.value("rays_traced", 0.0) * 1e-6);
+            std::printf("  samples     %d per texel\n", a.bake.value("samples_per_texel", 0));
             std::printf("  tile        %d blades, layer height %.3f\n", a.tile.value("blades", 0),
                         a.tile.value("layer_height", 0.0));
             std::filesystem::path timing = std::filesystem::path(dir) / "timing.json";
             if (std::filesystem::exists(timing)) {
                 auto t = nlohmann::json::parse(readFileBytes(timing), nullptr, false);
                 if (t.is_object())
-                    std::printf("  bake time   %.1f s acquisition, %.1f s compression (timing.json)\n",
-                                t.value("acquisition_seconds", 0.0), t.value("compression_seconds", 0.0));
+                    std::printf("  bake time   %.1f s acquisition (%.2f Mrays), %.1f s compression (timing.json)\n",
+                                t.value("acquisition_seconds", 0.0), t.value("rays", 0.0) * 1e-6,
+                                t.value("compression_seconds", 0.0));
             }
             return 0;
         });

@@ -128,6 +128,7 @@ Baked runBake(const BakeConfig& c, const fs::path* checkpoints, const BakeOption
     a.depth.assign(std::size_t(nV) * T, -1.0f);
     Progress progress(opt.progress, nV);
     for (int v = 0; v < nV; ++v) {
+        if (v == opt.interruptAfterViews) throw Interrupted();
         throwIfInterrupted();
         ViewImages img;
         fs::path cp = checkpoints ? *checkpoints / checkpointName(v) : fs::path();
@@ -174,9 +175,9 @@ Baked runBake(const BakeConfig& c, const fs::path* checkpoints, const BakeOption
         b.energy = p.energy;
     }
     out.stats.compressionSeconds = secondsSince(t1);
-    // Wall-clock time is not part of the asset (two bakes must give the same
-    // bytes); the rays traced are, and the time goes to timing.json.
-    a.bake["rays_traced"] = out.stats.rays;
+    // Wall-clock time and ray counts are not part of the asset (an
+    // interrupted-then-resumed bake must give the same bytes): they go to
+    // timing.json.
     return out;
 }
 

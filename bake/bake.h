@@ -16,6 +16,8 @@ namespace turf {
 struct BakeOptions {
     bool resume = false;
     bool progress = true;  // a progress line with rate and ETA on a terminal
+    // Tests: behave as if a signal arrived after this many views (-1: never).
+    int interruptAfterViews = -1;
 };
 
 struct BakeStats {

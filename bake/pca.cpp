@@ -6,6 +6,7 @@
 #include <Eigen/Dense>
 #include <tbb/parallel_for.h>
 
+#include "bake/random.h"
 #include "btf/error.h"
 
 namespace turf {
@@ -34,6 +35,38 @@ MatrixXd gram(const MatrixXd& A) {
     return G;
 }
 
+// The c leading eigenvectors of the symmetric positive semi-definite G, and
+// its eigenvalues in descending order (all of them when solved fully, the
+// leading c + oversampling otherwise). Subspace iteration with a keyed random
+// start is deterministic and, with 6 iterations of G (a power of 13 in terms
+// of F), lands within a fraction of a percent of the optimal truncated error.
+MatrixXd topEigenvectors(const MatrixXd& G, int c, std::vector<double>& lambda) {
+    const int n = int(G.rows());
+    const int k = std::min(n, c + 16);
+    lambda.clear();
+    if (4 * k >= n) {
+        Eigen::SelfAdjointEigenSolver<MatrixXd> es(G);
+        for (int i = n - 1; i >= 0; --i) lambda.push_back(std::max(0.0, es.eigenvalues()[i]));
+        return es.eigenvectors().rightCols(c).rowwise().reverse();
+    }
+    MatrixXd Q(n, k);
+    for (int j = 0; j < k; ++j)
+        for (int i = 0; i < n; ++i) {
+            KeyedRandom rng(0x70ca, std::uint64_t(i), std::uint64_t(j));
+            Q(i, j) = double(rng.next()) - 0.5;
+        }
+    auto orth = [&](const MatrixXd& Y) {
+        Eigen::HouseholderQR<MatrixXd> qr(Y);
+        return MatrixXd(qr.householderQ() * MatrixXd::Identity(n, k));
+    };
+    Q = orth(Q);
+    for (int it = 0; it < 6; ++it) Q = orth(G * Q);
+    MatrixXd B = Q.transpose() * G * Q;
+    Eigen::SelfAdjointEigenSolver<MatrixXd> es(B);
+    for (int i = k - 1; i >= 0; --i) lambda.push_back(std::max(0.0, es.eigenvalues()[i]));
+    return Q * es.eigenvectors().rightCols(c).rowwise().reverse();
+}
+
 void fixSign(Eigen::Ref<Eigen::VectorXd> u) {
     Eigen::Index best = 0;
     for (Eigen::Index i = 1; i < u.size(); ++i)
@@ -59,22 +92,22 @@ PcaResult computePca(const std::vector<float>& F, int T, int M, int c) {
         for (int m = 0; m < M; ++m) A(t, m) = double(F[std::size_t(m) * T + t]) - double(r.mean[t]);
     });
 
-    // Eigen-decompose the smaller Gram matrix.
+    // Eigen-decompose the smaller Gram matrix: fully when many components are
+    // wanted, by subspace iteration when few are.
     MatrixXd U(T, c);
     std::vector<double> lambda;
+    double total = 0;
     if (M <= T) {
-        Eigen::SelfAdjointEigenSolver<MatrixXd> es(gram(A));
-        const auto& ev = es.eigenvalues();
-        for (int k = M - 1; k >= 0; --k) lambda.push_back(std::max(0.0, ev[k]));
-        const MatrixXd V = es.eigenvectors().rightCols(c).rowwise().reverse();
+        MatrixXd G = gram(A);
+        total = G.trace();
+        MatrixXd V = topEigenvectors(G, c, lambda);
         U = A * V;
         for (int k = 0; k < c; ++k) U.col(k) /= std::max(std::sqrt(lambda[k]), 1e-300);
     } else {
         MatrixXd At = A.transpose();
-        Eigen::SelfAdjointEigenSolver<MatrixXd> es(gram(At));
-        const auto& ev = es.eigenvalues();
-        for (int k = T - 1; k >= 0; --k) lambda.push_back(std::max(0.0, ev[k]));
-        U = es.eigenvectors().rightCols(c).rowwise().reverse();
+        MatrixXd G = gram(At);
+        total = G.trace();
+        U = topEigenvectors(G, c, lambda);
     }
     // Directions with no variance (c above the rank) are replaced by a
     // deterministic orthonormal completion; every column is re-orthogonalised
@@ -102,9 +135,8 @@ PcaResult computePca(const std::vector<float>& F, int T, int M, int c) {
     }
     MatrixXd W = U.transpose() * A;  // c x M
 
-    double total = 0, kept = 0;
+    double kept = 0;
     for (std::size_t k = 0; k < lambda.size(); ++k) {
-        total += lambda[k];
         if (int(k) < c) kept += lambda[k];
         r.spectrum.push_back(std::sqrt(lambda[k]));
     }

@@ -1,9 +1,13 @@
 #include "btf/direction_textures.h"
 
+#include "btf/error.h"
+#include "btf/shader_cpu.h"
+
 namespace turf {
 
 DirectionTextures packDirectionSet(const DirectionSet& s) {
     DirectionTextures t;
+    TURF_CHECK(t.width == shader::TOPOLOGY_WIDTH, "packer and shader disagree on the width");
     std::vector<std::array<std::int32_t, 4>> e;
     const int triOffset = 2;
     const int hullOffset = triOffset + int(s.triangles.size());
@@ -28,8 +32,9 @@ DirectionTextures packDirectionSet(const DirectionSet& s) {
     return t;
 }
 
-shader::DirectionWeights directionWeights(const DirectionTextures& tex, glm::vec3 d) {
-    return shader::directionWeights(d, tex.topologySampler(), tex.pointSampler());
+DirectionSample directionWeights(const DirectionTextures& tex, glm::vec3 d) {
+    shader::DirectionWeights w = shader::directionWeights(d, tex.topologySampler(), tex.pointSampler());
+    return {{w.ids.x, w.ids.y, w.ids.z}, {w.w.x, w.w.y, w.w.z}};
 }
 
 }  // namespace turf

@@ -3,16 +3,17 @@
 // arrays unchanged.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
 #include "btf/direction_set.h"
-#include "btf/shader_cpu.h"
+#include "shaders/glsl_cpu.h"
 
 namespace turf {
 
 struct DirectionTextures {
-    int width = shader::TOPOLOGY_WIDTH;
+    int width = 1024;  // TOPOLOGY_WIDTH in shaders/btf_common.glsl
     int topologyRows = 0, pointRows = 0;
     std::vector<std::int32_t> topology;  // RGBA32I, width x topologyRows
     std::vector<float> points;           // RGBA32F, width x pointRows
@@ -25,7 +26,12 @@ struct DirectionTextures {
 
 DirectionTextures packDirectionSet(const DirectionSet& set);
 
+// Three sample ids and their weights (shaders/btf_common.glsl).
+struct DirectionSample {
+    std::array<int, 3> ids;
+    std::array<float, 3> w;
+};
 // Three-direction weights of d in the set, through the shader's own code.
-shader::DirectionWeights directionWeights(const DirectionTextures& tex, glm::vec3 d);
+DirectionSample directionWeights(const DirectionTextures& tex, glm::vec3 d);
 
 }  // namespace turf

@@ -16,5 +16,6 @@ void installInterruptHandlers() {
 }
 bool interruptRequested() { return gInterrupted.load(std::memory_order_relaxed); }
 void requestInterrupt() { gInterrupted.store(true); }
+void clearInterrupt() { gInterrupted.store(false); }
 
 }  // namespace turf

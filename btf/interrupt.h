@@ -10,6 +10,7 @@ namespace turf {
 void installInterruptHandlers();
 bool interruptRequested();
 void requestInterrupt();  // for tests
+void clearInterrupt();    // for tests
 
 struct Interrupted : std::runtime_error {
     Interrupted() : std::runtime_error("interrupted") {}

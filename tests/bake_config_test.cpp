@@ -1,0 +1,52 @@
+#include <gtest/gtest.h>
+
+#include "bake/bake_config.h"
+#include "btf/error.h"
+
+using namespace turf;
+using nlohmann::json;
+
+namespace {
+std::string errorOf(const json& j) {
+    try {
+        bakeConfigFromJson(j, "cfg.json", presetConfig("test"));
+    } catch (const InputError& e) {
+        return e.what();
+    }
+    return "";
+}
+}  // namespace
+
+TEST(BakeConfig, PresetsHaveThePapersSizes) {
+    BakeConfig p = presetConfig("paper");
+    EXPECT_EQ(p.width, 128);
+    EXPECT_EQ(makeDirectionSet(p.viewRings).size(), 81);
+    EXPECT_EQ(makeDirectionSet(p.lightRings).size(), 21);
+    EXPECT_EQ(p.coefficients, (std::array<int, 3>{140, 6, 6}));
+    EXPECT_THROW(presetConfig("huge"), InputError);
+}
+
+TEST(BakeConfig, UnknownKeysAreNamedWithASuggestion) {
+    EXPECT_EQ(errorOf({{"tile", {{"bldes", 3}}}}),
+              "cfg.json: tile.bldes: unknown key (did you mean \"blades\"?)");
+    EXPECT_EQ(errorOf({{"samples_per_texl", 3}}),
+              "cfg.json: samples_per_texl: unknown key (did you mean \"samples_per_texel\"?)");
+}
+
+TEST(BakeConfig, WrongTypesAndRangesAreNamed) {
+    EXPECT_EQ(errorOf({{"samples_per_texel", "four"}}), "cfg.json: samples_per_texel: must be an integer");
+    EXPECT_EQ(errorOf({{"tile", {{"width", -1}}}}), "cfg.json: tile.width: is -1, outside [0.0005, 0.5]");
+    EXPECT_EQ(errorOf({{"effects", {{"shadows", 1}}}}), "cfg.json: effects.shadows: must be true or false");
+    EXPECT_EQ(errorOf({{"resolution", {32}}}), "cfg.json: resolution: must be an array of 2 numbers");
+    EXPECT_EQ(errorOf({{"views", {{"rings", {{0, 1}, {30, 2}}}}}}),
+              "cfg.json: views.rings: a ring needs at least 3 directions");
+    EXPECT_EQ(errorOf({{"tile", {{"height", {0.9, 0.2}}}}}),
+              "cfg.json: tile.height: must be [min, max] with min <= max");
+    EXPECT_EQ(errorOf(json::array()), "cfg.json: (top level): must be a JSON object");
+}
+
+TEST(BakeConfig, RoundTripsThroughJson) {
+    BakeConfig c = presetConfig("demo");
+    BakeConfig d = bakeConfigFromJson(toJson(c), "x", presetConfig("test"));
+    EXPECT_EQ(toJson(c), toJson(d));
+}
