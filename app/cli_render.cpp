@@ -1,4 +1,87 @@
+// `turf render`, `turf demo` and `turf trace`: the CPU oracle.
+#include <cstdio>
+#include <filesystem>
+
+#include "app/asset_cache.h"
 #include "app/commands.h"
+#include "btf/error.h"
+#include "btf/float_image.h"
+#include "raster/renderer.h"
+#include "scene/frame.h"
+
 namespace turf {
-void addRenderCommands(CLI::App&, SetRun) {}
+
+namespace {
+
+Scene sceneOrDefault(const std::string& path) { return path.empty() ? defaultScene() : readScene(path); }
+
+void writeOutputs(const raster::Framebuffer& fb, const std::string& png, const std::string& exr) {
+    FloatImage img = raster::toImage(fb);
+    if (!png.empty()) writePngSrgb(png, img);
+    if (!exr.empty()) writeExr(exr, img);
+}
+
+int renderScene(const Scene& scene, const std::string& png, const std::string& exr) {
+    // Validate the outputs before any work, so a bad path costs nothing.
+    for (const std::string& p : {png, exr}) {
+        if (p.empty()) continue;
+        std::filesystem::path parent = std::filesystem::path(p).parent_path();
+        if (!parent.empty() && !std::filesystem::is_directory(parent))
+            throw InputError(p, "(output)", "its folder does not exist");
+    }
+    BtfAsset asset = loadGrassAsset(scene.grass.btf);
+    Frame frame = prepareFrame(scene, asset);
+    std::printf("%s\n", frame.effects.summary().c_str());
+    raster::RenderOutput out = raster::renderCpu(frame);
+    writeOutputs(out.fb, png, exr);
+    std::printf("rendered %dx%d in %.1f ms (%llu triangles, %llu fragments shaded, %llu rejected early)\n",
+                out.fb.width, out.fb.height, out.milliseconds, (unsigned long long)out.stats.triangles,
+                (unsigned long long)out.stats.fragmentsShaded,
+                (unsigned long long)out.stats.fragmentsEarlyRejected);
+    for (const std::string& p : {png, exr})
+        if (!p.empty()) std::printf("wrote %s\n", std::filesystem::absolute(p).c_str());
+    return 0;
+}
+
+}  // namespace
+
+void addRenderCommands(CLI::App& app, SetRun setRun) {
+    auto* render = app.add_subcommand("render", "Render a scene with the CPU oracle");
+    static std::string scene, png, exr, backend = "cpu";
+    render->add_option("scene", scene, "scene JSON")->required();
+    render->add_option("-o,--output", png, "8-bit sRGB PNG");
+    render->add_option("--exr", exr, "linear float RGB + depth (Z) EXR");
+    render->add_option("--backend", backend, "cpu")->check(CLI::IsMember({"cpu"}));
+    render->callback([=] {
+        setRun([] {
+            if (png.empty() && exr.empty()) throw InputError("turf render", "-o", "give -o out.png and/or --exr out.exr");
+            return renderScene(readScene(scene), png, exr);
+        });
+    });
+
+    auto* demo = app.add_subcommand("demo", "Render the built-in default scene");
+    static std::string demoPng = "demo.png";
+    demo->add_option("-o,--output", demoPng, "8-bit sRGB PNG")->capture_default_str();
+    demo->callback([=] { setRun([] { return renderScene(defaultScene(), demoPng, ""); }); });
+
+    auto* trace = app.add_subcommand("trace", "The fragment stage of one pixel, step by step");
+    static std::string traceScene, pixel;
+    trace->add_option("scene", traceScene, "scene JSON (empty: the default scene)");
+    trace->add_option("--pixel", pixel, "X,Y (from the top-left, as in the PNG)")->required();
+    trace->callback([=] {
+        setRun([] {
+            int x = -1, y = -1;
+            if (std::sscanf(pixel.c_str(), "%d,%d", &x, &y) != 2)
+                throw InputError("--pixel", pixel, "must be X,Y");
+            Scene s = sceneOrDefault(traceScene);
+            if (x < 0 || y < 0 || x >= s.camera.width || y >= s.camera.height)
+                throw InputError("--pixel", pixel, "is outside the image");
+            BtfAsset asset = loadGrassAsset(s.grass.btf);
+            Frame frame = prepareFrame(s, asset);
+            std::fputs(raster::tracePixel(frame, x, y).c_str(), stdout);
+            return 0;
+        });
+    });
+}
+
 }  // namespace turf

@@ -7,7 +7,7 @@
 #include <glm/geometric.hpp>
 #include <tbb/parallel_for.h>
 
-#include "bake/random.h"
+#include "btf/keyed_random.h"
 #include "btf/interrupt.h"
 
 namespace turf {

@@ -6,7 +6,7 @@
 #include <Eigen/Dense>
 #include <tbb/parallel_for.h>
 
-#include "bake/random.h"
+#include "btf/keyed_random.h"
 #include "btf/error.h"
 
 namespace turf {

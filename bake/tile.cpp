@@ -6,7 +6,7 @@
 
 #include <glm/geometric.hpp>
 
-#include "bake/random.h"
+#include "btf/keyed_random.h"
 
 namespace turf {
 

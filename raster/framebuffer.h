@@ -1,0 +1,30 @@
+// The render target of the CPU oracle: float RGBA colour and float depth,
+// stored bottom row first as GL does (window y up).
+#pragma once
+
+#include <vector>
+
+#include <glm/vec4.hpp>
+
+#include "btf/float_image.h"
+
+namespace turf::raster {
+
+struct Framebuffer {
+    int width = 0, height = 0;
+    std::vector<glm::vec4> color;
+    std::vector<float> depth;
+    // Optional per-pixel capture of the winning fragment's inputs (the
+    // G-buffer of fragment replay, DESIGN.md §4.1); `captureStride` floats.
+    int captureStride = 0;
+    std::vector<float> capture;
+
+    Framebuffer(int w, int h, glm::vec4 clearColor, float clearDepth = 1.0f)
+        : width(w), height(h), color(std::size_t(w) * h, clearColor), depth(std::size_t(w) * h, clearDepth) {}
+    std::size_t index(int x, int y) const { return std::size_t(y) * width + x; }
+};
+
+// RGB plus depth as a top-row-first image: channels R, G, B, Z.
+FloatImage toImage(const Framebuffer& fb);
+
+}  // namespace turf::raster

@@ -1,0 +1,247 @@
+#include "raster/rasterizer.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+
+#include <tbb/parallel_for.h>
+#include "btf/denormals.h"
+#include "btf/error.h"
+
+namespace turf::raster {
+
+namespace {
+
+constexpr int kTile = 64;  // screen tile edge in pixels
+
+// Guard band: window coordinates stay within this many pixels outside the
+// viewport, so fixed-point edge arithmetic never overflows.
+constexpr float kGuardPixels = 16384.0f;
+
+std::int64_t floorDiv(std::int64_t a, std::int64_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
+std::int64_t ceilDiv(std::int64_t a, std::int64_t b) { return -floorDiv(-a, b); }
+
+// Signed distances to the clip planes; >= 0 is inside.
+struct ClipPlanes {
+    float gx, gy;
+    float distance(int plane, const glm::vec4& p) const {
+        switch (plane) {
+            case 0: return p.z + p.w;       // near
+            case 1: return p.w - p.z;       // far
+            case 2: return gx * p.w - p.x;  // guard band, right
+            case 3: return gx * p.w + p.x;  // left
+            case 4: return gy * p.w - p.y;  // top
+            default: return gy * p.w + p.y; // bottom
+        }
+    }
+};
+
+ClipVertex lerp(const ClipVertex& a, const ClipVertex& b, float t, int n) {
+    ClipVertex v;
+    v.position = a.position + (b.position - a.position) * t;
+    for (int i = 0; i < n; ++i) v.varyings[i] = a.varyings[i] + (b.varyings[i] - a.varyings[i]) * t;
+    return v;
+}
+
+void setupClipped(const ClipVertex* v[3], int n, int width, int height, int draw, bool clipped,
+                  std::vector<SetupTriangle>& out) {
+    float x[3], y[3], z[3], oow[3];
+    std::int64_t X[3], Y[3];
+    for (int i = 0; i < 3; ++i) {
+        glm::vec3 w = toWindow(v[i]->position, width, height);
+        x[i] = w.x;
+        y[i] = w.y;
+        z[i] = w.z;
+        oow[i] = 1.0f / v[i]->position.w;
+        X[i] = snap(x[i]);
+        Y[i] = snap(y[i]);
+    }
+    std::int64_t area = (X[0] - X[1]) * (Y[2] - Y[0]) - (X[2] - X[0]) * (Y[0] - Y[1]);
+    if (area == 0) return;
+    int order[3] = {0, 1, 2};
+    if (area < 0) std::swap(order[0], order[1]);  // llvmpipe reorders to (v1, v0, v2)
+
+    SetupTriangle t;
+    t.draw = draw;
+    t.clipped = clipped;
+    std::int64_t minX = INT64_MAX, maxX = INT64_MIN, minY = INT64_MAX, maxY = INT64_MIN;
+    for (int e = 0; e < 3; ++e) {
+        int i = order[e], j = order[(e + 1) % 3];
+        t.dcdx[e] = Y[i] - Y[j];
+        t.dcdy[e] = X[i] - X[j];
+        t.c[e] = t.dcdx[e] * X[i] - t.dcdy[e] * Y[i];
+        // The fill rule: pixel centres on left and bottom edges are in.
+        if (t.dcdx[e] < 0 || (t.dcdx[e] == 0 && t.dcdy[e] > 0)) t.c[e] += 1;
+        minX = std::min(minX, X[i]);
+        maxX = std::max(maxX, X[i]);
+        minY = std::min(minY, Y[i]);
+        maxY = std::max(maxY, Y[i]);
+    }
+    t.minX = int(std::max<std::int64_t>(0, ceilDiv(minX, 256)));
+    t.maxX = int(std::min<std::int64_t>(width - 1, floorDiv(maxX, 256)));
+    t.minY = int(std::max<std::int64_t>(0, ceilDiv(minY, 256)));
+    t.maxY = int(std::min<std::int64_t>(height - 1, floorDiv(maxY, 256)));
+    if (t.minX > t.maxX || t.minY > t.maxY) return;
+
+    // Plane equations from the unsnapped positions, origin at the centre of
+    // pixel (0, 0), exactly as llvmpipe's setup computes them.
+    const int i0 = order[0], i1 = order[1], i2 = order[2];
+    const float dx01 = x[i0] - x[i1], dy01 = y[i0] - y[i1];
+    const float dx20 = x[i2] - x[i0], dy20 = y[i2] - y[i0];
+    const float ooa = 1.0f / (dx01 * dy20 - dy01 * dx20);
+    t.numPlanes = n + 2;
+    auto plane = [&](int k, float a0v, float a1v, float a2v) {
+        float da01 = a0v - a1v, da20 = a2v - a0v;
+        float dadx = da01 * dy20 * ooa - da20 * dy01 * ooa;
+        float dady = da20 * dx01 * ooa - da01 * dx20 * ooa;
+        t.dadx[k] = dadx;
+        t.dady[k] = dady;
+        t.a0[k] = a0v - (dadx * (x[i0] - 0.5f) + dady * (y[i0] - 0.5f));
+    };
+    // Perspective-correct varyings: attribute / w is linear in screen space.
+    for (int k = 0; k < n; ++k)
+        plane(k, v[i0]->varyings[k] * oow[i0], v[i1]->varyings[k] * oow[i1], v[i2]->varyings[k] * oow[i2]);
+    plane(n, oow[i0], oow[i1], oow[i2]);
+    plane(n + 1, z[i0], z[i1], z[i2]);
+    out.push_back(t);
+}
+
+}  // namespace
+
+glm::vec3 toWindow(glm::vec4 clip, int width, int height) {
+    float oow = 1.0f / clip.w;
+    float hw = float(width) * 0.5f, hh = float(height) * 0.5f;
+    // llvmpipe's viewport transform is a multiply-add that LLVM fuses on a
+    // CPU with FMA (NOTES-llvmpipe.md): std::fma reproduces it exactly.
+    return {std::fma(clip.x * oow, hw, hw), std::fma(clip.y * oow, hh, hh),
+            std::fma(clip.z * oow, 0.5f, 0.5f)};
+}
+
+std::int64_t snap(float w) { return std::int64_t(std::nearbyint((w - 0.5f) * 256.0f)); }
+
+void setupTriangle(const ClipVertex& v0, const ClipVertex& v1, const ClipVertex& v2, int n, int width,
+                   int height, int draw, std::vector<SetupTriangle>& out) {
+    ClipPlanes planes{1.0f + kGuardPixels / (float(width) * 0.5f),
+                      1.0f + kGuardPixels / (float(height) * 0.5f)};
+    const ClipVertex* in[3] = {&v0, &v1, &v2};
+    bool inside = true;
+    for (const ClipVertex* v : in) {
+        if (!(v->position.w > 0)) inside = false;
+        for (int p = 0; p < 6; ++p)
+            if (!(planes.distance(p, v->position) >= 0)) inside = false;
+    }
+    if (inside) {
+        setupClipped(in, n, width, height, draw, false, out);
+        return;
+    }
+    // Sutherland-Hodgman against near, far and the guard band; never dropped
+    // or wrapped, however the triangle crosses the planes.
+    std::vector<ClipVertex> poly{v0, v1, v2}, next;
+    for (int p = 0; p < 6 && !poly.empty(); ++p) {
+        next.clear();
+        for (std::size_t i = 0; i < poly.size(); ++i) {
+            const ClipVertex& a = poly[i];
+            const ClipVertex& b = poly[(i + 1) % poly.size()];
+            float da = planes.distance(p, a.position), db = planes.distance(p, b.position);
+            if (!std::isfinite(da) || !std::isfinite(db)) continue;
+            if (da >= 0) next.push_back(a);
+            if ((da >= 0) != (db >= 0)) next.push_back(lerp(a, b, da / (da - db), n));
+        }
+        std::swap(poly, next);
+    }
+    for (std::size_t i = 1; i + 1 < poly.size(); ++i) {
+        const ClipVertex* tri[3] = {&poly[0], &poly[i], &poly[i + 1]};
+        if (!(tri[0]->position.w > 0 && tri[1]->position.w > 0 && tri[2]->position.w > 0)) continue;
+        setupClipped(tri, n, width, height, draw, true, out);
+    }
+}
+
+void rasterize(Framebuffer& fb, const std::vector<Draw>& draws, RasterStats* stats,
+               CoverageIds* coverage) {
+    DenormalsFlushed denormals;  // FTZ | DAZ, as llvmpipe
+    const int W = fb.width, H = fb.height;
+    std::vector<SetupTriangle> tris;
+    std::uint64_t submitted = 0;
+    for (int d = 0; d < int(draws.size()); ++d) {
+        const Draw& dr = draws[d];
+        TURF_CHECK(dr.numVaryings <= kMaxVaryings, "too many varyings");
+        TURF_CHECK(dr.indices.size() % 3 == 0, "index count is not a multiple of 3");
+        for (std::size_t i = 0; i + 2 < dr.indices.size(); i += 3) {
+            ++submitted;
+            setupTriangle(dr.vertices[dr.indices[i]], dr.vertices[dr.indices[i + 1]],
+                          dr.vertices[dr.indices[i + 2]], dr.numVaryings, W, H, d, tris);
+        }
+    }
+    // Binning, in submission order.
+    const int tilesX = (W + kTile - 1) / kTile, tilesY = (H + kTile - 1) / kTile;
+    std::vector<std::vector<std::uint32_t>> bins(std::size_t(tilesX) * tilesY);
+    for (std::uint32_t t = 0; t < tris.size(); ++t) {
+        const SetupTriangle& s = tris[t];
+        for (int ty = s.minY / kTile; ty <= s.maxY / kTile; ++ty)
+            for (int tx = s.minX / kTile; tx <= s.maxX / kTile; ++tx) bins[std::size_t(ty) * tilesX + tx].push_back(t);
+    }
+    if (coverage) {
+        coverage->triangle.assign(std::size_t(W) * H, -1);
+        coverage->clipped.assign(std::size_t(W) * H, 0);
+    }
+    std::atomic<std::uint64_t> shaded{0}, rejected{0};
+    tbb::parallel_for(0, tilesX * tilesY, [&](int tile) {
+        DenormalsFlushed workerDenormals;
+        const int tx0 = (tile % tilesX) * kTile, ty0 = (tile / tilesX) * kTile;
+        const int tx1 = std::min(tx0 + kTile, W) - 1, ty1 = std::min(ty0 + kTile, H) - 1;
+        std::uint64_t nShaded = 0, nRejected = 0;
+        std::array<float, kMaxVaryings> var{};
+        for (std::uint32_t ti : bins[tile]) {
+            const SetupTriangle& s = tris[ti];
+            const Draw& dr = draws[s.draw];
+            const int n = dr.numVaryings;
+            const bool early = !dr.program->writesDepth();
+            for (int py = std::max(s.minY, ty0); py <= std::min(s.maxY, ty1); ++py)
+                for (int px = std::max(s.minX, tx0); px <= std::min(s.maxX, tx1); ++px) {
+                    if (!s.covers(px, py)) continue;
+                    const float fx = float(px), fy = float(py);
+                    auto interp = [&](int k) { return std::fma(s.dady[k], fy, std::fma(s.dadx[k], fx, s.a0[k])); };
+                    float z = std::clamp(interp(n + 1), 0.0f, 1.0f);
+                    const std::size_t pix = fb.index(px, py);
+                    if (early && !(z < fb.depth[pix])) {
+                        ++nRejected;
+                        continue;
+                    }
+                    float w = 1.0f / interp(n);
+                    for (int k = 0; k < n; ++k) var[k] = interp(k) * w;
+                    FragmentContext f;
+                    f.x = px;
+                    f.y = py;
+                    f.fragCoordZ = z;
+                    f.varyings = var.data();
+                    ++nShaded;
+                    if (!dr.program->shade(f)) continue;
+                    float depth = early ? z : std::clamp(f.fragDepth, 0.0f, 1.0f);
+                    if (!(depth < fb.depth[pix])) continue;
+                    fb.color[pix] = f.fragColor;
+                    fb.depth[pix] = depth;
+                    if (dr.capture && fb.captureStride > 0) {
+                        float* c = &fb.capture[pix * fb.captureStride];
+                        for (int k = 0; k < n && k + 1 < fb.captureStride; ++k) c[k] = var[k];
+                        c[fb.captureStride - 1] = z;
+                    }
+                    if (coverage) {
+                        coverage->triangle[pix] = std::int32_t(ti);
+                        coverage->clipped[pix] = s.clipped;
+                    }
+                }
+        }
+        shaded += nShaded;
+        rejected += nRejected;
+    });
+    if (stats) {
+        stats->triangles += submitted;
+        std::uint64_t clipped = 0;
+        for (const auto& t : tris) clipped += t.clipped;
+        stats->clippedTriangles += clipped;
+        stats->fragmentsShaded += shaded;
+        stats->fragmentsEarlyRejected += rejected;
+    }
+}
+
+}  // namespace turf::raster

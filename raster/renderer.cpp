@@ -1,0 +1,156 @@
+#include "raster/renderer.h"
+
+#include <chrono>
+#include <cstdio>
+#include <sstream>
+
+#include <tbb/parallel_for.h>
+
+#include "btf/denormals.h"
+#include "raster/cpu_shaders.h"
+
+namespace turf::raster {
+
+namespace sh = glsl_src;
+
+namespace {
+
+sh::GrassParams toParams(const GrassUniforms& u) {
+    sh::GrassParams p;
+    p.viewProj = u.viewProj;
+    p.eye = u.eye;
+    p.sunDirection = u.sunDirection;
+    p.sunRadiance = u.sunRadiance;
+    p.tileSize = u.tileSize;
+    p.btfWidth = u.btfWidth;
+    p.btfHeight = u.btfHeight;
+    p.numViews = u.numViews;
+    p.coefY = u.coefY;
+    p.coefCb = u.coefCb;
+    p.coefCr = u.coefCr;
+    p.silhouettes = u.silhouettes;
+    p.depthOffset = u.depthOffset;
+    p.seamBlending = u.seamBlending;
+    p.chroma = u.chroma;
+    return p;
+}
+
+sh::LambertParams toParams(const LambertUniforms& u) {
+    return sh::LambertParams{u.viewProj, u.sunDirection, u.sunRadiance, u.skyRadiance, u.albedo};
+}
+
+sh::GrassFragment runGrass(const Frame& fr, const sh::GrassParams& p, glm::vec2 uv, glm::vec3 vl,
+                           glm::vec3 ll, glm::vec3 wp, float z) {
+    const BtfTextures& t = fr.btf;
+    return sh::grassFragment(uv, vl, ll, wp, z, p, t.views.topologySampler(), t.views.pointSampler(),
+                             t.lights.topologySampler(), t.lights.pointSampler(), t.meanSampler(),
+                             t.eigenSampler(0), t.eigenSampler(1), t.eigenSampler(2), t.weightSampler(0),
+                             t.weightSampler(1), t.weightSampler(2), t.depthSampler());
+}
+
+class GrassProgram final : public FragmentProgram {
+public:
+    explicit GrassProgram(const Frame& f) : frame_(f), p_(toParams(f.grass)) {}
+    bool writesDepth() const override { return p_.depthOffset != 0; }
+    bool shade(FragmentContext& f) const override {
+        const float* v = f.varyings;
+        sh::GrassFragment r = runGrass(frame_, p_, glm::vec2(v[0], v[1]), glm::vec3(v[2], v[3], v[4]),
+                                       glm::vec3(v[5], v[6], v[7]), glm::vec3(v[8], v[9], v[10]),
+                                       f.fragCoordZ);
+        f.fragColor = r.color;
+        f.fragDepth = r.depth;
+        return r.keep;
+    }
+
+private:
+    const Frame& frame_;
+    sh::GrassParams p_;
+};
+
+class LambertProgram final : public FragmentProgram {
+public:
+    explicit LambertProgram(const LambertUniforms& u) : p_(toParams(u)) {}
+    bool writesDepth() const override { return false; }
+    bool shade(FragmentContext& f) const override {
+        f.fragColor = sh::lambertFragment(glm::vec3(f.varyings[0], f.varyings[1], f.varyings[2]), p_);
+        return true;
+    }
+
+private:
+    sh::LambertParams p_;
+};
+
+Draw lambertDraw(const Mesh& m, const LambertUniforms& u, const FragmentProgram* prog) {
+    Draw d;
+    d.numVaryings = 3;
+    d.program = prog;
+    d.indices = m.indices;
+    d.vertices.resize(m.positions.size());
+    sh::LambertParams p = toParams(u);
+    tbb::parallel_for(std::size_t(0), m.positions.size(), [&](std::size_t i) {
+        sh::LambertVarying o = sh::lambertVertex(m.positions[i], m.normals[i], p);
+        d.vertices[i].position = o.position;
+        for (int k = 0; k < 3; ++k) d.vertices[i].varyings[k] = o.normal[k];
+    });
+    return d;
+}
+
+Draw grassDraw(const Frame& fr, const FragmentProgram* prog) {
+    const Mesh& m = fr.geometry.proxy;
+    Draw d;
+    d.numVaryings = kGrassVaryings;
+    d.program = prog;
+    d.indices = m.indices;
+    d.vertices.resize(m.positions.size());
+    sh::GrassParams p = toParams(fr.grass);
+    tbb::parallel_for(std::size_t(0), m.positions.size(), [&](std::size_t i) {
+        sh::GrassVarying o = sh::grassVertex(m.positions[i], m.normals[i], m.tangents[i], m.uvs[i], p);
+        ClipVertex& c = d.vertices[i];
+        c.position = o.position;
+        float vals[kGrassVaryings] = {o.uv.x,       o.uv.y,       o.viewLocal.x,  o.viewLocal.y,
+                                      o.viewLocal.z, o.lightLocal.x, o.lightLocal.y, o.lightLocal.z,
+                                      o.worldPos.x,  o.worldPos.y,  o.worldPos.z};
+        for (int k = 0; k < kGrassVaryings; ++k) c.varyings[k] = vals[k];
+    });
+    return d;
+}
+
+}  // namespace
+
+RenderOutput renderCpu(const Frame& fr, const RenderOptions& opt) {
+    DenormalsFlushed denormals;  // the vertex stage too
+    auto t0 = std::chrono::steady_clock::now();
+    const Camera& cam = fr.scene.camera;
+    RenderOutput out{Framebuffer(cam.width, cam.height, glm::vec4(fr.background, 1.0f)), {}, {}, 0, 0};
+    if (opt.captureGrass) {
+        out.fb.captureStride = kGrassVaryings + 1;
+        out.fb.capture.assign(std::size_t(cam.width) * cam.height * out.fb.captureStride, 0.0f);
+    }
+    LambertProgram soil(fr.soil);
+    std::vector<LambertProgram> occluders;
+    occluders.reserve(fr.occluders.size());
+    for (const auto& u : fr.occluders) occluders.emplace_back(u);
+    GrassProgram grass(fr);
+    // Opaque surfaces first, the grass last: its depth offset must see them
+    // in the depth buffer (paper §3.3, external occlusion).
+    std::vector<Draw> draws;
+    draws.push_back(lambertDraw(fr.geometry.soil, fr.soil, &soil));
+    for (std::size_t i = 0; i < fr.occluders.size(); ++i)
+        draws.push_back(lambertDraw(fr.geometry.occluders[i], fr.occluders[i], &occluders[i]));
+    draws.push_back(grassDraw(fr, &grass));
+    draws.back().capture = opt.captureGrass;
+    rasterize(out.fb, draws, &out.stats, opt.coverage ? &out.coverage : nullptr);
+    out.milliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    return out;
+}
+
+GrassOutput shadeGrass(const Frame& fr, const GrassInputs& in) {
+    DenormalsFlushed denormals;
+    sh::GrassFragment r = runGrass(fr, toParams(fr.grass), glm::vec2(in.uv[0], in.uv[1]),
+                                   glm::vec3(in.viewLocal[0], in.viewLocal[1], in.viewLocal[2]),
+                                   glm::vec3(in.lightLocal[0], in.lightLocal[1], in.lightLocal[2]),
+                                   glm::vec3(in.worldPos[0], in.worldPos[1], in.worldPos[2]), in.fragCoordZ);
+    return {{r.color.x, r.color.y, r.color.z, r.color.w}, r.depth, r.keep};
+}
+
+}  // namespace turf::raster

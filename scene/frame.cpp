@@ -1,0 +1,74 @@
+#include "scene/frame.h"
+
+#include <algorithm>
+
+#include "btf/error.h"
+
+namespace turf {
+
+namespace {
+glm::vec3 vec3Of(const nlohmann::json& j, const char* key, glm::vec3 fallback) {
+    if (!j.contains(key) || !j[key].is_array() || j[key].size() != 3) return fallback;
+    return {j[key][0].get<float>(), j[key][1].get<float>(), j[key][2].get<float>()};
+}
+}  // namespace
+
+Frame prepareFrame(const Scene& s, const BtfAsset& a) {
+    Frame f;
+    f.scene = s;
+    f.btf = packBtf(a);
+    const float h = a.tile.value("layer_height", 0.24f);
+    f.layerHeight = s.grass.layerHeight >= 0 ? s.grass.layerHeight : h * s.grass.tileSize;
+    f.geometry = buildGeometry(s, f.layerHeight);
+    double chromaEnergy = 0;
+    for (int c = 1; c < 3; ++c)
+        if (!a.channels[c].spectrum.empty()) chromaEnergy = std::max(chromaEnergy, a.channels[c].spectrum[0]);
+    f.effects = planEffects(s, f.geometry.proxy, chromaEnergy);
+
+    auto coef = [&](int wanted, int stored, const char* field) {
+        if (wanted < 0) return stored;
+        if (wanted > stored)
+            throw InputError(s.file.string(), std::string("grass.") + field,
+                             "asks for " + std::to_string(wanted) + " coefficients; the asset has " +
+                                 std::to_string(stored));
+        return wanted;
+    };
+    GrassUniforms& g = f.grass;
+    g.viewProj = s.camera.viewProjection();
+    g.eye = s.camera.position;
+    g.sunDirection = s.sunDirection;
+    g.sunRadiance = s.sunRadiance;
+    g.tileSize = s.grass.tileSize;
+    g.btfWidth = a.width;
+    g.btfHeight = a.height;
+    g.numViews = a.views.size();
+    g.coefY = coef(s.grass.lumaCoefficients, a.channels[0].count, "luma_coefficients");
+    g.coefCb = coef(s.grass.chromaCoefficients, a.channels[1].count, "chroma_coefficients");
+    g.coefCr = coef(s.grass.chromaCoefficients, a.channels[2].count, "chroma_coefficients");
+    g.silhouettes = f.effects.silhouettes;
+    g.depthOffset = f.effects.externalOcclusion;
+    g.seamBlending = f.effects.seamBlending;
+    g.chroma = f.effects.chroma;
+
+    // The sky the BTF was baked under, scaled by this scene's sun, lights the
+    // soil and the occluders too, so they match the grass.
+    const auto& fx = a.bake.contains("effects") ? a.bake["effects"] : nlohmann::json::object();
+    glm::vec3 bakeSky = fx.value("sky", false) ? vec3Of(a.bake, "sky_radiance", glm::vec3(0)) : glm::vec3(0);
+    glm::vec3 ambient = bakeSky * s.sunRadiance;
+    f.background = s.skyGiven ? s.skyRadiance : (glm::length(ambient) > 0 ? ambient : s.skyRadiance);
+    LambertUniforms base;
+    base.viewProj = g.viewProj;
+    base.sunDirection = s.sunDirection;
+    base.sunRadiance = s.sunRadiance;
+    base.skyRadiance = ambient;
+    f.soil = base;
+    f.soil.albedo = vec3Of(a.tile, "soil_color", glm::vec3(0.12f, 0.09f, 0.06f));
+    for (const Occluder& o : s.occluders) {
+        LambertUniforms u = base;
+        u.albedo = o.color;
+        f.occluders.push_back(u);
+    }
+    return f;
+}
+
+}  // namespace turf

@@ -1,0 +1,48 @@
+// Everything one frame needs, prepared once and identical for both back ends:
+// the packed BTF, the meshes, the effect plan and the uniform values. The
+// back ends only copy these into their shader parameters.
+#pragma once
+
+#include <vector>
+
+#include <glm/mat4x4.hpp>
+
+#include "btf/asset.h"
+#include "btf/btf_textures.h"
+#include "scene/effect_plan.h"
+#include "scene/geometry.h"
+#include "scene/scene.h"
+
+namespace turf {
+
+// Mirrors GrassParams in shaders/grass.glsl, field for field.
+struct GrassUniforms {
+    glm::mat4 viewProj{1};
+    glm::vec3 eye{0}, sunDirection{0, 0, 1}, sunRadiance{1};
+    float tileSize = 1;
+    int btfWidth = 0, btfHeight = 0, numViews = 0;
+    int coefY = 0, coefCb = 0, coefCr = 0;
+    int silhouettes = 0, depthOffset = 0, seamBlending = 1, chroma = 1;
+};
+
+// Mirrors LambertParams in shaders/lambert.glsl.
+struct LambertUniforms {
+    glm::mat4 viewProj{1};
+    glm::vec3 sunDirection{0, 0, 1}, sunRadiance{1}, skyRadiance{0}, albedo{0.5f};
+};
+
+struct Frame {
+    Scene scene;
+    BtfTextures btf;
+    float layerHeight = 0;  // metres
+    SceneGeometry geometry;
+    EffectPlan effects;
+    GrassUniforms grass;
+    LambertUniforms soil;
+    std::vector<LambertUniforms> occluders;
+    glm::vec3 background{0};  // the sky behind everything
+};
+
+Frame prepareFrame(const Scene& scene, const BtfAsset& asset);
+
+}  // namespace turf

@@ -1,0 +1,36 @@
+// Triangle meshes of the scene: the terrain (and the grass proxy above it)
+// and the occluders. World space, metres, +z up.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <vector>
+
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
+
+#include "scene/scene.h"
+
+namespace turf {
+
+struct Mesh {
+    std::vector<glm::vec3> positions, normals, tangents;
+    std::vector<glm::vec2> uvs;  // tile coordinates (terrain only)
+    std::vector<std::uint32_t> indices;
+    std::size_t triangleCount() const { return indices.size() / 3; }
+};
+
+// Height of the terrain surface at (x, y) (plane and hills; mesh: 0).
+float terrainHeight(const Terrain& t, float x, float y);
+// The terrain surface with normals, tangents and tile coordinates that repeat
+// every tileSize metres.
+Mesh buildTerrain(const Terrain& t, float tileSize);
+// The same surface lifted by `height` along its normals: the grass proxy.
+Mesh liftAlongNormals(const Mesh& m, float height);
+Mesh buildOccluder(const Occluder& o, const Terrain& t);
+// OBJ through tinyobjloader; counts and indices validated, errors name the file.
+Mesh loadObj(const std::filesystem::path& path);
+// Area-weighted vertex normals (for meshes that come without them).
+void computeNormals(Mesh& m);
+
+}  // namespace turf

@@ -1,0 +1,84 @@
+// A scene (DESIGN.md §9): camera, sun, terrain, grass, occluders and the
+// effects it asks for. Read strictly from JSON by scene/scene_file.cpp.
+#pragma once
+
+#include <array>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <glm/mat4x4.hpp>
+#include <glm/vec3.hpp>
+
+namespace turf {
+
+struct Camera {
+    glm::vec3 position{0, -3, 1.5f}, lookAt{0, 0, 0}, up{0, 0, 1};
+    float fovYDeg = 45, nearPlane = 0.05f, farPlane = 500;
+    int width = 1280, height = 720;
+
+    glm::mat4 view() const;
+    glm::mat4 projection() const;  // OpenGL convention, depth range [-1, 1] in NDC
+    glm::mat4 viewProjection() const { return projection() * view(); }
+};
+
+struct Terrain {
+    std::string kind = "plane";  // plane | hills | mesh
+    std::array<float, 2> size{8, 8};
+    std::array<int, 2> resolution{64, 64};
+    float amplitude = 2.0f;
+    std::uint64_t seed = 1;
+    std::filesystem::path path;  // mesh
+};
+
+struct Occluder {
+    std::string kind;  // sphere | rock | mesh
+    glm::vec3 center{0};
+    float radius = 0.1f;  // sphere
+    float size = 0.5f;    // rock
+    std::uint64_t seed = 1;
+    std::filesystem::path path;  // mesh
+    glm::vec3 translate{0};
+    float scale = 1;
+    glm::vec3 color{0.5f, 0.5f, 0.5f};
+    bool onTerrain = false;  // center.z (or translate.z) is height above the terrain
+};
+
+enum class Toggle { Off, On, Auto };
+
+struct Effects {
+    Toggle silhouettes = Toggle::Auto, externalOcclusion = Toggle::Auto,
+           seamBlending = Toggle::Auto, chroma = Toggle::Auto, lod = Toggle::Off;
+};
+
+struct Grass {
+    std::string btf = "preset:demo";  // a path or preset:NAME
+    float tileSize = 0.25f;
+    float layerHeight = -1;           // metres; < 0: the asset's h x tile size
+    int lumaCoefficients = -1;        // < 0: all the asset has
+    int chromaCoefficients = -1;
+};
+
+struct Scene {
+    std::filesystem::path file;  // where it was read from ("" = built in)
+    Camera camera;
+    glm::vec3 sunDirection{0.3f, -0.5f, 0.8f};  // normalised on load
+    glm::vec3 sunRadiance{3, 3, 3};
+    bool skyGiven = false;
+    glm::vec3 skyRadiance{0.6f, 0.75f, 0.95f};
+    Terrain terrain;
+    Grass grass;
+    std::vector<Occluder> occluders;
+    Effects effects;
+};
+
+// Reads and validates a scene file; throws InputError "file: field: what".
+Scene readScene(const std::filesystem::path& path);
+Scene sceneFromJsonText(const std::string& text, const std::string& name,
+                        const std::filesystem::path& baseDir);
+// The built-in default scene: a hillside whose crest stands against the sky,
+// two rocks and a ball in the grass, a low sun.
+Scene defaultScene();
+const char* defaultSceneJson();
+
+}  // namespace turf

@@ -1,0 +1,184 @@
+// The grass: vertex and fragment stages of the BTF proxy surface (paper §3.3,
+// DESIGN.md §1.4). Shared by both back ends; needs btf_common.glsl first.
+//
+// Textures (packed by btf/btf_textures.cpp, the one packer):
+//   mean            sampler2D  W x H, RGBA32F: (Y, Cb, Cr, 0) per texel
+//   eigenY/Cb/Cr    sampler3D  W x H x groups, RGBA32F: eigen-textures 4k..4k+3
+//   weightsY/Cb/Cr  sampler2D  groups x images, RGBA32F: F' of image m
+//   depthMaps       sampler3D  W x H x views, R32F: distance or -1
+
+const int MAX_GROUPS = 64;  // up to 256 coefficients per channel
+const float PI = 3.14159265f;
+
+struct GrassParams {
+    mat4 viewProj;
+    vec3 eye;
+    vec3 sunDirection;  // world space, unit, toward the sun
+    vec3 sunRadiance;
+    float tileSize;     // metres per tile (tile coordinates are world / tileSize)
+    int btfWidth;
+    int btfHeight;
+    int numViews;
+    int coefY;          // coefficients used per channel (<= stored)
+    int coefCb;
+    int coefCr;
+    int silhouettes;    // effects, 0 or 1 (DESIGN.md §5)
+    int depthOffset;
+    int seamBlending;
+    int chroma;
+};
+
+struct GrassVarying {
+    vec4 position;      // clip space
+    vec2 uv;            // tile coordinates
+    vec3 viewLocal;     // toward the eye, in the local frame (T, B, N)
+    vec3 lightLocal;    // toward the sun, in the local frame
+    vec3 worldPos;
+};
+
+struct GrassFragment {
+    vec4 color;         // linear RGB
+    float depth;        // window depth to write
+    bool keep;          // false: a silhouette, discard
+};
+
+// Vertex stage: the view and light directions go into the vertex's tangent
+// frame here and are interpolated (paper §3.3: "performed per vertex").
+GrassVarying grassVertex(vec3 position, vec3 normal, vec3 tangent, vec2 uv, GrassParams p) {
+    vec3 n = normalize3(normal);
+    vec3 t = normalize3(tangent);
+    vec3 b = cross3(n, t);
+    vec3 v = normalize3(p.eye - position);
+    vec3 l = p.sunDirection;
+    return GrassVarying(transformPoint(p.viewProj, position), uv,
+                        vec3(dot3(v, t), dot3(v, b), dot3(v, n)),
+                        vec3(dot3(l, t), dot3(l, b), dot3(l, n)), position);
+}
+
+// Eq. 5 with the three-direction interpolation folded in: the coefficient
+// group k (coefficients 4k..4k+3) of the interpolated image,
+//   g = sum over 3 lights a, 3 views b of  wl_a wv_b F'(image(l_a, v_b)),
+// summed a outer, b inner. Coefficients at or beyond `count` are zero.
+vec4 coefficientGroup(sampler2D weights, int k, DirectionWeights lw, DirectionWeights vw,
+                      int numViews, int count) {
+    vec4 acc = vec4(0.0f, 0.0f, 0.0f, 0.0f);
+    for (int a = 0; a < 3; ++a) {
+        for (int b = 0; b < 3; ++b) {
+            float w = lw.w[a] * vw.w[b];
+            int image = lw.ids[a] * numViews + vw.ids[b];
+            acc = acc + texelFetch(weights, ivec2(k, image), 0) * w;
+        }
+    }
+    int c = 4 * k;
+    vec4 mask = vec4(c < count ? 1.0f : 0.0f, c + 1 < count ? 1.0f : 0.0f,
+                     c + 2 < count ? 1.0f : 0.0f, c + 3 < count ? 1.0f : 0.0f);
+    return acc * mask;
+}
+
+// The weighted eigen-texture sum at one texel: four running partial sums
+// (one per vec4 lane, k = 0 .. groups-1 in order) reduced as (x+y)+(z+w).
+float eigenSum(sampler3D eigen, ivec2 texel, vec4 g[MAX_GROUPS], int groups) {
+    vec4 acc = vec4(0.0f, 0.0f, 0.0f, 0.0f);
+    for (int k = 0; k < groups; ++k) {
+        acc = acc + texelFetch(eigen, ivec3(texel.x, texel.y, k), 0) * g[k];
+    }
+    return (acc.x + acc.y) + (acc.z + acc.w);
+}
+
+// i in [-n, n]: GLSL leaves % of negative numbers undefined, so shift first.
+int wrapTexel(int i, int n) { return (i + n) % n; }
+
+// Fragment stage. Inputs are the interpolated varyings and gl_FragCoord.z.
+GrassFragment grassFragment(vec2 uv, vec3 viewLocal, vec3 lightLocal, vec3 worldPos,
+                            float fragCoordZ, GrassParams p, isampler2D viewTopology,
+                            sampler2D viewPoints, isampler2D lightTopology,
+                            sampler2D lightPoints, sampler2D mean, sampler3D eigenY,
+                            sampler3D eigenCb, sampler3D eigenCr, sampler2D weightsY,
+                            sampler2D weightsCb, sampler2D weightsCr, sampler3D depthMaps) {
+    // 1. Three sampled views and lights around the local directions (§3.3);
+    //    directionWeights renormalises the interpolated vectors itself.
+    DirectionWeights vw = directionWeights(viewLocal, viewTopology, viewPoints);
+    DirectionWeights lw = directionWeights(lightLocal, lightTopology, lightPoints);
+
+    // 2. The interpolated coefficients of each channel (eq. 5, the F' factor).
+    int groupsY = (p.coefY + 3) / 4;
+    int groupsCb = p.chroma != 0 ? (p.coefCb + 3) / 4 : 0;
+    int groupsCr = p.chroma != 0 ? (p.coefCr + 3) / 4 : 0;
+    vec4 gY[MAX_GROUPS];
+    vec4 gCb[MAX_GROUPS];
+    vec4 gCr[MAX_GROUPS];
+    for (int k = 0; k < groupsY; ++k)
+        gY[k] = coefficientGroup(weightsY, k, lw, vw, p.numViews, p.coefY);
+    for (int k = 0; k < groupsCb; ++k)
+        gCb[k] = coefficientGroup(weightsCb, k, lw, vw, p.numViews, p.coefCb);
+    for (int k = 0; k < groupsCr; ++k)
+        gCr[k] = coefficientGroup(weightsCr, k, lw, vw, p.numViews, p.coefCr);
+
+    // 3. The four texels around uv, wrapping across tile edges so neighbouring
+    //    tiles blend without a seam (§3.3); with seam blending off, the nearest.
+    float fu = uv.x - floor(uv.x);
+    float fv = uv.y - floor(uv.y);
+    float sx = fu * float(p.btfWidth) - 0.5f;
+    float sy = fv * float(p.btfHeight) - 0.5f;
+    float x0f = floor(sx);
+    float y0f = floor(sy);
+    float ax = sx - x0f;
+    float ay = sy - y0f;
+    if (p.seamBlending == 0) {
+        x0f = floor(sx + 0.5f);
+        y0f = floor(sy + 0.5f);
+        ax = 0.0f;
+        ay = 0.0f;
+    }
+    int x0 = wrapTexel(int(x0f), p.btfWidth);
+    int y0 = wrapTexel(int(y0f), p.btfHeight);
+    int x1 = wrapTexel(x0 + 1, p.btfWidth);
+    int y1 = wrapTexel(y0 + 1, p.btfHeight);
+    ivec2 texel[4] = {ivec2(x0, y0), ivec2(x1, y0), ivec2(x0, y1), ivec2(x1, y1)};
+    float tw[4] = {(1.0f - ax) * (1.0f - ay), ax * (1.0f - ay), (1.0f - ax) * ay, ax * ay};
+
+    // 4. Reconstruct each texel (eq. 4: mean + U F') and blend.
+    float y = 0.0f;
+    float cb = 0.0f;
+    float cr = 0.0f;
+    for (int t = 0; t < 4; ++t) {
+        vec4 m = texelFetch(mean, texel[t], 0);
+        y = y + tw[t] * (m.x + eigenSum(eigenY, texel[t], gY, groupsY));
+        if (p.chroma != 0) {
+            cb = cb + tw[t] * (m.y + eigenSum(eigenCb, texel[t], gCb, groupsCb));
+            cr = cr + tw[t] * (m.z + eigenSum(eigenCr, texel[t], gCr, groupsCr));
+        }
+    }
+
+    // 5. Silhouettes and depth from the view-dependent depth map (§3.3). The
+    //    one rule for the sentinel: coverage is the weight of the samples
+    //    that hit a blade; the distance is their weighted mean. A -1 is never
+    //    averaged into a distance, and a fragment is a silhouette when less
+    //    than half its weight hit a blade.
+    float coverage = 0.0f;
+    float dist = 0.0f;
+    for (int b = 0; b < 3; ++b) {
+        for (int t = 0; t < 4; ++t) {
+            float w = vw.w[b] * tw[t];
+            float d = texelFetch(depthMaps, ivec3(texel[t].x, texel[t].y, vw.ids[b]), 0).x;
+            if (d >= 0.0f) {
+                coverage = coverage + w;
+                dist = dist + w * d;
+            }
+        }
+    }
+    bool keep = p.silhouettes == 0 || coverage >= 0.5f;
+
+    // 6. External occlusion (§3.3), done geometrically: move the fragment
+    //    along the world view ray by the depth-map distance and project it.
+    float depth = fragCoordZ;
+    if (p.depthOffset != 0 && coverage > 0.0f) {
+        float meters = (dist / coverage) * p.tileSize;
+        vec3 ray = normalize3(worldPos - p.eye);
+        vec4 clip = transformPoint(p.viewProj, worldPos + ray * meters);
+        depth = (clip.z / clip.w) * 0.5f + 0.5f;
+    }
+
+    vec3 rgb = ycbcrToRgb(y, cb, cr) * p.sunRadiance;
+    return GrassFragment(vec4(rgb.x, rgb.y, rgb.z, 1.0f), depth, keep);
+}

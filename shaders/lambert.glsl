@@ -1,0 +1,28 @@
+// Opaque surfaces that are not grass: the soil under the blades and the
+// occluders (rocks, a ball). Lambert under the same sun, plus a sky term
+// weighted by how much of the sky the normal sees. Needs btf_common.glsl.
+
+struct LambertParams {
+    mat4 viewProj;
+    vec3 sunDirection;  // world, unit, toward the sun
+    vec3 sunRadiance;
+    vec3 skyRadiance;
+    vec3 albedo;
+};
+
+struct LambertVarying {
+    vec4 position;
+    vec3 normal;
+};
+
+LambertVarying lambertVertex(vec3 position, vec3 normal, LambertParams p) {
+    return LambertVarying(transformPoint(p.viewProj, position), normal);
+}
+
+vec4 lambertFragment(vec3 normal, LambertParams p) {
+    vec3 n = normalize3(normal);
+    float c = max(dot3(n, p.sunDirection), 0.0f);
+    float skyView = 0.5f + 0.5f * n.z;
+    vec3 rgb = p.albedo * (p.sunRadiance * (c * 0.31830988f) + p.skyRadiance * skyView);
+    return vec4(rgb.x, rgb.y, rgb.z, 1.0f);
+}
