@@ -54,7 +54,7 @@ add_subdirectory(scene)
 add_subdirectory(bake)
 add_subdirectory(raster)
 if(TURF_BUILD_GL)
-  #add_subdirectory(gpu)
+  add_subdirectory(gpu)
 endif()
 add_subdirectory(app)
 

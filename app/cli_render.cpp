@@ -4,6 +4,9 @@
 
 #include "app/asset_cache.h"
 #include "app/commands.h"
+#include "app/parity.h"
+#include "gpu/gl_context.h"
+#include "gpu/gl_renderer.h"
 #include "btf/error.h"
 #include "btf/float_image.h"
 #include "raster/renderer.h"
@@ -21,7 +24,8 @@ void writeOutputs(const raster::Framebuffer& fb, const std::string& png, const s
     if (!exr.empty()) writeExr(exr, img);
 }
 
-int renderScene(const Scene& scene, const std::string& png, const std::string& exr) {
+int renderScene(const Scene& scene, const std::string& png, const std::string& exr,
+                const std::string& backend = "cpu") {
     // Validate the outputs before any work, so a bad path costs nothing.
     for (const std::string& p : {png, exr}) {
         if (p.empty()) continue;
@@ -32,12 +36,24 @@ int renderScene(const Scene& scene, const std::string& png, const std::string& e
     BtfAsset asset = loadGrassAsset(scene.grass.btf);
     Frame frame = prepareFrame(scene, asset);
     std::printf("%s\n", frame.effects.summary().c_str());
-    raster::RenderOutput out = raster::renderCpu(frame);
-    writeOutputs(out.fb, png, exr);
-    std::printf("rendered %dx%d in %.1f ms (%llu triangles, %llu fragments shaded, %llu rejected early)\n",
-                out.fb.width, out.fb.height, out.milliseconds, (unsigned long long)out.stats.triangles,
-                (unsigned long long)out.stats.fragmentsShaded,
-                (unsigned long long)out.stats.fragmentsEarlyRejected);
+    if (backend == "gl") {
+        gpu::GlContext ctx(scene.camera.width, scene.camera.height, false);
+        gpu::GlRenderer gl(frame);
+        gpu::GlImage img = gl.render();
+        raster::Framebuffer fb(img.width, img.height, glm::vec4(0));
+        fb.color = img.color;
+        fb.depth = img.depth;
+        writeOutputs(fb, png, exr);
+        std::printf("rendered %dx%d on %s in %.1f ms\n", img.width, img.height, ctx.renderer().c_str(),
+                    img.milliseconds);
+    } else {
+        raster::RenderOutput out = raster::renderCpu(frame);
+        writeOutputs(out.fb, png, exr);
+        std::printf("rendered %dx%d in %.1f ms (%llu triangles, %llu fragments shaded, %llu rejected early)\n",
+                    out.fb.width, out.fb.height, out.milliseconds, (unsigned long long)out.stats.triangles,
+                    (unsigned long long)out.stats.fragmentsShaded,
+                    (unsigned long long)out.stats.fragmentsEarlyRejected);
+    }
     for (const std::string& p : {png, exr})
         if (!p.empty()) std::printf("wrote %s\n", std::filesystem::absolute(p).c_str());
     return 0;
@@ -51,11 +67,11 @@ void addRenderCommands(CLI::App& app, SetRun setRun) {
     render->add_option("scene", scene, "scene JSON")->required();
     render->add_option("-o,--output", png, "8-bit sRGB PNG");
     render->add_option("--exr", exr, "linear float RGB + depth (Z) EXR");
-    render->add_option("--backend", backend, "cpu")->check(CLI::IsMember({"cpu"}));
+    render->add_option("--backend", backend, "cpu (the oracle) or gl")->check(CLI::IsMember({"cpu", "gl"}));
     render->callback([=] {
         setRun([] {
             if (png.empty() && exr.empty()) throw InputError("turf render", "-o", "give -o out.png and/or --exr out.exr");
-            return renderScene(readScene(scene), png, exr);
+            return renderScene(readScene(scene), png, exr, backend);
         });
     });
 
@@ -63,6 +79,23 @@ void addRenderCommands(CLI::App& app, SetRun setRun) {
     static std::string demoPng = "demo.png";
     demo->add_option("-o,--output", demoPng, "8-bit sRGB PNG")->capture_default_str();
     demo->callback([=] { setRun([] { return renderScene(defaultScene(), demoPng, ""); }); });
+
+    auto* parity = app.add_subcommand("parity", "Compare the oracle with the GL back end (DESIGN.md §4)");
+    static std::string parityScene, parityDir;
+    parity->add_option("scene", parityScene, "scene JSON (empty: the default scene)");
+    parity->add_option("-o,--output", parityDir, "folder for heat-maps and summary.json")->required();
+    parity->callback([=] {
+        setRun([] {
+            Scene s = sceneOrDefault(parityScene);
+            BtfAsset asset = loadGrassAsset(s.grass.btf);
+            Frame frame = prepareFrame(s, asset);
+            ParityReport r = runParity(frame, parityDir);
+            std::printf("%s\nwrote %s\n", r.summary().c_str(), (std::filesystem::path(parityDir) / "summary.json").c_str());
+            // Fragment replay must be bit-identical; the whole pipeline may
+            // differ only on clipped triangles.
+            return (r.replayDiffering == 0 && r.differingEdge == 0 && r.differingOther == 0) ? 0 : 2;
+        });
+    });
 
     auto* trace = app.add_subcommand("trace", "The fragment stage of one pixel, step by step");
     static std::string traceScene, pixel;

@@ -56,10 +56,18 @@ void setupClipped(const ClipVertex* v[3], int n, int width, int height, int draw
         X[i] = snap(x[i]);
         Y[i] = snap(y[i]);
     }
-    std::int64_t area = (X[0] - X[1]) * (Y[2] - Y[0]) - (X[2] - X[0]) * (Y[0] - Y[1]);
-    if (area == 0) return;
+    // Orientation from the unsnapped positions, as llvmpipe decides it; a
+    // clockwise triangle is reordered to (v1, v0, v2). The fixed-point area of
+    // the result must then be positive, else the triangle is dropped.
+    const float det = (x[0] - x[2]) * (y[1] - y[2]) - (y[0] - y[2]) * (x[1] - x[2]);
+    if (det == 0.0f || !std::isfinite(det)) return;
     int order[3] = {0, 1, 2};
-    if (area < 0) std::swap(order[0], order[1]);  // llvmpipe reorders to (v1, v0, v2)
+    if (det > 0) std::swap(order[0], order[1]);
+    {
+        const int a = order[0], b = order[1], c = order[2];
+        std::int64_t area = (X[a] - X[b]) * (Y[c] - Y[a]) - (X[c] - X[a]) * (Y[a] - Y[b]);
+        if (area <= 0) return;
+    }
 
     SetupTriangle t;
     t.draw = draw;
@@ -88,12 +96,16 @@ void setupClipped(const ClipVertex* v[3], int n, int width, int height, int draw
     const int i0 = order[0], i1 = order[1], i2 = order[2];
     const float dx01 = x[i0] - x[i1], dy01 = y[i0] - y[i1];
     const float dx20 = x[i2] - x[i0], dy20 = y[i2] - y[i0];
-    const float ooa = 1.0f / (dx01 * dy20 - dy01 * dx20);
+    const float ooa = 1.0f / (dx01 * dy20 - dx20 * dy01);
+    // The products with 1/area come first, once per triangle (as llvmpipe's
+    // setup does): dadx = da01 (dy20 ooa) - da20 (dy01 ooa).
+    const float dy20ooa = dy20 * ooa, dy01ooa = dy01 * ooa;
+    const float dx20ooa = dx20 * ooa, dx01ooa = dx01 * ooa;
     t.numPlanes = n + 2;
     auto plane = [&](int k, float a0v, float a1v, float a2v) {
         float da01 = a0v - a1v, da20 = a2v - a0v;
-        float dadx = da01 * dy20 * ooa - da20 * dy01 * ooa;
-        float dady = da20 * dx01 * ooa - da01 * dx20 * ooa;
+        float dadx = da01 * dy20ooa - da20 * dy01ooa;
+        float dady = da20 * dx01ooa - da01 * dx20ooa;
         t.dadx[k] = dadx;
         t.dady[k] = dady;
         t.a0[k] = a0v - (dadx * (x[i0] - 0.5f) + dady * (y[i0] - 0.5f));
@@ -131,7 +143,15 @@ void setupTriangle(const ClipVertex& v0, const ClipVertex& v1, const ClipVertex&
             if (!(planes.distance(p, v->position) >= 0)) inside = false;
     }
     if (inside) {
-        setupClipped(in, n, width, height, draw, false, out);
+        // llvmpipe clips every triangle with a vertex outside the clip volume
+        // (no guard band for float targets); the oracle does not need to, but
+        // marks them, because their varyings cannot match llvmpipe's bits.
+        bool outsideVolume = false;
+        for (const ClipVertex* v : in) {
+            const glm::vec4& p = v->position;
+            outsideVolume |= std::abs(p.x) > p.w || std::abs(p.y) > p.w || std::abs(p.z) > p.w;
+        }
+        setupClipped(in, n, width, height, draw, outsideVolume, out);
         return;
     }
     // Sutherland-Hodgman against near, far and the guard band; never dropped

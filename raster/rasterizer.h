@@ -74,7 +74,7 @@ std::int64_t snap(float windowCoord);
 // A triangle after setup, ready to be scanned.
 struct SetupTriangle {
     int draw = 0;
-    bool clipped = false;
+    bool clipped = false;  // clipped here, or by llvmpipe's rule (a vertex outside the volume)
     std::array<std::int64_t, 3> c{}, dcdx{}, dcdy{};
     int minX = 0, maxX = -1, minY = 0, maxY = -1;  // pixel bounds, inclusive
     int numPlanes = 0;                              // varyings + 1/w + z

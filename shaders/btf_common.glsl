@@ -21,16 +21,15 @@ vec4 transformPoint(mat4 m, vec3 p) {
 
 // ---- YCbCr (DESIGN.md §1.3; paper §3.2) ------------------------------------
 // BT.709 luma weights on linear RGB, no offsets: Y = Kr R + Kg G + Kb B,
-// Cb = (B - Y) / (2 (1 - Kb)), Cr = (R - Y) / (2 (1 - Kr)). The forward matrix
-// lives in btf/ycbcr.h; this is its inverse, the only one in turf.
-const float YCBCR_KR = 0.2126f;
-const float YCBCR_KB = 0.0722f;
-const float YCBCR_KG = 0.7152f;
-
+// Cb = (B - Y) / (2 (1 - Kb)), Cr = (R - Y) / (2 (1 - Kr)) with Kr = 0.2126,
+// Kb = 0.0722. The forward matrix lives in btf/ycbcr.h; this is its inverse,
+// the only one in turf. Its coefficients are literals, not expressions of Kr
+// and Kb: GLSL compilers fold constant expressions in their own way (Mesa's
+// result differed from C++ by 1 ULP), literals are read the same everywhere.
 vec3 ycbcrToRgb(float y, float cb, float cr) {
-    float r = y + (2.0f - 2.0f * YCBCR_KR) * cr;
-    float b = y + (2.0f - 2.0f * YCBCR_KB) * cb;
-    float g = (y - YCBCR_KR * r - YCBCR_KB * b) / YCBCR_KG;
+    float r = y + 1.5748f * cr;
+    float g = (y - 0.187324273f * cb) - 0.468124273f * cr;
+    float b = y + 1.8556f * cb;
     return vec3(r, g, b);
 }
 

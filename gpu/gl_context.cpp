@@ -1,0 +1,70 @@
+#include "gpu/gl_context.h"
+
+#include <cstdio>
+#include <stdexcept>
+
+#include <epoxy/gl.h>
+#include <GLFW/glfw3.h>
+
+namespace turf::gpu {
+
+namespace {
+
+std::string gLastGlfwError;
+void onGlfwError(int code, const char* what) {
+    gLastGlfwError = "GLFW error " + std::to_string(code) + ": " + (what ? what : "");
+}
+
+#ifndef NDEBUG
+void GLAPIENTRY onGlDebug(GLenum, GLenum type, GLuint, GLenum severity, GLsizei, const GLchar* msg,
+                          const void*) {
+    if (severity == GL_DEBUG_SEVERITY_NOTIFICATION) return;
+    std::fprintf(stderr, "GL debug%s: %s\n", type == GL_DEBUG_TYPE_ERROR ? " (error)" : "", msg);
+}
+#endif
+
+}  // namespace
+
+GlContext::GlContext(int width, int height, bool visible, const char* title) {
+    glfwSetErrorCallback(onGlfwError);
+    if (!glfwInit()) throw std::runtime_error("cannot initialise GLFW (no display?): " + gLastGlfwError);
+    glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 4);
+    glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 5);
+    glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
+    glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
+    glfwWindowHint(GLFW_VISIBLE, visible ? GLFW_TRUE : GLFW_FALSE);
+#ifndef NDEBUG
+    glfwWindowHint(GLFW_OPENGL_DEBUG_CONTEXT, GLFW_TRUE);
+#endif
+    window_ = glfwCreateWindow(width, height, title, nullptr, nullptr);
+    if (!window_) {
+        glfwTerminate();
+        throw std::runtime_error("cannot create an OpenGL 4.5 core context: " + gLastGlfwError);
+    }
+    glfwMakeContextCurrent(window_);
+#ifndef NDEBUG
+    glEnable(GL_DEBUG_OUTPUT);
+    glEnable(GL_DEBUG_OUTPUT_SYNCHRONOUS);
+    glDebugMessageCallback(onGlDebug, nullptr);
+#endif
+}
+
+GlContext::~GlContext() {
+    if (window_) glfwDestroyWindow(window_);
+    glfwTerminate();
+}
+
+std::string GlContext::renderer() const { return reinterpret_cast<const char*>(glGetString(GL_RENDERER)); }
+std::string GlContext::version() const { return reinterpret_cast<const char*>(glGetString(GL_VERSION)); }
+
+bool GlContext::available(std::string* why) {
+    try {
+        GlContext c(16, 16, false);
+        return true;
+    } catch (const std::exception& e) {
+        if (why) *why = e.what();
+        return false;
+    }
+}
+
+}  // namespace turf::gpu

@@ -1,0 +1,59 @@
+#include "gpu/gl_program.h"
+
+#include <filesystem>
+#include <stdexcept>
+
+#include "btf/files.h"
+
+namespace turf::gpu {
+
+std::string readShaderFile(const std::string& name) {
+    for (const char* dir : {TURF_SHADER_DIR, TURF_GL_SHADER_DIR}) {
+        std::filesystem::path p = std::filesystem::path(dir) / name;
+        if (std::filesystem::exists(p)) return readFileBytes(p);
+    }
+    throw std::runtime_error("shader file not found: " + name);
+}
+
+std::string stageSource(const ShaderStage& stage, const std::string& defines) {
+    std::string src = "#version 450 core\n" + defines;
+    // "#line 1 N": driver messages name file N of stage.files (0-based).
+    for (std::size_t i = 0; i < stage.files.size(); ++i)
+        src += "#line 1 " + std::to_string(i) + "\n" + readShaderFile(stage.files[i]) + "\n";
+    return src;
+}
+
+GLuint buildProgram(const std::vector<ShaderStage>& stages, const std::string& defines) {
+    GLuint prog = glCreateProgram();
+    std::vector<GLuint> shaders;
+    for (const ShaderStage& st : stages) {
+        std::string src = stageSource(st, defines);
+        const char* text = src.c_str();
+        GLuint sh = glCreateShader(st.type);
+        glShaderSource(sh, 1, &text, nullptr);
+        glCompileShader(sh);
+        GLint ok = 0;
+        glGetShaderiv(sh, GL_COMPILE_STATUS, &ok);
+        if (!ok) {
+            char log[8192];
+            glGetShaderInfoLog(sh, sizeof log, nullptr, log);
+            std::string files;
+            for (const auto& f : st.files) files += f + " ";
+            throw std::runtime_error("GLSL compile error in [" + files + "]: " + log);
+        }
+        glAttachShader(prog, sh);
+        shaders.push_back(sh);
+    }
+    glLinkProgram(prog);
+    GLint ok = 0;
+    glGetProgramiv(prog, GL_LINK_STATUS, &ok);
+    for (GLuint sh : shaders) glDeleteShader(sh);
+    if (!ok) {
+        char log[8192];
+        glGetProgramInfoLog(prog, sizeof log, nullptr, log);
+        throw std::runtime_error(std::string("GLSL link error: ") + log);
+    }
+    return prog;
+}
+
+}  // namespace turf::gpu

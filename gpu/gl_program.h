@@ -1,0 +1,28 @@
+// Shader programs from the one shader source (DESIGN.md §3): the GL side
+// prepends `#version 450 core` and its defines, then the files of shaders/
+// unchanged, then the small wrapper with main() from gpu/glsl/.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <epoxy/gl.h>
+
+namespace turf::gpu {
+
+std::string readShaderFile(const std::string& path);  // relative to shaders/ or gpu/glsl/
+
+struct ShaderStage {
+    GLenum type;
+    std::vector<std::string> files;
+};
+
+// Compiles and links; on failure throws with the driver's log and the
+// stage's file list.
+GLuint buildProgram(const std::vector<ShaderStage>& stages, const std::string& defines = "");
+
+// The concatenated source of one stage, as given to the driver (tests feed
+// it to glslangValidator).
+std::string stageSource(const ShaderStage& stage, const std::string& defines = "");
+
+}  // namespace turf::gpu

@@ -1,0 +1,308 @@
+#include "gpu/gl_renderer.h"
+
+#include <chrono>
+#include <stdexcept>
+
+#include <epoxy/gl.h>
+#include <glm/gtc/type_ptr.hpp>
+
+#include "gpu/gl_program.h"
+
+namespace turf::gpu {
+
+namespace {
+
+struct GpuMesh {
+    GLuint vao = 0, ebo = 0;
+    std::vector<GLuint> vbos;
+    GLsizei count = 0;
+};
+
+template <class V>
+void attribute(GpuMesh& m, GLuint loc, const std::vector<V>& data, int comps) {
+    GLuint vbo;
+    glGenBuffers(1, &vbo);
+    glBindBuffer(GL_ARRAY_BUFFER, vbo);
+    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(data.size() * sizeof(V)), data.data(), GL_STATIC_DRAW);
+    glEnableVertexAttribArray(loc);
+    glVertexAttribPointer(loc, comps, GL_FLOAT, GL_FALSE, sizeof(V), nullptr);
+    m.vbos.push_back(vbo);
+}
+
+GpuMesh upload(const Mesh& mesh, bool grass) {
+    GpuMesh m;
+    glGenVertexArrays(1, &m.vao);
+    glBindVertexArray(m.vao);
+    attribute(m, 0, mesh.positions, 3);
+    attribute(m, 1, mesh.normals, 3);
+    if (grass) {
+        attribute(m, 2, mesh.tangents, 3);
+        attribute(m, 3, mesh.uvs, 2);
+    }
+    glGenBuffers(1, &m.ebo);
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, m.ebo);
+    glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(mesh.indices.size() * 4), mesh.indices.data(), GL_STATIC_DRAW);
+    m.count = GLsizei(mesh.indices.size());
+    glBindVertexArray(0);
+    return m;
+}
+
+void release(GpuMesh& m) {
+    glDeleteBuffers(GLsizei(m.vbos.size()), m.vbos.data());
+    glDeleteBuffers(1, &m.ebo);
+    glDeleteVertexArrays(1, &m.vao);
+}
+
+// Integer fetches only: nearest filtering with no mipmaps keeps the texture
+// complete (an incomplete one would read as zero).
+GLuint texture(GLenum target, GLenum internal, GLenum format, GLenum type, int w, int h, int d,
+               const void* data) {
+    GLuint t;
+    glGenTextures(1, &t);
+    glBindTexture(target, t);
+    glTexParameteri(target, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTexParameteri(target, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    glTexParameteri(target, GL_TEXTURE_MAX_LEVEL, 0);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    if (target == GL_TEXTURE_3D)
+        glTexImage3D(target, 0, GLint(internal), w, h, d, 0, format, type, data);
+    else
+        glTexImage2D(target, 0, GLint(internal), w, h, 0, format, type, data);
+    return t;
+}
+
+GLint loc(GLuint prog, const char* name) { return glGetUniformLocation(prog, name); }
+
+void setGrassUniforms(GLuint p, const GrassUniforms& u) {
+    glProgramUniformMatrix4fv(p, loc(p, "u_grass.viewProj"), 1, GL_FALSE, glm::value_ptr(u.viewProj));
+    glProgramUniform3fv(p, loc(p, "u_grass.eye"), 1, glm::value_ptr(u.eye));
+    glProgramUniform3fv(p, loc(p, "u_grass.sunDirection"), 1, glm::value_ptr(u.sunDirection));
+    glProgramUniform3fv(p, loc(p, "u_grass.sunRadiance"), 1, glm::value_ptr(u.sunRadiance));
+    glProgramUniform1f(p, loc(p, "u_grass.tileSize"), u.tileSize);
+    const std::pair<const char*, int> ints[] = {
+        {"u_grass.btfWidth", u.btfWidth},     {"u_grass.btfHeight", u.btfHeight},
+        {"u_grass.numViews", u.numViews},     {"u_grass.coefY", u.coefY},
+        {"u_grass.coefCb", u.coefCb},         {"u_grass.coefCr", u.coefCr},
+        {"u_grass.silhouettes", u.silhouettes}, {"u_grass.depthOffset", u.depthOffset},
+        {"u_grass.seamBlending", u.seamBlending}, {"u_grass.chroma", u.chroma}};
+    for (auto [name, v] : ints) glProgramUniform1i(p, loc(p, name), v);
+}
+
+void setLambertUniforms(GLuint p, const LambertUniforms& u) {
+    glProgramUniformMatrix4fv(p, loc(p, "u_lambert.viewProj"), 1, GL_FALSE, glm::value_ptr(u.viewProj));
+    glProgramUniform3fv(p, loc(p, "u_lambert.sunDirection"), 1, glm::value_ptr(u.sunDirection));
+    glProgramUniform3fv(p, loc(p, "u_lambert.sunRadiance"), 1, glm::value_ptr(u.sunRadiance));
+    glProgramUniform3fv(p, loc(p, "u_lambert.skyRadiance"), 1, glm::value_ptr(u.skyRadiance));
+    glProgramUniform3fv(p, loc(p, "u_lambert.albedo"), 1, glm::value_ptr(u.albedo));
+}
+
+const char* kSamplers[] = {"u_viewTopology", "u_viewPoints", "u_lightTopology", "u_lightPoints",
+                           "u_mean",         "u_eigenY",     "u_eigenCb",       "u_eigenCr",
+                           "u_weightsY",     "u_weightsCb",  "u_weightsCr",     "u_depthMaps"};
+
+}  // namespace
+
+struct GlRenderer::Impl {
+    const Frame* frame;
+    GLuint grassProgram = 0, grassReplay = 0, lambertProgram = 0;
+    std::vector<GLuint> textures;  // in kSamplers order
+    GpuMesh soil, proxy;
+    std::vector<GpuMesh> occluders;
+    GLuint replayQuad = 0, replayVbo = 0;
+
+    void bindGrassTextures(GLuint prog) {
+        for (int i = 0; i < 12; ++i) {
+            glActiveTexture(GL_TEXTURE0 + i);
+            GLenum target = (i == 5 || i == 6 || i == 7 || i == 11) ? GL_TEXTURE_3D : GL_TEXTURE_2D;
+            glBindTexture(target, textures[i]);
+            glProgramUniform1i(prog, loc(prog, kSamplers[i]), i);
+        }
+    }
+};
+
+GlRenderer::GlRenderer(const Frame& f) : impl_(std::make_unique<Impl>()) {
+    Impl& m = *impl_;
+    m.frame = &f;
+    const std::vector<std::string> grassCommon = {"btf_common.glsl", "grass.glsl"};
+    auto with = [](std::vector<std::string> v, std::initializer_list<std::string> more) {
+        v.insert(v.end(), more);
+        return v;
+    };
+    const std::string depthDefine = f.grass.depthOffset ? "#define TURF_WRITES_DEPTH 1\n" : "";
+    m.grassProgram = buildProgram({{GL_VERTEX_SHADER, with(grassCommon, {"grass.vert"})},
+                                   {GL_FRAGMENT_SHADER, with(grassCommon, {"grass_samplers.glsl", "grass.frag"})}},
+                                  depthDefine);
+    m.grassReplay = buildProgram({{GL_VERTEX_SHADER, {"replay.vert"}},
+                                  {GL_FRAGMENT_SHADER, with(grassCommon, {"grass_samplers.glsl", "replay.frag"})}});
+    m.lambertProgram = buildProgram({{GL_VERTEX_SHADER, {"btf_common.glsl", "lambert.glsl", "lambert.vert"}},
+                                     {GL_FRAGMENT_SHADER, {"btf_common.glsl", "lambert.glsl", "lambert.frag"}}});
+    const BtfTextures& t = f.btf;
+    auto topo = [&](const DirectionTextures& d) {
+        return texture(GL_TEXTURE_2D, GL_RGBA32I, GL_RGBA_INTEGER, GL_INT, d.width, d.topologyRows, 1, d.topology.data());
+    };
+    auto pts = [&](const DirectionTextures& d) {
+        return texture(GL_TEXTURE_2D, GL_RGBA32F, GL_RGBA, GL_FLOAT, d.width, d.pointRows, 1, d.points.data());
+    };
+    m.textures = {topo(t.views), pts(t.views), topo(t.lights), pts(t.lights),
+                  texture(GL_TEXTURE_2D, GL_RGBA32F, GL_RGBA, GL_FLOAT, t.width, t.height, 1, t.mean.data())};
+    for (int c = 0; c < 3; ++c)
+        m.textures.push_back(texture(GL_TEXTURE_3D, GL_RGBA32F, GL_RGBA, GL_FLOAT, t.width, t.height, t.groups[c],
+                                     t.eigen[c].data()));
+    for (int c = 0; c < 3; ++c)
+        m.textures.push_back(texture(GL_TEXTURE_2D, GL_RGBA32F, GL_RGBA, GL_FLOAT, t.groups[c], t.numImages, 1,
+                                     t.weights[c].data()));
+    m.textures.push_back(texture(GL_TEXTURE_3D, GL_R32F, GL_RED, GL_FLOAT, t.width, t.height, t.numViews, t.depth.data()));
+    m.soil = upload(f.geometry.soil, false);
+    m.proxy = upload(f.geometry.proxy, true);
+    for (const Mesh& o : f.geometry.occluders) m.occluders.push_back(upload(o, false));
+    const float quad[12] = {-1, -1, 1, -1, 1, 1, -1, -1, 1, 1, -1, 1};
+    glGenVertexArrays(1, &m.replayQuad);
+    glBindVertexArray(m.replayQuad);
+    glGenBuffers(1, &m.replayVbo);
+    glBindBuffer(GL_ARRAY_BUFFER, m.replayVbo);
+    glBufferData(GL_ARRAY_BUFFER, sizeof quad, quad, GL_STATIC_DRAW);
+    glEnableVertexAttribArray(0);
+    glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 0, nullptr);
+    glBindVertexArray(0);
+    updateUniforms(f);
+}
+
+GlRenderer::~GlRenderer() {
+    Impl& m = *impl_;
+    glDeleteTextures(GLsizei(m.textures.size()), m.textures.data());
+    release(m.soil);
+    release(m.proxy);
+    for (auto& o : m.occluders) release(o);
+    glDeleteBuffers(1, &m.replayVbo);
+    glDeleteVertexArrays(1, &m.replayQuad);
+    glDeleteProgram(m.grassProgram);
+    glDeleteProgram(m.grassReplay);
+    glDeleteProgram(m.lambertProgram);
+}
+
+void GlRenderer::updateUniforms(const Frame& f) {
+    impl_->frame = &f;
+    setGrassUniforms(impl_->grassProgram, f.grass);
+    setGrassUniforms(impl_->grassReplay, f.grass);
+}
+
+namespace {
+
+struct Target {
+    GLuint fbo = 0, depth = 0;
+    std::vector<GLuint> colors;
+    Target(int w, int h, int colorCount) {
+        glGenFramebuffers(1, &fbo);
+        glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+        std::vector<GLenum> bufs;
+        for (int i = 0; i < colorCount; ++i) {
+            GLuint c;
+            glGenTextures(1, &c);
+            glBindTexture(GL_TEXTURE_2D, c);
+            glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, w, h, 0, GL_RGBA, GL_FLOAT, nullptr);
+            glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0 + i, GL_TEXTURE_2D, c, 0);
+            colors.push_back(c);
+            bufs.push_back(GL_COLOR_ATTACHMENT0 + i);
+        }
+        glDrawBuffers(GLsizei(bufs.size()), bufs.data());
+        glGenTextures(1, &depth);
+        glBindTexture(GL_TEXTURE_2D, depth);
+        glTexImage2D(GL_TEXTURE_2D, 0, GL_DEPTH_COMPONENT32F, w, h, 0, GL_DEPTH_COMPONENT, GL_FLOAT, nullptr);
+        glFramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, depth, 0);
+        if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+            throw std::runtime_error("float render target incomplete");
+        glViewport(0, 0, w, h);
+    }
+    ~Target() {
+        glBindFramebuffer(GL_FRAMEBUFFER, 0);
+        glDeleteTextures(GLsizei(colors.size()), colors.data());
+        glDeleteTextures(1, &depth);
+        glDeleteFramebuffers(1, &fbo);
+    }
+    std::vector<glm::vec4> readColor(int i, int w, int h) {
+        std::vector<glm::vec4> px(std::size_t(w) * h);
+        glReadBuffer(GL_COLOR_ATTACHMENT0 + i);
+        glPixelStorei(GL_PACK_ALIGNMENT, 1);
+        glReadPixels(0, 0, w, h, GL_RGBA, GL_FLOAT, px.data());
+        return px;
+    }
+};
+
+}  // namespace
+
+GlImage GlRenderer::render() {
+    Impl& m = *impl_;
+    const Frame& f = *m.frame;
+    const int W = f.scene.camera.width, H = f.scene.camera.height;
+    Target target(W, H, 1);
+    glClearColor(f.background.x, f.background.y, f.background.z, 1.0f);
+    glClearDepth(1.0);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LESS);
+    glDisable(GL_CULL_FACE);
+    glDisable(GL_BLEND);
+    glDisable(GL_MULTISAMPLE);
+    auto t0 = std::chrono::steady_clock::now();
+    // Soil, occluders, then grass: the same order as the oracle.
+    glUseProgram(m.lambertProgram);
+    setLambertUniforms(m.lambertProgram, f.soil);
+    glBindVertexArray(m.soil.vao);
+    glDrawElements(GL_TRIANGLES, m.soil.count, GL_UNSIGNED_INT, nullptr);
+    for (std::size_t i = 0; i < m.occluders.size(); ++i) {
+        setLambertUniforms(m.lambertProgram, f.occluders[i]);
+        glBindVertexArray(m.occluders[i].vao);
+        glDrawElements(GL_TRIANGLES, m.occluders[i].count, GL_UNSIGNED_INT, nullptr);
+    }
+    glUseProgram(m.grassProgram);
+    m.bindGrassTextures(m.grassProgram);
+    glBindVertexArray(m.proxy.vao);
+    glDrawElements(GL_TRIANGLES, m.proxy.count, GL_UNSIGNED_INT, nullptr);
+    glFinish();
+    GlImage img;
+    img.milliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    img.width = W;
+    img.height = H;
+    img.color = target.readColor(0, W, H);
+    img.depth.resize(std::size_t(W) * H);
+    glReadPixels(0, 0, W, H, GL_DEPTH_COMPONENT, GL_FLOAT, img.depth.data());
+    glBindVertexArray(0);
+    return img;
+}
+
+ReplayOutput GlRenderer::replay(const std::vector<float>& in, int W, int H) {
+    Impl& m = *impl_;
+    std::array<std::vector<float>, 3> planes;
+    for (auto& p : planes) p.resize(std::size_t(W) * H * 4);
+    for (std::size_t i = 0; i < std::size_t(W) * H; ++i)
+        for (int k = 0; k < 12; ++k) planes[k / 4][i * 4 + k % 4] = in[i * 12 + k];
+    GLuint tex[3];
+    for (int k = 0; k < 3; ++k)
+        tex[k] = texture(GL_TEXTURE_2D, GL_RGBA32F, GL_RGBA, GL_FLOAT, W, H, 1, planes[k].data());
+    Target target(W, H, 2);
+    glDisable(GL_DEPTH_TEST);
+    glUseProgram(m.grassReplay);
+    m.bindGrassTextures(m.grassReplay);
+    const char* names[3] = {"u_in0", "u_in1", "u_in2"};
+    for (int k = 0; k < 3; ++k) {
+        glActiveTexture(GL_TEXTURE12 + k);
+        glBindTexture(GL_TEXTURE_2D, tex[k]);
+        glProgramUniform1i(m.grassReplay, loc(m.grassReplay, names[k]), 12 + k);
+    }
+    glBindVertexArray(m.replayQuad);
+    glDrawArrays(GL_TRIANGLES, 0, 6);
+    glFinish();
+    ReplayOutput out;
+    out.color = target.readColor(0, W, H);
+    auto dk = target.readColor(1, W, H);
+    for (const auto& v : dk) {
+        out.depth.push_back(v.x);
+        out.keep.push_back(v.y > 0.5f);
+    }
+    glDeleteTextures(3, tex);
+    glBindVertexArray(0);
+    glEnable(GL_DEPTH_TEST);
+    return out;
+}
+
+}  // namespace turf::gpu

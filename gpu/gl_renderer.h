@@ -1,0 +1,48 @@
+// The GL back end: uploads a Frame (the same packed textures, meshes and
+// uniform values the oracle uses), draws it into float colour and depth
+// targets and reads it back. Also runs fragment replay (DESIGN.md §4.1).
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include <glm/vec4.hpp>
+
+#include "scene/frame.h"
+
+namespace turf::gpu {
+
+struct GlImage {
+    int width = 0, height = 0;
+    std::vector<glm::vec4> color;  // bottom row first, as glReadPixels
+    std::vector<float> depth;
+    double milliseconds = 0;       // draw + finish, without upload or read-back
+};
+
+struct ReplayOutput {
+    std::vector<glm::vec4> color;
+    std::vector<float> depth;
+    std::vector<std::uint8_t> keep;
+};
+
+class GlRenderer {
+public:
+    // Needs a current GL 4.5 context (gpu/gl_context.h).
+    explicit GlRenderer(const Frame& frame);
+    ~GlRenderer();
+    GlRenderer(const GlRenderer&) = delete;
+    GlRenderer& operator=(const GlRenderer&) = delete;
+
+    GlImage render();
+    // `inputs` holds 12 floats per pixel (the oracle's capture layout: uv,
+    // viewLocal, lightLocal, worldPos, fragCoord.z), bottom row first.
+    ReplayOutput replay(const std::vector<float>& inputs, int width, int height);
+    // Re-reads the uniforms (the viewer changes the camera, sun, counts).
+    void updateUniforms(const Frame& frame);
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace turf::gpu
