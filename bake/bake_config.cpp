@@ -16,7 +16,7 @@ BakeConfig presetConfig(const std::string& name) {
         c.viewRings = {{0, 1}, {30, 6}, {60, 8}, {75, 8}};
         c.lightRings = {{0, 1}, {45, 4}, {75, 4}};
         c.samplesPerTexel = 1;
-        c.tile.blades = 150;
+        c.tile.blades = 400;
         c.tile.width = 0.03f;
         c.effects.bounces = 0;
         c.coefficients = {16, 4, 4};

@@ -157,10 +157,19 @@ void JsonReader::finish() const {
     }
 }
 
+std::string jsonMessage(const nlohmann::json::exception& e) {
+    // Drop nlohmann's "[json.exception.parse_error.101] " prefix.
+    std::string m = e.what();
+    auto close = m.find("] ");
+    return m.rfind("[json.exception", 0) == 0 && close != std::string::npos ? m.substr(close + 2) : m;
+}
+
 json parseJsonFile(const std::string& path) {
     std::string text = readFileBytes(path);
     try {
         return json::parse(text);
+    } catch (const json::out_of_range& e) {
+        throw InputError(path, "(json)", "invalid JSON: " + jsonMessage(e));
     } catch (const json::parse_error& e) {
         // Turn the byte offset into line:column for the message.
         std::size_t off = std::min<std::size_t>(e.byte, text.size());

@@ -67,6 +67,8 @@ std::array<double, N> JsonReader::numbers(const std::string& key, std::array<dou
     return a;
 }
 
+// nlohmann's message without its "[json.exception...]" prefix.
+std::string jsonMessage(const nlohmann::json::exception& e);
 // Reads a whole JSON file; a syntax error names the file, line and column.
 nlohmann::json parseJsonFile(const std::string& path);
 

@@ -79,6 +79,7 @@ void setGrassUniforms(GLuint p, const GrassUniforms& u) {
     glProgramUniform3fv(p, loc(p, "u_grass.sunDirection"), 1, glm::value_ptr(u.sunDirection));
     glProgramUniform3fv(p, loc(p, "u_grass.sunRadiance"), 1, glm::value_ptr(u.sunRadiance));
     glProgramUniform1f(p, loc(p, "u_grass.tileSize"), u.tileSize);
+    glProgramUniform1f(p, loc(p, "u_grass.layerHeight"), u.layerHeight);
     const std::pair<const char*, int> ints[] = {
         {"u_grass.btfWidth", u.btfWidth},     {"u_grass.btfHeight", u.btfHeight},
         {"u_grass.numViews", u.numViews},     {"u_grass.coefY", u.coefY},

@@ -203,6 +203,7 @@ void rasterize(Framebuffer& fb, const std::vector<Draw>& draws, RasterStats* sta
     if (coverage) {
         coverage->triangle.assign(std::size_t(W) * H, -1);
         coverage->clipped.assign(std::size_t(W) * H, 0);
+        coverage->draw.assign(std::size_t(W) * H, -1);
     }
     std::atomic<std::uint64_t> shaded{0}, rejected{0};
     tbb::parallel_for(0, tilesX * tilesY, [&](int tile) {
@@ -248,6 +249,7 @@ void rasterize(Framebuffer& fb, const std::vector<Draw>& draws, RasterStats* sta
                     if (coverage) {
                         coverage->triangle[pix] = std::int32_t(ti);
                         coverage->clipped[pix] = s.clipped;
+                        coverage->draw[pix] = std::int16_t(s.draw);
                     }
                 }
         }

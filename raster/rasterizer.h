@@ -59,6 +59,7 @@ struct RasterStats {
 struct CoverageIds {
     std::vector<std::int32_t> triangle;  // index into the setup order
     std::vector<std::uint8_t> clipped;   // 1 when that triangle was clipped
+    std::vector<std::int16_t> draw;      // which draw wrote it, or -1
 };
 
 void rasterize(Framebuffer& fb, const std::vector<Draw>& draws, RasterStats* stats = nullptr,

@@ -22,6 +22,7 @@ sh::GrassParams toParams(const GrassUniforms& u) {
     p.sunDirection = u.sunDirection;
     p.sunRadiance = u.sunRadiance;
     p.tileSize = u.tileSize;
+    p.layerHeight = u.layerHeight;
     p.btfWidth = u.btfWidth;
     p.btfHeight = u.btfHeight;
     p.numViews = u.numViews;

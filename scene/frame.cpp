@@ -17,6 +17,8 @@ Frame prepareFrame(const Scene& s, const BtfAsset& a) {
     Frame f;
     f.scene = s;
     f.btf = packBtf(a);
+    f.views = a.views;
+    f.lights = a.lights;
     const float h = a.tile.value("layer_height", 0.24f);
     f.layerHeight = s.grass.layerHeight >= 0 ? s.grass.layerHeight : h * s.grass.tileSize;
     f.geometry = buildGeometry(s, f.layerHeight);
@@ -39,6 +41,7 @@ Frame prepareFrame(const Scene& s, const BtfAsset& a) {
     g.sunDirection = s.sunDirection;
     g.sunRadiance = s.sunRadiance;
     g.tileSize = s.grass.tileSize;
+    g.layerHeight = f.layerHeight;
     g.btfWidth = a.width;
     g.btfHeight = a.height;
     g.numViews = a.views.size();

@@ -20,6 +20,7 @@ struct GrassUniforms {
     glm::mat4 viewProj{1};
     glm::vec3 eye{0}, sunDirection{0, 0, 1}, sunRadiance{1};
     float tileSize = 1;
+    float layerHeight = 0;
     int btfWidth = 0, btfHeight = 0, numViews = 0;
     int coefY = 0, coefCb = 0, coefCr = 0;
     int silhouettes = 0, depthOffset = 0, seamBlending = 1, chroma = 1;
@@ -34,6 +35,7 @@ struct LambertUniforms {
 struct Frame {
     Scene scene;
     BtfTextures btf;
+    DirectionSet views, lights;  // the sampled directions (for trace and explain)
     float layerHeight = 0;  // metres
     SceneGeometry geometry;
     EffectPlan effects;

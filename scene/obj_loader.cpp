@@ -1,4 +1,8 @@
+#include <cmath>
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 
 #include <tiny_obj_loader.h>
 
@@ -13,6 +17,23 @@ Mesh loadObj(const std::filesystem::path& path) {
     // Bounded before parsing: a 512 MiB OBJ is far beyond a proxy surface.
     if (std::filesystem::file_size(path) > (512u << 20))
         throw InputError(file, "(file)", "is larger than 512 MiB");
+    // tinyobjloader reads "nan" and "inf" as 0 without a word: check every
+    // vertex line first, so a bad number is named with its line.
+    {
+        std::ifstream in(path);
+        std::string line;
+        for (int no = 1; std::getline(in, line); ++no) {
+            if (line.size() < 2 || line[0] != 'v' || (line[1] != ' ' && line[1] != '\t')) continue;
+            std::istringstream ss(line.substr(2));
+            std::string tok;
+            for (int k = 0; ss >> tok && k < 3; ++k) {
+                char* end = nullptr;
+                double x = std::strtod(tok.c_str(), &end);
+                if (end == tok.c_str() || *end != '\0' || !std::isfinite(x))
+                    throw InputError(file + ":" + std::to_string(no), "v", "\"" + tok + "\" is not a finite number");
+            }
+        }
+    }
     tinyobj::ObjReaderConfig cfg;
     cfg.triangulate = true;
     cfg.vertex_color = false;

@@ -45,8 +45,8 @@ Scene sceneFromJsonText(const std::string& text, const std::string& name,
     json j;
     try {
         j = json::parse(text);
-    } catch (const json::parse_error& e) {
-        throw InputError(name, "(json)", std::string("syntax error: ") + e.what());
+    } catch (const json::exception& e) {
+        throw InputError(name, "(json)", std::string("invalid JSON: ") + jsonMessage(e));
     }
     Scene s;
     s.file = name;

@@ -16,6 +16,7 @@ struct GrassParams {
     vec3 sunDirection;  // world space, unit, toward the sun
     vec3 sunRadiance;
     float tileSize;     // metres per tile (tile coordinates are world / tileSize)
+    float layerHeight;  // metres from the soil to the proxy surface
     int btfWidth;
     int btfHeight;
     int numViews;
@@ -86,7 +87,84 @@ float eigenSum(sampler3D eigen, ivec2 texel, vec4 g[MAX_GROUPS], int groups) {
 }
 
 // i in [-n, n]: GLSL leaves % of negative numbers undefined, so shift first.
+// i in [-n, n]: GLSL leaves % of negative numbers undefined, so shift first.
 int wrapTexel(int i, int n) { return (i + n) % n; }
+
+// The four texels around uv and their bilinear weights, wrapping across tile
+// edges so that neighbouring tiles blend without a seam (paper §3.3). With
+// seam blending off: the nearest texel alone (weight 1).
+struct TexelFootprint {
+    ivec2 texel[4];
+    float w[4];
+};
+
+TexelFootprint texelFootprint(vec2 uv, GrassParams p) {
+    float fu = uv.x - floor(uv.x);
+    float fv = uv.y - floor(uv.y);
+    float sx = fu * float(p.btfWidth) - 0.5f;
+    float sy = fv * float(p.btfHeight) - 0.5f;
+    float x0f = floor(sx);
+    float y0f = floor(sy);
+    float ax = sx - x0f;
+    float ay = sy - y0f;
+    if (p.seamBlending == 0) {
+        x0f = floor(sx + 0.5f);
+        y0f = floor(sy + 0.5f);
+        ax = 0.0f;
+        ay = 0.0f;
+    }
+    int x0 = wrapTexel(int(x0f), p.btfWidth);
+    int y0 = wrapTexel(int(y0f), p.btfHeight);
+    int x1 = wrapTexel(x0 + 1, p.btfWidth);
+    int y1 = wrapTexel(y0 + 1, p.btfHeight);
+    TexelFootprint f;
+    f.texel[0] = ivec2(x0, y0);
+    f.texel[1] = ivec2(x1, y0);
+    f.texel[2] = ivec2(x0, y1);
+    f.texel[3] = ivec2(x1, y1);
+    f.w[0] = (1.0f - ax) * (1.0f - ay);
+    f.w[1] = ax * (1.0f - ay);
+    f.w[2] = (1.0f - ax) * ay;
+    f.w[3] = ax * ay;
+    return f;
+}
+
+// Silhouettes and depth from the view-dependent depth map (§3.3), filtered
+// with the same view and texel weights as the colour. The one rule for the
+// sentinel: coverage is the weight of the samples that hit a blade, the
+// distance their weighted mean. A -1 is never averaged into a distance.
+// Returns (coverage, weighted distance sum).
+vec2 depthCoverage(TexelFootprint f, DirectionWeights vw, sampler3D depthMaps) {
+    float coverage = 0.0f;
+    float dist = 0.0f;
+    for (int b = 0; b < 3; ++b) {
+        for (int t = 0; t < 4; ++t) {
+            float w = vw.w[b] * f.w[t];
+            float d = texelFetch(depthMaps, ivec3(f.texel[t].x, f.texel[t].y, vw.ids[b]), 0).x;
+            if (d >= 0.0f) {
+                coverage = coverage + w;
+                dist = dist + w * d;
+            }
+        }
+    }
+    return vec2(coverage, dist);
+}
+
+// External occlusion (§3.3), done geometrically (DESIGN.md §2): the fragment
+// moves along the world view ray by the depth-map distance and is projected.
+// The distance is a filtered mean over neighbouring views, some steeper than
+// this one, so it is clamped to the layer: a blade never lies below the soil
+// (without the clamp the offset pushed grass behind its own soil).
+float offsetDepth(vec3 worldPos, vec3 viewLocal, vec2 coverageDist, float fragCoordZ,
+                  GrassParams p) {
+    if (p.depthOffset == 0 || !(coverageDist.x > 0.0f)) return fragCoordZ;
+    float cosView = max(normalize3(viewLocal).z, 0.001f);
+    float meters = min((coverageDist.y / coverageDist.x) * p.tileSize,
+                       0.999f * p.layerHeight / cosView);
+    vec3 ray = normalize3(worldPos - p.eye);
+    vec4 clip = transformPoint(p.viewProj, worldPos + ray * meters);
+    return (clip.z / clip.w) * 0.5f + 0.5f;
+}
 
 // Fragment stage. Inputs are the interpolated varyings and gl_FragCoord.z.
 GrassFragment grassFragment(vec2 uv, vec3 viewLocal, vec3 lightLocal, vec3 worldPos,
@@ -114,71 +192,26 @@ GrassFragment grassFragment(vec2 uv, vec3 viewLocal, vec3 lightLocal, vec3 world
     for (int k = 0; k < groupsCr; ++k)
         gCr[k] = coefficientGroup(weightsCr, k, lw, vw, p.numViews, p.coefCr);
 
-    // 3. The four texels around uv, wrapping across tile edges so neighbouring
-    //    tiles blend without a seam (§3.3); with seam blending off, the nearest.
-    float fu = uv.x - floor(uv.x);
-    float fv = uv.y - floor(uv.y);
-    float sx = fu * float(p.btfWidth) - 0.5f;
-    float sy = fv * float(p.btfHeight) - 0.5f;
-    float x0f = floor(sx);
-    float y0f = floor(sy);
-    float ax = sx - x0f;
-    float ay = sy - y0f;
-    if (p.seamBlending == 0) {
-        x0f = floor(sx + 0.5f);
-        y0f = floor(sy + 0.5f);
-        ax = 0.0f;
-        ay = 0.0f;
-    }
-    int x0 = wrapTexel(int(x0f), p.btfWidth);
-    int y0 = wrapTexel(int(y0f), p.btfHeight);
-    int x1 = wrapTexel(x0 + 1, p.btfWidth);
-    int y1 = wrapTexel(y0 + 1, p.btfHeight);
-    ivec2 texel[4] = {ivec2(x0, y0), ivec2(x1, y0), ivec2(x0, y1), ivec2(x1, y1)};
-    float tw[4] = {(1.0f - ax) * (1.0f - ay), ax * (1.0f - ay), (1.0f - ax) * ay, ax * ay};
-
-    // 4. Reconstruct each texel (eq. 4: mean + U F') and blend.
+    // 3. Reconstruct the four texels around uv (eq. 4: mean + U F') and blend.
+    TexelFootprint f = texelFootprint(uv, p);
     float y = 0.0f;
     float cb = 0.0f;
     float cr = 0.0f;
     for (int t = 0; t < 4; ++t) {
-        vec4 m = texelFetch(mean, texel[t], 0);
-        y = y + tw[t] * (m.x + eigenSum(eigenY, texel[t], gY, groupsY));
+        vec4 m = texelFetch(mean, f.texel[t], 0);
+        y = y + f.w[t] * (m.x + eigenSum(eigenY, f.texel[t], gY, groupsY));
         if (p.chroma != 0) {
-            cb = cb + tw[t] * (m.y + eigenSum(eigenCb, texel[t], gCb, groupsCb));
-            cr = cr + tw[t] * (m.z + eigenSum(eigenCr, texel[t], gCr, groupsCr));
+            cb = cb + f.w[t] * (m.y + eigenSum(eigenCb, f.texel[t], gCb, groupsCb));
+            cr = cr + f.w[t] * (m.z + eigenSum(eigenCr, f.texel[t], gCr, groupsCr));
         }
     }
 
-    // 5. Silhouettes and depth from the view-dependent depth map (§3.3). The
-    //    one rule for the sentinel: coverage is the weight of the samples
-    //    that hit a blade; the distance is their weighted mean. A -1 is never
-    //    averaged into a distance, and a fragment is a silhouette when less
-    //    than half its weight hit a blade.
-    float coverage = 0.0f;
-    float dist = 0.0f;
-    for (int b = 0; b < 3; ++b) {
-        for (int t = 0; t < 4; ++t) {
-            float w = vw.w[b] * tw[t];
-            float d = texelFetch(depthMaps, ivec3(texel[t].x, texel[t].y, vw.ids[b]), 0).x;
-            if (d >= 0.0f) {
-                coverage = coverage + w;
-                dist = dist + w * d;
-            }
-        }
-    }
-    bool keep = p.silhouettes == 0 || coverage >= 0.5f;
+    // 4. Silhouette: less than half the weight hit a blade.
+    vec2 cd = depthCoverage(f, vw, depthMaps);
+    bool keep = p.silhouettes == 0 || cd.x >= 0.5f;
 
-    // 6. External occlusion (§3.3), done geometrically: move the fragment
-    //    along the world view ray by the depth-map distance and project it.
-    float depth = fragCoordZ;
-    if (p.depthOffset != 0 && coverage > 0.0f) {
-        float meters = (dist / coverage) * p.tileSize;
-        vec3 ray = normalize3(worldPos - p.eye);
-        vec4 clip = transformPoint(p.viewProj, worldPos + ray * meters);
-        depth = (clip.z / clip.w) * 0.5f + 0.5f;
-    }
-
+    // 5. Depth offset, then YCbCr -> linear RGB under this scene's sun.
+    float depth = offsetDepth(worldPos, viewLocal, cd, fragCoordZ, p);
     vec3 rgb = ycbcrToRgb(y, cb, cr) * p.sunRadiance;
     return GrassFragment(vec4(rgb.x, rgb.y, rgb.z, 1.0f), depth, keep);
 }

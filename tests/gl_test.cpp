@@ -1,0 +1,168 @@
+// The GL back end on whatever GL this machine has (llvmpipe in CI): the
+// shaders compile with glslangValidator, shared functions agree bit for bit,
+// fragment replay is bit-identical, and the whole pipeline differs only on
+// triangles llvmpipe clips. A test may skip only when no display can be made
+// and TURF_REQUIRE_GL is not set (scripts/test sets it).
+#include <bit>
+#include <cstdlib>
+#include <fstream>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "app/parity.h"
+#include "btf/denormals.h"
+#include "btf/direction_textures.h"
+#include "btf/shader_cpu.h"
+#include "gpu/gl_context.h"
+#include "gpu/gl_probe.h"
+#include "gpu/gl_program.h"
+#include "gpu/gl_renderer.h"
+#include "raster/renderer.h"
+#include "test_support.h"
+
+using namespace turf;
+
+namespace {
+
+bool requireGl() {
+    const char* r = std::getenv("TURF_REQUIRE_GL");
+    return r && std::string(r) == "1";
+}
+
+#define NEED_GL()                                                                   \
+    do {                                                                            \
+        std::string why;                                                            \
+        if (!gpu::GlContext::available(&why)) {                                     \
+            if (requireGl()) FAIL() << "no GL context, and TURF_REQUIRE_GL=1: " << why; \
+            GTEST_SKIP() << "no GL context: " << why;                               \
+        }                                                                           \
+    } while (0)
+
+}  // namespace
+
+TEST(Glsl, EveryStageCompilesWithGlslangValidator) {
+    if (std::system("command -v glslangValidator >/dev/null 2>&1") != 0) {
+        if (requireGl()) FAIL() << "glslangValidator missing (Debian glslang-tools)";
+        GTEST_SKIP() << "glslangValidator missing";
+    }
+    const std::vector<std::string> grass = {"btf_common.glsl", "grass.glsl"};
+    struct Case {
+        const char* ext;
+        std::vector<std::string> files;
+        std::string defines;
+    };
+    auto plus = [](std::vector<std::string> v, std::vector<std::string> more) {
+        v.insert(v.end(), more.begin(), more.end());
+        return v;
+    };
+    const Case cases[] = {
+        {"vert", plus(grass, {"grass.vert"}), ""},
+        {"frag", plus(grass, {"grass_samplers.glsl", "grass.frag"}), ""},
+        {"frag", plus(grass, {"grass_samplers.glsl", "grass.frag"}), "#define TURF_WRITES_DEPTH 1\n"},
+        {"frag", plus(grass, {"grass_samplers.glsl", "replay.frag"}), ""},
+        {"vert", {"replay.vert"}, ""},
+        {"vert", {"btf_common.glsl", "lambert.glsl", "lambert.vert"}, ""},
+        {"frag", {"btf_common.glsl", "lambert.glsl", "lambert.frag"}, ""},
+    };
+    int i = 0;
+    for (const Case& c : cases) {
+        GLenum type = std::string(c.ext) == "vert" ? GL_VERTEX_SHADER : GL_FRAGMENT_SHADER;
+        std::string src = gpu::stageSource({type, c.files}, c.defines);
+        std::string path = (std::filesystem::temp_directory_path() /
+                            ("turf_glsl_" + std::to_string(::getpid()) + "_" + std::to_string(i++) + "." + c.ext)).string();
+        std::ofstream(path) << src;
+        int rc = std::system(("glslangValidator " + path + " > " + path + ".log 2>&1").c_str());
+        std::ifstream log(path + ".log");
+        std::string text((std::istreambuf_iterator<char>(log)), {});
+        EXPECT_EQ(rc, 0) << c.files.back() << ":\n" << text;
+    }
+}
+
+TEST(GlProbe, SharedFunctionsAgreeBitForBit) {
+    NEED_GL();
+    gpu::GlContext ctx(16, 16, false);
+    flushDenormals();
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<float> u(-2, 2);
+    std::vector<glm::vec4> a(30000), b(30000);
+    for (auto& v : a) v = glm::vec4(u(rng), u(rng), u(rng), u(rng));
+    for (auto& v : b) v = glm::vec4(u(rng), u(rng), u(rng), std::abs(u(rng)) + 0.05f);
+    // Hard inputs too: zeros, denormals, huge values, exact poles.
+    a[0] = glm::vec4(0), a[1] = glm::vec4(0, 0, 1, 0), a[2] = glm::vec4(1e-40f, 1e-40f, 1e-40f, 0);
+    a[3] = glm::vec4(3e38f, 1, 1, 1), a[4] = glm::vec4(0, 0, -1, 0);
+    struct Case {
+        const char* glsl;
+        glm::vec4 (*cpu)(glm::vec4, glm::vec4);
+    };
+    const Case cases[] = {
+        {"vec4 probe(vec4 a, vec4 b) { vec3 n = normalize3(vec3(a.x, a.y, a.z));"
+         " return vec4(n.x, n.y, n.z, dot3(vec3(a.x, a.y, a.z), vec3(b.x, b.y, b.z))); }",
+         [](glm::vec4 a, glm::vec4 b) {
+             glm::vec3 n = shader::normalize3(glm::vec3(a));
+             return glm::vec4(n, shader::dot3(glm::vec3(a), glm::vec3(b)));
+         }},
+        {"vec4 probe(vec4 a, vec4 b) { vec2 p = paraboloidPoint(vec3(a.x, a.y, a.z));"
+         " vec3 c = ycbcrToRgb(a.w, b.x * 0.1f, b.y * 0.1f); return vec4(p.x, p.y, c.x, c.y + c.z); }",
+         [](glm::vec4 a, glm::vec4 b) {
+             glm::vec2 p = shader::paraboloidPoint(glm::vec3(a));
+             glm::vec3 c = shader::ycbcrToRgb(a.w, b.x * 0.1f, b.y * 0.1f);
+             return glm::vec4(p.x, p.y, c.x, c.y + c.z);
+         }},
+        {"vec4 probe(vec4 a, vec4 b) { vec3 w = barycentric(vec2(a.x, a.y), vec2(a.z, a.w),"
+         " vec2(b.x, b.y), vec2(b.z, b.w)); return vec4(w.x, w.y, w.z, a.x / b.w); }",
+         [](glm::vec4 a, glm::vec4 b) {
+             glm::vec3 w = shader::barycentric(glm::vec2(a.x, a.y), glm::vec2(a.z, a.w), glm::vec2(b.x, b.y),
+                                               glm::vec2(b.z, b.w));
+             return glm::vec4(w, a.x / b.w);
+         }},
+    };
+    for (const Case& c : cases) {
+        auto gl = gpu::runProbe({"btf_common.glsl"}, c.glsl, a, b);
+        int differing = 0;
+        for (std::size_t i = 0; i < a.size(); ++i) {
+            glm::vec4 e = c.cpu(a[i], b[i]);
+            for (int k = 0; k < 4; ++k) {
+                bool same = std::bit_cast<std::uint32_t>(e[k]) == std::bit_cast<std::uint32_t>(gl[i][k]) ||
+                            (std::isnan(e[k]) && std::isnan(gl[i][k]));
+                differing += !same;
+            }
+        }
+        EXPECT_EQ(differing, 0) << c.glsl;
+    }
+}
+
+class Parity : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(Parity, ReplayBitIdenticalAndPipelineDiffersOnlyOnClippedTriangles) {
+    NEED_GL();
+    Frame f = test::loadFrame(GetParam());
+    ParityReport r = runParity(f, "");
+    SCOPED_TRACE(r.summary());
+    EXPECT_GT(r.replayPixels, 1000u);
+    EXPECT_EQ(r.replayDiffering, 0u);
+    if (r.renderer.find("llvmpipe") != std::string::npos) {
+        EXPECT_EQ(r.coverageDiffering, 0u);
+        EXPECT_EQ(r.differingEdge + r.differingOther, 0u);
+    }
+    EXPECT_LT(r.maxColorError, 0.05);
+}
+
+// The golden scenes and scenes built to be hard: the pole (straight down),
+// a view along the triangulation's edges, a low sun beyond the last ring.
+INSTANTIATE_TEST_SUITE_P(Scenes, Parity,
+                         ::testing::Values("flat_top", "grazing", "crest", "occluders", "pole", "low_sun"));
+
+TEST(GlRender, SameFilesAsTheOracleWithinParity) {
+    NEED_GL();
+    Frame f = test::loadFrame("occluders");
+    gpu::GlContext ctx(f.scene.camera.width, f.scene.camera.height, false);
+    gpu::GlRenderer gl(f);
+    gpu::GlImage img = gl.render();
+    raster::RenderOutput cpu = raster::renderCpu(f);
+    ASSERT_EQ(img.color.size(), cpu.fb.color.size());
+    double worst = 0;
+    for (std::size_t i = 0; i < img.color.size(); ++i)
+        for (int k = 0; k < 3; ++k) worst = std::max(worst, double(std::abs(img.color[i][k] - cpu.fb.color[i][k])));
+    EXPECT_LT(worst, 0.05);
+}

@@ -1,0 +1,135 @@
+// Whole renders of the CPU oracle: golden images (to the bit), thread-count
+// invariance, effects that a scene cannot show, and trace.
+#include <bit>
+#include <cstdlib>
+#include <filesystem>
+
+#include <gtest/gtest.h>
+#include <tbb/global_control.h>
+
+#include "btf/float_image.h"
+#include "raster/renderer.h"
+#include "test_support.h"
+
+using namespace turf;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::vector<float> renderPixels(const Frame& f) {
+    return raster::toImage(raster::renderCpu(f).fb).pixels;
+}
+
+bool sameBits(const std::vector<float>& a, const std::vector<float>& b) {
+    return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0;
+}
+
+}  // namespace
+
+class Golden : public ::testing::TestWithParam<const char*> {};
+
+// Regenerate with scripts/update-goldens (see reference_images/README.md).
+TEST_P(Golden, MatchesReferenceToTheBit) {
+    const std::string name = GetParam();
+    Frame f = test::loadFrame(name);
+    FloatImage actual = raster::toImage(raster::renderCpu(f).fb);
+    const fs::path ref = test::sourceDir() / "reference_images" / (name + ".exr");
+    if (const char* u = std::getenv("TURF_UPDATE_GOLDENS"); u && std::string(u) == "1") {
+        writeExr(ref, actual);
+        GTEST_SKIP() << "regenerated " << ref;
+    }
+    ASSERT_TRUE(fs::exists(ref)) << ref << " is missing: run scripts/update-goldens";
+    FloatImage expected = readExr(ref, actual.width, actual.height, 4, name);
+    std::size_t differing = 0;
+    double maxErr = 0;
+    FloatImage diff{actual.width, actual.height, {"R", "G", "B"}, {}};
+    diff.pixels.resize(std::size_t(actual.width) * actual.height * 3, 0.0f);
+    for (std::size_t p = 0; p < std::size_t(actual.width) * actual.height; ++p) {
+        bool d = false;
+        for (int c = 0; c < 4; ++c) {
+            float a = actual.pixels[p * 4 + c], e = expected.pixels[p * 4 + c];
+            if (std::bit_cast<std::uint32_t>(a) != std::bit_cast<std::uint32_t>(e)) d = true;
+            maxErr = std::max(maxErr, double(std::abs(a - e)));
+        }
+        differing += d;
+        if (d) diff.pixels[p * 3] = 1.0f;
+    }
+    if (differing) {
+        fs::path out = fs::current_path() / "golden-failures";
+        fs::create_directories(out);
+        writeExr(out / (name + "_actual.exr"), actual);
+        writeExr(out / (name + "_expected.exr"), expected);
+        writePngSrgb(out / (name + "_actual.png"), actual);
+        writePngSrgb(out / (name + "_expected.png"), expected);
+        writePngSrgb(out / (name + "_diff.png"), diff);
+    }
+    EXPECT_EQ(differing, 0u) << name << ": " << differing << " pixels differ (max " << maxErr
+                             << "); images in golden-failures/";
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenes, Golden, ::testing::ValuesIn(test::kGoldenScenes));
+
+TEST(Render, SameBitsOnOneTwoAndEightThreads) {
+    for (const char* name : {"crest", "occluders"}) {
+        Frame f = test::loadFrame(name);
+        std::vector<float> ref;
+        for (int threads : {1, 2, 8}) {
+            tbb::global_control g(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
+            auto px = renderPixels(f);
+            if (ref.empty()) ref = px;
+            EXPECT_TRUE(sameBits(ref, px)) << name << " on " << threads << " threads";
+        }
+        EXPECT_TRUE(sameBits(ref, renderPixels(f))) << "a second run differs";
+    }
+}
+
+TEST(Render, ExternalOcclusionWithoutOccludersChangesNoColour) {
+    // DESIGN.md §5: an effect the scene cannot show may be skipped without
+    // changing the picture. Flat fields have no occluders (auto: off).
+    for (const char* name : {"flat_top", "grazing"}) {
+        Frame off = test::loadFrame(name);
+        ASSERT_EQ(off.grass.depthOffset, 0);
+        Frame on = off;
+        on.grass.depthOffset = 1;
+        auto a = raster::renderCpu(off), b = raster::renderCpu(on);
+        EXPECT_TRUE(a.fb.color == b.fb.color) << name;
+        EXPECT_GT(a.stats.fragmentsEarlyRejected + 1, b.stats.fragmentsEarlyRejected) << name;
+    }
+}
+
+TEST(Render, SilhouettesOnlyDiscardAtGrazingViews) {
+    Frame crest = test::loadFrame("crest");
+    Frame noSil = crest;
+    noSil.grass.silhouettes = 0;
+    auto a = raster::renderCpu(crest), b = raster::renderCpu(noSil);
+    EXPECT_FALSE(a.fb.color == b.fb.color) << "silhouettes should carve the crest";
+}
+
+TEST(Render, ChromaOffGivesGrey) {
+    Frame f = test::loadFrame("flat_top");
+    f.grass.chroma = 0;
+    f.grass.sunRadiance = glm::vec3(1.0f);
+    f.soil.albedo = glm::vec3(0.5f);
+    f.soil.skyRadiance = glm::vec3(0.2f);
+    f.background = glm::vec3(0.3f);
+    auto r = raster::renderCpu(f);
+    for (const auto& c : r.fb.color) {
+        EXPECT_FLOAT_EQ(c.x, c.y);
+        EXPECT_FLOAT_EQ(c.y, c.z);
+    }
+}
+
+TEST(Trace, EndsInTheValueRenderWrote) {
+    for (const char* name : {"occluders", "crest", "grazing"}) {
+        Frame f = test::loadFrame(name);
+        int grassPixels = 0;
+        for (int y = 10; y < 160; y += 37)
+            for (int x = 7; x < 240; x += 53) {
+                std::string t = raster::tracePixel(f, x, y);
+                if (t.find("no grass fragment") != std::string::npos) continue;
+                ++grassPixels;
+                EXPECT_NE(t.find("the same bits"), std::string::npos) << name << " " << x << "," << y << "\n" << t;
+            }
+        EXPECT_GT(grassPixels, 3) << name;
+    }
+}

@@ -1,0 +1,111 @@
+// Scene files: every mistake is one line naming the file and the field.
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "btf/error.h"
+#include "scene/frame.h"
+#include "scene/mesh.h"
+#include "scene/scene.h"
+#include "test_support.h"
+
+using namespace turf;
+
+namespace {
+
+std::string errorOf(const std::string& json) {
+    try {
+        sceneFromJsonText(json, "s.json", ".");
+    } catch (const InputError& e) {
+        return e.what();
+    }
+    return "";
+}
+
+const std::string kCamera =
+    R"("camera": {"position": [0, -3, 1], "look_at": [0, 0, 0]})";
+
+}  // namespace
+
+TEST(SceneFile, TheDefaultSceneAndTheTestScenesLoad) {
+    Scene d = defaultScene();
+    EXPECT_EQ(d.terrain.kind, "hills");
+    EXPECT_EQ(d.occluders.size(), 3u);
+    for (const char* n : test::kGoldenScenes) EXPECT_NO_THROW(readScene(test::sceneFile(n))) << n;
+}
+
+TEST(SceneFile, UnknownKeysSuggestTheNearestKnownOne) {
+    EXPECT_EQ(errorOf("{" + kCamera + R"(, "terain": {}})"),
+              "s.json: terain: unknown key (did you mean \"terrain\"?)");
+    EXPECT_EQ(errorOf(R"({"camera": {"position": [0,-3,1], "look_at": [0,0,0], "fov": 40}})"),
+              "s.json: camera.fov: unknown key (did you mean \"far\"?)");
+}
+
+TEST(SceneFile, TypesRangesAndGeometryAreChecked) {
+    EXPECT_EQ(errorOf(R"({"camera": {"look_at": [0,0,0]}})"), "s.json: camera.position: missing");
+    EXPECT_EQ(errorOf(R"({"camera": {"position": [0,-3,"x"], "look_at": [0,0,0]}})"),
+              "s.json: camera.position[2]: must be a number");
+    EXPECT_EQ(errorOf(R"({"camera": {"position": [0,-3,1], "look_at": [0,0,0], "fov_y_deg": 200}})"),
+              "s.json: camera.fov_y_deg: is 200, outside [1, 179]");
+    EXPECT_EQ(errorOf(R"({"camera": {"position": [0,-3,1], "look_at": [0,0,0], "near": 2, "far": 1}})"),
+              "s.json: camera.far: must be greater than camera.near");
+    EXPECT_EQ(errorOf(R"({"camera": {"position": [0,0,3], "look_at": [0,0,0], "up": [0,0,1]}})"),
+              "s.json: camera.up: is parallel to the view direction");
+    EXPECT_EQ(errorOf(R"({"camera": {"position": [0,-3,1], "look_at": [0,0,0], "width": 100000}})"),
+              "s.json: camera.width: is 100000, outside [1, 16384]");
+    EXPECT_EQ(errorOf(R"({"camera": {"position": [0,-3,1], "look_at": [0,0,0], "width": 16384, "height": 16384}})"),
+              "s.json: camera.width: width x height above 64 Mpixels");
+    EXPECT_EQ(errorOf("{" + kCamera + R"(, "sun": {"direction": [0,0,0]}})"),
+              "s.json: sun.direction: is a zero vector");
+    EXPECT_EQ(errorOf("{" + kCamera + R"(, "sun": {"radiance": [1, 1e400, 1]}})"),
+              "s.json: (json): invalid JSON: number overflow parsing '1e400'");
+    EXPECT_EQ(errorOf("{" + kCamera + R"(, "terrain": {"kind": "mountains"}})"),
+              "s.json: terrain.kind: is \"mountains\", expected one of \"plane\", \"hills\", \"mesh\"");
+    EXPECT_EQ(errorOf("{" + kCamera + R"(, "terrain": {"resolution": [10.5, 3]}})"),
+              "s.json: terrain.resolution: must be whole numbers");
+    EXPECT_EQ(errorOf("{" + kCamera + R"(, "occluders": [{"kind": "sphere", "center": [0,0,0]}]})"),
+              "s.json: occluders[0].radius: missing");
+    EXPECT_EQ(errorOf("{" + kCamera + R"(, "effects": {"chroma": "maybe"}})"),
+              "s.json: effects.chroma: is \"maybe\", expected one of \"on\", \"off\", \"auto\"");
+    EXPECT_EQ(errorOf("[1, 2]"), "s.json: (top level): must be a JSON object");
+}
+
+TEST(SceneFile, SyntaxErrorsNameLineAndColumn) {
+    auto p = std::filesystem::temp_directory_path() / ("turf_scene_" + std::to_string(::getpid()) + ".json");
+    std::ofstream(p) << "{\n  \"camera\": {\n    \"position\": [0, -3, 1],\n    oops\n  }\n}\n";
+    try {
+        readScene(p);
+        FAIL() << "no error";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find(p.string() + ":4:"), std::string::npos) << e.what();
+    }
+}
+
+TEST(Obj, GarbageAndBadIndicesAreNamed) {
+    auto dir = std::filesystem::temp_directory_path();
+    auto p = dir / ("turf_obj_" + std::to_string(::getpid()) + ".obj");
+    std::ofstream(p) << "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 7\n";
+    try {
+        loadObj(p);
+        FAIL() << "no error";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("out of range"), std::string::npos) << e.what();
+    }
+    std::ofstream(p) << "this is not an obj file\n";
+    EXPECT_THROW(loadObj(p), InputError);
+    std::ofstream(p) << "v 0 0 0\nv 1 0 nan\nv 0 1 0\nf 1 2 3\n";
+    EXPECT_THROW(loadObj(p), InputError);
+}
+
+TEST(Terrain, TileCoordinatesRepeatEveryTileSize) {
+    Terrain t;
+    t.kind = "hills";
+    t.size = {4, 4};
+    t.resolution = {8, 8};
+    Mesh m = buildTerrain(t, 0.25f);
+    for (std::size_t v = 0; v < m.positions.size(); ++v) {
+        EXPECT_FLOAT_EQ(m.uvs[v].x, m.positions[v].x / 0.25f);
+        EXPECT_NEAR(glm::length(m.normals[v]), 1.0f, 1e-5f);
+        EXPECT_NEAR(glm::dot(m.normals[v], m.tangents[v]), 0.0f, 1e-5f);
+    }
+}
