@@ -24,9 +24,11 @@ BtfAsset loadGrassAsset(const std::string& btf, bool quiet) {
     std::string name = btf.substr(7);
     BakeConfig c = presetConfig(name);
     std::string cfg = toJson(c).dump();
-    fs::path dir = fs::path(cacheFolder()) / ("preset-" + name + "-" + checksumHex(cfg.data(), cfg.size()) + ".btf");
+    fs::path dir =
+        fs::path(cacheFolder()) / ("preset-" + name + "-" + checksumHex(cfg.data(), cfg.size()) + ".btf");
     if (!fs::exists(dir / "manifest.json")) {
-        if (!quiet) std::fprintf(stderr, "turf: baking preset \"%s\" into %s (once)\n", name.c_str(), dir.c_str());
+        if (!quiet)
+            std::fprintf(stderr, "turf: baking preset \"%s\" into %s (once)\n", name.c_str(), dir.c_str());
         fs::create_directories(dir.parent_path());
         BakeOptions opt;
         opt.resume = true;

@@ -29,12 +29,13 @@ void addBakeCommands(CLI::App& app, std::function<void(std::function<int()>)> se
             opt.resume = resume;
             BakeStats s = bakeAsset(c, out, opt);
             double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-            std::printf("baked %s: %d x %d texels, %d views x %d lights, %.2f Mrays in %.1f s "
-                        "(acquisition %.1f s, compression %.1f s%s)\n",
-                        out.c_str(), c.width, c.height,
-                        makeDirectionSet(c.viewRings).size(), makeDirectionSet(c.lightRings).size(),
-                        s.rays * 1e-6, sec, s.acquisitionSeconds, s.compressionSeconds,
-                        s.viewsReused ? (", " + std::to_string(s.viewsReused) + " views resumed").c_str() : "");
+            std::printf(
+                "baked %s: %d x %d texels, %d views x %d lights, %.2f Mrays in %.1f s "
+                "(acquisition %.1f s, compression %.1f s%s)\n",
+                out.c_str(), c.width, c.height, makeDirectionSet(c.viewRings).size(),
+                makeDirectionSet(c.lightRings).size(), s.rays * 1e-6, sec, s.acquisitionSeconds,
+                s.compressionSeconds,
+                s.viewsReused ? (", " + std::to_string(s.viewsReused) + " views resumed").c_str() : "");
             return 0;
         });
     });
@@ -46,8 +47,8 @@ void addBakeCommands(CLI::App& app, std::function<void(std::function<int()>)> se
         setRun([] {
             BtfAsset a = loadAsset(dir);
             std::printf("%s\n", dir.c_str());
-            std::printf("  images      %d views x %d lights = %d images of %d x %d texels\n",
-                        a.views.size(), a.lights.size(), a.numImages(), a.width, a.height);
+            std::printf("  images      %d views x %d lights = %d images of %d x %d texels\n", a.views.size(),
+                        a.lights.size(), a.numImages(), a.width, a.height);
             auto rings = [](const DirectionSet& s) {
                 std::string r;
                 for (auto g : s.rings)
@@ -55,8 +56,10 @@ void addBakeCommands(CLI::App& app, std::function<void(std::function<int()>)> se
                          std::to_string(g.count);
                 return r;
             };
-            std::printf("  view set    %s (%zu triangles)\n", rings(a.views).c_str(), a.views.triangles.size());
-            std::printf("  light set   %s (%zu triangles)\n", rings(a.lights).c_str(), a.lights.triangles.size());
+            std::printf("  view set    %s (%zu triangles)\n", rings(a.views).c_str(),
+                        a.views.triangles.size());
+            std::printf("  light set   %s (%zu triangles)\n", rings(a.lights).c_str(),
+                        a.lights.triangles.size());
             for (int k = 0; k < 3; ++k) {
                 const ChannelBasis& b = a.channels[k];
                 std::printf("  %-3s         %3d coefficients, energy %.5f, RMSE %.3g\n", kChannelNames[k],
@@ -65,8 +68,9 @@ void addBakeCommands(CLI::App& app, std::function<void(std::function<int()>)> se
             const auto& fx = a.bake["effects"];
             std::printf("  effects     sun %s, shadows %s, translucency %s, soil %s, bounces %d, sky %s\n",
                         fx.value("sun", false) ? "on" : "off", fx.value("shadows", false) ? "on" : "off",
-                        fx.value("translucency", false) ? "on" : "off", fx.value("soil", false) ? "on" : "off",
-                        fx.value("bounces", 0), fx.value("sky", false) ? "on" : "off");
+                        fx.value("translucency", false) ? "on" : "off",
+                        fx.value("soil", false) ? "on" : "off", fx.value("bounces", 0),
+                        fx.value("sky", false) ? "on" : "off");
             std::printf("  samples     %d per texel\n", a.bake.value("samples_per_texel", 0));
             std::printf("  tile        %d blades, layer height %.3f\n", a.tile.value("blades", 0),
                         a.tile.value("layer_height", 0.0));
@@ -74,9 +78,10 @@ void addBakeCommands(CLI::App& app, std::function<void(std::function<int()>)> se
             if (std::filesystem::exists(timing)) {
                 auto t = nlohmann::json::parse(readFileBytes(timing), nullptr, false);
                 if (t.is_object())
-                    std::printf("  bake time   %.1f s acquisition (%.2f Mrays), %.1f s compression (timing.json)\n",
-                                t.value("acquisition_seconds", 0.0), t.value("rays", 0.0) * 1e-6,
-                                t.value("compression_seconds", 0.0));
+                    std::printf(
+                        "  bake time   %.1f s acquisition (%.2f Mrays), %.1f s compression (timing.json)\n",
+                        t.value("acquisition_seconds", 0.0), t.value("rays", 0.0) * 1e-6,
+                        t.value("compression_seconds", 0.0));
             }
             return 0;
         });

@@ -5,10 +5,10 @@
 #include "app/asset_cache.h"
 #include "app/commands.h"
 #include "app/parity.h"
-#include "gpu/gl_context.h"
-#include "gpu/gl_renderer.h"
 #include "btf/error.h"
 #include "btf/float_image.h"
+#include "gpu/gl_context.h"
+#include "gpu/gl_renderer.h"
 #include "raster/renderer.h"
 #include "scene/frame.h"
 
@@ -16,7 +16,9 @@ namespace turf {
 
 namespace {
 
-Scene sceneOrDefault(const std::string& path) { return path.empty() ? defaultScene() : readScene(path); }
+Scene sceneOrDefault(const std::string& path) {
+    return path.empty() ? defaultScene() : readScene(path);
+}
 
 void writeOutputs(const raster::Framebuffer& fb, const std::string& png, const std::string& exr) {
     FloatImage img = raster::toImage(fb);
@@ -49,10 +51,11 @@ int renderScene(const Scene& scene, const std::string& png, const std::string& e
     } else {
         raster::RenderOutput out = raster::renderCpu(frame);
         writeOutputs(out.fb, png, exr);
-        std::printf("rendered %dx%d in %.1f ms (%llu triangles, %llu fragments shaded, %llu rejected early)\n",
-                    out.fb.width, out.fb.height, out.milliseconds, (unsigned long long)out.stats.triangles,
-                    (unsigned long long)out.stats.fragmentsShaded,
-                    (unsigned long long)out.stats.fragmentsEarlyRejected);
+        std::printf(
+            "rendered %dx%d in %.1f ms (%llu triangles, %llu fragments shaded, %llu rejected early)\n",
+            out.fb.width, out.fb.height, out.milliseconds, (unsigned long long)out.stats.triangles,
+            (unsigned long long)out.stats.fragmentsShaded,
+            (unsigned long long)out.stats.fragmentsEarlyRejected);
     }
     for (const std::string& p : {png, exr})
         if (!p.empty()) std::printf("wrote %s\n", std::filesystem::absolute(p).c_str());
@@ -70,7 +73,8 @@ void addRenderCommands(CLI::App& app, SetRun setRun) {
     render->add_option("--backend", backend, "cpu (the oracle) or gl")->check(CLI::IsMember({"cpu", "gl"}));
     render->callback([=] {
         setRun([] {
-            if (png.empty() && exr.empty()) throw InputError("turf render", "-o", "give -o out.png and/or --exr out.exr");
+            if (png.empty() && exr.empty())
+                throw InputError("turf render", "-o", "give -o out.png and/or --exr out.exr");
             return renderScene(readScene(scene), png, exr, backend);
         });
     });
@@ -90,7 +94,8 @@ void addRenderCommands(CLI::App& app, SetRun setRun) {
             BtfAsset asset = loadGrassAsset(s.grass.btf);
             Frame frame = prepareFrame(s, asset);
             ParityReport r = runParity(frame, parityDir);
-            std::printf("%s\nwrote %s\n", r.summary().c_str(), (std::filesystem::path(parityDir) / "summary.json").c_str());
+            std::printf("%s\nwrote %s\n", r.summary().c_str(),
+                        (std::filesystem::path(parityDir) / "summary.json").c_str());
             // Fragment replay must be bit-identical; the whole pipeline may
             // differ only on clipped triangles.
             return (r.replayDiffering == 0 && r.differingEdge == 0 && r.differingOther == 0) ? 0 : 2;

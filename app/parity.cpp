@@ -40,7 +40,8 @@ int bucket(std::uint32_t ulp) {
 
 // Heat-map colour for a bucket: black = identical, then blue .. red .. white.
 glm::vec3 heat(int b) {
-    static const glm::vec3 c[6] = {{0, 0, 0}, {0, 0.2f, 1}, {0, 0.8f, 0.8f}, {1, 1, 0}, {1, 0.3f, 0}, {1, 1, 1}};
+    static const glm::vec3 c[6] = {{0, 0, 0}, {0, 0.2f, 1}, {0, 0.8f, 0.8f},
+                                   {1, 1, 0}, {1, 0.3f, 0}, {1, 1, 1}};
     return c[b];
 }
 
@@ -166,29 +167,43 @@ ParityReport runParity(const Frame& frame, const fs::path& dir) {
 
 nlohmann::json ParityReport::toJson() const {
     return {{"renderer", renderer},
-            {"replay", {{"pixels", replayPixels}, {"differing", replayDiffering}, {"max_ulp", replayMaxUlp},
-                        {"ulp_histogram", {{"0", replayUlpHistogram[0]}, {"1", replayUlpHistogram[1]},
-                                           {"2-3", replayUlpHistogram[2]}, {"4-15", replayUlpHistogram[3]},
-                                           {"16-255", replayUlpHistogram[4]}, {">=256", replayUlpHistogram[5]}}}}},
-            {"pipeline", {{"pixels", pixels}, {"coverage_differing", coverageDiffering},
-                          {"color_differing", colorDiffering}, {"depth_differing", depthDiffering},
-                          {"differing_clipped_triangle", differingClipped}, {"differing_triangle_edge", differingEdge},
-                          {"differing_other", differingOther}, {"max_color_error", maxColorError},
-                          {"p999_color_error", p999ColorError}, {"max_depth_error", maxDepthError}}},
+            {"replay",
+             {{"pixels", replayPixels},
+              {"differing", replayDiffering},
+              {"max_ulp", replayMaxUlp},
+              {"ulp_histogram",
+               {{"0", replayUlpHistogram[0]},
+                {"1", replayUlpHistogram[1]},
+                {"2-3", replayUlpHistogram[2]},
+                {"4-15", replayUlpHistogram[3]},
+                {"16-255", replayUlpHistogram[4]},
+                {">=256", replayUlpHistogram[5]}}}}},
+            {"pipeline",
+             {{"pixels", pixels},
+              {"coverage_differing", coverageDiffering},
+              {"color_differing", colorDiffering},
+              {"depth_differing", depthDiffering},
+              {"differing_clipped_triangle", differingClipped},
+              {"differing_triangle_edge", differingEdge},
+              {"differing_other", differingOther},
+              {"max_color_error", maxColorError},
+              {"p999_color_error", p999ColorError},
+              {"max_depth_error", maxDepthError}}},
             {"cpu_ms", cpuMs},
             {"gl_ms", glMs}};
 }
 
 std::string ParityReport::summary() const {
     char buf[512];
-    std::snprintf(buf, sizeof buf,
-                  "parity on %s: replay %llu/%llu pixels differ (max %u ULP); pipeline %llu coverage, %llu colour, "
-                  "%llu depth of %llu pixels differ (%llu clipped, %llu edge, %llu other; max colour error %.3g, "
-                  "99.9th %.3g)",
-                  renderer.c_str(), (unsigned long long)replayDiffering, (unsigned long long)replayPixels,
-                  replayMaxUlp, (unsigned long long)coverageDiffering, (unsigned long long)colorDiffering,
-                  (unsigned long long)depthDiffering, (unsigned long long)pixels, (unsigned long long)differingClipped,
-                  (unsigned long long)differingEdge, (unsigned long long)differingOther, maxColorError, p999ColorError);
+    std::snprintf(
+        buf, sizeof buf,
+        "parity on %s: replay %llu/%llu pixels differ (max %u ULP); pipeline %llu coverage, %llu colour, "
+        "%llu depth of %llu pixels differ (%llu clipped, %llu edge, %llu other; max colour error %.3g, "
+        "99.9th %.3g)",
+        renderer.c_str(), (unsigned long long)replayDiffering, (unsigned long long)replayPixels, replayMaxUlp,
+        (unsigned long long)coverageDiffering, (unsigned long long)colorDiffering,
+        (unsigned long long)depthDiffering, (unsigned long long)pixels, (unsigned long long)differingClipped,
+        (unsigned long long)differingEdge, (unsigned long long)differingOther, maxColorError, p999ColorError);
     return buf;
 }
 

@@ -4,11 +4,11 @@
 #include <limits>
 #include <numbers>
 
-#include <glm/geometric.hpp>
 #include <tbb/parallel_for.h>
+#include <glm/geometric.hpp>
 
-#include "btf/keyed_random.h"
 #include "btf/interrupt.h"
+#include "btf/keyed_random.h"
 
 namespace turf {
 
@@ -36,8 +36,8 @@ Acquisition::Acquisition(const BakeConfig& c, const TileMesh& mesh, const Direct
 
 // Adds, for every light, the radiance toward -d of one path; returns nothing
 // else (the sum lands in perLight, 3 floats per light).
-void Acquisition::radianceSample(int texel, int view, int sample, glm::vec3 viewDir,
-                                      float* perLight, std::uint64_t& rays) const {
+void Acquisition::radianceSample(int texel, int view, int sample, glm::vec3 viewDir, float* perLight,
+                                 std::uint64_t& rays) const {
     const BakeEffects& fx = c_.effects;
     const int nL = lights_.size();
     const float h = tracer_.layerHeight();
@@ -59,9 +59,9 @@ void Acquisition::radianceSample(int texel, int view, int sample, glm::vec3 view
         if (hit.kind == SlabHit::Sky || hit.kind == SlabHit::Limit) break;  // handled by the caller
         bool isSoil = hit.kind == SlabHit::Soil;
         if (isSoil && !fx.soil) break;  // black soil ends the path
-        glm::vec3 albedo = isSoil ? glm::vec3(c_.tile.soilColor[0], c_.tile.soilColor[1],
-                                              c_.tile.soilColor[2])
-                                  : mesh_.blades[hit.blade].albedo;
+        glm::vec3 albedo = isSoil
+                               ? glm::vec3(c_.tile.soilColor[0], c_.tile.soilColor[1], c_.tile.soilColor[2])
+                               : mesh_.blades[hit.blade].albedo;
         glm::vec3 n = hit.normal;
         if (fx.sun) {
             for (int l = 0; l < nL; ++l) {
@@ -97,8 +97,8 @@ void Acquisition::radianceSample(int texel, int view, int sample, glm::vec3 view
         ++rays;
         if (next.kind == SlabHit::Sky) {
             if (fx.sky) {
-                glm::vec3 add = throughput * glm::vec3(c_.skyRadiance[0], c_.skyRadiance[1],
-                                                       c_.skyRadiance[2]);
+                glm::vec3 add =
+                    throughput * glm::vec3(c_.skyRadiance[0], c_.skyRadiance[1], c_.skyRadiance[2]);
                 for (int l = 0; l < nL; ++l)
                     for (int k = 0; k < 3; ++k) perLight[3 * l + k] += add[k];
             }

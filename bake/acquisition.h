@@ -30,7 +30,7 @@ public:
 
 private:
     void radianceSample(int texel, int view, int sample, glm::vec3 viewDir, float* perLight,
-                             std::uint64_t& rays) const;
+                        std::uint64_t& rays) const;
 
     const BakeConfig& c_;
     const TileMesh& mesh_;

@@ -1,9 +1,9 @@
 #include "bake/bake.h"
 
+#include <unistd.h>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
-#include <unistd.h>
 
 #include "bake/acquisition.h"
 #include "bake/pca.h"
@@ -78,9 +78,8 @@ public:
         double s = secondsSince(start_);
         double eta = done > 0 ? s / done * (total_ - done) : 0;
         int bar = total_ > 0 ? 30 * done / total_ : 30;
-        std::fprintf(stderr, "\rbake: view %d/%d [%.*s%*s] %.2f Mrays/s, ETA %.0f s   ", done,
-                     total_, bar, "==============================", 30 - bar, "",
-                     s > 0 ? rays / s * 1e-6 : 0.0, eta);
+        std::fprintf(stderr, "\rbake: view %d/%d [%.*s%*s] %.2f Mrays/s, ETA %.0f s   ", done, total_, bar,
+                     "==============================", 30 - bar, "", s > 0 ? rays / s * 1e-6 : 0.0, eta);
         std::fflush(stderr);
     }
     void finish() {
@@ -132,8 +131,7 @@ Baked runBake(const BakeConfig& c, const fs::path* checkpoints, const BakeOption
         throwIfInterrupted();
         ViewImages img;
         fs::path cp = checkpoints ? *checkpoints / checkpointName(v) : fs::path();
-        if (checkpoints && opt.resume &&
-            readCheckpoint(cp, configSum, std::size_t(nL) * T * 3, T, img)) {
+        if (checkpoints && opt.resume && readCheckpoint(cp, configSum, std::size_t(nL) * T * 3, T, img)) {
             ++out.stats.viewsReused;
         } else {
             img = acq.renderView(v);

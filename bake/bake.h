@@ -28,8 +28,7 @@ struct BakeStats {
 
 // Bakes into `dir` (written atomically). Throws Interrupted when a signal
 // arrived; the checkpoints stay for --resume.
-BakeStats bakeAsset(const BakeConfig& config, const std::filesystem::path& dir,
-                    const BakeOptions& options);
+BakeStats bakeAsset(const BakeConfig& config, const std::filesystem::path& dir, const BakeOptions& options);
 
 // The asset in memory, without checkpoints (tests and presets in scenes).
 BtfAsset bakeInMemory(const BakeConfig& config, BakeStats* stats = nullptr);

@@ -74,8 +74,8 @@ std::array<float, 3> color(JsonReader& r, const std::string& key, std::array<flo
     return {float(a[0]), float(a[1]), float(a[2])};
 }
 
-std::array<float, 2> range(JsonReader& r, const std::string& key, std::array<float, 2> c,
-                           double lo, double hi) {
+std::array<float, 2> range(JsonReader& r, const std::string& key, std::array<float, 2> c, double lo,
+                           double hi) {
     auto a = r.numbers<2>(key, {c[0], c[1]}, lo, hi);
     if (a[0] > a[1]) throw InputError(r.file(), r.field(key), "must be [min, max] with min <= max");
     return {float(a[0]), float(a[1])};
@@ -148,12 +148,18 @@ BakeConfig readBakeConfig(const std::string& path, BakeConfig base) {
 }
 
 json toJson(const TileParams& p) {
-    return {{"blades", p.blades},           {"seed", p.seed},
-            {"layer_height", p.layerHeight}, {"height", p.height},
-            {"width", p.width},             {"lean", p.lean},
-            {"curvature", p.curvature},     {"segments", p.segments},
-            {"color_dark", p.colorDark},    {"color_light", p.colorLight},
-            {"soil_color", p.soilColor},    {"translucency", p.translucency}};
+    return {{"blades", p.blades},
+            {"seed", p.seed},
+            {"layer_height", p.layerHeight},
+            {"height", p.height},
+            {"width", p.width},
+            {"lean", p.lean},
+            {"curvature", p.curvature},
+            {"segments", p.segments},
+            {"color_dark", p.colorDark},
+            {"color_light", p.colorLight},
+            {"soil_color", p.soilColor},
+            {"translucency", p.translucency}};
 }
 
 json toJson(const BakeConfig& c) {
@@ -167,11 +173,10 @@ json toJson(const BakeConfig& c) {
     j["store_images"] = c.storeImages;
     j["sky_radiance"] = c.skyRadiance;
     j["tile"] = toJson(c.tile);
-    j["effects"] = {{"sun", c.effects.sun},         {"shadows", c.effects.shadows},
-                    {"translucency", c.effects.translucency}, {"soil", c.effects.soil},
-                    {"bounces", c.effects.bounces}, {"sky", c.effects.sky}};
-    j["coefficients"] = {{"Y", c.coefficients[0]}, {"Cb", c.coefficients[1]},
-                         {"Cr", c.coefficients[2]}};
+    j["effects"] = {
+        {"sun", c.effects.sun},   {"shadows", c.effects.shadows}, {"translucency", c.effects.translucency},
+        {"soil", c.effects.soil}, {"bounces", c.effects.bounces}, {"sky", c.effects.sky}};
+    j["coefficients"] = {{"Y", c.coefficients[0]}, {"Cb", c.coefficients[1]}, {"Cr", c.coefficients[2]}};
     return j;
 }
 

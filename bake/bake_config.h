@@ -17,12 +17,12 @@ namespace turf {
 struct TileParams {
     int blades = 600;
     std::uint64_t seed = 1;
-    float layerHeight = 0.24f;                 // h, tile units (the tile is 1 x 1)
-    std::array<float, 2> height{0.55f, 0.95f}; // blade height as a fraction of h
-    float width = 0.016f;                      // blade width at the root, tile units
-    std::array<float, 2> lean{0.05f, 0.45f};   // tip displacement / height
-    float curvature = 0.5f;                    // how much the lean grows toward the tip
-    int segments = 6;                          // gentle Hermite segments per blade
+    float layerHeight = 0.24f;                  // h, tile units (the tile is 1 x 1)
+    std::array<float, 2> height{0.55f, 0.95f};  // blade height as a fraction of h
+    float width = 0.016f;                       // blade width at the root, tile units
+    std::array<float, 2> lean{0.05f, 0.45f};    // tip displacement / height
+    float curvature = 0.5f;                     // how much the lean grows toward the tip
+    int segments = 6;                           // gentle Hermite segments per blade
     std::array<float, 3> colorDark{0.05f, 0.16f, 0.03f};
     std::array<float, 3> colorLight{0.16f, 0.36f, 0.06f};
     std::array<float, 3> soilColor{0.12f, 0.09f, 0.06f};
@@ -47,7 +47,7 @@ struct BakeConfig {
     TileParams tile;
     BakeEffects effects;
     std::array<float, 3> skyRadiance{0.25f, 0.3f, 0.38f};  // relative to unit sun irradiance
-    std::array<int, 3> coefficients{140, 6, 6};             // Y, Cb, Cr
+    std::array<int, 3> coefficients{140, 6, 6};            // Y, Cb, Cr
     bool storeImages = false;
     std::uint64_t seed = 7;  // keys every random number with (texel, image, sample)
 };

@@ -3,11 +3,11 @@
 #include <algorithm>
 #include <cmath>
 
-#include <Eigen/Dense>
 #include <tbb/parallel_for.h>
+#include <Eigen/Dense>
 
-#include "btf/keyed_random.h"
 #include "btf/error.h"
+#include "btf/keyed_random.h"
 
 namespace turf {
 

@@ -10,12 +10,12 @@
 namespace turf {
 
 struct PcaResult {
-    std::vector<float> mean;      // texels
-    std::vector<float> eigen;     // texels x c, eigen-texture k at [k * texels]
-    std::vector<float> weights;   // images x c, F' of image m at [m * c]
-    std::vector<double> spectrum; // all singular values of F - mean, descending
-    double rmse = 0;              // sqrt(sum of discarded sigma^2 / (texels images))
-    double energy = 0;            // kept variance / total variance
+    std::vector<float> mean;       // texels
+    std::vector<float> eigen;      // texels x c, eigen-texture k at [k * texels]
+    std::vector<float> weights;    // images x c, F' of image m at [m * c]
+    std::vector<double> spectrum;  // all singular values of F - mean, descending
+    double rmse = 0;               // sqrt(sum of discarded sigma^2 / (texels images))
+    double energy = 0;             // kept variance / total variance
 };
 
 // F is column-major: image m's texels at [m * texels]. c may exceed the rank:

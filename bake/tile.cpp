@@ -33,8 +33,7 @@ std::vector<Blade> makeBlades(const TileParams& p) {
         b.side = side;
         b.width = p.width * (0.75f + 0.5f * rng.next());
         float t = rng.next();
-        for (int c = 0; c < 3; ++c)
-            b.albedo[c] = p.colorDark[c] + (p.colorLight[c] - p.colorDark[c]) * t;
+        for (int c = 0; c < 3; ++c) b.albedo[c] = p.colorDark[c] + (p.colorLight[c] - p.colorDark[c]) * t;
         blades.push_back(b);
     }
     return blades;

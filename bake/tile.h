@@ -14,11 +14,11 @@
 namespace turf {
 
 struct Blade {
-    glm::vec3 root, tip;            // tip.z <= layer height
+    glm::vec3 root, tip;  // tip.z <= layer height
     glm::vec3 rootTangent, tipTangent;
-    glm::vec3 side;                 // unit, horizontal: the ribbon's width direction
+    glm::vec3 side;  // unit, horizontal: the ribbon's width direction
     float width = 0;
-    glm::vec3 albedo;               // linear RGB
+    glm::vec3 albedo;  // linear RGB
 };
 
 struct TileMesh {

@@ -33,8 +33,8 @@ TileTracer::TileTracer(const TileMesh& mesh) : h_(mesh.layerHeight), mesh_(mesh)
     // on a dense tile), and triangles are one-sided-agnostic with a plain Ng.
     if (!mesh.triangles.empty()) {
         RTCGeometry g = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
-        auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(
-            g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), mesh.vertices.size()));
+        auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                                              3 * sizeof(float), mesh.vertices.size()));
         for (std::size_t i = 0; i < mesh.vertices.size(); ++i)
             for (int c = 0; c < 3; ++c) v[3 * i + c] = mesh.vertices[i][c];
         auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(

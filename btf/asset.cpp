@@ -18,15 +18,17 @@ const char* kManifest = "manifest.json";
 const int kMaxSide = 4096;
 const long long kMaxFloats = 1LL << 29;  // 2 GiB of floats in one data file
 
-std::string manifestText(const json& j) { return j.dump(2) + "\n"; }
+std::string manifestText(const json& j) {
+    return j.dump(2) + "\n";
+}
 
 struct DataFile {
     std::string name;
     int width, height, channels;
 };
 
-std::vector<DataFile> dataFiles(int w, int h, int views, int images,
-                                const std::array<int, 3>& counts, bool withImages) {
+std::vector<DataFile> dataFiles(int w, int h, int views, int images, const std::array<int, 3>& counts,
+                                bool withImages) {
     std::vector<DataFile> f;
     f.push_back({"mean.exr", w, h, 3});
     for (int c = 0; c < 3; ++c) {
@@ -109,8 +111,7 @@ void saveAsset(const BtfAsset& a, const fs::path& dir) {
 
 json loadManifest(const fs::path& dir) {
     const std::string file = (dir / kManifest).string();
-    if (!fs::is_directory(dir))
-        throw InputError(dir.string(), "(folder)", "is not a BTF asset folder");
+    if (!fs::is_directory(dir)) throw InputError(dir.string(), "(folder)", "is not a BTF asset folder");
     std::string text = readFileBytes(dir / kManifest);
     json m;
     try {
@@ -125,10 +126,8 @@ json loadManifest(const fs::path& dir) {
         throw InputError(file, "version",
                          "is not " + std::to_string(kAssetVersion) + " (the version this turf reads)");
     if (manifestText(m) != text)
-        throw InputError(file, "(text)",
-                         "is not in the exact form turf writes (was it edited by hand?)");
-    if (!m.contains("checksum") || !m["checksum"].is_string())
-        throw InputError(file, "checksum", "missing");
+        throw InputError(file, "(text)", "is not in the exact form turf writes (was it edited by hand?)");
+    if (!m.contains("checksum") || !m["checksum"].is_string()) throw InputError(file, "checksum", "missing");
     json body = m;
     body.erase("checksum");
     std::string bt = manifestText(body);
@@ -144,9 +143,9 @@ int getInt(const json& m, const std::string& file, const std::string& key, int l
         throw InputError(file, key, "missing or not an integer");
     long long v = m[key].get<long long>();
     if (v < lo || v > hi)
-        throw InputError(file, key,
-                         "is " + std::to_string(v) + ", outside [" + std::to_string(lo) + ", " +
-                             std::to_string(hi) + "]");
+        throw InputError(
+            file, key,
+            "is " + std::to_string(v) + ", outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
     return int(v);
 }
 
@@ -194,8 +193,7 @@ BtfAsset loadAsset(const fs::path& dir, bool withImages) {
     for (const DataFile& f : files) {
         std::string key = "files." + f.name;
         fs::path path = dir / f.name;
-        if (!m.contains("files") || !m["files"].contains(f.name))
-            throw InputError(file, key, "missing");
+        if (!m.contains("files") || !m["files"].contains(f.name)) throw InputError(file, key, "missing");
         const json& fj = m["files"][f.name];
         if (fj.value("width", -1) != f.width || fj.value("height", -1) != f.height ||
             fj.value("channels", -1) != f.channels)

@@ -20,23 +20,23 @@ inline constexpr const char* kChannelNames[3] = {"Y", "Cb", "Cr"};
 
 // One colour channel's PCA (paper §3.2, eq. 2-4): F ~ mean + U F'.
 struct ChannelBasis {
-    int count = 0;                // eigen-textures kept (c)
-    std::vector<float> eigen;     // texels x count: eigen-texture i at [i * texels]
-    std::vector<float> weights;   // images x count: F' of image m at [m * count]
-    std::vector<double> spectrum; // singular values, all of them, descending
-    double rmse = 0;              // RMS reconstruction error over all texels and images
-    double energy = 0;            // fraction of the variance the kept eigen-textures hold
+    int count = 0;                 // eigen-textures kept (c)
+    std::vector<float> eigen;      // texels x count: eigen-texture i at [i * texels]
+    std::vector<float> weights;    // images x count: F' of image m at [m * count]
+    std::vector<double> spectrum;  // singular values, all of them, descending
+    double rmse = 0;               // RMS reconstruction error over all texels and images
+    double energy = 0;             // fraction of the variance the kept eigen-textures hold
 };
 
 struct BtfAsset {
     int width = 0, height = 0;  // texels of one BTF image
     DirectionSet views, lights;
-    std::vector<float> mean;                // texels x 3 (Y, Cb, Cr)
-    std::array<ChannelBasis, 3> channels;   // Y, Cb, Cr
-    std::vector<float> depth;               // views x texels, -1 = no blade (silhouette)
-    std::vector<float> images;              // optional: images x texels x 3, linear RGB
-    nlohmann::json tile;                    // tile parameters the bake used
-    nlohmann::json bake;                    // bake config, effects included
+    std::vector<float> mean;               // texels x 3 (Y, Cb, Cr)
+    std::array<ChannelBasis, 3> channels;  // Y, Cb, Cr
+    std::vector<float> depth;              // views x texels, -1 = no blade (silhouette)
+    std::vector<float> images;             // optional: images x texels x 3, linear RGB
+    nlohmann::json tile;                   // tile parameters the bake used
+    nlohmann::json bake;                   // bake config, effects included
 
     int texels() const { return width * height; }
     int numImages() const { return views.size() * lights.size(); }

@@ -13,12 +13,12 @@ namespace turf {
 
 struct BtfTextures {
     int width = 0, height = 0, numViews = 0, numImages = 0;
-    std::array<int, 3> counts{};  // stored coefficients per channel
-    std::array<int, 3> groups{};  // ceil(count / 4)
-    std::vector<float> mean;                   // W x H x RGBA
-    std::array<std::vector<float>, 3> eigen;   // W x H x groups x RGBA (layer = group)
-    std::array<std::vector<float>, 3> weights; // groups x images x RGBA
-    std::vector<float> depth;                  // W x H x views x R
+    std::array<int, 3> counts{};                // stored coefficients per channel
+    std::array<int, 3> groups{};                // ceil(count / 4)
+    std::vector<float> mean;                    // W x H x RGBA
+    std::array<std::vector<float>, 3> eigen;    // W x H x groups x RGBA (layer = group)
+    std::array<std::vector<float>, 3> weights;  // groups x images x RGBA
+    std::vector<float> depth;                   // W x H x views x R
     DirectionTextures views, lights;
 
     glsl::sampler2D meanSampler() const { return {mean.data(), width, height, 1, 4}; }

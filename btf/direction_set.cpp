@@ -16,9 +16,13 @@ std::vector<DirectionRing> bonnViewRings() {
     return {{0, 1}, {15, 6}, {30, 12}, {45, 18}, {60, 20}, {75, 24}};
 }
 
-std::vector<DirectionRing> defaultLightRings() { return {{0, 1}, {25, 4}, {50, 8}, {75, 8}}; }
+std::vector<DirectionRing> defaultLightRings() {
+    return {{0, 1}, {25, 4}, {50, 8}, {75, 8}};
+}
 
-glm::vec2 paraboloidPoint(glm::vec3 d) { return shader::paraboloidPoint(d); }
+glm::vec2 paraboloidPoint(glm::vec3 d) {
+    return shader::paraboloidPoint(d);
+}
 
 namespace {
 
@@ -29,8 +33,7 @@ double orient(const glm::dvec2& a, const glm::dvec2& b, const glm::dvec2& c) {
 }
 
 // > 0 when d lies strictly inside the circumcircle of the ccw triangle abc.
-double inCircle(const glm::dvec2& a, const glm::dvec2& b, const glm::dvec2& c,
-                const glm::dvec2& d) {
+double inCircle(const glm::dvec2& a, const glm::dvec2& b, const glm::dvec2& c, const glm::dvec2& d) {
     double adx = a.x - d.x, ady = a.y - d.y;
     double bdx = b.x - d.x, bdy = b.y - d.y;
     double cdx = c.x - d.x, cdy = c.y - d.y;
@@ -103,8 +106,7 @@ std::vector<std::int32_t> convexHull(const std::vector<glm::vec2>& pts) {
     return {h.begin(), h.end()};
 }
 
-LookupGrid buildLookupGrid(const std::vector<glm::vec2>& pts, const std::vector<Tri>& tris,
-                           int size) {
+LookupGrid buildLookupGrid(const std::vector<glm::vec2>& pts, const std::vector<Tri>& tris, int size) {
     LookupGrid g;
     g.size = size;
     g.cells.resize(std::size_t(size) * size);
@@ -143,8 +145,7 @@ DirectionSet makeDirectionSet(const std::vector<DirectionRing>& rings, int gridS
         double theta = double(r.thetaDeg) * std::numbers::pi / 180.0;
         for (int k = 0; k < r.count; ++k) {
             double phi = 2.0 * std::numbers::pi * k / r.count;
-            glm::dvec3 d(std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi),
-                         std::cos(theta));
+            glm::dvec3 d(std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta));
             if (r.thetaDeg == 0) d = {0, 0, 1};
             s.directions.push_back(glm::vec3(d));
         }
@@ -171,10 +172,8 @@ nlohmann::json toJson(const DirectionSet& s) {
 namespace {
 
 template <class T>
-T jsonGet(const nlohmann::json& j, const char* key, const std::string& file,
-          const std::string& field) {
-    if (!j.is_object() || !j.contains(key))
-        throw InputError(file, field + "." + key, "missing");
+T jsonGet(const nlohmann::json& j, const char* key, const std::string& file, const std::string& field) {
+    if (!j.is_object() || !j.contains(key)) throw InputError(file, field + "." + key, "missing");
     try {
         return j.at(key).get<T>();
     } catch (const nlohmann::json::exception&) {
@@ -207,8 +206,7 @@ DirectionSet directionSetFromJson(const nlohmann::json& j, const std::string& fi
     s.hull = jsonGet<std::vector<std::int32_t>>(j, "hull", file, field);
     const nlohmann::json& gj = j.contains("grid") ? j["grid"] : nlohmann::json();
     s.grid.size = jsonGet<int>(gj, "size", file, field + ".grid");
-    s.grid.cells =
-        jsonGet<std::vector<std::array<std::int32_t, 2>>>(gj, "cells", file, field + ".grid");
+    s.grid.cells = jsonGet<std::vector<std::array<std::int32_t, 2>>>(gj, "cells", file, field + ".grid");
     s.grid.list = jsonGet<std::vector<std::int32_t>>(gj, "list", file, field + ".grid");
 
     double area = 0;
@@ -217,16 +215,14 @@ DirectionSet directionSetFromJson(const nlohmann::json& j, const std::string& fi
             if (v < 0 || v >= n)
                 throw InputError(file, field + ".triangles[" + std::to_string(t) + "]",
                                  "vertex index " + std::to_string(v) + " out of range");
-        double o = orient(glm::dvec2(s.points[s.triangles[t][0]]),
-                          glm::dvec2(s.points[s.triangles[t][1]]),
+        double o = orient(glm::dvec2(s.points[s.triangles[t][0]]), glm::dvec2(s.points[s.triangles[t][1]]),
                           glm::dvec2(s.points[s.triangles[t][2]]));
         if (!(o > 0))
             throw InputError(file, field + ".triangles[" + std::to_string(t) + "]",
                              "is degenerate or clockwise");
         area += o * 0.5;
     }
-    if (s.hull.size() < 3)
-        throw InputError(file, field + ".hull", "needs at least 3 vertices");
+    if (s.hull.size() < 3) throw InputError(file, field + ".hull", "needs at least 3 vertices");
     double hullArea = 0;
     for (std::size_t k = 0; k < s.hull.size(); ++k) {
         int a = s.hull[k], b = s.hull[(k + 1) % s.hull.size()];
@@ -237,8 +233,7 @@ DirectionSet directionSetFromJson(const nlohmann::json& j, const std::string& fi
     }
     if (std::abs(area - hullArea) > 1e-6 * std::max(1e-3, hullArea))
         throw InputError(file, field + ".triangles", "do not cover the hull exactly");
-    if (s.grid.size < 1 || s.grid.size > 256 ||
-        s.grid.cells.size() != std::size_t(s.grid.size) * s.grid.size)
+    if (s.grid.size < 1 || s.grid.size > 256 || s.grid.cells.size() != std::size_t(s.grid.size) * s.grid.size)
         throw InputError(file, field + ".grid.cells", "size does not match grid.size");
     for (auto c : s.grid.cells)
         if (c[0] < 0 || c[1] < 0 || std::size_t(c[0]) + c[1] > s.grid.list.size())

@@ -23,7 +23,7 @@ struct DirectionRing {
 };
 
 struct LookupGrid {
-    int size = 0;                                   // size x size cells over [-1,1]^2
+    int size = 0;                                    // size x size cells over [-1,1]^2
     std::vector<std::array<std::int32_t, 2>> cells;  // (first, count) into list
     std::vector<std::int32_t> list;                  // triangle ids
 };
@@ -61,7 +61,6 @@ glm::vec2 paraboloidPoint(glm::vec3 d);
 // JSON form in the asset manifest. fromJson validates everything it reads and
 // throws InputError naming `file` and the field.
 nlohmann::json toJson(const DirectionSet& set);
-DirectionSet directionSetFromJson(const nlohmann::json& j, const std::string& file,
-                                  const std::string& field);
+DirectionSet directionSetFromJson(const nlohmann::json& j, const std::string& file, const std::string& field);
 
 }  // namespace turf

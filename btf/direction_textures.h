@@ -18,9 +18,7 @@ struct DirectionTextures {
     std::vector<std::int32_t> topology;  // RGBA32I, width x topologyRows
     std::vector<float> points;           // RGBA32F, width x pointRows
 
-    glsl::isampler2D topologySampler() const {
-        return {topology.data(), width, topologyRows, 1, 4};
-    }
+    glsl::isampler2D topologySampler() const { return {topology.data(), width, topologyRows, 1, 4}; }
     glsl::sampler2D pointSampler() const { return {points.data(), width, pointRows, 1, 4}; }
 };
 

@@ -20,11 +20,10 @@ private:
 };
 
 // A broken invariant inside turf (not the user's fault): prints both sides.
-[[noreturn]] void invariantFailed(const char* expr, const char* file, int line,
-                                  const std::string& detail);
+[[noreturn]] void invariantFailed(const char* expr, const char* file, int line, const std::string& detail);
 
-#define TURF_CHECK(cond, detail)                                               \
-    do {                                                                       \
+#define TURF_CHECK(cond, detail)                                                 \
+    do {                                                                         \
         if (!(cond)) ::turf::invariantFailed(#cond, __FILE__, __LINE__, detail); \
     } while (0)
 

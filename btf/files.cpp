@@ -1,10 +1,10 @@
 #include "btf/files.h"
 
+#include <unistd.h>
 #include <atomic>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
-#include <unistd.h>
 
 #include <OpenImageIO/hash.h>
 
@@ -18,8 +18,8 @@ fs::path temporarySibling(const fs::path& dest) {
     static std::atomic<int> counter{0};
     fs::path p = dest;
     if (p.filename().empty()) p = p.parent_path();
-    return p.parent_path() / (p.filename().string() + ".tmp-" + std::to_string(::getpid()) +
-                              "-" + std::to_string(counter++));
+    return p.parent_path() /
+           (p.filename().string() + ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(counter++));
 }
 
 void commitPath(const fs::path& tmp, const fs::path& dest) {

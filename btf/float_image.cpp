@@ -41,16 +41,14 @@ void writeExr(const fs::path& path, const FloatImage& img) {
     writeWith(path, "openexr", spec, img.pixels.data());
 }
 
-FloatImage readExr(const fs::path& path, int width, int height, int channels,
-                   const std::string& field) {
+FloatImage readExr(const fs::path& path, int width, int height, int channels, const std::string& field) {
     auto in = OIIO::ImageInput::open(path.string());
     if (!in) throw InputError(path.string(), field, "is not a readable EXR image");
     const OIIO::ImageSpec& spec = in->spec();
     if (spec.width != width || spec.height != height || spec.nchannels != channels)
         throw InputError(path.string(), field,
-                         "has size " + std::to_string(spec.width) + "x" +
-                             std::to_string(spec.height) + "x" + std::to_string(spec.nchannels) +
-                             ", expected " + std::to_string(width) + "x" +
+                         "has size " + std::to_string(spec.width) + "x" + std::to_string(spec.height) + "x" +
+                             std::to_string(spec.nchannels) + ", expected " + std::to_string(width) + "x" +
                              std::to_string(height) + "x" + std::to_string(channels));
     FloatImage img;
     img.width = width;

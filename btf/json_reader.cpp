@@ -19,7 +19,9 @@ JsonReader::JsonReader(const json& j, std::string file, std::string path)
         throw InputError(file_, path_.empty() ? "(top level)" : path_, "must be a JSON object");
 }
 
-bool JsonReader::has(const std::string& key) const { return j_.contains(key); }
+bool JsonReader::has(const std::string& key) const {
+    return j_.contains(key);
+}
 
 const json* JsonReader::lookup(const std::string& key) {
     read_.insert(key);
@@ -27,7 +29,9 @@ const json* JsonReader::lookup(const std::string& key) {
     return it == j_.end() ? nullptr : &*it;
 }
 
-const json* JsonReader::raw(const std::string& key) { return lookup(key); }
+const json* JsonReader::raw(const std::string& key) {
+    return lookup(key);
+}
 
 void JsonReader::fail(const std::string& key, const std::string& what) const {
     throw InputError(file_, field(key), what);
@@ -112,16 +116,13 @@ std::string JsonReader::choice(const std::string& key, const std::string& fallba
     return s;
 }
 
-std::vector<double> JsonReader::numberArray(const std::string& key, std::size_t n, double lo,
-                                            double hi) {
+std::vector<double> JsonReader::numberArray(const std::string& key, std::size_t n, double lo, double hi) {
     const json* v = lookup(key);
-    if (!v->is_array() || v->size() != n)
-        fail(key, "must be an array of " + std::to_string(n) + " numbers");
+    if (!v->is_array() || v->size() != n) fail(key, "must be an array of " + std::to_string(n) + " numbers");
     std::vector<double> out;
     for (std::size_t i = 0; i < n; ++i)
-        out.push_back(checkedNumber((*v)[i], lo, hi, [&](const std::string& w) {
-            fail(key + "[" + std::to_string(i) + "]", w);
-        }));
+        out.push_back(checkedNumber(
+            (*v)[i], lo, hi, [&](const std::string& w) { fail(key + "[" + std::to_string(i) + "]", w); }));
     return out;
 }
 
@@ -175,8 +176,10 @@ json parseJsonFile(const std::string& path) {
         std::size_t off = std::min<std::size_t>(e.byte, text.size());
         int line = 1, col = 1;
         for (std::size_t i = 0; i + 1 < off; ++i) {
-            if (text[i] == '\n') ++line, col = 1;
-            else ++col;
+            if (text[i] == '\n')
+                ++line, col = 1;
+            else
+                ++col;
         }
         std::string msg = e.what();
         auto pos = msg.find("; ");

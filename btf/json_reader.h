@@ -30,8 +30,8 @@ public:
                        const std::vector<std::string>& choices);
     // A fixed-length array of finite numbers in [lo, hi].
     template <std::size_t N>
-    std::array<double, N> numbers(const std::string& key, std::array<double, N> fallback,
-                                  double lo, double hi, bool required = false);
+    std::array<double, N> numbers(const std::string& key, std::array<double, N> fallback, double lo,
+                                  double hi, bool required = false);
     JsonReader object(const std::string& key);  // empty object when absent
     // An array of objects (each read with its own JsonReader).
     std::vector<JsonReader> objects(const std::string& key);
@@ -54,8 +54,8 @@ private:
 };
 
 template <std::size_t N>
-std::array<double, N> JsonReader::numbers(const std::string& key, std::array<double, N> fallback,
-                                          double lo, double hi, bool required) {
+std::array<double, N> JsonReader::numbers(const std::string& key, std::array<double, N> fallback, double lo,
+                                          double hi, bool required) {
     if (!has(key)) {
         if (required) fail(key, "missing");
         read_.insert(key);

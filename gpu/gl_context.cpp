@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include <epoxy/gl.h>
+// GLFW after epoxy: epoxy must come before any GL header.
 #include <GLFW/glfw3.h>
 
 namespace turf::gpu {
@@ -54,8 +55,12 @@ GlContext::~GlContext() {
     glfwTerminate();
 }
 
-std::string GlContext::renderer() const { return reinterpret_cast<const char*>(glGetString(GL_RENDERER)); }
-std::string GlContext::version() const { return reinterpret_cast<const char*>(glGetString(GL_VERSION)); }
+std::string GlContext::renderer() const {
+    return reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+}
+std::string GlContext::version() const {
+    return reinterpret_cast<const char*>(glGetString(GL_VERSION));
+}
 
 bool GlContext::available(std::string* why) {
     try {

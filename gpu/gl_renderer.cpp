@@ -41,7 +41,8 @@ GpuMesh upload(const Mesh& mesh, bool grass) {
     }
     glGenBuffers(1, &m.ebo);
     glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, m.ebo);
-    glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(mesh.indices.size() * 4), mesh.indices.data(), GL_STATIC_DRAW);
+    glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(mesh.indices.size() * 4), mesh.indices.data(),
+                 GL_STATIC_DRAW);
     m.count = GLsizei(mesh.indices.size());
     glBindVertexArray(0);
     return m;
@@ -71,7 +72,9 @@ GLuint texture(GLenum target, GLenum internal, GLenum format, GLenum type, int w
     return t;
 }
 
-GLint loc(GLuint prog, const char* name) { return glGetUniformLocation(prog, name); }
+GLint loc(GLuint prog, const char* name) {
+    return glGetUniformLocation(prog, name);
+}
 
 void setGrassUniforms(GLuint p, const GrassUniforms& u) {
     glProgramUniformMatrix4fv(p, loc(p, "u_grass.viewProj"), 1, GL_FALSE, glm::value_ptr(u.viewProj));
@@ -80,12 +83,16 @@ void setGrassUniforms(GLuint p, const GrassUniforms& u) {
     glProgramUniform3fv(p, loc(p, "u_grass.sunRadiance"), 1, glm::value_ptr(u.sunRadiance));
     glProgramUniform1f(p, loc(p, "u_grass.tileSize"), u.tileSize);
     glProgramUniform1f(p, loc(p, "u_grass.layerHeight"), u.layerHeight);
-    const std::pair<const char*, int> ints[] = {
-        {"u_grass.btfWidth", u.btfWidth},     {"u_grass.btfHeight", u.btfHeight},
-        {"u_grass.numViews", u.numViews},     {"u_grass.coefY", u.coefY},
-        {"u_grass.coefCb", u.coefCb},         {"u_grass.coefCr", u.coefCr},
-        {"u_grass.silhouettes", u.silhouettes}, {"u_grass.depthOffset", u.depthOffset},
-        {"u_grass.seamBlending", u.seamBlending}, {"u_grass.chroma", u.chroma}};
+    const std::pair<const char*, int> ints[] = {{"u_grass.btfWidth", u.btfWidth},
+                                                {"u_grass.btfHeight", u.btfHeight},
+                                                {"u_grass.numViews", u.numViews},
+                                                {"u_grass.coefY", u.coefY},
+                                                {"u_grass.coefCb", u.coefCb},
+                                                {"u_grass.coefCr", u.coefCr},
+                                                {"u_grass.silhouettes", u.silhouettes},
+                                                {"u_grass.depthOffset", u.depthOffset},
+                                                {"u_grass.seamBlending", u.seamBlending},
+                                                {"u_grass.chroma", u.chroma}};
     for (auto [name, v] : ints) glProgramUniform1i(p, loc(p, name), v);
 }
 
@@ -130,29 +137,35 @@ GlRenderer::GlRenderer(const Frame& f) : impl_(std::make_unique<Impl>()) {
         return v;
     };
     const std::string depthDefine = f.grass.depthOffset ? "#define TURF_WRITES_DEPTH 1\n" : "";
-    m.grassProgram = buildProgram({{GL_VERTEX_SHADER, with(grassCommon, {"grass.vert"})},
-                                   {GL_FRAGMENT_SHADER, with(grassCommon, {"grass_samplers.glsl", "grass.frag"})}},
-                                  depthDefine);
-    m.grassReplay = buildProgram({{GL_VERTEX_SHADER, {"replay.vert"}},
-                                  {GL_FRAGMENT_SHADER, with(grassCommon, {"grass_samplers.glsl", "replay.frag"})}});
-    m.lambertProgram = buildProgram({{GL_VERTEX_SHADER, {"btf_common.glsl", "lambert.glsl", "lambert.vert"}},
-                                     {GL_FRAGMENT_SHADER, {"btf_common.glsl", "lambert.glsl", "lambert.frag"}}});
+    m.grassProgram =
+        buildProgram({{GL_VERTEX_SHADER, with(grassCommon, {"grass.vert"})},
+                      {GL_FRAGMENT_SHADER, with(grassCommon, {"grass_samplers.glsl", "grass.frag"})}},
+                     depthDefine);
+    m.grassReplay =
+        buildProgram({{GL_VERTEX_SHADER, {"replay.vert"}},
+                      {GL_FRAGMENT_SHADER, with(grassCommon, {"grass_samplers.glsl", "replay.frag"})}});
+    m.lambertProgram =
+        buildProgram({{GL_VERTEX_SHADER, {"btf_common.glsl", "lambert.glsl", "lambert.vert"}},
+                      {GL_FRAGMENT_SHADER, {"btf_common.glsl", "lambert.glsl", "lambert.frag"}}});
     const BtfTextures& t = f.btf;
     auto topo = [&](const DirectionTextures& d) {
-        return texture(GL_TEXTURE_2D, GL_RGBA32I, GL_RGBA_INTEGER, GL_INT, d.width, d.topologyRows, 1, d.topology.data());
+        return texture(GL_TEXTURE_2D, GL_RGBA32I, GL_RGBA_INTEGER, GL_INT, d.width, d.topologyRows, 1,
+                       d.topology.data());
     };
     auto pts = [&](const DirectionTextures& d) {
-        return texture(GL_TEXTURE_2D, GL_RGBA32F, GL_RGBA, GL_FLOAT, d.width, d.pointRows, 1, d.points.data());
+        return texture(GL_TEXTURE_2D, GL_RGBA32F, GL_RGBA, GL_FLOAT, d.width, d.pointRows, 1,
+                       d.points.data());
     };
     m.textures = {topo(t.views), pts(t.views), topo(t.lights), pts(t.lights),
                   texture(GL_TEXTURE_2D, GL_RGBA32F, GL_RGBA, GL_FLOAT, t.width, t.height, 1, t.mean.data())};
     for (int c = 0; c < 3; ++c)
-        m.textures.push_back(texture(GL_TEXTURE_3D, GL_RGBA32F, GL_RGBA, GL_FLOAT, t.width, t.height, t.groups[c],
-                                     t.eigen[c].data()));
+        m.textures.push_back(texture(GL_TEXTURE_3D, GL_RGBA32F, GL_RGBA, GL_FLOAT, t.width, t.height,
+                                     t.groups[c], t.eigen[c].data()));
     for (int c = 0; c < 3; ++c)
-        m.textures.push_back(texture(GL_TEXTURE_2D, GL_RGBA32F, GL_RGBA, GL_FLOAT, t.groups[c], t.numImages, 1,
-                                     t.weights[c].data()));
-    m.textures.push_back(texture(GL_TEXTURE_3D, GL_R32F, GL_RED, GL_FLOAT, t.width, t.height, t.numViews, t.depth.data()));
+        m.textures.push_back(texture(GL_TEXTURE_2D, GL_RGBA32F, GL_RGBA, GL_FLOAT, t.groups[c], t.numImages,
+                                     1, t.weights[c].data()));
+    m.textures.push_back(
+        texture(GL_TEXTURE_3D, GL_R32F, GL_RED, GL_FLOAT, t.width, t.height, t.numViews, t.depth.data()));
     m.soil = upload(f.geometry.soil, false);
     m.proxy = upload(f.geometry.proxy, true);
     for (const Mesh& o : f.geometry.occluders) m.occluders.push_back(upload(o, false));
@@ -261,7 +274,8 @@ GlImage GlRenderer::render() {
     glDrawElements(GL_TRIANGLES, m.proxy.count, GL_UNSIGNED_INT, nullptr);
     glFinish();
     GlImage img;
-    img.milliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    img.milliseconds =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     img.width = W;
     img.height = H;
     img.color = target.readColor(0, W, H);

@@ -16,7 +16,7 @@ struct GlImage {
     int width = 0, height = 0;
     std::vector<glm::vec4> color;  // bottom row first, as glReadPixels
     std::vector<float> depth;
-    double milliseconds = 0;       // draw + finish, without upload or read-back
+    double milliseconds = 0;  // draw + finish, without upload or read-back
 };
 
 struct ReplayOutput {

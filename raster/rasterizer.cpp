@@ -18,20 +18,30 @@ constexpr int kTile = 64;  // screen tile edge in pixels
 // viewport, so fixed-point edge arithmetic never overflows.
 constexpr float kGuardPixels = 16384.0f;
 
-std::int64_t floorDiv(std::int64_t a, std::int64_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
-std::int64_t ceilDiv(std::int64_t a, std::int64_t b) { return -floorDiv(-a, b); }
+std::int64_t floorDiv(std::int64_t a, std::int64_t b) {
+    return a >= 0 ? a / b : -((-a + b - 1) / b);
+}
+std::int64_t ceilDiv(std::int64_t a, std::int64_t b) {
+    return -floorDiv(-a, b);
+}
 
 // Signed distances to the clip planes; >= 0 is inside.
 struct ClipPlanes {
     float gx, gy;
     float distance(int plane, const glm::vec4& p) const {
         switch (plane) {
-            case 0: return p.z + p.w;       // near
-            case 1: return p.w - p.z;       // far
-            case 2: return gx * p.w - p.x;  // guard band, right
-            case 3: return gx * p.w + p.x;  // left
-            case 4: return gy * p.w - p.y;  // top
-            default: return gy * p.w + p.y; // bottom
+            case 0:
+                return p.z + p.w;  // near
+            case 1:
+                return p.w - p.z;  // far
+            case 2:
+                return gx * p.w - p.x;  // guard band, right
+            case 3:
+                return gx * p.w + p.x;  // left
+            case 4:
+                return gy * p.w - p.y;  // top
+            default:
+                return gy * p.w + p.y;  // bottom
         }
     }
 };
@@ -129,7 +139,9 @@ glm::vec3 toWindow(glm::vec4 clip, int width, int height) {
             std::fma(clip.z * oow, 0.5f, 0.5f)};
 }
 
-std::int64_t snap(float w) { return std::int64_t(std::nearbyint((w - 0.5f) * 256.0f)); }
+std::int64_t snap(float w) {
+    return std::int64_t(std::nearbyint((w - 0.5f) * 256.0f));
+}
 
 void setupTriangle(const ClipVertex& v0, const ClipVertex& v1, const ClipVertex& v2, int n, int width,
                    int height, int draw, std::vector<SetupTriangle>& out) {
@@ -176,8 +188,7 @@ void setupTriangle(const ClipVertex& v0, const ClipVertex& v1, const ClipVertex&
     }
 }
 
-void rasterize(Framebuffer& fb, const std::vector<Draw>& draws, RasterStats* stats,
-               CoverageIds* coverage) {
+void rasterize(Framebuffer& fb, const std::vector<Draw>& draws, RasterStats* stats, CoverageIds* coverage) {
     DenormalsFlushed denormals;  // FTZ | DAZ, as llvmpipe
     const int W = fb.width, H = fb.height;
     std::vector<SetupTriangle> tris;
@@ -198,7 +209,8 @@ void rasterize(Framebuffer& fb, const std::vector<Draw>& draws, RasterStats* sta
     for (std::uint32_t t = 0; t < tris.size(); ++t) {
         const SetupTriangle& s = tris[t];
         for (int ty = s.minY / kTile; ty <= s.maxY / kTile; ++ty)
-            for (int tx = s.minX / kTile; tx <= s.maxX / kTile; ++tx) bins[std::size_t(ty) * tilesX + tx].push_back(t);
+            for (int tx = s.minX / kTile; tx <= s.maxX / kTile; ++tx)
+                bins[std::size_t(ty) * tilesX + tx].push_back(t);
     }
     if (coverage) {
         coverage->triangle.assign(std::size_t(W) * H, -1);
@@ -221,7 +233,9 @@ void rasterize(Framebuffer& fb, const std::vector<Draw>& draws, RasterStats* sta
                 for (int px = std::max(s.minX, tx0); px <= std::min(s.maxX, tx1); ++px) {
                     if (!s.covers(px, py)) continue;
                     const float fx = float(px), fy = float(py);
-                    auto interp = [&](int k) { return std::fma(s.dady[k], fy, std::fma(s.dadx[k], fx, s.a0[k])); };
+                    auto interp = [&](int k) {
+                        return std::fma(s.dady[k], fy, std::fma(s.dadx[k], fx, s.a0[k]));
+                    };
                     float z = std::clamp(interp(n + 1), 0.0f, 1.0f);
                     const std::size_t pix = fb.index(px, py);
                     if (early && !(z < fb.depth[pix])) {

@@ -26,11 +26,11 @@ struct ClipVertex {
 
 // One fragment's inputs and outputs, named after GL.
 struct FragmentContext {
-    int x = 0, y = 0;        // pixel (gl_FragCoord.xy - 0.5)
-    float fragCoordZ = 0;    // interpolated window depth
+    int x = 0, y = 0;      // pixel (gl_FragCoord.xy - 0.5)
+    float fragCoordZ = 0;  // interpolated window depth
     const float* varyings = nullptr;
     glm::vec4 fragColor{0};
-    float fragDepth = 0;     // written by programs with writesDepth()
+    float fragDepth = 0;  // written by programs with writesDepth()
 };
 
 class FragmentProgram {
@@ -78,7 +78,7 @@ struct SetupTriangle {
     bool clipped = false;  // clipped here, or by llvmpipe's rule (a vertex outside the volume)
     std::array<std::int64_t, 3> c{}, dcdx{}, dcdy{};
     int minX = 0, maxX = -1, minY = 0, maxY = -1;  // pixel bounds, inclusive
-    int numPlanes = 0;                              // varyings + 1/w + z
+    int numPlanes = 0;                             // varyings + 1/w + z
     std::array<float, kMaxVaryings + 2> a0{}, dadx{}, dady{};
 
     bool covers(int px, int py) const {

@@ -55,9 +55,9 @@ public:
     bool writesDepth() const override { return p_.depthOffset != 0; }
     bool shade(FragmentContext& f) const override {
         const float* v = f.varyings;
-        sh::GrassFragment r = runGrass(frame_, p_, glm::vec2(v[0], v[1]), glm::vec3(v[2], v[3], v[4]),
-                                       glm::vec3(v[5], v[6], v[7]), glm::vec3(v[8], v[9], v[10]),
-                                       f.fragCoordZ);
+        sh::GrassFragment r =
+            runGrass(frame_, p_, glm::vec2(v[0], v[1]), glm::vec3(v[2], v[3], v[4]),
+                     glm::vec3(v[5], v[6], v[7]), glm::vec3(v[8], v[9], v[10]), f.fragCoordZ);
         f.fragColor = r.color;
         f.fragDepth = r.depth;
         return r.keep;
@@ -108,9 +108,9 @@ Draw grassDraw(const Frame& fr, const FragmentProgram* prog) {
         sh::GrassVarying o = sh::grassVertex(m.positions[i], m.normals[i], m.tangents[i], m.uvs[i], p);
         ClipVertex& c = d.vertices[i];
         c.position = o.position;
-        float vals[kGrassVaryings] = {o.uv.x,       o.uv.y,       o.viewLocal.x,  o.viewLocal.y,
+        float vals[kGrassVaryings] = {o.uv.x,        o.uv.y,         o.viewLocal.x,  o.viewLocal.y,
                                       o.viewLocal.z, o.lightLocal.x, o.lightLocal.y, o.lightLocal.z,
-                                      o.worldPos.x,  o.worldPos.y,  o.worldPos.z};
+                                      o.worldPos.x,  o.worldPos.y,   o.worldPos.z};
         for (int k = 0; k < kGrassVaryings; ++k) c.varyings[k] = vals[k];
     });
     return d;
@@ -141,7 +141,8 @@ RenderOutput renderCpu(const Frame& fr, const RenderOptions& opt) {
     draws.push_back(grassDraw(fr, &grass));
     draws.back().capture = opt.captureGrass;
     rasterize(out.fb, draws, &out.stats, opt.coverage ? &out.coverage : nullptr);
-    out.milliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    out.milliseconds =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     return out;
 }
 

@@ -68,7 +68,7 @@ std::string tracePixel(const Frame& fr, int x, int yTop) {
     const int drawId = r.coverage.draw[pix];
     const int grassDraw = 1 + int(fr.occluders.size());
     if (drawId != grassDraw) {
-        const char* what = drawId < 0 ? "the sky (nothing was drawn here)"
+        const char* what = drawId < 0    ? "the sky (nothing was drawn here)"
                            : drawId == 0 ? "the soil under the grass (Lambert)"
                                          : "an occluder (Lambert)";
         o("  this pixel shows %s; no grass fragment survived here.\n", what);
@@ -84,8 +84,10 @@ std::string tracePixel(const Frame& fr, int x, int yTop) {
     const sh::GrassParams p = [&] {
         sh::GrassParams q;
         const GrassUniforms& u = fr.grass;
-        q.viewProj = u.viewProj, q.eye = u.eye, q.sunDirection = u.sunDirection, q.sunRadiance = u.sunRadiance;
-        q.tileSize = u.tileSize, q.layerHeight = u.layerHeight, q.btfWidth = u.btfWidth, q.btfHeight = u.btfHeight, q.numViews = u.numViews;
+        q.viewProj = u.viewProj, q.eye = u.eye, q.sunDirection = u.sunDirection,
+        q.sunRadiance = u.sunRadiance;
+        q.tileSize = u.tileSize, q.layerHeight = u.layerHeight, q.btfWidth = u.btfWidth,
+        q.btfHeight = u.btfHeight, q.numViews = u.numViews;
         q.coefY = u.coefY, q.coefCb = u.coefCb, q.coefCr = u.coefCr, q.silhouettes = u.silhouettes;
         q.depthOffset = u.depthOffset, q.seamBlending = u.seamBlending, q.chroma = u.chroma;
         return q;
@@ -111,7 +113,8 @@ std::string tracePixel(const Frame& fr, int x, int yTop) {
     printWeights(o, "light", lw, fr.lights);
 
     o("\n3. Interpolated coefficients g = sum wl wv F' (eq. 5; grass.glsl coefficientGroup)\n");
-    const int groups[3] = {(p.coefY + 3) / 4, p.chroma ? (p.coefCb + 3) / 4 : 0, p.chroma ? (p.coefCr + 3) / 4 : 0};
+    const int groups[3] = {(p.coefY + 3) / 4, p.chroma ? (p.coefCb + 3) / 4 : 0,
+                           p.chroma ? (p.coefCr + 3) / 4 : 0};
     const int counts[3] = {p.coefY, p.coefCb, p.coefCr};
     static sh::vec4 g[3][sh::MAX_GROUPS];
     for (int ch = 0; ch < 3; ++ch) {
@@ -153,7 +156,8 @@ std::string tracePixel(const Frame& fr, int x, int yTop) {
     o("    silhouette test %s: %s\n", p.silhouettes ? "on" : "off",
       keep ? "kept" : "discarded (coverage below 0.5)");
     float depth = sh::offsetDepth(wp, vl, cd, fragZ, p);
-    o("    depth offset %s: window depth %.9g -> %.9g\n", p.depthOffset ? "on" : "off", double(fragZ), double(depth));
+    o("    depth offset %s: window depth %.9g -> %.9g\n", p.depthOffset ? "on" : "off", double(fragZ),
+      double(depth));
 
     o("\n7. YCbCr -> linear RGB under the sun (btf_common.glsl ycbcrToRgb)\n");
     sh::vec3 rgb = sh::ycbcrToRgb(sum[0], sum[1], sum[2]) * p.sunRadiance;

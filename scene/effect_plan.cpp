@@ -16,7 +16,9 @@ namespace {
 // depth map's sentinel starts to carve a silhouette (paper §3.3, Fig. 3).
 constexpr float kGrazingCos = 0.34f;  // about 70 degrees
 
-std::string onOff(bool b) { return b ? "on" : "off"; }
+std::string onOff(bool b) {
+    return b ? "on" : "off";
+}
 
 }  // namespace
 
@@ -44,9 +46,11 @@ EffectPlan planEffects(const Scene& scene, const Mesh& proxy, double chromaEnerg
         }
         p.silhouettes = minCos < kGrazingCos;
         char buf[160];
-        std::snprintf(buf, sizeof buf, "silhouettes: %s (auto: steepest visible view %.0f deg from the normal, grazing from %.0f)",
-                      onOff(p.silhouettes).c_str(), double(std::acos(std::clamp(minCos, -1.0f, 1.0f)) * 57.29578f),
-                      double(std::acos(kGrazingCos) * 57.29578f));
+        std::snprintf(
+            buf, sizeof buf,
+            "silhouettes: %s (auto: steepest visible view %.0f deg from the normal, grazing from %.0f)",
+            onOff(p.silhouettes).c_str(), double(std::acos(std::clamp(minCos, -1.0f, 1.0f)) * 57.29578f),
+            double(std::acos(kGrazingCos) * 57.29578f));
         p.reasons.push_back(visible ? buf : "silhouettes: off (auto: no grass in view)");
     } else {
         p.silhouettes = fx.silhouettes == Toggle::On;
@@ -55,8 +59,8 @@ EffectPlan planEffects(const Scene& scene, const Mesh& proxy, double chromaEnerg
 
     if (fx.externalOcclusion == Toggle::Auto) {
         p.externalOcclusion = !scene.occluders.empty();
-        p.reasons.push_back("external occlusion: " + onOff(p.externalOcclusion) + " (auto: " +
-                            std::to_string(scene.occluders.size()) + " occluders" +
+        p.reasons.push_back("external occlusion: " + onOff(p.externalOcclusion) +
+                            " (auto: " + std::to_string(scene.occluders.size()) + " occluders" +
                             (p.externalOcclusion ? ")" : "; early depth rejection stays on)"));
     } else {
         p.externalOcclusion = fx.externalOcclusion == Toggle::On;
@@ -81,8 +85,9 @@ EffectPlan planEffects(const Scene& scene, const Mesh& proxy, double chromaEnerg
     }
 
     if (fx.lod == Toggle::On)
-        throw InputError(scene.file.string(), "effects.lod",
-                         "\"on\" is not available yet (distance-based level of detail comes with the accuracy study)");
+        throw InputError(
+            scene.file.string(), "effects.lod",
+            "\"on\" is not available yet (distance-based level of detail comes with the accuracy study)");
     p.reasons.push_back("lod: off");
     return p;
 }

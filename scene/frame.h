@@ -36,7 +36,7 @@ struct Frame {
     Scene scene;
     BtfTextures btf;
     DirectionSet views, lights;  // the sampled directions (for trace and explain)
-    float layerHeight = 0;  // metres
+    float layerHeight = 0;       // metres
     SceneGeometry geometry;
     EffectPlan effects;
     GrassUniforms grass;

@@ -30,7 +30,8 @@ Mesh loadObj(const std::filesystem::path& path) {
                 char* end = nullptr;
                 double x = std::strtod(tok.c_str(), &end);
                 if (end == tok.c_str() || *end != '\0' || !std::isfinite(x))
-                    throw InputError(file + ":" + std::to_string(no), "v", "\"" + tok + "\" is not a finite number");
+                    throw InputError(file + ":" + std::to_string(no), "v",
+                                     "\"" + tok + "\" is not a finite number");
             }
         }
     }

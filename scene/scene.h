@@ -47,15 +47,15 @@ struct Occluder {
 enum class Toggle { Off, On, Auto };
 
 struct Effects {
-    Toggle silhouettes = Toggle::Auto, externalOcclusion = Toggle::Auto,
-           seamBlending = Toggle::Auto, chroma = Toggle::Auto, lod = Toggle::Off;
+    Toggle silhouettes = Toggle::Auto, externalOcclusion = Toggle::Auto, seamBlending = Toggle::Auto,
+           chroma = Toggle::Auto, lod = Toggle::Off;
 };
 
 struct Grass {
     std::string btf = "preset:demo";  // a path or preset:NAME
     float tileSize = 0.25f;
-    float layerHeight = -1;           // metres; < 0: the asset's h x tile size
-    int lumaCoefficients = -1;        // < 0: all the asset has
+    float layerHeight = -1;     // metres; < 0: the asset's h x tile size
+    int lumaCoefficients = -1;  // < 0: all the asset has
     int chromaCoefficients = -1;
 };
 

@@ -11,7 +11,9 @@ namespace turf {
 
 using nlohmann::json;
 
-glm::mat4 Camera::view() const { return glm::lookAt(position, lookAt, up); }
+glm::mat4 Camera::view() const {
+    return glm::lookAt(position, lookAt, up);
+}
 
 glm::mat4 Camera::projection() const {
     return glm::perspective(glm::radians(fovYDeg), float(width) / float(height), nearPlane, farPlane);
@@ -96,7 +98,8 @@ Scene sceneFromJsonText(const std::string& text, const std::string& name,
         ter.kind = t.choice("kind", ter.kind, {"plane", "hills", "mesh"});
         auto size = t.numbers<2>("size", {ter.size[0], ter.size[1]}, 1e-3, kHuge);
         ter.size = {float(size[0]), float(size[1])};
-        auto res = t.numbers<2>("resolution", {double(ter.resolution[0]), double(ter.resolution[1])}, 1, 2048);
+        auto res =
+            t.numbers<2>("resolution", {double(ter.resolution[0]), double(ter.resolution[1])}, 1, 2048);
         ter.resolution = {int(res[0]), int(res[1])};
         if (res[0] != ter.resolution[0] || res[1] != ter.resolution[1])
             throw InputError(name, "terrain.resolution", "must be whole numbers");
@@ -177,6 +180,8 @@ const char* defaultSceneJson() {
 })";
 }
 
-Scene defaultScene() { return sceneFromJsonText(defaultSceneJson(), "(built-in default scene)", "."); }
+Scene defaultScene() {
+    return sceneFromJsonText(defaultSceneJson(), "(built-in default scene)", ".");
+}
 
 }  // namespace turf

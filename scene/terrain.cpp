@@ -2,8 +2,8 @@
 
 #include <glm/geometric.hpp>
 
-#include "btf/keyed_random.h"
 #include "btf/error.h"
+#include "btf/keyed_random.h"
 #include "scene/mesh.h"
 
 namespace turf {

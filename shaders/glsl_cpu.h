@@ -24,8 +24,12 @@ using glm::floor;
 using glm::max;
 using glm::min;
 using std::sqrt;
-inline float clamp(float x, float lo, float hi) { return min(max(x, lo), hi); }
-inline int clamp(int x, int lo, int hi) { return min(max(x, lo), hi); }
+inline float clamp(float x, float lo, float hi) {
+    return min(max(x, lo), hi);
+}
+inline int clamp(int x, int lo, int hi) {
+    return min(max(x, lo), hi);
+}
 
 // GLSL's `precise` forbids contraction; the CPU build already compiles with
 // -ffp-contract=off, so the qualifier has nothing to do here.

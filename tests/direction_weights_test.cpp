@@ -44,8 +44,7 @@ void expectValid(const DirectionSample& w, int n) {
 
 glm::vec3 fromAngles(double thetaDeg, double phiDeg) {
     double t = thetaDeg * M_PI / 180, p = phiDeg * M_PI / 180;
-    return glm::vec3(float(std::sin(t) * std::cos(p)), float(std::sin(t) * std::sin(p)),
-                     float(std::cos(t)));
+    return glm::vec3(float(std::sin(t) * std::cos(p)), float(std::sin(t) * std::sin(p)), float(std::cos(t)));
 }
 
 }  // namespace
@@ -99,7 +98,8 @@ TEST_F(Sets, ReproducesDirectionsInsideTheHull) {
 TEST_F(Sets, ContinuousInFineSweeps) {
     // Azimuth sweeps at many polar angles, including beyond the last ring and
     // below the horizon: no weight jumps by more than a step's worth.
-    for (double theta : {0.5, 7.5, 15.0, 22.0, 44.99, 45.0, 60.0, 74.99, 75.0, 75.01, 82.0, 89.9, 90.0, 100.0}) {
+    for (double theta :
+         {0.5, 7.5, 15.0, 22.0, 44.99, 45.0, 60.0, 74.99, 75.0, 75.01, 82.0, 89.9, 90.0, 100.0}) {
         std::vector<double> prev;
         for (int k = 0; k <= 7200; ++k) {
             auto d = dense(directionWeights(viewTex, fromAngles(theta, k * 0.05)), views.size());
@@ -142,7 +142,8 @@ TEST_F(Sets, NeighbouringTrianglesAgreeOnSharedEdges) {
                 glm::vec2 p = views.points[shared[0]] * (1 - t) + views.points[shared[1]] * t;
                 for (std::size_t tri : {a, b}) {
                     auto T = views.triangles[tri];
-                    auto w = shader::barycentric(p, views.points[T[0]], views.points[T[1]], views.points[T[2]]);
+                    auto w =
+                        shader::barycentric(p, views.points[T[0]], views.points[T[1]], views.points[T[2]]);
                     std::vector<double> d(views.size(), 0.0);
                     for (int k = 0; k < 3; ++k) d[T[k]] += double(w[k]);
                     EXPECT_NEAR(d[shared[0]], 1 - t, 2e-6);
@@ -176,8 +177,8 @@ TEST_F(Sets, DefinedForNonFiniteZeroAndDenormalInput) {
     const float inf = std::numeric_limits<float>::infinity(), nan = std::nanf("");
     const float den = std::numeric_limits<float>::denorm_min();
     for (glm::vec3 d : {glm::vec3(nan, 0, 1), glm::vec3(0, 0, nan), glm::vec3(inf, 0, 1),
-                        glm::vec3(-inf, inf, 0), glm::vec3(0), glm::vec3(den, den, den),
-                        glm::vec3(0, 0, -1), glm::vec3(1e-30f, 0, 1e-30f), glm::vec3(3e38f, 3e38f, 3e38f)}) {
+                        glm::vec3(-inf, inf, 0), glm::vec3(0), glm::vec3(den, den, den), glm::vec3(0, 0, -1),
+                        glm::vec3(1e-30f, 0, 1e-30f), glm::vec3(3e38f, 3e38f, 3e38f)}) {
         auto w = directionWeights(viewTex, d);
         expectValid(w, views.size());
     }

@@ -30,13 +30,13 @@ bool requireGl() {
     return r && std::string(r) == "1";
 }
 
-#define NEED_GL()                                                                   \
-    do {                                                                            \
-        std::string why;                                                            \
-        if (!gpu::GlContext::available(&why)) {                                     \
+#define NEED_GL()                                                                       \
+    do {                                                                                \
+        std::string why;                                                                \
+        if (!gpu::GlContext::available(&why)) {                                         \
             if (requireGl()) FAIL() << "no GL context, and TURF_REQUIRE_GL=1: " << why; \
-            GTEST_SKIP() << "no GL context: " << why;                               \
-        }                                                                           \
+            GTEST_SKIP() << "no GL context: " << why;                                   \
+        }                                                                               \
     } while (0)
 
 }  // namespace
@@ -69,8 +69,10 @@ TEST(Glsl, EveryStageCompilesWithGlslangValidator) {
     for (const Case& c : cases) {
         GLenum type = std::string(c.ext) == "vert" ? GL_VERTEX_SHADER : GL_FRAGMENT_SHADER;
         std::string src = gpu::stageSource({type, c.files}, c.defines);
-        std::string path = (std::filesystem::temp_directory_path() /
-                            ("turf_glsl_" + std::to_string(::getpid()) + "_" + std::to_string(i++) + "." + c.ext)).string();
+        std::string path =
+            (std::filesystem::temp_directory_path() /
+             ("turf_glsl_" + std::to_string(::getpid()) + "_" + std::to_string(i++) + "." + c.ext))
+                .string();
         std::ofstream(path) << src;
         int rc = std::system(("glslangValidator " + path + " > " + path + ".log 2>&1").c_str());
         std::ifstream log(path + ".log");
@@ -163,6 +165,7 @@ TEST(GlRender, SameFilesAsTheOracleWithinParity) {
     ASSERT_EQ(img.color.size(), cpu.fb.color.size());
     double worst = 0;
     for (std::size_t i = 0; i < img.color.size(); ++i)
-        for (int k = 0; k < 3; ++k) worst = std::max(worst, double(std::abs(img.color[i][k] - cpu.fb.color[i][k])));
+        for (int k = 0; k < 3; ++k)
+            worst = std::max(worst, double(std::abs(img.color[i][k] - cpu.fb.color[i][k])));
     EXPECT_LT(worst, 0.05);
 }

@@ -3,8 +3,8 @@
 #include <cmath>
 #include <random>
 
-#include <Eigen/Dense>
 #include <gtest/gtest.h>
+#include <Eigen/Dense>
 
 #include "bake/pca.h"
 
@@ -33,8 +33,8 @@ double reconstructionRmse(const std::vector<float>& F, const PcaResult& r, int T
         for (int t = 0; t < T; ++t) {
             double v = r.mean[t];
             for (int k = 0; k < c; ++k)
-                v += double(r.eigen[std::size_t(k) * T + t]) * r.weights[std::size_t(m) * c + k];
-            double d = v - F[std::size_t(m) * T + t];
+                v += double(r.eigen[std::size_t(k) * T + t]) * double(r.weights[std::size_t(m) * c + k]);
+            double d = v - double(F[std::size_t(m) * T + t]);
             e += d * d;
         }
     return std::sqrt(e / (double(T) * M));
@@ -46,7 +46,7 @@ double maxOrthonormalityError(const PcaResult& r, int T, int c) {
         for (int b = 0; b < c; ++b) {
             double d = 0;
             for (int t = 0; t < T; ++t)
-                d += double(r.eigen[std::size_t(a) * T + t]) * r.eigen[std::size_t(b) * T + t];
+                d += double(r.eigen[std::size_t(a) * T + t]) * double(r.eigen[std::size_t(b) * T + t]);
             worst = std::max(worst, std::abs(d - (a == b ? 1.0 : 0.0)));
         }
     return worst;
@@ -105,7 +105,8 @@ TEST(Pca, SignConventionAndBitReproducibility) {
     for (int k = 0; k < c; ++k) {
         int best = 0;
         for (int t = 1; t < T; ++t)
-            if (std::abs(a.eigen[std::size_t(k) * T + t]) > std::abs(a.eigen[std::size_t(k) * T + best])) best = t;
+            if (std::abs(a.eigen[std::size_t(k) * T + t]) > std::abs(a.eigen[std::size_t(k) * T + best]))
+                best = t;
         EXPECT_GT(a.eigen[std::size_t(k) * T + best], 0.0f);
     }
 }
@@ -118,7 +119,7 @@ TEST(Pca, TruncatedErrorWithinOnePercentOfBdcsvd) {
         PcaResult r = computePca(F, T, M, c);
         Eigen::MatrixXd A(T, M);
         for (int m = 0; m < M; ++m)
-            for (int t = 0; t < T; ++t) A(t, m) = double(F[std::size_t(m) * T + t]) - r.mean[t];
+            for (int t = 0; t < T; ++t) A(t, m) = double(F[std::size_t(m) * T + t]) - double(r.mean[t]);
         Eigen::BDCSVD<Eigen::MatrixXd> svd(A);
         double optimal = 0;
         for (int k = c; k < svd.singularValues().size(); ++k)

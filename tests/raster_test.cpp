@@ -41,9 +41,9 @@ std::vector<int> coverageCount(const std::vector<std::array<ClipVertex, 3>>& tri
 }  // namespace
 
 TEST(Raster, SnapRoundsHalfToEvenWithPixelCentresOnIntegers) {
-    EXPECT_EQ(snap(0.5f), 0);        // the centre of pixel 0
+    EXPECT_EQ(snap(0.5f), 0);  // the centre of pixel 0
     EXPECT_EQ(snap(1.5f), 256);
-    EXPECT_EQ(snap(0.5f + 1.0f / 512), 0);   // exactly half a step: to even
+    EXPECT_EQ(snap(0.5f + 1.0f / 512), 0);  // exactly half a step: to even
     EXPECT_EQ(snap(0.5f + 3.0f / 512), 2);
     EXPECT_EQ(snap(-0.5f), -256);
 }
@@ -74,8 +74,10 @@ TEST(Raster, JitteredGridCoversEveryPixelExactlyOnce) {
         for (int i = 0; i <= N; ++i) {
             float x = -3.0f + (W + 6.0f) * float(i) / N, y = -3.0f + (H + 6.0f) * float(j) / N;
             if (i > 0 && i < N && j > 0 && j < N) {
-                if ((i + j) % 5 == 0) x = std::floor(x) + 0.5f, y = std::floor(y) + 0.5f;
-                else x += jitter(rng) * (W / float(N)), y += jitter(rng) * (H / float(N));
+                if ((i + j) % 5 == 0)
+                    x = std::floor(x) + 0.5f, y = std::floor(y) + 0.5f;
+                else
+                    x += jitter(rng) * (W / float(N)), y += jitter(rng) * (H / float(N));
             }
             p[j * (N + 1) + i] = {x, y};
         }
@@ -103,7 +105,8 @@ TEST(Raster, FanAroundASharedVertexIsWatertight) {
     const glm::vec2 c(32.5f, 32.5f);
     for (int k = 0; k < 64; ++k) {
         double a0 = 2 * M_PI * k / 64, a1 = 2 * M_PI * (k + 1) / 64;
-        tris.push_back({win(c.x, c.y, W, H), win(c.x + 40 * float(std::cos(a0)), c.y + 40 * float(std::sin(a0)), W, H),
+        tris.push_back({win(c.x, c.y, W, H),
+                        win(c.x + 40 * float(std::cos(a0)), c.y + 40 * float(std::sin(a0)), W, H),
                         win(c.x + 40 * float(std::cos(a1)), c.y + 40 * float(std::sin(a1)), W, H)});
     }
     auto cnt = coverageCount(tris, W, H);
@@ -119,8 +122,8 @@ TEST(Raster, FanAroundASharedVertexIsWatertight) {
 TEST(Raster, DegenerateTrianglesCoverNothing) {
     const int W = 16, H = 16;
     int dropped = 0;
-    auto c = coverageCount({{win(2, 2, W, H), win(10, 10, W, H), win(6, 6, W, H)},    // collinear
-                            {win(3, 3, W, H), win(3, 3, W, H), win(3, 3, W, H)},      // a point
+    auto c = coverageCount({{win(2, 2, W, H), win(10, 10, W, H), win(6, 6, W, H)},            // collinear
+                            {win(3, 3, W, H), win(3, 3, W, H), win(3, 3, W, H)},              // a point
                             {win(1, 1, W, H), win(14, 1.001f, W, H), win(1, 1.002f, W, H)}},  // sliver
                            W, H, &dropped);
     EXPECT_GE(dropped, 2);
@@ -140,9 +143,9 @@ TEST(Raster, TrianglesCrossingTheNearPlaneAreClippedNotDropped) {
     // A floor plane seen by a camera: one vertex behind the eye (w < 0).
     const int W = 32, H = 32;
     ClipVertex a, b, cc;
-    a.position = {-1, -1, -0.5f, 1};   // in front
+    a.position = {-1, -1, -0.5f, 1};  // in front
     b.position = {1, -1, -0.5f, 1};
-    cc.position = {0, 2, 3, -1};       // behind the eye
+    cc.position = {0, 2, 3, -1};  // behind the eye
     std::vector<SetupTriangle> st;
     setupTriangle(a, b, cc, 0, W, H, 0, st);
     ASSERT_FALSE(st.empty());
@@ -172,7 +175,8 @@ TEST(Raster, PerspectiveCorrectInterpolationMatchesTheAnalyticValue) {
         return v;
     };
     // Floor y = -1 from z = -1 to z = -20.
-    ClipVertex v0 = project({-2, -1, -1}), v1 = project({2, -1, -1}), v2 = project({2, -1, -20}), v3 = project({-2, -1, -20});
+    ClipVertex v0 = project({-2, -1, -1}), v1 = project({2, -1, -1}), v2 = project({2, -1, -20}),
+               v3 = project({-2, -1, -20});
     for (auto* v : {&v0, &v1, &v2, &v3}) v->varyings[0] = -v->position.w;  // attribute: world z
     std::vector<SetupTriangle> st;
     setupTriangle(v0, v1, v2, 1, W, H, 0, st);

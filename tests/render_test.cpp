@@ -128,7 +128,8 @@ TEST(Trace, EndsInTheValueRenderWrote) {
                 std::string t = raster::tracePixel(f, x, y);
                 if (t.find("no grass fragment") != std::string::npos) continue;
                 ++grassPixels;
-                EXPECT_NE(t.find("the same bits"), std::string::npos) << name << " " << x << "," << y << "\n" << t;
+                EXPECT_NE(t.find("the same bits"), std::string::npos) << name << " " << x << "," << y << "\n"
+                                                                      << t;
             }
         EXPECT_GT(grassPixels, 3) << name;
     }

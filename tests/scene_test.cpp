@@ -22,8 +22,7 @@ std::string errorOf(const std::string& json) {
     return "";
 }
 
-const std::string kCamera =
-    R"("camera": {"position": [0, -3, 1], "look_at": [0, 0, 0]})";
+const std::string kCamera = R"("camera": {"position": [0, -3, 1], "look_at": [0, 0, 0]})";
 
 }  // namespace
 
@@ -53,8 +52,9 @@ TEST(SceneFile, TypesRangesAndGeometryAreChecked) {
               "s.json: camera.up: is parallel to the view direction");
     EXPECT_EQ(errorOf(R"({"camera": {"position": [0,-3,1], "look_at": [0,0,0], "width": 100000}})"),
               "s.json: camera.width: is 100000, outside [1, 16384]");
-    EXPECT_EQ(errorOf(R"({"camera": {"position": [0,-3,1], "look_at": [0,0,0], "width": 16384, "height": 16384}})"),
-              "s.json: camera.width: width x height above 64 Mpixels");
+    EXPECT_EQ(
+        errorOf(R"({"camera": {"position": [0,-3,1], "look_at": [0,0,0], "width": 16384, "height": 16384}})"),
+        "s.json: camera.width: width x height above 64 Mpixels");
     EXPECT_EQ(errorOf("{" + kCamera + R"(, "sun": {"direction": [0,0,0]}})"),
               "s.json: sun.direction: is a zero vector");
     EXPECT_EQ(errorOf("{" + kCamera + R"(, "sun": {"radiance": [1, 1e400, 1]}})"),

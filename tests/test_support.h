@@ -10,7 +10,9 @@
 
 namespace turf::test {
 
-inline std::filesystem::path sourceDir() { return TURF_SOURCE_DIR; }
+inline std::filesystem::path sourceDir() {
+    return TURF_SOURCE_DIR;
+}
 inline std::filesystem::path sceneFile(const std::string& name) {
     return sourceDir() / "tests" / "scenes" / (name + ".json");
 }
