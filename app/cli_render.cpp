@@ -9,6 +9,7 @@
 #include "btf/float_image.h"
 #include "gpu/gl_context.h"
 #include "gpu/gl_renderer.h"
+#include "gpu/viewer.h"
 #include "raster/renderer.h"
 #include "scene/frame.h"
 
@@ -99,6 +100,26 @@ void addRenderCommands(CLI::App& app, SetRun setRun) {
             // Fragment replay must be bit-identical; the whole pipeline may
             // differ only on clipped triangles.
             return (r.replayDiffering == 0 && r.differingEdge == 0 && r.differingOther == 0) ? 0 : 2;
+        });
+    });
+
+    auto* view = app.add_subcommand("view", "Interactive GL viewer (orbit, fly, sun, effects, coefficients)");
+    static std::string viewScene, screenshot;
+    static int frames = 0;
+    view->add_option("scene", viewScene, "scene JSON (empty: the default scene)");
+    view->add_option("--frames", frames, "run a scripted orbit of N frames without input, then exit")
+        ->check(CLI::Range(0, 1000000));
+    view->add_option("--screenshot", screenshot, "PNG written at the end of --frames, or on P");
+    view->callback([=] {
+        setRun([] {
+            Scene s = sceneOrDefault(viewScene);
+            BtfAsset asset = loadGrassAsset(s.grass.btf);
+            Frame frame = prepareFrame(s, asset);
+            std::printf("%s\n", frame.effects.summary().c_str());
+            gpu::ViewerOptions opt;
+            opt.frames = frames;
+            opt.screenshot = screenshot.empty() && frames == 0 ? "view.png" : screenshot;
+            return gpu::runViewer(frame, opt);
         });
     });
 

@@ -110,13 +110,61 @@ const char* kSamplers[] = {"u_viewTopology", "u_viewPoints", "u_lightTopology", 
 
 }  // namespace
 
+namespace {
+
+struct Target {
+    GLuint fbo = 0, depth = 0;
+    std::vector<GLuint> colors;
+    Target(int w, int h, int colorCount) {
+        glGenFramebuffers(1, &fbo);
+        glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+        std::vector<GLenum> bufs;
+        for (int i = 0; i < colorCount; ++i) {
+            GLuint c;
+            glGenTextures(1, &c);
+            glBindTexture(GL_TEXTURE_2D, c);
+            glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, w, h, 0, GL_RGBA, GL_FLOAT, nullptr);
+            glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0 + i, GL_TEXTURE_2D, c, 0);
+            colors.push_back(c);
+            bufs.push_back(GL_COLOR_ATTACHMENT0 + i);
+        }
+        glDrawBuffers(GLsizei(bufs.size()), bufs.data());
+        glGenTextures(1, &depth);
+        glBindTexture(GL_TEXTURE_2D, depth);
+        glTexImage2D(GL_TEXTURE_2D, 0, GL_DEPTH_COMPONENT32F, w, h, 0, GL_DEPTH_COMPONENT, GL_FLOAT, nullptr);
+        glFramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, depth, 0);
+        if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+            throw std::runtime_error("float render target incomplete");
+        glViewport(0, 0, w, h);
+    }
+    ~Target() {
+        glBindFramebuffer(GL_FRAMEBUFFER, 0);
+        glDeleteTextures(GLsizei(colors.size()), colors.data());
+        glDeleteTextures(1, &depth);
+        glDeleteFramebuffers(1, &fbo);
+    }
+    std::vector<glm::vec4> readColor(int i, int w, int h) {
+        std::vector<glm::vec4> px(std::size_t(w) * h);
+        glReadBuffer(GL_COLOR_ATTACHMENT0 + i);
+        glPixelStorei(GL_PACK_ALIGNMENT, 1);
+        glReadPixels(0, 0, w, h, GL_RGBA, GL_FLOAT, px.data());
+        return px;
+    }
+};
+
+}  // namespace
+
 struct GlRenderer::Impl {
     const Frame* frame;
-    GLuint grassProgram = 0, grassReplay = 0, lambertProgram = 0;
+    // The grass program twice: writing gl_FragDepth (depth offset on) or not,
+    // so that a scene without occluders keeps early depth rejection.
+    GLuint grassProgram = 0, grassDepthProgram = 0, grassReplay = 0, lambertProgram = 0;
     std::vector<GLuint> textures;  // in kSamplers order
     GpuMesh soil, proxy;
     std::vector<GpuMesh> occluders;
     GLuint replayQuad = 0, replayVbo = 0;
+    std::unique_ptr<Target> target;  // kept between frames (the viewer)
+    int targetW = 0, targetH = 0;
 
     void bindGrassTextures(GLuint prog) {
         for (int i = 0; i < 12; ++i) {
@@ -136,11 +184,11 @@ GlRenderer::GlRenderer(const Frame& f) : impl_(std::make_unique<Impl>()) {
         v.insert(v.end(), more);
         return v;
     };
-    const std::string depthDefine = f.grass.depthOffset ? "#define TURF_WRITES_DEPTH 1\n" : "";
-    m.grassProgram =
-        buildProgram({{GL_VERTEX_SHADER, with(grassCommon, {"grass.vert"})},
-                      {GL_FRAGMENT_SHADER, with(grassCommon, {"grass_samplers.glsl", "grass.frag"})}},
-                     depthDefine);
+    const std::vector<ShaderStage> grassStages = {
+        {GL_VERTEX_SHADER, with(grassCommon, {"grass.vert"})},
+        {GL_FRAGMENT_SHADER, with(grassCommon, {"grass_samplers.glsl", "grass.frag"})}};
+    m.grassProgram = buildProgram(grassStages);
+    m.grassDepthProgram = buildProgram(grassStages, "#define TURF_WRITES_DEPTH 1\n");
     m.grassReplay =
         buildProgram({{GL_VERTEX_SHADER, {"replay.vert"}},
                       {GL_FRAGMENT_SHADER, with(grassCommon, {"grass_samplers.glsl", "replay.frag"})}});
@@ -190,6 +238,8 @@ GlRenderer::~GlRenderer() {
     glDeleteBuffers(1, &m.replayVbo);
     glDeleteVertexArrays(1, &m.replayQuad);
     glDeleteProgram(m.grassProgram);
+    glDeleteProgram(m.grassDepthProgram);
+    m.target.reset();
     glDeleteProgram(m.grassReplay);
     glDeleteProgram(m.lambertProgram);
 }
@@ -197,58 +247,24 @@ GlRenderer::~GlRenderer() {
 void GlRenderer::updateUniforms(const Frame& f) {
     impl_->frame = &f;
     setGrassUniforms(impl_->grassProgram, f.grass);
+    setGrassUniforms(impl_->grassDepthProgram, f.grass);
     setGrassUniforms(impl_->grassReplay, f.grass);
 }
 
-namespace {
 
-struct Target {
-    GLuint fbo = 0, depth = 0;
-    std::vector<GLuint> colors;
-    Target(int w, int h, int colorCount) {
-        glGenFramebuffers(1, &fbo);
-        glBindFramebuffer(GL_FRAMEBUFFER, fbo);
-        std::vector<GLenum> bufs;
-        for (int i = 0; i < colorCount; ++i) {
-            GLuint c;
-            glGenTextures(1, &c);
-            glBindTexture(GL_TEXTURE_2D, c);
-            glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, w, h, 0, GL_RGBA, GL_FLOAT, nullptr);
-            glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0 + i, GL_TEXTURE_2D, c, 0);
-            colors.push_back(c);
-            bufs.push_back(GL_COLOR_ATTACHMENT0 + i);
-        }
-        glDrawBuffers(GLsizei(bufs.size()), bufs.data());
-        glGenTextures(1, &depth);
-        glBindTexture(GL_TEXTURE_2D, depth);
-        glTexImage2D(GL_TEXTURE_2D, 0, GL_DEPTH_COMPONENT32F, w, h, 0, GL_DEPTH_COMPONENT, GL_FLOAT, nullptr);
-        glFramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, depth, 0);
-        if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
-            throw std::runtime_error("float render target incomplete");
-        glViewport(0, 0, w, h);
-    }
-    ~Target() {
-        glBindFramebuffer(GL_FRAMEBUFFER, 0);
-        glDeleteTextures(GLsizei(colors.size()), colors.data());
-        glDeleteTextures(1, &depth);
-        glDeleteFramebuffers(1, &fbo);
-    }
-    std::vector<glm::vec4> readColor(int i, int w, int h) {
-        std::vector<glm::vec4> px(std::size_t(w) * h);
-        glReadBuffer(GL_COLOR_ATTACHMENT0 + i);
-        glPixelStorei(GL_PACK_ALIGNMENT, 1);
-        glReadPixels(0, 0, w, h, GL_RGBA, GL_FLOAT, px.data());
-        return px;
-    }
-};
-
-}  // namespace
-
-GlImage GlRenderer::render() {
+GlImage GlRenderer::render(bool readBack, int windowWidth, int windowHeight) {
     Impl& m = *impl_;
     const Frame& f = *m.frame;
     const int W = f.scene.camera.width, H = f.scene.camera.height;
-    Target target(W, H, 1);
+    if (!m.target || m.targetW != W || m.targetH != H) {
+        m.target.reset();
+        m.target = std::make_unique<Target>(W, H, 1);
+        m.targetW = W;
+        m.targetH = H;
+    }
+    Target& target = *m.target;
+    glBindFramebuffer(GL_FRAMEBUFFER, target.fbo);
+    glViewport(0, 0, W, H);
     glClearColor(f.background.x, f.background.y, f.background.z, 1.0f);
     glClearDepth(1.0);
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
@@ -268,8 +284,9 @@ GlImage GlRenderer::render() {
         glBindVertexArray(m.occluders[i].vao);
         glDrawElements(GL_TRIANGLES, m.occluders[i].count, GL_UNSIGNED_INT, nullptr);
     }
-    glUseProgram(m.grassProgram);
-    m.bindGrassTextures(m.grassProgram);
+    const GLuint grass = f.grass.depthOffset ? m.grassDepthProgram : m.grassProgram;
+    glUseProgram(grass);
+    m.bindGrassTextures(grass);
     glBindVertexArray(m.proxy.vao);
     glDrawElements(GL_TRIANGLES, m.proxy.count, GL_UNSIGNED_INT, nullptr);
     glFinish();
@@ -278,9 +295,21 @@ GlImage GlRenderer::render() {
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     img.width = W;
     img.height = H;
-    img.color = target.readColor(0, W, H);
-    img.depth.resize(std::size_t(W) * H);
-    glReadPixels(0, 0, W, H, GL_DEPTH_COMPONENT, GL_FLOAT, img.depth.data());
+    if (readBack) {
+        img.color = target.readColor(0, W, H);
+        img.depth.resize(std::size_t(W) * H);
+        glReadPixels(0, 0, W, H, GL_DEPTH_COMPONENT, GL_FLOAT, img.depth.data());
+    }
+    if (windowWidth > 0) {
+        // To the window, sRGB-encoded by the blit (GL_FRAMEBUFFER_SRGB).
+        glBindFramebuffer(GL_READ_FRAMEBUFFER, target.fbo);
+        glReadBuffer(GL_COLOR_ATTACHMENT0);
+        glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
+        glEnable(GL_FRAMEBUFFER_SRGB);
+        glBlitFramebuffer(0, 0, W, H, 0, 0, windowWidth, windowHeight, GL_COLOR_BUFFER_BIT, GL_LINEAR);
+        glDisable(GL_FRAMEBUFFER_SRGB);
+    }
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
     glBindVertexArray(0);
     return img;
 }
@@ -295,6 +324,8 @@ ReplayOutput GlRenderer::replay(const std::vector<float>& in, int W, int H) {
     for (int k = 0; k < 3; ++k)
         tex[k] = texture(GL_TEXTURE_2D, GL_RGBA32F, GL_RGBA, GL_FLOAT, W, H, 1, planes[k].data());
     Target target(W, H, 2);
+    glBindFramebuffer(GL_FRAMEBUFFER, target.fbo);
+    glViewport(0, 0, W, H);
     glDisable(GL_DEPTH_TEST);
     glUseProgram(m.grassReplay);
     m.bindGrassTextures(m.grassReplay);

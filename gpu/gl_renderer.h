@@ -33,7 +33,9 @@ public:
     GlRenderer(const GlRenderer&) = delete;
     GlRenderer& operator=(const GlRenderer&) = delete;
 
-    GlImage render();
+    // Draws the frame; reads it back unless told not to, and blits it to the
+    // current window's framebuffer when a window size is given.
+    GlImage render(bool readBack = true, int windowWidth = 0, int windowHeight = 0);
     // `inputs` holds 12 floats per pixel (the oracle's capture layout: uv,
     // viewLocal, lightLocal, worldPos, fragCoord.z), bottom row first.
     ReplayOutput replay(const std::vector<float>& inputs, int width, int height);

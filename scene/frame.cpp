@@ -74,4 +74,18 @@ Frame prepareFrame(const Scene& s, const BtfAsset& a) {
     return f;
 }
 
+void refreshCameraAndSun(Frame& f) {
+    const Scene& s = f.scene;
+    const glm::mat4 vp = s.camera.viewProjection();
+    f.grass.viewProj = vp;
+    f.grass.eye = s.camera.position;
+    f.grass.sunDirection = s.sunDirection;
+    f.soil.viewProj = vp;
+    f.soil.sunDirection = s.sunDirection;
+    for (auto& o : f.occluders) {
+        o.viewProj = vp;
+        o.sunDirection = s.sunDirection;
+    }
+}
+
 }  // namespace turf

@@ -46,5 +46,8 @@ struct Frame {
 };
 
 Frame prepareFrame(const Scene& scene, const BtfAsset& asset);
+// After the camera or the sun of frame.scene changed (the viewer): recompute
+// the uniforms that depend on them; effects and coefficient counts stay.
+void refreshCameraAndSun(Frame& frame);
 
 }  // namespace turf

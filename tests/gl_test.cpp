@@ -18,6 +18,7 @@
 #include "gpu/gl_probe.h"
 #include "gpu/gl_program.h"
 #include "gpu/gl_renderer.h"
+#include "gpu/viewer.h"
 #include "raster/renderer.h"
 #include "test_support.h"
 
@@ -168,4 +169,20 @@ TEST(GlRender, SameFilesAsTheOracleWithinParity) {
         for (int k = 0; k < 3; ++k)
             worst = std::max(worst, double(std::abs(img.color[i][k] - cpu.fb.color[i][k])));
     EXPECT_LT(worst, 0.05);
+}
+
+TEST(Viewer, ScriptedRunWritesTheScreenshot) {
+    NEED_GL();
+    Frame f = test::loadFrame("crest");
+    auto png = std::filesystem::temp_directory_path() / ("turf_view_" + std::to_string(::getpid()) + ".png");
+    std::filesystem::remove(png);
+    gpu::ViewerOptions opt;
+    opt.frames = 12;
+    opt.screenshot = png.string();
+    EXPECT_EQ(gpu::runViewer(f, opt), 0);
+    ASSERT_TRUE(std::filesystem::exists(png));
+    EXPECT_GT(std::filesystem::file_size(png), 1000u);
+    // The scripted orbit moved the camera: 12 frames of half a degree.
+    Frame start = test::loadFrame("crest");
+    EXPECT_NE(f.scene.camera.position, start.scene.camera.position);
 }
