@@ -3,6 +3,7 @@
 #include <filesystem>
 
 #include "app/asset_cache.h"
+#include "app/bench.h"
 #include "app/commands.h"
 #include "app/parity.h"
 #include "btf/error.h"
@@ -122,6 +123,13 @@ void addRenderCommands(CLI::App& app, SetRun setRun) {
             return gpu::runViewer(frame, opt);
         });
     });
+
+    auto* bench = app.add_subcommand("bench", "Speed figures, each against its reference, as ratios");
+    static bool quick = false;
+    static std::string benchJson;
+    bench->add_flag("--quick", quick, "small sizes and few repeats");
+    bench->add_option("--json", benchJson, "also write the figures as JSON");
+    bench->callback([=] { setRun([] { return runBench(quick, benchJson); }); });
 
     auto* trace = app.add_subcommand("trace", "The fragment stage of one pixel, step by step");
     static std::string traceScene, pixel;

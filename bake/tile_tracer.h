@@ -35,6 +35,11 @@ public:
 
     float layerHeight() const { return h_; }
 
+    // The benchmark's reference: `count` primary rays along `dir` from
+    // random points of the top plane, plain rtcIntersect1 into the same
+    // instanced scene, no wrapping and no shading. Returns rays per second.
+    double barePrimaryRaysPerSecond(std::size_t count, glm::vec3 dir) const;
+
 private:
     template <bool AnyHit>
     SlabHit trace(glm::vec3 o, glm::vec3 d, float tnear, float maxTravel) const;

@@ -218,11 +218,13 @@ void rasterize(Framebuffer& fb, const std::vector<Draw>& draws, RasterStats* sta
         coverage->draw.assign(std::size_t(W) * H, -1);
     }
     std::atomic<std::uint64_t> shaded{0}, rejected{0};
+    std::vector<std::atomic<std::uint64_t>> perDraw(draws.size());
     tbb::parallel_for(0, tilesX * tilesY, [&](int tile) {
         DenormalsFlushed workerDenormals;
         const int tx0 = (tile % tilesX) * kTile, ty0 = (tile / tilesX) * kTile;
         const int tx1 = std::min(tx0 + kTile, W) - 1, ty1 = std::min(ty0 + kTile, H) - 1;
         std::uint64_t nShaded = 0, nRejected = 0;
+        std::vector<std::uint64_t> drawShaded(draws.size(), 0);
         std::array<float, kMaxVaryings> var{};
         for (std::uint32_t ti : bins[tile]) {
             const SetupTriangle& s = tris[ti];
@@ -250,6 +252,7 @@ void rasterize(Framebuffer& fb, const std::vector<Draw>& draws, RasterStats* sta
                     f.fragCoordZ = z;
                     f.varyings = var.data();
                     ++nShaded;
+                    ++drawShaded[s.draw];
                     if (!dr.program->shade(f)) continue;
                     float depth = early ? z : std::clamp(f.fragDepth, 0.0f, 1.0f);
                     if (!(depth < fb.depth[pix])) continue;
@@ -269,6 +272,7 @@ void rasterize(Framebuffer& fb, const std::vector<Draw>& draws, RasterStats* sta
         }
         shaded += nShaded;
         rejected += nRejected;
+        for (std::size_t d = 0; d < draws.size(); ++d) perDraw[d] += drawShaded[d];
     });
     if (stats) {
         stats->triangles += submitted;
@@ -277,6 +281,8 @@ void rasterize(Framebuffer& fb, const std::vector<Draw>& draws, RasterStats* sta
         stats->clippedTriangles += clipped;
         stats->fragmentsShaded += shaded;
         stats->fragmentsEarlyRejected += rejected;
+        stats->shadedPerDraw.resize(std::max(stats->shadedPerDraw.size(), draws.size()), 0);
+        for (std::size_t d = 0; d < draws.size(); ++d) stats->shadedPerDraw[d] += perDraw[d];
     }
 }
 

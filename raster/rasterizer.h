@@ -53,6 +53,7 @@ struct Draw {
 struct RasterStats {
     std::uint64_t triangles = 0, clippedTriangles = 0, droppedTriangles = 0;
     std::uint64_t fragmentsShaded = 0, fragmentsEarlyRejected = 0;
+    std::vector<std::uint64_t> shadedPerDraw;  // fragments shaded, by draw
 };
 
 // Per pixel: which triangle wrote it (for parity classification), or -1.

@@ -141,6 +141,7 @@ RenderOutput renderCpu(const Frame& fr, const RenderOptions& opt) {
     draws.push_back(grassDraw(fr, &grass));
     draws.back().capture = opt.captureGrass;
     rasterize(out.fb, draws, &out.stats, opt.coverage ? &out.coverage : nullptr);
+    out.grassFragments = out.stats.shadedPerDraw.back();
     out.milliseconds =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     return out;

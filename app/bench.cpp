@@ -1,0 +1,243 @@
+#include "app/bench.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <functional>
+#include <vector>
+
+#include <Eigen/Dense>
+#include <nlohmann/json.hpp>
+#include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
+
+#include "app/asset_cache.h"
+#include "bake/bake.h"
+#include "bake/pca.h"
+#include "bake/tile.h"
+#include "bake/tile_tracer.h"
+#include "btf/files.h"
+#include "btf/ycbcr.h"
+#include "gpu/gl_context.h"
+#include "gpu/gl_renderer.h"
+#include "raster/renderer.h"
+
+namespace turf {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double median(std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v.empty() ? 0 : v[v.size() / 2];
+}
+
+double timeMs(const std::function<void()>& f) {
+    auto t0 = Clock::now();
+    f();
+    return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+struct Row {
+    std::string what, measured, against, ratio;
+};
+
+std::string fmt(const char* f, double v) {
+    char b[64];
+    std::snprintf(b, sizeof b, f, v);
+    return b;
+}
+
+// The arithmetic floor: separate multiply and add (what a bit-exact oracle
+// matching llvmpipe does), vectorised across 32 independent lanes, data in
+// L1, on every core. Compiled with the oracle's flags. Multiply-adds per s.
+double multiplyAddFloor(double seconds) {
+    constexpr int kLanes = 32, kTerms = 152;
+    std::atomic<std::uint64_t> total{0};
+    auto t0 = Clock::now();
+    const int chunks = 64;
+    std::atomic<bool> stop{false};
+    tbb::parallel_for(0, chunks, [&](int c) {
+        std::vector<float> u(kTerms * kLanes), g(kTerms);
+        for (int i = 0; i < kTerms * kLanes; ++i) u[i] = float((i * 7 + c) % 13) * 0.01f;
+        for (int k = 0; k < kTerms; ++k) g[k] = float(k % 5) * 0.1f;
+        alignas(64) float acc[kLanes] = {};
+        std::uint64_t n = 0;
+        while (!stop.load(std::memory_order_relaxed)) {
+            for (int rep = 0; rep < 64; ++rep)
+                for (int k = 0; k < kTerms; ++k) {
+                    const float gk = g[k];
+                    const float* uk = &u[std::size_t(k) * kLanes];
+                    for (int p = 0; p < kLanes; ++p) acc[p] = acc[p] + uk[p] * gk;
+                }
+            n += std::uint64_t(64) * kTerms * kLanes;
+            if (std::chrono::duration<double>(Clock::now() - t0).count() > seconds) stop = true;
+        }
+        volatile float sink = acc[c % kLanes];
+        (void)sink;
+        total += n;
+    });
+    return double(total.load()) / std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+Frame benchFrame(const BtfAsset& asset, int w, int h) {
+    Scene s = defaultScene();
+    s.camera.width = w;
+    s.camera.height = h;
+    return prepareFrame(s, asset);
+}
+
+// Multiply-adds of the grass fragment stage per shaded fragment (eq. 5):
+// 9 (light, view) pairs per coefficient for the coefficients, 4 texels per
+// coefficient for the sums.
+double productsPerFragment(const Frame& f) {
+    int c = f.grass.coefY + (f.grass.chroma ? f.grass.coefCb + f.grass.coefCr : 0);
+    return 13.0 * c;
+}
+
+}  // namespace
+
+int runBench(bool quick, const std::string& jsonPath) {
+    // llvmpipe reads its thread count once, when the first context is made.
+    setenv("LP_NUM_THREADS", "2", 1);
+    nlohmann::json j;
+    std::vector<Row> rows;
+    const int reps = quick ? 3 : 7;
+    const std::string preset = quick ? "demo" : "paper";
+    std::printf("bench: %s, medians of %d runs; preset %s for rendering\n", quick ? "quick" : "full", reps,
+                preset.c_str());
+    BtfAsset asset = loadGrassAsset("preset:" + preset);
+
+    // 1. The oracle and llvmpipe on the default scene.
+    std::vector<std::pair<int, int>> sizes = {{640, 480}};
+    if (!quick) sizes.push_back({1920, 1080});
+    for (auto [w, h] : sizes) {
+        Frame f = benchFrame(asset, w, h);
+        std::string tag = std::to_string(w) + "x" + std::to_string(h);
+        double ms2 = 0, fragments = 0;
+        for (int threads : {1, 2}) {
+            tbb::global_control g(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
+            std::vector<double> t;
+            raster::renderCpu(f);  // warm
+            for (int r = 0; r < reps; ++r) {
+                raster::RenderOutput out = raster::renderCpu(f);
+                t.push_back(out.milliseconds);
+                fragments = double(out.grassFragments);
+            }
+            double ms = median(t);
+            double products = fragments * productsPerFragment(f) / (ms * 1e-3);
+            j["oracle_ms_" + tag + "_t" + std::to_string(threads)] = ms;
+            j["oracle_products_per_s_" + tag + "_t" + std::to_string(threads)] = products;
+            rows.push_back({"oracle " + tag + ", " + std::to_string(threads) + " thread(s)", fmt("%.1f ms", ms),
+                            fmt("%.2f G fragment-coefficient products/s", products * 1e-9), ""});
+            if (threads == 2) ms2 = ms;
+        }
+        std::string why;
+        if (gpu::GlContext::available(&why)) {
+            gpu::GlContext ctx(w, h, false);
+            gpu::GlRenderer gl(f);
+            gl.render(false);  // warm: shader compilation
+            std::vector<double> t;
+            for (int r = 0; r < reps; ++r) t.push_back(gl.render(false).milliseconds);
+            double ms = median(t);
+            j["llvmpipe_ms_" + tag] = ms;
+            j["oracle_vs_llvmpipe_" + tag] = ms / ms2;
+            rows.push_back({"GL " + tag + " (" + ctx.renderer() + ", LP_NUM_THREADS=2)", fmt("%.1f ms", ms),
+                            fmt("oracle on 2 threads %.1f ms", ms2), fmt("oracle %.2fx faster", ms / ms2)});
+            if (w == 640) {
+                j["llvmpipe_ms"] = ms;
+                j["oracle_ms"] = ms2;
+                j["oracle_vs_llvmpipe"] = ms / ms2;
+            }
+        } else {
+            rows.push_back({"GL " + tag, "no GL context", why, ""});
+        }
+    }
+
+    // 2. The oracle against the arithmetic floor.
+    {
+        Frame f = benchFrame(asset, 640, 480);
+        raster::RenderOutput out = raster::renderCpu(f);
+        double products = double(out.grassFragments) * productsPerFragment(f) / (out.milliseconds * 1e-3);
+        std::vector<double> floors;
+        for (int r = 0; r < 3; ++r) floors.push_back(multiplyAddFloor(quick ? 0.2 : 0.5));
+        double floor = median(floors);
+        j["floor_products_per_s"] = floor;
+        j["fraction_of_floor"] = products / floor;
+        rows.push_back({"oracle fragment-coefficient products/s", fmt("%.2f G/s", products * 1e-9),
+                        fmt("bare multiply-add loop %.2f G/s", floor * 1e-9), fmt("%.3f of the floor", products / floor)});
+    }
+
+    // 3. Bake throughput against a bare Embree loop over the same tile.
+    {
+        BakeConfig c = presetConfig(quick ? "test" : "demo");
+        c.storeImages = true;
+        BakeStats stats;
+        BtfAsset baked = bakeInMemory(c, &stats);
+        double bakeRate = double(stats.rays) / stats.acquisitionSeconds;
+        TileMesh mesh = makeTileMesh(c.tile);
+        TileTracer tracer(mesh);
+        std::vector<double> bare;
+        for (int r = 0; r < 3; ++r)
+            bare.push_back(tracer.barePrimaryRaysPerSecond(quick ? 400000 : 2000000,
+                                                           glm::normalize(glm::vec3(-0.6f, -0.35f, -0.7f))));
+        double embree = median(bare);
+        j["bake_rays_per_s"] = bakeRate;
+        j["embree_rays_per_s"] = embree;
+        j["bake_vs_embree"] = bakeRate / embree;
+        rows.push_back({"bake (" + c.name + " preset) rays/s", fmt("%.2f Mrays/s", bakeRate * 1e-6),
+                        fmt("bare Embree primary loop %.2f Mrays/s", embree * 1e-6), fmt("%.2f", bakeRate / embree)});
+
+        // 4. Compression against Eigen's BDCSVD on the same matrix (Y).
+        const int T = baked.texels(), M = baked.numImages(), k = c.coefficients[0];
+        std::vector<float> F(std::size_t(T) * M);
+        for (int m = 0; m < M; ++m)
+            for (int t = 0; t < T; ++t) {
+                const float* rgb = &baked.images[(std::size_t(m) * T + t) * 3];
+                F[std::size_t(m) * T + t] = rgbToYcbcr(rgb[0], rgb[1], rgb[2])[0];
+            }
+        PcaResult pca;
+        std::vector<double> tp;
+        for (int r = 0; r < (quick ? 3 : 3); ++r) tp.push_back(timeMs([&] { pca = computePca(F, T, M, k); }));
+        double pcaMs = median(tp);
+        Eigen::MatrixXd A(T, M);
+        for (int m = 0; m < M; ++m)
+            for (int t = 0; t < T; ++t) A(t, m) = double(F[std::size_t(m) * T + t]) - double(pca.mean[t]);
+        Eigen::VectorXd sv;
+        double svdMs = timeMs([&] { sv = Eigen::BDCSVD<Eigen::MatrixXd>(A, Eigen::ComputeThinU).singularValues(); });
+        double optimal = 0;
+        for (int i = k; i < sv.size(); ++i) optimal += sv[i] * sv[i];
+        optimal = std::sqrt(optimal / (double(T) * M));
+        double ours = 0;
+        for (int m = 0; m < M; ++m)
+            for (int t = 0; t < T; ++t) {
+                double v = pca.mean[t];
+                for (int i = 0; i < k; ++i) v += double(pca.eigen[std::size_t(i) * T + t]) * double(pca.weights[std::size_t(m) * k + i]);
+                double d = v - double(F[std::size_t(m) * T + t]);
+                ours += d * d;
+            }
+        ours = std::sqrt(ours / (double(T) * M));
+        j["compress_ms"] = pcaMs;
+        j["bdcsvd_ms"] = svdMs;
+        j["compress_vs_bdcsvd"] = svdMs / pcaMs;
+        j["compress_error_vs_optimal"] = ours / optimal;
+        rows.push_back({"compression " + std::to_string(T) + "x" + std::to_string(M) + ", c=" + std::to_string(k),
+                        fmt("%.0f ms", pcaMs), fmt("BDCSVD %.0f ms (one run)", svdMs),
+                        fmt("%.1fx faster", svdMs / pcaMs)});
+        rows.push_back({"compression error (RMSE)", fmt("%.5g", ours), fmt("optimal rank-c %.5g", optimal),
+                        fmt("%.4f of optimal", ours / optimal)});
+    }
+
+    std::printf("\n%-52s %-18s %-44s %s\n", "figure", "measured", "compared with", "ratio");
+    for (const Row& r : rows)
+        std::printf("%-52s %-18s %-44s %s\n", r.what.c_str(), r.measured.c_str(), r.against.c_str(), r.ratio.c_str());
+    if (!jsonPath.empty()) {
+        writeFileAtomic(jsonPath, j.dump(2) + "\n");
+        std::printf("\nwrote %s\n", jsonPath.c_str());
+    }
+    return 0;
+}
+
+}  // namespace turf
