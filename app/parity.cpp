@@ -72,39 +72,32 @@ ParityReport runParity(const Frame& frame, const fs::path& dir) {
     gpu::GlImage img = gl.render();
     r.glMs = img.milliseconds;
 
-    // 1. Fragment replay: the oracle's grass inputs through the GL fragment stage.
+    // 1. Fragment replay: the oracle's grass inputs through the GL fragment
+    //    stage, once under the proxy's uniforms and once under the backstop's.
     const std::size_t N = std::size_t(W) * H;
-    std::vector<std::uint8_t> isGrass(N, 0);
-    const std::uint32_t grassDraw = 1 + std::uint32_t(frame.occluders.size());
-    (void)grassDraw;
-    std::vector<float> inputs(N * 12, 0.0f);
-    for (std::size_t i = 0; i < N; ++i) {
-        const float* c = &cpu.fb.capture[i * 12];
-        bool any = false;
-        for (int k = 0; k < 12; ++k) any |= c[k] != 0.0f;
-        isGrass[i] = any;
-        std::copy(c, c + 12, &inputs[i * 12]);
-    }
-    gpu::ReplayOutput rep = gl.replay(inputs, W, H);
     std::vector<glm::vec3> replayHeat(N, glm::vec3(0.05f));
-    for (std::size_t i = 0; i < N; ++i) {
-        if (!isGrass[i]) continue;
-        raster::GrassInputs in;
-        const float* c = &inputs[i * 12];
-        std::copy(c, c + 2, in.uv);
-        std::copy(c + 2, c + 5, in.viewLocal);
-        std::copy(c + 5, c + 8, in.lightLocal);
-        std::copy(c + 8, c + 11, in.worldPos);
-        in.fragCoordZ = c[11];
-        raster::GrassOutput o = raster::shadeGrass(frame, in);
-        std::uint32_t worst = o.keep == bool(rep.keep[i]) ? 0 : 0xFFFFFFFFu;
-        for (int k = 0; k < 4; ++k) worst = std::max(worst, ulpDistance(o.color[k], rep.color[i][k]));
-        worst = std::max(worst, ulpDistance(o.depth, rep.depth[i]));
-        ++r.replayPixels;
-        r.replayDiffering += worst != 0;
-        r.replayMaxUlp = std::max(r.replayMaxUlp, worst);
-        r.replayUlpHistogram[bucket(worst)]++;
-        replayHeat[i] = heat(bucket(worst));
+    for (int pass = 0; pass < (frame.hasBackstop ? 2 : 1); ++pass) {
+        const int drawId = pass == 0 ? raster::grassDrawIndex(frame) : raster::backstopDrawIndex(frame);
+        gpu::ReplayOutput rep = gl.replay(cpu.fb.capture, W, H, pass == 1);
+        for (std::size_t i = 0; i < N; ++i) {
+            if (cpu.coverage.draw[i] != drawId) continue;
+            raster::GrassInputs in;
+            const float* c = &cpu.fb.capture[i * 12];
+            std::copy(c, c + 2, in.uv);
+            std::copy(c + 2, c + 5, in.viewLocal);
+            std::copy(c + 5, c + 8, in.lightLocal);
+            std::copy(c + 8, c + 11, in.worldPos);
+            in.fragCoordZ = c[11];
+            raster::GrassOutput o = raster::shadeGrass(frame, in, pass == 1);
+            std::uint32_t worst = o.keep == bool(rep.keep[i]) ? 0 : 0xFFFFFFFFu;
+            for (int k = 0; k < 4; ++k) worst = std::max(worst, ulpDistance(o.color[k], rep.color[i][k]));
+            worst = std::max(worst, ulpDistance(o.depth, rep.depth[i]));
+            ++r.replayPixels;
+            r.replayDiffering += worst != 0;
+            r.replayMaxUlp = std::max(r.replayMaxUlp, worst);
+            r.replayUlpHistogram[bucket(worst)]++;
+            replayHeat[i] = heat(bucket(worst));
+        }
     }
 
     // 2. Whole pipeline.

@@ -132,7 +132,9 @@ ViewImages Acquisition::renderView(int v) {
             // Depth map: the centre ray, distance from the top plane to the
             // first blade (DESIGN.md §1.2); the soil gives the sentinel -1.
             glm::vec3 o((float(x) + 0.5f) / float(c_.width), (float(y) + 0.5f) / float(c_.height), h);
-            SlabHit hit = tracer_.intersect(o, -viewDir, 0.0f, std::numeric_limits<float>::infinity());
+            const float limit =
+                c_.depthTravelLimit > 0 ? c_.depthTravelLimit * h : std::numeric_limits<float>::infinity();
+            SlabHit hit = tracer_.intersect(o, -viewDir, 0.0f, limit);
             ++rays;
             out.depth[texel] = hit.kind == SlabHit::Blade ? hit.t : -1.0f;
         }

@@ -102,6 +102,7 @@ BakeConfig bakeConfigFromJson(const json& j, const std::string& file, BakeConfig
     c.samplesPerTexel = r.integer("samples_per_texel", c.samplesPerTexel, 1, 1024);
     c.seed = std::uint64_t(r.integer("seed", int(c.seed), 0, 1 << 30));
     c.storeImages = r.boolean("store_images", c.storeImages);
+    c.depthTravelLimit = float(r.number("depth_travel_limit", c.depthTravelLimit, 0.0, 1000.0));
     auto sky = r.numbers<3>("sky_radiance", {c.skyRadiance[0], c.skyRadiance[1], c.skyRadiance[2]}, 0, 100);
     c.skyRadiance = {float(sky[0]), float(sky[1]), float(sky[2])};
     {
@@ -171,6 +172,7 @@ json toJson(const BakeConfig& c) {
     j["samples_per_texel"] = c.samplesPerTexel;
     j["seed"] = c.seed;
     j["store_images"] = c.storeImages;
+    j["depth_travel_limit"] = c.depthTravelLimit;
     j["sky_radiance"] = c.skyRadiance;
     j["tile"] = toJson(c.tile);
     j["effects"] = {

@@ -49,6 +49,13 @@ struct BakeConfig {
     std::array<float, 3> skyRadiance{0.25f, 0.3f, 0.38f};  // relative to unit sun irradiance
     std::array<int, 3> coefficients{140, 6, 6};            // Y, Cb, Cr
     bool storeImages = false;
+    // Depth maps: a ray that travels this far (in layer heights, along the
+    // ray) without hitting a blade gets the sentinel -1, as one that reaches
+    // the soil does (DESIGN.md §1.2; the paper's "outside the grass tile").
+    // 0 (the default): no limit but the soil, which keeps the interior of a
+    // field right (a discarded fragment reveals the soil it really shows).
+    // Crest silhouettes come from the horizon fade in the shader instead.
+    float depthTravelLimit = 0;
     std::uint64_t seed = 7;  // keys every random number with (texel, image, sample)
 };
 

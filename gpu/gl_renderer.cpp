@@ -83,6 +83,7 @@ void setGrassUniforms(GLuint p, const GrassUniforms& u) {
     glProgramUniform3fv(p, loc(p, "u_grass.sunRadiance"), 1, glm::value_ptr(u.sunRadiance));
     glProgramUniform1f(p, loc(p, "u_grass.tileSize"), u.tileSize);
     glProgramUniform1f(p, loc(p, "u_grass.layerHeight"), u.layerHeight);
+    glProgramUniform1f(p, loc(p, "u_grass.viewHullRadius"), u.viewHullRadius);
     const std::pair<const char*, int> ints[] = {{"u_grass.btfWidth", u.btfWidth},
                                                 {"u_grass.btfHeight", u.btfHeight},
                                                 {"u_grass.numViews", u.numViews},
@@ -214,7 +215,7 @@ GlRenderer::GlRenderer(const Frame& f) : impl_(std::make_unique<Impl>()) {
                                      1, t.weights[c].data()));
     m.textures.push_back(
         texture(GL_TEXTURE_3D, GL_R32F, GL_RED, GL_FLOAT, t.width, t.height, t.numViews, t.depth.data()));
-    m.soil = upload(f.geometry.soil, false);
+    m.soil = upload(f.geometry.soil, true);  // the backstop: a grass draw on the soil
     m.proxy = upload(f.geometry.proxy, true);
     for (const Mesh& o : f.geometry.occluders) m.occluders.push_back(upload(o, false));
     const float quad[12] = {-1, -1, 1, -1, 1, 1, -1, -1, 1, 1, -1, 1};
@@ -274,21 +275,27 @@ GlImage GlRenderer::render(bool readBack, int windowWidth, int windowHeight) {
     glDisable(GL_BLEND);
     glDisable(GL_MULTISAMPLE);
     auto t0 = std::chrono::steady_clock::now();
-    // Soil, occluders, then grass: the same order as the oracle.
+    // Occluders, the grass proxy, then the backstop: the oracle's order.
     glUseProgram(m.lambertProgram);
-    setLambertUniforms(m.lambertProgram, f.soil);
-    glBindVertexArray(m.soil.vao);
-    glDrawElements(GL_TRIANGLES, m.soil.count, GL_UNSIGNED_INT, nullptr);
     for (std::size_t i = 0; i < m.occluders.size(); ++i) {
         setLambertUniforms(m.lambertProgram, f.occluders[i]);
         glBindVertexArray(m.occluders[i].vao);
         glDrawElements(GL_TRIANGLES, m.occluders[i].count, GL_UNSIGNED_INT, nullptr);
     }
     const GLuint grass = f.grass.depthOffset ? m.grassDepthProgram : m.grassProgram;
+    setGrassUniforms(grass, f.grass);
     glUseProgram(grass);
     m.bindGrassTextures(grass);
     glBindVertexArray(m.proxy.vao);
     glDrawElements(GL_TRIANGLES, m.proxy.count, GL_UNSIGNED_INT, nullptr);
+    if (f.hasBackstop) {
+        // Silhouettes and depth offset are off in the backstop's uniforms.
+        setGrassUniforms(m.grassProgram, f.backstop);
+        glUseProgram(m.grassProgram);
+        m.bindGrassTextures(m.grassProgram);
+        glBindVertexArray(m.soil.vao);
+        glDrawElements(GL_TRIANGLES, m.soil.count, GL_UNSIGNED_INT, nullptr);
+    }
     glFinish();
     GlImage img;
     img.milliseconds =
@@ -314,8 +321,9 @@ GlImage GlRenderer::render(bool readBack, int windowWidth, int windowHeight) {
     return img;
 }
 
-ReplayOutput GlRenderer::replay(const std::vector<float>& in, int W, int H) {
+ReplayOutput GlRenderer::replay(const std::vector<float>& in, int W, int H, bool backstop) {
     Impl& m = *impl_;
+    setGrassUniforms(m.grassReplay, backstop ? m.frame->backstop : m.frame->grass);
     std::array<std::vector<float>, 3> planes;
     for (auto& p : planes) p.resize(std::size_t(W) * H * 4);
     for (std::size_t i = 0; i < std::size_t(W) * H; ++i)

@@ -38,7 +38,8 @@ public:
     GlImage render(bool readBack = true, int windowWidth = 0, int windowHeight = 0);
     // `inputs` holds 12 floats per pixel (the oracle's capture layout: uv,
     // viewLocal, lightLocal, worldPos, fragCoord.z), bottom row first.
-    ReplayOutput replay(const std::vector<float>& inputs, int width, int height);
+    // With `backstop`, under the backstop's uniforms.
+    ReplayOutput replay(const std::vector<float>& inputs, int width, int height, bool backstop = false);
     // Re-reads the uniforms (the viewer changes the camera, sun, counts).
     void updateUniforms(const Frame& frame);
 

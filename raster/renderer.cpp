@@ -23,6 +23,7 @@ sh::GrassParams toParams(const GrassUniforms& u) {
     p.sunRadiance = u.sunRadiance;
     p.tileSize = u.tileSize;
     p.layerHeight = u.layerHeight;
+    p.viewHullRadius = u.viewHullRadius;
     p.btfWidth = u.btfWidth;
     p.btfHeight = u.btfHeight;
     p.numViews = u.numViews;
@@ -51,7 +52,7 @@ sh::GrassFragment runGrass(const Frame& fr, const sh::GrassParams& p, glm::vec2 
 
 class GrassProgram final : public FragmentProgram {
 public:
-    explicit GrassProgram(const Frame& f) : frame_(f), p_(toParams(f.grass)) {}
+    GrassProgram(const Frame& f, const GrassUniforms& u) : frame_(f), p_(toParams(u)) {}
     bool writesDepth() const override { return p_.depthOffset != 0; }
     bool shade(FragmentContext& f) const override {
         const float* v = f.varyings;
@@ -96,14 +97,13 @@ Draw lambertDraw(const Mesh& m, const LambertUniforms& u, const FragmentProgram*
     return d;
 }
 
-Draw grassDraw(const Frame& fr, const FragmentProgram* prog) {
-    const Mesh& m = fr.geometry.proxy;
+Draw grassDraw(const Mesh& m, const GrassUniforms& u, const FragmentProgram* prog) {
     Draw d;
     d.numVaryings = kGrassVaryings;
     d.program = prog;
     d.indices = m.indices;
     d.vertices.resize(m.positions.size());
-    sh::GrassParams p = toParams(fr.grass);
+    sh::GrassParams p = toParams(u);
     tbb::parallel_for(std::size_t(0), m.positions.size(), [&](std::size_t i) {
         sh::GrassVarying o = sh::grassVertex(m.positions[i], m.normals[i], m.tangents[i], m.uvs[i], p);
         ClipVertex& c = d.vertices[i];
@@ -127,29 +127,34 @@ RenderOutput renderCpu(const Frame& fr, const RenderOptions& opt) {
         out.fb.captureStride = kGrassVaryings + 1;
         out.fb.capture.assign(std::size_t(cam.width) * cam.height * out.fb.captureStride, 0.0f);
     }
-    LambertProgram soil(fr.soil);
     std::vector<LambertProgram> occluders;
     occluders.reserve(fr.occluders.size());
     for (const auto& u : fr.occluders) occluders.emplace_back(u);
-    GrassProgram grass(fr);
-    // Opaque surfaces first, the grass last: its depth offset must see them
-    // in the depth buffer (paper §3.3, external occlusion).
+    GrassProgram grass(fr, fr.grass), backstop(fr, fr.backstop);
+    // Occluders first, then the grass: its depth offset must see them in the
+    // depth buffer (paper §3.3, external occlusion); the backstop last, so it
+    // is shaded only where the proxy discarded a silhouette (early depth
+    // rejection everywhere else). Draw indices: kDrawOrder in renderer.h.
     std::vector<Draw> draws;
-    draws.push_back(lambertDraw(fr.geometry.soil, fr.soil, &soil));
     for (std::size_t i = 0; i < fr.occluders.size(); ++i)
         draws.push_back(lambertDraw(fr.geometry.occluders[i], fr.occluders[i], &occluders[i]));
-    draws.push_back(grassDraw(fr, &grass));
+    draws.push_back(grassDraw(fr.geometry.proxy, fr.grass, &grass));
     draws.back().capture = opt.captureGrass;
+    if (fr.hasBackstop) {
+        draws.push_back(grassDraw(fr.geometry.soil, fr.backstop, &backstop));
+        draws.back().capture = opt.captureGrass;
+    }
     rasterize(out.fb, draws, &out.stats, opt.coverage ? &out.coverage : nullptr);
-    out.grassFragments = out.stats.shadedPerDraw.back();
+    out.grassFragments = out.stats.shadedPerDraw[fr.occluders.size()];
+    if (fr.hasBackstop) out.grassFragments += out.stats.shadedPerDraw[fr.occluders.size() + 1];
     out.milliseconds =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     return out;
 }
 
-GrassOutput shadeGrass(const Frame& fr, const GrassInputs& in) {
+GrassOutput shadeGrass(const Frame& fr, const GrassInputs& in, bool backstop) {
     DenormalsFlushed denormals;
-    sh::GrassFragment r = runGrass(fr, toParams(fr.grass), glm::vec2(in.uv[0], in.uv[1]),
+    sh::GrassFragment r = runGrass(fr, toParams(backstop ? fr.backstop : fr.grass), glm::vec2(in.uv[0], in.uv[1]),
                                    glm::vec3(in.viewLocal[0], in.viewLocal[1], in.viewLocal[2]),
                                    glm::vec3(in.lightLocal[0], in.lightLocal[1], in.lightLocal[2]),
                                    glm::vec3(in.worldPos[0], in.worldPos[1], in.worldPos[2]), in.fragCoordZ);

@@ -37,7 +37,12 @@ struct GrassOutput {
     float depth;
     bool keep;
 };
-GrassOutput shadeGrass(const Frame& frame, const GrassInputs& in);
+GrassOutput shadeGrass(const Frame& frame, const GrassInputs& in, bool backstop = false);
+
+// Draw order of a frame, the same in both back ends: occluders 0 .. n-1,
+// then the grass proxy (n), then the backstop (n + 1) when there is one.
+inline int grassDrawIndex(const Frame& f) { return int(f.occluders.size()); }
+inline int backstopDrawIndex(const Frame& f) { return int(f.occluders.size()) + 1; }
 
 // `turf trace`: the fragment stage of one pixel, step by step, as text.
 std::string tracePixel(const Frame& frame, int x, int y);

@@ -66,11 +66,9 @@ std::string tracePixel(const Frame& fr, int x, int yTop) {
     Out o;
     o("turf trace: pixel (%d, %d) of %dx%d (GL window row %d)\n", x, yTop, W, H, y);
     const int drawId = r.coverage.draw[pix];
-    const int grassDraw = 1 + int(fr.occluders.size());
-    if (drawId != grassDraw) {
-        const char* what = drawId < 0    ? "the sky (nothing was drawn here)"
-                           : drawId == 0 ? "the soil under the grass (Lambert)"
-                                         : "an occluder (Lambert)";
+    const bool isBackstop = fr.hasBackstop && drawId == backstopDrawIndex(fr);
+    if (drawId != grassDrawIndex(fr) && !isBackstop) {
+        const char* what = drawId < 0 ? "the sky (nothing was drawn here)" : "an occluder (Lambert)";
         o("  this pixel shows %s; no grass fragment survived here.\n", what);
         o("  value written: (%.7g, %.7g, %.7g)\n", double(written.x), double(written.y), double(written.z));
         return o.text;
@@ -83,10 +81,10 @@ std::string tracePixel(const Frame& fr, int x, int yTop) {
     const float fragZ = c[11];
     const sh::GrassParams p = [&] {
         sh::GrassParams q;
-        const GrassUniforms& u = fr.grass;
+        const GrassUniforms& u = isBackstop ? fr.backstop : fr.grass;
         q.viewProj = u.viewProj, q.eye = u.eye, q.sunDirection = u.sunDirection,
         q.sunRadiance = u.sunRadiance;
-        q.tileSize = u.tileSize, q.layerHeight = u.layerHeight, q.btfWidth = u.btfWidth,
+        q.tileSize = u.tileSize, q.layerHeight = u.layerHeight, q.viewHullRadius = u.viewHullRadius, q.btfWidth = u.btfWidth,
         q.btfHeight = u.btfHeight, q.numViews = u.numViews;
         q.coefY = u.coefY, q.coefCb = u.coefCb, q.coefCr = u.coefCr, q.silhouettes = u.silhouettes;
         q.depthOffset = u.depthOffset, q.seamBlending = u.seamBlending, q.chroma = u.chroma;
@@ -94,6 +92,9 @@ std::string tracePixel(const Frame& fr, int x, int yTop) {
     }();
     const BtfTextures& t = fr.btf;
 
+    if (isBackstop)
+        o("  the grass proxy discarded a silhouette here; this is the backstop (the same grass stage on the\n"
+          "  soil surface, silhouettes and depth offset off)\n");
     o("\n1. Inputs (interpolated varyings, shaders/grass.glsl grassVertex)\n");
     o("    tile coordinates  uv = (%.7g, %.7g)\n", double(uv.x), double(uv.y));
     o("    view, local frame     (%.7f, %.7f, %.7f)\n", double(vl.x), double(vl.y), double(vl.z));
@@ -150,9 +151,12 @@ std::string tracePixel(const Frame& fr, int x, int yTop) {
 
     o("\n6. Silhouette and depth (§3.3; grass.glsl depthCoverage, offsetDepth)\n");
     sh::vec2 cd = sh::depthCoverage(f, vw, t.depthSampler());
-    bool keep = p.silhouettes == 0 || cd.x >= 0.5f;
+    float fade = sh::horizonFade(vl, p.viewHullRadius);
+    bool keep = p.silhouettes == 0 || cd.x * fade >= 0.5f;
     o("    coverage %.6f (weight of samples that hit a blade), mean distance %.6f tile units\n", double(cd.x),
       cd.x > 0 ? double(cd.y / cd.x) : -1.0);
+    o("    horizon fade %.6f (1 inside the view set's hull, 0 at the horizon): coverage %.6f\n", double(fade),
+      double(cd.x * fade));
     o("    silhouette test %s: %s\n", p.silhouettes ? "on" : "off",
       keep ? "kept" : "discarded (coverage below 0.5)");
     float depth = sh::offsetDepth(wp, vl, cd, fragZ, p);

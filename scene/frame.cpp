@@ -42,6 +42,8 @@ Frame prepareFrame(const Scene& s, const BtfAsset& a) {
     g.sunRadiance = s.sunRadiance;
     g.tileSize = s.grass.tileSize;
     g.layerHeight = f.layerHeight;
+    g.viewHullRadius = 1.0f;
+    for (int v : a.views.hull) g.viewHullRadius = std::min(g.viewHullRadius, glm::length(a.views.points[v]));
     g.btfWidth = a.width;
     g.btfHeight = a.height;
     g.numViews = a.views.size();
@@ -53,8 +55,13 @@ Frame prepareFrame(const Scene& s, const BtfAsset& a) {
     g.seamBlending = f.effects.seamBlending;
     g.chroma = f.effects.chroma;
 
+    f.hasBackstop = g.silhouettes != 0;
+    f.backstop = g;
+    f.backstop.silhouettes = 0;
+    f.backstop.depthOffset = 0;
+
     // The sky the BTF was baked under, scaled by this scene's sun, lights the
-    // soil and the occluders too, so they match the grass.
+    // occluders too, so they match the grass.
     const auto& fx = a.bake.contains("effects") ? a.bake["effects"] : nlohmann::json::object();
     glm::vec3 bakeSky = fx.value("sky", false) ? vec3Of(a.bake, "sky_radiance", glm::vec3(0)) : glm::vec3(0);
     glm::vec3 ambient = bakeSky * s.sunRadiance;
@@ -64,8 +71,6 @@ Frame prepareFrame(const Scene& s, const BtfAsset& a) {
     base.sunDirection = s.sunDirection;
     base.sunRadiance = s.sunRadiance;
     base.skyRadiance = ambient;
-    f.soil = base;
-    f.soil.albedo = vec3Of(a.tile, "soil_color", glm::vec3(0.12f, 0.09f, 0.06f));
     for (const Occluder& o : s.occluders) {
         LambertUniforms u = base;
         u.albedo = o.color;
@@ -80,8 +85,9 @@ void refreshCameraAndSun(Frame& f) {
     f.grass.viewProj = vp;
     f.grass.eye = s.camera.position;
     f.grass.sunDirection = s.sunDirection;
-    f.soil.viewProj = vp;
-    f.soil.sunDirection = s.sunDirection;
+    f.backstop.viewProj = vp;
+    f.backstop.eye = s.camera.position;
+    f.backstop.sunDirection = s.sunDirection;
     for (auto& o : f.occluders) {
         o.viewProj = vp;
         o.sunDirection = s.sunDirection;

@@ -21,6 +21,7 @@ struct GrassUniforms {
     glm::vec3 eye{0}, sunDirection{0, 0, 1}, sunRadiance{1};
     float tileSize = 1;
     float layerHeight = 0;
+    float viewHullRadius = 1;
     int btfWidth = 0, btfHeight = 0, numViews = 0;
     int coefY = 0, coefCb = 0, coefCr = 0;
     int silhouettes = 0, depthOffset = 0, seamBlending = 1, chroma = 1;
@@ -39,8 +40,13 @@ struct Frame {
     float layerHeight = 0;       // metres
     SceneGeometry geometry;
     EffectPlan effects;
-    GrassUniforms grass;
-    LambertUniforms soil;
+    GrassUniforms grass;     // the proxy surface at the top of the blade layer
+    // The backstop: the same grass stage on the soil surface, drawn after the
+    // proxy with silhouettes and depth offset off. Where the proxy discards a
+    // silhouette fragment, the ray either meets the soil (and sees grass
+    // there) or leaves the terrain (a true silhouette against what is behind).
+    bool hasBackstop = false;
+    GrassUniforms backstop;
     std::vector<LambertUniforms> occluders;
     glm::vec3 background{0};  // the sky behind everything
 };

@@ -17,6 +17,7 @@ struct GrassParams {
     vec3 sunRadiance;
     float tileSize;     // metres per tile (tile coordinates are world / tileSize)
     float layerHeight;  // metres from the soil to the proxy surface
+    float viewHullRadius;  // paraboloid radius of the view set's last ring
     int btfWidth;
     int btfHeight;
     int numViews;
@@ -150,6 +151,18 @@ vec2 depthCoverage(TexelFootprint f, DirectionWeights vw, sampler3D depthMaps) {
     return vec2(coverage, dist);
 }
 
+// Beyond the last ring of views the depth maps know nothing. At the horizon a
+// view ray skims the top plane, which no blade reaches (tips stay below h),
+// so nothing is hit there: coverage fades linearly in the paraboloid radius
+// from the last ring (1) to the horizon (0), a virtual ring of empty
+// samples. This is what lets hill crests, seen edge-on, show a blade
+// silhouette (paper Fig. 3); inside the hull it changes nothing.
+float horizonFade(vec3 viewLocal, float hullRadius) {
+    vec2 q = paraboloidPoint(viewLocal);
+    float r = sqrt(q.x * q.x + q.y * q.y);
+    return clamp((1.0f - r) / (1.0f - hullRadius), 0.0f, 1.0f);
+}
+
 // External occlusion (§3.3), done geometrically (DESIGN.md §2): the fragment
 // moves along the world view ray by the depth-map distance and is projected.
 // The distance is a filtered mean over neighbouring views, some steeper than
@@ -208,7 +221,7 @@ GrassFragment grassFragment(vec2 uv, vec3 viewLocal, vec3 lightLocal, vec3 world
 
     // 4. Silhouette: less than half the weight hit a blade.
     vec2 cd = depthCoverage(f, vw, depthMaps);
-    bool keep = p.silhouettes == 0 || cd.x >= 0.5f;
+    bool keep = p.silhouettes == 0 || cd.x * horizonFade(viewLocal, p.viewHullRadius) >= 0.5f;
 
     // 5. Depth offset, then YCbCr -> linear RGB under this scene's sun.
     float depth = offsetDepth(worldPos, viewLocal, cd, fragCoordZ, p);

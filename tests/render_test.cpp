@@ -109,8 +109,6 @@ TEST(Render, ChromaOffGivesGrey) {
     Frame f = test::loadFrame("flat_top");
     f.grass.chroma = 0;
     f.grass.sunRadiance = glm::vec3(1.0f);
-    f.soil.albedo = glm::vec3(0.5f);
-    f.soil.skyRadiance = glm::vec3(0.2f);
     f.background = glm::vec3(0.3f);
     auto r = raster::renderCpu(f);
     for (const auto& c : r.fb.color) {
