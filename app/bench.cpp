@@ -156,6 +156,31 @@ int runBench(bool quick, const std::string& jsonPath) {
         }
     }
 
+    // 1b. What skipping an effect the scene cannot show saves (DESIGN.md §5):
+    //     the default scene without occluders, external occlusion auto (off,
+    //     early depth rejection kept) against forced on.
+    {
+        Scene s = defaultScene();
+        s.camera.width = 640;
+        s.camera.height = 480;
+        s.occluders.clear();
+        Frame off = prepareFrame(s, asset);
+        Frame on = off;
+        on.grass.depthOffset = 1;
+        std::vector<double> a, b;
+        raster::renderCpu(off);
+        for (int r = 0; r < reps; ++r) {
+            a.push_back(raster::renderCpu(off).milliseconds);
+            b.push_back(raster::renderCpu(on).milliseconds);
+        }
+        double ma = median(a), mb = median(b);
+        j["skip_occlusion_ms"] = ma;
+        j["forced_occlusion_ms"] = mb;
+        j["skip_occlusion_saving"] = mb / ma;
+        rows.push_back({"no occluders, external occlusion auto (off)", fmt("%.1f ms", ma),
+                        fmt("forced on %.1f ms", mb), fmt("skipping saves %.0f %%", 100.0 * (1.0 - ma / mb))});
+    }
+
     // 2. The oracle against the arithmetic floor.
     {
         Frame f = benchFrame(asset, 640, 480);

@@ -1,6 +1,9 @@
 #include "gpu/gl_renderer.h"
 
+#include <algorithm>
 #include <chrono>
+#include <iterator>
+#include <string>
 #include <stdexcept>
 
 #include <epoxy/gl.h>
@@ -76,6 +79,16 @@ GLint loc(GLuint prog, const char* name) {
     return glGetUniformLocation(prog, name);
 }
 
+// GrassUniforms (C++) and GrassParams (GLSL) field for field; the test
+// GlRenderer.UniformStructsMatch checks that the program's active uniforms
+// are exactly these names.
+const char* const kGrassUniformNames[] = {
+    "u_grass.viewProj",  "u_grass.eye",         "u_grass.sunDirection", "u_grass.sunRadiance",
+    "u_grass.tileSize",  "u_grass.layerHeight", "u_grass.viewHullRadius", "u_grass.btfWidth",
+    "u_grass.btfHeight", "u_grass.numViews",    "u_grass.coefY",        "u_grass.coefCb",
+    "u_grass.coefCr",    "u_grass.silhouettes", "u_grass.depthOffset",  "u_grass.seamBlending",
+    "u_grass.chroma"};
+
 void setGrassUniforms(GLuint p, const GrassUniforms& u) {
     glProgramUniformMatrix4fv(p, loc(p, "u_grass.viewProj"), 1, GL_FALSE, glm::value_ptr(u.viewProj));
     glProgramUniform3fv(p, loc(p, "u_grass.eye"), 1, glm::value_ptr(u.eye));
@@ -84,16 +97,12 @@ void setGrassUniforms(GLuint p, const GrassUniforms& u) {
     glProgramUniform1f(p, loc(p, "u_grass.tileSize"), u.tileSize);
     glProgramUniform1f(p, loc(p, "u_grass.layerHeight"), u.layerHeight);
     glProgramUniform1f(p, loc(p, "u_grass.viewHullRadius"), u.viewHullRadius);
-    const std::pair<const char*, int> ints[] = {{"u_grass.btfWidth", u.btfWidth},
-                                                {"u_grass.btfHeight", u.btfHeight},
-                                                {"u_grass.numViews", u.numViews},
-                                                {"u_grass.coefY", u.coefY},
-                                                {"u_grass.coefCb", u.coefCb},
-                                                {"u_grass.coefCr", u.coefCr},
-                                                {"u_grass.silhouettes", u.silhouettes},
-                                                {"u_grass.depthOffset", u.depthOffset},
-                                                {"u_grass.seamBlending", u.seamBlending},
-                                                {"u_grass.chroma", u.chroma}};
+    const std::pair<const char*, int> ints[] = {
+        {"u_grass.btfWidth", u.btfWidth},         {"u_grass.btfHeight", u.btfHeight},
+        {"u_grass.numViews", u.numViews},         {"u_grass.coefY", u.coefY},
+        {"u_grass.coefCb", u.coefCb},             {"u_grass.coefCr", u.coefCr},
+        {"u_grass.silhouettes", u.silhouettes},   {"u_grass.depthOffset", u.depthOffset},
+        {"u_grass.seamBlending", u.seamBlending}, {"u_grass.chroma", u.chroma}};
     for (auto [name, v] : ints) glProgramUniform1i(p, loc(p, name), v);
 }
 
@@ -243,6 +252,26 @@ GlRenderer::~GlRenderer() {
     m.target.reset();
     glDeleteProgram(m.grassReplay);
     glDeleteProgram(m.lambertProgram);
+}
+
+std::vector<std::string> GlRenderer::grassUniformNames() {
+    return {std::begin(kGrassUniformNames), std::end(kGrassUniformNames)};
+}
+
+std::vector<std::string> GlRenderer::activeGrassUniforms() const {
+    std::vector<std::string> names;
+    GLint n = 0;
+    glGetProgramiv(impl_->grassDepthProgram, GL_ACTIVE_UNIFORMS, &n);
+    for (GLint i = 0; i < n; ++i) {
+        char name[256];
+        GLsizei len = 0;
+        GLint size = 0;
+        GLenum type = 0;
+        glGetActiveUniform(impl_->grassDepthProgram, GLuint(i), sizeof name, &len, &size, &type, name);
+        if (std::string(name).rfind("u_grass.", 0) == 0) names.push_back(name);
+    }
+    std::sort(names.begin(), names.end());
+    return names;
 }
 
 void GlRenderer::updateUniforms(const Frame& f) {

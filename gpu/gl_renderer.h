@@ -4,6 +4,7 @@
 #pragma once
 
 #include <memory>
+#include <string>
 #include <vector>
 
 #include <glm/vec4.hpp>
@@ -40,6 +41,10 @@ public:
     // viewLocal, lightLocal, worldPos, fragCoord.z), bottom row first.
     // With `backstop`, under the backstop's uniforms.
     ReplayOutput replay(const std::vector<float>& inputs, int width, int height, bool backstop = false);
+    // The GrassParams fields as the C++ side sets them, and the ones the
+    // linked GL program has (sorted): a test holds the two equal.
+    static std::vector<std::string> grassUniformNames();
+    std::vector<std::string> activeGrassUniforms() const;
     // Re-reads the uniforms (the viewer changes the camera, sun, counts).
     void updateUniforms(const Frame& frame);
 

@@ -44,6 +44,10 @@ GrassOutput shadeGrass(const Frame& frame, const GrassInputs& in, bool backstop 
 inline int grassDrawIndex(const Frame& f) { return int(f.occluders.size()); }
 inline int backstopDrawIndex(const Frame& f) { return int(f.occluders.size()) + 1; }
 
+// The filtered depth-map distance (tile units) the grass stage uses for these
+// inputs, or -1 where no sample hit a blade (depthCoverage in grass.glsl).
+double traceDepthDistance(const Frame& frame, const GrassInputs& in);
+
 // `turf trace`: the fragment stage of one pixel, step by step, as text.
 std::string tracePixel(const Frame& frame, int x, int y);
 

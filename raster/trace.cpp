@@ -54,6 +54,20 @@ void printWeights(Out& o, const char* what, const sh::DirectionWeights& w, const
 
 }  // namespace
 
+double traceDepthDistance(const Frame& fr, const GrassInputs& in) {
+    DenormalsFlushed denormals;
+    const BtfTextures& t = fr.btf;
+    glm::vec3 vl(in.viewLocal[0], in.viewLocal[1], in.viewLocal[2]);
+    sh::DirectionWeights vw = sh::directionWeights(vl, t.views.topologySampler(), t.views.pointSampler());
+    sh::GrassParams p;
+    p.btfWidth = fr.grass.btfWidth;
+    p.btfHeight = fr.grass.btfHeight;
+    p.seamBlending = fr.grass.seamBlending;
+    sh::TexelFootprint f = sh::texelFootprint(glm::vec2(in.uv[0], in.uv[1]), p);
+    sh::vec2 cd = sh::depthCoverage(f, vw, t.depthSampler());
+    return cd.x > 0 ? double(cd.y) / double(cd.x) : -1.0;
+}
+
 std::string tracePixel(const Frame& fr, int x, int yTop) {
     const int W = fr.scene.camera.width, H = fr.scene.camera.height;
     const int y = H - 1 - yTop;  // GL rows count from the bottom

@@ -186,3 +186,15 @@ TEST(Viewer, ScriptedRunWritesTheScreenshot) {
     Frame start = test::loadFrame("crest");
     EXPECT_NE(f.scene.camera.position, start.scene.camera.position);
 }
+
+TEST(GlRender, UniformStructsMatch) {
+    // GrassUniforms (scene/frame.h) mirrors GrassParams (shaders/grass.glsl):
+    // every field the program has is set, and nothing set is missing.
+    NEED_GL();
+    Frame f = test::loadFrame("occluders");
+    gpu::GlContext ctx(16, 16, false);
+    gpu::GlRenderer gl(f);
+    auto ours = gpu::GlRenderer::grassUniformNames();
+    std::sort(ours.begin(), ours.end());
+    EXPECT_EQ(gl.activeGrassUniforms(), ours);
+}

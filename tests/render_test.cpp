@@ -4,6 +4,8 @@
 #include <cstdlib>
 #include <filesystem>
 
+#include <glm/geometric.hpp>
+#include <glm/mat4x4.hpp>
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
@@ -131,4 +133,41 @@ TEST(Trace, EndsInTheValueRenderWrote) {
             }
         EXPECT_GT(grassPixels, 3) << name;
     }
+}
+
+// The depth offset against a hand computation in double: the fragment moves
+// along the view ray by the depth-map distance (clamped to the layer) and is
+// projected with the camera's matrix (DESIGN.md §2).
+TEST(DepthOffset, MatchesAHandComputation) {
+    Frame f = test::loadFrame("occluders");
+    ASSERT_EQ(f.grass.depthOffset, 1);
+    raster::RenderOptions opt;
+    opt.captureGrass = true;
+    opt.coverage = true;
+    auto r = raster::renderCpu(f, opt);
+    int checked = 0;
+    for (std::size_t i = 0; i < r.fb.depth.size(); i += 97) {
+        if (r.coverage.draw[i] != raster::grassDrawIndex(f)) continue;
+        const float* c = &r.fb.capture[i * 12];
+        raster::GrassInputs in;
+        std::copy(c, c + 2, in.uv);
+        std::copy(c + 2, c + 5, in.viewLocal);
+        std::copy(c + 5, c + 8, in.lightLocal);
+        std::copy(c + 8, c + 11, in.worldPos);
+        in.fragCoordZ = c[11];
+        raster::GrassOutput o = raster::shadeGrass(f, in);
+        double dist = raster::traceDepthDistance(f, in);  // the filtered depth-map distance, tile units
+        if (!(dist >= 0)) continue;
+        glm::dvec3 p(in.worldPos[0], in.worldPos[1], in.worldPos[2]), eye(f.grass.eye);
+        glm::dvec3 ray = glm::normalize(p - eye);
+        glm::dvec3 vl(in.viewLocal[0], in.viewLocal[1], in.viewLocal[2]);
+        double cosView = std::max(glm::normalize(vl).z, 0.001);
+        double meters = std::min(dist * double(f.grass.tileSize), 0.999 * double(f.grass.layerHeight) / cosView);
+        glm::dvec4 clip = glm::dmat4(f.grass.viewProj) * glm::dvec4(p + ray * meters, 1.0);
+        double expected = clip.z / clip.w * 0.5 + 0.5;
+        EXPECT_NEAR(o.depth, expected, 2e-6) << "pixel " << i;
+        EXPECT_GT(o.depth, in.fragCoordZ) << "the offset moves fragments away from the eye";
+        ++checked;
+    }
+    EXPECT_GT(checked, 50);
 }
