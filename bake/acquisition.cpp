@@ -91,7 +91,11 @@ void Acquisition::radianceSample(int texel, int view, int sample, glm::vec3 view
         if (!more && !fx.sky) break;
         // One cosine-weighted direction serves the sky estimate and the next
         // bounce: BRDF x cos / pdf = albedo.
-        glm::vec3 nd = cosineSample(n, rng.next(), rng.next());
+        // Two statements: the order in which function arguments are
+        // evaluated is unspecified (gcc and clang differ).
+        const float u1 = rng.next();
+        const float u2 = rng.next();
+        glm::vec3 nd = cosineSample(n, u1, u2);
         throughput *= albedo;
         SlabHit next = tracer_.intersect(hit.position + n * kNormalOffset, nd, kTnear, inf);
         ++rays;

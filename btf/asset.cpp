@@ -109,7 +109,9 @@ void saveAsset(const BtfAsset& a, const fs::path& dir) {
     }
 }
 
-json loadManifest(const fs::path& dir) {
+namespace {
+
+json readManifest(const fs::path& dir, bool verify) {
     const std::string file = (dir / kManifest).string();
     if (!fs::is_directory(dir)) throw InputError(dir.string(), "(folder)", "is not a BTF asset folder");
     std::string text = readFileBytes(dir / kManifest);
@@ -125,6 +127,7 @@ json loadManifest(const fs::path& dir) {
     if (!m.contains("version") || m["version"] != kAssetVersion)
         throw InputError(file, "version",
                          "is not " + std::to_string(kAssetVersion) + " (the version this turf reads)");
+    if (!verify) return m;
     if (manifestText(m) != text)
         throw InputError(file, "(text)", "is not in the exact form turf writes (was it edited by hand?)");
     if (!m.contains("checksum") || !m["checksum"].is_string()) throw InputError(file, "checksum", "missing");
@@ -135,6 +138,10 @@ json loadManifest(const fs::path& dir) {
         throw InputError(file, "checksum", "does not match the manifest's contents");
     return m;
 }
+
+}  // namespace
+
+json loadManifest(const fs::path& dir) { return readManifest(dir, true); }
 
 namespace {
 
@@ -151,8 +158,10 @@ int getInt(const json& m, const std::string& file, const std::string& key, int l
 
 }  // namespace
 
-BtfAsset loadAsset(const fs::path& dir, bool withImages) {
-    json m = loadManifest(dir);
+namespace {
+
+BtfAsset readAsset(const fs::path& dir, bool withImages, bool verify) {
+    json m = readManifest(dir, verify);
     const std::string file = (dir / kManifest).string();
     BtfAsset a;
     a.width = getInt(m, file, "width", 1, kMaxSide);
@@ -205,7 +214,7 @@ BtfAsset loadAsset(const fs::path& dir, bool withImages) {
                              "is " + std::to_string(size) + " bytes, the manifest says " +
                                  std::to_string(fj.value("bytes", 0ull)) + " (truncated?)");
         std::string bytes = readFileBytes(path);
-        if (checksumHex(bytes.data(), bytes.size()) != fj.value("xxh64", std::string()))
+        if (verify && checksumHex(bytes.data(), bytes.size()) != fj.value("xxh64", std::string()))
             throw InputError(path.string(), "(checksum)",
                              "does not match the manifest: the file was changed");
         data.push_back(readExr(path, f.width, f.height, f.channels, f.name));
@@ -235,5 +244,10 @@ BtfAsset loadAsset(const fs::path& dir, bool withImages) {
     if (withImages) a.images = std::move(data[8].pixels);
     return a;
 }
+
+}  // namespace
+
+BtfAsset loadAsset(const fs::path& dir, bool withImages) { return readAsset(dir, withImages, true); }
+BtfAsset loadAssetUnchecked(const fs::path& dir) { return readAsset(dir, false, false); }
 
 }  // namespace turf

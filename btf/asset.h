@@ -52,4 +52,8 @@ BtfAsset loadAsset(const std::filesystem::path& dir, bool withImages = false);
 // The manifest only (for `turf info`), validated the same way.
 nlohmann::json loadManifest(const std::filesystem::path& dir);
 
+// For the fuzz targets only: the same loader with the checksum checks off,
+// so that malformed manifests and EXR files reach the validation behind them.
+BtfAsset loadAssetUnchecked(const std::filesystem::path& dir);
+
 }  // namespace turf

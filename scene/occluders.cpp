@@ -48,12 +48,19 @@ Mesh buildOccluder(const Occluder& o, const Terrain& t) {
         std::vector<glm::vec4> lobes;
         for (int k = 0; k < 7; ++k) {
             KeyedRandom r(o.seed, std::uint64_t(k), 0x70c);
-            glm::vec3 d(r.next() - 0.5f, r.next() - 0.5f, r.next() - 0.5f);
+            // Braces: their elements are evaluated in order (parentheses
+            // would leave it to the compiler, and gcc and clang differ).
+            glm::vec3 d{r.next() - 0.5f, r.next() - 0.5f, r.next() - 0.5f};
             lobes.push_back(glm::vec4(glm::normalize(d + glm::vec3(1e-3f)), 0.1f + 0.25f * r.next()));
         }
         m = sphereMesh(c, 20, 40, [&](glm::vec3 d) {
             float rr = 1.0f;
-            for (auto l : lobes) rr += l.w * std::pow(std::max(0.0f, glm::dot(d, glm::vec3(l))), 3.0f);
+            // x*x*x, not pow(x, 3): compilers lower pow differently, and the
+            // rock's geometry must be the same bits for gcc and clang builds.
+            for (auto l : lobes) {
+                float c = std::max(0.0f, glm::dot(d, glm::vec3(l)));
+                rr += l.w * (c * c * c);
+            }
             rr *= d.z < 0 ? 1.0f + 0.4f * d.z : 1.0f - 0.25f * d.z;
             return 0.5f * o.size * rr;
         });

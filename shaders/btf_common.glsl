@@ -1,7 +1,9 @@
 // Shared by both back ends (DESIGN.md §3): written in the GLSL subset that also
 // compiles as C++ over shaders/glsl_cpu.h. Rules: explicit evaluation order,
 // no swizzles beyond one component, no transcendental functions, float
-// literals with an f suffix, array parameters read-only.
+// literals with an f suffix, array parameters read-only, structs filled field
+// by field (no constructor syntax: C++20's parenthesised aggregate
+// initialisation is missing from clang 14, which builds the fuzzers).
 
 // ---- Small vector helpers with a fixed evaluation order -------------------
 // GLSL's dot() and normalize() leave the order of operations to the driver;
@@ -119,7 +121,10 @@ DirectionWeights directionWeights(vec3 d, isampler2D topology, sampler2D points)
     if (bestMin >= -HULL_EPSILON) {
         vec3 w = max(bestW, vec3(0.0f, 0.0f, 0.0f));
         float s = (w.x + w.y) + w.z;
-        return DirectionWeights(bestIds, w / s);
+        DirectionWeights inside;
+        inside.ids = bestIds;
+        inside.w = w / s;
+        return inside;
     }
 
     // Outside the hull: nearest point on the hull boundary.
@@ -144,5 +149,8 @@ DirectionWeights directionWeights(vec3 d, isampler2D topology, sampler2D points)
             edgeT = t;
         }
     }
-    return DirectionWeights(edgeIds, vec3(1.0f - edgeT, edgeT, 0.0f));
+    DirectionWeights edge;
+    edge.ids = edgeIds;
+    edge.w = vec3(1.0f - edgeT, edgeT, 0.0f);
+    return edge;
 }

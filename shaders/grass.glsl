@@ -52,9 +52,13 @@ GrassVarying grassVertex(vec3 position, vec3 normal, vec3 tangent, vec2 uv, Gras
     vec3 b = cross3(n, t);
     vec3 v = normalize3(p.eye - position);
     vec3 l = p.sunDirection;
-    return GrassVarying(transformPoint(p.viewProj, position), uv,
-                        vec3(dot3(v, t), dot3(v, b), dot3(v, n)),
-                        vec3(dot3(l, t), dot3(l, b), dot3(l, n)), position);
+    GrassVarying o;
+    o.position = transformPoint(p.viewProj, position);
+    o.uv = uv;
+    o.viewLocal = vec3(dot3(v, t), dot3(v, b), dot3(v, n));
+    o.lightLocal = vec3(dot3(l, t), dot3(l, b), dot3(l, n));
+    o.worldPos = position;
+    return o;
 }
 
 // Eq. 5 with the three-direction interpolation folded in: the coefficient
@@ -226,5 +230,9 @@ GrassFragment grassFragment(vec2 uv, vec3 viewLocal, vec3 lightLocal, vec3 world
     // 5. Depth offset, then YCbCr -> linear RGB under this scene's sun.
     float depth = offsetDepth(worldPos, viewLocal, cd, fragCoordZ, p);
     vec3 rgb = ycbcrToRgb(y, cb, cr) * p.sunRadiance;
-    return GrassFragment(vec4(rgb.x, rgb.y, rgb.z, 1.0f), depth, keep);
+    GrassFragment frag;
+    frag.color = vec4(rgb.x, rgb.y, rgb.z, 1.0f);
+    frag.depth = depth;
+    frag.keep = keep;
+    return frag;
 }

@@ -16,7 +16,10 @@ struct LambertVarying {
 };
 
 LambertVarying lambertVertex(vec3 position, vec3 normal, LambertParams p) {
-    return LambertVarying(transformPoint(p.viewProj, position), normal);
+    LambertVarying o;
+    o.position = transformPoint(p.viewProj, position);
+    o.normal = normal;
+    return o;
 }
 
 vec4 lambertFragment(vec3 normal, LambertParams p) {

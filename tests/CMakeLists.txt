@@ -1,10 +1,17 @@
 # Unit, property, golden-image and parity tests (GoogleTest under CTest).
 include(GoogleTest)
+# turf_test(name [extra sources...] [ENV VAR=value...])
 function(turf_test name)
-  add_executable(${name} ${name}.cpp ${ARGN})
+  cmake_parse_arguments(T "" "" "ENV" ${ARGN})
+  add_executable(${name} ${name}.cpp ${T_UNPARSED_ARGUMENTS})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
   target_link_libraries(${name} PRIVATE turf_test_support GTest::gtest_main)
-  gtest_discover_tests(${name} WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/.. DISCOVERY_TIMEOUT 60)
+  if(T_ENV)
+    gtest_discover_tests(${name} WORKING_DIRECTORY ${CMAKE_BINARY_DIR} DISCOVERY_TIMEOUT 60
+                         PROPERTIES ENVIRONMENT "${T_ENV}")
+  else()
+    gtest_discover_tests(${name} WORKING_DIRECTORY ${CMAKE_BINARY_DIR} DISCOVERY_TIMEOUT 60)
+  endif()
 endfunction()
 
 add_library(turf_test_support INTERFACE)
@@ -21,7 +28,11 @@ target_link_libraries(raster_test PRIVATE turf_raster)
 turf_test(render_test)
 target_link_libraries(render_test PRIVATE turf_raster)
 if(TURF_BUILD_GL)
-  turf_test(gl_test ${PROJECT_SOURCE_DIR}/app/parity.cpp)
+  # Mesa's JIT-compiled shaders allocate from code LeakSanitizer cannot name
+  # (no module to suppress): leak checking is off for the GL tests only;
+  # every other AddressSanitizer check stays on.
+  turf_test(gl_test ${PROJECT_SOURCE_DIR}/app/parity.cpp
+            ENV "ASAN_OPTIONS=detect_leaks=0:halt_on_error=1")
   target_link_libraries(gl_test PRIVATE turf_raster turf_gpu)
 endif()
 turf_test(scene_test)

@@ -1,0 +1,27 @@
+// libFuzzer: the asset manifest and everything validated behind it. The
+// input replaces manifest.json of a copy of tests/data/small.btf; checksums
+// are off so that malformed sizes, direction sets and grids are reached.
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+
+#include "btf/asset.h"
+#include "btf/error.h"
+#include "fuzz_support.h"
+
+namespace fs = std::filesystem;
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+    static fs::path dir = [] {
+        fs::path d = turf::fuzz::scratch("manifest.btf");
+        fs::remove_all(d);
+        fs::copy(fs::path(TURF_SOURCE_DIR) / "tests" / "data" / "small.btf", d);
+        return d;
+    }();
+    std::ofstream(dir / "manifest.json", std::ios::binary).write(reinterpret_cast<const char*>(data), std::streamsize(size));
+    try {
+        turf::loadAssetUnchecked(dir);
+    } catch (const turf::InputError&) {
+    }
+    return 0;
+}
