@@ -120,6 +120,8 @@ BakeConfig bakeConfigFromJson(const json& j, const std::string& file, BakeConfig
         p.colorLight = color(t, "color_light", p.colorLight);
         p.soilColor = color(t, "soil_color", p.soilColor);
         p.translucency = float(t.number("translucency", p.translucency, 0.0, 1.0));
+        auto off = t.numbers<2>("offset", {p.offset[0], p.offset[1]}, -1.0, 1.0);
+        p.offset = {float(off[0]), float(off[1])};
         t.finish();
     }
     {
@@ -160,7 +162,8 @@ json toJson(const TileParams& p) {
             {"color_dark", p.colorDark},
             {"color_light", p.colorLight},
             {"soil_color", p.soilColor},
-            {"translucency", p.translucency}};
+            {"translucency", p.translucency},
+            {"offset", p.offset}};
 }
 
 json toJson(const BakeConfig& c) {

@@ -17,6 +17,10 @@ std::vector<Blade> makeBlades(const TileParams& p) {
         KeyedRandom rng(p.seed, std::uint64_t(i), 0xb1ade);
         Blade b;
         b.root = {rng.next(), rng.next(), 0.0f};
+        b.root.x += p.offset[0];
+        b.root.y += p.offset[1];
+        b.root.x -= std::floor(b.root.x);
+        b.root.y -= std::floor(b.root.y);
         float height = h * (p.height[0] + (p.height[1] - p.height[0]) * rng.next());
         float facing = 2.0f * std::numbers::pi_v<float> * rng.next();
         float lean = p.lean[0] + (p.lean[1] - p.lean[0]) * rng.next();

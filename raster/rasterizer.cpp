@@ -7,6 +7,7 @@
 #include <tbb/parallel_for.h>
 #include "btf/denormals.h"
 #include "btf/error.h"
+#include "btf/interrupt.h"
 
 namespace turf::raster {
 
@@ -220,6 +221,7 @@ void rasterize(Framebuffer& fb, const std::vector<Draw>& draws, RasterStats* sta
     std::atomic<std::uint64_t> shaded{0}, rejected{0};
     std::vector<std::atomic<std::uint64_t>> perDraw(draws.size());
     tbb::parallel_for(0, tilesX * tilesY, [&](int tile) {
+        if (interruptRequested()) return;  // the frame is thrown away below
         DenormalsFlushed workerDenormals;
         const int tx0 = (tile % tilesX) * kTile, ty0 = (tile / tilesX) * kTile;
         const int tx1 = std::min(tx0 + kTile, W) - 1, ty1 = std::min(ty0 + kTile, H) - 1;
@@ -274,6 +276,7 @@ void rasterize(Framebuffer& fb, const std::vector<Draw>& draws, RasterStats* sta
         rejected += nRejected;
         for (std::size_t d = 0; d < draws.size(); ++d) perDraw[d] += drawShaded[d];
     });
+    throwIfInterrupted();
     if (stats) {
         stats->triangles += submitted;
         std::uint64_t clipped = 0;
