@@ -5,6 +5,7 @@
 #include "app/asset_cache.h"
 #include "app/bench.h"
 #include "app/commands.h"
+#include "app/explain.h"
 #include "app/parity.h"
 #include "btf/error.h"
 #include "btf/float_image.h"
@@ -130,6 +131,13 @@ void addRenderCommands(CLI::App& app, SetRun setRun) {
     bench->add_flag("--quick", quick, "small sizes and few repeats");
     bench->add_option("--json", benchJson, "also write the figures as JSON");
     bench->callback([=] { setRun([] { return runBench(quick, benchJson); }); });
+
+    auto* explain = app.add_subcommand("explain", "Write an HTML walk-through of the algorithm on real data");
+    static std::string explainScene, explainDir, explainPreset = "demo";
+    explain->add_option("scene", explainScene, "scene JSON (empty: the default scene)");
+    explain->add_option("--preset", explainPreset, "the tile to bake and explain")->capture_default_str();
+    explain->add_option("-o,--output", explainDir, "output folder (index.html and its images)")->required();
+    explain->callback([=] { setRun([] { return runExplain(explainScene, explainPreset, explainDir); }); });
 
     auto* trace = app.add_subcommand("trace", "The fragment stage of one pixel, step by step");
     static std::string traceScene, pixel;

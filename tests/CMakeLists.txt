@@ -41,3 +41,7 @@ turf_test(interrupt_test)
 add_dependencies(interrupt_test turf)
 turf_test(stability_test)
 target_link_libraries(stability_test PRIVATE turf_raster)
+# The explain page in headless Chromium.
+add_test(NAME Explain.PageLoadsInABrowser
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/explain_test.sh $<TARGET_FILE:turf> ${CMAKE_CURRENT_SOURCE_DIR}/scenes/occluders.json)
+set_tests_properties(Explain.PageLoadsInABrowser PROPERTIES TIMEOUT 300 ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
