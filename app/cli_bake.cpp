@@ -24,6 +24,10 @@ void addBakeCommands(CLI::App& app, std::function<void(std::function<int()>)> se
         setRun([] {
             BakeConfig c = presetConfig(preset);
             if (!config.empty()) c = readBakeConfig(config, c);
+            std::printf("bake: %s preset, %d x %d texels, %d views x %d lights, %d samples per texel%s\n",
+                        c.name.c_str(), c.width, c.height, makeDirectionSet(c.viewRings).size(),
+                        makeDirectionSet(c.lightRings).size(), c.samplesPerTexel, resume ? ", resuming" : "");
+            std::fflush(stdout);
             auto t0 = std::chrono::steady_clock::now();
             BakeOptions opt;
             opt.resume = resume;

@@ -41,6 +41,7 @@ int renderScene(const Scene& scene, const std::string& png, const std::string& e
     BtfAsset asset = loadGrassAsset(scene.grass.btf);
     Frame frame = prepareFrame(scene, asset);
     std::printf("%s\n", frame.effects.summary().c_str());
+    std::fflush(stdout);
     if (backend == "gl") {
         gpu::GlContext ctx(scene.camera.width, scene.camera.height, false);
         gpu::GlRenderer gl(frame);

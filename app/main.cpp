@@ -10,6 +10,7 @@
 #include "btf/interrupt.h"
 
 int main(int argc, char** argv) {
+    turf::installInterruptHandlers();  // first: a signal during start-up is handled too
     CLI::App app{"turf: real-time grass rendering with a BTF (Shah, Kontkanen, Pattanaik 2005)"};
     app.require_subcommand(1);
     int threads = 0;
@@ -28,7 +29,6 @@ int main(int argc, char** argv) {
     if (threads > 0)
         limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
                                                       std::size_t(threads));
-    turf::installInterruptHandlers();
     try {
         return run ? run() : 0;
     } catch (const turf::InputError& e) {

@@ -60,12 +60,16 @@ inline Vec fetchTexel(const Texture& t, int x, int y, int z) {
     for (int c = 0; c < t.channels; ++c) v[c] = p[c];
     return v;
 }
-inline vec4 texelFetch(const FloatTexture& t, ivec2 p, int) {
-    return fetchTexel<float, vec4>(t, p.x, p.y, 0);
+// The RGBA fast path is the same values without the per-channel loop (the
+// oracle spends most of its time here); bits are unchanged.
+inline vec4 fetchRgba(const FloatTexture& t, int x, int y, int z) {
+    if (t.channels != 4 || x < 0 || y < 0 || z < 0 || x >= t.width || y >= t.height || z >= t.depth)
+        return fetchTexel<float, vec4>(t, x, y, z);
+    const float* p = t.texels + ((std::size_t(z) * t.height + y) * t.width + x) * 4;
+    return vec4(p[0], p[1], p[2], p[3]);
 }
-inline vec4 texelFetch(const FloatTexture& t, ivec3 p, int) {
-    return fetchTexel<float, vec4>(t, p.x, p.y, p.z);
-}
+inline vec4 texelFetch(const FloatTexture& t, ivec2 p, int) { return fetchRgba(t, p.x, p.y, 0); }
+inline vec4 texelFetch(const FloatTexture& t, ivec3 p, int) { return fetchRgba(t, p.x, p.y, p.z); }
 inline ivec4 texelFetch(const IntTexture& t, ivec2 p, int) {
     return fetchTexel<std::int32_t, ivec4>(t, p.x, p.y, 0);
 }

@@ -17,9 +17,12 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// Runs turf with `args`; sends `sig` after `delayMs` (0: never). Returns the
-// exit status (128 + signal when killed).
+// Runs turf with `args`. With `sig`, sends it `delayMs` after turf printed
+// its first line (it has started real work by then). Returns the exit status
+// (128 + signal when killed).
 int runTurf(const std::vector<std::string>& args, int sig = 0, int delayMs = 0) {
+    int out[2];
+    if (pipe(out) != 0) return -1;
     pid_t pid = fork();
     if (pid == 0) {
         std::vector<char*> argv;
@@ -29,15 +32,24 @@ int runTurf(const std::vector<std::string>& args, int sig = 0, int delayMs = 0) 
         for (auto& a : copy) argv.push_back(a.data());
         argv.push_back(nullptr);
         int devnull = ::open("/dev/null", O_WRONLY);
-        dup2(devnull, 1);
+        dup2(out[1], 1);
         dup2(devnull, 2);
+        close(out[0]);
         execv(bin.c_str(), argv.data());
         _exit(127);
     }
+    close(out[1]);
     if (sig) {
+        char c;
+        while (read(out[0], &c, 1) == 1 && c != '\n') {
+        }
         std::this_thread::sleep_for(std::chrono::milliseconds(delayMs));
         kill(pid, sig);
     }
+    char buf[256];
+    while (read(out[0], buf, sizeof buf) > 0) {
+    }
+    close(out[0]);
     int status = 0;
     waitpid(pid, &status, 0);
     return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
@@ -67,7 +79,7 @@ TEST(Interrupt, BakeLeavesNoAssetAndResumesToTheSameBytes) {
     for (int sig : {SIGINT, SIGTERM}) {
         fs::remove_all(cut);
         fs::remove_all(cut.string() + ".partial");
-        EXPECT_EQ(runTurf({"bake", "--preset", "test", "--config", cfg, "-o", cut}, sig, 700), 130) << sig;
+        EXPECT_EQ(runTurf({"bake", "--preset", "test", "--config", cfg, "-o", cut}, sig, 300), 130) << sig;
         EXPECT_FALSE(fs::exists(cut)) << "an interrupted bake must leave no asset";
         EXPECT_TRUE(noTemporaries(cut.parent_path()));
         EXPECT_TRUE(fs::exists(cut.string() + ".partial")) << "its finished views stay for --resume";
@@ -90,7 +102,7 @@ TEST(Interrupt, RenderWritesNothing) {
     src.replace(src.find("../data/small.btf"), 17, data.string());
     std::ofstream(scene) << src;
     fs::path png = scratch("big.png");
-    EXPECT_EQ(runTurf({"render", scene, "-o", png}, SIGTERM, 600), 130);
+    EXPECT_EQ(runTurf({"render", scene, "-o", png}, SIGTERM, 200), 130);
     EXPECT_FALSE(fs::exists(png));
     EXPECT_TRUE(noTemporaries(png.parent_path()));
 }
