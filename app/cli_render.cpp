@@ -6,6 +6,7 @@
 #include "app/bench.h"
 #include "app/commands.h"
 #include "app/explain.h"
+#include "app/study.h"
 #include "app/parity.h"
 #include "btf/error.h"
 #include "btf/float_image.h"
@@ -139,6 +140,17 @@ void addRenderCommands(CLI::App& app, SetRun setRun) {
     explain->add_option("--preset", explainPreset, "the tile to bake and explain")->capture_default_str();
     explain->add_option("-o,--output", explainDir, "output folder (index.html and its images)")->required();
     explain->callback([=] { setRun([] { return runExplain(explainScene, explainPreset, explainDir); }); });
+
+    auto* study = app.add_subcommand("study", "Accuracy against time: coefficient counts and seam blending");
+    static bool studyQuick = false;
+    static std::string studyDir;
+    static int studyRepeats = 0;
+    static std::vector<std::string> studyScenes;
+    study->add_flag("--quick", studyQuick, "the test tile, small frames, few repeats");
+    study->add_option("--repeats", studyRepeats, "timed runs per row (median)")->check(CLI::Range(1, 100));
+    study->add_option("--scene", studyScenes, "a scene of tests/scenes/ (repeatable)");
+    study->add_option("-o,--output", studyDir, "output folder (study.csv, study.md)")->required();
+    study->callback([=] { setRun([] { return runStudy(studyQuick, studyDir, studyRepeats, studyScenes); }); });
 
     auto* trace = app.add_subcommand("trace", "The fragment stage of one pixel, step by step");
     static std::string traceScene, pixel;
