@@ -7,10 +7,10 @@
 #include <functional>
 #include <vector>
 
-#include <Eigen/Dense>
-#include <nlohmann/json.hpp>
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
+#include <Eigen/Dense>
+#include <nlohmann/json.hpp>
 
 #include "app/asset_cache.h"
 #include "bake/bake.h"
@@ -130,7 +130,8 @@ int runBench(bool quick, const std::string& jsonPath) {
             double products = fragments * productsPerFragment(f) / (ms * 1e-3);
             j["oracle_ms_" + tag + "_t" + std::to_string(threads)] = ms;
             j["oracle_products_per_s_" + tag + "_t" + std::to_string(threads)] = products;
-            rows.push_back({"oracle " + tag + ", " + std::to_string(threads) + " thread(s)", fmt("%.1f ms", ms),
+            rows.push_back({"oracle " + tag + ", " + std::to_string(threads) + " thread(s)",
+                            fmt("%.1f ms", ms),
                             fmt("%.2f G fragment-coefficient products/s", products * 1e-9), ""});
             if (threads == 2) ms2 = ms;
         }
@@ -178,7 +179,8 @@ int runBench(bool quick, const std::string& jsonPath) {
         j["forced_occlusion_ms"] = mb;
         j["skip_occlusion_saving"] = mb / ma;
         rows.push_back({"no occluders, external occlusion auto (off)", fmt("%.1f ms", ma),
-                        fmt("forced on %.1f ms", mb), fmt("skipping saves %.0f %%", 100.0 * (1.0 - ma / mb))});
+                        fmt("forced on %.1f ms", mb),
+                        fmt("skipping saves %.0f %%", 100.0 * (1.0 - ma / mb))});
     }
 
     // 2. The oracle against the arithmetic floor.
@@ -192,7 +194,8 @@ int runBench(bool quick, const std::string& jsonPath) {
         j["floor_products_per_s"] = floor;
         j["fraction_of_floor"] = products / floor;
         rows.push_back({"oracle fragment-coefficient products/s", fmt("%.2f G/s", products * 1e-9),
-                        fmt("bare multiply-add loop %.2f G/s", floor * 1e-9), fmt("%.3f of the floor", products / floor)});
+                        fmt("bare multiply-add loop %.2f G/s", floor * 1e-9),
+                        fmt("%.3f of the floor", products / floor)});
     }
 
     // 3. Bake throughput against a bare Embree loop over the same tile.
@@ -213,7 +216,8 @@ int runBench(bool quick, const std::string& jsonPath) {
         j["embree_rays_per_s"] = embree;
         j["bake_vs_embree"] = bakeRate / embree;
         rows.push_back({"bake (" + c.name + " preset) rays/s", fmt("%.2f Mrays/s", bakeRate * 1e-6),
-                        fmt("bare Embree primary loop %.2f Mrays/s", embree * 1e-6), fmt("%.2f", bakeRate / embree)});
+                        fmt("bare Embree primary loop %.2f Mrays/s", embree * 1e-6),
+                        fmt("%.2f", bakeRate / embree)});
 
         // 4. Compression against Eigen's BDCSVD on the same matrix (Y).
         const int T = baked.texels(), M = baked.numImages(), k = c.coefficients[0];
@@ -231,7 +235,8 @@ int runBench(bool quick, const std::string& jsonPath) {
         for (int m = 0; m < M; ++m)
             for (int t = 0; t < T; ++t) A(t, m) = double(F[std::size_t(m) * T + t]) - double(pca.mean[t]);
         Eigen::VectorXd sv;
-        double svdMs = timeMs([&] { sv = Eigen::BDCSVD<Eigen::MatrixXd>(A, Eigen::ComputeThinU).singularValues(); });
+        double svdMs =
+            timeMs([&] { sv = Eigen::BDCSVD<Eigen::MatrixXd>(A, Eigen::ComputeThinU).singularValues(); });
         double optimal = 0;
         for (int i = k; i < sv.size(); ++i) optimal += sv[i] * sv[i];
         optimal = std::sqrt(optimal / (double(T) * M));
@@ -239,7 +244,9 @@ int runBench(bool quick, const std::string& jsonPath) {
         for (int m = 0; m < M; ++m)
             for (int t = 0; t < T; ++t) {
                 double v = pca.mean[t];
-                for (int i = 0; i < k; ++i) v += double(pca.eigen[std::size_t(i) * T + t]) * double(pca.weights[std::size_t(m) * k + i]);
+                for (int i = 0; i < k; ++i)
+                    v += double(pca.eigen[std::size_t(i) * T + t]) *
+                         double(pca.weights[std::size_t(m) * k + i]);
                 double d = v - double(F[std::size_t(m) * T + t]);
                 ours += d * d;
             }
@@ -248,16 +255,18 @@ int runBench(bool quick, const std::string& jsonPath) {
         j["bdcsvd_ms"] = svdMs;
         j["compress_vs_bdcsvd"] = svdMs / pcaMs;
         j["compress_error_vs_optimal"] = ours / optimal;
-        rows.push_back({"compression " + std::to_string(T) + "x" + std::to_string(M) + ", c=" + std::to_string(k),
-                        fmt("%.0f ms", pcaMs), fmt("BDCSVD %.0f ms (one run)", svdMs),
-                        fmt("%.1fx faster", svdMs / pcaMs)});
+        rows.push_back(
+            {"compression " + std::to_string(T) + "x" + std::to_string(M) + ", c=" + std::to_string(k),
+             fmt("%.0f ms", pcaMs), fmt("BDCSVD %.0f ms (one run)", svdMs),
+             fmt("%.1fx faster", svdMs / pcaMs)});
         rows.push_back({"compression error (RMSE)", fmt("%.5g", ours), fmt("optimal rank-c %.5g", optimal),
                         fmt("%.4f of optimal", ours / optimal)});
     }
 
     std::printf("\n%-52s %-18s %-44s %s\n", "figure", "measured", "compared with", "ratio");
     for (const Row& r : rows)
-        std::printf("%-52s %-18s %-44s %s\n", r.what.c_str(), r.measured.c_str(), r.against.c_str(), r.ratio.c_str());
+        std::printf("%-52s %-18s %-44s %s\n", r.what.c_str(), r.measured.c_str(), r.against.c_str(),
+                    r.ratio.c_str());
     if (!jsonPath.empty()) {
         writeFileAtomic(jsonPath, j.dump(2) + "\n");
         std::printf("\nwrote %s\n", jsonPath.c_str());

@@ -6,8 +6,8 @@
 #include "app/bench.h"
 #include "app/commands.h"
 #include "app/explain.h"
-#include "app/study.h"
 #include "app/parity.h"
+#include "app/study.h"
 #include "btf/error.h"
 #include "btf/float_image.h"
 #include "gpu/gl_context.h"
@@ -150,7 +150,8 @@ void addRenderCommands(CLI::App& app, SetRun setRun) {
     study->add_option("--repeats", studyRepeats, "timed runs per row (median)")->check(CLI::Range(1, 100));
     study->add_option("--scene", studyScenes, "a scene of tests/scenes/ (repeatable)");
     study->add_option("-o,--output", studyDir, "output folder (study.csv, study.md)")->required();
-    study->callback([=] { setRun([] { return runStudy(studyQuick, studyDir, studyRepeats, studyScenes); }); });
+    study->callback(
+        [=] { setRun([] { return runStudy(studyQuick, studyDir, studyRepeats, studyScenes); }); });
 
     auto* trace = app.add_subcommand("trace", "The fragment stage of one pixel, step by step");
     static std::string traceScene, pixel;

@@ -54,8 +54,8 @@ Rgb signedImage(const float* v, int w, int h) {
 Rgb btfImage(const BtfAsset& a, int m) {
     Rgb out(a.width, a.height);
     const std::size_t T = std::size_t(a.texels());
-    std::copy(a.images.begin() + std::ptrdiff_t(m * T * 3), a.images.begin() + std::ptrdiff_t((m + 1) * T * 3),
-              out.px.begin());
+    std::copy(a.images.begin() + std::ptrdiff_t(m * T * 3),
+              a.images.begin() + std::ptrdiff_t((m + 1) * T * 3), out.px.begin());
     return out;
 }
 
@@ -70,7 +70,8 @@ Rgb reconstruct(const BtfAsset& a, int m, int c) {
         for (int t = 0; t < T; ++t) {
             double v = a.mean[std::size_t(t) * 3 + ch];
             for (int i = 0; i < n; ++i)
-                v += double(b.eigen[std::size_t(i) * T + t]) * double(b.weights[std::size_t(m) * b.count + i]);
+                v +=
+                    double(b.eigen[std::size_t(i) * T + t]) * double(b.weights[std::size_t(m) * b.count + i]);
             ycc[std::size_t(t) * 3 + ch] = float(v);
         }
     }
@@ -101,17 +102,21 @@ Rgb mosaic(const std::vector<Rgb>& tiles, int cols, int gap = 2) {
 std::string esc(const std::string& s) {
     std::string o;
     for (char c : s) {
-        if (c == '<') o += "&lt;";
-        else if (c == '>') o += "&gt;";
-        else if (c == '&') o += "&amp;";
-        else o += c;
+        if (c == '<')
+            o += "&lt;";
+        else if (c == '>')
+            o += "&gt;";
+        else if (c == '&')
+            o += "&amp;";
+        else
+            o += c;
     }
     return o;
 }
 
 std::string img(const std::string& file, const std::string& caption, int width = 256) {
-    return "<figure><img src=\"" + file + "\" width=\"" + std::to_string(width) +
-           "\" alt=\"" + esc(caption) + "\"><figcaption>" + esc(caption) + "</figcaption></figure>";
+    return "<figure><img src=\"" + file + "\" width=\"" + std::to_string(width) + "\" alt=\"" + esc(caption) +
+           "\"><figcaption>" + esc(caption) + "</figcaption></figure>";
 }
 
 struct Page {
@@ -120,9 +125,9 @@ struct Page {
     void section(const std::string& title, const std::string& paper, const std::string& code,
                  const std::string& text, const std::string& content) {
         ++step;
-        body += "<section><h2>" + std::to_string(step) + ". " + esc(title) + "</h2><p class=\"refs\">Paper: " +
-                esc(paper) + " &middot; turf: <code>" + esc(code) + "</code></p><p>" + text + "</p>" + content +
-                "</section>\n";
+        body += "<section><h2>" + std::to_string(step) + ". " + esc(title) +
+                "</h2><p class=\"refs\">Paper: " + esc(paper) + " &middot; turf: <code>" + esc(code) +
+                "</code></p><p>" + text + "</p>" + content + "</section>\n";
     }
 };
 
@@ -133,7 +138,8 @@ std::string spectrumSvg(const BtfAsset& a) {
     std::size_t n = 0;
     for (const auto& ch : a.channels)
         for (double s : ch.spectrum)
-            if (s > 0) top = std::max(top, s), bottom = std::min(bottom, s), n = std::max(n, ch.spectrum.size());
+            if (s > 0)
+                top = std::max(top, s), bottom = std::min(bottom, s), n = std::max(n, ch.spectrum.size());
     const double lt = std::log10(top), lb = std::log10(std::max(bottom, top * 1e-6));
     std::ostringstream o;
     o << "<svg width=\"" << W << "\" height=\"" << H << "\" viewBox=\"0 0 " << W << " " << H
@@ -180,10 +186,12 @@ std::string triangulationSvg(const DirectionSet& s, glm::vec3 query, const Direc
           << "\" font-size=\"12\" fill=\"#1f6fd0\">" << w.ids[k] << ": " << std::round(w.w[k] * 1000) / 1000
           << "</text>";
     }
-    for (glm::vec2 p : s.points) o << "<circle cx=\"" << X(p) << "\" cy=\"" << Y(p) << "\" r=\"1.8\" fill=\"black\"/>";
+    for (glm::vec2 p : s.points)
+        o << "<circle cx=\"" << X(p) << "\" cy=\"" << Y(p) << "\" r=\"1.8\" fill=\"black\"/>";
     glm::vec2 q = paraboloidPoint(query);
     o << "<circle cx=\"" << X(q) << "\" cy=\"" << Y(q) << "\" r=\"4\" fill=\"#d0341f\"/>"
-      << "<text x=\"8\" y=\"392\" font-size=\"12\">dashed: the horizon; red: the query; blue: its three views</text></svg>";
+      << "<text x=\"8\" y=\"392\" font-size=\"12\">dashed: the horizon; red: the query; blue: its three "
+         "views</text></svg>";
     return o.str();
 }
 
@@ -206,15 +214,19 @@ int runExplain(const std::string& scenePath, const std::string& preset, const fs
     {
         int oblique = 0;
         for (int v = 0; v < nV; ++v)
-            if (a.views.directions[v].z < 0.55f) { oblique = v; break; }
+            if (a.views.directions[v].z < 0.55f) {
+                oblique = v;
+                break;
+            }
         save(dir, "tile_top.png", btfImage(a, a.imageIndex(0, 0)), 3.0f);
         save(dir, "tile_oblique.png", btfImage(a, a.imageIndex(0, oblique)), 3.0f);
-        page.section("The tile", "§3.1, Figure 2", "bake/tile.cpp makeTileMesh",
-                     "A square tile of " + std::to_string(cfg.tile.blades) +
-                         " procedural blades: cubic Hermite ribbons with random facing, lean, height and colour, "
-                         "periodic across its edges. Here it is as the bake's own path tracer sees it, from above "
-                         "and from 60 degrees, with the sun overhead.",
-                     img("tile_top.png", "from above") + img("tile_oblique.png", "from 60 degrees"));
+        page.section(
+            "The tile", "§3.1, Figure 2", "bake/tile.cpp makeTileMesh",
+            "A square tile of " + std::to_string(cfg.tile.blades) +
+                " procedural blades: cubic Hermite ribbons with random facing, lean, height and colour, "
+                "periodic across its edges. Here it is as the bake's own path tracer sees it, from above "
+                "and from 60 degrees, with the sun overhead.",
+            img("tile_top.png", "from above") + img("tile_oblique.png", "from 60 degrees"));
     }
     // 2. Acquisition.
     {
@@ -229,25 +241,29 @@ int runExplain(const std::string& scenePath, const std::string& preset, const fs
         for (int v : views) {
             Rgb d(a.width, a.height);
             float maxD = 1e-6f;
-            for (int t = 0; t < a.texels(); ++t) maxD = std::max(maxD, a.depth[std::size_t(v) * a.texels() + t]);
+            for (int t = 0; t < a.texels(); ++t)
+                maxD = std::max(maxD, a.depth[std::size_t(v) * a.texels() + t]);
             for (int t = 0; t < a.texels(); ++t) {
                 float x = a.depth[std::size_t(v) * a.texels() + t];
                 float* p = &d.px[std::size_t(t) * 3];
-                if (x < 0) p[0] = 1, p[1] = 0, p[2] = 0;
-                else p[0] = p[1] = p[2] = 1.0f - 0.85f * x / maxD;
+                if (x < 0)
+                    p[0] = 1, p[1] = 0, p[2] = 0;
+                else
+                    p[0] = p[1] = p[2] = 1.0f - 0.85f * x / maxD;
             }
             depth.push_back(d);
         }
         save(dir, "acquisition.png", mosaic(grid, int(views.size())), 3.0f);
         save(dir, "depth.png", mosaic(depth, int(views.size())));
-        page.section("Acquisition", "§3.1, eq. 1", "bake/acquisition.cpp Acquisition::renderView",
-                     "One image per (light, view) pair: " + std::to_string(nV) + " views x " + std::to_string(nL) +
-                         " lights of " + std::to_string(a.width) + "x" + std::to_string(a.height) +
-                         " texels, parallel rays entering the top of the layer at each texel. Columns: the first "
-                         "view of each ring (0 to 75 degrees); rows: the first light of each ring. Below, each "
-                         "view's depth map: dark is far, <b>red is the sentinel -1</b> (the ray reached the soil).",
-                     img("acquisition.png", "images over views (columns) x lights (rows)", 720) +
-                         img("depth.png", "depth maps; red = -1", 720));
+        page.section(
+            "Acquisition", "§3.1, eq. 1", "bake/acquisition.cpp Acquisition::renderView",
+            "One image per (light, view) pair: " + std::to_string(nV) + " views x " + std::to_string(nL) +
+                " lights of " + std::to_string(a.width) + "x" + std::to_string(a.height) +
+                " texels, parallel rays entering the top of the layer at each texel. Columns: the first "
+                "view of each ring (0 to 75 degrees); rows: the first light of each ring. Below, each "
+                "view's depth map: dark is far, <b>red is the sentinel -1</b> (the ray reached the soil).",
+            img("acquisition.png", "images over views (columns) x lights (rows)", 720) +
+                img("depth.png", "depth maps; red = -1", 720));
     }
     // 3. YCbCr.
     const int m = a.imageIndex(std::min(1, nL - 1), std::min(nV - 1, nV / 2));
@@ -259,31 +275,37 @@ int runExplain(const std::string& scenePath, const std::string& preset, const fs
             for (int k = 0; k < 3; ++k) ch[k].push_back(y[k]);
         }
         Rgb yimg(a.width, a.height);
-        for (int t = 0; t < a.texels(); ++t) yimg.px[t * 3] = yimg.px[t * 3 + 1] = yimg.px[t * 3 + 2] = ch[0][t];
+        for (int t = 0; t < a.texels(); ++t)
+            yimg.px[t * 3] = yimg.px[t * 3 + 1] = yimg.px[t * 3 + 2] = ch[0][t];
         save(dir, "y.png", yimg, 4.0f);
         save(dir, "cb.png", signedImage(ch[1].data(), a.width, a.height));
         save(dir, "cr.png", signedImage(ch[2].data(), a.width, a.height));
-        page.section("YCbCr", "§3.2", "btf/ycbcr.h rgbToYcbcr",
-                     "Each image is split into luminance and two chroma channels (BT.709 weights, linear). Grass "
-                     "is green everywhere, so chroma varies little and compresses far better than luminance.",
-                     img("y.png", "Y") + img("cb.png", "Cb (red +, blue -)") + img("cr.png", "Cr"));
+        page.section(
+            "YCbCr", "§3.2", "btf/ycbcr.h rgbToYcbcr",
+            "Each image is split into luminance and two chroma channels (BT.709 weights, linear). Grass "
+            "is green everywhere, so chroma varies little and compresses far better than luminance.",
+            img("y.png", "Y") + img("cb.png", "Cb (red +, blue -)") + img("cr.png", "Cr"));
     }
     // 4. Spectrum and eigen-textures.
     {
         std::string eig;
         for (int k = 0; k < std::min(4, a.channels[0].count); ++k) {
             std::string name = "eigen" + std::to_string(k) + ".png";
-            save(dir, name, signedImage(&a.channels[0].eigen[std::size_t(k) * a.texels()], a.width, a.height));
+            save(dir, name,
+                 signedImage(&a.channels[0].eigen[std::size_t(k) * a.texels()], a.width, a.height));
             eig += img(name, "Y eigen-texture " + std::to_string(k), 160);
         }
         char energy[160];
-        std::snprintf(energy, sizeof energy, "The kept coefficients hold %.1f %% (Y), %.1f %% (Cb), %.1f %% (Cr) of the variance.",
+        std::snprintf(energy, sizeof energy,
+                      "The kept coefficients hold %.1f %% (Y), %.1f %% (Cb), %.1f %% (Cr) of the variance.",
                       100 * a.channels[0].energy, 100 * a.channels[1].energy, 100 * a.channels[2].energy);
-        page.section("PCA: the spectrum and the eigen-textures", "§3.2, eq. 2-4", "bake/pca.cpp computePca",
-                     "Each channel's images form a matrix F (texels x images); after subtracting the per-texel "
-                     "mean, its leading singular vectors U are the eigen-textures and F' = U<sup>T</sup>(F - mean) "
-                     "their weights per image. " + std::string(energy),
-                     spectrumSvg(a) + "<div>" + eig + "</div>");
+        page.section(
+            "PCA: the spectrum and the eigen-textures", "§3.2, eq. 2-4", "bake/pca.cpp computePca",
+            "Each channel's images form a matrix F (texels x images); after subtracting the per-texel "
+            "mean, its leading singular vectors U are the eigen-textures and F' = U<sup>T</sup>(F - mean) "
+            "their weights per image. " +
+                std::string(energy),
+            spectrumSvg(a) + "<div>" + eig + "</div>");
     }
     // 5. Reconstructions.
     {
@@ -298,16 +320,18 @@ int runExplain(const std::string& scenePath, const std::string& preset, const fs
             std::string n = std::to_string(c);
             save(dir, "rec" + n + ".png", r, 3.0f);
             save(dir, "err" + n + ".png", e);
-            std::string label = std::to_string(used) + " Y coefficients" + (used < c ? " (all this bake has)" : "");
+            std::string label =
+                std::to_string(used) + " Y coefficients" + (used < c ? " (all this bake has)" : "");
             row += img("rec" + n + ".png", label, 180);
             err += img("err" + n + ".png", "error x10, " + label, 180);
         }
-        page.section("Reconstruction with 4, 40 and 140 coefficients", "§3.2 eq. 4, §4, Figure 5",
-                     "shaders/grass.glsl eigenSum",
-                     "The image rebuilt from the first c eigen-textures (chroma with all it has), next to the "
-                     "original, with the absolute error ten times brighter. Few coefficients blur the blades; the "
-                     "paper used 140 for luminance.",
-                     "<div>" + row + "</div><div>" + err + "</div>");
+        page.section(
+            "Reconstruction with 4, 40 and 140 coefficients", "§3.2 eq. 4, §4, Figure 5",
+            "shaders/grass.glsl eigenSum",
+            "The image rebuilt from the first c eigen-textures (chroma with all it has), next to the "
+            "original, with the absolute error ten times brighter. Few coefficients blur the blades; the "
+            "paper used 140 for luminance.",
+            "<div>" + row + "</div><div>" + err + "</div>");
     }
     // 6 and 7: one pixel, traced.
     raster::RenderOptions opt;
@@ -318,23 +342,26 @@ int runExplain(const std::string& scenePath, const std::string& preset, const fs
     int px = -1, py = -1;
     for (int y = H * 3 / 4; y > 0 && px < 0; y -= 7)
         for (int x = W / 3; x < W && px < 0; x += 11)
-            if (out.coverage.draw[out.fb.index(x, H - 1 - y)] == raster::grassDrawIndex(frame)) px = x, py = y;
+            if (out.coverage.draw[out.fb.index(x, H - 1 - y)] == raster::grassDrawIndex(frame))
+                px = x, py = y;
     {
         const float* c = px >= 0 ? &out.fb.capture[out.fb.index(px, H - 1 - py) * 12] : nullptr;
         glm::vec3 vl = c ? glm::vec3(c[2], c[3], c[4]) : glm::vec3(0.3f, 0.2f, 0.9f);
         DirectionSample w = directionWeights(frame.btf.views, vl);
-        page.section("Three-direction interpolation", "§3.3", "shaders/btf_common.glsl directionWeights",
-                     "The view set triangulated in the paraboloid map (x, y)/(1 + z): rings stay round and no "
-                     "trigonometry is needed. A fragment's local view direction (red) falls in one triangle; its "
-                     "barycentric weights pick and blend three sampled views (blue, sized by weight). Lights are "
-                     "done the same way, and the nine (light, view) pairs are blended.",
-                     triangulationSvg(a.views, vl, w));
+        page.section(
+            "Three-direction interpolation", "§3.3", "shaders/btf_common.glsl directionWeights",
+            "The view set triangulated in the paraboloid map (x, y)/(1 + z): rings stay round and no "
+            "trigonometry is needed. A fragment's local view direction (red) falls in one triangle; its "
+            "barycentric weights pick and blend three sampled views (blue, sized by weight). Lights are "
+            "done the same way, and the nine (light, view) pairs are blended.",
+            triangulationSvg(a.views, vl, w));
         std::string trace = px >= 0 ? raster::tracePixel(frame, px, py) : "no grass pixel found";
-        page.section("One pixel's weighted sum", "§3.3, eq. 5", "raster/trace.cpp (turf trace)",
-                     "The whole fragment stage for pixel (" + std::to_string(px) + ", " + std::to_string(py) +
-                         ") of the frame below, printed by <code>turf trace</code> from the very functions the "
-                         "renderers run; it ends in the bits <code>turf render</code> wrote.",
-                     "<pre>" + esc(trace) + "</pre>");
+        page.section(
+            "One pixel's weighted sum", "§3.3, eq. 5", "raster/trace.cpp (turf trace)",
+            "The whole fragment stage for pixel (" + std::to_string(px) + ", " + std::to_string(py) +
+                ") of the frame below, printed by <code>turf trace</code> from the very functions the "
+                "renderers run; it ends in the bits <code>turf render</code> wrote.",
+            "<pre>" + esc(trace) + "</pre>");
     }
     // 8. Silhouettes and depth offset.
     {
@@ -363,13 +390,14 @@ int runExplain(const std::string& scenePath, const std::string& preset, const fs
             }
         save(dir, "silhouettes.png", mask);
         save(dir, "depth_offset.png", offs);
-        page.section("Silhouettes and the depth offset", "§3.3", "shaders/grass.glsl depthCoverage, offsetDepth",
-                     "Where less than half of the filtered depth-map samples hit a blade, the proxy's fragment is "
-                     "discarded (orange): the backstop on the soil fills it unless the ray really leaves the "
-                     "terrain, which carves the crest's ragged edge against the sky. Everywhere else the fragment's "
-                     "depth moves back along the view ray by the depth-map distance (brighter: moved further).",
-                     img("silhouettes.png", "orange: discarded by the silhouette test", 480) +
-                         img("depth_offset.png", "depth offset (square root of the change)", 480));
+        page.section(
+            "Silhouettes and the depth offset", "§3.3", "shaders/grass.glsl depthCoverage, offsetDepth",
+            "Where less than half of the filtered depth-map samples hit a blade, the proxy's fragment is "
+            "discarded (orange): the backstop on the soil fills it unless the ray really leaves the "
+            "terrain, which carves the crest's ragged edge against the sky. Everywhere else the fragment's "
+            "depth moves back along the view ray by the depth-map distance (brighter: moved further).",
+            img("silhouettes.png", "orange: discarded by the silhouette test", 480) +
+                img("depth_offset.png", "depth offset (square root of the change)", 480));
     }
     // 9 and 10: blades in front of an occluder, the frame.
     {
@@ -392,15 +420,17 @@ int runExplain(const std::string& scenePath, const std::string& preset, const fs
             save(dir, "occluder.png", z);
             crop = img("occluder.png", "blades in front of the first occluder (4x)", 320);
         }
-        page.section("External occlusion", "§3.3, Figure 4", "raster/renderer.cpp renderCpu (draw order)",
-                     "Occluders are drawn first; the grass then writes its offset depth, so blades whose depth-map "
-                     "distance puts them in front of a rock cover it, and the rock covers the rest.",
-                     crop);
-        page.section("The frame", "§4, Figure 1", "turf render / turf demo",
-                     "The whole frame from the CPU oracle (the GL back end gives the same bits on every pixel of "
-                     "an unclipped triangle: <code>turf parity</code>). A full-geometry ray-traced ground truth "
-                     "to set beside it is not part of this version of turf yet.",
-                     img("frame.png", "the frame", 960) + "<p>" + esc(frame.effects.summary()) + "</p>");
+        page.section(
+            "External occlusion", "§3.3, Figure 4", "raster/renderer.cpp renderCpu (draw order)",
+            "Occluders are drawn first; the grass then writes its offset depth, so blades whose depth-map "
+            "distance puts them in front of a rock cover it, and the rock covers the rest.",
+            crop);
+        page.section(
+            "The frame", "§4, Figure 1", "turf render / turf demo",
+            "The whole frame from the CPU oracle (the GL back end gives the same bits on every pixel of "
+            "an unclipped triangle: <code>turf parity</code>). A full-geometry ray-traced ground truth "
+            "to set beside it is not part of this version of turf yet.",
+            img("frame.png", "the frame", 960) + "<p>" + esc(frame.effects.summary()) + "</p>");
     }
 
     std::string html = R"(<!DOCTYPE html>
@@ -425,7 +455,8 @@ window.addEventListener('load', function () {
 </script></head><body>
 <h1>Real-time grass with a BTF, step by step</h1>
 <p>Shah, Kontkanen and Pattanaik, <i>Real-time Rendering of Realistic-looking Grass</i> (GRAPHITE 2005),
-on real data from turf: the )" + preset + R"( preset and )" + esc(scenePath.empty() ? "the default scene" : scenePath) +
+on real data from turf: the )" +
+                       preset + R"( preset and )" + esc(scenePath.empty() ? "the default scene" : scenePath) +
                        R"(. Every picture on this page was made by turf itself.</p>
 )" + page.body + "</body></html>\n";
     writeFileAtomic(dir / "index.html", html);

@@ -65,10 +65,12 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
         cfg.width = cfg.height = 64;
         cfg.samplesPerTexel = 2;
     }
-    const int all = std::min(256, std::min(cfg.width * cfg.height,
-                                           makeDirectionSet(cfg.viewRings).size() * makeDirectionSet(cfg.lightRings).size()));
+    const int all =
+        std::min(256, std::min(cfg.width * cfg.height, makeDirectionSet(cfg.viewRings).size() *
+                                                           makeDirectionSet(cfg.lightRings).size()));
     cfg.coefficients = {all, std::min(6, all), std::min(6, all)};
-    std::printf("study: baking the %s tile with %d luminance coefficients (all)\n", quick ? "test" : "64x64", all);
+    std::printf("study: baking the %s tile with %d luminance coefficients (all)\n", quick ? "test" : "64x64",
+                all);
     BtfAsset asset = bakeInMemory(cfg);
     const int reps = repeats > 0 ? repeats : quick ? 3 : 5;
     if (scenes.empty()) scenes = {"flat_top", "crest", "occluders"};
@@ -86,7 +88,9 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
         if (gl && !ctx) ctx = std::make_unique<gpu::GlContext>(s.camera.width, s.camera.height, false);
         std::vector<Row> plan;
         for (int c : {1, 2, 4, 8, 16, 40, 80, 140, all})
-            if (c <= all) plan.push_back({name, "luma", c == all ? "all" : std::to_string(c), c, cfg.coefficients[1], 1});
+            if (c <= all)
+                plan.push_back(
+                    {name, "luma", c == all ? "all" : std::to_string(c), c, cfg.coefficients[1], 1});
         for (int c : {1, 2, 6}) plan.push_back({name, "chroma", std::to_string(c), all, c, 1});
         plan.push_back({name, "seam_blending", "off", all, cfg.coefficients[1], 0});
         for (Row r : plan) {
@@ -112,8 +116,8 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
             r.memoryMiB = memoryMiB(asset, r.coefY, r.coefC);
             rows.push_back(r);
             std::printf("  %-10s %-14s %-4s  cpu %7.1f ms  gl %7.1f ms  %6.2f MiB  rmse %.3g  psnr %.1f\n",
-                        r.scene.c_str(), r.knob.c_str(), r.value.c_str(), r.cpuMs, r.glMs, r.memoryMiB, r.rmse,
-                        r.psnr);
+                        r.scene.c_str(), r.knob.c_str(), r.value.c_str(), r.cpuMs, r.glMs, r.memoryMiB,
+                        r.rmse, r.psnr);
         }
     }
     std::ostringstream csv, md;
@@ -124,12 +128,14 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
     for (const Row& r : rows) {
         char line[512];
         std::snprintf(line, sizeof line, "%s,%s,%s,%d,%d,%d,%.3f,%.3f,%.4f,%.6g,%.3f\n", r.scene.c_str(),
-                      r.knob.c_str(), r.value.c_str(), r.coefY, r.coefC, r.seams, r.cpuMs, r.glMs, r.memoryMiB,
-                      r.rmse, r.psnr);
+                      r.knob.c_str(), r.value.c_str(), r.coefY, r.coefC, r.seams, r.cpuMs, r.glMs,
+                      r.memoryMiB, r.rmse, r.psnr);
         csv << line;
-        std::snprintf(line, sizeof line, "| %s | %s | %s | %.1f | %s | %.2f | %.4g | %s |\n", r.scene.c_str(),
-                      r.knob.c_str(), r.value.c_str(), r.cpuMs, r.glMs >= 0 ? std::to_string(int(r.glMs + 0.5)).c_str() : "-",
-                      r.memoryMiB, r.rmse, std::isfinite(r.psnr) ? std::to_string(int(r.psnr * 10) / 10.0).substr(0, 5).c_str() : "exact");
+        std::snprintf(
+            line, sizeof line, "| %s | %s | %s | %.1f | %s | %.2f | %.4g | %s |\n", r.scene.c_str(),
+            r.knob.c_str(), r.value.c_str(), r.cpuMs,
+            r.glMs >= 0 ? std::to_string(int(r.glMs + 0.5)).c_str() : "-", r.memoryMiB, r.rmse,
+            std::isfinite(r.psnr) ? std::to_string(int(r.psnr * 10) / 10.0).substr(0, 5).c_str() : "exact");
         md << line;
     }
     writeFileAtomic(dir / "study.csv", csv.str());

@@ -26,7 +26,7 @@ struct TileParams {
     std::array<float, 3> colorDark{0.05f, 0.16f, 0.03f};
     std::array<float, 3> colorLight{0.16f, 0.36f, 0.06f};
     std::array<float, 3> soilColor{0.12f, 0.09f, 0.06f};
-    float translucency = 0.35f;  // fraction of the albedo transmitted through a blade
+    float translucency = 0.35f;         // fraction of the albedo transmitted through a blade
     std::array<float, 2> offset{0, 0};  // shifts every root (mod 1): tests of periodicity
 };
 

@@ -149,23 +149,24 @@ SlabHit TileTracer::trace(glm::vec3 o, glm::vec3 d, float tnear, float maxTravel
 double TileTracer::barePrimaryRaysPerSecond(std::size_t count, glm::vec3 d) const {
     std::atomic<std::uint64_t> hits{0};
     auto t0 = std::chrono::steady_clock::now();
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count, 4096), [&](const tbb::blocked_range<std::size_t>& r) {
-        RTCIntersectContext ctx;
-        rtcInitIntersectContext(&ctx);
-        KeyedRandom rng(0xbe7c4, r.begin());
-        std::uint64_t n = 0;
-        for (std::size_t i = r.begin(); i < r.end(); ++i) {
-            RTCRayHit rh{};
-            rh.ray.org_x = rng.next(), rh.ray.org_y = rng.next(), rh.ray.org_z = h_;
-            rh.ray.dir_x = d.x, rh.ray.dir_y = d.y, rh.ray.dir_z = d.z;
-            rh.ray.tfar = std::numeric_limits<float>::infinity();
-            rh.ray.mask = 0xFFFFFFFFu;
-            rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-            rtcIntersect1(world_, &ctx, &rh);
-            n += rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
-        }
-        hits += n;
-    });
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count, 4096),
+                      [&](const tbb::blocked_range<std::size_t>& r) {
+                          RTCIntersectContext ctx;
+                          rtcInitIntersectContext(&ctx);
+                          KeyedRandom rng(0xbe7c4, r.begin());
+                          std::uint64_t n = 0;
+                          for (std::size_t i = r.begin(); i < r.end(); ++i) {
+                              RTCRayHit rh{};
+                              rh.ray.org_x = rng.next(), rh.ray.org_y = rng.next(), rh.ray.org_z = h_;
+                              rh.ray.dir_x = d.x, rh.ray.dir_y = d.y, rh.ray.dir_z = d.z;
+                              rh.ray.tfar = std::numeric_limits<float>::infinity();
+                              rh.ray.mask = 0xFFFFFFFFu;
+                              rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+                              rtcIntersect1(world_, &ctx, &rh);
+                              n += rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
+                          }
+                          hits += n;
+                      });
     double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return double(count) / s;
 }

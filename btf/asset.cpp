@@ -141,7 +141,9 @@ json readManifest(const fs::path& dir, bool verify) {
 
 }  // namespace
 
-json loadManifest(const fs::path& dir) { return readManifest(dir, true); }
+json loadManifest(const fs::path& dir) {
+    return readManifest(dir, true);
+}
 
 namespace {
 
@@ -247,7 +249,11 @@ BtfAsset readAsset(const fs::path& dir, bool withImages, bool verify) {
 
 }  // namespace
 
-BtfAsset loadAsset(const fs::path& dir, bool withImages) { return readAsset(dir, withImages, true); }
-BtfAsset loadAssetUnchecked(const fs::path& dir) { return readAsset(dir, false, false); }
+BtfAsset loadAsset(const fs::path& dir, bool withImages) {
+    return readAsset(dir, withImages, true);
+}
+BtfAsset loadAssetUnchecked(const fs::path& dir) {
+    return readAsset(dir, false, false);
+}
 
 }  // namespace turf

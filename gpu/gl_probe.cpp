@@ -10,21 +10,6 @@ namespace turf::gpu {
 
 namespace {
 
-GLuint compile(GLenum type, const std::string& src) {
-    GLuint sh = glCreateShader(type);
-    const char* t = src.c_str();
-    glShaderSource(sh, 1, &t, nullptr);
-    glCompileShader(sh);
-    GLint ok = 0;
-    glGetShaderiv(sh, GL_COMPILE_STATUS, &ok);
-    if (!ok) {
-        char log[8192];
-        glGetShaderInfoLog(sh, sizeof log, nullptr, log);
-        throw std::runtime_error(std::string("probe compile error: ") + log);
-    }
-    return sh;
-}
-
 GLuint floatTexture(int w, int h, const void* data) {
     GLuint t;
     glGenTextures(1, &t);
@@ -58,7 +43,8 @@ void main() {
 layout(location = 0) in vec2 a_corner;
 void main() { gl_Position = vec4(a_corner.x, a_corner.y, 0.0f, 1.0f); })";
     GLuint prog = glCreateProgram();
-    GLuint v = compile(GL_VERTEX_SHADER, vs), f = compile(GL_FRAGMENT_SHADER, fs);
+    GLuint v = compileShader(GL_VERTEX_SHADER, vs, "the probe's vertex stage");
+    GLuint f = compileShader(GL_FRAGMENT_SHADER, fs, "the probe");
     glAttachShader(prog, v);
     glAttachShader(prog, f);
     glLinkProgram(prog);

@@ -23,24 +23,29 @@ std::string stageSource(const ShaderStage& stage, const std::string& defines) {
     return src;
 }
 
+GLuint compileShader(GLenum type, const std::string& source, const std::string& what) {
+    const char* text = source.c_str();
+    GLuint sh = glCreateShader(type);
+    glShaderSource(sh, 1, &text, nullptr);
+    glCompileShader(sh);
+    GLint ok = 0;
+    glGetShaderiv(sh, GL_COMPILE_STATUS, &ok);
+    if (!ok) {
+        char log[8192];
+        glGetShaderInfoLog(sh, sizeof log, nullptr, log);
+        glDeleteShader(sh);
+        throw std::runtime_error("GLSL compile error in " + what + ": " + log);
+    }
+    return sh;
+}
+
 GLuint buildProgram(const std::vector<ShaderStage>& stages, const std::string& defines) {
     GLuint prog = glCreateProgram();
     std::vector<GLuint> shaders;
     for (const ShaderStage& st : stages) {
-        std::string src = stageSource(st, defines);
-        const char* text = src.c_str();
-        GLuint sh = glCreateShader(st.type);
-        glShaderSource(sh, 1, &text, nullptr);
-        glCompileShader(sh);
-        GLint ok = 0;
-        glGetShaderiv(sh, GL_COMPILE_STATUS, &ok);
-        if (!ok) {
-            char log[8192];
-            glGetShaderInfoLog(sh, sizeof log, nullptr, log);
-            std::string files;
-            for (const auto& f : st.files) files += f + " ";
-            throw std::runtime_error("GLSL compile error in [" + files + "]: " + log);
-        }
+        std::string files;
+        for (const auto& f : st.files) files += f + " ";
+        GLuint sh = compileShader(st.type, stageSource(st, defines), "[" + files + "]");
         glAttachShader(prog, sh);
         shaders.push_back(sh);
     }

@@ -17,6 +17,9 @@ struct ShaderStage {
     std::vector<std::string> files;
 };
 
+// Compiles one stage; throws with the driver's log, naming `what`.
+GLuint compileShader(GLenum type, const std::string& source, const std::string& what);
+
 // Compiles and links; on failure throws with the driver's log and the
 // stage's file list.
 GLuint buildProgram(const std::vector<ShaderStage>& stages, const std::string& defines = "");

@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <chrono>
 #include <iterator>
-#include <string>
 #include <stdexcept>
+#include <string>
 
 #include <epoxy/gl.h>
 #include <glm/gtc/type_ptr.hpp>
@@ -83,10 +83,10 @@ GLint loc(GLuint prog, const char* name) {
 // GlRenderer.UniformStructsMatch checks that the program's active uniforms
 // are exactly these names.
 const char* const kGrassUniformNames[] = {
-    "u_grass.viewProj",  "u_grass.eye",         "u_grass.sunDirection", "u_grass.sunRadiance",
+    "u_grass.viewProj",  "u_grass.eye",         "u_grass.sunDirection",   "u_grass.sunRadiance",
     "u_grass.tileSize",  "u_grass.layerHeight", "u_grass.viewHullRadius", "u_grass.btfWidth",
-    "u_grass.btfHeight", "u_grass.numViews",    "u_grass.coefY",        "u_grass.coefCb",
-    "u_grass.coefCr",    "u_grass.silhouettes", "u_grass.depthOffset",  "u_grass.seamBlending",
+    "u_grass.btfHeight", "u_grass.numViews",    "u_grass.coefY",          "u_grass.coefCb",
+    "u_grass.coefCr",    "u_grass.silhouettes", "u_grass.depthOffset",    "u_grass.seamBlending",
     "u_grass.chroma"};
 
 void setGrassUniforms(GLuint p, const GrassUniforms& u) {
@@ -97,12 +97,16 @@ void setGrassUniforms(GLuint p, const GrassUniforms& u) {
     glProgramUniform1f(p, loc(p, "u_grass.tileSize"), u.tileSize);
     glProgramUniform1f(p, loc(p, "u_grass.layerHeight"), u.layerHeight);
     glProgramUniform1f(p, loc(p, "u_grass.viewHullRadius"), u.viewHullRadius);
-    const std::pair<const char*, int> ints[] = {
-        {"u_grass.btfWidth", u.btfWidth},         {"u_grass.btfHeight", u.btfHeight},
-        {"u_grass.numViews", u.numViews},         {"u_grass.coefY", u.coefY},
-        {"u_grass.coefCb", u.coefCb},             {"u_grass.coefCr", u.coefCr},
-        {"u_grass.silhouettes", u.silhouettes},   {"u_grass.depthOffset", u.depthOffset},
-        {"u_grass.seamBlending", u.seamBlending}, {"u_grass.chroma", u.chroma}};
+    const std::pair<const char*, int> ints[] = {{"u_grass.btfWidth", u.btfWidth},
+                                                {"u_grass.btfHeight", u.btfHeight},
+                                                {"u_grass.numViews", u.numViews},
+                                                {"u_grass.coefY", u.coefY},
+                                                {"u_grass.coefCb", u.coefCb},
+                                                {"u_grass.coefCr", u.coefCr},
+                                                {"u_grass.silhouettes", u.silhouettes},
+                                                {"u_grass.depthOffset", u.depthOffset},
+                                                {"u_grass.seamBlending", u.seamBlending},
+                                                {"u_grass.chroma", u.chroma}};
     for (auto [name, v] : ints) glProgramUniform1i(p, loc(p, name), v);
 }
 
@@ -280,7 +284,6 @@ void GlRenderer::updateUniforms(const Frame& f) {
     setGrassUniforms(impl_->grassDepthProgram, f.grass);
     setGrassUniforms(impl_->grassReplay, f.grass);
 }
-
 
 GlImage GlRenderer::render(bool readBack, int windowWidth, int windowHeight) {
     Impl& m = *impl_;

@@ -59,25 +59,56 @@ void onKey(GLFWwindow* w, int key, int, int action, int) {
     const float step = 0.05f * glm::length(c.lookAt - c.position);
     const int maxY = s.frame->btf.counts[0], maxC = std::min(s.frame->btf.counts[1], s.frame->btf.counts[2]);
     switch (key) {
-        case GLFW_KEY_ESCAPE: glfwSetWindowShouldClose(w, 1); break;
-        case GLFW_KEY_1: g.silhouettes ^= 1; break;
-        case GLFW_KEY_2: g.depthOffset ^= 1; break;
-        case GLFW_KEY_3: g.seamBlending ^= 1; break;
-        case GLFW_KEY_4: g.chroma ^= 1; break;
-        case GLFW_KEY_EQUAL: g.coefY = std::min(maxY, g.coefY + 4); break;
-        case GLFW_KEY_MINUS: g.coefY = std::max(1, g.coefY - 4); break;
-        case GLFW_KEY_RIGHT_BRACKET: g.coefCb = g.coefCr = std::min(maxC, g.coefCb + 1); break;
-        case GLFW_KEY_LEFT_BRACKET: g.coefCb = g.coefCr = std::max(1, g.coefCb - 1); break;
-        case GLFW_KEY_W: c.position += fwd * step, c.lookAt += fwd * step; break;
-        case GLFW_KEY_S: c.position -= fwd * step, c.lookAt -= fwd * step; break;
-        case GLFW_KEY_D: c.position += right * step, c.lookAt += right * step; break;
-        case GLFW_KEY_A: c.position -= right * step, c.lookAt -= right * step; break;
-        case GLFW_KEY_E: c.position.z += step, c.lookAt.z += step; break;
-        case GLFW_KEY_Q: c.position.z -= step, c.lookAt.z -= step; break;
+        case GLFW_KEY_ESCAPE:
+            glfwSetWindowShouldClose(w, 1);
+            break;
+        case GLFW_KEY_1:
+            g.silhouettes ^= 1;
+            break;
+        case GLFW_KEY_2:
+            g.depthOffset ^= 1;
+            break;
+        case GLFW_KEY_3:
+            g.seamBlending ^= 1;
+            break;
+        case GLFW_KEY_4:
+            g.chroma ^= 1;
+            break;
+        case GLFW_KEY_EQUAL:
+            g.coefY = std::min(maxY, g.coefY + 4);
+            break;
+        case GLFW_KEY_MINUS:
+            g.coefY = std::max(1, g.coefY - 4);
+            break;
+        case GLFW_KEY_RIGHT_BRACKET:
+            g.coefCb = g.coefCr = std::min(maxC, g.coefCb + 1);
+            break;
+        case GLFW_KEY_LEFT_BRACKET:
+            g.coefCb = g.coefCr = std::max(1, g.coefCb - 1);
+            break;
+        case GLFW_KEY_W:
+            c.position += fwd * step, c.lookAt += fwd * step;
+            break;
+        case GLFW_KEY_S:
+            c.position -= fwd * step, c.lookAt -= fwd * step;
+            break;
+        case GLFW_KEY_D:
+            c.position += right * step, c.lookAt += right * step;
+            break;
+        case GLFW_KEY_A:
+            c.position -= right * step, c.lookAt -= right * step;
+            break;
+        case GLFW_KEY_E:
+            c.position.z += step, c.lookAt.z += step;
+            break;
+        case GLFW_KEY_Q:
+            c.position.z -= step, c.lookAt.z -= step;
+            break;
         case GLFW_KEY_P:
             if (!s.screenshot.empty()) writeScreenshot(s);
             break;
-        default: return;
+        default:
+            return;
     }
     s.dirty = true;
 }
@@ -144,15 +175,18 @@ int runViewer(Frame& frame, const ViewerOptions& opt) {
             s.dirty = false;
             char title[256];
             const GrassUniforms& g = frame.grass;
-            std::snprintf(title, sizeof title,
-                          "turf view - %.1f ms/frame - Y %d Cb %d Cr %d - [1] silhouettes %s [2] occlusion %s "
-                          "[3] seams %s [4] chroma %s",
-                          avg, g.coefY, g.coefCb, g.coefCr, g.silhouettes ? "on" : "off",
-                          g.depthOffset ? "on" : "off", g.seamBlending ? "on" : "off", g.chroma ? "on" : "off");
+            std::snprintf(
+                title, sizeof title,
+                "turf view - %.1f ms/frame - Y %d Cb %d Cr %d - [1] silhouettes %s [2] occlusion %s "
+                "[3] seams %s [4] chroma %s",
+                avg, g.coefY, g.coefCb, g.coefCr, g.silhouettes ? "on" : "off", g.depthOffset ? "on" : "off",
+                g.seamBlending ? "on" : "off", g.chroma ? "on" : "off");
             glfwSetWindowTitle(w, title);
         }
-        if (opt.frames > 0) glfwPollEvents();
-        else glfwWaitEventsTimeout(0.1);
+        if (opt.frames > 0)
+            glfwPollEvents();
+        else
+            glfwWaitEventsTimeout(0.1);
     }
     if (opt.frames > 0) {
         std::printf("view: %d frames, %.1f ms/frame (moving average) on %s\n", opt.frames, avg,

@@ -154,10 +154,11 @@ RenderOutput renderCpu(const Frame& fr, const RenderOptions& opt) {
 
 GrassOutput shadeGrass(const Frame& fr, const GrassInputs& in, bool backstop) {
     DenormalsFlushed denormals;
-    sh::GrassFragment r = runGrass(fr, toParams(backstop ? fr.backstop : fr.grass), glm::vec2(in.uv[0], in.uv[1]),
-                                   glm::vec3(in.viewLocal[0], in.viewLocal[1], in.viewLocal[2]),
-                                   glm::vec3(in.lightLocal[0], in.lightLocal[1], in.lightLocal[2]),
-                                   glm::vec3(in.worldPos[0], in.worldPos[1], in.worldPos[2]), in.fragCoordZ);
+    sh::GrassFragment r =
+        runGrass(fr, toParams(backstop ? fr.backstop : fr.grass), glm::vec2(in.uv[0], in.uv[1]),
+                 glm::vec3(in.viewLocal[0], in.viewLocal[1], in.viewLocal[2]),
+                 glm::vec3(in.lightLocal[0], in.lightLocal[1], in.lightLocal[2]),
+                 glm::vec3(in.worldPos[0], in.worldPos[1], in.worldPos[2]), in.fragCoordZ);
     return {{r.color.x, r.color.y, r.color.z, r.color.w}, r.depth, r.keep};
 }
 

@@ -41,8 +41,12 @@ GrassOutput shadeGrass(const Frame& frame, const GrassInputs& in, bool backstop 
 
 // Draw order of a frame, the same in both back ends: occluders 0 .. n-1,
 // then the grass proxy (n), then the backstop (n + 1) when there is one.
-inline int grassDrawIndex(const Frame& f) { return int(f.occluders.size()); }
-inline int backstopDrawIndex(const Frame& f) { return int(f.occluders.size()) + 1; }
+inline int grassDrawIndex(const Frame& f) {
+    return int(f.occluders.size());
+}
+inline int backstopDrawIndex(const Frame& f) {
+    return int(f.occluders.size()) + 1;
+}
 
 // The filtered depth-map distance (tile units) the grass stage uses for these
 // inputs, or -1 where no sample hit a blade (depthCoverage in grass.glsl).

@@ -98,8 +98,8 @@ std::string tracePixel(const Frame& fr, int x, int yTop) {
         const GrassUniforms& u = isBackstop ? fr.backstop : fr.grass;
         q.viewProj = u.viewProj, q.eye = u.eye, q.sunDirection = u.sunDirection,
         q.sunRadiance = u.sunRadiance;
-        q.tileSize = u.tileSize, q.layerHeight = u.layerHeight, q.viewHullRadius = u.viewHullRadius, q.btfWidth = u.btfWidth,
-        q.btfHeight = u.btfHeight, q.numViews = u.numViews;
+        q.tileSize = u.tileSize, q.layerHeight = u.layerHeight, q.viewHullRadius = u.viewHullRadius,
+        q.btfWidth = u.btfWidth, q.btfHeight = u.btfHeight, q.numViews = u.numViews;
         q.coefY = u.coefY, q.coefCb = u.coefCb, q.coefCr = u.coefCr, q.silhouettes = u.silhouettes;
         q.depthOffset = u.depthOffset, q.seamBlending = u.seamBlending, q.chroma = u.chroma;
         return q;

@@ -40,7 +40,7 @@ struct Frame {
     float layerHeight = 0;       // metres
     SceneGeometry geometry;
     EffectPlan effects;
-    GrassUniforms grass;     // the proxy surface at the top of the blade layer
+    GrassUniforms grass;  // the proxy surface at the top of the blade layer
     // The backstop: the same grass stage on the soil surface, drawn after the
     // proxy with silhouettes and depth offset off. Where the proxy discards a
     // silhouette fragment, the ray either meets the soil (and sees grass

@@ -68,8 +68,12 @@ inline vec4 fetchRgba(const FloatTexture& t, int x, int y, int z) {
     const float* p = t.texels + ((std::size_t(z) * t.height + y) * t.width + x) * 4;
     return vec4(p[0], p[1], p[2], p[3]);
 }
-inline vec4 texelFetch(const FloatTexture& t, ivec2 p, int) { return fetchRgba(t, p.x, p.y, 0); }
-inline vec4 texelFetch(const FloatTexture& t, ivec3 p, int) { return fetchRgba(t, p.x, p.y, p.z); }
+inline vec4 texelFetch(const FloatTexture& t, ivec2 p, int) {
+    return fetchRgba(t, p.x, p.y, 0);
+}
+inline vec4 texelFetch(const FloatTexture& t, ivec3 p, int) {
+    return fetchRgba(t, p.x, p.y, p.z);
+}
 inline ivec4 texelFetch(const IntTexture& t, ivec2 p, int) {
     return fetchTexel<std::int32_t, ivec4>(t, p.x, p.y, 0);
 }

@@ -1,13 +1,13 @@
 // SIGINT and SIGTERM in the middle of real work: the command exits 130,
 // leaves no output and no temporary file, and a bake resumes to the same
 // bytes as one that was never interrupted.
-#include <csignal>
 #include <fcntl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+#include <csignal>
 #include <filesystem>
 #include <fstream>
-#include <sys/wait.h>
 #include <thread>
-#include <unistd.h>
 
 #include <gtest/gtest.h>
 

@@ -4,10 +4,10 @@
 #include <cstdlib>
 #include <filesystem>
 
-#include <glm/geometric.hpp>
-#include <glm/mat4x4.hpp>
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
+#include <glm/geometric.hpp>
+#include <glm/mat4x4.hpp>
 
 #include "btf/float_image.h"
 #include "raster/renderer.h"
@@ -162,7 +162,8 @@ TEST(DepthOffset, MatchesAHandComputation) {
         glm::dvec3 ray = glm::normalize(p - eye);
         glm::dvec3 vl(in.viewLocal[0], in.viewLocal[1], in.viewLocal[2]);
         double cosView = std::max(glm::normalize(vl).z, 0.001);
-        double meters = std::min(dist * double(f.grass.tileSize), 0.999 * double(f.grass.layerHeight) / cosView);
+        double meters =
+            std::min(dist * double(f.grass.tileSize), 0.999 * double(f.grass.layerHeight) / cosView);
         glm::dvec4 clip = glm::dmat4(f.grass.viewProj) * glm::dvec4(p + ray * meters, 1.0);
         double expected = clip.z / clip.w * 0.5 + 0.5;
         EXPECT_NEAR(o.depth, expected, 2e-6) << "pixel " << i;

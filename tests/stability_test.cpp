@@ -4,8 +4,8 @@
 #include <limits>
 #include <random>
 
-#include <glm/geometric.hpp>
 #include <gtest/gtest.h>
+#include <glm/geometric.hpp>
 
 #include "bake/bake.h"
 #include "btf/denormals.h"
@@ -81,7 +81,7 @@ TEST(Rasterization, VerticesApproachingTheEyeStayFinite) {
         raster::ClipVertex v[3];
         for (auto& x : v) {
             float w = std::pow(10.0f, -8.0f * std::abs(u(rng)));  // w from 1 down to 1e-8
-            if (u(rng) < -0.8f) w = -w;                             // some behind the eye
+            if (u(rng) < -0.8f) w = -w;                           // some behind the eye
             x.position = glm::vec4(u(rng) * 2, u(rng) * 2, u(rng) * w, w);
             x.varyings[0] = u(rng);
         }
@@ -156,7 +156,8 @@ TEST(DepthOffset, NearTheNearPlaneAndBeyondTheFarPlaneIsDefined) {
     }
     // No coverage (every sample -1), or a zero view vector: the fragment
     // keeps its own depth.
-    EXPECT_EQ(sh::offsetDepth(glm::vec3(1, 1, 0), glm::vec3(0, 0, 1), glm::vec2(0.0f, 0.0f), 0.25f, p), 0.25f);
+    EXPECT_EQ(sh::offsetDepth(glm::vec3(1, 1, 0), glm::vec3(0, 0, 1), glm::vec2(0.0f, 0.0f), 0.25f, p),
+              0.25f);
     float d = sh::offsetDepth(fr.grass.eye + forward, glm::vec3(0), glm::vec2(1.0f, 0.5f), 0.3f, p);
     EXPECT_TRUE(std::isfinite(d));
 }
@@ -189,7 +190,7 @@ TEST(Bake, GrazingRaysAtTheLastRingAndZeroWidthTipsStayFinite) {
     BakeConfig c = presetConfig("test");
     c.viewRings = {{0, 1}, {60, 6}, {89, 8}};  // almost horizontal views
     c.lightRings = {{0, 1}, {89.5f, 6}};
-    c.tile.segments = 1;                        // one triangle per blade, down to its tip
+    c.tile.segments = 1;  // one triangle per blade, down to its tip
     c.coefficients = {8, 2, 2};
     c.storeImages = true;
     BtfAsset a = bakeInMemory(c);

@@ -15,16 +15,12 @@
 namespace fs = std::filesystem;
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-    static fs::path dir = [] {
-        fs::path d = turf::fuzz::scratch("exr.btf");
-        fs::remove_all(d);
-        fs::copy(fs::path(TURF_SOURCE_DIR) / "tests" / "data" / "small.btf", d);
-        return d;
-    }();
+    static fs::path dir = turf::fuzz::copyOfTestAsset("exr.btf");
     static nlohmann::json manifest = nlohmann::json::parse(turf::readFileBytes(dir / "manifest.json"));
     manifest["files"]["eigen_Y.exr"]["bytes"] = size;
     std::ofstream(dir / "manifest.json") << manifest.dump(2) << "\n";
-    std::ofstream(dir / "eigen_Y.exr", std::ios::binary).write(reinterpret_cast<const char*>(data), std::streamsize(size));
+    std::ofstream(dir / "eigen_Y.exr", std::ios::binary)
+        .write(reinterpret_cast<const char*>(data), std::streamsize(size));
     try {
         turf::loadAssetUnchecked(dir);
     } catch (const turf::InputError&) {

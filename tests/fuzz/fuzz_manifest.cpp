@@ -12,13 +12,9 @@
 namespace fs = std::filesystem;
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-    static fs::path dir = [] {
-        fs::path d = turf::fuzz::scratch("manifest.btf");
-        fs::remove_all(d);
-        fs::copy(fs::path(TURF_SOURCE_DIR) / "tests" / "data" / "small.btf", d);
-        return d;
-    }();
-    std::ofstream(dir / "manifest.json", std::ios::binary).write(reinterpret_cast<const char*>(data), std::streamsize(size));
+    static fs::path dir = turf::fuzz::copyOfTestAsset("manifest.btf");
+    std::ofstream(dir / "manifest.json", std::ios::binary)
+        .write(reinterpret_cast<const char*>(data), std::streamsize(size));
     try {
         turf::loadAssetUnchecked(dir);
     } catch (const turf::InputError&) {

@@ -7,7 +7,8 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     try {
-        turf::sceneFromJsonText(std::string(reinterpret_cast<const char*>(data), size), "fuzz.json", "/nonexistent");
+        turf::sceneFromJsonText(std::string(reinterpret_cast<const char*>(data), size), "fuzz.json",
+                                "/nonexistent");
     } catch (const turf::InputError&) {
     }
     return 0;
