@@ -1,6 +1,8 @@
 #include "gpu/gl_context.h"
 
+#include <chrono>
 #include <cstdio>
+#include <thread>
 #include <stdexcept>
 
 #include <epoxy/gl.h>
@@ -28,7 +30,14 @@ void GLAPIENTRY onGlDebug(GLenum, GLenum type, GLuint, GLenum severity, GLsizei,
 
 GlContext::GlContext(int width, int height, bool visible, const char* title) {
     glfwSetErrorCallback(onGlfwError);
-    if (!glfwInit()) throw std::runtime_error("cannot initialise GLFW (no display?): " + gLastGlfwError);
+    // A loaded X server (Xvfb under parallel tests) can refuse a connection
+    // for a moment: try a few times before giving up.
+    bool ok = false;
+    for (int attempt = 0; attempt < 8 && !ok; ++attempt) {
+        ok = glfwInit();
+        if (!ok) std::this_thread::sleep_for(std::chrono::milliseconds(250));
+    }
+    if (!ok) throw std::runtime_error("cannot initialise GLFW (no display?): " + gLastGlfwError);
     glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 4);
     glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 5);
     glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
