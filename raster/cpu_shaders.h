@@ -1,18 +1,17 @@
 // The shared shader source compiled as C++ for the oracle (DESIGN.md §3):
-// btf_common, grass and lambert inside one namespace with internal linkage.
-// Include it in the one translation unit that runs the shaders.
+// btf/shader_cpu.h brings btf_common.glsl into turf::shader; grass and
+// lambert join it here, in the same namespace with internal linkage.
+// Include it in the translation units that run the shaders.
 #pragma once
 
-#include "shaders/glsl_cpu.h"
+#include "btf/shader_cpu.h"
 
-namespace turf::raster::glsl_src {
+namespace turf::shader {
 namespace {
-using namespace turf::glsl;
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wunused-function"
-#include "shaders/btf_common.glsl"
 #include "shaders/grass.glsl"
 #include "shaders/lambert.glsl"
 #pragma GCC diagnostic pop
 }  // namespace
-}  // namespace turf::raster::glsl_src
+}  // namespace turf::shader

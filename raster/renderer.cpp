@@ -11,7 +11,7 @@
 
 namespace turf::raster {
 
-namespace sh = glsl_src;
+namespace sh = turf::shader;
 
 namespace {
 

@@ -13,7 +13,7 @@
 
 namespace turf::raster {
 
-namespace sh = glsl_src;
+namespace sh = turf::shader;
 
 namespace {
 

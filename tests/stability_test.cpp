@@ -15,7 +15,7 @@
 #include "test_support.h"
 
 using namespace turf;
-namespace sh = turf::raster::glsl_src;
+namespace sh = turf::shader;
 
 namespace {
 
