@@ -229,7 +229,7 @@ int runBench(bool quick, const std::string& jsonPath) {
             }
         PcaResult pca;
         std::vector<double> tp;
-        for (int r = 0; r < (quick ? 3 : 3); ++r) tp.push_back(timeMs([&] { pca = computePca(F, T, M, k); }));
+        for (int r = 0; r < 3; ++r) tp.push_back(timeMs([&] { pca = computePca(F, T, M, k); }));
         double pcaMs = median(tp);
         Eigen::MatrixXd A(T, M);
         for (int m = 0; m < M; ++m)

@@ -12,6 +12,7 @@
 #include "btf/direction_textures.h"
 #include "btf/files.h"
 #include "btf/float_image.h"
+#include "btf/shader_cpu.h"
 #include "btf/ycbcr.h"
 #include "raster/renderer.h"
 #include "scene/frame.h"
@@ -76,12 +77,9 @@ Rgb reconstruct(const BtfAsset& a, int m, int c) {
         }
     }
     for (int t = 0; t < T; ++t) {
-        float y = ycc[t * 3], cb = ycc[t * 3 + 1], cr = ycc[t * 3 + 2];
-        // The inverse of btf/ycbcr.h, as in shaders/btf_common.glsl.
-        float* p = &out.px[std::size_t(t) * 3];
-        p[0] = y + 1.5748f * cr;
-        p[1] = (y - 0.187324273f * cb) - 0.468124273f * cr;
-        p[2] = y + 1.8556f * cb;
+        // The one inverse of btf/ycbcr.h: the shader's own function.
+        glm::vec3 rgb = shader::ycbcrToRgb(ycc[t * 3], ycc[t * 3 + 1], ycc[t * 3 + 2]);
+        std::copy_n(&rgb.x, 3, &out.px[std::size_t(t) * 3]);
     }
     return out;
 }
