@@ -2,11 +2,11 @@
 
 #include <cmath>
 #include <limits>
-#include <numbers>
 
 #include <tbb/parallel_for.h>
 #include <glm/geometric.hpp>
 
+#include "bake/light_path.h"
 #include "btf/interrupt.h"
 #include "btf/keyed_random.h"
 
@@ -14,19 +14,42 @@ namespace turf {
 
 namespace {
 
-constexpr float kInvPi = 1.0f / std::numbers::pi_v<float>;
-// Offsets that stop secondary rays re-hitting their own blade (DESIGN.md §8).
-constexpr float kNormalOffset = 2e-4f;
-constexpr float kTnear = 1e-5f;
+// The periodic tile as the light path sees it.
+struct TileWorld {
+    const TileTracer& tracer;
+    const TileMesh& mesh;
+    const TileParams& tile;
 
-glm::vec3 cosineSample(glm::vec3 n, float u1, float u2) {
-    float r = std::sqrt(u1), phi = 2.0f * std::numbers::pi_v<float> * u2;
-    glm::vec3 a = std::abs(n.x) > 0.9f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0);
-    glm::vec3 t = glm::normalize(glm::cross(a, n));
-    glm::vec3 b = glm::cross(n, t);
-    return glm::normalize(t * (r * std::cos(phi)) + b * (r * std::sin(phi)) +
-                          n * std::sqrt(std::max(0.0f, 1.0f - u1)));
-}
+    PathHit toPathHit(const SlabHit& s) const {
+        PathHit h;
+        switch (s.kind) {
+            case SlabHit::Blade:
+                h.kind = PathHit::Surface;
+                h.albedo = mesh.blades[s.blade].albedo;
+                h.transmits = true;
+                h.translucency = tile.translucency;
+                break;
+            case SlabHit::Soil:
+                h.kind = PathHit::Surface;
+                h.albedo = glm::vec3(tile.soilColor[0], tile.soilColor[1], tile.soilColor[2]);
+                h.soil = true;
+                break;
+            case SlabHit::Sky:
+                h.kind = PathHit::Sky;
+                break;
+            case SlabHit::Limit:
+                h.kind = PathHit::None;
+                break;
+        }
+        h.position = s.position;
+        h.normal = s.normal;
+        return h;
+    }
+    PathHit intersect(glm::vec3 o, glm::vec3 d, float tnear) const {
+        return toPathHit(tracer.intersect(o, d, tnear, std::numeric_limits<float>::infinity()));
+    }
+    bool occluded(glm::vec3 o, glm::vec3 d, float tnear) const { return tracer.occluded(o, d, tnear); }
+};
 
 }  // namespace
 
@@ -38,8 +61,6 @@ Acquisition::Acquisition(const BakeConfig& c, const TileMesh& mesh, const Direct
 // else (the sum lands in perLight, 3 floats per light).
 void Acquisition::radianceSample(int texel, int view, int sample, glm::vec3 viewDir, float* perLight,
                                  std::uint64_t& rays) const {
-    const BakeEffects& fx = c_.effects;
-    const int nL = lights_.size();
     const float h = tracer_.layerHeight();
     KeyedRandom rng(c_.seed, std::uint64_t(texel), std::uint64_t(view), std::uint64_t(sample));
     // Stratified position inside the texel.
@@ -50,67 +71,12 @@ void Acquisition::radianceSample(int texel, int view, int sample, glm::vec3 view
     float jy = (float(sy) + rng.next()) / float(ny);
     int x = texel % c_.width, y = texel / c_.width;
     glm::vec3 o((float(x) + jx) / float(c_.width), (float(y) + jy) / float(c_.height), h);
-    glm::vec3 d = -viewDir;
-    glm::vec3 throughput(1.0f);
     const float inf = std::numeric_limits<float>::infinity();
-    SlabHit hit = tracer_.intersect(o, d, 0.0f, inf);
+    TileWorld world{tracer_, mesh_, c_.tile};
+    PathHit first = world.toPathHit(tracer_.intersect(o, -viewDir, 0.0f, inf));
     ++rays;
-    for (int bounce = 0;; ++bounce) {
-        if (hit.kind == SlabHit::Sky || hit.kind == SlabHit::Limit) break;  // handled by the caller
-        bool isSoil = hit.kind == SlabHit::Soil;
-        if (isSoil && !fx.soil) break;  // black soil ends the path
-        glm::vec3 albedo = isSoil
-                               ? glm::vec3(c_.tile.soilColor[0], c_.tile.soilColor[1], c_.tile.soilColor[2])
-                               : mesh_.blades[hit.blade].albedo;
-        glm::vec3 n = hit.normal;
-        if (fx.sun) {
-            for (int l = 0; l < nL; ++l) {
-                glm::vec3 L = lights_.directions[l];
-                float cosL = glm::dot(n, L);
-                glm::vec3 f;
-                glm::vec3 start;
-                if (cosL > 0) {
-                    f = albedo * (kInvPi * cosL);
-                    start = hit.position + n * kNormalOffset;
-                } else if (!isSoil && fx.translucency) {
-                    // Light through the blade from its other side.
-                    f = albedo * (c_.tile.translucency * kInvPi * -cosL);
-                    start = hit.position - n * kNormalOffset;
-                } else {
-                    continue;
-                }
-                if (fx.shadows) {
-                    ++rays;
-                    if (tracer_.occluded(start, L, kTnear)) continue;
-                }
-                glm::vec3 add = throughput * f;
-                for (int k = 0; k < 3; ++k) perLight[3 * l + k] += add[k];
-            }
-        }
-        bool more = bounce < fx.bounces;
-        if (!more && !fx.sky) break;
-        // One cosine-weighted direction serves the sky estimate and the next
-        // bounce: BRDF x cos / pdf = albedo.
-        // Two statements: the order in which function arguments are
-        // evaluated is unspecified (gcc and clang differ).
-        const float u1 = rng.next();
-        const float u2 = rng.next();
-        glm::vec3 nd = cosineSample(n, u1, u2);
-        throughput *= albedo;
-        SlabHit next = tracer_.intersect(hit.position + n * kNormalOffset, nd, kTnear, inf);
-        ++rays;
-        if (next.kind == SlabHit::Sky) {
-            if (fx.sky) {
-                glm::vec3 add =
-                    throughput * glm::vec3(c_.skyRadiance[0], c_.skyRadiance[1], c_.skyRadiance[2]);
-                for (int l = 0; l < nL; ++l)
-                    for (int k = 0; k < 3; ++k) perLight[3 * l + k] += add[k];
-            }
-            break;
-        }
-        if (!more) break;
-        hit = next;
-    }
+    const glm::vec3 sky(c_.skyRadiance[0], c_.skyRadiance[1], c_.skyRadiance[2]);
+    addPathRadiance(world, first, c_.effects, lights_.directions, sky, rng, perLight, rays);
 }
 
 ViewImages Acquisition::renderView(int v) {

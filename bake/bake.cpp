@@ -7,6 +7,7 @@
 
 #include "bake/acquisition.h"
 #include "bake/pca.h"
+#include "bake/progress.h"
 #include "bake/tile.h"
 #include "btf/error.h"
 #include "btf/files.h"
@@ -70,28 +71,6 @@ bool readCheckpoint(const fs::path& p, const std::string& configSum, std::size_t
     return take(img.rgb, rgbSize) && take(img.depth, depthSize);
 }
 
-class Progress {
-public:
-    Progress(bool enabled, int total) : on_(enabled && ::isatty(2)), total_(total), start_(Clock::now()) {}
-    void update(int done, std::uint64_t rays) {
-        if (!on_) return;
-        double s = secondsSince(start_);
-        double eta = done > 0 ? s / done * (total_ - done) : 0;
-        int bar = total_ > 0 ? 30 * done / total_ : 30;
-        std::fprintf(stderr, "\rbake: view %d/%d [%.*s%*s] %.2f Mrays/s, ETA %.0f s   ", done, total_, bar,
-                     "==============================", 30 - bar, "", s > 0 ? rays / s * 1e-6 : 0.0, eta);
-        std::fflush(stderr);
-    }
-    void finish() {
-        if (on_) std::fprintf(stderr, "\n");
-    }
-
-private:
-    bool on_;
-    int total_;
-    Clock::time_point start_;
-};
-
 struct Baked {
     BtfAsset asset;
     BakeStats stats;
@@ -125,7 +104,7 @@ Baked runBake(const BakeConfig& c, const fs::path* checkpoints, const BakeOption
     for (auto& f : F) f.assign(std::size_t(T) * M, 0.0f);
     if (c.storeImages) a.images.assign(std::size_t(M) * T * 3, 0.0f);
     a.depth.assign(std::size_t(nV) * T, -1.0f);
-    Progress progress(opt.progress, nV);
+    Progress progress(opt.progress, nV, "bake", "view");
     for (int v = 0; v < nV; ++v) {
         if (v == opt.interruptAfterViews) throw Interrupted();
         throwIfInterrupted();
