@@ -8,6 +8,7 @@
 #include "app/explain.h"
 #include "app/parity.h"
 #include "app/study.h"
+#include "bake/ground_truth.h"
 #include "btf/error.h"
 #include "btf/float_image.h"
 #include "gpu/gl_context.h"
@@ -152,6 +153,47 @@ void addRenderCommands(CLI::App& app, SetRun setRun) {
     study->add_option("-o,--output", studyDir, "output folder (study.csv, study.md)")->required();
     study->callback(
         [=] { setRun([] { return runStudy(studyQuick, studyDir, studyRepeats, studyScenes); }); });
+
+    auto* truth =
+        app.add_subcommand("truth", "Ray-trace the scene with the full blade geometry (ground truth)");
+    static std::string truthScene, truthOut;
+    static int truthSpp = 16;
+    static std::uint64_t truthSeed = 1;
+    truth->add_option("scene", truthScene, "scene JSON (empty: the default scene)");
+    truth->add_option("-o,--output", truthOut, "truth.exr (linear) or truth.png (sRGB)")->required();
+    truth->add_option("--spp", truthSpp, "paths per pixel")->capture_default_str();
+    truth->add_option("--seed", truthSeed, "keys every random number with (pixel, sample)")
+        ->capture_default_str();
+    truth->callback([=] {
+        setRun([] {
+            const std::filesystem::path out(truthOut);
+            if (out.extension() != ".exr" && out.extension() != ".png")
+                throw InputError(truthOut, "(output)", "must end in .exr or .png");
+            if (!out.parent_path().empty() && !std::filesystem::is_directory(out.parent_path()))
+                throw InputError(truthOut, "(output)", "its folder does not exist");
+            Scene s = sceneOrDefault(truthScene);
+            BtfAsset asset = loadGrassAsset(s.grass.btf);
+            Frame frame = prepareFrame(s, asset);
+            BakeConfig bake = bakeConfigFromJson(asset.bake, s.grass.btf + " (manifest bake)", BakeConfig{});
+            TruthOptions opt;
+            opt.samplesPerPixel = truthSpp;
+            opt.seed = truthSeed;
+            TruthStats st;
+            FloatImage img = renderGroundTruth(frame, bake, opt, &st);
+            if (out.extension() == ".exr")
+                writeExr(out, img);
+            else
+                writePngSrgb(out, img);
+            std::printf(
+                "traced %dx%d at %d spp: %llu blades (%llu triangles) planted in %.1f s, %.1f Mrays in %.1f "
+                "s\n"
+                "wrote %s\n",
+                img.width, img.height, truthSpp, (unsigned long long)st.blades,
+                (unsigned long long)st.triangles, st.buildSeconds, double(st.rays) * 1e-6, st.traceSeconds,
+                std::filesystem::absolute(out).c_str());
+            return 0;
+        });
+    });
 
     auto* trace = app.add_subcommand("trace", "The fragment stage of one pixel, step by step");
     static std::string traceScene, pixel;

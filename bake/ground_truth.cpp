@@ -1,0 +1,346 @@
+#include "bake/ground_truth.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include <embree3/rtcore.h>
+#include <tbb/parallel_for.h>
+#include <glm/geometric.hpp>
+#include <glm/mat4x4.hpp>
+#include <glm/matrix.hpp>
+
+#include "bake/light_path.h"
+#include "bake/progress.h"
+#include "bake/tile.h"
+#include "btf/error.h"
+#include "btf/interrupt.h"
+
+namespace turf {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double secondsSince(Clock::time_point t) {
+    return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+// The terrain as a height field over (x, y): which triangle lies under a
+// point, and the position and normal interpolated there, linearly, as the
+// rasterizer interpolates the proxy's attributes.
+class TerrainSurface {
+public:
+    explicit TerrainSurface(const Mesh& m) : m_(m) {
+        TURF_CHECK(m.triangleCount() > 0, "the terrain has no triangles");
+        lo_ = hi_ = glm::vec2(m.positions[0]);
+        for (const glm::vec3& p : m.positions) {
+            lo_ = glm::min(lo_, glm::vec2(p));
+            hi_ = glm::max(hi_, glm::vec2(p));
+        }
+        n_ = std::clamp(int(std::sqrt(double(m.triangleCount()) / 2)), 1, 1024);
+        cells_.resize(std::size_t(n_) * n_);
+        for (std::uint32_t t = 0; t < m.triangleCount(); ++t) {
+            glm::vec2 a = corner(t, 0), b = corner(t, 1), c = corner(t, 2);
+            glm::ivec2 c0 = cell(glm::min(a, glm::min(b, c))), c1 = cell(glm::max(a, glm::max(b, c)));
+            for (int j = c0.y; j <= c1.y; ++j)
+                for (int i = c0.x; i <= c1.x; ++i) cells_[std::size_t(j) * n_ + i].push_back(t);
+        }
+    }
+    glm::vec2 lo() const { return lo_; }
+    glm::vec2 hi() const { return hi_; }
+
+    // False where no triangle lies under (x, y).
+    bool locate(glm::vec2 q, glm::vec3& position, glm::vec3& normal) const {
+        if (q.x < lo_.x || q.y < lo_.y || q.x > hi_.x || q.y > hi_.y) return false;
+        glm::ivec2 c = cell(q);
+        for (std::uint32_t t : cells_[std::size_t(c.y) * n_ + c.x]) {
+            glm::vec2 a = corner(t, 0), b = corner(t, 1), d = corner(t, 2);
+            float det = (b.x - a.x) * (d.y - a.y) - (d.x - a.x) * (b.y - a.y);
+            if (std::abs(det) < 1e-20f) continue;  // vertical in plan view
+            float w1 = ((q.x - a.x) * (d.y - a.y) - (d.x - a.x) * (q.y - a.y)) / det;
+            float w2 = ((b.x - a.x) * (q.y - a.y) - (q.x - a.x) * (b.y - a.y)) / det;
+            float w0 = 1 - w1 - w2;
+            const float eps = -1e-5f;
+            if (w0 < eps || w1 < eps || w2 < eps) continue;
+            const std::uint32_t* v = &m_.indices[3 * t];
+            position = m_.positions[v[0]] * w0 + m_.positions[v[1]] * w1 + m_.positions[v[2]] * w2;
+            normal = glm::normalize(m_.normals[v[0]] * w0 + m_.normals[v[1]] * w1 + m_.normals[v[2]] * w2);
+            return true;
+        }
+        return false;
+    }
+
+private:
+    glm::vec2 corner(std::uint32_t t, int k) const { return glm::vec2(m_.positions[m_.indices[3 * t + k]]); }
+    glm::ivec2 cell(glm::vec2 p) const {
+        glm::vec2 f = (p - lo_) / glm::max(hi_ - lo_, glm::vec2(1e-6f)) * float(n_);
+        return glm::clamp(glm::ivec2(glm::floor(f)), glm::ivec2(0), glm::ivec2(n_ - 1));
+    }
+
+    const Mesh& m_;
+    glm::vec2 lo_, hi_;
+    int n_ = 1;
+    std::vector<std::vector<std::uint32_t>> cells_;
+};
+
+// Every blade of the field, in tile units (metres / tile size), so that the
+// light path's offsets mean the same as in the bake.
+struct FieldBlades {
+    std::vector<glm::vec3> vertices;
+    std::vector<std::array<unsigned, 3>> triangles;
+    std::vector<std::uint32_t> triangleBlade;  // blade of the tile (its albedo)
+    std::uint64_t blades = 0;
+};
+
+FieldBlades plantField(const TileMesh& tile, const Mesh& soil, float tileSize, float layerMetres) {
+    TerrainSurface surface(soil);
+    FieldBlades f;
+    // Each blade's triangles and vertices are contiguous in the tile mesh.
+    struct Range {
+        unsigned firstTri = 0, triCount = 0, firstVertex = ~0u, lastVertex = 0;
+    };
+    std::vector<Range> ranges(tile.blades.size());
+    for (unsigned t = 0; t < tile.triangles.size(); ++t) {
+        Range& r = ranges[tile.triangleBlade[t]];
+        if (r.triCount++ == 0) r.firstTri = t;
+        for (unsigned v : tile.triangles[t]) {
+            r.firstVertex = std::min(r.firstVertex, v);
+            r.lastVertex = std::max(r.lastVertex, v);
+        }
+    }
+    const float rise = layerMetres / tile.layerHeight;  // metres per tile unit of height
+    const glm::ivec2 i0(glm::floor(surface.lo() / tileSize) - 1.0f), i1(glm::ceil(surface.hi() / tileSize));
+    std::vector<glm::vec3> placed;
+    for (int j = i0.y; j <= i1.y; ++j)
+        for (int i = i0.x; i <= i1.x; ++i)
+            for (std::size_t b = 0; b < tile.blades.size(); ++b) {
+                const Range& r = ranges[b];
+                if (r.triCount == 0) continue;
+                glm::vec3 p, n;
+                const glm::vec3 root = tile.blades[b].root;
+                if (!surface.locate((glm::vec2(i, j) + glm::vec2(root)) * tileSize, p, n)) continue;
+                placed.clear();
+                bool ok = true;
+                for (unsigned v = r.firstVertex; v <= r.lastVertex && ok; ++v) {
+                    const glm::vec3 t = tile.vertices[v];
+                    glm::vec2 q = (glm::vec2(i, j) + glm::vec2(t)) * tileSize;
+                    // A blade leaning over the terrain's edge keeps the edge's frame.
+                    ok = surface.locate(q, p, n) ||
+                         surface.locate(glm::clamp(q, surface.lo(), surface.hi()), p, n);
+                    if (ok) placed.push_back((p + n * (t.z * rise)) / tileSize);
+                }
+                if (!ok) continue;
+                const unsigned base = unsigned(f.vertices.size());
+                f.vertices.insert(f.vertices.end(), placed.begin(), placed.end());
+                for (unsigned t = r.firstTri; t < r.firstTri + r.triCount; ++t) {
+                    std::array<unsigned, 3> tri = tile.triangles[t];
+                    for (unsigned& v : tri) v = v - r.firstVertex + base;
+                    f.triangles.push_back(tri);
+                    f.triangleBlade.push_back(unsigned(b));
+                }
+                ++f.blades;
+            }
+    return f;
+}
+
+void embreeError(void*, RTCError code, const char* str) {
+    invariantFailed("embree", __FILE__, __LINE__,
+                    "error " + std::to_string(int(code)) + ": " + (str ? str : ""));
+}
+
+// The field, the soil and the occluders in one Embree scene, tile units.
+class FieldWorld {
+public:
+    FieldWorld(const Frame& frame, const BakeConfig& bake, const TileMesh& tile) : tile_(tile), bake_(bake) {
+        const float T = frame.scene.grass.tileSize;
+        blades_ = plantField(tile, frame.geometry.soil, T, frame.layerHeight);
+        device_ = rtcNewDevice(nullptr);
+        TURF_CHECK(device_ != nullptr, "rtcNewDevice failed");
+        rtcSetDeviceErrorFunction(device_, embreeError, nullptr);
+        scene_ = rtcNewScene(device_);
+        blades_.vertices.push_back(glm::vec3(0));  // padding (see addTriangles)
+        addTriangles(blades_.vertices, blades_.triangles.data(), blades_.triangles.size());  // geometry 0
+        soil_ = scaled(frame.geometry.soil, T);
+        addMesh(soil_);  // geometry 1
+        occluders_.reserve(frame.geometry.occluders.size());
+        for (std::size_t k = 0; k < frame.geometry.occluders.size(); ++k) {
+            occluders_.push_back(scaled(frame.geometry.occluders[k], T));
+            occluderAlbedo_.push_back(frame.occluders[k].albedo);
+            addMesh(occluders_.back());  // geometry 2 + k
+        }
+        rtcCommitScene(scene_);
+    }
+    ~FieldWorld() {
+        rtcReleaseScene(scene_);
+        rtcReleaseDevice(device_);
+    }
+    FieldWorld(const FieldWorld&) = delete;
+    FieldWorld& operator=(const FieldWorld&) = delete;
+
+    const FieldBlades& blades() const { return blades_; }
+
+    PathHit intersect(glm::vec3 o, glm::vec3 d, float tnear) const {
+        RTCIntersectContext ctx;
+        rtcInitIntersectContext(&ctx);
+        RTCRayHit rh{};
+        rh.ray.org_x = o.x, rh.ray.org_y = o.y, rh.ray.org_z = o.z;
+        rh.ray.dir_x = d.x, rh.ray.dir_y = d.y, rh.ray.dir_z = d.z;
+        rh.ray.tnear = tnear;
+        rh.ray.tfar = std::numeric_limits<float>::infinity();
+        rh.ray.mask = 0xFFFFFFFFu;  // Debian's Embree is built with ray masks
+        rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+        rtcIntersect1(scene_, &ctx, &rh);
+        PathHit h;
+        if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) {
+            h.kind = PathHit::Sky;
+            return h;
+        }
+        h.kind = PathHit::Surface;
+        h.position = o + d * rh.ray.tfar;
+        glm::vec3 n = glm::normalize(glm::vec3(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z));
+        h.normal = glm::dot(n, d) > 0 ? -n : n;  // every surface is two-sided
+        if (rh.hit.geomID == 0) {
+            h.albedo = tile_.blades[blades_.triangleBlade[rh.hit.primID]].albedo;
+            h.transmits = true;
+            h.translucency = bake_.tile.translucency;
+        } else if (rh.hit.geomID == 1) {
+            const auto& s = bake_.tile.soilColor;
+            h.albedo = glm::vec3(s[0], s[1], s[2]);
+            h.soil = true;
+        } else {
+            h.albedo = occluderAlbedo_[rh.hit.geomID - 2];
+        }
+        return h;
+    }
+    bool occluded(glm::vec3 o, glm::vec3 d, float tnear) const {
+        RTCIntersectContext ctx;
+        rtcInitIntersectContext(&ctx);
+        RTCRay r{};
+        r.org_x = o.x, r.org_y = o.y, r.org_z = o.z;
+        r.dir_x = d.x, r.dir_y = d.y, r.dir_z = d.z;
+        r.tnear = tnear;
+        r.tfar = std::numeric_limits<float>::infinity();
+        r.mask = 0xFFFFFFFFu;
+        rtcOccluded1(scene_, &ctx, &r);
+        return r.tfar == -std::numeric_limits<float>::infinity();
+    }
+
+private:
+    // Embree reads a shared vertex buffer 16 bytes at a time, so each one
+    // ends in a padding vertex that no triangle uses.
+    static Mesh scaled(const Mesh& m, float T) {
+        Mesh s = m;
+        for (glm::vec3& p : s.positions) p /= T;
+        s.positions.push_back(glm::vec3(0));
+        return s;
+    }
+    void addMesh(Mesh& m) { addTriangles(m.positions, m.indices.data(), m.triangleCount()); }
+    void addTriangles(const std::vector<glm::vec3>& paddedVertices, const void* indices, std::size_t count) {
+        RTCGeometry g = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
+        rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, paddedVertices.data(), 0,
+                                   sizeof(glm::vec3), paddedVertices.size() - 1);
+        rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, indices, 0,
+                                   3 * sizeof(std::uint32_t), count);
+        commit(g);
+    }
+    void commit(RTCGeometry g) {
+        rtcCommitGeometry(g);
+        rtcAttachGeometry(scene_, g);
+        rtcReleaseGeometry(g);
+    }
+
+    const TileMesh& tile_;
+    const BakeConfig& bake_;
+    FieldBlades blades_;
+    Mesh soil_;
+    std::vector<Mesh> occluders_;
+    std::vector<glm::vec3> occluderAlbedo_;
+    RTCDevice device_ = nullptr;
+    RTCScene scene_ = nullptr;
+};
+
+}  // namespace
+
+FloatImage renderGroundTruth(const Frame& frame, const BakeConfig& bake, const TruthOptions& opt,
+                             TruthStats* stats) {
+    const Scene& s = frame.scene;
+    const int W = s.camera.width, H = s.camera.height, spp = opt.samplesPerPixel;
+    if (spp < 1 || spp > 1 << 16)
+        throw InputError("turf truth", "--spp", "is " + std::to_string(spp) + "; give 1 to 65536");
+    throwIfInterrupted();
+    auto t0 = Clock::now();
+    const TileMesh tile = makeTileMesh(bake.tile);
+    FieldWorld world(frame, bake, tile);
+    TruthStats st;
+    st.blades = world.blades().blades;
+    st.triangles = world.blades().triangles.size();
+    st.buildSeconds = secondsSince(t0);
+
+    const float T = s.grass.tileSize;
+    const glm::dmat4 inv = glm::inverse(glm::dmat4(s.camera.viewProjection()));
+    auto unproject = [&](double x, double y, double z) {
+        glm::dvec4 p = inv * glm::dvec4(x, y, z, 1.0);
+        return glm::dvec3(p) / p.w;
+    };
+    const glm::vec3 sun = glm::normalize(s.sunDirection);
+    const glm::vec3 sky(bake.skyRadiance[0], bake.skyRadiance[1], bake.skyRadiance[2]);
+    const int nx = int(std::ceil(std::sqrt(double(spp)))), ny = (spp + nx - 1) / nx;
+
+    FloatImage img;
+    img.width = W;
+    img.height = H;
+    img.channels = {"R", "G", "B"};
+    img.pixels.assign(std::size_t(W) * H * 3, 0.0f);
+    std::atomic<std::uint64_t> rays{0};
+    auto t1 = Clock::now();
+    Progress progress(opt.progress, H, "truth", "row");
+    const int batch = 8;
+    for (int y0 = 0; y0 < H; y0 += batch) {
+        throwIfInterrupted();
+        tbb::parallel_for(y0, std::min(H, y0 + batch), [&](int y) {
+            std::uint64_t n = 0;
+            for (int x = 0; x < W; ++x) {
+                const std::uint64_t pixel = std::uint64_t(y) * W + x;
+                glm::vec3 sum(0);
+                for (int k = 0; k < spp; ++k) {
+                    KeyedRandom rng(opt.seed, pixel, std::uint64_t(k), 0x7207);
+                    const float jx = (float(k % nx) + rng.next()) / float(nx);
+                    const float jy = (float(k / nx) + rng.next()) / float(ny);
+                    // Rows count from the top, as in the written image.
+                    const double ndcX = 2.0 * (double(x) + double(jx)) / W - 1.0,
+                                 ndcY = 1.0 - 2.0 * (double(y) + double(jy)) / H;
+                    const glm::dvec3 nearP = unproject(ndcX, ndcY, -1.0), farP = unproject(ndcX, ndcY, 1.0);
+                    const glm::vec3 o(nearP / double(T));
+                    const glm::vec3 d(glm::normalize(farP - nearP));
+                    PathHit first = world.intersect(o, d, 0.0f);
+                    ++n;
+                    if (first.kind == PathHit::Sky) {
+                        sum += frame.background;
+                        continue;
+                    }
+                    float lit[3] = {0, 0, 0};
+                    addPathRadiance(world, first, bake.effects, std::span<const glm::vec3>(&sun, 1), sky, rng,
+                                    lit, n);
+                    // The bake's lights have unit irradiance; the scene's sun scales them
+                    // (and the sky, which the bake gives relative to the sun).
+                    sum += glm::vec3(lit[0], lit[1], lit[2]) * s.sunRadiance;
+                }
+                for (int c = 0; c < 3; ++c) img.pixels[pixel * 3 + c] = sum[c] / float(spp);
+            }
+            rays += n;
+        });
+        progress.update(std::min(H, y0 + batch), rays.load());
+    }
+    progress.finish();
+    throwIfInterrupted();
+    st.rays = rays.load();
+    st.traceSeconds = secondsSince(t1);
+    if (stats) *stats = st;
+    return img;
+}
+
+}  // namespace turf
