@@ -83,11 +83,11 @@ GLint loc(GLuint prog, const char* name) {
 // GlRenderer.UniformStructsMatch checks that the program's active uniforms
 // are exactly these names.
 const char* const kGrassUniformNames[] = {
-    "u_grass.viewProj",  "u_grass.eye",         "u_grass.sunDirection",   "u_grass.sunRadiance",
-    "u_grass.tileSize",  "u_grass.layerHeight", "u_grass.viewHullRadius", "u_grass.btfWidth",
-    "u_grass.btfHeight", "u_grass.numViews",    "u_grass.coefY",          "u_grass.coefCb",
-    "u_grass.coefCr",    "u_grass.silhouettes", "u_grass.depthOffset",    "u_grass.seamBlending",
-    "u_grass.chroma"};
+    "u_grass.viewProj",  "u_grass.eye",           "u_grass.sunDirection",    "u_grass.sunRadiance",
+    "u_grass.tileSize",  "u_grass.layerHeight",   "u_grass.viewHullRadius",  "u_grass.btfWidth",
+    "u_grass.btfHeight", "u_grass.numViews",      "u_grass.coefY",           "u_grass.coefCb",
+    "u_grass.coefCr",    "u_grass.silhouettes",   "u_grass.depthOffset",     "u_grass.seamBlending",
+    "u_grass.chroma",    "u_grass.lodPixelAngle", "u_grass.nearestDirection"};
 
 void setGrassUniforms(GLuint p, const GrassUniforms& u) {
     glProgramUniformMatrix4fv(p, loc(p, "u_grass.viewProj"), 1, GL_FALSE, glm::value_ptr(u.viewProj));
@@ -97,6 +97,7 @@ void setGrassUniforms(GLuint p, const GrassUniforms& u) {
     glProgramUniform1f(p, loc(p, "u_grass.tileSize"), u.tileSize);
     glProgramUniform1f(p, loc(p, "u_grass.layerHeight"), u.layerHeight);
     glProgramUniform1f(p, loc(p, "u_grass.viewHullRadius"), u.viewHullRadius);
+    glProgramUniform1f(p, loc(p, "u_grass.lodPixelAngle"), u.lodPixelAngle);
     const std::pair<const char*, int> ints[] = {{"u_grass.btfWidth", u.btfWidth},
                                                 {"u_grass.btfHeight", u.btfHeight},
                                                 {"u_grass.numViews", u.numViews},
@@ -106,7 +107,8 @@ void setGrassUniforms(GLuint p, const GrassUniforms& u) {
                                                 {"u_grass.silhouettes", u.silhouettes},
                                                 {"u_grass.depthOffset", u.depthOffset},
                                                 {"u_grass.seamBlending", u.seamBlending},
-                                                {"u_grass.chroma", u.chroma}};
+                                                {"u_grass.chroma", u.chroma},
+                                                {"u_grass.nearestDirection", u.nearestDirection}};
     for (auto [name, v] : ints) glProgramUniform1i(p, loc(p, name), v);
 }
 

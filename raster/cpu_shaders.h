@@ -5,6 +5,7 @@
 #pragma once
 
 #include "btf/shader_cpu.h"
+#include "scene/frame.h"
 
 namespace turf::shader {
 namespace {
@@ -13,5 +14,31 @@ namespace {
 #include "shaders/grass.glsl"
 #include "shaders/lambert.glsl"
 #pragma GCC diagnostic pop
+
+// The uniforms as the shader sees them, field by field (clang 14 has no
+// parenthesised aggregate initialisation; GrassUniforms mirrors GrassParams).
+[[maybe_unused]] GrassParams toGrassParams(const GrassUniforms& u) {
+    GrassParams p;
+    p.viewProj = u.viewProj;
+    p.eye = u.eye;
+    p.sunDirection = u.sunDirection;
+    p.sunRadiance = u.sunRadiance;
+    p.tileSize = u.tileSize;
+    p.layerHeight = u.layerHeight;
+    p.viewHullRadius = u.viewHullRadius;
+    p.lodPixelAngle = u.lodPixelAngle;
+    p.btfWidth = u.btfWidth;
+    p.btfHeight = u.btfHeight;
+    p.numViews = u.numViews;
+    p.coefY = u.coefY;
+    p.coefCb = u.coefCb;
+    p.coefCr = u.coefCr;
+    p.silhouettes = u.silhouettes;
+    p.depthOffset = u.depthOffset;
+    p.seamBlending = u.seamBlending;
+    p.chroma = u.chroma;
+    p.nearestDirection = u.nearestDirection;
+    return p;
+}
 }  // namespace
 }  // namespace turf::shader

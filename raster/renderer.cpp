@@ -16,25 +16,7 @@ namespace sh = turf::shader;
 namespace {
 
 sh::GrassParams toParams(const GrassUniforms& u) {
-    sh::GrassParams p;
-    p.viewProj = u.viewProj;
-    p.eye = u.eye;
-    p.sunDirection = u.sunDirection;
-    p.sunRadiance = u.sunRadiance;
-    p.tileSize = u.tileSize;
-    p.layerHeight = u.layerHeight;
-    p.viewHullRadius = u.viewHullRadius;
-    p.btfWidth = u.btfWidth;
-    p.btfHeight = u.btfHeight;
-    p.numViews = u.numViews;
-    p.coefY = u.coefY;
-    p.coefCb = u.coefCb;
-    p.coefCr = u.coefCr;
-    p.silhouettes = u.silhouettes;
-    p.depthOffset = u.depthOffset;
-    p.seamBlending = u.seamBlending;
-    p.chroma = u.chroma;
-    return p;
+    return sh::toGrassParams(u);
 }
 
 sh::LambertParams toParams(const LambertUniforms& u) {

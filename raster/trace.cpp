@@ -93,17 +93,7 @@ std::string tracePixel(const Frame& fr, int x, int yTop) {
     glm::vec2 uv(c[0], c[1]);
     glm::vec3 vl(c[2], c[3], c[4]), ll(c[5], c[6], c[7]), wp(c[8], c[9], c[10]);
     const float fragZ = c[11];
-    const sh::GrassParams p = [&] {
-        sh::GrassParams q;
-        const GrassUniforms& u = isBackstop ? fr.backstop : fr.grass;
-        q.viewProj = u.viewProj, q.eye = u.eye, q.sunDirection = u.sunDirection,
-        q.sunRadiance = u.sunRadiance;
-        q.tileSize = u.tileSize, q.layerHeight = u.layerHeight, q.viewHullRadius = u.viewHullRadius,
-        q.btfWidth = u.btfWidth, q.btfHeight = u.btfHeight, q.numViews = u.numViews;
-        q.coefY = u.coefY, q.coefCb = u.coefCb, q.coefCr = u.coefCr, q.silhouettes = u.silhouettes;
-        q.depthOffset = u.depthOffset, q.seamBlending = u.seamBlending, q.chroma = u.chroma;
-        return q;
-    }();
+    const sh::GrassParams p = sh::toGrassParams(isBackstop ? fr.backstop : fr.grass);
     const BtfTextures& t = fr.btf;
 
     if (isBackstop)

@@ -84,11 +84,11 @@ EffectPlan planEffects(const Scene& scene, const Mesh& proxy, double chromaEnerg
         p.reasons.push_back("chroma: " + onOff(p.chroma) + " (scene)");
     }
 
-    if (fx.lod == Toggle::On)
-        throw InputError(
-            scene.file.string(), "effects.lod",
-            "\"on\" is not available yet (distance-based level of detail comes with the accuracy study)");
-    p.reasons.push_back("lod: off");
+    // Level of detail changes the picture (fewer eigen-textures far away), so
+    // it is the scene's choice: auto is off.
+    p.lod = fx.lod == Toggle::On;
+    p.reasons.push_back(std::string("lod: ") + onOff(p.lod) +
+                        (fx.lod == Toggle::Auto ? " (auto)" : " (scene)"));
     return p;
 }
 

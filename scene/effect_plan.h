@@ -12,7 +12,7 @@
 namespace turf {
 
 struct EffectPlan {
-    bool silhouettes = false, externalOcclusion = false, seamBlending = true, chroma = true;
+    bool silhouettes = false, externalOcclusion = false, seamBlending = true, chroma = true, lod = false;
     std::vector<std::string> reasons;  // one per effect, "name: on|off (why)"
     std::string summary() const;       // one line
 };

@@ -1,6 +1,9 @@
 #include "scene/frame.h"
 
 #include <algorithm>
+#include <cmath>
+
+#include <glm/trigonometric.hpp>
 
 #include "btf/error.h"
 
@@ -54,6 +57,10 @@ Frame prepareFrame(const Scene& s, const BtfAsset& a) {
     g.depthOffset = f.effects.externalOcclusion;
     g.seamBlending = f.effects.seamBlending;
     g.chroma = f.effects.chroma;
+    g.nearestDirection = s.grass.nearestDirection ? 1 : 0;
+    // Radians per pixel at the image centre: the footprint the LoD rule reads.
+    if (f.effects.lod)
+        g.lodPixelAngle = 2.0f * std::tan(glm::radians(s.camera.fovYDeg) * 0.5f) / float(s.camera.height);
 
     f.hasBackstop = g.silhouettes != 0;
     f.backstop = g;

@@ -22,9 +22,11 @@ struct GrassUniforms {
     float tileSize = 1;
     float layerHeight = 0;
     float viewHullRadius = 1;
+    float lodPixelAngle = 0;
     int btfWidth = 0, btfHeight = 0, numViews = 0;
     int coefY = 0, coefCb = 0, coefCr = 0;
     int silhouettes = 0, depthOffset = 0, seamBlending = 1, chroma = 1;
+    int nearestDirection = 0;
 };
 
 // Mirrors LambertParams in shaders/lambert.glsl.

@@ -57,6 +57,7 @@ struct Grass {
     float layerHeight = -1;     // metres; < 0: the asset's h x tile size
     int lumaCoefficients = -1;  // < 0: all the asset has
     int chromaCoefficients = -1;
+    bool nearestDirection = false;  // "direction_interpolation": "nearest" (the study's knob)
 };
 
 struct Scene {

@@ -117,6 +117,8 @@ Scene sceneFromJsonText(const std::string& text, const std::string& name,
         gr.layerHeight = float(g.number("layer_height", gr.layerHeight, 0, 1e3));
         gr.lumaCoefficients = g.integer("luma_coefficients", gr.lumaCoefficients, 1, 256);
         gr.chromaCoefficients = g.integer("chroma_coefficients", gr.chromaCoefficients, 1, 256);
+        gr.nearestDirection = g.choice("direction_interpolation", gr.nearestDirection ? "nearest" : "three",
+                                       {"three", "nearest"}) == "nearest";
         g.finish();
     }
     for (JsonReader& o : r.objects("occluders")) {

@@ -18,6 +18,7 @@ struct GrassParams {
     float tileSize;     // metres per tile (tile coordinates are world / tileSize)
     float layerHeight;  // metres from the soil to the proxy surface
     float viewHullRadius;  // paraboloid radius of the view set's last ring
+    float lodPixelAngle;   // level of detail: radians per pixel; 0 = off
     int btfWidth;
     int btfHeight;
     int numViews;
@@ -28,6 +29,7 @@ struct GrassParams {
     int depthOffset;
     int seamBlending;
     int chroma;
+    int nearestDirection;  // 1: the nearest sampled view and light alone (the study)
 };
 
 struct GrassVarying {
@@ -71,8 +73,12 @@ vec4 coefficientGroup(sampler2D weights, int k, DirectionWeights lw, DirectionWe
     for (int a = 0; a < 3; ++a) {
         for (int b = 0; b < 3; ++b) {
             float w = lw.w[a] * vw.w[b];
-            int image = lw.ids[a] * numViews + vw.ids[b];
-            acc = acc + texelFetch(weights, ivec2(k, image), 0) * w;
+            // A zero weight adds exactly nothing (the weights are finite), so
+            // skipping it changes no bit and saves the fetch.
+            if (w != 0.0f) {
+                int image = lw.ids[a] * numViews + vw.ids[b];
+                acc = acc + texelFetch(weights, ivec2(k, image), 0) * w;
+            }
         }
     }
     int c = 4 * k;
@@ -183,6 +189,30 @@ float offsetDepth(vec3 worldPos, vec3 viewLocal, vec2 coverageDist, float fragCo
     return (clip.z / clip.w) * 0.5f + 0.5f;
 }
 
+// Nearest-direction interpolation, the study's alternative to three
+// directions: the largest weight takes everything (the first on a tie).
+DirectionWeights nearestOnly(DirectionWeights d) {
+    int best = 0;
+    if (d.w[1] > d.w[best]) best = 1;
+    if (d.w[2] > d.w[best]) best = 2;
+    DirectionWeights o;
+    o.ids = ivec3(d.ids[best], d.ids[best], d.ids[best]);
+    o.w = vec3(1.0f, 0.0f, 0.0f);
+    return o;
+}
+
+// Distance-based level of detail (the paper's future work, §6): where one
+// pixel covers n x n BTF texels, the finer eigen-textures average away, so
+// the luminance sum keeps coefY / n^2 of them (at least 4).
+int lodCoefficients(vec3 worldPos, GrassParams p) {
+    if (!(p.lodPixelAngle > 0.0f)) return p.coefY;
+    vec3 d = worldPos - p.eye;
+    float texelsPerPixel = sqrt(dot3(d, d)) * p.lodPixelAngle * float(p.btfWidth) / p.tileSize;
+    if (!(texelsPerPixel > 1.0f)) return p.coefY;
+    int c = int(ceil(float(p.coefY) / (texelsPerPixel * texelsPerPixel)));
+    return clamp(c, min(4, p.coefY), p.coefY);
+}
+
 // Fragment stage. Inputs are the interpolated varyings and gl_FragCoord.z.
 GrassFragment grassFragment(vec2 uv, vec3 viewLocal, vec3 lightLocal, vec3 worldPos,
                             float fragCoordZ, GrassParams p, isampler2D viewTopology,
@@ -194,16 +224,21 @@ GrassFragment grassFragment(vec2 uv, vec3 viewLocal, vec3 lightLocal, vec3 world
     //    directionWeights renormalises the interpolated vectors itself.
     DirectionWeights vw = directionWeights(viewLocal, viewTopology, viewPoints);
     DirectionWeights lw = directionWeights(lightLocal, lightTopology, lightPoints);
+    if (p.nearestDirection != 0) {
+        vw = nearestOnly(vw);
+        lw = nearestOnly(lw);
+    }
 
     // 2. The interpolated coefficients of each channel (eq. 5, the F' factor).
-    int groupsY = (p.coefY + 3) / 4;
+    int coefY = lodCoefficients(worldPos, p);
+    int groupsY = (coefY + 3) / 4;
     int groupsCb = p.chroma != 0 ? (p.coefCb + 3) / 4 : 0;
     int groupsCr = p.chroma != 0 ? (p.coefCr + 3) / 4 : 0;
     vec4 gY[MAX_GROUPS];
     vec4 gCb[MAX_GROUPS];
     vec4 gCr[MAX_GROUPS];
     for (int k = 0; k < groupsY; ++k)
-        gY[k] = coefficientGroup(weightsY, k, lw, vw, p.numViews, p.coefY);
+        gY[k] = coefficientGroup(weightsY, k, lw, vw, p.numViews, coefY);
     for (int k = 0; k < groupsCb; ++k)
         gCb[k] = coefficientGroup(weightsCb, k, lw, vw, p.numViews, p.coefCb);
     for (int k = 0; k < groupsCr; ++k)

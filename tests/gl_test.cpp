@@ -152,9 +152,11 @@ TEST_P(Parity, ReplayBitIdenticalAndPipelineDiffersOnlyOnClippedTriangles) {
 }
 
 // The golden scenes and scenes built to be hard: the pole (straight down),
-// a view along the triangulation's edges, a low sun beyond the last ring.
+// a view along the triangulation's edges, a low sun beyond the last ring;
+// the level of detail and nearest-direction interpolation.
 INSTANTIATE_TEST_SUITE_P(Scenes, Parity,
-                         ::testing::Values("flat_top", "grazing", "crest", "occluders", "pole", "low_sun"));
+                         ::testing::Values("flat_top", "grazing", "crest", "occluders", "pole", "low_sun",
+                                           "far_field_lod", "nearest"));
 
 TEST(GlRender, SameFilesAsTheOracleWithinParity) {
     NEED_GL();

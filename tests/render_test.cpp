@@ -172,3 +172,24 @@ TEST(DepthOffset, MatchesAHandComputation) {
     }
     EXPECT_GT(checked, 50);
 }
+
+// Distance-based level of detail keeps every eigen-texture where a pixel is
+// no larger than a texel (bits unchanged there) and drops the fine ones far
+// away (the picture changes only there).
+TEST(Effects, LevelOfDetailChangesOnlyTheFarField) {
+    Frame lod = test::loadFrame("far_field_lod");
+    ASSERT_GT(lod.grass.lodPixelAngle, 0.0f);
+    Frame full = lod;
+    full.grass.lodPixelAngle = full.backstop.lodPixelAngle = 0;
+    raster::RenderOutput a = raster::renderCpu(lod), b = raster::renderCpu(full);
+    const int W = a.fb.width, H = a.fb.height;
+    std::size_t nearDiffering = 0, farDiffering = 0;
+    for (int y = 0; y < H; ++y)
+        for (int x = 0; x < W; ++x) {
+            std::size_t i = a.fb.index(x, y);
+            bool d = std::memcmp(&a.fb.color[i], &b.fb.color[i], sizeof(glm::vec4)) != 0;
+            (y < 12 ? nearDiffering : farDiffering) += d;  // GL rows: y = 0 is the bottom, the nearest grass
+        }
+    EXPECT_EQ(nearDiffering, 0u);
+    EXPECT_GT(farDiffering, std::size_t(W * H / 10));
+}
