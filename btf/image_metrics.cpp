@@ -1,0 +1,97 @@
+#include "btf/image_metrics.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imagebufalgo.h>
+
+#include "btf/error.h"
+
+namespace turf {
+
+namespace {
+
+OIIO::ImageBuf rgbBuffer(const FloatImage& img) {
+    const int nc = int(img.channels.size());
+    TURF_CHECK(nc >= 3, "an image to compare needs three channels");
+    OIIO::ImageBuf buf(OIIO::ImageSpec(img.width, img.height, 3, OIIO::TypeDesc::FLOAT));
+    std::vector<float> rgb(std::size_t(img.width) * img.height * 3);
+    for (std::size_t p = 0; p < rgb.size() / 3; ++p)
+        for (int c = 0; c < 3; ++c) rgb[p * 3 + c] = img.pixels[p * nc + c];
+    buf.set_pixels(OIIO::ROI::All(), OIIO::TypeDesc::FLOAT, rgb.data());
+    return buf;
+}
+
+// What a viewer sees: sRGB-encoded Rec. 709 luma, clamped to [0, 1].
+std::vector<float> displayLuma(const FloatImage& img) {
+    const int nc = int(img.channels.size());
+    std::vector<float> y(std::size_t(img.width) * img.height);
+    for (std::size_t p = 0; p < y.size(); ++p) {
+        float e[3];
+        for (int c = 0; c < 3; ++c) e[c] = float(encodeSrgb8(img.pixels[p * nc + c])) / 255.0f;
+        y[p] = 0.2126f * e[0] + 0.7152f * e[1] + 0.0722f * e[2];
+    }
+    return y;
+}
+
+// Separable Gaussian filter, "valid" region only (no padding).
+std::vector<double> blur(const std::vector<double>& v, int w, int h, const std::vector<double>& k) {
+    const int r = int(k.size()) / 2, ow = w - 2 * r, oh = h - 2 * r;
+    std::vector<double> rows(std::size_t(ow) * h), out(std::size_t(ow) * oh);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < ow; ++x) {
+            double s = 0;
+            for (int i = 0; i < int(k.size()); ++i) s += k[i] * v[std::size_t(y) * w + x + i];
+            rows[std::size_t(y) * ow + x] = s;
+        }
+    for (int y = 0; y < oh; ++y)
+        for (int x = 0; x < ow; ++x) {
+            double s = 0;
+            for (int i = 0; i < int(k.size()); ++i) s += k[i] * rows[std::size_t(y + i) * ow + x];
+            out[std::size_t(y) * ow + x] = s;
+        }
+    return out;
+}
+
+}  // namespace
+
+double ssim(const std::vector<float>& xs, const std::vector<float>& ys, int w, int h) {
+    TURF_CHECK(xs.size() == std::size_t(w) * h && ys.size() == xs.size(),
+               "SSIM of images of different sizes");
+    const int radius = 5;  // 11 x 11
+    TURF_CHECK(w > 2 * radius && h > 2 * radius, "SSIM needs images larger than its 11 x 11 window");
+    std::vector<double> k(2 * radius + 1);
+    double sum = 0;
+    for (int i = -radius; i <= radius; ++i) sum += k[i + radius] = std::exp(-double(i * i) / (2 * 1.5 * 1.5));
+    for (double& v : k) v /= sum;
+    std::vector<double> x(xs.begin(), xs.end()), y(ys.begin(), ys.end()), xx(x.size()), yy(x.size()),
+        xy(x.size());
+    for (std::size_t i = 0; i < x.size(); ++i) {
+        xx[i] = x[i] * x[i];
+        yy[i] = y[i] * y[i];
+        xy[i] = x[i] * y[i];
+    }
+    auto mx = blur(x, w, h, k), my = blur(y, w, h, k), sxx = blur(xx, w, h, k), syy = blur(yy, w, h, k),
+         sxy = blur(xy, w, h, k);
+    const double c1 = 0.01 * 0.01, c2 = 0.03 * 0.03;
+    double total = 0;
+    for (std::size_t i = 0; i < mx.size(); ++i) {
+        double vx = sxx[i] - mx[i] * mx[i], vy = syy[i] - my[i] * my[i], cxy = sxy[i] - mx[i] * my[i];
+        total += ((2 * mx[i] * my[i] + c1) * (2 * cxy + c2)) /
+                 ((mx[i] * mx[i] + my[i] * my[i] + c1) * (vx + vy + c2));
+    }
+    return total / double(mx.size());
+}
+
+ImageError compareImages(const FloatImage& a, const FloatImage& b) {
+    TURF_CHECK(a.width == b.width && a.height == b.height, "comparing images of different sizes");
+    ImageError e;
+    auto cmp = OIIO::ImageBufAlgo::compare(rgbBuffer(a), rgbBuffer(b), 1e-6f, 1e-6f);
+    e.rmse = cmp.rms_error;
+    e.psnr = cmp.PSNR;
+    e.ssim = ssim(displayLuma(a), displayLuma(b), a.width, a.height);
+    return e;
+}
+
+}  // namespace turf

@@ -1,0 +1,59 @@
+// SSIM against its closed forms, and the comparison the study reports.
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "btf/image_metrics.h"
+#include "btf/keyed_random.h"
+
+using namespace turf;
+
+namespace {
+std::vector<float> noise(int n, std::uint64_t seed, float lo, float hi) {
+    std::vector<float> v(n);
+    for (int i = 0; i < n; ++i) v[i] = lo + (hi - lo) * KeyedRandom(seed, std::uint64_t(i)).next();
+    return v;
+}
+}  // namespace
+
+TEST(Ssim, IdenticalImagesScoreOne) {
+    auto x = noise(40 * 30, 1, 0, 1);
+    EXPECT_NEAR(ssim(x, x, 40, 30), 1.0, 1e-12);
+}
+
+// Two constant images a and b: the variances vanish and SSIM is the
+// luminance term alone, (2ab + C1) / (a^2 + b^2 + C1).
+TEST(Ssim, ConstantImagesGiveTheLuminanceTerm) {
+    const float a = 0.3f, b = 0.6f;
+    std::vector<float> x(32 * 32, a), y(32 * 32, b);
+    const double da = a, db = b, c1 = 1e-4, want = (2.0 * da * db + c1) / (da * da + db * db + c1);
+    EXPECT_NEAR(ssim(x, y, 32, 32), want, 1e-9);
+}
+
+// Same mean, y = mean + s (x - mean): luminance 1, and the rest is
+// (2 s var + C2) / ((1 + s^2) var + C2) window by window.
+TEST(Ssim, ScaledContrastFallsAsTheScaleGrowsAndIsSymmetric) {
+    auto x = noise(48 * 48, 2, 0.3f, 0.7f);
+    auto scaled = [&](float s) {
+        std::vector<float> y(x.size());
+        for (std::size_t i = 0; i < x.size(); ++i) y[i] = 0.5f + s * (x[i] - 0.5f);
+        return y;
+    };
+    double prev = 1.0;
+    for (float s : {0.9f, 0.6f, 0.3f, 0.0f}) {
+        double v = ssim(x, scaled(s), 48, 48);
+        EXPECT_LT(v, prev);
+        prev = v;
+    }
+    EXPECT_NEAR(ssim(x, scaled(0.5f), 48, 48), ssim(scaled(0.5f), x, 48, 48), 1e-12);
+}
+
+TEST(CompareImages, RmseAndPsnrOfAConstantOffset) {
+    FloatImage a{24, 16, {"R", "G", "B"}, std::vector<float>(24 * 16 * 3, 0.25f)}, b = a;
+    for (float& v : b.pixels) v += 0.1f;
+    ImageError e = compareImages(a, b);
+    EXPECT_NEAR(e.rmse, 0.1, 1e-6);
+    EXPECT_NEAR(e.psnr, 20.0, 1e-3);  // 20 log10(1 / 0.1)
+    EXPECT_LT(e.ssim, 1.0);
+    EXPECT_NEAR(compareImages(a, a).ssim, 1.0, 1e-12);
+}
