@@ -5,14 +5,17 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <map>
+#include <memory>
 #include <sstream>
 
-#include <OpenImageIO/imagebuf.h>
-#include <OpenImageIO/imagebufalgo.h>
-
 #include "bake/bake.h"
+#include "bake/ground_truth.h"
+#include "btf/error.h"
 #include "btf/files.h"
 #include "btf/float_image.h"
+#include "btf/image_metrics.h"
+#include "btf/interrupt.h"
 #include "gpu/gl_context.h"
 #include "gpu/gl_renderer.h"
 #include "raster/renderer.h"
@@ -24,27 +27,34 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Row {
-    std::string scene, knob, value;
-    int coefY = 0, coefC = 0, seams = 1;
-    double cpuMs = 0, glMs = -1, memoryMiB = 0, rmse = 0, psnr = 0;
-};
+using Clock = std::chrono::steady_clock;
+
+// The most coefficients the shader takes per channel (MAX_GROUPS x 4).
+constexpr int kShaderMaxCoefficients = 256;
 
 double median(std::vector<double> v) {
     std::sort(v.begin(), v.end());
     return v[v.size() / 2];
 }
 
-OIIO::ImageBuf toBuf(const raster::Framebuffer& fb) {
-    FloatImage img = raster::toImage(fb);
-    OIIO::ImageSpec spec(img.width, img.height, 3, OIIO::TypeDesc::FLOAT);
-    OIIO::ImageBuf buf(spec);
-    std::vector<float> rgb(std::size_t(img.width) * img.height * 3);
-    for (std::size_t p = 0; p < rgb.size() / 3; ++p)
-        for (int c = 0; c < 3; ++c) rgb[p * 3 + c] = img.pixels[p * 4 + c];
-    buf.set_pixels(OIIO::ROI::All(), OIIO::TypeDesc::FLOAT, rgb.data());
-    return buf;
-}
+// One bake of the study and the coefficient count that reproduces it
+// exactly (its "uncompressed" BTF) when the shader can take that many.
+struct StudyBake {
+    BakeConfig config;
+    BtfAsset asset;
+    int all = 0;            // coefficients stored per channel (= min(texels, images, 256))
+    bool fullRank = false;  // all == min(texels, images): the PCA reproduces F exactly
+};
+
+struct Row {
+    std::string scene, knob, value, bake = "base";
+    int coefY = 140, coefC = 6;  // < 0: all the bake has
+    bool seams = true, nearest = false, lod = false;
+    // Measured.
+    int usedY = 0, usedC = 0;
+    double cpuMs = 0, glMs = -1, memoryMiB = 0;
+    ImageError vsTruth, vsUncompressed;
+};
 
 // Bytes of the textures a renderer needs for these counts (eigen-textures
 // and weights of each channel, the mean, the depth maps).
@@ -54,50 +64,219 @@ double memoryMiB(const BtfAsset& a, int cy, int cc) {
     return floats * 4 / (1024.0 * 1024.0);
 }
 
+// The study's tile is the demo's (400 blades, one bounce); the base bake
+// samples 23 views x 9 lights, so that all its coefficients fit the shader
+// and "uncompressed" is exact. Quick: 32^2 texels, 1 sample; full: 64^2, 2.
+BakeConfig baseConfig(bool quick) {
+    BakeConfig c = presetConfig("demo");
+    const BakeConfig test = presetConfig("test");
+    c.name = "study";
+    c.viewRings = test.viewRings;
+    c.lightRings = test.lightRings;
+    c.width = c.height = quick ? 32 : 64;
+    c.samplesPerTexel = quick ? 1 : 2;
+    return c;
+}
+
+StudyBake bakeFor(BakeConfig c) {
+    const int T = c.width * c.height;
+    const int M = makeDirectionSet(c.viewRings).size() * makeDirectionSet(c.lightRings).size();
+    StudyBake b;
+    b.all = std::min({kShaderMaxCoefficients, T, M});
+    b.fullRank = b.all == std::min(T, M);
+    c.coefficients = {b.all, b.all, b.all};
+    auto t0 = Clock::now();
+    b.asset = bakeInMemory(c);
+    b.config = c;
+    std::printf("  baked %dx%d, %d views x %d lights, %d spp, %d blades in %.1f s\n", c.width, c.height,
+                b.asset.views.size(), b.asset.lights.size(), c.samplesPerTexel, c.tile.blades,
+                std::chrono::duration<double>(Clock::now() - t0).count());
+    std::fflush(stdout);
+    return b;
+}
+
+FloatImage rgbOf(const raster::Framebuffer& fb) {
+    FloatImage img = raster::toImage(fb);
+    FloatImage rgb{img.width, img.height, {"R", "G", "B"}, {}};
+    rgb.pixels.resize(std::size_t(img.width) * img.height * 3);
+    for (std::size_t p = 0; p < rgb.pixels.size() / 3; ++p)
+        for (int c = 0; c < 3; ++c) rgb.pixels[p * 3 + c] = img.pixels[p * 4 + c];
+    return rgb;
+}
+
+// Images side by side (the same height), for the Figure 5 strip.
+FloatImage sideBySide(const std::vector<FloatImage>& parts) {
+    FloatImage out{0, parts.front().height, {"R", "G", "B"}, {}};
+    for (const FloatImage& p : parts) out.width += p.width;
+    out.pixels.assign(std::size_t(out.width) * out.height * 3, 0.0f);
+    int x0 = 0;
+    for (const FloatImage& p : parts) {
+        for (int y = 0; y < p.height; ++y)
+            for (int x = 0; x < p.width; ++x)
+                for (int c = 0; c < 3; ++c)
+                    out.pixels[(std::size_t(y) * out.width + x0 + x) * 3 + c] =
+                        p.pixels[(std::size_t(y) * p.width + x) * 3 + c];
+        x0 += p.width;
+    }
+    return out;
+}
+
+Scene rowScene(Scene s, const Row& r, const StudyBake& b) {
+    s.grass.lumaCoefficients = r.coefY < 0 ? b.all : std::min(r.coefY, b.all);
+    s.grass.chromaCoefficients = r.coefC < 0 ? b.all : std::min(r.coefC, b.all);
+    s.effects.seamBlending = r.seams ? Toggle::On : Toggle::Off;
+    s.effects.lod = r.lod ? Toggle::On : Toggle::Off;
+    s.grass.nearestDirection = r.nearest;
+    return s;
+}
+
+// gnuplot (Debian gnuplot-nox) draws the plots; the PNG is written to a
+// temporary name and renamed, like every output of turf.
+void plot(const fs::path& script, const fs::path& png) {
+    const fs::path tmp = temporarySibling(png);
+    std::string cmd = "gnuplot -e \"out='" + tmp.string() + "'\" '" + script.string() + "' 2>&1";
+    int rc = std::system(cmd.c_str());
+    if (rc != 0 || !fs::exists(tmp)) {
+        std::error_code ec;
+        fs::remove(tmp, ec);
+        throw InputError(
+            script.string(), "(gnuplot)",
+            "failed (exit " + std::to_string(rc) + "); is gnuplot installed (apt-get install gnuplot-nox)?");
+    }
+    commitPath(tmp, png);
+}
+
+std::string fmt(const char* f, double v) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, f, v);
+    return buf;
+}
+
+std::string psnrText(double p) {
+    return std::isfinite(p) ? fmt("%.1f", p) : "exact";
+}
+
 }  // namespace
 
 int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::string> scenes) {
     fs::create_directories(dir);
-    // One bake with every coefficient the renderers can take, so that "all"
-    // is the uncompressed BTF (a full-rank PCA reproduces F exactly).
-    BakeConfig cfg = presetConfig("test");
-    if (!quick) {
-        cfg.width = cfg.height = 64;
-        cfg.samplesPerTexel = 2;
-    }
-    const int all =
-        std::min(256, std::min(cfg.width * cfg.height, makeDirectionSet(cfg.viewRings).size() *
-                                                           makeDirectionSet(cfg.lightRings).size()));
-    cfg.coefficients = {all, std::min(6, all), std::min(6, all)};
-    std::printf("study: baking the %s tile with %d luminance coefficients (all)\n", quick ? "test" : "64x64",
-                all);
-    BtfAsset asset = bakeInMemory(cfg);
     const int reps = repeats > 0 ? repeats : quick ? 3 : 5;
+    const int truthSpp = quick ? 16 : 64;
     if (scenes.empty()) scenes = {"flat_top", "crest", "occluders"};
-    std::vector<Row> rows;
+    auto started = Clock::now();
+
+    // The bakes: the base and one per value of the bake-side knobs.
+    std::printf("study: %s, %d timed runs per row, truth at %d spp\n", quick ? "quick" : "full", reps,
+                truthSpp);
+    std::map<std::string, StudyBake> bakes;
+    const BakeConfig base = baseConfig(quick);
+    bakes["base"] = bakeFor(base);
+    std::vector<std::pair<std::string, std::string>> bakeRows;  // (knob, value) -> bake key
+    auto variant = [&](const std::string& knob, const std::string& value, BakeConfig c) {
+        std::string key = knob + "=" + value;
+        bakes[key] = bakeFor(c);
+        bakeRows.push_back({knob, value});
+    };
+    for (int res : quick ? std::vector<int>{64, 128} : std::vector<int>{32, 128}) {
+        BakeConfig c = base;
+        c.width = c.height = res;
+        variant("btf_resolution", std::to_string(res), c);
+    }
+    {
+        BakeConfig coarse = base, paper = base, dense = base;
+        coarse.viewRings = {{0, 1}, {40, 6}, {75, 8}};
+        coarse.lightRings = {{0, 1}, {50, 4}};
+        paper.viewRings = bonnViewRings();
+        paper.lightRings = defaultLightRings();
+        dense.viewRings = {{0, 1}, {12, 8}, {25, 12}, {38, 16}, {50, 20}, {62, 24}, {75, 28}, {85, 28}};
+        dense.lightRings = {{0, 1}, {20, 6}, {40, 10}, {60, 12}, {80, 14}};
+        variant("direction_set", "15x5", coarse);
+        variant("direction_set", "81x21", paper);
+        variant("direction_set", "137x43", dense);
+    }
+    for (int spp : quick ? std::vector<int>{4} : std::vector<int>{1, 8}) {
+        BakeConfig c = base;
+        c.samplesPerTexel = spp;
+        variant("bake_samples", std::to_string(spp), c);
+    }
+    const StudyBake& b0 = bakes["base"];
+    const std::string baseValue[] = {std::to_string(base.width), "23x9",
+                                     std::to_string(base.samplesPerTexel)};
+
     std::string why;
     const bool gl = gpu::GlContext::available(&why);
+    if (!gl) std::printf("study: no GL context (%s): GL times are left out\n", why.c_str());
     std::unique_ptr<gpu::GlContext> ctx;
+    std::vector<Row> rows;
+    std::map<std::string, double> truthNoise;  // RMSE between two truths of a scene
+    FloatImage strip;
+
     for (const std::string& name : scenes) {
         Scene s = readScene(fs::path(TURF_SOURCE_DIR) / "tests" / "scenes" / (name + ".json"));
         if (!quick) s.camera.width *= 2, s.camera.height *= 2;
-        Frame base = prepareFrame(s, asset);
-        base.grass.coefY = all;
-        base.grass.coefCb = base.grass.coefCr = cfg.coefficients[1];
-        OIIO::ImageBuf reference = toBuf(raster::renderCpu(base).fb);
         if (gl && !ctx) ctx = std::make_unique<gpu::GlContext>(s.camera.width, s.camera.height, false);
+
+        // The ground truth: the same tile, the full blade geometry.
+        TruthOptions topt;
+        topt.samplesPerPixel = truthSpp;
+        topt.progress = false;
+        TruthStats tst;
+        FloatImage truth = renderGroundTruth(prepareFrame(s, b0.asset), b0.config, topt, &tst);
+        writePngSrgb(dir / ("truth_" + name + ".png"), truth);
+        // The truth's own noise: a second truth with other random numbers.
+        // No render can score much below this against it.
+        topt.seed = 2;
+        const double noise =
+            compareImages(truth, renderGroundTruth(prepareFrame(s, b0.asset), b0.config, topt)).rmse;
+        truthNoise[name] = noise;
+        std::printf("  %s: ground truth %dx%d, %llu blades, %.1f s; two truths differ by rmse %.4f\n",
+                    name.c_str(), truth.width, truth.height, (unsigned long long)tst.blades,
+                    tst.buildSeconds + tst.traceSeconds, noise);
+
         std::vector<Row> plan;
-        for (int c : {1, 2, 4, 8, 16, 40, 80, 140, all})
-            if (c <= all)
-                plan.push_back(
-                    {name, "luma", c == all ? "all" : std::to_string(c), c, cfg.coefficients[1], 1});
-        for (int c : {1, 2, 6}) plan.push_back({name, "chroma", std::to_string(c), all, c, 1});
-        plan.push_back({name, "seam_blending", "off", all, cfg.coefficients[1], 0});
+        auto add = [&](const std::string& knob, const std::string& value) -> Row& {
+            Row r;
+            r.scene = name;
+            r.knob = knob;
+            r.value = value;
+            return plan.emplace_back(r);
+        };
+        for (int c : {1, 2, 4, 8, 16, 40, 80, 140})
+            if (c < b0.all) {
+                Row& r = add("luma", std::to_string(c));
+                r.coefY = c;
+                r.coefC = -1;  // the luma sweep keeps every chroma coefficient
+            }
+        {
+            Row& r = add("luma", "all");
+            r.coefY = r.coefC = -1;
+        }
+        for (int c : {1, 2, 6, 16, 40}) {
+            Row& r = add("chroma", std::to_string(c));
+            r.coefY = -1;
+            r.coefC = c;
+        }
+        {
+            Row& r = add("chroma", "all");
+            r.coefY = r.coefC = -1;
+        }
+        add("seam_blending", "off").seams = false;
+        add("direction_interpolation", "nearest").nearest = true;
+        add("lod", "on").lod = true;
+        // The bake-side knobs: the base value, then the variants.
+        const char* bakeKnobs[] = {"btf_resolution", "direction_set", "bake_samples"};
+        for (int k = 0; k < 3; ++k) {
+            add(bakeKnobs[k], baseValue[k]);
+            for (const auto& [knob, value] : bakeRows)
+                if (knob == bakeKnobs[k]) add(knob, value).bake = knob + "=" + value;
+        }
+
         for (Row r : plan) {
-            Frame f = base;
-            f.grass.coefY = f.backstop.coefY = r.coefY;
-            f.grass.coefCb = f.grass.coefCr = f.backstop.coefCb = f.backstop.coefCr = r.coefC;
-            f.grass.seamBlending = f.backstop.seamBlending = r.seams;
+            throwIfInterrupted();
+            const StudyBake& b = bakes.at(r.bake);
+            Frame f = prepareFrame(rowScene(s, r, b), b.asset);
+            r.usedY = f.grass.coefY;
+            r.usedC = f.grass.coefCb;
             std::vector<double> t;
             raster::RenderOutput out = raster::renderCpu(f);
             for (int k = 0; k < reps; ++k) t.push_back(raster::renderCpu(f).milliseconds);
@@ -109,38 +288,209 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
                 for (int k = 0; k < reps; ++k) g.push_back(renderer.render(false).milliseconds);
                 r.glMs = median(g);
             }
-            OIIO::ImageBuf img = toBuf(out.fb);
-            auto cmp = OIIO::ImageBufAlgo::compare(img, reference, 1e-6f, 1e-6f);
-            r.rmse = cmp.rms_error;
-            r.psnr = cmp.PSNR;
-            r.memoryMiB = memoryMiB(asset, r.coefY, r.coefC);
+            // The same bake, rendered the same way, with every coefficient.
+            Row full = r;
+            full.coefY = full.coefC = -1;
+            FloatImage img = rgbOf(out.fb);
+            FloatImage uncompressed =
+                rgbOf(raster::renderCpu(prepareFrame(rowScene(s, full, b), b.asset)).fb);
+            r.vsTruth = compareImages(img, truth);
+            r.vsUncompressed = compareImages(img, uncompressed);
+            r.memoryMiB = memoryMiB(b.asset, r.usedY, r.usedC);
             rows.push_back(r);
-            std::printf("  %-10s %-14s %-4s  cpu %7.1f ms  gl %7.1f ms  %6.2f MiB  rmse %.3g  psnr %.1f\n",
-                        r.scene.c_str(), r.knob.c_str(), r.value.c_str(), r.cpuMs, r.glMs, r.memoryMiB,
-                        r.rmse, r.psnr);
+            std::printf(
+                "  %-10s %-23s %-7s cpu %7.1f ms  gl %7.1f ms  %7.2f MiB  truth rmse %.4f ssim %.3f  "
+                "uncompressed rmse %.2g\n",
+                r.scene.c_str(), r.knob.c_str(), r.value.c_str(), r.cpuMs, r.glMs, r.memoryMiB,
+                r.vsTruth.rmse, r.vsTruth.ssim, r.vsUncompressed.rmse);
+            std::fflush(stdout);
+            // The paper's Figure 5: 4, 40 and 140 luminance coefficients
+            // beside the ground truth, on the first scene.
+            if (name == scenes.front() && r.knob == "luma" &&
+                (r.value == "4" || r.value == "40" || r.value == "140")) {
+                strip = strip.width == 0 ? img : sideBySide({strip, img});
+                if (r.value == "140") strip = sideBySide({strip, truth});
+            }
         }
     }
-    std::ostringstream csv, md;
-    csv << "scene,knob,value,luma_coefficients,chroma_coefficients,seam_blending,cpu_ms,gl_ms,memory_mib,"
-           "rmse_vs_uncompressed,psnr_vs_uncompressed\n";
-    md << "| scene | knob | value | CPU ms | GL ms | memory MiB | RMSE vs uncompressed | PSNR dB |\n"
-          "|---|---|---|---|---|---|---|---|\n";
+
+    // Render time against blade count (the paper's central claim): the BTF
+    // costs the same whatever the tile holds; the full geometry does not.
+    struct BladeRow {
+        int blades;
+        double cpuMs, glMs = -1, truthBuildS, truthTraceS;
+    };
+    std::vector<BladeRow> bladeRows;
+    {
+        Scene s = readScene(fs::path(TURF_SOURCE_DIR) / "tests" / "scenes" / (scenes.front() + ".json"));
+        if (!quick) s.camera.width *= 2, s.camera.height *= 2;
+        s.grass.lumaCoefficients = 40;
+        s.grass.chromaCoefficients = 6;
+        std::printf("study: render time against blades per tile (%s, 40/6/6 coefficients)\n",
+                    scenes.front().c_str());
+        const std::vector<int> counts =
+            quick ? std::vector<int>{100, 400, 1600} : std::vector<int>{100, 200, 400, 800, 1600, 3200};
+        for (int n : counts) {
+            throwIfInterrupted();
+            BakeConfig c = baseConfig(true);  // 32^2: the count of texels does not change the render cost
+            c.tile.blades = n;
+            StudyBake b = bakeFor(c);
+            Frame f = prepareFrame(s, b.asset);
+            BladeRow br{n, 0, -1, 0, 0};
+            std::vector<double> t;
+            raster::renderCpu(f);
+            for (int k = 0; k < reps; ++k) t.push_back(raster::renderCpu(f).milliseconds);
+            br.cpuMs = median(t);
+            if (gl) {
+                gpu::GlRenderer renderer(f);
+                renderer.render(false);
+                std::vector<double> g;
+                for (int k = 0; k < reps; ++k) g.push_back(renderer.render(false).milliseconds);
+                br.glMs = median(g);
+            }
+            TruthOptions topt;
+            topt.samplesPerPixel = quick ? 4 : 16;
+            topt.progress = false;
+            TruthStats tst;
+            renderGroundTruth(f, b.config, topt, &tst);
+            br.truthBuildS = tst.buildSeconds;
+            br.truthTraceS = tst.traceSeconds;
+            bladeRows.push_back(br);
+            std::printf("  %5d blades: cpu %7.1f ms  gl %7.1f ms  truth %.2f s planting + %.2f s tracing\n",
+                        n, br.cpuMs, br.glMs, br.truthBuildS, br.truthTraceS);
+            std::fflush(stdout);
+        }
+    }
+
+    // Outputs: CSV, Markdown, plots, the strip.
+    std::ostringstream csv;
+    csv << "scene,knob,value,btf_resolution,views,lights,bake_samples,luma_coefficients,chroma_coefficients,"
+           "seam_blending,direction_interpolation,lod,cpu_ms,gl_ms,memory_mib,rmse_vs_truth,psnr_vs_truth,"
+           "ssim_vs_truth,rmse_vs_uncompressed,psnr_vs_uncompressed,ssim_vs_uncompressed,uncompressed_exact,"
+           "truth_noise_rmse\n";
     for (const Row& r : rows) {
-        char line[512];
-        std::snprintf(line, sizeof line, "%s,%s,%s,%d,%d,%d,%.3f,%.3f,%.4f,%.6g,%.3f\n", r.scene.c_str(),
-                      r.knob.c_str(), r.value.c_str(), r.coefY, r.coefC, r.seams, r.cpuMs, r.glMs,
-                      r.memoryMiB, r.rmse, r.psnr);
-        csv << line;
+        const StudyBake& b = bakes.at(r.bake);
+        char line[768];
         std::snprintf(
-            line, sizeof line, "| %s | %s | %s | %.1f | %s | %.2f | %.4g | %s |\n", r.scene.c_str(),
-            r.knob.c_str(), r.value.c_str(), r.cpuMs,
-            r.glMs >= 0 ? std::to_string(int(r.glMs + 0.5)).c_str() : "-", r.memoryMiB, r.rmse,
-            std::isfinite(r.psnr) ? std::to_string(int(r.psnr * 10) / 10.0).substr(0, 5).c_str() : "exact");
-        md << line;
+            line, sizeof line,
+            "%s,%s,%s,%d,%d,%d,%d,%d,%d,%d,%s,%d,%.3f,%.3f,%.4f,%.6g,%.3f,%.5f,%.6g,%.3f,%.5f,%d,%.6g\n",
+            r.scene.c_str(), r.knob.c_str(), r.value.c_str(), b.config.width, b.asset.views.size(),
+            b.asset.lights.size(), b.config.samplesPerTexel, r.usedY, r.usedC, r.seams ? 1 : 0,
+            r.nearest ? "nearest" : "three", r.lod ? 1 : 0, r.cpuMs, r.glMs, r.memoryMiB, r.vsTruth.rmse,
+            r.vsTruth.psnr, r.vsTruth.ssim, r.vsUncompressed.rmse, r.vsUncompressed.psnr,
+            r.vsUncompressed.ssim, b.fullRank ? 1 : 0, truthNoise[r.scene]);
+        csv << line;
     }
     writeFileAtomic(dir / "study.csv", csv.str());
+
+    std::ostringstream md;
+    md << "Made by `turf study" << (quick ? " --quick" : "") << " -o " << dir.filename().string()
+       << "`: " << scenes.size() << " scenes, " << reps << " timed runs per row (median), ground truth at "
+       << truthSpp
+       << " paths per pixel. Error against the truth is the whole error; against the uncompressed BTF (the "
+          "same bake with every coefficient, rendered the same way) it is the compression alone. The luma "
+          "sweep "
+          "keeps every chroma coefficient and the chroma sweep every luma one; every other row uses the "
+          "paper's "
+          "140 luma and 6 chroma coefficients.\n\nThe truth's own noise (RMSE between two truths with "
+          "different "
+          "seeds): ";
+    for (const std::string& name : scenes) md << name << " " << fmt("%.4f", truthNoise[name]) << "; ";
+    md << "no render can score much below it.\n\n";
+    std::string knob;
+    for (const std::string& k :
+         {std::string("luma"), std::string("chroma"), std::string("seam_blending"),
+          std::string("direction_interpolation"), std::string("lod"), std::string("btf_resolution"),
+          std::string("direction_set"), std::string("bake_samples")}) {
+        md << "### " << k
+           << "\n\n| scene | value | Y/C coeffs | CPU ms | GL ms | MiB | RMSE truth | PSNR truth | "
+              "SSIM truth | RMSE uncompressed | PSNR uncompressed "
+              "|\n|---|---|---|---|---|---|---|---|---|---|---|\n";
+        for (const Row& r : rows) {
+            if (r.knob != k) continue;
+            const StudyBake& b = bakes.at(r.bake);
+            md << "| " << r.scene << " | " << r.value << " | " << r.usedY << "/" << r.usedC << " | "
+               << fmt("%.1f", r.cpuMs) << " | " << (r.glMs >= 0 ? fmt("%.1f", r.glMs) : "-") << " | "
+               << fmt("%.2f", r.memoryMiB) << " | " << fmt("%.4f", r.vsTruth.rmse) << " | "
+               << psnrText(r.vsTruth.psnr) << " | " << fmt("%.3f", r.vsTruth.ssim) << " | "
+               << fmt("%.2g", r.vsUncompressed.rmse) << (b.fullRank ? "" : " (rank 256)") << " | "
+               << psnrText(r.vsUncompressed.psnr) << " |\n";
+        }
+        md << "\n";
+    }
+    md << "### render time against blades per tile (" << scenes.front()
+       << ", 40/6/6)\n\n| blades | CPU ms | GL ms | truth planting s | truth tracing s "
+          "|\n|---|---|---|---|---|\n";
+    std::ostringstream bcsv;
+    bcsv << "blades,cpu_ms,gl_ms,truth_build_s,truth_trace_s\n";
+    for (const BladeRow& br : bladeRows) {
+        md << "| " << br.blades << " | " << fmt("%.1f", br.cpuMs) << " | "
+           << (br.glMs >= 0 ? fmt("%.1f", br.glMs) : "-") << " | " << fmt("%.2f", br.truthBuildS) << " | "
+           << fmt("%.2f", br.truthTraceS) << " |\n";
+        bcsv << br.blades << "," << fmt("%.3f", br.cpuMs) << "," << fmt("%.3f", br.glMs) << ","
+             << fmt("%.4f", br.truthBuildS) << "," << fmt("%.4f", br.truthTraceS) << "\n";
+    }
     writeFileAtomic(dir / "study.md", md.str());
-    std::printf("wrote %s and %s\n", (dir / "study.csv").c_str(), (dir / "study.md").c_str());
+    writeFileAtomic(dir / "blades.csv", bcsv.str());
+
+    // Pareto: error against the truth over CPU time, one series per scene,
+    // the front (no row both faster and better) drawn as a line.
+    std::ostringstream dat;
+    for (const std::string& name : scenes) {
+        std::vector<const Row*> rs;
+        for (const Row& r : rows)
+            if (r.scene == name) rs.push_back(&r);
+        dat << "# " << name << "\n";
+        for (const Row* r : rs) dat << fmt("%.3f", r->cpuMs) << " " << fmt("%.6g", r->vsTruth.rmse) << "\n";
+        dat << "\n\n";
+        std::sort(rs.begin(), rs.end(), [](const Row* a, const Row* b) { return a->cpuMs < b->cpuMs; });
+        dat << "# " << name << " front\n";
+        double best = 1e30;
+        for (const Row* r : rs)
+            if (r->vsTruth.rmse < best) {
+                best = r->vsTruth.rmse;
+                dat << fmt("%.3f", r->cpuMs) << " " << fmt("%.6g", r->vsTruth.rmse) << "\n";
+            }
+        dat << "\n\n";
+    }
+    writeFileAtomic(dir / "pareto.dat", dat.str());
+    std::ostringstream gp;
+    gp << "set terminal pngcairo size 900,560\nset output out\nset logscale x\n"
+          "set xlabel 'CPU oracle render time (ms, median)'\nset ylabel 'RMSE against the ground truth'\n"
+          "set title 'turf study: error against time'\nset key outside right\nset grid\nplot ";
+    for (std::size_t i = 0; i < scenes.size(); ++i)
+        gp << (i ? ", " : "") << "'pareto.dat' index " << 2 * i << " with points pt 7 ps 0.8 lc " << i + 1
+           << " title '" << scenes[i] << "', 'pareto.dat' index " << 2 * i + 1 << " with lines lc " << i + 1
+           << " title '" << scenes[i] << " front'";
+    gp << "\n";
+    writeFileAtomic(dir / "pareto.gp", gp.str());
+    std::ostringstream bgp;
+    bgp << "set terminal pngcairo size 900,560\nset output out\nset logscale xy\nset datafile separator ','\n"
+           "set xlabel 'blades per tile'\nset ylabel 'seconds per frame'\nset key top left\nset grid\n"
+           "set title 'render time against blade count ("
+        << scenes.front()
+        << ")'\n"
+           "plot 'blades.csv' every ::1 using 1:($2/1000) with linespoints pt 7 title 'turf, CPU oracle', "
+           "'blades.csv' every ::1 using 1:($3 > 0 ? $3/1000 : 1/0) with linespoints pt 5 title 'turf, GL', "
+           "'blades.csv' every ::1 using 1:($4+$5) with linespoints pt 9 title 'ground truth (plant + "
+           "trace)'\n";
+    writeFileAtomic(dir / "blades.gp", bgp.str());
+    {
+        // gnuplot reads the data files relative to its working directory.
+        const fs::path here = fs::current_path();
+        fs::current_path(dir);
+        try {
+            plot("pareto.gp", "pareto.png");
+            plot("blades.gp", "blades.png");
+        } catch (...) {
+            fs::current_path(here);
+            throw;
+        }
+        fs::current_path(here);
+    }
+    if (strip.width > 0) writePngSrgb(dir / "figure5.png", strip);
+    std::printf("study: %.0f s; wrote %s (study.csv, study.md, pareto.png, blades.png, figure5.png)\n",
+                std::chrono::duration<double>(Clock::now() - started).count(), dir.c_str());
     return 0;
 }
 

@@ -1,15 +1,27 @@
 #!/usr/bin/env bash
-# `turf study --quick` on one scene: the CSV has its columns, and the error
-# against the uncompressed BTF falls as luminance coefficients rise.
+# `turf study --quick` on one scene: the CSV has its columns, error against
+# the uncompressed BTF falls as luminance coefficients rise (to exactly zero
+# with all of them), SSIM stays in [0, 1], and every picture is a real PNG.
 set -euo pipefail
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 "$1" study --quick --repeats 1 --scene flat_top -o "$out" >/dev/null
 header=$(head -1 "$out/study.csv")
-want="scene,knob,value,luma_coefficients,chroma_coefficients,seam_blending,cpu_ms,gl_ms,memory_mib,rmse_vs_uncompressed,psnr_vs_uncompressed"
+want="scene,knob,value,btf_resolution,views,lights,bake_samples,luma_coefficients,chroma_coefficients,seam_blending,direction_interpolation,lod,cpu_ms,gl_ms,memory_mib,rmse_vs_truth,psnr_vs_truth,ssim_vs_truth,rmse_vs_uncompressed,psnr_vs_uncompressed,ssim_vs_uncompressed,uncompressed_exact,truth_noise_rmse"
 [ "$header" = "$want" ] || { echo "FAIL: header is '$header'"; exit 1; }
 [ -s "$out/study.md" ] || { echo "FAIL: no study.md"; exit 1; }
-# Luma rows in order of coefficients: RMSE must not rise (allowing 1e-9).
-awk -F, '$2 == "luma" { if (n++ && $10 > prev + 1e-9) { print "FAIL: rmse rises at " $3 ": " $10 " > " prev; bad = 1 } prev = $10; last = $10 }
+# Luma rows in order of coefficients: RMSE against the uncompressed BTF
+# (column 19) must not rise (allowing 1e-9) and ends at 0.
+awk -F, '$2 == "luma" { if (n++ && $19 > prev + 1e-9) { print "FAIL: rmse rises at " $3 ": " $19 " > " prev; bad = 1 } prev = $19; last = $19 }
          END { if (n < 6) { print "FAIL: only " n " luma rows"; exit 1 } if (last != 0) { print "FAIL: all coefficients should be exact, rmse " last; exit 1 } exit bad }' "$out/study.csv"
+# Every knob of the issue has rows; every error is a number; SSIM in [0, 1].
+for knob in luma chroma seam_blending direction_interpolation lod btf_resolution direction_set bake_samples; do
+    grep -q "^flat_top,$knob," "$out/study.csv" || { echo "FAIL: no $knob rows"; exit 1; }
+done
+awk -F, 'NR > 1 { if (!($16 > 0) || $18 < 0 || $18 > 1 || $21 < 0 || $21 > 1.000001 || !($23 > 0)) { print "FAIL: bad errors in " $0; bad = 1 } }
+         END { exit bad }' "$out/study.csv"
+for png in pareto.png blades.png figure5.png truth_flat_top.png; do
+    head -c 8 "$out/$png" | od -An -tx1 | grep -q "89 50 4e 47 0d 0a 1a 0a" || { echo "FAIL: $png is not a PNG"; exit 1; }
+done
+[ "$(wc -l < "$out/blades.csv")" -ge 4 ] || { echo "FAIL: blades.csv has too few rows"; exit 1; }
 echo "1 passed, 0 failed"
