@@ -9,9 +9,11 @@
 
 #include "app/asset_cache.h"
 #include "bake/bake.h"
+#include "bake/ground_truth.h"
 #include "btf/direction_textures.h"
 #include "btf/files.h"
 #include "btf/float_image.h"
+#include "btf/image_metrics.h"
 #include "btf/shader_cpu.h"
 #include "btf/ycbcr.h"
 #include "raster/renderer.h"
@@ -423,12 +425,35 @@ int runExplain(const std::string& scenePath, const std::string& preset, const fs
             "Occluders are drawn first; the grass then writes its offset depth, so blades whose depth-map "
             "distance puts them in front of a rock cover it, and the rock covers the rest.",
             crop);
+        // The ground truth: the same scene with every blade ray-traced.
+        TruthOptions topt;
+        topt.samplesPerPixel = 16;
+        topt.progress = false;
+        TruthStats tst;
+        std::printf("explain: tracing the ground truth (16 paths per pixel)\n");
+        std::fflush(stdout);
+        FloatImage truth = renderGroundTruth(frame, cfg, topt, &tst);
+        writePngSrgb(dir / "truth.png", truth);
+        ImageError err = compareImages(full, truth);
+        char numbers[512];
+        std::snprintf(
+            numbers, sizeof numbers,
+            "<p>%s</p><p>The truth planted %llu blades (%llu triangles) in %.1f s and traced them in "
+            "%.1f s; the BTF frame took %.0f ms. Against the truth: RMSE %.4f, PSNR %.1f dB, SSIM "
+            "%.3f.</p>",
+            esc(frame.effects.summary()).c_str(), (unsigned long long)tst.blades,
+            (unsigned long long)tst.triangles, tst.buildSeconds, tst.traceSeconds, out.milliseconds, err.rmse,
+            err.psnr, err.ssim);
         page.section(
-            "The frame", "§4, Figure 1", "turf render / turf demo",
+            "The frame and the ground truth", "§4, Figure 1; DESIGN.md §6",
+            "turf render / turf demo; bake/ground_truth.cpp renderGroundTruth",
             "The whole frame from the CPU oracle (the GL back end gives the same bits on every pixel of "
-            "an unclipped triangle: <code>turf parity</code>). A full-geometry ray-traced ground truth "
-            "to set beside it is not part of this version of turf yet.",
-            img("frame.png", "the frame", 960) + "<p>" + esc(frame.effects.summary()) + "</p>");
+            "an unclipped triangle: <code>turf parity</code>), beside the ground truth: the same scene "
+            "ray-traced by the bake's own path tracer with every blade of the field planted on the terrain. "
+            "The BTF costs the same whatever the tile holds; the truth's cost grows with the blades "
+            "(<code>turf study</code> measures both).",
+            img("frame.png", "the frame (BTF, CPU oracle)", 480) +
+                img("truth.png", "the ground truth (full geometry, 16 paths per pixel)", 480) + numbers);
     }
 
     std::string html = R"(<!DOCTYPE html>
