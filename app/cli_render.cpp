@@ -142,7 +142,8 @@ void addRenderCommands(CLI::App& app, SetRun setRun) {
     explain->add_option("-o,--output", explainDir, "output folder (index.html and its images)")->required();
     explain->callback([=] { setRun([] { return runExplain(explainScene, explainPreset, explainDir); }); });
 
-    auto* study = app.add_subcommand("study", "Accuracy against time: coefficient counts and seam blending");
+    auto* study =
+        app.add_subcommand("study", "What accuracy costs in time: every knob against the ground truth");
     static bool studyQuick = false;
     static std::string studyDir;
     static int studyRepeats = 0;

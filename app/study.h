@@ -1,6 +1,9 @@
-// `turf study`: what accuracy costs in time (DESIGN.md §6). This version
-// sweeps the coefficient counts and seam blending on three scenes and
-// measures each row against the uncompressed BTF rendered the same way.
+// `turf study`: what accuracy costs in time (DESIGN.md §6). Every knob —
+// coefficient counts, BTF resolution, direction sets, interpolation, seam
+// blending, bake samples, level of detail — on three scenes, each row timed
+// on the CPU oracle and GL and compared with the ground truth and with the
+// uncompressed BTF; plus render time against blade count, a Pareto plot and
+// the paper's Figure 5 strip.
 #pragma once
 
 #include <filesystem>
