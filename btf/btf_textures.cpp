@@ -26,6 +26,12 @@ BtfTextures packBtf(const BtfAsset& a) {
         for (int k = 0; k < b.count; ++k)
             for (std::size_t i = 0; i < T; ++i)
                 t.eigen[c][((std::size_t(k / 4) * T) + i) * 4 + k % 4] = b.eigen[std::size_t(k) * T + i];
+        t.eigenByTexel[c].assign(t.eigen[c].size(), 0.0f);
+        for (int g = 0; g < t.groups[c]; ++g)
+            for (std::size_t i = 0; i < T; ++i)
+                for (int l = 0; l < 4; ++l)
+                    t.eigenByTexel[c][(i * t.groups[c] + g) * 4 + l] =
+                        t.eigen[c][(std::size_t(g) * T + i) * 4 + l];
         t.weights[c].assign(std::size_t(t.numImages) * t.groups[c] * 4, 0.0f);
         for (int m = 0; m < t.numImages; ++m)
             for (int k = 0; k < b.count; ++k)

@@ -13,16 +13,19 @@ namespace turf {
 
 struct BtfTextures {
     int width = 0, height = 0, numViews = 0, numImages = 0;
-    std::array<int, 3> counts{};                // stored coefficients per channel
-    std::array<int, 3> groups{};                // ceil(count / 4)
-    std::vector<float> mean;                    // W x H x RGBA
-    std::array<std::vector<float>, 3> eigen;    // W x H x groups x RGBA (layer = group)
-    std::array<std::vector<float>, 3> weights;  // groups x images x RGBA
-    std::vector<float> depth;                   // W x H x views x R
+    std::array<int, 3> counts{};                     // stored coefficients per channel
+    std::array<int, 3> groups{};                     // ceil(count / 4)
+    std::vector<float> mean;                         // W x H x RGBA
+    std::array<std::vector<float>, 3> eigen;         // W x H x groups x RGBA (layer = group), for GL
+    std::array<std::vector<float>, 3> eigenByTexel;  // the same values, groups innermost (the CPU's)
+    std::array<std::vector<float>, 3> weights;       // groups x images x RGBA
+    std::vector<float> depth;                        // W x H x views x R
     DirectionTextures views, lights;
 
     glsl::sampler2D meanSampler() const { return {mean.data(), width, height, 1, 4}; }
-    glsl::sampler3D eigenSampler(int c) const { return {eigen[c].data(), width, height, groups[c], 4}; }
+    glsl::sampler3D eigenSampler(int c) const {
+        return {eigenByTexel[c].data(), width, height, groups[c], 4, true};
+    }
     glsl::sampler2D weightSampler(int c) const { return {weights[c].data(), groups[c], numImages, 1, 4}; }
     glsl::sampler3D depthSampler() const { return {depth.data(), width, height, numViews, 1}; }
 };

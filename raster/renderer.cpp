@@ -23,8 +23,11 @@ sh::LambertParams toParams(const LambertUniforms& u) {
     return sh::LambertParams{u.viewProj, u.sunDirection, u.sunRadiance, u.skyRadiance, u.albedo};
 }
 
-sh::GrassFragment runGrass(const Frame& fr, const sh::GrassParams& p, glm::vec2 uv, glm::vec3 vl,
-                           glm::vec3 ll, glm::vec3 wp, float z) {
+// Flattened: the whole fragment stage inlined into one function, so the
+// texture fetches and the per-group loops compile as one body (measured in
+// docs/performance.md); inlining changes no arithmetic.
+[[gnu::flatten]] sh::GrassFragment runGrass(const Frame& fr, const sh::GrassParams& p, glm::vec2 uv,
+                                            glm::vec3 vl, glm::vec3 ll, glm::vec3 wp, float z) {
     const BtfTextures& t = fr.btf;
     return sh::grassFragment(uv, vl, ll, wp, z, p, t.views.topologySampler(), t.views.pointSampler(),
                              t.lights.topologySampler(), t.lights.pointSampler(), t.meanSampler(),

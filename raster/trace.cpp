@@ -114,17 +114,25 @@ std::string tracePixel(const Frame& fr, int x, int yTop) {
     o("\n2. Three-direction interpolation (paper §3.3; btf_common.glsl directionWeights)\n");
     sh::DirectionWeights vw = sh::directionWeights(vl, t.views.topologySampler(), t.views.pointSampler());
     sh::DirectionWeights lw = sh::directionWeights(ll, t.lights.topologySampler(), t.lights.pointSampler());
+    if (p.nearestDirection != 0) {
+        vw = sh::nearestOnly(vw);
+        lw = sh::nearestOnly(lw);
+        o("    nearest-direction interpolation (grass.direction_interpolation): one view, one light\n");
+    }
     printWeights(o, "view ", vw, fr.views);
     printWeights(o, "light", lw, fr.lights);
 
-    o("\n3. Interpolated coefficients g = sum wl wv F' (eq. 5; grass.glsl coefficientGroup)\n");
-    const int groups[3] = {(p.coefY + 3) / 4, p.chroma ? (p.coefCb + 3) / 4 : 0,
+    o("\n3. Interpolated coefficients g = sum wl wv F' (eq. 5; grass.glsl interpolatedCoefficients)\n");
+    const int coefY = sh::lodCoefficients(wp, p);
+    if (coefY != p.coefY)
+        o("    level of detail (grass.glsl lodCoefficients): %d of %d luminance coefficients here\n", coefY,
+          p.coefY);
+    const int groups[3] = {(coefY + 3) / 4, p.chroma ? (p.coefCb + 3) / 4 : 0,
                            p.chroma ? (p.coefCr + 3) / 4 : 0};
-    const int counts[3] = {p.coefY, p.coefCb, p.coefCr};
+    const int counts[3] = {coefY, p.coefCb, p.coefCr};
     static sh::vec4 g[3][sh::MAX_GROUPS];
     for (int ch = 0; ch < 3; ++ch) {
-        for (int k = 0; k < groups[ch]; ++k)
-            g[ch][k] = sh::coefficientGroup(t.weightSampler(ch), k, lw, vw, p.numViews, counts[ch]);
+        sh::interpolatedCoefficients(t.weightSampler(ch), lw, vw, p.numViews, counts[ch], groups[ch], g[ch]);
         o("    %-2s  %3d coefficients; first: ", kChannelNames[ch], groups[ch] ? counts[ch] : 0);
         for (int i = 0; i < std::min(4, groups[ch] * 4); ++i) o("%+.6f ", double(g[ch][i / 4][i % 4]));
         o("\n");

@@ -34,17 +34,31 @@ inline int clamp(int x, int lo, int hi) {
 // GLSL's `precise` forbids contraction; the CPU build already compiles with
 // -ffp-contract=off, so the qualifier has nothing to do here.
 #define precise
+// GLSL copies an inout array in and out; C++ passes it by pointer, which
+// is the same for a function that only writes its own array.
+#define inout
 
 // A float texture read by integer coordinates: 2D or 3D (depth = layers),
 // 1 to 4 channels; missing channels read as (0, 0, 0, 1) as in GL.
+// layersInnermost: the CPU's own copy with a texel's layers next to each
+// other (the eigen-textures: a texel's sum streams through memory); the
+// values are the GL layout's, only their order in memory differs.
 struct FloatTexture {
     const float* texels = nullptr;
     int width = 0, height = 0, depth = 1, channels = 4;
+    bool layersInnermost = false;
 };
 struct IntTexture {
     const std::int32_t* texels = nullptr;
     int width = 0, height = 0, depth = 1, channels = 4;
+    bool layersInnermost = false;
 };
+
+template <class Texture>
+[[gnu::always_inline]] inline std::size_t texelIndex(const Texture& t, int x, int y, int z) {
+    return t.layersInnermost ? (std::size_t(y) * t.width + x) * t.depth + z
+                             : (std::size_t(z) * t.height + y) * t.width + x;
+}
 using sampler2D = FloatTexture;
 using sampler3D = FloatTexture;
 using isampler2D = IntTexture;
@@ -56,16 +70,16 @@ inline Vec fetchTexel(const Texture& t, int x, int y, int z) {
     // Out-of-range fetches are undefined in GL; here they read as zero so a
     // bug shows as black rather than as a crash. Tests assert none happen.
     if (x < 0 || y < 0 || z < 0 || x >= t.width || y >= t.height || z >= t.depth) return Vec(0);
-    const Texel* p = t.texels + ((std::size_t(z) * t.height + y) * t.width + x) * t.channels;
+    const Texel* p = t.texels + texelIndex(t, x, y, z) * t.channels;
     for (int c = 0; c < t.channels; ++c) v[c] = p[c];
     return v;
 }
 // The RGBA fast path is the same values without the per-channel loop (the
 // oracle spends most of its time here); bits are unchanged.
-inline vec4 fetchRgba(const FloatTexture& t, int x, int y, int z) {
+[[gnu::always_inline]] inline vec4 fetchRgba(const FloatTexture& t, int x, int y, int z) {
     if (t.channels != 4 || x < 0 || y < 0 || z < 0 || x >= t.width || y >= t.height || z >= t.depth)
         return fetchTexel<float, vec4>(t, x, y, z);
-    const float* p = t.texels + ((std::size_t(z) * t.height + y) * t.width + x) * 4;
+    const float* p = t.texels + texelIndex(t, x, y, z) * 4;
     return vec4(p[0], p[1], p[2], p[3]);
 }
 inline vec4 texelFetch(const FloatTexture& t, ivec2 p, int) {

@@ -120,7 +120,7 @@ TEST(Render, ChromaOffGivesGrey) {
 }
 
 TEST(Trace, EndsInTheValueRenderWrote) {
-    for (const char* name : {"occluders", "crest", "grazing"}) {
+    for (const char* name : {"occluders", "crest", "grazing", "far_field_lod", "nearest"}) {
         Frame f = test::loadFrame(name);
         int grassPixels = 0;
         for (int y = 10; y < 160; y += 37)
