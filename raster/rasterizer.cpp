@@ -192,17 +192,40 @@ void setupTriangle(const ClipVertex& v0, const ClipVertex& v1, const ClipVertex&
 void rasterize(Framebuffer& fb, const std::vector<Draw>& draws, RasterStats* stats, CoverageIds* coverage) {
     DenormalsFlushed denormals;  // FTZ | DAZ, as llvmpipe
     const int W = fb.width, H = fb.height;
-    std::vector<SetupTriangle> tris;
+    // Setup in parallel over chunks of triangles; the chunks' results are
+    // joined in submission order, so the triangle list (and every tie the
+    // depth test breaks by order) is the serial one on any thread count.
+    struct Chunk {
+        int draw;
+        std::size_t first, last;  // triangle indices [first, last)
+        std::vector<SetupTriangle> out;
+    };
+    constexpr std::size_t kChunk = 2048;
+    std::vector<Chunk> chunks;
     std::uint64_t submitted = 0;
     for (int d = 0; d < int(draws.size()); ++d) {
         const Draw& dr = draws[d];
         TURF_CHECK(dr.numVaryings <= kMaxVaryings, "too many varyings");
         TURF_CHECK(dr.indices.size() % 3 == 0, "index count is not a multiple of 3");
-        for (std::size_t i = 0; i + 2 < dr.indices.size(); i += 3) {
-            ++submitted;
-            setupTriangle(dr.vertices[dr.indices[i]], dr.vertices[dr.indices[i + 1]],
-                          dr.vertices[dr.indices[i + 2]], dr.numVaryings, W, H, d, tris);
-        }
+        const std::size_t n = dr.indices.size() / 3;
+        submitted += n;
+        for (std::size_t f = 0; f < n; f += kChunk) chunks.push_back({d, f, std::min(n, f + kChunk), {}});
+    }
+    tbb::parallel_for(std::size_t(0), chunks.size(), [&](std::size_t c) {
+        DenormalsFlushed workerDenormals;
+        Chunk& ch = chunks[c];
+        const Draw& dr = draws[ch.draw];
+        for (std::size_t t = ch.first; t < ch.last; ++t)
+            setupTriangle(dr.vertices[dr.indices[3 * t]], dr.vertices[dr.indices[3 * t + 1]],
+                          dr.vertices[dr.indices[3 * t + 2]], dr.numVaryings, W, H, ch.draw, ch.out);
+    });
+    std::size_t total = 0;
+    for (const Chunk& ch : chunks) total += ch.out.size();
+    std::vector<SetupTriangle> tris;
+    tris.reserve(total);
+    for (Chunk& ch : chunks) {
+        tris.insert(tris.end(), ch.out.begin(), ch.out.end());
+        std::vector<SetupTriangle>().swap(ch.out);
     }
     // Binning, in submission order.
     const int tilesX = (W + kTile - 1) / kTile, tilesY = (H + kTile - 1) / kTile;

@@ -122,7 +122,7 @@ std::string tracePixel(const Frame& fr, int x, int yTop) {
     printWeights(o, "view ", vw, fr.views);
     printWeights(o, "light", lw, fr.lights);
 
-    o("\n3. Interpolated coefficients g = sum wl wv F' (eq. 5; grass.glsl interpolatedCoefficients)\n");
+    o("\n3. Interpolated coefficients g = sum wl wv F' (eq. 5; grass.glsl coefficientGroup)\n");
     const int coefY = sh::lodCoefficients(wp, p);
     if (coefY != p.coefY)
         o("    level of detail (grass.glsl lodCoefficients): %d of %d luminance coefficients here\n", coefY,
@@ -132,7 +132,9 @@ std::string tracePixel(const Frame& fr, int x, int yTop) {
     const int counts[3] = {coefY, p.coefCb, p.coefCr};
     static sh::vec4 g[3][sh::MAX_GROUPS];
     for (int ch = 0; ch < 3; ++ch) {
-        sh::interpolatedCoefficients(t.weightSampler(ch), lw, vw, p.numViews, counts[ch], groups[ch], g[ch]);
+        for (int k = 0; k < groups[ch]; ++k)
+            g[ch][k] =
+                sh::coefficientGroup(t.weightSampler(ch), k, sh::imagePairs(lw, vw, p.numViews), counts[ch]);
         o("    %-2s  %3d coefficients; first: ", kChannelNames[ch], groups[ch] ? counts[ch] : 0);
         for (int i = 0; i < std::min(4, groups[ch] * 4); ++i) o("%+.6f ", double(g[ch][i / 4][i % 4]));
         o("\n");

@@ -34,9 +34,6 @@ inline int clamp(int x, int lo, int hi) {
 // GLSL's `precise` forbids contraction; the CPU build already compiles with
 // -ffp-contract=off, so the qualifier has nothing to do here.
 #define precise
-// GLSL copies an inout array in and out; C++ passes it by pointer, which
-// is the same for a function that only writes its own array.
-#define inout
 
 // A float texture read by integer coordinates: 2D or 3D (depth = layers),
 // 1 to 4 channels; missing channels read as (0, 0, 0, 1) as in GL.

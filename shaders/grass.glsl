@@ -63,34 +63,41 @@ GrassVarying grassVertex(vec3 position, vec3 normal, vec3 tangent, vec2 uv, Gras
     return o;
 }
 
-// Eq. 5 with the three-direction interpolation folded in: group k of the
-// interpolated coefficients (coefficients 4k..4k+3),
-//   g[k] = sum over 3 lights a, 3 views b of  wl_a wv_b F'(image(l_a, v_b)),
-// summed a outer, b inner, then zero at or beyond `count`. The group loop is
-// innermost so one image's row of F' streams through memory; every g[k]
-// still adds its nine terms in the same order. A zero weight adds exactly
-// nothing (the weights are finite), so skipping it changes no bit.
-// (inout on an array only: the C++ build passes arrays by pointer.)
-void interpolatedCoefficients(sampler2D weights, DirectionWeights lw, DirectionWeights vw,
-                              int numViews, int count, int groups, inout vec4 g[MAX_GROUPS]) {
-    for (int k = 0; k < groups; ++k) g[k] = vec4(0.0f, 0.0f, 0.0f, 0.0f);
+// The nine (light, view) pairs of eq. 5 for one fragment, light a outer,
+// view b inner: the weight wl_a wv_b and the index of image (l_a, v_b).
+struct ImagePairs {
+    float w[9];
+    int image[9];
+};
+
+ImagePairs imagePairs(DirectionWeights lw, DirectionWeights vw, int numViews) {
+    ImagePairs q;
     for (int a = 0; a < 3; ++a) {
         for (int b = 0; b < 3; ++b) {
-            float w = lw.w[a] * vw.w[b];
-            if (w != 0.0f) {
-                int image = lw.ids[a] * numViews + vw.ids[b];
-                for (int k = 0; k < groups; ++k) {
-                    g[k] = g[k] + texelFetch(weights, ivec2(k, image), 0) * w;
-                }
-            }
+            q.w[3 * a + b] = lw.w[a] * vw.w[b];
+            q.image[3 * a + b] = lw.ids[a] * numViews + vw.ids[b];
         }
     }
-    for (int k = 0; k < groups; ++k) {
-        int c = 4 * k;
-        vec4 mask = vec4(c < count ? 1.0f : 0.0f, c + 1 < count ? 1.0f : 0.0f,
-                         c + 2 < count ? 1.0f : 0.0f, c + 3 < count ? 1.0f : 0.0f);
-        g[k] = g[k] * mask;
+    return q;
+}
+
+// Eq. 5 with the three-direction interpolation folded in: the coefficient
+// group k (coefficients 4k..4k+3) of the interpolated image,
+//   g = sum over the nine pairs j of  w_j F'(image_j),
+// summed in pair order. Coefficients at or beyond `count` are zero. A zero
+// weight adds exactly nothing (the weights are finite), so skipping it
+// changes no bit and saves the fetch.
+vec4 coefficientGroup(sampler2D weights, int k, ImagePairs q, int count) {
+    vec4 acc = vec4(0.0f, 0.0f, 0.0f, 0.0f);
+    for (int j = 0; j < 9; ++j) {
+        if (q.w[j] != 0.0f) {
+            acc = acc + texelFetch(weights, ivec2(k, q.image[j]), 0) * q.w[j];
+        }
     }
+    int c = 4 * k;
+    vec4 mask = vec4(c < count ? 1.0f : 0.0f, c + 1 < count ? 1.0f : 0.0f,
+                     c + 2 < count ? 1.0f : 0.0f, c + 3 < count ? 1.0f : 0.0f);
+    return acc * mask;
 }
 
 // The weighted eigen-texture sum at one texel: four running partial sums
@@ -243,9 +250,10 @@ GrassFragment grassFragment(vec2 uv, vec3 viewLocal, vec3 lightLocal, vec3 world
     vec4 gY[MAX_GROUPS];
     vec4 gCb[MAX_GROUPS];
     vec4 gCr[MAX_GROUPS];
-    interpolatedCoefficients(weightsY, lw, vw, p.numViews, coefY, groupsY, gY);
-    interpolatedCoefficients(weightsCb, lw, vw, p.numViews, p.coefCb, groupsCb, gCb);
-    interpolatedCoefficients(weightsCr, lw, vw, p.numViews, p.coefCr, groupsCr, gCr);
+    ImagePairs q = imagePairs(lw, vw, p.numViews);
+    for (int k = 0; k < groupsY; ++k) gY[k] = coefficientGroup(weightsY, k, q, coefY);
+    for (int k = 0; k < groupsCb; ++k) gCb[k] = coefficientGroup(weightsCb, k, q, p.coefCb);
+    for (int k = 0; k < groupsCr; ++k) gCr[k] = coefficientGroup(weightsCr, k, q, p.coefCr);
 
     // 3. Reconstruct the four texels around uv (eq. 4: mean + U F') and blend.
     TexelFootprint f = texelFootprint(uv, p);
