@@ -362,6 +362,38 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
         }
     }
 
+    // Render time against pixels x coefficients: the fragment stage's work
+    // is (fragments) x 13 x (cY + cCb + cCr) multiply-adds (docs/performance.md).
+    struct ScaleRow {
+        int width, height, coefY;
+        double fragments, products, cpuMs;
+    };
+    std::vector<ScaleRow> scaleRows;
+    {
+        Scene s = readScene(fs::path(TURF_SOURCE_DIR) / "tests" / "scenes" / (scenes.front() + ".json"));
+        std::printf("study: render time against pixels x coefficients (%s)\n", scenes.front().c_str());
+        const int w0 = s.camera.width, h0 = s.camera.height;
+        for (int scale : {1, 2, 4})
+            for (int c : {4, 40, 140}) {
+                throwIfInterrupted();
+                s.camera.width = w0 * scale;
+                s.camera.height = h0 * scale;
+                s.grass.lumaCoefficients = std::min(c, b0.all);
+                s.grass.chromaCoefficients = 6;
+                Frame f = prepareFrame(s, b0.asset);
+                std::vector<double> t;
+                raster::RenderOutput out = raster::renderCpu(f);
+                for (int k = 0; k < reps; ++k) t.push_back(raster::renderCpu(f).milliseconds);
+                ScaleRow sr{s.camera.width, s.camera.height, f.grass.coefY, double(out.grassFragments), 0,
+                            median(t)};
+                sr.products = sr.fragments * 13.0 * (f.grass.coefY + f.grass.coefCb + f.grass.coefCr);
+                scaleRows.push_back(sr);
+                std::printf("  %4dx%-4d luma %3d: %8.0f fragments, %6.2f G products, cpu %7.1f ms\n",
+                            sr.width, sr.height, sr.coefY, sr.fragments, sr.products * 1e-9, sr.cpuMs);
+                std::fflush(stdout);
+            }
+    }
+
     // Outputs: CSV, Markdown, plots, the strip.
     std::ostringstream csv;
     csv << "scene,knob,value,btf_resolution,views,lights,bake_samples,luma_coefficients,chroma_coefficients,"
@@ -430,7 +462,19 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
         bcsv << br.blades << "," << fmt("%.3f", br.cpuMs) << "," << fmt("%.3f", br.glMs) << ","
              << fmt("%.4f", br.truthBuildS) << "," << fmt("%.4f", br.truthTraceS) << "\n";
     }
+    md << "\n### render time against pixels x coefficients (" << scenes.front()
+       << ", chroma 6)\n\n| size | luma | grass fragments | G multiply-adds | CPU ms "
+          "|\n|---|---|---|---|---|\n";
+    std::ostringstream scsv;
+    scsv << "width,height,luma_coefficients,fragments,products,cpu_ms\n";
+    for (const ScaleRow& sr : scaleRows) {
+        md << "| " << sr.width << "x" << sr.height << " | " << sr.coefY << " | " << fmt("%.0f", sr.fragments)
+           << " | " << fmt("%.3f", sr.products * 1e-9) << " | " << fmt("%.1f", sr.cpuMs) << " |\n";
+        scsv << sr.width << "," << sr.height << "," << sr.coefY << "," << fmt("%.0f", sr.fragments) << ","
+             << fmt("%.0f", sr.products) << "," << fmt("%.3f", sr.cpuMs) << "\n";
+    }
     writeFileAtomic(dir / "study.md", md.str());
+    writeFileAtomic(dir / "scaling.csv", scsv.str());
     writeFileAtomic(dir / "blades.csv", bcsv.str());
 
     // Pareto: error against the truth over CPU time, one series per scene,
@@ -475,6 +519,15 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
            "'blades.csv' every ::1 using 1:($4+$5) with linespoints pt 9 title 'ground truth (plant + "
            "trace)'\n";
     writeFileAtomic(dir / "blades.gp", bgp.str());
+    writeFileAtomic(
+        dir / "scaling.gp",
+        "set terminal pngcairo size 900,560\nset output out\nset datafile separator ','\n"
+        "set xlabel 'fragment-stage multiply-adds per frame (G)'\nset ylabel 'CPU oracle ms (median)'\n"
+        "set key top left\nset grid\nset title 'render time against pixels x coefficients'\n"
+        "set fit quiet\nset fit logfile '/dev/null'\nf(x) = a * x + b\nfit f(x) 'scaling.csv' every ::1 "
+        "using ($5/1e9):6 via a, b\n"
+        "plot 'scaling.csv' every ::1 using ($5/1e9):6 with points pt 7 ps 1.2 title 'measured', "
+        "f(x) with lines title sprintf('%.0f ms per G + %.0f ms', a, b)\n");
     {
         // gnuplot reads the data files relative to its working directory.
         const fs::path here = fs::current_path();
@@ -482,6 +535,7 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
         try {
             plot("pareto.gp", "pareto.png");
             plot("blades.gp", "blades.png");
+            plot("scaling.gp", "scaling.png");
         } catch (...) {
             fs::current_path(here);
             throw;
@@ -489,8 +543,9 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
         fs::current_path(here);
     }
     if (strip.width > 0) writePngSrgb(dir / "figure5.png", strip);
-    std::printf("study: %.0f s; wrote %s (study.csv, study.md, pareto.png, blades.png, figure5.png)\n",
-                std::chrono::duration<double>(Clock::now() - started).count(), dir.c_str());
+    std::printf(
+        "study: %.0f s; wrote %s (study.csv, study.md, pareto.png, blades.png, scaling.png, figure5.png)\n",
+        std::chrono::duration<double>(Clock::now() - started).count(), dir.c_str());
     return 0;
 }
 

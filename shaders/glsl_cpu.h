@@ -79,14 +79,17 @@ inline Vec fetchTexel(const Texture& t, int x, int y, int z) {
     const float* p = t.texels + texelIndex(t, x, y, z) * 4;
     return vec4(p[0], p[1], p[2], p[3]);
 }
-inline vec4 texelFetch(const FloatTexture& t, ivec2 p, int) {
+[[gnu::always_inline]] inline vec4 texelFetch(const FloatTexture& t, ivec2 p, int) {
     return fetchRgba(t, p.x, p.y, 0);
 }
-inline vec4 texelFetch(const FloatTexture& t, ivec3 p, int) {
+[[gnu::always_inline]] inline vec4 texelFetch(const FloatTexture& t, ivec3 p, int) {
     return fetchRgba(t, p.x, p.y, p.z);
 }
-inline ivec4 texelFetch(const IntTexture& t, ivec2 p, int) {
-    return fetchTexel<std::int32_t, ivec4>(t, p.x, p.y, 0);
+[[gnu::always_inline]] inline ivec4 texelFetch(const IntTexture& t, ivec2 p, int) {
+    if (t.channels != 4 || p.x < 0 || p.y < 0 || p.x >= t.width || p.y >= t.height)
+        return fetchTexel<std::int32_t, ivec4>(t, p.x, p.y, 0);
+    const std::int32_t* q = t.texels + texelIndex(t, p.x, p.y, 0) * 4;
+    return ivec4(q[0], q[1], q[2], q[3]);
 }
 
 }  // namespace turf::glsl

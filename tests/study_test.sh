@@ -20,7 +20,7 @@ for knob in luma chroma seam_blending direction_interpolation lod btf_resolution
 done
 awk -F, 'NR > 1 { if (!($16 > 0) || $18 < 0 || $18 > 1 || $21 < 0 || $21 > 1.000001 || !($23 > 0)) { print "FAIL: bad errors in " $0; bad = 1 } }
          END { exit bad }' "$out/study.csv"
-for png in pareto.png blades.png figure5.png truth_flat_top.png; do
+for png in pareto.png blades.png scaling.png figure5.png truth_flat_top.png; do
     head -c 8 "$out/$png" | od -An -tx1 | grep -q "89 50 4e 47 0d 0a 1a 0a" || { echo "FAIL: $png is not a PNG"; exit 1; }
 done
 [ "$(wc -l < "$out/blades.csv")" -ge 4 ] || { echo "FAIL: blades.csv has too few rows"; exit 1; }
