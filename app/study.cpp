@@ -463,13 +463,14 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
              << fmt("%.4f", br.truthBuildS) << "," << fmt("%.4f", br.truthTraceS) << "\n";
     }
     md << "\n### render time against pixels x coefficients (" << scenes.front()
-       << ", chroma 6)\n\n| size | luma | grass fragments | G multiply-adds | CPU ms "
-          "|\n|---|---|---|---|---|\n";
+       << ", chroma 6)\n\n| size | luma | grass fragments | G multiply-adds | CPU ms | us per fragment "
+          "|\n|---|---|---|---|---|---|\n";
     std::ostringstream scsv;
     scsv << "width,height,luma_coefficients,fragments,products,cpu_ms\n";
     for (const ScaleRow& sr : scaleRows) {
         md << "| " << sr.width << "x" << sr.height << " | " << sr.coefY << " | " << fmt("%.0f", sr.fragments)
-           << " | " << fmt("%.3f", sr.products * 1e-9) << " | " << fmt("%.1f", sr.cpuMs) << " |\n";
+           << " | " << fmt("%.3f", sr.products * 1e-9) << " | " << fmt("%.1f", sr.cpuMs) << " | "
+           << fmt("%.3f", sr.cpuMs * 1e3 / std::max(1.0, sr.fragments)) << " |\n";
         scsv << sr.width << "," << sr.height << "," << sr.coefY << "," << fmt("%.0f", sr.fragments) << ","
              << fmt("%.0f", sr.products) << "," << fmt("%.3f", sr.cpuMs) << "\n";
     }
@@ -499,7 +500,7 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
     }
     writeFileAtomic(dir / "pareto.dat", dat.str());
     std::ostringstream gp;
-    gp << "set terminal pngcairo size 900,560\nset output out\nset logscale x\n"
+    gp << "set terminal pngcairo noenhanced size 900,560\nset output out\nset logscale x\n"
           "set xlabel 'CPU oracle render time (ms, median)'\nset ylabel 'RMSE against the ground truth'\n"
           "set title 'turf study: error against time'\nset key outside right\nset grid\nplot ";
     for (std::size_t i = 0; i < scenes.size(); ++i)
@@ -509,7 +510,8 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
     gp << "\n";
     writeFileAtomic(dir / "pareto.gp", gp.str());
     std::ostringstream bgp;
-    bgp << "set terminal pngcairo size 900,560\nset output out\nset logscale xy\nset datafile separator ','\n"
+    bgp << "set terminal pngcairo noenhanced size 900,560\nset output out\nset logscale xy\nset datafile "
+           "separator ','\n"
            "set xlabel 'blades per tile'\nset ylabel 'seconds per frame'\nset key top left\nset grid\n"
            "set title 'render time against blade count ("
         << scenes.front()
@@ -519,15 +521,23 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
            "'blades.csv' every ::1 using 1:($4+$5) with linespoints pt 9 title 'ground truth (plant + "
            "trace)'\n";
     writeFileAtomic(dir / "blades.gp", bgp.str());
-    writeFileAtomic(
-        dir / "scaling.gp",
-        "set terminal pngcairo size 900,560\nset output out\nset datafile separator ','\n"
-        "set xlabel 'fragment-stage multiply-adds per frame (G)'\nset ylabel 'CPU oracle ms (median)'\n"
-        "set key top left\nset grid\nset title 'render time against pixels x coefficients'\n"
-        "set fit quiet\nset fit logfile '/dev/null'\nf(x) = a * x + b\nfit f(x) 'scaling.csv' every ::1 "
-        "using ($5/1e9):6 via a, b\n"
-        "plot 'scaling.csv' every ::1 using ($5/1e9):6 with points pt 7 ps 1.2 title 'measured', "
-        "f(x) with lines title sprintf('%.0f ms per G + %.0f ms', a, b)\n");
+    // Time per grass fragment against the coefficients: linear in the
+    // coefficients, and the same line at every size (linear in pixels).
+    std::ostringstream sgp;
+    sgp << "set terminal pngcairo noenhanced size 900,560\nset output out\nset datafile separator ','\n"
+           "set xlabel 'coefficients per fragment (luma + 2 x 6 chroma)'\n"
+           "set ylabel 'CPU oracle microseconds per grass fragment'\n"
+           "set key top left\nset grid\nset title 'render time against pixels x coefficients ("
+        << scenes.front()
+        << ")'\nset fit quiet\nset fit logfile '/dev/null'\nf(x) = a * x + b\n"
+           "fit f(x) 'scaling.csv' every ::1 using ($3+12):($6*1000/$4) via a, b\nplot ";
+    for (std::size_t i = 0; i < scaleRows.size(); i += 3)
+        sgp << "'scaling.csv' every ::" << i + 1 << "::" << i + 3
+            << " using ($3+12):($6*1000/$4) with linespoints pt 7 ps 1.2 title '" << scaleRows[i].width << "x"
+            << scaleRows[i].height << "', ";
+    sgp << "f(x) with lines dt 2 lc rgb 'black' title sprintf('fit: %.3f us + %.4f us per coefficient', b, "
+           "a)\n";
+    writeFileAtomic(dir / "scaling.gp", sgp.str());
     {
         // gnuplot reads the data files relative to its working directory.
         const fs::path here = fs::current_path();
