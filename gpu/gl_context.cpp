@@ -2,8 +2,8 @@
 
 #include <chrono>
 #include <cstdio>
-#include <thread>
 #include <stdexcept>
+#include <thread>
 
 #include <epoxy/gl.h>
 // GLFW after epoxy: epoxy must come before any GL header.
