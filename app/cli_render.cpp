@@ -176,6 +176,10 @@ void addRenderCommands(CLI::App& app, SetRun setRun) {
             BtfAsset asset = loadGrassAsset(s.grass.btf);
             Frame frame = prepareFrame(s, asset);
             BakeConfig bake = bakeConfigFromJson(asset.bake, s.grass.btf + " (manifest bake)", BakeConfig{});
+            // A first line before the long work (and for a watcher to know it began).
+            std::printf("truth: %dx%d at %d paths per pixel, planting the field\n", s.camera.width,
+                        s.camera.height, truthSpp);
+            std::fflush(stdout);
             TruthOptions opt;
             opt.samplesPerPixel = truthSpp;
             opt.seed = truthSeed;

@@ -107,6 +107,19 @@ TEST(Interrupt, RenderWritesNothing) {
     EXPECT_TRUE(noTemporaries(png.parent_path()));
 }
 
+TEST(Interrupt, TruthWritesNothing) {
+    // The occluders scene at 64 paths per pixel: tens of seconds of tracing.
+    fs::path scene = scratch("truth.json");
+    std::string src = turf::readFileBytes(fs::path(TURF_SOURCE_DIR) / "tests" / "scenes" / "occluders.json");
+    auto data = fs::path(TURF_SOURCE_DIR) / "tests" / "data" / "small.btf";
+    src.replace(src.find("../data/small.btf"), 17, data.string());
+    std::ofstream(scene) << src;
+    fs::path exr = scratch("truth.exr");
+    EXPECT_EQ(runTurf({"truth", scene, "-o", exr, "--spp", "64"}, SIGINT, 300), 130);
+    EXPECT_FALSE(fs::exists(exr));
+    EXPECT_TRUE(noTemporaries(exr.parent_path()));
+}
+
 TEST(BadInput, ExitOneWithOneLineAndNoOutput) {
     fs::path scene = scratch("bad.json");
     std::ofstream(scene) << R"({"camera": {"position": [0, -3, 1], "look_at": [0, 0, 0], "near": "close"}})";
