@@ -9,6 +9,7 @@
 #include <GLFW/glfw3.h>
 #include <glm/geometric.hpp>
 #include <glm/gtx/rotate_vector.hpp>
+#include <glm/trigonometric.hpp>
 
 #include "btf/float_image.h"
 #include "gpu/gl_context.h"
@@ -74,6 +75,15 @@ void onKey(GLFWwindow* w, int key, int, int action, int) {
         case GLFW_KEY_4:
             g.chroma ^= 1;
             break;
+        case GLFW_KEY_5:
+            // Level of detail: the radians per pixel it reads (scene/frame.cpp).
+            g.lodPixelAngle = g.lodPixelAngle > 0
+                                  ? 0.0f
+                                  : 2.0f * std::tan(glm::radians(c.fovYDeg) * 0.5f) / float(c.height);
+            break;
+        case GLFW_KEY_6:
+            g.nearestDirection ^= 1;
+            break;
         case GLFW_KEY_EQUAL:
             g.coefY = std::min(maxY, g.coefY + 4);
             break;
@@ -110,6 +120,14 @@ void onKey(GLFWwindow* w, int key, int, int action, int) {
         default:
             return;
     }
+    // The backstop is the same grass stage with silhouettes and depth offset
+    // off (prepareFrame); it follows every switch, and exists only with
+    // silhouettes.
+    GrassUniforms& b = s.frame->backstop;
+    b = g;
+    b.silhouettes = 0;
+    b.depthOffset = 0;
+    s.frame->hasBackstop = g.silhouettes != 0;
     s.dirty = true;
 }
 
@@ -178,9 +196,10 @@ int runViewer(Frame& frame, const ViewerOptions& opt) {
             std::snprintf(
                 title, sizeof title,
                 "turf view - %.1f ms/frame - Y %d Cb %d Cr %d - [1] silhouettes %s [2] occlusion %s "
-                "[3] seams %s [4] chroma %s",
+                "[3] seams %s [4] chroma %s [5] lod %s [6] %s directions",
                 avg, g.coefY, g.coefCb, g.coefCr, g.silhouettes ? "on" : "off", g.depthOffset ? "on" : "off",
-                g.seamBlending ? "on" : "off", g.chroma ? "on" : "off");
+                g.seamBlending ? "on" : "off", g.chroma ? "on" : "off", g.lodPixelAngle > 0 ? "on" : "off",
+                g.nearestDirection ? "nearest" : "three");
             glfwSetWindowTitle(w, title);
         }
         if (opt.frames > 0)
