@@ -71,7 +71,7 @@ Rgb reconstruct(const BtfAsset& a, int m, int c) {
         const ChannelBasis& b = a.channels[ch];
         const int n = std::min(c, b.count);
         for (int t = 0; t < T; ++t) {
-            double v = a.mean[std::size_t(t) * 3 + ch];
+            double v = double(a.mean[std::size_t(t) * 3 + ch]);
             for (int i = 0; i < n; ++i)
                 v +=
                     double(b.eigen[std::size_t(i) * T + t]) * double(b.weights[std::size_t(m) * b.count + i]);

@@ -70,13 +70,13 @@ std::vector<DirectionRing> readRings(JsonReader& r, const std::string& key,
 }
 
 std::array<float, 3> color(JsonReader& r, const std::string& key, std::array<float, 3> c) {
-    auto a = r.numbers<3>(key, {c[0], c[1], c[2]}, 0.0, 1.0);
+    auto a = r.numbers<3>(key, {double(c[0]), double(c[1]), double(c[2])}, 0.0, 1.0);
     return {float(a[0]), float(a[1]), float(a[2])};
 }
 
 std::array<float, 2> range(JsonReader& r, const std::string& key, std::array<float, 2> c, double lo,
                            double hi) {
-    auto a = r.numbers<2>(key, {c[0], c[1]}, lo, hi);
+    auto a = r.numbers<2>(key, {double(c[0]), double(c[1])}, lo, hi);
     if (a[0] > a[1]) throw InputError(r.file(), r.field(key), "must be [min, max] with min <= max");
     return {float(a[0]), float(a[1])};
 }
@@ -102,25 +102,27 @@ BakeConfig bakeConfigFromJson(const json& j, const std::string& file, BakeConfig
     c.samplesPerTexel = r.integer("samples_per_texel", c.samplesPerTexel, 1, 1024);
     c.seed = std::uint64_t(r.integer("seed", int(c.seed), 0, 1 << 30));
     c.storeImages = r.boolean("store_images", c.storeImages);
-    c.depthTravelLimit = float(r.number("depth_travel_limit", c.depthTravelLimit, 0.0, 1000.0));
-    auto sky = r.numbers<3>("sky_radiance", {c.skyRadiance[0], c.skyRadiance[1], c.skyRadiance[2]}, 0, 100);
+    c.depthTravelLimit = float(r.number("depth_travel_limit", double(c.depthTravelLimit), 0.0, 1000.0));
+    auto sky =
+        r.numbers<3>("sky_radiance",
+                     {double(c.skyRadiance[0]), double(c.skyRadiance[1]), double(c.skyRadiance[2])}, 0, 100);
     c.skyRadiance = {float(sky[0]), float(sky[1]), float(sky[2])};
     {
         JsonReader t = r.object("tile");
         TileParams& p = c.tile;
         p.blades = t.integer("blades", p.blades, 0, 200000);
         p.seed = std::uint64_t(t.integer("seed", int(p.seed), 0, 1 << 30));
-        p.layerHeight = float(t.number("layer_height", p.layerHeight, 0.01, 4.0));
+        p.layerHeight = float(t.number("layer_height", double(p.layerHeight), 0.01, 4.0));
         p.height = range(t, "height", p.height, 0.01, 1.0);
-        p.width = float(t.number("width", p.width, 0.0005, 0.5));
+        p.width = float(t.number("width", double(p.width), 0.0005, 0.5));
         p.lean = range(t, "lean", p.lean, 0.0, 0.95);
-        p.curvature = float(t.number("curvature", p.curvature, 0.0, 1.0));
+        p.curvature = float(t.number("curvature", double(p.curvature), 0.0, 1.0));
         p.segments = t.integer("segments", p.segments, 1, 32);
         p.colorDark = color(t, "color_dark", p.colorDark);
         p.colorLight = color(t, "color_light", p.colorLight);
         p.soilColor = color(t, "soil_color", p.soilColor);
-        p.translucency = float(t.number("translucency", p.translucency, 0.0, 1.0));
-        auto off = t.numbers<2>("offset", {p.offset[0], p.offset[1]}, -1.0, 1.0);
+        p.translucency = float(t.number("translucency", double(p.translucency), 0.0, 1.0));
+        auto off = t.numbers<2>("offset", {double(p.offset[0]), double(p.offset[1])}, -1.0, 1.0);
         p.offset = {float(off[0]), float(off[1])};
         t.finish();
     }

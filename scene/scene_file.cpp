@@ -25,7 +25,8 @@ constexpr double kHuge = 1e6;  // metres: anything beyond is a mistake
 
 glm::vec3 vec3Of(JsonReader& r, const std::string& key, glm::vec3 fallback, double lo, double hi,
                  bool required = false) {
-    auto a = r.numbers<3>(key, {fallback.x, fallback.y, fallback.z}, lo, hi, required);
+    auto a =
+        r.numbers<3>(key, {double(fallback.x), double(fallback.y), double(fallback.z)}, lo, hi, required);
     return glm::vec3(float(a[0]), float(a[1]), float(a[2]));
 }
 
@@ -59,9 +60,9 @@ Scene sceneFromJsonText(const std::string& text, const std::string& name,
         cam.position = vec3Of(c, "position", cam.position, -kHuge, kHuge, true);
         cam.lookAt = vec3Of(c, "look_at", cam.lookAt, -kHuge, kHuge, true);
         cam.up = vec3Of(c, "up", cam.up, -kHuge, kHuge);
-        cam.fovYDeg = float(c.number("fov_y_deg", cam.fovYDeg, 1, 179));
-        cam.nearPlane = float(c.number("near", cam.nearPlane, 1e-4, kHuge));
-        cam.farPlane = float(c.number("far", cam.farPlane, 1e-4, kHuge));
+        cam.fovYDeg = float(c.number("fov_y_deg", double(cam.fovYDeg), 1, 179));
+        cam.nearPlane = float(c.number("near", double(cam.nearPlane), 1e-4, kHuge));
+        cam.farPlane = float(c.number("far", double(cam.farPlane), 1e-4, kHuge));
         cam.width = c.integer("width", cam.width, 1, 16384);
         cam.height = c.integer("height", cam.height, 1, 16384);
         c.finish();
@@ -96,14 +97,14 @@ Scene sceneFromJsonText(const std::string& text, const std::string& name,
         JsonReader t = r.object("terrain");
         Terrain& ter = s.terrain;
         ter.kind = t.choice("kind", ter.kind, {"plane", "hills", "mesh"});
-        auto size = t.numbers<2>("size", {ter.size[0], ter.size[1]}, 1e-3, kHuge);
+        auto size = t.numbers<2>("size", {double(ter.size[0]), double(ter.size[1])}, 1e-3, kHuge);
         ter.size = {float(size[0]), float(size[1])};
         auto res =
             t.numbers<2>("resolution", {double(ter.resolution[0]), double(ter.resolution[1])}, 1, 2048);
         ter.resolution = {int(res[0]), int(res[1])};
         if (res[0] != ter.resolution[0] || res[1] != ter.resolution[1])
             throw InputError(name, "terrain.resolution", "must be whole numbers");
-        ter.amplitude = float(t.number("amplitude", ter.amplitude, -1e4, 1e4));
+        ter.amplitude = float(t.number("amplitude", double(ter.amplitude), -1e4, 1e4));
         ter.seed = std::uint64_t(t.integer("seed", int(ter.seed), 0, 1 << 30));
         if (ter.kind == "mesh") ter.path = resolve(baseDir, t.requiredString("path"));
         t.finish();
@@ -113,8 +114,8 @@ Scene sceneFromJsonText(const std::string& text, const std::string& name,
         Grass& gr = s.grass;
         gr.btf = g.string("btf", gr.btf);
         if (gr.btf.rfind("preset:", 0) != 0) gr.btf = resolve(baseDir, gr.btf).string();
-        gr.tileSize = float(g.number("tile_size", gr.tileSize, 1e-4, 1e4));
-        gr.layerHeight = float(g.number("layer_height", gr.layerHeight, 0, 1e3));
+        gr.tileSize = float(g.number("tile_size", double(gr.tileSize), 1e-4, 1e4));
+        gr.layerHeight = float(g.number("layer_height", double(gr.layerHeight), 0, 1e3));
         gr.lumaCoefficients = g.integer("luma_coefficients", gr.lumaCoefficients, 1, 256);
         gr.chromaCoefficients = g.integer("chroma_coefficients", gr.chromaCoefficients, 1, 256);
         gr.nearestDirection = g.choice("direction_interpolation", gr.nearestDirection ? "nearest" : "three",
@@ -135,7 +136,7 @@ Scene sceneFromJsonText(const std::string& text, const std::string& name,
         } else {
             oc.path = resolve(baseDir, o.requiredString("path"));
             oc.translate = vec3Of(o, "translate", oc.translate, -kHuge, kHuge);
-            oc.scale = float(o.number("scale", oc.scale, 1e-6, 1e6));
+            oc.scale = float(o.number("scale", double(oc.scale), 1e-6, 1e6));
         }
         oc.color = vec3Of(o, "color", oc.color, 0, 1);
         oc.onTerrain = o.boolean("on_terrain", oc.onTerrain);

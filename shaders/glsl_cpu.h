@@ -20,6 +20,7 @@ using glm::vec4;
 // The builtins the subset allows. sqrt and division are correctly rounded in
 // IEEE float on both sides; nothing transcendental is used.
 using glm::abs;
+using glm::ceil;
 using glm::floor;
 using glm::max;
 using glm::min;
