@@ -243,7 +243,7 @@ int runBench(bool quick, const std::string& jsonPath) {
         double ours = 0;
         for (int m = 0; m < M; ++m)
             for (int t = 0; t < T; ++t) {
-                double v = pca.mean[t];
+                double v = double(pca.mean[t]);
                 for (int i = 0; i < k; ++i)
                     v += double(pca.eigen[std::size_t(i) * T + t]) *
                          double(pca.weights[std::size_t(m) * k + i]);

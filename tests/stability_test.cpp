@@ -29,7 +29,7 @@ sh::GrassParams footprintParams(int w, int h, bool blend = true) {
 
 // Where the footprint's weights put the sample, in texels (wrap-aware).
 double footprintCentre(const sh::TexelFootprint& f, int w) {
-    double x = f.texel[0].x + f.w[1] + f.w[3];  // x0 + ax
+    double x = double(f.texel[0].x + f.w[1] + f.w[3]);  // x0 + ax
     return std::fmod(x + 0.5 + w, double(w));
 }
 
