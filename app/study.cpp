@@ -37,6 +37,25 @@ double median(std::vector<double> v) {
     return v[v.size() / 2];
 }
 
+// Median CPU oracle time of `reps` renders (after the one the caller
+// keeps, which warms the caches).
+double cpuMedianMs(const Frame& f, int reps) {
+    std::vector<double> t;
+    for (int k = 0; k < reps; ++k) t.push_back(raster::renderCpu(f).milliseconds);
+    return median(t);
+}
+
+// Median GL time of `reps` draws after a warm-up draw (shader compilation);
+// -1 without a GL context.
+double glMedianMs(const Frame& f, int reps, bool gl) {
+    if (!gl) return -1;
+    gpu::GlRenderer renderer(f);
+    renderer.render(false);
+    std::vector<double> g;
+    for (int k = 0; k < reps; ++k) g.push_back(renderer.render(false).milliseconds);
+    return median(g);
+}
+
 // One bake of the study and the coefficient count that reproduces it
 // exactly (its "uncompressed" BTF) when the shader can take that many.
 struct StudyBake {
@@ -277,17 +296,9 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
             Frame f = prepareFrame(rowScene(s, r, b), b.asset);
             r.usedY = f.grass.coefY;
             r.usedC = f.grass.coefCb;
-            std::vector<double> t;
             raster::RenderOutput out = raster::renderCpu(f);
-            for (int k = 0; k < reps; ++k) t.push_back(raster::renderCpu(f).milliseconds);
-            r.cpuMs = median(t);
-            if (gl) {
-                gpu::GlRenderer renderer(f);
-                renderer.render(false);
-                std::vector<double> g;
-                for (int k = 0; k < reps; ++k) g.push_back(renderer.render(false).milliseconds);
-                r.glMs = median(g);
-            }
+            r.cpuMs = cpuMedianMs(f, reps);
+            r.glMs = glMedianMs(f, reps, gl);
             // The same bake, rendered the same way, with every coefficient.
             Row full = r;
             full.coefY = full.coefC = -1;
@@ -337,17 +348,9 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
             StudyBake b = bakeFor(c);
             Frame f = prepareFrame(s, b.asset);
             BladeRow br{n, 0, -1, 0, 0};
-            std::vector<double> t;
             raster::renderCpu(f);
-            for (int k = 0; k < reps; ++k) t.push_back(raster::renderCpu(f).milliseconds);
-            br.cpuMs = median(t);
-            if (gl) {
-                gpu::GlRenderer renderer(f);
-                renderer.render(false);
-                std::vector<double> g;
-                for (int k = 0; k < reps; ++k) g.push_back(renderer.render(false).milliseconds);
-                br.glMs = median(g);
-            }
+            br.cpuMs = cpuMedianMs(f, reps);
+            br.glMs = glMedianMs(f, reps, gl);
             TruthOptions topt;
             topt.samplesPerPixel = quick ? 4 : 16;
             topt.progress = false;
@@ -381,11 +384,10 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
                 s.grass.lumaCoefficients = std::min(c, b0.all);
                 s.grass.chromaCoefficients = 6;
                 Frame f = prepareFrame(s, b0.asset);
-                std::vector<double> t;
                 raster::RenderOutput out = raster::renderCpu(f);
-                for (int k = 0; k < reps; ++k) t.push_back(raster::renderCpu(f).milliseconds);
-                ScaleRow sr{s.camera.width, s.camera.height, f.grass.coefY, double(out.grassFragments), 0,
-                            median(t)};
+                ScaleRow sr{
+                    s.camera.width,      s.camera.height, f.grass.coefY, double(out.grassFragments), 0,
+                    cpuMedianMs(f, reps)};
                 sr.products = sr.fragments * 13.0 * (f.grass.coefY + f.grass.coefCb + f.grass.coefCr);
                 scaleRows.push_back(sr);
                 std::printf("  %4dx%-4d luma %3d: %8.0f fragments, %6.2f G products, cpu %7.1f ms\n",
