@@ -26,7 +26,8 @@ TEST(Ssim, IdenticalImagesScoreOne) {
 TEST(Ssim, ConstantImagesGiveTheLuminanceTerm) {
     const float a = 0.3f, b = 0.6f;
     std::vector<float> x(32 * 32, a), y(32 * 32, b);
-    const double da = a, db = b, c1 = 1e-4, want = (2.0 * da * db + c1) / (da * da + db * db + c1);
+    const double da = double(a), db = double(b), c1 = 1e-4,
+                 want = (2.0 * da * db + c1) / (da * da + db * db + c1);
     EXPECT_NEAR(ssim(x, y, 32, 32), want, 1e-9);
 }
 

@@ -31,7 +31,7 @@ double reconstructionRmse(const std::vector<float>& F, const PcaResult& r, int T
     double e = 0;
     for (int m = 0; m < M; ++m)
         for (int t = 0; t < T; ++t) {
-            double v = r.mean[t];
+            double v = double(r.mean[t]);
             for (int k = 0; k < c; ++k)
                 v += double(r.eigen[std::size_t(k) * T + t]) * double(r.weights[std::size_t(m) * c + k]);
             double d = v - double(F[std::size_t(m) * T + t]);
