@@ -8,7 +8,7 @@
 
 #include "bake/bake.h"
 #include "btf/asset.h"
-#include "btf/files.h"
+#include "base/files.h"
 
 namespace turf {
 

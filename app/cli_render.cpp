@@ -2,15 +2,15 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "app/asset_cache.h"
-#include "app/bench.h"
+#include "lab/asset_cache.h"
+#include "lab/bench.h"
 #include "app/commands.h"
-#include "app/explain.h"
-#include "app/parity.h"
-#include "app/study.h"
-#include "bake/ground_truth.h"
-#include "btf/error.h"
-#include "btf/float_image.h"
+#include "lab/explain.h"
+#include "lab/parity.h"
+#include "lab/study.h"
+#include "truth/ground_truth.h"
+#include "base/error.h"
+#include "base/float_image.h"
 #include "gpu/gl_context.h"
 #include "gpu/gl_renderer.h"
 #include "gpu/viewer.h"
@@ -150,7 +150,7 @@ void addRenderCommands(CLI::App& app, SetRun setRun) {
     static std::vector<std::string> studyScenes;
     study->add_flag("--quick", studyQuick, "the test tile, small frames, few repeats");
     study->add_option("--repeats", studyRepeats, "timed runs per row (median)")->check(CLI::Range(1, 100));
-    study->add_option("--scene", studyScenes, "a scene of tests/scenes/ (repeatable)");
+    study->add_option("--scene", studyScenes, "a scene file, or a built-in scene by name (repeatable)");
     study->add_option("-o,--output", studyDir, "output folder (study.csv, study.md)")->required();
     study->callback(
         [=] { setRun([] { return runStudy(studyQuick, studyDir, studyRepeats, studyScenes); }); });

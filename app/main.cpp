@@ -6,8 +6,8 @@
 #include <CLI/CLI.hpp>
 
 #include "app/commands.h"
-#include "btf/error.h"
-#include "btf/interrupt.h"
+#include "base/error.h"
+#include "base/interrupt.h"
 
 int main(int argc, char** argv) {
     turf::installInterruptHandlers();  // first: a signal during start-up is handled too

@@ -7,8 +7,8 @@
 #include <glm/geometric.hpp>
 
 #include "bake/light_path.h"
-#include "btf/interrupt.h"
-#include "btf/keyed_random.h"
+#include "base/interrupt.h"
+#include "base/keyed_random.h"
 
 namespace turf {
 

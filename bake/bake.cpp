@@ -7,11 +7,11 @@
 
 #include "bake/acquisition.h"
 #include "bake/pca.h"
-#include "bake/progress.h"
+#include "base/progress.h"
 #include "bake/tile.h"
-#include "btf/error.h"
-#include "btf/files.h"
-#include "btf/interrupt.h"
+#include "base/error.h"
+#include "base/files.h"
+#include "base/interrupt.h"
 #include "btf/ycbcr.h"
 
 namespace turf {

@@ -1,7 +1,7 @@
 #include "bake/bake_config.h"
 
-#include "btf/error.h"
-#include "btf/json_reader.h"
+#include "base/error.h"
+#include "base/json_reader.h"
 
 namespace turf {
 

@@ -14,7 +14,7 @@
 #include <glm/vec3.hpp>
 
 #include "bake/bake_config.h"
-#include "btf/keyed_random.h"
+#include "base/keyed_random.h"
 
 namespace turf {
 

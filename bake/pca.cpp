@@ -6,8 +6,8 @@
 #include <tbb/parallel_for.h>
 #include <Eigen/Dense>
 
-#include "btf/error.h"
-#include "btf/keyed_random.h"
+#include "base/error.h"
+#include "base/keyed_random.h"
 
 namespace turf {
 

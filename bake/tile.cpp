@@ -6,7 +6,7 @@
 
 #include <glm/geometric.hpp>
 
-#include "btf/keyed_random.h"
+#include "base/keyed_random.h"
 
 namespace turf {
 

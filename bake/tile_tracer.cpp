@@ -11,8 +11,8 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
-#include "btf/error.h"
-#include "btf/keyed_random.h"
+#include "base/error.h"
+#include "base/keyed_random.h"
 
 namespace turf {
 

@@ -2,9 +2,9 @@
 
 #include <cmath>
 
-#include "btf/error.h"
-#include "btf/files.h"
-#include "btf/float_image.h"
+#include "base/error.h"
+#include "base/files.h"
+#include "base/float_image.h"
 
 namespace turf {
 

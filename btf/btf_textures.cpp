@@ -1,6 +1,6 @@
 #include "btf/btf_textures.h"
 
-#include "btf/error.h"
+#include "base/error.h"
 
 namespace turf {
 

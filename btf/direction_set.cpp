@@ -7,7 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "btf/error.h"
+#include "base/error.h"
 #include "btf/shader_cpu.h"
 
 namespace turf {

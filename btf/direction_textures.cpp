@@ -1,6 +1,6 @@
 #include "btf/direction_textures.h"
 
-#include "btf/error.h"
+#include "base/error.h"
 #include "btf/shader_cpu.h"
 
 namespace turf {

@@ -1,18 +1,13 @@
 #include "gpu/gl_program.h"
 
-#include <filesystem>
 #include <stdexcept>
-
-#include "btf/files.h"
 
 namespace turf::gpu {
 
 std::string readShaderFile(const std::string& name) {
-    for (const char* dir : {TURF_SHADER_DIR, TURF_GL_SHADER_DIR}) {
-        std::filesystem::path p = std::filesystem::path(dir) / name;
-        if (std::filesystem::exists(p)) return readFileBytes(p);
-    }
-    throw std::runtime_error("shader file not found: " + name);
+    for (const EmbeddedShader& f : embeddedShaders())
+        if (name == f.name) return f.text;
+    throw std::runtime_error("shader file not embedded: " + name);
 }
 
 std::string stageSource(const ShaderStage& stage, const std::string& defines) {

@@ -10,7 +10,14 @@
 
 namespace turf::gpu {
 
-std::string readShaderFile(const std::string& path);  // relative to shaders/ or gpu/glsl/
+// The GLSL files of shaders/ and gpu/glsl/, compiled into the library at
+// build time (cmake/embed_shaders.cmake), by file name.
+struct EmbeddedShader {
+    const char* name;
+    const char* text;
+};
+const std::vector<EmbeddedShader>& embeddedShaders();
+std::string readShaderFile(const std::string& name);  // a file name of shaders/ or gpu/glsl/
 
 struct ShaderStage {
     GLenum type;

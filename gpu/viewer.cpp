@@ -11,7 +11,7 @@
 #include <glm/gtx/rotate_vector.hpp>
 #include <glm/trigonometric.hpp>
 
-#include "btf/float_image.h"
+#include "base/float_image.h"
 #include "gpu/gl_context.h"
 #include "gpu/gl_renderer.h"
 

@@ -6,7 +6,7 @@
 
 #include <glm/vec4.hpp>
 
-#include "btf/float_image.h"
+#include "base/float_image.h"
 
 namespace turf::raster {
 

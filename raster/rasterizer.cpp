@@ -5,9 +5,9 @@
 #include <cmath>
 
 #include <tbb/parallel_for.h>
-#include "btf/denormals.h"
-#include "btf/error.h"
-#include "btf/interrupt.h"
+#include "base/denormals.h"
+#include "base/error.h"
+#include "base/interrupt.h"
 
 namespace turf::raster {
 

@@ -6,7 +6,7 @@
 
 #include <tbb/parallel_for.h>
 
-#include "btf/denormals.h"
+#include "base/denormals.h"
 #include "raster/cpu_shaders.h"
 
 namespace turf::raster {

@@ -7,7 +7,7 @@
 #include <cstdio>
 #include <string>
 
-#include "btf/denormals.h"
+#include "base/denormals.h"
 #include "raster/cpu_shaders.h"
 #include "raster/renderer.h"
 

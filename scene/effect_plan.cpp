@@ -6,7 +6,7 @@
 
 #include <glm/geometric.hpp>
 
-#include "btf/error.h"
+#include "base/error.h"
 
 namespace turf {
 

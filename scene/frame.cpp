@@ -5,7 +5,7 @@
 
 #include <glm/trigonometric.hpp>
 
-#include "btf/error.h"
+#include "base/error.h"
 
 namespace turf {
 

@@ -6,7 +6,7 @@
 
 #include <tiny_obj_loader.h>
 
-#include "btf/error.h"
+#include "base/error.h"
 #include "scene/mesh.h"
 
 namespace turf {

@@ -3,7 +3,7 @@
 
 #include <glm/geometric.hpp>
 
-#include "btf/keyed_random.h"
+#include "base/keyed_random.h"
 #include "scene/mesh.h"
 
 namespace turf {

@@ -3,8 +3,8 @@
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 
-#include "btf/error.h"
-#include "btf/json_reader.h"
+#include "base/error.h"
+#include "base/json_reader.h"
 #include "scene/scene.h"
 
 namespace turf {

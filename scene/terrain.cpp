@@ -2,8 +2,8 @@
 
 #include <glm/geometric.hpp>
 
-#include "btf/error.h"
-#include "btf/keyed_random.h"
+#include "base/error.h"
+#include "base/keyed_random.h"
 #include "scene/mesh.h"
 
 namespace turf {

@@ -2,7 +2,5 @@
 # end loads the .glsl files as text; the CPU back end #includes them after the
 # C++ prelude in glsl_cpu.h. Header-only: an INTERFACE target.
 add_library(turf_shaders INTERFACE)
-target_include_directories(turf_shaders INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_include_directories(turf_shaders INTERFACE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(turf_shaders INTERFACE glm::glm)
-target_compile_definitions(turf_shaders INTERFACE
-  TURF_SHADER_DIR="${CMAKE_CURRENT_SOURCE_DIR}")

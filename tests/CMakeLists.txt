@@ -31,13 +31,13 @@ if(TURF_BUILD_GL)
   # Mesa's JIT-compiled shaders allocate from code LeakSanitizer cannot name
   # (no module to suppress): leak checking is off for the GL tests only;
   # every other AddressSanitizer check stays on.
-  turf_test(gl_test ${PROJECT_SOURCE_DIR}/app/parity.cpp
-            ENV "ASAN_OPTIONS=detect_leaks=0:halt_on_error=1")
-  target_link_libraries(gl_test PRIVATE turf_raster turf_gpu)
+  turf_test(gl_test ENV "ASAN_OPTIONS=detect_leaks=0:halt_on_error=1")
+  target_link_libraries(gl_test PRIVATE turf_lab)
 endif()
 turf_test(scene_test)
 target_link_libraries(scene_test PRIVATE turf_scene)
 turf_test(truth_test)
+target_link_libraries(truth_test PRIVATE turf_truth)
 turf_test(image_metrics_test)
 turf_test(interrupt_test)
 add_dependencies(interrupt_test turf)

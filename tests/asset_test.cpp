@@ -8,9 +8,9 @@
 
 #include "bake/bake.h"
 #include "btf/asset.h"
-#include "btf/error.h"
-#include "btf/files.h"
-#include "btf/interrupt.h"
+#include "base/error.h"
+#include "base/files.h"
+#include "base/interrupt.h"
 
 using namespace turf;
 namespace fs = std::filesystem;

@@ -1,7 +1,7 @@
 #include <gtest/gtest.h>
 
 #include "bake/bake_config.h"
-#include "btf/error.h"
+#include "base/error.h"
 
 using namespace turf;
 using nlohmann::json;

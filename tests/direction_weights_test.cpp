@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-#include "btf/denormals.h"
+#include "base/denormals.h"
 #include "btf/direction_set.h"
 #include "btf/direction_textures.h"
 #include "btf/shader_cpu.h"

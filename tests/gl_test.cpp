@@ -10,8 +10,8 @@
 
 #include <gtest/gtest.h>
 
-#include "app/parity.h"
-#include "btf/denormals.h"
+#include "lab/parity.h"
+#include "base/denormals.h"
 #include "btf/direction_textures.h"
 #include "btf/shader_cpu.h"
 #include "gpu/gl_context.h"

@@ -3,8 +3,8 @@
 
 #include <gtest/gtest.h>
 
-#include "btf/image_metrics.h"
-#include "btf/keyed_random.h"
+#include "base/image_metrics.h"
+#include "base/keyed_random.h"
 
 using namespace turf;
 

@@ -11,7 +11,7 @@
 
 #include <gtest/gtest.h>
 
-#include "btf/files.h"
+#include "base/files.h"
 
 namespace fs = std::filesystem;
 

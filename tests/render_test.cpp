@@ -9,7 +9,7 @@
 #include <glm/geometric.hpp>
 #include <glm/mat4x4.hpp>
 
-#include "btf/float_image.h"
+#include "base/float_image.h"
 #include "raster/renderer.h"
 #include "test_support.h"
 

@@ -3,7 +3,7 @@
 
 #include <gtest/gtest.h>
 
-#include "btf/error.h"
+#include "base/error.h"
 #include "scene/frame.h"
 #include "scene/mesh.h"
 #include "scene/scene.h"

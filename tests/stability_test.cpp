@@ -8,7 +8,7 @@
 #include <glm/geometric.hpp>
 
 #include "bake/bake.h"
-#include "btf/denormals.h"
+#include "base/denormals.h"
 #include "raster/cpu_shaders.h"
 #include "raster/rasterizer.h"
 #include "raster/renderer.h"

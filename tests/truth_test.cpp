@@ -1,4 +1,4 @@
-// The ground truth (bake/ground_truth.h): it agrees with the bake where the
+// The ground truth (truth/ground_truth.h): it agrees with the bake where the
 // two must agree, plants a field without holes on curved terrain, and gives
 // the same bits on any thread count.
 #include <cmath>
@@ -8,9 +8,9 @@
 #include <tbb/global_control.h>
 
 #include "bake/bake.h"
-#include "bake/ground_truth.h"
-#include "btf/error.h"
-#include "btf/interrupt.h"
+#include "truth/ground_truth.h"
+#include "base/error.h"
+#include "base/interrupt.h"
 #include "test_support.h"
 
 using namespace turf;

@@ -5,7 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "bake/bake_config.h"
-#include "btf/error.h"
+#include "base/error.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     nlohmann::json j = nlohmann::json::parse(data, data + size, nullptr, false);

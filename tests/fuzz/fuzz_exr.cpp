@@ -8,8 +8,8 @@
 #include <nlohmann/json.hpp>
 
 #include "btf/asset.h"
-#include "btf/error.h"
-#include "btf/files.h"
+#include "base/error.h"
+#include "base/files.h"
 #include "fuzz_support.h"
 
 namespace fs = std::filesystem;

@@ -6,7 +6,7 @@
 #include <fstream>
 
 #include "btf/asset.h"
-#include "btf/error.h"
+#include "base/error.h"
 #include "fuzz_support.h"
 
 namespace fs = std::filesystem;

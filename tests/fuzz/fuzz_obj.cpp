@@ -2,7 +2,7 @@
 #include <cstdint>
 #include <fstream>
 
-#include "btf/error.h"
+#include "base/error.h"
 #include "fuzz_support.h"
 #include "scene/mesh.h"
 

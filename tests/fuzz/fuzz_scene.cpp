@@ -2,7 +2,7 @@
 #include <cstdint>
 #include <string>
 
-#include "btf/error.h"
+#include "base/error.h"
 #include "scene/scene.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

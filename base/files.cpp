@@ -1,4 +1,4 @@
-#include "btf/files.h"
+#include "base/files.h"
 
 #include <unistd.h>
 #include <atomic>
@@ -8,7 +8,7 @@
 
 #include <OpenImageIO/hash.h>
 
-#include "btf/error.h"
+#include "base/error.h"
 
 namespace turf {
 

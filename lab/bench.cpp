@@ -1,4 +1,4 @@
-#include "app/bench.h"
+#include "lab/bench.h"
 
 #include <algorithm>
 #include <chrono>
@@ -12,12 +12,12 @@
 #include <Eigen/Dense>
 #include <nlohmann/json.hpp>
 
-#include "app/asset_cache.h"
+#include "lab/asset_cache.h"
 #include "bake/bake.h"
 #include "bake/pca.h"
 #include "bake/tile.h"
 #include "bake/tile_tracer.h"
-#include "btf/files.h"
+#include "base/files.h"
 #include "btf/ycbcr.h"
 #include "gpu/gl_context.h"
 #include "gpu/gl_renderer.h"

@@ -1,6 +1,6 @@
 // Safe interruption: SIGINT and SIGTERM set a flag that long work polls
 // between units (a bake view, a render tile). The unit in flight finishes or
-// is dropped; no output file is committed (btf/files.h writes via rename).
+// is dropped; no output file is committed (base/files.h writes via rename).
 #pragma once
 
 #include <stdexcept>

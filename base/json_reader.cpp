@@ -1,12 +1,12 @@
-#include "btf/json_reader.h"
+#include "base/json_reader.h"
 
 #include <algorithm>
 #include <cmath>
 #include <functional>
 #include <sstream>
 
-#include "btf/error.h"
-#include "btf/files.h"
+#include "base/error.h"
+#include "base/files.h"
 
 namespace turf {
 

@@ -1,12 +1,12 @@
-#include "app/asset_cache.h"
+#include "lab/asset_cache.h"
 
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 
 #include "bake/bake.h"
-#include "btf/error.h"
-#include "btf/files.h"
+#include "base/error.h"
+#include "base/files.h"
 
 namespace turf {
 

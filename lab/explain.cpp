@@ -1,4 +1,4 @@
-#include "app/explain.h"
+#include "lab/explain.h"
 
 #include <algorithm>
 #include <cmath>
@@ -7,13 +7,13 @@
 
 #include <glm/geometric.hpp>
 
-#include "app/asset_cache.h"
+#include "lab/asset_cache.h"
 #include "bake/bake.h"
-#include "bake/ground_truth.h"
+#include "truth/ground_truth.h"
 #include "btf/direction_textures.h"
-#include "btf/files.h"
-#include "btf/float_image.h"
-#include "btf/image_metrics.h"
+#include "base/files.h"
+#include "base/float_image.h"
+#include "base/image_metrics.h"
 #include "btf/shader_cpu.h"
 #include "btf/ycbcr.h"
 #include "raster/renderer.h"
@@ -446,7 +446,7 @@ int runExplain(const std::string& scenePath, const std::string& preset, const fs
             err.psnr, err.ssim);
         page.section(
             "The frame and the ground truth", "§4, Figure 1; DESIGN.md §6",
-            "turf render / turf demo; bake/ground_truth.cpp renderGroundTruth",
+            "turf render / turf demo; truth/ground_truth.cpp renderGroundTruth",
             "The whole frame from the CPU oracle (the GL back end gives the same bits on every pixel of "
             "an unclipped triangle: <code>turf parity</code>), beside the ground truth: the same scene "
             "ray-traced by the bake's own path tracer with every blade of the field planted on the terrain. "

@@ -1,12 +1,12 @@
-#include "app/parity.h"
+#include "lab/parity.h"
 
 #include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstdio>
 
-#include "btf/files.h"
-#include "btf/float_image.h"
+#include "base/files.h"
+#include "base/float_image.h"
 #include "gpu/gl_context.h"
 #include "gpu/gl_renderer.h"
 #include "raster/renderer.h"

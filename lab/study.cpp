@@ -1,4 +1,4 @@
-#include "app/study.h"
+#include "lab/study.h"
 
 #include <algorithm>
 #include <chrono>
@@ -10,14 +10,15 @@
 #include <sstream>
 
 #include "bake/bake.h"
-#include "bake/ground_truth.h"
-#include "btf/error.h"
-#include "btf/files.h"
-#include "btf/float_image.h"
-#include "btf/image_metrics.h"
-#include "btf/interrupt.h"
+#include "truth/ground_truth.h"
+#include "base/error.h"
+#include "base/files.h"
+#include "base/float_image.h"
+#include "base/image_metrics.h"
+#include "base/interrupt.h"
 #include "gpu/gl_context.h"
 #include "gpu/gl_renderer.h"
+#include "lab/scene_library.h"
 #include "raster/renderer.h"
 #include "scene/frame.h"
 
@@ -151,18 +152,23 @@ Scene rowScene(Scene s, const Row& r, const StudyBake& b) {
 
 // gnuplot (Debian gnuplot-nox) draws the plots; the PNG is written to a
 // temporary name and renamed, like every output of turf.
-void plot(const fs::path& script, const fs::path& png) {
-    const fs::path tmp = temporarySibling(png);
-    std::string cmd = "gnuplot -e \"out='" + tmp.string() + "'\" '" + script.string() + "' 2>&1";
+// gnuplot reads the data files its script names relative to its working
+// directory: the script starts with `cd` into the study folder, so the
+// process's own directory never changes.
+void plot(const fs::path& dir, const std::string& script, const std::string& png) {
+    const fs::path abs = fs::absolute(dir);
+    const fs::path tmp = temporarySibling(abs / png);
+    std::string cmd = "gnuplot -e \"cd '" + abs.string() + "'; out='" + tmp.string() + "'\" '" +
+                      (abs / script).string() + "' 2>&1";
     int rc = std::system(cmd.c_str());
     if (rc != 0 || !fs::exists(tmp)) {
         std::error_code ec;
         fs::remove(tmp, ec);
         throw InputError(
-            script.string(), "(gnuplot)",
+            (dir / script).string(), "(gnuplot)",
             "failed (exit " + std::to_string(rc) + "); is gnuplot installed (apt-get install gnuplot-nox)?");
     }
-    commitPath(tmp, png);
+    commitPath(tmp, abs / png);
 }
 
 std::string fmt(const char* f, double v) {
@@ -178,10 +184,17 @@ std::string psnrText(double p) {
 }  // namespace
 
 int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::string> scenes) {
-    fs::create_directories(dir);
     const int reps = repeats > 0 ? repeats : quick ? 3 : 5;
     const int truthSpp = quick ? 16 : 64;
     if (scenes.empty()) scenes = {"flat_top", "crest", "occluders"};
+    // Every scene is found and read before any work: a typo costs nothing.
+    std::map<std::string, Scene> sceneByName;
+    for (std::string& n : scenes) {
+        NamedScene found = findScene(n);
+        n = found.name;
+        sceneByName.emplace(n, std::move(found.scene));
+    }
+    fs::create_directories(dir);
     auto started = Clock::now();
 
     // The bakes: the base and one per value of the bake-side knobs.
@@ -231,7 +244,7 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
     FloatImage strip;
 
     for (const std::string& name : scenes) {
-        Scene s = readScene(fs::path(TURF_SOURCE_DIR) / "tests" / "scenes" / (name + ".json"));
+        Scene s = sceneByName.at(name);
         if (!quick) s.camera.width *= 2, s.camera.height *= 2;
         if (gl && !ctx) ctx = std::make_unique<gpu::GlContext>(s.camera.width, s.camera.height, false);
 
@@ -333,7 +346,7 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
     };
     std::vector<BladeRow> bladeRows;
     {
-        Scene s = readScene(fs::path(TURF_SOURCE_DIR) / "tests" / "scenes" / (scenes.front() + ".json"));
+        Scene s = sceneByName.at(scenes.front());
         if (!quick) s.camera.width *= 2, s.camera.height *= 2;
         s.grass.lumaCoefficients = 40;
         s.grass.chromaCoefficients = 6;
@@ -373,7 +386,7 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
     };
     std::vector<ScaleRow> scaleRows;
     {
-        Scene s = readScene(fs::path(TURF_SOURCE_DIR) / "tests" / "scenes" / (scenes.front() + ".json"));
+        Scene s = sceneByName.at(scenes.front());
         std::printf("study: render time against pixels x coefficients (%s)\n", scenes.front().c_str());
         const int w0 = s.camera.width, h0 = s.camera.height;
         for (int scale : {1, 2, 4})
@@ -540,20 +553,9 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
     sgp << "f(x) with lines dt 2 lc rgb 'black' title sprintf('fit: %.3f us + %.4f us per coefficient', b, "
            "a)\n";
     writeFileAtomic(dir / "scaling.gp", sgp.str());
-    {
-        // gnuplot reads the data files relative to its working directory.
-        const fs::path here = fs::current_path();
-        fs::current_path(dir);
-        try {
-            plot("pareto.gp", "pareto.png");
-            plot("blades.gp", "blades.png");
-            plot("scaling.gp", "scaling.png");
-        } catch (...) {
-            fs::current_path(here);
-            throw;
-        }
-        fs::current_path(here);
-    }
+    plot(dir, "pareto.gp", "pareto.png");
+    plot(dir, "blades.gp", "blades.png");
+    plot(dir, "scaling.gp", "scaling.png");
     if (strip.width > 0) writePngSrgb(dir / "figure5.png", strip);
     std::printf(
         "study: %.0f s; wrote %s (study.csv, study.md, pareto.png, blades.png, scaling.png, figure5.png)\n",

@@ -12,7 +12,7 @@
 #include <cstdint>
 
 #include "bake/bake_config.h"
-#include "btf/float_image.h"
+#include "base/float_image.h"
 #include "scene/frame.h"
 
 namespace turf {

@@ -1,4 +1,4 @@
-#include "btf/error.h"
+#include "base/error.h"
 
 #include <cstdio>
 #include <cstdlib>

@@ -1,4 +1,4 @@
-#include "bake/ground_truth.h"
+#include "truth/ground_truth.h"
 
 #include <algorithm>
 #include <atomic>
@@ -14,10 +14,10 @@
 #include <glm/matrix.hpp>
 
 #include "bake/light_path.h"
-#include "bake/progress.h"
+#include "base/progress.h"
 #include "bake/tile.h"
-#include "btf/error.h"
-#include "btf/interrupt.h"
+#include "base/error.h"
+#include "base/interrupt.h"
 
 namespace turf {
 

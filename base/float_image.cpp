@@ -1,11 +1,11 @@
-#include "btf/float_image.h"
+#include "base/float_image.h"
 
 #include <cmath>
 
 #include <OpenImageIO/imageio.h>
 
-#include "btf/error.h"
-#include "btf/files.h"
+#include "base/error.h"
+#include "base/files.h"
 
 namespace turf {
 

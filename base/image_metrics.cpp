@@ -1,4 +1,4 @@
-#include "btf/image_metrics.h"
+#include "base/image_metrics.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
 
-#include "btf/error.h"
+#include "base/error.h"
 
 namespace turf {
 

@@ -5,7 +5,7 @@
 // tested against its closed forms (tests/image_metrics_test.cpp).
 #pragma once
 
-#include "btf/float_image.h"
+#include "base/float_image.h"
 
 namespace turf {
 
