@@ -10,6 +10,27 @@ std::string readShaderFile(const std::string& name) {
     throw std::runtime_error("shader file not embedded: " + name);
 }
 
+std::vector<ShaderStage> programStages(Program program) {
+    const std::vector<std::string> grass = {"interface.glsl", "btf_common.glsl", "grass.glsl"};
+    auto with = [](std::vector<std::string> v, std::initializer_list<std::string> more) {
+        v.insert(v.end(), more);
+        return v;
+    };
+    switch (program) {
+        case Program::Grass:
+            return {{GL_VERTEX_SHADER, with(grass, {"grass.vert"})},
+                    {GL_FRAGMENT_SHADER, with(grass, {"grass_samplers.glsl", "grass.frag"})}};
+        case Program::GrassReplay:
+            return {{GL_VERTEX_SHADER, {"replay.vert"}},
+                    {GL_FRAGMENT_SHADER, with(grass, {"grass_samplers.glsl", "replay.frag"})}};
+        case Program::Lambert:
+            break;
+    }
+    const std::vector<std::string> lambert = {"interface.glsl", "btf_common.glsl", "lambert.glsl"};
+    return {{GL_VERTEX_SHADER, with(lambert, {"lambert.vert"})},
+            {GL_FRAGMENT_SHADER, with(lambert, {"lambert.frag"})}};
+}
+
 std::string stageSource(const ShaderStage& stage, const std::string& defines) {
     std::string src = "#version 450 core\n" + defines;
     // "#line 1 N": driver messages name file N of stage.files (0-based).

@@ -24,6 +24,12 @@ struct ShaderStage {
     std::vector<std::string> files;
 };
 
+// The stages of turf's programs: the files of shaders/ in dependency order,
+// then the wrapper with main() from gpu/glsl/. The one list, used by the
+// renderer and by the tests that compile every stage offline.
+enum class Program { Grass, GrassReplay, Lambert };
+std::vector<ShaderStage> programStages(Program program);
+
 // Compiles one stage; throws with the driver's log, naming `what`.
 GLuint compileShader(GLenum type, const std::string& source, const std::string& what);
 

@@ -79,45 +79,37 @@ GLint loc(GLuint prog, const char* name) {
     return glGetUniformLocation(prog, name);
 }
 
-// GrassUniforms (C++) and GrassParams (GLSL) field for field; the test
-// GlRenderer.UniformStructsMatch checks that the program's active uniforms
-// are exactly these names.
-const char* const kGrassUniformNames[] = {
-    "u_grass.viewProj",  "u_grass.eye",           "u_grass.sunDirection",    "u_grass.sunRadiance",
-    "u_grass.tileSize",  "u_grass.layerHeight",   "u_grass.viewHullRadius",  "u_grass.btfWidth",
-    "u_grass.btfHeight", "u_grass.numViews",      "u_grass.coefY",           "u_grass.coefCb",
-    "u_grass.coefCr",    "u_grass.silhouettes",   "u_grass.depthOffset",     "u_grass.seamBlending",
-    "u_grass.chroma",    "u_grass.lodPixelAngle", "u_grass.nearestDirection"};
+// One glProgramUniform per type of the field lists in shaders/interface.glsl.
+void setUniform(GLuint p, const char* name, const glm::mat4& v) {
+    glProgramUniformMatrix4fv(p, loc(p, name), 1, GL_FALSE, glm::value_ptr(v));
+}
+void setUniform(GLuint p, const char* name, const glm::vec3& v) {
+    glProgramUniform3fv(p, loc(p, name), 1, glm::value_ptr(v));
+}
+void setUniform(GLuint p, const char* name, float v) {
+    glProgramUniform1f(p, loc(p, name), v);
+}
+void setUniform(GLuint p, const char* name, int v) {
+    glProgramUniform1i(p, loc(p, name), v);
+}
+
+// The uniform names and setters, expanded from the one field list; the test
+// GlRenderer.UniformStructsMatch checks that the linked program's active
+// uniforms are exactly these names.
+#define TURF_GRASS_NAME(type, name) "u_grass." #name,
+const char* const kGrassUniformNames[] = {TURF_GRASS_PARAMS(TURF_GRASS_NAME)};
+#undef TURF_GRASS_NAME
 
 void setGrassUniforms(GLuint p, const GrassUniforms& u) {
-    glProgramUniformMatrix4fv(p, loc(p, "u_grass.viewProj"), 1, GL_FALSE, glm::value_ptr(u.viewProj));
-    glProgramUniform3fv(p, loc(p, "u_grass.eye"), 1, glm::value_ptr(u.eye));
-    glProgramUniform3fv(p, loc(p, "u_grass.sunDirection"), 1, glm::value_ptr(u.sunDirection));
-    glProgramUniform3fv(p, loc(p, "u_grass.sunRadiance"), 1, glm::value_ptr(u.sunRadiance));
-    glProgramUniform1f(p, loc(p, "u_grass.tileSize"), u.tileSize);
-    glProgramUniform1f(p, loc(p, "u_grass.layerHeight"), u.layerHeight);
-    glProgramUniform1f(p, loc(p, "u_grass.viewHullRadius"), u.viewHullRadius);
-    glProgramUniform1f(p, loc(p, "u_grass.lodPixelAngle"), u.lodPixelAngle);
-    const std::pair<const char*, int> ints[] = {{"u_grass.btfWidth", u.btfWidth},
-                                                {"u_grass.btfHeight", u.btfHeight},
-                                                {"u_grass.numViews", u.numViews},
-                                                {"u_grass.coefY", u.coefY},
-                                                {"u_grass.coefCb", u.coefCb},
-                                                {"u_grass.coefCr", u.coefCr},
-                                                {"u_grass.silhouettes", u.silhouettes},
-                                                {"u_grass.depthOffset", u.depthOffset},
-                                                {"u_grass.seamBlending", u.seamBlending},
-                                                {"u_grass.chroma", u.chroma},
-                                                {"u_grass.nearestDirection", u.nearestDirection}};
-    for (auto [name, v] : ints) glProgramUniform1i(p, loc(p, name), v);
+#define TURF_SET_GRASS(type, name) setUniform(p, "u_grass." #name, u.name);
+    TURF_GRASS_PARAMS(TURF_SET_GRASS)
+#undef TURF_SET_GRASS
 }
 
 void setLambertUniforms(GLuint p, const LambertUniforms& u) {
-    glProgramUniformMatrix4fv(p, loc(p, "u_lambert.viewProj"), 1, GL_FALSE, glm::value_ptr(u.viewProj));
-    glProgramUniform3fv(p, loc(p, "u_lambert.sunDirection"), 1, glm::value_ptr(u.sunDirection));
-    glProgramUniform3fv(p, loc(p, "u_lambert.sunRadiance"), 1, glm::value_ptr(u.sunRadiance));
-    glProgramUniform3fv(p, loc(p, "u_lambert.skyRadiance"), 1, glm::value_ptr(u.skyRadiance));
-    glProgramUniform3fv(p, loc(p, "u_lambert.albedo"), 1, glm::value_ptr(u.albedo));
+#define TURF_SET_LAMBERT(type, name) setUniform(p, "u_lambert." #name, u.name);
+    TURF_LAMBERT_PARAMS(TURF_SET_LAMBERT)
+#undef TURF_SET_LAMBERT
 }
 
 const char* kSamplers[] = {"u_viewTopology", "u_viewPoints", "u_lightTopology", "u_lightPoints",
@@ -195,22 +187,10 @@ struct GlRenderer::Impl {
 GlRenderer::GlRenderer(const Frame& f) : impl_(std::make_unique<Impl>()) {
     Impl& m = *impl_;
     m.frame = &f;
-    const std::vector<std::string> grassCommon = {"btf_common.glsl", "grass.glsl"};
-    auto with = [](std::vector<std::string> v, std::initializer_list<std::string> more) {
-        v.insert(v.end(), more);
-        return v;
-    };
-    const std::vector<ShaderStage> grassStages = {
-        {GL_VERTEX_SHADER, with(grassCommon, {"grass.vert"})},
-        {GL_FRAGMENT_SHADER, with(grassCommon, {"grass_samplers.glsl", "grass.frag"})}};
-    m.grassProgram = buildProgram(grassStages);
-    m.grassDepthProgram = buildProgram(grassStages, "#define TURF_WRITES_DEPTH 1\n");
-    m.grassReplay =
-        buildProgram({{GL_VERTEX_SHADER, {"replay.vert"}},
-                      {GL_FRAGMENT_SHADER, with(grassCommon, {"grass_samplers.glsl", "replay.frag"})}});
-    m.lambertProgram =
-        buildProgram({{GL_VERTEX_SHADER, {"btf_common.glsl", "lambert.glsl", "lambert.vert"}},
-                      {GL_FRAGMENT_SHADER, {"btf_common.glsl", "lambert.glsl", "lambert.frag"}}});
+    m.grassProgram = buildProgram(programStages(Program::Grass));
+    m.grassDepthProgram = buildProgram(programStages(Program::Grass), "#define TURF_WRITES_DEPTH 1\n");
+    m.grassReplay = buildProgram(programStages(Program::GrassReplay));
+    m.lambertProgram = buildProgram(programStages(Program::Lambert));
     const BtfTextures& t = f.btf;
     auto topo = [&](const DirectionTextures& d) {
         return texture(GL_TEXTURE_2D, GL_RGBA32I, GL_RGBA_INTEGER, GL_INT, d.width, d.topologyRows, 1,
@@ -358,10 +338,15 @@ GlImage GlRenderer::render(bool readBack, int windowWidth, int windowHeight) {
 ReplayOutput GlRenderer::replay(const std::vector<float>& in, int W, int H, bool backstop) {
     Impl& m = *impl_;
     setGrassUniforms(m.grassReplay, backstop ? m.frame->backstop : m.frame->grass);
-    std::array<std::vector<float>, 3> planes;
-    for (auto& p : planes) p.resize(std::size_t(W) * H * 4);
-    for (std::size_t i = 0; i < std::size_t(W) * H; ++i)
-        for (int k = 0; k < 12; ++k) planes[k / 4][i * 4 + k % 4] = in[i * 12 + k];
+    // One RGBA32F texture per GrassCapture texel (replay.frag reads them back).
+    std::array<std::vector<glm::vec4>, 3> planes;
+    for (auto& p : planes) p.resize(std::size_t(W) * H);
+    for (std::size_t i = 0; i < std::size_t(W) * H; ++i) {
+        const shader::GrassCapture c = shader::captureFromFloats(&in[i * shader::kCaptureFloats]);
+        planes[0][i] = c.t0;
+        planes[1][i] = c.t1;
+        planes[2][i] = c.t2;
+    }
     GLuint tex[3];
     for (int k = 0; k < 3; ++k)
         tex[k] = texture(GL_TEXTURE_2D, GL_RGBA32F, GL_RGBA, GL_FLOAT, W, H, 1, planes[k].data());

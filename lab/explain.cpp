@@ -345,8 +345,8 @@ int runExplain(const std::string& scenePath, const std::string& preset, const fs
             if (out.coverage.draw[out.fb.index(x, H - 1 - y)] == raster::grassDrawIndex(frame))
                 px = x, py = y;
     {
-        const float* c = px >= 0 ? &out.fb.capture[out.fb.index(px, H - 1 - py) * 12] : nullptr;
-        glm::vec3 vl = c ? glm::vec3(c[2], c[3], c[4]) : glm::vec3(0.3f, 0.2f, 0.9f);
+        const glm::vec3 vl = px >= 0 ? raster::capturedInputs(out.fb, out.fb.index(px, H - 1 - py)).viewLocal
+                                     : glm::vec3(0.3f, 0.2f, 0.9f);
         DirectionSample w = directionWeights(frame.btf.views, vl);
         page.section(
             "Three-direction interpolation", "§3.3", "shaders/btf_common.glsl directionWeights",

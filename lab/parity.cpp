@@ -81,14 +81,8 @@ ParityReport runParity(const Frame& frame, const fs::path& dir) {
         gpu::ReplayOutput rep = gl.replay(cpu.fb.capture, W, H, pass == 1);
         for (std::size_t i = 0; i < N; ++i) {
             if (cpu.coverage.draw[i] != drawId) continue;
-            raster::GrassInputs in;
-            const float* c = &cpu.fb.capture[i * 12];
-            std::copy(c, c + 2, in.uv);
-            std::copy(c + 2, c + 5, in.viewLocal);
-            std::copy(c + 5, c + 8, in.lightLocal);
-            std::copy(c + 8, c + 11, in.worldPos);
-            in.fragCoordZ = c[11];
-            raster::GrassOutput o = raster::shadeGrass(frame, in, pass == 1);
+            const shader::GrassFragment o =
+                raster::shadeGrass(frame, raster::capturedInputs(cpu.fb, i), pass == 1);
             std::uint32_t worst = o.keep == bool(rep.keep[i]) ? 0 : 0xFFFFFFFFu;
             for (int k = 0; k < 4; ++k) worst = std::max(worst, ulpDistance(o.color[k], rep.color[i][k]));
             worst = std::max(worst, ulpDistance(o.depth, rep.depth[i]));

@@ -1,6 +1,7 @@
-// The shared shader source compiled as C++ for the oracle (DESIGN.md §3):
+// The shared shader source compiled as C++ for the oracle (docs/design.md §3):
 // btf/shader_cpu.h brings btf_common.glsl into turf::shader; grass and
-// lambert join it here, in the same namespace with internal linkage.
+// lambert join it here, in the same namespace with internal linkage. Their
+// parameter structs are the frame's own (shaders/interface.h).
 // Include it in the translation units that run the shaders.
 #pragma once
 
@@ -15,30 +16,5 @@ namespace {
 #include "shaders/lambert.glsl"
 #pragma GCC diagnostic pop
 
-// The uniforms as the shader sees them, field by field (clang 14 has no
-// parenthesised aggregate initialisation; GrassUniforms mirrors GrassParams).
-[[maybe_unused]] GrassParams toGrassParams(const GrassUniforms& u) {
-    GrassParams p;
-    p.viewProj = u.viewProj;
-    p.eye = u.eye;
-    p.sunDirection = u.sunDirection;
-    p.sunRadiance = u.sunRadiance;
-    p.tileSize = u.tileSize;
-    p.layerHeight = u.layerHeight;
-    p.viewHullRadius = u.viewHullRadius;
-    p.lodPixelAngle = u.lodPixelAngle;
-    p.btfWidth = u.btfWidth;
-    p.btfHeight = u.btfHeight;
-    p.numViews = u.numViews;
-    p.coefY = u.coefY;
-    p.coefCb = u.coefCb;
-    p.coefCr = u.coefCr;
-    p.silhouettes = u.silhouettes;
-    p.depthOffset = u.depthOffset;
-    p.seamBlending = u.seamBlending;
-    p.chroma = u.chroma;
-    p.nearestDirection = u.nearestDirection;
-    return p;
-}
 }  // namespace
 }  // namespace turf::shader

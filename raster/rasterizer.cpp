@@ -189,12 +189,15 @@ void setupTriangle(const ClipVertex& v0, const ClipVertex& v1, const ClipVertex&
     }
 }
 
-void rasterize(Framebuffer& fb, const std::vector<Draw>& draws, RasterStats* stats, CoverageIds* coverage) {
-    DenormalsFlushed denormals;  // FTZ | DAZ, as llvmpipe
-    const int W = fb.width, H = fb.height;
-    // Setup in parallel over chunks of triangles; the chunks' results are
-    // joined in submission order, so the triangle list (and every tie the
-    // depth test breaks by order) is the serial one on any thread count.
+namespace {
+
+// ---- The named levels of a frame: setup -> binning -> per tile -> per fragment.
+
+// Setup in parallel over chunks of triangles; the chunks' results are joined
+// in submission order, so the triangle list (and every tie the depth test
+// breaks by order) is the serial one on any thread count.
+std::vector<SetupTriangle> setupTriangles(const std::vector<Draw>& draws, int W, int H,
+                                          std::uint64_t& submitted) {
     struct Chunk {
         int draw;
         std::size_t first, last;  // triangle indices [first, last)
@@ -202,7 +205,6 @@ void rasterize(Framebuffer& fb, const std::vector<Draw>& draws, RasterStats* sta
     };
     constexpr std::size_t kChunk = 2048;
     std::vector<Chunk> chunks;
-    std::uint64_t submitted = 0;
     for (int d = 0; d < int(draws.size()); ++d) {
         const Draw& dr = draws[d];
         TURF_CHECK(dr.numVaryings <= kMaxVaryings, "too many varyings");
@@ -227,8 +229,13 @@ void rasterize(Framebuffer& fb, const std::vector<Draw>& draws, RasterStats* sta
         tris.insert(tris.end(), ch.out.begin(), ch.out.end());
         std::vector<SetupTriangle>().swap(ch.out);
     }
-    // Binning, in submission order.
-    const int tilesX = (W + kTile - 1) / kTile, tilesY = (H + kTile - 1) / kTile;
+    return tris;
+}
+
+// Binning: each screen tile lists the triangles whose bounds touch it, in
+// submission order.
+std::vector<std::vector<std::uint32_t>> binTriangles(const std::vector<SetupTriangle>& tris, int tilesX,
+                                                     int tilesY) {
     std::vector<std::vector<std::uint32_t>> bins(std::size_t(tilesX) * tilesY);
     for (std::uint32_t t = 0; t < tris.size(); ++t) {
         const SetupTriangle& s = tris[t];
@@ -236,6 +243,82 @@ void rasterize(Framebuffer& fb, const std::vector<Draw>& draws, RasterStats* sta
             for (int tx = s.minX / kTile; tx <= s.maxX / kTile; ++tx)
                 bins[std::size_t(ty) * tilesX + tx].push_back(t);
     }
+    return bins;
+}
+
+// What one tile's work counts.
+struct TileCounts {
+    std::uint64_t shaded = 0, rejected = 0;
+    std::vector<std::uint64_t> perDraw;
+};
+
+// Per fragment: interpolation at the pixel centre (llvmpipe's fused
+// multiply-adds), early depth rejection where the program leaves depth alone,
+// the fragment program, the depth test and the writes.
+void shadeFragment(Framebuffer& fb, const SetupTriangle& s, std::uint32_t ti, const Draw& dr, int px, int py,
+                   TileCounts& counts, CoverageIds* coverage) {
+    const int n = dr.numVaryings;
+    const bool early = !dr.program->writesDepth();
+    const float fx = float(px), fy = float(py);
+    auto interp = [&](int k) { return std::fma(s.dady[k], fy, std::fma(s.dadx[k], fx, s.a0[k])); };
+    float z = std::clamp(interp(n + 1), 0.0f, 1.0f);
+    const std::size_t pix = fb.index(px, py);
+    if (early && !(z < fb.depth[pix])) {
+        ++counts.rejected;
+        return;
+    }
+    std::array<float, kMaxVaryings> var;
+    float w = 1.0f / interp(n);
+    for (int k = 0; k < n; ++k) var[k] = interp(k) * w;
+    FragmentContext f;
+    f.x = px;
+    f.y = py;
+    f.fragCoordZ = z;
+    f.varyings = var.data();
+    ++counts.shaded;
+    ++counts.perDraw[s.draw];
+    if (!dr.program->shade(f)) return;
+    float depth = early ? z : std::clamp(f.fragDepth, 0.0f, 1.0f);
+    if (!(depth < fb.depth[pix])) return;
+    fb.color[pix] = f.fragColor;
+    fb.depth[pix] = depth;
+    if (dr.capture && fb.captureStride > 0) {
+        float* c = &fb.capture[pix * fb.captureStride];
+        for (int k = 0; k < n && k + 1 < fb.captureStride; ++k) c[k] = var[k];
+        c[fb.captureStride - 1] = z;
+    }
+    if (coverage) {
+        coverage->triangle[pix] = std::int32_t(ti);
+        coverage->clipped[pix] = s.clipped;
+        coverage->draw[pix] = std::int16_t(s.draw);
+    }
+}
+
+// Per tile: the tile's triangles in submission order, each over the pixels
+// of the tile it covers. A tile's pixels belong to it alone, so tiles run in
+// parallel and every pixel sees its fragments in the serial order.
+void shadeTile(Framebuffer& fb, const std::vector<Draw>& draws, const std::vector<SetupTriangle>& tris,
+               const std::vector<std::uint32_t>& bin, int tx0, int ty0, TileCounts& counts,
+               CoverageIds* coverage) {
+    const int tx1 = std::min(tx0 + kTile, fb.width) - 1, ty1 = std::min(ty0 + kTile, fb.height) - 1;
+    for (std::uint32_t ti : bin) {
+        const SetupTriangle& s = tris[ti];
+        const Draw& dr = draws[s.draw];
+        for (int py = std::max(s.minY, ty0); py <= std::min(s.maxY, ty1); ++py)
+            for (int px = std::max(s.minX, tx0); px <= std::min(s.maxX, tx1); ++px)
+                if (s.covers(px, py)) shadeFragment(fb, s, ti, dr, px, py, counts, coverage);
+    }
+}
+
+}  // namespace
+
+void rasterize(Framebuffer& fb, const std::vector<Draw>& draws, RasterStats* stats, CoverageIds* coverage) {
+    DenormalsFlushed denormals;  // FTZ | DAZ, as llvmpipe
+    const int W = fb.width, H = fb.height;
+    std::uint64_t submitted = 0;
+    const std::vector<SetupTriangle> tris = setupTriangles(draws, W, H, submitted);
+    const int tilesX = (W + kTile - 1) / kTile, tilesY = (H + kTile - 1) / kTile;
+    const auto bins = binTriangles(tris, tilesX, tilesY);
     if (coverage) {
         coverage->triangle.assign(std::size_t(W) * H, -1);
         coverage->clipped.assign(std::size_t(W) * H, 0);
@@ -246,58 +329,13 @@ void rasterize(Framebuffer& fb, const std::vector<Draw>& draws, RasterStats* sta
     tbb::parallel_for(0, tilesX * tilesY, [&](int tile) {
         if (interruptRequested()) return;  // the frame is thrown away below
         DenormalsFlushed workerDenormals;
-        const int tx0 = (tile % tilesX) * kTile, ty0 = (tile / tilesX) * kTile;
-        const int tx1 = std::min(tx0 + kTile, W) - 1, ty1 = std::min(ty0 + kTile, H) - 1;
-        std::uint64_t nShaded = 0, nRejected = 0;
-        std::vector<std::uint64_t> drawShaded(draws.size(), 0);
-        std::array<float, kMaxVaryings> var{};
-        for (std::uint32_t ti : bins[tile]) {
-            const SetupTriangle& s = tris[ti];
-            const Draw& dr = draws[s.draw];
-            const int n = dr.numVaryings;
-            const bool early = !dr.program->writesDepth();
-            for (int py = std::max(s.minY, ty0); py <= std::min(s.maxY, ty1); ++py)
-                for (int px = std::max(s.minX, tx0); px <= std::min(s.maxX, tx1); ++px) {
-                    if (!s.covers(px, py)) continue;
-                    const float fx = float(px), fy = float(py);
-                    auto interp = [&](int k) {
-                        return std::fma(s.dady[k], fy, std::fma(s.dadx[k], fx, s.a0[k]));
-                    };
-                    float z = std::clamp(interp(n + 1), 0.0f, 1.0f);
-                    const std::size_t pix = fb.index(px, py);
-                    if (early && !(z < fb.depth[pix])) {
-                        ++nRejected;
-                        continue;
-                    }
-                    float w = 1.0f / interp(n);
-                    for (int k = 0; k < n; ++k) var[k] = interp(k) * w;
-                    FragmentContext f;
-                    f.x = px;
-                    f.y = py;
-                    f.fragCoordZ = z;
-                    f.varyings = var.data();
-                    ++nShaded;
-                    ++drawShaded[s.draw];
-                    if (!dr.program->shade(f)) continue;
-                    float depth = early ? z : std::clamp(f.fragDepth, 0.0f, 1.0f);
-                    if (!(depth < fb.depth[pix])) continue;
-                    fb.color[pix] = f.fragColor;
-                    fb.depth[pix] = depth;
-                    if (dr.capture && fb.captureStride > 0) {
-                        float* c = &fb.capture[pix * fb.captureStride];
-                        for (int k = 0; k < n && k + 1 < fb.captureStride; ++k) c[k] = var[k];
-                        c[fb.captureStride - 1] = z;
-                    }
-                    if (coverage) {
-                        coverage->triangle[pix] = std::int32_t(ti);
-                        coverage->clipped[pix] = s.clipped;
-                        coverage->draw[pix] = std::int16_t(s.draw);
-                    }
-                }
-        }
-        shaded += nShaded;
-        rejected += nRejected;
-        for (std::size_t d = 0; d < draws.size(); ++d) perDraw[d] += drawShaded[d];
+        TileCounts counts;
+        counts.perDraw.assign(draws.size(), 0);
+        shadeTile(fb, draws, tris, bins[tile], (tile % tilesX) * kTile, (tile / tilesX) * kTile, counts,
+                  coverage);
+        shaded += counts.shaded;
+        rejected += counts.rejected;
+        for (std::size_t d = 0; d < draws.size(); ++d) perDraw[d] += counts.perDraw[d];
     });
     throwIfInterrupted();
     if (stats) {

@@ -15,35 +15,34 @@ namespace sh = turf::shader;
 
 namespace {
 
-sh::GrassParams toParams(const GrassUniforms& u) {
-    return sh::toGrassParams(u);
-}
-
-sh::LambertParams toParams(const LambertUniforms& u) {
-    return sh::LambertParams{u.viewProj, u.sunDirection, u.sunRadiance, u.skyRadiance, u.albedo};
-}
-
 // Flattened: the whole fragment stage inlined into one function, so the
 // texture fetches and the per-group loops compile as one body (measured in
 // docs/performance.md); inlining changes no arithmetic.
-[[gnu::flatten]] sh::GrassFragment runGrass(const Frame& fr, const sh::GrassParams& p, glm::vec2 uv,
-                                            glm::vec3 vl, glm::vec3 ll, glm::vec3 wp, float z) {
+[[gnu::flatten]] sh::GrassFragment runGrass(const Frame& fr, const sh::GrassParams& p,
+                                            const sh::GrassInputs& in) {
     const BtfTextures& t = fr.btf;
-    return sh::grassFragment(uv, vl, ll, wp, z, p, t.views.topologySampler(), t.views.pointSampler(),
+    return sh::grassFragment(in, p, t.views.topologySampler(), t.views.pointSampler(),
                              t.lights.topologySampler(), t.lights.pointSampler(), t.meanSampler(),
                              t.eigenSampler(0), t.eigenSampler(1), t.eigenSampler(2), t.weightSampler(0),
                              t.weightSampler(1), t.weightSampler(2), t.depthSampler());
 }
 
+// The rasterizer's varyings of the grass draw and its G-buffer are the
+// capture layout (packGrassInputs in shaders/grass.glsl) less its last float,
+// gl_FragCoord.z, which the rasterizer appends.
+sh::GrassInputs grassInputsAt(const float* varyings, float fragCoordZ) {
+    float c[sh::kCaptureFloats];
+    for (int k = 0; k < kGrassVaryings; ++k) c[k] = varyings[k];
+    c[kGrassVaryings] = fragCoordZ;
+    return sh::unpackGrassInputs(sh::captureFromFloats(c));
+}
+
 class GrassProgram final : public FragmentProgram {
 public:
-    GrassProgram(const Frame& f, const GrassUniforms& u) : frame_(f), p_(toParams(u)) {}
+    GrassProgram(const Frame& f, const GrassUniforms& u) : frame_(f), p_(u) {}
     bool writesDepth() const override { return p_.depthOffset != 0; }
     bool shade(FragmentContext& f) const override {
-        const float* v = f.varyings;
-        sh::GrassFragment r =
-            runGrass(frame_, p_, glm::vec2(v[0], v[1]), glm::vec3(v[2], v[3], v[4]),
-                     glm::vec3(v[5], v[6], v[7]), glm::vec3(v[8], v[9], v[10]), f.fragCoordZ);
+        sh::GrassFragment r = runGrass(frame_, p_, grassInputsAt(f.varyings, f.fragCoordZ));
         f.fragColor = r.color;
         f.fragDepth = r.depth;
         return r.keep;
@@ -56,7 +55,7 @@ private:
 
 class LambertProgram final : public FragmentProgram {
 public:
-    explicit LambertProgram(const LambertUniforms& u) : p_(toParams(u)) {}
+    explicit LambertProgram(const LambertUniforms& u) : p_(u) {}
     bool writesDepth() const override { return false; }
     bool shade(FragmentContext& f) const override {
         f.fragColor = sh::lambertFragment(glm::vec3(f.varyings[0], f.varyings[1], f.varyings[2]), p_);
@@ -73,7 +72,7 @@ Draw lambertDraw(const Mesh& m, const LambertUniforms& u, const FragmentProgram*
     d.program = prog;
     d.indices = m.indices;
     d.vertices.resize(m.positions.size());
-    sh::LambertParams p = toParams(u);
+    const sh::LambertParams& p = u;
     tbb::parallel_for(std::size_t(0), m.positions.size(), [&](std::size_t i) {
         sh::LambertVarying o = sh::lambertVertex(m.positions[i], m.normals[i], p);
         d.vertices[i].position = o.position;
@@ -88,15 +87,13 @@ Draw grassDraw(const Mesh& m, const GrassUniforms& u, const FragmentProgram* pro
     d.program = prog;
     d.indices = m.indices;
     d.vertices.resize(m.positions.size());
-    sh::GrassParams p = toParams(u);
     tbb::parallel_for(std::size_t(0), m.positions.size(), [&](std::size_t i) {
-        sh::GrassVarying o = sh::grassVertex(m.positions[i], m.normals[i], m.tangents[i], m.uvs[i], p);
+        sh::GrassVarying o = sh::grassVertex(m.positions[i], m.normals[i], m.tangents[i], m.uvs[i], u);
         ClipVertex& c = d.vertices[i];
         c.position = o.position;
-        float vals[kGrassVaryings] = {o.uv.x,        o.uv.y,         o.viewLocal.x,  o.viewLocal.y,
-                                      o.viewLocal.z, o.lightLocal.x, o.lightLocal.y, o.lightLocal.z,
-                                      o.worldPos.x,  o.worldPos.y,   o.worldPos.z};
-        for (int k = 0; k < kGrassVaryings; ++k) c.varyings[k] = vals[k];
+        float packed[sh::kCaptureFloats];
+        sh::captureToFloats(sh::packGrassInputs(sh::grassInputs(o, 0.0f)), packed);
+        for (int k = 0; k < kGrassVaryings; ++k) c.varyings[k] = packed[k];
     });
     return d;
 }
@@ -109,7 +106,7 @@ RenderOutput renderCpu(const Frame& fr, const RenderOptions& opt) {
     const Camera& cam = fr.scene.camera;
     RenderOutput out{Framebuffer(cam.width, cam.height, glm::vec4(fr.background, 1.0f)), {}, {}, 0, 0};
     if (opt.captureGrass) {
-        out.fb.captureStride = kGrassVaryings + 1;
+        out.fb.captureStride = sh::kCaptureFloats;
         out.fb.capture.assign(std::size_t(cam.width) * cam.height * out.fb.captureStride, 0.0f);
     }
     std::vector<LambertProgram> occluders;
@@ -137,14 +134,13 @@ RenderOutput renderCpu(const Frame& fr, const RenderOptions& opt) {
     return out;
 }
 
-GrassOutput shadeGrass(const Frame& fr, const GrassInputs& in, bool backstop) {
+sh::GrassFragment shadeGrass(const Frame& fr, const sh::GrassInputs& in, bool backstop) {
     DenormalsFlushed denormals;
-    sh::GrassFragment r =
-        runGrass(fr, toParams(backstop ? fr.backstop : fr.grass), glm::vec2(in.uv[0], in.uv[1]),
-                 glm::vec3(in.viewLocal[0], in.viewLocal[1], in.viewLocal[2]),
-                 glm::vec3(in.lightLocal[0], in.lightLocal[1], in.lightLocal[2]),
-                 glm::vec3(in.worldPos[0], in.worldPos[1], in.worldPos[2]), in.fragCoordZ);
-    return {{r.color.x, r.color.y, r.color.z, r.color.w}, r.depth, r.keep};
+    return runGrass(fr, backstop ? fr.backstop : fr.grass, in);
+}
+
+sh::GrassInputs capturedInputs(const Framebuffer& fb, std::size_t pixel) {
+    return sh::unpackGrassInputs(sh::captureFromFloats(&fb.capture[pixel * sh::kCaptureFloats]));
 }
 
 }  // namespace turf::raster

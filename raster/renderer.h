@@ -10,8 +10,9 @@
 
 namespace turf::raster {
 
-// Varyings of the grass draw, in order (also the G-buffer layout).
-inline constexpr int kGrassVaryings = 11;  // uv(2) viewLocal(3) lightLocal(3) worldPos(3)
+// Varyings of the grass draw: the capture layout (shaders/grass.glsl
+// packGrassInputs) less gl_FragCoord.z, its last float.
+inline constexpr int kGrassVaryings = shader::kCaptureFloats - 1;
 
 struct RenderOptions {
     bool captureGrass = false;  // keep the grass fragments' inputs (fragment replay, trace)
@@ -29,15 +30,9 @@ struct RenderOutput {
 RenderOutput renderCpu(const Frame& frame, const RenderOptions& options = {});
 
 // The fragment stage of the grass alone on given inputs (fragment replay).
-struct GrassInputs {
-    float uv[2], viewLocal[3], lightLocal[3], worldPos[3], fragCoordZ;
-};
-struct GrassOutput {
-    float color[4];
-    float depth;
-    bool keep;
-};
-GrassOutput shadeGrass(const Frame& frame, const GrassInputs& in, bool backstop = false);
+shader::GrassFragment shadeGrass(const Frame& frame, const shader::GrassInputs& in, bool backstop = false);
+// The grass inputs the render captured at a pixel (RenderOptions::captureGrass).
+shader::GrassInputs capturedInputs(const Framebuffer& fb, std::size_t pixel);
 
 // Draw order of a frame, the same in both back ends: occluders 0 .. n-1,
 // then the grass proxy (n), then the backstop (n + 1) when there is one.
@@ -50,7 +45,7 @@ inline int backstopDrawIndex(const Frame& f) {
 
 // The filtered depth-map distance (tile units) the grass stage uses for these
 // inputs, or -1 where no sample hit a blade (depthCoverage in grass.glsl).
-double traceDepthDistance(const Frame& frame, const GrassInputs& in);
+double traceDepthDistance(const Frame& frame, const shader::GrassInputs& in);
 
 // `turf trace`: the fragment stage of one pixel, step by step, as text.
 std::string tracePixel(const Frame& frame, int x, int y);

@@ -73,7 +73,7 @@ Frame prepareFrame(const Scene& s, const BtfAsset& a) {
     glm::vec3 bakeSky = fx.value("sky", false) ? vec3Of(a.bake, "sky_radiance", glm::vec3(0)) : glm::vec3(0);
     glm::vec3 ambient = bakeSky * s.sunRadiance;
     f.background = s.skyGiven ? s.skyRadiance : (glm::length(ambient) > 0 ? ambient : s.skyRadiance);
-    LambertUniforms base;
+    LambertUniforms base{};
     base.viewProj = g.viewProj;
     base.sunDirection = s.sunDirection;
     base.sunRadiance = s.sunRadiance;

@@ -12,28 +12,14 @@
 #include "scene/effect_plan.h"
 #include "scene/geometry.h"
 #include "scene/scene.h"
+#include "shaders/interface.h"
 
 namespace turf {
 
-// Mirrors GrassParams in shaders/grass.glsl, field for field.
-struct GrassUniforms {
-    glm::mat4 viewProj{1};
-    glm::vec3 eye{0}, sunDirection{0, 0, 1}, sunRadiance{1};
-    float tileSize = 1;
-    float layerHeight = 0;
-    float viewHullRadius = 1;
-    float lodPixelAngle = 0;
-    int btfWidth = 0, btfHeight = 0, numViews = 0;
-    int coefY = 0, coefCb = 0, coefCr = 0;
-    int silhouettes = 0, depthOffset = 0, seamBlending = 1, chroma = 1;
-    int nearestDirection = 0;
-};
-
-// Mirrors LambertParams in shaders/lambert.glsl.
-struct LambertUniforms {
-    glm::mat4 viewProj{1};
-    glm::vec3 sunDirection{0, 0, 1}, sunRadiance{1}, skyRadiance{0}, albedo{0.5f};
-};
+// The uniforms are the shader's own structs (shaders/interface.glsl, one
+// field list for both back ends).
+using GrassUniforms = shader::GrassParams;
+using LambertUniforms = shader::LambertParams;
 
 struct Frame {
     Scene scene;
@@ -42,13 +28,13 @@ struct Frame {
     float layerHeight = 0;       // metres
     SceneGeometry geometry;
     EffectPlan effects;
-    GrassUniforms grass;  // the proxy surface at the top of the blade layer
+    GrassUniforms grass{};  // the proxy surface at the top of the blade layer
     // The backstop: the same grass stage on the soil surface, drawn after the
     // proxy with silhouettes and depth offset off. Where the proxy discards a
     // silhouette fragment, the ray either meets the soil (and sees grass
     // there) or leaves the terrain (a true silhouette against what is behind).
     bool hasBackstop = false;
-    GrassUniforms backstop;
+    GrassUniforms backstop{};
     std::vector<LambertUniforms> occluders;
     glm::vec3 background{0};  // the sky behind everything
 };

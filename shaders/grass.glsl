@@ -1,5 +1,8 @@
 // The grass: vertex and fragment stages of the BTF proxy surface (paper §3.3,
-// DESIGN.md §1.4). Shared by both back ends; needs btf_common.glsl first.
+// docs/design.md §1.4). Shared by both back ends; needs interface.glsl and
+// btf_common.glsl first. The fragment stage is a sequence of named steps
+// (grassFragment at the end); `turf trace` and `turf explain` call the same
+// steps and print what each returns, so no decision exists twice.
 //
 // Textures (packed by btf/btf_textures.cpp, the one packer):
 //   mean            sampler2D  W x H, RGBA32F: (Y, Cb, Cr, 0) per texel
@@ -10,40 +13,12 @@
 const int MAX_GROUPS = 64;  // up to 256 coefficients per channel
 const float PI = 3.14159265f;
 
-struct GrassParams {
-    mat4 viewProj;
-    vec3 eye;
-    vec3 sunDirection;  // world space, unit, toward the sun
-    vec3 sunRadiance;
-    float tileSize;     // metres per tile (tile coordinates are world / tileSize)
-    float layerHeight;  // metres from the soil to the proxy surface
-    float viewHullRadius;  // paraboloid radius of the view set's last ring
-    float lodPixelAngle;   // level of detail: radians per pixel; 0 = off
-    int btfWidth;
-    int btfHeight;
-    int numViews;
-    int coefY;          // coefficients used per channel (<= stored)
-    int coefCb;
-    int coefCr;
-    int silhouettes;    // effects, 0 or 1 (DESIGN.md §5)
-    int depthOffset;
-    int seamBlending;
-    int chroma;
-    int nearestDirection;  // 1: the nearest sampled view and light alone (the study)
-};
-
 struct GrassVarying {
     vec4 position;      // clip space
     vec2 uv;            // tile coordinates
     vec3 viewLocal;     // toward the eye, in the local frame (T, B, N)
     vec3 lightLocal;    // toward the sun, in the local frame
     vec3 worldPos;
-};
-
-struct GrassFragment {
-    vec4 color;         // linear RGB
-    float depth;        // window depth to write
-    bool keep;          // false: a silhouette, discard
 };
 
 // Vertex stage: the view and light directions go into the vertex's tangent
@@ -61,6 +36,39 @@ GrassVarying grassVertex(vec3 position, vec3 normal, vec3 tangent, vec2 uv, Gras
     o.lightLocal = vec3(dot3(l, t), dot3(l, b), dot3(l, n));
     o.worldPos = position;
     return o;
+}
+
+// The fragment stage's inputs from the vertex stage's varyings (interpolated)
+// and gl_FragCoord.z.
+GrassInputs grassInputs(GrassVarying v, float fragCoordZ) {
+    GrassInputs i;
+    i.uv = v.uv;
+    i.viewLocal = v.viewLocal;
+    i.lightLocal = v.lightLocal;
+    i.worldPos = v.worldPos;
+    i.fragCoordZ = fragCoordZ;
+    return i;
+}
+
+// The capture layout, the one pack and the one unpack. The varyings come
+// first in the order the CPU vertex stage interpolates them and
+// gl_FragCoord.z last (the rasterizer appends it); a test holds that.
+GrassCapture packGrassInputs(GrassInputs i) {
+    GrassCapture c;
+    c.t0 = vec4(i.uv.x, i.uv.y, i.viewLocal.x, i.viewLocal.y);
+    c.t1 = vec4(i.viewLocal.z, i.lightLocal.x, i.lightLocal.y, i.lightLocal.z);
+    c.t2 = vec4(i.worldPos.x, i.worldPos.y, i.worldPos.z, i.fragCoordZ);
+    return c;
+}
+
+GrassInputs unpackGrassInputs(GrassCapture c) {
+    GrassInputs i;
+    i.uv = vec2(c.t0.x, c.t0.y);
+    i.viewLocal = vec3(c.t0.z, c.t0.w, c.t1.x);
+    i.lightLocal = vec3(c.t1.y, c.t1.z, c.t1.w);
+    i.worldPos = vec3(c.t2.x, c.t2.y, c.t2.z);
+    i.fragCoordZ = c.t2.w;
+    return i;
 }
 
 // The nine (light, view) pairs of eq. 5 for one fragment, light a outer,
@@ -110,7 +118,6 @@ float eigenSum(sampler3D eigen, ivec2 texel, vec4 g[MAX_GROUPS], int groups) {
     return (acc.x + acc.y) + (acc.z + acc.w);
 }
 
-// i in [-n, n]: GLSL leaves % of negative numbers undefined, so shift first.
 // i in [-n, n]: GLSL leaves % of negative numbers undefined, so shift first.
 int wrapTexel(int i, int n) { return (i + n) % n; }
 
@@ -186,7 +193,7 @@ float horizonFade(vec3 viewLocal, float hullRadius) {
     return clamp((1.0f - r) / (1.0f - hullRadius), 0.0f, 1.0f);
 }
 
-// External occlusion (§3.3), done geometrically (DESIGN.md §2): the fragment
+// External occlusion (§3.3), done geometrically (docs/design.md §2): the fragment
 // moves along the world view ray by the depth-map distance and is projected.
 // The distance is a filtered mean over neighbouring views, some steeper than
 // this one, so it is clamped to the layer: a blade never lies below the soil
@@ -226,59 +233,139 @@ int lodCoefficients(vec3 worldPos, GrassParams p) {
     return clamp(c, min(4, p.coefY), p.coefY);
 }
 
-// Fragment stage. Inputs are the interpolated varyings and gl_FragCoord.z.
-GrassFragment grassFragment(vec2 uv, vec3 viewLocal, vec3 lightLocal, vec3 worldPos,
-                            float fragCoordZ, GrassParams p, isampler2D viewTopology,
-                            sampler2D viewPoints, isampler2D lightTopology,
-                            sampler2D lightPoints, sampler2D mean, sampler3D eigenY,
-                            sampler3D eigenCb, sampler3D eigenCr, sampler2D weightsY,
-                            sampler2D weightsCb, sampler2D weightsCr, sampler3D depthMaps) {
-    // 1. Three sampled views and lights around the local directions (§3.3);
-    //    directionWeights renormalises the interpolated vectors itself.
-    DirectionWeights vw = directionWeights(viewLocal, viewTopology, viewPoints);
-    DirectionWeights lw = directionWeights(lightLocal, lightTopology, lightPoints);
-    if (p.nearestDirection != 0) {
-        vw = nearestOnly(vw);
-        lw = nearestOnly(lw);
-    }
+// ---- The fragment stage, step by step ---------------------------------------
 
-    // 2. The interpolated coefficients of each channel (eq. 5, the F' factor).
-    int coefY = lodCoefficients(worldPos, p);
-    int groupsY = (coefY + 3) / 4;
-    int groupsCb = p.chroma != 0 ? (p.coefCb + 3) / 4 : 0;
-    int groupsCr = p.chroma != 0 ? (p.coefCr + 3) / 4 : 0;
+// Step 1 (§3.3): the three sampled views and lights around the local
+// directions, with their barycentric weights; directionWeights renormalises
+// the interpolated vectors itself. Nearest-direction interpolation (the
+// study's alternative) keeps the largest weight alone.
+struct GrassDirections {
+    DirectionWeights view;
+    DirectionWeights light;
+};
+
+GrassDirections grassDirections(GrassInputs inputs, GrassParams p, isampler2D viewTopology,
+                                sampler2D viewPoints, isampler2D lightTopology, sampler2D lightPoints) {
+    GrassDirections d;
+    d.view = directionWeights(inputs.viewLocal, viewTopology, viewPoints);
+    d.light = directionWeights(inputs.lightLocal, lightTopology, lightPoints);
+    if (p.nearestDirection != 0) {
+        d.view = nearestOnly(d.view);
+        d.light = nearestOnly(d.light);
+    }
+    return d;
+}
+
+// Step 2 (§3.3): the four texels around uv and their bilinear weights
+// (texelFootprint above).
+
+// Step 3 (eq. 5, then eq. 4): the interpolated coefficients of each channel,
+// g = sum over the nine (light, view) pairs of wl wv F', and at each texel of
+// the footprint the mean and the weighted eigen-texture sum U g. The counts
+// are what this fragment uses: the level of detail may lower the luminance
+// count, chroma off uses none. `first` keeps the first four coefficients of
+// each channel for `turf trace` (dead code in a render).
+struct GrassTexels {
+    int count[3];   // coefficients used: Y, Cb, Cr
+    vec4 first[3];  // coefficients 0..3 of each channel
+    vec3 mean[4];   // (Y, Cb, Cr) of the mean image at each texel
+    vec3 sum[4];    // (Y, Cb, Cr) eigen-texture sums at each texel
+};
+
+GrassTexels grassTexels(GrassDirections d, TexelFootprint f, GrassInputs inputs, GrassParams p,
+                        sampler2D mean, sampler3D eigenY, sampler3D eigenCb, sampler3D eigenCr,
+                        sampler2D weightsY, sampler2D weightsCb, sampler2D weightsCr) {
+    GrassTexels t;
+    t.count[0] = lodCoefficients(inputs.worldPos, p);
+    t.count[1] = p.chroma != 0 ? p.coefCb : 0;
+    t.count[2] = p.chroma != 0 ? p.coefCr : 0;
+    int groupsY = (t.count[0] + 3) / 4;
+    int groupsCb = (t.count[1] + 3) / 4;
+    int groupsCr = (t.count[2] + 3) / 4;
     vec4 gY[MAX_GROUPS];
     vec4 gCb[MAX_GROUPS];
     vec4 gCr[MAX_GROUPS];
-    ImagePairs q = imagePairs(lw, vw, p.numViews);
-    for (int k = 0; k < groupsY; ++k) gY[k] = coefficientGroup(weightsY, k, q, coefY);
-    for (int k = 0; k < groupsCb; ++k) gCb[k] = coefficientGroup(weightsCb, k, q, p.coefCb);
-    for (int k = 0; k < groupsCr; ++k) gCr[k] = coefficientGroup(weightsCr, k, q, p.coefCr);
+    ImagePairs q = imagePairs(d.light, d.view, p.numViews);
+    for (int k = 0; k < groupsY; ++k) gY[k] = coefficientGroup(weightsY, k, q, t.count[0]);
+    for (int k = 0; k < groupsCb; ++k) gCb[k] = coefficientGroup(weightsCb, k, q, t.count[1]);
+    for (int k = 0; k < groupsCr; ++k) gCr[k] = coefficientGroup(weightsCr, k, q, t.count[2]);
+    vec4 zero = vec4(0.0f, 0.0f, 0.0f, 0.0f);
+    t.first[0] = groupsY > 0 ? gY[0] : zero;
+    t.first[1] = groupsCb > 0 ? gCb[0] : zero;
+    t.first[2] = groupsCr > 0 ? gCr[0] : zero;
+    for (int k = 0; k < 4; ++k) {
+        vec4 m = texelFetch(mean, f.texel[k], 0);
+        t.mean[k] = vec3(m.x, m.y, m.z);
+        t.sum[k] = vec3(eigenSum(eigenY, f.texel[k], gY, groupsY), 0.0f, 0.0f);
+        if (p.chroma != 0) {
+            t.sum[k].y = eigenSum(eigenCb, f.texel[k], gCb, groupsCb);
+            t.sum[k].z = eigenSum(eigenCr, f.texel[k], gCr, groupsCr);
+        }
+    }
+    return t;
+}
 
-    // 3. Reconstruct the four texels around uv (eq. 4: mean + U F') and blend.
-    TexelFootprint f = texelFootprint(uv, p);
+// Step 4 (§3.3): the reconstructed texels blended with the footprint's
+// weights, in texel order: (Y, Cb, Cr). Chroma off leaves Cb = Cr = 0.
+vec3 blendTexels(GrassTexels t, TexelFootprint f, GrassParams p) {
     float y = 0.0f;
     float cb = 0.0f;
     float cr = 0.0f;
-    for (int t = 0; t < 4; ++t) {
-        vec4 m = texelFetch(mean, f.texel[t], 0);
-        y = y + f.w[t] * (m.x + eigenSum(eigenY, f.texel[t], gY, groupsY));
+    for (int k = 0; k < 4; ++k) {
+        y = y + f.w[k] * (t.mean[k].x + t.sum[k].x);
         if (p.chroma != 0) {
-            cb = cb + f.w[t] * (m.y + eigenSum(eigenCb, f.texel[t], gCb, groupsCb));
-            cr = cr + f.w[t] * (m.z + eigenSum(eigenCr, f.texel[t], gCr, groupsCr));
+            cb = cb + f.w[k] * (t.mean[k].y + t.sum[k].y);
+            cr = cr + f.w[k] * (t.mean[k].z + t.sum[k].z);
         }
     }
+    return vec3(y, cb, cr);
+}
 
-    // 4. Silhouette: less than half the weight hit a blade.
-    vec2 cd = depthCoverage(f, vw, depthMaps);
-    bool keep = p.silhouettes == 0 || cd.x * horizonFade(viewLocal, p.viewHullRadius) >= 0.5f;
+// Step 5 (§3.3): silhouette and depth from the depth maps, filtered with the
+// same view and texel weights. A silhouette is a fragment where less than
+// half the weight (faded towards the horizon) hit a blade; the depth offset
+// moves the kept fragment back by the filtered distance.
+struct GrassDepth {
+    float coverage;     // weight of the samples that hit a blade
+    float distanceSum;  // their weighted distance sum, tile units
+    float fade;         // horizonFade: 1 inside the view set's hull, 0 at the horizon
+    bool keep;          // false: a silhouette, discarded
+    float depth;        // window depth to write
+};
 
-    // 5. Depth offset, then YCbCr -> linear RGB under this scene's sun.
-    float depth = offsetDepth(worldPos, viewLocal, cd, fragCoordZ, p);
-    vec3 rgb = ycbcrToRgb(y, cb, cr) * p.sunRadiance;
+GrassDepth grassDepth(GrassDirections d, TexelFootprint f, GrassInputs inputs, GrassParams p,
+                      sampler3D depthMaps) {
+    GrassDepth z;
+    vec2 cd = depthCoverage(f, d.view, depthMaps);
+    z.coverage = cd.x;
+    z.distanceSum = cd.y;
+    z.fade = horizonFade(inputs.viewLocal, p.viewHullRadius);
+    z.keep = p.silhouettes == 0 || cd.x * z.fade >= 0.5f;
+    z.depth = offsetDepth(inputs.worldPos, inputs.viewLocal, cd, inputs.fragCoordZ, p);
+    return z;
+}
+
+// Step 6: YCbCr -> linear RGB under this scene's sun, with step 5's verdict.
+GrassFragment grassOutput(vec3 ycbcr, GrassDepth z, GrassParams p) {
+    vec3 rgb = ycbcrToRgb(ycbcr.x, ycbcr.y, ycbcr.z) * p.sunRadiance;
     GrassFragment frag;
     frag.color = vec4(rgb.x, rgb.y, rgb.z, 1.0f);
-    frag.depth = depth;
-    frag.keep = keep;
+    frag.depth = z.depth;
+    frag.keep = z.keep;
     return frag;
+}
+
+// The fragment stage: the six steps in order.
+GrassFragment grassFragment(GrassInputs inputs, GrassParams p, isampler2D viewTopology,
+                            sampler2D viewPoints, isampler2D lightTopology, sampler2D lightPoints,
+                            sampler2D mean, sampler3D eigenY, sampler3D eigenCb, sampler3D eigenCr,
+                            sampler2D weightsY, sampler2D weightsCb, sampler2D weightsCr,
+                            sampler3D depthMaps) {
+    GrassDirections d = grassDirections(inputs, p, viewTopology, viewPoints, lightTopology, lightPoints);
+    TexelFootprint f = texelFootprint(inputs.uv, p);
+    GrassTexels t = grassTexels(d, f, inputs, p, mean, eigenY, eigenCb, eigenCr, weightsY, weightsCb,
+                                weightsCr);
+    vec3 ycbcr = blendTexels(t, f, p);
+    GrassDepth z = grassDepth(d, f, inputs, p, depthMaps);
+    return grassOutput(ycbcr, z, p);
 }

@@ -1,14 +1,7 @@
 // Opaque surfaces that are not grass: the soil under the blades and the
 // occluders (rocks, a ball). Lambert under the same sun, plus a sky term
-// weighted by how much of the sky the normal sees. Needs btf_common.glsl.
-
-struct LambertParams {
-    mat4 viewProj;
-    vec3 sunDirection;  // world, unit, toward the sun
-    vec3 sunRadiance;
-    vec3 skyRadiance;
-    vec3 albedo;
-};
+// weighted by how much of the sky the normal sees. Needs interface.glsl and
+// btf_common.glsl.
 
 struct LambertVarying {
     vec4 position;

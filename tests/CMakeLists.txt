@@ -17,7 +17,7 @@ endfunction()
 add_library(turf_test_support INTERFACE)
 target_link_libraries(turf_test_support INTERFACE turf_bake turf_btf Eigen3::Eigen TBB::tbb)
 target_compile_definitions(turf_test_support INTERFACE
-  TURF_SOURCE_DIR="${PROJECT_SOURCE_DIR}" TURF_BINARY="$<TARGET_FILE:turf>")
+  TURF_SOURCE_DIR="${PROJECT_SOURCE_DIR}" TURF_BINARY_DIR="${CMAKE_BINARY_DIR}" TURF_BINARY="$<TARGET_FILE:turf>")
 
 turf_test(direction_weights_test)
 turf_test(pca_test)

@@ -47,38 +47,29 @@ TEST(Glsl, EveryStageCompilesWithGlslangValidator) {
         if (requireGl()) FAIL() << "glslangValidator missing (Debian glslang-tools)";
         GTEST_SKIP() << "glslangValidator missing";
     }
-    const std::vector<std::string> grass = {"btf_common.glsl", "grass.glsl"};
+    // Every stage of every program, as the renderer builds them.
     struct Case {
-        const char* ext;
-        std::vector<std::string> files;
+        gpu::ShaderStage stage;
         std::string defines;
     };
-    auto plus = [](std::vector<std::string> v, std::vector<std::string> more) {
-        v.insert(v.end(), more.begin(), more.end());
-        return v;
-    };
-    const Case cases[] = {
-        {"vert", plus(grass, {"grass.vert"}), ""},
-        {"frag", plus(grass, {"grass_samplers.glsl", "grass.frag"}), ""},
-        {"frag", plus(grass, {"grass_samplers.glsl", "grass.frag"}), "#define TURF_WRITES_DEPTH 1\n"},
-        {"frag", plus(grass, {"grass_samplers.glsl", "replay.frag"}), ""},
-        {"vert", {"replay.vert"}, ""},
-        {"vert", {"btf_common.glsl", "lambert.glsl", "lambert.vert"}, ""},
-        {"frag", {"btf_common.glsl", "lambert.glsl", "lambert.frag"}, ""},
-    };
+    std::vector<Case> cases;
+    for (gpu::Program p : {gpu::Program::Grass, gpu::Program::GrassReplay, gpu::Program::Lambert})
+        for (const gpu::ShaderStage& st : gpu::programStages(p)) cases.push_back({st, ""});
+    for (const gpu::ShaderStage& st : gpu::programStages(gpu::Program::Grass))
+        if (st.type == GL_FRAGMENT_SHADER) cases.push_back({st, "#define TURF_WRITES_DEPTH 1\n"});
     int i = 0;
     for (const Case& c : cases) {
-        GLenum type = std::string(c.ext) == "vert" ? GL_VERTEX_SHADER : GL_FRAGMENT_SHADER;
-        std::string src = gpu::stageSource({type, c.files}, c.defines);
+        const char* ext = c.stage.type == GL_VERTEX_SHADER ? "vert" : "frag";
+        std::string src = gpu::stageSource(c.stage, c.defines);
         std::string path =
             (std::filesystem::temp_directory_path() /
-             ("turf_glsl_" + std::to_string(::getpid()) + "_" + std::to_string(i++) + "." + c.ext))
+             ("turf_glsl_" + std::to_string(::getpid()) + "_" + std::to_string(i++) + "." + ext))
                 .string();
         std::ofstream(path) << src;
         int rc = std::system(("glslangValidator " + path + " > " + path + ".log 2>&1").c_str());
         std::ifstream log(path + ".log");
         std::string text((std::istreambuf_iterator<char>(log)), {});
-        EXPECT_EQ(rc, 0) << c.files.back() << ":\n" << text;
+        EXPECT_EQ(rc, 0) << c.stage.files.back() << ":\n" << text;
     }
 }
 
@@ -190,8 +181,9 @@ TEST(Viewer, ScriptedRunWritesTheScreenshot) {
 }
 
 TEST(GlRender, UniformStructsMatch) {
-    // GrassUniforms (scene/frame.h) mirrors GrassParams (shaders/grass.glsl):
-    // every field the program has is set, and nothing set is missing.
+    // The names expanded from the one field list (shaders/interface.glsl) are
+    // exactly the linked program's active u_grass uniforms: no field is
+    // misspelt, unused or optimised away, and none is missing from the list.
     NEED_GL();
     Frame f = test::loadFrame("occluders");
     gpu::GlContext ctx(16, 16, false);

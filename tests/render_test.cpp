@@ -1,5 +1,6 @@
 // Whole renders of the CPU oracle: golden images (to the bit), thread-count
 // invariance, effects that a scene cannot show, and trace.
+#include <algorithm>
 #include <bit>
 #include <cstdlib>
 #include <filesystem>
@@ -10,6 +11,7 @@
 #include <glm/mat4x4.hpp>
 
 #include "base/float_image.h"
+#include "raster/cpu_shaders.h"
 #include "raster/renderer.h"
 #include "test_support.h"
 
@@ -56,8 +58,9 @@ TEST_P(Golden, MatchesReferenceToTheBit) {
         differing += d;
         if (d) diff.pixels[p * 3] = 1.0f;
     }
+    fs::path out;
     if (differing) {
-        fs::path out = fs::current_path() / "golden-failures";
+        out = test::failureDir("golden");
         fs::create_directories(out);
         writeExr(out / (name + "_actual.exr"), actual);
         writeExr(out / (name + "_expected.exr"), expected);
@@ -66,7 +69,7 @@ TEST_P(Golden, MatchesReferenceToTheBit) {
         writePngSrgb(out / (name + "_diff.png"), diff);
     }
     EXPECT_EQ(differing, 0u) << name << ": " << differing << " pixels differ (max " << maxErr
-                             << "); images in golden-failures/";
+                             << "); actual, expected and difference images in " << out.string();
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenes, Golden, ::testing::ValuesIn(test::kGoldenScenes));
@@ -148,19 +151,13 @@ TEST(DepthOffset, MatchesAHandComputation) {
     int checked = 0;
     for (std::size_t i = 0; i < r.fb.depth.size(); i += 97) {
         if (r.coverage.draw[i] != raster::grassDrawIndex(f)) continue;
-        const float* c = &r.fb.capture[i * 12];
-        raster::GrassInputs in;
-        std::copy(c, c + 2, in.uv);
-        std::copy(c + 2, c + 5, in.viewLocal);
-        std::copy(c + 5, c + 8, in.lightLocal);
-        std::copy(c + 8, c + 11, in.worldPos);
-        in.fragCoordZ = c[11];
-        raster::GrassOutput o = raster::shadeGrass(f, in);
+        const shader::GrassInputs in = raster::capturedInputs(r.fb, i);
+        const shader::GrassFragment o = raster::shadeGrass(f, in);
         double dist = raster::traceDepthDistance(f, in);  // the filtered depth-map distance, tile units
         if (!(dist >= 0)) continue;
-        glm::dvec3 p(in.worldPos[0], in.worldPos[1], in.worldPos[2]), eye(f.grass.eye);
+        glm::dvec3 p(in.worldPos), eye(f.grass.eye);
         glm::dvec3 ray = glm::normalize(p - eye);
-        glm::dvec3 vl(in.viewLocal[0], in.viewLocal[1], in.viewLocal[2]);
+        glm::dvec3 vl(in.viewLocal);
         double cosView = std::max(glm::normalize(vl).z, 0.001);
         double meters =
             std::min(dist * double(f.grass.tileSize), 0.999 * double(f.grass.layerHeight) / cosView);
@@ -192,4 +189,48 @@ TEST(Effects, LevelOfDetailChangesOnlyTheFarField) {
         }
     EXPECT_EQ(nearDiffering, 0u);
     EXPECT_GT(farDiffering, std::size_t(W * H / 10));
+}
+
+// The capture layout (shaders/grass.glsl packGrassInputs) round-trips every
+// input exactly, and keeps gl_FragCoord.z last with the varyings before it in
+// the order the CPU vertex stage interpolates them (raster/renderer.cpp
+// relies on that: the rasterizer appends z to the varyings).
+TEST(Capture, RoundTripsAndKeepsFragCoordZLast) {
+    shader::GrassInputs in;
+    in.uv = {1.5f, -2.25f};
+    in.viewLocal = {0.1f, 0.2f, 0.3f};
+    in.lightLocal = {0.4f, 0.5f, 0.6f};
+    in.worldPos = {7.0f, 8.0f, 9.0f};
+    in.fragCoordZ = 0.75f;
+    float f[shader::kCaptureFloats];
+    shader::captureToFloats(shader::packGrassInputs(in), f);
+    EXPECT_EQ(f[shader::kCaptureFloats - 1], in.fragCoordZ);
+    const shader::GrassInputs back = shader::unpackGrassInputs(shader::captureFromFloats(f));
+    EXPECT_EQ(back.uv, in.uv);
+    EXPECT_EQ(back.viewLocal, in.viewLocal);
+    EXPECT_EQ(back.lightLocal, in.lightLocal);
+    EXPECT_EQ(back.worldPos, in.worldPos);
+    EXPECT_EQ(back.fragCoordZ, in.fragCoordZ);
+    // Each float is used once: no input is dropped or doubled.
+    std::vector<float> sorted(f, f + shader::kCaptureFloats);
+    std::sort(sorted.begin(), sorted.end());
+    EXPECT_EQ(std::adjacent_find(sorted.begin(), sorted.end()), sorted.end());
+}
+
+// A render's captured inputs are the fragment's own: shading them again
+// gives the pixel render wrote, bit for bit, on every grass pixel.
+TEST(Capture, ShadingTheCaptureGivesThePixel) {
+    Frame f = test::loadFrame("occluders");
+    raster::RenderOptions opt;
+    opt.captureGrass = true;
+    opt.coverage = true;
+    auto r = raster::renderCpu(f, opt);
+    int checked = 0;
+    for (std::size_t i = 0; i < r.fb.color.size(); ++i) {
+        if (r.coverage.draw[i] != raster::grassDrawIndex(f)) continue;
+        const shader::GrassFragment o = raster::shadeGrass(f, raster::capturedInputs(r.fb, i));
+        ASSERT_TRUE(o.color == r.fb.color[i]) << "pixel " << i;
+        ++checked;
+    }
+    EXPECT_GT(checked, 1000);
 }

@@ -13,6 +13,13 @@ namespace turf::test {
 inline std::filesystem::path sourceDir() {
     return TURF_SOURCE_DIR;
 }
+// Where a failing test writes its images: under the build tree, never the
+// source tree (the folder is created; the path goes into the message).
+inline std::filesystem::path failureDir(const std::string& what) {
+    const std::filesystem::path d = std::filesystem::path(TURF_BINARY_DIR) / "test-failures" / what;
+    std::filesystem::create_directories(d);
+    return d;
+}
 inline std::filesystem::path sceneFile(const std::string& name) {
     return sourceDir() / "tests" / "scenes" / (name + ".json");
 }

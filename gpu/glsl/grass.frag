@@ -8,7 +8,8 @@ in vec3 v_worldPos;
 layout(location = 0) out vec4 o_color;
 void main() {
     // precise: the whole computation keeps its stated order (no reassociation).
-    precise GrassFragment f = shadeGrass(v_uv, v_viewLocal, v_lightLocal, v_worldPos, gl_FragCoord.z);
+    precise GrassFragment f =
+        shadeGrass(GrassInputs(v_uv, v_viewLocal, v_lightLocal, v_worldPos, gl_FragCoord.z));
     if (!f.keep) discard;
     o_color = f.color;
 #ifdef TURF_WRITES_DEPTH

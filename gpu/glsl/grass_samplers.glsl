@@ -13,8 +13,8 @@ uniform sampler2D u_weightsCb;
 uniform sampler2D u_weightsCr;
 uniform sampler3D u_depthMaps;
 
-GrassFragment shadeGrass(vec2 uv, vec3 viewLocal, vec3 lightLocal, vec3 worldPos, float z) {
-    return grassFragment(uv, viewLocal, lightLocal, worldPos, z, u_grass, u_viewTopology,
+GrassFragment shadeGrass(GrassInputs inputs) {
+    return grassFragment(inputs, u_grass, u_viewTopology,
                          u_viewPoints, u_lightTopology, u_lightPoints, u_mean, u_eigenY, u_eigenCb,
                          u_eigenCr, u_weightsY, u_weightsCb, u_weightsCr, u_depthMaps);
 }

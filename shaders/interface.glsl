@@ -1,0 +1,71 @@
+// The interface of the shader stages, declared once (docs/design.md §3):
+// the uniform structs and the grass fragment stage's inputs and outputs. Both back ends
+// compile this file — GLSL as it stands, C++ through shaders/interface.h —
+// and expand the same field lists: the struct declarations below; in gpu/
+// the uniform setters and the list of uniform names the tests check against
+// the linked program. Needs the GLSL types only (no functions).
+
+// One line per uniform: FIELD(type, name). Only /* */ comments inside a
+// list (a // comment would swallow the line continuation).
+#define TURF_GRASS_PARAMS(FIELD)                                                          \
+    FIELD(mat4, viewProj)                                                                 \
+    FIELD(vec3, eye)                                                                      \
+    FIELD(vec3, sunDirection)   /* world space, unit, toward the sun */                  \
+    FIELD(vec3, sunRadiance)                                                              \
+    FIELD(float, tileSize)      /* metres per tile (tile coordinates are world / it) */  \
+    FIELD(float, layerHeight)   /* metres from the soil to the proxy surface */          \
+    FIELD(float, viewHullRadius) /* paraboloid radius of the view set's last ring */     \
+    FIELD(float, lodPixelAngle) /* level of detail: radians per pixel; 0 = off */        \
+    FIELD(int, btfWidth)                                                                  \
+    FIELD(int, btfHeight)                                                                 \
+    FIELD(int, numViews)                                                                  \
+    FIELD(int, coefY)           /* coefficients used per channel (<= stored) */          \
+    FIELD(int, coefCb)                                                                    \
+    FIELD(int, coefCr)                                                                    \
+    FIELD(int, silhouettes)     /* effects, 0 or 1 (docs/design.md §5) */                \
+    FIELD(int, depthOffset)                                                               \
+    FIELD(int, seamBlending)                                                              \
+    FIELD(int, chroma)                                                                    \
+    FIELD(int, nearestDirection) /* 1: the nearest sampled view and light alone */
+
+#define TURF_LAMBERT_PARAMS(FIELD)                                \
+    FIELD(mat4, viewProj)                                         \
+    FIELD(vec3, sunDirection)   /* world, unit, toward the sun */ \
+    FIELD(vec3, sunRadiance)                                      \
+    FIELD(vec3, skyRadiance)                                      \
+    FIELD(vec3, albedo)
+
+#define TURF_DECLARE_FIELD(type, name) type name;
+
+struct GrassParams {
+    TURF_GRASS_PARAMS(TURF_DECLARE_FIELD)
+};
+
+struct LambertParams {
+    TURF_LAMBERT_PARAMS(TURF_DECLARE_FIELD)
+};
+
+// What the grass fragment stage reads: the interpolated varyings and
+// gl_FragCoord.z. Fragment replay, `turf trace` and `turf explain` keep it per
+// pixel in the capture layout (GrassCapture, three RGBA32F texels); the one
+// pack and unpack are packGrassInputs / unpackGrassInputs in grass.glsl.
+struct GrassInputs {
+    vec2 uv;          // tile coordinates
+    vec3 viewLocal;   // toward the eye, in the local frame (T, B, N)
+    vec3 lightLocal;  // toward the sun, in the local frame
+    vec3 worldPos;
+    float fragCoordZ;
+};
+
+// What it writes.
+struct GrassFragment {
+    vec4 color;   // linear RGB, alpha 1
+    float depth;  // window depth to write
+    bool keep;    // false: a silhouette, discard
+};
+
+struct GrassCapture {
+    vec4 t0;
+    vec4 t1;
+    vec4 t2;
+};
