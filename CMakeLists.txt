@@ -2,7 +2,7 @@ cmake_minimum_required(VERSION 3.25)
 project(turf VERSION 0.1.0 LANGUAGES CXX)
 
 # turf is an oracle: the same inputs must give the same bits. Contraction of
-# a*b+c into an FMA is turned off everywhere (DESIGN.md §3) and the default
+# a*b+c into an FMA is turned off everywhere (docs/design.md §3) and the default
 # build never uses -march=native.
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -67,8 +67,11 @@ add_subdirectory(raster)
 if(TURF_BUILD_GL)
   add_subdirectory(gpu)
 endif()
+# lab/ and app/ need gpu/: with TURF_BUILD_GL=OFF (the ThreadSanitizer
+# build) they are configured but never built.
 add_subdirectory(lab)
 add_subdirectory(app)
+include(cmake/install.cmake)
 
 if(TURF_BUILD_TESTS)
   enable_testing()

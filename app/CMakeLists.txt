@@ -2,3 +2,4 @@
 # parse, call, report.
 add_executable(turf main.cpp cli_bake.cpp cli_render.cpp)
 target_link_libraries(turf PRIVATE turf_lab CLI11::CLI11 TBB::tbb)
+target_compile_definitions(turf PRIVATE TURF_VERSION="${PROJECT_VERSION}")

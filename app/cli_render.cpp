@@ -1,4 +1,6 @@
-// `turf render`, `turf demo` and `turf trace`: the CPU oracle.
+// The commands that render a scene: render, demo, parity, view, bench,
+// explain, study, truth and trace. Each parses its options and calls lab/
+// or a renderer; errors are reported by main().
 #include <cstdio>
 #include <filesystem>
 
@@ -25,23 +27,20 @@ Scene sceneOrDefault(const std::string& path) {
     return path.empty() ? defaultScene() : readScene(path);
 }
 
-void writeOutputs(const raster::Framebuffer& fb, const std::string& png, const std::string& exr) {
+// `-o` is PNG or EXR by its extension; `--exr` (kept for scripts) is always
+// EXR. Both are checked before any work, so a bad path costs nothing.
+void writeOutputs(const raster::Framebuffer& fb, const std::string& out, const std::string& exr) {
     FloatImage img = raster::toImage(fb);
-    if (!png.empty()) writePngSrgb(png, img);
+    if (!out.empty()) writeImage(out, img, "-o");
     if (!exr.empty()) writeExr(exr, img);
 }
 
-int renderScene(const Scene& scene, const std::string& png, const std::string& exr,
+int renderScene(const Scene& scene, const std::string& out, const std::string& exr,
                 const std::string& backend = "cpu") {
-    // Validate the outputs before any work, so a bad path costs nothing.
-    for (const std::string& p : {png, exr}) {
-        if (p.empty()) continue;
-        std::filesystem::path parent = std::filesystem::path(p).parent_path();
-        if (!parent.empty() && !std::filesystem::is_directory(parent))
-            throw InputError(p, "(output)", "its folder does not exist");
-    }
-    BtfAsset asset = loadGrassAsset(scene.grass.btf);
-    Frame frame = prepareFrame(scene, asset);
+    if (!out.empty()) checkImageOutput(out, "-o");
+    if (!exr.empty() && checkImageOutput(exr, "--exr") != ImageFormat::Exr)
+        throw InputError(exr, "--exr", "must end in .exr");
+    Frame frame = loadFrame(scene);
     std::printf("%s\n", frame.effects.summary().c_str());
     std::fflush(stdout);
     if (backend == "gl") {
@@ -51,19 +50,18 @@ int renderScene(const Scene& scene, const std::string& png, const std::string& e
         raster::Framebuffer fb(img.width, img.height, glm::vec4(0));
         fb.color = img.color;
         fb.depth = img.depth;
-        writeOutputs(fb, png, exr);
+        writeOutputs(fb, out, exr);
         std::printf("rendered %dx%d on %s in %.1f ms\n", img.width, img.height, ctx.renderer().c_str(),
                     img.milliseconds);
     } else {
-        raster::RenderOutput out = raster::renderCpu(frame);
-        writeOutputs(out.fb, png, exr);
+        raster::RenderOutput r = raster::renderCpu(frame);
+        writeOutputs(r.fb, out, exr);
         std::printf(
             "rendered %dx%d in %.1f ms (%llu triangles, %llu fragments shaded, %llu rejected early)\n",
-            out.fb.width, out.fb.height, out.milliseconds, (unsigned long long)out.stats.triangles,
-            (unsigned long long)out.stats.fragmentsShaded,
-            (unsigned long long)out.stats.fragmentsEarlyRejected);
+            r.fb.width, r.fb.height, r.milliseconds, (unsigned long long)r.stats.triangles,
+            (unsigned long long)r.stats.fragmentsShaded, (unsigned long long)r.stats.fragmentsEarlyRejected);
     }
-    for (const std::string& p : {png, exr})
+    for (const std::string& p : {out, exr})
         if (!p.empty()) std::printf("wrote %s\n", std::filesystem::absolute(p).c_str());
     return 0;
 }
@@ -71,12 +69,15 @@ int renderScene(const Scene& scene, const std::string& png, const std::string& e
 }  // namespace
 
 void addRenderCommands(CLI::App& app, SetRun setRun) {
-    auto* render = app.add_subcommand("render", "Render a scene with the CPU oracle");
+    auto* render =
+        app.add_subcommand("render", "Render a scene with the CPU oracle (default) or the GL back end");
     static std::string scene, png, exr, backend = "cpu";
     render->add_option("scene", scene, "scene JSON")->required();
-    render->add_option("-o,--output", png, "8-bit sRGB PNG");
-    render->add_option("--exr", exr, "linear float RGB + depth (Z) EXR");
-    render->add_option("--backend", backend, "cpu (the oracle) or gl")->check(CLI::IsMember({"cpu", "gl"}));
+    render->add_option("-o,--output", png, "the picture: out.png (8-bit sRGB) or out.exr (linear float + Z)");
+    render->add_option("--exr", exr, "also linear float RGB + depth (Z) EXR");
+    render->add_option("--backend", backend, "cpu (the oracle) or gl")
+        ->check(CLI::IsMember({"cpu", "gl"}))
+        ->capture_default_str();
     render->callback([=] {
         setRun([] {
             if (png.empty() && exr.empty())
@@ -87,18 +88,18 @@ void addRenderCommands(CLI::App& app, SetRun setRun) {
 
     auto* demo = app.add_subcommand("demo", "Render the built-in default scene");
     static std::string demoPng = "demo.png";
-    demo->add_option("-o,--output", demoPng, "8-bit sRGB PNG")->capture_default_str();
+    demo->add_option("-o,--output", demoPng, ".png (8-bit sRGB) or .exr (linear float + Z)")
+        ->capture_default_str();
     demo->callback([=] { setRun([] { return renderScene(defaultScene(), demoPng, ""); }); });
 
-    auto* parity = app.add_subcommand("parity", "Compare the oracle with the GL back end (DESIGN.md §4)");
+    auto* parity = app.add_subcommand("parity", "Compare the oracle with the GL back end (docs/design.md §4)");
     static std::string parityScene, parityDir;
     parity->add_option("scene", parityScene, "scene JSON (empty: the default scene)");
     parity->add_option("-o,--output", parityDir, "folder for heat-maps and summary.json")->required();
     parity->callback([=] {
         setRun([] {
             Scene s = sceneOrDefault(parityScene);
-            BtfAsset asset = loadGrassAsset(s.grass.btf);
-            Frame frame = prepareFrame(s, asset);
+            Frame frame = loadFrame(s);
             ParityReport r = runParity(frame, parityDir);
             std::printf("%s\nwrote %s\n", r.summary().c_str(),
                         (std::filesystem::path(parityDir) / "summary.json").c_str());
@@ -118,8 +119,7 @@ void addRenderCommands(CLI::App& app, SetRun setRun) {
     view->callback([=] {
         setRun([] {
             Scene s = sceneOrDefault(viewScene);
-            BtfAsset asset = loadGrassAsset(s.grass.btf);
-            Frame frame = prepareFrame(s, asset);
+            Frame frame = loadFrame(s);
             std::printf("%s\n", frame.effects.summary().c_str());
             gpu::ViewerOptions opt;
             opt.frames = frames;
@@ -168,13 +168,10 @@ void addRenderCommands(CLI::App& app, SetRun setRun) {
     truth->callback([=] {
         setRun([] {
             const std::filesystem::path out(truthOut);
-            if (out.extension() != ".exr" && out.extension() != ".png")
-                throw InputError(truthOut, "(output)", "must end in .exr or .png");
-            if (!out.parent_path().empty() && !std::filesystem::is_directory(out.parent_path()))
-                throw InputError(truthOut, "(output)", "its folder does not exist");
+            checkImageOutput(out, "-o");
             Scene s = sceneOrDefault(truthScene);
-            BtfAsset asset = loadGrassAsset(s.grass.btf);
-            Frame frame = prepareFrame(s, asset);
+            BtfAsset asset;
+            Frame frame = loadFrame(s, &asset);
             BakeConfig bake = bakeConfigFromJson(asset.bake, s.grass.btf + " (manifest bake)", BakeConfig{});
             // A first line before the long work (and for a watcher to know it began).
             std::printf("truth: %dx%d at %d paths per pixel, planting the field\n", s.camera.width,
@@ -185,10 +182,7 @@ void addRenderCommands(CLI::App& app, SetRun setRun) {
             opt.seed = truthSeed;
             TruthStats st;
             FloatImage img = renderGroundTruth(frame, bake, opt, &st);
-            if (out.extension() == ".exr")
-                writeExr(out, img);
-            else
-                writePngSrgb(out, img);
+            writeImage(out, img, "-o");
             std::printf(
                 "traced %dx%d at %d spp: %llu blades (%llu triangles) planted in %.1f s, %.1f Mrays in %.1f "
                 "s\n"
@@ -212,8 +206,7 @@ void addRenderCommands(CLI::App& app, SetRun setRun) {
             Scene s = sceneOrDefault(traceScene);
             if (x < 0 || y < 0 || x >= s.camera.width || y >= s.camera.height)
                 throw InputError("--pixel", pixel, "is outside the image");
-            BtfAsset asset = loadGrassAsset(s.grass.btf);
-            Frame frame = prepareFrame(s, asset);
+            Frame frame = loadFrame(s);
             std::fputs(raster::tracePixel(frame, x, y).c_str(), stdout);
             return 0;
         });

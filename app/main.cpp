@@ -1,5 +1,9 @@
-// turf: a thin command line over the libraries (STYLE.md habit 12).
+// turf: a thin command line over the libraries (parse, call, report).
+// Every user error, on the command line or in a file, is one line
+// "turf: file: field: what is wrong" and exit 1; an interrupt exits 130.
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <memory>
 
 #include <tbb/global_control.h>
@@ -8,22 +12,94 @@
 #include "app/commands.h"
 #include "base/error.h"
 #include "base/interrupt.h"
+#include "base/json_reader.h"
+
+namespace {
+
+// "turf rendr": the nearest command by edit distance, as for scene keys.
+bool unknownCommand(const CLI::App& app, int argc, char** argv) {
+    for (int i = 1; i < argc; ++i) {
+        const std::string a = argv[i];
+        if (a.rfind("-", 0) == 0) {
+            if (a == "--threads" && i + 1 < argc) ++i;  // its value
+            continue;
+        }
+        std::string best;
+        int bestDistance = 1 << 30;
+        for (const CLI::App* sub : app.get_subcommands({})) {
+            if (sub->get_name() == a) return false;
+            int d = turf::editDistance(a, sub->get_name());
+            if (d < bestDistance) bestDistance = d, best = sub->get_name();
+        }
+        std::string hint = bestDistance <= 3 ? "; did you mean \"" + best + "\"?" : "";
+        std::fprintf(stderr, "turf: %s: unknown command%s (turf --help lists them)\n", a.c_str(), hint.c_str());
+        return true;
+    }
+    return false;
+}
+
+// "--ouput": the nearest option of the command given (or of turf itself).
+std::string optionHint(const CLI::App& app, int argc, char** argv, const std::string& message) {
+    const CLI::App* cmd = &app;
+    for (int i = 1; i < argc; ++i)
+        for (const CLI::App* sub : app.get_subcommands({}))
+            if (sub->get_name() == argv[i]) cmd = sub;
+    for (int i = 1; i < argc; ++i) {
+        const std::string a = argv[i];
+        if (a.rfind("--", 0) != 0 || message.find(a) == std::string::npos) continue;
+        const std::string name = a.substr(0, a.find('='));
+        std::string best;
+        int bestDistance = 1 << 30;
+        for (const CLI::App* owner : {cmd, &app})
+            for (const CLI::Option* o : owner->get_options())
+                for (const std::string& l : o->get_lnames()) {
+                    int d = turf::editDistance(name, "--" + l);
+                    if (d < bestDistance) bestDistance = d, best = "--" + l;
+                }
+        if (bestDistance <= 3) return "; did you mean " + best + "?";
+    }
+    return "";
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
     turf::installInterruptHandlers();  // first: a signal during start-up is handled too
     CLI::App app{"turf: real-time grass rendering with a BTF (Shah, Kontkanen, Pattanaik 2005)"};
     app.require_subcommand(1);
+    // Global options are accepted before or after the command: subcommands
+    // made after this inherit fallthrough to the parent's options.
+    app.fallthrough();
     int threads = 0;
-    app.add_option("--threads", threads, "worker threads (0 = all cores)")->check(CLI::Range(0, 1024));
+    app.add_option("--threads", threads, "worker threads, any command (0 = all cores; the bits do not depend on it)")
+        ->check(CLI::Validator(
+            [](std::string& v) -> std::string {
+                char* end = nullptr;
+                const long n = std::strtol(v.c_str(), &end, 10);
+                if (v.empty() || *end != '\0' || n < 0 || n > 1024)
+                    return "must be a whole number from 0 to 1024, got \"" + v + "\"";
+                return "";
+            },
+            "0..1024"))
+        ->capture_default_str();
+    app.set_version_flag("--version", std::string("turf ") + TURF_VERSION);
     std::function<int()> run;
     auto setRun = [&](std::function<int()> f) { run = std::move(f); };
     turf::addBakeCommands(app, setRun);
     turf::addRenderCommands(app, setRun);
-    app.fallthrough();
+    for (CLI::App* sub : app.get_subcommands({}))
+        sub->footer("Global options, before or after the command:\n  --threads N   worker threads (0 = all cores; "
+                    "the output bits do not depend on N)\n  --version     turf's version");
+    if (unknownCommand(app, argc, argv)) return 1;
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
-        return app.exit(e);
+        // --help and --version exit 0; every command-line error exits 1, as
+        // every other user error does.
+        if (e.get_exit_code() == 0) return app.exit(e);
+        std::fprintf(stderr, "turf: %s%s (--help lists the options)\n", e.what(),
+                     optionHint(app, argc, argv, e.what()).c_str());
+        return 1;
     }
     std::unique_ptr<tbb::global_control> limit;
     if (threads > 0)
@@ -34,8 +110,8 @@ int main(int argc, char** argv) {
     } catch (const turf::InputError& e) {
         std::fprintf(stderr, "turf: %s\n", e.what());
         return 1;
-    } catch (const turf::Interrupted&) {
-        std::fprintf(stderr, "\nturf: interrupted; nothing was written (a bake resumes with --resume)\n");
+    } catch (const turf::Interrupted& e) {
+        std::fprintf(stderr, "\nturf: interrupted; %s\n", e.what());
         return 130;
     } catch (const std::exception& e) {
         std::fprintf(stderr, "turf: %s\n", e.what());

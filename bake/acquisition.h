@@ -1,4 +1,4 @@
-// BTF acquisition (paper §3.1, DESIGN.md §1.2): for one view direction, the
+// BTF acquisition (paper §3.1, docs/design.md §1.2): for one view direction, the
 // images under every light direction and the view's depth map, rendered by a
 // small path tracer over the real blade geometry. The primary hit and the
 // whole path of a (texel, view, sample) serve all lights: only the next-event

@@ -52,7 +52,7 @@ struct BakeConfig {
     bool storeImages = false;
     // Depth maps: a ray that travels this far (in layer heights, along the
     // ray) without hitting a blade gets the sentinel -1, as one that reaches
-    // the soil does (DESIGN.md §1.2; the paper's "outside the grass tile").
+    // the soil does (docs/design.md §1.2; the paper's "outside the grass tile").
     // 0 (the default): no limit but the soil, which keeps the interior of a
     // field right (a discarded fragment reveals the soil it really shows).
     // Crest silhouettes come from the horizon fade in the shader instead.

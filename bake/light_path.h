@@ -1,6 +1,6 @@
 // One light path of the small path tracer that both the bake (through the
 // periodic tile, paper §3.1) and the ground truth (through the whole field,
-// DESIGN.md §6) run, so the two see the same light transport: next-event
+// docs/design.md §6) run, so the two see the same light transport: next-event
 // estimation toward every light with shadow rays, light through translucent
 // blades, a constant sky and cosine-weighted inter-reflection bounces.
 #pragma once
@@ -29,7 +29,7 @@ struct PathHit {
 };
 
 namespace path {
-// Offsets that stop secondary rays re-hitting their own blade (DESIGN.md §8),
+// Offsets that stop secondary rays re-hitting their own blade (docs/design.md §8),
 // in tile units (a tile is 1 x 1).
 inline constexpr float kNormalOffset = 2e-4f;
 inline constexpr float kTnear = 1e-5f;

@@ -1,4 +1,4 @@
-// The procedural grass tile (DESIGN.md §1.1): blades as cubic Hermite ribbons
+// The procedural grass tile (docs/design.md §1.1): blades as cubic Hermite ribbons
 // rooted in [0,1)^2, soil at z = 0, the layer's top at z = h. A blade that
 // hangs over an edge exists across the opposite edge because the tracer
 // tiles the plane with copies (bake/tile_tracer.h).

@@ -2,7 +2,7 @@
 // Embree. A ray is traced in chunks of at most one tile of horizontal travel;
 // before each chunk its origin is wrapped back into the home tile, so a
 // fixed 5 x 5 ring of instances is enough for any direction, grazing ones
-// included (DESIGN.md §8: at 75 degrees a ray crosses 3.7 x h sideways).
+// included (docs/design.md §8: at 75 degrees a ray crosses 3.7 x h sideways).
 #pragma once
 
 #include <embree3/rtcore.h>

@@ -1,5 +1,6 @@
 #include "base/float_image.h"
 
+#include <cctype>
 #include <cmath>
 
 #include <OpenImageIO/imageio.h>
@@ -78,6 +79,28 @@ void writePngSrgb(const fs::path& path, const FloatImage& img) {
         for (int c = 0; c < 3; ++c) rgb[p * 3 + c] = encodeSrgb8(img.pixels[p * nc + c]);
     OIIO::ImageSpec spec(img.width, img.height, 3, OIIO::TypeDesc::UINT8);
     writeWith(path, "png", spec, rgb.data());
+}
+
+ImageFormat checkImageOutput(const std::filesystem::path& path, const std::string& field) {
+    std::string ext = path.extension().string();
+    for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+    if (ext != ".png" && ext != ".exr")
+        throw InputError(path.string(), field,
+                         ext.empty() ? "has no extension; turf writes .png (8-bit sRGB) or .exr (linear float)"
+                                     : "\"" + ext + "\" is not an image turf writes (.png: 8-bit sRGB, "
+                                                     ".exr: linear float)");
+    const std::filesystem::path parent = path.parent_path();
+    if (!parent.empty() && !std::filesystem::is_directory(parent))
+        throw InputError(path.string(), field, "its folder does not exist");
+    if (std::filesystem::is_directory(path)) throw InputError(path.string(), field, "is a folder");
+    return ext == ".png" ? ImageFormat::Png : ImageFormat::Exr;
+}
+
+void writeImage(const std::filesystem::path& path, const FloatImage& img, const std::string& field) {
+    if (checkImageOutput(path, field) == ImageFormat::Png)
+        writePngSrgb(path, img);
+    else
+        writeExr(path, img);
 }
 
 }  // namespace turf

@@ -23,4 +23,13 @@ FloatImage readExr(const std::filesystem::path& path, int width, int height, int
 void writePngSrgb(const std::filesystem::path& path, const FloatImage& img);
 unsigned char encodeSrgb8(float linear);
 
+// The image files turf writes, chosen by the output's extension (any case):
+// .png (8-bit sRGB) or .exr (linear float). checkImageOutput refuses anything
+// else, or a folder that does not exist, before any work is done:
+// "PATH: FIELD: ..." naming the extensions turf writes.
+enum class ImageFormat { Png, Exr };
+ImageFormat checkImageOutput(const std::filesystem::path& path, const std::string& field);
+// Writes by extension (after checkImageOutput's checks).
+void writeImage(const std::filesystem::path& path, const FloatImage& img, const std::string& field);
+
 }  // namespace turf

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <stdexcept>
+#include <string>
 
 namespace turf {
 
@@ -12,8 +13,10 @@ bool interruptRequested();
 void requestInterrupt();  // for tests
 void clearInterrupt();    // for tests
 
+// what(): what the interrupted work left behind, for the one message turf
+// prints ("interrupted; <what>").
 struct Interrupted : std::runtime_error {
-    Interrupted() : std::runtime_error("interrupted") {}
+    explicit Interrupted(const std::string& left = "nothing was written") : std::runtime_error(left) {}
 };
 inline void throwIfInterrupted() {
     if (interruptRequested()) throw Interrupted();

@@ -1,4 +1,4 @@
-// The shared shader source compiled as C++ (DESIGN.md §3). Everything in
+// The shared shader source compiled as C++ (docs/design.md §3). Everything in
 // shaders/btf_common.glsl becomes a function in turf::shader; the GL back end
 // compiles the very same file as GLSL. The functions have internal linkage
 // (each translation unit that includes this gets its own copy, as each GL

@@ -11,5 +11,5 @@ add_custom_command(OUTPUT ${_turf_embedded}
   DEPENDS ${_turf_glsl} ${PROJECT_SOURCE_DIR}/cmake/embed_shaders.cmake
   COMMENT "Embedding the GLSL sources" VERBATIM)
 add_library(turf_gpu gl_context.cpp gl_probe.cpp gl_program.cpp gl_renderer.cpp viewer.cpp ${_turf_embedded})
-target_include_directories(turf_gpu PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+target_include_directories(turf_gpu PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/turf>)
 target_link_libraries(turf_gpu PUBLIC turf_scene turf_btf PkgConfig::EPOXY glfw glm::glm)

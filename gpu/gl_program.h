@@ -1,4 +1,4 @@
-// Shader programs from the one shader source (DESIGN.md §3): the GL side
+// Shader programs from the one shader source (docs/design.md §3): the GL side
 // prepends `#version 450 core` and its defines, then the files of shaders/
 // unchanged, then the small wrapper with main() from gpu/glsl/.
 #pragma once

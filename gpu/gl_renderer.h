@@ -1,6 +1,6 @@
 // The GL back end: uploads a Frame (the same packed textures, meshes and
 // uniform values the oracle uses), draws it into float colour and depth
-// targets and reads it back. Also runs fragment replay (DESIGN.md §4.1).
+// targets and reads it back. Also runs fragment replay (docs/design.md §4.1).
 #pragma once
 
 #include <memory>

@@ -7,6 +7,7 @@
 #include "bake/bake.h"
 #include "base/error.h"
 #include "base/files.h"
+#include "scene/frame.h"
 
 namespace turf {
 
@@ -36,6 +37,35 @@ BtfAsset loadGrassAsset(const std::string& btf, bool quiet) {
         bakeAsset(c, dir, opt);
     }
     return loadAsset(dir);
+}
+
+BtfAsset loadGrassAsset(const Scene& scene, bool quiet) {
+    const std::string sceneName = scene.file.empty() ? "(built-in scene)" : scene.file.string();
+    const std::string& btf = scene.grass.btf;
+    if (btf.rfind("preset:", 0) == 0) {
+        // Checked before any work, in the scene's terms (not the --preset flag's).
+        try {
+            presetConfig(btf.substr(7));
+        } catch (const InputError& e) {
+            // The bake's message names its --preset flag; keep only its verdict.
+            const std::string what = e.what();
+            const std::size_t verdict = what.find("unknown preset");
+            throw InputError(sceneName, "grass.btf",
+                             "\"" + btf + "\": " + (verdict == std::string::npos ? what : what.substr(verdict)));
+        }
+    }
+    try {
+        return loadGrassAsset(btf, quiet);
+    } catch (const InputError& e) {
+        throw InputError(sceneName, "grass.btf", e.what());
+    }
+}
+
+Frame loadFrame(const Scene& scene, BtfAsset* assetOut, bool quiet) {
+    BtfAsset asset = loadGrassAsset(scene, quiet);
+    Frame frame = prepareFrame(scene, asset);
+    if (assetOut) *assetOut = std::move(asset);
+    return frame;
 }
 
 }  // namespace turf

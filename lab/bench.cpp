@@ -34,6 +34,13 @@ double median(std::vector<double> v) {
     return v.empty() ? 0 : v[v.size() / 2];
 }
 
+// The interquartile range: the spread quoted beside a median.
+double iqr(std::vector<double> v) {
+    if (v.size() < 2) return 0;
+    std::sort(v.begin(), v.end());
+    return v[(3 * (v.size() - 1)) / 4] - v[(v.size() - 1) / 4];
+}
+
 double timeMs(const std::function<void()>& f) {
     auto t0 = Clock::now();
     f();
@@ -157,7 +164,7 @@ int runBench(bool quick, const std::string& jsonPath) {
         }
     }
 
-    // 1b. What skipping an effect the scene cannot show saves (DESIGN.md §5):
+    // 1b. What skipping an effect the scene cannot show saves (docs/design.md §5):
     //     the default scene without occluders, external occlusion auto (off,
     //     early depth rejection kept) against forced on.
     {
@@ -183,19 +190,25 @@ int runBench(bool quick, const std::string& jsonPath) {
                         fmt("skipping saves %.0f %%", 100.0 * (1.0 - ma / mb))});
     }
 
-    // 2. The oracle against the arithmetic floor.
+    // 2. The oracle against the arithmetic floor: renders and floor loops
+    //    interleaved (ABAB...), the ratio of the two medians.
     {
         Frame f = benchFrame(asset, 640, 480);
-        raster::RenderOutput out = raster::renderCpu(f);
-        double products = double(out.grassFragments) * productsPerFragment(f) / (out.milliseconds * 1e-3);
-        std::vector<double> floors;
-        for (int r = 0; r < 3; ++r) floors.push_back(multiplyAddFloor(quick ? 0.2 : 0.5));
-        double floor = median(floors);
+        raster::renderCpu(f);  // warm
+        std::vector<double> products, floors;
+        for (int r = 0; r < std::max(reps, 5); ++r) {
+            raster::RenderOutput out = raster::renderCpu(f);
+            products.push_back(double(out.grassFragments) * productsPerFragment(f) / (out.milliseconds * 1e-3));
+            floors.push_back(multiplyAddFloor(quick ? 0.1 : 0.3));
+        }
+        const double p = median(products), floor = median(floors);
         j["floor_products_per_s"] = floor;
-        j["fraction_of_floor"] = products / floor;
-        rows.push_back({"oracle fragment-coefficient products/s", fmt("%.2f G/s", products * 1e-9),
-                        fmt("bare multiply-add loop %.2f G/s", floor * 1e-9),
-                        fmt("%.3f of the floor", products / floor)});
+        j["oracle_products_per_s"] = p;
+        j["fraction_of_floor"] = p / floor;
+        rows.push_back({"oracle fragment-coefficient products/s",
+                        fmt("%.3f G/s", p * 1e-9) + fmt(" (IQR %.3f)", iqr(products) * 1e-9),
+                        fmt("bare multiply-add loop %.2f G/s", floor * 1e-9) + fmt(" (IQR %.2f)", iqr(floors) * 1e-9),
+                        fmt("%.3f of the floor (medians)", p / floor)});
     }
 
     // 3. Bake throughput against a bare Embree loop over the same tile.

@@ -445,7 +445,7 @@ int runExplain(const std::string& scenePath, const std::string& preset, const fs
             (unsigned long long)tst.triangles, tst.buildSeconds, tst.traceSeconds, out.milliseconds, err.rmse,
             err.psnr, err.ssim);
         page.section(
-            "The frame and the ground truth", "§4, Figure 1; DESIGN.md §6",
+            "The frame and the ground truth", "§4, Figure 1; docs/design.md §6",
             "turf render / turf demo; truth/ground_truth.cpp renderGroundTruth",
             "The whole frame from the CPU oracle (the GL back end gives the same bits on every pixel of "
             "an unclipped triangle: <code>turf parity</code>), beside the ground truth: the same scene "

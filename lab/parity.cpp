@@ -109,6 +109,8 @@ ParityReport runParity(const Frame& frame, const fs::path& dir) {
         }
         double derr = std::abs(double(cpu.fb.depth[i]) - double(img.depth[i]));
         bool differs = cov != covGl || ulp != 0 || cpu.fb.depth[i] != img.depth[i];
+        r.coveredPixels += cov;
+        r.comparedPixels += cov && !cpu.coverage.clipped[i];
         r.coverageDiffering += cov != covGl;
         r.colorDiffering += ulp != 0;
         r.depthDiffering += cpu.fb.depth[i] != img.depth[i];
@@ -170,6 +172,8 @@ nlohmann::json ParityReport::toJson() const {
               {"coverage_differing", coverageDiffering},
               {"color_differing", colorDiffering},
               {"depth_differing", depthDiffering},
+              {"covered", coveredPixels},
+              {"compared", comparedPixels},
               {"differing_clipped_triangle", differingClipped},
               {"differing_triangle_edge", differingEdge},
               {"differing_other", differingOther},
@@ -181,16 +185,18 @@ nlohmann::json ParityReport::toJson() const {
 }
 
 std::string ParityReport::summary() const {
-    char buf[512];
+    char buf[768];
     std::snprintf(
         buf, sizeof buf,
         "parity on %s: replay %llu/%llu pixels differ (max %u ULP); pipeline %llu coverage, %llu colour, "
         "%llu depth of %llu pixels differ (%llu clipped, %llu edge, %llu other; max colour error %.3g, "
-        "99.9th %.3g)",
+        "99.9th %.3g); %llu of %llu covered pixels on unclipped triangles (%.0f %%) compared to the bit",
         renderer.c_str(), (unsigned long long)replayDiffering, (unsigned long long)replayPixels, replayMaxUlp,
         (unsigned long long)coverageDiffering, (unsigned long long)colorDiffering,
         (unsigned long long)depthDiffering, (unsigned long long)pixels, (unsigned long long)differingClipped,
-        (unsigned long long)differingEdge, (unsigned long long)differingOther, maxColorError, p999ColorError);
+        (unsigned long long)differingEdge, (unsigned long long)differingOther, maxColorError, p999ColorError,
+        (unsigned long long)comparedPixels, (unsigned long long)coveredPixels,
+        coveredPixels ? 100.0 * double(comparedPixels) / double(coveredPixels) : 0.0);
     return buf;
 }
 

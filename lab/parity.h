@@ -1,4 +1,4 @@
-// `turf parity` (DESIGN.md §4): the oracle against the GL back end at two
+// `turf parity` (docs/design.md §4): the oracle against the GL back end at two
 // levels — fragment replay (bit for bit, ULP histogram) and the whole
 // pipeline (coverage, colour, depth; every differing pixel classified).
 #pragma once
@@ -19,6 +19,9 @@ struct ParityReport {
     std::array<std::uint64_t, 6> replayUlpHistogram{};  // 0, 1, 2-3, 4-15, 16-255, >= 256
     // Whole pipeline.
     std::uint64_t pixels = 0, coverageDiffering = 0, colorDiffering = 0, depthDiffering = 0;
+    // Pixels the oracle covered, and those of them whose triangle llvmpipe
+    // does not clip: where bits are promised and compared (docs/design.md §4.2).
+    std::uint64_t coveredPixels = 0, comparedPixels = 0;
     std::uint64_t differingClipped = 0, differingEdge = 0, differingOther = 0;
     double maxColorError = 0, p999ColorError = 0, maxDepthError = 0;
     std::string renderer;

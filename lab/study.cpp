@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <map>
+#include <optional>
 #include <memory>
 #include <sstream>
 
@@ -16,6 +17,7 @@
 #include "base/float_image.h"
 #include "base/image_metrics.h"
 #include "base/interrupt.h"
+#include "btf/ycbcr.h"
 #include "gpu/gl_context.h"
 #include "gpu/gl_renderer.h"
 #include "lab/scene_library.h"
@@ -64,7 +66,36 @@ struct StudyBake {
     BtfAsset asset;
     int all = 0;            // coefficients stored per channel (= min(texels, images, 256))
     bool fullRank = false;  // all == min(texels, images): the PCA reproduces F exactly
+    // The uncompressed BTF rebuilt from the baked images without the PCA
+    // (identityAsset), when the shader can sum that many images; otherwise
+    // empty, and "uncompressed" is the asset with every coefficient it has.
+    std::optional<BtfAsset> uncompressed;
 };
+
+// The baked images as an asset of their own, without the PCA: mean 0,
+// eigen-texture m = image m (in YCbCr), F'(image m) = the m-th unit vector.
+// The shader's sum then gives back each image as baked, so a render of it is
+// the uncompressed BTF by a path independent of the PCA's basis.
+BtfAsset identityAsset(const BtfAsset& a) {
+    const int T = a.texels(), M = a.numImages();
+    TURF_CHECK(a.images.size() == std::size_t(M) * T * 3, "the bake kept no images");
+    BtfAsset u = a;
+    u.mean.assign(std::size_t(T) * 3, 0.0f);
+    for (int c = 0; c < 3; ++c) {
+        ChannelBasis& b = u.channels[c];
+        b.count = M;
+        b.eigen.assign(std::size_t(T) * M, 0.0f);
+        b.weights.assign(std::size_t(M) * M, 0.0f);
+        for (int m = 0; m < M; ++m) {
+            b.weights[std::size_t(m) * M + m] = 1.0f;
+            for (int t = 0; t < T; ++t) {
+                const float* rgb = &a.images[(std::size_t(m) * T + t) * 3];
+                b.eigen[std::size_t(m) * T + t] = rgbToYcbcr(rgb[0], rgb[1], rgb[2])[c];
+            }
+        }
+    }
+    return u;
+}
 
 struct Row {
     std::string scene, knob, value, bake = "base";
@@ -105,9 +136,11 @@ StudyBake bakeFor(BakeConfig c) {
     b.all = std::min({kShaderMaxCoefficients, T, M});
     b.fullRank = b.all == std::min(T, M);
     c.coefficients = {b.all, b.all, b.all};
+    c.storeImages = true;
     auto t0 = Clock::now();
     b.asset = bakeInMemory(c);
     b.config = c;
+    if (M <= kShaderMaxCoefficients) b.uncompressed = identityAsset(b.asset);
     std::printf("  baked %dx%d, %d views x %d lights, %d spp, %d blades in %.1f s\n", c.width, c.height,
                 b.asset.views.size(), b.asset.lights.size(), c.samplesPerTexel, c.tile.blades,
                 std::chrono::duration<double>(Clock::now() - t0).count());
@@ -312,12 +345,15 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
             raster::RenderOutput out = raster::renderCpu(f);
             r.cpuMs = cpuMedianMs(f, reps);
             r.glMs = glMedianMs(f, reps, gl);
-            // The same bake, rendered the same way, with every coefficient.
+            // The same bake, rendered the same way, from its uncompressed
+            // images (or, past the shader's limit, with every coefficient).
             Row full = r;
             full.coefY = full.coefC = -1;
             FloatImage img = rgbOf(out.fb);
             FloatImage uncompressed =
-                rgbOf(raster::renderCpu(prepareFrame(rowScene(s, full, b), b.asset)).fb);
+                rgbOf(raster::renderCpu(prepareFrame(rowScene(s, full, b), b.uncompressed ? *b.uncompressed
+                                                                                          : b.asset))
+                          .fb);
             r.vsTruth = compareImages(img, truth);
             r.vsUncompressed = compareImages(img, uncompressed);
             r.memoryMiB = memoryMiB(b.asset, r.usedY, r.usedC);
@@ -425,7 +461,7 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
             b.asset.lights.size(), b.config.samplesPerTexel, r.usedY, r.usedC, r.seams ? 1 : 0,
             r.nearest ? "nearest" : "three", r.lod ? 1 : 0, r.cpuMs, r.glMs, r.memoryMiB, r.vsTruth.rmse,
             r.vsTruth.psnr, r.vsTruth.ssim, r.vsUncompressed.rmse, r.vsUncompressed.psnr,
-            r.vsUncompressed.ssim, b.fullRank ? 1 : 0, truthNoise[r.scene]);
+            r.vsUncompressed.ssim, b.uncompressed ? 1 : 0, truthNoise[r.scene]);
         csv << line;
     }
     writeFileAtomic(dir / "study.csv", csv.str());
@@ -460,7 +496,7 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
                << fmt("%.1f", r.cpuMs) << " | " << (r.glMs >= 0 ? fmt("%.1f", r.glMs) : "-") << " | "
                << fmt("%.2f", r.memoryMiB) << " | " << fmt("%.4f", r.vsTruth.rmse) << " | "
                << psnrText(r.vsTruth.psnr) << " | " << fmt("%.3f", r.vsTruth.ssim) << " | "
-               << fmt("%.2g", r.vsUncompressed.rmse) << (b.fullRank ? "" : " (rank 256)") << " | "
+               << fmt("%.2g", r.vsUncompressed.rmse) << (b.uncompressed ? "" : " (vs all coefficients)") << " | "
                << psnrText(r.vsUncompressed.psnr) << " |\n";
         }
         md << "\n";

@@ -1,4 +1,4 @@
-// `turf study`: what accuracy costs in time (DESIGN.md §6). Every knob —
+// `turf study`: what accuracy costs in time (docs/design.md §6). Every knob —
 // coefficient counts, BTF resolution, direction sets, interpolation, seam
 // blending, bake samples, level of detail — on three scenes, each row timed
 // on the CPU oracle and GL and compared with the ground truth and with the

@@ -15,7 +15,7 @@ struct Framebuffer {
     std::vector<glm::vec4> color;
     std::vector<float> depth;
     // Optional per-pixel capture of the winning fragment's inputs (the
-    // G-buffer of fragment replay, DESIGN.md §4.1); `captureStride` floats.
+    // G-buffer of fragment replay, docs/design.md §4.1); `captureStride` floats.
     int captureStride = 0;
     std::vector<float> capture;
 

@@ -1,4 +1,4 @@
-// Only the effects a scene calls for (DESIGN.md §5). Each effect is on, off
+// Only the effects a scene calls for (docs/design.md §5). Each effect is on, off
 // or auto; auto is decided here from the scene itself, once, for both back
 // ends, with the reason in words.
 #pragma once

@@ -1,4 +1,4 @@
-// A scene (DESIGN.md §9): camera, sun, terrain, grass, occluders and the
+// A scene (docs/design.md §9): camera, sun, terrain, grass, occluders and the
 // effects it asks for. Read strictly from JSON by scene/scene_file.cpp.
 #pragma once
 

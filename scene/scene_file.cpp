@@ -158,8 +158,9 @@ Scene sceneFromJsonText(const std::string& text, const std::string& name,
 }
 
 Scene readScene(const std::filesystem::path& path) {
-    std::string text;
     if (!std::filesystem::exists(path)) throw InputError(path.string(), "(file)", "does not exist");
+    if (std::filesystem::is_directory(path))
+        throw InputError(path.string(), "(file)", "is a folder; a scene is one .json file");
     json j = parseJsonFile(path.string());  // line:column on syntax errors
     return sceneFromJsonText(j.dump(), path.string(), path.parent_path());
 }

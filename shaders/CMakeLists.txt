@@ -1,6 +1,6 @@
-# The one source of the vertex and fragment stages (DESIGN.md §3). The GL back
+# The one source of the vertex and fragment stages (docs/design.md §3). The GL back
 # end loads the .glsl files as text; the CPU back end #includes them after the
 # C++ prelude in glsl_cpu.h. Header-only: an INTERFACE target.
 add_library(turf_shaders INTERFACE)
-target_include_directories(turf_shaders INTERFACE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+target_include_directories(turf_shaders INTERFACE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/turf>)
 target_link_libraries(turf_shaders INTERFACE glm::glm)

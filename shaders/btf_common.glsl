@@ -1,4 +1,4 @@
-// Shared by both back ends (DESIGN.md §3): written in the GLSL subset that also
+// Shared by both back ends (docs/design.md §3): written in the GLSL subset that also
 // compiles as C++ over shaders/glsl_cpu.h. Rules: explicit evaluation order,
 // no swizzles beyond one component, no transcendental functions, float
 // literals with an f suffix, array parameters read-only, structs filled field
@@ -21,7 +21,7 @@ vec4 transformPoint(mat4 m, vec3 p) {
     return ((m[0] * p.x + m[1] * p.y) + m[2] * p.z) + m[3];
 }
 
-// ---- YCbCr (DESIGN.md §1.3; paper §3.2) ------------------------------------
+// ---- YCbCr (docs/design.md §1.3; paper §3.2) ------------------------------------
 // BT.709 luma weights on linear RGB, no offsets: Y = Kr R + Kg G + Kb B,
 // Cb = (B - Y) / (2 (1 - Kb)), Cr = (R - Y) / (2 (1 - Kr)) with Kr = 0.2126,
 // Kb = 0.0722. The forward matrix lives in btf/ycbcr.h; this is its inverse,
@@ -35,7 +35,7 @@ vec3 ycbcrToRgb(float y, float cb, float cr) {
     return vec3(r, g, b);
 }
 
-// ---- Three-direction interpolation (DESIGN.md §2; paper §3.3) --------------
+// ---- Three-direction interpolation (docs/design.md §2; paper §3.3) --------------
 // A direction set ships as two textures, both TOPOLOGY_WIDTH texels wide:
 //   points   (RGBA32F): sample i -> its paraboloid point (px, py, 0, 0)
 //   topology (RGBA32I): [0] = (triangles, hull vertices, grid size, 0)

@@ -1,4 +1,4 @@
-// The C++ side of the shared shader subset (DESIGN.md §3): maps GLSL names
+// The C++ side of the shared shader subset (docs/design.md §3): maps GLSL names
 // onto GLM and onto CPU texture objects, so that the files in shaders/ compile
 // unchanged as C++. Only integer fetches exist (texelFetch); filtering is done
 // in the shader itself, so both back ends do the same arithmetic.

@@ -41,6 +41,8 @@ target_link_libraries(truth_test PRIVATE turf_truth)
 turf_test(image_metrics_test)
 turf_test(interrupt_test)
 add_dependencies(interrupt_test turf)
+turf_test(cli_test)
+add_dependencies(cli_test turf)
 turf_test(stability_test)
 target_link_libraries(stability_test PRIVATE turf_raster)
 # The explain page in headless Chromium.
@@ -49,3 +51,9 @@ add_test(NAME Explain.PageLoadsInABrowser
 set_tests_properties(Explain.PageLoadsInABrowser PROPERTIES TIMEOUT 300 ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
 add_test(NAME Study.QuickCsvAndFallingError COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/study_test.sh $<TARGET_FILE:turf>)
 set_tests_properties(Study.QuickCsvAndFallingError PROPERTIES TIMEOUT 300 ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+# Library use: install turf, build a consumer with find_package(turf) and
+# render a golden to the bit (not under the sanitizers: the consumer is an
+# ordinary build).
+add_test(NAME Install.ConsumerRendersAGoldenToTheBit
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/consumer_test.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(Install.ConsumerRendersAGoldenToTheBit PROPERTIES TIMEOUT 300)

@@ -1,4 +1,4 @@
-// Property tests of the three-direction interpolation (DESIGN.md §2), run
+// Property tests of the three-direction interpolation (docs/design.md §2), run
 // through the shader's own code compiled as C++.
 #include <cmath>
 #include <limits>

@@ -126,11 +126,27 @@ TEST(GlProbe, SharedFunctionsAgreeBitForBit) {
     }
 }
 
-class Parity : public ::testing::TestWithParam<const char*> {};
+
+// The parity scenes, each with the terrain tessellation (a factor on the
+// scene's resolution) at which at least half of its covered pixels lie on
+// triangles llvmpipe does not clip. The pictures are the same surfaces;
+// finer triangles only move the clip boundary to the image's edges.
+struct ParityScene {
+    const char* name;
+    int tessellation;
+};
+std::ostream& operator<<(std::ostream& o, const ParityScene& p) {
+    return o << p.name;
+}
+
+class Parity : public ::testing::TestWithParam<ParityScene> {};
 
 TEST_P(Parity, ReplayBitIdenticalAndPipelineDiffersOnlyOnClippedTriangles) {
     NEED_GL();
-    Frame f = test::loadFrame(GetParam());
+    Scene s;
+    test::loadFrame(GetParam().name, &s);
+    for (int& r : s.terrain.resolution) r *= GetParam().tessellation;
+    Frame f = prepareFrame(s, loadAsset(s.grass.btf));
     ParityReport r = runParity(f, "");
     SCOPED_TRACE(r.summary());
     EXPECT_GT(r.replayPixels, 1000u);
@@ -138,6 +154,11 @@ TEST_P(Parity, ReplayBitIdenticalAndPipelineDiffersOnlyOnClippedTriangles) {
     if (r.renderer.find("llvmpipe") != std::string::npos) {
         EXPECT_EQ(r.coverageDiffering, 0u);
         EXPECT_EQ(r.differingEdge + r.differingOther, 0u);
+        // Differences are excused only on triangles llvmpipe clips: at least
+        // half of each scene's covered pixels must be compared to the bit, or
+        // the test proves nothing.
+        EXPECT_GE(double(r.comparedPixels), 0.5 * double(r.coveredPixels));
+        EXPECT_GT(r.coveredPixels, 1000u);
     }
     EXPECT_LT(r.maxColorError, 0.05);
 }
@@ -146,10 +167,17 @@ TEST_P(Parity, ReplayBitIdenticalAndPipelineDiffersOnlyOnClippedTriangles) {
 // a view along the triangulation's edges, a low sun beyond the last ring;
 // the level of detail and nearest-direction interpolation.
 INSTANTIATE_TEST_SUITE_P(Scenes, Parity,
-                         ::testing::Values("flat_top", "grazing", "crest", "occluders", "pole", "low_sun",
-                                           "far_field_lod", "nearest"));
+                         ::testing::Values(ParityScene{"flat_top", 1}, ParityScene{"grazing", 4},
+                                           ParityScene{"crest", 1}, ParityScene{"occluders", 2},
+                                           ParityScene{"pole", 8}, ParityScene{"low_sun", 2},
+                                           ParityScene{"far_field_lod", 4}, ParityScene{"nearest", 4}),
+                         [](const auto& info) { return std::string(info.param.name); });
 
-TEST(GlRender, SameFilesAsTheOracleWithinParity) {
+// A whole frame of the default-sized occluders scene: every pixel's colour
+// within 0.05 of the oracle's (the bound of a clipped triangle's varyings on
+// llvmpipe; a real GPU may differ more in coverage, not here). The bit-exact
+// claims are the Parity tests' above.
+TEST(GlRender, WholeFrameColourWithinParityBound) {
     NEED_GL();
     Frame f = test::loadFrame("occluders");
     gpu::GlContext ctx(f.scene.camera.width, f.scene.camera.height, false);

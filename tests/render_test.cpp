@@ -89,7 +89,7 @@ TEST(Render, SameBitsOnOneTwoAndEightThreads) {
 }
 
 TEST(Render, ExternalOcclusionWithoutOccludersChangesNoColour) {
-    // DESIGN.md §5: an effect the scene cannot show may be skipped without
+    // docs/design.md §5: an effect the scene cannot show may be skipped without
     // changing the picture. Flat fields have no occluders (auto: off).
     for (const char* name : {"flat_top", "grazing"}) {
         Frame off = test::loadFrame(name);
@@ -140,7 +140,7 @@ TEST(Trace, EndsInTheValueRenderWrote) {
 
 // The depth offset against a hand computation in double: the fragment moves
 // along the view ray by the depth-map distance (clamped to the layer) and is
-// projected with the camera's matrix (DESIGN.md §2).
+// projected with the camera's matrix (docs/design.md §2).
 TEST(DepthOffset, MatchesAHandComputation) {
     Frame f = test::loadFrame("occluders");
     ASSERT_EQ(f.grass.depthOffset, 1);

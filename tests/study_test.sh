@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # `turf study --quick` on one scene: the CSV has its columns, error against
-# the uncompressed BTF falls as luminance coefficients rise (to exactly zero
-# with all of them), SSIM stays in [0, 1], and every picture is a real PNG.
+# the uncompressed BTF — rendered from an asset rebuilt from the baked images
+# without the PCA (lab/study.cpp identityAsset), so not zero by construction —
+# falls as luminance coefficients rise, to float rounding (< 1e-5) with all of
+# them; SSIM stays in [0, 1], and every picture is a real PNG.
 set -euo pipefail
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
@@ -11,9 +13,16 @@ want="scene,knob,value,btf_resolution,views,lights,bake_samples,luma_coefficient
 [ "$header" = "$want" ] || { echo "FAIL: header is '$header'"; exit 1; }
 [ -s "$out/study.md" ] || { echo "FAIL: no study.md"; exit 1; }
 # Luma rows in order of coefficients: RMSE against the uncompressed BTF
-# (column 19) must not rise (allowing 1e-9) and ends at 0.
-awk -F, '$2 == "luma" { if (n++ && $19 > prev + 1e-9) { print "FAIL: rmse rises at " $3 ": " $19 " > " prev; bad = 1 } prev = $19; last = $19 }
-         END { if (n < 6) { print "FAIL: only " n " luma rows"; exit 1 } if (last != 0) { print "FAIL: all coefficients should be exact, rmse " last; exit 1 } exit bad }' "$out/study.csv"
+# (column 19) must not rise (allowing 1e-6 of rounding), the comparison must
+# be the independent one (uncompressed_exact, column 22), the first row must
+# be far from it and the last within float rounding.
+awk -F, '$2 == "luma" { if (n++ && $19 > prev + 1e-6) { print "FAIL: rmse rises at " $3 ": " $19 " > " prev; bad = 1 }
+                        if ($22 != 1) { print "FAIL: not compared with the rebuilt images: " $0; bad = 1 }
+                        if (n == 1) first = $19; prev = $19; last = $19 }
+         END { if (n < 6) { print "FAIL: only " n " luma rows"; exit 1 }
+               if (!(first > 1e-3)) { print "FAIL: 4 coefficients should be visibly off, rmse " first; exit 1 }
+               if (!(last < 1e-5)) { print "FAIL: all coefficients should reproduce the images, rmse " last; exit 1 }
+               exit bad }' "$out/study.csv"
 # Every knob of the issue has rows; every error is a number; SSIM in [0, 1].
 for knob in luma chroma seam_blending direction_interpolation lod btf_resolution direction_set bake_samples; do
     grep -q "^flat_top,$knob," "$out/study.csv" || { echo "FAIL: no $knob rows"; exit 1; }

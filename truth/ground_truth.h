@@ -1,4 +1,4 @@
-// The ground truth (DESIGN.md §6): a scene ray-traced with the full blade
+// The ground truth (docs/design.md §6): a scene ray-traced with the full blade
 // geometry instead of a BTF on a proxy. The bake's tile is repeated over the
 // terrain, every blade bent into the terrain's local frame (its points keep
 // their tile coordinates and rise along the interpolated terrain normal, the

@@ -1,0 +1,154 @@
+// The command line as a user meets it: global options after the command,
+// outputs that are what their names say, one exit code for every user error,
+// did-you-mean for commands and options, --version, messages that name the
+// scene file and field that led to a bad asset. Each runs the real binary.
+#include <sys/wait.h>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "test_support.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Outcome {
+    int status = -1;
+    std::string output;  // stdout and stderr together
+};
+
+std::string quote(const std::string& s) {
+    std::string q = "'";
+    for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return q + "'";
+}
+
+Outcome runTurf(const std::vector<std::string>& args) {
+    std::string cmd = quote(TURF_BINARY);
+    for (const auto& a : args) cmd += " " + quote(a);
+    cmd += " 2>&1";
+    Outcome r;
+    FILE* p = popen(cmd.c_str(), "r");
+    if (!p) return r;
+    char buf[4096];
+    std::size_t n;
+    while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.output.append(buf, n);
+    int st = pclose(p);
+    r.status = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+    return r;
+}
+
+fs::path scratch(const std::string& name) {
+    fs::path d = fs::temp_directory_path() / ("turf_cli_" + std::to_string(::getpid()));
+    fs::create_directories(d);
+    fs::remove_all(d / name);
+    return d / name;
+}
+
+std::string scene(const std::string& name) {
+    return turf::test::sceneFile(name).string();
+}
+
+bool isPng(const fs::path& p) {
+    std::ifstream f(p, std::ios::binary);
+    char magic[4] = {};
+    f.read(magic, 4);
+    return magic[1] == 'P' && magic[2] == 'N' && magic[3] == 'G';
+}
+bool isExr(const fs::path& p) {
+    std::ifstream f(p, std::ios::binary);
+    unsigned char magic[4] = {};
+    f.read(reinterpret_cast<char*>(magic), 4);
+    return magic[0] == 0x76 && magic[1] == 0x2f && magic[2] == 0x31 && magic[3] == 0x01;
+}
+
+}  // namespace
+
+TEST(Cli, GlobalOptionsWorkAfterTheCommand) {
+    const fs::path out = scratch("after.png");
+    Outcome r = runTurf({"render", scene("flat_top"), "--threads", "2", "-o", out.string()});
+    EXPECT_EQ(r.status, 0) << r.output;
+    EXPECT_TRUE(isPng(out));
+    const fs::path before = scratch("before.png");
+    EXPECT_EQ(runTurf({"--threads", "1", "render", scene("flat_top"), "-o", before.string()}).status, 0);
+}
+
+TEST(Cli, OutputsAreWhatTheirNamesSay) {
+    const fs::path exr = scratch("out.exr"), png = scratch("OUT.PNG");
+    EXPECT_EQ(runTurf({"render", scene("flat_top"), "-o", exr.string()}).status, 0);
+    EXPECT_TRUE(isExr(exr)) << "-o out.exr must write an EXR";
+    EXPECT_EQ(runTurf({"render", scene("flat_top"), "-o", png.string()}).status, 0);
+    EXPECT_TRUE(isPng(png));
+    for (const char* bad : {"out.jpg", "out", "out.exr.tmp"}) {
+        const fs::path p = scratch(bad);
+        Outcome r = runTurf({"render", scene("flat_top"), "-o", p.string()});
+        EXPECT_EQ(r.status, 1) << bad;
+        EXPECT_NE(r.output.find(".png"), std::string::npos) << "names the extensions turf writes: " << r.output;
+        EXPECT_FALSE(fs::exists(p)) << bad;
+    }
+    Outcome t = runTurf({"truth", scene("flat_top"), "-o", scratch("truth.tif").string()});
+    EXPECT_EQ(t.status, 1) << "truth follows the same rule";
+    EXPECT_EQ(t.output.find("planting"), std::string::npos) << "refused before any work: " << t.output;
+}
+
+TEST(Cli, EveryUserErrorExitsOne) {
+    for (const std::vector<std::string>& args : std::vector<std::vector<std::string>>{
+             {"rendr", scene("flat_top")},
+             {},
+             {"render"},
+             {"render", scene("flat_top"), "--frobnicate"},
+             {"--threads", "abc", "render", scene("flat_top"), "-o", "x.png"},
+             {"render", scene("flat_top"), "--backend", "vulkan", "-o", "x.png"}}) {
+        Outcome r = runTurf(args);
+        EXPECT_EQ(r.status, 1) << r.output;
+        EXPECT_EQ(r.output.rfind("turf: ", 0), 0u) << "one line starting turf: " << r.output;
+    }
+}
+
+TEST(Cli, DidYouMeanForCommandsAndOptions) {
+    Outcome c = runTurf({"rendr", scene("flat_top")});
+    EXPECT_NE(c.output.find("did you mean \"render\""), std::string::npos) << c.output;
+    Outcome o = runTurf({"render", scene("flat_top"), "--ouput", "x.png"});
+    EXPECT_NE(o.output.find("did you mean --output"), std::string::npos) << o.output;
+    Outcome t = runTurf({"--threads", "abc", "demo"});
+    EXPECT_NE(t.output.find("whole number"), std::string::npos) << t.output;
+}
+
+TEST(Cli, VersionAndHelpExitZero) {
+    Outcome v = runTurf({"--version"});
+    EXPECT_EQ(v.status, 0);
+    EXPECT_EQ(v.output.rfind("turf ", 0), 0u) << v.output;
+    Outcome h = runTurf({"render", "--help"});
+    EXPECT_EQ(h.status, 0);
+    EXPECT_NE(h.output.find("--threads"), std::string::npos) << "help lists the global options";
+    EXPECT_NE(h.output.find("=cpu"), std::string::npos) << "help shows defaults";
+}
+
+TEST(Cli, AFolderWhereAFileIsExpectedSaysSo) {
+    Outcome r = runTurf({"render", fs::temp_directory_path().string(), "-o", scratch("x.png").string()});
+    EXPECT_EQ(r.status, 1);
+    EXPECT_NE(r.output.find("folder"), std::string::npos) << r.output;
+}
+
+TEST(Cli, AssetErrorsNameTheSceneFileAndField) {
+    // A scene whose grass.btf is missing, not an asset, or a preset typo.
+    const fs::path dir = scratch("assets");
+    fs::create_directories(dir / "empty.btf");
+    for (const std::string& btf : {std::string("missing.btf"), std::string("empty.btf"), std::string("preset:papr")}) {
+        const fs::path s = dir / "scene.json";
+        std::ofstream(s) << R"({"camera": {"position": [0, -3, 1], "look_at": [0, 0, 0], "width": 32, "height": 24},
+                               "grass": {"btf": ")"
+                         << btf << R"("}})";
+        Outcome r = runTurf({"render", s.string(), "-o", (dir / "x.png").string()});
+        EXPECT_EQ(r.status, 1) << btf;
+        EXPECT_NE(r.output.find(s.string() + ": grass.btf: "), std::string::npos) << btf << ": " << r.output;
+        if (btf == "preset:papr") {
+            EXPECT_NE(r.output.find("test, demo, paper"), std::string::npos) << r.output;
+            EXPECT_EQ(r.output.find("--preset"), std::string::npos) << "no --preset was given: " << r.output;
+        }
+        EXPECT_FALSE(fs::exists(dir / "x.png"));
+    }
+}
