@@ -90,15 +90,22 @@ TEST(Render, SameBitsOnOneTwoAndEightThreads) {
 
 TEST(Render, ExternalOcclusionWithoutOccludersChangesNoColour) {
     // docs/design.md §5: an effect the scene cannot show may be skipped without
-    // changing the picture. Flat fields have no occluders (auto: off).
-    for (const char* name : {"flat_top", "grazing"}) {
+    // changing the picture. Scenes without occluders (auto: off), among them
+    // hills that hide parts of themselves: there the skipped depth writes
+    // keep early depth rejection of the proxy's hidden fragments, which
+    // forcing the offset on turns off (the backstop never writes depth, so it
+    // rejects early either way).
+    for (const char* name : {"flat_top", "grazing", "crest", "nearest"}) {
         Frame off = test::loadFrame(name);
-        ASSERT_EQ(off.grass.depthOffset, 0);
+        ASSERT_TRUE(off.occluders.empty()) << name;
+        ASSERT_EQ(off.grass.depthOffset, 0) << name;
         Frame on = off;
         on.grass.depthOffset = 1;
         auto a = raster::renderCpu(off), b = raster::renderCpu(on);
         EXPECT_TRUE(a.fb.color == b.fb.color) << name;
-        EXPECT_GT(a.stats.fragmentsEarlyRejected + 1, b.stats.fragmentsEarlyRejected) << name;
+        if (std::string(name) == "crest")
+            EXPECT_GT(a.stats.fragmentsEarlyRejected, b.stats.fragmentsEarlyRejected + 1000)
+                << name << " hides parts of itself";
     }
 }
 
