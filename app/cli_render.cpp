@@ -165,6 +165,13 @@ void addRenderCommands(CLI::App& app, SetRun setRun) {
     truth->add_option("--spp", truthSpp, "paths per pixel")->capture_default_str();
     truth->add_option("--seed", truthSeed, "keys every random number with (pixel, sample)")
         ->capture_default_str();
+    static double truthMaxMemoryGb = 0;
+    static bool truthNoCull = false;
+    truth->add_option("--max-memory", truthMaxMemoryGb,
+                      "GB the planted field may use (0: half of this machine's memory); refused before planting")
+        ->check(CLI::Range(0.0, 1e6))
+        ->capture_default_str();
+    truth->add_flag("--no-cull", truthNoCull, "plant every tile, also those the camera cannot see");
     truth->callback([=] {
         setRun([] {
             const std::filesystem::path out(truthOut);
@@ -180,6 +187,10 @@ void addRenderCommands(CLI::App& app, SetRun setRun) {
             TruthOptions opt;
             opt.samplesPerPixel = truthSpp;
             opt.seed = truthSeed;
+            opt.cull = !truthNoCull;
+            opt.maxMemoryBytes = std::uint64_t(truthMaxMemoryGb * double(1ull << 30));
+            std::printf("truth: %s\n", estimateGroundTruth(frame, bake, opt).summary().c_str());
+            std::fflush(stdout);
             TruthStats st;
             FloatImage img = renderGroundTruth(frame, bake, opt, &st);
             writeImage(out, img, "-o");

@@ -34,10 +34,9 @@ Scene sceneFrom(const std::string& camera, const std::string& sun, const std::st
                              "truth_test", ".");
 }
 
-TruthStats trace(const Scene& s, int spp, FloatImage* img = nullptr) {
+TruthStats trace(const Scene& s, int spp, FloatImage* img = nullptr, TruthOptions o = {}) {
     Frame f = prepareFrame(s, testAsset());
     BakeConfig bake = bakeConfigFromJson(testAsset().bake, "test asset", BakeConfig{});
-    TruthOptions o;
     o.samplesPerPixel = spp;
     o.progress = false;
     TruthStats st;
@@ -85,12 +84,14 @@ TEST(Truth, HillsPlantAsManyBladesAsAPlane) {
     const std::string cam = R"({ "position": [0, -3, 2], "look_at": [0, 0, 0], "width": 16, "height": 12 })";
     const std::string sun = R"({ "direction": [0.3, -0.4, 0.8], "radiance": [3, 3, 3] })";
     const int perTile = presetConfig("test").tile.blades;
+    TruthOptions all;
+    all.cull = false;
     TruthStats plane =
-        trace(sceneFrom(cam, sun, R"({ "kind": "plane", "size": [2, 2], "resolution": [8, 8] })"), 1);
+        trace(sceneFrom(cam, sun, R"({ "kind": "plane", "size": [2, 2], "resolution": [8, 8] })"), 1, nullptr, all);
     TruthStats hills =
         trace(sceneFrom(cam, sun,
                         R"({ "kind": "hills", "size": [2, 2], "resolution": [40, 40], "amplitude": 0.8 })"),
-              1);
+              1, nullptr, all);
     EXPECT_EQ(plane.blades, std::uint64_t(64 * perTile));  // (2 m / 0.25 m)^2 tiles
     EXPECT_EQ(hills.blades, plane.blades);
     EXPECT_EQ(hills.triangles, plane.triangles);
@@ -130,4 +131,90 @@ TEST(Truth, AbsurdSamplesPerPixelIsAnInputError) {
     Scene s = readScene(test::sceneFile("flat_top"));
     EXPECT_THROW(trace(s, 0), InputError);
     EXPECT_THROW(trace(s, 1 << 20), InputError);
+}
+
+namespace {
+
+double maxAbsDifference(const FloatImage& a, const FloatImage& b) {
+    double m = 0;
+    for (std::size_t i = 0; i < a.pixels.size(); ++i)
+        m = std::max(m, double(std::abs(a.pixels[i] - b.pixels[i])));
+    return m;
+}
+
+const std::string kCornerCamera =
+    R"({ "position": [2.0, 2.0, 0.7], "look_at": [3.2, 3.2, 0], "fov_y_deg": 40, "width": 48, "height": 32 })";
+// Low enough that a blade's shadow reaches three tiles: outside the view, the
+// culling margin must keep the blades that cast it.
+const std::string kLowSun = R"({ "direction": [0.6, -0.8, 0.08], "radiance": [3, 3, 3] })";
+
+}  // namespace
+
+// Culling plants only the tiles the camera can see (with the shadow margin):
+// looking at one corner of an 8 m field, most tiles go, and with the test
+// bake (no bounces) the picture keeps every bit, low sun and all.
+TEST(Truth, CullingDropsUnseenTilesAndKeepsThePicture) {
+    Scene s = sceneFrom(kCornerCamera, kLowSun, R"({ "kind": "hills", "size": [8, 8], "resolution": [32, 32],
+                                                     "amplitude": 0.2 })");
+    TruthOptions all;
+    all.cull = false;
+    FloatImage culled, full;
+    TruthStats c = trace(s, 2, &culled), f = trace(s, 2, &full, all);
+    EXPECT_LT(c.estimate.tilesPlanted * 4, f.estimate.tilesPlanted) << "most tiles are out of view";
+    EXPECT_EQ(c.estimate.tilesOverTerrain, f.estimate.tilesOverTerrain);
+    EXPECT_EQ(maxAbsDifference(culled, full), 0.0);
+}
+
+// On level ground every tile is the same blades shifted: blocks of tiles
+// are one instanced scene, the same surface, so the same picture to float
+// rounding of the vertex positions, at a fraction of the memory.
+TEST(Truth, LevelBlocksAreInstancedWithTheSamePicture) {
+    Scene s = sceneFrom(kCornerCamera, kLowSun, R"({ "kind": "plane", "size": [8, 8], "resolution": [4, 4] })");
+    TruthOptions instanced, explicitBlades;
+    instanced.cull = explicitBlades.cull = false;
+    explicitBlades.instance = false;
+    FloatImage inst, expl;
+    TruthStats a = trace(s, 2, &inst, instanced), b = trace(s, 2, &expl, explicitBlades);
+    EXPECT_GT(a.estimate.tilesInstanced, 0u);
+    EXPECT_EQ(a.blades, b.blades) << "instancing plants the same field";
+    EXPECT_LT(a.triangles * 4, b.triangles) << "but stores a fraction of it";
+    double sum = 0;
+    int differ = 0;
+    for (std::size_t i = 0; i < inst.pixels.size(); ++i) {
+        sum += std::abs(inst.pixels[i] - expl.pixels[i]);
+        differ += std::abs(inst.pixels[i] - expl.pixels[i]) > 1e-3f;
+    }
+    // A path that grazes a blade's edge may go either way after a rounding
+    // difference (measured: 6 of 4608 values past 1e-3, mean 3e-4).
+    EXPECT_LT(sum / double(inst.pixels.size()), 1e-3);
+    EXPECT_LT(differ, int(inst.pixels.size() / 100));
+}
+
+// A field that does not fit is refused before planting, with the estimate.
+TEST(Truth, RefusesAFieldThatDoesNotFitBeforePlanting) {
+    Scene s = sceneFrom(kCornerCamera, kLowSun, R"({ "kind": "hills", "size": [8, 8], "resolution": [32, 32] })");
+    TruthOptions tiny;
+    tiny.maxMemoryBytes = 1 << 20;
+    try {
+        trace(s, 1, nullptr, tiny);
+        FAIL() << "a 1 MB limit must refuse the field";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("--max-memory"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("GB"), std::string::npos) << "names the estimate: " << e.what();
+    }
+}
+
+// The newcomer's 200 m meadow seen from eye height: 160 M blades, planted
+// as instanced level blocks, fits in well under a gigabyte and renders.
+TEST(Truth, A200MetreMeadowFitsAndRenders) {
+    Scene s = sceneFrom(R"({ "position": [0, -95, 1.7], "look_at": [0, 0, 1.2], "fov_y_deg": 50, "far": 500,
+                             "width": 64, "height": 48 })",
+                        kLowSun, R"({ "kind": "plane", "size": [200, 200], "resolution": [50, 50] })");
+    FloatImage img;
+    TruthStats st = trace(s, 1, &img);
+    EXPECT_GT(st.blades, 50'000'000u);
+    EXPECT_LT(st.estimate.bytes, std::uint64_t(1) << 30);
+    double sum = 0;
+    for (float v : img.pixels) sum += v;
+    EXPECT_GT(sum, 0);
 }

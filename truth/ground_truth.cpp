@@ -5,7 +5,10 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <cstdio>
 #include <string>
+
+#include <unistd.h>
 
 #include <embree3/rtcore.h>
 #include <tbb/parallel_for.h>
@@ -96,9 +99,146 @@ struct FieldBlades {
     std::uint64_t blades = 0;
 };
 
-FieldBlades plantField(const TileMesh& tile, const Mesh& soil, float tileSize, float layerMetres) {
-    TerrainSurface surface(soil);
+// The tiles of the field the truth plants: every tile over the terrain whose
+// blades the camera can see, or that can shadow or light what it sees.
+// A tile is culled when its box — the tile square and the blade layer over
+// the terrain beneath it, grown by `margin` — lies wholly outside one plane
+// of the view frustum (the far plane is the distance cull). The margin keeps
+// the blades just outside the view that cast sun shadows into it (a blade
+// shadows at most layer height x cot(sun elevation) away) and the nearest
+// bounce light; farther blades outside the view are left out, so bounce
+// rays that leave the view meet the soil instead: that is the approximation.
+//
+// Where the terrain is level (a plane, or a level part of a mesh), every
+// tile is the same blades shifted: blocks of kBlock x kBlock such tiles are
+// one instanced Embree scene, placed by translation alone (exact: the same
+// surface, the normals unchanged), so a meadow of any size costs one block
+// of triangles. Tiles on slopes, curves or the terrain's edge are planted
+// blade by blade, bent into the terrain's frame.
+constexpr int kBlock = 8;
+
+struct FieldPlan {
+    std::vector<glm::ivec2> tiles;   // planted blade by blade, in row order
+    std::vector<glm::vec3> blocks;   // instanced blocks: first tile (i, j) and the level height (metres)
+    std::uint64_t tilesOverTerrain = 0, tilesInBlocks = 0;
+    std::uint64_t bladesPerTile = 0, trianglesPerTile = 0, verticesPerTile = 0;
+    std::uint64_t blades() const { return (tiles.size() + tilesInBlocks) * bladesPerTile; }
+    // Triangles in memory: the explicit tiles and one block (shared by every
+    // instance).
+    std::uint64_t storedTriangles() const {
+        return (tiles.size() + (blocks.empty() ? 0 : std::uint64_t(kBlock) * kBlock)) * trianglesPerTile;
+    }
+    // Resident bytes: kTruthBytesPerTriangle per stored triangle (arrays and
+    // BVH) and about 256 bytes per instance.
+    std::uint64_t bytes() const { return storedTriangles() * kTruthBytesPerTriangle + blocks.size() * 256; }
+};
+
+FieldPlan planField(const TileMesh& tile, const TerrainSurface& surface, const Frame& frame, bool cull,
+                    bool instance) {
+    FieldPlan plan;
+    std::vector<bool> bladeUsed(tile.blades.size(), false);
+    for (unsigned t = 0; t < tile.triangles.size(); ++t) bladeUsed[tile.triangleBlade[t]] = true;
+    plan.bladesPerTile = std::uint64_t(std::count(bladeUsed.begin(), bladeUsed.end(), true));
+    plan.trianglesPerTile = tile.triangles.size();
+    plan.verticesPerTile = tile.vertices.size();
+    const float T = frame.scene.grass.tileSize, h = frame.layerHeight;
+    const glm::vec3 sun = glm::normalize(frame.scene.sunDirection);
+    const float sinElevation = std::max(sun.z, 0.05f);
+    const float cotElevation = std::sqrt(std::max(0.0f, 1.0f - sinElevation * sinElevation)) / sinElevation;
+    const float margin = T + h * std::min(cotElevation, 20.0f);
+    const glm::mat4 vp = frame.scene.camera.viewProjection();
+    // Tiles in whole blocks, aligned to multiples of kBlock.
+    const glm::ivec2 t0(glm::floor(surface.lo() / T) - 1.0f), t1(glm::ceil(surface.hi() / T));
+    const glm::ivec2 b0 = glm::ivec2(glm::floor(glm::vec2(t0) / float(kBlock))),
+                     b1 = glm::ivec2(glm::floor(glm::vec2(t1) / float(kBlock)));
+    struct TileInfo {
+        bool over = false, level = false, visible = false;
+        float z = 0;
+    };
+    std::vector<TileInfo> info(std::size_t(kBlock) * kBlock);
+    for (int bj = b0.y; bj <= b1.y; ++bj)
+        for (int bi = b0.x; bi <= b1.x; ++bi) {
+            bool blockLevel = true, blockVisible = false;
+            int over = 0;
+            for (int k = 0; k < kBlock * kBlock; ++k) {
+                const int i = bi * kBlock + k % kBlock, j = bj * kBlock + k / kBlock;
+                TileInfo& ti = info[std::size_t(k)];
+                ti = TileInfo{};
+                // The terrain beneath the tile: its corners and centre.
+                float zlo = std::numeric_limits<float>::infinity(), zhi = -zlo;
+                bool level = true;
+                for (glm::vec2 c : {glm::vec2(0), glm::vec2(1, 0), glm::vec2(0, 1), glm::vec2(1), glm::vec2(0.5f)}) {
+                    glm::vec3 p, n;
+                    const glm::vec2 q = (glm::vec2(i, j) + c) * T;
+                    const bool inside = surface.locate(q, p, n);
+                    level = level && inside && n == glm::vec3(0, 0, 1);
+                    if (inside || surface.locate(glm::clamp(q, surface.lo(), surface.hi()), p, n))
+                        zlo = std::min(zlo, p.z), zhi = std::max(zhi, p.z);
+                }
+                if (!(zlo <= zhi) || i < t0.x || j < t0.y || i > t1.x || j > t1.y) {
+                    blockLevel = false;
+                    continue;  // no terrain under this tile
+                }
+                ti.over = true;
+                ++over;
+                ti.level = level && zlo == zhi;
+                ti.z = zlo;
+                ti.visible = true;
+                if (cull) {
+                    const glm::vec3 lo(glm::vec2(i, j) * T - margin, zlo - margin);
+                    const glm::vec3 hi(glm::vec2(i + 1, j + 1) * T + margin, zhi + h + margin);
+                    int outside[6] = {0, 0, 0, 0, 0, 0};
+                    for (int c = 0; c < 8; ++c) {
+                        const glm::vec4 v = vp * glm::vec4(c & 1 ? hi.x : lo.x, c & 2 ? hi.y : lo.y,
+                                                           c & 4 ? hi.z : lo.z, 1.0f);
+                        outside[0] += v.x < -v.w, outside[1] += v.x > v.w;
+                        outside[2] += v.y < -v.w, outside[3] += v.y > v.w;
+                        outside[4] += v.z < -v.w, outside[5] += v.z > v.w;
+                    }
+                    ti.visible = std::find(std::begin(outside), std::end(outside), 8) == std::end(outside);
+                }
+                blockLevel = blockLevel && ti.level && ti.z == info[0].z;
+                blockVisible = blockVisible || ti.visible;
+            }
+            plan.tilesOverTerrain += std::uint64_t(over);
+            if (!blockVisible) continue;
+            if (blockLevel && instance) {
+                plan.blocks.push_back({float(bi * kBlock), float(bj * kBlock), info[0].z});
+                plan.tilesInBlocks += std::uint64_t(kBlock) * kBlock;
+                continue;
+            }
+            for (int k = 0; k < kBlock * kBlock; ++k)
+                if (info[std::size_t(k)].over && info[std::size_t(k)].visible)
+                    plan.tiles.push_back({bi * kBlock + k % kBlock, bj * kBlock + k / kBlock});
+        }
+    std::sort(plan.tiles.begin(), plan.tiles.end(),
+              [](glm::ivec2 a, glm::ivec2 b) { return a.y != b.y ? a.y < b.y : a.x < b.x; });
+    return plan;
+}
+
+std::uint64_t defaultMaxMemory() {
+    const long pages = sysconf(_SC_PHYS_PAGES), size = sysconf(_SC_PAGE_SIZE);
+    return pages > 0 && size > 0 ? std::uint64_t(pages) * std::uint64_t(size) / 2 : std::uint64_t(4) << 30;
+}
+
+TruthEstimate estimateOf(const FieldPlan& plan, const TruthOptions& opt) {
+    TruthEstimate e;
+    e.tilesOverTerrain = plan.tilesOverTerrain;
+    e.tilesPlanted = plan.tiles.size() + plan.tilesInBlocks;
+    e.tilesInstanced = plan.tilesInBlocks;
+    e.blades = plan.blades();
+    e.triangles = plan.storedTriangles();
+    e.bytes = plan.bytes();
+    e.maxMemoryBytes = opt.maxMemoryBytes ? opt.maxMemoryBytes : defaultMaxMemory();
+    return e;
+}
+
+FieldBlades plantField(const TileMesh& tile, const TerrainSurface& surface, const FieldPlan& plan,
+                       float tileSize, float layerMetres) {
     FieldBlades f;
+    f.vertices.reserve(plan.tiles.size() * plan.verticesPerTile + 1);
+    f.triangles.reserve(plan.tiles.size() * plan.trianglesPerTile);
+    f.triangleBlade.reserve(plan.tiles.size() * plan.trianglesPerTile);
     // Each blade's triangles and vertices are contiguous in the tile mesh.
     struct Range {
         unsigned firstTri = 0, triCount = 0, firstVertex = ~0u, lastVertex = 0;
@@ -113,11 +253,10 @@ FieldBlades plantField(const TileMesh& tile, const Mesh& soil, float tileSize, f
         }
     }
     const float rise = layerMetres / tile.layerHeight;  // metres per tile unit of height
-    const glm::ivec2 i0(glm::floor(surface.lo() / tileSize) - 1.0f), i1(glm::ceil(surface.hi() / tileSize));
     std::vector<glm::vec3> placed;
-    for (int j = i0.y; j <= i1.y; ++j)
-        for (int i = i0.x; i <= i1.x; ++i)
-            for (std::size_t b = 0; b < tile.blades.size(); ++b) {
+    for (const glm::ivec2 ij : plan.tiles) {
+        const int i = ij.x, j = ij.y;
+        for (std::size_t b = 0; b < tile.blades.size(); ++b) {
                 const Range& r = ranges[b];
                 if (r.triCount == 0) continue;
                 glm::vec3 p, n;
@@ -143,7 +282,8 @@ FieldBlades plantField(const TileMesh& tile, const Mesh& soil, float tileSize, f
                     f.triangleBlade.push_back(unsigned(b));
                 }
                 ++f.blades;
-            }
+        }
+    }
     return f;
 }
 
@@ -155,9 +295,11 @@ void embreeError(void*, RTCError code, const char* str) {
 // The field, the soil and the occluders in one Embree scene, tile units.
 class FieldWorld {
 public:
-    FieldWorld(const Frame& frame, const BakeConfig& bake, const TileMesh& tile) : tile_(tile), bake_(bake) {
+    FieldWorld(const Frame& frame, const BakeConfig& bake, const TileMesh& tile, const TerrainSurface& surface,
+               const FieldPlan& plan)
+        : tile_(tile), bake_(bake) {
         const float T = frame.scene.grass.tileSize;
-        blades_ = plantField(tile, frame.geometry.soil, T, frame.layerHeight);
+        blades_ = plantField(tile, surface, plan, T, frame.layerHeight);
         device_ = rtcNewDevice(nullptr);
         TURF_CHECK(device_ != nullptr, "rtcNewDevice failed");
         rtcSetDeviceErrorFunction(device_, embreeError, nullptr);
@@ -172,16 +314,45 @@ public:
             occluderAlbedo_.push_back(frame.occluders[k].albedo);
             addMesh(occluders_.back());  // geometry 2 + k
         }
+        if (!plan.blocks.empty()) {
+            // One block of level tiles, in tile units with its first tile at
+            // the origin, instanced by translation over every level block.
+            Mesh level;
+            const float e = float(kBlock + 2) * T;
+            level.positions = {{-T, -T, 0}, {e, -T, 0}, {e, e, 0}, {-T, e, 0}};
+            level.normals.assign(4, glm::vec3(0, 0, 1));
+            level.indices = {0, 1, 2, 0, 2, 3};
+            FieldPlan one;
+            for (int k = 0; k < kBlock * kBlock; ++k) one.tiles.push_back({k % kBlock, k / kBlock});
+            block_ = plantField(tile, TerrainSurface(level), one, T, frame.layerHeight);
+            block_.vertices.push_back(glm::vec3(0));
+            blockScene_ = rtcNewScene(device_);
+            RTCScene top = scene_;
+            scene_ = blockScene_;
+            addTriangles(block_.vertices, block_.triangles.data(), block_.triangles.size());
+            scene_ = top;
+            rtcCommitScene(blockScene_);
+            for (const glm::vec3& b : plan.blocks) {
+                RTCGeometry g = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_INSTANCE);
+                rtcSetGeometryInstancedScene(g, blockScene_);
+                const float xfm[12] = {1, 0, 0, 0, 1, 0, 0, 0, 1, b.x, b.y, b.z / T};  // column-major 3x4
+                rtcSetGeometryTransform(g, 0, RTC_FORMAT_FLOAT3X4_COLUMN_MAJOR, xfm);
+                commit(g);
+            }
+        }
         rtcCommitScene(scene_);
     }
     ~FieldWorld() {
         rtcReleaseScene(scene_);
+        if (blockScene_) rtcReleaseScene(blockScene_);
         rtcReleaseDevice(device_);
     }
     FieldWorld(const FieldWorld&) = delete;
     FieldWorld& operator=(const FieldWorld&) = delete;
 
     const FieldBlades& blades() const { return blades_; }
+    std::uint64_t instancedTriangles() const { return block_.triangles.size(); }
+    std::uint64_t blockBlades() const { return block_.blades; }
 
     PathHit intersect(glm::vec3 o, glm::vec3 d, float tnear) const {
         RTCIntersectContext ctx;
@@ -203,7 +374,11 @@ public:
         h.position = o + d * rh.ray.tfar;
         glm::vec3 n = glm::normalize(glm::vec3(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z));
         h.normal = glm::dot(n, d) > 0 ? -n : n;  // every surface is two-sided
-        if (rh.hit.geomID == 0) {
+        if (rh.hit.instID[0] != RTC_INVALID_GEOMETRY_ID) {  // a blade of an instanced level block
+            h.albedo = tile_.blades[block_.triangleBlade[rh.hit.primID]].albedo;
+            h.transmits = true;
+            h.translucency = bake_.tile.translucency;
+        } else if (rh.hit.geomID == 0) {
             h.albedo = tile_.blades[blades_.triangleBlade[rh.hit.primID]].albedo;
             h.transmits = true;
             h.translucency = bake_.tile.translucency;
@@ -256,6 +431,8 @@ private:
     const TileMesh& tile_;
     const BakeConfig& bake_;
     FieldBlades blades_;
+    FieldBlades block_;  // one level block, instanced
+    RTCScene blockScene_ = nullptr;
     Mesh soil_;
     std::vector<Mesh> occluders_;
     std::vector<glm::vec3> occluderAlbedo_;
@@ -274,10 +451,17 @@ FloatImage renderGroundTruth(const Frame& frame, const BakeConfig& bake, const T
     throwIfInterrupted();
     auto t0 = Clock::now();
     const TileMesh tile = makeTileMesh(bake.tile);
-    FieldWorld world(frame, bake, tile);
+    const TerrainSurface surface(frame.geometry.soil);
+    const FieldPlan plan = planField(tile, surface, frame, opt.cull, opt.instance);
     TruthStats st;
-    st.blades = world.blades().blades;
-    st.triangles = world.blades().triangles.size();
+    st.estimate = estimateOf(plan, opt);
+    if (st.estimate.bytes > st.estimate.maxMemoryBytes)
+        throw InputError("turf truth", "--max-memory",
+                         "the field does not fit: " + st.estimate.summary() +
+                             "; raise --max-memory, or shrink the terrain or the view");
+    FieldWorld world(frame, bake, tile, surface, plan);
+    st.blades = world.blades().blades + plan.blocks.size() * world.blockBlades();
+    st.triangles = world.blades().triangles.size() + world.instancedTriangles();
     st.buildSeconds = secondsSince(t0);
 
     const float T = s.grass.tileSize;
@@ -341,6 +525,23 @@ FloatImage renderGroundTruth(const Frame& frame, const BakeConfig& bake, const T
     st.traceSeconds = secondsSince(t1);
     if (stats) *stats = st;
     return img;
+}
+
+TruthEstimate estimateGroundTruth(const Frame& frame, const BakeConfig& bake, const TruthOptions& opt) {
+    const TileMesh tile = makeTileMesh(bake.tile);
+    const TerrainSurface surface(frame.geometry.soil);
+    return estimateOf(planField(tile, surface, frame, opt.cull, opt.instance), opt);
+}
+
+std::string TruthEstimate::summary() const {
+    char buf[256];
+    std::snprintf(buf, sizeof buf,
+                  "about %.3g M blades (%.3g M triangles, %.2f GB) in %llu of the %llu tiles over the terrain; "
+                  "limit %.2f GB",
+                  double(blades) * 1e-6, double(triangles) * 1e-6, double(bytes) / double(1 << 30),
+                  (unsigned long long)tilesPlanted, (unsigned long long)tilesOverTerrain,
+                  double(maxMemoryBytes) / double(1 << 30));
+    return buf;
 }
 
 }  // namespace turf

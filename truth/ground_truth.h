@@ -10,6 +10,7 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 
 #include "bake/bake_config.h"
 #include "base/float_image.h"
@@ -17,19 +18,49 @@
 
 namespace turf {
 
+// Resident bytes per planted triangle (vertices, indices, blade ids and
+// Embree's BVH), measured on the default scene: 10.1 M triangles, 1.5 GB.
+inline constexpr std::uint64_t kTruthBytesPerTriangle = 150;
+
 struct TruthOptions {
     int samplesPerPixel = 16;
     std::uint64_t seed = 1;
     bool progress = true;  // a progress line on a terminal
+    // Plant only the tiles the camera can see, or that shadow or light what
+    // it sees (frustum and far-plane culling of whole tiles, with a margin).
+    bool cull = true;
+    // Level tiles in blocks of one instanced Embree scene (exact surface, the
+    // same picture to float rounding); off: every blade stored.
+    bool instance = true;
+    // The memory the field may use; 0: half of this machine's memory.
+    std::uint64_t maxMemoryBytes = 0;
+};
+
+// What planting will cost, known before it starts.
+struct TruthEstimate {
+    std::uint64_t tilesOverTerrain = 0, tilesPlanted = 0, tilesInstanced = 0;
+    std::uint64_t blades = 0;     // in the field, instanced ones included
+    std::uint64_t triangles = 0;  // stored (an instanced block counts once)
+    std::uint64_t bytes = 0;
+    std::uint64_t maxMemoryBytes = 0;  // the limit it is held to
+    std::string summary() const;       // one line: blades, triangles, GB, tiles kept
 };
 
 struct TruthStats {
-    std::uint64_t blades = 0, triangles = 0, rays = 0;
+    TruthEstimate estimate;
+    std::uint64_t blades = 0;     // in the field, instanced ones included
+    std::uint64_t triangles = 0;  // stored: the explicit blades and one instanced block
+    std::uint64_t rays = 0;
     double buildSeconds = 0, traceSeconds = 0;
 };
 
+// The estimate alone (cheap: one test per tile, nothing planted).
+TruthEstimate estimateGroundTruth(const Frame& frame, const BakeConfig& bake, const TruthOptions& options);
+
 // Linear RGB, top row first, frame.scene.camera's size. `bake` is the
-// config the frame's BTF was baked with (its tile, effects and sky).
+// config the frame's BTF was baked with (its tile, effects and sky). Refuses
+// (InputError naming --max-memory, with the estimate) before planting when
+// the field would need more than options.maxMemoryBytes.
 FloatImage renderGroundTruth(const Frame& frame, const BakeConfig& bake, const TruthOptions& options,
                              TruthStats* stats = nullptr);
 
