@@ -345,9 +345,20 @@ GrassDepth grassDepth(GrassDirections d, TexelFootprint f, GrassInputs inputs, G
     return z;
 }
 
+// Radiance is never negative, but a truncated PCA reconstruction can
+// undershoot (eq. 4 sums signed eigen-textures): 7.9 % of a meadow's pixels
+// had a channel below zero, down to -0.093. The policy: clamp at zero here,
+// in the one shader, so both back ends and every output agree. Against the
+// ground truth this is never worse per channel (the truth is >= 0) and
+// measured better: RMSE crest 0.0709 -> 0.0702, occluders 0.0930 -> 0.0924,
+// flat_top 0.03718 -> 0.03713 (docs/stability.md). A select, not max():
+// -0 and NaN give +0 on both back ends alike.
+float nonNegative(float x) { return x > 0.0f ? x : 0.0f; }
+
 // Step 6: YCbCr -> linear RGB under this scene's sun, with step 5's verdict.
 GrassFragment grassOutput(vec3 ycbcr, GrassDepth z, GrassParams p) {
-    vec3 rgb = ycbcrToRgb(ycbcr.x, ycbcr.y, ycbcr.z) * p.sunRadiance;
+    vec3 linear = ycbcrToRgb(ycbcr.x, ycbcr.y, ycbcr.z) * p.sunRadiance;
+    vec3 rgb = vec3(nonNegative(linear.x), nonNegative(linear.y), nonNegative(linear.z));
     GrassFragment frag;
     frag.color = vec4(rgb.x, rgb.y, rgb.z, 1.0f);
     frag.depth = z.depth;

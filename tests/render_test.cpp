@@ -241,3 +241,18 @@ TEST(Capture, ShadingTheCaptureGivesThePixel) {
     }
     EXPECT_GT(checked, 1000);
 }
+
+// The policy for values the method can make negative (shaders/grass.glsl
+// nonNegative): linear output is never below zero, on any test scene. The
+// truncated PCA undershoots on every one of them without it.
+TEST(Render, LinearOutputIsNeverNegative) {
+    for (const char* name : {"flat_top", "grazing", "crest", "occluders", "pole", "low_sun", "far_field_lod",
+                             "nearest"}) {
+        Frame f = test::loadFrame(name);
+        f.grass.coefY = std::min(f.grass.coefY, 4);  // few coefficients: the deepest undershoot
+        std::size_t negative = 0;
+        for (const auto& c : raster::renderCpu(f).fb.color)
+            for (int k = 0; k < 3; ++k) negative += !(c[k] >= 0.0f) || std::signbit(c[k]);
+        EXPECT_EQ(negative, 0u) << name;
+    }
+}
