@@ -13,6 +13,7 @@
 #include "base/error.h"
 #include "base/interrupt.h"
 #include "base/json_reader.h"
+#include "btf/asset.h"
 
 namespace {
 
@@ -82,7 +83,9 @@ int main(int argc, char** argv) {
             },
             "0..1024"))
         ->capture_default_str();
-    app.set_version_flag("--version", std::string("turf ") + TURF_VERSION);
+    app.set_version_flag("--version", std::string("turf ") + TURF_VERSION + " (BTF asset format " +
+                                          turf::kAssetFormat + " version " + std::to_string(turf::kAssetVersion) +
+                                          ")");
     std::function<int()> run;
     auto setRun = [&](std::function<int()> f) { run = std::move(f); };
     turf::addBakeCommands(app, setRun);

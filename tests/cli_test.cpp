@@ -121,6 +121,7 @@ TEST(Cli, VersionAndHelpExitZero) {
     Outcome v = runTurf({"--version"});
     EXPECT_EQ(v.status, 0);
     EXPECT_EQ(v.output.rfind("turf ", 0), 0u) << v.output;
+    EXPECT_NE(v.output.find("format turf-btf version"), std::string::npos) << v.output;
     Outcome h = runTurf({"render", "--help"});
     EXPECT_EQ(h.status, 0);
     EXPECT_NE(h.output.find("--threads"), std::string::npos) << "help lists the global options";
