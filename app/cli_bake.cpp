@@ -69,15 +69,13 @@ void addBakeCommands(CLI::App& app, std::function<void(std::function<int()>)> se
                 std::printf("  %-3s         %3d coefficients, energy %.5f, RMSE %.3g\n", kChannelNames[k],
                             b.count, b.energy, b.rmse);
             }
-            const auto& fx = a.bake["effects"];
+            const BakeRecord rec = bakeRecordOf(a);  // validated by loadAsset
+            auto onOff = [](bool b) { return b ? "on" : "off"; };
             std::printf("  effects     sun %s, shadows %s, translucency %s, soil %s, bounces %d, sky %s\n",
-                        fx.value("sun", false) ? "on" : "off", fx.value("shadows", false) ? "on" : "off",
-                        fx.value("translucency", false) ? "on" : "off",
-                        fx.value("soil", false) ? "on" : "off", fx.value("bounces", 0),
-                        fx.value("sky", false) ? "on" : "off");
-            std::printf("  samples     %d per texel\n", a.bake.value("samples_per_texel", 0));
-            std::printf("  tile        %d blades, layer height %.3f\n", a.tile.value("blades", 0),
-                        a.tile.value("layer_height", 0.0));
+                        onOff(rec.sun), onOff(rec.shadows), onOff(rec.translucency), onOff(rec.soil),
+                        rec.bounces, onOff(rec.sky));
+            std::printf("  samples     %d per texel\n", rec.samplesPerTexel);
+            std::printf("  tile        %d blades, layer height %.3f\n", rec.blades, double(rec.layerHeight));
             std::filesystem::path timing = std::filesystem::path(dir) / "timing.json";
             if (std::filesystem::exists(timing)) {
                 auto t = nlohmann::json::parse(readFileBytes(timing), nullptr, false);

@@ -50,11 +50,15 @@ std::vector<DirectionRing> readRings(JsonReader& r, const std::string& key,
     std::vector<DirectionRing> rings;
     int total = 0;
     float lastTheta = -1;
-    for (const json& e : *v) {
+    for (std::size_t i = 0; i < v->size(); ++i) {
+        const json& e = (*v)[i];
         if (!e.is_array() || e.size() != 2 || !e[0].is_number() || !e[1].is_number_integer())
             bad("each ring must be [theta_deg, count]");
-        float t = e[0].get<float>();
-        int n = e[1].get<int>();
+        // Checked before narrowing: a theta beyond float's range or a count
+        // beyond int's is named, not cast (base/json_reader.h).
+        const std::string at = r.field(JsonReader::entry(key, i));
+        float t = float(checkedNumber(e[0], 0.0, 90.0, r.file(), at + "[0]"));
+        int n = int(checkedInteger(e[1], 1, 360, r.file(), at + "[1]"));
         if (!(t >= 0 && t < 90)) bad("ring theta must be in [0, 90)");
         if (t <= lastTheta) bad("rings must be listed with theta increasing");
         if ((t == 0) != (n == 1) || n < 1 || n > 360)

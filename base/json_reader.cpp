@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <functional>
 #include <sstream>
 
 #include "base/error.h"
@@ -45,24 +44,53 @@ std::string rangeText(double lo, double hi) {
     return s.str();
 }
 
-double checkedNumber(const json& v, double lo, double hi, const std::function<void(std::string)>& fail) {
-    if (!v.is_number()) fail("must be a number");
-    double x = v.get<double>();
-    if (!std::isfinite(x)) fail("must be finite");
-    if (x < lo || x > hi) {
-        std::ostringstream s;
-        s << "is " << x << ", outside " << rangeText(lo, hi);
-        fail(s.str());
-    }
-    return x;
+std::string numberText(double x) {
+    std::ostringstream s;
+    s << x;
+    return s.str();
+}
+
+[[noreturn]] void failAt(const std::string& file, const std::string& field, const std::string& what) {
+    throw InputError(file, field, what);
 }
 
 }  // namespace
 
+double checkedNumber(const json& v, double lo, double hi, const std::string& file, const std::string& field) {
+    if (!v.is_number()) failAt(file, field, "must be a number");
+    double x = v.get<double>();
+    if (!std::isfinite(x)) failAt(file, field, "must be finite");
+    if (x < lo || x > hi) failAt(file, field, "is " + numberText(x) + ", outside " + rangeText(lo, hi));
+    return x;
+}
+
+std::int64_t checkedInteger(const json& v, std::int64_t lo, std::int64_t hi, const std::string& file,
+                            const std::string& field) {
+    const std::string range = "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+    if (!v.is_number()) failAt(file, field, "must be an integer");
+    if (v.is_number_float()) {
+        // Never cast: a JSON float (also any integer literal beyond 2^64,
+        // which nlohmann stores as a float) is reported with its value.
+        double x = v.get<double>();
+        if (x < double(lo) || x > double(hi))
+            failAt(file, field, "is " + numberText(x) + ", outside " + range);
+        failAt(file, field, "must be an integer, found " + numberText(x));
+    }
+    if (v.is_number_unsigned()) {
+        std::uint64_t u = v.get<std::uint64_t>();
+        if (hi < 0 || u > std::uint64_t(hi) || (lo > 0 && u < std::uint64_t(lo)))
+            failAt(file, field, "is " + std::to_string(u) + ", outside " + range);
+        return std::int64_t(u);
+    }
+    std::int64_t s = v.get<std::int64_t>();
+    if (s < lo || s > hi) failAt(file, field, "is " + std::to_string(s) + ", outside " + range);
+    return s;
+}
+
 double JsonReader::number(const std::string& key, double fallback, double lo, double hi) {
     const json* v = lookup(key);
     if (!v) return fallback;
-    return checkedNumber(*v, lo, hi, [&](const std::string& w) { fail(key, w); });
+    return checkedNumber(*v, lo, hi, file_, field(key));
 }
 
 double JsonReader::requiredNumber(const std::string& key, double lo, double hi) {
@@ -73,17 +101,18 @@ double JsonReader::requiredNumber(const std::string& key, double lo, double hi) 
 int JsonReader::integer(const std::string& key, int fallback, int lo, int hi) {
     const json* v = lookup(key);
     if (!v) return fallback;
-    if (!v->is_number_integer() && !v->is_number_unsigned()) {
-        if (v->is_number()) fail(key, "must be a whole number");
-        fail(key, "must be an integer");
-    }
-    double x = v->get<double>();
-    if (x < lo || x > hi) {
-        std::ostringstream s;
-        s << "is " << x << ", outside " << rangeText(lo, hi);
-        fail(key, s.str());
-    }
-    return int(x);
+    return int(checkedInteger(*v, lo, hi, file_, field(key)));
+}
+
+int JsonReader::requiredInteger(const std::string& key, int lo, int hi) {
+    if (!has(key)) fail(key, "missing");
+    return integer(key, 0, lo, hi);
+}
+
+std::int64_t JsonReader::requiredInteger64(const std::string& key, std::int64_t lo, std::int64_t hi) {
+    const json* v = lookup(key);
+    if (!v) fail(key, "missing");
+    return checkedInteger(*v, lo, hi, file_, field(key));
 }
 
 bool JsonReader::boolean(const std::string& key, bool fallback) {
@@ -91,6 +120,11 @@ bool JsonReader::boolean(const std::string& key, bool fallback) {
     if (!v) return fallback;
     if (!v->is_boolean()) fail(key, "must be true or false");
     return v->get<bool>();
+}
+
+bool JsonReader::requiredBoolean(const std::string& key) {
+    if (!has(key)) fail(key, "missing");
+    return boolean(key, false);
 }
 
 std::string JsonReader::string(const std::string& key, const std::string& fallback) {
@@ -121,8 +155,45 @@ std::vector<double> JsonReader::numberArray(const std::string& key, std::size_t 
     if (!v->is_array() || v->size() != n) fail(key, "must be an array of " + std::to_string(n) + " numbers");
     std::vector<double> out;
     for (std::size_t i = 0; i < n; ++i)
-        out.push_back(checkedNumber(
-            (*v)[i], lo, hi, [&](const std::string& w) { fail(key + "[" + std::to_string(i) + "]", w); }));
+        out.push_back(checkedNumber((*v)[i], lo, hi, file_, field(entry(key, i))));
+    return out;
+}
+
+const json& JsonReader::list(const std::string& key, std::size_t minLength, std::size_t maxLength) {
+    const json* v = lookup(key);
+    if (!v) fail(key, "missing");
+    if (!v->is_array()) fail(key, "must be an array");
+    if (v->size() < minLength || v->size() > maxLength)
+        fail(key, "has " + std::to_string(v->size()) + " entries, " +
+                      (minLength == maxLength
+                           ? "expected " + std::to_string(minLength)
+                           : "expected " + std::to_string(minLength) + " to " + std::to_string(maxLength)));
+    return *v;
+}
+
+const json& JsonReader::tuple(const std::string& key, const json& array, std::size_t i, std::size_t n,
+                              const char* what) {
+    const json& t = array[i];
+    if (!t.is_array() || t.size() != n)
+        fail(entry(key, i), "must be an array of " + std::to_string(n) + " " + what);
+    return t;
+}
+
+std::vector<double> JsonReader::numberList(const std::string& key, double lo, double hi,
+                                           std::size_t minLength, std::size_t maxLength) {
+    const json& v = list(key, minLength, maxLength);
+    std::vector<double> out(v.size());
+    for (std::size_t i = 0; i < v.size(); ++i)
+        out[i] = checkedNumber(v[i], lo, hi, file_, field(entry(key, i)));
+    return out;
+}
+
+std::vector<int> JsonReader::integerList(const std::string& key, int lo, int hi, std::size_t minLength,
+                                         std::size_t maxLength) {
+    const json& v = list(key, minLength, maxLength);
+    std::vector<int> out(v.size());
+    for (std::size_t i = 0; i < v.size(); ++i)
+        out[i] = int(checkedInteger(v[i], lo, hi, file_, field(entry(key, i))));
     return out;
 }
 

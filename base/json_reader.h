@@ -2,9 +2,17 @@
 // Every getter records the key; finish() turns any key that nothing asked for
 // into an error that names it and suggests the nearest known key. Every error
 // is "file: field: what is wrong".
+//
+// Every number turf narrows (to int, float, a size) goes through here: an
+// integer must be a JSON integer inside its range before it is converted (a
+// JSON float is never cast to an integer: nlohmann's get<int>() would, and a
+// float outside int's range is undefined behaviour), and a real number must be
+// finite and inside its range before it becomes a float.
 #pragma once
 
 #include <array>
+#include <cstddef>
+#include <cstdint>
 #include <set>
 #include <string>
 #include <vector>
@@ -12,6 +20,16 @@
 #include <nlohmann/json.hpp>
 
 namespace turf {
+
+// One JSON value checked before it is narrowed; `field` names it in the
+// InputError ("file: field: what is wrong"). checkedNumber: a finite number
+// in [lo, hi]. checkedInteger: a JSON integer in [lo, hi] (lo and hi within
+// +-2^53); a float is refused with its value, "is 4.04444e+68, outside
+// [0, 2147483647]" or "must be an integer, found 2.5".
+double checkedNumber(const nlohmann::json& v, double lo, double hi, const std::string& file,
+                     const std::string& field);
+std::int64_t checkedInteger(const nlohmann::json& v, std::int64_t lo, std::int64_t hi,
+                            const std::string& file, const std::string& field);
 
 class JsonReader {
 public:
@@ -22,7 +40,11 @@ public:
     double number(const std::string& key, double fallback, double lo, double hi);
     double requiredNumber(const std::string& key, double lo, double hi);
     int integer(const std::string& key, int fallback, int lo, int hi);
+    int requiredInteger(const std::string& key, int lo, int hi);
+    // A 64-bit integer (byte counts, seeds); lo and hi within +-2^53.
+    std::int64_t requiredInteger64(const std::string& key, std::int64_t lo, std::int64_t hi);
     bool boolean(const std::string& key, bool fallback);
+    bool requiredBoolean(const std::string& key);
     std::string string(const std::string& key, const std::string& fallback);
     std::string requiredString(const std::string& key);
     // One of the words in `choices`.
@@ -32,6 +54,30 @@ public:
     template <std::size_t N>
     std::array<double, N> numbers(const std::string& key, std::array<double, N> fallback, double lo,
                                   double hi, bool required = false);
+    // Arrays of any length in [minLength, maxLength], required. Each entry is
+    // checked as number() and integer() check one value; an error names the
+    // entry ("views.hull[3]", "views.grid.cells[167][0]").
+    std::vector<double> numberList(const std::string& key, double lo, double hi, std::size_t minLength,
+                                   std::size_t maxLength);
+    std::vector<int> integerList(const std::string& key, int lo, int hi, std::size_t minLength,
+                                 std::size_t maxLength);
+    // Arrays of fixed-size tuples: [[x, y, z], ...] or [[first, count], ...].
+    template <std::size_t N>
+    std::vector<std::array<double, N>> numberTuples(const std::string& key, double lo, double hi,
+                                                    std::size_t minLength, std::size_t maxLength);
+    template <std::size_t N>
+    std::vector<std::array<int, N>> integerTuples(const std::string& key, int lo, int hi,
+                                                  std::size_t minLength, std::size_t maxLength);
+    // For tuples of mixed types: the array at `key` (required) with its length
+    // checked, and entry i of it, an array of n values (`what` names them in
+    // the message: "must be an array of 2 integers"). Check each value with
+    // checkedNumber / checkedInteger and field(entry(entry(key, i), k)).
+    const nlohmann::json& list(const std::string& key, std::size_t minLength, std::size_t maxLength);
+    const nlohmann::json& tuple(const std::string& key, const nlohmann::json& array, std::size_t i,
+                                std::size_t n, const char* what);
+    static std::string entry(const std::string& key, std::size_t i) {
+        return key + "[" + std::to_string(i) + "]";
+    }
     JsonReader object(const std::string& key);  // empty object when absent
     // An array of objects (each read with its own JsonReader).
     std::vector<JsonReader> objects(const std::string& key);
@@ -65,6 +111,32 @@ std::array<double, N> JsonReader::numbers(const std::string& key, std::array<dou
     std::array<double, N> a;
     for (std::size_t i = 0; i < N; ++i) a[i] = v[i];
     return a;
+}
+
+template <std::size_t N>
+std::vector<std::array<double, N>> JsonReader::numberTuples(const std::string& key, double lo, double hi,
+                                                            std::size_t minLength, std::size_t maxLength) {
+    const nlohmann::json& v = list(key, minLength, maxLength);
+    std::vector<std::array<double, N>> out(v.size());
+    for (std::size_t i = 0; i < v.size(); ++i) {
+        const nlohmann::json& t = tuple(key, v, i, N, "numbers");
+        for (std::size_t k = 0; k < N; ++k)
+            out[i][k] = checkedNumber(t[k], lo, hi, file_, field(entry(entry(key, i), k)));
+    }
+    return out;
+}
+
+template <std::size_t N>
+std::vector<std::array<int, N>> JsonReader::integerTuples(const std::string& key, int lo, int hi,
+                                                          std::size_t minLength, std::size_t maxLength) {
+    const nlohmann::json& v = list(key, minLength, maxLength);
+    std::vector<std::array<int, N>> out(v.size());
+    for (std::size_t i = 0; i < v.size(); ++i) {
+        const nlohmann::json& t = tuple(key, v, i, N, "integers");
+        for (std::size_t k = 0; k < N; ++k)
+            out[i][k] = int(checkedInteger(t[k], lo, hi, file_, field(entry(entry(key, i), k))));
+    }
+    return out;
 }
 
 // nlohmann's message without its "[json.exception...]" prefix.

@@ -1,10 +1,13 @@
 #include "btf/asset.h"
 
 #include <cmath>
+#include <cstdint>
+#include <limits>
 
 #include "base/error.h"
 #include "base/files.h"
 #include "base/float_image.h"
+#include "base/json_reader.h"
 
 namespace turf {
 
@@ -145,58 +148,70 @@ json loadManifest(const fs::path& dir) {
     return readManifest(dir, true);
 }
 
-namespace {
-
-int getInt(const json& m, const std::string& file, const std::string& key, int lo, int hi) {
-    if (!m.contains(key) || !m[key].is_number_integer())
-        throw InputError(file, key, "missing or not an integer");
-    long long v = m[key].get<long long>();
-    if (v < lo || v > hi)
-        throw InputError(
-            file, key,
-            "is " + std::to_string(v) + ", outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
-    return int(v);
+BakeRecord bakeRecordFromJson(const json& tile, const json& bake, const std::string& file) {
+    // Only the fields read here are checked; the rest of both records is
+    // bakeConfigFromJson's (truth/ and lab/ read asset.bake through it).
+    BakeRecord rec;
+    JsonReader t(tile, file, "tile");
+    rec.layerHeight = float(t.requiredNumber("layer_height", 0.01, 4.0));
+    rec.blades = t.requiredInteger("blades", 0, 200000);
+    JsonReader b(bake, file, "bake");
+    rec.samplesPerTexel = b.requiredInteger("samples_per_texel", 1, 1024);
+    JsonReader e = b.object("effects");
+    rec.sun = e.requiredBoolean("sun");
+    rec.shadows = e.requiredBoolean("shadows");
+    rec.translucency = e.requiredBoolean("translucency");
+    rec.soil = e.requiredBoolean("soil");
+    rec.bounces = e.requiredInteger("bounces", 0, 8);
+    rec.sky = e.requiredBoolean("sky");
+    if (rec.sky) {
+        auto sky = b.numbers<3>("sky_radiance", {0, 0, 0}, 0.0, 100.0, true);
+        rec.skyRadiance = {float(sky[0]), float(sky[1]), float(sky[2])};
+    }
+    return rec;
 }
 
-}  // namespace
+BakeRecord bakeRecordOf(const BtfAsset& a) {
+    return a.record ? *a.record : bakeRecordFromJson(a.tile, a.bake, "(asset built in memory)");
+}
 
 namespace {
 
 BtfAsset readAsset(const fs::path& dir, bool withImages, bool verify) {
     json m = readManifest(dir, verify);
     const std::string file = (dir / kManifest).string();
+    // Every number is checked before it is narrowed (base/json_reader.h).
+    JsonReader r(m, file, "");
     BtfAsset a;
-    a.width = getInt(m, file, "width", 1, kMaxSide);
-    a.height = getInt(m, file, "height", 1, kMaxSide);
-    if (!m.contains("views")) throw InputError(file, "views", "missing");
-    if (!m.contains("lights")) throw InputError(file, "lights", "missing");
-    a.views = directionSetFromJson(m["views"], file, "views");
-    a.lights = directionSetFromJson(m["lights"], file, "lights");
-    a.tile = m.value("tile", json::object());
-    a.bake = m.value("bake", json::object());
+    a.width = r.requiredInteger("width", 1, kMaxSide);
+    a.height = r.requiredInteger("height", 1, kMaxSide);
+    if (!r.has("views")) throw InputError(file, "views", "missing");
+    if (!r.has("lights")) throw InputError(file, "lights", "missing");
+    a.views = directionSetFromJson(*r.raw("views"), file, "views");
+    a.lights = directionSetFromJson(*r.raw("lights"), file, "lights");
+    a.tile = r.has("tile") ? *r.raw("tile") : json::object();
+    a.bake = r.has("bake") ? *r.raw("bake") : json::object();
+    a.record = bakeRecordFromJson(a.tile, a.bake, file);
     const long long T = a.texels(), M = a.numImages();
     std::array<int, 3> counts{};
+    JsonReader channels = r.object("channels");
     for (int c = 0; c < 3; ++c) {
         std::string key = std::string("channels.") + kChannelNames[c];
-        if (!m.contains("channels") || !m["channels"].contains(kChannelNames[c]))
-            throw InputError(file, key, "missing");
-        const json& cj = m["channels"][kChannelNames[c]];
-        counts[c] = getInt(cj, file, "coefficients", 1, int(std::min<long long>(M, T)));
+        if (!channels.has(kChannelNames[c])) throw InputError(file, key, "missing");
+        JsonReader cj = channels.object(kChannelNames[c]);
+        counts[c] = cj.requiredInteger("coefficients", 1, int(std::min<long long>(M, T)));
         if ((long long)counts[c] * T > kMaxFloats)
             throw InputError(file, key + ".coefficients", "makes the eigen-textures too large");
         ChannelBasis& b = a.channels[c];
         b.count = counts[c];
-        try {
-            b.spectrum = cj.at("spectrum").get<std::vector<double>>();
-            b.rmse = cj.at("rmse").get<double>();
-            b.energy = cj.at("energy").get<double>();
-        } catch (const json::exception&) {
-            throw InputError(file, key, "spectrum, rmse or energy missing or mistyped");
-        }
+        // Singular values, RMS error and the kept fraction of the variance.
+        b.spectrum = cj.numberList("spectrum", 0.0, 1e30, 0, std::size_t(1) << 20);
+        b.rmse = cj.requiredNumber("rmse", 0.0, 1e30);
+        b.energy = cj.requiredNumber("energy", 0.0, 1.01);
     }
     if (M * T * 3 > kMaxFloats) throw InputError(file, "views", "too many images for one asset");
-    bool hasImages = m.contains("files") && m["files"].contains("images.exr");
-    if (withImages && !hasImages)
+    JsonReader filesJson = r.object("files");
+    if (withImages && !filesJson.has("images.exr"))
         throw InputError(file, "files.images.exr",
                          "missing: this asset was baked without its uncompressed images");
     auto files = dataFiles(a.width, a.height, a.views.size(), int(M), counts, withImages);
@@ -204,19 +219,23 @@ BtfAsset readAsset(const fs::path& dir, bool withImages, bool verify) {
     for (const DataFile& f : files) {
         std::string key = "files." + f.name;
         fs::path path = dir / f.name;
-        if (!m.contains("files") || !m["files"].contains(f.name)) throw InputError(file, key, "missing");
-        const json& fj = m["files"][f.name];
-        if (fj.value("width", -1) != f.width || fj.value("height", -1) != f.height ||
-            fj.value("channels", -1) != f.channels)
+        if (!filesJson.has(f.name)) throw InputError(file, key, "missing");
+        JsonReader fj = filesJson.object(f.name);
+        const int intMax = std::numeric_limits<int>::max();
+        if (fj.requiredInteger("width", 0, intMax) != f.width ||
+            fj.requiredInteger("height", 0, intMax) != f.height ||
+            fj.requiredInteger("channels", 0, intMax) != f.channels)
             throw InputError(file, key, "size disagrees with the manifest's sizes");
+        const std::int64_t manifestBytes = fj.requiredInteger64("bytes", 0, std::int64_t(1) << 50);
+        const std::string manifestSum = fj.string("xxh64", "");
         if (!fs::exists(path)) throw InputError(path.string(), "(file)", "missing");
         std::uintmax_t size = fs::file_size(path);
-        if (size != fj.value("bytes", std::uintmax_t(0)))
+        if (size != std::uintmax_t(manifestBytes))
             throw InputError(path.string(), "(file)",
                              "is " + std::to_string(size) + " bytes, the manifest says " +
-                                 std::to_string(fj.value("bytes", 0ull)) + " (truncated?)");
+                                 std::to_string(manifestBytes) + " (truncated?)");
         std::string bytes = readFileBytes(path);
-        if (verify && checksumHex(bytes.data(), bytes.size()) != fj.value("xxh64", std::string()))
+        if (verify && checksumHex(bytes.data(), bytes.size()) != manifestSum)
             throw InputError(path.string(), "(checksum)",
                              "does not match the manifest: the file was changed");
         data.push_back(readExr(path, f.width, f.height, f.channels, f.name));

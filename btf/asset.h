@@ -5,6 +5,7 @@
 
 #include <array>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -28,6 +29,27 @@ struct ChannelBasis {
     double energy = 0;             // fraction of the variance the kept eigen-textures hold
 };
 
+// What the renderers and `turf info` read of the manifest's "tile" and "bake"
+// records, typed. readAsset reads and validates it (a missing or malformed
+// field is "manifest.json: tile.layer_height: missing"); the ranges are those
+// bake/bake_config.cpp accepts for the same keys.
+struct BakeRecord {
+    float layerHeight = 0;    // tile.layer_height, in tile units (0.01 to 4)
+    int blades = 0;           // tile.blades
+    int samplesPerTexel = 0;  // bake.samples_per_texel
+    // bake.effects
+    bool sun = false, shadows = false, translucency = false, soil = false, sky = false;
+    int bounces = 0;
+    // bake.sky_radiance: the sky the BTF was baked under; required when
+    // bake.effects.sky is on, (0, 0, 0) when it is off.
+    std::array<float, 3> skyRadiance{};
+};
+
+// Reads and validates a BakeRecord from the manifest's "tile" and "bake"
+// objects; errors name `file` and the field.
+BakeRecord bakeRecordFromJson(const nlohmann::json& tile, const nlohmann::json& bake,
+                              const std::string& file);
+
 struct BtfAsset {
     int width = 0, height = 0;  // texels of one BTF image
     DirectionSet views, lights;
@@ -37,12 +59,19 @@ struct BtfAsset {
     std::vector<float> images;             // optional: images x texels x 3, linear RGB
     nlohmann::json tile;                   // tile parameters the bake used
     nlohmann::json bake;                   // bake config, effects included
+    // The typed part of tile and bake, set by loadAsset; empty for an asset
+    // built in memory (bakeInMemory), see bakeRecordOf.
+    std::optional<BakeRecord> record;
 
     int texels() const { return width * height; }
     int numImages() const { return views.size() * lights.size(); }
     // Column of F for the (light, view) pair (DESIGN.md §1.2).
     int imageIndex(int light, int view) const { return light * views.size() + view; }
 };
+
+// The asset's BakeRecord: the one loadAsset validated, or for an asset built
+// in memory without one, bakeRecordFromJson of its tile and bake now.
+BakeRecord bakeRecordOf(const BtfAsset& asset);
 
 // Writes the asset folder atomically (a temporary folder renamed into place).
 void saveAsset(const BtfAsset& asset, const std::filesystem::path& dir);

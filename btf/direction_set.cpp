@@ -2,12 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <numbers>
 
 #include <nlohmann/json.hpp>
 
 #include "base/error.h"
+#include "base/json_reader.h"
 #include "btf/shader_cpu.h"
 
 namespace turf {
@@ -169,31 +171,24 @@ nlohmann::json toJson(const DirectionSet& s) {
     return j;
 }
 
-namespace {
-
-template <class T>
-T jsonGet(const nlohmann::json& j, const char* key, const std::string& file, const std::string& field) {
-    if (!j.is_object() || !j.contains(key)) throw InputError(file, field + "." + key, "missing");
-    try {
-        return j.at(key).get<T>();
-    } catch (const nlohmann::json::exception&) {
-        throw InputError(file, field + "." + key, "has the wrong type");
-    }
-}
-
-}  // namespace
-
 DirectionSet directionSetFromJson(const nlohmann::json& j, const std::string& file,
                                   const std::string& field) {
+    // Every number is checked as an integer or a finite value in range before
+    // it is narrowed (base/json_reader.h); the checks after that are geometric.
+    JsonReader r(j, file, field);
     DirectionSet s;
-    auto rings = jsonGet<std::vector<std::pair<float, int>>>(j, "rings", file, field);
-    for (auto [t, c] : rings) s.rings.push_back({t, c});
-    auto dirs = jsonGet<std::vector<std::array<float, 3>>>(j, "directions", file, field);
-    if (dirs.size() < 3 || dirs.size() > 4096)
-        throw InputError(file, field + ".directions",
-                         "needs 3 to 4096 directions, has " + std::to_string(dirs.size()));
+    const nlohmann::json& rings = r.list("rings", 1, 4096);
+    for (std::size_t i = 0; i < rings.size(); ++i) {
+        const nlohmann::json& e = r.tuple("rings", rings, i, 2, "values [theta_deg, count]");
+        const std::string at = r.field(JsonReader::entry("rings", i));
+        float theta = float(checkedNumber(e[0], 0, 90, file, at + "[0]"));
+        int count = int(checkedInteger(e[1], 1, 4096, file, at + "[1]"));
+        s.rings.push_back({theta, count});
+    }
+    // Components of unit vectors; the length is checked below.
+    auto dirs = r.numberTuples<3>("directions", -2.0, 2.0, 3, 4096);
     for (std::size_t i = 0; i < dirs.size(); ++i) {
-        glm::vec3 d(dirs[i][0], dirs[i][1], dirs[i][2]);
+        const glm::vec3 d{float(dirs[i][0]), float(dirs[i][1]), float(dirs[i][2])};
         float len = std::sqrt(d.x * d.x + d.y * d.y + d.z * d.z);
         if (!std::isfinite(len) || std::abs(len - 1.0f) > 1e-4f || d.z < 0)
             throw InputError(file, field + ".directions[" + std::to_string(i) + "]",
@@ -202,19 +197,19 @@ DirectionSet directionSetFromJson(const nlohmann::json& j, const std::string& fi
         s.points.push_back(paraboloidPoint(d));
     }
     const int n = s.size();
-    s.triangles = jsonGet<std::vector<Tri>>(j, "triangles", file, field);
-    s.hull = jsonGet<std::vector<std::int32_t>>(j, "hull", file, field);
-    const nlohmann::json& gj = j.contains("grid") ? j["grid"] : nlohmann::json();
-    s.grid.size = jsonGet<int>(gj, "size", file, field + ".grid");
-    s.grid.cells = jsonGet<std::vector<std::array<std::int32_t, 2>>>(gj, "cells", file, field + ".grid");
-    s.grid.list = jsonGet<std::vector<std::int32_t>>(gj, "list", file, field + ".grid");
+    // A triangulation of n points has at most 2n - 5 triangles.
+    s.triangles = r.integerTuples<3>("triangles", 0, n - 1, 1, std::size_t(2 * n));
+    s.hull = r.integerList("hull", 0, n - 1, 3, std::size_t(n));
+    JsonReader g = r.object("grid");
+    s.grid.size = g.requiredInteger("size", 1, 256);
+    const std::size_t cells = std::size_t(s.grid.size) * std::size_t(s.grid.size);
+    s.grid.cells = g.integerTuples<2>("cells", 0, std::numeric_limits<std::int32_t>::max(), cells, cells);
+    s.grid.list = g.integerList("list", 0, int(s.triangles.size()) - 1, 0, std::size_t(1) << 24);
+    g.finish();
+    r.finish();
 
     double area = 0;
     for (std::size_t t = 0; t < s.triangles.size(); ++t) {
-        for (int v : s.triangles[t])
-            if (v < 0 || v >= n)
-                throw InputError(file, field + ".triangles[" + std::to_string(t) + "]",
-                                 "vertex index " + std::to_string(v) + " out of range");
         double o = orient(glm::dvec2(s.points[s.triangles[t][0]]), glm::dvec2(s.points[s.triangles[t][1]]),
                           glm::dvec2(s.points[s.triangles[t][2]]));
         if (!(o > 0))
@@ -222,25 +217,20 @@ DirectionSet directionSetFromJson(const nlohmann::json& j, const std::string& fi
                              "is degenerate or clockwise");
         area += o * 0.5;
     }
-    if (s.hull.size() < 3) throw InputError(file, field + ".hull", "needs at least 3 vertices");
     double hullArea = 0;
     for (std::size_t k = 0; k < s.hull.size(); ++k) {
         int a = s.hull[k], b = s.hull[(k + 1) % s.hull.size()];
-        if (a < 0 || a >= n || b < 0 || b >= n)
-            throw InputError(file, field + ".hull", "vertex index out of range");
         hullArea += 0.5 * (double(s.points[a].x) * double(s.points[b].y) -
                            double(s.points[b].x) * double(s.points[a].y));
     }
     if (std::abs(area - hullArea) > 1e-6 * std::max(1e-3, hullArea))
         throw InputError(file, field + ".triangles", "do not cover the hull exactly");
-    if (s.grid.size < 1 || s.grid.size > 256 || s.grid.cells.size() != std::size_t(s.grid.size) * s.grid.size)
-        throw InputError(file, field + ".grid.cells", "size does not match grid.size");
-    for (auto c : s.grid.cells)
-        if (c[0] < 0 || c[1] < 0 || std::size_t(c[0]) + c[1] > s.grid.list.size())
-            throw InputError(file, field + ".grid.cells", "range outside grid.list");
-    for (auto t : s.grid.list)
-        if (t < 0 || std::size_t(t) >= s.triangles.size())
-            throw InputError(file, field + ".grid.list", "triangle id out of range");
+    for (std::size_t i = 0; i < s.grid.cells.size(); ++i) {
+        auto c = s.grid.cells[i];
+        if (std::size_t(c[0]) + std::size_t(c[1]) > s.grid.list.size())
+            throw InputError(file, field + ".grid.cells[" + std::to_string(i) + "]",
+                             "range outside grid.list");
+    }
     return s;
 }
 

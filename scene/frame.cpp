@@ -9,20 +9,13 @@
 
 namespace turf {
 
-namespace {
-glm::vec3 vec3Of(const nlohmann::json& j, const char* key, glm::vec3 fallback) {
-    if (!j.contains(key) || !j[key].is_array() || j[key].size() != 3) return fallback;
-    return {j[key][0].get<float>(), j[key][1].get<float>(), j[key][2].get<float>()};
-}
-}  // namespace
-
 Frame prepareFrame(const Scene& s, const BtfAsset& a) {
     Frame f;
     f.scene = s;
     f.btf = packBtf(a);
     f.views = a.views;
     f.lights = a.lights;
-    const float h = a.tile.value("layer_height", 0.24f);
+    const float h = bakeRecordOf(a).layerHeight;  // tile units, validated by loadAsset
     f.layerHeight = s.grass.layerHeight >= 0 ? s.grass.layerHeight : h * s.grass.tileSize;
     f.geometry = buildGeometry(s, f.layerHeight);
     double chromaEnergy = 0;
@@ -69,8 +62,8 @@ Frame prepareFrame(const Scene& s, const BtfAsset& a) {
 
     // The sky the BTF was baked under, scaled by this scene's sun, lights the
     // occluders too, so they match the grass.
-    const auto& fx = a.bake.contains("effects") ? a.bake["effects"] : nlohmann::json::object();
-    glm::vec3 bakeSky = fx.value("sky", false) ? vec3Of(a.bake, "sky_radiance", glm::vec3(0)) : glm::vec3(0);
+    const std::array<float, 3> sky = bakeRecordOf(a).skyRadiance;  // (0, 0, 0) when the bake had no sky
+    glm::vec3 bakeSky(sky[0], sky[1], sky[2]);
     glm::vec3 ambient = bakeSky * s.sunRadiance;
     f.background = s.skyGiven ? s.skyRadiance : (glm::length(ambient) > 0 ? ambient : s.skyRadiance);
     LambertUniforms base{};

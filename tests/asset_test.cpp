@@ -2,15 +2,19 @@
 // and validation that names the broken file and field.
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <optional>
+
+#include <nlohmann/json.hpp>
 
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
 #include "bake/bake.h"
-#include "btf/asset.h"
 #include "base/error.h"
 #include "base/files.h"
 #include "base/interrupt.h"
+#include "btf/asset.h"
 
 using namespace turf;
 namespace fs = std::filesystem;
@@ -54,6 +58,54 @@ std::string loadError(const fs::path& dir) {
     return "";
 }
 
+fs::path testAssetDir() {
+    return fs::path(TURF_SOURCE_DIR) / "tests" / "data" / "small.btf";
+}
+
+// A copy of tests/data/small.btf with `manifest` as its manifest.json.
+fs::path assetWithManifest(const std::string& name, const std::string& manifest) {
+    fs::path dir = scratch(name);
+    fs::copy(testAssetDir(), dir);
+    std::ofstream(dir / "manifest.json", std::ios::binary | std::ios::trunc) << manifest;
+    return dir;
+}
+
+// What loadAssetUnchecked (the fuzz targets' loader: checksums off, so an
+// edited manifest reaches the checks behind them) refuses, if anything.
+std::optional<InputError> uncheckedRefusal(const fs::path& dir) {
+    try {
+        loadAssetUnchecked(dir);
+    } catch (const InputError& e) {
+        return e;
+    }
+    return std::nullopt;
+}
+
+bool endsWith(const std::string& s, const std::string& tail) {
+    return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
+}
+
+// "/views/grid/cells/167/0" -> "views.grid.cells[167][0]", as the errors name fields.
+std::string fieldOf(const std::string& pointer) {
+    std::string out, token;
+    auto flush = [&] {
+        bool index = !token.empty() && token.find_first_not_of("0123456789") == std::string::npos;
+        out += index ? "[" + token + "]" : (out.empty() ? "" : ".") + token;
+        token.clear();
+    };
+    for (std::size_t i = 1; i <= pointer.size(); ++i) {
+        if (i == pointer.size() || pointer[i] == '/')
+            flush();
+        else
+            token += pointer[i];
+    }
+    return out;
+}
+
+nlohmann::json testManifest() {
+    return nlohmann::json::parse(readFileBytes(testAssetDir() / "manifest.json"));
+}
+
 }  // namespace
 
 TEST(Asset, RoundTripKeepsEveryValue) {
@@ -72,6 +124,19 @@ TEST(Asset, RoundTripKeepsEveryValue) {
     }
     EXPECT_EQ(a.views.triangles, b.views.triangles);
     EXPECT_EQ(a.lights.grid.list, b.lights.grid.list);
+    // The typed record: read by loadAsset, and for the asset in memory the
+    // same values from its tile and bake.
+    ASSERT_TRUE(b.record.has_value());
+    EXPECT_FALSE(a.record.has_value());
+    BakeRecord ra = bakeRecordOf(a), rb = *b.record;
+    EXPECT_EQ(ra.layerHeight, c.tile.layerHeight);
+    EXPECT_EQ(rb.layerHeight, c.tile.layerHeight);
+    EXPECT_EQ(rb.blades, c.tile.blades);
+    EXPECT_EQ(rb.samplesPerTexel, c.samplesPerTexel);
+    EXPECT_EQ(rb.sky, c.effects.sky);
+    EXPECT_EQ(rb.bounces, c.effects.bounces);
+    EXPECT_EQ(ra.skyRadiance, rb.skyRadiance);
+    EXPECT_EQ(rb.skyRadiance, c.effects.sky ? c.skyRadiance : (std::array<float, 3>{0, 0, 0}));
     // The depth map holds real distances and the sentinel.
     int sentinel = 0;
     for (float d : b.depth) sentinel += d == -1.0f;
@@ -138,4 +203,138 @@ TEST(Asset, TruncatedAndMissingFilesAreNamed) {
     fs::remove(dir / "eigen_Y.exr");
     EXPECT_NE(loadError(dir).find("eigen_Y.exr: (file): missing"), std::string::npos) << loadError(dir);
     EXPECT_NE(loadError(scratch("nothing.btf")).find("is not a BTF asset folder"), std::string::npos);
+}
+
+TEST(Asset, TheCommittedTestAssetLoadsUnchangedWithItsRecord) {
+    // tests/data/small.btf, baked before the typed record existed, loads with
+    // every check on, and saving what was loaded gives the same bytes: the
+    // format did not change.
+    BtfAsset a = loadAsset(testAssetDir());
+    ASSERT_TRUE(a.record.has_value());
+    const BakeRecord& r = *a.record;
+    EXPECT_EQ(r.layerHeight, 0.24f);
+    EXPECT_EQ(r.blades, 400);
+    EXPECT_EQ(r.samplesPerTexel, 1);
+    EXPECT_TRUE(r.sun && r.shadows && r.translucency && r.soil && r.sky);
+    EXPECT_EQ(r.bounces, 0);
+    EXPECT_EQ(r.skyRadiance, (std::array<float, 3>{0.25f, 0.30f, 0.38f}));
+    fs::path again = scratch("resaved.btf");
+    saveAsset(a, again);
+    expectSameBytes(testAssetDir(), again);
+}
+
+TEST(Asset, FuzzFoundFloatInAnIntegerFieldIsNamed) {
+    // tests/data/regressions/manifest/manifest-float-to-int.json: a 10-minute
+    // run of fuzz_manifest ended in UBSan ("4.04444e+68 is outside the range
+    // of representable values of type 'int'", nlohmann's get<int>() of a
+    // grid cell). Now an InputError naming the entry, before any conversion.
+    std::string input = readFileBytes(fs::path(TURF_SOURCE_DIR) / "tests" / "data" / "regressions" /
+                                      "manifest" / "manifest-float-to-int.json");
+    fs::path dir = assetWithManifest("float_to_int.btf", input);
+    auto e = uncheckedRefusal(dir);
+    ASSERT_TRUE(e.has_value()) << "loaded";
+    EXPECT_EQ(e->file(), (dir / "manifest.json").string());
+    EXPECT_EQ(e->field(), "views.grid.cells[167][0]");
+    EXPECT_TRUE(endsWith(e->what(),
+                         "manifest.json: views.grid.cells[167][0]: is 4.04444e+68, outside [0, 2147483647]"))
+        << e->what();
+}
+
+TEST(Asset, EveryNarrowedManifestNumberIsCheckedBeforeConversion) {
+    // One bad value at a time in each kind of number the loader narrows (to
+    // int, float, a byte count): integers given as floats, huge, negative,
+    // strings; reals beyond float's range. Each is an InputError naming the
+    // entry; under the sanitizer build (scripts/test), without UB.
+    struct Case {
+        const char* pointer;
+        nlohmann::json value;
+        const char* what;  // the end of the message
+    };
+    const Case cases[] = {
+        {"/width", 4.04e68, "is 4.04e+68, outside [1, 4096]"},
+        {"/width", 32.5, "must be an integer, found 32.5"},
+        {"/height", "32", "must be an integer"},
+        {"/views/rings/1/1", 4294967302LL, "is 4294967302, outside [1, 4096]"},
+        {"/views/rings/1/0", 1e300, "is 1e+300, outside [0, 90]"},
+        {"/views/directions/0/2", 1e300, "is 1e+300, outside [-2, 2]"},
+        {"/views/triangles/0/1", -1, "is -1, outside [0, 22]"},
+        {"/views/hull/0", 1e10, "is 1e+10, outside [0, 22]"},
+        {"/views/grid/size", 16.0, "must be an integer, found 16"},
+        {"/views/grid/cells/3/1", -5, "is -5, outside [0, 2147483647]"},
+        {"/views/grid/cells/3/0", 18446744073709551615ULL,
+         "is 18446744073709551615, outside [0, 2147483647]"},
+        {"/views/grid/list/0", "10", "must be an integer"},
+        {"/lights/grid/cells/0/0", 2.5, "must be an integer, found 2.5"},
+        {"/channels/Y/coefficients", 1e20, "is 1e+20, outside [1, 207]"},
+        {"/channels/Cb/spectrum/0", "x", "must be a number"},
+        {"/channels/Cr/rmse", -1, "is -1, outside [0, 1e+30]"},
+        {"/files/mean.exr/width", 32.0, "must be an integer, found 32"},
+        {"/files/depth.exr/bytes", 1.8e19, "is 1.8e+19, outside [0, 1125899906842624]"},
+        {"/files/depth.exr/bytes", -1, "is -1, outside [0, 1125899906842624]"},
+        {"/tile/layer_height", 1e300, "is 1e+300, outside [0.01, 4]"},
+        {"/tile/blades", 2.5, "must be an integer, found 2.5"},
+        {"/bake/samples_per_texel", 4.04e68, "is 4.04e+68, outside [1, 1024]"},
+        {"/bake/effects/bounces", "two", "must be an integer"},
+        {"/bake/effects/sky", 1, "must be true or false"},
+        {"/bake/sky_radiance/0", 1e300, "is 1e+300, outside [0, 100]"},
+    };
+    const nlohmann::json base = testManifest();
+    for (const Case& c : cases) {
+        nlohmann::json m = base;
+        m[nlohmann::json::json_pointer(c.pointer)] = c.value;
+        fs::path dir = assetWithManifest("narrowed.btf", m.dump(2) + "\n");
+        auto e = uncheckedRefusal(dir);
+        ASSERT_TRUE(e.has_value()) << c.pointer << " = " << c.value.dump() << " loaded";
+        EXPECT_EQ(e->field(), fieldOf(c.pointer)) << e->what();
+        EXPECT_TRUE(endsWith(e->what(), std::string(": ") + c.what)) << c.pointer << ": " << e->what();
+    }
+}
+
+TEST(Asset, TheBakeRecordIsRequiredAndTyped) {
+    // frame.cpp and `turf info` read tile and bake through BakeRecord: a
+    // missing or malformed field is refused at load, not defaulted.
+    const nlohmann::json base = testManifest();
+    auto refusal = [&](const std::function<void(nlohmann::json&)>& edit) {
+        nlohmann::json m = base;
+        edit(m);
+        auto e = uncheckedRefusal(assetWithManifest("record.btf", m.dump(2) + "\n"));
+        return e ? std::string(e->what()) : std::string("(loaded)");
+    };
+    auto expectEnd = [](const std::string& what, const std::string& tail) {
+        EXPECT_TRUE(endsWith(what, tail)) << what;
+    };
+    expectEnd(refusal([](nlohmann::json& m) { m["tile"].erase("layer_height"); }),
+              "manifest.json: tile.layer_height: missing");
+    expectEnd(refusal([](nlohmann::json& m) { m.erase("tile"); }),
+              "manifest.json: tile.layer_height: missing");
+    expectEnd(refusal([](nlohmann::json& m) { m["tile"] = 0.24; }),
+              "manifest.json: tile: must be a JSON object");
+    expectEnd(refusal([](nlohmann::json& m) { m["tile"]["layer_height"] = "0.24"; }),
+              "manifest.json: tile.layer_height: must be a number");
+    expectEnd(refusal([](nlohmann::json& m) { m["tile"]["layer_height"] = 0; }),
+              "manifest.json: tile.layer_height: is 0, outside [0.01, 4]");
+    expectEnd(refusal([](nlohmann::json& m) { m["tile"].erase("blades"); }),
+              "manifest.json: tile.blades: missing");
+    expectEnd(refusal([](nlohmann::json& m) { m["bake"].erase("samples_per_texel"); }),
+              "manifest.json: bake.samples_per_texel: missing");
+    expectEnd(refusal([](nlohmann::json& m) { m["bake"]["effects"].erase("sky"); }),
+              "manifest.json: bake.effects.sky: missing");
+    expectEnd(refusal([](nlohmann::json& m) { m["bake"].erase("effects"); }),
+              "manifest.json: bake.effects.sun: missing");
+    // The sky radiance is required when the bake had a sky ...
+    expectEnd(refusal([](nlohmann::json& m) { m["bake"].erase("sky_radiance"); }),
+              "manifest.json: bake.sky_radiance: missing");
+    expectEnd(refusal([](nlohmann::json& m) {
+                  m["bake"]["sky_radiance"] = {0.25, 0.3};
+              }),
+              "manifest.json: bake.sky_radiance: must be an array of 3 numbers");
+    // ... and zero when it had none.
+    nlohmann::json m = base;
+    m["bake"]["effects"]["sky"] = false;
+    m["bake"].erase("sky_radiance");
+    fs::path dir = assetWithManifest("no_sky.btf", m.dump(2) + "\n");
+    BtfAsset a = loadAssetUnchecked(dir);
+    ASSERT_TRUE(a.record.has_value());
+    EXPECT_FALSE(a.record->sky);
+    EXPECT_EQ(a.record->skyRadiance, (std::array<float, 3>{0, 0, 0}));
 }

@@ -1,18 +1,26 @@
 // The stability suite (docs/stability.md): hard inputs that must stay
 // numerically stable, each with a defined result.
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <functional>
 #include <limits>
 #include <random>
 
 #include <gtest/gtest.h>
 #include <glm/geometric.hpp>
+#include <nlohmann/json.hpp>
 
 #include "bake/bake.h"
+#include "bake/bake_config.h"
 #include "base/denormals.h"
+#include "base/files.h"
+#include "base/json_reader.h"
 #include "raster/cpu_shaders.h"
 #include "raster/rasterizer.h"
 #include "raster/renderer.h"
 #include "test_support.h"
+#include "tests/fuzz/fuzz_support.h"
 
 using namespace turf;
 namespace sh = turf::shader;
@@ -198,4 +206,102 @@ TEST(Bake, GrazingRaysAtTheLastRingAndZeroWidthTipsStayFinite) {
     for (float d : a.depth) ASSERT_TRUE(d == -1.0f || (d >= 0 && std::isfinite(d)));
     for (const auto& ch : a.channels)
         for (float w : ch.weights) ASSERT_TRUE(std::isfinite(w));
+}
+
+// Bad input (docs/stability.md, "Bad input"): every number narrowed from JSON
+// is checked first, and every input a fuzz run found stays a test.
+
+namespace {
+
+std::string readerError(const nlohmann::json& j, const std::function<void(JsonReader&)>& read) {
+    try {
+        JsonReader r(j, "f.json", "");
+        read(r);
+    } catch (const InputError& e) {
+        return e.what();
+    }
+    return "";
+}
+
+}  // namespace
+
+TEST(BadInput, JsonReaderNarrowsOnlyCheckedNumbers) {
+    using nlohmann::json;
+    auto integer = [](JsonReader& r) { r.requiredInteger("n", 0, 100); };
+    // nlohmann keeps an integer literal beyond 2^64 as a float, and get<int>()
+    // of a float casts; both are refused here, naming what was found.
+    EXPECT_EQ(readerError(json::parse(R"({"n": 404444444444444444444444444444444444443})"), integer),
+              "f.json: n: is 4.04444e+38, outside [0, 100]");
+    EXPECT_EQ(readerError({{"n", 2.5}}, integer), "f.json: n: must be an integer, found 2.5");
+    EXPECT_EQ(readerError({{"n", 7.0}}, integer), "f.json: n: must be an integer, found 7");
+    EXPECT_EQ(readerError({{"n", "7"}}, integer), "f.json: n: must be an integer");
+    EXPECT_EQ(readerError({{"n", true}}, integer), "f.json: n: must be an integer");
+    EXPECT_EQ(readerError({{"n", 18446744073709551615ULL}}, integer),
+              "f.json: n: is 18446744073709551615, outside [0, 100]");
+    EXPECT_EQ(readerError({{"n", std::numeric_limits<std::int64_t>::min()}}, integer),
+              "f.json: n: is -9223372036854775808, outside [0, 100]");
+    EXPECT_EQ(readerError({}, integer), "f.json: n: missing");
+    EXPECT_EQ(readerError({{"n", 100}}, integer), "");
+    // A real number beyond float's range never reaches a float.
+    EXPECT_EQ(readerError({{"x", 1e300}}, [](JsonReader& r) { r.number("x", 0, -1e30, 1e30); }),
+              "f.json: x: is 1e+300, outside [-1e+30, 1e+30]");
+    // Lists and tuples name the entry.
+    auto tuples = [](JsonReader& r) { r.integerTuples<2>("t", 0, 9, 1, 3); };
+    EXPECT_EQ(readerError({{"t", {{1, 2}, {3, 4.5}}}}, tuples),
+              "f.json: t[1][1]: must be an integer, found 4.5");
+    EXPECT_EQ(readerError({{"t", {{1, 2}, {3}}}}, tuples), "f.json: t[1]: must be an array of 2 integers");
+    EXPECT_EQ(readerError({{"t", json::array()}}, tuples), "f.json: t: has 0 entries, expected 1 to 3");
+    EXPECT_EQ(readerError({{"t", {{"a", 1}}}}, tuples), "f.json: t: must be an array");
+    EXPECT_EQ(readerError({{"t", {{0, 1}, {2, 3}}}}, tuples), "");
+    EXPECT_EQ(readerError({{"l", {1, -2}}}, [](JsonReader& r) { r.integerList("l", 0, 9, 2, 2); }),
+              "f.json: l[1]: is -2, outside [0, 9]");
+    EXPECT_EQ(readerError({{"l", {0.5, 1e39}}}, [](JsonReader& r) { r.numberList("l", 0, 1e30, 0, 8); }),
+              "f.json: l[1]: is 1e+39, outside [0, 1e+30]");
+    EXPECT_EQ(
+        readerError({{"v", {{0.1, 0.2, 1e300}}}}, [](JsonReader& r) { r.numberTuples<3>("v", -2, 2, 1, 1); }),
+        "f.json: v[0][2]: is 1e+300, outside [-2, 2]");
+}
+
+TEST(BadInput, BakeConfigRingsAreCheckedBeforeNarrowing) {
+    // A ring count beyond int's range used to wrap (get<int>() of 4294967302
+    // is 6, a valid ring); a theta beyond float's range was cast.
+    auto errorOf = [](const nlohmann::json& rings) {
+        try {
+            bakeConfigFromJson({{"views", {{"rings", rings}}}}, "cfg.json", presetConfig("test"));
+        } catch (const InputError& e) {
+            return std::string(e.what());
+        }
+        return std::string();
+    };
+    EXPECT_EQ(errorOf({{0, 1}, {30, 4294967302LL}}),
+              "cfg.json: views.rings[1][1]: is 4294967302, outside [1, 360]");
+    EXPECT_EQ(errorOf({{0, 1}, {1e300, 6}}), "cfg.json: views.rings[1][0]: is 1e+300, outside [0, 90]");
+    EXPECT_EQ(errorOf({{0, 1}, {30, 6}}), "");
+}
+
+TEST(BadInput, EveryFuzzRegressionInputIsRefusedOrRead) {
+    // tests/data/regressions/<target>/: every input a fuzz run found, run
+    // through the same harness as that fuzz target (tests/fuzz/fuzz_support.h).
+    // Each is read or refused with an InputError; under the sanitizer build
+    // (scripts/test) also without a sanitizer report.
+    namespace fs = std::filesystem;
+    const fs::path root = test::sourceDir() / "tests" / "data" / "regressions";
+    ASSERT_TRUE(fs::is_directory(root)) << root;
+    std::vector<fs::path> inputs;
+    for (const auto& t : fs::directory_iterator(root)) {
+        ASSERT_TRUE(t.is_directory()) << t.path() << ": inputs go in a folder named after their fuzz target";
+        for (const auto& f : fs::directory_iterator(t.path())) inputs.push_back(f.path());
+    }
+    std::sort(inputs.begin(), inputs.end());
+    ASSERT_FALSE(inputs.empty());
+    for (const fs::path& p : inputs) {
+        const std::string target = p.parent_path().filename().string();
+        try {
+            EXPECT_TRUE(fuzz::run(target, readFileBytes(p))) << p << ": no fuzz target \"" << target << "\"";
+        } catch (const InputError&) {
+        } catch (const std::exception& e) {
+            ADD_FAILURE() << p << ": not an InputError: " << e.what();
+        }
+    }
+    std::printf("%zu regression inputs\n", inputs.size());
 }

@@ -1,15 +1,6 @@
 // libFuzzer: the scene parser. Any input is either a scene or an InputError.
-#include <cstdint>
-#include <string>
-
-#include "base/error.h"
-#include "scene/scene.h"
+#include "fuzz_support.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-    try {
-        turf::sceneFromJsonText(std::string(reinterpret_cast<const char*>(data), size), "fuzz.json",
-                                "/nonexistent");
-    } catch (const turf::InputError&) {
-    }
-    return 0;
+    return turf::fuzz::fuzzOne(turf::fuzz::scene, data, size);
 }
