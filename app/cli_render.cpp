@@ -4,20 +4,20 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "lab/asset_cache.h"
-#include "lab/bench.h"
 #include "app/commands.h"
-#include "lab/explain.h"
-#include "lab/parity.h"
-#include "lab/study.h"
-#include "truth/ground_truth.h"
 #include "base/error.h"
 #include "base/float_image.h"
 #include "gpu/gl_context.h"
 #include "gpu/gl_renderer.h"
 #include "gpu/viewer.h"
+#include "lab/asset_cache.h"
+#include "lab/bench.h"
+#include "lab/explain.h"
+#include "lab/parity.h"
+#include "lab/study.h"
 #include "raster/renderer.h"
 #include "scene/frame.h"
+#include "truth/ground_truth.h"
 
 namespace turf {
 
@@ -92,7 +92,8 @@ void addRenderCommands(CLI::App& app, SetRun setRun) {
         ->capture_default_str();
     demo->callback([=] { setRun([] { return renderScene(defaultScene(), demoPng, ""); }); });
 
-    auto* parity = app.add_subcommand("parity", "Compare the oracle with the GL back end (docs/design.md §4)");
+    auto* parity =
+        app.add_subcommand("parity", "Compare the oracle with the GL back end (docs/design.md §4)");
     static std::string parityScene, parityDir;
     parity->add_option("scene", parityScene, "scene JSON (empty: the default scene)");
     parity->add_option("-o,--output", parityDir, "folder for heat-maps and summary.json")->required();
@@ -167,8 +168,10 @@ void addRenderCommands(CLI::App& app, SetRun setRun) {
         ->capture_default_str();
     static double truthMaxMemoryGb = 0;
     static bool truthNoCull = false;
-    truth->add_option("--max-memory", truthMaxMemoryGb,
-                      "GB the planted field may use (0: half of this machine's memory); refused before planting")
+    truth
+        ->add_option(
+            "--max-memory", truthMaxMemoryGb,
+            "GB the planted field may use (0: half of this machine's memory); refused before planting")
         ->check(CLI::Range(0.0, 1e6))
         ->capture_default_str();
     truth->add_flag("--no-cull", truthNoCull, "plant every tile, also those the camera cannot see");

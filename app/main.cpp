@@ -33,7 +33,8 @@ bool unknownCommand(const CLI::App& app, int argc, char** argv) {
             if (d < bestDistance) bestDistance = d, best = sub->get_name();
         }
         std::string hint = bestDistance <= 3 ? "; did you mean \"" + best + "\"?" : "";
-        std::fprintf(stderr, "turf: %s: unknown command%s (turf --help lists them)\n", a.c_str(), hint.c_str());
+        std::fprintf(stderr, "turf: %s: unknown command%s (turf --help lists them)\n", a.c_str(),
+                     hint.c_str());
         return true;
     }
     return false;
@@ -72,7 +73,8 @@ int main(int argc, char** argv) {
     // made after this inherit fallthrough to the parent's options.
     app.fallthrough();
     int threads = 0;
-    app.add_option("--threads", threads, "worker threads, any command (0 = all cores; the bits do not depend on it)")
+    app.add_option("--threads", threads,
+                   "worker threads, any command (0 = all cores; the bits do not depend on it)")
         ->check(CLI::Validator(
             [](std::string& v) -> std::string {
                 char* end = nullptr;
@@ -84,15 +86,16 @@ int main(int argc, char** argv) {
             "0..1024"))
         ->capture_default_str();
     app.set_version_flag("--version", std::string("turf ") + TURF_VERSION + " (BTF asset format " +
-                                          turf::kAssetFormat + " version " + std::to_string(turf::kAssetVersion) +
-                                          ")");
+                                          turf::kAssetFormat + " version " +
+                                          std::to_string(turf::kAssetVersion) + ")");
     std::function<int()> run;
     auto setRun = [&](std::function<int()> f) { run = std::move(f); };
     turf::addBakeCommands(app, setRun);
     turf::addRenderCommands(app, setRun);
     for (CLI::App* sub : app.get_subcommands({}))
-        sub->footer("Global options, before or after the command:\n  --threads N   worker threads (0 = all cores; "
-                    "the output bits do not depend on N)\n  --version     turf's version");
+        sub->footer(
+            "Global options, before or after the command:\n  --threads N   worker threads (0 = all cores; "
+            "the output bits do not depend on N)\n  --version     turf's version");
     if (unknownCommand(app, argc, argv)) return 1;
     try {
         app.parse(argc, argv);

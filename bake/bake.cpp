@@ -7,11 +7,11 @@
 
 #include "bake/acquisition.h"
 #include "bake/pca.h"
-#include "base/progress.h"
 #include "bake/tile.h"
 #include "base/error.h"
 #include "base/files.h"
 #include "base/interrupt.h"
+#include "base/progress.h"
 #include "btf/ycbcr.h"
 
 namespace turf {

@@ -86,9 +86,11 @@ ImageFormat checkImageOutput(const std::filesystem::path& path, const std::strin
     for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
     if (ext != ".png" && ext != ".exr")
         throw InputError(path.string(), field,
-                         ext.empty() ? "has no extension; turf writes .png (8-bit sRGB) or .exr (linear float)"
-                                     : "\"" + ext + "\" is not an image turf writes (.png: 8-bit sRGB, "
-                                                     ".exr: linear float)");
+                         ext.empty()
+                             ? "has no extension; turf writes .png (8-bit sRGB) or .exr (linear float)"
+                             : "\"" + ext +
+                                   "\" is not an image turf writes (.png: 8-bit sRGB, "
+                                   ".exr: linear float)");
     const std::filesystem::path parent = path.parent_path();
     if (!parent.empty() && !std::filesystem::is_directory(parent))
         throw InputError(path.string(), field, "its folder does not exist");

@@ -50,8 +50,9 @@ BtfAsset loadGrassAsset(const Scene& scene, bool quiet) {
             // The bake's message names its --preset flag; keep only its verdict.
             const std::string what = e.what();
             const std::size_t verdict = what.find("unknown preset");
-            throw InputError(sceneName, "grass.btf",
-                             "\"" + btf + "\": " + (verdict == std::string::npos ? what : what.substr(verdict)));
+            throw InputError(
+                sceneName, "grass.btf",
+                "\"" + btf + "\": " + (verdict == std::string::npos ? what : what.substr(verdict)));
         }
     }
     try {

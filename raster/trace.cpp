@@ -61,8 +61,8 @@ struct Steps {
         return sh::grassDirections(in, p, t.views.topologySampler(), t.views.pointSampler(),
                                    t.lights.topologySampler(), t.lights.pointSampler());
     }
-    sh::GrassTexels texels(const sh::GrassDirections& d, const sh::TexelFootprint& f, const sh::GrassInputs& in,
-                           const sh::GrassParams& p) const {
+    sh::GrassTexels texels(const sh::GrassDirections& d, const sh::TexelFootprint& f,
+                           const sh::GrassInputs& in, const sh::GrassParams& p) const {
         return sh::grassTexels(d, f, in, p, t.meanSampler(), t.eigenSampler(0), t.eigenSampler(1),
                                t.eigenSampler(2), t.weightSampler(0), t.weightSampler(1), t.weightSampler(2));
     }
@@ -140,8 +140,8 @@ std::string tracePixel(const Frame& fr, int x, int yTop) {
     o("\n3. Coefficients g = sum wl wv F' (eq. 5) and eigen-texture sums per texel, mean + U g (eq. 4;\n"
       "   grass.glsl grassTexels)\n");
     if (t.count[0] != p.coefY)
-        o("    level of detail (grass.glsl lodCoefficients): %d of %d luminance coefficients here\n", t.count[0],
-          p.coefY);
+        o("    level of detail (grass.glsl lodCoefficients): %d of %d luminance coefficients here\n",
+          t.count[0], p.coefY);
     for (int ch = 0; ch < 3; ++ch) {
         o("    %-2s  %3d coefficients; first: ", kChannelNames[ch], t.count[ch]);
         for (int i = 0; i < std::min(4, t.count[ch]); ++i) o("%+.6f ", double(t.first[ch][i]));
@@ -165,8 +165,8 @@ std::string tracePixel(const Frame& fr, int x, int yTop) {
     o("\n5. Silhouette and depth (§3.3; grass.glsl grassDepth)\n");
     o("    coverage %.6f (weight of samples that hit a blade), mean distance %.6f tile units\n",
       double(z.coverage), z.coverage > 0 ? double(z.distanceSum / z.coverage) : -1.0);
-    o("    horizon fade %.6f (1 inside the view set's hull, 0 at the horizon): coverage %.6f\n", double(z.fade),
-      double(z.coverage * z.fade));
+    o("    horizon fade %.6f (1 inside the view set's hull, 0 at the horizon): coverage %.6f\n",
+      double(z.fade), double(z.coverage * z.fade));
     o("    silhouette test %s: %s\n", p.silhouettes ? "on" : "off",
       z.keep ? "kept" : "discarded (coverage below 0.5)");
     o("    depth offset %s: window depth %.9g -> %.9g\n", p.depthOffset ? "on" : "off", double(in.fragCoordZ),

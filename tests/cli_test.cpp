@@ -86,7 +86,8 @@ TEST(Cli, OutputsAreWhatTheirNamesSay) {
         const fs::path p = scratch(bad);
         Outcome r = runTurf({"render", scene("flat_top"), "-o", p.string()});
         EXPECT_EQ(r.status, 1) << bad;
-        EXPECT_NE(r.output.find(".png"), std::string::npos) << "names the extensions turf writes: " << r.output;
+        EXPECT_NE(r.output.find(".png"), std::string::npos)
+            << "names the extensions turf writes: " << r.output;
         EXPECT_FALSE(fs::exists(p)) << bad;
     }
     Outcome t = runTurf({"truth", scene("flat_top"), "-o", scratch("truth.tif").string()});
@@ -138,11 +139,13 @@ TEST(Cli, AssetErrorsNameTheSceneFileAndField) {
     // A scene whose grass.btf is missing, not an asset, or a preset typo.
     const fs::path dir = scratch("assets");
     fs::create_directories(dir / "empty.btf");
-    for (const std::string& btf : {std::string("missing.btf"), std::string("empty.btf"), std::string("preset:papr")}) {
+    for (const std::string& btf :
+         {std::string("missing.btf"), std::string("empty.btf"), std::string("preset:papr")}) {
         const fs::path s = dir / "scene.json";
-        std::ofstream(s) << R"({"camera": {"position": [0, -3, 1], "look_at": [0, 0, 0], "width": 32, "height": 24},
+        std::ofstream(s)
+            << R"({"camera": {"position": [0, -3, 1], "look_at": [0, 0, 0], "width": 32, "height": 24},
                                "grass": {"btf": ")"
-                         << btf << R"("}})";
+            << btf << R"("}})";
         Outcome r = runTurf({"render", s.string(), "-o", (dir / "x.png").string()});
         EXPECT_EQ(r.status, 1) << btf;
         EXPECT_NE(r.output.find(s.string() + ": grass.btf: "), std::string::npos) << btf << ": " << r.output;

@@ -10,7 +10,6 @@
 
 #include <gtest/gtest.h>
 
-#include "lab/parity.h"
 #include "base/denormals.h"
 #include "btf/direction_textures.h"
 #include "btf/shader_cpu.h"
@@ -19,6 +18,7 @@
 #include "gpu/gl_program.h"
 #include "gpu/gl_renderer.h"
 #include "gpu/viewer.h"
+#include "lab/parity.h"
 #include "raster/renderer.h"
 #include "test_support.h"
 
@@ -125,7 +125,6 @@ TEST(GlProbe, SharedFunctionsAgreeBitForBit) {
         EXPECT_EQ(differing, 0) << c.glsl;
     }
 }
-
 
 // The parity scenes, each with the terrain tessellation (a factor on the
 // scene's resolution) at which at least half of its covered pixels lie on

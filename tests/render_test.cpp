@@ -246,8 +246,8 @@ TEST(Capture, ShadingTheCaptureGivesThePixel) {
 // nonNegative): linear output is never below zero, on any test scene. The
 // truncated PCA undershoots on every one of them without it.
 TEST(Render, LinearOutputIsNeverNegative) {
-    for (const char* name : {"flat_top", "grazing", "crest", "occluders", "pole", "low_sun", "far_field_lod",
-                             "nearest"}) {
+    for (const char* name :
+         {"flat_top", "grazing", "crest", "occluders", "pole", "low_sun", "far_field_lod", "nearest"}) {
         Frame f = test::loadFrame(name);
         f.grass.coefY = std::min(f.grass.coefY, 4);  // few coefficients: the deepest undershoot
         std::size_t negative = 0;

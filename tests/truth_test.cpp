@@ -8,10 +8,10 @@
 #include <tbb/global_control.h>
 
 #include "bake/bake.h"
-#include "truth/ground_truth.h"
 #include "base/error.h"
 #include "base/interrupt.h"
 #include "test_support.h"
+#include "truth/ground_truth.h"
 
 using namespace turf;
 
@@ -86,8 +86,8 @@ TEST(Truth, HillsPlantAsManyBladesAsAPlane) {
     const int perTile = presetConfig("test").tile.blades;
     TruthOptions all;
     all.cull = false;
-    TruthStats plane =
-        trace(sceneFrom(cam, sun, R"({ "kind": "plane", "size": [2, 2], "resolution": [8, 8] })"), 1, nullptr, all);
+    TruthStats plane = trace(
+        sceneFrom(cam, sun, R"({ "kind": "plane", "size": [2, 2], "resolution": [8, 8] })"), 1, nullptr, all);
     TruthStats hills =
         trace(sceneFrom(cam, sun,
                         R"({ "kind": "hills", "size": [2, 2], "resolution": [40, 40], "amplitude": 0.8 })"),
@@ -169,7 +169,8 @@ TEST(Truth, CullingDropsUnseenTilesAndKeepsThePicture) {
 // are one instanced scene, the same surface, so the same picture to float
 // rounding of the vertex positions, at a fraction of the memory.
 TEST(Truth, LevelBlocksAreInstancedWithTheSamePicture) {
-    Scene s = sceneFrom(kCornerCamera, kLowSun, R"({ "kind": "plane", "size": [8, 8], "resolution": [4, 4] })");
+    Scene s =
+        sceneFrom(kCornerCamera, kLowSun, R"({ "kind": "plane", "size": [8, 8], "resolution": [4, 4] })");
     TruthOptions instanced, explicitBlades;
     instanced.cull = explicitBlades.cull = false;
     explicitBlades.instance = false;
@@ -192,7 +193,8 @@ TEST(Truth, LevelBlocksAreInstancedWithTheSamePicture) {
 
 // A field that does not fit is refused before planting, with the estimate.
 TEST(Truth, RefusesAFieldThatDoesNotFitBeforePlanting) {
-    Scene s = sceneFrom(kCornerCamera, kLowSun, R"({ "kind": "hills", "size": [8, 8], "resolution": [32, 32] })");
+    Scene s =
+        sceneFrom(kCornerCamera, kLowSun, R"({ "kind": "hills", "size": [8, 8], "resolution": [32, 32] })");
     TruthOptions tiny;
     tiny.maxMemoryBytes = 1 << 20;
     try {

@@ -4,8 +4,8 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <limits>
 #include <cstdio>
+#include <limits>
 #include <string>
 
 #include <unistd.h>
@@ -17,10 +17,10 @@
 #include <glm/matrix.hpp>
 
 #include "bake/light_path.h"
-#include "base/progress.h"
 #include "bake/tile.h"
 #include "base/error.h"
 #include "base/interrupt.h"
+#include "base/progress.h"
 
 namespace turf {
 
@@ -118,8 +118,8 @@ struct FieldBlades {
 constexpr int kBlock = 8;
 
 struct FieldPlan {
-    std::vector<glm::ivec2> tiles;   // planted blade by blade, in row order
-    std::vector<glm::vec3> blocks;   // instanced blocks: first tile (i, j) and the level height (metres)
+    std::vector<glm::ivec2> tiles;  // planted blade by blade, in row order
+    std::vector<glm::vec3> blocks;  // instanced blocks: first tile (i, j) and the level height (metres)
     std::uint64_t tilesOverTerrain = 0, tilesInBlocks = 0;
     std::uint64_t bladesPerTile = 0, trianglesPerTile = 0, verticesPerTile = 0;
     std::uint64_t blades() const { return (tiles.size() + tilesInBlocks) * bladesPerTile; }
@@ -167,7 +167,8 @@ FieldPlan planField(const TileMesh& tile, const TerrainSurface& surface, const F
                 // The terrain beneath the tile: its corners and centre.
                 float zlo = std::numeric_limits<float>::infinity(), zhi = -zlo;
                 bool level = true;
-                for (glm::vec2 c : {glm::vec2(0), glm::vec2(1, 0), glm::vec2(0, 1), glm::vec2(1), glm::vec2(0.5f)}) {
+                for (glm::vec2 c :
+                     {glm::vec2(0), glm::vec2(1, 0), glm::vec2(0, 1), glm::vec2(1), glm::vec2(0.5f)}) {
                     glm::vec3 p, n;
                     const glm::vec2 q = (glm::vec2(i, j) + c) * T;
                     const bool inside = surface.locate(q, p, n);
@@ -191,9 +192,9 @@ FieldPlan planField(const TileMesh& tile, const TerrainSurface& surface, const F
                     for (int c = 0; c < 8; ++c) {
                         const glm::vec4 v = vp * glm::vec4(c & 1 ? hi.x : lo.x, c & 2 ? hi.y : lo.y,
                                                            c & 4 ? hi.z : lo.z, 1.0f);
-                        outside[0] += v.x < -v.w, outside[1] += v.x > v.w;
-                        outside[2] += v.y < -v.w, outside[3] += v.y > v.w;
-                        outside[4] += v.z < -v.w, outside[5] += v.z > v.w;
+                        outside[0] += v.x<-v.w, outside[1] += v.x> v.w;
+                        outside[2] += v.y<-v.w, outside[3] += v.y> v.w;
+                        outside[4] += v.z<-v.w, outside[5] += v.z> v.w;
                     }
                     ti.visible = std::find(std::begin(outside), std::end(outside), 8) == std::end(outside);
                 }
@@ -257,31 +258,31 @@ FieldBlades plantField(const TileMesh& tile, const TerrainSurface& surface, cons
     for (const glm::ivec2 ij : plan.tiles) {
         const int i = ij.x, j = ij.y;
         for (std::size_t b = 0; b < tile.blades.size(); ++b) {
-                const Range& r = ranges[b];
-                if (r.triCount == 0) continue;
-                glm::vec3 p, n;
-                const glm::vec3 root = tile.blades[b].root;
-                if (!surface.locate((glm::vec2(i, j) + glm::vec2(root)) * tileSize, p, n)) continue;
-                placed.clear();
-                bool ok = true;
-                for (unsigned v = r.firstVertex; v <= r.lastVertex && ok; ++v) {
-                    const glm::vec3 t = tile.vertices[v];
-                    glm::vec2 q = (glm::vec2(i, j) + glm::vec2(t)) * tileSize;
-                    // A blade leaning over the terrain's edge keeps the edge's frame.
-                    ok = surface.locate(q, p, n) ||
-                         surface.locate(glm::clamp(q, surface.lo(), surface.hi()), p, n);
-                    if (ok) placed.push_back((p + n * (t.z * rise)) / tileSize);
-                }
-                if (!ok) continue;
-                const unsigned base = unsigned(f.vertices.size());
-                f.vertices.insert(f.vertices.end(), placed.begin(), placed.end());
-                for (unsigned t = r.firstTri; t < r.firstTri + r.triCount; ++t) {
-                    std::array<unsigned, 3> tri = tile.triangles[t];
-                    for (unsigned& v : tri) v = v - r.firstVertex + base;
-                    f.triangles.push_back(tri);
-                    f.triangleBlade.push_back(unsigned(b));
-                }
-                ++f.blades;
+            const Range& r = ranges[b];
+            if (r.triCount == 0) continue;
+            glm::vec3 p, n;
+            const glm::vec3 root = tile.blades[b].root;
+            if (!surface.locate((glm::vec2(i, j) + glm::vec2(root)) * tileSize, p, n)) continue;
+            placed.clear();
+            bool ok = true;
+            for (unsigned v = r.firstVertex; v <= r.lastVertex && ok; ++v) {
+                const glm::vec3 t = tile.vertices[v];
+                glm::vec2 q = (glm::vec2(i, j) + glm::vec2(t)) * tileSize;
+                // A blade leaning over the terrain's edge keeps the edge's frame.
+                ok = surface.locate(q, p, n) ||
+                     surface.locate(glm::clamp(q, surface.lo(), surface.hi()), p, n);
+                if (ok) placed.push_back((p + n * (t.z * rise)) / tileSize);
+            }
+            if (!ok) continue;
+            const unsigned base = unsigned(f.vertices.size());
+            f.vertices.insert(f.vertices.end(), placed.begin(), placed.end());
+            for (unsigned t = r.firstTri; t < r.firstTri + r.triCount; ++t) {
+                std::array<unsigned, 3> tri = tile.triangles[t];
+                for (unsigned& v : tri) v = v - r.firstVertex + base;
+                f.triangles.push_back(tri);
+                f.triangleBlade.push_back(unsigned(b));
+            }
+            ++f.blades;
         }
     }
     return f;
@@ -295,8 +296,8 @@ void embreeError(void*, RTCError code, const char* str) {
 // The field, the soil and the occluders in one Embree scene, tile units.
 class FieldWorld {
 public:
-    FieldWorld(const Frame& frame, const BakeConfig& bake, const TileMesh& tile, const TerrainSurface& surface,
-               const FieldPlan& plan)
+    FieldWorld(const Frame& frame, const BakeConfig& bake, const TileMesh& tile,
+               const TerrainSurface& surface, const FieldPlan& plan)
         : tile_(tile), bake_(bake) {
         const float T = frame.scene.grass.tileSize;
         blades_ = plantField(tile, surface, plan, T, frame.layerHeight);
@@ -373,7 +374,7 @@ public:
         h.kind = PathHit::Surface;
         h.position = o + d * rh.ray.tfar;
         glm::vec3 n = glm::normalize(glm::vec3(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z));
-        h.normal = glm::dot(n, d) > 0 ? -n : n;  // every surface is two-sided
+        h.normal = glm::dot(n, d) > 0 ? -n : n;             // every surface is two-sided
         if (rh.hit.instID[0] != RTC_INVALID_GEOMETRY_ID) {  // a blade of an instanced level block
             h.albedo = tile_.blades[block_.triangleBlade[rh.hit.primID]].albedo;
             h.transmits = true;
@@ -535,12 +536,13 @@ TruthEstimate estimateGroundTruth(const Frame& frame, const BakeConfig& bake, co
 
 std::string TruthEstimate::summary() const {
     char buf[256];
-    std::snprintf(buf, sizeof buf,
-                  "about %.3g M blades (%.3g M triangles, %.2f GB) in %llu of the %llu tiles over the terrain; "
-                  "limit %.2f GB",
-                  double(blades) * 1e-6, double(triangles) * 1e-6, double(bytes) / double(1 << 30),
-                  (unsigned long long)tilesPlanted, (unsigned long long)tilesOverTerrain,
-                  double(maxMemoryBytes) / double(1 << 30));
+    std::snprintf(
+        buf, sizeof buf,
+        "about %.3g M blades (%.3g M triangles, %.2f GB) in %llu of the %llu tiles over the terrain; "
+        "limit %.2f GB",
+        double(blades) * 1e-6, double(triangles) * 1e-6, double(bytes) / double(1 << 30),
+        (unsigned long long)tilesPlanted, (unsigned long long)tilesOverTerrain,
+        double(maxMemoryBytes) / double(1 << 30));
     return buf;
 }
 
