@@ -7,8 +7,9 @@
 #include <tbb/global_control.h>
 
 #include "bake/bake.h"
-#include "btf/asset.h"
 #include "base/files.h"
+#include "base/interrupt.h"
+#include "btf/asset.h"
 
 namespace turf {
 
@@ -31,7 +32,14 @@ void addBakeCommands(CLI::App& app, std::function<void(std::function<int()>)> se
             auto t0 = std::chrono::steady_clock::now();
             BakeOptions opt;
             opt.resume = resume;
-            BakeStats s = bakeAsset(c, out, opt);
+            BakeStats s;
+            try {
+                s = bakeAsset(c, out, opt);
+            } catch (const Interrupted&) {
+                throw Interrupted("no asset was written; the finished views are kept in " + out +
+                                  ".partial, and `turf bake ... --resume -o " + out +
+                                  "` continues from them");
+            }
             double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
             std::printf(
                 "baked %s: %d x %d texels, %d views x %d lights, %.2f Mrays in %.1f s "

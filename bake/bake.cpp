@@ -85,6 +85,7 @@ Baked runBake(const BakeConfig& c, const fs::path* checkpoints, const BakeOption
     a.lights = makeDirectionSet(c.lightRings);
     a.tile = toJson(c.tile);
     a.bake = toJson(c);
+    a.record = bakeRecordFromJson(a.tile, a.bake, "bake config");  // what a loaded asset would carry
     const int T = a.texels(), nV = a.views.size(), nL = a.lights.size(), M = a.numImages();
     for (int k = 0; k < 3; ++k)
         if (c.coefficients[k] > std::min(T, M))

@@ -2,6 +2,8 @@
 
 #include <cctype>
 #include <cmath>
+#include <cstdint>
+#include <fstream>
 
 #include <OpenImageIO/imageio.h>
 
@@ -42,7 +44,55 @@ void writeExr(const fs::path& path, const FloatImage& img) {
     writeWith(path, "openexr", spec, img.pixels.data());
 }
 
+// OpenEXR trusts the sizes in a header: one attribute claiming 1.9 GB in a
+// 272-byte file (found by fuzz_exr) kept it busy for 12 s and 2 GB before it
+// failed. The header is walked here first — magic, version, then attributes
+// (name, type, size, value) up to the terminating zero — and any size past
+// the end of the file is refused at once.
+void checkExrHeader(const fs::path& path, const std::string& field) {
+    std::ifstream f(path, std::ios::binary);
+    if (!f) throw InputError(path.string(), field, "cannot be opened");
+    f.seekg(0, std::ios::end);
+    const std::int64_t size = std::int64_t(f.tellg());
+    f.seekg(0);
+    unsigned char head[8] = {};
+    f.read(reinterpret_cast<char*>(head), 8);
+    if (!f || head[0] != 0x76 || head[1] != 0x2f || head[2] != 0x31 || head[3] != 0x01)
+        throw InputError(path.string(), field, "is not an OpenEXR file (no EXR magic number)");
+    if (head[5] & 0x10)
+        throw InputError(path.string(), field, "is a multi-part EXR; turf writes single-part files");
+    auto readString = [&](const char* what) {
+        std::string s;
+        for (char c; f.get(c) && c != '\0';) {
+            s += c;
+            if (s.size() > 255)
+                throw InputError(path.string(), field, std::string("EXR header: ") + what + " too long");
+        }
+        if (!f) throw InputError(path.string(), field, "EXR header is truncated");
+        return s;
+    };
+    for (int attributes = 0;; ++attributes) {
+        if (f.peek() == 0) return;  // the end of the header
+        const std::string name = readString("attribute name");
+        const std::string type = readString("attribute type");
+        unsigned char b[4] = {};
+        f.read(reinterpret_cast<char*>(b), 4);
+        const std::int64_t n =
+            std::int64_t(std::int32_t(std::uint32_t(b[0]) | std::uint32_t(b[1]) << 8 |
+                                      std::uint32_t(b[2]) << 16 | std::uint32_t(b[3]) << 24));
+        const std::int64_t left = size - std::int64_t(f.tellg());
+        if (!f || n < 0 || n > left)
+            throw InputError(path.string(), field,
+                             "EXR header attribute \"" + name + "\" (" + type + ") claims " +
+                                 std::to_string(n) + " bytes; " +
+                                 std::to_string(std::max<std::int64_t>(left, 0)) + " are left in the file");
+        f.seekg(n, std::ios::cur);
+        if (attributes > 1000) throw InputError(path.string(), field, "EXR header has too many attributes");
+    }
+}
+
 FloatImage readExr(const fs::path& path, int width, int height, int channels, const std::string& field) {
+    checkExrHeader(path, field);
     auto in = OIIO::ImageInput::open(path.string());
     if (!in) throw InputError(path.string(), field, "is not a readable EXR image");
     const OIIO::ImageSpec& spec = in->spec();

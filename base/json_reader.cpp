@@ -50,6 +50,24 @@ std::string numberText(double x) {
     return s.str();
 }
 
+// What a JSON value is, for "must be X, found Y".
+std::string foundText(const json& v) {
+    switch (v.type()) {
+        case json::value_t::string:
+            return "a string";
+        case json::value_t::boolean:
+            return "a boolean";
+        case json::value_t::null:
+            return "null";
+        case json::value_t::array:
+            return "an array";
+        case json::value_t::object:
+            return "an object";
+        default:
+            return "a " + std::string(v.type_name());
+    }
+}
+
 [[noreturn]] void failAt(const std::string& file, const std::string& field, const std::string& what) {
     throw InputError(file, field, what);
 }
@@ -57,7 +75,7 @@ std::string numberText(double x) {
 }  // namespace
 
 double checkedNumber(const json& v, double lo, double hi, const std::string& file, const std::string& field) {
-    if (!v.is_number()) failAt(file, field, "must be a number");
+    if (!v.is_number()) failAt(file, field, "must be a number, found " + foundText(v));
     double x = v.get<double>();
     if (!std::isfinite(x)) failAt(file, field, "must be finite");
     if (x < lo || x > hi) failAt(file, field, "is " + numberText(x) + ", outside " + rangeText(lo, hi));
@@ -67,7 +85,7 @@ double checkedNumber(const json& v, double lo, double hi, const std::string& fil
 std::int64_t checkedInteger(const json& v, std::int64_t lo, std::int64_t hi, const std::string& file,
                             const std::string& field) {
     const std::string range = "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
-    if (!v.is_number()) failAt(file, field, "must be an integer");
+    if (!v.is_number()) failAt(file, field, "must be an integer, found " + foundText(v));
     if (v.is_number_float()) {
         // Never cast: a JSON float (also any integer literal beyond 2^64,
         // which nlohmann stores as a float) is reported with its value.

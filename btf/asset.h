@@ -1,5 +1,5 @@
 // The BTF asset: a folder NAME.btf/ with a JSON manifest and OpenEXR data
-// files (DESIGN.md §1.3, docs/asset-format.md). Everything the renderers need
+// files (docs/design.md §1.3, docs/asset-format.md). Everything the renderers need
 // lives here, already validated.
 #pragma once
 
@@ -65,7 +65,7 @@ struct BtfAsset {
 
     int texels() const { return width * height; }
     int numImages() const { return views.size() * lights.size(); }
-    // Column of F for the (light, view) pair (DESIGN.md §1.2).
+    // Column of F for the (light, view) pair (docs/design.md §1.2).
     int imageIndex(int light, int view) const { return light * views.size() + view; }
 };
 

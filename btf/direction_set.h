@@ -1,6 +1,6 @@
 // A set of sampled directions on the upper hemisphere, its Delaunay
 // triangulation in the paraboloid map and the lookup grid that finds a
-// query's triangle (DESIGN.md §2). Built once at bake time, shipped in the
+// query's triangle (docs/design.md §2). Built once at bake time, shipped in the
 // asset, and read by both renderers through btf/direction_textures.h.
 #pragma once
 

@@ -124,10 +124,9 @@ TEST(Asset, RoundTripKeepsEveryValue) {
     }
     EXPECT_EQ(a.views.triangles, b.views.triangles);
     EXPECT_EQ(a.lights.grid.list, b.lights.grid.list);
-    // The typed record: read by loadAsset, and for the asset in memory the
-    // same values from its tile and bake.
+    // The typed record: filled by the bake, read by loadAsset, the same values.
     ASSERT_TRUE(b.record.has_value());
-    EXPECT_FALSE(a.record.has_value());
+    ASSERT_TRUE(a.record.has_value());
     BakeRecord ra = bakeRecordOf(a), rb = *b.record;
     EXPECT_EQ(ra.layerHeight, c.tile.layerHeight);
     EXPECT_EQ(rb.layerHeight, c.tile.layerHeight);
@@ -253,7 +252,7 @@ TEST(Asset, EveryNarrowedManifestNumberIsCheckedBeforeConversion) {
     const Case cases[] = {
         {"/width", 4.04e68, "is 4.04e+68, outside [1, 4096]"},
         {"/width", 32.5, "must be an integer, found 32.5"},
-        {"/height", "32", "must be an integer"},
+        {"/height", "32", "must be an integer, found a string"},
         {"/views/rings/1/1", 4294967302LL, "is 4294967302, outside [1, 4096]"},
         {"/views/rings/1/0", 1e300, "is 1e+300, outside [0, 90]"},
         {"/views/directions/0/2", 1e300, "is 1e+300, outside [-2, 2]"},
@@ -263,10 +262,10 @@ TEST(Asset, EveryNarrowedManifestNumberIsCheckedBeforeConversion) {
         {"/views/grid/cells/3/1", -5, "is -5, outside [0, 2147483647]"},
         {"/views/grid/cells/3/0", 18446744073709551615ULL,
          "is 18446744073709551615, outside [0, 2147483647]"},
-        {"/views/grid/list/0", "10", "must be an integer"},
+        {"/views/grid/list/0", "10", "must be an integer, found a string"},
         {"/lights/grid/cells/0/0", 2.5, "must be an integer, found 2.5"},
         {"/channels/Y/coefficients", 1e20, "is 1e+20, outside [1, 207]"},
-        {"/channels/Cb/spectrum/0", "x", "must be a number"},
+        {"/channels/Cb/spectrum/0", "x", "must be a number, found a string"},
         {"/channels/Cr/rmse", -1, "is -1, outside [0, 1e+30]"},
         {"/files/mean.exr/width", 32.0, "must be an integer, found 32"},
         {"/files/depth.exr/bytes", 1.8e19, "is 1.8e+19, outside [0, 1125899906842624]"},
@@ -274,7 +273,7 @@ TEST(Asset, EveryNarrowedManifestNumberIsCheckedBeforeConversion) {
         {"/tile/layer_height", 1e300, "is 1e+300, outside [0.01, 4]"},
         {"/tile/blades", 2.5, "must be an integer, found 2.5"},
         {"/bake/samples_per_texel", 4.04e68, "is 4.04e+68, outside [1, 1024]"},
-        {"/bake/effects/bounces", "two", "must be an integer"},
+        {"/bake/effects/bounces", "two", "must be an integer, found a string"},
         {"/bake/effects/sky", 1, "must be true or false"},
         {"/bake/sky_radiance/0", 1e300, "is 1e+300, outside [0, 100]"},
     };
@@ -310,7 +309,7 @@ TEST(Asset, TheBakeRecordIsRequiredAndTyped) {
     expectEnd(refusal([](nlohmann::json& m) { m["tile"] = 0.24; }),
               "manifest.json: tile: must be a JSON object");
     expectEnd(refusal([](nlohmann::json& m) { m["tile"]["layer_height"] = "0.24"; }),
-              "manifest.json: tile.layer_height: must be a number");
+              "manifest.json: tile.layer_height: must be a number, found a string");
     expectEnd(refusal([](nlohmann::json& m) { m["tile"]["layer_height"] = 0; }),
               "manifest.json: tile.layer_height: is 0, outside [0.01, 4]");
     expectEnd(refusal([](nlohmann::json& m) { m["tile"].erase("blades"); }),

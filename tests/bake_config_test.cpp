@@ -34,7 +34,8 @@ TEST(BakeConfig, UnknownKeysAreNamedWithASuggestion) {
 }
 
 TEST(BakeConfig, WrongTypesAndRangesAreNamed) {
-    EXPECT_EQ(errorOf({{"samples_per_texel", "four"}}), "cfg.json: samples_per_texel: must be an integer");
+    EXPECT_EQ(errorOf({{"samples_per_texel", "four"}}),
+              "cfg.json: samples_per_texel: must be an integer, found a string");
     EXPECT_EQ(errorOf({{"tile", {{"width", -1}}}}), "cfg.json: tile.width: is -1, outside [0.0005, 0.5]");
     EXPECT_EQ(errorOf({{"effects", {{"shadows", 1}}}}), "cfg.json: effects.shadows: must be true or false");
     EXPECT_EQ(errorOf({{"resolution", {32}}}), "cfg.json: resolution: must be an array of 2 numbers");

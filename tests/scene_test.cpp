@@ -43,7 +43,9 @@ TEST(SceneFile, UnknownKeysSuggestTheNearestKnownOne) {
 TEST(SceneFile, TypesRangesAndGeometryAreChecked) {
     EXPECT_EQ(errorOf(R"({"camera": {"look_at": [0,0,0]}})"), "s.json: camera.position: missing");
     EXPECT_EQ(errorOf(R"({"camera": {"position": [0,-3,"x"], "look_at": [0,0,0]}})"),
-              "s.json: camera.position[2]: must be a number");
+              "s.json: camera.position[2]: must be a number, found a string");
+    EXPECT_EQ(errorOf(R"({"camera": {"position": [0,-3,1], "look_at": [0,0,0], "width": "640"}})"),
+              "s.json: camera.width: must be an integer, found a string");
     EXPECT_EQ(errorOf(R"({"camera": {"position": [0,-3,1], "look_at": [0,0,0], "fov_y_deg": 200}})"),
               "s.json: camera.fov_y_deg: is 200, outside [1, 179]");
     EXPECT_EQ(errorOf(R"({"camera": {"position": [0,-3,1], "look_at": [0,0,0], "near": 2, "far": 1}})"),

@@ -1,6 +1,7 @@
 // The stability suite (docs/stability.md): hard inputs that must stay
 // numerically stable, each with a defined result.
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <functional>
@@ -15,6 +16,7 @@
 #include "bake/bake_config.h"
 #include "base/denormals.h"
 #include "base/files.h"
+#include "base/float_image.h"
 #include "base/json_reader.h"
 #include "raster/cpu_shaders.h"
 #include "raster/rasterizer.h"
@@ -234,8 +236,8 @@ TEST(BadInput, JsonReaderNarrowsOnlyCheckedNumbers) {
               "f.json: n: is 4.04444e+38, outside [0, 100]");
     EXPECT_EQ(readerError({{"n", 2.5}}, integer), "f.json: n: must be an integer, found 2.5");
     EXPECT_EQ(readerError({{"n", 7.0}}, integer), "f.json: n: must be an integer, found 7");
-    EXPECT_EQ(readerError({{"n", "7"}}, integer), "f.json: n: must be an integer");
-    EXPECT_EQ(readerError({{"n", true}}, integer), "f.json: n: must be an integer");
+    EXPECT_EQ(readerError({{"n", "7"}}, integer), "f.json: n: must be an integer, found a string");
+    EXPECT_EQ(readerError({{"n", true}}, integer), "f.json: n: must be an integer, found a boolean");
     EXPECT_EQ(readerError({{"n", 18446744073709551615ULL}}, integer),
               "f.json: n: is 18446744073709551615, outside [0, 100]");
     EXPECT_EQ(readerError({{"n", std::numeric_limits<std::int64_t>::min()}}, integer),
@@ -304,4 +306,20 @@ TEST(BadInput, EveryFuzzRegressionInputIsRefusedOrRead) {
         }
     }
     std::printf("%zu regression inputs\n", inputs.size());
+}
+
+// fuzz_exr found a 272-byte EXR whose first header attribute claims 1.9 GB:
+// OpenEXR took 12 s and 2 GB to give up. The header walk in readExr
+// (base/float_image.cpp checkExrHeader) refuses it at once, naming it.
+TEST(BadInput, ExrHeaderClaimingMoreThanTheFileIsRefusedAtOnce) {
+    const auto p = test::sourceDir() / "tests" / "data" / "regressions" / "exr" /
+                   "exr-header-attribute-larger-than-file.exr";
+    const auto t0 = std::chrono::steady_clock::now();
+    try {
+        readExr(p, 4, 4, 1, "mean");
+        FAIL() << "a header attribute past the end of the file must be refused";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("claims 1869181811 bytes"), std::string::npos) << e.what();
+    }
+    EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 1.0);
 }
