@@ -276,10 +276,29 @@ int runBench(bool quick, const std::string& jsonPath) {
                         fmt("%.4f of optimal", ours / optimal)});
     }
 
-    std::printf("\n%-52s %-18s %-44s %s\n", "figure", "measured", "compared with", "ratio");
-    for (const Row& r : rows)
-        std::printf("%-52s %-18s %-44s %s\n", r.what.c_str(), r.measured.c_str(), r.against.c_str(),
-                    r.ratio.c_str());
+    // The table: each column as wide as its widest cell (the GL row's renderer
+    // string is as long as the driver makes it), two spaces between columns,
+    // no trailing blanks.
+    {
+        const Row header{"figure", "measured", "compared with", "ratio"};
+        std::vector<const Row*> table = {&header};
+        for (const Row& r : rows) table.push_back(&r);
+        std::size_t width[3] = {0, 0, 0};
+        for (const Row* r : table) {
+            width[0] = std::max(width[0], r->what.size());
+            width[1] = std::max(width[1], r->measured.size());
+            width[2] = std::max(width[2], r->against.size());
+        }
+        auto line = [&](const Row& r) {
+            std::string l = r.what + std::string(width[0] - r.what.size() + 2, ' ') + r.measured +
+                            std::string(width[1] - r.measured.size() + 2, ' ') + r.against +
+                            std::string(width[2] - r.against.size() + 2, ' ') + r.ratio;
+            l.erase(l.find_last_not_of(' ') + 1);
+            std::printf("%s\n", l.c_str());
+        };
+        std::printf("\n");
+        for (const Row* r : table) line(*r);
+    }
     if (!jsonPath.empty()) {
         writeFileAtomic(jsonPath, j.dump(2) + "\n");
         std::printf("\nwrote %s\n", jsonPath.c_str());

@@ -25,6 +25,49 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// The 5x7 font: seven rows per glyph, top first, bit 4 the leftmost column.
+struct Glyph {
+    char c;
+    unsigned char rows[7];
+};
+// clang-format off
+constexpr Glyph kFont[] = {
+    {'0', {0x0E, 0x11, 0x13, 0x15, 0x19, 0x11, 0x0E}}, {'1', {0x04, 0x0C, 0x04, 0x04, 0x04, 0x04, 0x0E}},
+    {'2', {0x0E, 0x11, 0x01, 0x02, 0x04, 0x08, 0x1F}}, {'3', {0x1F, 0x02, 0x04, 0x02, 0x01, 0x11, 0x0E}},
+    {'4', {0x02, 0x06, 0x0A, 0x12, 0x1F, 0x02, 0x02}}, {'5', {0x1F, 0x10, 0x1E, 0x01, 0x01, 0x11, 0x0E}},
+    {'6', {0x06, 0x08, 0x10, 0x1E, 0x11, 0x11, 0x0E}}, {'7', {0x1F, 0x01, 0x02, 0x04, 0x08, 0x08, 0x08}},
+    {'8', {0x0E, 0x11, 0x11, 0x0E, 0x11, 0x11, 0x0E}}, {'9', {0x0E, 0x11, 0x11, 0x0F, 0x01, 0x02, 0x0C}},
+    {'A', {0x0E, 0x11, 0x11, 0x11, 0x1F, 0x11, 0x11}}, {'B', {0x1E, 0x11, 0x11, 0x1E, 0x11, 0x11, 0x1E}},
+    {'C', {0x0E, 0x11, 0x10, 0x10, 0x10, 0x11, 0x0E}}, {'D', {0x1C, 0x12, 0x11, 0x11, 0x11, 0x12, 0x1C}},
+    {'E', {0x1F, 0x10, 0x10, 0x1E, 0x10, 0x10, 0x1F}}, {'F', {0x1F, 0x10, 0x10, 0x1E, 0x10, 0x10, 0x10}},
+    {'G', {0x0E, 0x11, 0x10, 0x17, 0x11, 0x11, 0x0F}}, {'H', {0x11, 0x11, 0x11, 0x1F, 0x11, 0x11, 0x11}},
+    {'I', {0x0E, 0x04, 0x04, 0x04, 0x04, 0x04, 0x0E}}, {'J', {0x07, 0x02, 0x02, 0x02, 0x02, 0x12, 0x0C}},
+    {'K', {0x11, 0x12, 0x14, 0x18, 0x14, 0x12, 0x11}}, {'L', {0x10, 0x10, 0x10, 0x10, 0x10, 0x10, 0x1F}},
+    {'M', {0x11, 0x1B, 0x15, 0x15, 0x11, 0x11, 0x11}}, {'N', {0x11, 0x11, 0x19, 0x15, 0x13, 0x11, 0x11}},
+    {'O', {0x0E, 0x11, 0x11, 0x11, 0x11, 0x11, 0x0E}}, {'P', {0x1E, 0x11, 0x11, 0x1E, 0x10, 0x10, 0x10}},
+    {'Q', {0x0E, 0x11, 0x11, 0x11, 0x15, 0x12, 0x0D}}, {'R', {0x1E, 0x11, 0x11, 0x1E, 0x14, 0x12, 0x11}},
+    {'S', {0x0F, 0x10, 0x10, 0x0E, 0x01, 0x01, 0x1E}}, {'T', {0x1F, 0x04, 0x04, 0x04, 0x04, 0x04, 0x04}},
+    {'U', {0x11, 0x11, 0x11, 0x11, 0x11, 0x11, 0x0E}}, {'V', {0x11, 0x11, 0x11, 0x11, 0x11, 0x0A, 0x04}},
+    {'W', {0x11, 0x11, 0x11, 0x15, 0x15, 0x15, 0x0A}}, {'X', {0x11, 0x11, 0x0A, 0x04, 0x0A, 0x11, 0x11}},
+    {'Y', {0x11, 0x11, 0x11, 0x0A, 0x04, 0x04, 0x04}}, {'Z', {0x1F, 0x01, 0x02, 0x04, 0x08, 0x10, 0x1F}},
+    {' ', {0, 0, 0, 0, 0, 0, 0}},                      {'-', {0, 0, 0, 0x1F, 0, 0, 0}},
+    {'>', {0x08, 0x04, 0x02, 0x01, 0x02, 0x04, 0x08}}, {'<', {0x02, 0x04, 0x08, 0x10, 0x08, 0x04, 0x02}},
+    {'=', {0, 0, 0x1F, 0, 0x1F, 0, 0}},                {'(', {0x02, 0x04, 0x08, 0x08, 0x08, 0x04, 0x02}},
+    {')', {0x08, 0x04, 0x02, 0x02, 0x02, 0x04, 0x08}}, {',', {0, 0, 0, 0, 0x0C, 0x04, 0x08}},
+    {'.', {0, 0, 0, 0, 0, 0x0C, 0x0C}},                {':', {0, 0x0C, 0x0C, 0, 0x0C, 0x0C, 0}},
+    {'/', {0, 0x01, 0x02, 0x04, 0x08, 0x10, 0}},       {'%', {0x18, 0x19, 0x02, 0x04, 0x08, 0x13, 0x03}},
+    {'+', {0, 0x04, 0x04, 0x1F, 0x04, 0x04, 0}},       {'_', {0, 0, 0, 0, 0, 0, 0x1F}},
+};
+// clang-format on
+constexpr Glyph kMissingGlyph = {'?', {0x1F, 0x11, 0x11, 0x11, 0x11, 0x11, 0x1F}};
+
+const Glyph* findGlyph(char c) {
+    if (c >= 'a' && c <= 'z') c = char(c - 'a' + 'A');
+    for (const Glyph& g : kFont)
+        if (g.c == c) return &g;
+    return nullptr;
+}
+
 // An RGB image, top row first.
 struct Rgb {
     int w = 0, h = 0;
@@ -62,14 +105,15 @@ Rgb btfImage(const BtfAsset& a, int m) {
     return out;
 }
 
-// Reconstruction of image m from c coefficients (eq. 4), back to RGB.
+// Reconstruction of image m from c luminance coefficients and every chroma
+// coefficient the asset has (eq. 4), back to RGB.
 Rgb reconstruct(const BtfAsset& a, int m, int c) {
     const int T = a.texels();
     Rgb out(a.width, a.height);
     std::vector<float> ycc(std::size_t(T) * 3);
     for (int ch = 0; ch < 3; ++ch) {
         const ChannelBasis& b = a.channels[ch];
-        const int n = std::min(c, b.count);
+        const int n = ch == 0 ? std::min(c, b.count) : b.count;
         for (int t = 0; t < T; ++t) {
             double v = double(a.mean[std::size_t(t) * 3 + ch]);
             for (int i = 0; i < n; ++i)
@@ -195,7 +239,46 @@ std::string triangulationSvg(const DirectionSet& s, glm::vec3 query, const Direc
     return o.str();
 }
 
+// The coefficient counts step 5 reconstructs with, for an asset that keeps
+// `kept` per channel: 4 (the paper's fewest; fewer if the asset has fewer),
+// the geometric middle between that and `kept`, and `kept`; ascending, no
+// count twice.
+std::vector<int> explainCounts(int kept) {
+    std::vector<int> c;
+    if (kept < 1) return c;
+    const int lo = std::min(4, kept);
+    c = {lo, int(std::lround(std::sqrt(double(lo) * double(kept)))), kept};
+    std::sort(c.begin(), c.end());
+    c.erase(std::unique(c.begin(), c.end()), c.end());
+    return c;
+}
+
 }  // namespace
+
+int labelWidth(const std::string& text, int scale) {
+    return text.empty() ? 0 : (int(text.size()) * kGlyphAdvance - 1) * scale;
+}
+
+void fillRect(FloatImage& img, int x, int y, int w, int h, std::array<float, 3> colour) {
+    const std::size_t nc = img.channels.size();
+    if (nc < 3) return;
+    for (int yy = std::max(y, 0); yy < std::min(y + h, img.height); ++yy)
+        for (int xx = std::max(x, 0); xx < std::min(x + w, img.width); ++xx)
+            std::copy_n(colour.data(), 3, &img.pixels[(std::size_t(yy) * img.width + xx) * nc]);
+}
+
+void drawLabel(FloatImage& img, int x, int y, const std::string& text, std::array<float, 3> colour,
+               int scale) {
+    for (std::size_t k = 0; k < text.size(); ++k) {
+        const Glyph* g = findGlyph(text[k]);
+        if (!g) g = &kMissingGlyph;
+        const int gx = x + int(k) * kGlyphAdvance * scale;
+        for (int row = 0; row < 7; ++row)
+            for (int col = 0; col < 5; ++col)
+                if (g->rows[row] & (0x10 >> col))
+                    fillRect(img, gx + col * scale, y + row * scale, scale, scale, colour);
+    }
+}
 
 int runExplain(const std::string& scenePath, const std::string& preset, const fs::path& dir) {
     fs::create_directories(dir);
@@ -307,30 +390,41 @@ int runExplain(const std::string& scenePath, const std::string& preset, const fs
                 std::string(energy),
             spectrumSvg(a) + "<div>" + eig + "</div>");
     }
-    // 5. Reconstructions.
+    // 5. Reconstructions, with the luminance counts this asset really has.
     {
         Rgb orig = btfImage(a, m);
         save(dir, "original.png", orig, 3.0f);
-        std::string row = img("original.png", "original", 180), err;
-        for (int c : {4, 40, 140}) {
-            int used = std::min(c, a.channels[0].count);
-            Rgb r = reconstruct(a, m, used);
+        const int kept = a.channels[0].count;
+        const std::vector<int> counts = explainCounts(kept);
+        std::string row = img("original.png", "original", 180), err, list;
+        for (std::size_t k = 0; k < counts.size(); ++k) {
+            const int c = counts[k];
+            Rgb r = reconstruct(a, m, c);
             Rgb e(a.width, a.height);
             for (std::size_t i = 0; i < e.px.size(); ++i) e.px[i] = std::abs(r.px[i] - orig.px[i]) * 10.0f;
             std::string n = std::to_string(c);
             save(dir, "rec" + n + ".png", r, 3.0f);
             save(dir, "err" + n + ".png", e);
-            std::string label =
-                std::to_string(used) + " Y coefficients" + (used < c ? " (all this bake has)" : "");
+            std::string label = n + " Y coefficients" + (c == kept ? " (all this bake has)" : "");
             row += img("rec" + n + ".png", label, 180);
             err += img("err" + n + ".png", "error x10, " + label, 180);
+            list += (k == 0 ? "" : k + 1 == counts.size() ? " and " : ", ") + n;
         }
+        std::string why =
+            "This bake keeps " + std::to_string(kept) + " luminance coefficients, so the panels show ";
+        if (counts.size() == 1)
+            why += "only " + list + ", all of them.";
+        else
+            why += std::to_string(counts.front()) + " (" +
+                   (counts.front() == 4 ? "the paper's fewest" : "the fewest there are") + ")" +
+                   (counts.size() == 3 ? ", " + std::to_string(counts[1]) + " (the geometric middle)" : "") +
+                   " and " + std::to_string(kept) + " (every one it has).";
         page.section(
-            "Reconstruction with 4, 40 and 140 coefficients", "§3.2 eq. 4, §4, Figure 5",
+            "Reconstruction with " + list + " coefficients", "§3.2 eq. 4, §4, Figure 5",
             "shaders/grass.glsl eigenSum",
             "The image rebuilt from the first c eigen-textures (chroma with all it has), next to the "
-            "original, with the absolute error ten times brighter. Few coefficients blur the blades; the "
-            "paper used 140 for luminance.",
+            "original, with the absolute error ten times brighter. Few coefficients blur the blades. " +
+                why + " The paper's Figure 5 used 4, 40 and 140 for luminance; the paper preset keeps 140.",
             "<div>" + row + "</div><div>" + err + "</div>");
     }
     // 6 and 7: one pixel, traced.

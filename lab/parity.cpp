@@ -9,6 +9,7 @@
 #include "base/float_image.h"
 #include "gpu/gl_context.h"
 #include "gpu/gl_renderer.h"
+#include "lab/explain.h"
 #include "raster/renderer.h"
 
 namespace turf {
@@ -38,6 +39,10 @@ int bucket(std::uint32_t ulp) {
     return 5;
 }
 
+// The pipeline heat-map's colours for a differing pixel, and the replay
+// heat-map's for a pixel with no grass fragment to replay.
+const glm::vec3 kClipped{1, 0.5f, 0}, kEdge{0, 0.6f, 1}, kOther{1, 0, 1}, kNotReplayed{0.05f};
+
 // Heat-map colour for a bucket: black = identical, then blue .. red .. white.
 glm::vec3 heat(int b) {
     static const glm::vec3 c[6] = {{0, 0, 0}, {0, 0.2f, 1}, {0, 0.8f, 0.8f},
@@ -45,13 +50,53 @@ glm::vec3 heat(int b) {
     return c[b];
 }
 
-void writeHeatmap(const fs::path& p, int W, int H, const std::vector<glm::vec3>& px) {
-    FloatImage img{W, H, {"R", "G", "B"}, {}};
-    img.pixels.resize(std::size_t(W) * H * 3);
+// One colour of a heat-map and what it means.
+struct LegendEntry {
+    glm::vec3 colour;
+    std::string name;
+};
+
+// The heat-map, top row first, above a white legend strip: `title`, then a
+// swatch and the name of each colour, wrapped to the frame's width, drawn
+// with the built-in font (lab/explain.h).
+void writeHeatmap(const fs::path& p, int W, int H, const std::vector<glm::vec3>& px, const std::string& title,
+                  const std::vector<LegendEntry>& legend) {
+    const int s = std::clamp(W / 320, 1, 3);
+    const int pad = 4 * s, rowH = (kLineHeight + 4) * s, swatch = 7 * s;
+    // Lay the items out first (x, row), to know the strip's height.
+    struct Item {
+        int x, row;
+        const LegendEntry* entry;  // null: the title
+    };
+    std::vector<Item> items;
+    int x = pad, row = 0;
+    auto place = [&](int width, const LegendEntry* e) {
+        if (x > pad && x + width > W - pad) x = pad, ++row;
+        items.push_back({x, row, e});
+        x += width + 8 * s;
+    };
+    place(labelWidth(title, s), nullptr);
+    for (const LegendEntry& e : legend) place(swatch + 3 * s + labelWidth(e.name, s), &e);
+    const int strip = 2 * pad + (row + 1) * rowH;
+
+    FloatImage img{W, H + strip, {"R", "G", "B"}, {}};
+    img.pixels.assign(std::size_t(W) * img.height * 3, 1.0f);
     for (int y = 0; y < H; ++y)
         for (int x = 0; x < W; ++x)
             for (int c = 0; c < 3; ++c)
                 img.pixels[(std::size_t(y) * W + x) * 3 + c] = px[std::size_t(H - 1 - y) * W + x][c];
+    fillRect(img, 0, H, W, s, {0.5f, 0.5f, 0.5f});  // a rule between the frame and its legend
+    for (const Item& it : items) {
+        const int y = H + pad + it.row * rowH + 2 * s;
+        if (!it.entry) {
+            drawLabel(img, it.x, y, title, {0, 0, 0}, s);
+            continue;
+        }
+        const glm::vec3 c = it.entry->colour;
+        fillRect(img, it.x, y, swatch, swatch, {0.5f, 0.5f, 0.5f});  // a grey rim: black and white show
+        fillRect(img, it.x + s, y + s, swatch - 2 * s, swatch - 2 * s, {c.r, c.g, c.b});
+        drawLabel(img, it.x + swatch + 3 * s, y, it.entry->name, {0, 0, 0}, s);
+    }
     writePngSrgb(p, img);
 }
 
@@ -75,7 +120,7 @@ ParityReport runParity(const Frame& frame, const fs::path& dir) {
     // 1. Fragment replay: the oracle's grass inputs through the GL fragment
     //    stage, once under the proxy's uniforms and once under the backstop's.
     const std::size_t N = std::size_t(W) * H;
-    std::vector<glm::vec3> replayHeat(N, glm::vec3(0.05f));
+    std::vector<glm::vec3> replayHeat(N, kNotReplayed);
     for (int pass = 0; pass < (frame.hasBackstop ? 2 : 1); ++pass) {
         const int drawId = pass == 0 ? raster::grassDrawIndex(frame) : raster::backstopDrawIndex(frame);
         gpu::ReplayOutput rep = gl.replay(cpu.fb.capture, W, H, pass == 1);
@@ -131,13 +176,13 @@ ParityReport runParity(const Frame& frame, const fs::path& dir) {
             }
         if (cpu.coverage.clipped[i]) {
             ++r.differingClipped;
-            pipeHeat[i] = {1, 0.5f, 0};
+            pipeHeat[i] = kClipped;
         } else if (edge) {
             ++r.differingEdge;
-            pipeHeat[i] = {0, 0.6f, 1};
+            pipeHeat[i] = kEdge;
         } else {
             ++r.differingOther;
-            pipeHeat[i] = {1, 0, 1};
+            pipeHeat[i] = kOther;
         }
     }
     if (!colorErrors.empty()) {
@@ -147,8 +192,19 @@ ParityReport runParity(const Frame& frame, const fs::path& dir) {
     }
     if (!dir.empty()) {
         fs::create_directories(dir);
-        writeHeatmap(dir / "replay_ulp.png", W, H, replayHeat);
-        writeHeatmap(dir / "pipeline_diff.png", W, H, pipeHeat);
+        writeHeatmap(dir / "replay_ulp.png", W, H, replayHeat, "ULP, GL against the oracle:",
+                     {{kNotReplayed, "not grass"},
+                      {heat(0), "0"},
+                      {heat(1), "1"},
+                      {heat(2), "2-3"},
+                      {heat(3), "4-15"},
+                      {heat(4), "16-255"},
+                      {heat(5), ">=256"}});
+        writeHeatmap(dir / "pipeline_diff.png", W, H, pipeHeat, "pixels, GL against the oracle:",
+                     {{glm::vec3(0), "same bits"},
+                      {kClipped, "clipped triangle"},
+                      {kEdge, "triangle edge"},
+                      {kOther, "other"}});
         writeFileAtomic(dir / "summary.json", r.toJson().dump(2) + "\n");
     }
     return r;

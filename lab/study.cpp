@@ -20,6 +20,7 @@
 #include "btf/ycbcr.h"
 #include "gpu/gl_context.h"
 #include "gpu/gl_renderer.h"
+#include "lab/explain.h"
 #include "lab/scene_library.h"
 #include "raster/renderer.h"
 #include "scene/frame.h"
@@ -155,6 +156,20 @@ FloatImage rgbOf(const raster::Framebuffer& fb) {
     for (std::size_t p = 0; p < rgb.pixels.size() / 3; ++p)
         for (int c = 0; c < 3; ++c) rgb.pixels[p * 3 + c] = img.pixels[p * 4 + c];
     return rgb;
+}
+
+// A Figure 5 panel with its caption in a dark band beneath it, drawn with
+// the built-in font (lab/explain.h): the strip names what each panel shows.
+FloatImage captioned(const FloatImage& panel, const std::string& text) {
+    int scale = std::clamp(panel.width / 200, 1, 3);
+    while (scale > 1 && labelWidth(text, scale) > panel.width - 8) --scale;
+    const int pad = 3 * scale, band = kLineHeight * scale + 2 * pad;
+    FloatImage out{panel.width, panel.height + band, {"R", "G", "B"}, {}};
+    out.pixels.assign(std::size_t(out.width) * out.height * 3, 0.02f);
+    std::copy(panel.pixels.begin(), panel.pixels.end(), out.pixels.begin());
+    drawLabel(out, std::max(0, (panel.width - labelWidth(text, scale)) / 2), panel.height + pad, text,
+              {1.0f, 1.0f, 1.0f}, scale);
+    return out;
 }
 
 // Images side by side (the same height), for the Figure 5 strip.
@@ -365,11 +380,14 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
                 r.vsTruth.rmse, r.vsTruth.ssim, r.vsUncompressed.rmse);
             std::fflush(stdout);
             // The paper's Figure 5: 4, 40 and 140 luminance coefficients
-            // beside the ground truth, on the first scene.
+            // beside the ground truth, on the first scene, each panel named.
             if (name == scenes.front() && r.knob == "luma" &&
                 (r.value == "4" || r.value == "40" || r.value == "140")) {
-                strip = strip.width == 0 ? img : sideBySide({strip, img});
-                if (r.value == "140") strip = sideBySide({strip, truth});
+                FloatImage panel = captioned(img, std::to_string(r.usedY) + " luma coefficients");
+                strip = strip.width == 0 ? panel : sideBySide({strip, panel});
+                if (r.value == "140")
+                    strip = sideBySide({strip, captioned(truth, "ground truth (" + std::to_string(truthSpp) +
+                                                                    " paths/pixel)")});
             }
         }
     }
@@ -552,25 +570,33 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
     writeFileAtomic(dir / "pareto.dat", dat.str());
     std::ostringstream gp;
     gp << "set terminal pngcairo noenhanced size 900,560\nset output out\nset logscale x\n"
-          "set xlabel 'CPU oracle render time (ms, median)'\nset ylabel 'RMSE against the ground truth'\n"
-          "set title 'turf study: error against time'\nset key outside right\nset grid\nplot ";
+          "set xlabel 'CPU oracle render time (ms, median, log scale)'\n"
+          "set ylabel 'RMSE against the ground truth'\n"
+          "set title 'turf study: error against time (one point per study row; line: the Pareto front)'\n"
+          "set key top right box title 'scene'\nset grid\nplot ";
     for (std::size_t i = 0; i < scenes.size(); ++i)
         gp << (i ? ", " : "") << "'pareto.dat' index " << 2 * i << " with points pt 7 ps 0.8 lc " << i + 1
            << " title '" << scenes[i] << "', 'pareto.dat' index " << 2 * i + 1 << " with lines lc " << i + 1
-           << " title '" << scenes[i] << " front'";
+           << " title '" << scenes[i] << ", Pareto front'";
     gp << "\n";
     writeFileAtomic(dir / "pareto.gp", gp.str());
     std::ostringstream bgp;
     bgp << "set terminal pngcairo noenhanced size 900,560\nset output out\nset logscale xy\nset datafile "
            "separator ','\n"
-           "set xlabel 'blades per tile'\nset ylabel 'seconds per frame'\nset key top left\nset grid\n"
+           "set xlabel 'blades per tile (log scale)'\n"
+           "set ylabel 'seconds per frame (log scale)'\n"
+           "set key top left\nset grid\n"
            "set title 'render time against blade count ("
         << scenes.front()
         << ")'\n"
-           "plot 'blades.csv' every ::1 using 1:($2/1000) with linespoints pt 7 title 'turf, CPU oracle', "
-           "'blades.csv' every ::1 using 1:($3 > 0 ? $3/1000 : 1/0) with linespoints pt 5 title 'turf, GL', "
+           "plot 'blades.csv' every ::1 using 1:($2/1000) with linespoints pt 7 "
+           "title 'turf, CPU oracle (median)', "
+           "'blades.csv' every ::1 using 1:($3 > 0 ? $3/1000 : 1/0) with linespoints pt 5 "
+           "title 'turf, GL (median)"
+        << (gl ? "" : " (no GL context: no points)")
+        << "', "
            "'blades.csv' every ::1 using 1:($4+$5) with linespoints pt 9 title 'ground truth (plant + "
-           "trace)'\n";
+           "trace, one run)'\n";
     writeFileAtomic(dir / "blades.gp", bgp.str());
     // Time per grass fragment against the coefficients: linear in the
     // coefficients, and the same line at every size (linear in pixels).
@@ -585,7 +611,7 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
     for (std::size_t i = 0; i < scaleRows.size(); i += 3)
         sgp << "'scaling.csv' every ::" << i + 1 << "::" << i + 3
             << " using ($3+12):($6*1000/$4) with linespoints pt 7 ps 1.2 title '" << scaleRows[i].width << "x"
-            << scaleRows[i].height << "', ";
+            << scaleRows[i].height << " pixels', ";
     sgp << "f(x) with lines dt 2 lc rgb 'black' title sprintf('fit: %.3f us + %.4f us per coefficient', b, "
            "a)\n";
     writeFileAtomic(dir / "scaling.gp", sgp.str());

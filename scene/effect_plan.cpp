@@ -20,6 +20,15 @@ std::string onOff(bool b) {
     return b ? "on" : "off";
 }
 
+// The reason for an effect fixed on or off (not auto): "(scene)" or
+// "(default)". The Scene keeps only the value, not whether its file named
+// the key (scene/scene_file.cpp falls back to Effects{}'s value), so a value
+// equal to the default is called the default, true whether or not the file
+// repeated it; only a value the default does not have came from the scene.
+std::string fixedReason(const std::string& name, Toggle t, Toggle byDefault) {
+    return name + ": " + onOff(t == Toggle::On) + (t == byDefault ? " (default)" : " (scene)");
+}
+
 }  // namespace
 
 std::string EffectPlan::summary() const {
@@ -31,6 +40,7 @@ std::string EffectPlan::summary() const {
 EffectPlan planEffects(const Scene& scene, const Mesh& proxy, double chromaEnergy) {
     EffectPlan p;
     const Effects& fx = scene.effects;
+    const Effects byDefault;
     const glm::mat4 vp = scene.camera.viewProjection();
 
     // Silhouettes: is any visible part of the proxy seen at a grazing angle?
@@ -54,7 +64,7 @@ EffectPlan planEffects(const Scene& scene, const Mesh& proxy, double chromaEnerg
         p.reasons.push_back(visible ? buf : "silhouettes: off (auto: no grass in view)");
     } else {
         p.silhouettes = fx.silhouettes == Toggle::On;
-        p.reasons.push_back("silhouettes: " + onOff(p.silhouettes) + " (scene)");
+        p.reasons.push_back(fixedReason("silhouettes", fx.silhouettes, byDefault.silhouettes));
     }
 
     if (fx.externalOcclusion == Toggle::Auto) {
@@ -64,7 +74,8 @@ EffectPlan planEffects(const Scene& scene, const Mesh& proxy, double chromaEnerg
                             (p.externalOcclusion ? ")" : "; early depth rejection stays on)"));
     } else {
         p.externalOcclusion = fx.externalOcclusion == Toggle::On;
-        p.reasons.push_back("external occlusion: " + onOff(p.externalOcclusion) + " (scene)");
+        p.reasons.push_back(
+            fixedReason("external occlusion", fx.externalOcclusion, byDefault.externalOcclusion));
     }
 
     if (fx.seamBlending == Toggle::Auto) {
@@ -72,7 +83,7 @@ EffectPlan planEffects(const Scene& scene, const Mesh& proxy, double chromaEnerg
         p.reasons.push_back("seam blending: on (auto: tiles repeat across the terrain)");
     } else {
         p.seamBlending = fx.seamBlending == Toggle::On;
-        p.reasons.push_back("seam blending: " + onOff(p.seamBlending) + " (scene)");
+        p.reasons.push_back(fixedReason("seam blending", fx.seamBlending, byDefault.seamBlending));
     }
 
     if (fx.chroma == Toggle::Auto) {
@@ -81,14 +92,15 @@ EffectPlan planEffects(const Scene& scene, const Mesh& proxy, double chromaEnerg
                             (p.chroma ? " (auto: the BTF has colour)" : " (auto: the BTF is grey)"));
     } else {
         p.chroma = fx.chroma == Toggle::On;
-        p.reasons.push_back("chroma: " + onOff(p.chroma) + " (scene)");
+        p.reasons.push_back(fixedReason("chroma", fx.chroma, byDefault.chroma));
     }
 
     // Level of detail changes the picture (fewer eigen-textures far away), so
     // it is the scene's choice: auto is off.
     p.lod = fx.lod == Toggle::On;
-    p.reasons.push_back(std::string("lod: ") + onOff(p.lod) +
-                        (fx.lod == Toggle::Auto ? " (auto)" : " (scene)"));
+    p.reasons.push_back(fx.lod == Toggle::Auto
+                            ? "lod: off (auto: lod changes the picture, so only the scene turns it on)"
+                            : fixedReason("lod", fx.lod, byDefault.lod));
     return p;
 }
 

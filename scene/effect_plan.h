@@ -13,8 +13,12 @@ namespace turf {
 
 struct EffectPlan {
     bool silhouettes = false, externalOcclusion = false, seamBlending = true, chroma = true, lod = false;
-    std::vector<std::string> reasons;  // one per effect, "name: on|off (why)"
-    std::string summary() const;       // one line
+    // One per effect, "name: on|off (why)", why saying where the decision
+    // came from: "scene" (the scene's value, one the default does not have),
+    // "default" (the value Effects{} starts with; the Scene cannot tell
+    // whether its file also named it) or "auto: REASON" (decided here).
+    std::vector<std::string> reasons;
+    std::string summary() const;  // one line
 };
 
 // `proxy` is the grass proxy surface; `chromaEnergy` the largest chroma

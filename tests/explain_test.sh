@@ -2,12 +2,37 @@
 # `turf explain` in a real browser: headless Chromium (Debian's package)
 # loads the page from disk, takes a screenshot, and the page's own check
 # (written into <body data-check>) must report every image loaded and no
-# script error; the console must show no error either.
+# script error; the console must show no error either. Before that, step 5
+# must show the coefficient counts the asset has, each once.
 set -euo pipefail
 turf="$1"
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 "$turf" explain "$2" --preset test -o "$out/page" >/dev/null
+# Step 5 reconstructs with counts the asset really has: the spectrum's own
+# "Y (N kept)" gives N; the heading names ascending counts, none twice, none
+# above N, ending at N; one reconstruction image per count, no two the same.
+page="$out/page/index.html"
+kept=$(grep -o 'Y ([0-9]* kept)' "$page" | head -1 | tr -dc '0-9')
+[ -n "$kept" ] || { echo "FAIL: the spectrum names no kept Y count"; exit 1; }
+heading=$(grep -o '<h2>5\. Reconstruction with [^<]*' "$page" || true)
+counts=$(echo "$heading" | sed 's/.*Reconstruction with //; s/ coefficients.*//; s/ and /, /' | tr -d ' ' | tr ',' ' ')
+echo "step 5: '$heading' (the asset keeps $kept)"
+[ -n "$counts" ] || { echo "FAIL: no step 5 heading"; exit 1; }
+prev=0; last=0; n=0
+for c in $counts; do
+    case "$c" in ''|*[!0-9]*) echo "FAIL: '$c' in the step 5 heading is not a count"; exit 1 ;; esac
+    [ "$c" -gt "$prev" ] || { echo "FAIL: counts not ascending or repeated: $counts"; exit 1; }
+    [ "$c" -le "$kept" ] || { echo "FAIL: count $c is more than the $kept the asset keeps"; exit 1; }
+    prev=$c; last=$c; n=$((n + 1))
+done
+[ "$last" = "$kept" ] || { echo "FAIL: the last count $last is not the asset's $kept"; exit 1; }
+[ "$n" -ge 2 ] || { echo "FAIL: only $n count(s) for an asset that keeps $kept"; exit 1; }
+grep -q "This bake keeps $kept luminance coefficients" "$page" || { echo "FAIL: the text does not say which counts and why"; exit 1; }
+recs=$(grep -o '<img src="rec[0-9]*\.png"' "$page" | tr -dc '0-9\n' | tr '\n' ' ' | sed 's/ $//')
+[ "$recs" = "$(echo $counts)" ] || { echo "FAIL: panels '$recs' are not the counts '$counts'"; exit 1; }
+sums=$(for c in $counts; do md5sum < "$out/page/rec$c.png"; done)
+[ "$(echo "$sums" | sort -u | wc -l)" = "$n" ] || { echo "FAIL: two reconstruction panels are the same image"; exit 1; }
 chrome=$(command -v chromium || command -v chromium-browser || true)
 [ -n "$chrome" ] || { echo "FAIL: chromium is not installed (scripts/setup-deps installs it)"; exit 1; }
 flags=(--headless --no-sandbox --disable-gpu --disable-quic --no-first-run --disable-background-networking
