@@ -7,9 +7,9 @@
 
 #include "base/files.h"
 #include "base/float_image.h"
+#include "base/picture_text.h"
 #include "gpu/gl_context.h"
 #include "gpu/gl_renderer.h"
-#include "lab/explain.h"
 #include "raster/renderer.h"
 
 namespace turf {

@@ -6,24 +6,24 @@
 #include <cstdio>
 #include <cstdlib>
 #include <map>
-#include <optional>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 #include "bake/bake.h"
-#include "truth/ground_truth.h"
 #include "base/error.h"
 #include "base/files.h"
 #include "base/float_image.h"
 #include "base/image_metrics.h"
 #include "base/interrupt.h"
+#include "base/picture_text.h"
 #include "btf/ycbcr.h"
 #include "gpu/gl_context.h"
 #include "gpu/gl_renderer.h"
-#include "lab/explain.h"
 #include "lab/scene_library.h"
 #include "raster/renderer.h"
 #include "scene/frame.h"
+#include "truth/ground_truth.h"
 
 namespace turf {
 
@@ -366,8 +366,8 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
             full.coefY = full.coefC = -1;
             FloatImage img = rgbOf(out.fb);
             FloatImage uncompressed =
-                rgbOf(raster::renderCpu(prepareFrame(rowScene(s, full, b), b.uncompressed ? *b.uncompressed
-                                                                                          : b.asset))
+                rgbOf(raster::renderCpu(
+                          prepareFrame(rowScene(s, full, b), b.uncompressed ? *b.uncompressed : b.asset))
                           .fb);
             r.vsTruth = compareImages(img, truth);
             r.vsUncompressed = compareImages(img, uncompressed);
@@ -514,8 +514,8 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
                << fmt("%.1f", r.cpuMs) << " | " << (r.glMs >= 0 ? fmt("%.1f", r.glMs) : "-") << " | "
                << fmt("%.2f", r.memoryMiB) << " | " << fmt("%.4f", r.vsTruth.rmse) << " | "
                << psnrText(r.vsTruth.psnr) << " | " << fmt("%.3f", r.vsTruth.ssim) << " | "
-               << fmt("%.2g", r.vsUncompressed.rmse) << (b.uncompressed ? "" : " (vs all coefficients)") << " | "
-               << psnrText(r.vsUncompressed.psnr) << " |\n";
+               << fmt("%.2g", r.vsUncompressed.rmse) << (b.uncompressed ? "" : " (vs all coefficients)")
+               << " | " << psnrText(r.vsUncompressed.psnr) << " |\n";
         }
         md << "\n";
     }

@@ -59,16 +59,15 @@ add_test(NAME Install.ConsumerRendersAGoldenToTheBit
 set_tests_properties(Install.ConsumerRendersAGoldenToTheBit PROPERTIES TIMEOUT 300)
 
 # Labels and legends (tests/labels_test.sh): the effects line, parity's
-# heat-map legends, the study's Figure 5 captions and plot scripts, bench's
-# table. The study part is named Study.* so that runs which leave the study
-# out (scripts/test under AddressSanitizer) leave it out too; 77 = skipped.
+# heat-map legends, bench's table (the study's Figure 5 captions and plot
+# scripts are checked by Study.QuickCsvAndFallingError on its own output);
+# 77 = skipped.
 set(_labels ${CMAKE_CURRENT_SOURCE_DIR}/labels_test.sh $<TARGET_FILE:turf> ${PROJECT_SOURCE_DIR})
 add_test(NAME Labels.EffectsLineSaysWhereEachDecisionCameFrom COMMAND ${_labels} effects)
 add_test(NAME Labels.ParityHeatmapsHaveALegend COMMAND ${_labels} parity)
-add_test(NAME Study.Figure5AndPlotsAreLabelled COMMAND ${_labels} study)
 add_test(NAME Labels.BenchTableColumnsLineUp COMMAND ${_labels} bench)
 set_tests_properties(Labels.EffectsLineSaysWhereEachDecisionCameFrom Labels.ParityHeatmapsHaveALegend
-                     Study.Figure5AndPlotsAreLabelled Labels.BenchTableColumnsLineUp
+                     Labels.BenchTableColumnsLineUp
                      PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77 ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
 # The layering of docs/design.md §7, checked on every #include.
 add_test(NAME Layering.IncludesFollowTheGraph COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/layering_test.sh ${PROJECT_SOURCE_DIR})

@@ -7,7 +7,8 @@
 #            for one it did, "(auto: why)" for one decided from the scene;
 #   parity   both heat-maps of `turf parity` are taller than the frame by a
 #            legend strip holding a swatch of every colour they use;
-#   study    the study's figure5.png has a caption band under each of its
+#   study    (run from tests/study_test.sh on its own study output)
+#            the study's figure5.png has a caption band under each of its
 #            four panels (white text, a different caption on each), and
 #            every gnuplot script has axis labels, a title, a key and a title
 #            for every series;
@@ -78,7 +79,13 @@ parity)
     check_legend "$out/p/pipeline_diff.png" "255 188 0" "0 203 255" "255 0 255"
     ;;
 study)
-    "$turf" study --quick --repeats 1 --scene flat_top -o "$out" > "$out/study.log"
+    # TURF_STUDY_OUT: the folder of a quick study already run on flat_top
+    # (tests/study_test.sh passes its own, so the study runs once).
+    if [ -n "${TURF_STUDY_OUT:-}" ]; then
+        out=$TURF_STUDY_OUT
+    else
+        "$turf" study --quick --repeats 1 --scene flat_top -o "$out" > "$out/study.log"
+    fi
     read -r fw fh < <(png_size "$out/figure5.png")
     read -r tw th < <(png_size "$out/truth_flat_top.png")
     [ "$fw" = $((4 * tw)) ] || fail "figure5.png is $fw wide, not four ${tw}-wide panels"

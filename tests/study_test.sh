@@ -33,4 +33,6 @@ for png in pareto.png blades.png scaling.png figure5.png truth_flat_top.png; do
     head -c 8 "$out/$png" | od -An -tx1 | grep -q "89 50 4e 47 0d 0a 1a 0a" || { echo "FAIL: $png is not a PNG"; exit 1; }
 done
 [ "$(wc -l < "$out/blades.csv")" -ge 4 ] || { echo "FAIL: blades.csv has too few rows"; exit 1; }
+# Figure 5's captions and the plot scripts' labels, on this same output.
+TURF_STUDY_OUT="$out" "$(dirname "$0")/labels_test.sh" "$1" "$(cd "$(dirname "$0")/.." && pwd)" study
 echo "1 passed, 0 failed"
