@@ -114,17 +114,20 @@ void addRenderCommands(CLI::App& app, SetRun setRun) {
     static std::string viewScene, screenshot;
     static int frames = 0;
     view->add_option("scene", viewScene, "scene JSON (empty: the default scene)");
-    view->add_option("--frames", frames, "run a scripted orbit of N frames without input, then exit")
-        ->check(CLI::Range(0, 1000000));
-    view->add_option("--screenshot", screenshot, "PNG written at the end of --frames, or on P");
+    view->add_option("--frames", frames, "run a scripted orbit of N frames without input, then exit (0: interactive)")
+        ->check(CLI::Range(0, 1000000))
+        ->capture_default_str();
+    view->add_option("--screenshot", screenshot,
+                     ".png or .exr written at the end of --frames, or on P (default: view.png)");
     view->callback([=] {
         setRun([] {
-            Scene s = sceneOrDefault(viewScene);
-            Frame frame = loadFrame(s);
-            std::printf("%s\n", frame.effects.summary().c_str());
             gpu::ViewerOptions opt;
             opt.frames = frames;
             opt.screenshot = screenshot.empty() && frames == 0 ? "view.png" : screenshot;
+            if (!opt.screenshot.empty()) checkImageOutput(opt.screenshot, "--screenshot");
+            Scene s = sceneOrDefault(viewScene);
+            Frame frame = loadFrame(s);
+            std::printf("%s\n", frame.effects.summary().c_str());
             return gpu::runViewer(frame, opt);
         });
     });
@@ -150,7 +153,8 @@ void addRenderCommands(CLI::App& app, SetRun setRun) {
     static int studyRepeats = 0;
     static std::vector<std::string> studyScenes;
     study->add_flag("--quick", studyQuick, "the test tile, small frames, few repeats");
-    study->add_option("--repeats", studyRepeats, "timed runs per row (median)")->check(CLI::Range(1, 100));
+    study->add_option("--repeats", studyRepeats, "timed runs per row, the median kept (default: 3 quick, 5 full)")
+        ->check(CLI::Range(1, 100));
     study->add_option("--scene", studyScenes, "a scene file, or a built-in scene by name (repeatable)");
     study->add_option("-o,--output", studyDir, "output folder (study.csv, study.md)")->required();
     study->callback(

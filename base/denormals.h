@@ -1,5 +1,5 @@
 // llvmpipe flushes denormals to zero on input and output in every render
-// thread (NOTES-llvmpipe.md). The CPU oracle does the same: each thread that
+// thread (docs/design.md §8). The CPU oracle does the same: each thread that
 // runs shader code holds a DenormalsFlushed for the duration.
 #pragma once
 

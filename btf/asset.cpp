@@ -116,7 +116,13 @@ namespace {
 
 json readManifest(const fs::path& dir, bool verify) {
     const std::string file = (dir / kManifest).string();
-    if (!fs::is_directory(dir)) throw InputError(dir.string(), "(folder)", "is not a BTF asset folder");
+    if (!fs::exists(dir))
+        throw InputError(dir.string(), "(folder)", "does not exist (a BTF asset is a folder NAME.btf/ that turf bake writes)");
+    if (!fs::is_directory(dir))
+        throw InputError(dir.string(), "(folder)", "is a file; a BTF asset is a folder NAME.btf/ that turf bake writes");
+    if (!fs::exists(dir / kManifest))
+        throw InputError(dir.string(), "(folder)",
+                         std::string("is not a BTF asset: it has no ") + kManifest + " (is it the folder turf bake wrote?)");
     std::string text = readFileBytes(dir / kManifest);
     json m;
     try {

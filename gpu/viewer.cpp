@@ -37,7 +37,7 @@ void writeScreenshot(State& s) {
             for (int c = 0; c < 3; ++c)
                 out.pixels[(std::size_t(y) * img.width + x) * 3 + c] =
                     img.color[std::size_t(img.height - 1 - y) * img.width + x][c];
-    writePngSrgb(s.screenshot, out);
+    writeImage(s.screenshot, out, "--screenshot");
     std::printf("wrote %s\n", s.screenshot.c_str());
 }
 

@@ -1,3 +1,6 @@
+// `turf explain` (lab/explain.h): the walk-through page, one section per step
+// of the algorithm, each with the paper's section and the turf function that
+// implements it, on a tile baked in memory and the scene rendered by the oracle.
 #include "lab/explain.h"
 
 #include <algorithm>

@@ -135,7 +135,7 @@ glm::vec3 toWindow(glm::vec4 clip, int width, int height) {
     float oow = 1.0f / clip.w;
     float hw = float(width) * 0.5f, hh = float(height) * 0.5f;
     // llvmpipe's viewport transform is a multiply-add that LLVM fuses on a
-    // CPU with FMA (NOTES-llvmpipe.md): std::fma reproduces it exactly.
+    // CPU with FMA (docs/design.md §8): std::fma reproduces it exactly.
     return {std::fma(clip.x * oow, hw, hw), std::fma(clip.y * oow, hh, hh),
             std::fma(clip.z * oow, 0.5f, 0.5f)};
 }

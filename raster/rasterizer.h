@@ -1,4 +1,4 @@
-// The rasterizer of the CPU oracle (docs/design.md §4.2, NOTES-llvmpipe.md):
+// The rasterizer of the CPU oracle (docs/design.md §4.2, docs/design.md §8):
 // clipping, fixed-point snapping with 8 sub-pixel bits, llvmpipe's edge
 // functions and fill rule, its plane equations for varyings, perspective
 // correction, binning into screen tiles, depth test, discard and fragment

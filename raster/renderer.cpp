@@ -116,7 +116,8 @@ RenderOutput renderCpu(const Frame& fr, const RenderOptions& opt) {
     // Occluders first, then the grass: its depth offset must see them in the
     // depth buffer (paper §3.3, external occlusion); the backstop last, so it
     // is shaded only where the proxy discarded a silhouette (early depth
-    // rejection everywhere else). Draw indices: kDrawOrder in renderer.h.
+    // rejection everywhere else). Draw indices: grassDrawIndex and
+    // backstopDrawIndex in renderer.h.
     std::vector<Draw> draws;
     for (std::size_t i = 0; i < fr.occluders.size(); ++i)
         draws.push_back(lambertDraw(fr.geometry.occluders[i], fr.occluders[i], &occluders[i]));

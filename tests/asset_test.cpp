@@ -201,7 +201,7 @@ TEST(Asset, TruncatedAndMissingFilesAreNamed) {
     EXPECT_NE(loadError(dir).find("eigen_Y.exr: (file): is "), std::string::npos) << loadError(dir);
     fs::remove(dir / "eigen_Y.exr");
     EXPECT_NE(loadError(dir).find("eigen_Y.exr: (file): missing"), std::string::npos) << loadError(dir);
-    EXPECT_NE(loadError(scratch("nothing.btf")).find("is not a BTF asset folder"), std::string::npos);
+    EXPECT_NE(loadError(scratch("nothing.btf")).find("does not exist"), std::string::npos);
 }
 
 TEST(Asset, TheCommittedTestAssetLoadsUnchangedWithItsRecord) {

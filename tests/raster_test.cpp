@@ -1,4 +1,4 @@
-// Rasterization rules (NOTES-llvmpipe.md): fill rule, watertight coverage,
+// Rasterization rules (docs/design.md §8): fill rule, watertight coverage,
 // degenerate input, clipping, perspective-correct interpolation.
 #include <cmath>
 #include <random>
