@@ -114,7 +114,8 @@ void addRenderCommands(CLI::App& app, SetRun setRun) {
     static std::string viewScene, screenshot;
     static int frames = 0;
     view->add_option("scene", viewScene, "scene JSON (empty: the default scene)");
-    view->add_option("--frames", frames, "run a scripted orbit of N frames without input, then exit (0: interactive)")
+    view->add_option("--frames", frames,
+                     "run a scripted orbit of N frames without input, then exit (0: interactive)")
         ->check(CLI::Range(0, 1000000))
         ->capture_default_str();
     view->add_option("--screenshot", screenshot,
@@ -153,7 +154,9 @@ void addRenderCommands(CLI::App& app, SetRun setRun) {
     static int studyRepeats = 0;
     static std::vector<std::string> studyScenes;
     study->add_flag("--quick", studyQuick, "the test tile, small frames, few repeats");
-    study->add_option("--repeats", studyRepeats, "timed runs per row, the median kept (default: 3 quick, 5 full)")
+    study
+        ->add_option("--repeats", studyRepeats,
+                     "timed runs per row, the median kept (default: 3 quick, 5 full)")
         ->check(CLI::Range(1, 100));
     study->add_option("--scene", studyScenes, "a scene file, or a built-in scene by name (repeatable)");
     study->add_option("-o,--output", studyDir, "output folder (study.csv, study.md)")->required();
@@ -195,7 +198,11 @@ void addRenderCommands(CLI::App& app, SetRun setRun) {
             opt.samplesPerPixel = truthSpp;
             opt.seed = truthSeed;
             opt.cull = !truthNoCull;
-            opt.maxMemoryBytes = std::uint64_t(truthMaxMemoryGb * double(1ull << 30));
+            // 0 means "half of this machine's memory"; a tiny positive limit stays positive.
+            opt.maxMemoryBytes =
+                truthMaxMemoryGb > 0
+                    ? std::max<std::uint64_t>(1, std::uint64_t(truthMaxMemoryGb * double(1ull << 30)))
+                    : 0;
             std::printf("truth: %s\n", estimateGroundTruth(frame, bake, opt).summary().c_str());
             std::fflush(stdout);
             TruthStats st;

@@ -92,7 +92,10 @@ std::int64_t checkedInteger(const json& v, std::int64_t lo, std::int64_t hi, con
         double x = v.get<double>();
         if (x < double(lo) || x > double(hi))
             failAt(file, field, "is " + numberText(x) + ", outside " + range);
-        failAt(file, field, "must be an integer, found " + numberText(x));
+        // "found 64.0": an integral value written as a real number.
+        failAt(
+            file, field,
+            "must be an integer, found " + numberText(x) + (x == std::floor(x) ? ".0 (a real number)" : ""));
     }
     if (v.is_number_unsigned()) {
         std::uint64_t u = v.get<std::uint64_t>();

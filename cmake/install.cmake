@@ -26,6 +26,8 @@ foreach(_dir base shaders btf scene bake truth raster gpu lab)
 endforeach()
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/tests/scenes/ DESTINATION ${CMAKE_INSTALL_DATADIR}/turf/scenes
         FILES_MATCHING PATTERN "*.json")
+# The scenes' grass.btf (../data/small.btf relative to them).
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/tests/data/small.btf DESTINATION ${CMAKE_INSTALL_DATADIR}/turf/data)
 install(EXPORT turfTargets NAMESPACE turf:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/turf)
 configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/turfConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/turfConfig.cmake

@@ -94,7 +94,7 @@ void setUniform(GLuint p, const char* name, int v) {
 }
 
 // The uniform names and setters, expanded from the one field list; the test
-// GlRenderer.UniformStructsMatch checks that the linked program's active
+// GlRender.UniformStructsMatch checks that the linked program's active
 // uniforms are exactly these names.
 #define TURF_GRASS_NAME(type, name) "u_grass." #name,
 const char* const kGrassUniformNames[] = {TURF_GRASS_PARAMS(TURF_GRASS_NAME)};

@@ -168,7 +168,7 @@ std::string tracePixel(const Frame& fr, int x, int yTop) {
     o("    horizon fade %.6f (1 inside the view set's hull, 0 at the horizon): coverage %.6f\n",
       double(z.fade), double(z.coverage * z.fade));
     o("    silhouette test %s: %s\n", p.silhouettes ? "on" : "off",
-      z.keep ? "kept" : "discarded (coverage below 0.5)");
+      z.keep ? "kept" : "discarded (coverage x fade below 0.5)");
     o("    depth offset %s: window depth %.9g -> %.9g\n", p.depthOffset ? "on" : "off", double(in.fragCoordZ),
       double(z.depth));
 

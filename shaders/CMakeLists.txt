@@ -4,3 +4,6 @@
 add_library(turf_shaders INTERFACE)
 target_include_directories(turf_shaders INTERFACE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/turf>)
 target_link_libraries(turf_shaders INTERFACE glm::glm)
+# The shader code compiles into whoever includes it (the installed headers
+# too): no contraction of a*b+c into an FMA, or the bits differ from GL's.
+target_compile_options(turf_shaders INTERFACE -ffp-contract=off)

@@ -90,8 +90,11 @@ TEST(Cli, OutputsAreWhatTheirNamesSay) {
             << "names the extensions turf writes: " << r.output;
         EXPECT_FALSE(fs::exists(p)) << bad;
     }
-    Outcome v = runTurf({"view", scene("flat_top"), "--frames", "1", "--screenshot", scratch("v.bmp").string()});
+    Outcome v =
+        runTurf({"view", scene("flat_top"), "--frames", "1", "--screenshot", scratch("v.bmp").string()});
     EXPECT_EQ(v.status, 1) << "the viewer's screenshot follows the same rule: " << v.output;
+    EXPECT_EQ(v.output.find("effects:"), std::string::npos)
+        << "refused before loading the scene: " << v.output;
     Outcome t = runTurf({"truth", scene("flat_top"), "-o", scratch("truth.tif").string()});
     EXPECT_EQ(t.status, 1) << "truth follows the same rule";
     EXPECT_EQ(t.output.find("planting"), std::string::npos) << "refused before any work: " << t.output;
@@ -152,7 +155,8 @@ TEST(Cli, AssetErrorsNameTheSceneFileAndField) {
         EXPECT_EQ(r.status, 1) << btf;
         EXPECT_NE(r.output.find(s.string() + ": grass.btf: "), std::string::npos) << btf << ": " << r.output;
         if (btf == "missing.btf") EXPECT_NE(r.output.find("does not exist"), std::string::npos) << r.output;
-        if (btf == "empty.btf") EXPECT_NE(r.output.find("has no manifest.json"), std::string::npos) << r.output;
+        if (btf == "empty.btf")
+            EXPECT_NE(r.output.find("has no manifest.json"), std::string::npos) << r.output;
         if (btf == "preset:papr") {
             EXPECT_NE(r.output.find("test, demo, paper"), std::string::npos) << r.output;
             EXPECT_EQ(r.output.find("--preset"), std::string::npos) << "no --preset was given: " << r.output;

@@ -12,9 +12,8 @@ command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 cmake -S "$src/tests/consumer" -B "$build/consumer" -G Ninja -DCMAKE_BUILD_TYPE=Release \
   -DCMAKE_PREFIX_PATH="$prefix" "${launcher[@]}" >/dev/null
 ninja -C "$build/consumer" >/dev/null
-# The scene's grass.btf is relative to the scene file: the installed copy of
-# the scene would point into share/, so the test scene is used from source.
-"$build/consumer/render_golden" "$src/tests/scenes/flat_top.json" "$src/reference_images/flat_top.exr"
+# The installed built-in scene, with its installed asset (share/turf/data).
+"$build/consumer/render_golden" "$prefix/share/turf/scenes/flat_top.json" "$src/reference_images/flat_top.exr"
 test -f "$prefix/lib/cmake/turf/turfConfig.cmake"
 test -x "$prefix/bin/turf"
 echo "1 passed, 0 failed"

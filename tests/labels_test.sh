@@ -55,7 +55,7 @@ effects)
 parity)
     if ! "$turf" parity "$src/tests/scenes/flat_top.json" -o "$out/p" > "$out/parity.log" 2>&1; then
         cat "$out/parity.log"
-        if grep -qi 'GL\|GLFW\|display' "$out/parity.log" && [ "${TURF_REQUIRE_GL:-0}" != 1 ]; then
+        if grep -qi 'no GL context\|cannot open display\|GLFW' "$out/parity.log" && [ "${TURF_REQUIRE_GL:-0}" != 1 ]; then
             echo "skipped: no GL context"; exit 77
         fi
         fail "turf parity failed"

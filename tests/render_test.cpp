@@ -199,9 +199,9 @@ TEST(Effects, LevelOfDetailChangesOnlyTheFarField) {
 }
 
 // The capture layout (shaders/grass.glsl packGrassInputs) round-trips every
-// input exactly, and keeps gl_FragCoord.z last with the varyings before it in
-// the order the CPU vertex stage interpolates them (raster/renderer.cpp
-// relies on that: the rasterizer appends z to the varyings).
+// input exactly, uses each float once, and keeps gl_FragCoord.z last:
+// raster/renderer.cpp interpolates the first kGrassVaryings floats of the
+// packed vertex and the rasterizer appends z, which holds only if z is last.
 TEST(Capture, RoundTripsAndKeepsFragCoordZLast) {
     shader::GrassInputs in;
     in.uv = {1.5f, -2.25f};

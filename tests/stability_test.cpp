@@ -235,7 +235,7 @@ TEST(BadInput, JsonReaderNarrowsOnlyCheckedNumbers) {
     EXPECT_EQ(readerError(json::parse(R"({"n": 404444444444444444444444444444444444443})"), integer),
               "f.json: n: is 4.04444e+38, outside [0, 100]");
     EXPECT_EQ(readerError({{"n", 2.5}}, integer), "f.json: n: must be an integer, found 2.5");
-    EXPECT_EQ(readerError({{"n", 7.0}}, integer), "f.json: n: must be an integer, found 7");
+    EXPECT_EQ(readerError({{"n", 7.0}}, integer), "f.json: n: must be an integer, found 7.0 (a real number)");
     EXPECT_EQ(readerError({{"n", "7"}}, integer), "f.json: n: must be an integer, found a string");
     EXPECT_EQ(readerError({{"n", true}}, integer), "f.json: n: must be an integer, found a boolean");
     EXPECT_EQ(readerError({{"n", 18446744073709551615ULL}}, integer),

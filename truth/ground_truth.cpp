@@ -156,6 +156,15 @@ FieldPlan planField(const TileMesh& tile, const TerrainSurface& surface, const F
         float z = 0;
     };
     std::vector<TileInfo> info(std::size_t(kBlock) * kBlock);
+    // The terrain's height range: the box of a tile whose samples all miss a
+    // non-rectangular mesh.
+    float terrainLo = std::numeric_limits<float>::infinity(), terrainHi = -terrainLo;
+    for (const glm::vec3& p : frame.geometry.soil.positions)
+        terrainLo = std::min(terrainLo, p.z), terrainHi = std::max(terrainHi, p.z);
+    // Only a plane is level everywhere; a mesh may hide a bump between any
+    // samples, so its tiles are always planted blade by blade.
+    const bool plane = frame.scene.terrain.kind == "plane";
+    const glm::vec2 lo = surface.lo(), hi = surface.hi();
     for (int bj = b0.y; bj <= b1.y; ++bj)
         for (int bi = b0.x; bi <= b1.x; ++bi) {
             bool blockLevel = true, blockVisible = false;
@@ -164,37 +173,43 @@ FieldPlan planField(const TileMesh& tile, const TerrainSurface& surface, const F
                 const int i = bi * kBlock + k % kBlock, j = bj * kBlock + k / kBlock;
                 TileInfo& ti = info[std::size_t(k)];
                 ti = TileInfo{};
+                // Over the terrain: the tile's open square meets the
+                // terrain's extent (a tile that only touches its edge roots
+                // no blade). Blades whose roots miss the mesh are skipped
+                // when planting, so this is never too few.
+                if (!(float(i + 1) * T > lo.x && float(i) * T<hi.x&& float(j + 1) * T> lo.y &&
+                      float(j) * T < hi.y)) {
+                    blockLevel = false;
+                    continue;
+                }
                 // The terrain beneath the tile: its corners and centre.
                 float zlo = std::numeric_limits<float>::infinity(), zhi = -zlo;
-                bool level = true;
                 for (glm::vec2 c :
                      {glm::vec2(0), glm::vec2(1, 0), glm::vec2(0, 1), glm::vec2(1), glm::vec2(0.5f)}) {
                     glm::vec3 p, n;
                     const glm::vec2 q = (glm::vec2(i, j) + c) * T;
-                    const bool inside = surface.locate(q, p, n);
-                    level = level && inside && n == glm::vec3(0, 0, 1);
-                    if (inside || surface.locate(glm::clamp(q, surface.lo(), surface.hi()), p, n))
+                    if (surface.locate(q, p, n) || surface.locate(glm::clamp(q, lo, hi), p, n))
                         zlo = std::min(zlo, p.z), zhi = std::max(zhi, p.z);
                 }
-                if (!(zlo <= zhi) || i < t0.x || j < t0.y || i > t1.x || j > t1.y) {
-                    blockLevel = false;
-                    continue;  // no terrain under this tile
-                }
+                if (!(zlo <= zhi)) zlo = terrainLo, zhi = terrainHi;
                 ti.over = true;
                 ++over;
-                ti.level = level && zlo == zhi;
+                ti.level = plane && zlo == zhi;
                 ti.z = zlo;
                 ti.visible = true;
                 if (cull) {
-                    const glm::vec3 lo(glm::vec2(i, j) * T - margin, zlo - margin);
-                    const glm::vec3 hi(glm::vec2(i + 1, j + 1) * T + margin, zhi + h + margin);
+                    const glm::vec3 blo(glm::vec2(i, j) * T - margin, zlo - margin);
+                    const glm::vec3 bhi(glm::vec2(i + 1, j + 1) * T + margin, zhi + h + margin);
                     int outside[6] = {0, 0, 0, 0, 0, 0};
                     for (int c = 0; c < 8; ++c) {
-                        const glm::vec4 v = vp * glm::vec4(c & 1 ? hi.x : lo.x, c & 2 ? hi.y : lo.y,
-                                                           c & 4 ? hi.z : lo.z, 1.0f);
-                        outside[0] += v.x<-v.w, outside[1] += v.x> v.w;
-                        outside[2] += v.y<-v.w, outside[3] += v.y> v.w;
-                        outside[4] += v.z<-v.w, outside[5] += v.z> v.w;
+                        const glm::vec4 v = vp * glm::vec4(c & 1 ? bhi.x : blo.x, c & 2 ? bhi.y : blo.y,
+                                                           c & 4 ? bhi.z : blo.z, 1.0f);
+                        outside[0] += (v.x < -v.w);
+                        outside[1] += (v.x > v.w);
+                        outside[2] += (v.y < -v.w);
+                        outside[3] += (v.y > v.w);
+                        outside[4] += (v.z < -v.w);
+                        outside[5] += (v.z > v.w);
                     }
                     ti.visible = std::find(std::begin(outside), std::end(outside), 8) == std::end(outside);
                 }
@@ -268,9 +283,14 @@ FieldBlades plantField(const TileMesh& tile, const TerrainSurface& surface, cons
             for (unsigned v = r.firstVertex; v <= r.lastVertex && ok; ++v) {
                 const glm::vec3 t = tile.vertices[v];
                 glm::vec2 q = (glm::vec2(i, j) + glm::vec2(t)) * tileSize;
-                // A blade leaning over the terrain's edge keeps the edge's frame.
-                ok = surface.locate(q, p, n) ||
-                     surface.locate(glm::clamp(q, surface.lo(), surface.hi()), p, n);
+                // A blade leaning over the terrain's edge keeps the edge's
+                // frame (height and normal) at its own x, y: on level ground
+                // exactly where an instanced block puts it.
+                ok = surface.locate(q, p, n);
+                if (!ok && surface.locate(glm::clamp(q, surface.lo(), surface.hi()), p, n)) {
+                    ok = true;
+                    p = glm::vec3(q.x, q.y, p.z);
+                }
                 if (ok) placed.push_back((p + n * (t.z * rise)) / tileSize);
             }
             if (!ok) continue;
@@ -355,14 +375,15 @@ public:
     std::uint64_t instancedTriangles() const { return block_.triangles.size(); }
     std::uint64_t blockBlades() const { return block_.blades; }
 
-    PathHit intersect(glm::vec3 o, glm::vec3 d, float tnear) const {
+    PathHit intersect(glm::vec3 o, glm::vec3 d, float tnear,
+                      float tfar = std::numeric_limits<float>::infinity()) const {
         RTCIntersectContext ctx;
         rtcInitIntersectContext(&ctx);
         RTCRayHit rh{};
         rh.ray.org_x = o.x, rh.ray.org_y = o.y, rh.ray.org_z = o.z;
         rh.ray.dir_x = d.x, rh.ray.dir_y = d.y, rh.ray.dir_z = d.z;
         rh.ray.tnear = tnear;
-        rh.ray.tfar = std::numeric_limits<float>::infinity();
+        rh.ray.tfar = tfar;
         rh.ray.mask = 0xFFFFFFFFu;  // Debian's Embree is built with ray masks
         rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
         rtcIntersect1(scene_, &ctx, &rh);
@@ -501,7 +522,9 @@ FloatImage renderGroundTruth(const Frame& frame, const BakeConfig& bake, const T
                     const glm::dvec3 nearP = unproject(ndcX, ndcY, -1.0), farP = unproject(ndcX, ndcY, 1.0);
                     const glm::vec3 o(nearP / double(T));
                     const glm::vec3 d(glm::normalize(farP - nearP));
-                    PathHit first = world.intersect(o, d, 0.0f);
+                    // A camera ray ends at the far plane, as the render's
+                    // clipping does (and what lies past it is culled).
+                    PathHit first = world.intersect(o, d, 0.0f, float(glm::length(farP - nearP) / double(T)));
                     ++n;
                     if (first.kind == PathHit::Sky) {
                         sum += frame.background;

@@ -18,9 +18,10 @@
 
 namespace turf {
 
-// Resident bytes per planted triangle (vertices, indices, blade ids and
-// Embree's BVH), measured on the default scene: 10.1 M triangles, 1.5 GB.
-inline constexpr std::uint64_t kTruthBytesPerTriangle = 150;
+// Resident bytes per stored triangle (vertices, indices, blade ids, Embree's
+// BVH and the process around them), measured on the default scene: 6.81 M
+// triangles, 1.07 GB resident = 160 bytes; rounded up so the limit holds.
+inline constexpr std::uint64_t kTruthBytesPerTriangle = 170;
 
 struct TruthOptions {
     int samplesPerPixel = 16;

@@ -5,8 +5,8 @@ cmake_minimum_required(VERSION 3.25)
 project(turf_consumer LANGUAGES CXX)
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
-# The oracle's bits need what turf compiles with: no FMA contraction.
-add_compile_options(-ffp-contract=off)
+# No flags of its own: what the oracle's bits need (-ffp-contract=off) comes
+# with the imported targets.
 find_package(turf REQUIRED)
 add_executable(render_golden render_golden.cpp)
 target_link_libraries(render_golden PRIVATE turf::raster)
