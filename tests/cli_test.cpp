@@ -154,9 +154,12 @@ TEST(Cli, AssetErrorsNameTheSceneFileAndField) {
         Outcome r = runTurf({"render", s.string(), "-o", (dir / "x.png").string()});
         EXPECT_EQ(r.status, 1) << btf;
         EXPECT_NE(r.output.find(s.string() + ": grass.btf: "), std::string::npos) << btf << ": " << r.output;
-        if (btf == "missing.btf") EXPECT_NE(r.output.find("does not exist"), std::string::npos) << r.output;
-        if (btf == "empty.btf")
+        if (btf == "missing.btf") {
+            EXPECT_NE(r.output.find("does not exist"), std::string::npos) << r.output;
+        }
+        if (btf == "empty.btf") {
             EXPECT_NE(r.output.find("has no manifest.json"), std::string::npos) << r.output;
+        }
         if (btf == "preset:papr") {
             EXPECT_NE(r.output.find("test, demo, paper"), std::string::npos) << r.output;
             EXPECT_EQ(r.output.find("--preset"), std::string::npos) << "no --preset was given: " << r.output;

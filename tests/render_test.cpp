@@ -103,9 +103,10 @@ TEST(Render, ExternalOcclusionWithoutOccludersChangesNoColour) {
         on.grass.depthOffset = 1;
         auto a = raster::renderCpu(off), b = raster::renderCpu(on);
         EXPECT_TRUE(a.fb.color == b.fb.color) << name;
-        if (std::string(name) == "crest")
+        if (std::string(name) == "crest") {
             EXPECT_GT(a.stats.fragmentsEarlyRejected, b.stats.fragmentsEarlyRejected + 1000)
                 << name << " hides parts of itself";
+        }
     }
 }
 

@@ -182,7 +182,7 @@ TEST(Truth, LevelBlocksAreInstancedWithTheSamePicture) {
     double sum = 0;
     int differ = 0;
     for (std::size_t i = 0; i < inst.pixels.size(); ++i) {
-        sum += std::abs(inst.pixels[i] - expl.pixels[i]);
+        sum += double(std::abs(inst.pixels[i] - expl.pixels[i]));
         differ += std::abs(inst.pixels[i] - expl.pixels[i]) > 1e-3f;
     }
     // A path that grazes a blade's edge may go either way after a rounding
@@ -217,6 +217,6 @@ TEST(Truth, A200MetreMeadowFitsAndRenders) {
     EXPECT_GT(st.blades, 50'000'000u);
     EXPECT_LT(st.estimate.bytes, std::uint64_t(1) << 30);
     double sum = 0;
-    for (float v : img.pixels) sum += v;
+    for (float v : img.pixels) sum += double(v);
     EXPECT_GT(sum, 0);
 }
