@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <set>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -64,10 +65,14 @@ public:
     // Arrays of fixed-size tuples: [[x, y, z], ...] or [[first, count], ...].
     template <std::size_t N>
     std::vector<std::array<double, N>> numberTuples(const std::string& key, double lo, double hi,
-                                                    std::size_t minLength, std::size_t maxLength);
+                                                    std::size_t minLength, std::size_t maxLength) {
+        return tuples<double, N>(key, lo, hi, minLength, maxLength);
+    }
     template <std::size_t N>
     std::vector<std::array<int, N>> integerTuples(const std::string& key, int lo, int hi,
-                                                  std::size_t minLength, std::size_t maxLength);
+                                                  std::size_t minLength, std::size_t maxLength) {
+        return tuples<int, N>(key, lo, hi, minLength, maxLength);
+    }
     // For tuples of mixed types: the array at `key` (required) with its length
     // checked, and entry i of it, an array of n values (`what` names them in
     // the message: "must be an array of 2 integers"). Check each value with
@@ -90,6 +95,9 @@ public:
     const std::string& file() const { return file_; }
 
 private:
+    template <class T, std::size_t N>
+    std::vector<std::array<T, N>> tuples(const std::string& key, T lo, T hi, std::size_t minLength,
+                                         std::size_t maxLength);
     const nlohmann::json* lookup(const std::string& key);
     [[noreturn]] void fail(const std::string& key, const std::string& what) const;
     std::vector<double> numberArray(const std::string& key, std::size_t n, double lo, double hi);
@@ -113,28 +121,22 @@ std::array<double, N> JsonReader::numbers(const std::string& key, std::array<dou
     return a;
 }
 
-template <std::size_t N>
-std::vector<std::array<double, N>> JsonReader::numberTuples(const std::string& key, double lo, double hi,
-                                                            std::size_t minLength, std::size_t maxLength) {
+// Both tuple readers are one loop; T picks the check (int: checkedInteger,
+// double: checkedNumber) and the word in the message.
+template <class T, std::size_t N>
+std::vector<std::array<T, N>> JsonReader::tuples(const std::string& key, T lo, T hi, std::size_t minLength,
+                                                 std::size_t maxLength) {
     const nlohmann::json& v = list(key, minLength, maxLength);
-    std::vector<std::array<double, N>> out(v.size());
+    std::vector<std::array<T, N>> out(v.size());
     for (std::size_t i = 0; i < v.size(); ++i) {
-        const nlohmann::json& t = tuple(key, v, i, N, "numbers");
-        for (std::size_t k = 0; k < N; ++k)
-            out[i][k] = checkedNumber(t[k], lo, hi, file_, field(entry(entry(key, i), k)));
-    }
-    return out;
-}
-
-template <std::size_t N>
-std::vector<std::array<int, N>> JsonReader::integerTuples(const std::string& key, int lo, int hi,
-                                                          std::size_t minLength, std::size_t maxLength) {
-    const nlohmann::json& v = list(key, minLength, maxLength);
-    std::vector<std::array<int, N>> out(v.size());
-    for (std::size_t i = 0; i < v.size(); ++i) {
-        const nlohmann::json& t = tuple(key, v, i, N, "integers");
-        for (std::size_t k = 0; k < N; ++k)
-            out[i][k] = int(checkedInteger(t[k], lo, hi, file_, field(entry(entry(key, i), k))));
+        const nlohmann::json& t = tuple(key, v, i, N, std::is_integral_v<T> ? "integers" : "numbers");
+        for (std::size_t k = 0; k < N; ++k) {
+            const std::string f = field(entry(entry(key, i), k));
+            if constexpr (std::is_integral_v<T>)
+                out[i][k] = T(checkedInteger(t[k], lo, hi, file_, f));
+            else
+                out[i][k] = checkedNumber(t[k], lo, hi, file_, f);
+        }
     }
     return out;
 }
