@@ -12,5 +12,6 @@ namespace turf {
 using SetRun = std::function<void(std::function<int()>)>;
 void addBakeCommands(CLI::App& app, SetRun setRun);
 void addRenderCommands(CLI::App& app, SetRun setRun);
+void addCompareCommands(CLI::App& app, SetRun setRun);
 
 }  // namespace turf

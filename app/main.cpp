@@ -92,6 +92,7 @@ int main(int argc, char** argv) {
     auto setRun = [&](std::function<int()> f) { run = std::move(f); };
     turf::addBakeCommands(app, setRun);
     turf::addRenderCommands(app, setRun);
+    turf::addCompareCommands(app, setRun);
     for (CLI::App* sub : app.get_subcommands({}))
         sub->footer(
             "Global options, before or after the command:\n  --threads N   worker threads (0 = all cores; "

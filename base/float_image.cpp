@@ -1,5 +1,6 @@
 #include "base/float_image.h"
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdint>
@@ -91,28 +92,61 @@ void checkExrHeader(const fs::path& path, const std::string& field) {
     }
 }
 
-FloatImage readExr(const fs::path& path, int width, int height, int channels, const std::string& field) {
+namespace {
+
+// width, height or channels < 0: whatever the file has (within kMaxExrValues).
+FloatImage readExrChecked(const fs::path& path, int width, int height, int channels,
+                          const std::string& field) {
     checkExrHeader(path, field);
     auto in = OIIO::ImageInput::open(path.string());
     if (!in) throw InputError(path.string(), field, "is not a readable EXR image");
     const OIIO::ImageSpec& spec = in->spec();
-    if (spec.width != width || spec.height != height || spec.nchannels != channels)
+    const bool sized = width >= 0 && height >= 0 && channels >= 0;
+    if (sized && (spec.width != width || spec.height != height || spec.nchannels != channels))
         throw InputError(path.string(), field,
                          "has size " + std::to_string(spec.width) + "x" + std::to_string(spec.height) + "x" +
                              std::to_string(spec.nchannels) + ", expected " + std::to_string(width) + "x" +
                              std::to_string(height) + "x" + std::to_string(channels));
+    const std::uint64_t values = std::uint64_t(std::max(spec.width, 0)) *
+                                 std::uint64_t(std::max(spec.height, 0)) *
+                                 std::uint64_t(std::max(spec.nchannels, 0));
+    if (!sized && (spec.width < 1 || spec.height < 1 || spec.nchannels < 1 || values > kMaxExrValues))
+        throw InputError(path.string(), field,
+                         "has size " + std::to_string(spec.width) + "x" + std::to_string(spec.height) + "x" +
+                             std::to_string(spec.nchannels) + "; turf reads 1 to " +
+                             std::to_string(kMaxExrValues) + " values");
     FloatImage img;
-    img.width = width;
-    img.height = height;
+    img.width = spec.width;
+    img.height = spec.height;
     img.channels = spec.channelnames;
-    img.pixels.resize(std::size_t(width) * height * channels);
-    if (!in->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, img.pixels.data()))
+    img.pixels.resize(values);
+    if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, img.pixels.data()))
         throw InputError(path.string(), field, "cannot be decoded: " + in->geterror());
     for (std::size_t i = 0; i < img.pixels.size(); ++i)
         if (!std::isfinite(img.pixels[i]))
             throw InputError(path.string(), field,
                              "holds a non-finite value at element " + std::to_string(i));
     return img;
+}
+
+}  // namespace
+
+FloatImage readExr(const fs::path& path, int width, int height, int channels, const std::string& field) {
+    return readExrChecked(path, width, height, channels, field);
+}
+
+FloatImage readExr(const fs::path& path, const std::string& field) {
+    return readExrChecked(path, -1, -1, -1, field);
+}
+
+FloatImage firstChannels(const FloatImage& img, int n) {
+    const int nc = int(img.channels.size());
+    TURF_CHECK(n >= 1 && n <= nc, "asked for more channels than the image has");
+    FloatImage out{img.width, img.height, {img.channels.begin(), img.channels.begin() + n}, {}};
+    out.pixels.resize(std::size_t(img.width) * img.height * n);
+    for (std::size_t p = 0; p < std::size_t(img.width) * img.height; ++p)
+        for (int c = 0; c < n; ++c) out.pixels[p * n + c] = img.pixels[p * nc + c];
+    return out;
 }
 
 unsigned char encodeSrgb8(float linear) {

@@ -2,6 +2,7 @@
 // 8-bit sRGB PNG for pictures. Every write goes to a temporary name first.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -19,6 +20,12 @@ void writeExr(const std::filesystem::path& path, const FloatImage& img);
 // count; `field` names what it is in error messages.
 FloatImage readExr(const std::filesystem::path& path, int width, int height, int channels,
                    const std::string& field);
+// Reads whatever size and channels an EXR has, up to kMaxExrValues floats
+// (`turf compare`).
+inline constexpr std::uint64_t kMaxExrValues = std::uint64_t(1) << 28;
+FloatImage readExr(const std::filesystem::path& path, const std::string& field);
+// The first n channels (e.g. RGB of an RGBA or RGBZ image).
+FloatImage firstChannels(const FloatImage& img, int n);
 // Writes linear RGB (first three channels) as 8-bit sRGB PNG.
 void writePngSrgb(const std::filesystem::path& path, const FloatImage& img);
 unsigned char encodeSrgb8(float linear);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
@@ -92,6 +93,61 @@ ImageError compareImages(const FloatImage& a, const FloatImage& b) {
     e.psnr = cmp.PSNR;
     e.ssim = ssim(displayLuma(a), displayLuma(b), a.width, a.height);
     return e;
+}
+
+CoverageAgreement compareCoverage(const std::vector<float>& a, const std::vector<float>& b, int w, int h,
+                                  int r) {
+    const std::size_t n = std::size_t(w) * std::size_t(h);
+    TURF_CHECK(a.size() == n && b.size() == n, "coverages of different sizes");
+    // Edges of either mask, then the band: within r of an edge, by a
+    // summed-area table of the edge pixels.
+    auto in = [](float c) { return c >= 0.5f; };
+    std::vector<std::uint32_t> sat((std::size_t(w) + 1) * (std::size_t(h) + 1), 0);
+    auto at = [&](int x, int y) -> std::uint32_t& { return sat[std::size_t(y) * (w + 1) + x]; };
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            bool edge = false;
+            for (const std::vector<float>* m : {&a, &b}) {
+                const bool c = in((*m)[std::size_t(y) * w + x]);
+                if (x + 1 < w && in((*m)[std::size_t(y) * w + x + 1]) != c) edge = true;
+                if (y + 1 < h && in((*m)[std::size_t(y + 1) * w + x]) != c) edge = true;
+            }
+            at(x + 1, y + 1) = (edge ? 1u : 0u) + at(x, y + 1) + at(x + 1, y) - at(x, y);
+        }
+    CoverageAgreement g;
+    std::size_t both = 0, either = 0;
+    double diff = 0;
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            if (r >= 0) {
+                const int x0 = std::max(0, x - r), x1 = std::min(w, x + r + 1), y0 = std::max(0, y - r),
+                          y1 = std::min(h, y + r + 1);
+                if (at(x1, y1) - at(x0, y1) - at(x1, y0) + at(x0, y0) == 0) continue;
+            }
+            const std::size_t i = std::size_t(y) * w + x;
+            ++g.pixels;
+            both += in(a[i]) && in(b[i]);
+            either += in(a[i]) || in(b[i]);
+            diff += std::abs(double(a[i]) - double(b[i]));
+        }
+    g.iou = either ? double(both) / double(either) : 1.0;
+    g.meanAbsDifference = g.pixels ? diff / double(g.pixels) : 0.0;
+    return g;
+}
+
+std::vector<float> coverageOf(const FloatImage& img, const std::string& what) {
+    const int nc = int(img.channels.size());
+    for (const char* name : {"A", "Z"})
+        for (int c = 0; c < nc; ++c)
+            if (img.channels[c] == name) {
+                std::vector<float> cov(std::size_t(img.width) * img.height);
+                for (std::size_t p = 0; p < cov.size(); ++p) {
+                    const float v = img.pixels[p * nc + c];
+                    cov[p] = name[0] == 'A' ? std::clamp(v, 0.0f, 1.0f) : (v < 1.0f ? 1.0f : 0.0f);
+                }
+                return cov;
+            }
+    throw InputError(what, "channels", "has neither an A (coverage) nor a Z (depth) channel");
 }
 
 }  // namespace turf

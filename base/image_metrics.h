@@ -5,6 +5,9 @@
 // tested against its closed forms (tests/image_metrics_test.cpp).
 #pragma once
 
+#include <string>
+#include <vector>
+
 #include "base/float_image.h"
 
 namespace turf {
@@ -22,5 +25,23 @@ ImageError compareImages(const FloatImage& a, const FloatImage& b);
 // an 11 x 11 Gaussian window of sigma 1.5, K1 = 0.01, K2 = 0.03, L = 1,
 // averaged over the windows that fit inside the image.
 double ssim(const std::vector<float>& x, const std::vector<float>& y, int w, int h);
+
+// Silhouettes (docs/design.md §6): how well two coverage masks agree. A
+// coverage is per pixel in [0, 1]: the truth's A channel (the fraction of
+// its paths that met geometry), a render's Z < 1 (something was drawn).
+// Only a band is scored: the pixels within `bandRadius` (Chebyshev) of a
+// mask edge (coverage >= 0.5 next to < 0.5) in either image, so that a
+// false hole far from the true edge counts too; bandRadius < 0 scores every
+// pixel.
+struct CoverageAgreement {
+    double iou = 1;                // |A and B| / |A or B| of the >= 0.5 masks
+    double meanAbsDifference = 0;  // mean |a - b| of the coverages
+    std::size_t pixels = 0;        // pixels scored
+};
+CoverageAgreement compareCoverage(const std::vector<float>& a, const std::vector<float>& b, int w, int h,
+                                  int bandRadius);
+// The coverage of an image: its "A" channel, else Z < 1, else it has none
+// (InputError naming `what`).
+std::vector<float> coverageOf(const FloatImage& img, const std::string& what);
 
 }  // namespace turf

@@ -386,8 +386,9 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
                 FloatImage panel = captioned(img, std::to_string(r.usedY) + " luma coefficients");
                 strip = strip.width == 0 ? panel : sideBySide({strip, panel});
                 if (r.value == "140")
-                    strip = sideBySide({strip, captioned(truth, "ground truth (" + std::to_string(truthSpp) +
-                                                                    " paths/pixel)")});
+                    strip = sideBySide(
+                        {strip, captioned(firstChannels(truth, 3),
+                                          "ground truth (" + std::to_string(truthSpp) + " paths/pixel)")});
             }
         }
     }

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include "base/error.h"
 #include "base/image_metrics.h"
 #include "base/keyed_random.h"
 
@@ -57,4 +58,42 @@ TEST(CompareImages, RmseAndPsnrOfAConstantOffset) {
     EXPECT_NEAR(e.psnr, 20.0, 1e-3);  // 20 log10(1 / 0.1)
     EXPECT_LT(e.ssim, 1.0);
     EXPECT_NEAR(compareImages(a, a).ssim, 1.0, 1e-12);
+}
+
+// Two discs, one shifted by a pixel: the band holds both edges and nothing
+// far from them, and the IoU falls as the shift grows.
+TEST(Coverage, BandScoresOnlyNearAnEdgeOfEitherMask) {
+    const int w = 64, h = 64;
+    auto disc = [&](float cx) {
+        std::vector<float> m(std::size_t(w) * h);
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x)
+                m[std::size_t(y) * w + x] =
+                    (float(x) - cx) * (float(x) - cx) + (float(y) - 32.f) * (float(y) - 32.f) < 20.f * 20.f
+                        ? 1.0f
+                        : 0.0f;
+        return m;
+    };
+    const auto a = disc(32), b = disc(33), c = disc(36);
+    CoverageAgreement same = compareCoverage(a, a, w, h, 3);
+    EXPECT_EQ(same.iou, 1.0);
+    EXPECT_EQ(same.meanAbsDifference, 0.0);
+    CoverageAgreement one = compareCoverage(a, b, w, h, 3), four = compareCoverage(a, c, w, h, 3);
+    EXPECT_LT(one.pixels, std::size_t(w) * h / 2) << "the band is a ring, not the image";
+    EXPECT_GT(one.iou, four.iou);
+    EXPECT_LT(one.meanAbsDifference, four.meanAbsDifference);
+    EXPECT_EQ(compareCoverage(a, b, w, h, -1).pixels, std::size_t(w) * h);
+    // A false hole far from the disc's edge is an edge of its own: scored.
+    auto holed = a;
+    holed[std::size_t(32) * w + 32] = 0.0f;
+    EXPECT_LT(compareCoverage(a, holed, w, h, 3).iou, 1.0);
+}
+
+TEST(Coverage, ComesFromAlphaElseFromDepth) {
+    FloatImage truth{2, 1, {"R", "G", "B", "A"}, {0, 0, 0, 0.25f, 0, 0, 0, 1}};
+    FloatImage render{2, 1, {"R", "G", "B", "Z"}, {0, 0, 0, 0.3f, 0, 0, 0, 1}};
+    EXPECT_EQ(coverageOf(truth, "t"), (std::vector<float>{0.25f, 1.0f}));
+    EXPECT_EQ(coverageOf(render, "r"), (std::vector<float>{1.0f, 0.0f}));
+    FloatImage rgb{1, 1, {"R", "G", "B"}, {0, 0, 0}};
+    EXPECT_THROW(coverageOf(rgb, "rgb"), InputError);
 }

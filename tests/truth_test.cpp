@@ -70,7 +70,7 @@ TEST(Truth, FlatFieldFromAboveHasTheBakedImagesMeanRadiance) {
         double baked = 0, truth = 0;
         for (int t = 0; t < T; ++t) baked += double(a.images[(std::size_t(m) * T + t) * 3 + c]);
         for (int p = 0; p < img.width * img.height; ++p)
-            truth += double(img.pixels[std::size_t(p) * 3 + c]) / 2.0;
+            truth += double(img.pixels[std::size_t(p) * 4 + c]) / 2.0;
         baked /= T;
         truth /= img.width * img.height;
         EXPECT_NEAR(truth / baked, 1.0, 0.01)

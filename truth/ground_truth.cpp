@@ -499,8 +499,10 @@ FloatImage renderGroundTruth(const Frame& frame, const BakeConfig& bake, const T
     FloatImage img;
     img.width = W;
     img.height = H;
-    img.channels = {"R", "G", "B"};
-    img.pixels.assign(std::size_t(W) * H * 3, 0.0f);
+    // A: the fraction of the pixel's paths that met geometry (blade, soil or
+    // occluder) before the far plane, the truth's silhouette mask.
+    img.channels = {"R", "G", "B", "A"};
+    img.pixels.assign(std::size_t(W) * H * 4, 0.0f);
     std::atomic<std::uint64_t> rays{0};
     auto t1 = Clock::now();
     Progress progress(opt.progress, H, "truth", "row");
@@ -512,6 +514,7 @@ FloatImage renderGroundTruth(const Frame& frame, const BakeConfig& bake, const T
             for (int x = 0; x < W; ++x) {
                 const std::uint64_t pixel = std::uint64_t(y) * W + x;
                 glm::vec3 sum(0);
+                int hits = 0;
                 for (int k = 0; k < spp; ++k) {
                     KeyedRandom rng(opt.seed, pixel, std::uint64_t(k), 0x7207);
                     const float jx = (float(k % nx) + rng.next()) / float(nx);
@@ -530,6 +533,7 @@ FloatImage renderGroundTruth(const Frame& frame, const BakeConfig& bake, const T
                         sum += frame.background;
                         continue;
                     }
+                    ++hits;
                     float lit[3] = {0, 0, 0};
                     addPathRadiance(world, first, bake.effects, std::span<const glm::vec3>(&sun, 1), sky, rng,
                                     lit, n);
@@ -537,7 +541,8 @@ FloatImage renderGroundTruth(const Frame& frame, const BakeConfig& bake, const T
                     // (and the sky, which the bake gives relative to the sun).
                     sum += glm::vec3(lit[0], lit[1], lit[2]) * s.sunRadiance;
                 }
-                for (int c = 0; c < 3; ++c) img.pixels[pixel * 3 + c] = sum[c] / float(spp);
+                for (int c = 0; c < 3; ++c) img.pixels[pixel * 4 + c] = sum[c] / float(spp);
+                img.pixels[pixel * 4 + 3] = float(hits) / float(spp);
             }
             rays += n;
         });

@@ -58,7 +58,8 @@ struct TruthStats {
 // The estimate alone (cheap: one test per tile, nothing planted).
 TruthEstimate estimateGroundTruth(const Frame& frame, const BakeConfig& bake, const TruthOptions& options);
 
-// Linear RGB, top row first, frame.scene.camera's size. `bake` is the
+// Linear RGB and coverage A (the fraction of paths that hit geometry), top
+// row first, frame.scene.camera's size. `bake` is the
 // config the frame's BTF was baked with (its tile, effects and sky). Refuses
 // (InputError naming --max-memory, with the estimate) before planting when
 // the field would need more than options.maxMemoryBytes.
