@@ -100,13 +100,14 @@ ViewImages Acquisition::renderView(int v) {
                 for (int k = 0; k < 3; ++k)
                     out.rgb[(std::size_t(l) * T + texel) * 3 + k] = acc[3 * l + k] * inv;
             // Depth map: the centre ray, distance from the top plane to the
-            // first blade (docs/design.md §1.2); the soil gives the sentinel -1.
+            // first hit, blade or soil (docs/design.md §1.2); the sentinel -1
+            // only where nothing is met within the travel limit.
             glm::vec3 o((float(x) + 0.5f) / float(c_.width), (float(y) + 0.5f) / float(c_.height), h);
             const float limit =
                 c_.depthTravelLimit > 0 ? c_.depthTravelLimit * h : std::numeric_limits<float>::infinity();
             SlabHit hit = tracer_.intersect(o, -viewDir, 0.0f, limit);
             ++rays;
-            out.depth[texel] = hit.kind == SlabHit::Blade ? hit.t : -1.0f;
+            out.depth[texel] = hit.kind == SlabHit::Blade || hit.kind == SlabHit::Soil ? hit.t : -1.0f;
         }
         rays_ += rays;
     });

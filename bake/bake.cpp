@@ -94,8 +94,10 @@ Baked runBake(const BakeConfig& c, const fs::path* checkpoints, const BakeOption
                                  std::to_string(std::min(T, M)) + " the BTF matrix has");
     TileMesh mesh = makeTileMesh(c.tile);
     Acquisition acq(c, mesh, a.views, a.lights);
+    // Keyed by the asset version too: a checkpoint of an older depth rule
+    // is never resumed.
     const std::string configSum = [&] {
-        std::string s = toJson(c).dump();
+        std::string s = toJson(c).dump() + " v" + std::to_string(kAssetVersion);
         return checksumHex(s.data(), s.size());
     }();
 

@@ -117,12 +117,15 @@ namespace {
 json readManifest(const fs::path& dir, bool verify) {
     const std::string file = (dir / kManifest).string();
     if (!fs::exists(dir))
-        throw InputError(dir.string(), "(folder)", "does not exist (a BTF asset is a folder NAME.btf/ that turf bake writes)");
+        throw InputError(dir.string(), "(folder)",
+                         "does not exist (a BTF asset is a folder NAME.btf/ that turf bake writes)");
     if (!fs::is_directory(dir))
-        throw InputError(dir.string(), "(folder)", "is a file; a BTF asset is a folder NAME.btf/ that turf bake writes");
+        throw InputError(dir.string(), "(folder)",
+                         "is a file; a BTF asset is a folder NAME.btf/ that turf bake writes");
     if (!fs::exists(dir / kManifest))
         throw InputError(dir.string(), "(folder)",
-                         std::string("is not a BTF asset: it has no ") + kManifest + " (is it the folder turf bake wrote?)");
+                         std::string("is not a BTF asset: it has no ") + kManifest +
+                             " (is it the folder turf bake wrote?)");
     std::string text = readFileBytes(dir / kManifest);
     json m;
     try {
@@ -135,7 +138,9 @@ json readManifest(const fs::path& dir, bool verify) {
         throw InputError(file, "format", std::string("is not \"") + kAssetFormat + "\"");
     if (!m.contains("version") || m["version"] != kAssetVersion)
         throw InputError(file, "version",
-                         "is not " + std::to_string(kAssetVersion) + " (the version this turf reads)");
+                         (m.contains("version") ? "is " + m["version"].dump() : std::string("is missing")) +
+                             "; this turf reads version " + std::to_string(kAssetVersion) +
+                             " (since version 2 the depth maps hold soil hits): bake the asset again");
     if (!verify) return m;
     if (manifestText(m) != text)
         throw InputError(file, "(text)", "is not in the exact form turf writes (was it edited by hand?)");

@@ -16,7 +16,8 @@
 namespace turf {
 
 inline constexpr const char* kAssetFormat = "turf-btf";
-inline constexpr int kAssetVersion = 1;
+// 2: the depth maps hold soil hits too (version 1 stored -1 there).
+inline constexpr int kAssetVersion = 2;
 inline constexpr const char* kChannelNames[3] = {"Y", "Cb", "Cr"};
 
 // One colour channel's PCA (paper §3.2, eq. 2-4): F ~ mean + U F'.
@@ -55,10 +56,10 @@ struct BtfAsset {
     DirectionSet views, lights;
     std::vector<float> mean;               // texels x 3 (Y, Cb, Cr)
     std::array<ChannelBasis, 3> channels;  // Y, Cb, Cr
-    std::vector<float> depth;              // views x texels, -1 = no blade (silhouette)
-    std::vector<float> images;             // optional: images x texels x 3, linear RGB
-    nlohmann::json tile;                   // tile parameters the bake used
-    nlohmann::json bake;                   // bake config, effects included
+    std::vector<float> depth;   // views x texels: first hit (blade or soil), -1 = none within the limit
+    std::vector<float> images;  // optional: images x texels x 3, linear RGB
+    nlohmann::json tile;        // tile parameters the bake used
+    nlohmann::json bake;        // bake config, effects included
     // The typed part of tile and bake, set by loadAsset; empty for an asset
     // built in memory (bakeInMemory), see bakeRecordOf.
     std::optional<BakeRecord> record;

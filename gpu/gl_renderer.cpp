@@ -41,6 +41,7 @@ GpuMesh upload(const Mesh& mesh, bool grass) {
     if (grass) {
         attribute(m, 2, mesh.tangents, 3);
         attribute(m, 3, mesh.uvs, 2);
+        attribute(m, 4, mesh.curvatures, 3);
     }
     glGenBuffers(1, &m.ebo);
     glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, m.ebo);
@@ -168,7 +169,7 @@ struct GlRenderer::Impl {
     // so that a scene without occluders keeps early depth rejection.
     GLuint grassProgram = 0, grassDepthProgram = 0, grassReplay = 0, lambertProgram = 0;
     std::vector<GLuint> textures;  // in kSamplers order
-    GpuMesh soil, proxy;
+    GpuMesh proxy;
     std::vector<GpuMesh> occluders;
     GLuint replayQuad = 0, replayVbo = 0;
     std::unique_ptr<Target> target;  // kept between frames (the viewer)
@@ -210,7 +211,6 @@ GlRenderer::GlRenderer(const Frame& f) : impl_(std::make_unique<Impl>()) {
                                      1, t.weights[c].data()));
     m.textures.push_back(
         texture(GL_TEXTURE_3D, GL_R32F, GL_RED, GL_FLOAT, t.width, t.height, t.numViews, t.depth.data()));
-    m.soil = upload(f.geometry.soil, true);  // the backstop: a grass draw on the soil
     m.proxy = upload(f.geometry.proxy, true);
     for (const Mesh& o : f.geometry.occluders) m.occluders.push_back(upload(o, false));
     const float quad[12] = {-1, -1, 1, -1, 1, 1, -1, -1, 1, 1, -1, 1};
@@ -228,7 +228,6 @@ GlRenderer::GlRenderer(const Frame& f) : impl_(std::make_unique<Impl>()) {
 GlRenderer::~GlRenderer() {
     Impl& m = *impl_;
     glDeleteTextures(GLsizei(m.textures.size()), m.textures.data());
-    release(m.soil);
     release(m.proxy);
     for (auto& o : m.occluders) release(o);
     glDeleteBuffers(1, &m.replayVbo);
@@ -289,7 +288,7 @@ GlImage GlRenderer::render(bool readBack, int windowWidth, int windowHeight) {
     glDisable(GL_BLEND);
     glDisable(GL_MULTISAMPLE);
     auto t0 = std::chrono::steady_clock::now();
-    // Occluders, the grass proxy, then the backstop: the oracle's order.
+    // Occluders, then the grass proxy: the oracle's order.
     glUseProgram(m.lambertProgram);
     for (std::size_t i = 0; i < m.occluders.size(); ++i) {
         setLambertUniforms(m.lambertProgram, f.occluders[i]);
@@ -302,14 +301,6 @@ GlImage GlRenderer::render(bool readBack, int windowWidth, int windowHeight) {
     m.bindGrassTextures(grass);
     glBindVertexArray(m.proxy.vao);
     glDrawElements(GL_TRIANGLES, m.proxy.count, GL_UNSIGNED_INT, nullptr);
-    if (f.hasBackstop) {
-        // Silhouettes and depth offset are off in the backstop's uniforms.
-        setGrassUniforms(m.grassProgram, f.backstop);
-        glUseProgram(m.grassProgram);
-        m.bindGrassTextures(m.grassProgram);
-        glBindVertexArray(m.soil.vao);
-        glDrawElements(GL_TRIANGLES, m.soil.count, GL_UNSIGNED_INT, nullptr);
-    }
     glFinish();
     GlImage img;
     img.milliseconds =
@@ -335,20 +326,21 @@ GlImage GlRenderer::render(bool readBack, int windowWidth, int windowHeight) {
     return img;
 }
 
-ReplayOutput GlRenderer::replay(const std::vector<float>& in, int W, int H, bool backstop) {
+ReplayOutput GlRenderer::replay(const std::vector<float>& in, int W, int H) {
     Impl& m = *impl_;
-    setGrassUniforms(m.grassReplay, backstop ? m.frame->backstop : m.frame->grass);
+    setGrassUniforms(m.grassReplay, m.frame->grass);
     // One RGBA32F texture per GrassCapture texel (replay.frag reads them back).
-    std::array<std::vector<glm::vec4>, 3> planes;
+    std::array<std::vector<glm::vec4>, 4> planes;
     for (auto& p : planes) p.resize(std::size_t(W) * H);
     for (std::size_t i = 0; i < std::size_t(W) * H; ++i) {
         const shader::GrassCapture c = shader::captureFromFloats(&in[i * shader::kCaptureFloats]);
         planes[0][i] = c.t0;
         planes[1][i] = c.t1;
         planes[2][i] = c.t2;
+        planes[3][i] = c.t3;
     }
-    GLuint tex[3];
-    for (int k = 0; k < 3; ++k)
+    GLuint tex[4];
+    for (int k = 0; k < 4; ++k)
         tex[k] = texture(GL_TEXTURE_2D, GL_RGBA32F, GL_RGBA, GL_FLOAT, W, H, 1, planes[k].data());
     Target target(W, H, 2);
     glBindFramebuffer(GL_FRAMEBUFFER, target.fbo);
@@ -356,8 +348,8 @@ ReplayOutput GlRenderer::replay(const std::vector<float>& in, int W, int H, bool
     glDisable(GL_DEPTH_TEST);
     glUseProgram(m.grassReplay);
     m.bindGrassTextures(m.grassReplay);
-    const char* names[3] = {"u_in0", "u_in1", "u_in2"};
-    for (int k = 0; k < 3; ++k) {
+    const char* names[4] = {"u_in0", "u_in1", "u_in2", "u_in3"};
+    for (int k = 0; k < 4; ++k) {
         glActiveTexture(GL_TEXTURE12 + k);
         glBindTexture(GL_TEXTURE_2D, tex[k]);
         glProgramUniform1i(m.grassReplay, loc(m.grassReplay, names[k]), 12 + k);
@@ -372,7 +364,7 @@ ReplayOutput GlRenderer::replay(const std::vector<float>& in, int W, int H, bool
         out.depth.push_back(v.x);
         out.keep.push_back(v.y > 0.5f);
     }
-    glDeleteTextures(3, tex);
+    glDeleteTextures(4, tex);
     glBindVertexArray(0);
     glEnable(GL_DEPTH_TEST);
     return out;

@@ -39,8 +39,7 @@ public:
     GlImage render(bool readBack = true, int windowWidth = 0, int windowHeight = 0);
     // `inputs` holds 12 floats per pixel (the oracle's capture layout: uv,
     // viewLocal, lightLocal, worldPos, fragCoord.z), bottom row first.
-    // With `backstop`, under the backstop's uniforms.
-    ReplayOutput replay(const std::vector<float>& inputs, int width, int height, bool backstop = false);
+    ReplayOutput replay(const std::vector<float>& inputs, int width, int height);
     // The GrassParams fields as the C++ side sets them, and the ones the
     // linked GL program has (sorted): a test holds the two equal.
     static std::vector<std::string> grassUniformNames();

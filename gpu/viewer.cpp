@@ -120,14 +120,6 @@ void onKey(GLFWwindow* w, int key, int, int action, int) {
         default:
             return;
     }
-    // The backstop is the same grass stage with silhouettes and depth offset
-    // off (prepareFrame); it follows every switch, and exists only with
-    // silhouettes.
-    GrassUniforms& b = s.frame->backstop;
-    b = g;
-    b.silhouettes = 0;
-    b.depthOffset = 0;
-    s.frame->hasBackstop = g.silhouettes != 0;
     s.dirty = true;
 }
 

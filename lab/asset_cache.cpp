@@ -25,8 +25,10 @@ BtfAsset loadGrassAsset(const std::string& btf, bool quiet) {
     std::string name = btf.substr(7);
     BakeConfig c = presetConfig(name);
     std::string cfg = toJson(c).dump();
-    fs::path dir =
-        fs::path(cacheFolder()) / ("preset-" + name + "-" + checksumHex(cfg.data(), cfg.size()) + ".btf");
+    // The asset version is in the name: a cache from an older turf is
+    // rebaked, not refused.
+    fs::path dir = fs::path(cacheFolder()) / ("preset-" + name + "-v" + std::to_string(kAssetVersion) + "-" +
+                                              checksumHex(cfg.data(), cfg.size()) + ".btf");
     if (!fs::exists(dir / "manifest.json")) {
         if (!quiet)
             std::fprintf(stderr, "turf: baking preset \"%s\" into %s (once)\n", name.c_str(), dir.c_str());

@@ -398,6 +398,12 @@ int runExplain(const std::string& scenePath, const std::string& preset, const fs
         Frame flat = frame;
         flat.grass.depthOffset = 0;
         raster::RenderOutput noOffset = raster::renderCpu(flat);
+        // Silhouettes: what the proxy draws without the test and not with it.
+        Frame solid = frame;
+        solid.grass.silhouettes = 0;
+        raster::RenderOptions ids;
+        ids.coverage = true;
+        raster::RenderOutput noSilhouettes = raster::renderCpu(solid, ids);
         Rgb mask(W, H), offs(W, H);
         float maxOff = 1e-9f;
         for (int y = 0; y < H; ++y)
@@ -410,8 +416,8 @@ int runExplain(const std::string& scenePath, const std::string& preset, const fs
                 std::size_t i = out.fb.index(x, H - 1 - y);
                 int d = out.coverage.draw[i];
                 float* p = mask.at(x, y);
-                bool discarded = frame.hasBackstop && d == raster::backstopDrawIndex(frame);
-                bool sky = d < 0;
+                bool discarded = d < 0 && noSilhouettes.coverage.draw[i] == raster::grassDrawIndex(frame);
+                bool sky = d < 0 && !discarded;
                 p[0] = discarded ? 1.0f : sky ? 0.8f : 0.1f;
                 p[1] = discarded ? 0.2f : sky ? 0.85f : 0.35f;
                 p[2] = discarded ? 0.1f : sky ? 0.95f : 0.1f;
@@ -421,10 +427,14 @@ int runExplain(const std::string& scenePath, const std::string& preset, const fs
         save(dir, "silhouettes.png", mask);
         save(dir, "depth_offset.png", offs);
         page.section(
-            "Silhouettes and the depth offset", "§3.3", "shaders/grass.glsl depthCoverage, offsetDepth",
-            "Where less than half of the filtered depth-map samples hit a blade, the proxy's fragment is "
-            "discarded (orange): the backstop on the soil fills it unless the ray really leaves the "
-            "terrain, which carves the crest's ragged edge against the sky. Everywhere else the fragment's "
+            "Silhouettes and the depth offset", "§3.3",
+            "shaders/grass.glsl layerExit, depthCoverage, offsetDepth",
+            "A depth-map sample is reached when the view ray travels that far before it leaves the curved "
+            "blade layer (grass.glsl layerExit: only past a convex crest, seen grazing). Where less than "
+            "half "
+            "of the filtered samples are reached, the proxy's fragment is discarded (orange) and what lies "
+            "behind shows: the crest's ragged edge against the sky. Flat ground never discards. Everywhere "
+            "else the fragment's "
             "depth moves back along the view ray by the depth-map distance (brighter: moved further).",
             img("silhouettes.png", "orange: discarded by the silhouette test", 480) +
                 img("depth_offset.png", "depth offset (square root of the change)", 480));

@@ -118,16 +118,15 @@ ParityReport runParity(const Frame& frame, const fs::path& dir) {
     r.glMs = img.milliseconds;
 
     // 1. Fragment replay: the oracle's grass inputs through the GL fragment
-    //    stage, once under the proxy's uniforms and once under the backstop's.
+    //    stage.
     const std::size_t N = std::size_t(W) * H;
     std::vector<glm::vec3> replayHeat(N, kNotReplayed);
-    for (int pass = 0; pass < (frame.hasBackstop ? 2 : 1); ++pass) {
-        const int drawId = pass == 0 ? raster::grassDrawIndex(frame) : raster::backstopDrawIndex(frame);
-        gpu::ReplayOutput rep = gl.replay(cpu.fb.capture, W, H, pass == 1);
+    {
+        const int drawId = raster::grassDrawIndex(frame);
+        gpu::ReplayOutput rep = gl.replay(cpu.fb.capture, W, H);
         for (std::size_t i = 0; i < N; ++i) {
             if (cpu.coverage.draw[i] != drawId) continue;
-            const shader::GrassFragment o =
-                raster::shadeGrass(frame, raster::capturedInputs(cpu.fb, i), pass == 1);
+            const shader::GrassFragment o = raster::shadeGrass(frame, raster::capturedInputs(cpu.fb, i));
             std::uint32_t worst = o.keep == bool(rep.keep[i]) ? 0 : 0xFFFFFFFFu;
             for (int k = 0; k < 4; ++k) worst = std::max(worst, ulpDistance(o.color[k], rep.color[i][k]));
             worst = std::max(worst, ulpDistance(o.depth, rep.depth[i]));

@@ -217,9 +217,12 @@ std::vector<SetupTriangle> setupTriangles(const std::vector<Draw>& draws, int W,
         DenormalsFlushed workerDenormals;
         Chunk& ch = chunks[c];
         const Draw& dr = draws[ch.draw];
-        for (std::size_t t = ch.first; t < ch.last; ++t)
+        for (std::size_t t = ch.first; t < ch.last; ++t) {
+            const std::size_t before = ch.out.size();
             setupTriangle(dr.vertices[dr.indices[3 * t]], dr.vertices[dr.indices[3 * t + 1]],
                           dr.vertices[dr.indices[3 * t + 2]], dr.numVaryings, W, H, ch.draw, ch.out);
+            for (std::size_t k = before; k < ch.out.size(); ++k) ch.out[k].source = std::int32_t(t);
+        }
     });
     std::size_t total = 0;
     for (const Chunk& ch : chunks) total += ch.out.size();
@@ -290,6 +293,7 @@ void shadeFragment(Framebuffer& fb, const SetupTriangle& s, std::uint32_t ti, co
     if (coverage) {
         coverage->triangle[pix] = std::int32_t(ti);
         coverage->clipped[pix] = s.clipped;
+        coverage->source[pix] = s.source;
         coverage->draw[pix] = std::int16_t(s.draw);
     }
 }
@@ -321,6 +325,7 @@ void rasterize(Framebuffer& fb, const std::vector<Draw>& draws, RasterStats* sta
     const auto bins = binTriangles(tris, tilesX, tilesY);
     if (coverage) {
         coverage->triangle.assign(std::size_t(W) * H, -1);
+        coverage->source.assign(std::size_t(W) * H, -1);
         coverage->clipped.assign(std::size_t(W) * H, 0);
         coverage->draw.assign(std::size_t(W) * H, -1);
     }

@@ -59,6 +59,7 @@ struct RasterStats {
 // Per pixel: which triangle wrote it (for parity classification), or -1.
 struct CoverageIds {
     std::vector<std::int32_t> triangle;  // index into the setup order
+    std::vector<std::int32_t> source;    // that triangle's index in its draw's mesh
     std::vector<std::uint8_t> clipped;   // 1 when that triangle was clipped
     std::vector<std::int16_t> draw;      // which draw wrote it, or -1
 };
@@ -76,7 +77,8 @@ std::int64_t snap(float windowCoord);
 // A triangle after setup, ready to be scanned.
 struct SetupTriangle {
     int draw = 0;
-    bool clipped = false;  // clipped here, or by llvmpipe's rule (a vertex outside the volume)
+    std::int32_t source = 0;  // the triangle's index in its draw
+    bool clipped = false;     // clipped here, or by llvmpipe's rule (a vertex outside the volume)
     std::array<std::int64_t, 3> c{}, dcdx{}, dcdy{};
     int minX = 0, maxX = -1, minY = 0, maxY = -1;  // pixel bounds, inclusive
     int numPlanes = 0;                             // varyings + 1/w + z

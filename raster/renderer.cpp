@@ -88,7 +88,8 @@ Draw grassDraw(const Mesh& m, const GrassUniforms& u, const FragmentProgram* pro
     d.indices = m.indices;
     d.vertices.resize(m.positions.size());
     tbb::parallel_for(std::size_t(0), m.positions.size(), [&](std::size_t i) {
-        sh::GrassVarying o = sh::grassVertex(m.positions[i], m.normals[i], m.tangents[i], m.uvs[i], u);
+        sh::GrassVarying o =
+            sh::grassVertex(m.positions[i], m.normals[i], m.tangents[i], m.uvs[i], m.curvatures[i], u);
         ClipVertex& c = d.vertices[i];
         c.position = o.position;
         float packed[sh::kCaptureFloats];
@@ -112,32 +113,25 @@ RenderOutput renderCpu(const Frame& fr, const RenderOptions& opt) {
     std::vector<LambertProgram> occluders;
     occluders.reserve(fr.occluders.size());
     for (const auto& u : fr.occluders) occluders.emplace_back(u);
-    GrassProgram grass(fr, fr.grass), backstop(fr, fr.backstop);
+    GrassProgram grass(fr, fr.grass);
     // Occluders first, then the grass: its depth offset must see them in the
-    // depth buffer (paper §3.3, external occlusion); the backstop last, so it
-    // is shaded only where the proxy discarded a silhouette (early depth
-    // rejection everywhere else). Draw indices: grassDrawIndex and
-    // backstopDrawIndex in renderer.h.
+    // depth buffer (paper §3.3, external occlusion). Draw indices:
+    // grassDrawIndex in renderer.h.
     std::vector<Draw> draws;
     for (std::size_t i = 0; i < fr.occluders.size(); ++i)
         draws.push_back(lambertDraw(fr.geometry.occluders[i], fr.occluders[i], &occluders[i]));
     draws.push_back(grassDraw(fr.geometry.proxy, fr.grass, &grass));
     draws.back().capture = opt.captureGrass;
-    if (fr.hasBackstop) {
-        draws.push_back(grassDraw(fr.geometry.soil, fr.backstop, &backstop));
-        draws.back().capture = opt.captureGrass;
-    }
     rasterize(out.fb, draws, &out.stats, opt.coverage ? &out.coverage : nullptr);
     out.grassFragments = out.stats.shadedPerDraw[fr.occluders.size()];
-    if (fr.hasBackstop) out.grassFragments += out.stats.shadedPerDraw[fr.occluders.size() + 1];
     out.milliseconds =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     return out;
 }
 
-sh::GrassFragment shadeGrass(const Frame& fr, const sh::GrassInputs& in, bool backstop) {
+sh::GrassFragment shadeGrass(const Frame& fr, const sh::GrassInputs& in) {
     DenormalsFlushed denormals;
-    return runGrass(fr, backstop ? fr.backstop : fr.grass, in);
+    return runGrass(fr, fr.grass, in);
 }
 
 sh::GrassInputs capturedInputs(const Framebuffer& fb, std::size_t pixel) {

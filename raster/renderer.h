@@ -30,21 +30,18 @@ struct RenderOutput {
 RenderOutput renderCpu(const Frame& frame, const RenderOptions& options = {});
 
 // The fragment stage of the grass alone on given inputs (fragment replay).
-shader::GrassFragment shadeGrass(const Frame& frame, const shader::GrassInputs& in, bool backstop = false);
+shader::GrassFragment shadeGrass(const Frame& frame, const shader::GrassInputs& in);
 // The grass inputs the render captured at a pixel (RenderOptions::captureGrass).
 shader::GrassInputs capturedInputs(const Framebuffer& fb, std::size_t pixel);
 
 // Draw order of a frame, the same in both back ends: occluders 0 .. n-1,
-// then the grass proxy (n), then the backstop (n + 1) when there is one.
+// then the grass proxy (n).
 inline int grassDrawIndex(const Frame& f) {
     return int(f.occluders.size());
 }
-inline int backstopDrawIndex(const Frame& f) {
-    return int(f.occluders.size()) + 1;
-}
 
 // The filtered depth-map distance (tile units) the grass stage uses for these
-// inputs, or -1 where no sample hit a blade (depthCoverage in grass.glsl).
+// inputs, or -1 where no sample was reached (depthCoverage in grass.glsl).
 double traceDepthDistance(const Frame& frame, const shader::GrassInputs& in);
 
 // `turf trace`: the fragment stage of one pixel, step by step, as text.

@@ -92,9 +92,9 @@ std::string tracePixel(const Frame& fr, int x, int yTop) {
     Out o;
     o("turf trace: pixel (%d, %d) of %dx%d (GL window row %d)\n", x, yTop, W, H, y);
     const int drawId = r.coverage.draw[pix];
-    const bool isBackstop = fr.hasBackstop && drawId == backstopDrawIndex(fr);
-    if (drawId != grassDrawIndex(fr) && !isBackstop) {
-        const char* what = drawId < 0 ? "the sky (nothing was drawn here)" : "an occluder (Lambert)";
+    if (drawId != grassDrawIndex(fr)) {
+        const char* what = drawId < 0 ? "the sky (nothing was drawn here, or the grass was a silhouette)"
+                                      : "an occluder (Lambert)";
         o("  this pixel shows %s; no grass fragment survived here.\n", what);
         o("  value written: (%.7g, %.7g, %.7g)\n", double(written.x), double(written.y), double(written.z));
         return o.text;
@@ -104,12 +104,9 @@ std::string tracePixel(const Frame& fr, int x, int yTop) {
     // every decision is made inside them, this only prints what they return.
     DenormalsFlushed denormals;
     const sh::GrassInputs in = capturedInputs(r.fb, pix);
-    const sh::GrassParams& p = isBackstop ? fr.backstop : fr.grass;
+    const sh::GrassParams& p = fr.grass;
     const Steps steps{fr.btf};
 
-    if (isBackstop)
-        o("  the grass proxy discarded a silhouette here; this is the backstop (the same grass stage on the\n"
-          "  soil surface, silhouettes and depth offset off)\n");
     o("\n0. Inputs (interpolated varyings, shaders/grass.glsl grassVertex)\n");
     o("    tile coordinates  uv = (%.7g, %.7g)\n", double(in.uv.x), double(in.uv.y));
     o("    view, local frame     (%.7f, %.7f, %.7f)\n", double(in.viewLocal.x), double(in.viewLocal.y),
@@ -118,6 +115,8 @@ std::string tracePixel(const Frame& fr, int x, int yTop) {
       double(in.lightLocal.z));
     o("    world position        (%.7g, %.7g, %.7g), gl_FragCoord.z = %.9g\n", double(in.worldPos.x),
       double(in.worldPos.y), double(in.worldPos.z), double(in.fragCoordZ));
+    o("    soil curvature (T, B) kTT %.6g  kTB %.6g  kBB %.6g per metre\n", double(in.curvature.x),
+      double(in.curvature.y), double(in.curvature.z));
     double th, ph;
     angles(in.viewLocal, th, ph);
     o("    view  theta %.2f deg, phi %.2f deg", th, ph);
@@ -163,12 +162,15 @@ std::string tracePixel(const Frame& fr, int x, int yTop) {
 
     const sh::GrassDepth z = steps.depth(d, f, in, p);
     o("\n5. Silhouette and depth (§3.3; grass.glsl grassDepth)\n");
-    o("    coverage %.6f (weight of samples that hit a blade), mean distance %.6f tile units\n",
+    if (z.exitDistance < 0)
+        o("    the view ray never leaves the layer (grass.glsl layerExit): every depth sample is reached\n");
+    else
+        o("    the view ray leaves the curved layer after %.6g m (grass.glsl layerExit)\n",
+          double(z.exitDistance));
+    o("    coverage %.6f (weight of the reached samples), mean distance %.6f tile units\n",
       double(z.coverage), z.coverage > 0 ? double(z.distanceSum / z.coverage) : -1.0);
-    o("    horizon fade %.6f (1 inside the view set's hull, 0 at the horizon): coverage %.6f\n",
-      double(z.fade), double(z.coverage * z.fade));
     o("    silhouette test %s: %s\n", p.silhouettes ? "on" : "off",
-      z.keep ? "kept" : "discarded (coverage x fade below 0.5)");
+      z.keep ? "kept" : "discarded (coverage below 0.5)");
     o("    depth offset %s: window depth %.9g -> %.9g\n", p.depthOffset ? "on" : "off", double(in.fragCoordZ),
       double(z.depth));
 

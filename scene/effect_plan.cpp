@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 #include <glm/geometric.hpp>
 
@@ -11,10 +12,6 @@
 namespace turf {
 
 namespace {
-
-// Views steeper than this from the normal are "grazing": beyond it the
-// depth map's sentinel starts to carve a silhouette (paper §3.3, Fig. 3).
-constexpr float kGrazingCos = 0.34f;  // about 70 degrees
 
 std::string onOff(bool b) {
     return b ? "on" : "off";
@@ -37,41 +34,117 @@ std::string EffectPlan::summary() const {
     return s;
 }
 
-EffectPlan planEffects(const Scene& scene, const Mesh& proxy, double chromaEnergy) {
+// The largest principal curvature of a (kTT, kTB, kBB) tensor.
+float maxPrincipal(glm::vec3 k) {
+    const float mid = 0.5f * (k.x + k.z), half = 0.5f * (k.x - k.z);
+    return mid + std::sqrt(half * half + k.y * k.y);
+}
+
+// A fragment's view ray leaves the layer only if sin^2(theta) (1 + h k)^2 >=
+// 1 for its own k and theta (layerExit). Over a triangle k is at most the
+// largest principal curvature of its vertices (the largest eigenvalue of an
+// interpolated tensor is at most the largest of theirs) and cos(theta) at
+// least the smallest of the vertices' (the normalised blend of unit vectors
+// has at least their smallest z), so the bound uses both. A margin of 1e-3
+// covers float rounding in the shader.
+bool triangleMayExitLayer(const Mesh& proxy, std::size_t t, glm::vec3 eye, float h) {
+    float kMax = -std::numeric_limits<float>::infinity(), cosMin = 1.0f;
+    for (int c = 0; c < 3; ++c) {
+        const std::uint32_t v = proxy.indices[3 * t + c];
+        kMax = std::max(kMax, maxPrincipal(proxy.curvatures[v]));
+        cosMin = std::min(cosMin, glm::dot(glm::normalize(eye - proxy.positions[v]), proxy.normals[v]));
+    }
+    if (!(cosMin > 1e-5f)) return true;  // seen edge-on or from below: the rule discards there
+    if (!(kMax > 0.0f)) return false;    // flat or concave: the ray never leaves
+    const float g = 1.0f + h * kMax;
+    return (1.0f - cosMin * cosMin) * g * g >= 1.0f - 1e-3f;
+}
+
+EffectPlan planEffects(const Scene& scene, const Mesh& proxy, float layerHeight, const BtfTraits& btf) {
     EffectPlan p;
     const Effects& fx = scene.effects;
     const Effects byDefault;
     const glm::mat4 vp = scene.camera.viewProjection();
 
-    // Silhouettes: is any visible part of the proxy seen at a grazing angle?
+    // The proxy triangles in view: all but those whose three vertices lie
+    // outside one clip plane.
+    std::vector<std::size_t> inViewTriangles;
+    for (std::size_t t = 0; t < proxy.triangleCount(); ++t) {
+        glm::vec4 c[3];
+        for (int k = 0; k < 3; ++k) c[k] = vp * glm::vec4(proxy.positions[proxy.indices[3 * t + k]], 1.0f);
+        bool outside = false;
+        for (int axis = 0; axis < 3 && !outside; ++axis)
+            for (float sign : {-1.0f, 1.0f}) {
+                bool all = true;
+                for (int k = 0; k < 3; ++k) all = all && sign * c[k][axis] > c[k].w;
+                outside = outside || all;
+            }
+        if (!outside) inViewTriangles.push_back(t);
+    }
+
+    // Silhouettes: with them off every fragment is kept. With them on a
+    // fragment is discarded only where its ray leaves the layer or meets the
+    // sentinel, so off changes nothing where no triangle in view can do either.
     if (fx.silhouettes == Toggle::Auto) {
-        float minCos = 1.0f;
-        std::size_t visible = 0;
-        for (std::size_t v = 0; v < proxy.positions.size(); ++v) {
-            glm::vec4 c = vp * glm::vec4(proxy.positions[v], 1.0f);
-            if (!(c.w > 0) || std::abs(c.x) > c.w || std::abs(c.y) > c.w || std::abs(c.z) > c.w) continue;
-            ++visible;
-            glm::vec3 toEye = glm::normalize(scene.camera.position - proxy.positions[v]);
-            minCos = std::min(minCos, glm::dot(toEye, proxy.normals[v]));
-        }
-        p.silhouettes = minCos < kGrazingCos;
-        char buf[160];
-        std::snprintf(
-            buf, sizeof buf,
-            "silhouettes: %s (auto: steepest visible view %.0f deg from the normal, grazing from %.0f)",
-            onOff(p.silhouettes).c_str(), double(std::acos(std::clamp(minCos, -1.0f, 1.0f)) * 57.29578f),
-            double(std::acos(kGrazingCos) * 57.29578f));
-        p.reasons.push_back(visible ? buf : "silhouettes: off (auto: no grass in view)");
+        const std::size_t inView = inViewTriangles.size();
+        std::size_t mayExit = 0;
+        for (std::size_t t : inViewTriangles)
+            mayExit += triangleMayExitLayer(proxy, t, scene.camera.position, layerHeight);
+        p.silhouettes = inView > 0 && (mayExit > 0 || btf.emptyDepth > 0);
+        std::string why;
+        if (inView == 0)
+            why = "no grass in view";
+        else if (mayExit > 0)
+            why = std::to_string(mayExit) + " of " + std::to_string(inView) +
+                  " triangles in view can see the ray leave the layer";
+        else if (btf.emptyDepth > 0)
+            why = "the depth maps hold " + std::to_string(btf.emptyDepth) + " empty samples";
+        else
+            why = "no ray in view can leave the layer (flat, concave or not grazing)";
+        p.reasons.push_back("silhouettes: " + onOff(p.silhouettes) + " (auto: " + why + ")");
     } else {
         p.silhouettes = fx.silhouettes == Toggle::On;
         p.reasons.push_back(fixedReason("silhouettes", fx.silhouettes, byDefault.silhouettes));
     }
 
+    // External occlusion: the offset depth decides which of two fragments
+    // in a pixel wins, and can push one past the far plane. Off keeps every
+    // bit of the colour (the depth buffer, Z, differs) only where no pixel
+    // holds two fragments — no occluders, and a proxy that cannot overlap
+    // itself on screen — and no grass lies within the largest offset of the
+    // far plane. A graph over a rectangle (plane, hills) overlaps itself
+    // only where a triangle in view faces away from the eye.
     if (fx.externalOcclusion == Toggle::Auto) {
-        p.externalOcclusion = !scene.occluders.empty();
-        p.reasons.push_back("external occlusion: " + onOff(p.externalOcclusion) +
-                            " (auto: " + std::to_string(scene.occluders.size()) + " occluders" +
-                            (p.externalOcclusion ? ")" : "; early depth rejection stays on)"));
+        std::string why;
+        if (!scene.occluders.empty()) {
+            why = std::to_string(scene.occluders.size()) + " occluders";
+        } else if (scene.terrain.kind == "mesh") {
+            why = "a mesh terrain may hide grass behind grass";
+        } else {
+            std::size_t away = 0, nearFar = 0;
+            const glm::mat4 view = scene.camera.view();
+            for (std::size_t t = 0; t < inViewTriangles.size(); ++t) {
+                const std::uint32_t* i = &proxy.indices[3 * inViewTriangles[t]];
+                const glm::vec3 a = proxy.positions[i[0]], b = proxy.positions[i[1]],
+                                c = proxy.positions[i[2]];
+                const glm::vec3 n = glm::cross(b - a, c - a);
+                away += !(glm::dot(n, scene.camera.position - a) * n.z > 0.0f);
+                float depth = 0;
+                for (const glm::vec3& q : {a, b, c}) depth = std::max(depth, -(view * glm::vec4(q, 1.0f)).z);
+                nearFar += depth + btf.maxOffset >= scene.camera.farPlane;
+            }
+            if (away > 0)
+                why = std::to_string(away) + " triangles in view face away (grass may hide grass)";
+            else if (nearFar > 0)
+                why = std::to_string(nearFar) +
+                      " triangles in view are within the largest depth offset of the far plane";
+        }
+        p.externalOcclusion = !why.empty();
+        p.reasons.push_back("external occlusion: " + onOff(p.externalOcclusion) + " (auto: " +
+                            (why.empty()
+                                 ? "no occluders, and no grass can hide grass; early depth rejection stays on"
+                                 : why) +
+                            ")");
     } else {
         p.externalOcclusion = fx.externalOcclusion == Toggle::On;
         p.reasons.push_back(
@@ -86,8 +159,10 @@ EffectPlan planEffects(const Scene& scene, const Mesh& proxy, double chromaEnerg
         p.reasons.push_back(fixedReason("seam blending", fx.seamBlending, byDefault.seamBlending));
     }
 
+    // Chroma off adds exact zeros instead of the chroma sums: the same bits
+    // only where every chroma value is zero.
     if (fx.chroma == Toggle::Auto) {
-        p.chroma = chromaEnergy > 1e-6;
+        p.chroma = btf.chroma;
         p.reasons.push_back(std::string("chroma: ") + onOff(p.chroma) +
                             (p.chroma ? " (auto: the BTF has colour)" : " (auto: the BTF is grey)"));
     } else {

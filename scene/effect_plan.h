@@ -3,6 +3,7 @@
 // ends, with the reason in words.
 #pragma once
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -21,8 +22,21 @@ struct EffectPlan {
     std::string summary() const;  // one line
 };
 
-// `proxy` is the grass proxy surface; `chromaEnergy` the largest chroma
-// singular value of the asset (0 for a grey BTF).
-EffectPlan planEffects(const Scene& scene, const Mesh& proxy, double chromaEnergy);
+// What `auto` needs to know of the BTF.
+struct BtfTraits {
+    bool chroma = true;          // some chroma value (mean, eigen-texture, weight) is not zero
+    std::size_t emptyDepth = 0;  // depth samples holding the sentinel -1 (nothing within the travel limit)
+    float maxOffset = 0;         // metres: the largest depth-map distance times the tile size
+};
+
+// The contract of auto (docs/design.md §5): it turns an effect off only
+// where off cannot change a bit of the picture. `proxy` is the grass proxy
+// surface (with the soil's curvatures), `layerHeight` in metres.
+EffectPlan planEffects(const Scene& scene, const Mesh& proxy, float layerHeight, const BtfTraits& btf);
+
+// Can a fragment of proxy triangle `t` (its three vertices) see its view ray
+// leave the layer (layerExit in shaders/grass.glsl)? Conservative: false
+// only where no point of the triangle can. Exposed for tests.
+bool triangleMayExitLayer(const Mesh& proxy, std::size_t t, glm::vec3 eye, float layerHeight);
 
 }  // namespace turf

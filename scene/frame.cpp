@@ -18,10 +18,21 @@ Frame prepareFrame(const Scene& s, const BtfAsset& a) {
     const float h = bakeRecordOf(a).layerHeight;  // tile units, validated by loadAsset
     f.layerHeight = s.grass.layerHeight >= 0 ? s.grass.layerHeight : h * s.grass.tileSize;
     f.geometry = buildGeometry(s, f.layerHeight);
-    double chromaEnergy = 0;
-    for (int c = 1; c < 3; ++c)
-        if (!a.channels[c].spectrum.empty()) chromaEnergy = std::max(chromaEnergy, a.channels[c].spectrum[0]);
-    f.effects = planEffects(s, f.geometry.proxy, chromaEnergy);
+    BtfTraits traits;
+    traits.chroma = false;
+    for (std::size_t t = 0; t < a.mean.size(); t += 3)
+        traits.chroma = traits.chroma || a.mean[t + 1] != 0 || a.mean[t + 2] != 0;
+    for (int c = 1; c < 3; ++c) {
+        for (float v : a.channels[c].eigen) traits.chroma = traits.chroma || v != 0;
+        for (float v : a.channels[c].weights) traits.chroma = traits.chroma || v != 0;
+    }
+    float maxDepth = 0;
+    for (float d : a.depth) {
+        traits.emptyDepth += d < 0;
+        maxDepth = std::max(maxDepth, d);
+    }
+    traits.maxOffset = maxDepth * s.grass.tileSize;
+    f.effects = planEffects(s, f.geometry.proxy, f.layerHeight, traits);
 
     auto coef = [&](int wanted, int stored, const char* field) {
         if (wanted < 0) return stored;
@@ -38,8 +49,6 @@ Frame prepareFrame(const Scene& s, const BtfAsset& a) {
     g.sunRadiance = s.sunRadiance;
     g.tileSize = s.grass.tileSize;
     g.layerHeight = f.layerHeight;
-    g.viewHullRadius = 1.0f;
-    for (int v : a.views.hull) g.viewHullRadius = std::min(g.viewHullRadius, glm::length(a.views.points[v]));
     g.btfWidth = a.width;
     g.btfHeight = a.height;
     g.numViews = a.views.size();
@@ -54,11 +63,6 @@ Frame prepareFrame(const Scene& s, const BtfAsset& a) {
     // Radians per pixel at the image centre: the footprint the LoD rule reads.
     if (f.effects.lod)
         g.lodPixelAngle = 2.0f * std::tan(glm::radians(s.camera.fovYDeg) * 0.5f) / float(s.camera.height);
-
-    f.hasBackstop = g.silhouettes != 0;
-    f.backstop = g;
-    f.backstop.silhouettes = 0;
-    f.backstop.depthOffset = 0;
 
     // The sky the BTF was baked under, scaled by this scene's sun, lights the
     // occluders too, so they match the grass.
@@ -85,9 +89,6 @@ void refreshCameraAndSun(Frame& f) {
     f.grass.viewProj = vp;
     f.grass.eye = s.camera.position;
     f.grass.sunDirection = s.sunDirection;
-    f.backstop.viewProj = vp;
-    f.backstop.eye = s.camera.position;
-    f.backstop.sunDirection = s.sunDirection;
     for (auto& o : f.occluders) {
         o.viewProj = vp;
         o.sunDirection = s.sunDirection;

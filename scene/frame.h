@@ -29,12 +29,6 @@ struct Frame {
     SceneGeometry geometry;
     EffectPlan effects;
     GrassUniforms grass{};  // the proxy surface at the top of the blade layer
-    // The backstop: the same grass stage on the soil surface, drawn after the
-    // proxy with silhouettes and depth offset off. Where the proxy discards a
-    // silhouette fragment, the ray either meets the soil (and sees grass
-    // there) or leaves the terrain (a true silhouette against what is behind).
-    bool hasBackstop = false;
-    GrassUniforms backstop{};
     std::vector<LambertUniforms> occluders;
     glm::vec3 background{0};  // the sky behind everything
 };

@@ -16,6 +16,10 @@ namespace turf {
 struct Mesh {
     std::vector<glm::vec3> positions, normals, tangents;
     std::vector<glm::vec2> uvs;  // tile coordinates (terrain only)
+    // Terrain only: the soil's normal curvature tensor in the vertex's
+    // (T, B) frame, (kTT, kTB, kBB) in 1/m, convex > 0; the curvature along
+    // a unit tangent (c, s) is kTT c^2 + 2 kTB c s + kBB s^2 (docs/design.md §1.4).
+    std::vector<glm::vec3> curvatures;
     std::vector<std::uint32_t> indices;
     std::size_t triangleCount() const { return indices.size() / 3; }
 };
@@ -25,7 +29,12 @@ float terrainHeight(const Terrain& t, float x, float y);
 // The terrain surface with normals, tangents and tile coordinates that repeat
 // every tileSize metres.
 Mesh buildTerrain(const Terrain& t, float tileSize);
-// The same surface lifted by `height` along its normals: the grass proxy.
+// The curvature tensor of each vertex from the normals of its neighbours
+// (per edge ij, (n_i - n_j) . (p_i - p_j) / |p_i - p_j|^2 along the edge,
+// fitted by least squares in (T, B)); needs normals and tangents.
+std::vector<glm::vec3> curvaturesFromNormals(const Mesh& m);
+// The same surface lifted by `height` along its normals: the grass proxy
+// (it keeps the soil's curvatures).
 Mesh liftAlongNormals(const Mesh& m, float height);
 Mesh buildOccluder(const Occluder& o, const Terrain& t);
 // OBJ through tinyobjloader; counts and indices validated, errors name the file.

@@ -1,3 +1,4 @@
+#include <array>
 #include <cmath>
 
 #include <glm/geometric.hpp>
@@ -39,7 +40,85 @@ glm::vec3 hillsSample(const std::vector<Bump>& bs, float amplitude, float x, flo
     return {h, hx, hy};
 }
 
+// The Hessian of the height, (h_xx, h_xy, h_yy).
+glm::vec3 hillsHessian(const std::vector<Bump>& bs, float amplitude, float x, float y) {
+    glm::vec3 H(0);
+    for (const Bump& b : bs) {
+        float dx = x - b.x, dy = y - b.y, s2 = b.sigma * b.sigma;
+        float g = amplitude * b.height * std::exp(-(dx * dx + dy * dy) / (2 * s2));
+        H += g * glm::vec3(dx * dx / (s2 * s2) - 1 / s2, dx * dy / (s2 * s2), dy * dy / (s2 * s2) - 1 / s2);
+    }
+    return H;
+}
+
+// The normal curvature of the graph z = f(x, y) along a unit tangent w whose
+// (x, y) components are the coordinates of w: the second fundamental form
+// II(w, w) = w_xy^T Hess(f) w_xy / sqrt(1 + |grad f|^2), sign flipped so
+// that a hilltop (Hessian negative) is convex, > 0.
+float graphCurvature(glm::vec3 hessian, glm::vec3 gradient, glm::vec3 a, glm::vec3 b) {
+    const float q = a.x * (hessian.x * b.x + hessian.y * b.y) + a.y * (hessian.y * b.x + hessian.z * b.y);
+    return -q / std::sqrt(1 + gradient.y * gradient.y + gradient.z * gradient.z);
+}
+
 }  // namespace
+
+std::vector<glm::vec3> curvaturesFromNormals(const Mesh& m) {
+    const std::size_t n = m.positions.size();
+    // Normal equations of  k_ij = kTT c^2 + 2 kTB c s + kBB s^2  per vertex.
+    std::vector<std::array<double, 9>> ata(n, std::array<double, 9>{});
+    std::vector<std::array<double, 3>> atb(n, std::array<double, 3>{});
+    std::vector<double> mean(n, 0.0);
+    std::vector<int> edges(n, 0);
+    auto add = [&](std::uint32_t i, std::uint32_t j) {
+        const glm::vec3 e = m.positions[j] - m.positions[i];
+        const float len2 = glm::dot(e, e);
+        if (!(len2 > 0)) return;
+        const double k = double(glm::dot(m.normals[i] - m.normals[j], -e)) / double(len2);
+        const glm::vec3 t = m.tangents[i], b = glm::cross(m.normals[i], t);
+        double c = glm::dot(e, t), s = glm::dot(e, b), r = std::sqrt(c * c + s * s);
+        if (!(r > 0)) return;
+        c /= r, s /= r;
+        const double row[3] = {c * c, 2 * c * s, s * s};
+        for (int p = 0; p < 3; ++p) {
+            for (int q = 0; q < 3; ++q) ata[i][3 * p + q] += row[p] * row[q];
+            atb[i][p] += row[p] * k;
+        }
+        mean[i] += k;
+        ++edges[i];
+    };
+    for (std::size_t t = 0; t < m.triangleCount(); ++t)
+        for (int e = 0; e < 3; ++e) {
+            // Each directed edge once per triangle it bounds: shared edges
+            // count twice, as both triangles see them (the weights stay even).
+            const std::uint32_t i = m.indices[3 * t + e], j = m.indices[3 * t + (e + 1) % 3];
+            add(i, j);
+            add(j, i);
+        }
+    std::vector<glm::vec3> out(n, glm::vec3(0));
+    for (std::size_t v = 0; v < n; ++v) {
+        if (edges[v] == 0) continue;
+        const auto& A = ata[v];
+        const double det = A[0] * (A[4] * A[8] - A[5] * A[7]) - A[1] * (A[3] * A[8] - A[5] * A[6]) +
+                           A[2] * (A[3] * A[7] - A[4] * A[6]);
+        const double scale = A[0] + A[4] + A[8];
+        if (!(std::abs(det) > 1e-9 * scale * scale * scale)) {
+            // Too few directions to fit a tensor: the mean, the same each way.
+            const double k = mean[v] / edges[v];
+            out[v] = glm::vec3(float(k), 0.0f, float(k));
+            continue;
+        }
+        // Cramer's rule on the 3 x 3 system.
+        auto solve = [&](int col) {
+            std::array<double, 9> M = A;
+            for (int r = 0; r < 3; ++r) M[3 * r + col] = atb[v][r];
+            return (M[0] * (M[4] * M[8] - M[5] * M[7]) - M[1] * (M[3] * M[8] - M[5] * M[6]) +
+                    M[2] * (M[3] * M[7] - M[4] * M[6])) /
+                   det;
+        };
+        out[v] = glm::vec3(float(solve(0)), float(solve(1)), float(solve(2)));
+    }
+    return out;
+}
 
 float terrainHeight(const Terrain& t, float x, float y) {
     if (t.kind == "hills") return hillsSample(bumps(t), t.amplitude, x, y).x;
@@ -79,6 +158,23 @@ Mesh buildTerrain(const Terrain& t, float tileSize) {
         glm::vec3 tx = glm::vec3(1, 0, 0) - n * n.x;
         if (glm::length(tx) < 1e-4f) tx = glm::vec3(0, 1, 0) - n * n.y;
         m.tangents.push_back(glm::normalize(tx));
+    }
+    // The soil's curvature: the hills' analytic second derivatives, a mesh's
+    // from its normals, a plane's zero.
+    if (t.kind == "hills") {
+        auto bs = bumps(t);
+        m.curvatures.resize(m.positions.size());
+        for (std::size_t v = 0; v < m.positions.size(); ++v) {
+            const glm::vec3 p = m.positions[v], g = hillsSample(bs, t.amplitude, p.x, p.y),
+                            H = hillsHessian(bs, t.amplitude, p.x, p.y);
+            const glm::vec3 T = m.tangents[v], B = glm::cross(m.normals[v], T);
+            m.curvatures[v] = {graphCurvature(H, g, T, T), graphCurvature(H, g, T, B),
+                               graphCurvature(H, g, B, B)};
+        }
+    } else if (t.kind == "mesh") {
+        m.curvatures = curvaturesFromNormals(m);
+    } else {
+        m.curvatures.assign(m.positions.size(), glm::vec3(0));
     }
     return m;
 }

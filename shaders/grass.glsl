@@ -8,7 +8,8 @@
 //   mean            sampler2D  W x H, RGBA32F: (Y, Cb, Cr, 0) per texel
 //   eigenY/Cb/Cr    sampler3D  W x H x groups, RGBA32F: eigen-textures 4k..4k+3
 //   weightsY/Cb/Cr  sampler2D  groups x images, RGBA32F: F' of image m
-//   depthMaps       sampler3D  W x H x views, R32F: distance or -1
+//   depthMaps       sampler3D  W x H x views, R32F: distance to the first hit
+//                   (blade or soil), or -1: nothing within the travel limit
 
 const int MAX_GROUPS = 64;  // up to 256 coefficients per channel
 const float PI = 3.14159265f;
@@ -19,11 +20,13 @@ struct GrassVarying {
     vec3 viewLocal;     // toward the eye, in the local frame (T, B, N)
     vec3 lightLocal;    // toward the sun, in the local frame
     vec3 worldPos;
+    vec3 curvature;     // the soil's normal curvature tensor in (T, B): kTT, kTB, kBB
 };
 
 // Vertex stage: the view and light directions go into the vertex's tangent
 // frame here and are interpolated (paper §3.3: "performed per vertex").
-GrassVarying grassVertex(vec3 position, vec3 normal, vec3 tangent, vec2 uv, GrassParams p) {
+GrassVarying grassVertex(vec3 position, vec3 normal, vec3 tangent, vec2 uv, vec3 curvature,
+                         GrassParams p) {
     vec3 n = normalize3(normal);
     vec3 t = normalize3(tangent);
     vec3 b = cross3(n, t);
@@ -35,6 +38,7 @@ GrassVarying grassVertex(vec3 position, vec3 normal, vec3 tangent, vec2 uv, Gras
     o.viewLocal = vec3(dot3(v, t), dot3(v, b), dot3(v, n));
     o.lightLocal = vec3(dot3(l, t), dot3(l, b), dot3(l, n));
     o.worldPos = position;
+    o.curvature = curvature;
     return o;
 }
 
@@ -46,6 +50,7 @@ GrassInputs grassInputs(GrassVarying v, float fragCoordZ) {
     i.viewLocal = v.viewLocal;
     i.lightLocal = v.lightLocal;
     i.worldPos = v.worldPos;
+    i.curvature = v.curvature;
     i.fragCoordZ = fragCoordZ;
     return i;
 }
@@ -57,7 +62,8 @@ GrassCapture packGrassInputs(GrassInputs i) {
     GrassCapture c;
     c.t0 = vec4(i.uv.x, i.uv.y, i.viewLocal.x, i.viewLocal.y);
     c.t1 = vec4(i.viewLocal.z, i.lightLocal.x, i.lightLocal.y, i.lightLocal.z);
-    c.t2 = vec4(i.worldPos.x, i.worldPos.y, i.worldPos.z, i.fragCoordZ);
+    c.t2 = vec4(i.worldPos.x, i.worldPos.y, i.worldPos.z, i.curvature.x);
+    c.t3 = vec4(i.curvature.y, i.curvature.z, 0.0f, i.fragCoordZ);
     return c;
 }
 
@@ -67,7 +73,8 @@ GrassInputs unpackGrassInputs(GrassCapture c) {
     i.viewLocal = vec3(c.t0.z, c.t0.w, c.t1.x);
     i.lightLocal = vec3(c.t1.y, c.t1.z, c.t1.w);
     i.worldPos = vec3(c.t2.x, c.t2.y, c.t2.z);
-    i.fragCoordZ = c.t2.w;
+    i.curvature = vec3(c.t2.w, c.t3.x, c.t3.y);
+    i.fragCoordZ = c.t3.w;
     return i;
 }
 
@@ -160,37 +167,50 @@ TexelFootprint texelFootprint(vec2 uv, GrassParams p) {
     return f;
 }
 
+// Where the view ray leaves the blade layer (docs/design.md §1.4). The
+// layer is the shell between the soil, radius R = 1 / k, and the proxy,
+// radius R + h, where k is the soil's normal curvature along the view (k > 0
+// convex). A ray entering the top at angle theta from the normal passes the
+// centre at (R + h) sin(theta): when that is at least R it misses the soil
+// and leaves the layer again after the chord 2 (R + h) cos(theta). Flat or
+// concave ground (k <= 0) never lets it out, nor does a ray that meets the
+// soil. With g = (R + h) / R = 1 + h k, the test is sin^2(theta) g^2 >= 1 and
+// the chord 2 cos(theta) g / k: no trigonometry. Returns the chord in
+// metres, or -1 where the ray never leaves; a view from below the proxy's
+// tangent plane reaches nothing (0).
+float layerExit(vec3 viewLocal, vec3 curvature, float layerHeight) {
+    vec3 v = normalize3(viewLocal);
+    if (!(v.z > 0.0f)) return 0.0f;
+    float sin2 = v.x * v.x + v.y * v.y;
+    if (!(sin2 > 0.0f)) return -1.0f;
+    float k = (curvature.x * v.x * v.x + 2.0f * curvature.y * v.x * v.y + curvature.z * v.y * v.y) / sin2;
+    if (!(k > 0.0f)) return -1.0f;
+    float g = 1.0f + layerHeight * k;
+    if (sin2 * g * g < 1.0f) return -1.0f;
+    return 2.0f * v.z * g / k;
+}
+
 // Silhouettes and depth from the view-dependent depth map (§3.3), filtered
 // with the same view and texel weights as the colour. The one rule for the
-// sentinel: coverage is the weight of the samples that hit a blade, the
-// distance their weighted mean. A -1 is never averaged into a distance.
-// Returns (coverage, weighted distance sum).
-vec2 depthCoverage(TexelFootprint f, DirectionWeights vw, sampler3D depthMaps) {
+// depth samples: a sample is reached when it holds a distance (not the
+// sentinel -1) that the ray travels before it leaves the layer (`exitTiles`,
+// tile units; < 0: it never leaves). Coverage is the weight of the reached
+// samples, the distance their weighted mean; a sample not reached is never
+// averaged into a distance. Returns (coverage, weighted distance sum).
+vec2 depthCoverage(TexelFootprint f, DirectionWeights vw, sampler3D depthMaps, float exitTiles, int texels) {
     float coverage = 0.0f;
     float dist = 0.0f;
     for (int b = 0; b < 3; ++b) {
-        for (int t = 0; t < 4; ++t) {
+        for (int t = 0; t < texels; ++t) {
             float w = vw.w[b] * f.w[t];
             float d = texelFetch(depthMaps, ivec3(f.texel[t].x, f.texel[t].y, vw.ids[b]), 0).x;
-            if (d >= 0.0f) {
+            if (d >= 0.0f && (exitTiles < 0.0f || d < exitTiles)) {
                 coverage = coverage + w;
                 dist = dist + w * d;
             }
         }
     }
     return vec2(coverage, dist);
-}
-
-// Beyond the last ring of views the depth maps know nothing. At the horizon a
-// view ray skims the top plane, which no blade reaches (tips stay below h),
-// so nothing is hit there: coverage fades linearly in the paraboloid radius
-// from the last ring (1) to the horizon (0), a virtual ring of empty
-// samples. This is what lets hill crests, seen edge-on, show a blade
-// silhouette (paper Fig. 3); inside the hull it changes nothing.
-float horizonFade(vec3 viewLocal, float hullRadius) {
-    vec2 q = paraboloidPoint(viewLocal);
-    float r = sqrt(q.x * q.x + q.y * q.y);
-    return clamp((1.0f - r) / (1.0f - hullRadius), 0.0f, 1.0f);
 }
 
 // External occlusion (§3.3), done geometrically (docs/design.md §2): the fragment
@@ -293,7 +313,8 @@ GrassTexels grassTexels(GrassDirections d, TexelFootprint f, GrassInputs inputs,
     t.first[0] = groupsY > 0 ? gY[0] : zero;
     t.first[1] = groupsCb > 0 ? gCb[0] : zero;
     t.first[2] = groupsCr > 0 ? gCr[0] : zero;
-    for (int k = 0; k < 4; ++k) {
+    int texels = p.seamBlending != 0 ? 4 : 1;
+    for (int k = 0; k < texels; ++k) {
         vec4 m = texelFetch(mean, f.texel[k], 0);
         t.mean[k] = vec3(m.x, m.y, m.z);
         t.sum[k] = vec3(eigenSum(eigenY, f.texel[k], gY, groupsY), 0.0f, 0.0f);
@@ -301,6 +322,10 @@ GrassTexels grassTexels(GrassDirections d, TexelFootprint f, GrassInputs inputs,
             t.sum[k].y = eigenSum(eigenCb, f.texel[k], gCb, groupsCb);
             t.sum[k].z = eigenSum(eigenCr, f.texel[k], gCr, groupsCr);
         }
+    }
+    for (int k = texels; k < 4; ++k) {  // seam blending off: unused, but defined
+        t.mean[k] = vec3(0.0f, 0.0f, 0.0f);
+        t.sum[k] = vec3(0.0f, 0.0f, 0.0f);
     }
     return t;
 }
@@ -311,7 +336,8 @@ vec3 blendTexels(GrassTexels t, TexelFootprint f, GrassParams p) {
     float y = 0.0f;
     float cb = 0.0f;
     float cr = 0.0f;
-    for (int k = 0; k < 4; ++k) {
+    int texels = p.seamBlending != 0 ? 4 : 1;
+    for (int k = 0; k < texels; ++k) {
         y = y + f.w[k] * (t.mean[k].x + t.sum[k].x);
         if (p.chroma != 0) {
             cb = cb + f.w[k] * (t.mean[k].y + t.sum[k].y);
@@ -322,25 +348,27 @@ vec3 blendTexels(GrassTexels t, TexelFootprint f, GrassParams p) {
 }
 
 // Step 5 (§3.3): silhouette and depth from the depth maps, filtered with the
-// same view and texel weights. A silhouette is a fragment where less than
-// half the weight (faded towards the horizon) hit a blade; the depth offset
-// moves the kept fragment back by the filtered distance.
+// same view and texel weights. With silhouettes on, a sample is reached only
+// before the view ray leaves the curved layer (layerExit), and a fragment
+// where less than half the weight is reached is a silhouette; the depth
+// offset moves the kept fragment back by the filtered distance.
 struct GrassDepth {
-    float coverage;     // weight of the samples that hit a blade
-    float distanceSum;  // their weighted distance sum, tile units
-    float fade;         // horizonFade: 1 inside the view set's hull, 0 at the horizon
-    bool keep;          // false: a silhouette, discarded
-    float depth;        // window depth to write
+    float exitDistance;  // layerExit, metres; -1: the ray never leaves (or silhouettes off)
+    float coverage;      // weight of the reached samples
+    float distanceSum;   // their weighted distance sum, tile units
+    bool keep;           // false: a silhouette, discarded
+    float depth;         // window depth to write
 };
 
 GrassDepth grassDepth(GrassDirections d, TexelFootprint f, GrassInputs inputs, GrassParams p,
                       sampler3D depthMaps) {
     GrassDepth z;
-    vec2 cd = depthCoverage(f, d.view, depthMaps);
+    z.exitDistance = p.silhouettes != 0 ? layerExit(inputs.viewLocal, inputs.curvature, p.layerHeight) : -1.0f;
+    float exitTiles = z.exitDistance < 0.0f ? -1.0f : z.exitDistance / p.tileSize;
+    vec2 cd = depthCoverage(f, d.view, depthMaps, exitTiles, p.seamBlending != 0 ? 4 : 1);
     z.coverage = cd.x;
     z.distanceSum = cd.y;
-    z.fade = horizonFade(inputs.viewLocal, p.viewHullRadius);
-    z.keep = p.silhouettes == 0 || cd.x * z.fade >= 0.5f;
+    z.keep = p.silhouettes == 0 || cd.x >= 0.5f;
     z.depth = offsetDepth(inputs.worldPos, inputs.viewLocal, cd, inputs.fragCoordZ, p);
     return z;
 }

@@ -14,7 +14,6 @@
     FIELD(vec3, sunRadiance)                                                              \
     FIELD(float, tileSize)      /* metres per tile (tile coordinates are world / it) */  \
     FIELD(float, layerHeight)   /* metres from the soil to the proxy surface */          \
-    FIELD(float, viewHullRadius) /* paraboloid radius of the view set's last ring */     \
     FIELD(float, lodPixelAngle) /* level of detail: radians per pixel; 0 = off */        \
     FIELD(int, btfWidth)                                                                  \
     FIELD(int, btfHeight)                                                                 \
@@ -47,13 +46,14 @@ struct LambertParams {
 
 // What the grass fragment stage reads: the interpolated varyings and
 // gl_FragCoord.z. Fragment replay, `turf trace` and `turf explain` keep it per
-// pixel in the capture layout (GrassCapture, three RGBA32F texels); the one
+// pixel in the capture layout (GrassCapture, four RGBA32F texels); the one
 // pack and unpack are packGrassInputs / unpackGrassInputs in grass.glsl.
 struct GrassInputs {
     vec2 uv;          // tile coordinates
     vec3 viewLocal;   // toward the eye, in the local frame (T, B, N)
     vec3 lightLocal;  // toward the sun, in the local frame
     vec3 worldPos;
+    vec3 curvature;   // the soil's normal curvature tensor in (T, B), 1/m
     float fragCoordZ;
 };
 
@@ -68,4 +68,5 @@ struct GrassCapture {
     vec4 t0;
     vec4 t1;
     vec4 t2;
+    vec4 t3;
 };

@@ -1,5 +1,5 @@
 // Opaque surfaces that are not grass: the occluders (rocks, a ball; the soil
-// is drawn as grass, by the backstop). Lambert under the same sun, plus a sky term
+// is part of the grass BTF). Lambert under the same sun, plus a sky term
 // weighted by how much of the sky the normal sees. Needs interface.glsl and
 // btf_common.glsl.
 

@@ -71,3 +71,7 @@ set_tests_properties(Labels.EffectsLineSaysWhereEachDecisionCameFrom Labels.Pari
                      PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77 ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
 # The layering of docs/design.md §7, checked on every #include.
 add_test(NAME Layering.IncludesFollowTheGraph COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/layering_test.sh ${PROJECT_SOURCE_DIR})
+turf_test(silhouette_test)
+target_link_libraries(silhouette_test PRIVATE turf_raster)
+turf_test(auto_test)
+target_link_libraries(auto_test PRIVATE turf_raster)

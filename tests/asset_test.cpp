@@ -136,11 +136,42 @@ TEST(Asset, RoundTripKeepsEveryValue) {
     EXPECT_EQ(rb.bounces, c.effects.bounces);
     EXPECT_EQ(ra.skyRadiance, rb.skyRadiance);
     EXPECT_EQ(rb.skyRadiance, c.effects.sky ? c.skyRadiance : (std::array<float, 3>{0, 0, 0}));
-    // The depth map holds real distances and the sentinel.
+    // The depth map holds the first hit, blade or soil: never the sentinel
+    // without a travel limit, never past the soil (h / cos(view)), and
+    // blades well before it somewhere.
+    const int T = b.texels();
+    int blades = 0;
+    for (int v = 0; v < b.views.size(); ++v) {
+        const float soil = c.tile.layerHeight / b.views.directions[v].z;
+        for (int t = 0; t < T; ++t) {
+            const float d = b.depth[std::size_t(v) * T + t];
+            EXPECT_GE(d, 0.0f) << "view " << v << " texel " << t;
+            EXPECT_LE(d, soil * 1.0001f) << "view " << v << " texel " << t;
+            blades += d < 0.99f * soil;
+        }
+    }
+    EXPECT_GT(blades, int(b.depth.size()) / 4);
+}
+
+// With a travel limit a grazing ray may meet nothing within it: the sentinel
+// -1 (docs/design.md §1.2), and only there.
+TEST(Asset, TheSentinelMarksNothingWithinTheTravelLimit) {
+    BakeConfig c = presetConfig("test");
+    c.depthTravelLimit = 1.5f;  // 1.5 h of travel: the soil is further at views past 48 degrees
+    BtfAsset a = bakeInMemory(c);
+    const int T = a.texels();
     int sentinel = 0;
-    for (float d : b.depth) sentinel += d == -1.0f;
+    for (int v = 0; v < a.views.size(); ++v)
+        for (int t = 0; t < T; ++t) {
+            const float d = a.depth[std::size_t(v) * T + t];
+            if (d == -1.0f) {
+                ++sentinel;
+                EXPECT_LT(a.views.directions[v].z, 1.0f / 1.5f) << "only where the soil lies past the limit";
+            } else {
+                EXPECT_LE(d, 1.5f * c.tile.layerHeight);
+            }
+        }
     EXPECT_GT(sentinel, 0);
-    EXPECT_LT(sentinel, int(b.depth.size()));
 }
 
 TEST(Asset, ByteIdenticalAcrossThreadCounts) {

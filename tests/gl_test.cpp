@@ -164,12 +164,16 @@ TEST_P(Parity, ReplayBitIdenticalAndPipelineDiffersOnlyOnClippedTriangles) {
 
 // The golden scenes and scenes built to be hard: the pole (straight down),
 // a view along the triangulation's edges, a low sun beyond the last ring;
-// the level of detail and nearest-direction interpolation.
+// the level of detail and nearest-direction interpolation; the study's
+// walking height, low-sun hillside and half-sunk ball.
 INSTANTIATE_TEST_SUITE_P(Scenes, Parity,
                          ::testing::Values(ParityScene{"flat_top", 1}, ParityScene{"grazing", 4},
                                            ParityScene{"crest", 1}, ParityScene{"occluders", 2},
                                            ParityScene{"pole", 8}, ParityScene{"low_sun", 2},
-                                           ParityScene{"far_field_lod", 4}, ParityScene{"nearest", 4}),
+                                           ParityScene{"far_field_lod", 4}, ParityScene{"nearest", 4},
+                                           ParityScene{"walking_height", 4},
+                                           ParityScene{"hillside_low_sun", 1},
+                                           ParityScene{"ball_close_up", 4}),
                          [](const auto& info) { return std::string(info.param.name); });
 
 // A whole frame of the default-sized occluders scene: every pixel's colour

@@ -88,35 +88,7 @@ TEST(Render, SameBitsOnOneTwoAndEightThreads) {
     }
 }
 
-TEST(Render, ExternalOcclusionWithoutOccludersChangesNoColour) {
-    // docs/design.md §5: an effect the scene cannot show may be skipped without
-    // changing the picture. Scenes without occluders (auto: off), among them
-    // hills that hide parts of themselves: there the skipped depth writes
-    // keep early depth rejection of the proxy's hidden fragments, which
-    // forcing the offset on turns off (the backstop never writes depth, so it
-    // rejects early either way).
-    for (const char* name : {"flat_top", "grazing", "crest", "nearest"}) {
-        Frame off = test::loadFrame(name);
-        ASSERT_TRUE(off.occluders.empty()) << name;
-        ASSERT_EQ(off.grass.depthOffset, 0) << name;
-        Frame on = off;
-        on.grass.depthOffset = 1;
-        auto a = raster::renderCpu(off), b = raster::renderCpu(on);
-        EXPECT_TRUE(a.fb.color == b.fb.color) << name;
-        if (std::string(name) == "crest") {
-            EXPECT_GT(a.stats.fragmentsEarlyRejected, b.stats.fragmentsEarlyRejected + 1000)
-                << name << " hides parts of itself";
-        }
-    }
-}
-
-TEST(Render, SilhouettesOnlyDiscardAtGrazingViews) {
-    Frame crest = test::loadFrame("crest");
-    Frame noSil = crest;
-    noSil.grass.silhouettes = 0;
-    auto a = raster::renderCpu(crest), b = raster::renderCpu(noSil);
-    EXPECT_FALSE(a.fb.color == b.fb.color) << "silhouettes should carve the crest";
-}
+// What auto may skip: tests/auto_test.cpp; silhouettes: tests/silhouette_test.cpp.
 
 TEST(Render, ChromaOffGivesGrey) {
     Frame f = test::loadFrame("flat_top");
@@ -185,7 +157,7 @@ TEST(Effects, LevelOfDetailChangesOnlyTheFarField) {
     Frame lod = test::loadFrame("far_field_lod");
     ASSERT_GT(lod.grass.lodPixelAngle, 0.0f);
     Frame full = lod;
-    full.grass.lodPixelAngle = full.backstop.lodPixelAngle = 0;
+    full.grass.lodPixelAngle = 0;
     raster::RenderOutput a = raster::renderCpu(lod), b = raster::renderCpu(full);
     const int W = a.fb.width, H = a.fb.height;
     std::size_t nearDiffering = 0, farDiffering = 0;
@@ -209,6 +181,7 @@ TEST(Capture, RoundTripsAndKeepsFragCoordZLast) {
     in.viewLocal = {0.1f, 0.2f, 0.3f};
     in.lightLocal = {0.4f, 0.5f, 0.6f};
     in.worldPos = {7.0f, 8.0f, 9.0f};
+    in.curvature = {0.125f, -0.0625f, 0.25f};
     in.fragCoordZ = 0.75f;
     float f[shader::kCaptureFloats];
     shader::captureToFloats(shader::packGrassInputs(in), f);
@@ -218,8 +191,10 @@ TEST(Capture, RoundTripsAndKeepsFragCoordZLast) {
     EXPECT_EQ(back.viewLocal, in.viewLocal);
     EXPECT_EQ(back.lightLocal, in.lightLocal);
     EXPECT_EQ(back.worldPos, in.worldPos);
+    EXPECT_EQ(back.curvature, in.curvature);
     EXPECT_EQ(back.fragCoordZ, in.fragCoordZ);
-    // Each float is used once: no input is dropped or doubled.
+    // Each float is used once (and the one pad is zero): no input is dropped
+    // or doubled.
     std::vector<float> sorted(f, f + shader::kCaptureFloats);
     std::sort(sorted.begin(), sorted.end());
     EXPECT_EQ(std::adjacent_find(sorted.begin(), sorted.end()), sorted.end());

@@ -32,6 +32,7 @@ inline Frame loadFrame(const std::string& name, Scene* out = nullptr) {
 }
 
 // The scenes that have golden images in reference_images/.
-inline const char* const kGoldenScenes[] = {"flat_top", "grazing", "crest", "occluders"};
+inline const char* const kGoldenScenes[] = {"flat_top",       "grazing",          "crest",        "occluders",
+                                            "walking_height", "hillside_low_sun", "ball_close_up"};
 
 }  // namespace turf::test

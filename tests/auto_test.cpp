@@ -1,0 +1,100 @@
+// The contract of `auto` (docs/design.md §5): it may skip an effect only
+// where skipping cannot change a bit of the colour. Every test scene is
+// rendered with each effect on `auto` and on `on`, and the two must agree.
+#include <filesystem>
+#include <map>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "raster/renderer.h"
+#include "test_support.h"
+
+using namespace turf;
+
+namespace {
+
+struct Knob {
+    const char* name;
+    Toggle Effects::*toggle;
+};
+const Knob kKnobs[] = {{"silhouettes", &Effects::silhouettes},
+                       {"external_occlusion", &Effects::externalOcclusion},
+                       {"seam_blending", &Effects::seamBlending},
+                       {"chroma", &Effects::chroma}};
+
+std::vector<std::filesystem::path> testScenes() {
+    std::vector<std::filesystem::path> out;
+    for (const auto& e : std::filesystem::directory_iterator(test::sourceDir() / "tests" / "scenes"))
+        if (e.path().extension() == ".json") out.push_back(e.path());
+    std::sort(out.begin(), out.end());
+    return out;
+}
+
+bool decidedOn(const EffectPlan& p, const Knob& k) {
+    const std::string n = k.name;
+    return n == "silhouettes"          ? p.silhouettes
+           : n == "external_occlusion" ? p.externalOcclusion
+           : n == "seam_blending"      ? p.seamBlending
+                                       : p.chroma;
+}
+
+// Renders `s` with knob k on auto and on; returns whether auto chose off.
+bool expectAutoKeepsTheColour(Scene s, const BtfAsset& asset, const Knob& k, const std::string& what) {
+    s.effects.*k.toggle = Toggle::Auto;
+    Frame a = prepareFrame(s, asset);
+    s.effects.*k.toggle = Toggle::On;
+    Frame b = prepareFrame(s, asset);
+    EXPECT_TRUE(decidedOn(b.effects, k));
+    const auto ra = raster::renderCpu(a), rb = raster::renderCpu(b);
+    std::size_t differ = 0;
+    for (std::size_t i = 0; i < ra.fb.color.size(); ++i) differ += !(ra.fb.color[i] == rb.fb.color[i]);
+    EXPECT_EQ(differ, 0u) << what << ": " << k.name << " auto (" << a.effects.summary() << ") changed "
+                          << differ << " pixels";
+    return !decidedOn(a.effects, k);
+}
+
+}  // namespace
+
+TEST(Auto, NeverChangesTheColourOfAnyTestScene) {
+    std::map<std::string, BtfAsset> assets;
+    std::map<std::string, int> skipped;
+    for (const auto& path : testScenes()) {
+        const Scene s = readScene(path);
+        if (!assets.count(s.grass.btf)) assets.emplace(s.grass.btf, loadAsset(s.grass.btf));
+        for (const Knob& k : kKnobs)
+            skipped[k.name] +=
+                expectAutoKeepsTheColour(s, assets.at(s.grass.btf), k, path.filename().string());
+    }
+    // Not vacuous: auto does skip silhouettes and the depth offset somewhere.
+    EXPECT_GT(skipped["silhouettes"], 0);
+    EXPECT_GT(skipped["external_occlusion"], 0);
+    EXPECT_LT(skipped["external_occlusion"], int(testScenes().size())) << "the occluder scenes keep it";
+}
+
+// Chroma: auto turns it off only for a BTF whose chroma is all zeros, and
+// then the colour is the same bits as with it on.
+TEST(Auto, ChromaOffOnlyForAGreyBtf) {
+    Scene s = readScene(test::sceneFile("flat_top"));
+    BtfAsset grey = loadAsset(s.grass.btf);
+    for (std::size_t t = 0; t < grey.mean.size(); t += 3) grey.mean[t + 1] = grey.mean[t + 2] = 0;
+    for (int c = 1; c < 3; ++c) {
+        std::fill(grey.channels[c].eigen.begin(), grey.channels[c].eigen.end(), 0.0f);
+        std::fill(grey.channels[c].weights.begin(), grey.channels[c].weights.end(), 0.0f);
+    }
+    EXPECT_TRUE(expectAutoKeepsTheColour(s, grey, kKnobs[3], "flat_top, grey BTF"));
+    // One chroma value not zero: auto keeps chroma on.
+    grey.channels[1].weights[0] = 1e-7f;
+    EXPECT_FALSE(expectAutoKeepsTheColour(s, grey, kKnobs[3], "flat_top, almost grey BTF"));
+}
+
+// The depth maps' sentinel (a bake with a travel limit) can carve a hole
+// anywhere: auto keeps silhouettes on for such an asset even on flat ground.
+TEST(Auto, SilhouettesStayOnWhenTheDepthMapsHoldTheSentinel) {
+    Scene s = readScene(test::sceneFile("flat_top"));
+    BtfAsset a = loadAsset(s.grass.btf);
+    s.effects.silhouettes = Toggle::Auto;
+    EXPECT_FALSE(prepareFrame(s, a).effects.silhouettes);
+    a.depth[a.depth.size() / 2] = -1.0f;
+    EXPECT_TRUE(prepareFrame(s, a).effects.silhouettes);
+}

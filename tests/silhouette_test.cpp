@@ -1,0 +1,169 @@
+// Silhouettes from the layer's own geometry (docs/design.md §1.4): the soil's
+// curvature, the exit rule of shaders/grass.glsl layerExit against ray and
+// sphere, and what the rule does to whole frames.
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+#include <gtest/gtest.h>
+
+#include "raster/cpu_shaders.h"
+#include "raster/renderer.h"
+#include "scene/effect_plan.h"
+#include "scene/mesh.h"
+#include "test_support.h"
+
+using namespace turf;
+namespace sh = turf::shader;
+
+namespace {
+
+// A UV sphere of radius R (normals exact), with the terrain's tangents.
+Mesh sphere(float R, int rings, int segments) {
+    Mesh m;
+    for (int i = 0; i <= rings; ++i)
+        for (int j = 0; j <= segments; ++j) {
+            const float th = 0.15f + 2.8f * float(i) / float(rings),
+                        ph = 6.2831853f * float(j) / float(segments);
+            const glm::vec3 n(std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph), std::cos(th));
+            m.positions.push_back(R * n);
+            m.normals.push_back(n);
+            glm::vec3 t = glm::vec3(1, 0, 0) - n * n.x;
+            if (glm::length(t) < 1e-4f) t = glm::vec3(0, 1, 0) - n * n.y;
+            m.tangents.push_back(glm::normalize(t));
+        }
+    for (int i = 0; i < rings; ++i)
+        for (int j = 0; j < segments; ++j) {
+            std::uint32_t a = i * (segments + 1) + j, b = a + 1, c = a + segments + 1, d = c + 1;
+            m.indices.insert(m.indices.end(), {a, b, d, a, d, c});
+        }
+    return m;
+}
+
+// The distance along a ray from p (|p| = R + h) in direction d until it
+// leaves the sphere of radius R + h again, or -1 if it meets radius R first.
+double exitBySphere(glm::dvec3 p, glm::dvec3 d, double R, double h) {
+    const double b = glm::dot(p, d), c = glm::dot(p, p) - R * R, disc = b * b - c;
+    if (disc >= 0 && -b - std::sqrt(disc) > 0) return -1;     // meets the soil
+    const double outer = glm::dot(p, p) - (R + h) * (R + h);  // 0: p is on the outer sphere
+    return 2 * std::sqrt(b * b - outer);                      // between its two roots
+}
+
+}  // namespace
+
+// On a sphere every direction has curvature 1/R; the estimate from the
+// normals recovers it at every vertex away from the poles.
+TEST(Curvature, FromNormalsOfASphereIsOneOverTheRadius) {
+    const float R = 3.0f;
+    Mesh m = sphere(R, 40, 80);
+    const auto k = curvaturesFromNormals(m);
+    for (std::size_t v = 0; v < k.size(); ++v) {
+        EXPECT_NEAR(k[v].x, 1.0f / R, 0.02f / R) << v;
+        EXPECT_NEAR(k[v].y, 0.0f, 0.02f / R) << v;
+        EXPECT_NEAR(k[v].z, 1.0f / R, 0.02f / R) << v;
+    }
+}
+
+// Hills carry the analytic second derivatives; the normals' estimate on
+// the same mesh agrees with them, and a plane is flat.
+TEST(Curvature, HillsAnalyticAgreesWithTheNormalsEstimate) {
+    Scene s = readScene(test::sceneFile("crest"));
+    Mesh m = buildTerrain(s.terrain, s.grass.tileSize);
+    ASSERT_EQ(m.curvatures.size(), m.positions.size());
+    const auto est = curvaturesFromNormals(m);
+    double err = 0, scale = 0;
+    const int n = s.terrain.resolution[0] + 1;
+    for (std::size_t v = 0; v < m.positions.size(); ++v) {
+        const int i = int(v) % n, j = int(v) / n;
+        if (i == 0 || j == 0 || i == n - 1 || j == n - 1) continue;  // edge vertices see one side
+        err += double(glm::length(est[v] - m.curvatures[v]));
+        scale += double(glm::length(m.curvatures[v]));
+    }
+    EXPECT_LT(err / scale, 0.1) << "mean relative difference";
+    Scene flat = readScene(test::sceneFile("flat_top"));
+    for (glm::vec3 k : buildTerrain(flat.terrain, flat.grass.tileSize).curvatures) EXPECT_EQ(k, glm::vec3(0));
+}
+
+// layerExit against the ray and the two spheres, over many angles: the same
+// chord where the ray misses the soil, -1 where it meets it.
+TEST(LayerExit, MatchesARayThroughTwoSpheres) {
+    const double R = 2.5, h = 0.06;
+    int exits = 0, meets = 0;
+    for (int a = 0; a <= 2000; ++a) {
+        const double theta = 1.2 + (1.5707 - 1.2) * a / 2000.0;  // 69 to 90 degrees from the normal
+        const glm::dvec3 p(0, 0, R + h), d(std::sin(theta), 0, -std::cos(theta));
+        const double truth = exitBySphere(p, d, R, h);
+        const float k = float(1.0 / R);
+        const sh::vec3 view(float(-d.x), 0.0f, float(-d.z));  // toward the eye, local frame
+        const float got = sh::layerExit(view, sh::vec3(k, 0.0f, k), float(h));
+        if (truth < 0) {
+            ++meets;
+            // At the threshold itself rounding may go either way.
+            if (std::abs((R + h) * std::sin(theta) - R) > 1e-5) {
+                EXPECT_EQ(got, -1.0f) << theta;
+            }
+        } else {
+            ++exits;
+            if (got >= 0) {
+                EXPECT_NEAR(got, truth, 1e-4 * R) << theta;
+            }
+        }
+    }
+    EXPECT_GT(exits, 100);
+    EXPECT_GT(meets, 100);
+    // Flat and concave never let the ray out; a view from below reaches nothing.
+    EXPECT_EQ(sh::layerExit(sh::vec3(0.999f, 0.0f, 0.01f), sh::vec3(0.0f), 0.06f), -1.0f);
+    EXPECT_EQ(sh::layerExit(sh::vec3(0.999f, 0.0f, 0.01f), sh::vec3(-1.0f, 0.0f, -1.0f), 0.06f), -1.0f);
+    EXPECT_EQ(sh::layerExit(sh::vec3(0.0f, 0.0f, 1.0f), sh::vec3(5.0f, 0.0f, 5.0f), 0.06f), -1.0f);
+    EXPECT_EQ(sh::layerExit(sh::vec3(1.0f, 0.0f, -0.1f), sh::vec3(0.0f), 0.06f), 0.0f);
+    // Only the curvature along the view counts: a ridge along y is flat for
+    // a view along y.
+    EXPECT_EQ(sh::layerExit(sh::vec3(0.0f, 0.9999f, 0.01f), sh::vec3(1.0f, 0.0f, 0.0f), 0.06f), -1.0f);
+    EXPECT_GE(sh::layerExit(sh::vec3(0.9999f, 0.0f, 0.01f), sh::vec3(1.0f, 0.0f, 0.0f), 0.06f), 0.0f);
+}
+
+// flat_top with silhouettes forced on is bit-identical to silhouettes off:
+// flat ground never discards (the old rule's false holes: 26,349 of 38,400
+// proxy fragments). The same on the grazing plane.
+TEST(Silhouettes, FlatGroundNeverDiscards) {
+    for (const char* name : {"flat_top", "grazing", "walking_height"}) {
+        Frame on = test::loadFrame(name), off = on;
+        on.grass.silhouettes = 1;
+        off.grass.silhouettes = 0;
+        auto a = raster::renderCpu(on), b = raster::renderCpu(off);
+        EXPECT_EQ(a.fb.color, b.fb.color) << name;
+        EXPECT_EQ(a.fb.depth, b.fb.depth) << name;
+        EXPECT_EQ(a.grassFragments, b.grassFragments) << name;
+    }
+}
+
+// On hills the rule discards, and only fragments whose ray leaves the
+// layer: every pixel that silhouettes change had layerExit >= 0, and its
+// triangle was one auto keeps the test for.
+TEST(Silhouettes, HillsDiscardOnlyWhereTheRayLeavesTheLayer) {
+    for (const char* name : {"crest", "hillside_low_sun"}) {
+        Frame on = test::loadFrame(name), off = on;
+        on.grass.silhouettes = 1;
+        off.grass.silhouettes = 0;
+        raster::RenderOptions opt;
+        opt.captureGrass = true;
+        opt.coverage = true;
+        auto a = raster::renderCpu(on), b = raster::renderCpu(off, opt);
+        std::size_t changed = 0;
+        for (std::size_t i = 0; i < a.fb.color.size(); ++i) {
+            if (a.fb.color[i] == b.fb.color[i]) continue;
+            ++changed;
+            ASSERT_EQ(b.coverage.draw[i], raster::grassDrawIndex(off)) << name;
+            sh::GrassInputs in = raster::capturedInputs(b.fb, i);
+            EXPECT_GE(sh::layerExit(in.viewLocal, in.curvature, on.grass.layerHeight), 0.0f)
+                << name << " " << i;
+            EXPECT_TRUE(triangleMayExitLayer(on.geometry.proxy, std::size_t(b.coverage.source[i]),
+                                             on.scene.camera.position, on.layerHeight))
+                << name << " " << i;
+        }
+        // Measured: crest 5, hillside_low_sun 4 of 38,400 pixels.
+        EXPECT_GT(changed, 0u) << name << " has a silhouette";
+        EXPECT_LT(changed, a.fb.color.size() / 50) << name << ": only at the crest";
+        std::printf("%s: silhouettes change %zu pixels\n", name, changed);
+    }
+}
