@@ -1,5 +1,5 @@
 // The commands that render a scene: render, demo, parity, view, bench,
-// explain, study, truth and trace. Each parses its options and calls lab/
+// explain, study, budget, truth and trace. Each parses its options and calls lab/
 // or a renderer; errors are reported by main().
 #include <cstdio>
 #include <filesystem>
@@ -12,6 +12,7 @@
 #include "gpu/viewer.h"
 #include "lab/asset_cache.h"
 #include "lab/bench.h"
+#include "lab/budget.h"
 #include "lab/explain.h"
 #include "lab/parity.h"
 #include "lab/study.h"
@@ -162,6 +163,22 @@ void addRenderCommands(CLI::App& app, SetRun setRun) {
     study->add_option("-o,--output", studyDir, "output folder (study.csv, study.md)")->required();
     study->callback(
         [=] { setRun([] { return runStudy(studyQuick, studyDir, studyRepeats, studyScenes); }); });
+
+    auto* budget = app.add_subcommand(
+        "budget",
+        "Where the error against the truth comes from: each approximation alone (docs/design.md §6)");
+    static BudgetOptions budgetOpt;
+    static std::string budgetDir;
+    budget->add_flag("--quick", budgetOpt.quick, "a small bake and few samples (the test)");
+    budget->add_option("--scene", budgetOpt.scenes, "a scene file, or a built-in scene by name (repeatable)");
+    budget->add_option("-o,--output", budgetDir, "output folder (budget.md, budget.csv, budget.png)")
+        ->required();
+    budget->callback([=] {
+        setRun([] {
+            budgetOpt.dir = budgetDir;
+            return runBudget(budgetOpt);
+        });
+    });
 
     auto* truth =
         app.add_subcommand("truth", "Ray-trace the scene with the full blade geometry (ground truth)");

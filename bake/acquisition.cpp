@@ -7,51 +7,11 @@
 #include <glm/geometric.hpp>
 
 #include "bake/light_path.h"
+#include "bake/tile_world.h"
 #include "base/interrupt.h"
 #include "base/keyed_random.h"
 
 namespace turf {
-
-namespace {
-
-// The periodic tile as the light path sees it.
-struct TileWorld {
-    const TileTracer& tracer;
-    const TileMesh& mesh;
-    const TileParams& tile;
-
-    PathHit toPathHit(const SlabHit& s) const {
-        PathHit h;
-        switch (s.kind) {
-            case SlabHit::Blade:
-                h.kind = PathHit::Surface;
-                h.albedo = mesh.blades[s.blade].albedo;
-                h.transmits = true;
-                h.translucency = tile.translucency;
-                break;
-            case SlabHit::Soil:
-                h.kind = PathHit::Surface;
-                h.albedo = glm::vec3(tile.soilColor[0], tile.soilColor[1], tile.soilColor[2]);
-                h.soil = true;
-                break;
-            case SlabHit::Sky:
-                h.kind = PathHit::Sky;
-                break;
-            case SlabHit::Limit:
-                h.kind = PathHit::None;
-                break;
-        }
-        h.position = s.position;
-        h.normal = s.normal;
-        return h;
-    }
-    PathHit intersect(glm::vec3 o, glm::vec3 d, float tnear) const {
-        return toPathHit(tracer.intersect(o, d, tnear, std::numeric_limits<float>::infinity()));
-    }
-    bool occluded(glm::vec3 o, glm::vec3 d, float tnear) const { return tracer.occluded(o, d, tnear); }
-};
-
-}  // namespace
 
 Acquisition::Acquisition(const BakeConfig& c, const TileMesh& mesh, const DirectionSet& views,
                          const DirectionSet& lights)

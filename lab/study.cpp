@@ -17,10 +17,11 @@
 #include "base/image_metrics.h"
 #include "base/interrupt.h"
 #include "base/picture_text.h"
-#include "btf/ycbcr.h"
 #include "gpu/gl_context.h"
 #include "gpu/gl_renderer.h"
+#include "lab/gnuplot.h"
 #include "lab/scene_library.h"
+#include "lab/uncompressed.h"
 #include "raster/renderer.h"
 #include "scene/frame.h"
 #include "truth/ground_truth.h"
@@ -32,9 +33,6 @@ namespace fs = std::filesystem;
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-// The most coefficients the shader takes per channel (MAX_GROUPS x 4).
-constexpr int kShaderMaxCoefficients = 256;
 
 double median(std::vector<double> v) {
     std::sort(v.begin(), v.end());
@@ -72,31 +70,6 @@ struct StudyBake {
     // empty, and "uncompressed" is the asset with every coefficient it has.
     std::optional<BtfAsset> uncompressed;
 };
-
-// The baked images as an asset of their own, without the PCA: mean 0,
-// eigen-texture m = image m (in YCbCr), F'(image m) = the m-th unit vector.
-// The shader's sum then gives back each image as baked, so a render of it is
-// the uncompressed BTF by a path independent of the PCA's basis.
-BtfAsset identityAsset(const BtfAsset& a) {
-    const int T = a.texels(), M = a.numImages();
-    TURF_CHECK(a.images.size() == std::size_t(M) * T * 3, "the bake kept no images");
-    BtfAsset u = a;
-    u.mean.assign(std::size_t(T) * 3, 0.0f);
-    for (int c = 0; c < 3; ++c) {
-        ChannelBasis& b = u.channels[c];
-        b.count = M;
-        b.eigen.assign(std::size_t(T) * M, 0.0f);
-        b.weights.assign(std::size_t(M) * M, 0.0f);
-        for (int m = 0; m < M; ++m) {
-            b.weights[std::size_t(m) * M + m] = 1.0f;
-            for (int t = 0; t < T; ++t) {
-                const float* rgb = &a.images[(std::size_t(m) * T + t) * 3];
-                b.eigen[std::size_t(m) * T + t] = rgbToYcbcr(rgb[0], rgb[1], rgb[2])[c];
-            }
-        }
-    }
-    return u;
-}
 
 struct Row {
     std::string scene, knob, value, bake = "base";
@@ -196,27 +169,6 @@ Scene rowScene(Scene s, const Row& r, const StudyBake& b) {
     s.effects.lod = r.lod ? Toggle::On : Toggle::Off;
     s.grass.nearestDirection = r.nearest;
     return s;
-}
-
-// gnuplot (Debian gnuplot-nox) draws the plots; the PNG is written to a
-// temporary name and renamed, like every output of turf.
-// gnuplot reads the data files its script names relative to its working
-// directory: the script starts with `cd` into the study folder, so the
-// process's own directory never changes.
-void plot(const fs::path& dir, const std::string& script, const std::string& png) {
-    const fs::path abs = fs::absolute(dir);
-    const fs::path tmp = temporarySibling(abs / png);
-    std::string cmd = "gnuplot -e \"cd '" + abs.string() + "'; out='" + tmp.string() + "'\" '" +
-                      (abs / script).string() + "' 2>&1";
-    int rc = std::system(cmd.c_str());
-    if (rc != 0 || !fs::exists(tmp)) {
-        std::error_code ec;
-        fs::remove(tmp, ec);
-        throw InputError(
-            (dir / script).string(), "(gnuplot)",
-            "failed (exit " + std::to_string(rc) + "); is gnuplot installed (apt-get install gnuplot-nox)?");
-    }
-    commitPath(tmp, abs / png);
 }
 
 std::string fmt(const char* f, double v) {
@@ -616,9 +568,9 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
     sgp << "f(x) with lines dt 2 lc rgb 'black' title sprintf('fit: %.3f us + %.4f us per coefficient', b, "
            "a)\n";
     writeFileAtomic(dir / "scaling.gp", sgp.str());
-    plot(dir, "pareto.gp", "pareto.png");
-    plot(dir, "blades.gp", "blades.png");
-    plot(dir, "scaling.gp", "scaling.png");
+    gnuplot(dir, "pareto.gp", "pareto.png");
+    gnuplot(dir, "blades.gp", "blades.png");
+    gnuplot(dir, "scaling.gp", "scaling.png");
     if (strip.width > 0) writePngSrgb(dir / "figure5.png", strip);
     std::printf(
         "study: %.0f s; wrote %s (study.csv, study.md, pareto.png, blades.png, scaling.png, figure5.png)\n",

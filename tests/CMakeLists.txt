@@ -49,6 +49,8 @@ target_link_libraries(stability_test PRIVATE turf_raster)
 add_test(NAME Explain.PageLoadsInABrowser
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/explain_test.sh $<TARGET_FILE:turf> ${CMAKE_CURRENT_SOURCE_DIR}/scenes/occluders.json)
 set_tests_properties(Explain.PageLoadsInABrowser PROPERTIES TIMEOUT 300 ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+add_test(NAME Budget.QuickTermsAddUpToTheTotal COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/budget_test.sh $<TARGET_FILE:turf>)
+set_tests_properties(Budget.QuickTermsAddUpToTheTotal PROPERTIES TIMEOUT 300 ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
 add_test(NAME Study.QuickCsvAndFallingError COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/study_test.sh $<TARGET_FILE:turf>)
 set_tests_properties(Study.QuickCsvAndFallingError PROPERTIES TIMEOUT 300 ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
 # Library use: install turf, build a consumer with find_package(turf) and

@@ -12,6 +12,7 @@
 #include "base/interrupt.h"
 #include "test_support.h"
 #include "truth/ground_truth.h"
+#include "truth/tile_truth.h"
 
 using namespace turf;
 
@@ -219,4 +220,47 @@ TEST(Truth, A200MetreMeadowFitsAndRenders) {
     double sum = 0;
     for (float v : img.pixels) sum += double(v);
     EXPECT_GT(sum, 0);
+}
+
+// The tile truth at texel resolution, at every texel centre with a baked
+// view and light, is the bake's own estimate of that texel (the same tile,
+// the same path, other random numbers): the means agree, and texel by texel
+// the difference is the two estimates' noise. Per pixel with no footprint it
+// samples points, not texel areas: the same mean, more spread.
+TEST(TileTruth, AtTheSampledDirectionsItIsTheBake) {
+    const BtfAsset& a = testAsset();
+    const BakeConfig bake = bakeConfigFromJson(a.bake, "test asset", BakeConfig{});
+    const int W = a.width, H = a.height, T = a.texels();
+    for (const auto& [view, light] : {std::pair{0, 0}, std::pair{4, 3}}) {
+        std::vector<TilePixel> px;
+        for (int t = 0; t < T; ++t) {
+            TilePixel p;
+            p.uv = {(float(t % W) + 0.5f) / float(W) + 3.0f, (float(t / W) + 0.5f) / float(H) - 2.0f};
+            p.viewLocal = a.views.directions[view] * 2.0f;  // need not be unit
+            p.lightLocal = a.lights.directions[light];
+            px.push_back(p);
+        }
+        TileTruthOptions o;
+        o.samples = 16;
+        o.texelResolution = true;
+        const auto texel = renderTileTruth(bake, px, glm::vec3(1.0f), o);
+        o.texelResolution = false;
+        const auto point = renderTileTruth(bake, px, glm::vec3(1.0f), o);
+        const int m = a.imageIndex(light, view);
+        for (int c = 0; c < 3; ++c) {
+            double baked = 0, tt = 0, pt = 0, d2 = 0, spread = 0;
+            for (int t = 0; t < T; ++t) {
+                const double b = a.images[(std::size_t(m) * T + t) * 3 + c];
+                baked += b;
+                tt += double(texel[t][c]);
+                pt += double(point[t][c]);
+                d2 += (double(texel[t][c]) - b) * (double(texel[t][c]) - b);
+                spread += b * b;
+            }
+            EXPECT_NEAR(tt / baked, 1.0, 0.03) << "view " << view << " light " << light << " channel " << c;
+            EXPECT_NEAR(pt / baked, 1.0, 0.05) << "view " << view << " light " << light << " channel " << c;
+            // Texel by texel well below the signal: the same texels, not a shifted or mirrored tile.
+            EXPECT_LT(std::sqrt(d2 / T), 0.5 * std::sqrt(spread / T)) << "view " << view << " channel " << c;
+        }
+    }
 }

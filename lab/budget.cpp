@@ -1,0 +1,347 @@
+#include "lab/budget.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <sstream>
+
+#include "bake/bake.h"
+#include "base/error.h"
+#include "base/files.h"
+#include "base/image_metrics.h"
+#include "lab/gnuplot.h"
+#include "lab/scene_library.h"
+#include "lab/uncompressed.h"
+#include "raster/renderer.h"
+#include "scene/frame.h"
+#include "truth/ground_truth.h"
+#include "truth/tile_truth.h"
+
+namespace turf {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using Pixels = std::vector<glm::vec3>;  // one colour per grass pixel of the chain
+
+// The budget's bake: the study's tile (the demo preset's, one bounce) with
+// the test direction sets (23 views x 9 lights: every coefficient fits the
+// shader, so the uncompressed BTF renders exactly), many samples per texel.
+BakeConfig budgetBake(bool quick, std::uint64_t seed) {
+    BakeConfig c = presetConfig("demo");
+    const BakeConfig test = presetConfig("test");
+    c.name = "budget";
+    c.viewRings = test.viewRings;
+    c.lightRings = test.lightRings;
+    c.width = c.height = quick ? 32 : 64;
+    c.samplesPerTexel = quick ? 2 : 16;
+    c.seed = seed;
+    const int M = makeDirectionSet(c.viewRings).size() * makeDirectionSet(c.lightRings).size();
+    const int all = std::min({kShaderMaxCoefficients, c.width * c.height, M});
+    c.coefficients = {all, all, all};
+    c.storeImages = true;
+    return c;
+}
+
+double rmse(const Pixels& a, const Pixels& b) {
+    double s = 0;
+    for (std::size_t i = 0; i < a.size(); ++i)
+        for (int c = 0; c < 3; ++c) s += double(a[i][c] - b[i][c]) * double(a[i][c] - b[i][c]);
+    return a.empty() ? 0.0 : std::sqrt(s / (3.0 * double(a.size())));
+}
+
+Pixels mean(const Pixels& a, const Pixels& b) {
+    Pixels m(a.size());
+    for (std::size_t i = 0; i < a.size(); ++i) m[i] = 0.5f * (a[i] + b[i]);
+    return m;
+}
+
+// What remains of a measured RMSE once independent noise is taken out.
+double withoutNoise(double measured, std::initializer_list<double> noise) {
+    double v = measured * measured;
+    for (double n : noise) v -= n * n;
+    return std::sqrt(std::max(0.0, v));
+}
+
+struct SceneBudget {
+    std::string scene;
+    std::size_t pixels = 0;
+    // Noise of the images the terms compare (per image, RMS).
+    double truthNoise = 0, bakeNoise = 0, bakeNoiseUncompressed = 0, texelTruthNoise = 0, pixelTruthNoise = 0;
+    // Measured RMSE of each step, and with the noise removed.
+    double pca = 0, directions = 0, texels = 0, proxy = 0, total = 0;
+    double directionsSys = 0, texelsSys = 0, proxySys = 0, totalSys = 0;
+    double iou = 0, coverageDifference = 0;
+    double seconds = 0;
+    double budget() const {
+        return std::sqrt(pca * pca + directionsSys * directionsSys + texelsSys * texelsSys +
+                         proxySys * proxySys + bakeNoise * bakeNoise + truthNoise * truthNoise);
+    }
+    double budgetSys() const {
+        return std::sqrt(pca * pca + directionsSys * directionsSys + texelsSys * texelsSys +
+                         proxySys * proxySys);
+    }
+    std::string dominant() const {
+        const std::pair<double, const char*> t[] = {{pca, "PCA truncation"},
+                                                    {directionsSys, "direction sampling"},
+                                                    {texelsSys, "texel resolution"},
+                                                    {proxySys, "proxy approximation"}};
+        return std::max_element(std::begin(t), std::end(t))->second;
+    }
+};
+
+// The grass pixels of a render (window rows from the bottom, as the
+// framebuffer) and their tile-truth inputs, with uv derivatives from the
+// neighbouring grass pixels (central where both are grass, else one-sided).
+struct GrassPixels {
+    std::vector<std::size_t> index;
+    std::vector<TilePixel> tile;
+};
+
+GrassPixels grassPixels(const Frame& f, const raster::RenderOutput& r) {
+    const int W = r.fb.width, H = r.fb.height, grass = raster::grassDrawIndex(f);
+    auto isGrass = [&](int x, int y) {
+        return x >= 0 && y >= 0 && x < W && y < H && r.coverage.draw[r.fb.index(x, y)] == grass;
+    };
+    auto uvAt = [&](int x, int y) { return raster::capturedInputs(r.fb, r.fb.index(x, y)).uv; };
+    auto derivative = [&](int x, int y, int dx, int dy) {
+        const bool fwd = isGrass(x + dx, y + dy), back = isGrass(x - dx, y - dy);
+        if (fwd && back) return (uvAt(x + dx, y + dy) - uvAt(x - dx, y - dy)) * 0.5f;
+        if (fwd) return uvAt(x + dx, y + dy) - uvAt(x, y);
+        if (back) return uvAt(x, y) - uvAt(x - dx, y - dy);
+        return glm::vec2(0);
+    };
+    GrassPixels g;
+    for (int y = 0; y < H; ++y)
+        for (int x = 0; x < W; ++x) {
+            if (!isGrass(x, y)) continue;
+            const shader::GrassInputs in = raster::capturedInputs(r.fb, r.fb.index(x, y));
+            TilePixel t;
+            t.uv = in.uv;
+            t.duvdx = derivative(x, y, 1, 0);
+            t.duvdy = derivative(x, y, 0, 1);
+            t.viewLocal = in.viewLocal;
+            t.lightLocal = in.lightLocal;
+            g.index.push_back(r.fb.index(x, y));
+            g.tile.push_back(t);
+        }
+    return g;
+}
+
+Pixels renderedAt(const raster::RenderOutput& r, const GrassPixels& g) {
+    Pixels p;
+    for (std::size_t i : g.index) p.push_back(glm::vec3(r.fb.color[i]));
+    return p;
+}
+
+// The truth image is top row first; the framebuffer bottom row first.
+Pixels truthAt(const FloatImage& t, const GrassPixels& g) {
+    Pixels p;
+    const int nc = int(t.channels.size());
+    for (std::size_t i : g.index) {
+        const std::size_t x = i % std::size_t(t.width),
+                          y = std::size_t(t.height) - 1 - i / std::size_t(t.width);
+        const float* v = &t.pixels[(y * t.width + x) * nc];
+        p.push_back({v[0], v[1], v[2]});
+    }
+    return p;
+}
+
+std::vector<float> renderCoverage(const raster::RenderOutput& r) {
+    const int W = r.fb.width, H = r.fb.height;
+    std::vector<float> c(std::size_t(W) * H);
+    for (int y = 0; y < H; ++y)
+        for (int x = 0; x < W; ++x) c[std::size_t(y) * W + x] = r.fb.depth[r.fb.index(x, H - 1 - y)] < 1.0f;
+    return c;
+}
+
+std::string f4(double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.4f", v);
+    return b;
+}
+
+}  // namespace
+
+int runBudget(const BudgetOptions& opt) {
+    std::vector<std::string> scenes = opt.scenes;
+    if (scenes.empty())
+        scenes = {"flat_top", "crest", "occluders", "walking_height", "hillside_low_sun", "ball_close_up"};
+    std::map<std::string, Scene> sceneByName;
+    for (std::string& n : scenes) {  // every scene found before any work
+        NamedScene found = findScene(n);
+        n = found.name;
+        sceneByName.emplace(n, std::move(found.scene));
+    }
+    fs::create_directories(opt.dir);
+    const auto started = Clock::now();
+    const int truthSpp = opt.quick ? 8 : 64, tileSamples = opt.quick ? 4 : 32;
+    const BakeConfig bakeA = budgetBake(opt.quick, 1), bakeB = budgetBake(opt.quick, 2);
+    std::printf("budget: two bakes of %dx%d texels, %d samples per texel (seeds 1 and 2)\n", bakeA.width,
+                bakeA.height, bakeA.samplesPerTexel);
+    std::fflush(stdout);
+    const BtfAsset assetA = bakeInMemory(bakeA), assetB = bakeInMemory(bakeB);
+    const BtfAsset fullA = identityAsset(assetA), fullB = identityAsset(assetB);
+    const int all = bakeA.coefficients[0];
+
+    std::vector<SceneBudget> rows;
+    for (const std::string& name : scenes) {
+        const auto t0 = Clock::now();
+        Scene s = sceneByName.at(name);
+        s.grass.layerHeight = -1;  // the layer of the budget's bake
+        s.grass.lumaCoefficients = std::min(140, all);
+        s.grass.chromaCoefficients = std::min(6, all);
+        Scene full = s;
+        full.grass.lumaCoefficients = full.grass.chromaCoefficients = all;
+
+        raster::RenderOptions capture;
+        capture.captureGrass = true;
+        capture.coverage = true;
+        const Frame frameA = prepareFrame(s, assetA);
+        const raster::RenderOutput renderA = raster::renderCpu(frameA, capture);
+        const GrassPixels g = grassPixels(frameA, renderA);
+        if (g.index.empty()) throw InputError(name, "camera", "sees no grass: nothing to budget");
+
+        SceneBudget b;
+        b.scene = name;
+        b.pixels = g.index.size();
+        const Pixels pca = renderedAt(renderA, g);
+        const Pixels pcaB = renderedAt(raster::renderCpu(prepareFrame(s, assetB)), g);
+        const Pixels unc = renderedAt(raster::renderCpu(prepareFrame(full, fullA)), g);
+        const Pixels uncB = renderedAt(raster::renderCpu(prepareFrame(full, fullB)), g);
+
+        TileTruthOptions tt;
+        tt.samples = tileSamples;
+        tt.texelResolution = true;
+        tt.seamBlending = frameA.grass.seamBlending != 0;
+        const Pixels texelA = renderTileTruth(bakeA, g.tile, s.sunRadiance, tt);
+        tt.seed = 2;
+        const Pixels texelB = renderTileTruth(bakeA, g.tile, s.sunRadiance, tt);
+        tt.texelResolution = false;
+        tt.seed = 1;
+        const Pixels pixelA = renderTileTruth(bakeA, g.tile, s.sunRadiance, tt);
+        tt.seed = 2;
+        const Pixels pixelB = renderTileTruth(bakeA, g.tile, s.sunRadiance, tt);
+
+        TruthOptions to;
+        to.samplesPerPixel = truthSpp;
+        to.progress = false;
+        const FloatImage truth1 = renderGroundTruth(frameA, bakeA, to);
+        to.seed = 2;
+        const FloatImage truth2 = renderGroundTruth(frameA, bakeA, to);
+        const Pixels tA = truthAt(truth1, g), tB = truthAt(truth2, g);
+
+        // Noise per image: two independent estimates differ by sqrt(2) sigma;
+        // the mean of the two has sigma / sqrt(2), i.e. half their difference.
+        const Pixels texel = mean(texelA, texelB), pixel = mean(pixelA, pixelB), truth = mean(tA, tB);
+        b.bakeNoise = rmse(pca, pcaB) / std::sqrt(2.0);
+        b.bakeNoiseUncompressed = rmse(unc, uncB) / std::sqrt(2.0);
+        b.texelTruthNoise = rmse(texelA, texelB) / 2;
+        b.pixelTruthNoise = rmse(pixelA, pixelB) / 2;
+        b.truthNoise = rmse(tA, tB) / 2;
+        b.pca = rmse(pca, unc);
+        b.directions = rmse(unc, texel);
+        b.texels = rmse(texel, pixel);
+        b.proxy = rmse(pixel, truth);
+        b.total = rmse(pca, truth);
+        b.directionsSys = withoutNoise(b.directions, {b.bakeNoiseUncompressed, b.texelTruthNoise});
+        b.texelsSys = withoutNoise(b.texels, {b.texelTruthNoise, b.pixelTruthNoise});
+        b.proxySys = withoutNoise(b.proxy, {b.pixelTruthNoise, b.truthNoise});
+        b.totalSys = withoutNoise(b.total, {b.bakeNoise, b.truthNoise});
+
+        std::vector<float> truthCoverage = coverageOf(truth1, name + " truth");
+        const std::vector<float> c2 = coverageOf(truth2, name + " truth");
+        for (std::size_t i = 0; i < truthCoverage.size(); ++i)
+            truthCoverage[i] = 0.5f * (truthCoverage[i] + c2[i]);
+        const CoverageAgreement ca =
+            compareCoverage(renderCoverage(renderA), truthCoverage, renderA.fb.width, renderA.fb.height, 8);
+        b.iou = ca.iou;
+        b.coverageDifference = ca.meanAbsDifference;
+        b.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+        std::printf(
+            "  %-16s %6zu px  pca %.4f  directions %.4f  texels %.4f  proxy %.4f  | noise bake %.4f truth "
+            "%.4f"
+            "  | total %.4f (sys %.4f), budget %.4f (%.0f %%)  %.0f s\n",
+            name.c_str(), b.pixels, b.pca, b.directionsSys, b.texelsSys, b.proxySys, b.bakeNoise,
+            b.truthNoise, b.total, b.totalSys, b.budget(), 100.0 * b.budget() / b.total, b.seconds);
+        std::fflush(stdout);
+        rows.push_back(b);
+    }
+
+    // budget.csv: every number; budget.dat: the squared terms for the plot.
+    std::ostringstream csv, dat, md, gp;
+    csv << "scene,pixels,truth_noise,bake_noise,bake_noise_uncompressed,texel_truth_noise,pixel_truth_noise,"
+           "pca,directions,texels,proxy,directions_sys,texels_sys,proxy_sys,total,total_sys,budget,budget_"
+           "sys,"
+           "silhouette_iou,coverage_difference,seconds\n";
+    for (const SceneBudget& b : rows) {
+        csv << b.scene << ',' << b.pixels;
+        for (double v :
+             {b.truthNoise, b.bakeNoise, b.bakeNoiseUncompressed, b.texelTruthNoise, b.pixelTruthNoise, b.pca,
+              b.directions, b.texels, b.proxy, b.directionsSys, b.texelsSys, b.proxySys, b.total, b.totalSys,
+              b.budget(), b.budgetSys(), b.iou, b.coverageDifference, b.seconds})
+            csv << ',' << v;
+        csv << '\n';
+        dat << b.scene;
+        for (double v : {b.pca, b.directionsSys, b.texelsSys, b.proxySys, b.bakeNoise, b.truthNoise, b.total})
+            dat << ' ' << v * v * 1e3;
+        dat << '\n';
+    }
+    writeFileAtomic(opt.dir / "budget.csv", csv.str());
+    writeFileAtomic(opt.dir / "budget.dat", dat.str());
+    gp << "set terminal pngcairo noenhanced size 960,540\nset output out\n"
+          "set style data histograms\nset style histogram rowstacked\nset style fill solid 0.85 border -1\n"
+          "set boxwidth 0.6\nset key outside right top\nset grid ytics\n"
+          "set ylabel 'squared RMSE against the truth (x 1e-3), linear RGB'\n"
+          "set title 'error budget: each source alone, added in quadrature; dots: the measured total'\n"
+          "plot 'budget.dat' using 2:xtic(1) title 'PCA truncation', '' using 3 title 'direction sampling', "
+          "'' using 4 title 'texel resolution', '' using 5 title 'proxy approximation', "
+          "'' using 6 title 'bake noise', '' using 7 title 'truth noise', "
+          "'' using 0:8 with points pt 7 ps 2 lc rgb 'black' title 'measured total'\n";
+    writeFileAtomic(opt.dir / "budget.gp", gp.str());
+    gnuplot(opt.dir, "budget.gp", "budget.png");
+
+    md << "# The error budget\n\n"
+       << "Written by `turf budget" << (opt.quick ? " --quick" : "")
+       << "` (lab/budget.cpp; docs/design.md §6). "
+       << "Bake: the study's tile, " << bakeA.width << "² texels, 23 views × 9 lights, "
+       << bakeA.samplesPerTexel
+       << " samples per texel, seeds 1 and 2; renders with 140 / 6 / 6 coefficients (the first bake), tile "
+          "truths with "
+       << tileSamples << " paths per pixel or texel and the full truth with " << truthSpp
+       << " paths per pixel, each twice (seeds 1 and 2, averaged). RMSE of linear RGB over the pixels where "
+          "the render shows grass.\n\n"
+       << "Each term compares two neighbours of the chain render (PCA) → uncompressed BTF → tile truth at "
+          "the "
+          "BTF's texels → tile truth per pixel → full truth, so it is one approximation alone: PCA "
+          "truncation; "
+          "direction sampling and interpolation (23 × 9 directions against the exact local ones); texel "
+          "resolution and resampling (the bilinear blend of texel averages against the pixel footprint); the "
+          "proxy approximation (everything the flat periodic tile lacks: curvature, silhouettes, occlusion "
+          "by "
+          "other geometry, the occluders' light). Noise terms are per image, from the two seeds; each term's "
+          "noise is removed in quadrature (the columns marked *sys*). *Budget* adds the systematic terms and "
+          "the render's and the truth's noise in quadrature; *budget / total* says how well that adds up to "
+          "the "
+          "measured total.\n\n"
+       << "| scene | pixels | PCA | directions sys | texels sys | proxy sys | bake noise | truth noise | "
+          "total | "
+          "total sys | budget | budget / total | dominant | silhouette IoU |\n"
+       << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    for (const SceneBudget& b : rows)
+        md << "| " << b.scene << " | " << b.pixels << " | " << f4(b.pca) << " | " << f4(b.directionsSys)
+           << " | " << f4(b.texelsSys) << " | " << f4(b.proxySys) << " | " << f4(b.bakeNoise) << " | "
+           << f4(b.truthNoise) << " | " << f4(b.total) << " | " << f4(b.totalSys) << " | " << f4(b.budget())
+           << " | " << f4(b.budget() / b.total) << " | " << b.dominant() << " | " << f4(b.iou) << " |\n";
+    md << "\nRaw (noise included) step RMSEs and every noise estimate: budget.csv. ![budget](budget.png)\n";
+    writeFileAtomic(opt.dir / "budget.md", md.str());
+    std::printf("budget: %.0f s; wrote %s (budget.md, budget.csv, budget.png)\n",
+                std::chrono::duration<double>(Clock::now() - started).count(), opt.dir.c_str());
+    return 0;
+}
+
+}  // namespace turf

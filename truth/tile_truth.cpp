@@ -1,0 +1,95 @@
+#include "truth/tile_truth.h"
+
+#include <cmath>
+#include <limits>
+#include <span>
+
+#include <tbb/parallel_for.h>
+#include <glm/geometric.hpp>
+
+#include "bake/light_path.h"
+#include "bake/tile.h"
+#include "bake/tile_tracer.h"
+#include "bake/tile_world.h"
+#include "base/error.h"
+#include "base/interrupt.h"
+#include "base/keyed_random.h"
+
+namespace turf {
+
+namespace {
+
+// One path from the top plane at (u, v) along -view, lit by `light` (unit
+// irradiance): the bake's radianceSample for one light.
+glm::vec3 pathRadiance(const TileWorld& world, const BakeConfig& bake, float h, glm::vec2 uv, glm::vec3 view,
+                       glm::vec3 light, KeyedRandom& rng) {
+    const glm::vec3 o(uv.x - std::floor(uv.x), uv.y - std::floor(uv.y), h);
+    PathHit first =
+        world.toPathHit(world.tracer.intersect(o, -view, 0.0f, std::numeric_limits<float>::infinity()));
+    const glm::vec3 sky(bake.skyRadiance[0], bake.skyRadiance[1], bake.skyRadiance[2]);
+    float lit[3] = {0, 0, 0};
+    std::uint64_t rays = 0;
+    addPathRadiance(world, first, bake.effects, std::span<const glm::vec3>(&light, 1), sky, rng, lit, rays);
+    return {lit[0], lit[1], lit[2]};
+}
+
+}  // namespace
+
+std::vector<glm::vec3> renderTileTruth(const BakeConfig& bake, const std::vector<TilePixel>& pixels,
+                                       glm::vec3 sunRadiance, const TileTruthOptions& opt) {
+    TURF_CHECK(opt.samples >= 1, "a tile truth needs at least one path");
+    const TileMesh mesh = makeTileMesh(bake.tile);
+    const TileTracer tracer(mesh);
+    const TileWorld world{tracer, mesh, bake.tile};
+    const float h = tracer.layerHeight();
+    const int W = bake.width, H = bake.height, S = opt.samples;
+    const int nx = int(std::ceil(std::sqrt(double(S)))), ny = (S + nx - 1) / nx;
+    std::vector<glm::vec3> out(pixels.size(), glm::vec3(0));
+    tbb::parallel_for(std::size_t(0), pixels.size(), [&](std::size_t p) {
+        if (interruptRequested()) return;
+        const TilePixel& px = pixels[p];
+        const glm::vec3 v = glm::normalize(px.viewLocal), l = glm::normalize(px.lightLocal);
+        glm::vec3 sum(0);
+        if (!opt.texelResolution) {
+            for (int k = 0; k < S; ++k) {
+                KeyedRandom rng(opt.seed, std::uint64_t(p), std::uint64_t(k), 0x711e);
+                const float jx = (float(k % nx) + rng.next()) / float(nx) - 0.5f;
+                const float jy = (float(k / nx) + rng.next()) / float(ny) - 0.5f;
+                sum += pathRadiance(world, bake, h, px.uv + px.duvdx * jx + px.duvdy * jy, v, l, rng);
+            }
+            out[p] = sum / float(S) * sunRadiance;
+            return;
+        }
+        // The shader's footprint (grass.glsl texelFootprint), in double: the
+        // four texels around uv and their bilinear weights, wrapped.
+        const double fu = double(px.uv.x) - std::floor(double(px.uv.x));
+        const double fv = double(px.uv.y) - std::floor(double(px.uv.y));
+        const double sx = fu * W - 0.5, sy = fv * H - 0.5;
+        double x0 = std::floor(sx), y0 = std::floor(sy), ax = sx - x0, ay = sy - y0;
+        if (!opt.seamBlending) {
+            x0 = std::floor(sx + 0.5), y0 = std::floor(sy + 0.5);
+            ax = ay = 0;
+        }
+        const double w[4] = {(1 - ax) * (1 - ay), ax * (1 - ay), (1 - ax) * ay, ax * ay};
+        for (int t = 0; t < 4; ++t) {
+            if (w[t] == 0) continue;
+            const int tx = ((int(x0) + (t & 1)) % W + W) % W, ty = ((int(y0) + (t >> 1)) % H + H) % H;
+            glm::vec3 texel(0);
+            for (int k = 0; k < S; ++k) {
+                KeyedRandom rng(opt.seed, std::uint64_t(p), std::uint64_t(t), std::uint64_t(k));
+                // Stratified in the texel, as the bake's radianceSample.
+                const float jx = (float(k % nx) + rng.next()) / float(nx);
+                const float jy = (float(k / nx) + rng.next()) / float(ny);
+                texel += pathRadiance(world, bake, h,
+                                      glm::vec2((float(tx) + jx) / float(W), (float(ty) + jy) / float(H)), v,
+                                      l, rng);
+            }
+            sum += texel / float(S) * float(w[t]);
+        }
+        out[p] = sum * sunRadiance;
+    });
+    throwIfInterrupted();
+    return out;
+}
+
+}  // namespace turf
