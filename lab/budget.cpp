@@ -14,6 +14,7 @@
 #include "lab/gnuplot.h"
 #include "lab/scene_library.h"
 #include "lab/uncompressed.h"
+#include "raster/cpu_shaders.h"
 #include "raster/renderer.h"
 #include "scene/frame.h"
 #include "truth/ground_truth.h"
@@ -26,6 +27,7 @@ namespace fs = std::filesystem;
 namespace {
 
 using Clock = std::chrono::steady_clock;
+namespace sh = turf::shader;
 using Pixels = std::vector<glm::vec3>;  // one colour per grass pixel of the chain
 
 // The budget's bake: the study's tile (the demo preset's, one bounce) with
@@ -71,7 +73,15 @@ struct SceneBudget {
     std::string scene;
     std::size_t pixels = 0;
     // Noise of the images the terms compare (per image, RMS).
-    double truthNoise = 0, bakeNoise = 0, bakeNoiseUncompressed = 0, texelTruthNoise = 0, pixelTruthNoise = 0;
+    double truthNoise = 0, bakeNoise = 0, bakeNoiseUncompressed = 0, sampledTruthNoise = 0,
+           exactTruthNoise = 0;
+    // The BTF against the tile truth at its own samples and texels: noise
+    // alone if the two agree (the registration check), and its noise.
+    double consistency = 0, consistencySys = 0, texelTruthNoise = 0;
+    // The largest correlation between two terms' error images (the terms
+    // add up in quadrature only where these are near zero).
+    double worstCorrelation = 0;
+    std::string worstPair;
     // Measured RMSE of each step, and with the noise removed.
     double pca = 0, directions = 0, texels = 0, proxy = 0, total = 0;
     double directionsSys = 0, texelsSys = 0, proxySys = 0, totalSys = 0;
@@ -87,8 +97,8 @@ struct SceneBudget {
     }
     std::string dominant() const {
         const std::pair<double, const char*> t[] = {{pca, "PCA truncation"},
-                                                    {directionsSys, "direction sampling"},
                                                     {texelsSys, "texel resolution"},
+                                                    {directionsSys, "direction sampling"},
                                                     {proxySys, "proxy approximation"}};
         return std::max_element(std::begin(t), std::end(t))->second;
     }
@@ -99,7 +109,8 @@ struct SceneBudget {
 // neighbouring grass pixels (central where both are grass, else one-sided).
 struct GrassPixels {
     std::vector<std::size_t> index;
-    std::vector<TilePixel> tile;
+    std::vector<TilePixel> exact;    // the exact local directions
+    std::vector<TilePixel> sampled;  // the same pixels through the BTF's nine sampled pairs
 };
 
 GrassPixels grassPixels(const Frame& f, const raster::RenderOutput& r) {
@@ -127,7 +138,20 @@ GrassPixels grassPixels(const Frame& f, const raster::RenderOutput& r) {
             t.viewLocal = in.viewLocal;
             t.lightLocal = in.lightLocal;
             g.index.push_back(r.fb.index(x, y));
-            g.tile.push_back(t);
+            g.exact.push_back(t);
+            // The shader's own step 1 (grass.glsl grassDirections) picks the
+            // pairs and weights, so the sampled tile truth blends what the
+            // render blends.
+            const BtfTextures& tx = f.btf;
+            const sh::GrassDirections d =
+                sh::grassDirections(in, f.grass, tx.views.topologySampler(), tx.views.pointSampler(),
+                                    tx.lights.topologySampler(), tx.lights.pointSampler());
+            for (int a = 0; a < 3; ++a)
+                for (int b = 0; b < 3; ++b)
+                    t.pairs[3 * a + b] = {f.views.directions[d.view.ids[b]],
+                                          f.lights.directions[d.light.ids[a]], d.light.w[a] * d.view.w[b]};
+            t.numPairs = 9;
+            g.sampled.push_back(t);
         }
     return g;
 }
@@ -216,16 +240,15 @@ int runBudget(const BudgetOptions& opt) {
 
         TileTruthOptions tt;
         tt.samples = tileSamples;
-        tt.texelResolution = true;
         tt.seamBlending = frameA.grass.seamBlending != 0;
-        const Pixels texelA = renderTileTruth(bakeA, g.tile, s.sunRadiance, tt);
-        tt.seed = 2;
-        const Pixels texelB = renderTileTruth(bakeA, g.tile, s.sunRadiance, tt);
-        tt.texelResolution = false;
-        tt.seed = 1;
-        const Pixels pixelA = renderTileTruth(bakeA, g.tile, s.sunRadiance, tt);
-        tt.seed = 2;
-        const Pixels pixelB = renderTileTruth(bakeA, g.tile, s.sunRadiance, tt);
+        auto tileTruth = [&](const std::vector<TilePixel>& px, bool texels, std::uint64_t seed) {
+            tt.texelResolution = texels;
+            tt.seed = seed;
+            return renderTileTruth(bakeA, px, s.sunRadiance, tt);
+        };
+        const Pixels checkA = tileTruth(g.sampled, true, 1), checkB = tileTruth(g.sampled, true, 2);
+        const Pixels sampledA = tileTruth(g.sampled, false, 1), sampledB = tileTruth(g.sampled, false, 2);
+        const Pixels exactA = tileTruth(g.exact, false, 1), exactB = tileTruth(g.exact, false, 2);
 
         TruthOptions to;
         to.samplesPerPixel = truthSpp;
@@ -237,21 +260,57 @@ int runBudget(const BudgetOptions& opt) {
 
         // Noise per image: two independent estimates differ by sqrt(2) sigma;
         // the mean of the two has sigma / sqrt(2), i.e. half their difference.
-        const Pixels texel = mean(texelA, texelB), pixel = mean(pixelA, pixelB), truth = mean(tA, tB);
+        const Pixels check = mean(checkA, checkB), sampled = mean(sampledA, sampledB),
+                     exact = mean(exactA, exactB), truth = mean(tA, tB);
         b.bakeNoise = rmse(pca, pcaB) / std::sqrt(2.0);
         b.bakeNoiseUncompressed = rmse(unc, uncB) / std::sqrt(2.0);
-        b.texelTruthNoise = rmse(texelA, texelB) / 2;
-        b.pixelTruthNoise = rmse(pixelA, pixelB) / 2;
+        b.texelTruthNoise = rmse(checkA, checkB) / 2;
+        b.sampledTruthNoise = rmse(sampledA, sampledB) / 2;
+        b.exactTruthNoise = rmse(exactA, exactB) / 2;
         b.truthNoise = rmse(tA, tB) / 2;
+        b.consistency = rmse(unc, check);
+        b.consistencySys = withoutNoise(b.consistency, {b.bakeNoiseUncompressed, b.texelTruthNoise});
+        // The chain, one approximation per step.
         b.pca = rmse(pca, unc);
-        b.directions = rmse(unc, texel);
-        b.texels = rmse(texel, pixel);
-        b.proxy = rmse(pixel, truth);
+        b.texels = rmse(unc, sampled);
+        b.directions = rmse(sampled, exact);
+        b.proxy = rmse(exact, truth);
         b.total = rmse(pca, truth);
-        b.directionsSys = withoutNoise(b.directions, {b.bakeNoiseUncompressed, b.texelTruthNoise});
-        b.texelsSys = withoutNoise(b.texels, {b.texelTruthNoise, b.pixelTruthNoise});
-        b.proxySys = withoutNoise(b.proxy, {b.pixelTruthNoise, b.truthNoise});
+        b.texelsSys = withoutNoise(b.texels, {b.bakeNoiseUncompressed, b.sampledTruthNoise});
+        b.directionsSys = withoutNoise(b.directions, {b.sampledTruthNoise, b.exactTruthNoise});
+        b.proxySys = withoutNoise(b.proxy, {b.exactTruthNoise, b.truthNoise});
         b.totalSys = withoutNoise(b.total, {b.bakeNoise, b.truthNoise});
+        // The error images telescope: total = the sum of the steps, exactly,
+        // and the intermediate images' noise cancels in it. So total^2 =
+        // the terms^2 + the render's and the truth's noise^2 + twice the
+        // terms' cross products: what quadrature leaves out is the terms'
+        // correlation. Two neighbouring steps share an image whose noise
+        // enters them with opposite signs (-sigma^2 in their product); that
+        // is taken out, so r is the correlation of the systematic parts.
+        {
+            const Pixels* chain[5] = {&pca, &unc, &sampled, &exact, &truth};
+            const char* names[4] = {"PCA", "texels", "directions", "proxy"};
+            const double sys[4] = {b.pca, b.texelsSys, b.directionsSys, b.proxySys};
+            // Noise of the image steps i and i + 1 share (the PCA render and
+            // the uncompressed one come from one bake: not independent).
+            const double shared[3] = {0.0, b.sampledTruthNoise, b.exactTruthNoise};
+            const double n = 3.0 * double(pca.size());
+            for (int i = 0; i < 4; ++i)
+                for (int j = i + 1; j < 4; ++j) {
+                    double dot = 0;
+                    for (std::size_t p = 0; p < pca.size(); ++p)
+                        for (int c = 0; c < 3; ++c)
+                            dot += double((*chain[i])[p][c] - (*chain[i + 1])[p][c]) *
+                                   double((*chain[j])[p][c] - (*chain[j + 1])[p][c]);
+                    double cross = dot / n;
+                    if (j == i + 1) cross += shared[i] * shared[i];
+                    const double r = sys[i] > 0 && sys[j] > 0 ? cross / (sys[i] * sys[j]) : 0.0;
+                    if (std::abs(r) > std::abs(b.worstCorrelation)) {
+                        b.worstCorrelation = r;
+                        b.worstPair = std::string(names[i]) + " / " + names[j];
+                    }
+                }
+        }
 
         std::vector<float> truthCoverage = coverageOf(truth1, name + " truth");
         const std::vector<float> c2 = coverageOf(truth2, name + " truth");
@@ -263,31 +322,53 @@ int runBudget(const BudgetOptions& opt) {
         b.coverageDifference = ca.meanAbsDifference;
         b.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
         std::printf(
-            "  %-16s %6zu px  pca %.4f  directions %.4f  texels %.4f  proxy %.4f  | noise bake %.4f truth "
+            "  %-16s %6zu px  pca %.4f  texels %.4f  directions %.4f  proxy %.4f  | noise bake %.4f truth "
             "%.4f"
-            "  | total %.4f (sys %.4f), budget %.4f (%.0f %%)  %.0f s\n",
-            name.c_str(), b.pixels, b.pca, b.directionsSys, b.texelsSys, b.proxySys, b.bakeNoise,
-            b.truthNoise, b.total, b.totalSys, b.budget(), 100.0 * b.budget() / b.total, b.seconds);
+            "  | total %.4f, budget %.4f (%.0f %%), worst r %+.2f (%s), check %.4f  %.0f s\n",
+            name.c_str(), b.pixels, b.pca, b.texelsSys, b.directionsSys, b.proxySys, b.bakeNoise,
+            b.truthNoise, b.total, b.budget(), 100.0 * b.budget() / b.total, b.worstCorrelation,
+            b.worstPair.c_str(), b.consistencySys, b.seconds);
         std::fflush(stdout);
         rows.push_back(b);
     }
 
     // budget.csv: every number; budget.dat: the squared terms for the plot.
     std::ostringstream csv, dat, md, gp;
-    csv << "scene,pixels,truth_noise,bake_noise,bake_noise_uncompressed,texel_truth_noise,pixel_truth_noise,"
-           "pca,directions,texels,proxy,directions_sys,texels_sys,proxy_sys,total,total_sys,budget,budget_"
+    csv << "scene,pixels,truth_noise,bake_noise,bake_noise_uncompressed,texel_truth_noise,sampled_truth_"
+           "noise,"
+           "exact_truth_noise,consistency,consistency_sys,pca,texels,directions,proxy,texels_sys,directions_"
            "sys,"
-           "silhouette_iou,coverage_difference,seconds\n";
+           "proxy_sys,total,total_sys,budget,budget_sys,worst_correlation,silhouette_iou,coverage_difference,"
+           "seconds,worst_pair\n";
     for (const SceneBudget& b : rows) {
         csv << b.scene << ',' << b.pixels;
-        for (double v :
-             {b.truthNoise, b.bakeNoise, b.bakeNoiseUncompressed, b.texelTruthNoise, b.pixelTruthNoise, b.pca,
-              b.directions, b.texels, b.proxy, b.directionsSys, b.texelsSys, b.proxySys, b.total, b.totalSys,
-              b.budget(), b.budgetSys(), b.iou, b.coverageDifference, b.seconds})
+        for (double v : {b.truthNoise,
+                         b.bakeNoise,
+                         b.bakeNoiseUncompressed,
+                         b.texelTruthNoise,
+                         b.sampledTruthNoise,
+                         b.exactTruthNoise,
+                         b.consistency,
+                         b.consistencySys,
+                         b.pca,
+                         b.texels,
+                         b.directions,
+                         b.proxy,
+                         b.texelsSys,
+                         b.directionsSys,
+                         b.proxySys,
+                         b.total,
+                         b.totalSys,
+                         b.budget(),
+                         b.budgetSys(),
+                         b.worstCorrelation,
+                         b.iou,
+                         b.coverageDifference,
+                         b.seconds})
             csv << ',' << v;
-        csv << '\n';
+        csv << ',' << b.worstPair << '\n';
         dat << b.scene;
-        for (double v : {b.pca, b.directionsSys, b.texelsSys, b.proxySys, b.bakeNoise, b.truthNoise, b.total})
+        for (double v : {b.pca, b.texelsSys, b.directionsSys, b.proxySys, b.bakeNoise, b.truthNoise, b.total})
             dat << ' ' << v * v * 1e3;
         dat << '\n';
     }
@@ -295,11 +376,11 @@ int runBudget(const BudgetOptions& opt) {
     writeFileAtomic(opt.dir / "budget.dat", dat.str());
     gp << "set terminal pngcairo noenhanced size 960,540\nset output out\n"
           "set style data histograms\nset style histogram rowstacked\nset style fill solid 0.85 border -1\n"
-          "set boxwidth 0.6\nset key outside right top\nset grid ytics\n"
+          "set boxwidth 0.6\nset key outside right top\nset grid ytics\nset xtics rotate by -20\n"
           "set ylabel 'squared RMSE against the truth (x 1e-3), linear RGB'\n"
-          "set title 'error budget: each source alone, added in quadrature; dots: the measured total'\n"
-          "plot 'budget.dat' using 2:xtic(1) title 'PCA truncation', '' using 3 title 'direction sampling', "
-          "'' using 4 title 'texel resolution', '' using 5 title 'proxy approximation', "
+          "set title 'error budget: each source alone, stacked in quadrature; dots: the measured total'\n"
+          "plot 'budget.dat' using 2:xtic(1) title 'PCA truncation', '' using 3 title 'texel resolution', "
+          "'' using 4 title 'direction sampling', '' using 5 title 'proxy approximation', "
           "'' using 6 title 'bake noise', '' using 7 title 'truth noise', "
           "'' using 0:8 with points pt 7 ps 2 lc rgb 'black' title 'measured total'\n";
     writeFileAtomic(opt.dir / "budget.gp", gp.str());
@@ -310,34 +391,39 @@ int runBudget(const BudgetOptions& opt) {
        << "` (lab/budget.cpp; docs/design.md §6). "
        << "Bake: the study's tile, " << bakeA.width << "² texels, 23 views × 9 lights, "
        << bakeA.samplesPerTexel
-       << " samples per texel, seeds 1 and 2; renders with 140 / 6 / 6 coefficients (the first bake), tile "
+       << " samples per texel, seeds 1 and 2; renders with 140 / 6 / 6 coefficients (the first bake); tile "
           "truths with "
-       << tileSamples << " paths per pixel or texel and the full truth with " << truthSpp
+       << tileSamples << " paths per pixel or texel, the full truth with " << truthSpp
        << " paths per pixel, each twice (seeds 1 and 2, averaged). RMSE of linear RGB over the pixels where "
           "the render shows grass.\n\n"
-       << "Each term compares two neighbours of the chain render (PCA) → uncompressed BTF → tile truth at "
-          "the "
-          "BTF's texels → tile truth per pixel → full truth, so it is one approximation alone: PCA "
-          "truncation; "
-          "direction sampling and interpolation (23 × 9 directions against the exact local ones); texel "
-          "resolution and resampling (the bilinear blend of texel averages against the pixel footprint); the "
-          "proxy approximation (everything the flat periodic tile lacks: curvature, silhouettes, occlusion "
-          "by "
-          "other geometry, the occluders' light). Noise terms are per image, from the two seeds; each term's "
-          "noise is removed in quadrature (the columns marked *sys*). *Budget* adds the systematic terms and "
-          "the render's and the truth's noise in quadrature; *budget / total* says how well that adds up to "
-          "the "
-          "measured total.\n\n"
-       << "| scene | pixels | PCA | directions sys | texels sys | proxy sys | bake noise | truth noise | "
-          "total | "
-          "total sys | budget | budget / total | dominant | silhouette IoU |\n"
-       << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+       << "The chain, one approximation per step: render (PCA) → uncompressed BTF → *sampled tile truth* "
+          "(the "
+          "bake's path tracer per pixel over the pixel's footprint on the tile, through the nine sampled "
+          "(view, light) pairs the shader blends, one drawn by weight per path) → *exact tile truth* (the "
+          "same "
+          "at the exact local directions) → full truth. So: **PCA truncation**; **texel resolution and "
+          "resampling** (the bilinear blend of texel averages at the pixel centre against the pixel's "
+          "footprint); **direction sampling and interpolation** (23 × 9 sampled directions against the exact "
+          "ones); **the proxy approximation** (what the flat periodic tile lacks: curvature, silhouettes, "
+          "occlusion, the occluders). Noise is per image, from the two seeds, and removed from each term in "
+          "quadrature (*sys*). *Budget* adds the four terms and the render's and the truth's noise in "
+          "quadrature; *budget / total* says how well that matches the measured total. The error images "
+          "telescope (their sum is the total exactly), so what quadrature misses is their correlation: "
+          "*worst r* is the largest one, with its pair. *Check*: the uncompressed BTF against the tile truth "
+          "at its own texels and sampled directions, noise removed — zero when the BTF and the tile truth "
+          "are the same function.\n\n"
+       << "| scene | pixels | PCA | texels | directions | proxy | bake noise | truth noise | total | total "
+          "sys "
+          "| budget | budget / total | worst r (pair) | dominant | check | silhouette IoU |\n"
+       << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     for (const SceneBudget& b : rows)
-        md << "| " << b.scene << " | " << b.pixels << " | " << f4(b.pca) << " | " << f4(b.directionsSys)
-           << " | " << f4(b.texelsSys) << " | " << f4(b.proxySys) << " | " << f4(b.bakeNoise) << " | "
+        md << "| " << b.scene << " | " << b.pixels << " | " << f4(b.pca) << " | " << f4(b.texelsSys) << " | "
+           << f4(b.directionsSys) << " | " << f4(b.proxySys) << " | " << f4(b.bakeNoise) << " | "
            << f4(b.truthNoise) << " | " << f4(b.total) << " | " << f4(b.totalSys) << " | " << f4(b.budget())
-           << " | " << f4(b.budget() / b.total) << " | " << b.dominant() << " | " << f4(b.iou) << " |\n";
-    md << "\nRaw (noise included) step RMSEs and every noise estimate: budget.csv. ![budget](budget.png)\n";
+           << " | " << f4(b.budget() / b.total) << " | " << f4(b.worstCorrelation) << " (" << b.worstPair
+           << ") | " << b.dominant() << " | " << f4(b.consistencySys) << " | " << f4(b.iou) << " |\n";
+    md << "\nRaw (noise included) step RMSEs and every noise estimate: "
+          "budget.csv.\n\n![budget](budget.png)\n";
     writeFileAtomic(opt.dir / "budget.md", md.str());
     std::printf("budget: %.0f s; wrote %s (budget.md, budget.csv, budget.png)\n",
                 std::chrono::duration<double>(Clock::now() - started).count(), opt.dir.c_str());

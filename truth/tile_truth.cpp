@@ -48,11 +48,24 @@ std::vector<glm::vec3> renderTileTruth(const BakeConfig& bake, const std::vector
     tbb::parallel_for(std::size_t(0), pixels.size(), [&](std::size_t p) {
         if (interruptRequested()) return;
         const TilePixel& px = pixels[p];
-        const glm::vec3 v = glm::normalize(px.viewLocal), l = glm::normalize(px.lightLocal);
+        const glm::vec3 exactView = glm::normalize(px.viewLocal), exactLight = glm::normalize(px.lightLocal);
+        // The directions of one path: exact, or one sampled pair drawn by weight.
+        auto directions = [&](KeyedRandom& rng, glm::vec3& v, glm::vec3& l) {
+            v = exactView, l = exactLight;
+            if (px.numPairs == 0) return;
+            float total = 0;
+            for (int j = 0; j < px.numPairs; ++j) total += px.pairs[j].weight;
+            float u = rng.next() * total;
+            int j = 0;
+            while (j + 1 < px.numPairs && !(u < px.pairs[j].weight)) u -= px.pairs[j++].weight;
+            v = glm::normalize(px.pairs[j].view), l = glm::normalize(px.pairs[j].light);
+        };
+        glm::vec3 v, l;
         glm::vec3 sum(0);
         if (!opt.texelResolution) {
             for (int k = 0; k < S; ++k) {
                 KeyedRandom rng(opt.seed, std::uint64_t(p), std::uint64_t(k), 0x711e);
+                directions(rng, v, l);
                 const float jx = (float(k % nx) + rng.next()) / float(nx) - 0.5f;
                 const float jy = (float(k / nx) + rng.next()) / float(ny) - 0.5f;
                 sum += pathRadiance(world, bake, h, px.uv + px.duvdx * jx + px.duvdy * jy, v, l, rng);
@@ -77,6 +90,7 @@ std::vector<glm::vec3> renderTileTruth(const BakeConfig& bake, const std::vector
             glm::vec3 texel(0);
             for (int k = 0; k < S; ++k) {
                 KeyedRandom rng(opt.seed, std::uint64_t(p), std::uint64_t(t), std::uint64_t(k));
+                directions(rng, v, l);
                 // Stratified in the texel, as the bake's radianceSample.
                 const float jx = (float(k % nx) + rng.next()) / float(nx);
                 const float jy = (float(k / nx) + rng.next()) / float(ny);

@@ -12,6 +12,7 @@
 // full truth. Deterministic: random numbers keyed by pixel and sample.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -22,10 +23,23 @@
 
 namespace turf {
 
+// One sampled (view, light) pair of the BTF with its interpolation weight
+// (the nine pairs of eq. 5 for one fragment).
+struct DirectionPair {
+    glm::vec3 view{}, light{};
+    float weight = 0;
+};
+
 struct TilePixel {
     glm::vec2 uv{};                       // tile coordinates at the pixel centre
     glm::vec2 duvdx{}, duvdy{};           // per pixel, window x and y
     glm::vec3 viewLocal{}, lightLocal{};  // (T, B, N), need not be unit
+    // With numPairs > 0 the directions are not the exact ones but the BTF's
+    // sampled pairs, blended by their weights: each path picks pair j with
+    // probability weight_j (an unbiased estimate of the blend), so the tile
+    // truth reproduces what the BTF interpolates, at any resolution.
+    std::array<DirectionPair, 9> pairs{};
+    int numPairs = 0;
 };
 
 struct TileTruthOptions {
