@@ -1,6 +1,7 @@
 #include "lab/budget.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -8,9 +9,12 @@
 #include <sstream>
 
 #include "bake/bake.h"
+#include "bake/tile.h"
+#include "bake/tile_tracer.h"
 #include "base/error.h"
 #include "base/files.h"
 #include "base/image_metrics.h"
+#include "base/keyed_random.h"
 #include "lab/gnuplot.h"
 #include "lab/scene_library.h"
 #include "lab/uncompressed.h"
@@ -69,6 +73,37 @@ double withoutNoise(double measured, std::initializer_list<double> noise) {
     return std::sqrt(std::max(0.0, v));
 }
 
+// Bins of the angle from the nearest tile axis, degrees: the profile of the
+// line along the axes, each bin's mean luminance relative to the last bin's.
+constexpr double kAxisBins[] = {0, 0.25, 0.5, 1, 2, 4, 8};
+constexpr int kAxisBinCount = 6;
+
+struct AxisProfile {
+    std::array<std::size_t, kAxisBinCount> pixels{};
+    std::array<double, kAxisBinCount> relative{};  // mean luminance / the 4-8 degree bin's, minus 1
+};
+
+AxisProfile axisProfile(const Pixels& img, const std::vector<double>& fromAxis) {
+    std::array<double, kAxisBinCount> sum{};
+    AxisProfile p;
+    for (std::size_t i = 0; i < img.size(); ++i)
+        for (int k = 0; k < kAxisBinCount; ++k)
+            if (fromAxis[i] >= kAxisBins[k] && fromAxis[i] < kAxisBins[k + 1]) {
+                sum[k] += 0.2126 * double(img[i].x) + 0.7152 * double(img[i].y) + 0.0722 * double(img[i].z);
+                ++p.pixels[k];
+            }
+    const double ref = p.pixels.back() ? sum.back() / double(p.pixels.back()) : 0.0;
+    for (int k = 0; k < kAxisBinCount; ++k)
+        p.relative[k] = p.pixels[k] && ref > 0 ? sum[k] / double(p.pixels[k]) / ref - 1.0 : std::nan("");
+    return p;
+}
+
+std::string fmtSigned(double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%+.3f", v);
+    return b;
+}
+
 struct SceneBudget {
     std::string scene;
     std::size_t pixels = 0;
@@ -86,6 +121,10 @@ struct SceneBudget {
     double pca = 0, directions = 0, texels = 0, proxy = 0, total = 0;
     double directionsSys = 0, texelsSys = 0, proxySys = 0, totalSys = 0;
     double iou = 0, coverageDifference = 0;
+    // The line along the tile axes: luminance against the angle of the
+    // local view azimuth from the nearest tile axis, in the render, the
+    // exact tile truth and the truth.
+    AxisProfile axisRender, axisTile, axisTruth;
     double seconds = 0;
     double budget() const {
         return std::sqrt(pca * pca + directionsSys * directionsSys + texelsSys * texelsSys +
@@ -181,6 +220,32 @@ std::vector<float> renderCoverage(const raster::RenderOutput& r) {
     for (int y = 0; y < H; ++y)
         for (int x = 0; x < W; ++x) c[std::size_t(y) * W + x] = r.fb.depth[r.fb.index(x, H - 1 - y)] < 1.0f;
     return c;
+}
+
+// The azimuth of a local view direction from the nearest tile axis, degrees.
+double degreesFromAxis(glm::vec3 v) {
+    if (!(v.x * v.x + v.y * v.y > 0)) return 45.0;
+    const double phi = std::atan2(double(v.y), double(v.x)) * 180.0 / 3.14159265358979;
+    const double m = std::fmod(std::abs(phi), 90.0);
+    return std::min(m, 90.0 - m);
+}
+
+// The fraction of rays from random points of the top plane that reach the
+// soil, along one direction of the periodic tile (the tile's own property,
+// which the bake samples and the truth repeats).
+double soilFraction(const TileTracer& tracer, double thetaDeg, double phiDeg) {
+    const double th = thetaDeg * 3.14159265358979 / 180.0, ph = phiDeg * 3.14159265358979 / 180.0;
+    const glm::vec3 d(float(-std::sin(th) * std::cos(ph)), float(-std::sin(th) * std::sin(ph)),
+                      float(-std::cos(th)));
+    const int n = 20000;
+    int soil = 0;
+    for (int k = 0; k < n; ++k) {
+        KeyedRandom r(0x5011, std::uint64_t(k));
+        const float x = r.next();
+        const float y = r.next();
+        soil += tracer.intersect(glm::vec3(x, y, tracer.layerHeight()), d, 0.0f, 1e30f).kind == SlabHit::Soil;
+    }
+    return double(soil) / n;
 }
 
 std::string f4(double v) {
@@ -319,6 +384,11 @@ int runBudget(const BudgetOptions& opt) {
         const CoverageAgreement ca =
             compareCoverage(renderCoverage(renderA), truthCoverage, renderA.fb.width, renderA.fb.height, 8);
         b.iou = ca.iou;
+        std::vector<double> fromAxis;
+        for (const TilePixel& t : g.exact) fromAxis.push_back(degreesFromAxis(t.viewLocal));
+        b.axisRender = axisProfile(pca, fromAxis);
+        b.axisTile = axisProfile(exact, fromAxis);
+        b.axisTruth = axisProfile(truth, fromAxis);
         b.coverageDifference = ca.meanAbsDifference;
         b.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
         std::printf(
@@ -334,37 +404,17 @@ int runBudget(const BudgetOptions& opt) {
 
     // budget.csv: every number; budget.dat: the squared terms for the plot.
     std::ostringstream csv, dat, md, gp;
-    csv << "scene,pixels,truth_noise,bake_noise,bake_noise_uncompressed,texel_truth_noise,sampled_truth_"
-           "noise,"
-           "exact_truth_noise,consistency,consistency_sys,pca,texels,directions,proxy,texels_sys,directions_"
-           "sys,"
+    // clang-format off
+    csv << "scene,pixels,truth_noise,bake_noise,bake_noise_uncompressed,texel_truth_noise,sampled_truth_noise,"
+           "exact_truth_noise,consistency,consistency_sys,pca,texels,directions,proxy,texels_sys,directions_sys,"
            "proxy_sys,total,total_sys,budget,budget_sys,worst_correlation,silhouette_iou,coverage_difference,"
            "seconds,worst_pair\n";
     for (const SceneBudget& b : rows) {
         csv << b.scene << ',' << b.pixels;
-        for (double v : {b.truthNoise,
-                         b.bakeNoise,
-                         b.bakeNoiseUncompressed,
-                         b.texelTruthNoise,
-                         b.sampledTruthNoise,
-                         b.exactTruthNoise,
-                         b.consistency,
-                         b.consistencySys,
-                         b.pca,
-                         b.texels,
-                         b.directions,
-                         b.proxy,
-                         b.texelsSys,
-                         b.directionsSys,
-                         b.proxySys,
-                         b.total,
-                         b.totalSys,
-                         b.budget(),
-                         b.budgetSys(),
-                         b.worstCorrelation,
-                         b.iou,
-                         b.coverageDifference,
-                         b.seconds})
+        for (double v : {b.truthNoise, b.bakeNoise, b.bakeNoiseUncompressed, b.texelTruthNoise,
+                         b.sampledTruthNoise, b.exactTruthNoise, b.consistency, b.consistencySys, b.pca, b.texels,
+                         b.directions, b.proxy, b.texelsSys, b.directionsSys, b.proxySys, b.total, b.totalSys,
+                         b.budget(), b.budgetSys(), b.worstCorrelation, b.iou, b.coverageDifference, b.seconds})
             csv << ',' << v;
         csv << ',' << b.worstPair << '\n';
         dat << b.scene;
@@ -372,6 +422,7 @@ int runBudget(const BudgetOptions& opt) {
             dat << ' ' << v * v * 1e3;
         dat << '\n';
     }
+    // clang-format on
     writeFileAtomic(opt.dir / "budget.csv", csv.str());
     writeFileAtomic(opt.dir / "budget.dat", dat.str());
     gp << "set terminal pngcairo noenhanced size 960,540\nset output out\n"
@@ -424,6 +475,46 @@ int runBudget(const BudgetOptions& opt) {
            << ") | " << b.dominant() << " | " << f4(b.consistencySys) << " | " << f4(b.iou) << " |\n";
     md << "\nRaw (noise included) step RMSEs and every noise estimate: "
           "budget.csv.\n\n![budget](budget.png)\n";
+    md << "\n## The line along the tile axes\n\n"
+       << "Mean luminance of the grass pixels by the angle between their local view azimuth and the nearest "
+          "tile axis, relative to the pixels 4° to 8° off an axis (negative: darker), with each bin's pixel "
+          "count. A ray along an axis of the periodic tiling crosses the same blades in every tile, so "
+          "through a gap it travels on to soil far away.\n\n"
+       << "| scene | image |";
+    for (int k = 0; k < kAxisBinCount; ++k) md << " " << kAxisBins[k] << "–" << kAxisBins[k + 1] << "° |";
+    md << "\n|---|---|";
+    for (int k = 0; k < kAxisBinCount; ++k) md << "---|";
+    md << "\n";
+    for (const SceneBudget& b : rows) {
+        const std::pair<const char*, const AxisProfile*> images[] = {
+            {"render", &b.axisRender}, {"exact tile truth", &b.axisTile}, {"truth", &b.axisTruth}};
+        for (const auto& [what, prof] : images) {
+            md << "| " << b.scene << " | " << what << " |";
+            for (int k = 0; k < kAxisBinCount; ++k)
+                md << " "
+                   << (std::isfinite(prof->relative[k]) ? fmtSigned(prof->relative[k]) : std::string("—"))
+                   << " (" << prof->pixels[k] << ") |";
+            md << "\n";
+        }
+    }
+    {
+        // The tile itself: the soil fraction along directions near the axes.
+        const TileMesh mesh = makeTileMesh(bakeA.tile);
+        const TileTracer tracer(mesh);
+        const double phis[] = {0, 0.5, 2, 10, 45, 80, 88, 89.5, 90};
+        md << "\nThe budget's tile alone (the bake's tracer, 20,000 rays from random points of the top plane "
+              "per direction): the fraction that reaches the soil, by azimuth φ (0° and 90° are the tile's "
+              "axes) and angle θ from the normal.\n\n| θ |";
+        for (double p : phis) md << " φ " << p << "° |";
+        md << "\n|---|";
+        for (std::size_t k = 0; k < std::size(phis); ++k) md << "---|";
+        md << "\n";
+        for (double theta : {60.0, 75.0, 80.0}) {
+            md << "| " << theta << "° |";
+            for (double p : phis) md << " " << fmtSigned(soilFraction(tracer, theta, p)).substr(1) << " |";
+            md << "\n";
+        }
+    }
     writeFileAtomic(opt.dir / "budget.md", md.str());
     std::printf("budget: %.0f s; wrote %s (budget.md, budget.csv, budget.png)\n",
                 std::chrono::duration<double>(Clock::now() - started).count(), opt.dir.c_str());
