@@ -34,28 +34,70 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double median(std::vector<double> v) {
+// A timing's median and interquartile range (-1 when nothing was timed).
+struct Spread {
+    double median = -1, q1 = -1, q3 = -1;
+};
+
+Spread spreadOf(std::vector<double> v) {
+    Spread s;
+    if (v.empty()) return s;
     std::sort(v.begin(), v.end());
-    return v[v.size() / 2];
+    auto at = [&](double q) {  // linear interpolation between order statistics
+        const double i = q * double(v.size() - 1);
+        const std::size_t lo = std::size_t(i);
+        return lo + 1 < v.size() ? v[lo] + (i - double(lo)) * (v[lo + 1] - v[lo]) : v[lo];
+    };
+    s.median = at(0.5), s.q1 = at(0.25), s.q3 = at(0.75);
+    return s;
 }
 
-// Median CPU oracle time of `reps` renders (after the one the caller
-// keeps, which warms the caches).
-double cpuMedianMs(const Frame& f, int reps) {
-    std::vector<double> t;
-    for (int k = 0; k < reps; ++k) t.push_back(raster::renderCpu(f).milliseconds);
-    return median(t);
+struct Times {
+    Spread cpu, gl;
+};
+
+// Every frame timed `reps` times, round-robin (ABAB...: one run of each
+// frame per round, after one warm-up run each), so that drift in the
+// machine's speed falls on every frame alike; CPU oracle and GL alternate
+// within a round. GL: -1 without a context.
+std::vector<Times> timeInterleaved(const std::vector<const Frame*>& frames, int reps, bool gl) {
+    std::vector<std::unique_ptr<gpu::GlRenderer>> renderers;
+    for (const Frame* f : frames) {
+        raster::renderCpu(*f);
+        if (gl) {
+            renderers.push_back(std::make_unique<gpu::GlRenderer>(*f));
+            renderers.back()->render(false);
+        }
+    }
+    std::vector<std::vector<double>> cpu(frames.size()), glMs(frames.size());
+    for (int k = 0; k < reps; ++k)
+        for (std::size_t i = 0; i < frames.size(); ++i) {
+            throwIfInterrupted();
+            cpu[i].push_back(raster::renderCpu(*frames[i]).milliseconds);
+            if (gl) glMs[i].push_back(renderers[i]->render(false).milliseconds);
+        }
+    std::vector<Times> t(frames.size());
+    for (std::size_t i = 0; i < frames.size(); ++i) t[i] = {spreadOf(cpu[i]), spreadOf(glMs[i])};
+    return t;
 }
 
-// Median GL time of `reps` draws after a warm-up draw (shader compilation);
-// -1 without a GL context.
-double glMedianMs(const Frame& f, int reps, bool gl) {
-    if (!gl) return -1;
-    gpu::GlRenderer renderer(f);
-    renderer.render(false);
-    std::vector<double> g;
-    for (int k = 0; k < reps; ++k) g.push_back(renderer.render(false).milliseconds);
-    return median(g);
+std::string spreadText(const Spread& s) {
+    if (s.median < 0) return "-";
+    char b[64];
+    std::snprintf(b, sizeof b, "%.1f (%.1f-%.1f)", s.median, s.q1, s.q3);
+    return b;
+}
+
+// Against a reference timing: a saving (or a cost) only where the two
+// interquartile ranges do not overlap; otherwise the difference is inside
+// the spread.
+std::string againstReference(const Spread& s, const Spread& ref) {
+    if (s.median < 0 || ref.median < 0) return "-";
+    char b[64];
+    const double pct = 100.0 * (s.median / ref.median - 1.0);
+    const char* verdict = s.q3 < ref.q1 ? "saving" : s.q1 > ref.q3 ? "costs more" : "within spread";
+    std::snprintf(b, sizeof b, "%+.0f %% (%s)", pct, verdict);
+    return b;
 }
 
 // One bake of the study and the coefficient count that reproduces it
@@ -77,7 +119,8 @@ struct Row {
     bool seams = true, nearest = false, lod = false;
     // Measured.
     int usedY = 0, usedC = 0;
-    double cpuMs = 0, glMs = -1, memoryMiB = 0;
+    double cpuMs = 0, glMs = -1, memoryMiB = 0;  // medians
+    Spread cpu, gl;
     ImageError vsTruth, vsUncompressed;
 };
 
@@ -91,7 +134,10 @@ double memoryMiB(const BtfAsset& a, int cy, int cc) {
 
 // The study's tile is the demo's (400 blades, one bounce); the base bake
 // samples 23 views x 9 lights, so that all its coefficients fit the shader
-// and "uncompressed" is exact. Quick: 32^2 texels, 1 sample; full: 64^2, 2.
+// and "uncompressed" is exact. Quick: 32^2 texels, 2 samples; full: 64^2,
+// 16, where the bake's noise is below a third of the rest of the error on
+// every study scene (docs/study/budget.md: 0.0065-0.0098 against
+// 0.028-0.063).
 BakeConfig baseConfig(bool quick) {
     BakeConfig c = presetConfig("demo");
     const BakeConfig test = presetConfig("test");
@@ -99,7 +145,7 @@ BakeConfig baseConfig(bool quick) {
     c.viewRings = test.viewRings;
     c.lightRings = test.lightRings;
     c.width = c.height = quick ? 32 : 64;
-    c.samplesPerTexel = quick ? 1 : 2;
+    c.samplesPerTexel = quick ? 2 : 16;
     return c;
 }
 
@@ -184,7 +230,7 @@ std::string psnrText(double p) {
 }  // namespace
 
 int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::string> scenes) {
-    const int reps = repeats > 0 ? repeats : quick ? 3 : 5;
+    const int reps = repeats > 0 ? repeats : quick ? 3 : 9;
     const int truthSpp = quick ? 16 : 64;
     if (scenes.empty()) scenes = {"flat_top", "crest", "occluders"};
     // Every scene is found and read before any work: a typo costs nothing.
@@ -226,7 +272,7 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
         variant("direction_set", "81x21", paper);
         variant("direction_set", "137x43", dense);
     }
-    for (int spp : quick ? std::vector<int>{4} : std::vector<int>{1, 8}) {
+    for (int spp : quick ? std::vector<int>{4} : std::vector<int>{2, 4, 64}) {
         BakeConfig c = base;
         c.samplesPerTexel = spp;
         variant("bake_samples", std::to_string(spp), c);
@@ -303,15 +349,19 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
                 if (knob == bakeKnobs[k]) add(knob, value).bake = knob + "=" + value;
         }
 
+        // First the pictures and their errors, then the times: every row's
+        // frame timed round-robin (timeInterleaved).
+        std::vector<Frame> frames;
+        frames.reserve(plan.size());
+        const std::size_t firstRow = rows.size();
         for (Row r : plan) {
             throwIfInterrupted();
             const StudyBake& b = bakes.at(r.bake);
-            Frame f = prepareFrame(rowScene(s, r, b), b.asset);
+            frames.push_back(prepareFrame(rowScene(s, r, b), b.asset));
+            const Frame& f = frames.back();
             r.usedY = f.grass.coefY;
             r.usedC = f.grass.coefCb;
             raster::RenderOutput out = raster::renderCpu(f);
-            r.cpuMs = cpuMedianMs(f, reps);
-            r.glMs = glMedianMs(f, reps, gl);
             // The same bake, rendered the same way, from its uncompressed
             // images (or, past the shader's limit, with every coefficient).
             Row full = r;
@@ -325,11 +375,9 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
             r.vsUncompressed = compareImages(img, uncompressed);
             r.memoryMiB = memoryMiB(b.asset, r.usedY, r.usedC);
             rows.push_back(r);
-            std::printf(
-                "  %-10s %-23s %-7s cpu %7.1f ms  gl %7.1f ms  %7.2f MiB  truth rmse %.4f ssim %.3f  "
-                "uncompressed rmse %.2g\n",
-                r.scene.c_str(), r.knob.c_str(), r.value.c_str(), r.cpuMs, r.glMs, r.memoryMiB,
-                r.vsTruth.rmse, r.vsTruth.ssim, r.vsUncompressed.rmse);
+            std::printf("  %-10s %-23s %-7s %7.2f MiB  truth rmse %.4f ssim %.3f  uncompressed rmse %.2g\n",
+                        r.scene.c_str(), r.knob.c_str(), r.value.c_str(), r.memoryMiB, r.vsTruth.rmse,
+                        r.vsTruth.ssim, r.vsUncompressed.rmse);
             std::fflush(stdout);
             // The paper's Figure 5: 4, 40 and 140 luminance coefficients
             // beside the ground truth, on the first scene, each panel named.
@@ -343,6 +391,18 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
                                           "ground truth (" + std::to_string(truthSpp) + " paths/pixel)")});
             }
         }
+        std::printf("  %s: timing %zu rows, %d rounds, interleaved\n", name.c_str(), frames.size(), reps);
+        std::fflush(stdout);
+        std::vector<const Frame*> timed;
+        for (const Frame& f : frames) timed.push_back(&f);
+        const std::vector<Times> times = timeInterleaved(timed, reps, gl);
+        for (std::size_t i = 0; i < times.size(); ++i) {
+            Row& r = rows[firstRow + i];
+            r.cpu = times[i].cpu;
+            r.gl = times[i].gl;
+            r.cpuMs = r.cpu.median;
+            r.glMs = r.gl.median;
+        }
     }
 
     // Render time against blade count (the paper's central claim): the BTF
@@ -350,6 +410,7 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
     struct BladeRow {
         int blades;
         double cpuMs, glMs = -1, truthBuildS, truthTraceS;
+        Spread cpu, gl;
     };
     std::vector<BladeRow> bladeRows;
     {
@@ -361,16 +422,16 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
                     scenes.front().c_str());
         const std::vector<int> counts =
             quick ? std::vector<int>{100, 400, 1600} : std::vector<int>{100, 200, 400, 800, 1600, 3200};
+        std::vector<Frame> frames;
+        frames.reserve(counts.size());
         for (int n : counts) {
             throwIfInterrupted();
             BakeConfig c = baseConfig(true);  // 32^2: the count of texels does not change the render cost
             c.tile.blades = n;
             StudyBake b = bakeFor(c);
-            Frame f = prepareFrame(s, b.asset);
-            BladeRow br{n, 0, -1, 0, 0};
-            raster::renderCpu(f);
-            br.cpuMs = cpuMedianMs(f, reps);
-            br.glMs = glMedianMs(f, reps, gl);
+            frames.push_back(prepareFrame(s, b.asset));
+            const Frame& f = frames.back();
+            BladeRow br{n, 0, -1, 0, 0, {}, {}};
             TruthOptions topt;
             topt.samplesPerPixel = quick ? 4 : 16;
             topt.progress = false;
@@ -379,10 +440,18 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
             br.truthBuildS = tst.buildSeconds;
             br.truthTraceS = tst.traceSeconds;
             bladeRows.push_back(br);
-            std::printf("  %5d blades: cpu %7.1f ms  gl %7.1f ms  truth %.2f s planting + %.2f s tracing\n",
-                        n, br.cpuMs, br.glMs, br.truthBuildS, br.truthTraceS);
-            std::fflush(stdout);
         }
+        std::vector<const Frame*> timed;
+        for (const Frame& f : frames) timed.push_back(&f);
+        const std::vector<Times> times = timeInterleaved(timed, reps, gl);
+        for (std::size_t i = 0; i < bladeRows.size(); ++i) {
+            BladeRow& br = bladeRows[i];
+            br.cpu = times[i].cpu, br.gl = times[i].gl;
+            br.cpuMs = br.cpu.median, br.glMs = br.gl.median;
+            std::printf("  %5d blades: cpu %7.1f ms  gl %7.1f ms  truth %.2f s planting + %.2f s tracing\n",
+                        br.blades, br.cpuMs, br.glMs, br.truthBuildS, br.truthTraceS);
+        }
+        std::fflush(stdout);
     }
 
     // Render time against pixels x coefficients: the fragment stage's work
@@ -390,12 +459,15 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
     struct ScaleRow {
         int width, height, coefY;
         double fragments, products, cpuMs;
+        Spread cpu;
     };
     std::vector<ScaleRow> scaleRows;
     {
         Scene s = sceneByName.at(scenes.front());
         std::printf("study: render time against pixels x coefficients (%s)\n", scenes.front().c_str());
         const int w0 = s.camera.width, h0 = s.camera.height;
+        std::vector<Frame> frames;
+        frames.reserve(9);
         for (int scale : {1, 2, 4})
             for (int c : {4, 40, 140}) {
                 throwIfInterrupted();
@@ -403,17 +475,25 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
                 s.camera.height = h0 * scale;
                 s.grass.lumaCoefficients = std::min(c, b0.all);
                 s.grass.chromaCoefficients = 6;
-                Frame f = prepareFrame(s, b0.asset);
+                frames.push_back(prepareFrame(s, b0.asset));
+                const Frame& f = frames.back();
                 raster::RenderOutput out = raster::renderCpu(f);
                 ScaleRow sr{
-                    s.camera.width,      s.camera.height, f.grass.coefY, double(out.grassFragments), 0,
-                    cpuMedianMs(f, reps)};
+                    s.camera.width, s.camera.height, f.grass.coefY, double(out.grassFragments), 0, 0, {}};
                 sr.products = sr.fragments * 13.0 * (f.grass.coefY + f.grass.coefCb + f.grass.coefCr);
                 scaleRows.push_back(sr);
-                std::printf("  %4dx%-4d luma %3d: %8.0f fragments, %6.2f G products, cpu %7.1f ms\n",
-                            sr.width, sr.height, sr.coefY, sr.fragments, sr.products * 1e-9, sr.cpuMs);
-                std::fflush(stdout);
             }
+        std::vector<const Frame*> timed;
+        for (const Frame& f : frames) timed.push_back(&f);
+        const std::vector<Times> times = timeInterleaved(timed, reps, false);  // CPU only
+        for (std::size_t i = 0; i < scaleRows.size(); ++i) {
+            ScaleRow& sr = scaleRows[i];
+            sr.cpu = times[i].cpu;
+            sr.cpuMs = sr.cpu.median;
+            std::printf("  %4dx%-4d luma %3d: %8.0f fragments, %6.2f G products, cpu %7.1f ms\n", sr.width,
+                        sr.height, sr.coefY, sr.fragments, sr.products * 1e-9, sr.cpuMs);
+        }
+        std::fflush(stdout);
     }
 
     // Outputs: CSV, Markdown, plots, the strip.
@@ -421,25 +501,29 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
     csv << "scene,knob,value,btf_resolution,views,lights,bake_samples,luma_coefficients,chroma_coefficients,"
            "seam_blending,direction_interpolation,lod,cpu_ms,gl_ms,memory_mib,rmse_vs_truth,psnr_vs_truth,"
            "ssim_vs_truth,rmse_vs_uncompressed,psnr_vs_uncompressed,ssim_vs_uncompressed,uncompressed_exact,"
-           "truth_noise_rmse\n";
+           "truth_noise_rmse,cpu_q1_ms,cpu_q3_ms,gl_q1_ms,gl_q3_ms\n";
     for (const Row& r : rows) {
         const StudyBake& b = bakes.at(r.bake);
         char line[768];
-        std::snprintf(
-            line, sizeof line,
-            "%s,%s,%s,%d,%d,%d,%d,%d,%d,%d,%s,%d,%.3f,%.3f,%.4f,%.6g,%.3f,%.5f,%.6g,%.3f,%.5f,%d,%.6g\n",
-            r.scene.c_str(), r.knob.c_str(), r.value.c_str(), b.config.width, b.asset.views.size(),
-            b.asset.lights.size(), b.config.samplesPerTexel, r.usedY, r.usedC, r.seams ? 1 : 0,
-            r.nearest ? "nearest" : "three", r.lod ? 1 : 0, r.cpuMs, r.glMs, r.memoryMiB, r.vsTruth.rmse,
-            r.vsTruth.psnr, r.vsTruth.ssim, r.vsUncompressed.rmse, r.vsUncompressed.psnr,
-            r.vsUncompressed.ssim, b.uncompressed ? 1 : 0, truthNoise[r.scene]);
+        std::snprintf(line, sizeof line,
+                      "%s,%s,%s,%d,%d,%d,%d,%d,%d,%d,%s,%d,%.3f,%.3f,%.4f,%.6g,%.3f,%.5f,%.6g,%.3f,%.5f,%d,%."
+                      "6g,%.3f,%.3f,%.3f,"
+                      "%.3f\n",
+                      r.scene.c_str(), r.knob.c_str(), r.value.c_str(), b.config.width, b.asset.views.size(),
+                      b.asset.lights.size(), b.config.samplesPerTexel, r.usedY, r.usedC, r.seams ? 1 : 0,
+                      r.nearest ? "nearest" : "three", r.lod ? 1 : 0, r.cpuMs, r.glMs, r.memoryMiB,
+                      r.vsTruth.rmse, r.vsTruth.psnr, r.vsTruth.ssim, r.vsUncompressed.rmse,
+                      r.vsUncompressed.psnr, r.vsUncompressed.ssim, b.uncompressed ? 1 : 0,
+                      truthNoise[r.scene], r.cpu.q1, r.cpu.q3, r.gl.q1, r.gl.q3);
         csv << line;
     }
     writeFileAtomic(dir / "study.csv", csv.str());
 
     std::ostringstream md;
     md << "Made by `turf study" << (quick ? " --quick" : "") << " -o " << dir.filename().string()
-       << "`: " << scenes.size() << " scenes, " << reps << " timed runs per row (median), ground truth at "
+       << "`: " << scenes.size() << " scenes, " << reps
+       << " timed runs per row, interleaved (one run of every row of a scene per round), median with the "
+          "interquartile range in brackets; ground truth at "
        << truthSpp
        << " paths per pixel. Error against the truth is the whole error; against the uncompressed BTF (the "
           "same bake with every coefficient, rendered the same way) it is the compression alone. The luma "
@@ -450,25 +534,33 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
           "different "
           "seeds): ";
     for (const std::string& name : scenes) md << name << " " << fmt("%.4f", truthNoise[name]) << "; ";
-    md << "no render can score much below it.\n\n";
+    md << "no render can score much below it.\n\n*vs base* compares a row's CPU time with the base row of "
+          "its "
+          "scene (the base bake, 140/6 coefficients, seams on, three directions: the first `btf_resolution` "
+          "row): a saving, or a cost, only where the two interquartile ranges do not overlap.\n\n";
+    std::map<std::string, Spread> baseCpu;
+    for (const Row& r : rows)
+        if (r.knob == "btf_resolution" && r.bake == "base") baseCpu[r.scene] = r.cpu;
     std::string knob;
     for (const std::string& k :
          {std::string("luma"), std::string("chroma"), std::string("seam_blending"),
           std::string("direction_interpolation"), std::string("lod"), std::string("btf_resolution"),
           std::string("direction_set"), std::string("bake_samples")}) {
         md << "### " << k
-           << "\n\n| scene | value | Y/C coeffs | CPU ms | GL ms | MiB | RMSE truth | PSNR truth | "
+           << "\n\n| scene | value | Y/C coeffs | CPU ms | CPU vs base | GL ms | MiB | RMSE truth | PSNR "
+              "truth | "
               "SSIM truth | RMSE uncompressed | PSNR uncompressed "
-              "|\n|---|---|---|---|---|---|---|---|---|---|---|\n";
+              "|\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
         for (const Row& r : rows) {
             if (r.knob != k) continue;
             const StudyBake& b = bakes.at(r.bake);
             md << "| " << r.scene << " | " << r.value << " | " << r.usedY << "/" << r.usedC << " | "
-               << fmt("%.1f", r.cpuMs) << " | " << (r.glMs >= 0 ? fmt("%.1f", r.glMs) : "-") << " | "
-               << fmt("%.2f", r.memoryMiB) << " | " << fmt("%.4f", r.vsTruth.rmse) << " | "
-               << psnrText(r.vsTruth.psnr) << " | " << fmt("%.3f", r.vsTruth.ssim) << " | "
-               << fmt("%.2g", r.vsUncompressed.rmse) << (b.uncompressed ? "" : " (vs all coefficients)")
-               << " | " << psnrText(r.vsUncompressed.psnr) << " |\n";
+               << spreadText(r.cpu) << " | " << againstReference(r.cpu, baseCpu[r.scene]) << " | "
+               << spreadText(r.gl) << " | " << fmt("%.2f", r.memoryMiB) << " | "
+               << fmt("%.4f", r.vsTruth.rmse) << " | " << psnrText(r.vsTruth.psnr) << " | "
+               << fmt("%.3f", r.vsTruth.ssim) << " | " << fmt("%.2g", r.vsUncompressed.rmse)
+               << (b.uncompressed ? "" : " (vs all coefficients)") << " | " << psnrText(r.vsUncompressed.psnr)
+               << " |\n";
         }
         md << "\n";
     }
@@ -478,9 +570,8 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
     std::ostringstream bcsv;
     bcsv << "blades,cpu_ms,gl_ms,truth_build_s,truth_trace_s\n";
     for (const BladeRow& br : bladeRows) {
-        md << "| " << br.blades << " | " << fmt("%.1f", br.cpuMs) << " | "
-           << (br.glMs >= 0 ? fmt("%.1f", br.glMs) : "-") << " | " << fmt("%.2f", br.truthBuildS) << " | "
-           << fmt("%.2f", br.truthTraceS) << " |\n";
+        md << "| " << br.blades << " | " << spreadText(br.cpu) << " | " << spreadText(br.gl) << " | "
+           << fmt("%.2f", br.truthBuildS) << " | " << fmt("%.2f", br.truthTraceS) << " |\n";
         bcsv << br.blades << "," << fmt("%.3f", br.cpuMs) << "," << fmt("%.3f", br.glMs) << ","
              << fmt("%.4f", br.truthBuildS) << "," << fmt("%.4f", br.truthTraceS) << "\n";
     }
@@ -491,7 +582,7 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
     scsv << "width,height,luma_coefficients,fragments,products,cpu_ms\n";
     for (const ScaleRow& sr : scaleRows) {
         md << "| " << sr.width << "x" << sr.height << " | " << sr.coefY << " | " << fmt("%.0f", sr.fragments)
-           << " | " << fmt("%.3f", sr.products * 1e-9) << " | " << fmt("%.1f", sr.cpuMs) << " | "
+           << " | " << fmt("%.3f", sr.products * 1e-9) << " | " << spreadText(sr.cpu) << " | "
            << fmt("%.3f", sr.cpuMs * 1e3 / std::max(1.0, sr.fragments)) << " |\n";
         scsv << sr.width << "," << sr.height << "," << sr.coefY << "," << fmt("%.0f", sr.fragments) << ","
              << fmt("%.0f", sr.products) << "," << fmt("%.3f", sr.cpuMs) << "\n";

@@ -9,7 +9,7 @@ out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 "$1" study --quick --repeats 1 --scene flat_top -o "$out" >/dev/null
 header=$(head -1 "$out/study.csv")
-want="scene,knob,value,btf_resolution,views,lights,bake_samples,luma_coefficients,chroma_coefficients,seam_blending,direction_interpolation,lod,cpu_ms,gl_ms,memory_mib,rmse_vs_truth,psnr_vs_truth,ssim_vs_truth,rmse_vs_uncompressed,psnr_vs_uncompressed,ssim_vs_uncompressed,uncompressed_exact,truth_noise_rmse"
+want="scene,knob,value,btf_resolution,views,lights,bake_samples,luma_coefficients,chroma_coefficients,seam_blending,direction_interpolation,lod,cpu_ms,gl_ms,memory_mib,rmse_vs_truth,psnr_vs_truth,ssim_vs_truth,rmse_vs_uncompressed,psnr_vs_uncompressed,ssim_vs_uncompressed,uncompressed_exact,truth_noise_rmse,cpu_q1_ms,cpu_q3_ms,gl_q1_ms,gl_q3_ms"
 [ "$header" = "$want" ] || { echo "FAIL: header is '$header'"; exit 1; }
 [ -s "$out/study.md" ] || { echo "FAIL: no study.md"; exit 1; }
 # Luma rows in order of coefficients: RMSE against the uncompressed BTF
