@@ -12,7 +12,6 @@
 #include <Eigen/Dense>
 #include <nlohmann/json.hpp>
 
-#include "lab/asset_cache.h"
 #include "bake/bake.h"
 #include "bake/pca.h"
 #include "bake/tile.h"
@@ -21,6 +20,8 @@
 #include "btf/ycbcr.h"
 #include "gpu/gl_context.h"
 #include "gpu/gl_renderer.h"
+#include "lab/asset_cache.h"
+#include "lab/scene_library.h"
 #include "raster/renderer.h"
 
 namespace turf {
@@ -164,30 +165,52 @@ int runBench(bool quick, const std::string& jsonPath) {
         }
     }
 
-    // 1b. What skipping an effect the scene cannot show saves (docs/design.md §5):
-    //     the default scene without occluders, external occlusion auto (off,
-    //     early depth rejection kept) against forced on.
+    // 1b. What auto's skips save (docs/design.md §5): on every built-in
+    //     scene, each effect auto turned off, timed against the same frame
+    //     with it forced on, interleaved (ABAB...), medians with their
+    //     interquartile ranges. A skip changes no bit of the colour
+    //     (Auto.NeverChangesTheColourOfAnyTestScene), so this is its whole
+    //     effect.
     {
-        Scene s = defaultScene();
-        s.camera.width = 640;
-        s.camera.height = 480;
-        s.occluders.clear();
-        Frame off = prepareFrame(s, asset);
-        Frame on = off;
-        on.grass.depthOffset = 1;
-        std::vector<double> a, b;
-        raster::renderCpu(off);
-        for (int r = 0; r < reps; ++r) {
-            a.push_back(raster::renderCpu(off).milliseconds);
-            b.push_back(raster::renderCpu(on).milliseconds);
+        const int skipReps = std::max(reps, 9);
+        for (const char* name : {"flat_top", "grazing", "walking_height", "occluders", "ball_close_up",
+                                 "crest", "hillside_low_sun"}) {
+            NamedScene ns = findScene(name);
+            BtfAsset sceneAsset = loadGrassAsset(ns.scene, true);
+            struct Knob {
+                const char* what;
+                Toggle Effects::*toggle;
+                bool EffectPlan::*decided;
+            };
+            for (const Knob& k :
+                 {Knob{"silhouettes", &Effects::silhouettes, &EffectPlan::silhouettes},
+                  Knob{"external occlusion", &Effects::externalOcclusion, &EffectPlan::externalOcclusion},
+                  Knob{"chroma", &Effects::chroma, &EffectPlan::chroma}}) {
+                Scene autoScene = ns.scene, onScene = ns.scene;
+                autoScene.effects.*k.toggle = Toggle::Auto;
+                onScene.effects.*k.toggle = Toggle::On;
+                const Frame skipped = prepareFrame(autoScene, sceneAsset),
+                            forced = prepareFrame(onScene, sceneAsset);
+                if (skipped.effects.*k.decided) continue;  // auto kept it: nothing skipped
+                std::vector<double> a, b;
+                raster::renderCpu(skipped);
+                raster::renderCpu(forced);
+                for (int r = 0; r < skipReps; ++r) {
+                    a.push_back(raster::renderCpu(skipped).milliseconds);
+                    b.push_back(raster::renderCpu(forced).milliseconds);
+                }
+                const double ma = median(a), mb = median(b);
+                const std::string key = std::string("skip_") + k.what + "_" + name;
+                j[key + "_ms"] = ma;
+                j[key + "_forced_ms"] = mb;
+                const bool beyond = std::abs(mb - ma) > 0.5 * (iqr(a) + iqr(b));
+                rows.push_back(
+                    {std::string(name) + ": " + k.what + " auto (off)",
+                     fmt("%.2f ms", ma) + fmt(" (IQR %.2f)", iqr(a)),
+                     fmt("forced on %.2f ms", mb) + fmt(" (IQR %.2f)", iqr(b)),
+                     fmt("saves %.0f %%", 100.0 * (1.0 - ma / mb)) + (beyond ? "" : " (within the spread)")});
+            }
         }
-        double ma = median(a), mb = median(b);
-        j["skip_occlusion_ms"] = ma;
-        j["forced_occlusion_ms"] = mb;
-        j["skip_occlusion_saving"] = mb / ma;
-        rows.push_back({"no occluders, external occlusion auto (off)", fmt("%.1f ms", ma),
-                        fmt("forced on %.1f ms", mb),
-                        fmt("skipping saves %.0f %%", 100.0 * (1.0 - ma / mb))});
     }
 
     // 2. The oracle against the arithmetic floor: renders and floor loops
@@ -198,17 +221,19 @@ int runBench(bool quick, const std::string& jsonPath) {
         std::vector<double> products, floors;
         for (int r = 0; r < std::max(reps, 5); ++r) {
             raster::RenderOutput out = raster::renderCpu(f);
-            products.push_back(double(out.grassFragments) * productsPerFragment(f) / (out.milliseconds * 1e-3));
+            products.push_back(double(out.grassFragments) * productsPerFragment(f) /
+                               (out.milliseconds * 1e-3));
             floors.push_back(multiplyAddFloor(quick ? 0.1 : 0.3));
         }
         const double p = median(products), floor = median(floors);
         j["floor_products_per_s"] = floor;
         j["oracle_products_per_s"] = p;
         j["fraction_of_floor"] = p / floor;
-        rows.push_back({"oracle fragment-coefficient products/s",
-                        fmt("%.3f G/s", p * 1e-9) + fmt(" (IQR %.3f)", iqr(products) * 1e-9),
-                        fmt("bare multiply-add loop %.2f G/s", floor * 1e-9) + fmt(" (IQR %.2f)", iqr(floors) * 1e-9),
-                        fmt("%.3f of the floor (medians)", p / floor)});
+        rows.push_back(
+            {"oracle fragment-coefficient products/s",
+             fmt("%.3f G/s", p * 1e-9) + fmt(" (IQR %.3f)", iqr(products) * 1e-9),
+             fmt("bare multiply-add loop %.2f G/s", floor * 1e-9) + fmt(" (IQR %.2f)", iqr(floors) * 1e-9),
+             fmt("%.3f of the floor (medians)", p / floor)});
     }
 
     // 3. Bake throughput against a bare Embree loop over the same tile.

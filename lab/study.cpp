@@ -232,7 +232,8 @@ std::string psnrText(double p) {
 int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::string> scenes) {
     const int reps = repeats > 0 ? repeats : quick ? 3 : 9;
     const int truthSpp = quick ? 16 : 64;
-    if (scenes.empty()) scenes = {"flat_top", "crest", "occluders"};
+    if (scenes.empty())
+        scenes = {"flat_top", "crest", "occluders", "walking_height", "hillside_low_sun", "ball_close_up"};
     // Every scene is found and read before any work: a typo costs nothing.
     std::map<std::string, Scene> sceneByName;
     for (std::string& n : scenes) {

@@ -12,7 +12,8 @@
 
 namespace turf {
 
-// `repeats` 0: 3 (quick) or 5; `scenes` empty: flat_top, crest, occluders.
+// `repeats` 0: 3 (quick) or 9; `scenes` empty: flat_top, crest, occluders,
+// walking_height, hillside_low_sun, ball_close_up.
 int runStudy(bool quick, const std::filesystem::path& dir, int repeats = 0,
              std::vector<std::string> scenes = {});
 
