@@ -10,4 +10,4 @@ set fit quiet
 set fit logfile '/dev/null'
 f(x) = a * x + b
 fit f(x) 'scaling.csv' every ::1 using ($3+12):($6*1000/$4) via a, b
-plot 'scaling.csv' every ::1::3 using ($3+12):($6*1000/$4) with linespoints pt 7 ps 1.2 title '240x160', 'scaling.csv' every ::4::6 using ($3+12):($6*1000/$4) with linespoints pt 7 ps 1.2 title '480x320', 'scaling.csv' every ::7::9 using ($3+12):($6*1000/$4) with linespoints pt 7 ps 1.2 title '960x640', f(x) with lines dt 2 lc rgb 'black' title sprintf('fit: %.3f us + %.4f us per coefficient', b, a)
+plot 'scaling.csv' every ::1::3 using ($3+12):($6*1000/$4) with linespoints pt 7 ps 1.2 title '240x160 pixels', 'scaling.csv' every ::4::6 using ($3+12):($6*1000/$4) with linespoints pt 7 ps 1.2 title '480x320 pixels', 'scaling.csv' every ::7::9 using ($3+12):($6*1000/$4) with linespoints pt 7 ps 1.2 title '960x640 pixels', f(x) with lines dt 2 lc rgb 'black' title sprintf('fit: %.3f us + %.4f us per coefficient', b, a)
