@@ -17,6 +17,7 @@
 #include "base/keyed_random.h"
 #include "lab/gnuplot.h"
 #include "lab/scene_library.h"
+#include "lab/study.h"
 #include "lab/uncompressed.h"
 #include "raster/cpu_shaders.h"
 #include "raster/renderer.h"
@@ -34,17 +35,12 @@ using Clock = std::chrono::steady_clock;
 namespace sh = turf::shader;
 using Pixels = std::vector<glm::vec3>;  // one colour per grass pixel of the chain
 
-// The budget's bake: the study's tile (the demo preset's, one bounce) with
-// the test direction sets (23 views x 9 lights: every coefficient fits the
-// shader, so the uncompressed BTF renders exactly), many samples per texel.
+// The budget's bake: the study's (studyBaseConfig: its tile and 23 x 9
+// directions, so every coefficient fits the shader and the uncompressed BTF
+// renders exactly), with its images and every coefficient, seeded.
 BakeConfig budgetBake(bool quick, std::uint64_t seed) {
-    BakeConfig c = presetConfig("demo");
-    const BakeConfig test = presetConfig("test");
+    BakeConfig c = studyBaseConfig(quick);
     c.name = "budget";
-    c.viewRings = test.viewRings;
-    c.lightRings = test.lightRings;
-    c.width = c.height = quick ? 32 : 64;
-    c.samplesPerTexel = quick ? 2 : 16;
     c.seed = seed;
     const int M = makeDirectionSet(c.viewRings).size() * makeDirectionSet(c.lightRings).size();
     const int all = std::min({kShaderMaxCoefficients, c.width * c.height, M});

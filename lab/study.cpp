@@ -132,23 +132,6 @@ double memoryMiB(const BtfAsset& a, int cy, int cc) {
     return floats * 4 / (1024.0 * 1024.0);
 }
 
-// The study's tile is the demo's (400 blades, one bounce); the base bake
-// samples 23 views x 9 lights, so that all its coefficients fit the shader
-// and "uncompressed" is exact. Quick: 32^2 texels, 2 samples; full: 64^2,
-// 16, where the bake's noise is below a third of the rest of the error on
-// every study scene (docs/study/budget.md: 0.0065-0.0098 against
-// 0.028-0.063).
-BakeConfig baseConfig(bool quick) {
-    BakeConfig c = presetConfig("demo");
-    const BakeConfig test = presetConfig("test");
-    c.name = "study";
-    c.viewRings = test.viewRings;
-    c.lightRings = test.lightRings;
-    c.width = c.height = quick ? 32 : 64;
-    c.samplesPerTexel = quick ? 2 : 16;
-    return c;
-}
-
 StudyBake bakeFor(BakeConfig c) {
     const int T = c.width * c.height;
     const int M = makeDirectionSet(c.viewRings).size() * makeDirectionSet(c.lightRings).size();
@@ -229,6 +212,23 @@ std::string psnrText(double p) {
 
 }  // namespace
 
+// The study's tile is the demo's (400 blades, one bounce); the base bake
+// samples 23 views x 9 lights, so that all its coefficients fit the shader
+// and "uncompressed" is exact. Quick: 32^2 texels, 2 samples; full: 64^2,
+// 16, where the bake's noise is below a third of the rest of the error on
+// every study scene (docs/study/budget.md: 0.0065-0.0098 against
+// 0.028-0.063).
+BakeConfig studyBaseConfig(bool quick) {
+    BakeConfig c = presetConfig("demo");
+    const BakeConfig test = presetConfig("test");
+    c.name = "study";
+    c.viewRings = test.viewRings;
+    c.lightRings = test.lightRings;
+    c.width = c.height = quick ? 32 : 64;
+    c.samplesPerTexel = quick ? 2 : 16;
+    return c;
+}
+
 int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::string> scenes) {
     const int reps = repeats > 0 ? repeats : quick ? 3 : 9;
     const int truthSpp = quick ? 16 : 64;
@@ -248,7 +248,7 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
     std::printf("study: %s, %d timed runs per row, truth at %d spp\n", quick ? "quick" : "full", reps,
                 truthSpp);
     std::map<std::string, StudyBake> bakes;
-    const BakeConfig base = baseConfig(quick);
+    const BakeConfig base = studyBaseConfig(quick);
     bakes["base"] = bakeFor(base);
     std::vector<std::pair<std::string, std::string>> bakeRows;  // (knob, value) -> bake key
     auto variant = [&](const std::string& knob, const std::string& value, BakeConfig c) {
@@ -427,7 +427,8 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
         frames.reserve(counts.size());
         for (int n : counts) {
             throwIfInterrupted();
-            BakeConfig c = baseConfig(true);  // 32^2: the count of texels does not change the render cost
+            BakeConfig c =
+                studyBaseConfig(true);  // 32^2: the count of texels does not change the render cost
             c.tile.blades = n;
             StudyBake b = bakeFor(c);
             frames.push_back(prepareFrame(s, b.asset));

@@ -10,7 +10,14 @@
 #include <string>
 #include <vector>
 
+#include "bake/bake_config.h"
+
 namespace turf {
+
+// The study's base bake (and the budget's): the demo tile with the test
+// direction sets (23 views x 9 lights), 64^2 texels at 16 samples (quick:
+// 32^2 at 2).
+BakeConfig studyBaseConfig(bool quick);
 
 // `repeats` 0: 3 (quick) or 9; `scenes` empty: flat_top, crest, occluders,
 // walking_height, hillside_low_sun, ball_close_up.
