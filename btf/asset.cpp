@@ -137,10 +137,13 @@ json readManifest(const fs::path& dir, bool verify) {
     if (!m.contains("format") || m["format"] != kAssetFormat)
         throw InputError(file, "format", std::string("is not \"") + kAssetFormat + "\"");
     if (!m.contains("version") || m["version"] != kAssetVersion)
-        throw InputError(file, "version",
-                         (m.contains("version") ? "is " + m["version"].dump() : std::string("is missing")) +
-                             "; this turf reads version " + std::to_string(kAssetVersion) +
-                             " (since version 2 the depth maps hold soil hits): bake the asset again");
+        throw InputError(
+            file, "version",
+            (m.contains("version") ? "is " + m["version"].dump() : std::string("is missing")) +
+                "; this turf reads version " + std::to_string(kAssetVersion) +
+                (m.contains("version") && m["version"].is_number() && m["version"] > kAssetVersion
+                     ? " (the asset is newer than this turf: update turf)"
+                     : " (since version 2 the depth maps hold soil hits): bake the asset again"));
     if (!verify) return m;
     if (manifestText(m) != text)
         throw InputError(file, "(text)", "is not in the exact form turf writes (was it edited by hand?)");

@@ -350,6 +350,8 @@ ReplayOutput GlRenderer::replay(const std::vector<float>& in, int W, int H) {
     m.bindGrassTextures(m.grassReplay);
     const char* names[4] = {"u_in0", "u_in1", "u_in2", "u_in3"};
     for (int k = 0; k < 4; ++k) {
+        // Units 12-15: the grass samplers take 0-11, and 16 units are all a
+        // GL 4.5 fragment stage is guaranteed. A new sampler needs a unit here.
         glActiveTexture(GL_TEXTURE12 + k);
         glBindTexture(GL_TEXTURE_2D, tex[k]);
         glProgramUniform1i(m.grassReplay, loc(m.grassReplay, names[k]), 12 + k);

@@ -37,8 +37,9 @@ public:
     // Draws the frame; reads it back unless told not to, and blits it to the
     // current window's framebuffer when a window size is given.
     GlImage render(bool readBack = true, int windowWidth = 0, int windowHeight = 0);
-    // `inputs` holds 12 floats per pixel (the oracle's capture layout: uv,
-    // viewLocal, lightLocal, worldPos, fragCoord.z), bottom row first.
+    // `inputs` holds 16 floats per pixel (the oracle's capture layout,
+    // shader::kCaptureFloats: uv, viewLocal, lightLocal, worldPos, the soil's
+    // curvature, fragCoord.z), bottom row first.
     ReplayOutput replay(const std::vector<float>& inputs, int width, int height);
     // The GrassParams fields as the C++ side sets them, and the ones the
     // linked GL program has (sorted): a test holds the two equal.

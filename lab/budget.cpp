@@ -106,6 +106,7 @@ struct SceneBudget {
     // Noise of the images the terms compare (per image, RMS).
     double truthNoise = 0, bakeNoise = 0, bakeNoiseUncompressed = 0, sampledTruthNoise = 0,
            exactTruthNoise = 0;
+    double pcaNoise = 0, pcaSys = 0;  // the PCA step's bake noise, and the step without it
     // The BTF against the tile truth at its own samples and texels: noise
     // alone if the two agree (the registration check), and its noise.
     double consistency = 0, consistencySys = 0, texelTruthNoise = 0;
@@ -123,15 +124,15 @@ struct SceneBudget {
     AxisProfile axisRender, axisTile, axisTruth;
     double seconds = 0;
     double budget() const {
-        return std::sqrt(pca * pca + directionsSys * directionsSys + texelsSys * texelsSys +
+        return std::sqrt(pcaSys * pcaSys + directionsSys * directionsSys + texelsSys * texelsSys +
                          proxySys * proxySys + bakeNoise * bakeNoise + truthNoise * truthNoise);
     }
     double budgetSys() const {
-        return std::sqrt(pca * pca + directionsSys * directionsSys + texelsSys * texelsSys +
+        return std::sqrt(pcaSys * pcaSys + directionsSys * directionsSys + texelsSys * texelsSys +
                          proxySys * proxySys);
     }
     std::string dominant() const {
-        const std::pair<double, const char*> t[] = {{pca, "PCA truncation"},
+        const std::pair<double, const char*> t[] = {{pcaSys, "PCA truncation"},
                                                     {texelsSys, "texel resolution"},
                                                     {directionsSys, "direction sampling"},
                                                     {proxySys, "proxy approximation"}};
@@ -333,6 +334,15 @@ int runBudget(const BudgetOptions& opt) {
         b.consistencySys = withoutNoise(b.consistency, {b.bakeNoiseUncompressed, b.texelTruthNoise});
         // The chain, one approximation per step.
         b.pca = rmse(pca, unc);
+        // The PCA's own difference carries the bake's noise too (the basis
+        // and what truncation removes change with the seed): the two bakes'
+        // differences differ by sqrt(2) times that noise.
+        {
+            Pixels dA(pca.size()), dB(pca.size());
+            for (std::size_t i = 0; i < pca.size(); ++i) dA[i] = pca[i] - unc[i], dB[i] = pcaB[i] - uncB[i];
+            b.pcaNoise = rmse(dA, dB) / std::sqrt(2.0);
+            b.pcaSys = withoutNoise(b.pca, {b.pcaNoise});
+        }
         b.texels = rmse(unc, sampled);
         b.directions = rmse(sampled, exact);
         b.proxy = rmse(exact, truth);
@@ -351,7 +361,7 @@ int runBudget(const BudgetOptions& opt) {
         {
             const Pixels* chain[5] = {&pca, &unc, &sampled, &exact, &truth};
             const char* names[4] = {"PCA", "texels", "directions", "proxy"};
-            const double sys[4] = {b.pca, b.texelsSys, b.directionsSys, b.proxySys};
+            const double sys[4] = {b.pcaSys, b.texelsSys, b.directionsSys, b.proxySys};
             // Noise of the image steps i and i + 1 share (the PCA render and
             // the uncompressed one come from one bake: not independent).
             const double shared[3] = {0.0, b.sampledTruthNoise, b.exactTruthNoise};
@@ -391,7 +401,7 @@ int runBudget(const BudgetOptions& opt) {
             "  %-16s %6zu px  pca %.4f  texels %.4f  directions %.4f  proxy %.4f  | noise bake %.4f truth "
             "%.4f"
             "  | total %.4f, budget %.4f (%.0f %%), worst r %+.2f (%s), check %.4f  %.0f s\n",
-            name.c_str(), b.pixels, b.pca, b.texelsSys, b.directionsSys, b.proxySys, b.bakeNoise,
+            name.c_str(), b.pixels, b.pcaSys, b.texelsSys, b.directionsSys, b.proxySys, b.bakeNoise,
             b.truthNoise, b.total, b.budget(), 100.0 * b.budget() / b.total, b.worstCorrelation,
             b.worstPair.c_str(), b.consistencySys, b.seconds);
         std::fflush(stdout);
@@ -404,17 +414,18 @@ int runBudget(const BudgetOptions& opt) {
     csv << "scene,pixels,truth_noise,bake_noise,bake_noise_uncompressed,texel_truth_noise,sampled_truth_noise,"
            "exact_truth_noise,consistency,consistency_sys,pca,texels,directions,proxy,texels_sys,directions_sys,"
            "proxy_sys,total,total_sys,budget,budget_sys,worst_correlation,silhouette_iou,coverage_difference,"
-           "seconds,worst_pair\n";
+           "seconds,pca_noise,pca_sys,worst_pair\n";
     for (const SceneBudget& b : rows) {
         csv << b.scene << ',' << b.pixels;
         for (double v : {b.truthNoise, b.bakeNoise, b.bakeNoiseUncompressed, b.texelTruthNoise,
                          b.sampledTruthNoise, b.exactTruthNoise, b.consistency, b.consistencySys, b.pca, b.texels,
                          b.directions, b.proxy, b.texelsSys, b.directionsSys, b.proxySys, b.total, b.totalSys,
-                         b.budget(), b.budgetSys(), b.worstCorrelation, b.iou, b.coverageDifference, b.seconds})
+                         b.budget(), b.budgetSys(), b.worstCorrelation, b.iou, b.coverageDifference, b.seconds,
+                         b.pcaNoise, b.pcaSys})
             csv << ',' << v;
         csv << ',' << b.worstPair << '\n';
         dat << b.scene;
-        for (double v : {b.pca, b.texelsSys, b.directionsSys, b.proxySys, b.bakeNoise, b.truthNoise, b.total})
+        for (double v : {b.pcaSys, b.texelsSys, b.directionsSys, b.proxySys, b.bakeNoise, b.truthNoise, b.total})
             dat << ' ' << v * v * 1e3;
         dat << '\n';
     }
@@ -451,7 +462,9 @@ int runBudget(const BudgetOptions& opt) {
           "at the exact local directions) → full truth. So: **PCA truncation**; **texel resolution and "
           "resampling** (the bilinear blend of texel averages at the pixel centre against the pixel's "
           "footprint); **direction sampling and interpolation** (23 × 9 sampled directions against the exact "
-          "ones); **the proxy approximation** (what the flat periodic tile lacks: curvature, silhouettes, "
+          "ones: the per-vertex interpolated local directions the fragment stage takes, paper §3.3, so their "
+          "own interpolation error falls in the next term); **the proxy approximation** (what the flat "
+          "periodic tile lacks: curvature, silhouettes, "
           "occlusion, the occluders). Noise is per image, from the two seeds, and removed from each term in "
           "quadrature (*sys*). *Budget* adds the four terms and the render's and the truth's noise in "
           "quadrature; *budget / total* says how well that matches the measured total. The error images "
@@ -464,8 +477,8 @@ int runBudget(const BudgetOptions& opt) {
           "| budget | budget / total | worst r (pair) | dominant | check | silhouette IoU |\n"
        << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     for (const SceneBudget& b : rows)
-        md << "| " << b.scene << " | " << b.pixels << " | " << f4(b.pca) << " | " << f4(b.texelsSys) << " | "
-           << f4(b.directionsSys) << " | " << f4(b.proxySys) << " | " << f4(b.bakeNoise) << " | "
+        md << "| " << b.scene << " | " << b.pixels << " | " << f4(b.pcaSys) << " | " << f4(b.texelsSys)
+           << " | " << f4(b.directionsSys) << " | " << f4(b.proxySys) << " | " << f4(b.bakeNoise) << " | "
            << f4(b.truthNoise) << " | " << f4(b.total) << " | " << f4(b.totalSys) << " | " << f4(b.budget())
            << " | " << f4(b.budget() / b.total) << " | " << f4(b.worstCorrelation) << " (" << b.worstPair
            << ") | " << b.dominant() << " | " << f4(b.consistencySys) << " | " << f4(b.iou) << " |\n";

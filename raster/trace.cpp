@@ -68,7 +68,7 @@ struct Steps {
     }
     sh::GrassDepth depth(const sh::GrassDirections& d, const sh::TexelFootprint& f, const sh::GrassInputs& in,
                          const sh::GrassParams& p) const {
-        return sh::grassDepth(d, f, in, p, t.depthSampler());
+        return sh::grassDepth(d, f, in, p, t.depthSampler(), t.views.pointSampler());
     }
 };
 
@@ -163,9 +163,11 @@ std::string tracePixel(const Frame& fr, int x, int yTop) {
     const sh::GrassDepth z = steps.depth(d, f, in, p);
     o("\n5. Silhouette and depth (§3.3; grass.glsl grassDepth)\n");
     if (z.exitDistance < 0)
-        o("    the view ray never leaves the layer (grass.glsl layerExit): every depth sample is reached\n");
+        o("    the view ray never leaves the layer (grass.glsl layerExit): every depth sample but the "
+          "sentinel is reached\n");
     else
-        o("    the view ray leaves the curved layer after %.6g m (grass.glsl layerExit)\n",
+        o("    the view ray leaves the curved layer after %.6g m (grass.glsl layerExit): only blades before "
+          "that are reached\n",
           double(z.exitDistance));
     o("    coverage %.6f (weight of the reached samples), mean distance %.6f tile units\n",
       double(z.coverage), z.coverage > 0 ? double(z.distanceSum / z.coverage) : -1.0);

@@ -54,8 +54,8 @@ bool triangleMayExitLayer(const Mesh& proxy, std::size_t t, glm::vec3 eye, float
         kMax = std::max(kMax, maxPrincipal(proxy.curvatures[v]));
         cosMin = std::min(cosMin, glm::dot(glm::normalize(eye - proxy.positions[v]), proxy.normals[v]));
     }
-    if (!(cosMin > 1e-5f)) return true;  // seen edge-on or from below: the rule discards there
     if (!(kMax > 0.0f)) return false;    // flat or concave: the ray never leaves
+    if (!(cosMin > 1e-5f)) return true;  // convex, seen edge-on or from below: the rule discards there
     const float g = 1.0f + h * kMax;
     return (1.0f - cosMin * cosMin) * g * g >= 1.0f - 1e-3f;
 }
@@ -128,7 +128,9 @@ EffectPlan planEffects(const Scene& scene, const Mesh& proxy, float layerHeight,
                 const glm::vec3 a = proxy.positions[i[0]], b = proxy.positions[i[1]],
                                 c = proxy.positions[i[2]];
                 const glm::vec3 n = glm::cross(b - a, c - a);
-                away += !(glm::dot(n, scene.camera.position - a) * n.z > 0.0f);
+                // Front-facing and not folded over (a fold, where the lifted
+                // proxy turns upside down, overlaps itself too).
+                away += !(n.z > 0.0f && glm::dot(n, scene.camera.position - a) > 0.0f);
                 float depth = 0;
                 for (const glm::vec3& q : {a, b, c}) depth = std::max(depth, -(view * glm::vec4(q, 1.0f)).z);
                 nearFar += depth + btf.maxOffset >= scene.camera.farPlane;

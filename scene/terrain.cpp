@@ -89,7 +89,7 @@ std::vector<glm::vec3> curvaturesFromNormals(const Mesh& m) {
     for (std::size_t t = 0; t < m.triangleCount(); ++t)
         for (int e = 0; e < 3; ++e) {
             // Each directed edge once per triangle it bounds: shared edges
-            // count twice, as both triangles see them (the weights stay even).
+            // count twice, as both triangles see them; a boundary edge once.
             const std::uint32_t i = m.indices[3 * t + e], j = m.indices[3 * t + (e + 1) % 3];
             add(i, j);
             add(j, i);

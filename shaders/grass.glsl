@@ -176,15 +176,17 @@ TexelFootprint texelFootprint(vec2 uv, GrassParams p) {
 // concave ground (k <= 0) never lets it out, nor does a ray that meets the
 // soil. With g = (R + h) / R = 1 + h k, the test is sin^2(theta) g^2 >= 1 and
 // the chord 2 cos(theta) g / k: no trigonometry. Returns the chord in
-// metres, or -1 where the ray never leaves; a view from below the proxy's
-// tangent plane reaches nothing (0).
+// metres, or -1 where the ray never leaves; on convex ground a view from
+// below the proxy's tangent plane (past the crest) reaches nothing (0). On
+// flat or concave ground such a view (an eye inside the layer) keeps its
+// fragment: the BTF is all there is to show there.
 float layerExit(vec3 viewLocal, vec3 curvature, float layerHeight) {
     vec3 v = normalize3(viewLocal);
-    if (!(v.z > 0.0f)) return 0.0f;
     float sin2 = v.x * v.x + v.y * v.y;
     if (!(sin2 > 0.0f)) return -1.0f;
     float k = (curvature.x * v.x * v.x + 2.0f * curvature.y * v.x * v.y + curvature.z * v.y * v.y) / sin2;
     if (!(k > 0.0f)) return -1.0f;
+    if (!(v.z > 0.0f)) return 0.0f;
     float g = 1.0f + layerHeight * k;
     if (sin2 * g * g < 1.0f) return -1.0f;
     return 2.0f * v.z * g / k;
@@ -194,17 +196,29 @@ float layerExit(vec3 viewLocal, vec3 curvature, float layerHeight) {
 // with the same view and texel weights as the colour. The one rule for the
 // depth samples: a sample is reached when it holds a distance (not the
 // sentinel -1) that the ray travels before it leaves the layer (`exitTiles`,
-// tile units; < 0: it never leaves). Coverage is the weight of the reached
-// samples, the distance their weighted mean; a sample not reached is never
-// averaged into a distance. Returns (coverage, weighted distance sum).
-vec2 depthCoverage(TexelFootprint f, DirectionWeights vw, sampler3D depthMaps, float exitTiles, int texels) {
+// tile units; < 0: it never leaves) and, on a ray that leaves, is a blade:
+// such a ray misses the soil, so a flat-tile soil hit (at the bake's h /
+// cos(theta) of that view, found without a division from the view's
+// paraboloid point: cos = (1 - r^2) / (1 + r^2)) only says that no blade
+// came first. Coverage is the weight of the reached samples, the distance
+// their weighted mean; a sample not reached is never averaged into a
+// distance. Returns (coverage, weighted distance sum).
+vec2 depthCoverage(TexelFootprint f, DirectionWeights vw, sampler3D depthMaps, sampler2D viewPoints,
+                   float exitTiles, float bakeLayerHeight, int texels) {
     float coverage = 0.0f;
     float dist = 0.0f;
     for (int b = 0; b < 3; ++b) {
+        vec2 q = pointAt(viewPoints, vw.ids[b]);
+        float r2 = q.x * q.x + q.y * q.y;
         for (int t = 0; t < texels; ++t) {
             float w = vw.w[b] * f.w[t];
             float d = texelFetch(depthMaps, ivec3(f.texel[t].x, f.texel[t].y, vw.ids[b]), 0).x;
-            if (d >= 0.0f && (exitTiles < 0.0f || d < exitTiles)) {
+            bool reached = d >= 0.0f;
+            if (exitTiles >= 0.0f) {
+                bool soil = d * (1.0f - r2) >= 0.999f * bakeLayerHeight * (1.0f + r2);
+                reached = reached && d < exitTiles && !soil;
+            }
+            if (reached) {
                 coverage = coverage + w;
                 dist = dist + w * d;
             }
@@ -361,11 +375,12 @@ struct GrassDepth {
 };
 
 GrassDepth grassDepth(GrassDirections d, TexelFootprint f, GrassInputs inputs, GrassParams p,
-                      sampler3D depthMaps) {
+                      sampler3D depthMaps, sampler2D viewPoints) {
     GrassDepth z;
     z.exitDistance = p.silhouettes != 0 ? layerExit(inputs.viewLocal, inputs.curvature, p.layerHeight) : -1.0f;
     float exitTiles = z.exitDistance < 0.0f ? -1.0f : z.exitDistance / p.tileSize;
-    vec2 cd = depthCoverage(f, d.view, depthMaps, exitTiles, p.seamBlending != 0 ? 4 : 1);
+    vec2 cd = depthCoverage(f, d.view, depthMaps, viewPoints, exitTiles, p.bakeLayerHeight,
+                            p.seamBlending != 0 ? 4 : 1);
     z.coverage = cd.x;
     z.distanceSum = cd.y;
     z.keep = p.silhouettes == 0 || cd.x >= 0.5f;
@@ -405,6 +420,6 @@ GrassFragment grassFragment(GrassInputs inputs, GrassParams p, isampler2D viewTo
     GrassTexels t = grassTexels(d, f, inputs, p, mean, eigenY, eigenCb, eigenCr, weightsY, weightsCb,
                                 weightsCr);
     vec3 ycbcr = blendTexels(t, f, p);
-    GrassDepth z = grassDepth(d, f, inputs, p, depthMaps);
+    GrassDepth z = grassDepth(d, f, inputs, p, depthMaps, viewPoints);
     return grassOutput(ycbcr, z, p);
 }

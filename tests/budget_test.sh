@@ -9,7 +9,7 @@ out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 "$1" budget --quick --scene flat_top --scene crest -o "$out" >/dev/null
 header=$(head -1 "$out/budget.csv")
-want="scene,pixels,truth_noise,bake_noise,bake_noise_uncompressed,texel_truth_noise,sampled_truth_noise,exact_truth_noise,consistency,consistency_sys,pca,texels,directions,proxy,texels_sys,directions_sys,proxy_sys,total,total_sys,budget,budget_sys,worst_correlation,silhouette_iou,coverage_difference,seconds,worst_pair"
+want="scene,pixels,truth_noise,bake_noise,bake_noise_uncompressed,texel_truth_noise,sampled_truth_noise,exact_truth_noise,consistency,consistency_sys,pca,texels,directions,proxy,texels_sys,directions_sys,proxy_sys,total,total_sys,budget,budget_sys,worst_correlation,silhouette_iou,coverage_difference,seconds,pca_noise,pca_sys,worst_pair"
 [ "$header" = "$want" ] || { echo "FAIL: header is '$header'"; exit 1; }
 awk -F, 'NR > 1 { for (i = 3; i <= 24; ++i) if (!($i >= -1)) { print "FAIL: column " i " of " $1 " is " $i; bad = 1 }
                   if (!($2 > 1000)) { print "FAIL: " $1 " has " $2 " grass pixels"; bad = 1 }

@@ -104,6 +104,9 @@ TEST(LayerExit, MatchesARayThroughTwoSpheres) {
             }
         } else {
             ++exits;
+            if (std::abs((R + h) * std::sin(theta) - R) > 1e-5) {
+                EXPECT_GE(got, 0.0f) << theta << ": the ray leaves the layer";
+            }
             if (got >= 0) {
                 EXPECT_NEAR(got, truth, 1e-4 * R) << theta;
             }
@@ -111,11 +114,14 @@ TEST(LayerExit, MatchesARayThroughTwoSpheres) {
     }
     EXPECT_GT(exits, 100);
     EXPECT_GT(meets, 100);
-    // Flat and concave never let the ray out; a view from below reaches nothing.
+    // Flat and concave never let the ray out, not even a view from below the
+    // tangent plane (an eye inside the layer keeps its grass); on convex
+    // ground such a view (past the crest) reaches nothing.
     EXPECT_EQ(sh::layerExit(sh::vec3(0.999f, 0.0f, 0.01f), sh::vec3(0.0f), 0.06f), -1.0f);
     EXPECT_EQ(sh::layerExit(sh::vec3(0.999f, 0.0f, 0.01f), sh::vec3(-1.0f, 0.0f, -1.0f), 0.06f), -1.0f);
     EXPECT_EQ(sh::layerExit(sh::vec3(0.0f, 0.0f, 1.0f), sh::vec3(5.0f, 0.0f, 5.0f), 0.06f), -1.0f);
-    EXPECT_EQ(sh::layerExit(sh::vec3(1.0f, 0.0f, -0.1f), sh::vec3(0.0f), 0.06f), 0.0f);
+    EXPECT_EQ(sh::layerExit(sh::vec3(1.0f, 0.0f, -0.1f), sh::vec3(0.0f), 0.06f), -1.0f);
+    EXPECT_EQ(sh::layerExit(sh::vec3(1.0f, 0.0f, -0.1f), sh::vec3(0.4f, 0.0f, 0.4f), 0.06f), 0.0f);
     // Only the curvature along the view counts: a ridge along y is flat for
     // a view along y.
     EXPECT_EQ(sh::layerExit(sh::vec3(0.0f, 0.9999f, 0.01f), sh::vec3(1.0f, 0.0f, 0.0f), 0.06f), -1.0f);
@@ -161,7 +167,7 @@ TEST(Silhouettes, HillsDiscardOnlyWhereTheRayLeavesTheLayer) {
                                              on.scene.camera.position, on.layerHeight))
                 << name << " " << i;
         }
-        // Measured: crest 5, hillside_low_sun 4 of 38,400 pixels.
+        // Measured: crest 17, hillside_low_sun 7 of 38,400 pixels.
         EXPECT_GT(changed, 0u) << name << " has a silhouette";
         EXPECT_LT(changed, a.fb.color.size() / 50) << name << ": only at the crest";
         std::printf("%s: silhouettes change %zu pixels\n", name, changed);
