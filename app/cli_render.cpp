@@ -45,15 +45,15 @@ int renderScene(const Scene& scene, const std::string& out, const std::string& e
     std::printf("%s\n", frame.effects.summary().c_str());
     std::fflush(stdout);
     if (backend == "gl") {
-        gpu::GlContext ctx(scene.camera.width, scene.camera.height, false);
+        gpu::GlContext ctx(scene.camera.width, scene.camera.height);
         gpu::GlRenderer gl(frame);
         gpu::GlImage img = gl.render();
         raster::Framebuffer fb(img.width, img.height, glm::vec4(0));
         fb.color = img.color;
         fb.depth = img.depth;
         writeOutputs(fb, out, exr);
-        std::printf("rendered %dx%d on %s in %.1f ms\n", img.width, img.height, ctx.renderer().c_str(),
-                    img.milliseconds);
+        std::printf("rendered %dx%d on %s (%s) in %.1f ms\n", img.width, img.height, ctx.renderer().c_str(),
+                    ctx.description().c_str(), img.milliseconds);
     } else {
         raster::RenderOutput r = raster::renderCpu(frame);
         writeOutputs(r.fb, out, exr);

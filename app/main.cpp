@@ -22,7 +22,7 @@ bool unknownCommand(const CLI::App& app, int argc, char** argv) {
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         if (a.rfind("-", 0) == 0) {
-            if (a == "--threads" && i + 1 < argc) ++i;  // its value
+            if ((a == "--threads" || a == "--gl-device") && i + 1 < argc) ++i;  // its value
             continue;
         }
         std::string best;
@@ -85,6 +85,10 @@ int main(int argc, char** argv) {
             },
             "0..1024"))
         ->capture_default_str();
+    int glDevice = -1;
+    app.add_option("--gl-device", glDevice,
+                   "the EGL device off-screen GL uses, any command (default: $TURF_GL_DEVICE, else 0)")
+        ->check(CLI::Range(0, 64));
     app.set_version_flag("--version", std::string("turf ") + TURF_VERSION + " (BTF asset format " +
                                           turf::kAssetFormat + " version " +
                                           std::to_string(turf::kAssetVersion) + ")");
@@ -96,7 +100,8 @@ int main(int argc, char** argv) {
     for (CLI::App* sub : app.get_subcommands({}))
         sub->footer(
             "Global options, before or after the command:\n  --threads N   worker threads (0 = all cores; "
-            "the output bits do not depend on N)\n  --version     turf's version");
+            "the output bits do not depend on N)\n  --gl-device N the EGL device for off-screen GL (default "
+            "$TURF_GL_DEVICE, else 0)\n  --version     turf's version");
     if (unknownCommand(app, argc, argv)) return 1;
     try {
         app.parse(argc, argv);
@@ -108,6 +113,8 @@ int main(int argc, char** argv) {
                      optionHint(app, argc, argv, e.what()).c_str());
         return 1;
     }
+    // gpu/gl_context.cpp reads the device from the environment.
+    if (glDevice >= 0) setenv("TURF_GL_DEVICE", std::to_string(glDevice).c_str(), 1);
     std::unique_ptr<tbb::global_control> limit;
     if (threads > 0)
         limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,

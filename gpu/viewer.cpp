@@ -157,7 +157,7 @@ void onScroll(GLFWwindow* w, double, double dy) {
 
 int runViewer(Frame& frame, const ViewerOptions& opt) {
     const Camera& cam = frame.scene.camera;
-    GlContext ctx(cam.width, cam.height, opt.frames == 0, "turf view");
+    GlContext ctx(cam.width, cam.height, GlContext::Surface::Window, opt.frames == 0, "turf view");
     GlRenderer renderer(frame);
     State s{&frame, &renderer, opt.screenshot};
     GLFWwindow* w = ctx.window();

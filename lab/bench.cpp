@@ -145,7 +145,7 @@ int runBench(bool quick, const std::string& jsonPath) {
         }
         std::string why;
         if (gpu::GlContext::available(&why)) {
-            gpu::GlContext ctx(w, h, false);
+            gpu::GlContext ctx(w, h);
             gpu::GlRenderer gl(f);
             gl.render(false);  // warm: shader compilation
             std::vector<double> t;

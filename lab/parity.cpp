@@ -111,8 +111,9 @@ ParityReport runParity(const Frame& frame, const fs::path& dir) {
     raster::RenderOutput cpu = raster::renderCpu(frame, opt);
     r.cpuMs = cpu.milliseconds;
 
-    gpu::GlContext ctx(W, H, false);
+    gpu::GlContext ctx(W, H);
     r.renderer = ctx.renderer();
+    r.context = ctx.description();
     gpu::GlRenderer gl(frame);
     gpu::GlImage img = gl.render();
     r.glMs = img.milliseconds;
@@ -211,6 +212,7 @@ ParityReport runParity(const Frame& frame, const fs::path& dir) {
 
 nlohmann::json ParityReport::toJson() const {
     return {{"renderer", renderer},
+            {"context", context},
             {"replay",
              {{"pixels", replayPixels},
               {"differing", replayDiffering},

@@ -25,6 +25,7 @@ struct ParityReport {
     std::uint64_t differingClipped = 0, differingEdge = 0, differingOther = 0;
     double maxColorError = 0, p999ColorError = 0, maxDepthError = 0;
     std::string renderer;
+    std::string context;  // how the GL context was made (GlContext::description)
     double cpuMs = 0, glMs = 0;
     nlohmann::json toJson() const;
     std::string summary() const;  // one line

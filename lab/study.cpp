@@ -293,7 +293,7 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
     for (const std::string& name : scenes) {
         Scene s = sceneByName.at(name);
         if (!quick) s.camera.width *= 2, s.camera.height *= 2;
-        if (gl && !ctx) ctx = std::make_unique<gpu::GlContext>(s.camera.width, s.camera.height, false);
+        if (gl && !ctx) ctx = std::make_unique<gpu::GlContext>(s.camera.width, s.camera.height);
 
         // The ground truth: the same tile, the full blade geometry.
         TruthOptions topt;

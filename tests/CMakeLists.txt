@@ -33,6 +33,7 @@ if(TURF_BUILD_GL)
   # every other AddressSanitizer check stays on.
   turf_test(gl_test ENV "ASAN_OPTIONS=detect_leaks=0:halt_on_error=1")
   target_link_libraries(gl_test PRIVATE turf_lab)
+  add_dependencies(gl_test turf)
 endif()
 turf_test(scene_test)
 target_link_libraries(scene_test PRIVATE turf_scene)

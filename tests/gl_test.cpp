@@ -75,7 +75,7 @@ TEST(Glsl, EveryStageCompilesWithGlslangValidator) {
 
 TEST(GlProbe, SharedFunctionsAgreeBitForBit) {
     NEED_GL();
-    gpu::GlContext ctx(16, 16, false);
+    gpu::GlContext ctx(16, 16);
     flushDenormals();
     std::mt19937 rng(11);
     std::uniform_real_distribution<float> u(-2, 2);
@@ -183,7 +183,7 @@ INSTANTIATE_TEST_SUITE_P(Scenes, Parity,
 TEST(GlRender, WholeFrameColourWithinParityBound) {
     NEED_GL();
     Frame f = test::loadFrame("occluders");
-    gpu::GlContext ctx(f.scene.camera.width, f.scene.camera.height, false);
+    gpu::GlContext ctx(f.scene.camera.width, f.scene.camera.height);
     gpu::GlRenderer gl(f);
     gpu::GlImage img = gl.render();
     raster::RenderOutput cpu = raster::renderCpu(f);
@@ -197,6 +197,12 @@ TEST(GlRender, WholeFrameColourWithinParityBound) {
 
 TEST(Viewer, ScriptedRunWritesTheScreenshot) {
     NEED_GL();
+    // The viewer's window is GLFW's and needs a display (scripts/test starts
+    // Xvfb for this test alone); every other GL test runs headless on EGL.
+    if (!std::getenv("DISPLAY")) {
+        if (requireGl() && std::getenv("TURF_REQUIRE_VIEWER")) FAIL() << "no DISPLAY for the viewer";
+        GTEST_SKIP() << "the viewer's window needs a display (DISPLAY is unset)";
+    }
     Frame f = test::loadFrame("crest");
     auto png = std::filesystem::temp_directory_path() / ("turf_view_" + std::to_string(::getpid()) + ".png");
     std::filesystem::remove(png);
@@ -217,9 +223,46 @@ TEST(GlRender, UniformStructsMatch) {
     // misspelt, unused or optimised away, and none is missing from the list.
     NEED_GL();
     Frame f = test::loadFrame("occluders");
-    gpu::GlContext ctx(16, 16, false);
+    gpu::GlContext ctx(16, 16);
     gpu::GlRenderer gl(f);
     auto ours = gpu::GlRenderer::grassUniformNames();
     std::sort(ours.begin(), ours.end());
     EXPECT_EQ(gl.activeGrassUniforms(), ours);
+}
+
+namespace {
+
+// `turf ARGS` with DISPLAY unset (and `extraEnv` set), stdout and stderr.
+std::pair<int, std::string> turfHeadless(const std::string& extraEnv, const std::string& args) {
+    const std::string cmd =
+        "env -u DISPLAY " + extraEnv + " '" + std::string(TURF_BINARY) + "' " + args + " 2>&1";
+    std::string out;
+    FILE* p = popen(cmd.c_str(), "r");
+    if (!p) return {-1, ""};
+    char buf[4096];
+    std::size_t n;
+    while ((n = fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
+    const int st = pclose(p);
+    return {WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st), out};
+}
+
+}  // namespace
+
+// Off-screen GL needs no display: the EGL device platform (Mesa's software
+// device here, a GPU's on a server), chosen by --gl-device or
+// TURF_GL_DEVICE; a device that does not exist is one clear line and exit 1.
+TEST(GlContext, HeadlessOnEglWithAChosenDevice) {
+    NEED_GL();
+    const std::string out = (std::filesystem::temp_directory_path() / "turf_headless.png").string();
+    const std::string render =
+        "render '" + test::sceneFile("flat_top").string() + "' --backend gl -o '" + out + "'";
+    auto [status, text] = turfHeadless("", render);
+    EXPECT_EQ(status, 0) << text;
+    EXPECT_NE(text.find("EGL device 0 of"), std::string::npos) << text;
+    auto [badStatus, badText] = turfHeadless("", "--gl-device 40 " + render);
+    EXPECT_EQ(badStatus, 1) << badText;
+    EXPECT_NE(badText.find("EGL device(s), 0 to"), std::string::npos) << badText;
+    auto [envStatus, envText] = turfHeadless("TURF_GL_DEVICE=x", render);
+    EXPECT_EQ(envStatus, 1) << envText;
+    EXPECT_NE(envText.find("TURF_GL_DEVICE is \"x\""), std::string::npos) << envText;
 }
