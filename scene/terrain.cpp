@@ -75,7 +75,7 @@ std::vector<glm::vec3> curvaturesFromNormals(const Mesh& m) {
         if (!(len2 > 0)) return;
         const double k = double(glm::dot(m.normals[i] - m.normals[j], -e)) / double(len2);
         const glm::vec3 t = m.tangents[i], b = glm::cross(m.normals[i], t);
-        double c = glm::dot(e, t), s = glm::dot(e, b), r = std::sqrt(c * c + s * s);
+        double c = double(glm::dot(e, t)), s = double(glm::dot(e, b)), r = std::sqrt(c * c + s * s);
         if (!(r > 0)) return;
         c /= r, s /= r;
         const double row[3] = {c * c, 2 * c * s, s * s};

@@ -250,7 +250,7 @@ TEST(TileTruth, AtTheSampledDirectionsItIsTheBake) {
         for (int c = 0; c < 3; ++c) {
             double baked = 0, tt = 0, pt = 0, d2 = 0, spread = 0;
             for (int t = 0; t < T; ++t) {
-                const double b = a.images[(std::size_t(m) * T + t) * 3 + c];
+                const double b = double(a.images[(std::size_t(m) * T + t) * 3 + c]);
                 baked += b;
                 tt += double(texel[t][c]);
                 pt += double(point[t][c]);
