@@ -68,7 +68,7 @@ struct Steps {
     }
     sh::GrassDepth depth(const sh::GrassDirections& d, const sh::TexelFootprint& f, const sh::GrassInputs& in,
                          const sh::GrassParams& p) const {
-        return sh::grassDepth(d, f, in, p, t.depthSampler(), t.views.pointSampler());
+        return sh::grassDepth(d, f, in, p, t.depthSampler());
     }
 };
 
@@ -166,7 +166,7 @@ std::string tracePixel(const Frame& fr, int x, int yTop) {
         o("    the view ray never leaves the layer (grass.glsl layerExit): every depth sample but the "
           "sentinel is reached\n");
     else
-        o("    the view ray leaves the curved layer after %.6g m (grass.glsl layerExit): only blades before "
+        o("    the view ray leaves the curved layer after %.6g m (grass.glsl layerExit): only samples before "
           "that are reached\n",
           double(z.exitDistance));
     o("    coverage %.6f (weight of the reached samples), mean distance %.6f tile units\n",

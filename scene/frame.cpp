@@ -49,7 +49,6 @@ Frame prepareFrame(const Scene& s, const BtfAsset& a) {
     g.sunRadiance = s.sunRadiance;
     g.tileSize = s.grass.tileSize;
     g.layerHeight = f.layerHeight;
-    g.bakeLayerHeight = h;
     g.btfWidth = a.width;
     g.btfHeight = a.height;
     g.numViews = a.views.size();

@@ -196,29 +196,21 @@ float layerExit(vec3 viewLocal, vec3 curvature, float layerHeight) {
 // with the same view and texel weights as the colour. The one rule for the
 // depth samples: a sample is reached when it holds a distance (not the
 // sentinel -1) that the ray travels before it leaves the layer (`exitTiles`,
-// tile units; < 0: it never leaves) and, on a ray that leaves, is a blade:
-// such a ray misses the soil, so a flat-tile soil hit (at the bake's h /
-// cos(theta) of that view, found without a division from the view's
-// paraboloid point: cos = (1 - r^2) / (1 + r^2)) only says that no blade
-// came first. Coverage is the weight of the reached samples, the distance
-// their weighted mean; a sample not reached is never averaged into a
-// distance. Returns (coverage, weighted distance sum).
-vec2 depthCoverage(TexelFootprint f, DirectionWeights vw, sampler3D depthMaps, sampler2D viewPoints,
-                   float exitTiles, float bakeLayerHeight, int texels) {
+// tile units; < 0: it never leaves). A flat-tile soil hit counts like a
+// blade: on a grazing ray the last view ring's soil hits say little of
+// where that ray meets a blade, and counting them as unreached was measured
+// worse against the truth (docs/design.md §1.4). Coverage is the weight of
+// the reached samples, the distance their weighted mean; a sample not
+// reached is never averaged into a distance. Returns (coverage, weighted
+// distance sum).
+vec2 depthCoverage(TexelFootprint f, DirectionWeights vw, sampler3D depthMaps, float exitTiles, int texels) {
     float coverage = 0.0f;
     float dist = 0.0f;
     for (int b = 0; b < 3; ++b) {
-        vec2 q = pointAt(viewPoints, vw.ids[b]);
-        float r2 = q.x * q.x + q.y * q.y;
         for (int t = 0; t < texels; ++t) {
             float w = vw.w[b] * f.w[t];
             float d = texelFetch(depthMaps, ivec3(f.texel[t].x, f.texel[t].y, vw.ids[b]), 0).x;
-            bool reached = d >= 0.0f;
-            if (exitTiles >= 0.0f) {
-                bool soil = d * (1.0f - r2) >= 0.999f * bakeLayerHeight * (1.0f + r2);
-                reached = reached && d < exitTiles && !soil;
-            }
-            if (reached) {
+            if (d >= 0.0f && (exitTiles < 0.0f || d < exitTiles)) {
                 coverage = coverage + w;
                 dist = dist + w * d;
             }
@@ -375,12 +367,11 @@ struct GrassDepth {
 };
 
 GrassDepth grassDepth(GrassDirections d, TexelFootprint f, GrassInputs inputs, GrassParams p,
-                      sampler3D depthMaps, sampler2D viewPoints) {
+                      sampler3D depthMaps) {
     GrassDepth z;
     z.exitDistance = p.silhouettes != 0 ? layerExit(inputs.viewLocal, inputs.curvature, p.layerHeight) : -1.0f;
     float exitTiles = z.exitDistance < 0.0f ? -1.0f : z.exitDistance / p.tileSize;
-    vec2 cd = depthCoverage(f, d.view, depthMaps, viewPoints, exitTiles, p.bakeLayerHeight,
-                            p.seamBlending != 0 ? 4 : 1);
+    vec2 cd = depthCoverage(f, d.view, depthMaps, exitTiles, p.seamBlending != 0 ? 4 : 1);
     z.coverage = cd.x;
     z.distanceSum = cd.y;
     z.keep = p.silhouettes == 0 || cd.x >= 0.5f;
@@ -420,6 +411,6 @@ GrassFragment grassFragment(GrassInputs inputs, GrassParams p, isampler2D viewTo
     GrassTexels t = grassTexels(d, f, inputs, p, mean, eigenY, eigenCb, eigenCr, weightsY, weightsCb,
                                 weightsCr);
     vec3 ycbcr = blendTexels(t, f, p);
-    GrassDepth z = grassDepth(d, f, inputs, p, depthMaps, viewPoints);
+    GrassDepth z = grassDepth(d, f, inputs, p, depthMaps);
     return grassOutput(ycbcr, z, p);
 }

@@ -14,7 +14,6 @@
     FIELD(vec3, sunRadiance)                                                              \
     FIELD(float, tileSize)      /* metres per tile (tile coordinates are world / it) */  \
     FIELD(float, layerHeight)   /* metres from the soil to the proxy surface */          \
-    FIELD(float, bakeLayerHeight) /* the bake's h, tile units: where its rays met the soil */ \
     FIELD(float, lodPixelAngle) /* level of detail: radians per pixel; 0 = off */        \
     FIELD(int, btfWidth)                                                                  \
     FIELD(int, btfHeight)                                                                 \

@@ -167,7 +167,7 @@ TEST(Silhouettes, HillsDiscardOnlyWhereTheRayLeavesTheLayer) {
                                              on.scene.camera.position, on.layerHeight))
                 << name << " " << i;
         }
-        // Measured: crest 17, hillside_low_sun 7 of 38,400 pixels.
+        // Measured: crest 5, hillside_low_sun 4 of 38,400 pixels.
         EXPECT_GT(changed, 0u) << name << " has a silhouette";
         EXPECT_LT(changed, a.fb.color.size() / 50) << name << ": only at the crest";
         std::printf("%s: silhouettes change %zu pixels\n", name, changed);
