@@ -167,3 +167,34 @@ TEST(Cli, AssetErrorsNameTheSceneFileAndField) {
         EXPECT_FALSE(fs::exists(dir / "x.png"));
     }
 }
+
+// `turf compare`: an image against itself is exact, with the silhouettes in
+// agreement; against a truth it names both scores; a size mismatch or a
+// file without colour is one line and exit 1.
+TEST(Cli, CompareScoresColourAndSilhouettes) {
+    const fs::path a = scratch("cmp_a.exr"), small = scratch("cmp_small.exr");
+    ASSERT_EQ(runTurf({"render", scene("crest"), "-o", a.string()}).status, 0);
+    Outcome same = runTurf({"compare", a.string(), a.string()});
+    EXPECT_EQ(same.status, 0) << same.output;
+    EXPECT_NE(same.output.find("colour: rmse 0.00000"), std::string::npos) << same.output;
+    EXPECT_NE(same.output.find("iou 1.0000"), std::string::npos) << same.output;
+    // A smaller frame of the same scene: refused, naming the file and the size.
+    const fs::path json = scratch("small.json");
+    {
+        std::ifstream in(scene("crest"));
+        std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+        const std::string from = "\"width\": 240, \"height\": 160";
+        ASSERT_NE(text.find(from), std::string::npos);
+        text.replace(text.find(from), from.size(), "\"width\": 120, \"height\": 80");
+        const std::string btf = "\"../data/small.btf\"";
+        text.replace(text.find(btf), btf.size(),
+                     "\"" + (turf::test::sourceDir() / "tests/data/small.btf").string() + "\"");
+        std::ofstream(json) << text;
+    }
+    ASSERT_EQ(runTurf({"render", json.string(), "-o", small.string()}).status, 0);
+    Outcome mismatch = runTurf({"compare", a.string(), small.string()});
+    EXPECT_EQ(mismatch.status, 1) << mismatch.output;
+    EXPECT_NE(mismatch.output.find("size"), std::string::npos) << mismatch.output;
+    Outcome missing = runTurf({"compare", a.string(), scratch("nothing.exr").string()});
+    EXPECT_EQ(missing.status, 1) << missing.output;
+}
