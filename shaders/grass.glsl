@@ -134,6 +134,7 @@ int wrapTexel(int i, int n) { return (i + n) % n; }
 struct TexelFootprint {
     ivec2 texel[4];
     float w[4];
+    int count;  // texels the later steps fetch: 4, or 1 with seam blending off
 };
 
 TexelFootprint texelFootprint(vec2 uv, GrassParams p) {
@@ -164,6 +165,7 @@ TexelFootprint texelFootprint(vec2 uv, GrassParams p) {
     f.w[1] = ax * (1.0f - ay);
     f.w[2] = (1.0f - ax) * ay;
     f.w[3] = ax * ay;
+    f.count = p.seamBlending != 0 ? 4 : 1;
     return f;
 }
 
@@ -203,11 +205,11 @@ float layerExit(vec3 viewLocal, vec3 curvature, float layerHeight) {
 // the reached samples, the distance their weighted mean; a sample not
 // reached is never averaged into a distance. Returns (coverage, weighted
 // distance sum).
-vec2 depthCoverage(TexelFootprint f, DirectionWeights vw, sampler3D depthMaps, float exitTiles, int texels) {
+vec2 depthCoverage(TexelFootprint f, DirectionWeights vw, sampler3D depthMaps, float exitTiles) {
     float coverage = 0.0f;
     float dist = 0.0f;
     for (int b = 0; b < 3; ++b) {
-        for (int t = 0; t < texels; ++t) {
+        for (int t = 0; t < f.count; ++t) {
             float w = vw.w[b] * f.w[t];
             float d = texelFetch(depthMaps, ivec3(f.texel[t].x, f.texel[t].y, vw.ids[b]), 0).x;
             if (d >= 0.0f && (exitTiles < 0.0f || d < exitTiles)) {
@@ -319,8 +321,7 @@ GrassTexels grassTexels(GrassDirections d, TexelFootprint f, GrassInputs inputs,
     t.first[0] = groupsY > 0 ? gY[0] : zero;
     t.first[1] = groupsCb > 0 ? gCb[0] : zero;
     t.first[2] = groupsCr > 0 ? gCr[0] : zero;
-    int texels = p.seamBlending != 0 ? 4 : 1;
-    for (int k = 0; k < texels; ++k) {
+    for (int k = 0; k < f.count; ++k) {
         vec4 m = texelFetch(mean, f.texel[k], 0);
         t.mean[k] = vec3(m.x, m.y, m.z);
         t.sum[k] = vec3(eigenSum(eigenY, f.texel[k], gY, groupsY), 0.0f, 0.0f);
@@ -329,7 +330,7 @@ GrassTexels grassTexels(GrassDirections d, TexelFootprint f, GrassInputs inputs,
             t.sum[k].z = eigenSum(eigenCr, f.texel[k], gCr, groupsCr);
         }
     }
-    for (int k = texels; k < 4; ++k) {  // seam blending off: unused, but defined
+    for (int k = f.count; k < 4; ++k) {  // seam blending off: unused, but defined
         t.mean[k] = vec3(0.0f, 0.0f, 0.0f);
         t.sum[k] = vec3(0.0f, 0.0f, 0.0f);
     }
@@ -342,8 +343,7 @@ vec3 blendTexels(GrassTexels t, TexelFootprint f, GrassParams p) {
     float y = 0.0f;
     float cb = 0.0f;
     float cr = 0.0f;
-    int texels = p.seamBlending != 0 ? 4 : 1;
-    for (int k = 0; k < texels; ++k) {
+    for (int k = 0; k < f.count; ++k) {
         y = y + f.w[k] * (t.mean[k].x + t.sum[k].x);
         if (p.chroma != 0) {
             cb = cb + f.w[k] * (t.mean[k].y + t.sum[k].y);
@@ -371,7 +371,7 @@ GrassDepth grassDepth(GrassDirections d, TexelFootprint f, GrassInputs inputs, G
     GrassDepth z;
     z.exitDistance = p.silhouettes != 0 ? layerExit(inputs.viewLocal, inputs.curvature, p.layerHeight) : -1.0f;
     float exitTiles = z.exitDistance < 0.0f ? -1.0f : z.exitDistance / p.tileSize;
-    vec2 cd = depthCoverage(f, d.view, depthMaps, exitTiles, p.seamBlending != 0 ? 4 : 1);
+    vec2 cd = depthCoverage(f, d.view, depthMaps, exitTiles);
     z.coverage = cd.x;
     z.distanceSum = cd.y;
     z.keep = p.silhouettes == 0 || cd.x >= 0.5f;
