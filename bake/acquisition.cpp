@@ -18,9 +18,10 @@ Acquisition::Acquisition(const BakeConfig& c, const TileMesh& mesh, const Direct
     : c_(c), mesh_(mesh), views_(views), lights_(lights), tracer_(mesh) {}
 
 // Adds, for every light, the radiance toward -d of one path; returns nothing
-// else (the sum lands in perLight, 3 floats per light).
+// else (the sum lands in perLight, 3 floats per light, and its sky part in
+// skyOnly, 3 floats).
 void Acquisition::radianceSample(int texel, int view, int sample, glm::vec3 viewDir, float* perLight,
-                                 std::uint64_t& rays) const {
+                                 float* skyOnly, std::uint64_t& rays) const {
     const float h = tracer_.layerHeight();
     KeyedRandom rng(c_.seed, std::uint64_t(texel), std::uint64_t(view), std::uint64_t(sample));
     // Stratified position inside the texel.
@@ -36,7 +37,7 @@ void Acquisition::radianceSample(int texel, int view, int sample, glm::vec3 view
     PathHit first = world.toPathHit(tracer_.intersect(o, -viewDir, 0.0f, inf));
     ++rays;
     const glm::vec3 sky(c_.skyRadiance[0], c_.skyRadiance[1], c_.skyRadiance[2]);
-    addPathRadiance(world, first, c_.effects, lights_.directions, sky, rng, perLight, rays);
+    addPathRadiance(world, first, c_.effects, lights_.directions, sky, rng, perLight, rays, skyOnly);
 }
 
 ViewImages Acquisition::renderView(int v) {
@@ -44,6 +45,7 @@ ViewImages Acquisition::renderView(int v) {
     ViewImages out;
     out.rgb.assign(std::size_t(nL) * T * 3, 0.0f);
     out.depth.assign(T, -1.0f);
+    out.sky.assign(std::size_t(T) * 3, 0.0f);
     const glm::vec3 viewDir = views_.directions[v];
     const float h = tracer_.layerHeight();
     tbb::parallel_for(0, c_.height, [&](int y) {
@@ -53,9 +55,11 @@ ViewImages Acquisition::renderView(int v) {
         for (int x = 0; x < c_.width; ++x) {
             int texel = y * c_.width + x;
             std::fill(acc.begin(), acc.end(), 0.0f);
+            float skyAcc[3] = {0, 0, 0};
             for (int s = 0; s < c_.samplesPerTexel; ++s)
-                radianceSample(texel, v, s, viewDir, acc.data(), rays);
+                radianceSample(texel, v, s, viewDir, acc.data(), skyAcc, rays);
             float inv = 1.0f / float(c_.samplesPerTexel);
+            for (int k = 0; k < 3; ++k) out.sky[std::size_t(texel) * 3 + k] = skyAcc[k] * inv;
             for (int l = 0; l < nL; ++l)
                 for (int k = 0; k < 3; ++k)
                     out.rgb[(std::size_t(l) * T + texel) * 3 + k] = acc[3 * l + k] * inv;

@@ -17,7 +17,8 @@ namespace turf {
 
 struct ViewImages {
     std::vector<float> rgb;    // lights x texels x 3, linear
-    std::vector<float> depth;  // texels; -1 where the centre ray reaches the soil or the limit
+    std::vector<float> depth;  // texels; -1 where nothing is met within the travel limit
+    std::vector<float> sky;    // texels x 3, linear: the sky's part alone (no direct sun)
 };
 
 class Acquisition {
@@ -29,7 +30,7 @@ public:
     std::uint64_t raysTraced() const { return rays_.load(); }
 
 private:
-    void radianceSample(int texel, int view, int sample, glm::vec3 viewDir, float* perLight,
+    void radianceSample(int texel, int view, int sample, glm::vec3 viewDir, float* perLight, float* skyOnly,
                         std::uint64_t& rays) const;
 
     const BakeConfig& c_;

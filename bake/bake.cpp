@@ -45,6 +45,7 @@ void writeCheckpoint(const fs::path& p, const std::string& configSum, const View
     };
     append(img.rgb);
     append(img.depth);
+    append(img.sky);
     bytes += checksumHex(bytes.data(), bytes.size());
     writeFileAtomic(p, bytes);
 }
@@ -53,7 +54,7 @@ bool readCheckpoint(const fs::path& p, const std::string& configSum, std::size_t
                     std::size_t depthSize, ViewImages& img) {
     if (!fs::exists(p)) return false;
     std::string b = readFileBytes(p);
-    std::size_t want = 8 + configSum.size() + 16 + (rgbSize + depthSize) * 4 + 16;
+    std::size_t want = 8 + configSum.size() + 24 + (rgbSize + depthSize * 4) * 4 + 16;
     if (b.size() != want || std::memcmp(b.data(), kCheckpointMagic, 8) != 0) return false;
     if (b.compare(8, configSum.size(), configSum) != 0) return false;
     if (checksumHex(b.data(), b.size() - 16) != b.substr(b.size() - 16)) return false;
@@ -68,7 +69,7 @@ bool readCheckpoint(const fs::path& p, const std::string& configSum, std::size_t
         off += n * 4;
         return true;
     };
-    return take(img.rgb, rgbSize) && take(img.depth, depthSize);
+    return take(img.rgb, rgbSize) && take(img.depth, depthSize) && take(img.sky, depthSize * 3);
 }
 
 struct Baked {
@@ -107,6 +108,7 @@ Baked runBake(const BakeConfig& c, const fs::path* checkpoints, const BakeOption
     for (auto& f : F) f.assign(std::size_t(T) * M, 0.0f);
     if (c.storeImages) a.images.assign(std::size_t(M) * T * 3, 0.0f);
     a.depth.assign(std::size_t(nV) * T, -1.0f);
+    a.sky.assign(std::size_t(nV) * T * 3, 0.0f);
     Progress progress(opt.progress, nV, "bake", "view");
     for (int v = 0; v < nV; ++v) {
         if (v == opt.interruptAfterViews) throw Interrupted();
@@ -131,6 +133,11 @@ Baked runBake(const BakeConfig& c, const fs::path* checkpoints, const BakeOption
             }
         }
         std::copy(img.depth.begin(), img.depth.end(), a.depth.begin() + std::size_t(v) * T);
+        for (int t = 0; t < T; ++t) {
+            const float* rgb = &img.sky[std::size_t(t) * 3];
+            auto ycc = rgbToYcbcr(rgb[0], rgb[1], rgb[2]);
+            for (int k = 0; k < 3; ++k) a.sky[(std::size_t(v) * T + t) * 3 + k] = ycc[k];
+        }
         progress.update(v + 1, acq.raysTraced());
     }
     progress.finish();

@@ -50,11 +50,14 @@ inline glm::vec3 cosineSample(glm::vec3 n, float u1, float u2) {
 // World provides
 //   PathHit intersect(glm::vec3 o, glm::vec3 d, float tnear) const;
 //   bool occluded(glm::vec3 o, glm::vec3 d, float tnear) const;
-// `rays` counts the rays traced.
+// `rays` counts the rays traced. `skyOnly` (3 floats, optional) receives the
+// sky's part alone, the radiance with the sun hidden: the same for every
+// light, and what a point in shadow keeps (docs/design.md §5, shadows). It
+// is taken from the same path, so it costs no ray and changes no other bit.
 template <class World>
 void addPathRadiance(const World& world, PathHit hit, const BakeEffects& fx,
                      std::span<const glm::vec3> lights, glm::vec3 sky, KeyedRandom& rng, float* perLight,
-                     std::uint64_t& rays) {
+                     std::uint64_t& rays, float* skyOnly = nullptr) {
     using namespace path;
     const int nL = int(lights.size());
     glm::vec3 throughput(1.0f);
@@ -104,6 +107,8 @@ void addPathRadiance(const World& world, PathHit hit, const BakeEffects& fx,
                 glm::vec3 add = throughput * sky;
                 for (int l = 0; l < nL; ++l)
                     for (int k = 0; k < 3; ++k) perLight[3 * l + k] += add[k];
+                if (skyOnly)
+                    for (int k = 0; k < 3; ++k) skyOnly[k] += add[k];
             }
             break;
         }

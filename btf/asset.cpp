@@ -39,6 +39,7 @@ std::vector<DataFile> dataFiles(int w, int h, int views, int images, const std::
         f.push_back({std::string("weights_") + kChannelNames[c] + ".exr", counts[c], images, 1});
     }
     f.push_back({"depth.exr", w, h * views, 1});
+    f.push_back({"sky.exr", w, h * views, 3});
     if (withImages) f.push_back({"images.exr", w, h * images, 3});
     return f;
 }
@@ -64,6 +65,7 @@ void saveAsset(const BtfAsset& a, const fs::path& dir) {
             payload.push_back(a.channels[c].weights);
         }
         payload.push_back(a.depth);
+        payload.push_back(a.sky);
         if (withImages) payload.push_back(a.images);
         TURF_CHECK(T > 0 && M > 0, "empty asset");
 
@@ -89,8 +91,9 @@ void saveAsset(const BtfAsset& a, const fs::path& dir) {
             const DataFile& f = files[i];
             std::vector<std::string> names;
             if (f.channels == 3)
-                names = (f.name == "mean.exr") ? std::vector<std::string>{"Y", "Cb", "Cr"}
-                                               : std::vector<std::string>{"R", "G", "B"};
+                names = (f.name == "mean.exr" || f.name == "sky.exr")
+                            ? std::vector<std::string>{"Y", "Cb", "Cr"}
+                            : std::vector<std::string>{"R", "G", "B"};
             else
                 names = {"Y"};
             writeExr(tmp / f.name, asImage(f.width, f.height, names, payload[i]));
@@ -143,7 +146,8 @@ json readManifest(const fs::path& dir, bool verify) {
                 "; this turf reads version " + std::to_string(kAssetVersion) +
                 (m.contains("version") && m["version"].is_number() && m["version"] > kAssetVersion
                      ? " (the asset is newer than this turf: update turf)"
-                     : " (since version 2 the depth maps hold soil hits): bake the asset again"));
+                     : " (version 2 added soil hits to the depth maps, version 3 the sky's part "
+                       "alone): bake the asset again"));
     if (!verify) return m;
     if (manifestText(m) != text)
         throw InputError(file, "(text)", "is not in the exact form turf writes (was it edited by hand?)");
@@ -276,7 +280,12 @@ BtfAsset readAsset(const fs::path& dir, bool withImages, bool verify) {
         if (a.depth[i] != -1.0f && !(a.depth[i] >= 0.0f))
             throw InputError((dir / "depth.exr").string(), "texel " + std::to_string(i),
                              "is neither a distance >= 0 nor the sentinel -1");
-    if (withImages) a.images = std::move(data[8].pixels);
+    a.sky = std::move(data[8].pixels);
+    for (std::size_t i = 0; i < a.sky.size(); ++i)
+        if (!std::isfinite(a.sky[i]))
+            throw InputError((dir / "sky.exr").string(), "texel " + std::to_string(i / 3),
+                             "is not a finite number");
+    if (withImages) a.images = std::move(data[9].pixels);
     return a;
 }
 

@@ -17,7 +17,8 @@ namespace turf {
 
 inline constexpr const char* kAssetFormat = "turf-btf";
 // 2: the depth maps hold soil hits too (version 1 stored -1 there).
-inline constexpr int kAssetVersion = 2;
+// 3: the sky's part of every view alone (sky.exr), for shadows.
+inline constexpr int kAssetVersion = 3;
 inline constexpr const char* kChannelNames[3] = {"Y", "Cb", "Cr"};
 
 // One colour channel's PCA (paper §3.2, eq. 2-4): F ~ mean + U F'.
@@ -56,7 +57,11 @@ struct BtfAsset {
     DirectionSet views, lights;
     std::vector<float> mean;               // texels x 3 (Y, Cb, Cr)
     std::array<ChannelBasis, 3> channels;  // Y, Cb, Cr
-    std::vector<float> depth;   // views x texels: first hit (blade or soil), -1 = none within the limit
+    std::vector<float> depth;  // views x texels: first hit (blade or soil), -1 = none within the limit
+    // views x texels x 3 (Y, Cb, Cr): the radiance with the sun hidden, the
+    // sky's part alone (zero when the bake had no sky). What a texel keeps in
+    // shadow or under a sun below its horizon (docs/design.md §5).
+    std::vector<float> sky;
     std::vector<float> images;  // optional: images x texels x 3, linear RGB
     nlohmann::json tile;        // tile parameters the bake used
     nlohmann::json bake;        // bake config, effects included

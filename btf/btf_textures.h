@@ -20,6 +20,7 @@ struct BtfTextures {
     std::array<std::vector<float>, 3> eigenByTexel;  // the same values, groups innermost (the CPU's)
     std::array<std::vector<float>, 3> weights;       // groups x images x RGBA
     std::vector<float> depth;                        // W x H x views x R
+    std::vector<float> sky;                          // W x H x views x RGBA: (Y, Cb, Cr, 0), sun hidden
     DirectionTextures views, lights;
 
     glsl::sampler2D meanSampler() const { return {mean.data(), width, height, 1, 4}; }
@@ -28,6 +29,7 @@ struct BtfTextures {
     }
     glsl::sampler2D weightSampler(int c) const { return {weights[c].data(), groups[c], numImages, 1, 4}; }
     glsl::sampler3D depthSampler() const { return {depth.data(), width, height, numViews, 1}; }
+    glsl::sampler3D skySampler() const { return {sky.data(), width, height, numViews, 4}; }
 };
 
 // Packs the asset; at most 256 coefficients per channel (MAX_GROUPS).

@@ -11,7 +11,7 @@ std::string readShaderFile(const std::string& name) {
 }
 
 std::vector<ShaderStage> programStages(Program program) {
-    const std::vector<std::string> grass = {"interface.glsl", "btf_common.glsl", "grass.glsl"};
+    const std::vector<std::string> grass = {"interface.glsl", "btf_common.glsl", "sun.glsl", "grass.glsl"};
     auto with = [](std::vector<std::string> v, std::initializer_list<std::string> more) {
         v.insert(v.end(), more);
         return v;
@@ -23,10 +23,14 @@ std::vector<ShaderStage> programStages(Program program) {
         case Program::GrassReplay:
             return {{GL_VERTEX_SHADER, {"replay.vert"}},
                     {GL_FRAGMENT_SHADER, with(grass, {"grass_samplers.glsl", "replay.frag"})}};
+        case Program::ShadowCaster:
+            return {{GL_VERTEX_SHADER, {"btf_common.glsl", "sun.glsl", "shadow.vert"}},
+                    {GL_FRAGMENT_SHADER, {"shadow.frag"}}};
         case Program::Lambert:
             break;
     }
-    const std::vector<std::string> lambert = {"interface.glsl", "btf_common.glsl", "lambert.glsl"};
+    const std::vector<std::string> lambert = {"interface.glsl", "btf_common.glsl", "sun.glsl",
+                                              "lambert.glsl"};
     return {{GL_VERTEX_SHADER, with(lambert, {"lambert.vert"})},
             {GL_FRAGMENT_SHADER, with(lambert, {"lambert.frag"})}};
 }

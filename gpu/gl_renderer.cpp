@@ -113,9 +113,15 @@ void setLambertUniforms(GLuint p, const LambertUniforms& u) {
 #undef TURF_SET_LAMBERT
 }
 
+// The grass program's samplers, unit i for kSamplers[i]; the shadow map,
+// drawn per frame, takes the unit after them.
 const char* kSamplers[] = {"u_viewTopology", "u_viewPoints", "u_lightTopology", "u_lightPoints",
                            "u_mean",         "u_eigenY",     "u_eigenCb",       "u_eigenCr",
-                           "u_weightsY",     "u_weightsCb",  "u_weightsCr",     "u_depthMaps"};
+                           "u_weightsY",     "u_weightsCb",  "u_weightsCr",     "u_depthMaps",
+                           "u_skyMaps"};
+constexpr int kSamplerCount = int(std::size(kSamplers));
+constexpr int kShadowUnit = kSamplerCount;         // 13
+constexpr int kReplayInputUnit = kShadowUnit + 1;  // 14: of the 16 units GL 4.5 guarantees
 
 }  // namespace
 
@@ -124,7 +130,7 @@ namespace {
 struct Target {
     GLuint fbo = 0, depth = 0;
     std::vector<GLuint> colors;
-    Target(int w, int h, int colorCount) {
+    Target(int w, int h, int colorCount, GLenum colorFormat = GL_RGBA32F) {
         glGenFramebuffers(1, &fbo);
         glBindFramebuffer(GL_FRAMEBUFFER, fbo);
         std::vector<GLenum> bufs;
@@ -132,7 +138,10 @@ struct Target {
             GLuint c;
             glGenTextures(1, &c);
             glBindTexture(GL_TEXTURE_2D, c);
-            glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, w, h, 0, GL_RGBA, GL_FLOAT, nullptr);
+            glTexImage2D(GL_TEXTURE_2D, 0, GLint(colorFormat), w, h, 0, GL_RGBA, GL_FLOAT, nullptr);
+            glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+            glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+            glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, 0);
             glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0 + i, GL_TEXTURE_2D, c, 0);
             colors.push_back(c);
             bufs.push_back(GL_COLOR_ATTACHMENT0 + i);
@@ -167,21 +176,70 @@ struct GlRenderer::Impl {
     const Frame* frame;
     // The grass program twice: writing gl_FragDepth (depth offset on) or not,
     // so that a scene without occluders keeps early depth rejection.
-    GLuint grassProgram = 0, grassDepthProgram = 0, grassReplay = 0, lambertProgram = 0;
+    GLuint grassProgram = 0, grassDepthProgram = 0, grassReplay = 0, lambertProgram = 0, casterProgram = 0;
     std::vector<GLuint> textures;  // in kSamplers order
-    GpuMesh proxy;
+    GpuMesh proxy, soil;
     std::vector<GpuMesh> occluders;
+    // The sun's shadow map: an R32F target of frame.shadow.size, or a 1 x 1
+    // texture holding 1 (no shadows); drawn by drawShadowMap.
+    std::unique_ptr<Target> shadowTarget;
+    GLuint noShadow = 0;
+    double shadowMilliseconds = 0;
+    GLuint shadowTexture() const { return shadowTarget ? shadowTarget->colors[0] : noShadow; }
+
+    void drawShadowMap() {
+        const Frame& f = *frame;
+        if (!f.effects.shadows || f.shadow.casterCount == 0) {
+            shadowTarget.reset();
+            shadowMilliseconds = 0;
+            return;
+        }
+        const int n = f.shadow.size;
+        auto t0 = std::chrono::steady_clock::now();
+        if (!shadowTarget || shadowSize != n) {
+            shadowTarget.reset();
+            shadowTarget = std::make_unique<Target>(n, n, 1, GL_R32F);
+            shadowSize = n;
+        }
+        glBindFramebuffer(GL_FRAMEBUFFER, shadowTarget->fbo);
+        glViewport(0, 0, n, n);
+        glClearColor(1.0f, 1.0f, 1.0f, 1.0f);
+        glClearDepth(1.0);
+        glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+        glEnable(GL_DEPTH_TEST);
+        glDepthFunc(GL_LESS);
+        glUseProgram(casterProgram);
+        glProgramUniformMatrix4fv(casterProgram, loc(casterProgram, "u_sunViewProj"), 1, GL_FALSE,
+                                  glm::value_ptr(f.shadow.viewProj));
+        // Occluders, then the soil: the oracle's order.
+        for (const GpuMesh& o : occluders) {
+            glBindVertexArray(o.vao);
+            glDrawElements(GL_TRIANGLES, o.count, GL_UNSIGNED_INT, nullptr);
+        }
+        if (f.shadow.terrainCasts) {
+            glBindVertexArray(soil.vao);
+            glDrawElements(GL_TRIANGLES, soil.count, GL_UNSIGNED_INT, nullptr);
+        }
+        glFinish();
+        shadowMilliseconds =
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    }
+    int shadowSize = 0;
     GLuint replayQuad = 0, replayVbo = 0;
     std::unique_ptr<Target> target;  // kept between frames (the viewer)
     int targetW = 0, targetH = 0;
 
     void bindGrassTextures(GLuint prog) {
-        for (int i = 0; i < 12; ++i) {
+        for (int i = 0; i < kSamplerCount; ++i) {
             glActiveTexture(GL_TEXTURE0 + i);
-            GLenum target = (i == 5 || i == 6 || i == 7 || i == 11) ? GL_TEXTURE_3D : GL_TEXTURE_2D;
+            GLenum target =
+                (i == 5 || i == 6 || i == 7 || i == 11 || i == 12) ? GL_TEXTURE_3D : GL_TEXTURE_2D;
             glBindTexture(target, textures[i]);
             glProgramUniform1i(prog, loc(prog, kSamplers[i]), i);
         }
+        glActiveTexture(GL_TEXTURE0 + kShadowUnit);
+        glBindTexture(GL_TEXTURE_2D, shadowTexture());
+        glProgramUniform1i(prog, loc(prog, "u_shadowMap"), kShadowUnit);
     }
 };
 
@@ -192,6 +250,7 @@ GlRenderer::GlRenderer(const Frame& f) : impl_(std::make_unique<Impl>()) {
     m.grassDepthProgram = buildProgram(programStages(Program::Grass), "#define TURF_WRITES_DEPTH 1\n");
     m.grassReplay = buildProgram(programStages(Program::GrassReplay));
     m.lambertProgram = buildProgram(programStages(Program::Lambert));
+    m.casterProgram = buildProgram(programStages(Program::ShadowCaster));
     const BtfTextures& t = f.btf;
     auto topo = [&](const DirectionTextures& d) {
         return texture(GL_TEXTURE_2D, GL_RGBA32I, GL_RGBA_INTEGER, GL_INT, d.width, d.topologyRows, 1,
@@ -211,7 +270,12 @@ GlRenderer::GlRenderer(const Frame& f) : impl_(std::make_unique<Impl>()) {
                                      1, t.weights[c].data()));
     m.textures.push_back(
         texture(GL_TEXTURE_3D, GL_R32F, GL_RED, GL_FLOAT, t.width, t.height, t.numViews, t.depth.data()));
+    m.textures.push_back(
+        texture(GL_TEXTURE_3D, GL_RGBA32F, GL_RGBA, GL_FLOAT, t.width, t.height, t.numViews, t.sky.data()));
+    const float one = 1.0f;
+    m.noShadow = texture(GL_TEXTURE_2D, GL_R32F, GL_RED, GL_FLOAT, 1, 1, 1, &one);
     m.proxy = upload(f.geometry.proxy, true);
+    m.soil = upload(f.geometry.soil, false);
     for (const Mesh& o : f.geometry.occluders) m.occluders.push_back(upload(o, false));
     const float quad[12] = {-1, -1, 1, -1, 1, 1, -1, -1, 1, 1, -1, 1};
     glGenVertexArrays(1, &m.replayQuad);
@@ -228,7 +292,10 @@ GlRenderer::GlRenderer(const Frame& f) : impl_(std::make_unique<Impl>()) {
 GlRenderer::~GlRenderer() {
     Impl& m = *impl_;
     glDeleteTextures(GLsizei(m.textures.size()), m.textures.data());
+    glDeleteTextures(1, &m.noShadow);
+    m.shadowTarget.reset();
     release(m.proxy);
+    release(m.soil);
     for (auto& o : m.occluders) release(o);
     glDeleteBuffers(1, &m.replayVbo);
     glDeleteVertexArrays(1, &m.replayQuad);
@@ -237,6 +304,7 @@ GlRenderer::~GlRenderer() {
     m.target.reset();
     glDeleteProgram(m.grassReplay);
     glDeleteProgram(m.lambertProgram);
+    glDeleteProgram(m.casterProgram);
 }
 
 std::vector<std::string> GlRenderer::grassUniformNames() {
@@ -259,6 +327,18 @@ std::vector<std::string> GlRenderer::activeGrassUniforms() const {
     return names;
 }
 
+std::vector<float> GlRenderer::shadowMap() const {
+    const Impl& m = *impl_;
+    if (!m.shadowTarget) return {};
+    std::vector<float> out(std::size_t(m.shadowSize) * m.shadowSize);
+    glBindFramebuffer(GL_FRAMEBUFFER, m.shadowTarget->fbo);
+    glReadBuffer(GL_COLOR_ATTACHMENT0);
+    glPixelStorei(GL_PACK_ALIGNMENT, 1);
+    glReadPixels(0, 0, m.shadowSize, m.shadowSize, GL_RED, GL_FLOAT, out.data());
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    return out;
+}
+
 void GlRenderer::updateUniforms(const Frame& f) {
     impl_->frame = &f;
     setGrassUniforms(impl_->grassProgram, f.grass);
@@ -277,6 +357,11 @@ GlImage GlRenderer::render(bool readBack, int windowWidth, int windowHeight) {
         m.targetH = H;
     }
     Target& target = *m.target;
+    glDisable(GL_CULL_FACE);
+    glDisable(GL_BLEND);
+    glDisable(GL_MULTISAMPLE);
+    auto t0 = std::chrono::steady_clock::now();
+    m.drawShadowMap();
     glBindFramebuffer(GL_FRAMEBUFFER, target.fbo);
     glViewport(0, 0, W, H);
     glClearColor(f.background.x, f.background.y, f.background.z, 1.0f);
@@ -284,12 +369,11 @@ GlImage GlRenderer::render(bool readBack, int windowWidth, int windowHeight) {
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
     glEnable(GL_DEPTH_TEST);
     glDepthFunc(GL_LESS);
-    glDisable(GL_CULL_FACE);
-    glDisable(GL_BLEND);
-    glDisable(GL_MULTISAMPLE);
-    auto t0 = std::chrono::steady_clock::now();
     // Occluders, then the grass proxy: the oracle's order.
     glUseProgram(m.lambertProgram);
+    glActiveTexture(GL_TEXTURE0);
+    glBindTexture(GL_TEXTURE_2D, m.shadowTexture());
+    glProgramUniform1i(m.lambertProgram, loc(m.lambertProgram, "u_shadowMap"), 0);
     for (std::size_t i = 0; i < m.occluders.size(); ++i) {
         setLambertUniforms(m.lambertProgram, f.occluders[i]);
         glBindVertexArray(m.occluders[i].vao);
@@ -305,6 +389,7 @@ GlImage GlRenderer::render(bool readBack, int windowWidth, int windowHeight) {
     GlImage img;
     img.milliseconds =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    img.shadowMilliseconds = m.shadowMilliseconds;
     img.width = W;
     img.height = H;
     if (readBack) {
@@ -329,33 +414,27 @@ GlImage GlRenderer::render(bool readBack, int windowWidth, int windowHeight) {
 ReplayOutput GlRenderer::replay(const std::vector<float>& in, int W, int H) {
     Impl& m = *impl_;
     setGrassUniforms(m.grassReplay, m.frame->grass);
-    // One RGBA32F texture per GrassCapture texel (replay.frag reads them back).
-    std::array<std::vector<glm::vec4>, 4> planes;
-    for (auto& p : planes) p.resize(std::size_t(W) * H);
+    // The capture's four texels side by side, one RGBA32F texture 4 W wide
+    // (replay.frag reads them back).
+    std::vector<glm::vec4> planes(std::size_t(W) * H * 4);
     for (std::size_t i = 0; i < std::size_t(W) * H; ++i) {
         const shader::GrassCapture c = shader::captureFromFloats(&in[i * shader::kCaptureFloats]);
-        planes[0][i] = c.t0;
-        planes[1][i] = c.t1;
-        planes[2][i] = c.t2;
-        planes[3][i] = c.t3;
+        planes[4 * i] = c.t0;
+        planes[4 * i + 1] = c.t1;
+        planes[4 * i + 2] = c.t2;
+        planes[4 * i + 3] = c.t3;
     }
-    GLuint tex[4];
-    for (int k = 0; k < 4; ++k)
-        tex[k] = texture(GL_TEXTURE_2D, GL_RGBA32F, GL_RGBA, GL_FLOAT, W, H, 1, planes[k].data());
+    GLuint inputs = texture(GL_TEXTURE_2D, GL_RGBA32F, GL_RGBA, GL_FLOAT, 4 * W, H, 1, planes.data());
+    if (!m.shadowTarget) m.drawShadowMap();  // the frame's own, as a render would draw it
     Target target(W, H, 2);
     glBindFramebuffer(GL_FRAMEBUFFER, target.fbo);
     glViewport(0, 0, W, H);
     glDisable(GL_DEPTH_TEST);
     glUseProgram(m.grassReplay);
     m.bindGrassTextures(m.grassReplay);
-    const char* names[4] = {"u_in0", "u_in1", "u_in2", "u_in3"};
-    for (int k = 0; k < 4; ++k) {
-        // Units 12-15: the grass samplers take 0-11, and 16 units are all a
-        // GL 4.5 fragment stage is guaranteed. A new sampler needs a unit here.
-        glActiveTexture(GL_TEXTURE12 + k);
-        glBindTexture(GL_TEXTURE_2D, tex[k]);
-        glProgramUniform1i(m.grassReplay, loc(m.grassReplay, names[k]), 12 + k);
-    }
+    glActiveTexture(GL_TEXTURE0 + kReplayInputUnit);
+    glBindTexture(GL_TEXTURE_2D, inputs);
+    glProgramUniform1i(m.grassReplay, loc(m.grassReplay, "u_inputs"), kReplayInputUnit);
     glBindVertexArray(m.replayQuad);
     glDrawArrays(GL_TRIANGLES, 0, 6);
     glFinish();
@@ -366,7 +445,7 @@ ReplayOutput GlRenderer::replay(const std::vector<float>& in, int W, int H) {
         out.depth.push_back(v.x);
         out.keep.push_back(v.y > 0.5f);
     }
-    glDeleteTextures(4, tex);
+    glDeleteTextures(1, &inputs);
     glBindVertexArray(0);
     glEnable(GL_DEPTH_TEST);
     return out;

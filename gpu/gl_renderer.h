@@ -17,7 +17,8 @@ struct GlImage {
     int width = 0, height = 0;
     std::vector<glm::vec4> color;  // bottom row first, as glReadPixels
     std::vector<float> depth;
-    double milliseconds = 0;  // draw + finish, without upload or read-back
+    double milliseconds = 0;        // draw + finish, without upload or read-back (shadow pass included)
+    double shadowMilliseconds = 0;  // the shadow pass alone
 };
 
 struct ReplayOutput {
@@ -45,6 +46,9 @@ public:
     // linked GL program has (sorted): a test holds the two equal.
     static std::vector<std::string> grassUniformNames();
     std::vector<std::string> activeGrassUniforms() const;
+    // The sun's shadow map the last render drew, bottom row first (empty
+    // when shadows were off); the oracle's is raster::renderShadowMap.
+    std::vector<float> shadowMap() const;
     // Re-reads the uniforms (the viewer changes the camera, sun, counts).
     void updateUniforms(const Frame& frame);
 

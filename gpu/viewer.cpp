@@ -84,6 +84,11 @@ void onKey(GLFWwindow* w, int key, int, int action, int) {
         case GLFW_KEY_6:
             g.nearestDirection ^= 1;
             break;
+        case GLFW_KEY_7:
+            // Shadows: the pass and the lookups (scene/frame.cpp refreshShadow).
+            s.frame->effects.shadows = !s.frame->effects.shadows;
+            refreshShadow(*s.frame);
+            break;
         case GLFW_KEY_EQUAL:
             g.coefY = std::min(maxY, g.coefY + 4);
             break;
@@ -188,10 +193,10 @@ int runViewer(Frame& frame, const ViewerOptions& opt) {
             std::snprintf(
                 title, sizeof title,
                 "turf view - %.1f ms/frame - Y %d Cb %d Cr %d - [1] silhouettes %s [2] occlusion %s "
-                "[3] seams %s [4] chroma %s [5] lod %s [6] %s directions",
+                "[3] seams %s [4] chroma %s [5] lod %s [6] %s directions [7] shadows %s",
                 avg, g.coefY, g.coefCb, g.coefCr, g.silhouettes ? "on" : "off", g.depthOffset ? "on" : "off",
                 g.seamBlending ? "on" : "off", g.chroma ? "on" : "off", g.lodPixelAngle > 0 ? "on" : "off",
-                g.nearestDirection ? "nearest" : "three");
+                g.nearestDirection ? "nearest" : "three", g.shadows ? "on" : "off");
             glfwSetWindowTitle(w, title);
         }
         if (opt.frames > 0)

@@ -12,8 +12,12 @@ namespace turf::shader {
 namespace {
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wunused-function"
+// In dependency order, not sorted: sun.glsl first.
+// clang-format off
+#include "shaders/sun.glsl"
 #include "shaders/grass.glsl"
 #include "shaders/lambert.glsl"
+// clang-format on
 #pragma GCC diagnostic pop
 
 }  // namespace

@@ -22,6 +22,14 @@ struct Framebuffer {
     Framebuffer(int w, int h, glm::vec4 clearColor, float clearDepth = 1.0f)
         : width(w), height(h), color(std::size_t(w) * h, clearColor), depth(std::size_t(w) * h, clearDepth) {}
     std::size_t index(int x, int y) const { return std::size_t(y) * width + x; }
+    // A depth target alone (the sun's shadow map): no colour is kept.
+    static Framebuffer depthOnly(int w, int h) {
+        Framebuffer fb(0, 0, glm::vec4(0));
+        fb.width = w;
+        fb.height = h;
+        fb.depth.assign(std::size_t(w) * h, 1.0f);
+        return fb;
+    }
 };
 
 // RGB plus depth as a top-row-first image: channels R, G, B, Z.

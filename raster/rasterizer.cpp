@@ -283,7 +283,7 @@ void shadeFragment(Framebuffer& fb, const SetupTriangle& s, std::uint32_t ti, co
     if (!dr.program->shade(f)) return;
     float depth = early ? z : std::clamp(f.fragDepth, 0.0f, 1.0f);
     if (!(depth < fb.depth[pix])) return;
-    fb.color[pix] = f.fragColor;
+    if (!fb.color.empty()) fb.color[pix] = f.fragColor;
     fb.depth[pix] = depth;
     if (dr.capture && fb.captureStride > 0) {
         float* c = &fb.capture[pix * fb.captureStride];

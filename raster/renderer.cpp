@@ -18,13 +18,14 @@ namespace {
 // Flattened: the whole fragment stage inlined into one function, so the
 // texture fetches and the per-group loops compile as one body (measured in
 // docs/performance.md); inlining changes no arithmetic.
-[[gnu::flatten]] sh::GrassFragment runGrass(const Frame& fr, const sh::GrassParams& p,
+[[gnu::flatten]] sh::GrassFragment runGrass(const Frame& fr, const ShadowMap& sm, const sh::GrassParams& p,
                                             const sh::GrassInputs& in) {
     const BtfTextures& t = fr.btf;
     return sh::grassFragment(in, p, t.views.topologySampler(), t.views.pointSampler(),
                              t.lights.topologySampler(), t.lights.pointSampler(), t.meanSampler(),
                              t.eigenSampler(0), t.eigenSampler(1), t.eigenSampler(2), t.weightSampler(0),
-                             t.weightSampler(1), t.weightSampler(2), t.depthSampler());
+                             t.weightSampler(1), t.weightSampler(2), t.depthSampler(), t.skySampler(),
+                             sm.sampler());
 }
 
 // The rasterizer's varyings of the grass draw and its G-buffer are the
@@ -39,10 +40,10 @@ sh::GrassInputs grassInputsAt(const float* varyings, float fragCoordZ) {
 
 class GrassProgram final : public FragmentProgram {
 public:
-    GrassProgram(const Frame& f, const GrassUniforms& u) : frame_(f), p_(u) {}
+    GrassProgram(const Frame& f, const ShadowMap& sm, const GrassUniforms& u) : frame_(f), map_(sm), p_(u) {}
     bool writesDepth() const override { return p_.depthOffset != 0; }
     bool shade(FragmentContext& f) const override {
-        sh::GrassFragment r = runGrass(frame_, p_, grassInputsAt(f.varyings, f.fragCoordZ));
+        sh::GrassFragment r = runGrass(frame_, map_, p_, grassInputsAt(f.varyings, f.fragCoordZ));
         f.fragColor = r.color;
         f.fragDepth = r.depth;
         return r.keep;
@@ -50,25 +51,48 @@ public:
 
 private:
     const Frame& frame_;
+    const ShadowMap& map_;
     sh::GrassParams p_;
 };
 
 class LambertProgram final : public FragmentProgram {
 public:
-    explicit LambertProgram(const LambertUniforms& u) : p_(u) {}
+    LambertProgram(const LambertUniforms& u, const ShadowMap& sm) : p_(u), map_(sm) {}
     bool writesDepth() const override { return false; }
     bool shade(FragmentContext& f) const override {
-        f.fragColor = sh::lambertFragment(glm::vec3(f.varyings[0], f.varyings[1], f.varyings[2]), p_);
+        f.fragColor =
+            sh::lambertFragment(glm::vec3(f.varyings[0], f.varyings[1], f.varyings[2]),
+                                glm::vec3(f.varyings[3], f.varyings[4], f.varyings[5]), p_, map_.sampler());
         return true;
     }
 
 private:
     sh::LambertParams p_;
+    const ShadowMap& map_;
 };
+
+// The shadow map's draws keep the depth alone.
+class ShadowCasterProgram final : public FragmentProgram {
+public:
+    bool writesDepth() const override { return false; }
+    bool shade(FragmentContext&) const override { return true; }
+};
+
+Draw casterDraw(const Mesh& m, const glm::mat4& sunViewProj, const FragmentProgram* prog) {
+    Draw d;
+    d.numVaryings = 0;
+    d.program = prog;
+    d.indices = m.indices;
+    d.vertices.resize(m.positions.size());
+    tbb::parallel_for(std::size_t(0), m.positions.size(), [&](std::size_t i) {
+        d.vertices[i].position = sh::shadowCasterVertex(m.positions[i], sunViewProj);
+    });
+    return d;
+}
 
 Draw lambertDraw(const Mesh& m, const LambertUniforms& u, const FragmentProgram* prog) {
     Draw d;
-    d.numVaryings = 3;
+    d.numVaryings = 6;
     d.program = prog;
     d.indices = m.indices;
     d.vertices.resize(m.positions.size());
@@ -77,6 +101,7 @@ Draw lambertDraw(const Mesh& m, const LambertUniforms& u, const FragmentProgram*
         sh::LambertVarying o = sh::lambertVertex(m.positions[i], m.normals[i], p);
         d.vertices[i].position = o.position;
         for (int k = 0; k < 3; ++k) d.vertices[i].varyings[k] = o.normal[k];
+        for (int k = 0; k < 3; ++k) d.vertices[i].varyings[3 + k] = o.worldPos[k];
     });
     return d;
 }
@@ -101,19 +126,43 @@ Draw grassDraw(const Mesh& m, const GrassUniforms& u, const FragmentProgram* pro
 
 }  // namespace
 
+ShadowMap renderShadowMap(const Frame& fr) {
+    ShadowMap sm;
+    if (!fr.effects.shadows || fr.shadow.casterCount == 0) return sm;
+    DenormalsFlushed denormals;
+    auto t0 = std::chrono::steady_clock::now();
+    Framebuffer fb = Framebuffer::depthOnly(fr.shadow.size, fr.shadow.size);
+    ShadowCasterProgram caster;
+    // Occluders, then the soil: the GL back end's order.
+    std::vector<Draw> draws;
+    for (const Mesh& m : fr.geometry.occluders) draws.push_back(casterDraw(m, fr.shadow.viewProj, &caster));
+    if (fr.shadow.terrainCasts) draws.push_back(casterDraw(fr.geometry.soil, fr.shadow.viewProj, &caster));
+    rasterize(fb, draws);
+    sm.size = fr.shadow.size;
+    sm.depth = std::move(fb.depth);
+    sm.milliseconds =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    return sm;
+}
+
 RenderOutput renderCpu(const Frame& fr, const RenderOptions& opt) {
     DenormalsFlushed denormals;  // the vertex stage too
     auto t0 = std::chrono::steady_clock::now();
     const Camera& cam = fr.scene.camera;
-    RenderOutput out{Framebuffer(cam.width, cam.height, glm::vec4(fr.background, 1.0f)), {}, {}, 0, 0};
+    RenderOutput out{renderShadowMap(fr),
+                     Framebuffer(cam.width, cam.height, glm::vec4(fr.background, 1.0f)),
+                     {},
+                     {},
+                     0,
+                     0};
     if (opt.captureGrass) {
         out.fb.captureStride = sh::kCaptureFloats;
         out.fb.capture.assign(std::size_t(cam.width) * cam.height * out.fb.captureStride, 0.0f);
     }
     std::vector<LambertProgram> occluders;
     occluders.reserve(fr.occluders.size());
-    for (const auto& u : fr.occluders) occluders.emplace_back(u);
-    GrassProgram grass(fr, fr.grass);
+    for (const auto& u : fr.occluders) occluders.emplace_back(u, out.shadowMap);
+    GrassProgram grass(fr, out.shadowMap, fr.grass);
     // Occluders first, then the grass: its depth offset must see them in the
     // depth buffer (paper §3.3, external occlusion). Draw indices:
     // grassDrawIndex in renderer.h.
@@ -129,9 +178,9 @@ RenderOutput renderCpu(const Frame& fr, const RenderOptions& opt) {
     return out;
 }
 
-sh::GrassFragment shadeGrass(const Frame& fr, const sh::GrassInputs& in) {
+sh::GrassFragment shadeGrass(const Frame& fr, const ShadowMap& sm, const sh::GrassInputs& in) {
     DenormalsFlushed denormals;
-    return runGrass(fr, fr.grass, in);
+    return runGrass(fr, sm, fr.grass, in);
 }
 
 sh::GrassInputs capturedInputs(const Framebuffer& fb, std::size_t pixel) {

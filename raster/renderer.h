@@ -19,7 +19,20 @@ struct RenderOptions {
     bool coverage = false;      // keep which triangle wrote each pixel
 };
 
+// The sun's shadow map (shaders/sun.glsl): window depth of the nearest
+// caster per texel, bottom row first; 1 x 1 holding 1 when shadows are off.
+struct ShadowMap {
+    int size = 1;
+    std::vector<float> depth{1.0f};
+    double milliseconds = 0;
+    glsl::sampler2D sampler() const { return {depth.data(), size, size, 1, 1}; }
+};
+
+// The casters of frame.shadow drawn from the sun with the main pass's rules.
+ShadowMap renderShadowMap(const Frame& frame);
+
 struct RenderOutput {
+    ShadowMap shadowMap;  // the frame's, drawn first
     Framebuffer fb;
     RasterStats stats;
     CoverageIds coverage;
@@ -29,8 +42,10 @@ struct RenderOutput {
 
 RenderOutput renderCpu(const Frame& frame, const RenderOptions& options = {});
 
-// The fragment stage of the grass alone on given inputs (fragment replay).
-shader::GrassFragment shadeGrass(const Frame& frame, const shader::GrassInputs& in);
+// The fragment stage of the grass alone on given inputs (fragment replay),
+// with the frame's shadow map (renderShadowMap).
+shader::GrassFragment shadeGrass(const Frame& frame, const ShadowMap& shadowMap,
+                                 const shader::GrassInputs& in);
 // The grass inputs the render captured at a pixel (RenderOptions::captureGrass).
 shader::GrassInputs capturedInputs(const Framebuffer& fb, std::size_t pixel);
 

@@ -70,6 +70,10 @@ struct Steps {
                          const sh::GrassParams& p) const {
         return sh::grassDepth(d, f, in, p, t.depthSampler());
     }
+    sh::GrassSun sun(const sh::GrassDirections& d, const sh::TexelFootprint& f, const sh::GrassInputs& in,
+                     const sh::GrassDepth& z, const sh::GrassParams& p, const ShadowMap& sm) const {
+        return sh::grassSun(d, f, in, z, p, t.skySampler(), sm.sampler());
+    }
 };
 
 double traceDepthDistance(const Frame& fr, const sh::GrassInputs& in) {
@@ -176,8 +180,31 @@ std::string tracePixel(const Frame& fr, int x, int yTop) {
     o("    depth offset %s: window depth %.9g -> %.9g\n", p.depthOffset ? "on" : "off", double(in.fragCoordZ),
       double(z.depth));
 
-    const sh::GrassFragment frag = sh::grassOutput(ycbcr, z, p);
-    o("\n6. YCbCr -> linear RGB under the sun (grass.glsl grassOutput)\n");
+    o("    blade point (where the view ray meets the blades) (%.6g, %.6g, %.6g)\n", double(z.point.x),
+      double(z.point.y), double(z.point.z));
+
+    const sh::GrassSun sun = steps.sun(d, f, in, z, p, r.shadowMap);
+    o("\n6. Direct sun: the local horizon and the shadow map (docs/design.md §5; grass.glsl grassSun)\n");
+    o("    above the local horizon (sun.glsl sunAboveHorizon, lowest sampled light z %.4f): %.6f\n",
+      double(p.lowestLightZ), double(sun.horizon));
+    if (p.shadows != 0)
+        o("    shadow map %dx%d, %.3g mm texels (sun.glsl sunVisibility, 4x4 filter at the blade point): "
+          "visibility %.6f\n",
+          p.shadowMapSize, p.shadowMapSize, double(p.shadowTexelMeters) * 1000.0, double(sun.visibility));
+    else
+        o("    shadows off: visibility 1\n");
+    if (sun.direct < 1.0f) {
+        o("    sky's part alone (sky maps, same weights): Y %.7f  Cb %+.7f  Cr %+.7f\n", double(sun.sky.x),
+          double(sun.sky.y), double(sun.sky.z));
+        const sh::vec3 lit = sh::sunlit(ycbcr, sun, p);
+        o("    sky + %.6f (btf - sky) = Y %.7f  Cb %+.7f  Cr %+.7f\n", double(sun.direct), double(lit.x),
+          double(lit.y), double(lit.z));
+    } else {
+        o("    all of the sun arrives: the colour of step 4 unchanged\n");
+    }
+
+    const sh::GrassFragment frag = sh::grassOutput(sh::sunlit(ycbcr, sun, p), z, p);
+    o("\n7. YCbCr -> linear RGB under the sun (grass.glsl grassOutput)\n");
     o("    rgb = (%.7g, %.7g, %.7g)\n", double(frag.color.x), double(frag.color.y), double(frag.color.z));
     bool same = std::bit_cast<std::uint32_t>(frag.color.x) == std::bit_cast<std::uint32_t>(written.x) &&
                 std::bit_cast<std::uint32_t>(frag.color.y) == std::bit_cast<std::uint32_t>(written.y) &&

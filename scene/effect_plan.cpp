@@ -8,6 +8,7 @@
 #include <glm/geometric.hpp>
 
 #include "base/error.h"
+#include "scene/sun_shadow.h"
 
 namespace turf {
 
@@ -24,6 +25,20 @@ std::string onOff(bool b) {
 // repeated it; only a value the default does not have came from the scene.
 std::string fixedReason(const std::string& name, Toggle t, Toggle byDefault) {
     return name + ": " + onOff(t == Toggle::On) + (t == byDefault ? " (default)" : " (scene)");
+}
+
+// All of the points lie outside one clip plane of `vp`: none of their convex
+// hull is in view.
+bool outsideView(const glm::mat4& vp, const std::vector<glm::vec3>& points) {
+    std::vector<glm::vec4> c;
+    for (const glm::vec3& q : points) c.push_back(vp * glm::vec4(q, 1.0f));
+    for (int axis = 0; axis < 3; ++axis)
+        for (float sign : {-1.0f, 1.0f}) {
+            bool all = true;
+            for (const glm::vec4& k : c) all = all && sign * k[axis] > k.w;
+            if (all) return true;
+        }
+    return false;
 }
 
 }  // namespace
@@ -60,7 +75,9 @@ bool triangleMayExitLayer(const Mesh& proxy, std::size_t t, glm::vec3 eye, float
     return (1.0f - cosMin * cosMin) * g * g >= 1.0f - 1e-3f;
 }
 
-EffectPlan planEffects(const Scene& scene, const Mesh& proxy, float layerHeight, const BtfTraits& btf) {
+EffectPlan planEffects(const Scene& scene, const SceneGeometry& geometry, float layerHeight,
+                       const BtfTraits& btf) {
+    const Mesh& proxy = geometry.proxy;
     EffectPlan p;
     const Effects& fx = scene.effects;
     const Effects byDefault;
@@ -70,16 +87,9 @@ EffectPlan planEffects(const Scene& scene, const Mesh& proxy, float layerHeight,
     // outside one clip plane.
     std::vector<std::size_t> inViewTriangles;
     for (std::size_t t = 0; t < proxy.triangleCount(); ++t) {
-        glm::vec4 c[3];
-        for (int k = 0; k < 3; ++k) c[k] = vp * glm::vec4(proxy.positions[proxy.indices[3 * t + k]], 1.0f);
-        bool outside = false;
-        for (int axis = 0; axis < 3 && !outside; ++axis)
-            for (float sign : {-1.0f, 1.0f}) {
-                bool all = true;
-                for (int k = 0; k < 3; ++k) all = all && sign * c[k][axis] > c[k].w;
-                outside = outside || all;
-            }
-        if (!outside) inViewTriangles.push_back(t);
+        std::vector<glm::vec3> corners;
+        for (int k = 0; k < 3; ++k) corners.push_back(proxy.positions[proxy.indices[3 * t + k]]);
+        if (!outsideView(vp, corners)) inViewTriangles.push_back(t);
     }
 
     // Silhouettes: with them off every fragment is kept. With them on a
@@ -178,6 +188,46 @@ EffectPlan planEffects(const Scene& scene, const Mesh& proxy, float layerHeight,
     p.reasons.push_back(fx.lod == Toggle::Auto
                             ? "lod: off (auto: lod changes the picture, so only the scene turns it on)"
                             : fixedReason("lod", fx.lod, byDefault.lod));
+
+    // Shadows: with them on, a fragment's direct sun is what the sun's
+    // shadow map lets through (shaders/sun.glsl). Off gives the same bits
+    // where that is all of it for every fragment in view: where no caster's
+    // shadow volume (its box swept along the sun, grown by the filter's
+    // reach and the largest bias) reaches the view. The soil casts only
+    // where it can shadow itself (terrainMayShadowItself), with shadows on
+    // or auto alike, since otherwise it darkens nothing.
+    const glm::vec3 sun = scene.sunDirection;
+    p.terrainCastsShadows = terrainMayShadowItself(geometry.soil, sun);
+    if (fx.shadows == Toggle::Auto) {
+        const SunShadow fit = fitSunShadow(geometry, sun, scene.shadowMapSize, p.terrainCastsShadows);
+        std::string why;
+        if (fit.casterCount == 0) {
+            why = "nothing casts: no occluders, and the terrain cannot shadow itself under this sun";
+        } else if (p.terrainCastsShadows && !inViewTriangles.empty()) {
+            why = "the terrain can shadow itself under this sun";
+        } else {
+            float floorZ = std::numeric_limits<float>::infinity();
+            for (const glm::vec3& q : geometry.soil.positions) floorZ = std::min(floorZ, q.z);
+            const float margin = 12.0f * fit.texelMeters;
+            std::size_t reaching = 0;
+            for (const Mesh& o : geometry.occluders)
+                reaching += !outsideView(vp, shadowVolumeCorners(o, sun, floorZ, margin));
+            if (reaching > 0)
+                why = std::to_string(reaching) + " of " + std::to_string(geometry.occluders.size()) +
+                      " occluders can shadow what is in view";
+        }
+        p.shadows = !why.empty() && why.rfind("nothing", 0) != 0;
+        if (!p.shadows && why.empty()) why = "no occluder's shadow can reach the view";
+        p.reasons.push_back("shadows: " + onOff(p.shadows) + " (auto: " + why + ")");
+    } else {
+        p.shadows = fx.shadows == Toggle::On;
+        p.reasons.push_back(fixedReason("shadows", fx.shadows, byDefault.shadows));
+    }
+    // A sun below the world horizon is a sunset: no direct sun where the
+    // ground faces away from it (sunAboveHorizon), the sky everywhere.
+    if (!(sun.z > 0.0f))
+        p.reasons.push_back("sun: below the horizon (z = " + std::to_string(sun.z).substr(0, 6) +
+                            "): direct sun only on slopes that face it, the sky's part elsewhere");
     return p;
 }
 

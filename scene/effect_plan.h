@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "scene/geometry.h"
 #include "scene/mesh.h"
 #include "scene/scene.h"
 
@@ -14,6 +15,8 @@ namespace turf {
 
 struct EffectPlan {
     bool silhouettes = false, externalOcclusion = false, seamBlending = true, chroma = true, lod = false;
+    bool shadows = false;
+    bool terrainCastsShadows = false;  // with shadows on: the soil is drawn into the shadow map
     // One per effect, "name: on|off (why)", why saying where the decision
     // came from: "scene" (the scene's value, one the default does not have),
     // "default" (the value Effects{} starts with; the Scene cannot tell
@@ -30,9 +33,11 @@ struct BtfTraits {
 };
 
 // The contract of auto (docs/design.md §5): it turns an effect off only
-// where off cannot change a bit of the picture. `proxy` is the grass proxy
-// surface (with the soil's curvatures), `layerHeight` in metres.
-EffectPlan planEffects(const Scene& scene, const Mesh& proxy, float layerHeight, const BtfTraits& btf);
+// where off cannot change a bit of the picture. `geometry` holds the grass
+// proxy surface (with the soil's curvatures), the soil and the occluders;
+// `layerHeight` in metres.
+EffectPlan planEffects(const Scene& scene, const SceneGeometry& geometry, float layerHeight,
+                       const BtfTraits& btf);
 
 // Can a fragment of proxy triangle `t` (its three vertices) see its view ray
 // leave the layer (layerExit in shaders/grass.glsl)? Conservative: false

@@ -32,7 +32,7 @@ Frame prepareFrame(const Scene& s, const BtfAsset& a) {
         maxDepth = std::max(maxDepth, d);
     }
     traits.maxOffset = maxDepth * s.grass.tileSize;
-    f.effects = planEffects(s, f.geometry.proxy, f.layerHeight, traits);
+    f.effects = planEffects(s, f.geometry, f.layerHeight, traits);
 
     auto coef = [&](int wanted, int stored, const char* field) {
         if (wanted < 0) return stored;
@@ -60,6 +60,8 @@ Frame prepareFrame(const Scene& s, const BtfAsset& a) {
     g.seamBlending = f.effects.seamBlending;
     g.chroma = f.effects.chroma;
     g.nearestDirection = s.grass.nearestDirection ? 1 : 0;
+    g.lowestLightZ = 1.0f;
+    for (const glm::vec3& l : a.lights.directions) g.lowestLightZ = std::min(g.lowestLightZ, l.z);
     // Radians per pixel at the image centre: the footprint the LoD rule reads.
     if (f.effects.lod)
         g.lodPixelAngle = 2.0f * std::tan(glm::radians(s.camera.fovYDeg) * 0.5f) / float(s.camera.height);
@@ -80,7 +82,30 @@ Frame prepareFrame(const Scene& s, const BtfAsset& a) {
         u.albedo = o.color;
         f.occluders.push_back(u);
     }
+    refreshShadow(f);
     return f;
+}
+
+void refreshShadow(Frame& f) {
+    // The soil casts where it can shadow itself under this sun (planEffects).
+    f.effects.terrainCastsShadows = terrainMayShadowItself(f.geometry.soil, f.scene.sunDirection);
+    if (f.effects.shadows)
+        f.shadow = fitSunShadow(f.geometry, f.scene.sunDirection, f.scene.shadowMapSize,
+                                f.effects.terrainCastsShadows);
+    else
+        f.shadow = SunShadow{};
+    // On with nothing to cast: every lookup would find no caster (1), so none is made.
+    const int on = f.effects.shadows && f.shadow.casterCount > 0 ? 1 : 0;
+    f.grass.shadows = on;
+    f.grass.sunViewProj = f.shadow.viewProj;
+    f.grass.shadowMapSize = f.shadow.size;
+    f.grass.shadowTexelMeters = f.shadow.texelMeters;
+    for (auto& o : f.occluders) {
+        o.shadows = on;
+        o.sunViewProj = f.shadow.viewProj;
+        o.shadowMapSize = f.shadow.size;
+        o.shadowTexelMeters = f.shadow.texelMeters;
+    }
 }
 
 void refreshCameraAndSun(Frame& f) {
@@ -93,6 +118,7 @@ void refreshCameraAndSun(Frame& f) {
         o.viewProj = vp;
         o.sunDirection = s.sunDirection;
     }
+    refreshShadow(f);
 }
 
 }  // namespace turf

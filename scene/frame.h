@@ -12,6 +12,7 @@
 #include "scene/effect_plan.h"
 #include "scene/geometry.h"
 #include "scene/scene.h"
+#include "scene/sun_shadow.h"
 #include "shaders/interface.h"
 
 namespace turf {
@@ -31,11 +32,14 @@ struct Frame {
     GrassUniforms grass{};  // the proxy surface at the top of the blade layer
     std::vector<LambertUniforms> occluders;
     glm::vec3 background{0};  // the sky behind everything
+    SunShadow shadow;         // with effects.shadows: the casters and the sun's projection
 };
 
 Frame prepareFrame(const Scene& scene, const BtfAsset& asset);
 // After the camera or the sun of frame.scene changed (the viewer): recompute
 // the uniforms that depend on them; effects and coefficient counts stay.
 void refreshCameraAndSun(Frame& frame);
+// The shadow map's projection and uniforms from frame.effects and the sun.
+void refreshShadow(Frame& frame);
 
 }  // namespace turf

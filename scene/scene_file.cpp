@@ -85,6 +85,7 @@ Scene sceneFromJsonText(const std::string& text, const std::string& name,
         if (!(glm::length(d) > 1e-6f)) throw InputError(name, "sun.direction", "is a zero vector");
         s.sunDirection = glm::normalize(d);
         s.sunRadiance = vec3Of(sun, "radiance", s.sunRadiance, 0, 1e4);
+        s.shadowMapSize = sun.integer("shadow_map_size", s.shadowMapSize, 16, 8192);
         sun.finish();
     }
     if (r.has("sky")) {
@@ -151,6 +152,7 @@ Scene sceneFromJsonText(const std::string& text, const std::string& name,
         fx.seamBlending = toggle(e, "seam_blending", fx.seamBlending);
         fx.chroma = toggle(e, "chroma", fx.chroma);
         fx.lod = toggle(e, "lod", fx.lod);
+        fx.shadows = toggle(e, "shadows", fx.shadows);
         e.finish();
     }
     r.finish();

@@ -1,6 +1,6 @@
 // The grass: vertex and fragment stages of the BTF proxy surface (paper §3.3,
 // docs/design.md §1.4). Shared by both back ends; needs interface.glsl and
-// btf_common.glsl first. The fragment stage is a sequence of named steps
+// btf_common.glsl and sun.glsl first. The fragment stage is a sequence of named steps
 // (grassFragment at the end); `turf trace` and `turf explain` call the same
 // steps and print what each returns, so no decision exists twice.
 //
@@ -10,6 +10,9 @@
 //   weightsY/Cb/Cr  sampler2D  groups x images, RGBA32F: F' of image m
 //   depthMaps       sampler3D  W x H x views, R32F: distance to the first hit
 //                   (blade or soil), or -1: nothing within the travel limit
+//   skyMaps         sampler3D  W x H x views, RGBA32F: (Y, Cb, Cr, 0) with the
+//                   sun hidden, the sky's part alone
+//   shadowMap       sampler2D  the sun's shadow map (sun.glsl)
 
 const int MAX_GROUPS = 64;  // up to 256 coefficients per channel
 const float PI = 3.14159265f;
@@ -221,19 +224,27 @@ vec2 depthCoverage(TexelFootprint f, DirectionWeights vw, sampler3D depthMaps, f
     return vec2(coverage, dist);
 }
 
-// External occlusion (§3.3), done geometrically (docs/design.md §2): the fragment
-// moves along the world view ray by the depth-map distance and is projected.
-// The distance is a filtered mean over neighbouring views, some steeper than
-// this one, so it is clamped to the layer: a blade never lies below the soil
-// (without the clamp the offset pushed grass behind its own soil).
-float offsetDepth(vec3 worldPos, vec3 viewLocal, vec2 coverageDist, float fragCoordZ,
-                  GrassParams p) {
-    if (p.depthOffset == 0 || !(coverageDist.x > 0.0f)) return fragCoordZ;
+// Where the view ray meets the blades (§3.3): the fragment moved along the
+// world view ray by the filtered depth-map distance, or the proxy top where
+// no sample was reached. The distance is a filtered mean over neighbouring
+// views, some steeper than this one, so it is clamped to the layer: a blade
+// never lies below the soil (without the clamp the offset pushed grass
+// behind its own soil). The depth offset projects this point; the shadow
+// lookup starts from it, so blade tips rise out of a rock's shadow.
+vec3 bladePoint(vec3 worldPos, vec3 viewLocal, vec2 coverageDist, GrassParams p) {
+    if (!(coverageDist.x > 0.0f)) return worldPos;
     float cosView = max(normalize3(viewLocal).z, 0.001f);
     float meters = min((coverageDist.y / coverageDist.x) * p.tileSize,
                        0.999f * p.layerHeight / cosView);
     vec3 ray = normalize3(worldPos - p.eye);
-    vec4 clip = transformPoint(p.viewProj, worldPos + ray * meters);
+    return worldPos + ray * meters;
+}
+
+// External occlusion (§3.3), done geometrically (docs/design.md §2): the
+// window depth of the blade point.
+float offsetDepth(vec3 point, vec2 coverageDist, float fragCoordZ, GrassParams p) {
+    if (p.depthOffset == 0 || !(coverageDist.x > 0.0f)) return fragCoordZ;
+    vec4 clip = transformPoint(p.viewProj, point);
     return (clip.z / clip.w) * 0.5f + 0.5f;
 }
 
@@ -364,6 +375,7 @@ struct GrassDepth {
     float distanceSum;   // their weighted distance sum, tile units
     bool keep;           // false: a silhouette, discarded
     float depth;         // window depth to write
+    vec3 point;          // where the view ray meets the blades (bladePoint), world
 };
 
 GrassDepth grassDepth(GrassDirections d, TexelFootprint f, GrassInputs inputs, GrassParams p,
@@ -375,7 +387,8 @@ GrassDepth grassDepth(GrassDirections d, TexelFootprint f, GrassInputs inputs, G
     z.coverage = cd.x;
     z.distanceSum = cd.y;
     z.keep = p.silhouettes == 0 || cd.x >= 0.5f;
-    z.depth = offsetDepth(inputs.worldPos, inputs.viewLocal, cd, inputs.fragCoordZ, p);
+    z.point = bladePoint(inputs.worldPos, inputs.viewLocal, cd, p);
+    z.depth = offsetDepth(z.point, cd, inputs.fragCoordZ, p);
     return z;
 }
 
@@ -389,7 +402,51 @@ GrassDepth grassDepth(GrassDirections d, TexelFootprint f, GrassInputs inputs, G
 // -0 and NaN give +0 on both back ends alike.
 float nonNegative(float x) { return x > 0.0f ? x : 0.0f; }
 
-// Step 6: YCbCr -> linear RGB under this scene's sun, with step 5's verdict.
+// Step 6 (docs/design.md §5, shadows): how much direct sun reaches the
+// blade point — the local horizon (sunAboveHorizon), then the shadow map —
+// and, where not all of it does, the sky's part alone from the sky maps,
+// filtered with the same view and texel weights as the colour. The colour
+// keeps the sky and `direct` of the rest: sky + direct (btf - sky).
+struct GrassSun {
+    float horizon;     // sunAboveHorizon of the local light direction
+    float visibility;  // the shadow map's verdict (1 with shadows off or no sun)
+    float direct;      // horizon x visibility
+    vec3 sky;          // (Y, Cb, Cr) with the sun hidden; zero where direct = 1 (not fetched)
+};
+
+GrassSun grassSun(GrassDirections d, TexelFootprint f, GrassInputs inputs, GrassDepth z, GrassParams p,
+                  sampler3D skyMaps, sampler2D shadowMap) {
+    GrassSun s;
+    float lightZ = normalize3(inputs.lightLocal).z;
+    s.horizon = sunAboveHorizon(lightZ, p.lowestLightZ);
+    s.visibility = 1.0f;
+    if (p.shadows != 0 && s.horizon > 0.0f)
+        s.visibility = sunVisibility(z.point, lightZ, p.sunDirection, p.sunViewProj, p.shadowMapSize,
+                                     p.shadowTexelMeters, shadowMap);
+    s.direct = s.horizon * s.visibility;
+    s.sky = vec3(0.0f, 0.0f, 0.0f);
+    if (s.direct < 1.0f) {
+        for (int b = 0; b < 3; ++b) {
+            for (int t = 0; t < f.count; ++t) {
+                float w = d.view.w[b] * f.w[t];
+                if (w != 0.0f) {
+                    vec4 q = texelFetch(skyMaps, ivec3(f.texel[t].x, f.texel[t].y, d.view.ids[b]), 0);
+                    s.sky = s.sky + vec3(q.x, q.y, q.z) * w;
+                }
+            }
+        }
+    }
+    return s;
+}
+
+// The colour with step 6's sun: unchanged (every bit) where all of it arrives.
+vec3 sunlit(vec3 ycbcr, GrassSun s, GrassParams p) {
+    if (!(s.direct < 1.0f)) return ycbcr;
+    vec3 sky = p.chroma != 0 ? s.sky : vec3(s.sky.x, 0.0f, 0.0f);
+    return sky + (ycbcr - sky) * s.direct;
+}
+
+// Step 7: YCbCr -> linear RGB under this scene's sun, with step 5's verdict.
 GrassFragment grassOutput(vec3 ycbcr, GrassDepth z, GrassParams p) {
     vec3 linear = ycbcrToRgb(ycbcr.x, ycbcr.y, ycbcr.z) * p.sunRadiance;
     vec3 rgb = vec3(nonNegative(linear.x), nonNegative(linear.y), nonNegative(linear.z));
@@ -400,17 +457,18 @@ GrassFragment grassOutput(vec3 ycbcr, GrassDepth z, GrassParams p) {
     return frag;
 }
 
-// The fragment stage: the six steps in order.
+// The fragment stage: the seven steps in order.
 GrassFragment grassFragment(GrassInputs inputs, GrassParams p, isampler2D viewTopology,
                             sampler2D viewPoints, isampler2D lightTopology, sampler2D lightPoints,
                             sampler2D mean, sampler3D eigenY, sampler3D eigenCb, sampler3D eigenCr,
                             sampler2D weightsY, sampler2D weightsCb, sampler2D weightsCr,
-                            sampler3D depthMaps) {
+                            sampler3D depthMaps, sampler3D skyMaps, sampler2D shadowMap) {
     GrassDirections d = grassDirections(inputs, p, viewTopology, viewPoints, lightTopology, lightPoints);
     TexelFootprint f = texelFootprint(inputs.uv, p);
     GrassTexels t = grassTexels(d, f, inputs, p, mean, eigenY, eigenCb, eigenCr, weightsY, weightsCb,
                                 weightsCr);
     vec3 ycbcr = blendTexels(t, f, p);
     GrassDepth z = grassDepth(d, f, inputs, p, depthMaps);
-    return grassOutput(ycbcr, z, p);
+    GrassSun s = grassSun(d, f, inputs, z, p, skyMaps, shadowMap);
+    return grassOutput(sunlit(ycbcr, s, p), z, p);
 }

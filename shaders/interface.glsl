@@ -25,14 +25,23 @@
     FIELD(int, depthOffset)                                                               \
     FIELD(int, seamBlending)                                                              \
     FIELD(int, chroma)                                                                    \
-    FIELD(int, nearestDirection) /* 1: the nearest sampled view and light alone */
+    FIELD(int, nearestDirection) /* 1: the nearest sampled view and light alone */         \
+    FIELD(float, lowestLightZ)  /* z of the light set's lowest direction (sun.glsl) */     \
+    FIELD(int, shadows)         /* 1: look the sun's shadow map up */                      \
+    FIELD(mat4, sunViewProj)    /* world -> the shadow map's clip space */                \
+    FIELD(int, shadowMapSize)   /* texels per side */                                     \
+    FIELD(float, shadowTexelMeters)
 
 #define TURF_LAMBERT_PARAMS(FIELD)                                \
     FIELD(mat4, viewProj)                                         \
     FIELD(vec3, sunDirection)   /* world, unit, toward the sun */ \
     FIELD(vec3, sunRadiance)                                      \
     FIELD(vec3, skyRadiance)                                      \
-    FIELD(vec3, albedo)
+    FIELD(vec3, albedo)                                           \
+    FIELD(int, shadows)                                           \
+    FIELD(mat4, sunViewProj)                                      \
+    FIELD(int, shadowMapSize)                                     \
+    FIELD(float, shadowTexelMeters)
 
 #define TURF_DECLARE_FIELD(type, name) type name;
 

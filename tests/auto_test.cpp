@@ -21,7 +21,8 @@ struct Knob {
 const Knob kKnobs[] = {{"silhouettes", &Effects::silhouettes},
                        {"external_occlusion", &Effects::externalOcclusion},
                        {"seam_blending", &Effects::seamBlending},
-                       {"chroma", &Effects::chroma}};
+                       {"chroma", &Effects::chroma},
+                       {"shadows", &Effects::shadows}};
 
 std::vector<std::filesystem::path> testScenes() {
     std::vector<std::filesystem::path> out;
@@ -36,6 +37,7 @@ bool decidedOn(const EffectPlan& p, const Knob& k) {
     return n == "silhouettes"          ? p.silhouettes
            : n == "external_occlusion" ? p.externalOcclusion
            : n == "seam_blending"      ? p.seamBlending
+           : n == "shadows"            ? p.shadows
                                        : p.chroma;
 }
 
@@ -70,6 +72,8 @@ TEST(Auto, NeverChangesTheColourOfAnyTestScene) {
     EXPECT_GT(skipped["silhouettes"], 0);
     EXPECT_GT(skipped["external_occlusion"], 0);
     EXPECT_LT(skipped["external_occlusion"], int(testScenes().size())) << "the occluder scenes keep it";
+    EXPECT_GT(skipped["shadows"], 0);
+    EXPECT_LT(skipped["shadows"], int(testScenes().size())) << "the occluder scenes keep them";
 }
 
 // Chroma: auto turns it off only for a BTF whose chroma is all zeros, and

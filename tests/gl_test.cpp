@@ -173,8 +173,35 @@ INSTANTIATE_TEST_SUITE_P(Scenes, Parity,
                                            ParityScene{"far_field_lod", 4}, ParityScene{"nearest", 4},
                                            ParityScene{"walking_height", 4},
                                            ParityScene{"hillside_low_sun", 1},
-                                           ParityScene{"ball_close_up", 4}),
+                                           ParityScene{"ball_close_up", 4}, ParityScene{"tall_shadow", 4}),
                          [](const auto& info) { return std::string(info.param.name); });
+
+// The sun's shadow map of both back ends, texel for texel: the same
+// rasterization rules (llvmpipe's) give the same bits; elsewhere the
+// differing texels are counted.
+TEST(GlRender, ShadowMapIsTheOraclesToTheBit) {
+    NEED_GL();
+    for (const char* name : {"occluders", "hillside_low_sun", "tall_shadow"}) {
+        Frame f = test::loadFrame(name);
+        ASSERT_TRUE(f.effects.shadows) << name;
+        gpu::GlContext ctx(f.scene.camera.width, f.scene.camera.height);
+        gpu::GlRenderer gl(f);
+        gl.render(false);
+        const std::vector<float> g = gl.shadowMap();
+        const raster::ShadowMap c = raster::renderShadowMap(f);
+        ASSERT_EQ(g.size(), c.depth.size()) << name;
+        std::size_t differ = 0, casters = 0;
+        for (std::size_t i = 0; i < g.size(); ++i) {
+            differ += std::bit_cast<std::uint32_t>(g[i]) != std::bit_cast<std::uint32_t>(c.depth[i]);
+            casters += c.depth[i] < 1.0f;
+        }
+        EXPECT_GT(casters, 1000u) << name;
+        if (ctx.renderer().find("llvmpipe") != std::string::npos) {
+            EXPECT_EQ(differ, 0u) << name;
+        }
+        std::printf("%s: shadow map %d^2, %zu caster texels, %zu differ\n", name, c.size, casters, differ);
+    }
+}
 
 // A whole frame of the default-sized occluders scene: every pixel's colour
 // within 0.05 of the oracle's (the bound of a clipped triangle's varyings on

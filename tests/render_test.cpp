@@ -132,7 +132,7 @@ TEST(DepthOffset, MatchesAHandComputation) {
     for (std::size_t i = 0; i < r.fb.depth.size(); i += 97) {
         if (r.coverage.draw[i] != raster::grassDrawIndex(f)) continue;
         const shader::GrassInputs in = raster::capturedInputs(r.fb, i);
-        const shader::GrassFragment o = raster::shadeGrass(f, in);
+        const shader::GrassFragment o = raster::shadeGrass(f, r.shadowMap, in);
         double dist = raster::traceDepthDistance(f, in);  // the filtered depth-map distance, tile units
         if (!(dist >= 0)) continue;
         glm::dvec3 p(in.worldPos), eye(f.grass.eye);
@@ -211,7 +211,7 @@ TEST(Capture, ShadingTheCaptureGivesThePixel) {
     int checked = 0;
     for (std::size_t i = 0; i < r.fb.color.size(); ++i) {
         if (r.coverage.draw[i] != raster::grassDrawIndex(f)) continue;
-        const shader::GrassFragment o = raster::shadeGrass(f, raster::capturedInputs(r.fb, i));
+        const shader::GrassFragment o = raster::shadeGrass(f, r.shadowMap, raster::capturedInputs(r.fb, i));
         ASSERT_TRUE(o.color == r.fb.color[i]) << "pixel " << i;
         ++checked;
     }

@@ -160,15 +160,18 @@ TEST(DepthOffset, NearTheNearPlaneAndBeyondTheFarPlaneIsDefined) {
         glm::vec3 wp = fr.grass.eye + forward * dist;
         glm::vec4 c = p.viewProj * glm::vec4(wp, 1);
         float z = c.z / c.w * 0.5f + 0.5f;
-        float d = sh::offsetDepth(wp, glm::vec3(0, 0, 1), glm::vec2(1.0f, 0.3f), z, p);
+        const glm::vec2 cd(1.0f, 0.3f);
+        float d = sh::offsetDepth(sh::bladePoint(wp, glm::vec3(0, 0, 1), cd, p), cd, z, p);
         EXPECT_TRUE(std::isfinite(d)) << dist;
         EXPECT_GE(d, z) << "the offset only moves away from the eye";
     }
     // No coverage (every sample -1), or a zero view vector: the fragment
     // keeps its own depth.
-    EXPECT_EQ(sh::offsetDepth(glm::vec3(1, 1, 0), glm::vec3(0, 0, 1), glm::vec2(0.0f, 0.0f), 0.25f, p),
-              0.25f);
-    float d = sh::offsetDepth(fr.grass.eye + forward, glm::vec3(0), glm::vec2(1.0f, 0.5f), 0.3f, p);
+    const glm::vec2 none(0.0f, 0.0f), half(1.0f, 0.5f);
+    EXPECT_EQ(
+        sh::offsetDepth(sh::bladePoint(glm::vec3(1, 1, 0), glm::vec3(0, 0, 1), none, p), none, 0.25f, p),
+        0.25f);
+    float d = sh::offsetDepth(sh::bladePoint(fr.grass.eye + forward, glm::vec3(0), half, p), half, 0.3f, p);
     EXPECT_TRUE(std::isfinite(d));
 }
 

@@ -12,9 +12,12 @@ uniform sampler2D u_weightsY;
 uniform sampler2D u_weightsCb;
 uniform sampler2D u_weightsCr;
 uniform sampler3D u_depthMaps;
+uniform sampler3D u_skyMaps;
+uniform sampler2D u_shadowMap;
 
 GrassFragment shadeGrass(GrassInputs inputs) {
     return grassFragment(inputs, u_grass, u_viewTopology,
                          u_viewPoints, u_lightTopology, u_lightPoints, u_mean, u_eigenY, u_eigenCb,
-                         u_eigenCr, u_weightsY, u_weightsCb, u_weightsCr, u_depthMaps);
+                         u_eigenCr, u_weightsY, u_weightsCb, u_weightsCr, u_depthMaps, u_skyMaps,
+                         u_shadowMap);
 }
