@@ -29,7 +29,7 @@ std::vector<ShaderStage> programStages(Program program) {
         case Program::Lambert:
             break;
     }
-    const std::vector<std::string> lambert = {"interface.glsl", "btf_common.glsl", "sun.glsl",
+    const std::vector<std::string> lambert = {"interface.glsl", "btf_common.glsl", "sun.glsl", "grass.glsl",
                                               "lambert.glsl"};
     return {{GL_VERTEX_SHADER, with(lambert, {"lambert.vert"})},
             {GL_FRAGMENT_SHADER, with(lambert, {"lambert.frag"})}};

@@ -32,16 +32,23 @@ void attribute(GpuMesh& m, GLuint loc, const std::vector<V>& data, int comps) {
     m.vbos.push_back(vbo);
 }
 
-GpuMesh upload(const Mesh& mesh, bool grass) {
+enum class MeshKind { Grass, Occluder, Soil };
+
+GpuMesh upload(const Mesh& mesh, MeshKind kind) {
     GpuMesh m;
     glGenVertexArrays(1, &m.vao);
     glBindVertexArray(m.vao);
     attribute(m, 0, mesh.positions, 3);
     attribute(m, 1, mesh.normals, 3);
-    if (grass) {
+    if (kind == MeshKind::Grass) {
         attribute(m, 2, mesh.tangents, 3);
         attribute(m, 3, mesh.uvs, 2);
         attribute(m, 4, mesh.curvatures, 3);
+    } else if (kind == MeshKind::Occluder) {
+        attribute(m, 2, mesh.soilNormals, 3);
+        attribute(m, 3, mesh.soilTangents, 3);
+        attribute(m, 4, mesh.uvs, 2);
+        attribute(m, 5, mesh.soilHeights, 1);
     }
     glGenBuffers(1, &m.ebo);
     glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, m.ebo);
@@ -274,9 +281,9 @@ GlRenderer::GlRenderer(const Frame& f) : impl_(std::make_unique<Impl>()) {
         texture(GL_TEXTURE_3D, GL_RGBA32F, GL_RGBA, GL_FLOAT, t.width, t.height, t.numViews, t.sky.data()));
     const float one = 1.0f;
     m.noShadow = texture(GL_TEXTURE_2D, GL_R32F, GL_RED, GL_FLOAT, 1, 1, 1, &one);
-    m.proxy = upload(f.geometry.proxy, true);
-    m.soil = upload(f.geometry.soil, false);
-    for (const Mesh& o : f.geometry.occluders) m.occluders.push_back(upload(o, false));
+    m.proxy = upload(f.geometry.proxy, MeshKind::Grass);
+    m.soil = upload(f.geometry.soil, MeshKind::Soil);
+    for (const Mesh& o : f.geometry.occluders) m.occluders.push_back(upload(o, MeshKind::Occluder));
     const float quad[12] = {-1, -1, 1, -1, 1, 1, -1, -1, 1, 1, -1, 1};
     glGenVertexArrays(1, &m.replayQuad);
     glBindVertexArray(m.replayQuad);
@@ -371,9 +378,18 @@ GlImage GlRenderer::render(bool readBack, int windowWidth, int windowHeight) {
     glDepthFunc(GL_LESS);
     // Occluders, then the grass proxy: the oracle's order.
     glUseProgram(m.lambertProgram);
+    // Units: 0 the shadow map, 1-2 the view set, 3 the depth maps (the grass's textures).
+    const GLuint lp = m.lambertProgram;
+    const std::pair<const char*, int> lambertSamplers[] = {
+        {"u_viewTopology", 0}, {"u_viewPoints", 1}, {"u_depthMaps", 11}};
     glActiveTexture(GL_TEXTURE0);
     glBindTexture(GL_TEXTURE_2D, m.shadowTexture());
-    glProgramUniform1i(m.lambertProgram, loc(m.lambertProgram, "u_shadowMap"), 0);
+    glProgramUniform1i(lp, loc(lp, "u_shadowMap"), 0);
+    for (int k = 0; k < 3; ++k) {
+        glActiveTexture(GL_TEXTURE1 + k);
+        glBindTexture(k == 2 ? GL_TEXTURE_3D : GL_TEXTURE_2D, m.textures[lambertSamplers[k].second]);
+        glProgramUniform1i(lp, loc(lp, lambertSamplers[k].first), 1 + k);
+    }
     for (std::size_t i = 0; i < m.occluders.size(); ++i) {
         setLambertUniforms(m.lambertProgram, f.occluders[i]);
         glBindVertexArray(m.occluders[i].vao);

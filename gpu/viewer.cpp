@@ -87,6 +87,7 @@ void onKey(GLFWwindow* w, int key, int, int action, int) {
         case GLFW_KEY_7:
             // Shadows: the pass and the lookups (scene/frame.cpp refreshShadow).
             s.frame->effects.shadows = !s.frame->effects.shadows;
+            s.frame->effects.grassShadows = s.frame->effects.shadows;
             refreshShadow(*s.frame);
             break;
         case GLFW_KEY_EQUAL:

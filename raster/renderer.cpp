@@ -57,16 +57,26 @@ private:
 
 class LambertProgram final : public FragmentProgram {
 public:
-    LambertProgram(const LambertUniforms& u, const ShadowMap& sm) : p_(u), map_(sm) {}
+    LambertProgram(const Frame& fr, const LambertUniforms& u, const ShadowMap& sm)
+        : frame_(fr), p_(u), map_(sm) {}
     bool writesDepth() const override { return false; }
     bool shade(FragmentContext& f) const override {
-        f.fragColor =
-            sh::lambertFragment(glm::vec3(f.varyings[0], f.varyings[1], f.varyings[2]),
-                                glm::vec3(f.varyings[3], f.varyings[4], f.varyings[5]), p_, map_.sampler());
+        const float* a = f.varyings;
+        sh::LambertVarying v;
+        v.position = glm::vec4(0, 0, 0, 1);
+        v.normal = glm::vec3(a[0], a[1], a[2]);
+        v.worldPos = glm::vec3(a[3], a[4], a[5]);
+        v.soilLight = glm::vec3(a[6], a[7], a[8]);
+        v.soilUv = glm::vec2(a[9], a[10]);
+        v.soilHeight = a[11];
+        const BtfTextures& t = frame_.btf;
+        f.fragColor = sh::lambertFragment(v, p_, map_.sampler(), t.views.topologySampler(),
+                                          t.views.pointSampler(), t.depthSampler());
         return true;
     }
 
 private:
+    const Frame& frame_;
     sh::LambertParams p_;
     const ShadowMap& map_;
 };
@@ -92,16 +102,22 @@ Draw casterDraw(const Mesh& m, const glm::mat4& sunViewProj, const FragmentProgr
 
 Draw lambertDraw(const Mesh& m, const LambertUniforms& u, const FragmentProgram* prog) {
     Draw d;
-    d.numVaryings = 6;
+    d.numVaryings = 12;  // normal, world position, soil light, soil uv, soil height
     d.program = prog;
     d.indices = m.indices;
     d.vertices.resize(m.positions.size());
     const sh::LambertParams& p = u;
     tbb::parallel_for(std::size_t(0), m.positions.size(), [&](std::size_t i) {
-        sh::LambertVarying o = sh::lambertVertex(m.positions[i], m.normals[i], p);
+        sh::LambertVarying o = sh::lambertVertex(m.positions[i], m.normals[i], m.soilNormals[i],
+                                                 m.soilTangents[i], m.uvs[i], m.soilHeights[i], p);
+        float* v = d.vertices[i].varyings.data();
         d.vertices[i].position = o.position;
-        for (int k = 0; k < 3; ++k) d.vertices[i].varyings[k] = o.normal[k];
-        for (int k = 0; k < 3; ++k) d.vertices[i].varyings[3 + k] = o.worldPos[k];
+        for (int k = 0; k < 3; ++k) v[k] = o.normal[k];
+        for (int k = 0; k < 3; ++k) v[3 + k] = o.worldPos[k];
+        for (int k = 0; k < 3; ++k) v[6 + k] = o.soilLight[k];
+        v[9] = o.soilUv.x;
+        v[10] = o.soilUv.y;
+        v[11] = o.soilHeight;
     });
     return d;
 }
@@ -161,7 +177,7 @@ RenderOutput renderCpu(const Frame& fr, const RenderOptions& opt) {
     }
     std::vector<LambertProgram> occluders;
     occluders.reserve(fr.occluders.size());
-    for (const auto& u : fr.occluders) occluders.emplace_back(u, out.shadowMap);
+    for (const auto& u : fr.occluders) occluders.emplace_back(fr, u, out.shadowMap);
     GrassProgram grass(fr, out.shadowMap, fr.grass);
     // Occluders first, then the grass: its depth offset must see them in the
     // depth buffer (paper §3.3, external occlusion). Draw indices:

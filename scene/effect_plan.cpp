@@ -223,6 +223,29 @@ EffectPlan planEffects(const Scene& scene, const SceneGeometry& geometry, float 
         p.shadows = fx.shadows == Toggle::On;
         p.reasons.push_back(fixedReason("shadows", fx.shadows, byDefault.shadows));
     }
+    // Grass shadows on occluders, the same toggle: off is the same bits where
+    // no occluder in view reaches into the blade layer (bladeTransmittance
+    // is 1 above it; a millimetre of margin for the interpolated height).
+    if (fx.shadows == Toggle::Auto) {
+        std::size_t inLayer = 0, inView = 0;
+        for (const Mesh& o : geometry.occluders) {
+            if (outsideView(vp, o.positions)) continue;
+            ++inView;
+            float lowest = std::numeric_limits<float>::infinity();
+            for (float h : o.soilHeights) lowest = std::min(lowest, h);
+            inLayer += lowest < layerHeight + 1e-3f;
+        }
+        p.grassShadows = inLayer > 0;
+        p.reasons.push_back("grass shadows on occluders: " + onOff(p.grassShadows) + " (auto: " +
+                            (inLayer > 0 ? std::to_string(inLayer) + " of " + std::to_string(inView) +
+                                               " occluders in view stand in the blade layer"
+                                         : std::string("no occluder in view stands in the blade layer")) +
+                            ")");
+    } else {
+        p.grassShadows = fx.shadows == Toggle::On;
+        p.reasons.push_back(fixedReason("grass shadows on occluders", fx.shadows, byDefault.shadows));
+    }
+
     // A sun below the world horizon is a sunset: no direct sun where the
     // ground faces away from it (sunAboveHorizon), the sky everywhere.
     if (!(sun.z > 0.0f))

@@ -15,8 +15,9 @@ namespace turf {
 
 struct EffectPlan {
     bool silhouettes = false, externalOcclusion = false, seamBlending = true, chroma = true, lod = false;
-    bool shadows = false;
+    bool shadows = false;              // the sun's shadow map of occluders (and soil) on everything
     bool terrainCastsShadows = false;  // with shadows on: the soil is drawn into the shadow map
+    bool grassShadows = false;         // the blades shade the occluders standing in them
     // One per effect, "name: on|off (why)", why saying where the decision
     // came from: "scene" (the scene's value, one the default does not have),
     // "default" (the value Effects{} starts with; the Scene cannot tell

@@ -77,6 +77,10 @@ Frame prepareFrame(const Scene& s, const BtfAsset& a) {
     base.sunDirection = s.sunDirection;
     base.sunRadiance = s.sunRadiance;
     base.skyRadiance = ambient;
+    base.layerHeight = f.layerHeight;
+    base.tileSize = s.grass.tileSize;
+    base.btfWidth = a.width;
+    base.btfHeight = a.height;
     for (const Occluder& o : s.occluders) {
         LambertUniforms u = base;
         u.albedo = o.color;
@@ -105,6 +109,7 @@ void refreshShadow(Frame& f) {
         o.sunViewProj = f.shadow.viewProj;
         o.shadowMapSize = f.shadow.size;
         o.shadowTexelMeters = f.shadow.texelMeters;
+        o.grassShadows = f.effects.grassShadows ? 1 : 0;
     }
 }
 

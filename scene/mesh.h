@@ -20,6 +20,11 @@ struct Mesh {
     // (T, B) frame, (kTT, kTB, kBB) in 1/m, convex > 0; the curvature along
     // a unit tangent (c, s) is kTT c^2 + 2 kTB c s + kBB s^2 (docs/design.md §1.4).
     std::vector<glm::vec3> curvatures;
+    // Occluders only: the soil straight below each vertex (soilBelow in
+    // scene/geometry.h): its normal and tangent, tile coordinates in `uvs`,
+    // and the vertex's height above it along the normal, metres.
+    std::vector<glm::vec3> soilNormals, soilTangents;
+    std::vector<float> soilHeights;
     std::vector<std::uint32_t> indices;
     std::size_t triangleCount() const { return indices.size() / 3; }
 };

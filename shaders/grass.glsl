@@ -140,25 +140,25 @@ struct TexelFootprint {
     int count;  // texels the later steps fetch: 4, or 1 with seam blending off
 };
 
-TexelFootprint texelFootprint(vec2 uv, GrassParams p) {
+TexelFootprint texelFootprintOf(vec2 uv, int btfWidth, int btfHeight, int seamBlending) {
     float fu = uv.x - floor(uv.x);
     float fv = uv.y - floor(uv.y);
-    float sx = fu * float(p.btfWidth) - 0.5f;
-    float sy = fv * float(p.btfHeight) - 0.5f;
+    float sx = fu * float(btfWidth) - 0.5f;
+    float sy = fv * float(btfHeight) - 0.5f;
     float x0f = floor(sx);
     float y0f = floor(sy);
     float ax = sx - x0f;
     float ay = sy - y0f;
-    if (p.seamBlending == 0) {
+    if (seamBlending == 0) {
         x0f = floor(sx + 0.5f);
         y0f = floor(sy + 0.5f);
         ax = 0.0f;
         ay = 0.0f;
     }
-    int x0 = wrapTexel(int(x0f), p.btfWidth);
-    int y0 = wrapTexel(int(y0f), p.btfHeight);
-    int x1 = wrapTexel(x0 + 1, p.btfWidth);
-    int y1 = wrapTexel(y0 + 1, p.btfHeight);
+    int x0 = wrapTexel(int(x0f), btfWidth);
+    int y0 = wrapTexel(int(y0f), btfHeight);
+    int x1 = wrapTexel(x0 + 1, btfWidth);
+    int y1 = wrapTexel(y0 + 1, btfHeight);
     TexelFootprint f;
     f.texel[0] = ivec2(x0, y0);
     f.texel[1] = ivec2(x1, y0);
@@ -168,8 +168,42 @@ TexelFootprint texelFootprint(vec2 uv, GrassParams p) {
     f.w[1] = ax * (1.0f - ay);
     f.w[2] = (1.0f - ax) * ay;
     f.w[3] = ax * ay;
-    f.count = p.seamBlending != 0 ? 4 : 1;
+    f.count = seamBlending != 0 ? 4 : 1;
     return f;
+}
+
+TexelFootprint texelFootprint(vec2 uv, GrassParams p) {
+    return texelFootprintOf(uv, p.btfWidth, p.btfHeight, p.seamBlending);
+}
+
+// Grass shadows on what stands in it (docs/design.md §5): the fraction of
+// the sun that reaches a point `height` metres above the soil through the
+// blades above it. The sun's path from the point up to the proxy top is the
+// view ray of the direction `lightLocal` run backwards: it enters the top at
+// `s` metres from the point, and the depth maps, looked up for that
+// direction as a view at the entry texel, say where a ray from there meets
+// its first blade. The sun arrives where that is no nearer than the point
+// (or never: the sentinel). Filtered with the view and texel weights like
+// the grass's own depth; 1 above the layer or with no sun.
+float bladeTransmittance(vec3 lightLocal, vec2 uv, float height, float layerHeight, float tileSize,
+                         int btfWidth, int btfHeight, isampler2D viewTopology, sampler2D viewPoints,
+                         sampler3D depthMaps) {
+    if (!(height < layerHeight)) return 1.0f;
+    vec3 l = normalize3(lightLocal);
+    if (!(l.z > 0.0f)) return 1.0f;
+    float s = (layerHeight - max(height, 0.0f)) / l.z;
+    float sTiles = s / tileSize;
+    vec2 entry = vec2(uv.x + l.x * sTiles, uv.y + l.y * sTiles);
+    DirectionWeights w = directionWeights(l, viewTopology, viewPoints);
+    TexelFootprint f = texelFootprintOf(entry, btfWidth, btfHeight, 1);
+    float passed = 0.0f;
+    for (int b = 0; b < 3; ++b) {
+        for (int t = 0; t < 4; ++t) {
+            float d = texelFetch(depthMaps, ivec3(f.texel[t].x, f.texel[t].y, w.ids[b]), 0).x;
+            if (d < 0.0f || !(d < sTiles)) passed = passed + w.w[b] * f.w[t];
+        }
+    }
+    return min(passed, 1.0f);
 }
 
 // Where the view ray leaves the blade layer (docs/design.md §1.4). The

@@ -41,7 +41,12 @@
     FIELD(int, shadows)                                           \
     FIELD(mat4, sunViewProj)                                      \
     FIELD(int, shadowMapSize)                                     \
-    FIELD(float, shadowTexelMeters)
+    FIELD(float, shadowTexelMeters)                               \
+    FIELD(int, grassShadows)  /* 1: the blades shade it (grass.glsl) */ \
+    FIELD(float, layerHeight)                                     \
+    FIELD(float, tileSize)                                        \
+    FIELD(int, btfWidth)                                          \
+    FIELD(int, btfHeight)
 
 #define TURF_DECLARE_FIELD(type, name) type name;
 

@@ -37,7 +37,7 @@ bool decidedOn(const EffectPlan& p, const Knob& k) {
     return n == "silhouettes"          ? p.silhouettes
            : n == "external_occlusion" ? p.externalOcclusion
            : n == "seam_blending"      ? p.seamBlending
-           : n == "shadows"            ? p.shadows
+           : n == "shadows"            ? p.shadows && p.grassShadows
                                        : p.chroma;
 }
 

@@ -277,3 +277,51 @@ TEST(Shadow, TallOccludersShadowFallsWhereTheTruthsDoes) {
     EXPECT_GT(double(nR), 0.7 * double(nT));
     EXPECT_LT(double(nR), 1.4 * double(nT));
 }
+
+// Grass shadows on what stands in it: the half-sunk ball of ball_close_up
+// under a low sun. Its pixels above the blade layer keep every bit; the
+// ones inside it are darker, and closer to the ground truth (measured at 32
+// paths per pixel: 546 of the ball's 3235 pixels change, none brighter;
+// RMSE over the ball 0.0585 without, 0.0486 with).
+TEST(Shadow, BladesShadeTheOccluderInsideTheLayerTowardTheTruth) {
+    Scene s = readScene(test::sceneFile("ball_close_up"));
+    s.sunDirection = glm::normalize(glm::vec3(0.6f, -0.2f, 0.35f));
+    const BtfAsset a = loadAsset(s.grass.btf);
+    Frame on = prepareFrame(s, a);
+    ASSERT_TRUE(on.effects.grassShadows) << on.effects.summary();
+    Frame off = on;
+    off.effects.grassShadows = false;
+    refreshShadow(off);
+    raster::RenderOptions opt;
+    opt.coverage = true;
+    const auto ron = raster::renderCpu(on, opt), roff = raster::renderCpu(off, opt);
+    TruthOptions t;
+    t.samplesPerPixel = 32;
+    t.progress = false;
+    const FloatImage truth = renderGroundTruth(on, bakeConfigFromJson(a.bake, "test asset", BakeConfig{}), t);
+    const int W = s.camera.width, H = s.camera.height, n = int(truth.channels.size());
+    std::size_t ball = 0, brighter = 0, changed = 0;
+    double seOn = 0, seOff = 0;
+    for (int y = 0; y < H; ++y)
+        for (int x = 0; x < W; ++x) {
+            const std::size_t i = ron.fb.index(x, y);
+            if (ron.coverage.draw[i] != 0 || roff.coverage.draw[i] != 0) continue;
+            ++ball;
+            const glm::vec4 c1 = ron.fb.color[i], c0 = roff.fb.color[i];
+            changed += !(c1 == c0);
+            brighter += c1.x > c0.x || c1.y > c0.y || c1.z > c0.z;
+            const float* tp = &truth.pixels[(std::size_t(H - 1 - y) * W + x) * n];
+            for (int k = 0; k < 3; ++k) {
+                seOn += std::pow(double(c1[k]) - double(tp[k]), 2);
+                seOff += std::pow(double(c0[k]) - double(tp[k]), 2);
+            }
+        }
+    const double rmseOn = std::sqrt(seOn / double(3 * ball)), rmseOff = std::sqrt(seOff / double(3 * ball));
+    std::printf("ball: %zu px, %zu changed (%zu brighter); RMSE against the truth %.4f without, %.4f with\n",
+                ball, changed, brighter, rmseOff, rmseOn);
+    ASSERT_GT(ball, 500u);
+    EXPECT_GT(changed, 50u);
+    EXPECT_EQ(brighter, 0u) << "the blades only take sun away";
+    EXPECT_LT(changed, ball) << "above the layer nothing changes";
+    EXPECT_LT(rmseOn, rmseOff);
+}
