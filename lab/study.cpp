@@ -117,6 +117,8 @@ struct Row {
     std::string scene, knob, value, bake = "base";
     int coefY = 140, coefC = 6;  // < 0: all the bake has
     bool seams = true, nearest = false, lod = false;
+    Toggle shadows = Toggle::Auto, selfShadows = Toggle::Auto;
+    int shadowMap = 0;  // > 0: sun.shadow_map_size
     // Measured.
     int usedY = 0, usedC = 0;
     double cpuMs = 0, glMs = -1, memoryMiB = 0;  // medians
@@ -197,6 +199,9 @@ Scene rowScene(Scene s, const Row& r, const StudyBake& b) {
     s.effects.seamBlending = r.seams ? Toggle::On : Toggle::Off;
     s.effects.lod = r.lod ? Toggle::On : Toggle::Off;
     s.grass.nearestDirection = r.nearest;
+    s.effects.shadows = r.shadows;
+    s.effects.selfShadows = r.selfShadows;
+    if (r.shadowMap > 0) s.shadowMapSize = r.shadowMap;
     return s;
 }
 
@@ -278,6 +283,13 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
         c.samplesPerTexel = spp;
         variant("bake_samples", std::to_string(spp), c);
     }
+    // The paper's §5: the same bake without the blades' shadows, shadowed at
+    // run time (grass.glsl runtimeSelfShadow).
+    {
+        BakeConfig c = base;
+        c.effects.shadows = false;
+        bakes["shadow-free"] = bakeFor(c);
+    }
     const StudyBake& b0 = bakes["base"];
     const std::string baseValue[] = {std::to_string(base.width), "23x9",
                                      std::to_string(base.samplesPerTexel)};
@@ -340,6 +352,32 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
             r.coefY = r.coefC = -1;
         }
         add("seam_blending", "off").seams = false;
+        // Shadows: off and on (the base row is auto), the shadow map's size,
+        // and self-shadowing baked against at run time.
+        add("shadows", "off").shadows = Toggle::Off;
+        add("shadows", "on").shadows = Toggle::On;
+        for (int size : {512, 1024, 2048, 4096}) {
+            Row& r = add("shadow_map", std::to_string(size));
+            r.shadows = Toggle::On;
+            r.shadowMap = size;
+        }
+        add("self_shadowing", "baked");
+        {
+            Row& r = add("self_shadowing", "run time");
+            r.bake = "shadow-free";
+        }
+        {
+            Row& r = add("self_shadowing", "none");
+            r.bake = "shadow-free";
+            r.selfShadows = Toggle::Off;
+        }
+        for (int c : {1, 2, 4, 8, 16, 40, 80, 140})
+            if (c < bakes.at("shadow-free").all) {
+                Row& r = add("luma_shadow_free", std::to_string(c));
+                r.bake = "shadow-free";
+                r.coefY = c;
+                r.coefC = -1;
+            }
         add("direction_interpolation", "nearest").nearest = true;
         add("lod", "on").lod = true;
         // The bake-side knobs: the base value, then the variants.
@@ -547,7 +585,8 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
     for (const std::string& k :
          {std::string("luma"), std::string("chroma"), std::string("seam_blending"),
           std::string("direction_interpolation"), std::string("lod"), std::string("btf_resolution"),
-          std::string("direction_set"), std::string("bake_samples")}) {
+          std::string("direction_set"), std::string("bake_samples"), std::string("shadows"),
+          std::string("shadow_map"), std::string("self_shadowing"), std::string("luma_shadow_free")}) {
         md << "### " << k
            << "\n\n| scene | value | Y/C coeffs | CPU ms | CPU vs base | GL ms | MiB | RMSE truth | PSNR "
               "truth | "
@@ -589,6 +628,84 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
         scsv << sr.width << "," << sr.height << "," << sr.coefY << "," << fmt("%.0f", sr.fragments) << ","
              << fmt("%.0f", sr.products) << "," << fmt("%.3f", sr.cpuMs) << "\n";
     }
+    // The paper's §5 hypothesis: a BTF without shadows compresses better.
+    // Against its own uncompressed images the luma error of c coefficients
+    // is the PCA's tail, sqrt(sum of sigma_k^2 for k >= c over T M) (the
+    // spectrum holds every singular value); against the truth, the
+    // `luma` and `luma_shadow_free` rows of the first scene.
+    {
+        const StudyBake& free = bakes.at("shadow-free");
+        auto tail = [](const BtfAsset& a, int c) {
+            const std::vector<double>& sv = a.channels[0].spectrum;
+            double t = 0;
+            for (std::size_t k = std::size_t(c); k < sv.size(); ++k) t += sv[k] * sv[k];
+            return std::sqrt(t / (double(a.texels()) * double(a.numImages())));
+        };
+        auto rmsY = [](const BtfAsset& a) {  // of the baked images, luma
+            double s2 = 0;
+            for (std::size_t i = 0; i < a.images.size(); i += 3) {
+                const double y = 0.2126 * double(a.images[i]) + 0.7152 * double(a.images[i + 1]) +
+                                 0.0722 * double(a.images[i + 2]);
+                s2 += y * y;
+            }
+            return std::sqrt(s2 / double(std::max<std::size_t>(1, a.images.size() / 3)));
+        };
+        const double rmsBaked = rmsY(b0.asset), rmsFree = rmsY(free.asset);
+        std::ostringstream fcsv;
+        fcsv << "coefficients,pca_rmse_shadowed,pca_rmse_shadow_free,pca_relative_shadowed,pca_relative_"
+                "shadow_free\n";
+        const int n = std::min(b0.all, free.all);
+        for (int c = 1; c <= n; ++c)
+            fcsv << c << "," << fmt("%.6g", tail(b0.asset, c)) << "," << fmt("%.6g", tail(free.asset, c))
+                 << "," << fmt("%.6g", tail(b0.asset, c) / rmsBaked) << ","
+                 << fmt("%.6g", tail(free.asset, c) / rmsFree) << "\n";
+        writeFileAtomic(dir / "shadow_free.csv", fcsv.str());
+        auto needed = [&](const BtfAsset& a, double rms, double target) {
+            for (int c = 1; c <= n; ++c)
+                if (tail(a, c) / rms <= target) return std::to_string(c);
+            return std::string("> ") + std::to_string(n);
+        };
+        md << "### shadow-free BTF (the paper's §5)\n\nLuma coefficients a BTF needs to reach a relative "
+              "error against its own uncompressed images (the PCA's tail over the RMS of the images' luma: "
+              "shadowed "
+           << fmt("%.4f", rmsBaked) << ", shadow-free " << fmt("%.4f", rmsFree)
+           << "); the same bake settings, the blades' shadows traced or not. The error against the truth of "
+              "each, the shadow-free one shadowed at run time, is in the `luma` and `luma_shadow_free` "
+              "tables "
+              "above; `shadow_free.png` plots both.\n\n| relative error | shadowed | shadow-free "
+              "|\n|---|---|---|\n";
+        for (double target : {0.2, 0.1, 0.05, 0.02, 0.01})
+            md << "| " << fmt("%.2f", target) << " | " << needed(b0.asset, rmsBaked, target) << " | "
+               << needed(free.asset, rmsFree, target) << " |\n";
+        md << "\n";
+        std::ostringstream truthDat;
+        for (const char* k : {"luma", "luma_shadow_free"}) {
+            truthDat << "# " << k << "\n";
+            for (const Row& r : rows)
+                if (r.scene == scenes.front() && r.knob == k)
+                    truthDat << r.usedY << "," << fmt("%.6g", r.vsTruth.rmse) << "\n";
+            truthDat << "\n\n";
+        }
+        writeFileAtomic(dir / "shadow_free_truth.dat", truthDat.str());
+        std::ostringstream fgp;
+        fgp << "set terminal pngcairo noenhanced size 900,560\nset output out\nset logscale x\n"
+               "set datafile separator ','\nset xlabel 'luma coefficients (log scale)'\n"
+               "set ylabel 'RMSE'\nset key top right box\nset grid\n"
+               "set title 'shadowed against shadow-free BTF: error against coefficients'\n"
+               "plot 'shadow_free.csv' every ::1 using 1:2 with lines lw 2 title 'shadowed, against its own "
+               "images', "
+               "'shadow_free.csv' every ::1 using 1:3 with lines lw 2 title 'shadow-free, against its own "
+               "images', "
+               "'shadow_free_truth.dat' index 0 using 1:2 with linespoints pt 7 title 'shadowed, against the "
+               "truth ("
+            << scenes.front()
+            << ")', 'shadow_free_truth.dat' index 1 using 1:2 with linespoints pt 5 title 'shadow-free + "
+               "run-time "
+               "shadows, against the truth ("
+            << scenes.front() << ")'\n";
+        writeFileAtomic(dir / "shadow_free.gp", fgp.str());
+    }
+
     writeFileAtomic(dir / "study.md", md.str());
     writeFileAtomic(dir / "scaling.csv", scsv.str());
     writeFileAtomic(dir / "blades.csv", bcsv.str());
@@ -664,9 +781,11 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
     gnuplot(dir, "pareto.gp", "pareto.png");
     gnuplot(dir, "blades.gp", "blades.png");
     gnuplot(dir, "scaling.gp", "scaling.png");
+    gnuplot(dir, "shadow_free.gp", "shadow_free.png");
     if (strip.width > 0) writePngSrgb(dir / "figure5.png", strip);
     std::printf(
-        "study: %.0f s; wrote %s (study.csv, study.md, pareto.png, blades.png, scaling.png, figure5.png)\n",
+        "study: %.0f s; wrote %s (study.csv, study.md, pareto.png, blades.png, scaling.png, shadow_free.png, "
+        "figure5.png)\n",
         std::chrono::duration<double>(Clock::now() - started).count(), dir.c_str());
     return 0;
 }

@@ -72,7 +72,8 @@ struct Steps {
     }
     sh::GrassSun sun(const sh::GrassDirections& d, const sh::TexelFootprint& f, const sh::GrassInputs& in,
                      const sh::GrassDepth& z, const sh::GrassParams& p, const ShadowMap& sm) const {
-        return sh::grassSun(d, f, in, z, p, t.skySampler(), sm.sampler());
+        return sh::grassSun(d, f, in, z, p, t.views.topologySampler(), t.views.pointSampler(),
+                            t.depthSampler(), t.skySampler(), sm.sampler());
     }
 };
 
@@ -193,6 +194,9 @@ std::string tracePixel(const Frame& fr, int x, int yTop) {
           p.shadowMapSize, p.shadowMapSize, double(p.shadowTexelMeters) * 1000.0, double(sun.visibility));
     else
         o("    shadows off: visibility 1\n");
+    if (p.selfShadows != 0)
+        o("    self-shadowing at run time (grass.glsl runtimeSelfShadow, a shadow-free BTF): %.6f\n",
+          double(sun.selfShadow));
     if (sun.direct < 1.0f) {
         o("    sky's part alone (sky maps, same weights): Y %.7f  Cb %+.7f  Cr %+.7f\n", double(sun.sky.x),
           double(sun.sky.y), double(sun.sky.z));

@@ -246,6 +246,19 @@ EffectPlan planEffects(const Scene& scene, const SceneGeometry& geometry, float 
         p.reasons.push_back(fixedReason("grass shadows on occluders", fx.shadows, byDefault.shadows));
     }
 
+    // Self-shadowing at run time (the paper's §5): for a BTF baked without
+    // the blades' shadows. It changes the picture, so auto follows the
+    // asset: on exactly when the bake left the shadows out.
+    if (fx.selfShadows == Toggle::Auto) {
+        p.selfShadows = !btf.bakedShadows;
+        p.reasons.push_back(std::string("self-shadows at run time: ") + onOff(p.selfShadows) +
+                            (p.selfShadows ? " (auto: the BTF was baked without shadows)"
+                                           : " (auto: the BTF has its shadows baked in)"));
+    } else {
+        p.selfShadows = fx.selfShadows == Toggle::On;
+        p.reasons.push_back(fixedReason("self-shadows at run time", fx.selfShadows, byDefault.selfShadows));
+    }
+
     // A sun below the world horizon is a sunset: no direct sun where the
     // ground faces away from it (sunAboveHorizon), the sky everywhere.
     if (!(sun.z > 0.0f))

@@ -18,6 +18,7 @@ struct EffectPlan {
     bool shadows = false;              // the sun's shadow map of occluders (and soil) on everything
     bool terrainCastsShadows = false;  // with shadows on: the soil is drawn into the shadow map
     bool grassShadows = false;         // the blades shade the occluders standing in them
+    bool selfShadows = false;          // the blades shade each other at run time (paper §5)
     // One per effect, "name: on|off (why)", why saying where the decision
     // came from: "scene" (the scene's value, one the default does not have),
     // "default" (the value Effects{} starts with; the Scene cannot tell
@@ -31,6 +32,7 @@ struct BtfTraits {
     bool chroma = true;          // some chroma value (mean, eigen-texture, weight) is not zero
     std::size_t emptyDepth = 0;  // depth samples holding the sentinel -1 (nothing within the travel limit)
     float maxOffset = 0;         // metres: the largest depth-map distance times the tile size
+    bool bakedShadows = true;    // the bake traced the blades' shadows (bake.effects.shadows)
 };
 
 // The contract of auto (docs/design.md §5): it turns an effect off only

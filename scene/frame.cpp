@@ -32,6 +32,7 @@ Frame prepareFrame(const Scene& s, const BtfAsset& a) {
         maxDepth = std::max(maxDepth, d);
     }
     traits.maxOffset = maxDepth * s.grass.tileSize;
+    traits.bakedShadows = bakeRecordOf(a).shadows;
     f.effects = planEffects(s, f.geometry, f.layerHeight, traits);
 
     auto coef = [&](int wanted, int stored, const char* field) {
@@ -60,6 +61,7 @@ Frame prepareFrame(const Scene& s, const BtfAsset& a) {
     g.seamBlending = f.effects.seamBlending;
     g.chroma = f.effects.chroma;
     g.nearestDirection = s.grass.nearestDirection ? 1 : 0;
+    g.selfShadows = f.effects.selfShadows ? 1 : 0;
     g.lowestLightZ = 1.0f;
     for (const glm::vec3& l : a.lights.directions) g.lowestLightZ = std::min(g.lowestLightZ, l.z);
     // Radians per pixel at the image centre: the footprint the LoD rule reads.

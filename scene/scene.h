@@ -48,7 +48,7 @@ enum class Toggle { Off, On, Auto };
 
 struct Effects {
     Toggle silhouettes = Toggle::Auto, externalOcclusion = Toggle::Auto, seamBlending = Toggle::Auto,
-           chroma = Toggle::Auto, lod = Toggle::Off, shadows = Toggle::Auto;
+           chroma = Toggle::Auto, lod = Toggle::Off, shadows = Toggle::Auto, selfShadows = Toggle::Auto;
 };
 
 struct Grass {

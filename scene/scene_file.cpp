@@ -153,6 +153,7 @@ Scene sceneFromJsonText(const std::string& text, const std::string& name,
         fx.chroma = toggle(e, "chroma", fx.chroma);
         fx.lod = toggle(e, "lod", fx.lod);
         fx.shadows = toggle(e, "shadows", fx.shadows);
+        fx.selfShadows = toggle(e, "self_shadows", fx.selfShadows);
         e.finish();
     }
     r.finish();

@@ -183,27 +183,45 @@ TexelFootprint texelFootprint(vec2 uv, GrassParams p) {
 // `s` metres from the point, and the depth maps, looked up for that
 // direction as a view at the entry texel, say where a ray from there meets
 // its first blade. The sun arrives where that is no nearer than the point
-// (or never: the sentinel). Filtered with the view and texel weights like
-// the grass's own depth; 1 above the layer or with no sun.
+// less one texel (or never: the sentinel): the depth rays are a texel apart,
+// so the blade a point lies on shows up to a texel before it (without the
+// slack a shadow-free BTF's run-time self-shadowing shadowed every blade's
+// sunny side: flat_top mean 0.082 against the truth's 0.120; with a half,
+// one and two texels RMSE 0.0303, 0.0301, 0.0300, walking_height 0.0321,
+// 0.0324, 0.0324). Filtered with the light's view weights and the entry's
+// texel weights like the grass's own depth; 1 above the layer or with no sun.
+float sunPathClear(vec3 l, DirectionWeights lw, vec2 uv, float height, float layerHeight, float tileSize,
+                   int btfWidth, int btfHeight, sampler3D depthMaps) {
+    float s = (layerHeight - max(height, 0.0f)) / l.z;
+    float sTiles = s / tileSize;
+    vec2 entry = vec2(uv.x + l.x * sTiles, uv.y + l.y * sTiles);
+    TexelFootprint f = texelFootprintOf(entry, btfWidth, btfHeight, 1);
+    float passed = 0.0f;
+    for (int b = 0; b < 3; ++b) {
+        for (int t = 0; t < 4; ++t) {
+            float d = texelFetch(depthMaps, ivec3(f.texel[t].x, f.texel[t].y, lw.ids[b]), 0).x;
+            if (d < 0.0f || !(d < sTiles - 1.0f / float(btfWidth))) passed = passed + lw.w[b] * f.w[t];
+        }
+    }
+    return min(passed, 1.0f);
+}
+
 float bladeTransmittance(vec3 lightLocal, vec2 uv, float height, float layerHeight, float tileSize,
                          int btfWidth, int btfHeight, isampler2D viewTopology, sampler2D viewPoints,
                          sampler3D depthMaps) {
     if (!(height < layerHeight)) return 1.0f;
     vec3 l = normalize3(lightLocal);
     if (!(l.z > 0.0f)) return 1.0f;
-    float s = (layerHeight - max(height, 0.0f)) / l.z;
-    float sTiles = s / tileSize;
-    vec2 entry = vec2(uv.x + l.x * sTiles, uv.y + l.y * sTiles);
-    DirectionWeights w = directionWeights(l, viewTopology, viewPoints);
-    TexelFootprint f = texelFootprintOf(entry, btfWidth, btfHeight, 1);
-    float passed = 0.0f;
-    for (int b = 0; b < 3; ++b) {
-        for (int t = 0; t < 4; ++t) {
-            float d = texelFetch(depthMaps, ivec3(f.texel[t].x, f.texel[t].y, w.ids[b]), 0).x;
-            if (d < 0.0f || !(d < sTiles)) passed = passed + w.w[b] * f.w[t];
-        }
-    }
-    return min(passed, 1.0f);
+    DirectionWeights lw = directionWeights(l, viewTopology, viewPoints);
+    return sunPathClear(l, lw, uv, height, layerHeight, tileSize, btfWidth, btfHeight, depthMaps);
+}
+
+// The sampled direction of a direction set's point (the inverse of
+// paraboloidPoint).
+vec3 directionOfPoint(vec2 q) {
+    float r2 = q.x * q.x + q.y * q.y;
+    float k = 1.0f / (1.0f + r2);
+    return vec3(2.0f * q.x * k, 2.0f * q.y * k, (1.0f - r2) * k);
 }
 
 // Where the view ray leaves the blade layer (docs/design.md §1.4). The
@@ -444,12 +462,50 @@ float nonNegative(float x) { return x > 0.0f ? x : 0.0f; }
 struct GrassSun {
     float horizon;     // sunAboveHorizon of the local light direction
     float visibility;  // the shadow map's verdict (1 with shadows off or no sun)
-    float direct;      // horizon x visibility
+    float selfShadow;  // run-time self-shadowing of a shadow-free BTF (1 when off)
+    float direct;      // horizon x visibility x selfShadow
     vec3 sky;          // (Y, Cb, Cr) with the sun hidden; zero where direct = 1 (not fetched)
 };
 
+// The paper's §5, self-shadowing at run time for a BTF baked without it:
+// each depth sample the colour blends (three sampled views, four texels) is
+// the first hit of a ray the bake traced, from that texel's centre along
+// that view; the hit sees the sun unless a blade lies between it and the
+// sun, which sunPathClear tells from the depth maps seen along the light.
+// The samples' verdicts are blended with their weights (a sample that hit
+// nothing sees the sun). Testing one point at the samples' mean distance
+// instead was measured worse: it floats between blade tips and soil.
+float runtimeSelfShadow(DirectionWeights vw, TexelFootprint f, GrassInputs inputs, GrassParams p,
+                        isampler2D viewTopology, sampler2D viewPoints, sampler3D depthMaps) {
+    vec3 l = normalize3(inputs.lightLocal);
+    if (!(l.z > 0.0f)) return 1.0f;
+    DirectionWeights lw = directionWeights(l, viewTopology, viewPoints);
+    float lit = 0.0f;
+    for (int b = 0; b < 3; ++b) {
+        if (vw.w[b] != 0.0f) {
+            vec3 v = directionOfPoint(pointAt(viewPoints, vw.ids[b]));
+            for (int t = 0; t < f.count; ++t) {
+                float w = vw.w[b] * f.w[t];
+                float d = texelFetch(depthMaps, ivec3(f.texel[t].x, f.texel[t].y, vw.ids[b]), 0).x;
+                float clear = 1.0f;
+                if (d >= 0.0f && w != 0.0f) {
+                    vec2 centre = vec2((float(f.texel[t].x) + 0.5f) / float(p.btfWidth),
+                                       (float(f.texel[t].y) + 0.5f) / float(p.btfHeight));
+                    vec2 hit = vec2(centre.x - v.x * d, centre.y - v.y * d);
+                    float height = p.layerHeight - v.z * d * p.tileSize;
+                    clear = sunPathClear(l, lw, hit, height, p.layerHeight, p.tileSize, p.btfWidth, p.btfHeight,
+                                         depthMaps);
+                }
+                lit = lit + w * clear;
+            }
+        }
+    }
+    return min(lit, 1.0f);
+}
+
 GrassSun grassSun(GrassDirections d, TexelFootprint f, GrassInputs inputs, GrassDepth z, GrassParams p,
-                  sampler3D skyMaps, sampler2D shadowMap) {
+                  isampler2D viewTopology, sampler2D viewPoints, sampler3D depthMaps, sampler3D skyMaps,
+                  sampler2D shadowMap) {
     GrassSun s;
     float lightZ = normalize3(inputs.lightLocal).z;
     s.horizon = sunAboveHorizon(lightZ, p.lowestLightZ);
@@ -457,7 +513,10 @@ GrassSun grassSun(GrassDirections d, TexelFootprint f, GrassInputs inputs, Grass
     if (p.shadows != 0 && s.horizon > 0.0f)
         s.visibility = sunVisibility(z.point, lightZ, p.sunDirection, p.sunViewProj, p.shadowMapSize,
                                      p.shadowTexelMeters, shadowMap);
-    s.direct = s.horizon * s.visibility;
+    s.selfShadow = 1.0f;
+    if (p.selfShadows != 0 && s.horizon > 0.0f && s.visibility > 0.0f)
+        s.selfShadow = runtimeSelfShadow(d.view, f, inputs, p, viewTopology, viewPoints, depthMaps);
+    s.direct = (s.horizon * s.visibility) * s.selfShadow;
     s.sky = vec3(0.0f, 0.0f, 0.0f);
     if (s.direct < 1.0f) {
         for (int b = 0; b < 3; ++b) {
@@ -503,6 +562,6 @@ GrassFragment grassFragment(GrassInputs inputs, GrassParams p, isampler2D viewTo
                                 weightsCr);
     vec3 ycbcr = blendTexels(t, f, p);
     GrassDepth z = grassDepth(d, f, inputs, p, depthMaps);
-    GrassSun s = grassSun(d, f, inputs, z, p, skyMaps, shadowMap);
+    GrassSun s = grassSun(d, f, inputs, z, p, viewTopology, viewPoints, depthMaps, skyMaps, shadowMap);
     return grassOutput(sunlit(ycbcr, s, p), z, p);
 }

@@ -30,7 +30,8 @@
     FIELD(int, shadows)         /* 1: look the sun's shadow map up */                      \
     FIELD(mat4, sunViewProj)    /* world -> the shadow map's clip space */                \
     FIELD(int, shadowMapSize)   /* texels per side */                                     \
-    FIELD(float, shadowTexelMeters)
+    FIELD(float, shadowTexelMeters)                                                       \
+    FIELD(int, selfShadows)     /* 1: self-shadowing at run time (a shadow-free BTF) */
 
 #define TURF_LAMBERT_PARAMS(FIELD)                                \
     FIELD(mat4, viewProj)                                         \

@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include "bake/bake.h"
 #include "base/denormals.h"
 #include "btf/direction_textures.h"
 #include "btf/shader_cpu.h"
@@ -160,6 +161,27 @@ TEST_P(Parity, ReplayBitIdenticalAndPipelineDiffersOnlyOnClippedTriangles) {
         EXPECT_GT(r.coveredPixels, 1000u);
     }
     EXPECT_LT(r.maxColorError, 0.05);
+}
+
+// Self-shadowing at run time (a BTF baked without shadows) on the tall
+// post's scene: replay to the bit, the pipeline as the other scenes.
+TEST(Parity, RuntimeSelfShadowsOfAShadowFreeBtf) {
+    NEED_GL();
+    BakeConfig free = presetConfig("test");
+    free.effects.shadows = false;
+    Scene s;
+    test::loadFrame("tall_shadow", &s);
+    for (int& r : s.terrain.resolution) r *= 4;
+    Frame f = prepareFrame(s, bakeInMemory(free));
+    ASSERT_TRUE(f.effects.selfShadows);
+    ParityReport r = runParity(f, "");
+    SCOPED_TRACE(r.summary());
+    EXPECT_GT(r.replayPixels, 1000u);
+    EXPECT_EQ(r.replayDiffering, 0u);
+    if (r.renderer.find("llvmpipe") != std::string::npos) {
+        EXPECT_EQ(r.coverageDiffering, 0u);
+        EXPECT_EQ(r.differingEdge + r.differingOther, 0u);
+    }
 }
 
 // The golden scenes and scenes built to be hard: the pole (straight down),

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "bake/bake.h"
 #include "bake/bake_config.h"
 #include "raster/cpu_shaders.h"
 #include "raster/renderer.h"
@@ -281,8 +282,8 @@ TEST(Shadow, TallOccludersShadowFallsWhereTheTruthsDoes) {
 // Grass shadows on what stands in it: the half-sunk ball of ball_close_up
 // under a low sun. Its pixels above the blade layer keep every bit; the
 // ones inside it are darker, and closer to the ground truth (measured at 32
-// paths per pixel: 546 of the ball's 3235 pixels change, none brighter;
-// RMSE over the ball 0.0585 without, 0.0486 with).
+// paths per pixel: 488 of the ball's 3235 pixels change, none brighter;
+// RMSE over the ball 0.0585 without, 0.0502 with).
 TEST(Shadow, BladesShadeTheOccluderInsideTheLayerTowardTheTruth) {
     Scene s = readScene(test::sceneFile("ball_close_up"));
     s.sunDirection = glm::normalize(glm::vec3(0.6f, -0.2f, 0.35f));
@@ -324,4 +325,51 @@ TEST(Shadow, BladesShadeTheOccluderInsideTheLayerTowardTheTruth) {
     EXPECT_EQ(brighter, 0u) << "the blades only take sun away";
     EXPECT_LT(changed, ball) << "above the layer nothing changes";
     EXPECT_LT(rmseOn, rmseOff);
+}
+
+// The paper's §5: a BTF baked without the blades' shadows, shadowed at run
+// time from its depth maps, against the truth (which has real shadows) and
+// against the same BTF left unshadowed. Measured: RMSE 0.0302 baked,
+// 0.0306 shadow-free with the run-time term, 0.0383 without it; mean green
+// 0.0904 / 0.1014 / 0.1274 (16-spp truth, 4-spp bakes of the test tile).
+TEST(Shadow, RuntimeSelfShadowingOfAShadowFreeBtfApproachesTheTruth) {
+    BakeConfig shadowed = presetConfig("test");
+    shadowed.samplesPerTexel = 4;
+    BakeConfig free = shadowed;
+    free.effects.shadows = false;
+    const BtfAsset a = bakeInMemory(shadowed), b = bakeInMemory(free);
+    Scene s = sceneFromJsonText(
+        R"({ "camera": { "position": [0, -1.4, 1.0], "look_at": [0, 0, 0], "fov_y_deg": 40, "width": 160, "height": 120 },
+             "sun": { "direction": [0.6, 0.5, 0.45] }, "terrain": { "kind": "plane", "size": [8, 8], "resolution": [8, 8] },
+             "grass": { "btf": "preset:test", "tile_size": 0.25 } })",
+        "self-shadow test", ".");
+    const Frame fa = prepareFrame(s, a), fb = prepareFrame(s, b);
+    EXPECT_FALSE(fa.effects.selfShadows);
+    ASSERT_TRUE(fb.effects.selfShadows) << fb.effects.summary();
+    Frame fbOff = fb;
+    fbOff.grass.selfShadows = 0;
+    TruthOptions t;
+    t.samplesPerPixel = 16;
+    t.progress = false;
+    const FloatImage truth = renderGroundTruth(fa, shadowed, t);
+    auto rmse = [&](const Frame& f) {
+        const auto r = raster::renderCpu(f);
+        const int W = s.camera.width, H = s.camera.height, n = int(truth.channels.size());
+        double se = 0, mean = 0;
+        for (int y = 0; y < H; ++y)
+            for (int x = 0; x < W; ++x) {
+                const glm::vec4 c = r.fb.color[r.fb.index(x, H - 1 - y)];
+                const float* tp = &truth.pixels[(std::size_t(y) * W + x) * n];
+                for (int k = 0; k < 3; ++k) se += std::pow(double(c[k]) - double(tp[k]), 2);
+                mean += double(c.y);
+            }
+        return std::make_pair(std::sqrt(se / (3.0 * W * H)), mean / double(W * H));
+    };
+    const auto baked = rmse(fa), runtime = rmse(fb), none = rmse(fbOff);
+    std::printf(
+        "RMSE against the truth: shadows baked %.4f, shadow-free + run time %.4f, shadow-free alone %.4f; "
+        "mean green %.4f / %.4f / %.4f\n",
+        baked.first, runtime.first, none.first, baked.second, runtime.second, none.second);
+    EXPECT_LT(runtime.first, none.first);
+    EXPECT_LT(runtime.second, none.second) << "the run-time shadows darken";
 }
