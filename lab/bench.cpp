@@ -213,6 +213,64 @@ int runBench(bool quick, const std::string& jsonPath) {
         }
     }
 
+    // 1c. What shadows cost on the default scene at 640 x 480: the shadow
+    //     pass alone as a fraction of the frame, and the frame with shadows
+    //     on against off (pass and lookups together), interleaved, on the
+    //     CPU oracle and on GL.
+    {
+        Scene s = defaultScene();
+        s.camera.width = 640;
+        s.camera.height = 480;
+        s.effects.shadows = Toggle::On;
+        const Frame on = prepareFrame(s, asset);
+        s.effects.shadows = Toggle::Off;
+        const Frame off = prepareFrame(s, asset);
+        const int shadowReps = std::max(reps, 9);
+        std::vector<double> pass, frameOn, frameOff;
+        raster::renderCpu(on);
+        raster::renderCpu(off);
+        for (int r = 0; r < shadowReps; ++r) {
+            const raster::RenderOutput o = raster::renderCpu(on);
+            pass.push_back(o.shadowMap.milliseconds);
+            frameOn.push_back(o.milliseconds);
+            frameOff.push_back(raster::renderCpu(off).milliseconds);
+        }
+        auto addRows = [&](const std::string& who, const std::vector<double>& p, const std::vector<double>& a,
+                           const std::vector<double>& b) {
+            const double mp = median(p), ma = median(a), mb = median(b);
+            const bool beyond = std::abs(ma - mb) > 0.5 * (iqr(a) + iqr(b));
+            j["shadow_pass_ms_" + who] = mp;
+            j["shadows_on_ms_" + who] = ma;
+            j["shadows_off_ms_" + who] = mb;
+            rows.push_back(
+                {who + ": shadow pass, default scene 640x480 (" + std::to_string(on.shadow.size) + "^2 map)",
+                 fmt("%.2f ms", mp) + fmt(" (IQR %.2f)", iqr(p)),
+                 fmt("of a %.1f ms frame", ma) + fmt(" (IQR %.1f)", iqr(a)),
+                 fmt("%.1f %% of the frame", 100.0 * mp / ma)});
+            rows.push_back(
+                {who + ": shadows on against off (pass and lookups)",
+                 fmt("%.1f ms", ma) + fmt(" (IQR %.1f)", iqr(a)),
+                 fmt("off %.1f ms", mb) + fmt(" (IQR %.1f)", iqr(b)),
+                 fmt("costs %+.0f %%", 100.0 * (ma / mb - 1.0)) + (beyond ? "" : " (within the spread)")});
+        };
+        addRows("oracle", pass, frameOn, frameOff);
+        std::string why;
+        if (gpu::GlContext::available(&why)) {
+            gpu::GlContext ctx(640, 480);
+            gpu::GlRenderer glOn(on), glOff(off);
+            glOn.render(false);
+            glOff.render(false);
+            std::vector<double> gp, ga, gb;
+            for (int r = 0; r < shadowReps; ++r) {
+                const gpu::GlImage img = glOn.render(false);
+                gp.push_back(img.shadowMilliseconds);
+                ga.push_back(img.milliseconds);
+                gb.push_back(glOff.render(false).milliseconds);
+            }
+            addRows("GL (" + ctx.renderer() + ")", gp, ga, gb);
+        }
+    }
+
     // 2. The oracle against the arithmetic floor: renders and floor loops
     //    interleaved (ABAB...), the ratio of the two medians.
     {
