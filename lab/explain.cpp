@@ -465,6 +465,61 @@ int runExplain(const std::string& scenePath, const std::string& preset, const fs
             "Occluders are drawn first; the grass then writes its offset depth, so blades whose depth-map "
             "distance puts them in front of a rock cover it, and the rock covers the rest.",
             crop);
+        // Shadows: the sun's shadow map, and where the frame loses sun to it.
+        {
+            Frame unshadowed = frame;
+            unshadowed.effects.shadows = unshadowed.effects.grassShadows = false;
+            refreshShadow(unshadowed);
+            const raster::RenderOutput lit = raster::renderCpu(unshadowed);
+            std::string body;
+            const raster::ShadowMap& sm = out.shadowMap;
+            if (sm.size > 1) {
+                // The map, nearest caster dark, no caster white; at most 480 texels a side.
+                const int step = std::max(1, sm.size / 480), n = sm.size / step;
+                float lo = 1.0f, hi = 0.0f;
+                for (float d : sm.depth) {
+                    lo = std::min(lo, d);
+                    if (d < 1.0f) hi = std::max(hi, d);
+                }
+                Rgb map(n, n);
+                for (int y = 0; y < n; ++y)
+                    for (int x = 0; x < n; ++x) {
+                        const float d = sm.depth[std::size_t(sm.size - 1 - y * step) * sm.size + x * step];
+                        const float v = d >= 1.0f ? 1.0f : 0.1f + 0.7f * (d - lo) / std::max(1e-6f, hi - lo);
+                        map.at(x, y)[0] = map.at(x, y)[1] = map.at(x, y)[2] = v;
+                    }
+                save(dir, "shadow_map.png", map);
+                body += img(
+                    "shadow_map.png",
+                    "the sun's shadow map (" + std::to_string(sm.size) + "^2): the casters seen from the sun",
+                    320);
+            }
+            Rgb lost(W, H);
+            for (int y = 0; y < H; ++y)
+                for (int x = 0; x < W; ++x) {
+                    const std::size_t i = out.fb.index(x, H - 1 - y);
+                    const float a = lit.fb.color[i].y, b = out.fb.color[i].y;
+                    const float f = a > 0.0f ? std::clamp(1.0f - b / a, 0.0f, 1.0f) : 0.0f;
+                    float* q = lost.at(x, y);
+                    q[0] = 0.1f + 0.9f * f;
+                    q[1] = 0.1f + 0.4f * f;
+                    q[2] = 0.15f;
+                }
+            save(dir, "shadows.png", lost);
+            body += img("shadows.png", "the light the shadows take (brighter: more)", 480);
+            page.section(
+                "Shadows", "§5 (future work); docs/design.md §5",
+                "shaders/sun.glsl sunVisibility; grass.glsl grassSun, bladeTransmittance",
+                "The BTF knows nothing of the rocks, so a rock's shadow is drawn at run time: a depth-only "
+                "pass from the sun (the same rasterizer) records the nearest caster, and each grass "
+                "fragment looks itself up there at the point where its view ray meets the blades, through "
+                "a fixed 4 x 4 filter. In shadow a fragment keeps the sky's part alone, which the bake "
+                "stores beside the images. The part of a rock inside the blade layer is shaded by the "
+                "blades: the depth maps, looked up along the sun as if it were a view, say how many sun "
+                "rays reach it. " +
+                    esc(frame.effects.summary()),
+                body);
+        }
         // The ground truth: the same scene with every blade ray-traced.
         TruthOptions topt;
         topt.samplesPerPixel = 16;
