@@ -128,8 +128,16 @@ void addRenderCommands(CLI::App& app, SetRun setRun) {
             opt.screenshot = screenshot.empty() && frames == 0 ? "view.png" : screenshot;
             if (!opt.screenshot.empty()) checkImageOutput(opt.screenshot, "--screenshot");
             Scene s = sceneOrDefault(viewScene);
+            // The camera and the sun move here, so auto cannot know what
+            // will come into view: the effects whose auto depends on them
+            // are on (the keys still toggle them).
+            for (Toggle* t : {&s.effects.silhouettes, &s.effects.externalOcclusion, &s.effects.shadows})
+                if (*t == Toggle::Auto) *t = Toggle::On;
             Frame frame = loadFrame(s);
-            std::printf("%s\n", frame.effects.summary().c_str());
+            std::printf(
+                "%s\n(view: auto silhouettes, external occlusion and shadows are on, since the camera "
+                "and the sun move)\n",
+                frame.effects.summary().c_str());
             return gpu::runViewer(frame, opt);
         });
     });

@@ -39,6 +39,8 @@ BtfTextures packBtf(const BtfAsset& a) {
                     b.weights[std::size_t(m) * b.count + k];
     }
     t.depth = a.depth;  // already views x texels
+    TURF_CHECK(a.sky.size() == std::size_t(a.views.size()) * std::size_t(a.texels()) * 3,
+               "the asset has no sky maps (views x texels x 3)");
     t.sky.assign(a.sky.size() / 3 * 4, 0.0f);
     for (std::size_t i = 0; i < a.sky.size() / 3; ++i)
         for (int k = 0; k < 3; ++k) t.sky[i * 4 + k] = a.sky[i * 3 + k];

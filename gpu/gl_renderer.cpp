@@ -76,7 +76,7 @@ GLuint texture(GLenum target, GLenum internal, GLenum format, GLenum type, int w
     glTexParameteri(target, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
     glTexParameteri(target, GL_TEXTURE_MAX_LEVEL, 0);
     glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-    if (target == GL_TEXTURE_3D)
+    if (target == GL_TEXTURE_3D || target == GL_TEXTURE_2D_ARRAY)
         glTexImage3D(target, 0, GLint(internal), w, h, d, 0, format, type, data);
     else
         glTexImage2D(target, 0, GLint(internal), w, h, 0, format, type, data);
@@ -427,29 +427,38 @@ GlImage GlRenderer::render(bool readBack, int windowWidth, int windowHeight) {
     return img;
 }
 
-ReplayOutput GlRenderer::replay(const std::vector<float>& in, int W, int H) {
+ReplayOutput GlRenderer::replay(const std::vector<float>& in, int W, int H,
+                                const std::vector<float>& shadowMap, int shadowSize) {
     Impl& m = *impl_;
     setGrassUniforms(m.grassReplay, m.frame->grass);
-    // The capture's four texels side by side, one RGBA32F texture 4 W wide
-    // (replay.frag reads them back).
+    // The capture's four texels as the four layers of one RGBA32F array
+    // texture (replay.frag reads them back).
     std::vector<glm::vec4> planes(std::size_t(W) * H * 4);
-    for (std::size_t i = 0; i < std::size_t(W) * H; ++i) {
+    const std::size_t N = std::size_t(W) * H;
+    for (std::size_t i = 0; i < N; ++i) {
         const shader::GrassCapture c = shader::captureFromFloats(&in[i * shader::kCaptureFloats]);
-        planes[4 * i] = c.t0;
-        planes[4 * i + 1] = c.t1;
-        planes[4 * i + 2] = c.t2;
-        planes[4 * i + 3] = c.t3;
+        planes[i] = c.t0;
+        planes[N + i] = c.t1;
+        planes[2 * N + i] = c.t2;
+        planes[3 * N + i] = c.t3;
     }
-    GLuint inputs = texture(GL_TEXTURE_2D, GL_RGBA32F, GL_RGBA, GL_FLOAT, 4 * W, H, 1, planes.data());
-    if (!m.shadowTarget) m.drawShadowMap();  // the frame's own, as a render would draw it
+    GLuint inputs = texture(GL_TEXTURE_2D_ARRAY, GL_RGBA32F, GL_RGBA, GL_FLOAT, W, H, 4, planes.data());
+    // The oracle's shadow map: replay compares the fragment stage alone,
+    // so the casters' rasterization must not enter it.
+    if (shadowMap.size() != std::size_t(shadowSize) * shadowSize || shadowSize < 1)
+        throw std::runtime_error("replay: the shadow map is not size x size floats");
+    GLuint shadow =
+        texture(GL_TEXTURE_2D, GL_R32F, GL_RED, GL_FLOAT, shadowSize, shadowSize, 1, shadowMap.data());
     Target target(W, H, 2);
     glBindFramebuffer(GL_FRAMEBUFFER, target.fbo);
     glViewport(0, 0, W, H);
     glDisable(GL_DEPTH_TEST);
     glUseProgram(m.grassReplay);
     m.bindGrassTextures(m.grassReplay);
+    glActiveTexture(GL_TEXTURE0 + kShadowUnit);
+    glBindTexture(GL_TEXTURE_2D, shadow);
     glActiveTexture(GL_TEXTURE0 + kReplayInputUnit);
-    glBindTexture(GL_TEXTURE_2D, inputs);
+    glBindTexture(GL_TEXTURE_2D_ARRAY, inputs);
     glProgramUniform1i(m.grassReplay, loc(m.grassReplay, "u_inputs"), kReplayInputUnit);
     glBindVertexArray(m.replayQuad);
     glDrawArrays(GL_TRIANGLES, 0, 6);
@@ -462,6 +471,7 @@ ReplayOutput GlRenderer::replay(const std::vector<float>& in, int W, int H) {
         out.keep.push_back(v.y > 0.5f);
     }
     glDeleteTextures(1, &inputs);
+    glDeleteTextures(1, &shadow);
     glBindVertexArray(0);
     glEnable(GL_DEPTH_TEST);
     return out;

@@ -40,8 +40,10 @@ public:
     GlImage render(bool readBack = true, int windowWidth = 0, int windowHeight = 0);
     // `inputs` holds 16 floats per pixel (the oracle's capture layout,
     // shader::kCaptureFloats: uv, viewLocal, lightLocal, worldPos, the soil's
-    // curvature, fragCoord.z), bottom row first.
-    ReplayOutput replay(const std::vector<float>& inputs, int width, int height);
+    // curvature, fragCoord.z), bottom row first; `shadowMap` is the oracle's
+    // (raster::renderShadowMap: shadowSize^2 floats, 1 x 1 without shadows).
+    ReplayOutput replay(const std::vector<float>& inputs, int width, int height,
+                        const std::vector<float>& shadowMap, int shadowSize);
     // The GrassParams fields as the C++ side sets them, and the ones the
     // linked GL program has (sorted): a test holds the two equal.
     static std::vector<std::string> grassUniformNames();

@@ -124,7 +124,7 @@ ParityReport runParity(const Frame& frame, const fs::path& dir) {
     std::vector<glm::vec3> replayHeat(N, kNotReplayed);
     {
         const int drawId = raster::grassDrawIndex(frame);
-        gpu::ReplayOutput rep = gl.replay(cpu.fb.capture, W, H);
+        gpu::ReplayOutput rep = gl.replay(cpu.fb.capture, W, H, cpu.shadowMap.depth, cpu.shadowMap.size);
         for (std::size_t i = 0; i < N; ++i) {
             if (cpu.coverage.draw[i] != drawId) continue;
             const shader::GrassFragment o =

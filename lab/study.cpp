@@ -630,8 +630,9 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
     }
     // The paper's §5 hypothesis: a BTF without shadows compresses better.
     // Against its own uncompressed images the luma error of c coefficients
-    // is the PCA's tail, sqrt(sum of sigma_k^2 for k >= c over T M) (the
-    // spectrum holds every singular value); against the truth, the
+    // is the PCA's tail, sqrt(sum of sigma_k^2 for k >= c over T M), when the
+    // spectrum holds every singular value (the full eigen-decomposition; the
+    // randomized one keeps c + 16 and is left out); against the truth, the
     // `luma` and `luma_shadow_free` rows of the first scene.
     {
         const StudyBake& free = bakes.at("shadow-free");
@@ -651,6 +652,13 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
             return std::sqrt(s2 / double(std::max<std::size_t>(1, a.images.size() / 3)));
         };
         const double rmsBaked = rmsY(b0.asset), rmsFree = rmsY(free.asset);
+        auto complete = [](const BtfAsset& a) {
+            return a.channels[0].spectrum.size() == std::size_t(std::min(a.texels(), a.numImages()));
+        };
+        if (!complete(b0.asset) || !complete(free.asset))
+            md << "### shadow-free BTF (the paper's §5)\n\nThe PCA kept only part of the spectrum (a "
+                  "randomized "
+                  "decomposition): the coefficients-for-an-error table needs the whole of it.\n\n";
         std::ostringstream fcsv;
         fcsv << "coefficients,pca_rmse_shadowed,pca_rmse_shadow_free,pca_relative_shadowed,pca_relative_"
                 "shadow_free\n";
@@ -665,19 +673,23 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
                 if (tail(a, c) / rms <= target) return std::to_string(c);
             return std::string("> ") + std::to_string(n);
         };
-        md << "### shadow-free BTF (the paper's §5)\n\nLuma coefficients a BTF needs to reach a relative "
-              "error against its own uncompressed images (the PCA's tail over the RMS of the images' luma: "
-              "shadowed "
-           << fmt("%.4f", rmsBaked) << ", shadow-free " << fmt("%.4f", rmsFree)
-           << "); the same bake settings, the blades' shadows traced or not. The error against the truth of "
-              "each, the shadow-free one shadowed at run time, is in the `luma` and `luma_shadow_free` "
-              "tables "
-              "above; `shadow_free.png` plots both.\n\n| relative error | shadowed | shadow-free "
-              "|\n|---|---|---|\n";
-        for (double target : {0.2, 0.1, 0.05, 0.02, 0.01})
-            md << "| " << fmt("%.2f", target) << " | " << needed(b0.asset, rmsBaked, target) << " | "
-               << needed(free.asset, rmsFree, target) << " |\n";
-        md << "\n";
+        if (complete(b0.asset) && complete(free.asset)) {
+            md << "### shadow-free BTF (the paper's §5)\n\nLuma coefficients a BTF needs to reach a relative "
+                  "error against its own uncompressed images (the PCA's tail over the RMS of the images' "
+                  "luma: "
+                  "shadowed "
+               << fmt("%.4f", rmsBaked) << ", shadow-free " << fmt("%.4f", rmsFree)
+               << "); the same bake settings, the blades' shadows traced or not. The error against the truth "
+                  "of "
+                  "each, the shadow-free one shadowed at run time, is in the `luma` and `luma_shadow_free` "
+                  "tables "
+                  "above; `shadow_free.png` plots both.\n\n| relative error | shadowed | shadow-free "
+                  "|\n|---|---|---|\n";
+            for (double target : {0.2, 0.1, 0.05, 0.02, 0.01})
+                md << "| " << fmt("%.2f", target) << " | " << needed(b0.asset, rmsBaked, target) << " | "
+                   << needed(free.asset, rmsFree, target) << " |\n";
+            md << "\n";
+        }
         std::ostringstream truthDat;
         for (const char* k : {"luma", "luma_shadow_free"}) {
             truthDat << "# " << k << "\n";

@@ -209,9 +209,15 @@ EffectPlan planEffects(const Scene& scene, const SceneGeometry& geometry, float 
             float floorZ = std::numeric_limits<float>::infinity();
             for (const glm::vec3& q : geometry.soil.positions) floorZ = std::min(floorZ, q.z);
             const float margin = 12.0f * fit.texelMeters;
+            // A grass fragment looks its shadow up at its blade point, up to
+            // the largest depth offset behind the proxy: the far plane moves
+            // back by that much.
+            Camera deeper = scene.camera;
+            deeper.farPlane += btf.maxOffset;
+            const glm::mat4 vpDeeper = deeper.viewProjection();
             std::size_t reaching = 0;
             for (const Mesh& o : geometry.occluders)
-                reaching += !outsideView(vp, shadowVolumeCorners(o, sun, floorZ, margin));
+                reaching += !outsideView(vpDeeper, shadowVolumeCorners(o, sun, floorZ, margin));
             if (reaching > 0)
                 why = std::to_string(reaching) + " of " + std::to_string(geometry.occluders.size()) +
                       " occluders can shadow what is in view";

@@ -29,7 +29,7 @@ struct EffectPlan {
 
 // What `auto` needs to know of the BTF.
 struct BtfTraits {
-    bool chroma = true;          // some chroma value (mean, eigen-texture, weight) is not zero
+    bool chroma = true;          // some chroma value (mean, eigen-texture, weight, sky map) is not zero
     std::size_t emptyDepth = 0;  // depth samples holding the sentinel -1 (nothing within the travel limit)
     float maxOffset = 0;         // metres: the largest depth-map distance times the tile size
     bool bakedShadows = true;    // the bake traced the blades' shadows (bake.effects.shadows)

@@ -22,6 +22,8 @@ Frame prepareFrame(const Scene& s, const BtfAsset& a) {
     traits.chroma = false;
     for (std::size_t t = 0; t < a.mean.size(); t += 3)
         traits.chroma = traits.chroma || a.mean[t + 1] != 0 || a.mean[t + 2] != 0;
+    for (std::size_t t = 0; t < a.sky.size(); t += 3)
+        traits.chroma = traits.chroma || a.sky[t + 1] != 0 || a.sky[t + 2] != 0;
     for (int c = 1; c < 3; ++c) {
         for (float v : a.channels[c].eigen) traits.chroma = traits.chroma || v != 0;
         for (float v : a.channels[c].weights) traits.chroma = traits.chroma || v != 0;

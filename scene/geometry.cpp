@@ -86,8 +86,10 @@ SceneGeometry buildGeometry(const Scene& s, float layerHeight) {
             const SoilPoint q = soil.below(m.positions[v]);
             m.soilNormals[v] = q.normal;
             m.soilTangents[v] = q.tangent;
-            // Nothing below: far above any layer (a finite value, it is interpolated).
-            m.soilHeights[v] = std::isfinite(q.height) ? q.height : 1e6f;
+            // Nothing below: far above any layer. A kilometre, not more: the
+            // height is interpolated, and beside a vertex in the layer a huge
+            // value would swamp its float precision (one ulp of 1e6 is 6 cm).
+            m.soilHeights[v] = std::isfinite(q.height) ? q.height : 1000.0f;
             m.uvs[v] = q.uv;
         }
         g.occluders.push_back(std::move(m));

@@ -10,8 +10,14 @@
 namespace turf {
 
 bool terrainMayShadowItself(const Mesh& soil, glm::vec3 sun) {
+    for (std::size_t t = 0; t < soil.triangleCount(); ++t) {
+        const glm::vec3 a = soil.positions[soil.indices[3 * t]], b = soil.positions[soil.indices[3 * t + 1]],
+                        c = soil.positions[soil.indices[3 * t + 2]];
+        if (!(glm::cross(b - a, c - a).z > 0.0f))
+            return true;  // not a graph over the ground: anything may happen
+    }
     const float horizontal = std::sqrt(sun.x * sun.x + sun.y * sun.y);
-    if (!(horizontal > 1e-6f)) return false;  // the sun overhead: a graph never shadows itself
+    if (!(horizontal > 1e-6f)) return sun.z < 0.0f;  // overhead: a graph never shadows itself
     const glm::vec2 toward(sun.x / horizontal, sun.y / horizontal);
     const float tanElevation = sun.z / horizontal;
     float steepest = -std::numeric_limits<float>::infinity();
@@ -19,7 +25,6 @@ bool terrainMayShadowItself(const Mesh& soil, glm::vec3 sun) {
         const glm::vec3 a = soil.positions[soil.indices[3 * t]], b = soil.positions[soil.indices[3 * t + 1]],
                         c = soil.positions[soil.indices[3 * t + 2]];
         const glm::vec3 n = glm::cross(b - a, c - a);
-        if (!(n.z > 0.0f)) return true;  // not a graph over the ground: anything may happen
         // The slope of the plane z = z0 - (n.x x + n.y y) / n.z along `toward`.
         steepest = std::max(steepest, -(n.x * toward.x + n.y * toward.y) / n.z);
     }

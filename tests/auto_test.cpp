@@ -82,14 +82,21 @@ TEST(Auto, ChromaOffOnlyForAGreyBtf) {
     Scene s = readScene(test::sceneFile("flat_top"));
     BtfAsset grey = loadAsset(s.grass.btf);
     for (std::size_t t = 0; t < grey.mean.size(); t += 3) grey.mean[t + 1] = grey.mean[t + 2] = 0;
+    for (std::size_t t = 0; t < grey.sky.size(); t += 3) grey.sky[t + 1] = grey.sky[t + 2] = 0;
     for (int c = 1; c < 3; ++c) {
         std::fill(grey.channels[c].eigen.begin(), grey.channels[c].eigen.end(), 0.0f);
         std::fill(grey.channels[c].weights.begin(), grey.channels[c].weights.end(), 0.0f);
     }
     EXPECT_TRUE(expectAutoKeepsTheColour(s, grey, kKnobs[3], "flat_top, grey BTF"));
     // One chroma value not zero: auto keeps chroma on.
+    BtfAsset skyColour = grey;
     grey.channels[1].weights[0] = 1e-7f;
     EXPECT_FALSE(expectAutoKeepsTheColour(s, grey, kKnobs[3], "flat_top, almost grey BTF"));
+    // Grey images but a coloured sky: shadowed grass shows the sky's chroma.
+    skyColour.sky[1] = 1e-3f;
+    const Scene shadowed = readScene(test::sceneFile("tall_shadow"));
+    EXPECT_FALSE(
+        expectAutoKeepsTheColour(shadowed, skyColour, kKnobs[3], "tall_shadow, grey BTF, coloured sky"));
 }
 
 // The depth maps' sentinel (a bake with a travel limit) can carve a hole

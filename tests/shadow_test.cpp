@@ -147,6 +147,10 @@ TEST(Shadow, TheTerrainCastsOnlyWhereItCanShadowItself) {
     EXPECT_FALSE(terrainMayShadowItself(plane.soil, s.sunDirection));
     EXPECT_TRUE(terrainMayShadowItself(plane.soil, glm::normalize(glm::vec3(1, 0, -0.1f))))
         << "a sun below the horizon: the plane's far side shadows its near side (all of it)";
+    // Not a graph (a triangle facing down): it may shadow itself under any sun.
+    Mesh folded = plane.soil;
+    std::swap(folded.indices[0], folded.indices[1]);
+    EXPECT_TRUE(terrainMayShadowItself(folded, glm::vec3(0, 0, 1)));
 }
 
 // `auto` turns shadows off only where no caster's shadow can reach the view:
@@ -280,8 +284,8 @@ TEST(Shadow, TallOccludersShadowFallsWhereTheTruthsDoes) {
 }
 
 // Grass shadows on what stands in it: the half-sunk ball of ball_close_up
-// under a low sun. Its pixels above the blade layer keep every bit; the
-// ones inside it are darker, and closer to the ground truth (measured at 32
+// under a low sun. Some of its pixels change, none gets brighter, not all
+// change (most of the ball stands above the layer), and closer to the ground truth (measured at 32
 // paths per pixel: 488 of the ball's 3235 pixels change, none brighter;
 // RMSE over the ball 0.0585 without, 0.0502 with).
 TEST(Shadow, BladesShadeTheOccluderInsideTheLayerTowardTheTruth) {
