@@ -141,12 +141,9 @@ std::ostream& operator<<(std::ostream& o, const ParityScene& p) {
 
 class Parity : public ::testing::TestWithParam<ParityScene> {};
 
-TEST_P(Parity, ReplayBitIdenticalAndPipelineDiffersOnlyOnClippedTriangles) {
-    NEED_GL();
-    Scene s;
-    test::loadFrame(GetParam().name, &s);
-    for (int& r : s.terrain.resolution) r *= GetParam().tessellation;
-    Frame f = prepareFrame(s, loadAsset(s.grass.btf));
+// Replay bit-identical; on llvmpipe the whole pipeline too, except on the
+// triangles llvmpipe clips.
+void expectParity(const Frame& f) {
     ParityReport r = runParity(f, "");
     SCOPED_TRACE(r.summary());
     EXPECT_GT(r.replayPixels, 1000u);
@@ -163,6 +160,14 @@ TEST_P(Parity, ReplayBitIdenticalAndPipelineDiffersOnlyOnClippedTriangles) {
     EXPECT_LT(r.maxColorError, 0.05);
 }
 
+TEST_P(Parity, ReplayBitIdenticalAndPipelineDiffersOnlyOnClippedTriangles) {
+    NEED_GL();
+    Scene s;
+    test::loadFrame(GetParam().name, &s);
+    for (int& r : s.terrain.resolution) r *= GetParam().tessellation;
+    expectParity(prepareFrame(s, loadAsset(s.grass.btf)));
+}
+
 // Self-shadowing at run time (a BTF baked without shadows) on the tall
 // post's scene: replay to the bit, the pipeline as the other scenes.
 TEST(Parity, RuntimeSelfShadowsOfAShadowFreeBtf) {
@@ -174,14 +179,7 @@ TEST(Parity, RuntimeSelfShadowsOfAShadowFreeBtf) {
     for (int& r : s.terrain.resolution) r *= 4;
     Frame f = prepareFrame(s, bakeInMemory(free));
     ASSERT_TRUE(f.effects.selfShadows);
-    ParityReport r = runParity(f, "");
-    SCOPED_TRACE(r.summary());
-    EXPECT_GT(r.replayPixels, 1000u);
-    EXPECT_EQ(r.replayDiffering, 0u);
-    if (r.renderer.find("llvmpipe") != std::string::npos) {
-        EXPECT_EQ(r.coverageDiffering, 0u);
-        EXPECT_EQ(r.differingEdge + r.differingOther, 0u);
-    }
+    expectParity(f);
 }
 
 // The golden scenes and scenes built to be hard: the pole (straight down),

@@ -38,6 +38,14 @@ struct TestMap {
     }
 };
 
+// The ground truth of a frame whose BTF is `a`, at `spp` paths per pixel.
+FloatImage truthOf(const Frame& f, const BtfAsset& a, int spp) {
+    TruthOptions t;
+    t.samplesPerPixel = spp;
+    t.progress = false;
+    return renderGroundTruth(f, bakeConfigFromJson(a.bake, "test asset", BakeConfig{}), t);
+}
+
 }  // namespace
 
 TEST(Shadow, FilterIsExactlyLitOrShadowedAwayFromTheEdgeAndBetweenAcrossIt) {
@@ -191,16 +199,12 @@ TEST(Shadow, TallOccludersShadowFallsWhereTheTruthsDoes) {
     Scene without = with;
     without.occluders.clear();
     const BtfAsset a = loadAsset(with.grass.btf);
-    const BakeConfig bake = bakeConfigFromJson(a.bake, "test asset", BakeConfig{});
     const Frame fw = prepareFrame(with, a), fo = prepareFrame(without, a);
     ASSERT_TRUE(fw.effects.shadows);
     raster::RenderOptions opt;
     opt.coverage = true;
     const auto rw = raster::renderCpu(fw, opt), ro = raster::renderCpu(fo, opt);
-    TruthOptions t;
-    t.samplesPerPixel = 16;
-    t.progress = false;
-    const FloatImage tw = renderGroundTruth(fw, bake, t), to = renderGroundTruth(fo, bake, t);
+    const FloatImage tw = truthOf(fw, a, 16), to = truthOf(fo, a, 16);
     const int W = with.camera.width, H = with.camera.height;
     // Top row first for all four images (the framebuffer is bottom row first).
     auto lum = [&](auto get) {
@@ -300,10 +304,7 @@ TEST(Shadow, BladesShadeTheOccluderInsideTheLayerTowardTheTruth) {
     raster::RenderOptions opt;
     opt.coverage = true;
     const auto ron = raster::renderCpu(on, opt), roff = raster::renderCpu(off, opt);
-    TruthOptions t;
-    t.samplesPerPixel = 32;
-    t.progress = false;
-    const FloatImage truth = renderGroundTruth(on, bakeConfigFromJson(a.bake, "test asset", BakeConfig{}), t);
+    const FloatImage truth = truthOf(on, a, 32);
     const int W = s.camera.width, H = s.camera.height, n = int(truth.channels.size());
     std::size_t ball = 0, brighter = 0, changed = 0;
     double seOn = 0, seOff = 0;
@@ -352,10 +353,7 @@ TEST(Shadow, RuntimeSelfShadowingOfAShadowFreeBtfApproachesTheTruth) {
     ASSERT_TRUE(fb.effects.selfShadows) << fb.effects.summary();
     Frame fbOff = fb;
     fbOff.grass.selfShadows = 0;
-    TruthOptions t;
-    t.samplesPerPixel = 16;
-    t.progress = false;
-    const FloatImage truth = renderGroundTruth(fa, shadowed, t);
+    const FloatImage truth = truthOf(fa, a, 16);
     auto rmse = [&](const Frame& f) {
         const auto r = raster::renderCpu(f);
         const int W = s.camera.width, H = s.camera.height, n = int(truth.channels.size());
