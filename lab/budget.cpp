@@ -173,15 +173,25 @@ GrassPixels grassPixels(const Frame& f, const raster::RenderOutput& r) {
             t.duvdy = derivative(x, y, 0, 1);
             t.viewLocal = in.viewLocal;
             t.lightLocal = in.lightLocal;
-            g.index.push_back(r.fb.index(x, y));
-            g.exact.push_back(t);
             // The shader's own step 1 (grass.glsl grassDirections) picks the
             // pairs and weights, so the sampled tile truth blends what the
-            // render blends.
+            // render blends; its step 6 (grassSun) says how much sun the
+            // render let through: both tile truths keep the shadow map's
+            // share, the sampled one the horizon rule's too (the exact one
+            // meets the horizon in its own light path).
             const BtfTextures& tx = f.btf;
             const sh::GrassDirections d =
                 sh::grassDirections(in, f.grass, tx.views.topologySampler(), tx.views.pointSampler(),
                                     tx.lights.topologySampler(), tx.lights.pointSampler());
+            const sh::TexelFootprint foot = sh::texelFootprint(in.uv, f.grass);
+            const sh::GrassDepth z = sh::grassDepth(d, foot, in, f.grass, tx.depthSampler());
+            const sh::GrassSun sun =
+                sh::grassSun(d, foot, in, z, f.grass, tx.views.topologySampler(), tx.views.pointSampler(),
+                             tx.depthSampler(), tx.skySampler(), r.shadowMap.sampler());
+            t.sunShare = sun.visibility;
+            g.index.push_back(r.fb.index(x, y));
+            g.exact.push_back(t);
+            t.sunShare = sun.horizon * sun.visibility;
             for (int a = 0; a < 3; ++a)
                 for (int b = 0; b < 3; ++b)
                     t.pairs[3 * a + b] = {f.views.directions[d.view.ids[b]],

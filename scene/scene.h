@@ -65,7 +65,7 @@ struct Scene {
     Camera camera;
     glm::vec3 sunDirection{0.3f, -0.5f, 0.8f};  // normalised on load
     glm::vec3 sunRadiance{3, 3, 3};
-    int shadowMapSize = 2048;  // sun.shadow_map_size: texels per side of the sun's shadow map
+    int shadowMapSize = 1024;  // sun.shadow_map_size: texels per side of the sun's shadow map
     bool skyGiven = false;
     glm::vec3 skyRadiance{0.6f, 0.75f, 0.95f};
     Terrain terrain;

@@ -290,7 +290,7 @@ TEST(Shadow, TallOccludersShadowFallsWhereTheTruthsDoes) {
 // Grass shadows on what stands in it: the half-sunk ball of ball_close_up
 // under a low sun. Some of its pixels change, none gets brighter, not all
 // change (most of the ball stands above the layer), and closer to the ground truth (measured at 32
-// paths per pixel: 488 of the ball's 3235 pixels change, none brighter;
+// paths per pixel: 489 of the ball's 3235 pixels change, none brighter;
 // RMSE over the ball 0.0585 without, 0.0502 with).
 TEST(Shadow, BladesShadeTheOccluderInsideTheLayerTowardTheTruth) {
     Scene s = readScene(test::sceneFile("ball_close_up"));

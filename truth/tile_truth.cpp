@@ -20,17 +20,22 @@ namespace turf {
 namespace {
 
 // One path from the top plane at (u, v) along -view, lit by `light` (unit
-// irradiance): the bake's radianceSample for one light.
+// irradiance): the bake's radianceSample for one light; `sunShare` of the
+// part that is not the sky's.
 glm::vec3 pathRadiance(const TileWorld& world, const BakeConfig& bake, float h, glm::vec2 uv, glm::vec3 view,
-                       glm::vec3 light, KeyedRandom& rng) {
+                       glm::vec3 light, float sunShare, KeyedRandom& rng) {
     const glm::vec3 o(uv.x - std::floor(uv.x), uv.y - std::floor(uv.y), h);
     PathHit first =
         world.toPathHit(world.tracer.intersect(o, -view, 0.0f, std::numeric_limits<float>::infinity()));
     const glm::vec3 sky(bake.skyRadiance[0], bake.skyRadiance[1], bake.skyRadiance[2]);
-    float lit[3] = {0, 0, 0};
+    float lit[3] = {0, 0, 0}, skyPart[3] = {0, 0, 0};
     std::uint64_t rays = 0;
-    addPathRadiance(world, first, bake.effects, std::span<const glm::vec3>(&light, 1), sky, rng, lit, rays);
-    return {lit[0], lit[1], lit[2]};
+    addPathRadiance(world, first, bake.effects, std::span<const glm::vec3>(&light, 1), sky, rng, lit, rays,
+                    skyPart);
+    const glm::vec3 all(lit[0], lit[1], lit[2]);
+    if (sunShare == 1.0f) return all;
+    const glm::vec3 skyOnly(skyPart[0], skyPart[1], skyPart[2]);
+    return skyOnly + (all - skyOnly) * sunShare;
 }
 
 }  // namespace
@@ -68,7 +73,8 @@ std::vector<glm::vec3> renderTileTruth(const BakeConfig& bake, const std::vector
                 directions(rng, v, l);
                 const float jx = (float(k % nx) + rng.next()) / float(nx) - 0.5f;
                 const float jy = (float(k / nx) + rng.next()) / float(ny) - 0.5f;
-                sum += pathRadiance(world, bake, h, px.uv + px.duvdx * jx + px.duvdy * jy, v, l, rng);
+                sum += pathRadiance(world, bake, h, px.uv + px.duvdx * jx + px.duvdy * jy, v, l, px.sunShare,
+                                    rng);
             }
             out[p] = sum / float(S) * sunRadiance;
             return;
@@ -96,7 +102,7 @@ std::vector<glm::vec3> renderTileTruth(const BakeConfig& bake, const std::vector
                 const float jy = (float(k / nx) + rng.next()) / float(ny);
                 texel += pathRadiance(world, bake, h,
                                       glm::vec2((float(tx) + jx) / float(W), (float(ty) + jy) / float(H)), v,
-                                      l, rng);
+                                      l, px.sunShare, rng);
             }
             sum += texel / float(S) * float(w[t]);
         }
