@@ -702,7 +702,7 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
         std::ostringstream fgp;
         fgp << "set terminal pngcairo noenhanced size 900,560\nset output out\nset logscale x\n"
                "set datafile separator ','\nset xlabel 'luma coefficients (log scale)'\n"
-               "set ylabel 'RMSE'\nset key top right box\nset grid\n"
+               "set ylabel 'RMSE'\nset key right center box opaque\nset xrange [1:256]\nset grid\n"
                "set title 'shadowed against shadow-free BTF: error against coefficients'\n"
                "plot 'shadow_free.csv' every ::1 using 1:2 with lines lw 2 title 'shadowed, against its own "
                "images', "
