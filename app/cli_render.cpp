@@ -49,6 +49,7 @@ int renderScene(const Scene& scene, const std::string& out, const std::string& e
         gpu::GlRenderer gl(frame);
         gpu::GlImage img = gl.render();
         raster::Framebuffer fb(img.width, img.height, glm::vec4(0));
+        if (scene.camera.samples > 1) std::printf("%d samples per pixel\n", scene.camera.samples);
         fb.color = img.color;
         fb.depth = img.depth;
         writeOutputs(fb, out, exr);
@@ -57,6 +58,7 @@ int renderScene(const Scene& scene, const std::string& out, const std::string& e
     } else {
         raster::RenderOutput r = raster::renderCpu(frame);
         writeOutputs(r.fb, out, exr);
+        if (scene.camera.samples > 1) std::printf("%d samples per pixel\n", scene.camera.samples);
         std::printf(
             "rendered %dx%d in %.1f ms (%llu triangles, %llu fragments shaded, %llu rejected early)\n",
             r.fb.width, r.fb.height, r.milliseconds, (unsigned long long)r.stats.triangles,
@@ -73,7 +75,10 @@ void addRenderCommands(CLI::App& app, SetRun setRun) {
     auto* render =
         app.add_subcommand("render", "Render a scene with the CPU oracle (default) or the GL back end");
     static std::string scene, png, exr, backend = "cpu";
+    static int samples = 0;
     render->add_option("scene", scene, "scene JSON")->required();
+    render->add_option("--samples", samples, "samples per pixel, 1, 4 or 16 (default: the scene's camera.samples)")
+        ->check(CLI::IsMember({1, 4, 16}));
     render->add_option("-o,--output", png, "the picture: out.png (8-bit sRGB) or out.exr (linear float + Z)");
     render->add_option("--exr", exr, "also linear float RGB + depth (Z) EXR");
     render->add_option("--backend", backend, "cpu (the oracle) or gl")
@@ -83,7 +88,9 @@ void addRenderCommands(CLI::App& app, SetRun setRun) {
         setRun([] {
             if (png.empty() && exr.empty())
                 throw InputError("turf render", "-o", "give -o out.png and/or --exr out.exr");
-            return renderScene(readScene(scene), png, exr, backend);
+            Scene s = readScene(scene);
+            if (samples > 0) s.camera.samples = samples;
+            return renderScene(s, png, exr, backend);
         });
     });
 
@@ -133,7 +140,13 @@ void addRenderCommands(CLI::App& app, SetRun setRun) {
             // are on (the keys still toggle them).
             for (Toggle* t : {&s.effects.silhouettes, &s.effects.externalOcclusion, &s.effects.shadows})
                 if (*t == Toggle::Auto) *t = Toggle::On;
+            // Interactive: one pass per frame (supersampling is for renders).
+            const int askedSamples = s.camera.samples;
+            s.camera.samples = 1;
             Frame frame = loadFrame(s);
+            if (askedSamples > 1)
+                std::printf("(view: camera.samples %d is for render; the viewer draws 1 sample per pixel)\n",
+                            askedSamples);
             std::printf(
                 "%s\n(view: auto silhouettes, external occlusion and shadows are on, since the camera "
                 "and the sun move)\n",
@@ -256,6 +269,11 @@ void addRenderCommands(CLI::App& app, SetRun setRun) {
             Scene s = sceneOrDefault(traceScene);
             if (x < 0 || y < 0 || x >= s.camera.width || y >= s.camera.height)
                 throw InputError("--pixel", pixel, "is outside the image");
+            // A trace follows one fragment: the pixel's centre, one sample.
+            if (s.camera.samples > 1)
+                std::printf("(trace: camera.samples %d; traced with 1 sample, at the pixel's centre)\n",
+                            s.camera.samples);
+            s.camera.samples = 1;
             Frame frame = loadFrame(s);
             std::fputs(raster::tracePixel(frame, x, y).c_str(), stdout);
             return 0;

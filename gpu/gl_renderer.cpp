@@ -10,6 +10,7 @@
 #include <glm/gtc/type_ptr.hpp>
 
 #include "gpu/gl_program.h"
+#include "scene/pixel_samples.h"
 
 namespace turf::gpu {
 
@@ -236,6 +237,42 @@ struct GlRenderer::Impl {
     std::unique_ptr<Target> target;  // kept between frames (the viewer)
     int targetW = 0, targetH = 0;
 
+    void drawPass(const PassUniforms& u, int W, int H) {
+        const Frame& f = *frame;
+        glBindFramebuffer(GL_FRAMEBUFFER, target->fbo);
+        glViewport(0, 0, W, H);
+        glClearColor(f.background.x, f.background.y, f.background.z, 1.0f);
+        glClearDepth(1.0);
+        glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+        glEnable(GL_DEPTH_TEST);
+        glDepthFunc(GL_LESS);
+        // Occluders, then the grass proxy: the oracle's order.
+        glUseProgram(lambertProgram);
+        // Units: 0 the shadow map, 1-2 the view set, 3 the depth maps (the grass's textures).
+        const GLuint lp = lambertProgram;
+        const std::pair<const char*, int> lambertSamplers[] = {
+            {"u_viewTopology", 0}, {"u_viewPoints", 1}, {"u_depthMaps", 11}};
+        glActiveTexture(GL_TEXTURE0);
+        glBindTexture(GL_TEXTURE_2D, shadowTexture());
+        glProgramUniform1i(lp, loc(lp, "u_shadowMap"), 0);
+        for (int k = 0; k < 3; ++k) {
+            glActiveTexture(GL_TEXTURE1 + k);
+            glBindTexture(k == 2 ? GL_TEXTURE_3D : GL_TEXTURE_2D, textures[lambertSamplers[k].second]);
+            glProgramUniform1i(lp, loc(lp, lambertSamplers[k].first), 1 + k);
+        }
+        for (std::size_t i = 0; i < occluders.size(); ++i) {
+            setLambertUniforms(lambertProgram, u.occluders[i]);
+            glBindVertexArray(occluders[i].vao);
+            glDrawElements(GL_TRIANGLES, occluders[i].count, GL_UNSIGNED_INT, nullptr);
+        }
+        const GLuint grass = u.grass.depthOffset ? grassDepthProgram : grassProgram;
+        setGrassUniforms(grass, u.grass);
+        glUseProgram(grass);
+        bindGrassTextures(grass);
+        glBindVertexArray(proxy.vao);
+        glDrawElements(GL_TRIANGLES, proxy.count, GL_UNSIGNED_INT, nullptr);
+    }
+
     void bindGrassTextures(GLuint prog) {
         for (int i = 0; i < kSamplerCount; ++i) {
             glActiveTexture(GL_TEXTURE0 + i);
@@ -369,50 +406,42 @@ GlImage GlRenderer::render(bool readBack, int windowWidth, int windowHeight) {
     glDisable(GL_MULTISAMPLE);
     auto t0 = std::chrono::steady_clock::now();
     m.drawShadowMap();
-    glBindFramebuffer(GL_FRAMEBUFFER, target.fbo);
-    glViewport(0, 0, W, H);
-    glClearColor(f.background.x, f.background.y, f.background.z, 1.0f);
-    glClearDepth(1.0);
-    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-    glEnable(GL_DEPTH_TEST);
-    glDepthFunc(GL_LESS);
-    // Occluders, then the grass proxy: the oracle's order.
-    glUseProgram(m.lambertProgram);
-    // Units: 0 the shadow map, 1-2 the view set, 3 the depth maps (the grass's textures).
-    const GLuint lp = m.lambertProgram;
-    const std::pair<const char*, int> lambertSamplers[] = {
-        {"u_viewTopology", 0}, {"u_viewPoints", 1}, {"u_depthMaps", 11}};
-    glActiveTexture(GL_TEXTURE0);
-    glBindTexture(GL_TEXTURE_2D, m.shadowTexture());
-    glProgramUniform1i(lp, loc(lp, "u_shadowMap"), 0);
-    for (int k = 0; k < 3; ++k) {
-        glActiveTexture(GL_TEXTURE1 + k);
-        glBindTexture(k == 2 ? GL_TEXTURE_3D : GL_TEXTURE_2D, m.textures[lambertSamplers[k].second]);
-        glProgramUniform1i(lp, loc(lp, lambertSamplers[k].first), 1 + k);
-    }
-    for (std::size_t i = 0; i < m.occluders.size(); ++i) {
-        setLambertUniforms(m.lambertProgram, f.occluders[i]);
-        glBindVertexArray(m.occluders[i].vao);
-        glDrawElements(GL_TRIANGLES, m.occluders[i].count, GL_UNSIGNED_INT, nullptr);
-    }
-    const GLuint grass = f.grass.depthOffset ? m.grassDepthProgram : m.grassProgram;
-    setGrassUniforms(grass, f.grass);
-    glUseProgram(grass);
-    m.bindGrassTextures(grass);
-    glBindVertexArray(m.proxy.vao);
-    glDrawElements(GL_TRIANGLES, m.proxy.count, GL_UNSIGNED_INT, nullptr);
-    glFinish();
+    double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     GlImage img;
-    img.milliseconds =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     img.shadowMilliseconds = m.shadowMilliseconds;
     img.width = W;
     img.height = H;
-    if (readBack) {
-        img.color = target.readColor(0, W, H);
-        img.depth.resize(std::size_t(W) * H);
-        glReadPixels(0, 0, W, H, GL_DEPTH_COMPONENT, GL_FLOAT, img.depth.data());
+    // Supersampling (scene/pixel_samples.h): a pass per sample, resolved on
+    // the host by the oracle's own resolve; the depth is the nearest sample's.
+    const int samples = f.scene.camera.samples;
+    std::vector<glm::vec4> sum;
+    for (int s = 0; s < samples; ++s) {
+        const PassUniforms u = samplePass(f, s);
+        auto tp = std::chrono::steady_clock::now();
+        m.drawPass(u, W, H);
+        glFinish();
+        ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - tp).count();
+        if (!readBack) continue;
+        std::vector<glm::vec4> color = target.readColor(0, W, H);
+        std::vector<float> depth(std::size_t(W) * H);
+        glBindFramebuffer(GL_FRAMEBUFFER, target.fbo);
+        glReadPixels(0, 0, W, H, GL_DEPTH_COMPONENT, GL_FLOAT, depth.data());
+        if (s == 0) {
+            img.depth = std::move(depth);
+        } else {
+            for (std::size_t i = 0; i < depth.size(); ++i) img.depth[i] = std::min(img.depth[i], depth[i]);
+        }
+        if (samples == 1) {
+            img.color = std::move(color);
+        } else {
+            addSample(sum, color);
+        }
     }
+    if (readBack && samples > 1) {
+        finishResolve(sum, samples);
+        img.color = std::move(sum);
+    }
+    img.milliseconds = ms;
     if (windowWidth > 0) {
         // To the window, sRGB-encoded by the blit (GL_FRAMEBUFFER_SRGB).
         glBindFramebuffer(GL_READ_FRAMEBUFFER, target.fbo);
@@ -428,9 +457,10 @@ GlImage GlRenderer::render(bool readBack, int windowWidth, int windowHeight) {
 }
 
 ReplayOutput GlRenderer::replay(const std::vector<float>& in, int W, int H,
-                                const std::vector<float>& shadowMap, int shadowSize) {
+                                const std::vector<float>& shadowMap, int shadowSize,
+                                const GrassUniforms* uniforms) {
     Impl& m = *impl_;
-    setGrassUniforms(m.grassReplay, m.frame->grass);
+    setGrassUniforms(m.grassReplay, uniforms ? *uniforms : m.frame->grass);
     // The capture's four texels as the four layers of one RGBA32F array
     // texture (replay.frag reads them back).
     std::vector<glm::vec4> planes(std::size_t(W) * H * 4);

@@ -17,7 +17,7 @@ struct GlImage {
     int width = 0, height = 0;
     std::vector<glm::vec4> color;  // bottom row first, as glReadPixels
     std::vector<float> depth;
-    double milliseconds = 0;        // draw + finish, without upload or read-back (shadow pass included)
+    double milliseconds = 0;        // draw + finish of every pass, without upload or read-back (shadow pass included)
     double shadowMilliseconds = 0;  // the shadow pass alone
 };
 
@@ -41,9 +41,12 @@ public:
     // `inputs` holds 16 floats per pixel (the oracle's capture layout,
     // shader::kCaptureFloats: uv, viewLocal, lightLocal, worldPos, the soil's
     // curvature, fragCoord.z), bottom row first; `shadowMap` is the oracle's
-    // (raster::renderShadowMap: shadowSize^2 floats, 1 x 1 without shadows).
+    // (raster::renderShadowMap: shadowSize^2 floats, 1 x 1 without shadows);
+    // `uniforms`: the pass the inputs were captured in (supersampling:
+    // raster::RenderOutput::captureUniforms), the frame's when null.
     ReplayOutput replay(const std::vector<float>& inputs, int width, int height,
-                        const std::vector<float>& shadowMap, int shadowSize);
+                        const std::vector<float>& shadowMap, int shadowSize,
+                        const GrassUniforms* uniforms = nullptr);
     // The GrassParams fields as the C++ side sets them, and the ones the
     // linked GL program has (sorted): a test holds the two equal.
     static std::vector<std::string> grassUniformNames();

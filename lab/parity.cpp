@@ -124,11 +124,12 @@ ParityReport runParity(const Frame& frame, const fs::path& dir) {
     std::vector<glm::vec3> replayHeat(N, kNotReplayed);
     {
         const int drawId = raster::grassDrawIndex(frame);
-        gpu::ReplayOutput rep = gl.replay(cpu.fb.capture, W, H, cpu.shadowMap.depth, cpu.shadowMap.size);
+        gpu::ReplayOutput rep = gl.replay(cpu.fb.capture, W, H, cpu.shadowMap.depth, cpu.shadowMap.size,
+                                             &cpu.captureUniforms);
         for (std::size_t i = 0; i < N; ++i) {
             if (cpu.coverage.draw[i] != drawId) continue;
             const shader::GrassFragment o =
-                raster::shadeGrass(frame, cpu.shadowMap, raster::capturedInputs(cpu.fb, i));
+                raster::shadeGrass(frame, cpu.shadowMap, cpu.captureUniforms, raster::capturedInputs(cpu.fb, i));
             std::uint32_t worst = o.keep == bool(rep.keep[i]) ? 0 : 0xFFFFFFFFu;
             for (int k = 0; k < 4; ++k) worst = std::max(worst, ulpDistance(o.color[k], rep.color[i][k]));
             worst = std::max(worst, ulpDistance(o.depth, rep.depth[i]));

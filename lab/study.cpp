@@ -119,6 +119,7 @@ struct Row {
     bool seams = true, nearest = false, lod = false;
     Toggle shadows = Toggle::Auto, selfShadows = Toggle::Auto;
     int shadowMap = 0;  // > 0: sun.shadow_map_size
+    int samples = 1;    // camera.samples (supersampling)
     // Measured.
     int usedY = 0, usedC = 0;
     double cpuMs = 0, glMs = -1, memoryMiB = 0;  // medians
@@ -202,6 +203,7 @@ Scene rowScene(Scene s, const Row& r, const StudyBake& b) {
     s.effects.shadows = r.shadows;
     s.effects.selfShadows = r.selfShadows;
     if (r.shadowMap > 0) s.shadowMapSize = r.shadowMap;
+    s.camera.samples = r.samples;
     return s;
 }
 
@@ -379,6 +381,10 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
                 r.coefC = -1;
             }
         add("direction_interpolation", "nearest").nearest = true;
+        // Supersampling: the truth's pixel filter (a box), 1 is the base.
+        add("samples", "1");
+        add("samples", "4").samples = 4;
+        add("samples", "16").samples = 16;
         add("lod", "on").lod = true;
         // The bake-side knobs: the base value, then the variants.
         const char* bakeKnobs[] = {"btf_resolution", "direction_set", "bake_samples"};
@@ -541,20 +547,20 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
     csv << "scene,knob,value,btf_resolution,views,lights,bake_samples,luma_coefficients,chroma_coefficients,"
            "seam_blending,direction_interpolation,lod,cpu_ms,gl_ms,memory_mib,rmse_vs_truth,psnr_vs_truth,"
            "ssim_vs_truth,rmse_vs_uncompressed,psnr_vs_uncompressed,ssim_vs_uncompressed,uncompressed_exact,"
-           "truth_noise_rmse,cpu_q1_ms,cpu_q3_ms,gl_q1_ms,gl_q3_ms\n";
+           "truth_noise_rmse,cpu_q1_ms,cpu_q3_ms,gl_q1_ms,gl_q3_ms,samples\n";
     for (const Row& r : rows) {
         const StudyBake& b = bakes.at(r.bake);
         char line[768];
         std::snprintf(line, sizeof line,
                       "%s,%s,%s,%d,%d,%d,%d,%d,%d,%d,%s,%d,%.3f,%.3f,%.4f,%.6g,%.3f,%.5f,%.6g,%.3f,%.5f,%d,%."
                       "6g,%.3f,%.3f,%.3f,"
-                      "%.3f\n",
+                      "%.3f,%d\n",
                       r.scene.c_str(), r.knob.c_str(), r.value.c_str(), b.config.width, b.asset.views.size(),
                       b.asset.lights.size(), b.config.samplesPerTexel, r.usedY, r.usedC, r.seams ? 1 : 0,
                       r.nearest ? "nearest" : "three", r.lod ? 1 : 0, r.cpuMs, r.glMs, r.memoryMiB,
                       r.vsTruth.rmse, r.vsTruth.psnr, r.vsTruth.ssim, r.vsUncompressed.rmse,
                       r.vsUncompressed.psnr, r.vsUncompressed.ssim, b.uncompressed ? 1 : 0,
-                      truthNoise[r.scene], r.cpu.q1, r.cpu.q3, r.gl.q1, r.gl.q3);
+                      truthNoise[r.scene], r.cpu.q1, r.cpu.q3, r.gl.q1, r.gl.q3, r.samples);
         csv << line;
     }
     writeFileAtomic(dir / "study.csv", csv.str());
@@ -584,7 +590,8 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
     std::string knob;
     for (const std::string& k :
          {std::string("luma"), std::string("chroma"), std::string("seam_blending"),
-          std::string("direction_interpolation"), std::string("lod"), std::string("btf_resolution"),
+          std::string("direction_interpolation"), std::string("samples"), std::string("lod"),
+          std::string("btf_resolution"),
           std::string("direction_set"), std::string("bake_samples"), std::string("shadows"),
           std::string("shadow_map"), std::string("self_shadowing"), std::string("luma_shadow_free")}) {
         md << "### " << k

@@ -7,7 +7,9 @@
 #include <tbb/parallel_for.h>
 
 #include "base/denormals.h"
+#include "base/interrupt.h"
 #include "raster/cpu_shaders.h"
+#include "scene/pixel_samples.h"
 
 namespace turf::raster {
 
@@ -161,42 +163,102 @@ ShadowMap renderShadowMap(const Frame& fr) {
     return sm;
 }
 
-RenderOutput renderCpu(const Frame& fr, const RenderOptions& opt) {
-    DenormalsFlushed denormals;  // the vertex stage too
-    auto t0 = std::chrono::steady_clock::now();
+namespace {
+
+// One pass of the main pipeline with these uniforms (a supersampling
+// sample's, or the frame's own) into `out.fb`.
+void renderPass(const Frame& fr, const RenderOptions& opt, const PassUniforms& u, RenderOutput& out) {
     const Camera& cam = fr.scene.camera;
-    RenderOutput out{renderShadowMap(fr),
-                     Framebuffer(cam.width, cam.height, glm::vec4(fr.background, 1.0f)),
-                     {},
-                     {},
-                     0,
-                     0};
+    out.fb = Framebuffer(cam.width, cam.height, glm::vec4(fr.background, 1.0f));
     if (opt.captureGrass) {
         out.fb.captureStride = sh::kCaptureFloats;
         out.fb.capture.assign(std::size_t(cam.width) * cam.height * out.fb.captureStride, 0.0f);
     }
     std::vector<LambertProgram> occluders;
-    occluders.reserve(fr.occluders.size());
-    for (const auto& u : fr.occluders) occluders.emplace_back(fr, u, out.shadowMap);
-    GrassProgram grass(fr, out.shadowMap, fr.grass);
+    occluders.reserve(u.occluders.size());
+    for (const auto& o : u.occluders) occluders.emplace_back(fr, o, out.shadowMap);
+    GrassProgram grass(fr, out.shadowMap, u.grass);
     // Occluders first, then the grass: its depth offset must see them in the
     // depth buffer (paper §3.3, external occlusion). Draw indices:
     // grassDrawIndex in renderer.h.
     std::vector<Draw> draws;
-    for (std::size_t i = 0; i < fr.occluders.size(); ++i)
-        draws.push_back(lambertDraw(fr.geometry.occluders[i], fr.occluders[i], &occluders[i]));
-    draws.push_back(grassDraw(fr.geometry.proxy, fr.grass, &grass));
+    for (std::size_t i = 0; i < u.occluders.size(); ++i)
+        draws.push_back(lambertDraw(fr.geometry.occluders[i], u.occluders[i], &occluders[i]));
+    draws.push_back(grassDraw(fr.geometry.proxy, u.grass, &grass));
     draws.back().capture = opt.captureGrass;
+    out.stats = {};
     rasterize(out.fb, draws, &out.stats, opt.coverage ? &out.coverage : nullptr);
-    out.grassFragments = out.stats.shadedPerDraw[fr.occluders.size()];
+    out.grassFragments += out.stats.shadedPerDraw[u.occluders.size()];
+}
+
+}  // namespace
+
+RenderOutput renderCpu(const Frame& fr, const RenderOptions& opt) {
+    DenormalsFlushed denormals;  // the vertex stage too
+    auto t0 = std::chrono::steady_clock::now();
+    const int samples = fr.scene.camera.samples;
+    RenderOutput out{renderShadowMap(fr), Framebuffer(0, 0, glm::vec4(0)), {}, {}, {}, 0, 0};
+    if (samples == 1) {
+        out.captureUniforms = samplePass(fr, 0).grass;
+        renderPass(fr, opt, samplePass(fr, 0), out);
+    } else {
+        // Supersampling (scene/pixel_samples.h): a pass per sample; the
+        // capture and the coverage are the first pass's (its uniforms in
+        // captureUniforms), a pixel counts as clipped when any pass's
+        // winner was; the depth is the nearest of the samples.
+        std::vector<glm::vec4> sum;
+        std::vector<float> depth;
+        std::vector<std::uint8_t> clipped;
+        RasterStats total;
+        for (int s = 0; s < samples; ++s) {
+            throwIfInterrupted();  // between passes: a long supersampled render stops cleanly
+            RenderOptions o = opt;
+            o.captureGrass = opt.captureGrass && s == 0;
+            RenderOutput pass{{}, Framebuffer(0, 0, glm::vec4(0)), {}, {}, {}, 0, 0};
+            pass.shadowMap = std::move(out.shadowMap);
+            const PassUniforms u = samplePass(fr, s);
+            renderPass(fr, o, u, pass);
+            out.shadowMap = std::move(pass.shadowMap);
+            addSample(sum, pass.fb.color);
+            if (s == 0) {
+                out.fb = std::move(pass.fb);
+                out.captureUniforms = u.grass;
+                out.coverage = std::move(pass.coverage);
+                depth = out.fb.depth;
+                clipped = out.coverage.clipped;
+            } else {
+                for (std::size_t i = 0; i < depth.size(); ++i) depth[i] = std::min(depth[i], pass.fb.depth[i]);
+                for (std::size_t i = 0; i < clipped.size(); ++i) clipped[i] |= pass.coverage.clipped[i];
+            }
+            total.triangles += pass.stats.triangles;
+            total.clippedTriangles += pass.stats.clippedTriangles;
+            total.droppedTriangles += pass.stats.droppedTriangles;
+            total.fragmentsShaded += pass.stats.fragmentsShaded;
+            total.fragmentsEarlyRejected += pass.stats.fragmentsEarlyRejected;
+            total.shadedPerDraw.resize(pass.stats.shadedPerDraw.size(), 0);
+            for (std::size_t d = 0; d < pass.stats.shadedPerDraw.size(); ++d)
+                total.shadedPerDraw[d] += pass.stats.shadedPerDraw[d];
+            out.grassFragments += pass.grassFragments;
+        }
+        finishResolve(sum, samples);
+        out.fb.color = std::move(sum);
+        out.fb.depth = std::move(depth);
+        out.coverage.clipped = std::move(clipped);
+        out.stats = std::move(total);
+    }
     out.milliseconds =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     return out;
 }
 
 sh::GrassFragment shadeGrass(const Frame& fr, const ShadowMap& sm, const sh::GrassInputs& in) {
+    return shadeGrass(fr, sm, fr.grass, in);
+}
+
+sh::GrassFragment shadeGrass(const Frame& fr, const ShadowMap& sm, const GrassUniforms& u,
+                             const sh::GrassInputs& in) {
     DenormalsFlushed denormals;
-    return runGrass(fr, sm, fr.grass, in);
+    return runGrass(fr, sm, u, in);
 }
 
 sh::GrassInputs capturedInputs(const Framebuffer& fb, std::size_t pixel) {

@@ -33,9 +33,10 @@ ShadowMap renderShadowMap(const Frame& frame);
 
 struct RenderOutput {
     ShadowMap shadowMap;  // the frame's, drawn first
-    Framebuffer fb;
-    RasterStats stats;
+    Framebuffer fb;       // supersampled: the resolved colour, the nearest depth
+    RasterStats stats;    // summed over the passes
     CoverageIds coverage;
+    GrassUniforms captureUniforms;  // the grass uniforms of the pass fb.capture holds
     double milliseconds = 0;
     std::uint64_t grassFragments = 0;
 };
@@ -45,6 +46,9 @@ RenderOutput renderCpu(const Frame& frame, const RenderOptions& options = {});
 // The fragment stage of the grass alone on given inputs (fragment replay),
 // with the frame's shadow map (renderShadowMap).
 shader::GrassFragment shadeGrass(const Frame& frame, const ShadowMap& shadowMap,
+                                 const shader::GrassInputs& in);
+// The same with given uniforms (a supersampling pass's: RenderOutput::captureUniforms).
+shader::GrassFragment shadeGrass(const Frame& frame, const ShadowMap& shadowMap, const GrassUniforms& u,
                                  const shader::GrassInputs& in);
 // The grass inputs the render captured at a pixel (RenderOptions::captureGrass).
 shader::GrassInputs capturedInputs(const Framebuffer& fb, std::size_t pixel);

@@ -6,6 +6,7 @@
 #include <glm/trigonometric.hpp>
 
 #include "base/error.h"
+#include "scene/pixel_samples.h"
 
 namespace turf {
 
@@ -66,9 +67,11 @@ Frame prepareFrame(const Scene& s, const BtfAsset& a) {
     g.selfShadows = f.effects.selfShadows ? 1 : 0;
     g.lowestLightZ = 1.0f;
     for (const glm::vec3& l : a.lights.directions) g.lowestLightZ = std::min(g.lowestLightZ, l.z);
-    // Radians per pixel at the image centre: the footprint the LoD rule reads.
+    // Radians per pixel at the image centre: the footprint the LoD rule
+    // reads. Supersampled, a sample stands for 1/n of the pixel's side.
     if (f.effects.lod)
-        g.lodPixelAngle = 2.0f * std::tan(glm::radians(s.camera.fovYDeg) * 0.5f) / float(s.camera.height);
+        g.lodPixelAngle = 2.0f * std::tan(glm::radians(s.camera.fovYDeg) * 0.5f) /
+                          float(s.camera.height * samplesPerSide(s.camera.samples));
 
     // The sky the BTF was baked under, scaled by this scene's sun, lights the
     // occluders too, so they match the grass.
@@ -92,6 +95,15 @@ Frame prepareFrame(const Scene& s, const BtfAsset& a) {
     }
     refreshShadow(f);
     return f;
+}
+
+PassUniforms samplePass(const Frame& f, int s) {
+    const Camera& cam = f.scene.camera;
+    const glm::vec2 offset = sampleOffset(cam.samples, s);
+    PassUniforms u{f.grass, f.occluders};
+    u.grass.viewProj = jitteredViewProj(f.grass.viewProj, offset, cam.width, cam.height);
+    for (LambertUniforms& o : u.occluders) o.viewProj = jitteredViewProj(o.viewProj, offset, cam.width, cam.height);
+    return u;
 }
 
 void refreshShadow(Frame& f) {

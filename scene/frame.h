@@ -36,6 +36,15 @@ struct Frame {
 };
 
 Frame prepareFrame(const Scene& scene, const BtfAsset& asset);
+
+// The uniforms of one supersampling pass (scene/pixel_samples.h): the
+// frame's, with both draws' viewProj jittered to sample s of
+// scene.camera.samples. With one sample, the frame's own.
+struct PassUniforms {
+    GrassUniforms grass{};
+    std::vector<LambertUniforms> occluders;
+};
+PassUniforms samplePass(const Frame& frame, int s);
 // After the camera or the sun of frame.scene changed (the viewer): recompute
 // the uniforms that depend on them; effects and coefficient counts stay.
 void refreshCameraAndSun(Frame& frame);

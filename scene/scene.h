@@ -16,6 +16,7 @@ struct Camera {
     glm::vec3 position{0, -3, 1.5f}, lookAt{0, 0, 0}, up{0, 0, 1};
     float fovYDeg = 45, nearPlane = 0.05f, farPlane = 500;
     int width = 1280, height = 720;
+    int samples = 1;  // per pixel: 1, 4 or 16 on an ordered grid (scene/pixel_samples.h)
 
     glm::mat4 view() const;
     glm::mat4 projection() const;  // OpenGL convention, depth range [-1, 1] in NDC

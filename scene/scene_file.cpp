@@ -65,6 +65,7 @@ Scene sceneFromJsonText(const std::string& text, const std::string& name,
         cam.farPlane = float(c.number("far", double(cam.farPlane), 1e-4, kHuge));
         cam.width = c.integer("width", cam.width, 1, 16384);
         cam.height = c.integer("height", cam.height, 1, 16384);
+        cam.samples = c.integer("samples", cam.samples, 1, 16);
         c.finish();
         if (!(cam.farPlane > cam.nearPlane))
             throw InputError(name, "camera.far", "must be greater than camera.near");
@@ -72,6 +73,8 @@ Scene sceneFromJsonText(const std::string& text, const std::string& name,
             throw InputError(name, "camera.far", "far / near above 1e7 leaves no depth precision");
         if (double(cam.width) * cam.height > 64.0 * 1024 * 1024)
             throw InputError(name, "camera.width", "width x height above 64 Mpixels");
+        if (cam.samples != 1 && cam.samples != 4 && cam.samples != 16)
+            throw InputError(name, "camera.samples", "must be 1, 4 or 16, found " + std::to_string(cam.samples));
         glm::vec3 fwd = cam.lookAt - cam.position;
         if (glm::length(fwd) < 1e-6f)
             throw InputError(name, "camera.look_at", "coincides with camera.position");

@@ -27,6 +27,8 @@ turf_test(raster_test)
 target_link_libraries(raster_test PRIVATE turf_raster)
 turf_test(render_test)
 target_link_libraries(render_test PRIVATE turf_raster)
+turf_test(supersampling_test)
+target_link_libraries(supersampling_test PRIVATE turf_raster turf_truth)
 if(TURF_BUILD_GL)
   # Mesa's JIT-compiled shaders allocate from code LeakSanitizer cannot name
   # (no module to suppress): leak checking is off for the GL tests only;

@@ -182,6 +182,17 @@ TEST(Parity, RuntimeSelfShadowsOfAShadowFreeBtf) {
     expectParity(f);
 }
 
+// Supersampling: every pass jittered alike on both back ends, the same
+// host resolve; replay of the first pass (its own uniforms) to the bit.
+TEST(Parity, SupersampledFrame) {
+    NEED_GL();
+    Scene s;
+    test::loadFrame("occluders", &s);
+    for (int& r : s.terrain.resolution) r *= 2;
+    s.camera.samples = 4;
+    expectParity(prepareFrame(s, loadAsset(s.grass.btf)));
+}
+
 // The golden scenes and scenes built to be hard: the pole (straight down),
 // a view along the triangulation's edges, a low sun beyond the last ring;
 // the level of detail and nearest-direction interpolation; the study's

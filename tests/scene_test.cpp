@@ -48,6 +48,10 @@ TEST(SceneFile, TypesRangesAndGeometryAreChecked) {
               "s.json: camera.width: must be an integer, found a string");
     EXPECT_EQ(errorOf(R"({"camera": {"position": [0,-3,1], "look_at": [0,0,0], "fov_y_deg": 200}})"),
               "s.json: camera.fov_y_deg: is 200, outside [1, 179]");
+    EXPECT_EQ(errorOf(R"({"camera": {"position": [0,-3,1], "look_at": [0,0,0], "samples": 2}})"),
+              "s.json: camera.samples: must be 1, 4 or 16, found 2");
+    EXPECT_EQ(errorOf(R"({"camera": {"position": [0,-3,1], "look_at": [0,0,0], "samples": 64}})"),
+              "s.json: camera.samples: is 64, outside [1, 16]");
     EXPECT_EQ(errorOf(R"({"camera": {"position": [0,-3,1], "look_at": [0,0,0], "near": 2, "far": 1}})"),
               "s.json: camera.far: must be greater than camera.near");
     EXPECT_EQ(errorOf(R"({"camera": {"position": [0,0,3], "look_at": [0,0,0], "up": [0,0,1]}})"),
