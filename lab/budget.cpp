@@ -185,8 +185,10 @@ GrassPixels grassPixels(const Frame& f, const raster::RenderOutput& r) {
                                     tx.lights.topologySampler(), tx.lights.pointSampler());
             const sh::TexelFootprint foot = sh::texelFootprint(in.uv, f.grass);
             const sh::GrassDepth z = sh::grassDepth(d, foot, in, f.grass, tx.depthSampler());
+            const sh::ViewFootprints vf =
+                sh::viewFootprints(d, foot, in, z, f.grass, tx.views.pointSampler());
             const sh::GrassSun sun =
-                sh::grassSun(d, foot, in, z, f.grass, tx.views.topologySampler(), tx.views.pointSampler(),
+                sh::grassSun(d, foot, vf, in, z, f.grass, tx.views.topologySampler(), tx.views.pointSampler(),
                              tx.depthSampler(), tx.skySampler(), r.shadowMap.sampler());
             t.sunShare = sun.visibility;
             g.index.push_back(r.fb.index(x, y));

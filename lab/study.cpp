@@ -116,7 +116,7 @@ struct StudyBake {
 struct Row {
     std::string scene, knob, value, bake = "base";
     int coefY = 140, coefC = 6;  // < 0: all the bake has
-    bool seams = true, nearest = false, lod = false;
+    bool seams = true, nearest = false, lod = false, parallax = false;
     Toggle shadows = Toggle::Auto, selfShadows = Toggle::Auto;
     int shadowMap = 0;  // > 0: sun.shadow_map_size
     int samples = 1;    // camera.samples (supersampling)
@@ -200,6 +200,7 @@ Scene rowScene(Scene s, const Row& r, const StudyBake& b) {
     s.effects.seamBlending = r.seams ? Toggle::On : Toggle::Off;
     s.effects.lod = r.lod ? Toggle::On : Toggle::Off;
     s.grass.nearestDirection = r.nearest;
+    s.grass.parallax = r.parallax;
     s.effects.shadows = r.shadows;
     s.effects.selfShadows = r.selfShadows;
     if (r.shadowMap > 0) s.shadowMapSize = r.shadowMap;
@@ -381,6 +382,12 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
                 r.coefC = -1;
             }
         add("direction_interpolation", "nearest").nearest = true;
+        add("direction_interpolation", "parallax").parallax = true;
+        {
+            Row& r = add("direction_interpolation", "parallax 16 samples");
+            r.parallax = true;
+            r.samples = 16;
+        }
         // Supersampling: the truth's pixel filter (a box), 1 is the base.
         add("samples", "1");
         add("samples", "4").samples = 4;
@@ -557,10 +564,13 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
                       "%.3f,%d\n",
                       r.scene.c_str(), r.knob.c_str(), r.value.c_str(), b.config.width, b.asset.views.size(),
                       b.asset.lights.size(), b.config.samplesPerTexel, r.usedY, r.usedC, r.seams ? 1 : 0,
-                      r.nearest ? "nearest" : "three", r.lod ? 1 : 0, r.cpuMs, r.glMs, r.memoryMiB,
-                      r.vsTruth.rmse, r.vsTruth.psnr, r.vsTruth.ssim, r.vsUncompressed.rmse,
-                      r.vsUncompressed.psnr, r.vsUncompressed.ssim, b.uncompressed ? 1 : 0,
-                      truthNoise[r.scene], r.cpu.q1, r.cpu.q3, r.gl.q1, r.gl.q3, r.samples);
+                      r.nearest    ? "nearest"
+                      : r.parallax ? "parallax"
+                                   : "three",
+                      r.lod ? 1 : 0, r.cpuMs, r.glMs, r.memoryMiB, r.vsTruth.rmse, r.vsTruth.psnr,
+                      r.vsTruth.ssim, r.vsUncompressed.rmse, r.vsUncompressed.psnr, r.vsUncompressed.ssim,
+                      b.uncompressed ? 1 : 0, truthNoise[r.scene], r.cpu.q1, r.cpu.q3, r.gl.q1, r.gl.q3,
+                      r.samples);
         csv << line;
     }
     writeFileAtomic(dir / "study.csv", csv.str());
@@ -591,9 +601,9 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
     for (const std::string& k :
          {std::string("luma"), std::string("chroma"), std::string("seam_blending"),
           std::string("direction_interpolation"), std::string("samples"), std::string("lod"),
-          std::string("btf_resolution"),
-          std::string("direction_set"), std::string("bake_samples"), std::string("shadows"),
-          std::string("shadow_map"), std::string("self_shadowing"), std::string("luma_shadow_free")}) {
+          std::string("btf_resolution"), std::string("direction_set"), std::string("bake_samples"),
+          std::string("shadows"), std::string("shadow_map"), std::string("self_shadowing"),
+          std::string("luma_shadow_free")}) {
         md << "### " << k
            << "\n\n| scene | value | Y/C coeffs | CPU ms | CPU vs base | GL ms | MiB | RMSE truth | PSNR "
               "truth | "

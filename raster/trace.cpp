@@ -70,9 +70,21 @@ struct Steps {
                          const sh::GrassParams& p) const {
         return sh::grassDepth(d, f, in, p, t.depthSampler());
     }
-    sh::GrassSun sun(const sh::GrassDirections& d, const sh::TexelFootprint& f, const sh::GrassInputs& in,
-                     const sh::GrassDepth& z, const sh::GrassParams& p, const ShadowMap& sm) const {
-        return sh::grassSun(d, f, in, z, p, t.views.topologySampler(), t.views.pointSampler(),
+    sh::ViewFootprints footprints(const sh::GrassDirections& d, const sh::TexelFootprint& f,
+                                  const sh::GrassInputs& in, const sh::GrassDepth& z,
+                                  const sh::GrassParams& p) const {
+        return sh::viewFootprints(d, f, in, z, p, t.views.pointSampler());
+    }
+    sh::GrassViewTexels viewTexels(const sh::GrassDirections& d, const sh::ViewFootprints& vf,
+                                   const sh::GrassInputs& in, const sh::GrassParams& p) const {
+        return sh::grassViewTexels(d, vf, in, p, t.meanSampler(), t.eigenSampler(0), t.eigenSampler(1),
+                                   t.eigenSampler(2), t.weightSampler(0), t.weightSampler(1),
+                                   t.weightSampler(2));
+    }
+    sh::GrassSun sun(const sh::GrassDirections& d, const sh::TexelFootprint& f, const sh::ViewFootprints& vf,
+                     const sh::GrassInputs& in, const sh::GrassDepth& z, const sh::GrassParams& p,
+                     const ShadowMap& sm) const {
+        return sh::grassSun(d, f, vf, in, z, p, t.views.topologySampler(), t.views.pointSampler(),
                             t.depthSampler(), t.skySampler(), sm.sampler());
     }
 };
@@ -140,32 +152,61 @@ std::string tracePixel(const Frame& fr, int x, int yTop) {
     for (int k = 0; k < 4; ++k)
         o("    texel (%3d, %3d)  weight %.7f\n", f.texel[k].x, f.texel[k].y, double(f.w[k]));
 
-    const sh::GrassTexels t = steps.texels(d, f, in, p);
-    o("\n3. Coefficients g = sum wl wv F' (eq. 5) and eigen-texture sums per texel, mean + U g (eq. 4;\n"
-      "   grass.glsl grassTexels)\n");
-    if (t.count[0] != p.coefY)
-        o("    level of detail (grass.glsl lodCoefficients): %d of %d luminance coefficients here\n",
-          t.count[0], p.coefY);
-    for (int ch = 0; ch < 3; ++ch) {
-        o("    %-2s  %3d coefficients; first: ", kChannelNames[ch], t.count[ch]);
-        for (int i = 0; i < std::min(4, t.count[ch]); ++i) o("%+.6f ", double(t.first[ch][i]));
-        o("\n");
-    }
-    for (int k = 0; k < 4; ++k) {
-        o("    texel %d:", k);
-        for (int ch = 0; ch < 3; ++ch) {
-            if (t.count[ch] == 0 && ch > 0) continue;
-            o("  %s = mean %.5f + sum %+.5f = %.6f;", kChannelNames[ch], double(t.mean[k][ch]),
-              double(t.sum[k][ch]), double(t.mean[k][ch] + t.sum[k][ch]));
-        }
-        o("\n");
-    }
-
-    const sh::vec3 ycbcr = sh::blendTexels(t, f, p);
-    o("\n4. Blended with the footprint's weights (grass.glsl blendTexels)\n");
-    o("    Y %.7f  Cb %+.7f  Cr %+.7f\n", double(ycbcr.x), double(ycbcr.y), double(ycbcr.z));
-
+    // Step 5 runs first in grassFragment (parallax reads its distance); it
+    // is printed in its place below.
     const sh::GrassDepth z = steps.depth(d, f, in, p);
+    const sh::ViewFootprints vf = steps.footprints(d, f, in, z, p);
+    sh::vec3 ycbcr;
+    if (p.parallax != 0) {
+        o("\n2b. Parallax: where each sampled view saw the point the view ray meets (docs/design.md §1.4;\n"
+          "    grass.glsl viewFootprints)\n");
+        for (int b = 0; b < 3; ++b) {
+            if (d.view.w[b] == 0.0f) continue;
+            o("    view %2d: uv (%.6f, %.6f), moved (%+.6f, %+.6f) tiles;", d.view.ids[b], double(vf.uv[b].x),
+              double(vf.uv[b].y), double(vf.uv[b].x - in.uv.x), double(vf.uv[b].y - in.uv.y));
+            for (int k = 0; k < vf.view[b].count; ++k)
+                o(" (%d, %d) %.4f", vf.view[b].texel[k].x, vf.view[b].texel[k].y, double(vf.view[b].w[k]));
+            o("\n");
+        }
+        const sh::GrassViewTexels t = steps.viewTexels(d, vf, in, p);
+        o("\n3. Per sampled view: g_b = sum over lights wl wv_b F' (eq. 5), mean + U g_b at that view's own\n"
+          "   footprint (eq. 4; grass.glsl grassViewTexels)\n");
+        if (t.count[0] != p.coefY)
+            o("    level of detail (grass.glsl lodCoefficients): %d of %d luminance coefficients here\n",
+              t.count[0], p.coefY);
+        for (int b = 0; b < 3; ++b)
+            o("    view %2d (weight %.6f): Y %.7f  Cb %+.7f  Cr %+.7f\n", d.view.ids[b], double(d.view.w[b]),
+              double(t.view[b].x), double(t.view[b].y), double(t.view[b].z));
+        ycbcr = sh::blendViews(t);
+        o("\n4. The three views summed (grass.glsl blendViews)\n");
+        o("    Y %.7f  Cb %+.7f  Cr %+.7f\n", double(ycbcr.x), double(ycbcr.y), double(ycbcr.z));
+    } else {
+        const sh::GrassTexels t = steps.texels(d, f, in, p);
+        o("\n3. Coefficients g = sum wl wv F' (eq. 5) and eigen-texture sums per texel, mean + U g (eq. 4;\n"
+          "   grass.glsl grassTexels)\n");
+        if (t.count[0] != p.coefY)
+            o("    level of detail (grass.glsl lodCoefficients): %d of %d luminance coefficients here\n",
+              t.count[0], p.coefY);
+        for (int ch = 0; ch < 3; ++ch) {
+            o("    %-2s  %3d coefficients; first: ", kChannelNames[ch], t.count[ch]);
+            for (int i = 0; i < std::min(4, t.count[ch]); ++i) o("%+.6f ", double(t.first[ch][i]));
+            o("\n");
+        }
+        for (int k = 0; k < 4; ++k) {
+            o("    texel %d:", k);
+            for (int ch = 0; ch < 3; ++ch) {
+                if (t.count[ch] == 0 && ch > 0) continue;
+                o("  %s = mean %.5f + sum %+.5f = %.6f;", kChannelNames[ch], double(t.mean[k][ch]),
+                  double(t.sum[k][ch]), double(t.mean[k][ch] + t.sum[k][ch]));
+            }
+            o("\n");
+        }
+
+        ycbcr = sh::blendTexels(t, f, p);
+        o("\n4. Blended with the footprint's weights (grass.glsl blendTexels)\n");
+        o("    Y %.7f  Cb %+.7f  Cr %+.7f\n", double(ycbcr.x), double(ycbcr.y), double(ycbcr.z));
+    }
+
     o("\n5. Silhouette and depth (§3.3; grass.glsl grassDepth)\n");
     if (z.exitDistance < 0)
         o("    the view ray never leaves the layer (grass.glsl layerExit): every depth sample but the "
@@ -184,7 +225,7 @@ std::string tracePixel(const Frame& fr, int x, int yTop) {
     o("    blade point (where the view ray meets the blades) (%.6g, %.6g, %.6g)\n", double(z.point.x),
       double(z.point.y), double(z.point.z));
 
-    const sh::GrassSun sun = steps.sun(d, f, in, z, p, r.shadowMap);
+    const sh::GrassSun sun = steps.sun(d, f, vf, in, z, p, r.shadowMap);
     o("\n6. Direct sun: the local horizon and the shadow map (docs/design.md §5; grass.glsl grassSun)\n");
     o("    above the local horizon (sun.glsl sunAboveHorizon, lowest sampled light z %.4f): %.6f\n",
       double(p.lowestLightZ), double(sun.horizon));

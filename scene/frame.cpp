@@ -64,6 +64,7 @@ Frame prepareFrame(const Scene& s, const BtfAsset& a) {
     g.seamBlending = f.effects.seamBlending;
     g.chroma = f.effects.chroma;
     g.nearestDirection = s.grass.nearestDirection ? 1 : 0;
+    g.parallax = s.grass.parallax ? 1 : 0;
     g.selfShadows = f.effects.selfShadows ? 1 : 0;
     g.lowestLightZ = 1.0f;
     for (const glm::vec3& l : a.lights.directions) g.lowestLightZ = std::min(g.lowestLightZ, l.z);
@@ -102,7 +103,8 @@ PassUniforms samplePass(const Frame& f, int s) {
     const glm::vec2 offset = sampleOffset(cam.samples, s);
     PassUniforms u{f.grass, f.occluders};
     u.grass.viewProj = jitteredViewProj(f.grass.viewProj, offset, cam.width, cam.height);
-    for (LambertUniforms& o : u.occluders) o.viewProj = jitteredViewProj(o.viewProj, offset, cam.width, cam.height);
+    for (LambertUniforms& o : u.occluders)
+        o.viewProj = jitteredViewProj(o.viewProj, offset, cam.width, cam.height);
     return u;
 }
 

@@ -59,6 +59,7 @@ struct Grass {
     int lumaCoefficients = -1;  // < 0: all the asset has
     int chromaCoefficients = -1;
     bool nearestDirection = false;  // "direction_interpolation": "nearest" (the study's knob)
+    bool parallax = false;          // "direction_interpolation": "parallax" (docs/design.md §1.4)
 };
 
 struct Scene {

@@ -74,7 +74,8 @@ Scene sceneFromJsonText(const std::string& text, const std::string& name,
         if (double(cam.width) * cam.height > 64.0 * 1024 * 1024)
             throw InputError(name, "camera.width", "width x height above 64 Mpixels");
         if (cam.samples != 1 && cam.samples != 4 && cam.samples != 16)
-            throw InputError(name, "camera.samples", "must be 1, 4 or 16, found " + std::to_string(cam.samples));
+            throw InputError(name, "camera.samples",
+                             "must be 1, 4 or 16, found " + std::to_string(cam.samples));
         glm::vec3 fwd = cam.lookAt - cam.position;
         if (glm::length(fwd) < 1e-6f)
             throw InputError(name, "camera.look_at", "coincides with camera.position");
@@ -122,8 +123,13 @@ Scene sceneFromJsonText(const std::string& text, const std::string& name,
         gr.layerHeight = float(g.number("layer_height", double(gr.layerHeight), 0, 1e3));
         gr.lumaCoefficients = g.integer("luma_coefficients", gr.lumaCoefficients, 1, 256);
         gr.chromaCoefficients = g.integer("chroma_coefficients", gr.chromaCoefficients, 1, 256);
-        gr.nearestDirection = g.choice("direction_interpolation", gr.nearestDirection ? "nearest" : "three",
-                                       {"three", "nearest"}) == "nearest";
+        const std::string interp = g.choice("direction_interpolation",
+                                            gr.nearestDirection ? "nearest"
+                                            : gr.parallax       ? "parallax"
+                                                                : "three",
+                                            {"three", "parallax", "nearest"});
+        gr.nearestDirection = interp == "nearest";
+        gr.parallax = interp == "parallax";
         g.finish();
     }
     for (JsonReader& o : r.objects("occluders")) {

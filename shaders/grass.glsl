@@ -444,6 +444,101 @@ GrassDepth grassDepth(GrassDirections d, TexelFootprint f, GrassInputs inputs, G
     return z;
 }
 
+// Parallax-corrected view interpolation (docs/design.md §1.4): the three
+// sampled views saw the blades from directions up to a ring apart, so the
+// same (u, v) in their images shows different blades, and blending them
+// ghosts the blades. The point the current view ray meets (step 5's
+// filtered distance t along it, clamped to the layer as bladePoint clamps
+// it) lies `below` = v.z t under the top at uv - v.xy t; sampled view b saw
+// it through the top at that point + vb.xy below / vb.z. Each view is looked
+// up there: three footprints instead of one. Where no depth sample was
+// reached, or with parallax off, all three are the fragment's own footprint.
+// Lights do not move blades in the image, so the light interpolation is
+// unchanged. A view at a sampled direction looks itself up at uv exactly.
+struct ViewFootprints {
+    vec2 uv[3];               // tile coordinates looked up in sampled view b
+    TexelFootprint view[3];   // texelFootprint of uv[b]
+};
+
+ViewFootprints viewFootprints(GrassDirections d, TexelFootprint f, GrassInputs inputs, GrassDepth z,
+                              GrassParams p, sampler2D viewPoints) {
+    ViewFootprints o;
+    for (int b = 0; b < 3; ++b) {
+        o.uv[b] = inputs.uv;
+        o.view[b] = f;
+    }
+    vec3 v = normalize3(inputs.viewLocal);
+    if (p.parallax == 0 || !(z.coverage > 0.0f) || !(v.z > 0.0f)) return o;
+    float h = p.layerHeight / p.tileSize;  // tile units
+    float t = min(z.distanceSum / z.coverage, 0.999f * h / max(v.z, 0.001f));
+    float below = v.z * t;
+    vec2 hit = vec2(inputs.uv.x - v.x * t, inputs.uv.y - v.y * t);
+    for (int b = 0; b < 3; ++b) {
+        if (d.view.w[b] != 0.0f) {
+            vec3 vb = directionOfPoint(pointAt(viewPoints, d.view.ids[b]));
+            float s = below / max(vb.z, 0.01f);
+            o.uv[b] = vec2(hit.x + vb.x * s, hit.y + vb.y * s);
+            o.view[b] = texelFootprint(o.uv[b], p);
+        }
+    }
+    return o;
+}
+
+// Steps 3 and 4 with parallax: per sampled view b, the coefficients of its
+// three (light, view b) pairs, g_b = sum over a of wl_a wv_b F'(l_a, v_b)
+// (eq. 5 split by view), and at each texel of view b's own footprint the
+// mean (weighted wv_b) plus U g_b, blended with that footprint's weights.
+// The three views' colours sum to the fragment's (eq. 4 is linear: with
+// equal footprints this is the nine-pair sum, up to rounding). Three
+// footprints: three times the eigen-texture sums of steps 3-4.
+struct GrassViewTexels {
+    int count[3];   // coefficients used: Y, Cb, Cr
+    vec3 view[3];   // (Y, Cb, Cr) contributed by sampled view b
+};
+
+GrassViewTexels grassViewTexels(GrassDirections d, ViewFootprints vf, GrassInputs inputs, GrassParams p,
+                                sampler2D mean, sampler3D eigenY, sampler3D eigenCb, sampler3D eigenCr,
+                                sampler2D weightsY, sampler2D weightsCb, sampler2D weightsCr) {
+    GrassViewTexels t;
+    t.count[0] = lodCoefficients(inputs.worldPos, p);
+    t.count[1] = p.chroma != 0 ? p.coefCb : 0;
+    t.count[2] = p.chroma != 0 ? p.coefCr : 0;
+    int groupsY = (t.count[0] + 3) / 4;
+    int groupsCb = (t.count[1] + 3) / 4;
+    int groupsCr = (t.count[2] + 3) / 4;
+    ImagePairs all = imagePairs(d.light, d.view, p.numViews);
+    vec4 gY[MAX_GROUPS];
+    vec4 gCb[MAX_GROUPS];
+    vec4 gCr[MAX_GROUPS];
+    for (int b = 0; b < 3; ++b) {
+        t.view[b] = vec3(0.0f, 0.0f, 0.0f);
+        float wv = d.view.w[b];
+        if (wv != 0.0f) {
+            ImagePairs q = all;  // view b's three pairs; the others weigh 0 (skipped, exact)
+            for (int j = 0; j < 9; ++j) {
+                if (j % 3 != b) q.w[j] = 0.0f;
+            }
+            for (int k = 0; k < groupsY; ++k) gY[k] = coefficientGroup(weightsY, k, q, t.count[0]);
+            for (int k = 0; k < groupsCb; ++k) gCb[k] = coefficientGroup(weightsCb, k, q, t.count[1]);
+            for (int k = 0; k < groupsCr; ++k) gCr[k] = coefficientGroup(weightsCr, k, q, t.count[2]);
+            TexelFootprint f = vf.view[b];
+            for (int k = 0; k < f.count; ++k) {
+                vec4 m = texelFetch(mean, f.texel[k], 0);
+                t.view[b].x = t.view[b].x + f.w[k] * (m.x * wv + eigenSum(eigenY, f.texel[k], gY, groupsY));
+                if (p.chroma != 0) {
+                    t.view[b].y = t.view[b].y + f.w[k] * (m.y * wv + eigenSum(eigenCb, f.texel[k], gCb, groupsCb));
+                    t.view[b].z = t.view[b].z + f.w[k] * (m.z * wv + eigenSum(eigenCr, f.texel[k], gCr, groupsCr));
+                }
+            }
+        }
+    }
+    return t;
+}
+
+vec3 blendViews(GrassViewTexels t) {
+    return (t.view[0] + t.view[1]) + t.view[2];
+}
+
 // Radiance is never negative, but a truncated PCA reconstruction can
 // undershoot (eq. 4 sums signed eigen-textures): 7.9 % of a meadow's pixels
 // had a channel below zero, down to -0.093. The policy: clamp at zero here,
@@ -503,9 +598,9 @@ float runtimeSelfShadow(DirectionWeights vw, TexelFootprint f, GrassInputs input
     return min(lit, 1.0f);
 }
 
-GrassSun grassSun(GrassDirections d, TexelFootprint f, GrassInputs inputs, GrassDepth z, GrassParams p,
-                  isampler2D viewTopology, sampler2D viewPoints, sampler3D depthMaps, sampler3D skyMaps,
-                  sampler2D shadowMap) {
+GrassSun grassSun(GrassDirections d, TexelFootprint f, ViewFootprints vf, GrassInputs inputs, GrassDepth z,
+                  GrassParams p, isampler2D viewTopology, sampler2D viewPoints, sampler3D depthMaps,
+                  sampler3D skyMaps, sampler2D shadowMap) {
     GrassSun s;
     float lightZ = normalize3(inputs.lightLocal).z;
     s.horizon = sunAboveHorizon(lightZ, p.lowestLightZ);
@@ -520,10 +615,11 @@ GrassSun grassSun(GrassDirections d, TexelFootprint f, GrassInputs inputs, Grass
     s.sky = vec3(0.0f, 0.0f, 0.0f);
     if (s.direct < 1.0f) {
         for (int b = 0; b < 3; ++b) {
-            for (int t = 0; t < f.count; ++t) {
-                float w = d.view.w[b] * f.w[t];
+            TexelFootprint fb = vf.view[b];  // the colour's footprint of view b (parallax)
+            for (int t = 0; t < fb.count; ++t) {
+                float w = d.view.w[b] * fb.w[t];
                 if (w != 0.0f) {
-                    vec4 q = texelFetch(skyMaps, ivec3(f.texel[t].x, f.texel[t].y, d.view.ids[b]), 0);
+                    vec4 q = texelFetch(skyMaps, ivec3(fb.texel[t].x, fb.texel[t].y, d.view.ids[b]), 0);
                     s.sky = s.sky + vec3(q.x, q.y, q.z) * w;
                 }
             }
@@ -550,7 +646,8 @@ GrassFragment grassOutput(vec3 ycbcr, GrassDepth z, GrassParams p) {
     return frag;
 }
 
-// The fragment stage: the seven steps in order.
+// The fragment stage: the seven steps (depth before colour; parallax
+// between them).
 GrassFragment grassFragment(GrassInputs inputs, GrassParams p, isampler2D viewTopology,
                             sampler2D viewPoints, isampler2D lightTopology, sampler2D lightPoints,
                             sampler2D mean, sampler3D eigenY, sampler3D eigenCb, sampler3D eigenCr,
@@ -558,10 +655,19 @@ GrassFragment grassFragment(GrassInputs inputs, GrassParams p, isampler2D viewTo
                             sampler3D depthMaps, sampler3D skyMaps, sampler2D shadowMap) {
     GrassDirections d = grassDirections(inputs, p, viewTopology, viewPoints, lightTopology, lightPoints);
     TexelFootprint f = texelFootprint(inputs.uv, p);
-    GrassTexels t = grassTexels(d, f, inputs, p, mean, eigenY, eigenCb, eigenCr, weightsY, weightsCb,
-                                weightsCr);
-    vec3 ycbcr = blendTexels(t, f, p);
+    // Step 5 first: its distance places parallax's footprints (steps 3-4
+    // do not feed it, so the order changes no bit).
     GrassDepth z = grassDepth(d, f, inputs, p, depthMaps);
-    GrassSun s = grassSun(d, f, inputs, z, p, viewTopology, viewPoints, depthMaps, skyMaps, shadowMap);
+    ViewFootprints vf = viewFootprints(d, f, inputs, z, p, viewPoints);
+    vec3 ycbcr;
+    if (p.parallax != 0) {
+        ycbcr = blendViews(grassViewTexels(d, vf, inputs, p, mean, eigenY, eigenCb, eigenCr, weightsY,
+                                           weightsCb, weightsCr));
+    } else {
+        GrassTexels t = grassTexels(d, f, inputs, p, mean, eigenY, eigenCb, eigenCr, weightsY, weightsCb,
+                                    weightsCr);
+        ycbcr = blendTexels(t, f, p);
+    }
+    GrassSun s = grassSun(d, f, vf, inputs, z, p, viewTopology, viewPoints, depthMaps, skyMaps, shadowMap);
     return grassOutput(sunlit(ycbcr, s, p), z, p);
 }

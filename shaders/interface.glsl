@@ -26,6 +26,7 @@
     FIELD(int, seamBlending)                                                              \
     FIELD(int, chroma)                                                                    \
     FIELD(int, nearestDirection) /* 1: the nearest sampled view and light alone */         \
+    FIELD(int, parallax)        /* 1: each sampled view looked up where it saw the point */ \
     FIELD(float, lowestLightZ)  /* z of the light set's lowest direction (sun.glsl) */     \
     FIELD(int, shadows)         /* 1: look the sun's shadow map up */                      \
     FIELD(mat4, sunViewProj)    /* world -> the shadow map's clip space */                \

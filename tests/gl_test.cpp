@@ -196,7 +196,8 @@ TEST(Parity, SupersampledFrame) {
 // The golden scenes and scenes built to be hard: the pole (straight down),
 // a view along the triangulation's edges, a low sun beyond the last ring;
 // the level of detail and nearest-direction interpolation; the study's
-// walking height, low-sun hillside and half-sunk ball.
+// walking height, low-sun hillside and half-sunk ball; parallax-corrected
+// view interpolation with 4 samples per pixel.
 INSTANTIATE_TEST_SUITE_P(Scenes, Parity,
                          ::testing::Values(ParityScene{"flat_top", 1}, ParityScene{"grazing", 4},
                                            ParityScene{"crest", 1}, ParityScene{"occluders", 2},
@@ -204,7 +205,8 @@ INSTANTIATE_TEST_SUITE_P(Scenes, Parity,
                                            ParityScene{"far_field_lod", 4}, ParityScene{"nearest", 4},
                                            ParityScene{"walking_height", 4},
                                            ParityScene{"hillside_low_sun", 1},
-                                           ParityScene{"ball_close_up", 4}, ParityScene{"tall_shadow", 4}),
+                                           ParityScene{"ball_close_up", 4}, ParityScene{"tall_shadow", 4},
+                                           ParityScene{"parallax_samples", 1}),
                          [](const auto& info) { return std::string(info.param.name); });
 
 // The sun's shadow map of both back ends, texel for texel: the same

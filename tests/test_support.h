@@ -34,6 +34,6 @@ inline Frame loadFrame(const std::string& name, Scene* out = nullptr) {
 // The scenes that have golden images in reference_images/.
 inline const char* const kGoldenScenes[] = {"flat_top",      "grazing",        "crest",
                                             "occluders",     "walking_height", "hillside_low_sun",
-                                            "ball_close_up", "tall_shadow"};
+                                            "ball_close_up", "tall_shadow",    "parallax_samples"};
 
 }  // namespace turf::test
