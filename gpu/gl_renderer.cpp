@@ -101,6 +101,9 @@ void setUniform(GLuint p, const char* name, float v) {
 void setUniform(GLuint p, const char* name, int v) {
     glProgramUniform1i(p, loc(p, name), v);
 }
+void setUniform(GLuint p, const char* name, const glm::ivec4& v) {
+    glProgramUniform4i(p, loc(p, name), v.x, v.y, v.z, v.w);
+}
 
 // The uniform names and setters, expanded from the one field list; the test
 // GlRender.UniformStructsMatch checks that the linked program's active
@@ -304,18 +307,20 @@ GlRenderer::GlRenderer(const Frame& f) : impl_(std::make_unique<Impl>()) {
         return texture(GL_TEXTURE_2D, GL_RGBA32F, GL_RGBA, GL_FLOAT, d.width, d.pointRows, 1,
                        d.points.data());
     };
-    m.textures = {topo(t.views), pts(t.views), topo(t.lights), pts(t.lights),
-                  texture(GL_TEXTURE_2D, GL_RGBA32F, GL_RGBA, GL_FLOAT, t.width, t.height, 1, t.mean.data())};
+    m.textures = {
+        topo(t.views), pts(t.views), topo(t.lights), pts(t.lights),
+        texture(GL_TEXTURE_2D, GL_RGBA32F, GL_RGBA, GL_FLOAT, t.atlasWidth, t.height, 1, t.mean.data())};
+    // The tile's textures are atlases of the pyramid's levels (t.atlasWidth wide).
     for (int c = 0; c < 3; ++c)
-        m.textures.push_back(texture(GL_TEXTURE_3D, GL_RGBA32F, GL_RGBA, GL_FLOAT, t.width, t.height,
+        m.textures.push_back(texture(GL_TEXTURE_3D, GL_RGBA32F, GL_RGBA, GL_FLOAT, t.atlasWidth, t.height,
                                      t.groups[c], t.eigen[c].data()));
     for (int c = 0; c < 3; ++c)
         m.textures.push_back(texture(GL_TEXTURE_2D, GL_RGBA32F, GL_RGBA, GL_FLOAT, t.groups[c], t.numImages,
                                      1, t.weights[c].data()));
-    m.textures.push_back(
-        texture(GL_TEXTURE_3D, GL_R32F, GL_RED, GL_FLOAT, t.width, t.height, t.numViews, t.depth.data()));
-    m.textures.push_back(
-        texture(GL_TEXTURE_3D, GL_RGBA32F, GL_RGBA, GL_FLOAT, t.width, t.height, t.numViews, t.sky.data()));
+    m.textures.push_back(texture(GL_TEXTURE_3D, GL_RG32F, GL_RG, GL_FLOAT, t.atlasWidth, t.height, t.numViews,
+                                 t.depth.data()));
+    m.textures.push_back(texture(GL_TEXTURE_3D, GL_RGBA32F, GL_RGBA, GL_FLOAT, t.atlasWidth, t.height,
+                                 t.numViews, t.sky.data()));
     const float one = 1.0f;
     m.noShadow = texture(GL_TEXTURE_2D, GL_R32F, GL_RED, GL_FLOAT, 1, 1, 1, &one);
     m.proxy = upload(f.geometry.proxy, MeshKind::Grass);

@@ -183,13 +183,14 @@ GrassPixels grassPixels(const Frame& f, const raster::RenderOutput& r) {
             const sh::GrassDirections d =
                 sh::grassDirections(in, f.grass, tx.views.topologySampler(), tx.views.pointSampler(),
                                     tx.lights.topologySampler(), tx.lights.pointSampler());
-            const sh::TexelFootprint foot = sh::texelFootprint(in.uv, f.grass);
+            const sh::PyramidLod lod = sh::pyramidLod(in.worldPos, in.viewLocal, f.grass);
+            const sh::TexelFootprint foot = sh::pyramidFootprint(in.uv, lod, f.grass);
             const sh::GrassDepth z = sh::grassDepth(d, foot, in, f.grass, tx.depthSampler());
             const sh::ViewFootprints vf =
-                sh::viewFootprints(d, foot, in, z, f.grass, tx.views.pointSampler());
-            const sh::GrassSun sun =
-                sh::grassSun(d, foot, vf, in, z, f.grass, tx.views.topologySampler(), tx.views.pointSampler(),
-                             tx.depthSampler(), tx.skySampler(), r.shadowMap.sampler());
+                sh::viewFootprints(d, foot, lod, in, z, f.grass, tx.views.pointSampler());
+            const sh::GrassSun sun = sh::grassSun(d, sh::texelFootprint(in.uv, f.grass), vf, in, z, f.grass,
+                                                  tx.views.topologySampler(), tx.views.pointSampler(),
+                                                  tx.depthSampler(), tx.skySampler(), r.shadowMap.sampler());
             t.sunShare = sun.visibility;
             g.index.push_back(r.fb.index(x, y));
             g.exact.push_back(t);

@@ -116,7 +116,7 @@ struct StudyBake {
 struct Row {
     std::string scene, knob, value, bake = "base";
     int coefY = 140, coefC = 6;  // < 0: all the bake has
-    bool seams = true, nearest = false, lod = false, parallax = false;
+    bool seams = true, nearest = false, lod = false, parallax = false, pyramid = false;
     Toggle shadows = Toggle::Auto, selfShadows = Toggle::Auto;
     int shadowMap = 0;  // > 0: sun.shadow_map_size
     int samples = 1;    // camera.samples (supersampling)
@@ -201,6 +201,7 @@ Scene rowScene(Scene s, const Row& r, const StudyBake& b) {
     s.effects.lod = r.lod ? Toggle::On : Toggle::Off;
     s.grass.nearestDirection = r.nearest;
     s.grass.parallax = r.parallax;
+    s.effects.pyramid = r.pyramid ? Toggle::On : Toggle::Off;
     s.effects.shadows = r.shadows;
     s.effects.selfShadows = r.selfShadows;
     if (r.shadowMap > 0) s.shadowMapSize = r.shadowMap;
@@ -393,6 +394,23 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
         add("samples", "4").samples = 4;
         add("samples", "16").samples = 16;
         add("lod", "on").lod = true;
+        // Filtering: the BTF pyramid, alone, with its level of detail, and
+        // with parallax and 16 samples (everything this study can turn on).
+        add("pyramid", "off");
+        add("pyramid", "on").pyramid = true;
+        {
+            Row& r = add("pyramid", "on + lod");
+            r.pyramid = r.lod = true;
+        }
+        {
+            Row& r = add("pyramid", "on + parallax");
+            r.pyramid = r.parallax = true;
+        }
+        {
+            Row& r = add("pyramid", "on + parallax + 16 samples");
+            r.pyramid = r.parallax = true;
+            r.samples = 16;
+        }
         // The bake-side knobs: the base value, then the variants.
         const char* bakeKnobs[] = {"btf_resolution", "direction_set", "bake_samples"};
         for (int k = 0; k < 3; ++k) {
@@ -400,6 +418,14 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
             for (const auto& [knob, value] : bakeRows)
                 if (knob == bakeKnobs[k]) add(knob, value).bake = knob + "=" + value;
         }
+        // The resolutions again, filtered: the pyramid makes a finer BTF no worse.
+        add("btf_resolution_pyramid", baseValue[0]).pyramid = true;
+        for (const auto& [knob, value] : bakeRows)
+            if (knob == "btf_resolution") {
+                Row& r = add("btf_resolution_pyramid", value);
+                r.bake = knob + "=" + value;
+                r.pyramid = true;
+            }
 
         // First the pictures and their errors, then the times: every row's
         // frame timed round-robin (timeInterleaved).
@@ -554,14 +580,14 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
     csv << "scene,knob,value,btf_resolution,views,lights,bake_samples,luma_coefficients,chroma_coefficients,"
            "seam_blending,direction_interpolation,lod,cpu_ms,gl_ms,memory_mib,rmse_vs_truth,psnr_vs_truth,"
            "ssim_vs_truth,rmse_vs_uncompressed,psnr_vs_uncompressed,ssim_vs_uncompressed,uncompressed_exact,"
-           "truth_noise_rmse,cpu_q1_ms,cpu_q3_ms,gl_q1_ms,gl_q3_ms,samples\n";
+           "truth_noise_rmse,cpu_q1_ms,cpu_q3_ms,gl_q1_ms,gl_q3_ms,samples,pyramid\n";
     for (const Row& r : rows) {
         const StudyBake& b = bakes.at(r.bake);
         char line[768];
         std::snprintf(line, sizeof line,
                       "%s,%s,%s,%d,%d,%d,%d,%d,%d,%d,%s,%d,%.3f,%.3f,%.4f,%.6g,%.3f,%.5f,%.6g,%.3f,%.5f,%d,%."
                       "6g,%.3f,%.3f,%.3f,"
-                      "%.3f,%d\n",
+                      "%.3f,%d,%d\n",
                       r.scene.c_str(), r.knob.c_str(), r.value.c_str(), b.config.width, b.asset.views.size(),
                       b.asset.lights.size(), b.config.samplesPerTexel, r.usedY, r.usedC, r.seams ? 1 : 0,
                       r.nearest    ? "nearest"
@@ -570,7 +596,7 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
                       r.lod ? 1 : 0, r.cpuMs, r.glMs, r.memoryMiB, r.vsTruth.rmse, r.vsTruth.psnr,
                       r.vsTruth.ssim, r.vsUncompressed.rmse, r.vsUncompressed.psnr, r.vsUncompressed.ssim,
                       b.uncompressed ? 1 : 0, truthNoise[r.scene], r.cpu.q1, r.cpu.q3, r.gl.q1, r.gl.q3,
-                      r.samples);
+                      r.samples, r.pyramid ? 1 : 0);
         csv << line;
     }
     writeFileAtomic(dir / "study.csv", csv.str());
@@ -601,9 +627,9 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
     for (const std::string& k :
          {std::string("luma"), std::string("chroma"), std::string("seam_blending"),
           std::string("direction_interpolation"), std::string("samples"), std::string("lod"),
-          std::string("btf_resolution"), std::string("direction_set"), std::string("bake_samples"),
-          std::string("shadows"), std::string("shadow_map"), std::string("self_shadowing"),
-          std::string("luma_shadow_free")}) {
+          std::string("pyramid"), std::string("btf_resolution"), std::string("btf_resolution_pyramid"),
+          std::string("direction_set"), std::string("bake_samples"), std::string("shadows"),
+          std::string("shadow_map"), std::string("self_shadowing"), std::string("luma_shadow_free")}) {
         md << "### " << k
            << "\n\n| scene | value | Y/C coeffs | CPU ms | CPU vs base | GL ms | MiB | RMSE truth | PSNR "
               "truth | "

@@ -71,9 +71,9 @@ struct Steps {
         return sh::grassDepth(d, f, in, p, t.depthSampler());
     }
     sh::ViewFootprints footprints(const sh::GrassDirections& d, const sh::TexelFootprint& f,
-                                  const sh::GrassInputs& in, const sh::GrassDepth& z,
-                                  const sh::GrassParams& p) const {
-        return sh::viewFootprints(d, f, in, z, p, t.views.pointSampler());
+                                  const sh::PyramidLod& lod, const sh::GrassInputs& in,
+                                  const sh::GrassDepth& z, const sh::GrassParams& p) const {
+        return sh::viewFootprints(d, f, lod, in, z, p, t.views.pointSampler());
     }
     sh::GrassViewTexels viewTexels(const sh::GrassDirections& d, const sh::ViewFootprints& vf,
                                    const sh::GrassInputs& in, const sh::GrassParams& p) const {
@@ -93,7 +93,8 @@ double traceDepthDistance(const Frame& fr, const sh::GrassInputs& in) {
     DenormalsFlushed denormals;
     const Steps steps{fr.btf};
     const sh::GrassDirections d = steps.directions(in, fr.grass);
-    const sh::GrassDepth z = steps.depth(d, sh::texelFootprint(in.uv, fr.grass), in, fr.grass);
+    const sh::PyramidLod lod = sh::pyramidLod(in.worldPos, in.viewLocal, fr.grass);
+    const sh::GrassDepth z = steps.depth(d, sh::pyramidFootprint(in.uv, lod, fr.grass), in, fr.grass);
     return z.coverage > 0 ? double(z.distanceSum) / double(z.coverage) : -1.0;
 }
 
@@ -147,15 +148,20 @@ std::string tracePixel(const Frame& fr, int x, int yTop) {
     printWeights(o, "view ", d.view, fr.views);
     printWeights(o, "light", d.light, fr.lights);
 
-    const sh::TexelFootprint f = sh::texelFootprint(in.uv, p);
+    const sh::PyramidLod lod = sh::pyramidLod(in.worldPos, in.viewLocal, p);
+    const sh::TexelFootprint f = sh::pyramidFootprint(in.uv, lod, p);
     o("\n2. Texel footprint, wrapping across tiles (§3.3; grass.glsl texelFootprint)\n");
-    for (int k = 0; k < 4; ++k)
+    if (p.pyramidLevels > 1)
+        o("    pyramid (grass.glsl pyramidLod): level %d of %d at weight %.6f, level %d at %.6f (atlas "
+          "coordinates)\n",
+          lod.level, p.pyramidLevels, double(1.0f - lod.frac), lod.level + 1, double(lod.frac));
+    for (int k = 0; k < f.count; ++k)
         o("    texel (%3d, %3d)  weight %.7f\n", f.texel[k].x, f.texel[k].y, double(f.w[k]));
 
     // Step 5 runs first in grassFragment (parallax reads its distance); it
     // is printed in its place below.
     const sh::GrassDepth z = steps.depth(d, f, in, p);
-    const sh::ViewFootprints vf = steps.footprints(d, f, in, z, p);
+    const sh::ViewFootprints vf = steps.footprints(d, f, lod, in, z, p);
     sh::vec3 ycbcr;
     if (p.parallax != 0) {
         o("\n2b. Parallax: where each sampled view saw the point the view ray meets (docs/design.md §1.4;\n"
@@ -192,7 +198,7 @@ std::string tracePixel(const Frame& fr, int x, int yTop) {
             for (int i = 0; i < std::min(4, t.count[ch]); ++i) o("%+.6f ", double(t.first[ch][i]));
             o("\n");
         }
-        for (int k = 0; k < 4; ++k) {
+        for (int k = 0; k < f.count; ++k) {
             o("    texel %d:", k);
             for (int ch = 0; ch < 3; ++ch) {
                 if (t.count[ch] == 0 && ch > 0) continue;
@@ -225,7 +231,7 @@ std::string tracePixel(const Frame& fr, int x, int yTop) {
     o("    blade point (where the view ray meets the blades) (%.6g, %.6g, %.6g)\n", double(z.point.x),
       double(z.point.y), double(z.point.z));
 
-    const sh::GrassSun sun = steps.sun(d, f, vf, in, z, p, r.shadowMap);
+    const sh::GrassSun sun = steps.sun(d, sh::texelFootprint(in.uv, p), vf, in, z, p, r.shadowMap);
     o("\n6. Direct sun: the local horizon and the shadow map (docs/design.md §5; grass.glsl grassSun)\n");
     o("    above the local horizon (sun.glsl sunAboveHorizon, lowest sampled light z %.4f): %.6f\n",
       double(p.lowestLightZ), double(sun.horizon));

@@ -189,6 +189,14 @@ EffectPlan planEffects(const Scene& scene, const SceneGeometry& geometry, float 
                             ? "lod: off (auto: lod changes the picture, so only the scene turns it on)"
                             : fixedReason("lod", fx.lod, byDefault.lod));
 
+    // The pyramid filters what a sample covers: it changes the picture
+    // wherever a sample covers more than a texel, so it is the scene's choice.
+    p.pyramid = fx.pyramid == Toggle::On;
+    p.reasons.push_back(
+        fx.pyramid == Toggle::Auto
+            ? "pyramid: off (auto: filtering changes the picture, so only the scene turns it on)"
+            : fixedReason("pyramid", fx.pyramid, byDefault.pyramid));
+
     // Shadows: with them on, a fragment's direct sun is what the sun's
     // shadow map lets through (shaders/sun.glsl). Off gives the same bits
     // where that is all of it for every fragment in view: where no caster's

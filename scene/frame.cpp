@@ -13,7 +13,7 @@ namespace turf {
 Frame prepareFrame(const Scene& s, const BtfAsset& a) {
     Frame f;
     f.scene = s;
-    f.btf = packBtf(a);
+    // Packed after planning: the pyramid is built only when the plan uses it.
     f.views = a.views;
     f.lights = a.lights;
     const float h = bakeRecordOf(a).layerHeight;  // tile units, validated by loadAsset
@@ -37,6 +37,7 @@ Frame prepareFrame(const Scene& s, const BtfAsset& a) {
     traits.maxOffset = maxDepth * s.grass.tileSize;
     traits.bakedShadows = bakeRecordOf(a).shadows;
     f.effects = planEffects(s, f.geometry, f.layerHeight, traits);
+    f.btf = packBtf(a, f.effects.pyramid);
 
     auto coef = [&](int wanted, int stored, const char* field) {
         if (wanted < 0) return stored;
@@ -70,9 +71,13 @@ Frame prepareFrame(const Scene& s, const BtfAsset& a) {
     for (const glm::vec3& l : a.lights.directions) g.lowestLightZ = std::min(g.lowestLightZ, l.z);
     // Radians per pixel at the image centre: the footprint the LoD rule
     // reads. Supersampled, a sample stands for 1/n of the pixel's side.
-    if (f.effects.lod)
-        g.lodPixelAngle = 2.0f * std::tan(glm::radians(s.camera.fovYDeg) * 0.5f) /
-                          float(s.camera.height * samplesPerSide(s.camera.samples));
+    g.pixelAngle = 2.0f * std::tan(glm::radians(s.camera.fovYDeg) * 0.5f) /
+                   float(s.camera.height * samplesPerSide(s.camera.samples));
+    if (f.effects.lod) g.lodPixelAngle = g.pixelAngle;
+    g.pyramidLevels = f.btf.levels > 1 ? f.btf.levels : 0;
+    const std::array<int, 8> perLevel = levelCoefficients(f.btf, g.coefY);
+    g.levelCoefY0 = glm::ivec4(perLevel[0], perLevel[1], perLevel[2], perLevel[3]);
+    g.levelCoefY1 = glm::ivec4(perLevel[4], perLevel[5], perLevel[6], perLevel[7]);
 
     // The sky the BTF was baked under, scaled by this scene's sun, lights the
     // occluders too, so they match the grass.
@@ -96,6 +101,28 @@ Frame prepareFrame(const Scene& s, const BtfAsset& a) {
     }
     refreshShadow(f);
     return f;
+}
+
+std::array<int, 8> levelCoefficients(const BtfTextures& t, int coefY) {
+    std::array<int, 8> n;
+    n.fill(coefY);
+    const int stored = t.counts[0];
+    if (t.lumaLevelEnergy.empty() || coefY > stored) return n;
+    // What coefY leaves out at full resolution: the energy of coefficients
+    // coefY .. stored-1 at level 0.
+    double dropped0 = 0;
+    for (int c = coefY; c < stored; ++c) dropped0 += t.lumaLevelEnergy[std::size_t(c)];
+    for (int k = 1; k < std::min(t.levels, 8); ++k) {
+        const double* e = &t.lumaLevelEnergy[std::size_t(k) * std::size_t(stored)];
+        // Leave out the last coefficients kept while their energy at level k,
+        // with what level k already leaves out, stays within dropped0.
+        double dropped = 0;
+        for (int c = coefY; c < stored; ++c) dropped += e[c];
+        int count = coefY;
+        while (count > std::min(4, coefY) && dropped + e[count - 1] <= dropped0) dropped += e[--count];
+        n[std::size_t(k)] = count;
+    }
+    return n;
 }
 
 PassUniforms samplePass(const Frame& f, int s) {

@@ -37,6 +37,13 @@ struct Frame {
 
 Frame prepareFrame(const Scene& scene, const BtfAsset& asset);
 
+// The luma coefficients the level of detail keeps at each pyramid level
+// (levels beyond the pyramid repeat coefY): at level k, the last of the
+// coefY are left out while their energy there (BtfTextures::lumaLevelEnergy),
+// with what coefY already leaves out at level k, stays within what it leaves
+// out at level 0 — the truncation error the scene chose, at every distance.
+std::array<int, 8> levelCoefficients(const BtfTextures& t, int coefY);
+
 // The uniforms of one supersampling pass (scene/pixel_samples.h): the
 // frame's, with both draws' viewProj jittered to sample s of
 // scene.camera.samples. With one sample, the frame's own.

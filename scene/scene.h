@@ -49,7 +49,8 @@ enum class Toggle { Off, On, Auto };
 
 struct Effects {
     Toggle silhouettes = Toggle::Auto, externalOcclusion = Toggle::Auto, seamBlending = Toggle::Auto,
-           chroma = Toggle::Auto, lod = Toggle::Off, shadows = Toggle::Auto, selfShadows = Toggle::Auto;
+           chroma = Toggle::Auto, lod = Toggle::Off, shadows = Toggle::Auto, selfShadows = Toggle::Auto,
+           pyramid = Toggle::Off;  // the BTF pyramid (docs/design.md §1.4, filtering)
 };
 
 struct Grass {

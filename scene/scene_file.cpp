@@ -161,6 +161,7 @@ Scene sceneFromJsonText(const std::string& text, const std::string& name,
         fx.seamBlending = toggle(e, "seam_blending", fx.seamBlending);
         fx.chroma = toggle(e, "chroma", fx.chroma);
         fx.lod = toggle(e, "lod", fx.lod);
+        fx.pyramid = toggle(e, "pyramid", fx.pyramid);
         fx.shadows = toggle(e, "shadows", fx.shadows);
         fx.selfShadows = toggle(e, "self_shadows", fx.selfShadows);
         e.finish();

@@ -35,6 +35,17 @@ vec3 ycbcrToRgb(float y, float cb, float cr) {
     return vec3(r, g, b);
 }
 
+// ---- The BTF pyramid's atlas (docs/design.md §1.4, filtering) -----------------
+// Every texture of the tile (mean, eigen-textures, depth maps, sky maps)
+// holds its box-filtered levels side by side: level 0 (W x H) at the
+// origin, level k >= 1 ((W >> k) x (H >> k)) in a column to its right at
+// (W, H - (H >> (k - 1))). Level 0's coordinates are those without a
+// pyramid. Written by btf/btf_textures.cpp, the one packer.
+ivec2 levelOrigin(int k, int width, int height) {
+    if (k == 0) return ivec2(0, 0);
+    return ivec2(width, height - (height >> (k - 1)));
+}
+
 // ---- Three-direction interpolation (docs/design.md §2; paper §3.3) --------------
 // A direction set ships as two textures, both TOPOLOGY_WIDTH texels wide:
 //   points   (RGBA32F): sample i -> its paraboloid point (px, py, 0, 0)

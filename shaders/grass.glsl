@@ -135,9 +135,10 @@ int wrapTexel(int i, int n) { return (i + n) % n; }
 // edges so that neighbouring tiles blend without a seam (paper §3.3). With
 // seam blending off: the nearest texel alone (weight 1).
 struct TexelFootprint {
-    ivec2 texel[4];
-    float w[4];
-    int count;  // texels the later steps fetch: 4, or 1 with seam blending off
+    ivec2 texel[8];
+    float w[8];
+    int count;  // texels the later steps fetch: 4, or 1 with seam blending off; twice that between
+                // two pyramid levels (pyramidFootprint)
 };
 
 TexelFootprint texelFootprintOf(vec2 uv, int btfWidth, int btfHeight, int seamBlending) {
@@ -169,11 +170,74 @@ TexelFootprint texelFootprintOf(vec2 uv, int btfWidth, int btfHeight, int seamBl
     f.w[2] = (1.0f - ax) * ay;
     f.w[3] = ax * ay;
     f.count = seamBlending != 0 ? 4 : 1;
+    for (int k = 4; k < 8; ++k) {  // unused, but defined
+        f.texel[k] = ivec2(0, 0);
+        f.w[k] = 0.0f;
+    }
     return f;
 }
 
 TexelFootprint texelFootprint(vec2 uv, GrassParams p) {
     return texelFootprintOf(uv, p.btfWidth, p.btfHeight, p.seamBlending);
+}
+
+// The BTF pyramid (docs/design.md §1.4, filtering): eq. 4 is linear in the
+// eigen-textures, so box-filtered levels of the mean and of every
+// eigen-texture reconstruct the box-filtered images exactly; the depth and
+// sky maps are filtered alike (btf/btf_textures.cpp). The level comes from
+// the sample's footprint on the tile, without derivatives so that both back
+// ends do the same arithmetic: `across` texels across the view ray (its
+// distance x radians per sample), 1 / cos(theta) times that along it; the
+// filter's side is their geometric mean. Level k covers 2^k texels; between
+// 2^k and 2^(k+1) the two levels blend linearly in the side (no log2: a
+// transcendental, which the shared subset avoids).
+struct PyramidLod {
+    int level;   // the finer level
+    float frac;  // the weight of level + 1
+};
+
+PyramidLod pyramidLod(vec3 worldPos, vec3 viewLocal, GrassParams p) {
+    PyramidLod l;
+    l.level = 0;
+    l.frac = 0.0f;
+    if (p.pyramidLevels <= 1) return l;
+    vec3 d = worldPos - p.eye;
+    float across = sqrt(dot3(d, d)) * p.pixelAngle * float(p.btfWidth) / p.tileSize;
+    float cosView = max(normalize3(viewLocal).z, 0.01f);
+    float side = across / sqrt(cosView);
+    float lo = 1.0f;
+    while (l.level + 1 < p.pyramidLevels && !(side < 2.0f * lo)) {
+        l.level = l.level + 1;
+        lo = 2.0f * lo;
+    }
+    if (l.level + 1 < p.pyramidLevels && side > lo) l.frac = min((side - lo) / lo, 1.0f);
+    return l;
+}
+
+// Level k's footprint of uv, in atlas coordinates (levelOrigin).
+TexelFootprint levelFootprint(vec2 uv, int k, GrassParams p) {
+    TexelFootprint f = texelFootprintOf(uv, p.btfWidth >> k, p.btfHeight >> k, p.seamBlending);
+    ivec2 o = levelOrigin(k, p.btfWidth, p.btfHeight);
+    for (int i = 0; i < f.count; ++i) f.texel[i] = ivec2(f.texel[i].x + o.x, f.texel[i].y + o.y);
+    return f;
+}
+
+// The footprint every filtered lookup uses: without a pyramid texelFootprint;
+// with one, level `level`'s texels at weight (1 - frac) and level + 1's at
+// frac. At level 0 with frac 0 it is texelFootprint's, bit for bit.
+TexelFootprint pyramidFootprint(vec2 uv, PyramidLod l, GrassParams p) {
+    if (p.pyramidLevels <= 1) return texelFootprint(uv, p);
+    TexelFootprint a = levelFootprint(uv, l.level, p);
+    if (!(l.frac > 0.0f)) return a;
+    TexelFootprint b = levelFootprint(uv, l.level + 1, p);
+    TexelFootprint f = a;
+    for (int i = 0; i < a.count; ++i) f.w[i] = a.w[i] * (1.0f - l.frac);
+    for (int i = 0; i < b.count; ++i) {
+        f.texel[a.count + i] = b.texel[i];
+        f.w[a.count + i] = b.w[i] * l.frac;
+    }
+    f.count = a.count + b.count;
+    return f;
 }
 
 // Grass shadows on what stands in it (docs/design.md §5): the fraction of
@@ -258,18 +322,21 @@ float layerExit(vec3 viewLocal, vec3 curvature, float layerHeight) {
 // where that ray meets a blade, and counting them as unreached was measured
 // worse against the truth (docs/design.md §1.4). Coverage is the weight of
 // the reached samples, the distance their weighted mean; a sample not
-// reached is never averaged into a distance. Returns (coverage, weighted
-// distance sum).
+// reached is never averaged into a distance. A pyramid texel holds the mean
+// distance of the samples under it that hold one, and their fraction: it
+// counts as reached by that mean, with that fraction's weight. Returns
+// (coverage, weighted distance sum).
 vec2 depthCoverage(TexelFootprint f, DirectionWeights vw, sampler3D depthMaps, float exitTiles) {
     float coverage = 0.0f;
     float dist = 0.0f;
     for (int b = 0; b < 3; ++b) {
         for (int t = 0; t < f.count; ++t) {
             float w = vw.w[b] * f.w[t];
-            float d = texelFetch(depthMaps, ivec3(f.texel[t].x, f.texel[t].y, vw.ids[b]), 0).x;
+            vec4 s = texelFetch(depthMaps, ivec3(f.texel[t].x, f.texel[t].y, vw.ids[b]), 0);
+            float d = s.x;  // a level-0 texel: the distance and 1 (the same bits as w and w d)
             if (d >= 0.0f && (exitTiles < 0.0f || d < exitTiles)) {
-                coverage = coverage + w;
-                dist = dist + w * d;
+                coverage = coverage + w * s.y;
+                dist = dist + w * (s.y * d);
             }
         }
     }
@@ -315,8 +382,16 @@ DirectionWeights nearestOnly(DirectionWeights d) {
 // Distance-based level of detail (the paper's future work, §6): where one
 // pixel covers n x n BTF texels, the finer eigen-textures average away, so
 // the luminance sum keeps coefY / n^2 of them (at least 4).
-int lodCoefficients(vec3 worldPos, GrassParams p) {
+int lodCoefficients(GrassInputs inputs, GrassParams p) {
     if (!(p.lodPixelAngle > 0.0f)) return p.coefY;
+    if (p.pyramidLevels > 1) {
+        // With the pyramid the count follows its level: the coefficients whose
+        // energy at that level is no more than what coefY drops at level 0
+        // are left out (scene/frame.cpp levelCoefficients).
+        int k = pyramidLod(inputs.worldPos, inputs.viewLocal, p).level;
+        return k < 4 ? p.levelCoefY0[k] : p.levelCoefY1[k - 4];
+    }
+    vec3 worldPos = inputs.worldPos;
     vec3 d = worldPos - p.eye;
     float texelsPerPixel = sqrt(dot3(d, d)) * p.lodPixelAngle * float(p.btfWidth) / p.tileSize;
     if (!(texelsPerPixel > 1.0f)) return p.coefY;
@@ -359,15 +434,15 @@ GrassDirections grassDirections(GrassInputs inputs, GrassParams p, isampler2D vi
 struct GrassTexels {
     int count[3];   // coefficients used: Y, Cb, Cr
     vec4 first[3];  // coefficients 0..3 of each channel
-    vec3 mean[4];   // (Y, Cb, Cr) of the mean image at each texel
-    vec3 sum[4];    // (Y, Cb, Cr) eigen-texture sums at each texel
+    vec3 mean[8];   // (Y, Cb, Cr) of the mean image at each texel
+    vec3 sum[8];    // (Y, Cb, Cr) eigen-texture sums at each texel
 };
 
 GrassTexels grassTexels(GrassDirections d, TexelFootprint f, GrassInputs inputs, GrassParams p,
                         sampler2D mean, sampler3D eigenY, sampler3D eigenCb, sampler3D eigenCr,
                         sampler2D weightsY, sampler2D weightsCb, sampler2D weightsCr) {
     GrassTexels t;
-    t.count[0] = lodCoefficients(inputs.worldPos, p);
+    t.count[0] = lodCoefficients(inputs, p);
     t.count[1] = p.chroma != 0 ? p.coefCb : 0;
     t.count[2] = p.chroma != 0 ? p.coefCr : 0;
     int groupsY = (t.count[0] + 3) / 4;
@@ -393,7 +468,7 @@ GrassTexels grassTexels(GrassDirections d, TexelFootprint f, GrassInputs inputs,
             t.sum[k].z = eigenSum(eigenCr, f.texel[k], gCr, groupsCr);
         }
     }
-    for (int k = f.count; k < 4; ++k) {  // seam blending off: unused, but defined
+    for (int k = f.count; k < 8; ++k) {  // unused, but defined
         t.mean[k] = vec3(0.0f, 0.0f, 0.0f);
         t.sum[k] = vec3(0.0f, 0.0f, 0.0f);
     }
@@ -460,8 +535,8 @@ struct ViewFootprints {
     TexelFootprint view[3];   // texelFootprint of uv[b]
 };
 
-ViewFootprints viewFootprints(GrassDirections d, TexelFootprint f, GrassInputs inputs, GrassDepth z,
-                              GrassParams p, sampler2D viewPoints) {
+ViewFootprints viewFootprints(GrassDirections d, TexelFootprint f, PyramidLod lod, GrassInputs inputs,
+                              GrassDepth z, GrassParams p, sampler2D viewPoints) {
     ViewFootprints o;
     for (int b = 0; b < 3; ++b) {
         o.uv[b] = inputs.uv;
@@ -478,7 +553,7 @@ ViewFootprints viewFootprints(GrassDirections d, TexelFootprint f, GrassInputs i
             vec3 vb = directionOfPoint(pointAt(viewPoints, d.view.ids[b]));
             float s = below / max(vb.z, 0.01f);
             o.uv[b] = vec2(hit.x + vb.x * s, hit.y + vb.y * s);
-            o.view[b] = texelFootprint(o.uv[b], p);
+            o.view[b] = pyramidFootprint(o.uv[b], lod, p);
         }
     }
     return o;
@@ -500,7 +575,7 @@ GrassViewTexels grassViewTexels(GrassDirections d, ViewFootprints vf, GrassInput
                                 sampler2D mean, sampler3D eigenY, sampler3D eigenCb, sampler3D eigenCr,
                                 sampler2D weightsY, sampler2D weightsCb, sampler2D weightsCr) {
     GrassViewTexels t;
-    t.count[0] = lodCoefficients(inputs.worldPos, p);
+    t.count[0] = lodCoefficients(inputs, p);
     t.count[1] = p.chroma != 0 ? p.coefCb : 0;
     t.count[2] = p.chroma != 0 ? p.coefCr : 0;
     int groupsY = (t.count[0] + 3) / 4;
@@ -654,11 +729,12 @@ GrassFragment grassFragment(GrassInputs inputs, GrassParams p, isampler2D viewTo
                             sampler2D weightsY, sampler2D weightsCb, sampler2D weightsCr,
                             sampler3D depthMaps, sampler3D skyMaps, sampler2D shadowMap) {
     GrassDirections d = grassDirections(inputs, p, viewTopology, viewPoints, lightTopology, lightPoints);
-    TexelFootprint f = texelFootprint(inputs.uv, p);
+    PyramidLod lod = pyramidLod(inputs.worldPos, inputs.viewLocal, p);
+    TexelFootprint f = pyramidFootprint(inputs.uv, lod, p);
     // Step 5 first: its distance places parallax's footprints (steps 3-4
     // do not feed it, so the order changes no bit).
     GrassDepth z = grassDepth(d, f, inputs, p, depthMaps);
-    ViewFootprints vf = viewFootprints(d, f, inputs, z, p, viewPoints);
+    ViewFootprints vf = viewFootprints(d, f, lod, inputs, z, p, viewPoints);
     vec3 ycbcr;
     if (p.parallax != 0) {
         ycbcr = blendViews(grassViewTexels(d, vf, inputs, p, mean, eigenY, eigenCb, eigenCr, weightsY,
@@ -668,6 +744,8 @@ GrassFragment grassFragment(GrassInputs inputs, GrassParams p, isampler2D viewTo
                                     weightsCr);
         ycbcr = blendTexels(t, f, p);
     }
-    GrassSun s = grassSun(d, f, vf, inputs, z, p, viewTopology, viewPoints, depthMaps, skyMaps, shadowMap);
+    // Run-time self-shadowing follows the bake's rays: level 0's texels.
+    GrassSun s = grassSun(d, texelFootprint(inputs.uv, p), vf, inputs, z, p, viewTopology, viewPoints,
+                          depthMaps, skyMaps, shadowMap);
     return grassOutput(sunlit(ycbcr, s, p), z, p);
 }

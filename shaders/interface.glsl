@@ -32,7 +32,11 @@
     FIELD(mat4, sunViewProj)    /* world -> the shadow map's clip space */                \
     FIELD(int, shadowMapSize)   /* texels per side */                                     \
     FIELD(float, shadowTexelMeters)                                                       \
-    FIELD(int, selfShadows)     /* 1: self-shadowing at run time (a shadow-free BTF) */
+    FIELD(int, selfShadows)     /* 1: self-shadowing at run time (a shadow-free BTF) */     \
+    FIELD(int, pyramidLevels)   /* the BTF pyramid's levels; <= 1: no filtering */           \
+    FIELD(float, pixelAngle)    /* radians per sample at the image centre */                \
+    FIELD(ivec4, levelCoefY0)   /* luma coefficients used at pyramid levels 0-3 (LoD) */     \
+    FIELD(ivec4, levelCoefY1)   /* ... and at levels 4-7 */
 
 #define TURF_LAMBERT_PARAMS(FIELD)                                \
     FIELD(mat4, viewProj)                                         \

@@ -31,6 +31,8 @@ turf_test(supersampling_test)
 target_link_libraries(supersampling_test PRIVATE turf_raster turf_truth)
 turf_test(parallax_test)
 target_link_libraries(parallax_test PRIVATE turf_raster turf_truth)
+turf_test(pyramid_test)
+target_link_libraries(pyramid_test PRIVATE turf_raster turf_truth)
 if(TURF_BUILD_GL)
   # Mesa's JIT-compiled shaders allocate from code LeakSanitizer cannot name
   # (no module to suppress): leak checking is off for the GL tests only;

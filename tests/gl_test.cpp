@@ -197,7 +197,8 @@ TEST(Parity, SupersampledFrame) {
 // a view along the triangulation's edges, a low sun beyond the last ring;
 // the level of detail and nearest-direction interpolation; the study's
 // walking height, low-sun hillside and half-sunk ball; parallax-corrected
-// view interpolation with 4 samples per pixel.
+// view interpolation with 4 samples per pixel; the pyramid with its level
+// of detail far away.
 INSTANTIATE_TEST_SUITE_P(Scenes, Parity,
                          ::testing::Values(ParityScene{"flat_top", 1}, ParityScene{"grazing", 4},
                                            ParityScene{"crest", 1}, ParityScene{"occluders", 2},
@@ -206,7 +207,7 @@ INSTANTIATE_TEST_SUITE_P(Scenes, Parity,
                                            ParityScene{"walking_height", 4},
                                            ParityScene{"hillside_low_sun", 1},
                                            ParityScene{"ball_close_up", 4}, ParityScene{"tall_shadow", 4},
-                                           ParityScene{"parallax_samples", 1}),
+                                           ParityScene{"parallax_samples", 1}, ParityScene{"pyramid_far", 4}),
                          [](const auto& info) { return std::string(info.param.name); });
 
 // The sun's shadow map of both back ends, texel for texel: the same

@@ -58,7 +58,9 @@ TEST(Parallax, EachViewIsLookedUpWhereItSawThePoint) {
     z.coverage = 0.8f;
     z.distanceSum = 0.8f * 0.1f;  // 0.1 tile units along the ray
     const sh::TexelFootprint own = sh::texelFootprint(in.uv, f.grass);
-    const sh::ViewFootprints vf = sh::viewFootprints(d, own, in, z, f.grass, f.btf.views.pointSampler());
+    const sh::PyramidLod level0{0, 0.0f};
+    const sh::ViewFootprints vf =
+        sh::viewFootprints(d, own, level0, in, z, f.grass, f.btf.views.pointSampler());
     const glm::dvec3 v = glm::normalize(glm::dvec3(in.viewLocal));
     const double h = double(f.grass.layerHeight) / double(f.grass.tileSize);
     const double t = std::min(0.1, 0.999 * h / v.z), below = v.z * t;
@@ -84,7 +86,8 @@ TEST(Parallax, EachViewIsLookedUpWhereItSawThePoint) {
             p.parallax = 0;
         else
             none.coverage = 0.0f;
-        const sh::ViewFootprints same = sh::viewFootprints(d, own, in, none, p, f.btf.views.pointSampler());
+        const sh::ViewFootprints same =
+            sh::viewFootprints(d, own, level0, in, none, p, f.btf.views.pointSampler());
         for (int b = 0; b < 3; ++b) {
             EXPECT_EQ(same.uv[b], in.uv);
             for (int k = 0; k < 4; ++k) EXPECT_EQ(same.view[b].texel[k], own.texel[k]);

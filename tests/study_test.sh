@@ -9,7 +9,7 @@ out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 "$1" study --quick --repeats 1 --scene flat_top -o "$out" >/dev/null
 header=$(head -1 "$out/study.csv")
-want="scene,knob,value,btf_resolution,views,lights,bake_samples,luma_coefficients,chroma_coefficients,seam_blending,direction_interpolation,lod,cpu_ms,gl_ms,memory_mib,rmse_vs_truth,psnr_vs_truth,ssim_vs_truth,rmse_vs_uncompressed,psnr_vs_uncompressed,ssim_vs_uncompressed,uncompressed_exact,truth_noise_rmse,cpu_q1_ms,cpu_q3_ms,gl_q1_ms,gl_q3_ms,samples"
+want="scene,knob,value,btf_resolution,views,lights,bake_samples,luma_coefficients,chroma_coefficients,seam_blending,direction_interpolation,lod,cpu_ms,gl_ms,memory_mib,rmse_vs_truth,psnr_vs_truth,ssim_vs_truth,rmse_vs_uncompressed,psnr_vs_uncompressed,ssim_vs_uncompressed,uncompressed_exact,truth_noise_rmse,cpu_q1_ms,cpu_q3_ms,gl_q1_ms,gl_q3_ms,samples,pyramid"
 [ "$header" = "$want" ] || { echo "FAIL: header is '$header'"; exit 1; }
 [ -s "$out/study.md" ] || { echo "FAIL: no study.md"; exit 1; }
 # Luma rows in order of coefficients: RMSE against the uncompressed BTF
@@ -24,7 +24,7 @@ awk -F, '$2 == "luma" { if (n++ && $19 > prev + 1e-6) { print "FAIL: rmse rises 
                if (!(last < 1e-5)) { print "FAIL: all coefficients should reproduce the images, rmse " last; exit 1 }
                exit bad }' "$out/study.csv"
 # Every knob of the issue has rows; every error is a number; SSIM in [0, 1].
-for knob in luma chroma seam_blending direction_interpolation samples lod btf_resolution direction_set bake_samples; do
+for knob in luma chroma seam_blending direction_interpolation samples lod pyramid btf_resolution btf_resolution_pyramid direction_set bake_samples; do
     grep -q "^flat_top,$knob," "$out/study.csv" || { echo "FAIL: no $knob rows"; exit 1; }
 done
 awk -F, 'NR > 1 { if (!($16 > 0) || $18 < 0 || $18 > 1 || $21 < 0 || $21 > 1.000001 || !($23 > 0)) { print "FAIL: bad errors in " $0; bad = 1 } }

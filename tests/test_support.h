@@ -32,8 +32,8 @@ inline Frame loadFrame(const std::string& name, Scene* out = nullptr) {
 }
 
 // The scenes that have golden images in reference_images/.
-inline const char* const kGoldenScenes[] = {"flat_top",      "grazing",        "crest",
-                                            "occluders",     "walking_height", "hillside_low_sun",
-                                            "ball_close_up", "tall_shadow",    "parallax_samples"};
+inline const char* const kGoldenScenes[] = {
+    "flat_top",         "grazing",       "crest",       "occluders",        "walking_height",
+    "hillside_low_sun", "ball_close_up", "tall_shadow", "parallax_samples", "pyramid_far"};
 
 }  // namespace turf::test
