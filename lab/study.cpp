@@ -765,18 +765,16 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
     writeFileAtomic(dir / "scaling.csv", scsv.str());
     writeFileAtomic(dir / "blades.csv", bcsv.str());
 
-    // Pareto: error against the truth over CPU time, one series per scene,
-    // the front (no row both faster and better) drawn as a line.
+    // Pareto: error against the truth over CPU time, one series per scene:
+    // every row; the front (no row both faster and better) of the paper's
+    // own methods (no parallax, pyramid or supersampling) dashed, the front
+    // of every row solid; the paper's configuration (its 81 x 21 directions)
+    // marked.
     std::ostringstream dat;
-    for (const std::string& name : scenes) {
-        std::vector<const Row*> rs;
-        for (const Row& r : rows)
-            if (r.scene == name) rs.push_back(&r);
-        dat << "# " << name << "\n";
-        for (const Row* r : rs) dat << fmt("%.3f", r->cpuMs) << " " << fmt("%.6g", r->vsTruth.rmse) << "\n";
-        dat << "\n\n";
+    auto paperMethods = [](const Row* r) { return !r->parallax && !r->pyramid && r->samples == 1; };
+    auto front = [&](std::vector<const Row*> rs, const std::string& title) {
         std::sort(rs.begin(), rs.end(), [](const Row* a, const Row* b) { return a->cpuMs < b->cpuMs; });
-        dat << "# " << name << " front\n";
+        dat << "# " << title << "\n";
         double best = 1e30;
         for (const Row* r : rs)
             if (r->vsTruth.rmse < best) {
@@ -784,18 +782,39 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
                 dat << fmt("%.3f", r->cpuMs) << " " << fmt("%.6g", r->vsTruth.rmse) << "\n";
             }
         dat << "\n\n";
+    };
+    for (const std::string& name : scenes) {
+        std::vector<const Row*> rs, old;
+        for (const Row& r : rows)
+            if (r.scene == name) {
+                rs.push_back(&r);
+                if (paperMethods(&r)) old.push_back(&r);
+            }
+        dat << "# " << name << "\n";
+        for (const Row* r : rs) dat << fmt("%.3f", r->cpuMs) << " " << fmt("%.6g", r->vsTruth.rmse) << "\n";
+        dat << "\n\n";
+        front(old, name + " front, the paper's methods");
+        front(rs, name + " front, every row");
+        dat << "# " << name << " the paper's configuration\n";
+        for (const Row* r : rs)
+            if (r->knob == "direction_set" && r->value == "81x21")
+                dat << fmt("%.3f", r->cpuMs) << " " << fmt("%.6g", r->vsTruth.rmse) << "\n";
+        dat << "\n\n";
     }
     writeFileAtomic(dir / "pareto.dat", dat.str());
     std::ostringstream gp;
-    gp << "set terminal pngcairo noenhanced size 900,560\nset output out\nset logscale x\n"
+    gp << "set terminal pngcairo noenhanced size 1000,640\nset output out\nset logscale x\n"
           "set xlabel 'CPU oracle render time (ms, median, log scale)'\n"
           "set ylabel 'RMSE against the ground truth'\n"
-          "set title 'turf study: error against time (one point per study row; line: the Pareto front)'\n"
-          "set key top right box title 'scene'\nset grid\nplot ";
+          "set title 'turf study: error against time (points: rows; dashed: front of the paper''s methods; "
+          "solid: front with parallax, pyramid, supersampling; star: the paper''s 81 x 21 directions)'\n"
+          "set key outside right top box title 'scene'\nset grid\nplot ";
     for (std::size_t i = 0; i < scenes.size(); ++i)
-        gp << (i ? ", " : "") << "'pareto.dat' index " << 2 * i << " with points pt 7 ps 0.8 lc " << i + 1
-           << " title '" << scenes[i] << "', 'pareto.dat' index " << 2 * i + 1 << " with lines lc " << i + 1
-           << " title '" << scenes[i] << ", Pareto front'";
+        gp << (i ? ", " : "") << "'pareto.dat' index " << 4 * i << " with points pt 7 ps 0.6 lc " << i + 1
+           << " title '" << scenes[i] << "', 'pareto.dat' index " << 4 * i + 1 << " with lines dt 2 lc " << i + 1
+           << " notitle, 'pareto.dat' index " << 4 * i + 2 << " with lines lw 2 lc " << i + 1
+           << " notitle, 'pareto.dat' index " << 4 * i + 3 << " with points pt 3 ps 2.5 lw 2 lc " << i + 1
+           << " notitle";
     gp << "\n";
     writeFileAtomic(dir / "pareto.gp", gp.str());
     std::ostringstream bgp;
