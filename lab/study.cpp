@@ -127,11 +127,16 @@ struct Row {
     ImageError vsTruth, vsUncompressed;
 };
 
-// Bytes of the textures a renderer needs for these counts (eigen-textures
-// and weights of each channel, the mean, the depth maps).
-double memoryMiB(const BtfAsset& a, int cy, int cc) {
-    double T = a.texels(), M = a.numImages();
-    double floats = T * 4 + T * a.views.size() + (T + M) * (cy + 2.0 * cc);
+// Bytes of the textures a renderer needs for these counts, as packBtf lays
+// them out (btf/btf_textures.h): the mean, the eigen-textures and weights
+// of each channel in groups of four, the depth maps (distance, coverage) and
+// the sky maps; with the pyramid, the tile's textures are atlases 1.5 times
+// as wide.
+double memoryMiB(const BtfAsset& a, int cy, int cc, bool pyramid) {
+    const double T = a.texels() * (pyramid && pyramidLevelCount(a.width, a.height) > 1 ? 1.5 : 1.0);
+    const double M = a.numImages(), V = a.views.size();
+    const double groups = std::ceil(cy / 4.0) + 2.0 * std::ceil(cc / 4.0);
+    const double floats = T * 4 + (T + M) * 4 * groups + T * V * (2 + 4);
     return floats * 4 / (1024.0 * 1024.0);
 }
 
@@ -383,16 +388,20 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
                 r.coefC = -1;
             }
         add("direction_interpolation", "nearest").nearest = true;
+        // The most samples per pixel a row takes: 16, 4 in the quick study
+        // (16 passes per timed run cost the test more than the rest together).
+        const int many = quick ? 4 : 16;
+        const std::string manyText = " + " + std::to_string(many) + " samples";
         add("direction_interpolation", "parallax").parallax = true;
         {
-            Row& r = add("direction_interpolation", "parallax 16 samples");
+            Row& r = add("direction_interpolation", "parallax" + manyText);
             r.parallax = true;
-            r.samples = 16;
+            r.samples = many;
         }
         // Supersampling: the truth's pixel filter (a box), 1 is the base.
         add("samples", "1");
-        add("samples", "4").samples = 4;
-        add("samples", "16").samples = 16;
+        for (int n : {4, 16})
+            if (n <= many) add("samples", std::to_string(n)).samples = n;
         add("lod", "on").lod = true;
         // Filtering: the BTF pyramid, alone, with its level of detail, and
         // with parallax and 16 samples (everything this study can turn on).
@@ -407,9 +416,9 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
             r.pyramid = r.parallax = true;
         }
         {
-            Row& r = add("pyramid", "on + parallax + 16 samples");
+            Row& r = add("pyramid", "on + parallax" + manyText);
             r.pyramid = r.parallax = true;
-            r.samples = 16;
+            r.samples = many;
         }
         // The bake-side knobs: the base value, then the variants.
         const char* bakeKnobs[] = {"btf_resolution", "direction_set", "bake_samples"};
@@ -451,7 +460,7 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
                           .fb);
             r.vsTruth = compareImages(img, truth);
             r.vsUncompressed = compareImages(img, uncompressed);
-            r.memoryMiB = memoryMiB(b.asset, r.usedY, r.usedC);
+            r.memoryMiB = memoryMiB(b.asset, r.usedY, r.usedC, r.pyramid);
             rows.push_back(r);
             std::printf("  %-10s %-23s %-7s %7.2f MiB  truth rmse %.4f ssim %.3f  uncompressed rmse %.2g\n",
                         r.scene.c_str(), r.knob.c_str(), r.value.c_str(), r.memoryMiB, r.vsTruth.rmse,
@@ -808,13 +817,14 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
           "set ylabel 'RMSE against the ground truth'\n"
           "set title 'turf study: error against time (points: rows; dashed: front of the paper''s methods; "
           "solid: front with parallax, pyramid, supersampling; star: the paper''s 81 x 21 directions)'\n"
-          "set key outside right top box title 'scene'\nset grid\nplot ";
+          "set key outside right top box font ',8' title 'scene'\nset grid\nplot ";
     for (std::size_t i = 0; i < scenes.size(); ++i)
         gp << (i ? ", " : "") << "'pareto.dat' index " << 4 * i << " with points pt 7 ps 0.6 lc " << i + 1
            << " title '" << scenes[i] << "', 'pareto.dat' index " << 4 * i + 1 << " with lines dt 2 lc " << i + 1
-           << " notitle, 'pareto.dat' index " << 4 * i + 2 << " with lines lw 2 lc " << i + 1
-           << " notitle, 'pareto.dat' index " << 4 * i + 3 << " with points pt 3 ps 2.5 lw 2 lc " << i + 1
-           << " notitle";
+           << " title '" << scenes[i] << ": front, the paper''s methods', 'pareto.dat' index " << 4 * i + 2
+           << " with lines lw 2 lc " << i + 1 << " title '" << scenes[i]
+           << ": front, every row', 'pareto.dat' index " << 4 * i + 3 << " with points pt 3 ps 2.5 lw 2 lc "
+           << i + 1 << " title '" << scenes[i] << ": the paper''s 81 x 21'";
     gp << "\n";
     writeFileAtomic(dir / "pareto.gp", gp.str());
     std::ostringstream bgp;
