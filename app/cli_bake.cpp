@@ -17,7 +17,8 @@ void addBakeCommands(CLI::App& app, std::function<void(std::function<int()>)> se
     auto* bake = app.add_subcommand("bake", "Ray-trace a grass tile and compress it into a BTF asset");
     static std::string preset = "test", config, out;
     static bool resume = false;
-    bake->add_option("--preset", preset, "test | demo | paper")->capture_default_str();
+    bake->add_option("--preset", preset, "test | demo | paper | best (docs/study/README.md)")
+        ->capture_default_str();
     bake->add_option("--config", config, "bake config JSON (applied on top of the preset)");
     bake->add_flag("--resume", resume, "reuse the views a previous, interrupted bake finished");
     bake->add_option("-o,--output", out, "output folder NAME.btf")->required();

@@ -77,7 +77,9 @@ void addRenderCommands(CLI::App& app, SetRun setRun) {
     static std::string scene, png, exr, backend = "cpu";
     static int samples = 0;
     render->add_option("scene", scene, "scene JSON")->required();
-    render->add_option("--samples", samples, "samples per pixel, 1, 4 or 16 (default: the scene's camera.samples)")
+    render
+        ->add_option("--samples", samples,
+                     "samples per pixel, 1, 4 or 16 (default: the scene's camera.samples)")
         ->check(CLI::IsMember({1, 4, 16}));
     render->add_option("-o,--output", png, "the picture: out.png (8-bit sRGB) or out.exr (linear float + Z)");
     render->add_option("--exr", exr, "also linear float RGB + depth (Z) EXR");
@@ -174,16 +176,21 @@ void addRenderCommands(CLI::App& app, SetRun setRun) {
     static bool studyQuick = false;
     static std::string studyDir;
     static int studyRepeats = 0;
-    static std::vector<std::string> studyScenes;
+    static std::vector<std::string> studyScenes, studyKnobs;
     study->add_flag("--quick", studyQuick, "the test tile, small frames, few repeats");
     study
         ->add_option("--repeats", studyRepeats,
                      "timed runs per row, the median kept (default: 3 quick, 5 full)")
         ->check(CLI::Range(1, 100));
     study->add_option("--scene", studyScenes, "a scene file, or a built-in scene by name (repeatable)");
+    study->add_option(
+        "--knob", studyKnobs,
+        "only this knob's rows, e.g. combined or pyramid (repeatable; the sections beyond the rows "
+        "are left out)");
     study->add_option("-o,--output", studyDir, "output folder (study.csv, study.md)")->required();
-    study->callback(
-        [=] { setRun([] { return runStudy(studyQuick, studyDir, studyRepeats, studyScenes); }); });
+    study->callback([=] {
+        setRun([] { return runStudy(studyQuick, studyDir, studyRepeats, studyScenes, studyKnobs); });
+    });
 
     auto* budget = app.add_subcommand(
         "budget",

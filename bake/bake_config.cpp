@@ -32,8 +32,21 @@ BakeConfig presetConfig(const std::string& name) {
         c.width = c.height = 128;
         c.samplesPerTexel = 2;
         c.coefficients = {140, 6, 6};
+    } else if (name == "best") {
+        // The study's recommendation (docs/study/README.md, "Closer to the
+        // truth"): the densest direction set it measured (its largest error
+        // term, at no render time), 16 samples per texel, 64^2 texels (with
+        // the pyramid a finer BTF gains nothing measurable), 40 luma and 16
+        // chroma coefficients (more luma gains nothing against the truth;
+        // chroma does). Render it with effects.pyramid on and
+        // grass.direction_interpolation "parallax".
+        c.width = c.height = 64;
+        c.viewRings = {{0, 1}, {12, 8}, {25, 12}, {38, 16}, {50, 20}, {62, 24}, {75, 28}, {85, 28}};
+        c.lightRings = {{0, 1}, {20, 6}, {40, 10}, {60, 12}, {80, 14}};
+        c.samplesPerTexel = 16;
+        c.coefficients = {40, 16, 16};
     } else {
-        throw InputError("--preset", name, "unknown preset (known: test, demo, paper)");
+        throw InputError("--preset", name, "unknown preset (known: test, demo, paper, best)");
     }
     return c;
 }

@@ -90,6 +90,10 @@ void onKey(GLFWwindow* w, int key, int, int action, int) {
             s.frame->effects.grassShadows = s.frame->effects.shadows;
             refreshShadow(*s.frame);
             break;
+        case GLFW_KEY_8:
+            // Parallax-corrected view interpolation (shaders/grass.glsl viewFootprints).
+            g.parallax ^= 1;
+            break;
         case GLFW_KEY_EQUAL:
             g.coefY = std::min(maxY, g.coefY + 4);
             break;
@@ -194,10 +198,11 @@ int runViewer(Frame& frame, const ViewerOptions& opt) {
             std::snprintf(
                 title, sizeof title,
                 "turf view - %.1f ms/frame - Y %d Cb %d Cr %d - [1] silhouettes %s [2] occlusion %s "
-                "[3] seams %s [4] chroma %s [5] lod %s [6] %s directions [7] shadows %s",
+                "[3] seams %s [4] chroma %s [5] lod %s [6] %s directions [7] shadows %s [8] parallax %s",
                 avg, g.coefY, g.coefCb, g.coefCr, g.silhouettes ? "on" : "off", g.depthOffset ? "on" : "off",
                 g.seamBlending ? "on" : "off", g.chroma ? "on" : "off", g.lodPixelAngle > 0 ? "on" : "off",
-                g.nearestDirection ? "nearest" : "three", g.shadows ? "on" : "off");
+                g.nearestDirection ? "nearest" : "three", g.shadows ? "on" : "off",
+                g.parallax ? "on" : "off");
             glfwSetWindowTitle(w, title);
         }
         if (opt.frames > 0)

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <functional>
+#include <memory>
 #include <vector>
 
 #include <tbb/global_control.h>
@@ -268,6 +269,73 @@ int runBench(bool quick, const std::string& jsonPath) {
                 gb.push_back(glOff.render(false).milliseconds);
             }
             addRows("GL (" + ctx.renderer() + ")", gp, ga, gb);
+        }
+    }
+
+    // 1d. What the knobs closer to the truth cost (docs/design.md §1.4) on
+    //     the default scene at 640 x 480: each against the paper's frame,
+    //     interleaved (ABAB...), medians with their interquartile ranges,
+    //     on the CPU oracle and on GL.
+    {
+        Scene base = defaultScene();
+        base.camera.width = 640;
+        base.camera.height = 480;
+        struct Knob {
+            const char* what;
+            std::function<void(Scene&)> set;
+        };
+        const Knob knobs[] = {
+            {"parallax-corrected view interpolation", [](Scene& s) { s.grass.parallax = true; }},
+            {"the BTF pyramid", [](Scene& s) { s.effects.pyramid = Toggle::On; }},
+            {"4 samples per pixel", [](Scene& s) { s.camera.samples = 4; }},
+            {"pyramid + parallax + 4 samples",
+             [](Scene& s) {
+                 s.effects.pyramid = Toggle::On;
+                 s.grass.parallax = true;
+                 s.camera.samples = 4;
+             }},
+        };
+        const Frame paper = prepareFrame(base, asset);
+        const int knobReps = quick ? 3 : std::max(reps, 9);  // quick: the test of the table
+        std::string why;
+        const bool gl = gpu::GlContext::available(&why);
+        std::unique_ptr<gpu::GlContext> ctx;
+        if (gl) ctx = std::make_unique<gpu::GlContext>(640, 480);
+        for (const Knob& k : knobs) {
+            Scene s = base;
+            k.set(s);
+            const Frame on = prepareFrame(s, asset);
+            auto addRow = [&](const std::string& who, const std::vector<double>& a,
+                              const std::vector<double>& b) {
+                const double ma = median(a), mb = median(b);
+                const bool beyond = std::abs(ma - mb) > 0.5 * (iqr(a) + iqr(b));
+                j[std::string("knob_") + k.what + "_ms_" + who] = ma;
+                j[std::string("knob_") + k.what + "_paper_ms_" + who] = mb;
+                rows.push_back({who + ": " + k.what, fmt("%.1f ms", ma) + fmt(" (IQR %.1f)", iqr(a)),
+                                fmt("paper's frame %.1f ms", mb) + fmt(" (IQR %.1f)", iqr(b)),
+                                fmt("%.2fx", ma / mb) + (beyond ? "" : " (within the spread)")});
+            };
+            std::vector<double> a, b;
+            raster::renderCpu(on);
+            raster::renderCpu(paper);
+            for (int r = 0; r < knobReps; ++r) {
+                a.push_back(raster::renderCpu(on).milliseconds);
+                b.push_back(raster::renderCpu(paper).milliseconds);
+            }
+            addRow("oracle", a, b);
+            // Quick (the test of the table) leaves the slowest GL row out.
+            const bool last = &k == &knobs[std::size(knobs) - 1];
+            if (gl && !(quick && last)) {
+                gpu::GlRenderer glOn(on), glPaper(paper);
+                glOn.render(false);
+                glPaper.render(false);
+                std::vector<double> ga, gb;
+                for (int r = 0; r < knobReps; ++r) {
+                    ga.push_back(glOn.render(false).milliseconds);
+                    gb.push_back(glPaper.render(false).milliseconds);
+                }
+                addRow("GL", ga, gb);
+            }
         }
     }
 

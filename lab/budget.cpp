@@ -49,6 +49,24 @@ BakeConfig budgetBake(bool quick, std::uint64_t seed) {
     return c;
 }
 
+// The render-side knobs of docs/design.md §1.4, the budget's second table.
+struct RenderKnob {
+    const char* name;
+    bool parallax, pyramid;
+    int samples;
+};
+constexpr RenderKnob kRenderKnobs[] = {{"parallax", true, false, 1},
+                                       {"pyramid", false, true, 1},
+                                       {"pyramid + parallax", true, true, 1},
+                                       {"pyramid + parallax + 16 samples", true, true, 16}};
+
+Scene withKnob(Scene s, const RenderKnob& k) {
+    s.grass.parallax = k.parallax;
+    s.effects.pyramid = k.pyramid ? Toggle::On : Toggle::Off;
+    s.camera.samples = k.samples;
+    return s;
+}
+
 double rmse(const Pixels& a, const Pixels& b) {
     double s = 0;
     for (std::size_t i = 0; i < a.size(); ++i)
@@ -122,6 +140,11 @@ struct SceneBudget {
     // local view azimuth from the nearest tile axis, in the render, the
     // exact tile truth and the truth.
     AxisProfile axisRender, axisTile, axisTruth;
+    // The render knobs closer to the truth (kRenderKnobs), each with the
+    // same bake, pixels and truth: the total, and the texel term (the
+    // uncompressed BTF rendered so against the sampled tile truth, the
+    // pixel's footprint through the nine sampled pairs).
+    std::vector<double> knobTotal, knobTexels;
     double seconds = 0;
     double budget() const {
         return std::sqrt(pcaSys * pcaSys + directionsSys * directionsSys + texelsSys * texelsSys +
@@ -396,6 +419,13 @@ int runBudget(const BudgetOptions& opt) {
                 }
         }
 
+        for (const RenderKnob& k : kRenderKnobs) {
+            const Pixels withK = renderedAt(raster::renderCpu(prepareFrame(withKnob(s, k), assetA)), g);
+            const Pixels uncK = renderedAt(raster::renderCpu(prepareFrame(withKnob(full, k), fullA)), g);
+            b.knobTotal.push_back(rmse(withK, truth));
+            b.knobTexels.push_back(rmse(uncK, sampled));
+        }
+
         std::vector<float> truthCoverage = coverageOf(truth1, name + " truth");
         const std::vector<float> c2 = coverageOf(truth2, name + " truth");
         for (std::size_t i = 0; i < truthCoverage.size(); ++i)
@@ -444,6 +474,17 @@ int runBudget(const BudgetOptions& opt) {
     }
     // clang-format on
     writeFileAtomic(opt.dir / "budget.csv", csv.str());
+    {
+        std::ostringstream kcsv;
+        kcsv << "scene,knob,total,texels\n";
+        for (const SceneBudget& b : rows) {
+            kcsv << b.scene << ",paper," << b.total << ',' << b.texels << '\n';
+            for (std::size_t k = 0; k < b.knobTotal.size(); ++k)
+                kcsv << b.scene << ',' << kRenderKnobs[k].name << ',' << b.knobTotal[k] << ','
+                     << b.knobTexels[k] << '\n';
+        }
+        writeFileAtomic(opt.dir / "budget_knobs.csv", kcsv.str());
+    }
     writeFileAtomic(opt.dir / "budget.dat", dat.str());
     gp << "set terminal pngcairo noenhanced size 960,540\nset output out\n"
           "set style data histograms\nset style histogram rowstacked\nset style fill solid 0.85 border -1\n"
@@ -497,6 +538,24 @@ int runBudget(const BudgetOptions& opt) {
            << ") | " << b.dominant() << " | " << f4(b.consistencySys) << " | " << f4(b.iou) << " |\n";
     md << "\nRaw (noise included) step RMSEs and every noise estimate: "
           "budget.csv.\n\n![budget](budget.png)\n";
+    md << "\n## The render knobs closer to the truth\n\n"
+       << "The same bake, pixels and truth, rendered with parallax-corrected view interpolation, the BTF "
+          "pyramid and supersampling (docs/design.md §1.4). *total*: against the truth, noise included (the "
+          "paper's configuration is the table above's total); *texels*: the uncompressed BTF rendered so "
+          "against the sampled tile truth — the term the pyramid and the samples address (the sampled tile "
+          "truth averages the pixel's footprint through the nine pairs the paper blends, so parallax, which "
+          "departs from that blend, moves this term while it lowers the total).\n\n| scene | paper total "
+          "| paper texels |";
+    for (const RenderKnob& k : kRenderKnobs) md << " " << k.name << " total | texels |";
+    md << "\n|---|---|---|";
+    for (std::size_t k = 0; k < std::size(kRenderKnobs); ++k) md << "---|---|";
+    md << "\n";
+    for (const SceneBudget& b : rows) {
+        md << "| " << b.scene << " | " << f4(b.total) << " | " << f4(b.texels) << " |";
+        for (std::size_t k = 0; k < b.knobTotal.size(); ++k)
+            md << " " << f4(b.knobTotal[k]) << " | " << f4(b.knobTexels[k]) << " |";
+        md << "\n";
+    }
     md << "\n## The line along the tile axes\n\n"
        << "Mean luminance of the grass pixels by the angle between their local view azimuth and the nearest "
           "tile axis, relative to the pixels 4° to 8° off an axis (negative: darker), with each bin's pixel "
@@ -538,7 +597,7 @@ int runBudget(const BudgetOptions& opt) {
         }
     }
     writeFileAtomic(opt.dir / "budget.md", md.str());
-    std::printf("budget: %.0f s; wrote %s (budget.md, budget.csv, budget.png)\n",
+    std::printf("budget: %.0f s; wrote %s (budget.md, budget.csv, budget_knobs.csv, budget.png)\n",
                 std::chrono::duration<double>(Clock::now() - started).count(), opt.dir.c_str());
     return 0;
 }

@@ -140,11 +140,18 @@ double memoryMiB(const BtfAsset& a, int cy, int cc, bool pyramid) {
     return floats * 4 / (1024.0 * 1024.0);
 }
 
+// Coefficients stored per channel by bakeFor (= min(texels, images, 256)).
+int allCoefficients(const BakeConfig& c) {
+    const int T = c.width * c.height;
+    const int M = makeDirectionSet(c.viewRings).size() * makeDirectionSet(c.lightRings).size();
+    return std::min({kShaderMaxCoefficients, T, M});
+}
+
 StudyBake bakeFor(BakeConfig c) {
     const int T = c.width * c.height;
     const int M = makeDirectionSet(c.viewRings).size() * makeDirectionSet(c.lightRings).size();
     StudyBake b;
-    b.all = std::min({kShaderMaxCoefficients, T, M});
+    b.all = allCoefficients(c);
     b.fullRank = b.all == std::min(T, M);
     c.coefficients = {b.all, b.all, b.all};
     c.storeImages = true;
@@ -224,6 +231,24 @@ std::string psnrText(double p) {
     return std::isfinite(p) ? fmt("%.1f", p) : "exact";
 }
 
+// Every knob of the study, in the order of study.md's tables.
+const std::vector<std::string> kKnobs = {std::string("luma"),
+                                         std::string("chroma"),
+                                         std::string("seam_blending"),
+                                         std::string("direction_interpolation"),
+                                         std::string("samples"),
+                                         std::string("lod"),
+                                         std::string("pyramid"),
+                                         std::string("btf_resolution"),
+                                         std::string("btf_resolution_pyramid"),
+                                         std::string("direction_set"),
+                                         std::string("bake_samples"),
+                                         std::string("shadows"),
+                                         std::string("shadow_map"),
+                                         std::string("self_shadowing"),
+                                         std::string("luma_shadow_free"),
+                                         std::string("combined")};
+
 }  // namespace
 
 // The study's tile is the demo's (400 blades, one bounce); the base bake
@@ -243,7 +268,15 @@ BakeConfig studyBaseConfig(bool quick) {
     return c;
 }
 
-int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::string> scenes) {
+int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::string> scenes,
+             const std::vector<std::string>& knobs) {
+    const bool everything = knobs.empty();  // a knob filter skips the sections beyond the rows
+    for (const std::string& k : knobs)
+        if (std::find(kKnobs.begin(), kKnobs.end(), k) == kKnobs.end()) {
+            std::string known;
+            for (const std::string& n : kKnobs) known += (known.empty() ? "" : ", ") + n;
+            throw InputError("--knob", k, "is not a knob of the study (known: " + known + ")");
+        }
     const int reps = repeats > 0 ? repeats : quick ? 3 : 9;
     const int truthSpp = quick ? 16 : 64;
     if (scenes.empty())
@@ -261,13 +294,21 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
     // The bakes: the base and one per value of the bake-side knobs.
     std::printf("study: %s, %d timed runs per row, truth at %d spp\n", quick ? "quick" : "full", reps,
                 truthSpp);
+    // Registered here, baked when a row first needs one (a knob filter
+    // bakes only its rows').
+    std::map<std::string, BakeConfig> bakeConfigs;
     std::map<std::string, StudyBake> bakes;
+    auto bakeOf = [&](const std::string& key) -> const StudyBake& {
+        auto it = bakes.find(key);
+        if (it == bakes.end()) it = bakes.emplace(key, bakeFor(bakeConfigs.at(key))).first;
+        return it->second;
+    };
     const BakeConfig base = studyBaseConfig(quick);
-    bakes["base"] = bakeFor(base);
+    bakeConfigs["base"] = base;
     std::vector<std::pair<std::string, std::string>> bakeRows;  // (knob, value) -> bake key
     auto variant = [&](const std::string& knob, const std::string& value, BakeConfig c) {
         std::string key = knob + "=" + value;
-        bakes[key] = bakeFor(c);
+        bakeConfigs[key] = c;
         bakeRows.push_back({knob, value});
     };
     for (int res : quick ? std::vector<int>{64, 128} : std::vector<int>{32, 128}) {
@@ -297,9 +338,9 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
     {
         BakeConfig c = base;
         c.effects.shadows = false;
-        bakes["shadow-free"] = bakeFor(c);
+        bakeConfigs["shadow-free"] = c;
     }
-    const StudyBake& b0 = bakes["base"];
+    const StudyBake& b0 = bakeOf("base");
     const std::string baseValue[] = {std::to_string(base.width), "23x9",
                                      std::to_string(base.samplesPerTexel)};
 
@@ -381,7 +422,7 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
             r.selfShadows = Toggle::Off;
         }
         for (int c : {1, 2, 4, 8, 16, 40, 80, 140})
-            if (c < bakes.at("shadow-free").all) {
+            if (c < allCoefficients(bakeConfigs.at("shadow-free"))) {
                 Row& r = add("luma_shadow_free", std::to_string(c));
                 r.bake = "shadow-free";
                 r.coefY = c;
@@ -435,6 +476,25 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
                 r.bake = knob + "=" + value;
                 r.pyramid = true;
             }
+        // The knobs together: the densest direction set with the pyramid,
+        // then parallax (about 2x the paper's time), then the most samples,
+        // against the paper's configuration (its 81 x 21 directions, the
+        // rest as the paper).
+        add("combined", "paper (81x21)").bake = "direction_set=81x21";
+        for (int k = 0; k < 3; ++k) {
+            Row& r = add("combined", std::string("137x43 + pyramid") + (k > 0 ? " + parallax" : "") +
+                                         (k > 1 ? manyText : ""));
+            r.bake = "direction_set=137x43";
+            r.pyramid = true;
+            r.parallax = k > 0;
+            r.samples = k > 1 ? many : 1;
+        }
+        if (!everything)
+            plan.erase(std::remove_if(plan.begin(), plan.end(),
+                                      [&](const Row& r) {
+                                          return std::find(knobs.begin(), knobs.end(), r.knob) == knobs.end();
+                                      }),
+                       plan.end());
 
         // First the pictures and their errors, then the times: every row's
         // frame timed round-robin (timeInterleaved).
@@ -443,7 +503,7 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
         const std::size_t firstRow = rows.size();
         for (Row r : plan) {
             throwIfInterrupted();
-            const StudyBake& b = bakes.at(r.bake);
+            const StudyBake& b = bakeOf(r.bake);
             frames.push_back(prepareFrame(rowScene(s, r, b), b.asset));
             const Frame& f = frames.back();
             r.usedY = f.grass.coefY;
@@ -500,7 +560,7 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
         Spread cpu, gl;
     };
     std::vector<BladeRow> bladeRows;
-    {
+    if (everything) {
         Scene s = sceneByName.at(scenes.front());
         if (!quick) s.camera.width *= 2, s.camera.height *= 2;
         s.grass.lumaCoefficients = 40;
@@ -550,7 +610,7 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
         Spread cpu;
     };
     std::vector<ScaleRow> scaleRows;
-    {
+    if (everything) {
         Scene s = sceneByName.at(scenes.front());
         std::printf("study: render time against pixels x coefficients (%s)\n", scenes.front().c_str());
         const int w0 = s.camera.width, h0 = s.camera.height;
@@ -633,12 +693,7 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
     for (const Row& r : rows)
         if (r.knob == "btf_resolution" && r.bake == "base") baseCpu[r.scene] = r.cpu;
     std::string knob;
-    for (const std::string& k :
-         {std::string("luma"), std::string("chroma"), std::string("seam_blending"),
-          std::string("direction_interpolation"), std::string("samples"), std::string("lod"),
-          std::string("pyramid"), std::string("btf_resolution"), std::string("btf_resolution_pyramid"),
-          std::string("direction_set"), std::string("bake_samples"), std::string("shadows"),
-          std::string("shadow_map"), std::string("self_shadowing"), std::string("luma_shadow_free")}) {
+    for (const std::string& k : kKnobs) {
         md << "### " << k
            << "\n\n| scene | value | Y/C coeffs | CPU ms | CPU vs base | GL ms | MiB | RMSE truth | PSNR "
               "truth | "
@@ -686,8 +741,8 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
     // spectrum holds every singular value (the full eigen-decomposition; the
     // randomized one keeps c + 16 and is left out); against the truth, the
     // `luma` and `luma_shadow_free` rows of the first scene.
-    {
-        const StudyBake& free = bakes.at("shadow-free");
+    if (everything) {
+        const StudyBake& free = bakeOf("shadow-free");
         auto tail = [](const BtfAsset& a, int c) {
             const std::vector<double>& sv = a.channels[0].spectrum;
             double t = 0;
@@ -815,14 +870,13 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
     gp << "set terminal pngcairo noenhanced size 1000,640\nset output out\nset logscale x\n"
           "set xlabel 'CPU oracle render time (ms, median, log scale)'\n"
           "set ylabel 'RMSE against the ground truth'\n"
-          "set title 'turf study: error against time (points: rows; dashed: front of the paper''s methods; "
-          "solid: front with parallax, pyramid, supersampling; star: the paper''s 81 x 21 directions)'\n"
+          "set title 'error against time: dashed, the front of the paper''s methods; solid, of every row'\n"
           "set key outside right top box font ',8' title 'scene'\nset grid\nplot ";
     for (std::size_t i = 0; i < scenes.size(); ++i)
         gp << (i ? ", " : "") << "'pareto.dat' index " << 4 * i << " with points pt 7 ps 0.6 lc " << i + 1
-           << " title '" << scenes[i] << "', 'pareto.dat' index " << 4 * i + 1 << " with lines dt 2 lc " << i + 1
-           << " title '" << scenes[i] << ": front, the paper''s methods', 'pareto.dat' index " << 4 * i + 2
-           << " with lines lw 2 lc " << i + 1 << " title '" << scenes[i]
+           << " title '" << scenes[i] << "', 'pareto.dat' index " << 4 * i + 1 << " with lines dt 2 lc "
+           << i + 1 << " title '" << scenes[i] << ": front, the paper''s methods', 'pareto.dat' index "
+           << 4 * i + 2 << " with lines lw 2 lc " << i + 1 << " title '" << scenes[i]
            << ": front, every row', 'pareto.dat' index " << 4 * i + 3 << " with points pt 3 ps 2.5 lw 2 lc "
            << i + 1 << " title '" << scenes[i] << ": the paper''s 81 x 21'";
     gp << "\n";
@@ -863,9 +917,11 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
            "a)\n";
     writeFileAtomic(dir / "scaling.gp", sgp.str());
     gnuplot(dir, "pareto.gp", "pareto.png");
-    gnuplot(dir, "blades.gp", "blades.png");
-    gnuplot(dir, "scaling.gp", "scaling.png");
-    gnuplot(dir, "shadow_free.gp", "shadow_free.png");
+    if (everything) {  // a knob filter leaves these sections out
+        gnuplot(dir, "blades.gp", "blades.png");
+        gnuplot(dir, "scaling.gp", "scaling.png");
+        gnuplot(dir, "shadow_free.gp", "shadow_free.png");
+    }
     if (strip.width > 0) writePngSrgb(dir / "figure5.png", strip);
     std::printf(
         "study: %.0f s; wrote %s (study.csv, study.md, pareto.png, blades.png, scaling.png, shadow_free.png, "

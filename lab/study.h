@@ -20,8 +20,10 @@ namespace turf {
 BakeConfig studyBaseConfig(bool quick);
 
 // `repeats` 0: 3 (quick) or 9; `scenes` empty: flat_top, crest, occluders,
-// walking_height, hillside_low_sun, ball_close_up.
+// walking_height, hillside_low_sun, ball_close_up; `knobs` empty: every
+// row and section, else only the rows of those knobs (and only their
+// bakes), without the blade-count, scaling and shadow-free sections.
 int runStudy(bool quick, const std::filesystem::path& dir, int repeats = 0,
-             std::vector<std::string> scenes = {});
+             std::vector<std::string> scenes = {}, const std::vector<std::string>& knobs = {});
 
 }  // namespace turf

@@ -203,7 +203,8 @@ PyramidLod pyramidLod(vec3 worldPos, vec3 viewLocal, GrassParams p) {
     if (p.pyramidLevels <= 1) return l;
     vec3 d = worldPos - p.eye;
     float across = sqrt(dot3(d, d)) * p.pixelAngle * float(p.btfWidth) / p.tileSize;
-    float cosView = max(normalize3(viewLocal).z, 0.01f);
+    float vz = normalize3(viewLocal).z;
+    float cosView = vz > 0.01f ? vz : 0.01f;  // a select: NaN gives 0.01 on both back ends
     float side = across / sqrt(cosView);
     float lo = 1.0f;
     while (l.level + 1 < p.pyramidLevels && !(side < 2.0f * lo)) {

@@ -24,6 +24,14 @@ TEST(BakeConfig, PresetsHaveThePapersSizes) {
     EXPECT_EQ(makeDirectionSet(p.lightRings).size(), 21);
     EXPECT_EQ(p.coefficients, (std::array<int, 3>{140, 6, 6}));
     EXPECT_THROW(presetConfig("huge"), InputError);
+    // The study's recommendation (docs/study/README.md): its densest direction set.
+    BakeConfig b = presetConfig("best");
+    EXPECT_EQ(makeDirectionSet(b.viewRings).size(), 137);
+    EXPECT_EQ(makeDirectionSet(b.lightRings).size(), 43);
+    EXPECT_EQ(b.samplesPerTexel, 16);
+    // Its coefficients fit what it stores and what the shader takes.
+    const int M = 137 * 43, T = b.width * b.height;
+    for (int c : b.coefficients) EXPECT_LE(c, std::min({T, M, 256}));
 }
 
 TEST(BakeConfig, UnknownKeysAreNamedWithASuggestion) {

@@ -22,4 +22,10 @@ awk -F, 'NR > 1 { for (i = 3; i <= 24; ++i) if (!($i >= -1)) { print "FAIL: colu
                exit bad }' "$out/budget.csv"
 [ "$(head -c 4 "$out/budget.png" | od -An -c | tr -d ' ')" = "211PNG" ] || { echo "FAIL: budget.png is not a PNG"; exit 1; }
 grep -q '| crest |' "$out/budget.md" || { echo "FAIL: budget.md has no crest row"; exit 1; }
+# The render knobs' table: every scene, the paper's row and four knobs, numbers in (0, 1).
+[ "$(head -1 "$out/budget_knobs.csv")" = "scene,knob,total,texels" ] || { echo "FAIL: budget_knobs.csv header"; exit 1; }
+awk -F, 'NR > 1 { n[$1]++; if (!($3 > 0 && $3 < 1 && $4 > 0 && $4 < 1)) { print "FAIL: " $0; bad = 1 } }
+         END { if (n["flat_top"] != 5 || n["crest"] != 5) { print "FAIL: knob rows " n["flat_top"] ", " n["crest"]; bad = 1 }
+               exit bad }' "$out/budget_knobs.csv"
+grep -q '^## The render knobs closer to the truth' "$out/budget.md" || { echo "FAIL: no knob table"; exit 1; }
 echo "budget: ok"

@@ -161,7 +161,7 @@ TEST(Cli, AssetErrorsNameTheSceneFileAndField) {
             EXPECT_NE(r.output.find("has no manifest.json"), std::string::npos) << r.output;
         }
         if (btf == "preset:papr") {
-            EXPECT_NE(r.output.find("test, demo, paper"), std::string::npos) << r.output;
+            EXPECT_NE(r.output.find("test, demo, paper, best"), std::string::npos) << r.output;
             EXPECT_EQ(r.output.find("--preset"), std::string::npos) << "no --preset was given: " << r.output;
         }
         EXPECT_FALSE(fs::exists(dir / "x.png"));

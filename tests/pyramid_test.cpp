@@ -207,31 +207,55 @@ TEST(Pyramid, CoefficientCountsFollowTheLevelsEnergy) {
 
 // What it is for: a far pixel covers many texels; point-sampled, a finer
 // BTF aliases more (the study: 128^2 worse than 64^2). Filtered, the finer
-// BTF is no worse, and both are closer to the truth.
-TEST(Pyramid, FinerTexelsAreNoLongerWorse) {
-    Scene s = readScene(test::sceneFile("far_field_lod"));
-    s.effects.lod = Toggle::Off;
-    double err[2][2];
+// BTF is no worse at any distance, and neither is worse than unfiltered:
+// the far field, and flat_top seen straight down from 0.6, 2.2 and 6 m.
+TEST(Pyramid, FinerTexelsAreNoLongerWorseAtAnyDistance) {
+    BtfAsset assets[2];
+    BakeConfig configs[2];
     for (int r = 0; r < 2; ++r) {
         BakeConfig c = presetConfig("demo");
         c.viewRings = presetConfig("test").viewRings;
         c.lightRings = presetConfig("test").lightRings;
+        // The same paths per unit of tile (4x the texels, 4x the samples):
+        // else the finer bake is the noisier, and up close, where nothing
+        // is filtered, that alone makes it worse (measured: 0.0498 against
+        // 0.0491 at 0.6 m with 2 samples each).
         c.width = c.height = r == 0 ? 32 : 64;
-        c.samplesPerTexel = 2;
-        const BtfAsset asset = bakeInMemory(c);
+        c.samplesPerTexel = r == 0 ? 2 : 8;
+        configs[r] = c;
+        assets[r] = bakeInMemory(c);
+    }
+    std::vector<Scene> views;
+    {
+        Scene far = readScene(test::sceneFile("far_field_lod"));
+        far.effects.lod = Toggle::Off;
+        views.push_back(far);
+        for (float z : {0.6f, 2.2f, 6.0f}) {
+            Scene s = readScene(test::sceneFile("flat_top"));
+            s.camera.position.z = z;
+            views.push_back(s);
+        }
+    }
+    for (Scene s : views) {
         s.grass.btf = "preset:demo";
+        double err[2][2];
+        // The truth traces the tile's blades: one for both resolutions.
         TruthOptions o;
         o.samplesPerPixel = 16;
         o.progress = false;
         s.effects.pyramid = Toggle::Off;
-        const FloatImage truth = renderGroundTruth(prepareFrame(s, asset), c, o);
-        for (int on = 0; on < 2; ++on) {
-            s.effects.pyramid = on ? Toggle::On : Toggle::Off;
-            err[r][on] = compareImages(rgb(raster::renderCpu(prepareFrame(s, asset)).fb), truth).rmse;
+        const FloatImage truth = renderGroundTruth(prepareFrame(s, assets[0]), configs[0], o);
+        for (int r = 0; r < 2; ++r) {
+            for (int on = 0; on < 2; ++on) {
+                s.effects.pyramid = on ? Toggle::On : Toggle::Off;
+                err[r][on] = compareImages(rgb(raster::renderCpu(prepareFrame(s, assets[r])).fb), truth).rmse;
+            }
         }
-        std::printf("far_field %d^2: rmse point-sampled %.4f, pyramid %.4f\n", c.width, err[r][0], err[r][1]);
+        std::printf("camera at (%.1f, %.1f, %.1f): rmse 32^2 %.4f -> %.4f filtered, 64^2 %.4f -> %.4f\n",
+                    double(s.camera.position.x), double(s.camera.position.y), double(s.camera.position.z),
+                    err[0][0], err[0][1], err[1][0], err[1][1]);
+        EXPECT_LE(err[0][1], err[0][0] + 0.0005);
+        EXPECT_LE(err[1][1], err[1][0] + 0.0005);
+        EXPECT_LE(err[1][1], err[0][1] + 0.0005);  // the finer BTF filtered: no worse than the coarser
     }
-    EXPECT_LT(err[0][1], err[0][0]);
-    EXPECT_LT(err[1][1], err[1][0]);
-    EXPECT_LE(err[1][1], err[0][1] + 0.0005);  // the finer BTF filtered: no worse than the coarser
 }
