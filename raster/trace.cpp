@@ -163,6 +163,11 @@ std::string tracePixel(const Frame& fr, int x, int yTop) {
     const sh::GrassDepth z = steps.depth(d, f, in, p);
     const sh::ViewFootprints vf = steps.footprints(d, f, lod, in, z, p);
     sh::vec3 ycbcr;
+    auto lodLine = [&](int used) {
+        if (used != p.coefY)
+            o("    level of detail (grass.glsl lodCoefficients): %d of %d luminance coefficients here\n",
+              used, p.coefY);
+    };
     if (p.parallax != 0) {
         o("\n2b. Parallax: where each sampled view saw the point the view ray meets (docs/design.md §1.4;\n"
           "    grass.glsl viewFootprints)\n");
@@ -177,9 +182,7 @@ std::string tracePixel(const Frame& fr, int x, int yTop) {
         const sh::GrassViewTexels t = steps.viewTexels(d, vf, in, p);
         o("\n3. Per sampled view: g_b = sum over lights wl wv_b F' (eq. 5), mean + U g_b at that view's own\n"
           "   footprint (eq. 4; grass.glsl grassViewTexels)\n");
-        if (t.count[0] != p.coefY)
-            o("    level of detail (grass.glsl lodCoefficients): %d of %d luminance coefficients here\n",
-              t.count[0], p.coefY);
+        lodLine(t.count[0]);
         for (int b = 0; b < 3; ++b)
             o("    view %2d (weight %.6f): Y %.7f  Cb %+.7f  Cr %+.7f\n", d.view.ids[b], double(d.view.w[b]),
               double(t.view[b].x), double(t.view[b].y), double(t.view[b].z));
@@ -190,9 +193,7 @@ std::string tracePixel(const Frame& fr, int x, int yTop) {
         const sh::GrassTexels t = steps.texels(d, f, in, p);
         o("\n3. Coefficients g = sum wl wv F' (eq. 5) and eigen-texture sums per texel, mean + U g (eq. 4;\n"
           "   grass.glsl grassTexels)\n");
-        if (t.count[0] != p.coefY)
-            o("    level of detail (grass.glsl lodCoefficients): %d of %d luminance coefficients here\n",
-              t.count[0], p.coefY);
+        lodLine(t.count[0]);
         for (int ch = 0; ch < 3; ++ch) {
             o("    %-2s  %3d coefficients; first: ", kChannelNames[ch], t.count[ch]);
             for (int i = 0; i < std::min(4, t.count[ch]); ++i) o("%+.6f ", double(t.first[ch][i]));

@@ -400,6 +400,12 @@ int lodCoefficients(GrassInputs inputs, GrassParams p) {
     return clamp(c, min(4, p.coefY), p.coefY);
 }
 
+// The coefficients a fragment uses per channel (Y, Cb, Cr): the level of
+// detail may lower the luma count, chroma off uses none.
+ivec3 coefficientCounts(GrassInputs inputs, GrassParams p) {
+    return ivec3(lodCoefficients(inputs, p), p.chroma != 0 ? p.coefCb : 0, p.chroma != 0 ? p.coefCr : 0);
+}
+
 // ---- The fragment stage, step by step ---------------------------------------
 
 // Step 1 (§3.3): the three sampled views and lights around the local
@@ -443,9 +449,10 @@ GrassTexels grassTexels(GrassDirections d, TexelFootprint f, GrassInputs inputs,
                         sampler2D mean, sampler3D eigenY, sampler3D eigenCb, sampler3D eigenCr,
                         sampler2D weightsY, sampler2D weightsCb, sampler2D weightsCr) {
     GrassTexels t;
-    t.count[0] = lodCoefficients(inputs, p);
-    t.count[1] = p.chroma != 0 ? p.coefCb : 0;
-    t.count[2] = p.chroma != 0 ? p.coefCr : 0;
+    ivec3 n = coefficientCounts(inputs, p);
+    t.count[0] = n.x;
+    t.count[1] = n.y;
+    t.count[2] = n.z;
     int groupsY = (t.count[0] + 3) / 4;
     int groupsCb = (t.count[1] + 3) / 4;
     int groupsCr = (t.count[2] + 3) / 4;
@@ -576,9 +583,10 @@ GrassViewTexels grassViewTexels(GrassDirections d, ViewFootprints vf, GrassInput
                                 sampler2D mean, sampler3D eigenY, sampler3D eigenCb, sampler3D eigenCr,
                                 sampler2D weightsY, sampler2D weightsCb, sampler2D weightsCr) {
     GrassViewTexels t;
-    t.count[0] = lodCoefficients(inputs, p);
-    t.count[1] = p.chroma != 0 ? p.coefCb : 0;
-    t.count[2] = p.chroma != 0 ? p.coefCr : 0;
+    ivec3 n = coefficientCounts(inputs, p);
+    t.count[0] = n.x;
+    t.count[1] = n.y;
+    t.count[2] = n.z;
     int groupsY = (t.count[0] + 3) / 4;
     int groupsCb = (t.count[1] + 3) / 4;
     int groupsCr = (t.count[2] + 3) / 4;

@@ -38,11 +38,7 @@ sh::GrassInputs inputsAt(glm::vec3 viewLocal) {
 }
 
 FloatImage rgb(const raster::Framebuffer& fb) {
-    FloatImage img = raster::toImage(fb);
-    FloatImage out{img.width, img.height, {"R", "G", "B"}, {}};
-    for (std::size_t p = 0; p < img.pixels.size() / 4; ++p)
-        for (int c = 0; c < 3; ++c) out.pixels.push_back(img.pixels[p * 4 + c]);
-    return out;
+    return firstChannels(raster::toImage(fb), 3);
 }
 
 }  // namespace

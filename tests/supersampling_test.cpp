@@ -25,11 +25,7 @@ bool sameBits(const std::vector<glm::vec4>& a, const std::vector<glm::vec4>& b) 
 }
 
 FloatImage rgb(const raster::Framebuffer& fb) {
-    FloatImage img = raster::toImage(fb);
-    FloatImage out{img.width, img.height, {"R", "G", "B"}, {}};
-    for (std::size_t p = 0; p < img.pixels.size() / 4; ++p)
-        for (int c = 0; c < 3; ++c) out.pixels.push_back(img.pixels[p * 4 + c]);
-    return out;
+    return firstChannels(raster::toImage(fb), 3);
 }
 
 }  // namespace
@@ -72,8 +68,7 @@ TEST(PixelSamples, TheJitteredProjectionMovesTheImageAgainstTheOffset) {
         EXPECT_EQ(a.z, b.z);  // depth untouched
         EXPECT_EQ(a.w, b.w);
     }
-    EXPECT_EQ(std::memcmp(&vp, &static_cast<const glm::mat4&>(jitteredViewProj(vp, {0, 0}, W, H)),
-                          sizeof vp),
+    EXPECT_EQ(std::memcmp(&vp, &static_cast<const glm::mat4&>(jitteredViewProj(vp, {0, 0}, W, H)), sizeof vp),
               0);
 }
 
