@@ -112,7 +112,7 @@ BtfTextures packBtf(const BtfAsset& a, bool pyramid) {
             if (c == 0) {
                 double s = 0;  // sum over images of F'_k^2
                 for (int m = 0; m < t.numImages; ++m) {
-                    const double f = b.weights[std::size_t(m) * b.count + k];
+                    const double f = double(b.weights[std::size_t(m) * b.count + k]);
                     s += f * f;
                 }
                 t.lumaLevelEnergy.resize(std::size_t(t.levels) * b.count, 0.0);

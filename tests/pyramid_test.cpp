@@ -117,7 +117,7 @@ TEST(Pyramid, LevelsReconstructTheFilteredImages) {
             for (int y = j * s; y < (j + 1) * s; ++y)
                 for (int x = i * s; x < (i + 1) * s; ++x) filtered += reconstruct(x, y);
             filtered /= double(s * s);
-            double level = sh::texelFetch(p.meanSampler(), glm::ivec2(o.x + i, o.y + j), 0).x;
+            double level = double(sh::texelFetch(p.meanSampler(), glm::ivec2(o.x + i, o.y + j), 0).x);
             for (int c = 0; c < n; ++c)
                 level +=
                     double(sh::texelFetch(p.eigenSampler(0), glm::ivec3(o.x + i, o.y + j, c / 4), 0)[c % 4]) *

@@ -109,7 +109,7 @@ TEST(Horizon, SunBelowTheHorizonLeavesTheSkyOnGrassAndRocksAlike) {
     for (std::size_t i = 0; i < rn.fb.color.size(); ++i) {
         const int d = rn.coverage.draw[i];
         if (d < 0 || rd.coverage.draw[i] != d) continue;
-        const double ld = rd.fb.color[i].y, ln = rn.fb.color[i].y;
+        const double ld = double(rd.fb.color[i].y), ln = double(rn.fb.color[i].y);
         if (d == raster::grassDrawIndex(night)) {
             grassDay += ld, grassNight += ln, ++grass;
         } else {
