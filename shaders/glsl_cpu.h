@@ -75,10 +75,17 @@ inline Vec fetchTexel(const Texture& t, int x, int y, int z) {
 // The RGBA fast path is the same values without the per-channel loop (the
 // oracle spends most of its time here); bits are unchanged.
 [[gnu::always_inline]] inline vec4 fetchRgba(const FloatTexture& t, int x, int y, int z) {
-    if (t.channels != 4 || x < 0 || y < 0 || z < 0 || x >= t.width || y >= t.height || z >= t.depth)
+    if (x < 0 || y < 0 || z < 0 || x >= t.width || y >= t.height || z >= t.depth)
         return fetchTexel<float, vec4>(t, x, y, z);
-    const float* p = t.texels + texelIndex(t, x, y, z) * 4;
-    return vec4(p[0], p[1], p[2], p[3]);
+    if (t.channels == 4) {
+        const float* p = t.texels + texelIndex(t, x, y, z) * 4;
+        return vec4(p[0], p[1], p[2], p[3]);
+    }
+    if (t.channels == 2) {  // the depth maps (distance, coverage): GL's RG fetch, (r, g, 0, 1)
+        const float* p = t.texels + texelIndex(t, x, y, z) * 2;
+        return vec4(p[0], p[1], 0.0f, 1.0f);
+    }
+    return fetchTexel<float, vec4>(t, x, y, z);
 }
 [[gnu::always_inline]] inline vec4 texelFetch(const FloatTexture& t, ivec2 p, int) {
     return fetchRgba(t, p.x, p.y, 0);
