@@ -15,24 +15,79 @@ namespace turf {
 
 void addBakeCommands(CLI::App& app, std::function<void(std::function<int()>)> setRun) {
     auto* bake = app.add_subcommand("bake", "Ray-trace a grass tile and compress it into a BTF asset");
-    static std::string preset = "test", config, out;
+    static std::string preset = "test", config, out, shard;
+    static std::vector<std::string> merge;
     static bool resume = false;
-    bake->add_option("--preset", preset, "test | demo | paper | best (docs/study/README.md)")
-        ->capture_default_str();
-    bake->add_option("--config", config, "bake config JSON (applied on top of the preset)");
-    bake->add_flag("--resume", resume, "reuse the views a previous, interrupted bake finished");
-    bake->add_option("-o,--output", out, "output folder NAME.btf")->required();
+    auto* presetOpt =
+        bake->add_option("--preset", preset, "test | demo | paper | best | dense (docs/study/README.md)")
+            ->capture_default_str();
+    auto* configOpt = bake->add_option("--config", config, "bake config JSON (applied on top of the preset)");
+    auto* resumeOpt =
+        bake->add_flag("--resume", resume, "reuse the views a previous, interrupted bake finished");
+    auto* shardOpt = bake->add_option("--shard", shard,
+                                      "I/N: trace only shard I of N (views v with v mod N = I) into the part "
+                                      "folder -o; join the parts with --merge (docs/cluster.md)");
+    bake->add_option("--merge", merge, "PART...: check the parts of a sharded bake and compress them into -o")
+        ->expected(1, -1)
+        ->excludes(presetOpt)
+        ->excludes(configOpt)
+        ->excludes(resumeOpt)
+        ->excludes(shardOpt);
+    bake->add_option("-o,--output", out, "output folder NAME.btf (a part folder with --shard)")->required();
     bake->callback([=] {
         setRun([] {
+            auto t0 = std::chrono::steady_clock::now();
+            auto seconds = [&] {
+                return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            };
+            if (!merge.empty()) {
+                std::printf("bake: merging %zu part%s into %s\n", merge.size(), merge.size() == 1 ? "" : "s",
+                            out.c_str());
+                std::fflush(stdout);
+                std::vector<std::filesystem::path> parts(merge.begin(), merge.end());
+                BakeStats s;
+                try {
+                    s = mergeShards(parts, out, BakeOptions{});
+                } catch (const Interrupted&) {
+                    throw Interrupted("no asset was written; the parts are unchanged");
+                }
+                std::printf("merged %s in %.1f s (checking and compression %.1f s)\n", out.c_str(), seconds(),
+                            s.compressionSeconds);
+                return 0;
+            }
             BakeConfig c = presetConfig(preset);
             if (!config.empty()) c = readBakeConfig(config, c);
-            std::printf("bake: %s preset, %d x %d texels, %d views x %d lights, %d samples per texel%s\n",
-                        c.name.c_str(), c.width, c.height, makeDirectionSet(c.viewRings).size(),
-                        makeDirectionSet(c.lightRings).size(), c.samplesPerTexel, resume ? ", resuming" : "");
+            const int nV = makeDirectionSet(c.viewRings).size(), nL = makeDirectionSet(c.lightRings).size();
+            std::printf(
+                "bake: %s preset, %d x %d texels, %d views x %d lights, %d samples per texel, %d "
+                "bounce%s%s\n",
+                c.name.c_str(), c.width, c.height, nV, nL, c.samplesPerTexel, c.effects.bounces,
+                c.effects.bounces == 1 ? "" : "s", resume ? ", resuming" : "");
             std::fflush(stdout);
-            auto t0 = std::chrono::steady_clock::now();
             BakeOptions opt;
             opt.resume = resume;
+            if (!shard.empty()) {
+                const Shard sh = parseShard(shard, "--shard");
+                int mine = 0;
+                for (int v = 0; v < nV; ++v) mine += sh.holds(v);
+                std::printf("bake: shard %d/%d: %d of the %d views, into the part %s\n", sh.index, sh.count,
+                            mine, nV, out.c_str());
+                std::fflush(stdout);
+                BakeStats s;
+                try {
+                    s = bakeShard(c, sh, out, opt);
+                } catch (const Interrupted&) {
+                    throw Interrupted(
+                        "the part is unfinished; its finished views are kept, and `turf bake ... "
+                        "--shard " +
+                        shard + " --resume -o " + out + "` continues from them");
+                }
+                std::printf(
+                    "baked shard %d/%d into %s: %d views (%d traced, %d resumed), %.2f Mrays in %.1f s\n",
+                    sh.index, sh.count, out.c_str(), mine, s.viewsTraced, s.viewsReused, s.rays * 1e-6,
+                    seconds());
+                return 0;
+            }
             BakeStats s;
             try {
                 s = bakeAsset(c, out, opt);
@@ -41,12 +96,10 @@ void addBakeCommands(CLI::App& app, std::function<void(std::function<int()>)> se
                                   ".partial, and `turf bake ... --resume -o " + out +
                                   "` continues from them");
             }
-            double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
             std::printf(
                 "baked %s: %d x %d texels, %d views x %d lights, %.2f Mrays in %.1f s "
                 "(acquisition %.1f s, compression %.1f s%s)\n",
-                out.c_str(), c.width, c.height, makeDirectionSet(c.viewRings).size(),
-                makeDirectionSet(c.lightRings).size(), s.rays * 1e-6, sec, s.acquisitionSeconds,
+                out.c_str(), c.width, c.height, nV, nL, s.rays * 1e-6, seconds(), s.acquisitionSeconds,
                 s.compressionSeconds,
                 s.viewsReused ? (", " + std::to_string(s.viewsReused) + " views resumed").c_str() : "");
             return 0;

@@ -6,7 +6,9 @@
 
 #include "app/commands.h"
 #include "base/error.h"
+#include "base/files.h"
 #include "base/float_image.h"
+#include "base/shard.h"
 #include "gpu/gl_context.h"
 #include "gpu/gl_renderer.h"
 #include "gpu/viewer.h"
@@ -19,6 +21,7 @@
 #include "raster/renderer.h"
 #include "scene/frame.h"
 #include "truth/ground_truth.h"
+#include "truth/truth_parts.h"
 
 namespace turf {
 
@@ -227,15 +230,50 @@ void addRenderCommands(CLI::App& app, SetRun setRun) {
         ->check(CLI::Range(0.0, 1e6))
         ->capture_default_str();
     truth->add_flag("--no-cull", truthNoCull, "plant every tile, also those the camera cannot see");
+    static std::string truthShard;
+    static std::vector<std::string> truthMerge;
+    auto* truthShardOpt = truth->add_option(
+        "--shard", truthShard,
+        "I/N: trace only shard I's band of rows into the EXR part -o; join with --merge (docs/cluster.md)");
+    truth
+        ->add_option("--merge", truthMerge, "PART.exr...: check the parts of a sharded truth and assemble -o")
+        ->expected(1, -1)
+        ->excludes(truthShardOpt);
     truth->callback([=] {
         setRun([] {
             const std::filesystem::path out(truthOut);
-            checkImageOutput(out, "-o");
+            const ImageFormat format = checkImageOutput(out, "-o");
+            if (!truthMerge.empty()) {
+                if (!truthScene.empty())
+                    throw InputError("turf truth", "--merge",
+                                     "takes no scene: the parts carry what they are");
+                std::vector<std::filesystem::path> parts(truthMerge.begin(), truthMerge.end());
+                FloatImage img = mergeTruthParts(parts);
+                writeImage(out, img, "-o");
+                std::printf("merged %zu parts: %dx%d\nwrote %s\n", parts.size(), img.width, img.height,
+                            std::filesystem::absolute(out).c_str());
+                return 0;
+            }
             Scene s = sceneOrDefault(truthScene);
+            Shard shard;
+            if (!truthShard.empty()) {
+                shard = parseShard(truthShard, "--shard");
+                if (format != ImageFormat::Exr)
+                    throw InputError(truthOut, "-o",
+                                     "a shard's part is an EXR (its data window is the band)");
+                if (shard.count > s.camera.height)
+                    throw InputError(
+                        "--shard", truthShard,
+                        "N is more than the image's " + std::to_string(s.camera.height) + " rows");
+            }
             BtfAsset asset;
             Frame frame = loadFrame(s, &asset);
             BakeConfig bake = bakeConfigFromJson(asset.bake, s.grass.btf + " (manifest bake)", BakeConfig{});
             // A first line before the long work (and for a watcher to know it began).
+            const auto [rowBegin, rowEnd] = shard.band(s.camera.height);
+            if (shard.count > 1)
+                std::printf("truth: shard %s, rows %d to %d of %d\n", shard.name().c_str(), rowBegin,
+                            rowEnd - 1, s.camera.height);
             std::printf("truth: %dx%d at %d paths per pixel, planting the field\n", s.camera.width,
                         s.camera.height, truthSpp);
             std::fflush(stdout);
@@ -250,9 +288,19 @@ void addRenderCommands(CLI::App& app, SetRun setRun) {
                     : 0;
             std::printf("truth: %s\n", estimateGroundTruth(frame, bake, opt).summary().c_str());
             std::fflush(stdout);
+            opt.rowBegin = rowBegin;
+            opt.rowEnd = rowEnd;
             TruthStats st;
             FloatImage img = renderGroundTruth(frame, bake, opt, &st);
-            writeImage(out, img, "-o");
+            if (truthShard.empty()) {
+                writeImage(out, img, "-o");
+            } else {
+                const std::string sceneText =
+                    truthScene.empty() ? std::string(defaultSceneJson()) : readFileBytes(truthScene);
+                writeTruthPart(out, img, shard, s.camera.height,
+                               truthKey(sceneText, asset.bake.dump(), s.camera.width, s.camera.height,
+                                        truthSpp, truthSeed, opt.cull));
+            }
             std::printf(
                 "traced %dx%d at %d spp: %llu blades (%llu triangles) planted in %.1f s, %.1f Mrays in %.1f "
                 "s\n"

@@ -1,13 +1,16 @@
 #include "bake/bake.h"
 
-#include <unistd.h>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
+#include <map>
+
+#include <tbb/parallel_for.h>
 
 #include "bake/acquisition.h"
 #include "bake/pca.h"
 #include "bake/tile.h"
+#include "bake/view_file.h"
 #include "base/error.h"
 #include "base/files.h"
 #include "base/interrupt.h"
@@ -17,6 +20,7 @@
 namespace turf {
 
 namespace fs = std::filesystem;
+using nlohmann::json;
 
 namespace {
 
@@ -25,61 +29,20 @@ double secondsSince(Clock::time_point t) {
     return std::chrono::duration<double>(Clock::now() - t).count();
 }
 
-// A checkpoint is one view's images and depth as raw floats, framed by a
-// magic, the config's checksum and a checksum of the payload.
-const char kCheckpointMagic[8] = {'t', 'u', 'r', 'f', 'v', 'i', 'e', 'w'};
+constexpr const char* kPartFormat = "turf-bake-part";
+constexpr int kPartVersion = 1;
+constexpr const char* kPartManifest = "manifest.json";
 
-std::string checkpointName(int v) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "view_%04d.bin", v);
-    return buf;
+// Keyed by the asset version too: a view of an older depth rule is never
+// reused or merged.
+std::string configChecksum(const BakeConfig& c) {
+    std::string s = toJson(c).dump() + " v" + std::to_string(kAssetVersion);
+    return checksumHex(s.data(), s.size());
 }
 
-void writeCheckpoint(const fs::path& p, const std::string& configSum, const ViewImages& img) {
-    std::string bytes(kCheckpointMagic, 8);
-    bytes += configSum;
-    auto append = [&](const std::vector<float>& v) {
-        std::uint64_t n = v.size();
-        bytes.append(reinterpret_cast<const char*>(&n), 8);
-        bytes.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(float));
-    };
-    append(img.rgb);
-    append(img.depth);
-    append(img.sky);
-    bytes += checksumHex(bytes.data(), bytes.size());
-    writeFileAtomic(p, bytes);
-}
-
-bool readCheckpoint(const fs::path& p, const std::string& configSum, std::size_t rgbSize,
-                    std::size_t depthSize, ViewImages& img) {
-    if (!fs::exists(p)) return false;
-    std::string b = readFileBytes(p);
-    std::size_t want = 8 + configSum.size() + 24 + (rgbSize + depthSize * 4) * 4 + 16;
-    if (b.size() != want || std::memcmp(b.data(), kCheckpointMagic, 8) != 0) return false;
-    if (b.compare(8, configSum.size(), configSum) != 0) return false;
-    if (checksumHex(b.data(), b.size() - 16) != b.substr(b.size() - 16)) return false;
-    std::size_t off = 8 + configSum.size();
-    auto take = [&](std::vector<float>& v, std::size_t n) {
-        std::uint64_t count;
-        std::memcpy(&count, b.data() + off, 8);
-        off += 8;
-        if (count != n) return false;
-        v.resize(n);
-        std::memcpy(v.data(), b.data() + off, n * 4);
-        off += n * 4;
-        return true;
-    };
-    return take(img.rgb, rgbSize) && take(img.depth, depthSize) && take(img.sky, depthSize * 3);
-}
-
-struct Baked {
-    BtfAsset asset;
-    BakeStats stats;
-};
-
-Baked runBake(const BakeConfig& c, const fs::path* checkpoints, const BakeOptions& opt) {
-    Baked out;
-    BtfAsset& a = out.asset;
+// Everything of the asset but what the views and the compression give.
+BtfAsset assetFrame(const BakeConfig& c) {
+    BtfAsset a;
     a.width = c.width;
     a.height = c.height;
     a.views = makeDirectionSet(c.viewRings);
@@ -87,114 +50,342 @@ Baked runBake(const BakeConfig& c, const fs::path* checkpoints, const BakeOption
     a.tile = toJson(c.tile);
     a.bake = toJson(c);
     a.record = bakeRecordFromJson(a.tile, a.bake, "bake config");  // what a loaded asset would carry
-    const int T = a.texels(), nV = a.views.size(), nL = a.lights.size(), M = a.numImages();
+    const int T = a.texels(), M = a.numImages();
     for (int k = 0; k < 3; ++k)
         if (c.coefficients[k] > std::min(T, M))
             throw InputError("bake config", std::string("coefficients.") + kChannelNames[k],
                              "is " + std::to_string(c.coefficients[k]) + ", more than the " +
                                  std::to_string(std::min(T, M)) + " the BTF matrix has");
-    TileMesh mesh = makeTileMesh(c.tile);
-    Acquisition acq(c, mesh, a.views, a.lights);
-    // Keyed by the asset version too: a checkpoint of an older depth rule
-    // is never resumed.
-    const std::string configSum = [&] {
-        std::string s = toJson(c).dump() + " v" + std::to_string(kAssetVersion);
-        return checksumHex(s.data(), s.size());
-    }();
+    return a;
+}
 
-    // Acquisition, view by view; F is assembled per channel as it comes.
-    auto t0 = Clock::now();
-    std::array<std::vector<float>, 3> F;
-    for (auto& f : F) f.assign(std::size_t(T) * M, 0.0f);
-    if (c.storeImages) a.images.assign(std::size_t(M) * T * 3, 0.0f);
-    a.depth.assign(std::size_t(nV) * T, -1.0f);
-    a.sky.assign(std::size_t(nV) * T * 3, 0.0f);
-    Progress progress(opt.progress, nV, "bake", "view");
-    for (int v = 0; v < nV; ++v) {
-        if (v == opt.interruptAfterViews) throw Interrupted();
-        throwIfInterrupted();
-        ViewImages img;
-        fs::path cp = checkpoints ? *checkpoints / checkpointName(v) : fs::path();
-        if (checkpoints && opt.resume && readCheckpoint(cp, configSum, std::size_t(nL) * T * 3, T, img)) {
-            ++out.stats.viewsReused;
-        } else {
-            img = acq.renderView(v);
-            throwIfInterrupted();  // a view cut short is never kept
-            if (checkpoints) writeCheckpoint(cp, configSum, img);
-        }
+// The acquired views, in memory (bakeInMemory) or in view files (a merge).
+struct AcquiredViews {
+    int lights = 0, texels = 0;
+    std::vector<ViewImages> memory;
+    std::vector<fs::path> files;
+    // Texels [t0, t0 + n) of every light image of view v (view_file.h's layout).
+    void rgb(int v, int t0, int n, float* out) const {
+        if (!files.empty()) return readViewRgb(files[v], lights, texels, t0, n, out);
+        const std::vector<float>& src = memory[v].rgb;
+        for (int l = 0; l < lights; ++l)
+            std::memcpy(out + std::size_t(l) * n * 3, src.data() + (std::size_t(l) * texels + t0) * 3,
+                        std::size_t(n) * 12);
+    }
+};
+
+// Depth, sky (in YCbCr) and, when asked, the raw images of view v.
+void placeView(BtfAsset& a, const BakeConfig& c, int v, const ViewImages& img) {
+    const int T = a.texels();
+    if (a.depth.empty()) {
+        a.depth.assign(std::size_t(a.views.size()) * T, -1.0f);
+        a.sky.assign(std::size_t(a.views.size()) * T * 3, 0.0f);
+        if (c.storeImages) a.images.assign(std::size_t(a.numImages()) * T * 3, 0.0f);
+    }
+    std::copy(img.depth.begin(), img.depth.end(), a.depth.begin() + std::size_t(v) * T);
+    for (int t = 0; t < T; ++t) {
+        const float* rgb = &img.sky[std::size_t(t) * 3];
+        auto ycc = rgbToYcbcr(rgb[0], rgb[1], rgb[2]);
+        for (int k = 0; k < 3; ++k) a.sky[(std::size_t(v) * T + t) * 3 + k] = ycc[k];
+    }
+    if (c.storeImages)
+        for (int l = 0; l < a.lights.size(); ++l)
+            std::copy_n(img.rgb.begin() + std::ptrdiff_t(l) * T * 3, std::size_t(T) * 3,
+                        a.images.begin() + std::ptrdiff_t(a.imageIndex(l, v)) * T * 3);
+}
+
+// Compression (paper §3.2): the PCA of the YCbCr BTF matrix, streamed from
+// the views a block at a time.
+void compress(BtfAsset& a, const BakeConfig& c, const AcquiredViews& views, bool showProgress) {
+    const int T = a.texels(), M = a.numImages(), nV = a.views.size(), nL = a.lights.size();
+    BtfMatrixBlocks F;
+    F.texels = T;
+    F.images = M;
+    F.channels = 3;
+    F.rows = [&](int t0, int n, std::vector<std::vector<float>>& out) {
+        out.resize(3);
+        for (auto& o : out) o.resize(std::size_t(n) * M);
+        tbb::parallel_for(0, nV, [&](int v) {
+            std::vector<float> rgb(std::size_t(nL) * n * 3);
+            views.rgb(v, t0, n, rgb.data());
+            for (int l = 0; l < nL; ++l) {
+                const int m = a.imageIndex(l, v);
+                for (int i = 0; i < n; ++i) {
+                    const float* p = &rgb[(std::size_t(l) * n + i) * 3];
+                    auto ycc = rgbToYcbcr(p[0], p[1], p[2]);
+                    for (int k = 0; k < 3; ++k) out[k][std::size_t(i) * M + m] = ycc[k];
+                }
+            }
+        });
+    };
+    F.groups = nV;
+    F.columns = [&](int v, std::vector<int>& images, std::vector<std::vector<float>>& out) {
+        std::vector<float> rgb(std::size_t(nL) * T * 3);
+        views.rgb(v, 0, T, rgb.data());
+        images.resize(nL);
+        out.resize(3);
+        for (auto& o : out) o.resize(std::size_t(nL) * T);
         for (int l = 0; l < nL; ++l) {
-            int m = a.imageIndex(l, v);
+            images[l] = a.imageIndex(l, v);
             for (int t = 0; t < T; ++t) {
-                const float* rgb = &img.rgb[(std::size_t(l) * T + t) * 3];
-                auto ycc = rgbToYcbcr(rgb[0], rgb[1], rgb[2]);
-                for (int k = 0; k < 3; ++k) F[k][std::size_t(m) * T + t] = ycc[k];
-                if (c.storeImages)
-                    for (int k = 0; k < 3; ++k) a.images[(std::size_t(m) * T + t) * 3 + k] = rgb[k];
+                const float* p = &rgb[(std::size_t(l) * T + t) * 3];
+                auto ycc = rgbToYcbcr(p[0], p[1], p[2]);
+                for (int k = 0; k < 3; ++k) out[k][std::size_t(l) * T + t] = ycc[k];
             }
         }
-        std::copy(img.depth.begin(), img.depth.end(), a.depth.begin() + std::size_t(v) * T);
-        for (int t = 0; t < T; ++t) {
-            const float* rgb = &img.sky[std::size_t(t) * 3];
-            auto ycc = rgbToYcbcr(rgb[0], rgb[1], rgb[2]);
-            for (int k = 0; k < 3; ++k) a.sky[(std::size_t(v) * T + t) * 3 + k] = ycc[k];
-        }
-        progress.update(v + 1, acq.raysTraced());
-    }
+    };
+    Progress progress(showProgress, 1, "merge: compressing", "block");
+    std::vector<PcaResult> p =
+        computePca(F, {c.coefficients[0], c.coefficients[1], c.coefficients[2]}, [&](int done, int total) {
+            progress.setTotal(total);
+            progress.update(done, 0);
+        });
     progress.finish();
-    out.stats.acquisitionSeconds = secondsSince(t0);
-    out.stats.rays = acq.raysTraced();
-
-    // Compression (paper §3.2).
-    auto t1 = Clock::now();
+    a.mean.assign(std::size_t(T) * 3, 0.0f);
     for (int k = 0; k < 3; ++k) {
-        throwIfInterrupted();
-        PcaResult p = computePca(F[k], T, M, c.coefficients[k]);
-        F[k].clear();
-        F[k].shrink_to_fit();
-        if (k == 0) a.mean.assign(std::size_t(T) * 3, 0.0f);
-        for (int t = 0; t < T; ++t) a.mean[std::size_t(t) * 3 + k] = p.mean[t];
+        for (int t = 0; t < T; ++t) a.mean[std::size_t(t) * 3 + k] = p[k].mean[t];
         ChannelBasis& b = a.channels[k];
         b.count = c.coefficients[k];
-        b.eigen = std::move(p.eigen);
-        b.weights = std::move(p.weights);
-        b.spectrum = std::move(p.spectrum);
-        b.rmse = p.rmse;
-        b.energy = p.energy;
+        b.eigen = std::move(p[k].eigen);
+        b.weights = std::move(p[k].weights);
+        b.spectrum = std::move(p[k].spectrum);
+        b.rmse = p[k].rmse;
+        b.energy = p[k].energy;
     }
-    out.stats.compressionSeconds = secondsSince(t1);
-    // Wall-clock time and ray counts are not part of the asset (an
-    // interrupted-then-resumed bake must give the same bytes): they go to
-    // timing.json.
-    return out;
+}
+
+// A part folder may hold only a part's own files (it is cleared on a fresh run).
+bool isPartFile(const std::string& name) {
+    return name == kPartManifest || name == "timing.json" ||
+           (name.rfind("view_", 0) == 0 && name.size() > 4 &&
+            name.compare(name.size() - 4, 4, ".bin") == 0) ||
+           name.find(".tmp-") != std::string::npos;
 }
 
 }  // namespace
 
-BakeStats bakeAsset(const BakeConfig& c, const fs::path& dir, const BakeOptions& opt) {
-    fs::path checkpoints = dir.string() + ".partial";
-    if (!opt.resume) {
-        std::error_code ec;
-        fs::remove_all(checkpoints, ec);
-    }
-    fs::create_directories(checkpoints);
-    Baked b = runBake(c, &checkpoints, opt);
-    saveAsset(b.asset, dir);
-    nlohmann::json timing = {{"acquisition_seconds", b.stats.acquisitionSeconds},
-                             {"compression_seconds", b.stats.compressionSeconds},
-                             {"rays", b.stats.rays},
-                             {"views_reused", b.stats.viewsReused}};
-    writeFileAtomic(dir / "timing.json", timing.dump(2) + "\n");
+BakeStats bakeShard(const BakeConfig& c, Shard shard, const fs::path& part, const BakeOptions& opt) {
+    const BtfAsset a = assetFrame(c);  // refuses a bad config before any tracing
+    const int T = a.texels(), nV = a.views.size(), nL = a.lights.size();
+    const std::string configSum = configChecksum(c);
     std::error_code ec;
-    fs::remove_all(checkpoints, ec);
-    return b.stats;
+    if (fs::exists(part, ec)) {
+        if (!fs::is_directory(part, ec)) throw InputError(part.string(), "-o", "exists and is not a folder");
+        for (const auto& e : fs::directory_iterator(part))
+            if (!isPartFile(e.path().filename().string()))
+                throw InputError(part.string(), "-o",
+                                 "holds " + e.path().filename().string() +
+                                     ", which is not a bake part's file; choose another folder");
+        // The manifest goes first: a part without one is unfinished.
+        fs::remove(part / kPartManifest, ec);
+        // Without --resume nothing is kept; with it, only this shard's views.
+        for (const auto& e : fs::directory_iterator(part)) {
+            const std::string name = e.path().filename().string();
+            int v = -1;
+            const bool ours = std::sscanf(name.c_str(), "view_%d.bin", &v) == 1 && v >= 0 && v < nV &&
+                              shard.holds(v) && name == viewFileName(v);
+            if (!opt.resume || !ours) fs::remove(e.path(), ec);
+        }
+    }
+    fs::create_directories(part);
+
+    BakeStats st;
+    TileMesh mesh = makeTileMesh(c.tile);
+    Acquisition acq(c, mesh, a.views, a.lights);
+    std::vector<int> mine;
+    for (int v = 0; v < nV; ++v)
+        if (shard.holds(v)) mine.push_back(v);
+    const std::string label = shard.count > 1 ? "bake " + shard.name() : "bake";
+    Progress progress(opt.progress, int(mine.size()), label, "view");
+    json views = json::array();
+    auto t0 = Clock::now();
+    for (std::size_t i = 0; i < mine.size(); ++i) {
+        const int v = mine[i];
+        if (int(i) == opt.interruptAfterViews) throw Interrupted();
+        throwIfInterrupted();
+        const fs::path file = part / viewFileName(v);
+        ViewImages img;
+        std::string sum;
+        if (opt.resume && readViewFile(file, configSum, v, nL, T, img, &sum).empty()) {
+            ++st.viewsReused;
+        } else {
+            img = acq.renderView(v);
+            throwIfInterrupted();  // a view cut short is never kept
+            sum = writeViewFile(file, configSum, v, img);
+            ++st.viewsTraced;
+        }
+        views.push_back({{"view", v}, {"file", viewFileName(v)}, {"checksum", sum}});
+        progress.update(int(i) + 1, acq.raysTraced());
+    }
+    progress.finish();
+    st.acquisitionSeconds = secondsSince(t0);
+    st.rays = acq.raysTraced();
+    // No times or counts in the manifest: a re-run writes the same bytes.
+    json m = {{"format", kPartFormat},        {"version", kPartVersion}, {"asset_version", kAssetVersion},
+              {"shard", shard.index},         {"shards", shard.count},   {"views_in_bake", nV},
+              {"config_checksum", configSum}, {"config", toJson(c)},     {"views", views}};
+    writeFileAtomic(part / kPartManifest, m.dump(1) + "\n");
+    json timing = {{"acquisition_seconds", st.acquisitionSeconds},
+                   {"rays", st.rays},
+                   {"views_traced", st.viewsTraced},
+                   {"views_reused", st.viewsReused}};
+    writeFileAtomic(part / "timing.json", timing.dump(2) + "\n");
+    return st;
+}
+
+BakeStats mergeShards(const std::vector<fs::path>& parts, const fs::path& dir, const BakeOptions& opt) {
+    if (parts.empty()) throw InputError("turf bake", "--merge", "names no part");
+    // 1. The manifests: one bake, every view exactly once.
+    BakeConfig c;
+    std::string configSum;
+    int nV = -1;
+    std::map<int, std::pair<fs::path, std::string>> owner;  // view -> (part, checksum)
+    for (const fs::path& part : parts) {
+        const fs::path mf = part / kPartManifest;
+        const std::string where = mf.string();
+        std::error_code ec;
+        if (!fs::is_regular_file(mf, ec))
+            throw InputError(
+                part.string(), kPartManifest,
+                fs::is_directory(part, ec)
+                    ? "missing: the shard has not finished (run it again, with --resume to keep its "
+                      "views)"
+                    : "the part folder does not exist");
+        json m = json::parse(readFileBytes(mf), nullptr, false);
+        if (!m.is_object() || m.value("format", "") != kPartFormat)
+            throw InputError(where, "format", "is not a turf bake part's manifest");
+        if (m.value("version", 0) != kPartVersion || m.value("asset_version", 0) != kAssetVersion)
+            throw InputError(where, "version",
+                             "was written by another turf version (part " +
+                                 std::to_string(m.value("version", 0)) + ", asset " +
+                                 std::to_string(m.value("asset_version", 0)) + "; this turf writes " +
+                                 std::to_string(kPartVersion) + ", " + std::to_string(kAssetVersion) + ")");
+        if (!m.contains("config") || !m["config"].is_object() || !m.contains("views") ||
+            !m["views"].is_array())
+            throw InputError(where, "config", "missing or not an object");
+        BakeConfig pc = bakeConfigFromJson(m["config"], where + " (config)", BakeConfig{});
+        const std::string sum = configChecksum(pc);
+        if (m.value("config_checksum", "") != sum)
+            throw InputError(where, "config_checksum",
+                             "does not match its config (the manifest was changed)");
+        if (configSum.empty()) {
+            c = pc;
+            configSum = sum;
+            nV = makeDirectionSet(c.viewRings).size();
+        } else if (sum != configSum) {
+            throw InputError(where, "config",
+                             "belongs to another bake (config checksum " + sum + "; " + parts[0].string() +
+                                 " has " + configSum + ")");
+        }
+        for (const json& e : m["views"]) {
+            const int v = e.is_object() ? e.value("view", -1) : -1;
+            if (v < 0 || v >= nV || !e.contains("checksum") || !e["checksum"].is_string())
+                throw InputError(where, "views",
+                                 "holds an entry that is not a view of this bake: " + e.dump());
+            auto [it, fresh] = owner.try_emplace(v, part, e["checksum"].get<std::string>());
+            if (!fresh)
+                throw InputError(where, "views",
+                                 "view " + std::to_string(v) + " is also in " + it->second.first.string() +
+                                     " (every view must be in exactly one part)");
+        }
+    }
+    if (int(owner.size()) != nV) {
+        std::string missing;
+        int count = 0;
+        for (int v = 0; v < nV; ++v)
+            if (!owner.count(v) && ++count <= 8) missing += (missing.empty() ? "" : ", ") + std::to_string(v);
+        throw InputError("turf bake", "--merge",
+                         std::to_string(count) + " of the bake's " + std::to_string(nV) +
+                             " views are in no part (views " + missing + (count > 8 ? ", ..." : "") +
+                             "): merge every shard's part");
+    }
+
+    // 2. Every view file whole and the one its manifest names.
+    BtfAsset a = assetFrame(c);
+    const int T = a.texels(), nL = a.lights.size();
+    AcquiredViews views;
+    views.lights = nL;
+    views.texels = T;
+    auto t0 = Clock::now();
+    {
+        Progress progress(opt.progress, nV, "merge: checking", "view");
+        for (int v = 0; v < nV; ++v) {
+            throwIfInterrupted();
+            const fs::path file = owner[v].first / viewFileName(v);
+            ViewImages img;
+            std::string sum;
+            const std::string wrong = readViewFile(file, configSum, v, nL, T, img, &sum);
+            if (!wrong.empty()) throw InputError(file.string(), "view " + std::to_string(v), wrong);
+            if (sum != owner[v].second)
+                throw InputError(file.string(), "view " + std::to_string(v),
+                                 "is not the file its part's manifest lists (checksum differs)");
+            placeView(a, c, v, img);
+            views.files.push_back(file);
+            progress.update(v + 1, 0);
+        }
+        progress.finish();
+    }
+
+    // 3. Compression, streamed from the view files.
+    compress(a, c, views, opt.progress);
+    BakeStats st;
+    st.compressionSeconds = secondsSince(t0);
+    throwIfInterrupted();
+    saveAsset(a, dir);
+    // Wall-clock times and ray counts are not part of the asset (a resumed
+    // or sharded bake gives the same bytes): the parts' sums go to timing.json.
+    for (const fs::path& part : parts) {
+        std::error_code ec;
+        if (!fs::is_regular_file(part / "timing.json", ec)) continue;
+        json t = json::parse(readFileBytes(part / "timing.json"), nullptr, false);
+        if (!t.is_object()) continue;
+        st.acquisitionSeconds += t.value("acquisition_seconds", 0.0);
+        st.rays += t.value("rays", std::uint64_t(0));
+        st.viewsTraced += t.value("views_traced", 0);
+        st.viewsReused += t.value("views_reused", 0);
+    }
+    json timing = {{"acquisition_seconds", st.acquisitionSeconds},
+                   {"compression_seconds", st.compressionSeconds},
+                   {"rays", st.rays},
+                   {"views_reused", st.viewsReused},
+                   {"parts", parts.size()}};
+    writeFileAtomic(dir / "timing.json", timing.dump(2) + "\n");
+    return st;
+}
+
+BakeStats bakeAsset(const BakeConfig& c, const fs::path& dir, const BakeOptions& opt) {
+    const fs::path partial = dir.string() + ".partial";
+    BakeStats st = bakeShard(c, Shard{}, partial, opt);
+    BakeStats merged = mergeShards({partial}, dir, opt);
+    st.compressionSeconds = merged.compressionSeconds;
+    std::error_code ec;
+    fs::remove_all(partial, ec);
+    return st;
 }
 
 BtfAsset bakeInMemory(const BakeConfig& c, BakeStats* stats) {
-    BakeOptions opt;
-    opt.progress = false;
-    Baked b = runBake(c, nullptr, opt);
-    if (stats) *stats = b.stats;
-    return std::move(b.asset);
+    BtfAsset a = assetFrame(c);
+    TileMesh mesh = makeTileMesh(c.tile);
+    Acquisition acq(c, mesh, a.views, a.lights);
+    AcquiredViews views;
+    views.lights = a.lights.size();
+    views.texels = a.texels();
+    BakeStats st;
+    auto t0 = Clock::now();
+    for (int v = 0; v < a.views.size(); ++v) {
+        throwIfInterrupted();
+        views.memory.push_back(acq.renderView(v));
+        throwIfInterrupted();
+        placeView(a, c, v, views.memory.back());
+    }
+    st.acquisitionSeconds = secondsSince(t0);
+    st.rays = acq.raysTraced();
+    st.viewsTraced = a.views.size();
+    auto t1 = Clock::now();
+    compress(a, c, views, false);
+    st.compressionSeconds = secondsSince(t1);
+    if (stats) *stats = st;
+    return a;
 }
 
 }  // namespace turf

@@ -45,8 +45,15 @@ BakeConfig presetConfig(const std::string& name) {
         c.lightRings = {{0, 1}, {20, 6}, {40, 10}, {60, 12}, {80, 14}};
         c.samplesPerTexel = 16;
         c.coefficients = {40, 16, 16};
+    } else if (name == "dense") {
+        // The bake that outgrows one machine (docs/cluster.md): best's
+        // direction sets at the paper's 128^2 with 2 bounces; shard it.
+        c = presetConfig("best");
+        c.name = name;
+        c.width = c.height = 128;
+        c.effects.bounces = 2;
     } else {
-        throw InputError("--preset", name, "unknown preset (known: test, demo, paper, best)");
+        throw InputError("--preset", name, "unknown preset (known: test, demo, paper, best, dense)");
     }
     return c;
 }

@@ -60,7 +60,7 @@ struct BakeConfig {
     std::uint64_t seed = 7;  // keys every random number with (texel, image, sample)
 };
 
-BakeConfig presetConfig(const std::string& name);  // "test", "demo", "paper", "best"
+BakeConfig presetConfig(const std::string& name);  // "test", "demo", "paper", "best", "dense"
 // Reads a config file on top of `base` (only the keys present change).
 BakeConfig readBakeConfig(const std::string& path, BakeConfig base);
 BakeConfig bakeConfigFromJson(const nlohmann::json& j, const std::string& file, BakeConfig base);

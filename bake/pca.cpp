@@ -7,6 +7,7 @@
 #include <Eigen/Dense>
 
 #include "base/error.h"
+#include "base/interrupt.h"
 #include "base/keyed_random.h"
 
 namespace turf {
@@ -15,24 +16,35 @@ using Eigen::MatrixXd;
 
 namespace {
 
-// Gram matrix A^T A, block by block in parallel. Each block is one Eigen
-// product of fixed shape, so the bits do not depend on the thread count.
-MatrixXd gram(const MatrixXd& A) {
-    const int n = int(A.cols()), bs = 128;
-    const int nb = (n + bs - 1) / bs;
-    MatrixXd G(n, n);
-    std::vector<std::pair<int, int>> blocks;
+constexpr int kTile = 128;  // Gram tiles: one Eigen product of fixed shape each
+
+// The lower-triangle tiles (i >= j) of an n x n matrix.
+std::vector<std::pair<int, int>> lowerTiles(int n) {
+    const int nb = (n + kTile - 1) / kTile;
+    std::vector<std::pair<int, int>> tiles;
     for (int j = 0; j < nb; ++j)
-        for (int i = j; i < nb; ++i) blocks.push_back({i, j});
-    tbb::parallel_for(std::size_t(0), blocks.size(), [&](std::size_t b) {
-        auto [bi, bj] = blocks[b];
-        int i0 = bi * bs, j0 = bj * bs;
-        int ni = std::min(bs, n - i0), nj = std::min(bs, n - j0);
-        MatrixXd blk = A.middleCols(i0, ni).transpose() * A.middleCols(j0, nj);
-        G.block(i0, j0, ni, nj) = blk;
-        G.block(j0, i0, nj, ni) = blk.transpose();
+        for (int i = j; i < nb; ++i) tiles.push_back({i, j});
+    return tiles;
+}
+
+// G[k] += X[k]^T X[k] on the lower tiles, every channel's tiles in parallel.
+// Each tile is one product of a shape fixed by the sizes, and the blocks are
+// added in a fixed order, so the bits do not depend on the thread count.
+void addGram(std::vector<MatrixXd>& G, const std::vector<MatrixXd>& X,
+             const std::vector<std::pair<int, int>>& tiles) {
+    const int n = int(G[0].rows());
+    tbb::parallel_for(std::size_t(0), G.size() * tiles.size(), [&](std::size_t job) {
+        const std::size_t k = job / tiles.size();
+        auto [bi, bj] = tiles[job % tiles.size()];
+        const int i0 = bi * kTile, j0 = bj * kTile;
+        const int ni = std::min(kTile, n - i0), nj = std::min(kTile, n - j0);
+        G[k].block(i0, j0, ni, nj).noalias() += X[k].middleCols(i0, ni).transpose() * X[k].middleCols(j0, nj);
     });
-    return G;
+}
+
+void symmetrizeFromLower(MatrixXd& G) {
+    for (Eigen::Index j = 0; j < G.cols(); ++j)
+        for (Eigen::Index i = j + 1; i < G.rows(); ++i) G(j, i) = G(i, j);
 }
 
 // The c leading eigenvectors of the symmetric positive semi-definite G, and
@@ -60,7 +72,10 @@ MatrixXd topEigenvectors(const MatrixXd& G, int c, std::vector<double>& lambda) 
         return MatrixXd(qr.householderQ() * MatrixXd::Identity(n, k));
     };
     Q = orth(Q);
-    for (int it = 0; it < 6; ++it) Q = orth(G * Q);
+    for (int it = 0; it < 6; ++it) {
+        throwIfInterrupted();
+        Q = orth(G * Q);
+    }
     MatrixXd B = Q.transpose() * G * Q;
     Eigen::SelfAdjointEigenSolver<MatrixXd> es(B);
     for (int i = k - 1; i >= 0; --i) lambda.push_back(std::max(0.0, es.eigenvalues()[i]));
@@ -74,44 +89,11 @@ void fixSign(Eigen::Ref<Eigen::VectorXd> u) {
     if (u[best] < 0) u = -u;
 }
 
-}  // namespace
-
-PcaResult computePca(const std::vector<float>& F, int T, int M, int c) {
-    TURF_CHECK(std::size_t(T) * M == F.size(), "F has the wrong size");
-    TURF_CHECK(c >= 1 && c <= std::min(T, M), "coefficient count outside [1, min(T, M)]");
-    PcaResult r;
-    MatrixXd A(T, M);
-    r.mean.resize(T);
-    tbb::parallel_for(0, T, [&](int t) {
-        double s = 0;
-        for (int m = 0; m < M; ++m) s += double(F[std::size_t(m) * T + t]);
-        double mean = s / M;
-        r.mean[t] = float(mean);
-        // Subtract the stored (float) mean, so reconstruction from the asset
-        // is exactly what the PCA modelled.
-        for (int m = 0; m < M; ++m) A(t, m) = double(F[std::size_t(m) * T + t]) - double(r.mean[t]);
-    });
-
-    // Eigen-decompose the smaller Gram matrix: fully when many components are
-    // wanted, by subspace iteration when few are.
-    MatrixXd U(T, c);
-    std::vector<double> lambda;
-    double total = 0;
-    if (M <= T) {
-        MatrixXd G = gram(A);
-        total = G.trace();
-        MatrixXd V = topEigenvectors(G, c, lambda);
-        U = A * V;
-        for (int k = 0; k < c; ++k) U.col(k) /= std::max(std::sqrt(lambda[k]), 1e-300);
-    } else {
-        MatrixXd At = A.transpose();
-        MatrixXd G = gram(At);
-        total = G.trace();
-        U = topEigenvectors(G, c, lambda);
-    }
-    // Directions with no variance (c above the rank) are replaced by a
-    // deterministic orthonormal completion; every column is re-orthogonalised
-    // (modified Gram-Schmidt, twice) so U^T U = I to double rounding.
+// Directions with no variance (c above the rank) are replaced by a
+// deterministic orthonormal completion; every column is re-orthogonalised
+// (modified Gram-Schmidt, twice) so U^T U = I to double rounding.
+void completeBasis(MatrixXd& U, const std::vector<double>& lambda) {
+    const int T = int(U.rows()), c = int(U.cols());
     const double tiny = std::max(lambda[0], 1e-300) * 1e-20;
     int nextUnit = 0;
     for (int k = 0; k < c; ++k) {
@@ -133,22 +115,202 @@ PcaResult computePca(const std::vector<float>& F, int T, int M, int c) {
         }
         fixSign(U.col(k));
     }
-    MatrixXd W = U.transpose() * A;  // c x M
+}
 
-    double kept = 0;
-    for (std::size_t k = 0; k < lambda.size(); ++k) {
-        if (int(k) < c) kept += lambda[k];
-        r.spectrum.push_back(std::sqrt(lambda[k]));
+// Reads F in blocks and centres them: rows (n x M, for the row passes) or
+// one group's columns transposed (images x T, for the column passes).
+class CentredBlocks {
+public:
+    CentredBlocks(const BtfMatrixBlocks& F, const std::function<void(int, int)>& progress)
+        : F_(F), progress_(progress), rowBlocks_((F.texels + kPcaRowBlock - 1) / kPcaRowBlock) {}
+    int rowBlocks() const { return rowBlocks_; }
+    void setTotal(int total) { total_ = total; }
+
+    // Rows [t0, t0 + n) of every channel minus their means (double).
+    void rows(int b, std::vector<float>* meanOut, const std::vector<std::vector<float>>* means,
+              std::vector<MatrixXd>& X) {
+        throwIfInterrupted();
+        const int M = F_.images, t0 = b * kPcaRowBlock, n = std::min(kPcaRowBlock, F_.texels - t0);
+        F_.rows(t0, n, buf_);
+        TURF_CHECK(int(buf_.size()) == F_.channels, "a row block with the wrong channel count");
+        X.resize(F_.channels);
+        for (int k = 0; k < F_.channels; ++k) {
+            TURF_CHECK(buf_[k].size() == std::size_t(n) * M, "a row block of the wrong size");
+            if (meanOut) {
+                // Mean in image order, in double (the stored mean is its float).
+                tbb::parallel_for(0, n, [&](int i) {
+                    double s = 0;
+                    for (int m = 0; m < M; ++m) s += double(buf_[k][std::size_t(i) * M + m]);
+                    meanOut[k][t0 + i] = float(s / M);
+                });
+                continue;
+            }
+            X[k].resize(n, M);
+            const std::vector<float>& mu = (*means)[k];
+            tbb::parallel_for(0, n, [&](int i) {
+                // Subtract the stored (float) mean, so reconstruction from the
+                // asset is exactly what the PCA modelled.
+                const double mt = double(mu[t0 + i]);
+                for (int m = 0; m < M; ++m) X[k](i, m) = double(buf_[k][std::size_t(i) * M + m]) - mt;
+            });
+        }
+        step();
     }
-    r.energy = total > 0 ? kept / total : 1.0;
-    r.rmse = std::sqrt(std::max(0.0, total - kept) / (double(T) * M));
-    r.eigen.resize(std::size_t(T) * c);
-    for (int k = 0; k < c; ++k)
-        for (int t = 0; t < T; ++t) r.eigen[std::size_t(k) * T + t] = float(U(t, k));
-    r.weights.resize(std::size_t(M) * c);
-    for (int m = 0; m < M; ++m)
-        for (int k = 0; k < c; ++k) r.weights[std::size_t(m) * c + k] = float(W(k, m));
+
+    // Group g's columns, transposed and centred: X[k] is images x T.
+    void columns(int g, const std::vector<std::vector<float>>& means, std::vector<int>& images,
+                 std::vector<MatrixXd>& X) {
+        throwIfInterrupted();
+        const int T = F_.texels;
+        F_.columns(g, images, buf_);
+        TURF_CHECK(int(buf_.size()) == F_.channels, "a column group with the wrong channel count");
+        const int n = int(images.size());
+        X.resize(F_.channels);
+        for (int k = 0; k < F_.channels; ++k) {
+            TURF_CHECK(buf_[k].size() == std::size_t(n) * T, "a column group of the wrong size");
+            X[k].resize(n, T);
+            for (int j = 0; j < n; ++j)
+                for (int t = 0; t < T; ++t)
+                    X[k](j, t) = double(buf_[k][std::size_t(j) * T + t]) - double(means[k][t]);
+        }
+        step();
+    }
+
+private:
+    void step() {
+        ++done_;
+        if (progress_) progress_(done_, total_);
+    }
+    const BtfMatrixBlocks& F_;
+    const std::function<void(int, int)>& progress_;
+    std::vector<std::vector<float>> buf_;
+    int rowBlocks_ = 0, total_ = 0, done_ = 0;
+};
+
+}  // namespace
+
+std::vector<PcaResult> computePca(const BtfMatrixBlocks& F, const std::vector<int>& counts,
+                                  const std::function<void(int, int)>& progress) {
+    const int T = F.texels, M = F.images, C = F.channels;
+    TURF_CHECK(T > 0 && M > 0 && C > 0 && int(counts.size()) == C, "an empty BTF matrix");
+    for (int c : counts)
+        TURF_CHECK(c >= 1 && c <= std::min(T, M), "coefficient count outside [1, min(T, M)]");
+    // Texel rows when the Gram matrix is images x images, image columns when
+    // it is texels x texels: the passes that read F.
+    const bool byRows = M <= T;
+    TURF_CHECK(byRows || F.groups > 0, "a column reader is needed when images > texels");
+    CentredBlocks blocks(F, progress);
+    const int R = blocks.rowBlocks(), Gn = F.groups;
+    blocks.setTotal(byRows ? 4 * R : R + 2 * Gn);
+
+    std::vector<PcaResult> r(C);
+    std::vector<std::vector<float>> means(C, std::vector<float>(T));
+    std::vector<MatrixXd> X;
+    for (int b = 0; b < R; ++b) blocks.rows(b, means.data(), nullptr, X);
+
+    // The Gram matrix, block by block.
+    const int n = byRows ? M : T;
+    const auto tiles = lowerTiles(n);
+    std::vector<MatrixXd> G(C, MatrixXd::Zero(n, n));
+    std::vector<int> images;
+    if (byRows)
+        for (int b = 0; b < R; ++b) {
+            blocks.rows(b, nullptr, &means, X);
+            addGram(G, X, tiles);
+        }
+    else
+        for (int g = 0; g < Gn; ++g) {
+            blocks.columns(g, means, images, X);
+            addGram(G, X, tiles);
+        }
+
+    // Eigen-decompose each channel's Gram matrix (then drop it).
+    std::vector<MatrixXd> U(C);
+    std::vector<std::vector<double>> lambda(C);
+    std::vector<double> total(C);
+    for (int k = 0; k < C; ++k) {
+        symmetrizeFromLower(G[k]);
+        total[k] = G[k].trace();
+        U[k] = topEigenvectors(G[k], counts[k], lambda[k]);  // V (images x c) by rows, else U
+        G[k].resize(0, 0);
+    }
+    if (byRows) {
+        // U = A V / sigma, a block of rows at a time.
+        std::vector<MatrixXd> V = std::move(U);
+        U.assign(C, MatrixXd());
+        for (int k = 0; k < C; ++k) U[k].resize(T, counts[k]);
+        for (int b = 0; b < R; ++b) {
+            blocks.rows(b, nullptr, &means, X);
+            const int t0 = b * kPcaRowBlock;
+            tbb::parallel_for(0, C, [&](int k) { U[k].middleRows(t0, X[k].rows()).noalias() = X[k] * V[k]; });
+        }
+        for (int k = 0; k < C; ++k)
+            for (int j = 0; j < counts[k]; ++j) U[k].col(j) /= std::max(std::sqrt(lambda[k][j]), 1e-300);
+    }
+    for (int k = 0; k < C; ++k) completeBasis(U[k], lambda[k]);
+
+    // F' = U^T A: by rows a sum over blocks, by columns one group at a time.
+    std::vector<MatrixXd> W(C);
+    for (int k = 0; k < C; ++k) W[k] = MatrixXd::Zero(counts[k], M);
+    if (byRows)
+        for (int b = 0; b < R; ++b) {
+            blocks.rows(b, nullptr, &means, X);
+            const int t0 = b * kPcaRowBlock;
+            tbb::parallel_for(
+                0, C, [&](int k) { W[k].noalias() += U[k].middleRows(t0, X[k].rows()).transpose() * X[k]; });
+        }
+    else
+        for (int g = 0; g < Gn; ++g) {
+            blocks.columns(g, means, images, X);
+            tbb::parallel_for(0, C, [&](int k) {
+                MatrixXd w = U[k].transpose() * X[k].transpose();
+                for (std::size_t j = 0; j < images.size(); ++j) W[k].col(images[j]) = w.col(Eigen::Index(j));
+            });
+        }
+
+    for (int k = 0; k < C; ++k) {
+        const int c = counts[k];
+        PcaResult& p = r[k];
+        p.mean = std::move(means[k]);
+        double kept = 0;
+        for (std::size_t i = 0; i < lambda[k].size(); ++i) {
+            if (int(i) < c) kept += lambda[k][i];
+            p.spectrum.push_back(std::sqrt(lambda[k][i]));
+        }
+        p.energy = total[k] > 0 ? kept / total[k] : 1.0;
+        p.rmse = std::sqrt(std::max(0.0, total[k] - kept) / (double(T) * M));
+        p.eigen.resize(std::size_t(T) * c);
+        for (int j = 0; j < c; ++j)
+            for (int t = 0; t < T; ++t) p.eigen[std::size_t(j) * T + t] = float(U[k](t, j));
+        p.weights.resize(std::size_t(M) * c);
+        for (int m = 0; m < M; ++m)
+            for (int j = 0; j < c; ++j) p.weights[std::size_t(m) * c + j] = float(W[k](j, m));
+    }
     return r;
+}
+
+PcaResult computePca(const std::vector<float>& F, int T, int M, int c) {
+    TURF_CHECK(std::size_t(T) * M == F.size(), "F has the wrong size");
+    constexpr int kGroup = 64;  // images per column group
+    BtfMatrixBlocks blocks;
+    blocks.texels = T;
+    blocks.images = M;
+    blocks.channels = 1;
+    blocks.rows = [&](int t0, int n, std::vector<std::vector<float>>& out) {
+        out.resize(1);
+        out[0].resize(std::size_t(n) * M);
+        for (int i = 0; i < n; ++i)
+            for (int m = 0; m < M; ++m) out[0][std::size_t(i) * M + m] = F[std::size_t(m) * T + t0 + i];
+    };
+    blocks.groups = (M + kGroup - 1) / kGroup;
+    blocks.columns = [&](int g, std::vector<int>& images, std::vector<std::vector<float>>& out) {
+        const int m0 = g * kGroup, n = std::min(kGroup, M - m0);
+        images.resize(n);
+        out.resize(1);
+        out[0].assign(F.begin() + std::ptrdiff_t(m0) * T, F.begin() + std::ptrdiff_t(m0 + n) * T);
+        for (int j = 0; j < n; ++j) images[j] = m0 + j;
+    };
+    return std::move(computePca(blocks, {c}).front());
 }
 
 }  // namespace turf

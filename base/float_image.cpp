@@ -33,7 +33,9 @@ void writeWith(const fs::path& path, const std::string& format, const OIIO::Imag
 
 }  // namespace
 
-void writeExr(const fs::path& path, const FloatImage& img) {
+namespace {
+
+OIIO::ImageSpec exrSpec(const FloatImage& img) {
     TURF_CHECK(img.pixels.size() == std::size_t(img.width) * img.height * img.channels.size(),
                "pixel count does not match the image size");
     OIIO::ImageSpec spec(img.width, img.height, int(img.channels.size()), OIIO::TypeDesc::FLOAT);
@@ -42,7 +44,24 @@ void writeExr(const fs::path& path, const FloatImage& img) {
     // No timestamps: the same data must give the same bytes. (OpenImageIO
     // stamps the time of writing unless DateTime is set.)
     spec.attribute("DateTime", "2005:01:01 00:00:00");
-    writeWith(path, "openexr", spec, img.pixels.data());
+    return spec;
+}
+
+}  // namespace
+
+void writeExr(const fs::path& path, const FloatImage& img) {
+    writeWith(path, "openexr", exrSpec(img), img.pixels.data());
+}
+
+void writeExrBand(const fs::path& path, const ImageBand& band) {
+    TURF_CHECK(band.y0 >= 0 && band.y0 + band.rows.height <= band.fullHeight, "a band outside its image");
+    OIIO::ImageSpec spec = exrSpec(band.rows);
+    spec.y = band.y0;
+    spec.full_x = spec.full_y = 0;
+    spec.full_width = band.rows.width;
+    spec.full_height = band.fullHeight;
+    for (const auto& [key, value] : band.attributes) spec.attribute(key, value);
+    writeWith(path, "openexr", spec, band.rows.pixels.data());
 }
 
 // OpenEXR trusts the sizes in a header: one attribute claiming 1.9 GB in a
@@ -95,8 +114,8 @@ void checkExrHeader(const fs::path& path, const std::string& field) {
 namespace {
 
 // width, height or channels < 0: whatever the file has (within kMaxExrValues).
-FloatImage readExrChecked(const fs::path& path, int width, int height, int channels,
-                          const std::string& field) {
+FloatImage readExrChecked(const fs::path& path, int width, int height, int channels, const std::string& field,
+                          ImageBand* band = nullptr) {
     checkExrHeader(path, field);
     auto in = OIIO::ImageInput::open(path.string());
     if (!in) throw InputError(path.string(), field, "is not a readable EXR image");
@@ -115,6 +134,21 @@ FloatImage readExrChecked(const fs::path& path, int width, int height, int chann
                          "has size " + std::to_string(spec.width) + "x" + std::to_string(spec.height) + "x" +
                              std::to_string(spec.nchannels) + "; turf reads 1 to " +
                              std::to_string(kMaxExrValues) + " values");
+    if (band) {
+        band->y0 = spec.y;
+        band->fullHeight = spec.full_height;
+        if (spec.x != 0 || spec.full_x != 0 || spec.full_y != 0 || spec.full_width != spec.width ||
+            spec.y < 0 || spec.y + spec.height > spec.full_height)
+            throw InputError(path.string(), field,
+                             "is not a band of rows: data window x " + std::to_string(spec.x) + ", y " +
+                                 std::to_string(spec.y) + ", " + std::to_string(spec.width) + "x" +
+                                 std::to_string(spec.height) + " in a " + std::to_string(spec.full_width) +
+                                 "x" + std::to_string(spec.full_height) + " image");
+        band->attributes.clear();
+        for (const auto& p : spec.extra_attribs)
+            if (p.type() == OIIO::TypeDesc::STRING)
+                band->attributes.push_back({p.name().string(), p.get_string()});
+    }
     FloatImage img;
     img.width = spec.width;
     img.height = spec.height;
@@ -137,6 +171,12 @@ FloatImage readExr(const fs::path& path, int width, int height, int channels, co
 
 FloatImage readExr(const fs::path& path, const std::string& field) {
     return readExrChecked(path, -1, -1, -1, field);
+}
+
+ImageBand readExrBand(const fs::path& path, const std::string& field) {
+    ImageBand band;
+    band.rows = readExrChecked(path, -1, -1, -1, field, &band);
+    return band;
 }
 
 FloatImage firstChannels(const FloatImage& img, int n) {

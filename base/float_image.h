@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace turf {
@@ -24,6 +25,18 @@ FloatImage readExr(const std::filesystem::path& path, int width, int height, int
 // (`turf compare`).
 inline constexpr std::uint64_t kMaxExrValues = std::uint64_t(1) << 28;
 FloatImage readExr(const std::filesystem::path& path, const std::string& field);
+// A band of rows of a taller image (a sharded ground truth's part): `rows`
+// holds rows [y0, y0 + rows.height) of a rows.width x fullHeight image. In
+// the EXR the data window is the band and the display window the whole
+// image; `attributes` are string attributes (say "turf:shard").
+struct ImageBand {
+    FloatImage rows;
+    int fullHeight = 0, y0 = 0;
+    std::vector<std::pair<std::string, std::string>> attributes;
+};
+void writeExrBand(const std::filesystem::path& path, const ImageBand& band);
+// Reads any band (within kMaxExrValues floats) with its string attributes.
+ImageBand readExrBand(const std::filesystem::path& path, const std::string& field);
 // The first n channels (e.g. RGB of an RGBA or RGBZ image).
 FloatImage firstChannels(const FloatImage& img, int n);
 // Writes linear RGB (first three channels) as 8-bit sRGB PNG.

@@ -470,6 +470,8 @@ FloatImage renderGroundTruth(const Frame& frame, const BakeConfig& bake, const T
     const int W = s.camera.width, H = s.camera.height, spp = opt.samplesPerPixel;
     if (spp < 1 || spp > 1 << 16)
         throw InputError("turf truth", "--spp", "is " + std::to_string(spp) + "; give 1 to 65536");
+    const int rowBegin = opt.rowBegin, rowEnd = opt.rowEnd < 0 ? H : opt.rowEnd;
+    TURF_CHECK(rowBegin >= 0 && rowBegin <= rowEnd && rowEnd <= H, "rows outside the image");
     throwIfInterrupted();
     auto t0 = Clock::now();
     const TileMesh tile = makeTileMesh(bake.tile);
@@ -498,18 +500,18 @@ FloatImage renderGroundTruth(const Frame& frame, const BakeConfig& bake, const T
 
     FloatImage img;
     img.width = W;
-    img.height = H;
+    img.height = rowEnd - rowBegin;
     // A: the fraction of the pixel's paths that met geometry (blade, soil or
     // occluder) before the far plane, the truth's silhouette mask.
     img.channels = {"R", "G", "B", "A"};
-    img.pixels.assign(std::size_t(W) * H * 4, 0.0f);
+    img.pixels.assign(std::size_t(W) * img.height * 4, 0.0f);
     std::atomic<std::uint64_t> rays{0};
     auto t1 = Clock::now();
-    Progress progress(opt.progress, H, "truth", "row");
+    Progress progress(opt.progress, img.height, "truth", "row");
     const int batch = 8;
-    for (int y0 = 0; y0 < H; y0 += batch) {
+    for (int y0 = rowBegin; y0 < rowEnd; y0 += batch) {
         throwIfInterrupted();
-        tbb::parallel_for(y0, std::min(H, y0 + batch), [&](int y) {
+        tbb::parallel_for(y0, std::min(rowEnd, y0 + batch), [&](int y) {
             std::uint64_t n = 0;
             for (int x = 0; x < W; ++x) {
                 const std::uint64_t pixel = std::uint64_t(y) * W + x;
@@ -541,12 +543,13 @@ FloatImage renderGroundTruth(const Frame& frame, const BakeConfig& bake, const T
                     // (and the sky, which the bake gives relative to the sun).
                     sum += glm::vec3(lit[0], lit[1], lit[2]) * s.sunRadiance;
                 }
-                for (int c = 0; c < 3; ++c) img.pixels[pixel * 4 + c] = sum[c] / float(spp);
-                img.pixels[pixel * 4 + 3] = float(hits) / float(spp);
+                const std::size_t at = (std::size_t(y - rowBegin) * W + x) * 4;
+                for (int c = 0; c < 3; ++c) img.pixels[at + c] = sum[c] / float(spp);
+                img.pixels[at + 3] = float(hits) / float(spp);
             }
             rays += n;
         });
-        progress.update(std::min(H, y0 + batch), rays.load());
+        progress.update(std::min(rowEnd, y0 + batch) - rowBegin, rays.load());
     }
     progress.finish();
     throwIfInterrupted();

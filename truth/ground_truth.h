@@ -35,6 +35,9 @@ struct TruthOptions {
     bool instance = true;
     // The memory the field may use; 0: half of this machine's memory.
     std::uint64_t maxMemoryBytes = 0;
+    // Only rows [rowBegin, rowEnd) (a shard's band; -1: to the last row).
+    // Their pixels are the same bits as in the whole image.
+    int rowBegin = 0, rowEnd = -1;
 };
 
 // What planting will cost, known before it starts.
@@ -59,7 +62,7 @@ struct TruthStats {
 TruthEstimate estimateGroundTruth(const Frame& frame, const BakeConfig& bake, const TruthOptions& options);
 
 // Linear RGB and coverage A (the fraction of paths that hit geometry), top
-// row first, frame.scene.camera's size. `bake` is the
+// row first, frame.scene.camera's width and options' rows. `bake` is the
 // config the frame's BTF was baked with (its tile, effects and sky). Refuses
 // (InputError naming --max-memory, with the estimate) before planting when
 // the field would need more than options.maxMemoryBytes.
