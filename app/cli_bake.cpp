@@ -1,6 +1,8 @@
 // `turf bake` and `turf info`.
 #include "app/commands.h"
 
+#include <sys/resource.h>
+
 #include <chrono>
 #include <cstdio>
 
@@ -12,6 +14,18 @@
 #include "btf/asset.h"
 
 namespace turf {
+
+namespace {
+
+// This process's peak resident memory so far, GB (the merge's bound,
+// docs/cluster.md, is checked against it).
+double peakResidentGb() {
+    rusage u{};
+    getrusage(RUSAGE_SELF, &u);
+    return double(u.ru_maxrss) / (1024.0 * 1024.0);  // ru_maxrss is in KB on Linux
+}
+
+}  // namespace
 
 void addBakeCommands(CLI::App& app, std::function<void(std::function<int()>)> setRun) {
     auto* bake = app.add_subcommand("bake", "Ray-trace a grass tile and compress it into a BTF asset");
@@ -51,8 +65,8 @@ void addBakeCommands(CLI::App& app, std::function<void(std::function<int()>)> se
                 } catch (const Interrupted&) {
                     throw Interrupted("no asset was written; the parts are unchanged");
                 }
-                std::printf("merged %s in %.1f s (checking and compression %.1f s)\n", out.c_str(), seconds(),
-                            s.compressionSeconds);
+                std::printf("merged %s in %.1f s (checking and compression %.1f s), peak memory %.2f GB\n",
+                            out.c_str(), seconds(), s.compressionSeconds, peakResidentGb());
                 return 0;
             }
             BakeConfig c = presetConfig(preset);

@@ -58,6 +58,11 @@ target_link_libraries(stability_test PRIVATE turf_raster)
 add_test(NAME Explain.PageLoadsInABrowser
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/explain_test.sh $<TARGET_FILE:turf> ${CMAKE_CURRENT_SOURCE_DIR}/scenes/occluders.json)
 set_tests_properties(Explain.PageLoadsInABrowser PROPERTIES TIMEOUT 300 ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+# The cluster scripts through a real one-node Slurm (skipped, 77, when Debian's
+# slurm-wlm is not installed; scripts/test installs it and requires it).
+add_test(NAME Cluster.SlurmArrayAndMergeAreByteIdentical
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cluster_test.sh $<TARGET_FILE:turf> ${PROJECT_SOURCE_DIR})
+set_tests_properties(Cluster.SlurmArrayAndMergeAreByteIdentical PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 400)
 add_test(NAME Budget.QuickTermsAddUpToTheTotal COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/budget_test.sh $<TARGET_FILE:turf>)
 set_tests_properties(Budget.QuickTermsAddUpToTheTotal PROPERTIES TIMEOUT 300 ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
 add_test(NAME Study.QuickCsvAndFallingError COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/study_test.sh $<TARGET_FILE:turf>)
