@@ -27,18 +27,40 @@ std::vector<std::pair<int, int>> lowerTiles(int n) {
     return tiles;
 }
 
-// G[k] += X[k]^T X[k] on the lower tiles, every channel's tiles in parallel.
-// Each tile is one product of a shape fixed by the sizes, and the blocks are
-// added in a fixed order, so the bits do not depend on the thread count.
-void addGram(std::vector<MatrixXd>& G, const std::vector<MatrixXd>& X,
+// G[k] += X[k]^T X[k] on the lower tiles, for the listed channels, every
+// tile in parallel. Each tile is one product of a shape fixed by the sizes,
+// and the blocks are added in a fixed order, so the bits do not depend on
+// the thread count.
+void addGram(std::vector<MatrixXd>& G, const std::vector<MatrixXd>& X, const std::vector<int>& channels,
              const std::vector<std::pair<int, int>>& tiles) {
-    const int n = int(G[0].rows());
-    tbb::parallel_for(std::size_t(0), G.size() * tiles.size(), [&](std::size_t job) {
-        const std::size_t k = job / tiles.size();
+    if (channels.empty()) return;
+    const int n = int(X[channels[0]].cols());
+    tbb::parallel_for(std::size_t(0), channels.size() * tiles.size(), [&](std::size_t job) {
+        const int k = channels[job / tiles.size()];
         auto [bi, bj] = tiles[job % tiles.size()];
         const int i0 = bi * kTile, j0 = bj * kTile;
         const int ni = std::min(kTile, n - i0), nj = std::min(kTile, n - j0);
         G[k].block(i0, j0, ni, nj).noalias() += X[k].middleCols(i0, ni).transpose() * X[k].middleCols(j0, nj);
+    });
+}
+
+// Z += X^T (X Q) for the listed channels: the Gram matrix applied to Q
+// without forming it. Both products are split into chunks of fixed shape
+// (rows of X Q, rows of Z), so again the bits do not depend on threads.
+void addGramTimes(std::vector<MatrixXd>& Z, const std::vector<MatrixXd>& X, const std::vector<MatrixXd>& Q,
+                  const std::vector<int>& channels) {
+    tbb::parallel_for(std::size_t(0), channels.size(), [&](std::size_t i) {
+        const int k = channels[i];
+        const int rows = int(X[k].rows()), n = int(X[k].cols()), q = int(Q[k].cols());
+        MatrixXd Y(rows, q);
+        tbb::parallel_for(0, (rows + 63) / 64, [&](int c) {
+            const int r0 = c * 64, nr = std::min(64, rows - r0);
+            Y.middleRows(r0, nr).noalias() = X[k].middleRows(r0, nr) * Q[k];
+        });
+        tbb::parallel_for(0, (n + kTile - 1) / kTile, [&](int c) {
+            const int j0 = c * kTile, nj = std::min(kTile, n - j0);
+            Z[k].middleRows(j0, nj).noalias() += X[k].middleCols(j0, nj).transpose() * Y;
+        });
     });
 }
 
@@ -47,39 +69,38 @@ void symmetrizeFromLower(MatrixXd& G) {
         for (Eigen::Index i = j + 1; i < G.rows(); ++i) G(j, i) = G(i, j);
 }
 
-// The c leading eigenvectors of the symmetric positive semi-definite G, and
-// its eigenvalues in descending order (all of them when solved fully, the
-// leading c + oversampling otherwise). Subspace iteration with a keyed random
-// start is deterministic and, with 6 iterations of G (a power of 13 in terms
-// of F), lands within a fraction of a percent of the optimal truncated error.
-MatrixXd topEigenvectors(const MatrixXd& G, int c, std::vector<double>& lambda) {
-    const int n = int(G.rows());
-    const int k = std::min(n, c + 16);
+// Subspace iteration (when 4 (c + 16) < n) keeps c + 16 vectors: the
+// oversampling that, with 6 iterations of G (a power of 13 in terms of F),
+// lands within a fraction of a percent of the optimal truncated error.
+constexpr int kOversampling = 16, kIterations = 6;
+
+bool solvedFully(int n, int c) {
+    return 4 * std::min(n, c + kOversampling) >= n;
+}
+
+// The c leading eigenvectors of the symmetric positive semi-definite G and
+// all its eigenvalues, descending.
+MatrixXd fullEigenvectors(const MatrixXd& G, int c, std::vector<double>& lambda) {
+    Eigen::SelfAdjointEigenSolver<MatrixXd> es(G);
     lambda.clear();
-    if (4 * k >= n) {
-        Eigen::SelfAdjointEigenSolver<MatrixXd> es(G);
-        for (int i = n - 1; i >= 0; --i) lambda.push_back(std::max(0.0, es.eigenvalues()[i]));
-        return es.eigenvectors().rightCols(c).rowwise().reverse();
-    }
+    for (Eigen::Index i = G.rows() - 1; i >= 0; --i) lambda.push_back(std::max(0.0, es.eigenvalues()[i]));
+    return es.eigenvectors().rightCols(c).rowwise().reverse();
+}
+
+MatrixXd orthonormalBasis(const MatrixXd& Y) {
+    Eigen::HouseholderQR<MatrixXd> qr(Y);
+    return MatrixXd(qr.householderQ() * MatrixXd::Identity(Y.rows(), Y.cols()));
+}
+
+// The keyed random start of subspace iteration (deterministic).
+MatrixXd randomStart(int n, int k) {
     MatrixXd Q(n, k);
     for (int j = 0; j < k; ++j)
         for (int i = 0; i < n; ++i) {
             KeyedRandom rng(0x70ca, std::uint64_t(i), std::uint64_t(j));
             Q(i, j) = double(rng.next()) - 0.5;
         }
-    auto orth = [&](const MatrixXd& Y) {
-        Eigen::HouseholderQR<MatrixXd> qr(Y);
-        return MatrixXd(qr.householderQ() * MatrixXd::Identity(n, k));
-    };
-    Q = orth(Q);
-    for (int it = 0; it < 6; ++it) {
-        throwIfInterrupted();
-        Q = orth(G * Q);
-    }
-    MatrixXd B = Q.transpose() * G * Q;
-    Eigen::SelfAdjointEigenSolver<MatrixXd> es(B);
-    for (int i = k - 1; i >= 0; --i) lambda.push_back(std::max(0.0, es.eigenvalues()[i]));
-    return Q * es.eigenvectors().rightCols(c).rowwise().reverse();
+    return orthonormalBasis(Q);
 }
 
 void fixSign(Eigen::Ref<Eigen::VectorXd> u) {
@@ -200,43 +221,74 @@ std::vector<PcaResult> computePca(const BtfMatrixBlocks& F, const std::vector<in
     const bool byRows = M <= T;
     TURF_CHECK(byRows || F.groups > 0, "a column reader is needed when images > texels");
     CentredBlocks blocks(F, progress);
-    const int R = blocks.rowBlocks(), Gn = F.groups;
-    blocks.setTotal(byRows ? 4 * R : R + 2 * Gn);
+    const int R = blocks.rowBlocks(), P = byRows ? R : F.groups;  // blocks per Gram pass
+    const int n = byRows ? M : T;
+    std::vector<int> full, iterated;
+    for (int k = 0; k < C; ++k) (solvedFully(n, counts[k]) ? full : iterated).push_back(k);
+    blocks.setTotal(R + P + (iterated.empty() ? 0 : (kIterations + 1) * P) + (byRows ? R : 0) + P);
 
     std::vector<PcaResult> r(C);
     std::vector<std::vector<float>> means(C, std::vector<float>(T));
     std::vector<MatrixXd> X;
     for (int b = 0; b < R; ++b) blocks.rows(b, means.data(), nullptr, X);
 
-    // The Gram matrix, block by block.
-    const int n = byRows ? M : T;
-    const auto tiles = lowerTiles(n);
-    std::vector<MatrixXd> G(C, MatrixXd::Zero(n, n));
+    // A pass over the blocks X whose X^T X sum to the Gram matrix: texel rows
+    // (G = A^T A, images x images), or each group's columns (G = A A^T).
     std::vector<int> images;
-    if (byRows)
-        for (int b = 0; b < R; ++b) {
-            blocks.rows(b, nullptr, &means, X);
-            addGram(G, X, tiles);
+    auto gramPass = [&](const std::function<void()>& use) {
+        for (int b = 0; b < P; ++b) {
+            if (byRows)
+                blocks.rows(b, nullptr, &means, X);
+            else
+                blocks.columns(b, means, images, X);
+            use();
         }
-    else
-        for (int g = 0; g < Gn; ++g) {
-            blocks.columns(g, means, images, X);
-            addGram(G, X, tiles);
-        }
+    };
 
-    // Eigen-decompose each channel's Gram matrix (then drop it).
-    std::vector<MatrixXd> U(C);
+    // The total variance (trace of G) of every channel, and G itself for the
+    // channels solved fully.
+    const auto tiles = lowerTiles(n);
+    std::vector<MatrixXd> G(C);
+    for (int k : full) G[k] = MatrixXd::Zero(n, n);
+    std::vector<double> total(C, 0.0);
+    gramPass([&] {
+        for (int k = 0; k < C; ++k) total[k] += X[k].squaredNorm();
+        addGram(G, X, full, tiles);
+    });
+    // E: G's leading eigenvectors, V (images x c) by rows, U (texels x c) by columns.
+    std::vector<MatrixXd> E(C);
     std::vector<std::vector<double>> lambda(C);
-    std::vector<double> total(C);
-    for (int k = 0; k < C; ++k) {
+    for (int k : full) {
         symmetrizeFromLower(G[k]);
-        total[k] = G[k].trace();
-        U[k] = topEigenvectors(G[k], counts[k], lambda[k]);  // V (images x c) by rows, else U
+        E[k] = fullEigenvectors(G[k], counts[k], lambda[k]);
         G[k].resize(0, 0);
     }
+    // The others by subspace iteration, G applied a pass at a time (never
+    // formed: 2 T M (c + 16) multiply-adds a pass instead of T M^2 / 2 for G).
+    if (!iterated.empty()) {
+        std::vector<MatrixXd> Q(C), Z(C);
+        for (int k : iterated) Q[k] = randomStart(n, std::min(n, counts[k] + kOversampling));
+        auto applyGram = [&] {
+            for (int k : iterated) Z[k] = MatrixXd::Zero(n, Q[k].cols());
+            gramPass([&] { addGramTimes(Z, X, Q, iterated); });
+        };
+        for (int it = 0; it < kIterations; ++it) {
+            applyGram();
+            for (int k : iterated) Q[k] = orthonormalBasis(Z[k]);
+        }
+        applyGram();  // Rayleigh-Ritz: the eigenvectors of Q^T G Q
+        for (int k : iterated) {
+            const MatrixXd B = Q[k].transpose() * Z[k];
+            Eigen::SelfAdjointEigenSolver<MatrixXd> es(B);
+            for (Eigen::Index i = B.rows() - 1; i >= 0; --i)
+                lambda[k].push_back(std::max(0.0, es.eigenvalues()[i]));
+            E[k] = Q[k] * es.eigenvectors().rightCols(counts[k]).rowwise().reverse();
+        }
+    }
+    std::vector<MatrixXd> U = std::move(E);
     if (byRows) {
         // U = A V / sigma, a block of rows at a time.
-        std::vector<MatrixXd> V = std::move(U);
+        const std::vector<MatrixXd> V = std::move(U);
         U.assign(C, MatrixXd());
         for (int k = 0; k < C; ++k) U[k].resize(T, counts[k]);
         for (int b = 0; b < R; ++b) {
@@ -260,7 +312,7 @@ std::vector<PcaResult> computePca(const BtfMatrixBlocks& F, const std::vector<in
                 0, C, [&](int k) { W[k].noalias() += U[k].middleRows(t0, X[k].rows()).transpose() * X[k]; });
         }
     else
-        for (int g = 0; g < Gn; ++g) {
+        for (int g = 0; g < P; ++g) {
             blocks.columns(g, means, images, X);
             tbb::parallel_for(0, C, [&](int k) {
                 MatrixXd w = U[k].transpose() * X[k].transpose();
