@@ -154,6 +154,18 @@ void compress(BtfAsset& a, const BakeConfig& c, const AcquiredViews& views, bool
     }
 }
 
+// A manifest's field of one JSON type, or an InputError naming it.
+std::string stringField(const json& m, const std::string& where, const char* key) {
+    const auto it = m.find(key);
+    if (it == m.end() || !it->is_string()) throw InputError(where, key, "missing or not a string");
+    return it->get<std::string>();
+}
+long long integerField(const json& m, const std::string& where, const char* key) {
+    const auto it = m.find(key);
+    if (it == m.end() || !it->is_number_integer()) throw InputError(where, key, "missing or not an integer");
+    return it->get<long long>();
+}
+
 // A part folder may hold only a part's own files (it is cleared on a fresh run).
 bool isPartFile(const std::string& name) {
     return name == kPartManifest || name == "timing.json" ||
@@ -251,21 +263,24 @@ BakeStats mergeShards(const std::vector<fs::path>& parts, const fs::path& dir, c
                     ? "missing: the shard has not finished (run it again, with --resume to keep its "
                       "views)"
                     : "the part folder does not exist");
-        json m = json::parse(readFileBytes(mf), nullptr, false);
-        if (!m.is_object() || m.value("format", "") != kPartFormat)
+        const json m = json::parse(readFileBytes(mf), nullptr, false);
+        if (!m.is_object()) throw InputError(where, "(file)", "is not JSON, or not an object");
+        if (stringField(m, where, "format") != kPartFormat)
             throw InputError(where, "format", "is not a turf bake part's manifest");
-        if (m.value("version", 0) != kPartVersion || m.value("asset_version", 0) != kAssetVersion)
+        const long long version = integerField(m, where, "version"),
+                        asset = integerField(m, where, "asset_version");
+        if (version != kPartVersion || asset != kAssetVersion)
             throw InputError(where, "version",
-                             "was written by another turf version (part " +
-                                 std::to_string(m.value("version", 0)) + ", asset " +
-                                 std::to_string(m.value("asset_version", 0)) + "; this turf writes " +
+                             "was written by another turf version (part " + std::to_string(version) +
+                                 ", asset " + std::to_string(asset) + "; this turf writes " +
                                  std::to_string(kPartVersion) + ", " + std::to_string(kAssetVersion) + ")");
-        if (!m.contains("config") || !m["config"].is_object() || !m.contains("views") ||
-            !m["views"].is_array())
+        if (!m.contains("config") || !m["config"].is_object())
             throw InputError(where, "config", "missing or not an object");
+        if (!m.contains("views") || !m["views"].is_array())
+            throw InputError(where, "views", "missing or not an array");
         BakeConfig pc = bakeConfigFromJson(m["config"], where + " (config)", BakeConfig{});
         const std::string sum = configChecksum(pc);
-        if (m.value("config_checksum", "") != sum)
+        if (stringField(m, where, "config_checksum") != sum)
             throw InputError(where, "config_checksum",
                              "does not match its config (the manifest was changed)");
         if (configSum.empty()) {
@@ -278,11 +293,14 @@ BakeStats mergeShards(const std::vector<fs::path>& parts, const fs::path& dir, c
                                  " has " + configSum + ")");
         }
         for (const json& e : m["views"]) {
-            const int v = e.is_object() ? e.value("view", -1) : -1;
-            if (v < 0 || v >= nV || !e.contains("checksum") || !e["checksum"].is_string())
-                throw InputError(where, "views",
-                                 "holds an entry that is not a view of this bake: " + e.dump());
-            auto [it, fresh] = owner.try_emplace(v, part, e["checksum"].get<std::string>());
+            const bool wellFormed = e.is_object() && e.contains("view") && e["view"].is_number_integer() &&
+                                    e.contains("checksum") && e["checksum"].is_string();
+            const long long v = wellFormed ? e["view"].get<long long>() : -1;
+            if (v < 0 || v >= nV)
+                throw InputError(
+                    where, "views",
+                    "holds an entry that is not a view of this bake: " + e.dump().substr(0, 120));
+            auto [it, fresh] = owner.try_emplace(int(v), part, e["checksum"].get<std::string>());
             if (!fresh)
                 throw InputError(where, "views",
                                  "view " + std::to_string(v) + " is also in " + it->second.first.string() +

@@ -1,19 +1,20 @@
 // Truncated PCA of the colour channels of the BTF matrix (paper §3.2, eq.
 // 2-4; docs/design.md §1.3): F (texels x images) ~ mean + U F', U the first c
 // eigen-textures. Computed through the eigen-decomposition of the smaller
-// Gram matrix in double, not a dense SVD of F: for 16384 x 1701 that is
-// seconds instead of minutes. The Gram matrix is a sum over blocks of F
-// (texel rows when images <= texels, image columns otherwise), so F is read
-// in blocks and never held whole: the merge of a sharded bake streams it
-// from disk (docs/design.md §1.5 states the peak memory). The blocks are
-// fixed by the sizes alone, so the bits depend on nothing else.
-// Two branches (bake/pca.cpp topEigenvectors): when c + 16 is at least a
-// quarter of the Gram matrix's size it is solved fully (exact to double
+// Gram matrix G in double, not a dense SVD of F: for 16384 x 1701 that is
+// seconds instead of minutes. G is a sum over blocks X of F (texel rows when
+// images <= texels, image columns otherwise): G = sum X^T X. So F is read in
+// blocks and never held whole: the merge of a sharded bake streams it from
+// disk (docs/cluster.md states the peak memory). The blocks are fixed by the
+// sizes alone, so the bits depend on nothing else.
+// Two branches (bake/pca.cpp solvedFully): when c + 16 is at least a
+// quarter of G's size, G is formed and solved fully (exact to double
 // rounding, every singular value); otherwise by six steps of subspace
-// iteration on c + 16 vectors from a keyed random start, which is
-// deterministic but approximate: within a fraction of a percent of the
-// optimal truncated error (Pca tests), and only the leading c + 16 singular
-// values are computed.
+// iteration on c + 16 vectors from a keyed random start, G applied as
+// sum X^T (X Q) one pass at a time and never formed. That is deterministic
+// but approximate: within a fraction of a percent of the optimal truncated
+// error (Pca tests), and only the leading c + 16 singular values are
+// computed.
 #pragma once
 
 #include <functional>

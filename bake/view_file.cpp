@@ -60,10 +60,12 @@ std::string readViewFile(const fs::path& path, const std::string& configSum, int
                          ViewImages& img, std::string* checksum) {
     std::error_code ec;
     if (!fs::is_regular_file(path, ec)) return "missing";
+    // The size first: a file of the wrong size is never read.
+    const std::size_t want = fileSize(lights, texels), size = std::size_t(fs::file_size(path, ec));
+    if (ec || size != want)
+        return "is " + std::to_string(size) + " bytes, a view of this bake has " + std::to_string(want);
     const std::string b = readFileBytes(path);
-    const std::size_t want = fileSize(lights, texels);
-    if (b.size() != want)
-        return "is " + std::to_string(b.size()) + " bytes, a view of this bake has " + std::to_string(want);
+    if (b.size() != want) return "changed while it was read";
     if (std::memcmp(b.data(), kMagic, 8) != 0) return "is not a turf view file (bad magic)";
     if (checksumHex(b.data(), b.size() - kSumSize) != b.substr(b.size() - kSumSize))
         return "its checksum does not match (truncated or changed)";

@@ -195,6 +195,25 @@ TEST(ShardedBake, TheMergeNamesWhatIsWrongWithTheParts) {
     writeFileAtomic(broken / "manifest.json", m);
     EXPECT_TRUE(
         contains(mergeError({parts[0], parts[1], broken}), "config_checksum: does not match its config"));
+    // Fields of the wrong type, and a view entry that is not one.
+    for (const auto& [from, to] : std::vector<std::pair<std::string, std::string>>{
+             {"\"version\": 1", "\"version\": \"1\""},
+             {"\"view\": 2", "\"view\": \"2\""},
+             {"\"format\": \"turf-bake-part\"", "\"format\": 7"}}) {
+        fs::remove_all(broken);
+        fs::copy(parts[2], broken);
+        std::string text = readFileBytes(broken / "manifest.json");
+        const std::size_t pos = text.find(from);
+        ASSERT_NE(pos, std::string::npos) << from;
+        text.replace(pos, from.size(), to);
+        writeFileAtomic(broken / "manifest.json", text);
+        const std::string e = mergeError({parts[0], parts[1], broken});
+        EXPECT_NE(e.find((broken / "manifest.json").string()), std::string::npos) << e;
+        EXPECT_TRUE(e.find("not a string") != std::string::npos ||
+                    e.find("not an integer") != std::string::npos ||
+                    e.find("not a view of this bake") != std::string::npos)
+            << e;
+    }
     // A folder of something else is never cleared by a shard.
     const fs::path user = scratch("user");
     fs::create_directories(user);
