@@ -308,14 +308,10 @@ BakeStats mergeShards(const std::vector<fs::path>& parts, const fs::path& dir, c
         }
     }
     if (int(owner.size()) != nV) {
-        std::string missing;
-        int count = 0;
-        for (int v = 0; v < nV; ++v)
-            if (!owner.count(v) && ++count <= 8) missing += (missing.empty() ? "" : ", ") + std::to_string(v);
+        const MissingItems missing = missingItems(nV, [&](int v) { return owner.count(v) > 0; });
         throw InputError("turf bake", "--merge",
-                         std::to_string(count) + " of the bake's " + std::to_string(nV) +
-                             " views are in no part (views " + missing + (count > 8 ? ", ..." : "") +
-                             "): merge every shard's part");
+                         std::to_string(missing.count) + " of the bake's " + std::to_string(nV) +
+                             " views are in no part (views " + missing.first + "): merge every shard's part");
     }
 
     // 2. Every view file whole and the one its manifest names.

@@ -20,6 +20,21 @@ struct Shard {
     std::string name() const { return std::to_string(index) + "/" + std::to_string(count); }
 };
 
+// The items of [0, n) that `present` does not hold: how many, and the first
+// eight as "1, 4, 7" (", ..." after them): a merge's error message.
+struct MissingItems {
+    int count = 0;
+    std::string first;
+};
+template <class Present>
+MissingItems missingItems(int n, Present present) {
+    MissingItems m;
+    for (int i = 0; i < n; ++i)
+        if (!present(i) && ++m.count <= 8) m.first += (m.first.empty() ? "" : ", ") + std::to_string(i);
+    if (m.count > 8) m.first += ", ...";
+    return m;
+}
+
 // Parses "I/N", 0 <= I < N <= 1000000; `field` names the option in errors.
 Shard parseShard(const std::string& text, const std::string& field);
 

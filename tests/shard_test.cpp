@@ -11,6 +11,7 @@
 #include <tbb/global_control.h>
 
 #include "bake/bake.h"
+#include "bake_test_support.h"
 #include "base/error.h"
 #include "base/files.h"
 #include "base/interrupt.h"
@@ -25,25 +26,13 @@ namespace fs = std::filesystem;
 namespace {
 
 fs::path scratch(const std::string& name) {
-    fs::path p = fs::temp_directory_path() / ("turf_shard_test_" + std::to_string(::getpid())) / name;
-    fs::remove_all(p);
-    fs::create_directories(p.parent_path());
-    return p;
+    return test::scratchPath("turf_shard_test", name);
 }
-
 BakeOptions quiet() {
-    BakeOptions o;
-    o.progress = false;
-    return o;
+    return test::quietBake();
 }
-
-// Every file of a folder but timing.json (wall-clock times, informational).
 std::vector<std::string> filesOf(const fs::path& dir) {
-    std::vector<std::string> names;
-    for (auto& e : fs::directory_iterator(dir))
-        if (e.path().filename() != "timing.json") names.push_back(e.path().filename().string());
-    std::sort(names.begin(), names.end());
-    return names;
+    return test::filesButTiming(dir);
 }
 
 ::testing::AssertionResult sameBytes(const fs::path& a, const fs::path& b) {

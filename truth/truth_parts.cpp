@@ -86,13 +86,10 @@ FloatImage mergeTruthParts(const std::vector<fs::path>& parts) {
                              "shard " + sh + " is also " + it->second.first.string());
     }
     if (int(bands.size()) != N) {
-        std::string missing;
-        int count = 0;
-        for (int i = 0; i < N; ++i)
-            if (!bands.count(i) && ++count <= 8) missing += (missing.empty() ? "" : ", ") + std::to_string(i);
+        const MissingItems missing = missingItems(N, [&](int i) { return bands.count(i) > 0; });
         throw InputError("turf truth", "--merge",
-                         std::to_string(count) + " of the " + std::to_string(N) + " shards are missing (" +
-                             missing + (count > 8 ? ", ..." : "") + ")");
+                         std::to_string(missing.count) + " of the " + std::to_string(N) +
+                             " shards are missing (" + missing.first + ")");
     }
     FloatImage img;
     img.width = W;
