@@ -255,6 +255,9 @@ void addRenderCommands(CLI::App& app, SetRun setRun) {
                 return 0;
             }
             Scene s = sceneOrDefault(truthScene);
+            // The text a part's key is made of, read now: the key is of what is rendered.
+            const std::string sceneText =
+                truthScene.empty() ? std::string(defaultSceneJson()) : readFileBytes(truthScene);
             Shard shard;
             if (!truthShard.empty()) {
                 shard = parseShard(truthShard, "--shard");
@@ -295,8 +298,6 @@ void addRenderCommands(CLI::App& app, SetRun setRun) {
             if (truthShard.empty()) {
                 writeImage(out, img, "-o");
             } else {
-                const std::string sceneText =
-                    truthScene.empty() ? std::string(defaultSceneJson()) : readFileBytes(truthScene);
                 writeTruthPart(out, img, shard, s.camera.height,
                                truthKey(sceneText, asset.bake.dump(), s.camera.width, s.camera.height,
                                         truthSpp, truthSeed, opt.cull));

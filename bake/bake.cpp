@@ -1,5 +1,6 @@
 #include "bake/bake.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -174,15 +175,13 @@ bool isPartFile(const std::string& name) {
            name.find(".tmp-") != std::string::npos;
 }
 
-}  // namespace
-
-BakeStats bakeShard(const BakeConfig& c, Shard shard, const fs::path& part, const BakeOptions& opt) {
-    const BtfAsset a = assetFrame(c);  // refuses a bad config before any tracing
-    const int T = a.texels(), nV = a.views.size(), nL = a.lights.size();
-    const std::string configSum = configChecksum(c);
+// Makes `part` ready for a shard: created, or cleared of an earlier run's
+// files (with `resume`, this shard's views stay). A folder that holds
+// anything else is refused.
+void preparePartFolder(const fs::path& part, Shard shard, int nV, bool resume) {
     std::error_code ec;
-    if (fs::exists(part, ec)) {
-        if (!fs::is_directory(part, ec)) throw InputError(part.string(), "-o", "exists and is not a folder");
+    if (fs::exists(part)) {
+        if (!fs::is_directory(part)) throw InputError(part.string(), "-o", "exists and is not a folder");
         for (const auto& e : fs::directory_iterator(part))
             if (!isPartFile(e.path().filename().string()))
                 throw InputError(part.string(), "-o",
@@ -196,10 +195,54 @@ BakeStats bakeShard(const BakeConfig& c, Shard shard, const fs::path& part, cons
             int v = -1;
             const bool ours = std::sscanf(name.c_str(), "view_%d.bin", &v) == 1 && v >= 0 && v < nV &&
                               shard.holds(v) && name == viewFileName(v);
-            if (!opt.resume || !ours) fs::remove(e.path(), ec);
+            if (!resume || !ours) fs::remove(e.path(), ec);
         }
     }
     fs::create_directories(part);
+}
+
+// The merge replaces `dir` only when it is an asset (or absent), and never
+// a part or a folder around one.
+void checkMergeOutput(const fs::path& dir, const std::vector<fs::path>& parts) {
+    std::error_code ec;
+    const fs::path out = fs::weakly_canonical(dir, ec);
+    for (const fs::path& part : parts) {
+        const fs::path p = fs::weakly_canonical(part, ec);
+        auto inside = [](const fs::path& a, const fs::path& b) {  // a within b, or b itself
+            auto [ai, bi] = std::mismatch(a.begin(), a.end(), b.begin(), b.end());
+            return bi == b.end();
+        };
+        if (inside(out, p) || inside(p, out))
+            throw InputError(dir.string(), "-o",
+                             "is, or holds, the part " + part.string() + "; write the asset elsewhere");
+    }
+    if (fs::is_directory(dir, ec) && !fs::is_empty(dir, ec)) {
+        const json m = fs::is_regular_file(dir / "manifest.json", ec)
+                           ? json::parse(readFileBytes(dir / "manifest.json"), nullptr, false)
+                           : json();
+        if (!m.is_object() || !m.contains("format") || m["format"] != kAssetFormat)
+            throw InputError(dir.string(), "-o",
+                             "exists and is not a turf asset; turf replaces only an asset folder");
+    } else if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) {
+        throw InputError(dir.string(), "-o", "exists and is not a folder");
+    }
+}
+
+}  // namespace
+
+BakeStats bakeShard(const BakeConfig& c, Shard shard, const fs::path& part, const BakeOptions& opt) {
+    const BtfAsset a = assetFrame(c);  // refuses a bad config before any tracing
+    const int T = a.texels(), nV = a.views.size(), nL = a.lights.size();
+    const std::string configSum = configChecksum(c);
+    if (shard.count > nV)
+        throw InputError(
+            "--shard", shard.name(),
+            "N is more than the bake's " + std::to_string(nV) + " views (a shard would be empty)");
+    try {
+        preparePartFolder(part, shard, nV, opt.resume);
+    } catch (const fs::filesystem_error& e) {
+        throw InputError(part.string(), "-o", std::string("cannot be prepared: ") + e.code().message());
+    }
 
     BakeStats st;
     TileMesh mesh = makeTileMesh(c.tile);
@@ -247,6 +290,7 @@ BakeStats bakeShard(const BakeConfig& c, Shard shard, const fs::path& part, cons
 
 BakeStats mergeShards(const std::vector<fs::path>& parts, const fs::path& dir, const BakeOptions& opt) {
     if (parts.empty()) throw InputError("turf bake", "--merge", "names no part");
+    checkMergeOutput(dir, parts);
     // 1. The manifests: one bake, every view exactly once.
     BakeConfig c;
     std::string configSum;
@@ -320,6 +364,7 @@ BakeStats mergeShards(const std::vector<fs::path>& parts, const fs::path& dir, c
     AcquiredViews views;
     views.lights = nL;
     views.texels = T;
+    std::vector<fs::file_time_type> checkedAt;  // each view file's time when it was checked
     auto t0 = Clock::now();
     {
         Progress progress(opt.progress, nV, "merge: checking", "view");
@@ -335,13 +380,21 @@ BakeStats mergeShards(const std::vector<fs::path>& parts, const fs::path& dir, c
                                  "is not the file its part's manifest lists (checksum differs)");
             placeView(a, c, v, img);
             views.files.push_back(file);
+            checkedAt.push_back(fs::last_write_time(file));
             progress.update(v + 1, 0);
         }
         progress.finish();
     }
 
-    // 3. Compression, streamed from the view files.
+    // 3. Compression, streamed from the view files, which must not change
+    // meanwhile (a shard re-run writes the same bytes, but anew).
     compress(a, c, views, opt.progress);
+    for (std::size_t v = 0; v < views.files.size(); ++v) {
+        std::error_code ec;
+        if (fs::last_write_time(views.files[v], ec) != checkedAt[v] || ec)
+            throw InputError(views.files[v].string(), "view " + std::to_string(v),
+                             "changed while the merge read it (a shard still running?); merge again");
+    }
     BakeStats st;
     st.compressionSeconds = secondsSince(t0);
     throwIfInterrupted();
@@ -353,10 +406,15 @@ BakeStats mergeShards(const std::vector<fs::path>& parts, const fs::path& dir, c
         if (!fs::is_regular_file(part / "timing.json", ec)) continue;
         json t = json::parse(readFileBytes(part / "timing.json"), nullptr, false);
         if (!t.is_object()) continue;
-        st.acquisitionSeconds += t.value("acquisition_seconds", 0.0);
-        st.rays += t.value("rays", std::uint64_t(0));
-        st.viewsTraced += t.value("views_traced", 0);
-        st.viewsReused += t.value("views_reused", 0);
+        // Informational: a value of the wrong type is skipped, never fatal.
+        auto number = [&](const char* key) {
+            const auto it = t.find(key);
+            return it != t.end() && it->is_number() ? it->get<double>() : 0.0;
+        };
+        st.acquisitionSeconds += number("acquisition_seconds");
+        st.rays += std::uint64_t(std::max(0.0, number("rays")));
+        st.viewsTraced += int(number("views_traced"));
+        st.viewsReused += int(number("views_reused"));
     }
     json timing = {{"acquisition_seconds", st.acquisitionSeconds},
                    {"compression_seconds", st.compressionSeconds},

@@ -2,7 +2,7 @@
 // blocks, a ground truth's rows): done/total, a bar, the ray rate and an ETA.
 // On a terminal, one line redrawn in place; elsewhere nothing, so logs and
 // tests stay clean, unless TURF_PROGRESS=lines asks for a plain line at every
-// tenth of the work (a batch job's log: scripts/cluster/).
+// tenth of the work (a batch job's log: cluster/).
 #pragma once
 
 #include <unistd.h>

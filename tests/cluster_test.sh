@@ -58,17 +58,20 @@ assert spec["completionMode"] == "Indexed", "the shard Job is not Indexed"
 n = spec["completions"]
 env = {e["name"]: e["value"] for e in spec["template"]["spec"]["containers"][0]["env"]}
 assert int(env["TURF_SHARDS"]) == n, "TURF_SHARDS differs from completions"
+menv = {e["name"]: e["value"] for e in merge["spec"]["template"]["spec"]["containers"][0]["env"]}
+assert int(menv["TURF_SHARDS"]) == n, "the merge Job's TURF_SHARDS differs from completions"
+assert menv["TURF_RUN"] == env["TURF_RUN"], "the two Jobs' TURF_RUN differ"
 def command(job):
     c = job["spec"]["template"]["spec"]["containers"][0]
     return " ".join(shlex.quote(a) for a in c["command"] + c.get("args", []))
 print("set -e")
-print("export TURF_SHARDS=3 TURF_WORK=%s TURF_BAKE_OPTIONS='--preset test' PATH=%s:$PATH" % (sys.argv[2], "$(dirname \"$TURF\")"))
+print("export TURF_SHARDS=3 TURF_WORK=%s TURF_RUN=run1 TURF_BAKE_OPTIONS='--preset test' PATH=%s:$PATH" % (sys.argv[2], "$(dirname \"$TURF\")"))
 for i in range(3):
     print("JOB_COMPLETION_INDEX=%d %s" % (i, command(shards)))
 print(command(merge))
 PY
 bash "$work/k8s.sh" >/dev/null 2>&1 || fail "the Kubernetes Job's commands: $(cat "$work/k8s.sh")"
-same_asset "$work/one.btf" "$work/k8s/grass.btf"
+same_asset "$work/one.btf" "$work/k8s/run1/grass.btf"
 
 # Slurm.
 if ! command -v slurmctld >/dev/null || ! command -v munged >/dev/null; then
@@ -126,9 +129,13 @@ until sinfo -h -o %T 2>/dev/null | grep -q idle; do
 done
 echo "cluster: Slurm up in $(($(date +%s) - start)) s"
 
-read -r bake_array bake_merge < <("$src/cluster/slurm/submit" bake 3 "$work/sbake" "$work/sbake.btf" --preset test)
-read -r truth_array truth_merge < <("$src/cluster/slurm/submit" truth 2 "$work/struth" "$work/struth.exr" "$scene" --spp 2)
-[ -n "$bake_merge" ] && [ -n "$truth_merge" ] || fail "sbatch gave no job ids"
+ids=$("$src/cluster/slurm/submit" bake 3 "$work/sbake" "$work/sbake.btf" --preset test 2>&1) ||
+  fail "submit bake: $ids"
+read -r bake_array bake_merge <<<"$ids"
+ids=$("$src/cluster/slurm/submit" truth 2 "$work/struth" "$work/struth.exr" "$scene" --spp 2 2>&1) ||
+  fail "submit truth: $ids"
+read -r truth_array truth_merge <<<"$ids"
+[ -n "${bake_merge:-}" ] && [ -n "${truth_merge:-}" ] || fail "sbatch gave no job ids"
 deadline=$(($(date +%s) + 240))
 while squeue -h -j "$bake_array,$bake_merge,$truth_array,$truth_merge" 2>/dev/null | grep -q .; do
   [ "$(date +%s)" -lt "$deadline" ] || fail "the jobs did not finish within 240 s: $(squeue 2>&1)"

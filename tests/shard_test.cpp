@@ -65,19 +65,28 @@ std::string mergeError(const std::vector<fs::path>& parts) {
 }
 
 // The test preset has 207 images of 1024 texels (the Gram matrix is images
-// x images, read by texel rows); at 8 x 8 texels it is texels x texels, read
-// by view columns. Both branches of the streamed PCA are merged.
+// x images, read by texel rows; every channel iterated); at 8 x 8 texels it
+// is texels x texels, read by view columns (every channel solved fully); at
+// 16 x 16 with 17 lights, 391 images of 256 texels, by view columns with
+// every channel iterated (4 (c + 16) < 256).
 BakeConfig columnsConfig() {
     BakeConfig c = presetConfig("test");
     c.width = c.height = 8;
     c.coefficients = {12, 4, 4};
     return c;
 }
+BakeConfig iteratedColumnsConfig() {
+    BakeConfig c = presetConfig("test");
+    c.width = c.height = 16;
+    c.lightRings = {{0, 1}, {45, 8}, {75, 8}};
+    c.coefficients = {16, 4, 4};
+    return c;
+}
 
 }  // namespace
 
 TEST(ShardedBake, MergedPartsAreByteIdenticalToOneProcessForAnySplit) {
-    for (const BakeConfig& c : {presetConfig("test"), columnsConfig()}) {
+    for (const BakeConfig& c : {presetConfig("test"), columnsConfig(), iteratedColumnsConfig()}) {
         const fs::path whole = scratch("whole.btf");
         bakeAsset(c, whole, quiet());
         for (int n : {1, 2, 3, 7}) {
@@ -92,24 +101,25 @@ TEST(ShardedBake, MergedPartsAreByteIdenticalToOneProcessForAnySplit) {
 }
 
 TEST(ShardedBake, TheBitsDoNotDependOnEachShardsThreadCount) {
-    const BakeConfig c = columnsConfig();
-    const fs::path whole = scratch("whole1.btf"), merged = scratch("merged2.btf");
-    {
-        tbb::global_control g(tbb::global_control::max_allowed_parallelism, 1);
-        bakeAsset(c, whole, quiet());
+    for (const BakeConfig& c : {columnsConfig(), iteratedColumnsConfig()}) {
+        const fs::path whole = scratch("whole1.btf"), merged = scratch("merged2.btf");
+        {
+            tbb::global_control g(tbb::global_control::max_allowed_parallelism, 1);
+            bakeAsset(c, whole, quiet());
+        }
+        std::vector<fs::path> parts;
+        for (int i = 0; i < 2; ++i) {
+            tbb::global_control g(tbb::global_control::max_allowed_parallelism, std::size_t(i + 1));
+            parts.push_back(scratch("threads_part" + std::to_string(i)));
+            bakeShard(c, Shard{i, 2}, parts.back(), quiet());
+        }
+        mergeShards(parts, merged, quiet());
+        EXPECT_TRUE(sameBytes(whole, merged));
+        // And the in-memory bake (tests, presets) is the same asset.
+        const fs::path memory = scratch("memory.btf");
+        saveAsset(bakeInMemory(c), memory);
+        EXPECT_TRUE(sameBytes(whole, memory));
     }
-    std::vector<fs::path> parts;
-    for (int i = 0; i < 2; ++i) {
-        tbb::global_control g(tbb::global_control::max_allowed_parallelism, std::size_t(i + 1));
-        parts.push_back(scratch("threads_part" + std::to_string(i)));
-        bakeShard(c, Shard{i, 2}, parts.back(), quiet());
-    }
-    mergeShards(parts, merged, quiet());
-    EXPECT_TRUE(sameBytes(whole, merged));
-    // And the in-memory bake (tests, presets) is the same asset.
-    const fs::path memory = scratch("memory.btf");
-    saveAsset(bakeInMemory(c), memory);
-    EXPECT_TRUE(sameBytes(whole, memory));
 }
 
 TEST(ShardedBake, ARerunOrAResumedShardWritesTheSamePart) {
@@ -203,10 +213,23 @@ TEST(ShardedBake, TheMergeNamesWhatIsWrongWithTheParts) {
                     e.find("not a view of this bake") != std::string::npos)
             << e;
     }
-    // A folder of something else is never cleared by a shard.
+    // The merge never writes over a part or a folder that is not an asset.
     const fs::path user = scratch("user");
     fs::create_directories(user);
     std::ofstream(user / "notes.txt") << "mine";
+    for (const fs::path& out : {parts[1], parts[1].parent_path(), user}) {
+        try {
+            mergeShards(parts, out, quiet());
+            ADD_FAILURE() << "merged into " << out;
+        } catch (const InputError& e) {
+            EXPECT_EQ(std::string(e.field()), "-o") << e.what();
+        }
+    }
+    EXPECT_TRUE(fs::exists(parts[1] / "manifest.json"));
+    EXPECT_TRUE(fs::exists(user / "notes.txt"));
+    // More shards than views is refused (a shard would be empty).
+    EXPECT_THROW(bakeShard(c, Shard{0, 24}, scratch("empty"), quiet()), InputError);
+    // A folder of something else is never cleared by a shard.
     EXPECT_THROW(bakeShard(c, Shard{0, 3}, user, quiet()), InputError);
     EXPECT_TRUE(fs::exists(user / "notes.txt"));
 }

@@ -4,8 +4,11 @@
 #   kubectl apply -f turf-bake.yaml
 #   kubectl wait --for=condition=complete --timeout=24h job/turf-bake-merge
 # The image is any with turf installed (`cmake --install build`); change
-# `image`, the claim's storage class and the preset to your cluster's. A pod
-# that fails is retried (backoffLimit) and resumes the views its part holds.
+# `image`, the claim's storage class and the preset to your cluster's. Give
+# every bake its own TURF_RUN (in both Jobs): the merge takes the parts it
+# finds under /work/$TURF_RUN, so a reused folder would hand it an earlier
+# bake's. A pod that fails is retried (backoffLimit) and resumes the views
+# its part holds; the merge gives up after activeDeadlineSeconds.
 # tests/cluster_test.sh runs these containers' commands with each index.
 apiVersion: v1
 kind: PersistentVolumeClaim
@@ -37,6 +40,8 @@ spec:
               value: "8"
             - name: TURF_WORK
               value: /work
+            - name: TURF_RUN
+              value: dense-1
             - name: TURF_BAKE_OPTIONS
               value: --preset dense
             - name: TURF_PROGRESS
@@ -46,7 +51,7 @@ spec:
             - -c
             - >-
               exec turf bake $TURF_BAKE_OPTIONS --shard "$JOB_COMPLETION_INDEX/$TURF_SHARDS" --resume
-              -o "$TURF_WORK/parts/part_$JOB_COMPLETION_INDEX"
+              -o "$TURF_WORK/$TURF_RUN/parts/part_$JOB_COMPLETION_INDEX"
           resources:
             requests:
               cpu: "16"
@@ -65,6 +70,7 @@ metadata:
   name: turf-bake-merge
 spec:
   backoffLimit: 2
+  activeDeadlineSeconds: 172800  # two days: the shards' budget, then it gives up
   template:
     spec:
       restartPolicy: Never
@@ -76,6 +82,8 @@ spec:
               value: "8"
             - name: TURF_WORK
               value: /work
+            - name: TURF_RUN
+              value: dense-1
             - name: TURF_PROGRESS
               value: lines
           # Waits for every part's manifest (the shards' Job may still run
@@ -86,9 +94,9 @@ spec:
             - >-
               i=0; parts="";
               while [ $i -lt $TURF_SHARDS ]; do
-              until [ -f "$TURF_WORK/parts/part_$i/manifest.json" ]; do sleep 10; done;
-              parts="$parts $TURF_WORK/parts/part_$i"; i=$((i + 1)); done;
-              exec turf bake --merge $parts -o "$TURF_WORK/grass.btf"
+              until [ -f "$TURF_WORK/$TURF_RUN/parts/part_$i/manifest.json" ]; do sleep 10; done;
+              parts="$parts $TURF_WORK/$TURF_RUN/parts/part_$i"; i=$((i + 1)); done;
+              exec turf bake --merge $parts -o "$TURF_WORK/$TURF_RUN/grass.btf"
           resources:
             requests:
               cpu: "4"

@@ -13,7 +13,9 @@ kind=${1:?usage: turf-shard.sbatch bake|truth WORK [turf options...]}
 work=${2:?usage: turf-shard.sbatch bake|truth WORK [turf options...]}
 shift 2
 id=${SLURM_ARRAY_TASK_ID:?not a job array task (sbatch --array=0-N-1)}
-n=${TURF_SHARDS:-${SLURM_ARRAY_TASK_COUNT:?set TURF_SHARDS}}
+# N is given, not read off the array: a stepped or sparse array (a re-run of
+# the failed indices, say) has other counts.
+n=${TURF_SHARDS:?set TURF_SHARDS to the number of shards (sbatch --export=ALL,TURF_SHARDS=N)}
 turf=${TURF:-turf}
 threads=${SLURM_CPUS_PER_TASK:-0}  # the CPUs Slurm gave the task (0: all)
 export TURF_PROGRESS=lines         # progress lines in the task's log
