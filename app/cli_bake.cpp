@@ -9,6 +9,7 @@
 #include <tbb/global_control.h>
 
 #include "bake/bake.h"
+#include "base/error.h"
 #include "base/files.h"
 #include "base/interrupt.h"
 #include "btf/asset.h"
@@ -82,6 +83,10 @@ void addBakeCommands(CLI::App& app, std::function<void(std::function<int()>)> se
             opt.resume = resume;
             if (!shard.empty()) {
                 const Shard sh = parseShard(shard, "--shard");
+                if (sh.count > nV)
+                    throw InputError("--shard", shard,
+                                     "N is more than the bake's " + std::to_string(nV) +
+                                         " views: some shards would hold no view");
                 int mine = 0;
                 for (int v = 0; v < nV; ++v) mine += sh.holds(v);
                 std::printf("bake: shard %d/%d: %d of the %d views, into the part %s\n", sh.index, sh.count,

@@ -240,14 +240,23 @@ void addRenderCommands(CLI::App& app, SetRun setRun) {
         ->expected(1, -1)
         ->excludes(truthShardOpt);
     truth->callback([=] {
-        setRun([] {
+        setRun([truth] {
             const std::filesystem::path out(truthOut);
             const ImageFormat format = checkImageOutput(out, "-o");
             if (!truthMerge.empty()) {
                 if (!truthScene.empty())
                     throw InputError("turf truth", "--merge",
                                      "takes no scene: the parts carry what they are");
+                for (const char* o : {"--spp", "--seed", "--max-memory", "--no-cull"})
+                    if (truth->count(o) > 0)
+                        throw InputError(
+                            "turf truth", "--merge",
+                            std::string("takes no ") + o + ": the parts were rendered with theirs");
                 std::vector<std::filesystem::path> parts(truthMerge.begin(), truthMerge.end());
+                std::error_code ec;
+                for (const auto& p : parts)
+                    if (std::filesystem::equivalent(p, out, ec))
+                        throw InputError(truthOut, "-o", "is one of the parts; write the image elsewhere");
                 FloatImage img = mergeTruthParts(parts);
                 writeImage(out, img, "-o");
                 std::printf("merged %zu parts: %dx%d\nwrote %s\n", parts.size(), img.width, img.height,

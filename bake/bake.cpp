@@ -237,7 +237,7 @@ BakeStats bakeShard(const BakeConfig& c, Shard shard, const fs::path& part, cons
     if (shard.count > nV)
         throw InputError(
             "--shard", shard.name(),
-            "N is more than the bake's " + std::to_string(nV) + " views (a shard would be empty)");
+            "N is more than the bake's " + std::to_string(nV) + " views: some shards would hold no view");
     try {
         preparePartFolder(part, shard, nV, opt.resume);
     } catch (const fs::filesystem_error& e) {
@@ -291,6 +291,12 @@ BakeStats bakeShard(const BakeConfig& c, Shard shard, const fs::path& part, cons
 BakeStats mergeShards(const std::vector<fs::path>& parts, const fs::path& dir, const BakeOptions& opt) {
     if (parts.empty()) throw InputError("turf bake", "--merge", "names no part");
     checkMergeOutput(dir, parts);
+    for (std::size_t i = 0; i < parts.size(); ++i)
+        for (std::size_t j = 0; j < i; ++j) {
+            std::error_code ec;
+            if (fs::equivalent(parts[i], parts[j], ec))
+                throw InputError(parts[i].string(), "--merge", "is given twice");
+        }
     // 1. The manifests: one bake, every view exactly once.
     BakeConfig c;
     std::string configSum;

@@ -160,8 +160,7 @@ TEST(ShardedBake, TheMergeNamesWhatIsWrongWithTheParts) {
     EXPECT_TRUE(
         contains(mergeError({parts[0], parts[2]}),
                  "--merge: 8 of the bake's 23 views are in no part (views 1, 4, 7, 10, 13, 16, 19, 22)"));
-    EXPECT_TRUE(contains(mergeError({parts[0], parts[1], parts[1], parts[2]}),
-                         "views: view 1 is also in " + parts[1].string()));
+    EXPECT_TRUE(contains(mergeError({parts[0], parts[1], parts[1], parts[2]}), "--merge: is given twice"));
     // A part of another bake (another seed).
     BakeConfig other = c;
     other.seed = 8;
@@ -269,7 +268,8 @@ TEST(ShardedTruth, MergedBandsAreByteIdenticalToOneProcess) {
                 }
                 return std::string();
             };
-            EXPECT_NE(error({parts[0], parts[2]}).find("1 of the 3 shards are missing (1)"),
+            EXPECT_NE(error({parts[0], parts[2]})
+                          .find("1 of the 3 shards missing: shard 1 (the first holds rows 10 to 19)"),
                       std::string::npos);
             EXPECT_NE(error({parts[0], parts[1], parts[1], parts[2]}).find("shard 1/3 is also"),
                       std::string::npos);

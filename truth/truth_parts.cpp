@@ -87,9 +87,13 @@ FloatImage mergeTruthParts(const std::vector<fs::path>& parts) {
     }
     if (int(bands.size()) != N) {
         const MissingItems missing = missingItems(N, [&](int i) { return bands.count(i) > 0; });
+        int first = 0;
+        while (bands.count(first)) ++first;
+        const auto [y0, y1] = Shard{first, N}.band(H);
         throw InputError("turf truth", "--merge",
                          std::to_string(missing.count) + " of the " + std::to_string(N) +
-                             " shards are missing (" + missing.first + ")");
+                             " shards missing: shard " + missing.first + " (the first holds " +
+                             rowsText(y0, y1) + ")");
     }
     FloatImage img;
     img.width = W;
