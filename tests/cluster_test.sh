@@ -132,6 +132,13 @@ echo "cluster: Slurm up in $(($(date +%s) - start)) s"
 ids=$("$src/cluster/slurm/submit" bake 3 "$work/sbake" "$work/sbake.btf" --preset test 2>&1) ||
   fail "submit bake: $ids"
 read -r bake_array bake_merge <<<"$ids"
+# The merge must wait for the array (afterok), not merely queue behind it:
+# on one small node the queue alone would often hide a missing dependency.
+dep=$(scontrol show job "$bake_merge" 2>&1 | grep -o 'Dependency=[^ ]*' || true)
+case "$dep" in
+  Dependency=afterok:"$bake_array"*) ;;
+  *) fail "the merge job's dependency is '$dep', not afterok on the array $bake_array" ;;
+esac
 ids=$("$src/cluster/slurm/submit" truth 2 "$work/struth" "$work/struth.exr" "$scene" --spp 2 2>&1) ||
   fail "submit truth: $ids"
 read -r truth_array truth_merge <<<"$ids"
