@@ -105,15 +105,49 @@ void addRenderCommands(CLI::App& app, SetRun setRun) {
         ->capture_default_str();
     demo->callback([=] { setRun([] { return renderScene(defaultScene(), demoPng, ""); }); });
 
-    auto* parity =
-        app.add_subcommand("parity", "Compare the oracle with the GL back end (docs/design.md §4)");
-    static std::string parityScene, parityDir;
+    auto* parity = app.add_subcommand(
+        "parity", "Compare the oracle with the GL back end (docs/design.md §4, docs/parity.md)");
+    static std::string parityScene, parityDir, kitDir, compareDir;
     parity->add_option("scene", parityScene, "scene JSON (empty: the default scene)");
-    parity->add_option("-o,--output", parityDir, "folder for heat-maps and summary.json")->required();
+    parity->add_option("-o,--output", parityDir, "folder for heat-maps and summary.json");
+    parity->add_option(
+        "--kit", kitDir,
+        "write the scene's fragment replay as a portable kit into this folder (with turf-replay; "
+        "needs no GL here)");
+    parity->add_option(
+        "--compare", compareDir,
+        "read a kit that turf-replay ran: heat-map and summary.json into -o (default KIT/report)");
     parity->callback([=] {
         setRun([] {
+            namespace fs = std::filesystem;
+            if (!compareDir.empty()) {
+                if (!kitDir.empty() || !parityScene.empty())
+                    throw InputError("turf parity", "--compare", "takes a kit alone (no scene, no --kit)");
+                const fs::path out =
+                    parityDir.empty() ? fs::path(compareDir) / "report" : fs::path(parityDir);
+                ParityReport r = compareParityKit(compareDir, out);
+                std::printf("%s\nwrote %s\n", r.summary().c_str(), (out / "summary.json").c_str());
+                return r.replayDiffering == 0 ? 0 : 2;
+            }
+            if (kitDir.empty() && parityDir.empty())
+                throw InputError("turf parity", "-o",
+                                 "give -o DIR (compare here), --kit DIR or --compare KIT");
             Scene s = sceneOrDefault(parityScene);
             Frame frame = loadFrame(s);
+            if (!kitDir.empty()) {
+                std::error_code ec;
+                const fs::path runner = fs::read_symlink("/proc/self/exe", ec).parent_path() / "turf-replay";
+                const nlohmann::json about = {
+                    {"scene", parityScene.empty() ? "(default)" : parityScene},
+                    {"turf_version", TURF_VERSION},
+                    {"frame", {{"width", s.camera.width}, {"height", s.camera.height}}}};
+                const std::uint64_t n = writeParityKit(frame, kitDir, runner, about);
+                std::printf(
+                    "wrote the replay kit %s (%llu grass fragments); run %s/turf-replay there, then "
+                    "turf parity --compare %s\n",
+                    kitDir.c_str(), (unsigned long long)n, kitDir.c_str(), kitDir.c_str());
+                if (parityDir.empty()) return 0;
+            }
             ParityReport r = runParity(frame, parityDir);
             std::printf("%s\nwrote %s\n", r.summary().c_str(),
                         (std::filesystem::path(parityDir) / "summary.json").c_str());

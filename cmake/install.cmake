@@ -18,7 +18,8 @@ install(TARGETS ${_turf_libs} EXPORT turfTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/turf)
 if(TARGET turf)
-  install(TARGETS turf RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  # turf-replay beside turf: `turf parity --kit` copies it into the kit.
+  install(TARGETS turf turf-replay RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
 foreach(_dir base shaders btf scene bake truth raster gpu lab)
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/${_dir}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/turf/${_dir}

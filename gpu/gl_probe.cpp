@@ -4,6 +4,7 @@
 
 #include <epoxy/gl.h>
 
+#include "gpu/gl_objects.h"
 #include "gpu/gl_program.h"
 
 namespace turf::gpu {

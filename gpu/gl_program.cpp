@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include "gpu/gl_objects.h"
+
 namespace turf::gpu {
 
 std::string readShaderFile(const std::string& name) {
@@ -43,42 +45,19 @@ std::string stageSource(const ShaderStage& stage, const std::string& defines) {
     return src;
 }
 
-GLuint compileShader(GLenum type, const std::string& source, const std::string& what) {
-    const char* text = source.c_str();
-    GLuint sh = glCreateShader(type);
-    glShaderSource(sh, 1, &text, nullptr);
-    glCompileShader(sh);
-    GLint ok = 0;
-    glGetShaderiv(sh, GL_COMPILE_STATUS, &ok);
-    if (!ok) {
-        char log[8192];
-        glGetShaderInfoLog(sh, sizeof log, nullptr, log);
-        glDeleteShader(sh);
-        throw std::runtime_error("GLSL compile error in " + what + ": " + log);
-    }
-    return sh;
-}
-
 GLuint buildProgram(const std::vector<ShaderStage>& stages, const std::string& defines) {
-    GLuint prog = glCreateProgram();
     std::vector<GLuint> shaders;
-    for (const ShaderStage& st : stages) {
-        std::string files;
-        for (const auto& f : st.files) files += f + " ";
-        GLuint sh = compileShader(st.type, stageSource(st, defines), "[" + files + "]");
-        glAttachShader(prog, sh);
-        shaders.push_back(sh);
+    try {
+        for (const ShaderStage& st : stages) {
+            std::string files;
+            for (const auto& f : st.files) files += f + " ";
+            shaders.push_back(compileShader(st.type, stageSource(st, defines), "[" + files + "]"));
+        }
+    } catch (...) {
+        for (GLuint sh : shaders) glDeleteShader(sh);
+        throw;
     }
-    glLinkProgram(prog);
-    GLint ok = 0;
-    glGetProgramiv(prog, GL_LINK_STATUS, &ok);
-    for (GLuint sh : shaders) glDeleteShader(sh);
-    if (!ok) {
-        char log[8192];
-        glGetProgramInfoLog(prog, sizeof log, nullptr, log);
-        throw std::runtime_error(std::string("GLSL link error: ") + log);
-    }
-    return prog;
+    return linkProgram(shaders);
 }
 
 }  // namespace turf::gpu

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include <epoxy/gl.h>
+#include "gpu/gl_api.h"
 
 namespace turf::gpu {
 
@@ -29,9 +29,6 @@ struct ShaderStage {
 // renderer and by the tests that compile every stage offline.
 enum class Program { Grass, GrassReplay, Lambert, ShadowCaster };
 std::vector<ShaderStage> programStages(Program program);
-
-// Compiles one stage; throws with the driver's log, naming `what`.
-GLuint compileShader(GLenum type, const std::string& source, const std::string& what);
 
 // Compiles and links; on failure throws with the driver's log and the
 // stage's file list.

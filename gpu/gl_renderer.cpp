@@ -2,14 +2,16 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstring>
 #include <iterator>
 #include <stdexcept>
 #include <string>
 
-#include <epoxy/gl.h>
 #include <glm/gtc/type_ptr.hpp>
 
+#include "gpu/gl_objects.h"
 #include "gpu/gl_program.h"
+#include "gpu/replay_frame.h"  // grassTextures
 #include "scene/pixel_samples.h"
 
 namespace turf::gpu {
@@ -66,22 +68,9 @@ void release(GpuMesh& m) {
     glDeleteVertexArrays(1, &m.vao);
 }
 
-// Integer fetches only: nearest filtering with no mipmaps keeps the texture
-// complete (an incomplete one would read as zero).
 GLuint texture(GLenum target, GLenum internal, GLenum format, GLenum type, int w, int h, int d,
                const void* data) {
-    GLuint t;
-    glGenTextures(1, &t);
-    glBindTexture(target, t);
-    glTexParameteri(target, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-    glTexParameteri(target, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-    glTexParameteri(target, GL_TEXTURE_MAX_LEVEL, 0);
-    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-    if (target == GL_TEXTURE_3D || target == GL_TEXTURE_2D_ARRAY)
-        glTexImage3D(target, 0, GLint(internal), w, h, d, 0, format, type, data);
-    else
-        glTexImage2D(target, 0, GLint(internal), w, h, 0, format, type, data);
-    return t;
+    return uploadTexture({target, internal, format, type, w, h, d, data, 0});
 }
 
 GLint loc(GLuint prog, const char* name) {
@@ -131,52 +120,19 @@ const char* kSamplers[] = {"u_viewTopology", "u_viewPoints", "u_lightTopology", 
                            "u_weightsY",     "u_weightsCb",  "u_weightsCr",     "u_depthMaps",
                            "u_skyMaps"};
 constexpr int kSamplerCount = int(std::size(kSamplers));
-constexpr int kShadowUnit = kSamplerCount;         // 13
-constexpr int kReplayInputUnit = kShadowUnit + 1;  // 14: of the 16 units GL 4.5 guarantees
+constexpr int kShadowUnit = kSamplerCount;  // 13
 
 }  // namespace
 
 namespace {
 
-struct Target {
-    GLuint fbo = 0, depth = 0;
-    std::vector<GLuint> colors;
-    Target(int w, int h, int colorCount, GLenum colorFormat = GL_RGBA32F) {
-        glGenFramebuffers(1, &fbo);
-        glBindFramebuffer(GL_FRAMEBUFFER, fbo);
-        std::vector<GLenum> bufs;
-        for (int i = 0; i < colorCount; ++i) {
-            GLuint c;
-            glGenTextures(1, &c);
-            glBindTexture(GL_TEXTURE_2D, c);
-            glTexImage2D(GL_TEXTURE_2D, 0, GLint(colorFormat), w, h, 0, GL_RGBA, GL_FLOAT, nullptr);
-            glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-            glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-            glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, 0);
-            glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0 + i, GL_TEXTURE_2D, c, 0);
-            colors.push_back(c);
-            bufs.push_back(GL_COLOR_ATTACHMENT0 + i);
-        }
-        glDrawBuffers(GLsizei(bufs.size()), bufs.data());
-        glGenTextures(1, &depth);
-        glBindTexture(GL_TEXTURE_2D, depth);
-        glTexImage2D(GL_TEXTURE_2D, 0, GL_DEPTH_COMPONENT32F, w, h, 0, GL_DEPTH_COMPONENT, GL_FLOAT, nullptr);
-        glFramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, depth, 0);
-        if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
-            throw std::runtime_error("float render target incomplete");
-        glViewport(0, 0, w, h);
-    }
-    ~Target() {
-        glBindFramebuffer(GL_FRAMEBUFFER, 0);
-        glDeleteTextures(GLsizei(colors.size()), colors.data());
-        glDeleteTextures(1, &depth);
-        glDeleteFramebuffers(1, &fbo);
-    }
-    std::vector<glm::vec4> readColor(int i, int w, int h) {
-        std::vector<glm::vec4> px(std::size_t(w) * h);
-        glReadBuffer(GL_COLOR_ATTACHMENT0 + i);
-        glPixelStorei(GL_PACK_ALIGNMENT, 1);
-        glReadPixels(0, 0, w, h, GL_RGBA, GL_FLOAT, px.data());
+// A float target read back as vec4 pixels.
+struct Target : FloatTarget {
+    using FloatTarget::FloatTarget;
+    std::vector<glm::vec4> readColor(int i, int, int) const {
+        const std::vector<float> f = read(i);
+        std::vector<glm::vec4> px(f.size() / 4);
+        std::memcpy(px.data(), f.data(), f.size() * sizeof(float));
         return px;
     }
 };
@@ -187,7 +143,7 @@ struct GlRenderer::Impl {
     const Frame* frame;
     // The grass program twice: writing gl_FragDepth (depth offset on) or not,
     // so that a scene without occluders keeps early depth rejection.
-    GLuint grassProgram = 0, grassDepthProgram = 0, grassReplay = 0, lambertProgram = 0, casterProgram = 0;
+    GLuint grassProgram = 0, grassDepthProgram = 0, lambertProgram = 0, casterProgram = 0;
     std::vector<GLuint> textures;  // in kSamplers order
     GpuMesh proxy, soil;
     std::vector<GpuMesh> occluders;
@@ -236,7 +192,6 @@ struct GlRenderer::Impl {
             std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     }
     int shadowSize = 0;
-    GLuint replayQuad = 0, replayVbo = 0;
     std::unique_ptr<Target> target;  // kept between frames (the viewer)
     int targetW = 0, targetH = 0;
 
@@ -295,46 +250,14 @@ GlRenderer::GlRenderer(const Frame& f) : impl_(std::make_unique<Impl>()) {
     m.frame = &f;
     m.grassProgram = buildProgram(programStages(Program::Grass));
     m.grassDepthProgram = buildProgram(programStages(Program::Grass), "#define TURF_WRITES_DEPTH 1\n");
-    m.grassReplay = buildProgram(programStages(Program::GrassReplay));
     m.lambertProgram = buildProgram(programStages(Program::Lambert));
     m.casterProgram = buildProgram(programStages(Program::ShadowCaster));
-    const BtfTextures& t = f.btf;
-    auto topo = [&](const DirectionTextures& d) {
-        return texture(GL_TEXTURE_2D, GL_RGBA32I, GL_RGBA_INTEGER, GL_INT, d.width, d.topologyRows, 1,
-                       d.topology.data());
-    };
-    auto pts = [&](const DirectionTextures& d) {
-        return texture(GL_TEXTURE_2D, GL_RGBA32F, GL_RGBA, GL_FLOAT, d.width, d.pointRows, 1,
-                       d.points.data());
-    };
-    m.textures = {
-        topo(t.views), pts(t.views), topo(t.lights), pts(t.lights),
-        texture(GL_TEXTURE_2D, GL_RGBA32F, GL_RGBA, GL_FLOAT, t.atlasWidth, t.height, 1, t.mean.data())};
-    // The tile's textures are atlases of the pyramid's levels (t.atlasWidth wide).
-    for (int c = 0; c < 3; ++c)
-        m.textures.push_back(texture(GL_TEXTURE_3D, GL_RGBA32F, GL_RGBA, GL_FLOAT, t.atlasWidth, t.height,
-                                     t.groups[c], t.eigen[c].data()));
-    for (int c = 0; c < 3; ++c)
-        m.textures.push_back(texture(GL_TEXTURE_2D, GL_RGBA32F, GL_RGBA, GL_FLOAT, t.groups[c], t.numImages,
-                                     1, t.weights[c].data()));
-    m.textures.push_back(texture(GL_TEXTURE_3D, GL_RG32F, GL_RG, GL_FLOAT, t.atlasWidth, t.height, t.numViews,
-                                 t.depth.data()));
-    m.textures.push_back(texture(GL_TEXTURE_3D, GL_RGBA32F, GL_RGBA, GL_FLOAT, t.atlasWidth, t.height,
-                                 t.numViews, t.sky.data()));
+    for (const ReplayTexture& t : grassTextures(f)) m.textures.push_back(uploadTexture(t.spec));
     const float one = 1.0f;
     m.noShadow = texture(GL_TEXTURE_2D, GL_R32F, GL_RED, GL_FLOAT, 1, 1, 1, &one);
     m.proxy = upload(f.geometry.proxy, MeshKind::Grass);
     m.soil = upload(f.geometry.soil, MeshKind::Soil);
     for (const Mesh& o : f.geometry.occluders) m.occluders.push_back(upload(o, MeshKind::Occluder));
-    const float quad[12] = {-1, -1, 1, -1, 1, 1, -1, -1, 1, 1, -1, 1};
-    glGenVertexArrays(1, &m.replayQuad);
-    glBindVertexArray(m.replayQuad);
-    glGenBuffers(1, &m.replayVbo);
-    glBindBuffer(GL_ARRAY_BUFFER, m.replayVbo);
-    glBufferData(GL_ARRAY_BUFFER, sizeof quad, quad, GL_STATIC_DRAW);
-    glEnableVertexAttribArray(0);
-    glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 0, nullptr);
-    glBindVertexArray(0);
     updateUniforms(f);
 }
 
@@ -346,12 +269,9 @@ GlRenderer::~GlRenderer() {
     release(m.proxy);
     release(m.soil);
     for (auto& o : m.occluders) release(o);
-    glDeleteBuffers(1, &m.replayVbo);
-    glDeleteVertexArrays(1, &m.replayQuad);
     glDeleteProgram(m.grassProgram);
     glDeleteProgram(m.grassDepthProgram);
     m.target.reset();
-    glDeleteProgram(m.grassReplay);
     glDeleteProgram(m.lambertProgram);
     glDeleteProgram(m.casterProgram);
 }
@@ -392,7 +312,6 @@ void GlRenderer::updateUniforms(const Frame& f) {
     impl_->frame = &f;
     setGrassUniforms(impl_->grassProgram, f.grass);
     setGrassUniforms(impl_->grassDepthProgram, f.grass);
-    setGrassUniforms(impl_->grassReplay, f.grass);
 }
 
 GlImage GlRenderer::render(bool readBack, int windowWidth, int windowHeight) {
@@ -459,57 +378,6 @@ GlImage GlRenderer::render(bool readBack, int windowWidth, int windowHeight) {
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
     glBindVertexArray(0);
     return img;
-}
-
-ReplayOutput GlRenderer::replay(const std::vector<float>& in, int W, int H,
-                                const std::vector<float>& shadowMap, int shadowSize,
-                                const GrassUniforms* uniforms) {
-    Impl& m = *impl_;
-    setGrassUniforms(m.grassReplay, uniforms ? *uniforms : m.frame->grass);
-    // The capture's four texels as the four layers of one RGBA32F array
-    // texture (replay.frag reads them back).
-    std::vector<glm::vec4> planes(std::size_t(W) * H * 4);
-    const std::size_t N = std::size_t(W) * H;
-    for (std::size_t i = 0; i < N; ++i) {
-        const shader::GrassCapture c = shader::captureFromFloats(&in[i * shader::kCaptureFloats]);
-        planes[i] = c.t0;
-        planes[N + i] = c.t1;
-        planes[2 * N + i] = c.t2;
-        planes[3 * N + i] = c.t3;
-    }
-    GLuint inputs = texture(GL_TEXTURE_2D_ARRAY, GL_RGBA32F, GL_RGBA, GL_FLOAT, W, H, 4, planes.data());
-    // The oracle's shadow map: replay compares the fragment stage alone,
-    // so the casters' rasterization must not enter it.
-    if (shadowMap.size() != std::size_t(shadowSize) * shadowSize || shadowSize < 1)
-        throw std::runtime_error("replay: the shadow map is not size x size floats");
-    GLuint shadow =
-        texture(GL_TEXTURE_2D, GL_R32F, GL_RED, GL_FLOAT, shadowSize, shadowSize, 1, shadowMap.data());
-    Target target(W, H, 2);
-    glBindFramebuffer(GL_FRAMEBUFFER, target.fbo);
-    glViewport(0, 0, W, H);
-    glDisable(GL_DEPTH_TEST);
-    glUseProgram(m.grassReplay);
-    m.bindGrassTextures(m.grassReplay);
-    glActiveTexture(GL_TEXTURE0 + kShadowUnit);
-    glBindTexture(GL_TEXTURE_2D, shadow);
-    glActiveTexture(GL_TEXTURE0 + kReplayInputUnit);
-    glBindTexture(GL_TEXTURE_2D_ARRAY, inputs);
-    glProgramUniform1i(m.grassReplay, loc(m.grassReplay, "u_inputs"), kReplayInputUnit);
-    glBindVertexArray(m.replayQuad);
-    glDrawArrays(GL_TRIANGLES, 0, 6);
-    glFinish();
-    ReplayOutput out;
-    out.color = target.readColor(0, W, H);
-    auto dk = target.readColor(1, W, H);
-    for (const auto& v : dk) {
-        out.depth.push_back(v.x);
-        out.keep.push_back(v.y > 0.5f);
-    }
-    glDeleteTextures(1, &inputs);
-    glDeleteTextures(1, &shadow);
-    glBindVertexArray(0);
-    glEnable(GL_DEPTH_TEST);
-    return out;
 }
 
 }  // namespace turf::gpu

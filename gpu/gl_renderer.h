@@ -1,6 +1,7 @@
 // The GL back end: uploads a Frame (the same packed textures, meshes and
 // uniform values the oracle uses), draws it into float colour and depth
-// targets and reads it back. Also runs fragment replay (docs/design.md §4.1).
+// targets and reads it back. Fragment replay (docs/design.md §4.1) is
+// gpu/replay_job.h.
 #pragma once
 
 #include <memory>
@@ -17,14 +18,9 @@ struct GlImage {
     int width = 0, height = 0;
     std::vector<glm::vec4> color;  // bottom row first, as glReadPixels
     std::vector<float> depth;
-    double milliseconds = 0;        // draw + finish of every pass, without upload or read-back (shadow pass included)
+    double milliseconds =
+        0;  // draw + finish of every pass, without upload or read-back (shadow pass included)
     double shadowMilliseconds = 0;  // the shadow pass alone
-};
-
-struct ReplayOutput {
-    std::vector<glm::vec4> color;
-    std::vector<float> depth;
-    std::vector<std::uint8_t> keep;
 };
 
 class GlRenderer {
@@ -38,15 +34,6 @@ public:
     // Draws the frame; reads it back unless told not to, and blits it to the
     // current window's framebuffer when a window size is given.
     GlImage render(bool readBack = true, int windowWidth = 0, int windowHeight = 0);
-    // `inputs` holds 16 floats per pixel (the oracle's capture layout,
-    // shader::kCaptureFloats: uv, viewLocal, lightLocal, worldPos, the soil's
-    // curvature, fragCoord.z), bottom row first; `shadowMap` is the oracle's
-    // (raster::renderShadowMap: shadowSize^2 floats, 1 x 1 without shadows);
-    // `uniforms`: the pass the inputs were captured in (supersampling:
-    // raster::RenderOutput::captureUniforms), the frame's when null.
-    ReplayOutput replay(const std::vector<float>& inputs, int width, int height,
-                        const std::vector<float>& shadowMap, int shadowSize,
-                        const GrassUniforms* uniforms = nullptr);
     // The GrassParams fields as the C++ side sets them, and the ones the
     // linked GL program has (sorted): a test holds the two equal.
     static std::vector<std::string> grassUniformNames();

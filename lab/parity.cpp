@@ -5,28 +5,19 @@
 #include <cmath>
 #include <cstdio>
 
+#include "base/error.h"
 #include "base/files.h"
 #include "base/float_image.h"
 #include "base/picture_text.h"
 #include "gpu/gl_context.h"
 #include "gpu/gl_renderer.h"
+#include "gpu/replay_frame.h"
+#include "gpu/replay_kit.h"
 #include "raster/renderer.h"
 
 namespace turf {
 
 namespace fs = std::filesystem;
-
-std::uint32_t ulpDistance(float a, float b) {
-    if (std::isnan(a) && std::isnan(b)) return 0;
-    if (std::isnan(a) || std::isnan(b)) return 0xFFFFFFFFu;
-    auto key = [](float f) {
-        std::int64_t i = std::bit_cast<std::int32_t>(f);
-        return i < 0 ? std::int64_t(0x80000000LL) - i : std::int64_t(0x80000000LL) + i;
-    };
-    std::int64_t d = key(a) - key(b);
-    d = d < 0 ? -d : d;
-    return std::uint32_t(std::min<std::int64_t>(d, 0xFFFFFFFFLL));
-}
 
 namespace {
 
@@ -100,15 +91,93 @@ void writeHeatmap(const fs::path& p, int W, int H, const std::vector<glm::vec3>&
     writePngSrgb(p, img);
 }
 
+// The grass fragments of a frame as fragment replay's grid: fragment k at
+// grid pixel k (row-major from the bottom row, kReplayGridWidth wide), the
+// oracle's captured inputs and its outputs, and the frame pixel it came
+// from. Only grass fragments are replayed (a kit holds nothing else).
+constexpr int kReplayGridWidth = 256;
+
+struct ReplayCapture {
+    int width = 1, height = 1;
+    std::vector<float> inputs;               // shader::kCaptureFloats per grid pixel
+    std::vector<std::uint32_t> pixels;       // per fragment
+    std::vector<std::vector<float>> oracle;  // colour; (depth, keep, 0, 1): RGBA per grid pixel
+};
+
+ReplayCapture captureReplay(const Frame& frame, const raster::RenderOutput& cpu) {
+    ReplayCapture c;
+    const int drawId = raster::grassDrawIndex(frame);
+    for (std::size_t i = 0; i < cpu.coverage.draw.size(); ++i)
+        if (cpu.coverage.draw[i] == drawId) c.pixels.push_back(std::uint32_t(i));
+    const std::size_t n = c.pixels.size();
+    c.width = int(std::clamp<std::size_t>(n, 1, kReplayGridWidth));
+    c.height = int(std::max<std::size_t>(1, (n + kReplayGridWidth - 1) / kReplayGridWidth));
+    const std::size_t cells = std::size_t(c.width) * c.height;
+    c.inputs.assign(cells * shader::kCaptureFloats, 0.0f);
+    c.oracle.assign(2, std::vector<float>(cells * 4, 0.0f));
+    for (std::size_t k = 0; k < n; ++k) {
+        const std::size_t i = c.pixels[k];
+        std::copy_n(&cpu.fb.capture[i * shader::kCaptureFloats], shader::kCaptureFloats,
+                    &c.inputs[k * shader::kCaptureFloats]);
+        const shader::GrassFragment o =
+            raster::shadeGrass(frame, cpu.shadowMap, cpu.captureUniforms, raster::capturedInputs(cpu.fb, i));
+        for (int j = 0; j < 4; ++j) c.oracle[0][4 * k + std::size_t(j)] = o.color[j];
+        c.oracle[1][4 * k] = o.depth;
+        c.oracle[1][4 * k + 1] = o.keep ? 1.0f : 0.0f;
+        c.oracle[1][4 * k + 3] = 1.0f;
+    }
+    return c;
+}
+
+raster::RenderOutput renderForParity(const Frame& frame) {
+    raster::RenderOptions opt;
+    opt.captureGrass = true;
+    opt.coverage = true;
+    return raster::renderCpu(frame, opt);
+}
+
+// Replay's statistics and heat-map: each fragment's worst ULP, and its
+// largest difference in 8-bit sRGB (what a viewer of the picture sees).
+void addReplay(ParityReport& r, const std::vector<std::vector<float>>& oracle,
+               const std::vector<std::vector<float>>& gl, const std::vector<std::uint32_t>& pixels,
+               std::vector<glm::vec3>& heatmap) {
+    const std::vector<std::uint32_t> ulp = gpu::fragmentUlp(oracle, gl, pixels.size());
+    std::vector<int> srgb(ulp.size(), 0);
+    for (std::size_t k = 0; k < ulp.size(); ++k) {
+        ++r.replayPixels;
+        r.replayDiffering += ulp[k] != 0;
+        r.replayMaxUlp = std::max(r.replayMaxUlp, ulp[k]);
+        r.replayUlpHistogram[std::size_t(bucket(ulp[k]))]++;
+        heatmap[pixels[k]] = heat(bucket(ulp[k]));
+        for (std::size_t c = 0; c < 3; ++c)
+            srgb[k] = std::max(srgb[k], std::abs(int(encodeSrgb8(oracle[0][4 * k + c])) -
+                                                 int(encodeSrgb8(gl[0][4 * k + c]))));
+    }
+    if (!srgb.empty()) {
+        r.replayMaxSrgb8 = *std::max_element(srgb.begin(), srgb.end());
+        const std::size_t q = std::size_t(0.999 * double(srgb.size() - 1));
+        std::nth_element(srgb.begin(), srgb.begin() + std::ptrdiff_t(q), srgb.end());
+        r.replayP999Srgb8 = srgb[q];
+    }
+}
+
+void writeReplayHeatmap(const fs::path& p, int W, int H, const std::vector<glm::vec3>& heatmap) {
+    writeHeatmap(p, W, H, heatmap, "ULP, GL against the oracle:",
+                 {{kNotReplayed, "not grass"},
+                  {heat(0), "0"},
+                  {heat(1), "1"},
+                  {heat(2), "2-3"},
+                  {heat(3), "4-15"},
+                  {heat(4), "16-255"},
+                  {heat(5), ">=256"}});
+}
+
 }  // namespace
 
 ParityReport runParity(const Frame& frame, const fs::path& dir) {
     ParityReport r;
     const int W = frame.scene.camera.width, H = frame.scene.camera.height;
-    raster::RenderOptions opt;
-    opt.captureGrass = true;
-    opt.coverage = true;
-    raster::RenderOutput cpu = raster::renderCpu(frame, opt);
+    raster::RenderOutput cpu = renderForParity(frame);
     r.cpuMs = cpu.milliseconds;
 
     gpu::GlContext ctx(W, H);
@@ -119,26 +188,15 @@ ParityReport runParity(const Frame& frame, const fs::path& dir) {
     r.glMs = img.milliseconds;
 
     // 1. Fragment replay: the oracle's grass inputs through the GL fragment
-    //    stage.
+    //    stage, the same job a kit holds (gpu/replay_job.h).
     const std::size_t N = std::size_t(W) * H;
     std::vector<glm::vec3> replayHeat(N, kNotReplayed);
     {
-        const int drawId = raster::grassDrawIndex(frame);
-        gpu::ReplayOutput rep = gl.replay(cpu.fb.capture, W, H, cpu.shadowMap.depth, cpu.shadowMap.size,
-                                             &cpu.captureUniforms);
-        for (std::size_t i = 0; i < N; ++i) {
-            if (cpu.coverage.draw[i] != drawId) continue;
-            const shader::GrassFragment o =
-                raster::shadeGrass(frame, cpu.shadowMap, cpu.captureUniforms, raster::capturedInputs(cpu.fb, i));
-            std::uint32_t worst = o.keep == bool(rep.keep[i]) ? 0 : 0xFFFFFFFFu;
-            for (int k = 0; k < 4; ++k) worst = std::max(worst, ulpDistance(o.color[k], rep.color[i][k]));
-            worst = std::max(worst, ulpDistance(o.depth, rep.depth[i]));
-            ++r.replayPixels;
-            r.replayDiffering += worst != 0;
-            r.replayMaxUlp = std::max(r.replayMaxUlp, worst);
-            r.replayUlpHistogram[bucket(worst)]++;
-            replayHeat[i] = heat(bucket(worst));
-        }
+        const ReplayCapture c = captureReplay(frame, cpu);
+        const gpu::ReplayResult rep =
+            gpu::runReplayJob(gpu::makeReplayJob(frame, cpu.captureUniforms, c.inputs, c.width, c.height,
+                                                 cpu.shadowMap.depth, cpu.shadowMap.size));
+        addReplay(r, c.oracle, rep.outputs, c.pixels, replayHeat);
     }
 
     // 2. Whole pipeline.
@@ -194,14 +252,7 @@ ParityReport runParity(const Frame& frame, const fs::path& dir) {
     }
     if (!dir.empty()) {
         fs::create_directories(dir);
-        writeHeatmap(dir / "replay_ulp.png", W, H, replayHeat, "ULP, GL against the oracle:",
-                     {{kNotReplayed, "not grass"},
-                      {heat(0), "0"},
-                      {heat(1), "1"},
-                      {heat(2), "2-3"},
-                      {heat(3), "4-15"},
-                      {heat(4), "16-255"},
-                      {heat(5), ">=256"}});
+        writeReplayHeatmap(dir / "replay_ulp.png", W, H, replayHeat);
         writeHeatmap(dir / "pipeline_diff.png", W, H, pipeHeat, "pixels, GL against the oracle:",
                      {{glm::vec3(0), "same bits"},
                       {kClipped, "clipped triangle"},
@@ -212,39 +263,91 @@ ParityReport runParity(const Frame& frame, const fs::path& dir) {
     return r;
 }
 
+std::uint64_t writeParityKit(const Frame& frame, const fs::path& dir, const fs::path& runner,
+                             const nlohmann::json& about) {
+    const raster::RenderOutput cpu = renderForParity(frame);
+    ReplayCapture c = captureReplay(frame, cpu);
+    gpu::ReplayKit kit;
+    kit.job = gpu::makeReplayJob(frame, cpu.captureUniforms, c.inputs, c.width, c.height, cpu.shadowMap.depth,
+                                 cpu.shadowMap.size);
+    kit.fragments = c.pixels.size();
+    kit.frameWidth = frame.scene.camera.width;
+    kit.frameHeight = frame.scene.camera.height;
+    kit.pixels = std::move(c.pixels);
+    kit.oracle = std::move(c.oracle);
+    kit.about = about;
+    gpu::writeReplayKit(dir, kit, runner);
+    return kit.fragments;
+}
+
+ParityReport compareParityKit(const fs::path& kitDir, const fs::path& out) {
+    gpu::ReplayKit kit;
+    nlohmann::json run;
+    std::vector<std::vector<float>> gpuOut;
+    try {
+        kit = gpu::readReplayKit(kitDir);
+        gpuOut = gpu::readGpuOutputs(kitDir, kit, &run);
+    } catch (const gpu::KitError& e) {
+        throw InputError(kitDir.string(), "--compare", e.what());
+    }
+    ParityReport r;
+    r.hasPipeline = false;
+    r.renderer = run.value("renderer", std::string("(unknown)"));
+    r.context = run.value("context", std::string("(unknown)"));
+    r.glMs = run.value("milliseconds", 0.0);
+    const int W = kit.frameWidth, H = kit.frameHeight;
+    std::vector<glm::vec3> heatmap(std::size_t(W) * H, kNotReplayed);
+    addReplay(r, kit.oracle, gpuOut, kit.pixels, heatmap);
+    fs::create_directories(out);
+    writeReplayHeatmap(out / "replay_ulp.png", W, H, heatmap);
+    nlohmann::json j = r.toJson();
+    j["kit"] = kit.about;
+    writeFileAtomic(out / "summary.json", j.dump(2) + "\n");
+    return r;
+}
+
 nlohmann::json ParityReport::toJson() const {
-    return {{"renderer", renderer},
-            {"context", context},
-            {"replay",
-             {{"pixels", replayPixels},
-              {"differing", replayDiffering},
-              {"max_ulp", replayMaxUlp},
-              {"ulp_histogram",
-               {{"0", replayUlpHistogram[0]},
-                {"1", replayUlpHistogram[1]},
-                {"2-3", replayUlpHistogram[2]},
-                {"4-15", replayUlpHistogram[3]},
-                {"16-255", replayUlpHistogram[4]},
-                {">=256", replayUlpHistogram[5]}}}}},
-            {"pipeline",
-             {{"pixels", pixels},
-              {"coverage_differing", coverageDiffering},
-              {"color_differing", colorDiffering},
-              {"depth_differing", depthDiffering},
-              {"covered", coveredPixels},
-              {"compared", comparedPixels},
-              {"differing_clipped_triangle", differingClipped},
-              {"differing_triangle_edge", differingEdge},
-              {"differing_other", differingOther},
-              {"max_color_error", maxColorError},
-              {"p999_color_error", p999ColorError},
-              {"max_depth_error", maxDepthError}}},
-            {"cpu_ms", cpuMs},
-            {"gl_ms", glMs}};
+    nlohmann::json j = {{"renderer", renderer},
+                        {"context", context},
+                        {"replay",
+                         {{"pixels", replayPixels},
+                          {"differing", replayDiffering},
+                          {"max_ulp", replayMaxUlp},
+                          {"max_srgb8_error", replayMaxSrgb8},
+                          {"p999_srgb8_error", replayP999Srgb8},
+                          {"ulp_histogram",
+                           {{"0", replayUlpHistogram[0]},
+                            {"1", replayUlpHistogram[1]},
+                            {"2-3", replayUlpHistogram[2]},
+                            {"4-15", replayUlpHistogram[3]},
+                            {"16-255", replayUlpHistogram[4]},
+                            {">=256", replayUlpHistogram[5]}}}}},
+                        {"cpu_ms", cpuMs},
+                        {"gl_ms", glMs}};
+    if (hasPipeline)
+        j["pipeline"] = {{"pixels", pixels},
+                         {"coverage_differing", coverageDiffering},
+                         {"color_differing", colorDiffering},
+                         {"depth_differing", depthDiffering},
+                         {"covered", coveredPixels},
+                         {"compared", comparedPixels},
+                         {"differing_clipped_triangle", differingClipped},
+                         {"differing_triangle_edge", differingEdge},
+                         {"differing_other", differingOther},
+                         {"max_color_error", maxColorError},
+                         {"p999_color_error", p999ColorError},
+                         {"max_depth_error", maxDepthError}};
+    return j;
 }
 
 std::string ParityReport::summary() const {
     char buf[768];
+    if (!hasPipeline) {
+        std::snprintf(buf, sizeof buf, "replay on %s: %llu/%llu fragments differ (max %u ULP)",
+                      renderer.c_str(), (unsigned long long)replayDiffering, (unsigned long long)replayPixels,
+                      replayMaxUlp);
+        return buf;
+    }
     std::snprintf(
         buf, sizeof buf,
         "parity on %s: replay %llu/%llu pixels differ (max %u ULP); pipeline %llu coverage, %llu colour, "

@@ -8,6 +8,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "base/ulp.h"
+
 #include "scene/frame.h"
 
 namespace turf {
@@ -16,6 +18,7 @@ struct ParityReport {
     // Fragment replay.
     std::uint64_t replayPixels = 0, replayDiffering = 0;
     std::uint32_t replayMaxUlp = 0;
+    int replayMaxSrgb8 = 0, replayP999Srgb8 = 0;        // colour, in 8-bit sRGB levels
     std::array<std::uint64_t, 6> replayUlpHistogram{};  // 0, 1, 2-3, 4-15, 16-255, >= 256
     // Whole pipeline.
     std::uint64_t pixels = 0, coverageDiffering = 0, colorDiffering = 0, depthDiffering = 0;
@@ -27,6 +30,7 @@ struct ParityReport {
     std::string renderer;
     std::string context;  // how the GL context was made (GlContext::description)
     double cpuMs = 0, glMs = 0;
+    bool hasPipeline = true;  // false for a kit's comparison: replay only
     nlohmann::json toJson() const;
     std::string summary() const;  // one line
 };
@@ -35,8 +39,14 @@ struct ParityReport {
 // and summary.json into `dir` when it is not empty.
 ParityReport runParity(const Frame& frame, const std::filesystem::path& dir);
 
-// Distance in units in the last place between two floats (0 for equal bits,
-// for +0/-0, and for two NaNs).
-std::uint32_t ulpDistance(float a, float b);
+// `turf parity SCENE --kit DIR`: the oracle's side of fragment replay as a
+// portable kit (gpu/replay_kit.h) with `runner` (turf-replay) copied in;
+// needs no GL. Returns the number of grass fragments in it.
+std::uint64_t writeParityKit(const Frame& frame, const std::filesystem::path& dir,
+                             const std::filesystem::path& runner, const nlohmann::json& about);
+
+// `turf parity --compare DIR`: turf-replay's outputs in DIR/gpu against the
+// kit's oracle; writes replay_ulp.png and summary.json into `out`.
+ParityReport compareParityKit(const std::filesystem::path& kitDir, const std::filesystem::path& out);
 
 }  // namespace turf

@@ -85,6 +85,13 @@ add_test(NAME Labels.BenchTableColumnsLineUp COMMAND ${_labels} bench)
 set_tests_properties(Labels.EffectsLineSaysWhereEachDecisionCameFrom Labels.ParityHeatmapsHaveALegend
                      Labels.BenchTableColumnsLineUp
                      PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77 ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+# The portable replay kit and scripts/gpu-parity (tests/kit_test.sh); 77 = skipped.
+set(_kit ${CMAKE_CURRENT_SOURCE_DIR}/kit_test.sh $<TARGET_FILE:turf> ${PROJECT_SOURCE_DIR})
+add_test(NAME Kit.ReplaysBitIdenticalFromAnEmptyFolder COMMAND ${_kit} kit)
+add_test(NAME Kit.GpuParityBundleOfEveryParityScene COMMAND ${_kit} bundle)
+set_tests_properties(Kit.ReplaysBitIdenticalFromAnEmptyFolder Kit.GpuParityBundleOfEveryParityScene
+                     PROPERTIES TIMEOUT 400 SKIP_RETURN_CODE 77
+                     ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0;TURF_SANITIZED=${TURF_SANITIZE}")
 # The layering of docs/design.md §7, checked on every #include.
 add_test(NAME Layering.IncludesFollowTheGraph COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/layering_test.sh ${PROJECT_SOURCE_DIR})
 turf_test(silhouette_test)

@@ -1,0 +1,26 @@
+// Distance between two floats in units in the last place: 0 for equal bits,
+// for +0 and -0, and for two NaNs; the largest value when one only is NaN.
+// Header-only, so that turf-replay (which links none of turf's libraries)
+// counts differences the same way.
+#pragma once
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstdint>
+
+namespace turf {
+
+inline std::uint32_t ulpDistance(float a, float b) {
+    if (std::isnan(a) && std::isnan(b)) return 0;
+    if (std::isnan(a) || std::isnan(b)) return 0xFFFFFFFFu;
+    auto key = [](float f) {
+        std::int64_t i = std::bit_cast<std::int32_t>(f);
+        return i < 0 ? std::int64_t(0x80000000LL) - i : std::int64_t(0x80000000LL) + i;
+    };
+    std::int64_t d = key(a) - key(b);
+    d = d < 0 ? -d : d;
+    return std::uint32_t(std::min<std::int64_t>(d, 0xFFFFFFFFLL));
+}
+
+}  // namespace turf

@@ -1,0 +1,28 @@
+// A Frame's fragment replay as a ReplayJob (gpu/replay_job.h): the grass
+// program's textures from btf's one packer, the frame's (or a pass's)
+// uniforms, the oracle's shadow map and the captured inputs.
+#pragma once
+
+#include <vector>
+
+#include "gpu/replay_job.h"
+#include "scene/frame.h"
+
+namespace turf::gpu {
+
+// The grass fragment stage's samplers, unit i for entry i: the view and
+// light sets, the mean, eigen-textures and weights, depth and sky maps
+// (spec.data points into the frame). The renderer and replay upload these.
+std::vector<ReplayTexture> grassTextures(const Frame& frame);
+
+// The GrassParams fields as uniforms "u_grass.NAME", from the one field list.
+std::vector<ReplayUniform> grassUniforms(const GrassUniforms& u);
+
+// `inputs`: 16 floats per grid pixel (shader::kCaptureFloats, the oracle's
+// capture layout), bottom row first; `shadowMap` the oracle's
+// (shadowSize^2 floats, 1 x 1 without shadows). The job owns its inputs
+// and shadow map; the BTF's textures point into `frame`.
+ReplayJob makeReplayJob(const Frame& frame, const GrassUniforms& uniforms, const std::vector<float>& inputs,
+                        int width, int height, const std::vector<float>& shadowMap, int shadowSize);
+
+}  // namespace turf::gpu

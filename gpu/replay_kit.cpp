@@ -1,0 +1,271 @@
+#include "gpu/replay_kit.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <bit>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+
+#include "base/ulp.h"
+
+namespace turf::gpu {
+
+namespace fs = std::filesystem;
+
+static_assert(std::endian::native == std::endian::little, "the kit's files are little-endian");
+
+namespace {
+
+struct GlName {
+    GLenum value;
+    const char* name;
+};
+// The GL enums a kit may name: the ones turf's textures use.
+const GlName kGlNames[] = {{GL_TEXTURE_2D, "GL_TEXTURE_2D"},
+                           {GL_TEXTURE_3D, "GL_TEXTURE_3D"},
+                           {GL_TEXTURE_2D_ARRAY, "GL_TEXTURE_2D_ARRAY"},
+                           {GL_RGBA32F, "GL_RGBA32F"},
+                           {GL_RG32F, "GL_RG32F"},
+                           {GL_R32F, "GL_R32F"},
+                           {GL_RGBA32I, "GL_RGBA32I"},
+                           {GL_RGBA, "GL_RGBA"},
+                           {GL_RG, "GL_RG"},
+                           {GL_RED, "GL_RED"},
+                           {GL_RGBA_INTEGER, "GL_RGBA_INTEGER"},
+                           {GL_FLOAT, "GL_FLOAT"},
+                           {GL_INT, "GL_INT"}};
+
+std::string readAll(const fs::path& p) {
+    std::ifstream f(p, std::ios::binary);
+    if (!f) throw KitError(p.string() + ": cannot be read (missing?)");
+    return std::string(std::istreambuf_iterator<char>(f), {});
+}
+
+// Strict field access: every message names the file and the field.
+struct Fields {
+    const fs::path& file;
+    const nlohmann::json& j;
+    std::string where;
+    [[noreturn]] void fail(const std::string& field, const std::string& what) const {
+        throw KitError(file.string() + ": " + where + field + " " + what);
+    }
+    const nlohmann::json& get(const std::string& key) const {
+        if (!j.is_object() || !j.contains(key)) fail(key, "is missing");
+        return j.at(key);
+    }
+    std::string str(const std::string& key) const {
+        const auto& v = get(key);
+        if (!v.is_string()) fail(key, "must be a string");
+        return v.get<std::string>();
+    }
+    std::int64_t integer(const std::string& key, std::int64_t lo, std::int64_t hi) const {
+        const auto& v = get(key);
+        if (!v.is_number_integer()) fail(key, "must be an integer");
+        const std::int64_t x = v.get<std::int64_t>();
+        if (x < lo || x > hi)
+            fail(key,
+                 "is " + std::to_string(x) + "; must be " + std::to_string(lo) + " to " + std::to_string(hi));
+        return x;
+    }
+    const nlohmann::json& array(const std::string& key) const {
+        const auto& v = get(key);
+        if (!v.is_array()) fail(key, "must be an array");
+        return v;
+    }
+    GLenum glEnum(const std::string& key) const {
+        const std::string n = str(key);
+        for (const GlName& g : kGlNames)
+            if (n == g.name) return g.value;
+        fail(key, "is \"" + n + "\", not a GL name a kit may use");
+    }
+    Fields at(const nlohmann::json& child, const std::string& name) const {
+        return {file, child, where + name + "."};
+    }
+};
+
+std::string relativeFile(const Fields& f, const std::string& key) {
+    const std::string name = f.str(key);
+    const fs::path p(name);
+    if (name.empty() || p.is_absolute() || name.find("..") != std::string::npos)
+        f.fail(key, "is \"" + name + "\"; must be a path inside the kit");
+    return name;
+}
+
+// A file of the kit that must have exactly `bytes` bytes.
+std::vector<std::uint8_t> readSized(const fs::path& p, std::size_t bytes, const std::string& what) {
+    std::error_code ec;
+    const auto size = fs::file_size(p, ec);
+    if (ec) throw KitError(p.string() + " (" + what + "): cannot be read (missing?)");
+    if (size != bytes)
+        throw KitError(p.string() + " (" + what + "): " + std::to_string(size) + " bytes; the kit says " +
+                       std::to_string(bytes) + " (truncated or replaced?)");
+    std::vector<std::uint8_t> v(bytes);
+    std::ifstream f(p, std::ios::binary);
+    if (!f.read(reinterpret_cast<char*>(v.data()), std::streamsize(bytes)))
+        throw KitError(p.string() + " (" + what + "): cannot be read");
+    return v;
+}
+
+std::vector<float> asFloats(const std::vector<std::uint8_t>& b) {
+    std::vector<float> v(b.size() / 4);
+    std::memcpy(v.data(), b.data(), v.size() * 4);
+    return v;
+}
+
+void writeFileReplacing(const fs::path& p, const void* data, std::size_t bytes) {
+    const fs::path tmp = p.string() + ".tmp-" + std::to_string(::getpid());
+    {
+        std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
+        f.write(static_cast<const char*>(data), std::streamsize(bytes));
+        if (!f.flush()) {
+            f.close();
+            fs::remove(tmp);
+            throw KitError(p.string() + ": cannot be written");
+        }
+    }
+    fs::rename(tmp, p);
+}
+
+}  // namespace
+
+ReplayKit readReplayKit(const fs::path& dir) {
+    const fs::path file = dir / "kit.json";
+    nlohmann::json j;
+    try {
+        j = nlohmann::json::parse(readAll(file));
+    } catch (const nlohmann::json::exception& e) {
+        throw KitError(file.string() + ": not JSON (" + e.what() + ")");
+    }
+    const Fields top{file, j, ""};
+    if (top.str("format") != kKitFormat) top.fail("format", "is not \"" + std::string(kKitFormat) + "\"");
+    if (top.integer("version", 0, 1 << 30) != kKitVersion)
+        top.fail("version", "is not " + std::to_string(kKitVersion) + " (a kit of another turf)");
+    ReplayKit kit;
+    if (j.contains("about")) kit.about = j["about"];
+    const Fields grid = top.at(top.get("grid"), "grid");
+    kit.job.width = int(grid.integer("width", 1, 16384));
+    kit.job.height = int(grid.integer("height", 1, 16384));
+    const std::uint64_t cells = std::uint64_t(kit.job.width) * std::uint64_t(kit.job.height);
+    kit.fragments = std::uint64_t(top.integer("fragments", 0, std::int64_t(cells)));
+    const Fields frame = top.at(top.get("frame"), "frame");
+    kit.frameWidth = int(frame.integer("width", 1, 1 << 16));
+    kit.frameHeight = int(frame.integer("height", 1, 1 << 16));
+    const std::uint64_t framePixels = std::uint64_t(kit.frameWidth) * std::uint64_t(kit.frameHeight);
+
+    const Fields program = top.at(top.get("program"), "program");
+    kit.job.vertexSource = readAll(dir / relativeFile(program, "vertex"));
+    kit.job.fragmentSource = readAll(dir / relativeFile(program, "fragment"));
+
+    const nlohmann::json& textures = top.array("textures");
+    for (std::size_t i = 0; i < textures.size(); ++i) {
+        const Fields t = top.at(textures[i], "textures[" + std::to_string(i) + "]");
+        ReplayTexture r;
+        r.sampler = t.str("sampler");
+        r.spec.target = t.glEnum("target");
+        r.spec.internalFormat = t.glEnum("internal_format");
+        r.spec.format = t.glEnum("format");
+        r.spec.type = t.glEnum("type");
+        r.spec.width = int(t.integer("width", 1, 16384));
+        r.spec.height = int(t.integer("height", 1, 16384));
+        r.spec.depth = int(t.integer("depth", 1, 16384));
+        const std::size_t texel = texelBytes(r.spec.format, r.spec.type);
+        if (texel == 0) t.fail("format", "and type name no texel size turf knows");
+        const std::uint64_t bytes =
+            std::uint64_t(texel) * std::uint64_t(r.spec.width) * r.spec.height * r.spec.depth;
+        if (bytes > (std::uint64_t(1) << 32)) t.fail("width", "height and depth make a texture over 4 GiB");
+        if (std::uint64_t(t.integer("bytes", 0, std::int64_t(1) << 40)) != bytes)
+            t.fail("bytes", "disagrees with the size and format (" + std::to_string(bytes) + ")");
+        auto storage = std::make_shared<std::vector<std::uint8_t>>(
+            readSized(dir / relativeFile(t, "file"), bytes, "texture " + r.sampler));
+        r.spec.data = storage->data();
+        r.spec.bytes = storage->size();
+        r.storage = storage;
+        kit.job.textures.push_back(std::move(r));
+    }
+    const nlohmann::json& uniforms = top.array("uniforms");
+    for (std::size_t i = 0; i < uniforms.size(); ++i) {
+        const Fields u = top.at(uniforms[i], "uniforms[" + std::to_string(i) + "]");
+        ReplayUniform r{u.str("name"), u.str("type"), {}};
+        const int n = uniformComponents(r.type);
+        if (n == 0) u.fail("type", "is \"" + r.type + "\"; one of float, int, vec3, ivec4, mat4");
+        const nlohmann::json& bits = u.array("bits");
+        if (int(bits.size()) != n)
+            u.fail("bits", "must hold " + std::to_string(n) + " values for a " + r.type);
+        for (const auto& b : bits) {
+            if (!b.is_string()) u.fail("bits", "must be hex strings such as \"0x3f800000\"");
+            const std::string s = b.get<std::string>();
+            char* end = nullptr;
+            const unsigned long v = std::strtoul(s.c_str(), &end, 16);
+            if (s.size() != 10 || s.compare(0, 2, "0x") != 0 || *end != '\0' || v > 0xFFFFFFFFul)
+                u.fail("bits", "holds \"" + s + "\"; must be 0x and 8 hex digits");
+            r.bits.push_back(std::uint32_t(v));
+        }
+        kit.job.uniforms.push_back(std::move(r));
+    }
+    kit.job.outputs = int(std::size(kKitOutputs));
+    const std::size_t outputBytes = std::size_t(cells) * 16;
+    for (const char* name : kKitOutputs)
+        kit.oracle.push_back(asFloats(readSized(dir / "oracle" / (std::string(name) + ".f32"), outputBytes,
+                                                "the oracle's " + std::string(name))));
+    const auto pix = readSized(dir / "pixels.u32", std::size_t(kit.fragments) * 4, "the fragments' pixels");
+    kit.pixels.resize(std::size_t(kit.fragments));
+    std::memcpy(kit.pixels.data(), pix.data(), pix.size());
+    for (std::size_t i = 0; i < kit.pixels.size(); ++i)
+        if (kit.pixels[i] >= framePixels)
+            throw KitError((dir / "pixels.u32").string() + ": fragment " + std::to_string(i) +
+                           " names pixel " + std::to_string(kit.pixels[i]) + ", outside the " +
+                           std::to_string(kit.frameWidth) + " x " + std::to_string(kit.frameHeight) +
+                           " frame");
+    return kit;
+}
+
+void writeGpuOutputs(const fs::path& dir, const std::vector<std::vector<float>>& outputs,
+                     const nlohmann::json& run) {
+    const fs::path out = dir / "gpu";
+    fs::create_directories(out);
+    // run.json last: its presence says the outputs beside it are complete.
+    fs::remove(out / "run.json");
+    for (std::size_t i = 0; i < outputs.size() && i < std::size(kKitOutputs); ++i)
+        writeFileReplacing(out / (std::string(kKitOutputs[i]) + ".f32"), outputs[i].data(),
+                           outputs[i].size() * 4);
+    const std::string text = run.dump(2) + "\n";
+    writeFileReplacing(out / "run.json", text.data(), text.size());
+}
+
+std::vector<std::vector<float>> readGpuOutputs(const fs::path& dir, const ReplayKit& kit,
+                                               nlohmann::json* run) {
+    const fs::path runFile = dir / "gpu" / "run.json";
+    if (!fs::exists(runFile))
+        throw KitError(runFile.string() + ": missing; run " + (dir / "turf-replay").string() + " first");
+    if (run) {
+        try {
+            *run = nlohmann::json::parse(readAll(runFile));
+        } catch (const nlohmann::json::exception& e) {
+            throw KitError(runFile.string() + ": not JSON (" + e.what() + ")");
+        }
+    }
+    std::vector<std::vector<float>> v;
+    const std::size_t bytes = std::size_t(kit.job.width) * kit.job.height * 16;
+    for (const char* name : kKitOutputs)
+        v.push_back(asFloats(
+            readSized(dir / "gpu" / (std::string(name) + ".f32"), bytes, "the GPU's " + std::string(name))));
+    return v;
+}
+
+std::vector<std::uint32_t> fragmentUlp(const std::vector<std::vector<float>>& a,
+                                       const std::vector<std::vector<float>>& b, std::uint64_t fragments) {
+    std::vector<std::uint32_t> worst(std::size_t(fragments), 0);
+    for (std::size_t i = 0; i < worst.size(); ++i) {
+        std::uint32_t w = 0;
+        for (int k = 0; k < 4; ++k) w = std::max(w, ulpDistance(a[0][4 * i + k], b[0][4 * i + k]));
+        w = std::max(w, ulpDistance(a[1][4 * i], b[1][4 * i]));
+        if ((a[1][4 * i + 1] > 0.5f) != (b[1][4 * i + 1] > 0.5f)) w = 0xFFFFFFFFu;
+        worst[i] = w;
+    }
+    return worst;
+}
+
+}  // namespace turf::gpu

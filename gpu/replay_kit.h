@@ -1,0 +1,57 @@
+// The portable replay kit (docs/parity.md): a ReplayJob, the oracle's
+// outputs and the frame's pixel of each fragment as plain files in one
+// folder, with turf-replay beside them. Written by `turf parity --kit`, run
+// by turf-replay on any machine with a GL 4.5 driver, compared by
+// `turf parity --compare`. The layout is in the kit's own README.md.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "gpu/replay_job.h"
+
+namespace turf::gpu {
+
+// A kit that cannot be read: the message names the file and the field.
+struct KitError : std::runtime_error {
+    using std::runtime_error::runtime_error;
+};
+
+inline constexpr const char* kKitFormat = "turf-replay-kit";
+inline constexpr int kKitVersion = 1;
+// The outputs of replay.frag, attachment i named kKitOutputs[i].
+inline constexpr const char* kKitOutputs[] = {"color", "depth_keep"};
+
+struct ReplayKit {
+    ReplayJob job;
+    std::uint64_t fragments = 0;  // the grid's first `fragments` pixels hold one each
+    int frameWidth = 0, frameHeight = 0;
+    std::vector<std::uint32_t> pixels;  // the frame pixel (y * width + x, bottom row first) of each fragment
+    std::vector<std::vector<float>> oracle;  // per output: RGBA floats over the grid
+    nlohmann::json about;                    // scene, turf version, how the oracle ran: for people
+};
+
+// Writes the kit into `dir` (which must not exist, or be an earlier kit) and
+// copies `runner` (turf-replay) into it; nothing is left on failure.
+void writeReplayKit(const std::filesystem::path& dir, const ReplayKit& kit,
+                    const std::filesystem::path& runner);
+// Reads and checks every file and field; throws KitError.
+ReplayKit readReplayKit(const std::filesystem::path& dir);
+
+// turf-replay's outputs: DIR/gpu/<output>.f32 and DIR/gpu/run.json.
+void writeGpuOutputs(const std::filesystem::path& dir, const std::vector<std::vector<float>>& outputs,
+                     const nlohmann::json& run);
+std::vector<std::vector<float>> readGpuOutputs(const std::filesystem::path& dir, const ReplayKit& kit,
+                                               nlohmann::json* run = nullptr);
+
+// The worst ULP distance of each fragment between two sets of outputs
+// (colour's four channels, depth, and keep: 0xFFFFFFFF when keep differs).
+std::vector<std::uint32_t> fragmentUlp(const std::vector<std::vector<float>>& oracle,
+                                       const std::vector<std::vector<float>>& gpu, std::uint64_t fragments);
+
+}  // namespace turf::gpu

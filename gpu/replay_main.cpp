@@ -1,0 +1,103 @@
+// turf-replay: runs a replay kit (gpu/replay_kit.h) on this machine's GL
+// driver and writes its outputs beside the kit's inputs. Built to run where
+// nothing of turf is installed: static libstdc++, libEGL.so.1 opened at run
+// time, GL entry points through eglGetProcAddress (gpu/gl_loader.h).
+#include <unistd.h>
+
+#include <array>
+#include <cstdio>
+#include <cstring>
+#include <exception>
+#include <filesystem>
+#include <string>
+
+#include "gpu/egl_headless.h"
+#include "gpu/replay_kit.h"
+
+namespace fs = std::filesystem;
+using namespace turf::gpu;
+
+namespace {
+
+const char* kUsage =
+    "usage: turf-replay [KIT] [--gl-device N] [--quiet]\n"
+    "  Runs the replay kit KIT (default: the folder holding turf-replay) on this machine's\n"
+    "  OpenGL driver through EGL, writes KIT/gpu/ and prints one line. TURF_GL_DEVICE also\n"
+    "  picks the EGL device.\n";
+
+fs::path selfFolder() {
+    std::error_code ec;
+    const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+    return ec ? fs::current_path() : exe.parent_path();
+}
+
+std::string glString(GLenum name) {
+    const GLubyte* s = glGetString(name);
+    return s ? reinterpret_cast<const char*>(s) : "";
+}
+
+std::string grouped(std::uint64_t v) {
+    std::string s = std::to_string(v);
+    for (int i = int(s.size()) - 3; i > 0; i -= 3) s.insert(std::size_t(i), ",");
+    return s;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    fs::path kitDir;
+    std::string device;
+    bool quiet = false;
+    for (int i = 1; i < argc; ++i) {
+        const std::string a = argv[i];
+        if (a == "-h" || a == "--help") {
+            std::fputs(kUsage, stdout);
+            return 0;
+        } else if (a == "--gl-device" && i + 1 < argc) {
+            device = argv[++i];
+        } else if (a == "--quiet") {
+            quiet = true;
+        } else if (!a.empty() && a[0] != '-' && kitDir.empty()) {
+            kitDir = a;
+        } else {
+            std::fprintf(stderr, "turf-replay: unknown argument \"%s\"\n%s", a.c_str(), kUsage);
+            return 2;
+        }
+    }
+    if (kitDir.empty()) kitDir = selfFolder();
+    try {
+        const ReplayKit kit = readReplayKit(kitDir);
+        const EglHeadless ctx = makeEglHeadlessContext(device.empty() ? nullptr : device.c_str());
+        if (!ctx.context) throw std::runtime_error("no OpenGL context: " + ctx.error);
+        const std::string missing = loadGl(eglProc);
+        if (!missing.empty()) throw std::runtime_error("the GL driver lacks " + missing);
+        const ReplayResult r = runReplayJob(kit.job);
+        const std::vector<std::uint32_t> ulp = fragmentUlp(kit.oracle, r.outputs, kit.fragments);
+        std::uint64_t differing = 0;
+        std::uint32_t maxUlp = 0;
+        for (std::uint32_t u : ulp) differing += u != 0, maxUlp = std::max(maxUlp, u);
+        const std::string renderer = glString(GL_RENDERER);
+        const nlohmann::json run = {{"renderer", renderer},
+                                    {"vendor", glString(GL_VENDOR)},
+                                    {"version", glString(GL_VERSION)},
+                                    {"glsl_version", glString(GL_SHADING_LANGUAGE_VERSION)},
+                                    {"context", ctx.description},
+                                    {"milliseconds", r.milliseconds},
+                                    {"fragments", kit.fragments},
+                                    {"differing", differing},
+                                    {"max_ulp", maxUlp}};
+        writeGpuOutputs(kitDir, r.outputs, run);
+        destroyEglHeadlessContext(ctx.context);
+        if (!quiet)
+            std::printf(
+                "turf-replay: %s (%s): %s of %s fragments differ from the oracle's bits (max %u ULP), "
+                "%.1f ms; outputs in %s; report: turf parity --compare %s\n",
+                renderer.c_str(), ctx.description.c_str(), grouped(differing).c_str(),
+                grouped(kit.fragments).c_str(), maxUlp, r.milliseconds, (kitDir / "gpu").c_str(),
+                kitDir.c_str());
+        return 0;
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "turf-replay: %s\n", e.what());
+        return 1;
+    }
+}

@@ -1,0 +1,140 @@
+#!/usr/bin/env bash
+# The portable replay kit (docs/parity.md), as a GPU machine would meet it.
+#   kit_test.sh TURF SOURCE_DIR PART, PART one of:
+#   kit     a kit of one scene, copied into an empty folder, runs with a clean
+#           environment from another folder and replays bit-identical; its
+#           runner needs only the C library (ldd, readelf); `turf parity
+#           --compare` reads it back; one changed bit of the oracle's outputs
+#           is found; a truncated texture, a bad field, a kit of another
+#           version and a folder that is not a kit are refused by name;
+#   bundle  scripts/gpu-parity make / run / report over every parity scene:
+#           under 30 MB, every scene bit-identical on this machine's GL.
+# Exit 77 (skipped) without a GL context unless TURF_REQUIRE_GL=1.
+set -euo pipefail
+turf="$1"
+src="$2"
+part="$3"
+out=$(mktemp -d)
+trap 'rm -rf "$out"' EXIT
+fail() { echo "FAIL: $*"; exit 1; }
+unset DISPLAY
+# "A clean environment" keeps only the sanitizers' settings (a sanitized
+# build's runner reads them).
+clean_env=(env -i)
+for v in ASAN_OPTIONS LSAN_OPTIONS UBSAN_OPTIONS; do
+  [ -n "${!v:-}" ] && clean_env+=("$v=${!v}")
+done
+if ! "$turf" render "$src/tests/scenes/pole.json" --backend gl -o "$out/probe.png" >/dev/null 2>&1; then
+  [ "${TURF_REQUIRE_GL:-0}" = 1 ] && fail "no GL context (TURF_REQUIRE_GL=1)"
+  echo "no GL context: skipped"; exit 77
+fi
+
+case "$part" in
+kit)
+  "$turf" parity "$src/tests/scenes/occluders.json" --kit "$out/made/occ" | tee "$out/made.txt"
+  grep -q "grass fragments" "$out/made.txt" || fail "no summary line from --kit"
+  # The runner: the C library and nothing else (no libstdc++, Embree, TBB,
+  # OpenImageIO, GLFW, epoxy; libEGL is opened at run time).
+  runner="$out/made/occ/turf-replay"
+  if [ -n "${TURF_SANITIZED:-}" ]; then
+    echo "a sanitized build links its runtime and libstdc++: the runner's libraries are checked in the Release build"
+  else
+  needed=$(readelf -d "$runner" | sed -n 's/.*(NEEDED).*\[\(.*\)\]/\1/p' | sort | tr '\n' ' ')
+  echo "NEEDED: $needed"
+  for lib in $needed; do
+    case "$lib" in libc.so.*|libm.so.*|libdl.so.*|libpthread.so.*|ld-linux*) ;;
+      *) fail "turf-replay needs $lib" ;; esac
+  done
+  ldd "$runner" | tee "$out/ldd.txt"
+  while read -r lib _; do
+    case "$lib" in linux-vdso.so.*|libc.so.*|libm.so.*|libdl.so.*|libpthread.so.*|/lib64/ld-linux*|ld-linux*) ;;
+      *) fail "ldd of turf-replay lists $lib" ;; esac
+  done <"$out/ldd.txt"
+  fi
+  kb=$(du -sk "$out/made/occ" | cut -f1)
+  [ "$kb" -lt 30720 ] || fail "the kit is $kb KB"
+
+  # From an empty folder, with a clean environment, run from elsewhere.
+  mkdir -p "$out/empty" "$out/elsewhere"
+  cp -r "$out/made/occ" "$out/empty/"
+  kit="$out/empty/occ"
+  (cd "$out/elsewhere" && "${clean_env[@]}" "$kit/turf-replay") | tee "$out/run.txt"
+  grep -q ": 0 of [0-9,]* fragments differ from the oracle's bits (max 0 ULP)" "$out/run.txt" ||
+    fail "replay from the kit is not bit-identical"
+  [ -f "$kit/gpu/run.json" ] && [ -f "$kit/gpu/color.f32" ] && [ -f "$kit/gpu/depth_keep.f32" ] ||
+    fail "turf-replay wrote no outputs into the kit"
+  "$turf" parity --compare "$kit" | tee "$out/compare.txt"
+  python3 - "$kit/report/summary.json" <<'EOF' || fail "summary.json of --compare"
+import json, sys
+j = json.load(open(sys.argv[1]))
+r = j["replay"]
+assert r["pixels"] > 1000 and r["differing"] == 0 and r["max_ulp"] == 0, r
+assert r["ulp_histogram"]["0"] == r["pixels"], r
+assert "llvmpipe" in j["renderer"] or j["renderer"], j
+assert "pipeline" not in j, "a kit's comparison has no pipeline section"
+EOF
+  [ -f "$kit/report/replay_ulp.png" ] || fail "no heat-map from --compare"
+
+  # One bit of the oracle's colour flipped: both the runner and --compare see it.
+  cp -r "$out/made/occ" "$out/flipped"
+  python3 - "$out/flipped/oracle/color.f32" "$out/flipped/pixels.u32" <<'EOF'
+import struct, sys
+with open(sys.argv[1], "r+b") as f:
+    f.seek(4 * 4 * 100)          # fragment 100, red
+    v = struct.unpack("<I", f.read(4))[0]
+    f.seek(4 * 4 * 100)
+    f.write(struct.pack("<I", v ^ 1))
+EOF
+  "$out/flipped/turf-replay" | tee "$out/flipped.txt"
+  grep -q ": 1 of [0-9,]* fragments differ from the oracle's bits (max 1 ULP)" "$out/flipped.txt" ||
+    fail "the runner did not see one flipped bit"
+  rc=0
+  "$turf" parity --compare "$out/flipped" >"$out/flipped-compare.txt" || rc=$?
+  [ $rc = 2 ] || fail "--compare of a differing kit exits $rc, not 2"
+  grep -q "1/[0-9]* fragments differ (max 1 ULP)" "$out/flipped-compare.txt" || fail "--compare: $(cat "$out/flipped-compare.txt")"
+
+  # Refusals, each naming the file and what is wrong; nothing written.
+  refuse() {  # WHAT EXPECTED-TEXT COMMAND...
+    local what="$1" want="$2"; shift 2
+    local rc=0
+    "$@" >"$out/refusal.txt" 2>&1 || rc=$?
+    [ $rc = 1 ] || fail "$what: exit $rc, not 1: $(cat "$out/refusal.txt")"
+    grep -qF "$want" "$out/refusal.txt" || fail "$what: want \"$want\", got: $(cat "$out/refusal.txt")"
+    echo "refused ($what): $(head -1 "$out/refusal.txt")"
+  }
+  cp -r "$out/made/occ" "$out/bad"
+  rm -rf "$out/bad/gpu"
+  truncate -s 1000 "$out/bad/textures/05-u_eigenY.bin"
+  refuse "truncated texture" "05-u_eigenY.bin (texture u_eigenY): 1000 bytes; the kit says 65536" "$out/bad/turf-replay"
+  [ ! -e "$out/bad/gpu" ] || fail "a refused kit got outputs"
+  cp "$out/made/occ/textures/05-u_eigenY.bin" "$out/bad/textures/"
+  sed -i 's/^ "version": 1$/ "version": 7/' "$out/bad/kit.json"
+  refuse "another version" "kit.json: version is not 1" "$out/bad/turf-replay"
+  sed -i 's/^ "version": 7$/ "version": 1/; 0,/"internal_format": "GL_RGBA32I"/s//"internal_format": "GL_RGBA9"/' "$out/bad/kit.json"
+  refuse "unknown GL name" "textures[0].internal_format is \"GL_RGBA9\"" "$out/bad/turf-replay"
+  refuse "not a kit" "kit.json: cannot be read" "$out/made/occ/turf-replay" "$out/elsewhere"
+  refuse "compare before running" "gpu/run.json: missing" "$turf" parity --compare "$out/made/occ"
+  mkdir -p "$out/precious" && echo keep >"$out/precious/notes.txt"
+  refuse "kit over a folder" "exists and is not a replay kit" "$turf" parity "$src/tests/scenes/pole.json" --kit "$out/precious"
+  [ "$(cat "$out/precious/notes.txt")" = keep ] || fail "the folder was touched"
+  # A kit over an earlier kit is replaced whole.
+  "$turf" parity "$src/tests/scenes/pole.json" --kit "$out/made/occ" >/dev/null
+  grep -q '"fragments": 19200' "$out/made/occ/kit.json" || fail "the earlier kit was not replaced"
+  ;;
+bundle)
+  TURF="$turf" "$src/scripts/gpu-parity" make "$out/bundle.tar.xz"
+  bytes=$(stat -c %s "$out/bundle.tar.xz")
+  echo "bundle: $bytes bytes"
+  [ "$bytes" -lt 30000000 ] || fail "the bundle of the parity scenes is $bytes bytes (over 30 MB)"
+  # As on the GPU machine: only the bundle, the script unpacked from it, no turf.
+  mkdir "$out/there"
+  cp "$out/bundle.tar.xz" "$out/there/"
+  (cd "$out/there" && tar -xJf bundle.tar.xz ./gpu-parity && "${clean_env[@]}" PATH=/usr/bin:/bin bash gpu-parity run bundle.tar.xz OUT)
+  [ "$(grep -c "fragments differ from the oracle's bits (max 0 ULP)" "$out/there/OUT/replay.txt")" = 14 ] ||
+    fail "not every scene replayed bit-identical: $(cat "$out/there/OUT/replay.txt")"
+  TURF="$turf" "$src/scripts/gpu-parity" report "$out/bundle.tar.xz" "$out/there/OUT/results.tar.xz" "$out/report"
+  [ "$(grep -c '^| [a-z_]* | .* | [0-9]* | 0 | 0 |' "$out/report/report.md")" = 14 ] || fail "report.md"
+  ;;
+*) fail "unknown part $part" ;;
+esac
+echo "ok"
