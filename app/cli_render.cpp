@@ -107,13 +107,20 @@ void addRenderCommands(CLI::App& app, SetRun setRun) {
 
     auto* parity = app.add_subcommand(
         "parity", "Compare the oracle with the GL back end (docs/design.md §4, docs/parity.md)");
-    static std::string parityScene, parityDir, kitDir, compareDir;
+    static std::string parityScene, parityDir, kitDir, compareDir, clipper = "auto";
     parity->add_option("scene", parityScene, "scene JSON (empty: the default scene)");
     parity->add_option("-o,--output", parityDir, "folder for heat-maps and summary.json");
     parity->add_option(
         "--kit", kitDir,
         "write the scene's fragment replay as a portable kit into this folder (with turf-replay; "
         "needs no GL here)");
+    parity
+        ->add_option(
+            "--clipper", clipper,
+            "how the oracle clips for the whole pipeline: auto (llvmpipe's clipper on llvmpipe, so every "
+            "pixel is compared; a GPU's guard band elsewhere), llvmpipe, guard-band")
+        ->check(CLI::IsMember({"auto", "llvmpipe", "guard-band"}))
+        ->capture_default_str();
     parity->add_option(
         "--compare", compareDir,
         "read a kit that turf-replay ran: heat-map and summary.json into -o (default KIT/report)");
@@ -148,12 +155,19 @@ void addRenderCommands(CLI::App& app, SetRun setRun) {
                     kitDir.c_str(), (unsigned long long)n, kitDir.c_str(), kitDir.c_str());
                 if (parityDir.empty()) return 0;
             }
-            ParityReport r = runParity(frame, parityDir);
+            const ParityClipper c = clipper == "llvmpipe"     ? ParityClipper::Llvmpipe
+                                    : clipper == "guard-band" ? ParityClipper::GuardBand
+                                                              : ParityClipper::Auto;
+            ParityReport r = runParity(frame, parityDir, c);
             std::printf("%s\nwrote %s\n", r.summary().c_str(),
                         (std::filesystem::path(parityDir) / "summary.json").c_str());
-            // Fragment replay must be bit-identical; the whole pipeline may
-            // differ only on clipped triangles.
-            return (r.replayDiffering == 0 && r.differingEdge == 0 && r.differingOther == 0) ? 0 : 2;
+            // Fragment replay must be bit-identical; with llvmpipe's clipper
+            // the whole pipeline too, with the guard band except on the
+            // triangles llvmpipe clips.
+            const bool pipelineOk = r.clipper == "llvmpipe"
+                                        ? r.coverageDiffering + r.colorDiffering + r.depthDiffering == 0
+                                        : r.differingEdge + r.differingOther == 0;
+            return (r.replayDiffering == 0 && pipelineOk) ? 0 : 2;
         });
     });
 

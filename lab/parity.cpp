@@ -129,10 +129,12 @@ ReplayCapture captureReplay(const Frame& frame, const raster::RenderOutput& cpu)
     return c;
 }
 
-raster::RenderOutput renderForParity(const Frame& frame) {
+raster::RenderOutput renderForParity(const Frame& frame,
+                                     raster::ClipMode clip = raster::ClipMode::GuardBand) {
     raster::RenderOptions opt;
     opt.captureGrass = true;
     opt.coverage = true;
+    opt.clip = clip;
     return raster::renderCpu(frame, opt);
 }
 
@@ -174,15 +176,21 @@ void writeReplayHeatmap(const fs::path& p, int W, int H, const std::vector<glm::
 
 }  // namespace
 
-ParityReport runParity(const Frame& frame, const fs::path& dir) {
+ParityReport runParity(const Frame& frame, const fs::path& dir, ParityClipper clipper) {
     ParityReport r;
     const int W = frame.scene.camera.width, H = frame.scene.camera.height;
-    raster::RenderOutput cpu = renderForParity(frame);
-    r.cpuMs = cpu.milliseconds;
-
     gpu::GlContext ctx(W, H);
     r.renderer = ctx.renderer();
     r.context = ctx.description();
+    // The oracle clips as llvmpipe does when it is compared with llvmpipe:
+    // then every pixel of the whole pipeline is compared to the bit.
+    const bool llvmpipe =
+        clipper == ParityClipper::Llvmpipe ||
+        (clipper == ParityClipper::Auto && r.renderer.find("llvmpipe") != std::string::npos);
+    r.clipper = llvmpipe ? "llvmpipe" : "guard band";
+    raster::RenderOutput cpu =
+        renderForParity(frame, llvmpipe ? raster::ClipMode::Llvmpipe : raster::ClipMode::GuardBand);
+    r.cpuMs = cpu.milliseconds;
     gpu::GlRenderer gl(frame);
     gpu::GlImage img = gl.render();
     r.glMs = img.milliseconds;
@@ -215,7 +223,9 @@ ParityReport runParity(const Frame& frame, const fs::path& dir) {
         double derr = std::abs(double(cpu.fb.depth[i]) - double(img.depth[i]));
         bool differs = cov != covGl || ulp != 0 || cpu.fb.depth[i] != img.depth[i];
         r.coveredPixels += cov;
-        r.comparedPixels += cov && !cpu.coverage.clipped[i];
+        // With the guard band, pixels of triangles llvmpipe clips cannot
+        // match its bits and are excused; with its clipper, none is.
+        r.comparedPixels += cov && (llvmpipe || !cpu.coverage.clipped[i]);
         r.coverageDiffering += cov != covGl;
         r.colorDiffering += ulp != 0;
         r.depthDiffering += cpu.fb.depth[i] != img.depth[i];
@@ -309,6 +319,7 @@ ParityReport compareParityKit(const fs::path& kitDir, const fs::path& out) {
 nlohmann::json ParityReport::toJson() const {
     nlohmann::json j = {{"renderer", renderer},
                         {"context", context},
+                        {"clipper", clipper},
                         {"replay",
                          {{"pixels", replayPixels},
                           {"differing", replayDiffering},
@@ -350,14 +361,16 @@ std::string ParityReport::summary() const {
     }
     std::snprintf(
         buf, sizeof buf,
-        "parity on %s: replay %llu/%llu pixels differ (max %u ULP); pipeline %llu coverage, %llu colour, "
+        "parity on %s (oracle clipping: %s): replay %llu/%llu pixels differ (max %u ULP); pipeline %llu "
+        "coverage, %llu colour, "
         "%llu depth of %llu pixels differ (%llu clipped, %llu edge, %llu other; max colour error %.3g, "
-        "99.9th %.3g); %llu of %llu covered pixels on unclipped triangles (%.0f %%) compared to the bit",
-        renderer.c_str(), (unsigned long long)replayDiffering, (unsigned long long)replayPixels, replayMaxUlp,
-        (unsigned long long)coverageDiffering, (unsigned long long)colorDiffering,
-        (unsigned long long)depthDiffering, (unsigned long long)pixels, (unsigned long long)differingClipped,
-        (unsigned long long)differingEdge, (unsigned long long)differingOther, maxColorError, p999ColorError,
-        (unsigned long long)comparedPixels, (unsigned long long)coveredPixels,
+        "99.9th %.3g); %llu of %llu covered pixels (%.0f %%) compared to the bit",
+        renderer.c_str(), clipper.c_str(), (unsigned long long)replayDiffering,
+        (unsigned long long)replayPixels, replayMaxUlp, (unsigned long long)coverageDiffering,
+        (unsigned long long)colorDiffering, (unsigned long long)depthDiffering, (unsigned long long)pixels,
+        (unsigned long long)differingClipped, (unsigned long long)differingEdge,
+        (unsigned long long)differingOther, maxColorError, p999ColorError, (unsigned long long)comparedPixels,
+        (unsigned long long)coveredPixels,
         coveredPixels ? 100.0 * double(comparedPixels) / double(coveredPixels) : 0.0);
     return buf;
 }

@@ -29,15 +29,22 @@ struct ParityReport {
     double maxColorError = 0, p999ColorError = 0, maxDepthError = 0;
     std::string renderer;
     std::string context;  // how the GL context was made (GlContext::description)
+    std::string clipper;  // the oracle's clipping: "llvmpipe" or "guard band"
     double cpuMs = 0, glMs = 0;
     bool hasPipeline = true;  // false for a kit's comparison: replay only
     nlohmann::json toJson() const;
     std::string summary() const;  // one line
 };
 
+// How the oracle clips for the whole-pipeline comparison: Auto is
+// llvmpipe's clipper when the GL renderer is llvmpipe (every pixel then
+// compared to the bit), a GPU's guard band otherwise.
+enum class ParityClipper { Auto, GuardBand, Llvmpipe };
+
 // Runs both levels; writes heat-maps (replay_ulp.png, pipeline_diff.png)
 // and summary.json into `dir` when it is not empty.
-ParityReport runParity(const Frame& frame, const std::filesystem::path& dir);
+ParityReport runParity(const Frame& frame, const std::filesystem::path& dir,
+                       ParityClipper clipper = ParityClipper::Auto);
 
 // `turf parity SCENE --kit DIR`: the oracle's side of fragment replay as a
 // portable kit (gpu/replay_kit.h) with `runner` (turf-replay) copied in;

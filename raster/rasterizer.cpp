@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <bit>
 #include <cmath>
 
 #include <tbb/parallel_for.h>
@@ -54,16 +55,26 @@ ClipVertex lerp(const ClipVertex& a, const ClipVertex& b, float t, int n) {
     return v;
 }
 
-void setupClipped(const ClipVertex* v[3], int n, int width, int height, int draw, bool clipped,
-                  std::vector<SetupTriangle>& out) {
+// A vertex as setup sees it: window coordinates, 1/w and the varyings.
+struct WindowVertex {
+    glm::vec3 window;
+    float oow;
+    const float* varyings;
+};
+
+WindowVertex windowVertex(const ClipVertex& v, int width, int height) {
+    return {toWindow(v.position, width, height), 1.0f / v.position.w, v.varyings.data()};
+}
+
+void setupWindow(const WindowVertex* v[3], int n, int width, int height, int draw, bool clipped,
+                 std::vector<SetupTriangle>& out) {
     float x[3], y[3], z[3], oow[3];
     std::int64_t X[3], Y[3];
     for (int i = 0; i < 3; ++i) {
-        glm::vec3 w = toWindow(v[i]->position, width, height);
-        x[i] = w.x;
-        y[i] = w.y;
-        z[i] = w.z;
-        oow[i] = 1.0f / v[i]->position.w;
+        x[i] = v[i]->window.x;
+        y[i] = v[i]->window.y;
+        z[i] = v[i]->window.z;
+        oow[i] = v[i]->oow;
         X[i] = snap(x[i]);
         Y[i] = snap(y[i]);
     }
@@ -129,6 +140,125 @@ void setupClipped(const ClipVertex* v[3], int n, int width, int height, int draw
     out.push_back(t);
 }
 
+void setupClipped(const ClipVertex* c[3], int n, int width, int height, int draw, bool clipped,
+                  std::vector<SetupTriangle>& out) {
+    const WindowVertex w[3] = {windowVertex(*c[0], width, height), windowVertex(*c[1], width, height),
+                               windowVertex(*c[2], width, height)};
+    const WindowVertex* v[3] = {&w[0], &w[1], &w[2]};
+    setupWindow(v, n, width, height, draw, clipped, out);
+}
+
+// ---- llvmpipe's clipper (ClipMode::Llvmpipe): Mesa's draw module clips
+// every triangle with a vertex outside the view volume before llvmpipe's
+// setup sees it. Reproduced operation for operation: the vertex stage's clip
+// mask, the planes in ascending order, the choice of which end of an edge
+// the interpolation starts from, the C code's viewport transform of a new
+// vertex (no multiply-add: it is not LLVM's), and the fan the polygon is
+// sent as (provoking vertex last, GL's default).
+
+// The view volume's planes as draw's dot products take them: inside when
+// dot(clip, plane) >= 0 (x <= w, x >= -w, y <= w, y >= -w, z >= -w, z <= w).
+constexpr float kVolumePlanes[6][4] = {{-1, 0, 0, 1}, {1, 0, 0, 1}, {0, -1, 0, 1},
+                                       {0, 1, 0, 1},  {0, 0, 1, 1}, {0, 0, -1, 1}};
+
+float planeDistance(const glm::vec4& p, int plane) {
+    const float* q = kVolumePlanes[plane];
+    return p.x * q[0] + p.y * q[1] + p.z * q[2] + p.w * q[3];
+}
+
+// The vertex stage's mask: bit i when the vertex is outside plane i, by the
+// comparisons draw's generated code makes.
+unsigned clipMask(const glm::vec4& p) {
+    unsigned m = 0;
+    m |= unsigned(p.x > p.w) << 0;
+    m |= unsigned(0.0f > p.x + p.w) << 1;
+    m |= unsigned(p.y > p.w) << 2;
+    m |= unsigned(0.0f > p.y + p.w) << 3;
+    m |= unsigned(0.0f > p.z + p.w) << 4;
+    m |= unsigned(p.z > p.w) << 5;
+    return m;
+}
+
+struct PolyVertex {
+    glm::vec4 clip;
+    WindowVertex w;
+    std::array<float, kMaxVaryings> varyings;
+};
+
+// A vertex on the edge from `out` toward `in`: out + t (in - out), in clip
+// space and for every (perspective) varying; then the divide and viewport.
+PolyVertex interpolate(float t, const PolyVertex& out, const PolyVertex& in, int n, int width, int height) {
+    PolyVertex v;
+    for (int k = 0; k < 4; ++k) v.clip[k] = out.clip[k] + t * (in.clip[k] - out.clip[k]);
+    for (int k = 0; k < n; ++k) v.varyings[k] = out.varyings[k] + t * (in.varyings[k] - out.varyings[k]);
+    const float oow = 1.0f / v.clip.w;
+    const float hw = float(width) * 0.5f, hh = float(height) * 0.5f;
+    v.w.window = {v.clip.x * oow * hw + hw, v.clip.y * oow * hh + hh, v.clip.z * oow * 0.5f + 0.5f};
+    v.w.oow = oow;
+    return v;
+}
+
+void setupLlvmpipeClipped(const ClipVertex* in[3], int n, int width, int height, int draw,
+                          std::vector<SetupTriangle>& out) {
+    const unsigned m0 = clipMask(in[0]->position), m1 = clipMask(in[1]->position),
+                   m2 = clipMask(in[2]->position);
+    if ((m0 | m1 | m2) == 0) return setupClipped(in, n, width, height, draw, false, out);
+    if ((m0 & m1 & m2) != 0) return;  // wholly outside one plane
+    std::vector<PolyVertex> poly, next;
+    for (int i = 0; i < 3; ++i) {
+        PolyVertex v{in[i]->position, windowVertex(*in[i], width, height), in[i]->varyings};
+        poly.push_back(v);
+    }
+    unsigned mask = m0 | m1 | m2;
+    while (mask && poly.size() >= 3) {
+        const int plane = std::countr_zero(mask);
+        mask &= mask - 1;
+        next.clear();
+        const std::size_t count = poly.size();
+        std::size_t prev = 0;
+        float dpPrev = planeDistance(poly[0].clip, plane);
+        if (!std::isfinite(dpPrev)) return;  // a NaN or infinite distance drops the triangle
+        for (std::size_t i = 1; i <= count; ++i) {
+            const std::size_t cur = i % count;
+            const float dp = planeDistance(poly[cur].clip, plane);
+            if (!std::isfinite(dp)) return;
+            bool crosses;
+            if (dpPrev >= 0.0f) {
+                next.push_back(poly[prev]);
+                crosses = dp < 0.0f;
+            } else {
+                crosses = !(dp < 0.0f);
+            }
+            if (crosses) {
+                // Interpolate from the end farther from the plane, so that an
+                // edge shared by two triangles gives the same new vertex.
+                const float denom = dp - dpPrev;
+                if (dp < 0.0f) {
+                    if (-dp < dpPrev)
+                        next.push_back(interpolate(dp / denom, poly[cur], poly[prev], n, width, height));
+                    else
+                        next.push_back(interpolate(-dpPrev / denom, poly[prev], poly[cur], n, width, height));
+                } else {
+                    if (-dpPrev < dp)
+                        next.push_back(interpolate(-dpPrev / denom, poly[prev], poly[cur], n, width, height));
+                    else
+                        next.push_back(interpolate(dp / denom, poly[cur], poly[prev], n, width, height));
+                }
+            }
+            prev = cur;
+            dpPrev = dp;
+        }
+        std::swap(poly, next);
+    }
+    if (poly.size() < 3) return;
+    for (PolyVertex& v : poly) v.w.varyings = v.varyings.data();
+    // The fan with the provoking vertex (the polygon's first) last.
+    for (std::size_t i = 2; i < poly.size(); ++i) {
+        const WindowVertex* tri[3] = {&poly[i - 1].w, &poly[i].w, &poly[0].w};
+        setupWindow(tri, n, width, height, draw, true, out);
+    }
+}
+
 }  // namespace
 
 glm::vec3 toWindow(glm::vec4 clip, int width, int height) {
@@ -145,7 +275,11 @@ std::int64_t snap(float w) {
 }
 
 void setupTriangle(const ClipVertex& v0, const ClipVertex& v1, const ClipVertex& v2, int n, int width,
-                   int height, int draw, std::vector<SetupTriangle>& out) {
+                   int height, int draw, std::vector<SetupTriangle>& out, ClipMode mode) {
+    if (mode == ClipMode::Llvmpipe) {
+        const ClipVertex* in[3] = {&v0, &v1, &v2};
+        return setupLlvmpipeClipped(in, n, width, height, draw, out);
+    }
     ClipPlanes planes{1.0f + kGuardPixels / (float(width) * 0.5f),
                       1.0f + kGuardPixels / (float(height) * 0.5f)};
     const ClipVertex* in[3] = {&v0, &v1, &v2};
@@ -197,7 +331,7 @@ namespace {
 // in submission order, so the triangle list (and every tie the depth test
 // breaks by order) is the serial one on any thread count.
 std::vector<SetupTriangle> setupTriangles(const std::vector<Draw>& draws, int W, int H,
-                                          std::uint64_t& submitted) {
+                                          std::uint64_t& submitted, ClipMode mode) {
     struct Chunk {
         int draw;
         std::size_t first, last;  // triangle indices [first, last)
@@ -220,7 +354,7 @@ std::vector<SetupTriangle> setupTriangles(const std::vector<Draw>& draws, int W,
         for (std::size_t t = ch.first; t < ch.last; ++t) {
             const std::size_t before = ch.out.size();
             setupTriangle(dr.vertices[dr.indices[3 * t]], dr.vertices[dr.indices[3 * t + 1]],
-                          dr.vertices[dr.indices[3 * t + 2]], dr.numVaryings, W, H, ch.draw, ch.out);
+                          dr.vertices[dr.indices[3 * t + 2]], dr.numVaryings, W, H, ch.draw, ch.out, mode);
             for (std::size_t k = before; k < ch.out.size(); ++k) ch.out[k].source = std::int32_t(t);
         }
     });
@@ -316,11 +450,12 @@ void shadeTile(Framebuffer& fb, const std::vector<Draw>& draws, const std::vecto
 
 }  // namespace
 
-void rasterize(Framebuffer& fb, const std::vector<Draw>& draws, RasterStats* stats, CoverageIds* coverage) {
+void rasterize(Framebuffer& fb, const std::vector<Draw>& draws, RasterStats* stats, CoverageIds* coverage,
+               ClipMode mode) {
     DenormalsFlushed denormals;  // FTZ | DAZ, as llvmpipe
     const int W = fb.width, H = fb.height;
     std::uint64_t submitted = 0;
-    const std::vector<SetupTriangle> tris = setupTriangles(draws, W, H, submitted);
+    const std::vector<SetupTriangle> tris = setupTriangles(draws, W, H, submitted, mode);
     const int tilesX = (W + kTile - 1) / kTile, tilesY = (H + kTile - 1) / kTile;
     const auto bins = binTriangles(tris, tilesX, tilesY);
     if (coverage) {

@@ -64,8 +64,19 @@ struct CoverageIds {
     std::vector<std::int16_t> draw;      // which draw wrote it, or -1
 };
 
+// How triangles that leave the view volume are clipped (docs/design.md §4.2).
+enum class ClipMode {
+    // Only at near, far and a 16384-pixel guard band: what a GPU does, so
+    // every triangle keeps its own vertices and plane equations.
+    GuardBand,
+    // As llvmpipe: Mesa's draw module clips every triangle with a vertex
+    // outside the view volume, with its arithmetic, into a fan of new
+    // triangles; the whole pipeline is then llvmpipe's to the bit.
+    Llvmpipe,
+};
+
 void rasterize(Framebuffer& fb, const std::vector<Draw>& draws, RasterStats* stats = nullptr,
-               CoverageIds* coverage = nullptr);
+               CoverageIds* coverage = nullptr, ClipMode mode = ClipMode::GuardBand);
 
 // ---- The pieces, exposed for tests ------------------------------------------
 
@@ -92,9 +103,9 @@ struct SetupTriangle {
     }
 };
 
-// Clips (near, far and a guard band) and sets up one triangle; appends 0 or
-// more SetupTriangles.
+// Clips (by `mode`) and sets up one triangle; appends 0 or more SetupTriangles.
 void setupTriangle(const ClipVertex& v0, const ClipVertex& v1, const ClipVertex& v2, int numVaryings,
-                   int width, int height, int draw, std::vector<SetupTriangle>& out);
+                   int width, int height, int draw, std::vector<SetupTriangle>& out,
+                   ClipMode mode = ClipMode::GuardBand);
 
 }  // namespace turf::raster

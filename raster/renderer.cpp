@@ -144,7 +144,7 @@ Draw grassDraw(const Mesh& m, const GrassUniforms& u, const FragmentProgram* pro
 
 }  // namespace
 
-ShadowMap renderShadowMap(const Frame& fr) {
+ShadowMap renderShadowMap(const Frame& fr, ClipMode clip) {
     ShadowMap sm;
     if (!fr.effects.shadows || fr.shadow.casterCount == 0) return sm;
     DenormalsFlushed denormals;
@@ -155,7 +155,7 @@ ShadowMap renderShadowMap(const Frame& fr) {
     std::vector<Draw> draws;
     for (const Mesh& m : fr.geometry.occluders) draws.push_back(casterDraw(m, fr.shadow.viewProj, &caster));
     if (fr.shadow.terrainCasts) draws.push_back(casterDraw(fr.geometry.soil, fr.shadow.viewProj, &caster));
-    rasterize(fb, draws);
+    rasterize(fb, draws, nullptr, nullptr, clip);
     sm.size = fr.shadow.size;
     sm.depth = std::move(fb.depth);
     sm.milliseconds =
@@ -187,7 +187,7 @@ void renderPass(const Frame& fr, const RenderOptions& opt, const PassUniforms& u
     draws.push_back(grassDraw(fr.geometry.proxy, u.grass, &grass));
     draws.back().capture = opt.captureGrass;
     out.stats = {};
-    rasterize(out.fb, draws, &out.stats, opt.coverage ? &out.coverage : nullptr);
+    rasterize(out.fb, draws, &out.stats, opt.coverage ? &out.coverage : nullptr, opt.clip);
     out.grassFragments += out.stats.shadedPerDraw[u.occluders.size()];
 }
 
@@ -197,7 +197,7 @@ RenderOutput renderCpu(const Frame& fr, const RenderOptions& opt) {
     DenormalsFlushed denormals;  // the vertex stage too
     auto t0 = std::chrono::steady_clock::now();
     const int samples = fr.scene.camera.samples;
-    RenderOutput out{renderShadowMap(fr), Framebuffer(0, 0, glm::vec4(0)), {}, {}, {}, 0, 0};
+    RenderOutput out{renderShadowMap(fr, opt.clip), Framebuffer(0, 0, glm::vec4(0)), {}, {}, {}, 0, 0};
     if (samples == 1) {
         out.captureUniforms = samplePass(fr, 0).grass;
         renderPass(fr, opt, samplePass(fr, 0), out);
@@ -227,7 +227,8 @@ RenderOutput renderCpu(const Frame& fr, const RenderOptions& opt) {
                 depth = out.fb.depth;
                 clipped = out.coverage.clipped;
             } else {
-                for (std::size_t i = 0; i < depth.size(); ++i) depth[i] = std::min(depth[i], pass.fb.depth[i]);
+                for (std::size_t i = 0; i < depth.size(); ++i)
+                    depth[i] = std::min(depth[i], pass.fb.depth[i]);
                 for (std::size_t i = 0; i < clipped.size(); ++i) clipped[i] |= pass.coverage.clipped[i];
             }
             total.triangles += pass.stats.triangles;

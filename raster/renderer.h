@@ -17,6 +17,9 @@ inline constexpr int kGrassVaryings = shader::kCaptureFloats - 1;
 struct RenderOptions {
     bool captureGrass = false;  // keep the grass fragments' inputs (fragment replay, trace)
     bool coverage = false;      // keep which triangle wrote each pixel
+    // Clipping (raster/rasterizer.h): a GPU's guard band, or llvmpipe's
+    // clipper when the oracle is compared with llvmpipe pixel for pixel.
+    ClipMode clip = ClipMode::GuardBand;
 };
 
 // The sun's shadow map (shaders/sun.glsl): window depth of the nearest
@@ -29,7 +32,7 @@ struct ShadowMap {
 };
 
 // The casters of frame.shadow drawn from the sun with the main pass's rules.
-ShadowMap renderShadowMap(const Frame& frame);
+ShadowMap renderShadowMap(const Frame& frame, ClipMode clip = ClipMode::GuardBand);
 
 struct RenderOutput {
     ShadowMap shadowMap;  // the frame's, drawn first

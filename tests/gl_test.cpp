@@ -128,9 +128,10 @@ TEST(GlProbe, SharedFunctionsAgreeBitForBit) {
 }
 
 // The parity scenes, each with the terrain tessellation (a factor on the
-// scene's resolution) at which at least half of its covered pixels lie on
-// triangles llvmpipe does not clip. The pictures are the same surfaces;
-// finer triangles only move the clip boundary to the image's edges.
+// scene's resolution) of the suite before the oracle had llvmpipe's clipper
+// (finer triangles moved the clip boundary to the image's edges, so that
+// half of each scene's pixels were compared); kept, so that both coarse and
+// fine meshes are clipped.
 struct ParityScene {
     const char* name;
     int tessellation;
@@ -141,26 +142,25 @@ std::ostream& operator<<(std::ostream& o, const ParityScene& p) {
 
 class Parity : public ::testing::TestWithParam<ParityScene> {};
 
-// Replay bit-identical; on llvmpipe the whole pipeline too, except on the
-// triangles llvmpipe clips.
+// Replay bit-identical; on llvmpipe, with its clipper in the oracle, the
+// whole pipeline too, on every pixel.
 void expectParity(const Frame& f) {
     ParityReport r = runParity(f, "");
     SCOPED_TRACE(r.summary());
     EXPECT_GT(r.replayPixels, 1000u);
     EXPECT_EQ(r.replayDiffering, 0u);
     if (r.renderer.find("llvmpipe") != std::string::npos) {
+        EXPECT_EQ(r.clipper, "llvmpipe");
         EXPECT_EQ(r.coverageDiffering, 0u);
-        EXPECT_EQ(r.differingEdge + r.differingOther, 0u);
-        // Differences are excused only on triangles llvmpipe clips: at least
-        // half of each scene's covered pixels must be compared to the bit, or
-        // the test proves nothing.
-        EXPECT_GE(double(r.comparedPixels), 0.5 * double(r.coveredPixels));
+        EXPECT_EQ(r.colorDiffering, 0u);
+        EXPECT_EQ(r.depthDiffering, 0u);
+        EXPECT_EQ(r.comparedPixels, r.coveredPixels);
         EXPECT_GT(r.coveredPixels, 1000u);
     }
     EXPECT_LT(r.maxColorError, 0.05);
 }
 
-TEST_P(Parity, ReplayBitIdenticalAndPipelineDiffersOnlyOnClippedTriangles) {
+TEST_P(Parity, ReplayAndWholePipelineBitIdentical) {
     NEED_GL();
     Scene s;
     test::loadFrame(GetParam().name, &s);
@@ -191,6 +191,56 @@ TEST(Parity, SupersampledFrame) {
     for (int& r : s.terrain.resolution) r *= 2;
     s.camera.samples = 4;
     expectParity(prepareFrame(s, loadAsset(s.grass.btf)));
+}
+
+// The guard-band oracle (what a GPU is compared with) against llvmpipe: the
+// pixels of triangles llvmpipe clips differ (their varyings are
+// interpolated at new vertices), and nothing else does.
+TEST(Parity, GuardBandDiffersOnlyOnTrianglesLlvmpipeClips) {
+    NEED_GL();
+    Scene s;
+    test::loadFrame("occluders", &s);
+    const Frame f = prepareFrame(s, loadAsset(s.grass.btf));
+    ParityReport r = runParity(f, "", ParityClipper::GuardBand);
+    SCOPED_TRACE(r.summary());
+    EXPECT_EQ(r.clipper, "guard band");
+    EXPECT_EQ(r.replayDiffering, 0u);
+    if (r.renderer.find("llvmpipe") == std::string::npos) GTEST_SKIP() << "not llvmpipe";
+    EXPECT_EQ(r.coverageDiffering, 0u);
+    EXPECT_EQ(r.differingEdge + r.differingOther, 0u);
+    EXPECT_GT(r.differingClipped,
+              1000u);  // the scene's clipping is real: else the clipper test proves nothing
+    EXPECT_LT(r.comparedPixels, r.coveredPixels);
+}
+
+// llvmpipe's clipper on cameras the scenes do not have: low, wide, looking
+// along the ground so that triangles cross the near plane and several sides
+// at once (seeded, so any failure is reproducible by its index).
+TEST(Parity, LlvmpipeClipperOnRandomCameras) {
+    NEED_GL();
+    Scene s;
+    test::loadFrame("occluders", &s);
+    const BtfAsset btf = loadAsset(s.grass.btf);
+    std::mt19937 rng(17);
+    std::uniform_real_distribution<float> u(0.0f, 1.0f);
+    for (int k = 0; k < 8; ++k) {
+        s.camera.width = 128;
+        s.camera.height = 80;
+        s.camera.fovYDeg = 30 + 90 * u(rng);
+        s.camera.nearPlane = k % 2 ? 0.01f : 0.3f;
+        s.camera.position = {4 * u(rng) - 2, 4 * u(rng) - 2, 0.02f + 0.6f * u(rng)};
+        const float a = 6.2831853f * u(rng);
+        s.camera.lookAt = s.camera.position + glm::vec3(std::cos(a), std::sin(a), -0.6f * u(rng));
+        const Frame f = prepareFrame(s, btf);
+        ParityReport r = runParity(f, "");
+        SCOPED_TRACE("camera " + std::to_string(k) + ": " + r.summary());
+        EXPECT_EQ(r.replayDiffering, 0u);
+        if (r.renderer.find("llvmpipe") == std::string::npos) continue;
+        EXPECT_EQ(r.coverageDiffering, 0u);
+        EXPECT_EQ(r.colorDiffering, 0u);
+        EXPECT_EQ(r.depthDiffering, 0u);
+        EXPECT_GT(r.coveredPixels, 100u);
+    }
 }
 
 // The golden scenes and scenes built to be hard: the pole (straight down),
