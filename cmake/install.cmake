@@ -18,8 +18,11 @@ install(TARGETS ${_turf_libs} EXPORT turfTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/turf)
 if(TARGET turf)
-  # turf-replay beside turf: `turf parity --kit` copies it into the kit.
-  install(TARGETS turf turf-replay RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  install(TARGETS turf RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
+if(TARGET turf-replay)
+  # Beside turf: `turf parity --kit` copies it into the kit.
+  install(TARGETS turf-replay RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
 foreach(_dir base shaders btf scene bake truth raster gpu lab)
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/${_dir}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/turf/${_dir}

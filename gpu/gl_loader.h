@@ -12,6 +12,7 @@
     X(PFNGLACTIVETEXTUREPROC, glActiveTexture)                     \
     X(PFNGLATTACHSHADERPROC, glAttachShader)                       \
     X(PFNGLBINDBUFFERPROC, glBindBuffer)                           \
+    X(PFNGLBINDBUFFERBASEPROC, glBindBufferBase)                   \
     X(PFNGLBINDFRAMEBUFFERPROC, glBindFramebuffer)                 \
     X(PFNGLBINDTEXTUREPROC, glBindTexture)                         \
     X(PFNGLBINDVERTEXARRAYPROC, glBindVertexArray)                 \
@@ -37,6 +38,7 @@
     X(PFNGLGENFRAMEBUFFERSPROC, glGenFramebuffers)                 \
     X(PFNGLGENTEXTURESPROC, glGenTextures)                         \
     X(PFNGLGENVERTEXARRAYSPROC, glGenVertexArrays)                 \
+    X(PFNGLGETBUFFERSUBDATAPROC, glGetBufferSubData)               \
     X(PFNGLGETERRORPROC, glGetError)                               \
     X(PFNGLGETINTEGERVPROC, glGetIntegerv)                         \
     X(PFNGLGETPROGRAMINFOLOGPROC, glGetProgramInfoLog)             \
@@ -46,6 +48,7 @@
     X(PFNGLGETSTRINGPROC, glGetString)                             \
     X(PFNGLGETUNIFORMLOCATIONPROC, glGetUniformLocation)           \
     X(PFNGLLINKPROGRAMPROC, glLinkProgram)                         \
+    X(PFNGLMEMORYBARRIERPROC, glMemoryBarrier)                     \
     X(PFNGLPIXELSTOREIPROC, glPixelStorei)                         \
     X(PFNGLPROGRAMUNIFORM1FVPROC, glProgramUniform1fv)             \
     X(PFNGLPROGRAMUNIFORM1IVPROC, glProgramUniform1iv)             \

@@ -25,6 +25,9 @@ std::vector<ShaderStage> programStages(Program program) {
         case Program::GrassReplay:
             return {{GL_VERTEX_SHADER, {"replay.vert"}},
                     {GL_FRAGMENT_SHADER, with(grass, {"grass_samplers.glsl", "replay.frag"})}};
+        case Program::GrassReplaySteps:
+            return {{GL_VERTEX_SHADER, {"replay.vert"}},
+                    {GL_FRAGMENT_SHADER, with(grass, {"grass_samplers.glsl", "replay_steps.frag"})}};
         case Program::ShadowCaster:
             return {{GL_VERTEX_SHADER, {"btf_common.glsl", "sun.glsl", "shadow.vert"}},
                     {GL_FRAGMENT_SHADER, {"shadow.frag"}}};

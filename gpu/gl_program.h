@@ -27,7 +27,7 @@ struct ShaderStage {
 // The stages of turf's programs: the files of shaders/ in dependency order,
 // then the wrapper with main() from gpu/glsl/. The one list, used by the
 // renderer and by the tests that compile every stage offline.
-enum class Program { Grass, GrassReplay, Lambert, ShadowCaster };
+enum class Program { Grass, GrassReplay, GrassReplaySteps, Lambert, ShadowCaster };
 std::vector<ShaderStage> programStages(Program program);
 
 // Compiles and links; on failure throws with the driver's log and the

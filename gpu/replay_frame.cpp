@@ -92,14 +92,15 @@ std::vector<ReplayUniform> grassUniforms(const GrassUniforms& u) {
 }
 
 ReplayJob makeReplayJob(const Frame& frame, const GrassUniforms& uniforms, const std::vector<float>& inputs,
-                        int W, int H, const std::vector<float>& shadowMap, int shadowSize) {
+                        int W, int H, const std::vector<float>& shadowMap, int shadowSize, bool steps) {
     const std::size_t N = std::size_t(W) * H;
     if (inputs.size() != N * shader::kCaptureFloats)
         throw std::runtime_error("replay: the inputs are not 16 floats per pixel of the grid");
     if (shadowMap.size() != std::size_t(shadowSize) * shadowSize || shadowSize < 1)
         throw std::runtime_error("replay: the shadow map is not size x size floats");
     ReplayJob job;
-    const std::vector<ShaderStage> stages = programStages(Program::GrassReplay);
+    const std::vector<ShaderStage> stages =
+        programStages(steps ? Program::GrassReplaySteps : Program::GrassReplay);
     job.vertexSource = stageSource(stages[0]);
     job.fragmentSource = stageSource(stages[1]);
     job.textures = grassTextures(frame);
@@ -123,6 +124,11 @@ ReplayJob makeReplayJob(const Frame& frame, const GrassUniforms& uniforms, const
     job.width = W;
     job.height = H;
     job.outputs = 2;
+    if (steps) {
+        job.outputs = 1;
+        job.storageFloats = shader::kGrassStepValues;
+        job.uniforms.push_back(field("u_gridWidth", "int", W));
+    }
     return job;
 }
 

@@ -78,6 +78,15 @@ ReplayResult runReplayJob(const ReplayJob& job) {
     glBufferData(GL_ARRAY_BUFFER, sizeof quad, quad, GL_STATIC_DRAW);
     glEnableVertexAttribArray(0);
     glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 0, nullptr);
+    GLuint ssbo = 0;
+    const std::size_t storageCount = std::size_t(job.storageFloats) * std::size_t(job.width) * job.height;
+    if (storageCount > 0) {
+        const std::vector<float> zero(storageCount, 0.0f);
+        glGenBuffers(1, &ssbo);
+        glBindBuffer(GL_SHADER_STORAGE_BUFFER, ssbo);
+        glBufferData(GL_SHADER_STORAGE_BUFFER, GLsizeiptr(storageCount * 4), zero.data(), GL_DYNAMIC_READ);
+        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, ssbo);
+    }
     ReplayResult r;
     {
         FloatTarget target(job.width, job.height, job.outputs);
@@ -89,6 +98,14 @@ ReplayResult runReplayJob(const ReplayJob& job) {
         r.milliseconds =
             std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
         for (int i = 0; i < job.outputs; ++i) r.outputs.push_back(target.read(i));
+    }
+    if (ssbo) {
+        glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);
+        r.storage.resize(storageCount);
+        glBindBuffer(GL_SHADER_STORAGE_BUFFER, ssbo);
+        glGetBufferSubData(GL_SHADER_STORAGE_BUFFER, 0, GLsizeiptr(storageCount * 4), r.storage.data());
+        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, 0);
+        glDeleteBuffers(1, &ssbo);
     }
     glUseProgram(0);
     glDeleteBuffers(1, &vbo);

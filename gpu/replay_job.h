@@ -35,6 +35,7 @@ struct ReplayJob {
     std::vector<ReplayUniform> uniforms;
     int width = 0, height = 0;  // the grid: one fragment at each pixel centre
     int outputs = 2;            // RGBA32F colour attachments read back
+    int storageFloats = 0;      // > 0: a storage buffer at binding 0 of this many floats per grid pixel
 };
 
 // Components of a uniform type (0: not one of the five).
@@ -42,6 +43,7 @@ int uniformComponents(const std::string& type);
 
 struct ReplayResult {
     std::vector<std::vector<float>> outputs;  // per attachment, RGBA floats, bottom row first
+    std::vector<float> storage;               // the storage buffer, when the job has one
     double milliseconds = 0;                  // the draw and its glFinish
 };
 

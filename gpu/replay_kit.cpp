@@ -219,11 +219,42 @@ ReplayKit readReplayKit(const fs::path& dir) {
                            " names pixel " + std::to_string(kit.pixels[i]) + ", outside the " +
                            std::to_string(kit.frameWidth) + " x " + std::to_string(kit.frameHeight) +
                            " frame");
+    if (j.contains("steps")) {
+        const Fields st = top.at(top.get("steps"), "steps");
+        kit.hasSteps = true;
+        kit.stepValues = int(st.integer("values", 1, 4096));
+        kit.stepStride = std::uint32_t(st.integer("stride", 1, 1 << 30));
+        kit.stepFragments = std::uint64_t(st.integer("fragments", 0, std::int64_t(kit.fragments)));
+        ReplayJob& sj = kit.stepsJob;
+        sj = kit.job;
+        const Fields sg = st.at(st.get("grid"), "grid");
+        sj.width = int(sg.integer("width", 1, 16384));
+        sj.height = int(sg.integer("height", 1, 16384));
+        const std::uint64_t stepCells = std::uint64_t(sj.width) * std::uint64_t(sj.height);
+        if (kit.stepFragments > stepCells) st.fail("fragments", "exceeds its grid");
+        sj.fragmentSource = readAll(dir / relativeFile(st, "fragment"));
+        sj.outputs = 1;
+        sj.storageFloats = kit.stepValues;
+        if (sj.textures.empty() || sj.textures.back().sampler != "u_inputs")
+            top.fail("textures", "must end with u_inputs (the replay's inputs)");
+        ReplayTexture& in = sj.textures.back();
+        in.spec.width = sj.width;
+        in.spec.height = sj.height;
+        auto storage = std::make_shared<std::vector<std::uint8_t>>(
+            readSized(dir / relativeFile(st, "inputs"), std::size_t(stepCells) * 64, "the steps' inputs"));
+        in.spec.data = storage->data();
+        in.spec.bytes = storage->size();
+        in.storage = storage;
+        sj.uniforms.push_back({"u_gridWidth", "int", {std::uint32_t(sj.width)}});
+        kit.oracleSteps = asFloats(readSized(dir / relativeFile(st, "oracle"),
+                                             std::size_t(stepCells) * std::size_t(kit.stepValues) * 4,
+                                             "the oracle's steps"));
+    }
     return kit;
 }
 
 void writeGpuOutputs(const fs::path& dir, const std::vector<std::vector<float>>& outputs,
-                     const nlohmann::json& run) {
+                     const std::vector<float>& steps, const nlohmann::json& run) {
     const fs::path out = dir / "gpu";
     fs::create_directories(out);
     // run.json last: its presence says the outputs beside it are complete.
@@ -231,12 +262,13 @@ void writeGpuOutputs(const fs::path& dir, const std::vector<std::vector<float>>&
     for (std::size_t i = 0; i < outputs.size() && i < std::size(kKitOutputs); ++i)
         writeFileReplacing(out / (std::string(kKitOutputs[i]) + ".f32"), outputs[i].data(),
                            outputs[i].size() * 4);
+    if (!steps.empty()) writeFileReplacing(out / "steps.f32", steps.data(), steps.size() * 4);
     const std::string text = run.dump(2) + "\n";
     writeFileReplacing(out / "run.json", text.data(), text.size());
 }
 
 std::vector<std::vector<float>> readGpuOutputs(const fs::path& dir, const ReplayKit& kit,
-                                               nlohmann::json* run) {
+                                               nlohmann::json* run, std::vector<float>* steps) {
     const fs::path runFile = dir / "gpu" / "run.json";
     if (!fs::exists(runFile))
         throw KitError(runFile.string() + ": missing; run " + (dir / "turf-replay").string() + " first");
@@ -252,6 +284,9 @@ std::vector<std::vector<float>> readGpuOutputs(const fs::path& dir, const Replay
     for (const char* name : kKitOutputs)
         v.push_back(asFloats(
             readSized(dir / "gpu" / (std::string(name) + ".f32"), bytes, "the GPU's " + std::string(name))));
+    if (steps && kit.hasSteps)
+        *steps =
+            asFloats(readSized(dir / "gpu" / "steps.f32", kit.oracleSteps.size() * 4, "the GPU's steps"));
     return v;
 }
 

@@ -34,6 +34,15 @@ struct ReplayKit {
     std::vector<std::uint32_t> pixels;  // the frame pixel (y * width + x, bottom row first) of each fragment
     std::vector<std::vector<float>> oracle;  // per output: RGBA floats over the grid
     nlohmann::json about;                    // scene, turf version, how the oracle ran: for people
+    // The replay of every step (replay_steps.frag) on a sample of the
+    // fragments: every `stepStride`-th, `stepFragments` of them, on their
+    // own grid; the same textures but u_inputs, and u_gridWidth.
+    bool hasSteps = false;
+    ReplayJob stepsJob;
+    std::uint64_t stepFragments = 0;
+    std::uint32_t stepStride = 1;
+    int stepValues = 0;              // floats per fragment
+    std::vector<float> oracleSteps;  // stepValues per grid pixel of stepsJob
 };
 
 // Writes the kit into `dir` (which must not exist, or be an earlier kit) and
@@ -44,10 +53,12 @@ void writeReplayKit(const std::filesystem::path& dir, const ReplayKit& kit,
 ReplayKit readReplayKit(const std::filesystem::path& dir);
 
 // turf-replay's outputs: DIR/gpu/<output>.f32 and DIR/gpu/run.json.
+// `steps`: the steps job's storage (empty when the kit has none).
 void writeGpuOutputs(const std::filesystem::path& dir, const std::vector<std::vector<float>>& outputs,
-                     const nlohmann::json& run);
+                     const std::vector<float>& steps, const nlohmann::json& run);
 std::vector<std::vector<float>> readGpuOutputs(const std::filesystem::path& dir, const ReplayKit& kit,
-                                               nlohmann::json* run = nullptr);
+                                               nlohmann::json* run = nullptr,
+                                               std::vector<float>* steps = nullptr);
 
 // The worst ULP distance of each fragment between two sets of outputs
 // (colour's four channels, depth, and keep: 0xFFFFFFFF when keep differs).

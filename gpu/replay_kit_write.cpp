@@ -80,7 +80,8 @@ All binary files are little-endian, tightly packed, bottom row first.
 | textures/NN-SAMPLER.bin | texture unit NN: the BTF (view and light sets, mean, eigen-textures, weights, depth and sky maps), the oracle's shadow map, and u_inputs (the captured inputs: 4 RGBA32F layers over the grid) |
 | pixels.u32 | for fragment k (grid pixel k, row-major from the bottom row), the frame pixel y * width + x it came from |
 | oracle/color.f32, oracle/depth_keep.f32 | the oracle's outputs over the grid, RGBA32F: colour; (depth, keep, 0, 1) |
-| gpu/ | written by turf-replay: the same two files from the GPU, and run.json (renderer, context, time, the count of differing fragments) |
+| steps (in kit.json), shaders/replay_steps.frag, textures/steps-u_inputs.bin, oracle/steps.f32 | the replay of every step on every `stride`-th fragment: its own grid of inputs, and `values` floats per fragment (the intermediates TURF_GRASS_STEP_VALUES lists in turf's shaders/grass.glsl, in that order) |
+| gpu/ | written by turf-replay: the same files from the GPU (color.f32, depth_keep.f32, steps.f32), and run.json (renderer, context, time, the count of differing fragments) |
 
 Grid pixels past the kit's `fragments` hold no fragment; they are shaded and ignored.
 )";
@@ -142,7 +143,24 @@ void writeReplayKit(const fs::path& dir, const ReplayKit& kit, const fs::path& r
                                {"gpu", "gpu/" + f}});
         }
         writeBytes(tmp / "pixels.u32", kit.pixels.data(), kit.pixels.size() * 4);
-        const nlohmann::json j = {
+        nlohmann::json steps;
+        if (kit.hasSteps) {
+            const ReplayJob& sj = kit.stepsJob;
+            writeBytes(tmp / "shaders" / "replay_steps.frag", sj.fragmentSource.data(),
+                       sj.fragmentSource.size());
+            writeBytes(tmp / "textures" / "steps-u_inputs.bin", sj.textures.back().spec.data,
+                       sj.textures.back().spec.bytes);
+            writeBytes(tmp / "oracle" / "steps.f32", kit.oracleSteps.data(), kit.oracleSteps.size() * 4);
+            steps = {{"grid", {{"width", sj.width}, {"height", sj.height}}},
+                     {"fragments", kit.stepFragments},
+                     {"stride", kit.stepStride},
+                     {"values", kit.stepValues},
+                     {"fragment", "shaders/replay_steps.frag"},
+                     {"inputs", "textures/steps-u_inputs.bin"},
+                     {"oracle", "oracle/steps.f32"},
+                     {"gpu", "gpu/steps.f32"}};
+        }
+        nlohmann::json j = {
             {"format", kKitFormat},
             {"version", kKitVersion},
             {"about", kit.about},
@@ -154,6 +172,7 @@ void writeReplayKit(const fs::path& dir, const ReplayKit& kit, const fs::path& r
             {"uniforms", uniforms},
             {"outputs", outputs},
             {"pixels", "pixels.u32"}};
+        if (kit.hasSteps) j["steps"] = steps;
         const std::string text = j.dump(1) + "\n";
         writeBytes(tmp / "kit.json", text.data(), text.size());
         writeBytes(tmp / "README.md", kReadme, std::char_traits<char>::length(kReadme));

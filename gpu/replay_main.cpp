@@ -72,6 +72,7 @@ int main(int argc, char** argv) {
         const std::string missing = loadGl(eglProc);
         if (!missing.empty()) throw std::runtime_error("the GL driver lacks " + missing);
         const ReplayResult r = runReplayJob(kit.job);
+        const ReplayResult steps = kit.hasSteps ? runReplayJob(kit.stepsJob) : ReplayResult{};
         const std::vector<std::uint32_t> ulp = fragmentUlp(kit.oracle, r.outputs, kit.fragments);
         std::uint64_t differing = 0;
         std::uint32_t maxUlp = 0;
@@ -86,7 +87,7 @@ int main(int argc, char** argv) {
                                     {"fragments", kit.fragments},
                                     {"differing", differing},
                                     {"max_ulp", maxUlp}};
-        writeGpuOutputs(kitDir, r.outputs, run);
+        writeGpuOutputs(kitDir, r.outputs, steps.storage, run);
         destroyEglHeadlessContext(ctx.context);
         if (!quiet)
             std::printf(

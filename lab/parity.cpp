@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include <tbb/parallel_for.h>
+
 #include "base/error.h"
 #include "base/files.h"
 #include "base/float_image.h"
@@ -96,6 +98,7 @@ void writeHeatmap(const fs::path& p, int W, int H, const std::vector<glm::vec3>&
 // oracle's captured inputs and its outputs, and the frame pixel it came
 // from. Only grass fragments are replayed (a kit holds nothing else).
 constexpr int kReplayGridWidth = 256;
+constexpr std::uint64_t kKitStepSample = 4096;
 
 struct ReplayCapture {
     int width = 1, height = 1;
@@ -127,6 +130,56 @@ ReplayCapture captureReplay(const Frame& frame, const raster::RenderOutput& cpu)
         c.oracle[1][4 * k + 3] = 1.0f;
     }
     return c;
+}
+
+// The oracle's values of every step on every `stride`-th fragment of a
+// capture, and those fragments' inputs on a grid of their own.
+struct StepsCapture {
+    int width = 1, height = 1;
+    std::uint64_t fragments = 0;
+    std::vector<float> inputs, oracle;
+};
+
+StepsCapture captureSteps(const Frame& frame, const raster::RenderOutput& cpu, const ReplayCapture& c,
+                          std::uint32_t stride) {
+    StepsCapture st;
+    const std::size_t n = (c.pixels.size() + stride - 1) / stride;
+    st.fragments = n;
+    st.width = int(std::clamp<std::size_t>(n, 1, kReplayGridWidth));
+    st.height = int(std::max<std::size_t>(1, (n + kReplayGridWidth - 1) / kReplayGridWidth));
+    const std::size_t cells = std::size_t(st.width) * st.height;
+    st.inputs.assign(cells * shader::kCaptureFloats, 0.0f);
+    st.oracle.assign(cells * shader::kGrassStepValues, 0.0f);
+    tbb::parallel_for(std::size_t(0), n, [&](std::size_t k) {
+        const std::size_t f = k * stride;
+        std::copy_n(&c.inputs[f * shader::kCaptureFloats], shader::kCaptureFloats,
+                    &st.inputs[k * shader::kCaptureFloats]);
+        const auto v = raster::shadeGrassSteps(frame, cpu.shadowMap, cpu.captureUniforms,
+                                               raster::capturedInputs(cpu.fb, c.pixels[f]));
+        std::copy(v.begin(), v.end(), &st.oracle[k * shader::kGrassStepValues]);
+    });
+    return st;
+}
+
+// The per-step report: for each fragment, the first stage whose values differ.
+void addSteps(ParityReport& r, const std::vector<float>& oracle, const std::vector<float>& gl,
+              std::uint64_t n, std::uint32_t stride) {
+    const auto& names = raster::grassStepValues();
+    r.stepFragments = n;
+    r.stepStride = stride;
+    r.stepValueMaxUlp.assign(names.size(), 0);
+    for (std::size_t k = 0; k < n; ++k) {
+        int first = 0;
+        for (std::size_t j = 0; j < names.size(); ++j) {
+            const std::size_t i = k * names.size() + j;
+            const std::uint32_t u = ulpDistance(oracle[i], gl[i]);
+            const int stage = names[j].stage;
+            r.stepMaxUlp[std::size_t(stage - 1)] = std::max(r.stepMaxUlp[std::size_t(stage - 1)], u);
+            r.stepValueMaxUlp[j] = std::max(r.stepValueMaxUlp[j], u);
+            if (u != 0 && first == 0) first = stage;  // the list is in the order computed
+        }
+        r.stepFirstDivergence[std::size_t(first)]++;
+    }
 }
 
 raster::RenderOutput renderForParity(const Frame& frame,
@@ -205,6 +258,12 @@ ParityReport runParity(const Frame& frame, const fs::path& dir, ParityClipper cl
             gpu::runReplayJob(gpu::makeReplayJob(frame, cpu.captureUniforms, c.inputs, c.width, c.height,
                                                  cpu.shadowMap.depth, cpu.shadowMap.size));
         addReplay(r, c.oracle, rep.outputs, c.pixels, replayHeat);
+        // Every step of every fragment.
+        const StepsCapture st = captureSteps(frame, cpu, c, 1);
+        const gpu::ReplayResult steps =
+            gpu::runReplayJob(gpu::makeReplayJob(frame, cpu.captureUniforms, st.inputs, st.width, st.height,
+                                                 cpu.shadowMap.depth, cpu.shadowMap.size, true));
+        addSteps(r, st.oracle, steps.storage, st.fragments, 1);
     }
 
     // 2. Whole pipeline.
@@ -283,6 +342,18 @@ std::uint64_t writeParityKit(const Frame& frame, const fs::path& dir, const fs::
     kit.fragments = c.pixels.size();
     kit.frameWidth = frame.scene.camera.width;
     kit.frameHeight = frame.scene.camera.height;
+    // The steps of a sample (every stride-th fragment, at most
+    // kKitStepSample): all of them would multiply the kit's size by four.
+    const std::uint32_t stride =
+        std::uint32_t(std::max<std::uint64_t>(1, (kit.fragments + kKitStepSample - 1) / kKitStepSample));
+    StepsCapture st = captureSteps(frame, cpu, c, stride);
+    kit.hasSteps = true;
+    kit.stepsJob = gpu::makeReplayJob(frame, cpu.captureUniforms, st.inputs, st.width, st.height,
+                                      cpu.shadowMap.depth, cpu.shadowMap.size, true);
+    kit.stepFragments = st.fragments;
+    kit.stepStride = stride;
+    kit.stepValues = shader::kGrassStepValues;
+    kit.oracleSteps = std::move(st.oracle);
     kit.pixels = std::move(c.pixels);
     kit.oracle = std::move(c.oracle);
     kit.about = about;
@@ -294,9 +365,10 @@ ParityReport compareParityKit(const fs::path& kitDir, const fs::path& out) {
     gpu::ReplayKit kit;
     nlohmann::json run;
     std::vector<std::vector<float>> gpuOut;
+    std::vector<float> gpuSteps;
     try {
         kit = gpu::readReplayKit(kitDir);
-        gpuOut = gpu::readGpuOutputs(kitDir, kit, &run);
+        gpuOut = gpu::readGpuOutputs(kitDir, kit, &run, &gpuSteps);
     } catch (const gpu::KitError& e) {
         throw InputError(kitDir.string(), "--compare", e.what());
     }
@@ -308,6 +380,13 @@ ParityReport compareParityKit(const fs::path& kitDir, const fs::path& out) {
     const int W = kit.frameWidth, H = kit.frameHeight;
     std::vector<glm::vec3> heatmap(std::size_t(W) * H, kNotReplayed);
     addReplay(r, kit.oracle, gpuOut, kit.pixels, heatmap);
+    if (kit.hasSteps) {
+        if (kit.stepValues != shader::kGrassStepValues)
+            throw InputError(kitDir.string(), "--compare",
+                             "the kit's steps have " + std::to_string(kit.stepValues) +
+                                 " values, this turf's " + std::to_string(shader::kGrassStepValues));
+        addSteps(r, kit.oracleSteps, gpuSteps, kit.stepFragments, kit.stepStride);
+    }
     fs::create_directories(out);
     writeReplayHeatmap(out / "replay_ulp.png", W, H, heatmap);
     nlohmann::json j = r.toJson();
@@ -335,6 +414,21 @@ nlohmann::json ParityReport::toJson() const {
                             {">=256", replayUlpHistogram[5]}}}}},
                         {"cpu_ms", cpuMs},
                         {"gl_ms", glMs}};
+    if (stepFragments > 0) {
+        nlohmann::json first = {{"none", stepFirstDivergence[0]}}, maxUlp;
+        for (std::size_t k = 0; k < 6; ++k) {
+            first[raster::kGrassStages[k]] = stepFirstDivergence[k + 1];
+            maxUlp[raster::kGrassStages[k]] = stepMaxUlp[k];
+        }
+        nlohmann::json byValue = nlohmann::json::object();  // the values that differ anywhere
+        for (std::size_t k = 0; k < stepValueMaxUlp.size(); ++k)
+            if (stepValueMaxUlp[k] != 0) byValue[raster::grassStepValues()[k].name] = stepValueMaxUlp[k];
+        j["steps"] = {{"fragments", stepFragments},
+                      {"stride", stepStride},
+                      {"first_divergence", first},
+                      {"max_ulp", maxUlp},
+                      {"max_ulp_by_value", byValue}};
+    }
     if (hasPipeline)
         j["pipeline"] = {{"pixels", pixels},
                          {"coverage_differing", coverageDiffering},

@@ -18,7 +18,15 @@ struct ParityReport {
     // Fragment replay.
     std::uint64_t replayPixels = 0, replayDiffering = 0;
     std::uint32_t replayMaxUlp = 0;
-    int replayMaxSrgb8 = 0, replayP999Srgb8 = 0;        // colour, in 8-bit sRGB levels
+    int replayMaxSrgb8 = 0, replayP999Srgb8 = 0;  // colour, in 8-bit sRGB levels
+    // Replay of every step (raster::grassStepValues) on every stepStride-th
+    // fragment: per fragment, the first stage (in the order computed) whose
+    // values differ, [0] for none; and each stage's largest difference.
+    std::uint64_t stepFragments = 0;
+    std::uint32_t stepStride = 1;
+    std::array<std::uint64_t, 7> stepFirstDivergence{};
+    std::array<std::uint32_t, 6> stepMaxUlp{};
+    std::vector<std::uint32_t> stepValueMaxUlp;         // per value of raster::grassStepValues
     std::array<std::uint64_t, 6> replayUlpHistogram{};  // 0, 1, 2-3, 4-15, 16-255, >= 256
     // Whole pipeline.
     std::uint64_t pixels = 0, coverageDiffering = 0, colorDiffering = 0, depthDiffering = 0;

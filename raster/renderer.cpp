@@ -262,6 +262,33 @@ sh::GrassFragment shadeGrass(const Frame& fr, const ShadowMap& sm, const GrassUn
     return runGrass(fr, sm, u, in);
 }
 
+static_assert(sh::GRASS_STEP_VALUES == sh::kGrassStepValues, "shaders/interface.h: kGrassStepValues");
+
+std::array<float, sh::kGrassStepValues> shadeGrassSteps(const Frame& fr, const ShadowMap& sm,
+                                                        const GrassUniforms& p, const sh::GrassInputs& in) {
+    DenormalsFlushed denormals;
+    const BtfTextures& t = fr.btf;
+    const sh::GrassSteps s =
+        sh::grassSteps(in, p, t.views.topologySampler(), t.views.pointSampler(), t.lights.topologySampler(),
+                       t.lights.pointSampler(), t.meanSampler(), t.eigenSampler(0), t.eigenSampler(1),
+                       t.eigenSampler(2), t.weightSampler(0), t.weightSampler(1), t.weightSampler(2),
+                       t.depthSampler(), t.skySampler(), sm.sampler());
+    std::array<float, sh::kGrassStepValues> v{};
+    int k = 0;
+#define TURF_STEP_VALUE(stage, name, value) v[std::size_t(k++)] = value;
+    TURF_GRASS_STEP_VALUES(TURF_STEP_VALUE)
+#undef TURF_STEP_VALUE
+    return v;
+}
+
+const std::array<GrassStepValue, sh::kGrassStepValues>& grassStepValues() {
+#define TURF_STEP_NAME(stage, name, value) GrassStepValue{stage, #name},
+    static const std::array<GrassStepValue, sh::kGrassStepValues> names = {
+        TURF_GRASS_STEP_VALUES(TURF_STEP_NAME)};
+#undef TURF_STEP_NAME
+    return names;
+}
+
 sh::GrassInputs capturedInputs(const Framebuffer& fb, std::size_t pixel) {
     return sh::unpackGrassInputs(sh::captureFromFloats(&fb.capture[pixel * sh::kCaptureFloats]));
 }

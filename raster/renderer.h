@@ -2,6 +2,7 @@
 // shared shaders driven by raster/rasterizer.h.
 #pragma once
 
+#include <array>
 #include <string>
 
 #include "raster/framebuffer.h"
@@ -53,6 +54,22 @@ shader::GrassFragment shadeGrass(const Frame& frame, const ShadowMap& shadowMap,
 // The same with given uniforms (a supersampling pass's: RenderOutput::captureUniforms).
 shader::GrassFragment shadeGrass(const Frame& frame, const ShadowMap& shadowMap, const GrassUniforms& u,
                                  const shader::GrassInputs& in);
+// Every step's values of the fragment stage on given inputs, in the order of
+// TURF_GRASS_STEP_VALUES (shaders/grass.glsl): what GL's replay of the steps
+// writes, for the per-step parity report.
+std::array<float, shader::kGrassStepValues> shadeGrassSteps(const Frame& frame, const ShadowMap& shadowMap,
+                                                            const GrassUniforms& u,
+                                                            const shader::GrassInputs& in);
+// Each value's stage (1 directions, 2 depth, 3 coefficients, 4 colour, 5 sun,
+// 6 output) and name.
+struct GrassStepValue {
+    int stage;
+    const char* name;
+};
+const std::array<GrassStepValue, shader::kGrassStepValues>& grassStepValues();
+inline constexpr const char* kGrassStages[] = {"directions", "depth", "coefficients",
+                                               "colour",     "sun",   "output"};
+
 // The grass inputs the render captured at a pixel (RenderOptions::captureGrass).
 shader::GrassInputs capturedInputs(const Framebuffer& fb, std::size_t pixel);
 

@@ -730,13 +730,81 @@ GrassFragment grassOutput(vec3 ycbcr, GrassDepth z, GrassParams p) {
     return frag;
 }
 
+// The intermediates of every step, in the order they are computed: what
+// `turf parity` compares step by step to say where a GPU's arithmetic first
+// leaves the oracle's (docs/parity.md). A render keeps only `fragment`; the
+// rest is dead code there.
+struct GrassSteps {
+    GrassDirections directions;  // step 1
+    GrassDepth depth;            // step 5 (computed before the colour)
+    vec4 coefficients[3];        // step 3: coefficients 0..3 of Y, Cb, Cr (zero with parallax: a set per view)
+    vec3 ycbcr;                  // step 4: the blended texels, before the sun
+    GrassSun sun;                // step 6
+    GrassFragment fragment;      // step 7
+};
+
+// The steps' values as one list: STEP(stage, name, value of a GrassSteps s),
+// expanded by the GL replay of the steps (gpu/glsl/replay_steps.frag) and by
+// the oracle (raster/renderer.h grassStepValues). Stages, in the order they
+// are computed: 1 directions, 2 depth, 3 coefficients, 4 colour, 5 sun,
+// 6 output. Only /* */ comments inside the list.
+#define TURF_GRASS_STEP_VALUES(STEP)                     \
+    STEP(1, view_weight_0, s.directions.view.w.x)        \
+    STEP(1, view_weight_1, s.directions.view.w.y)        \
+    STEP(1, view_weight_2, s.directions.view.w.z)        \
+    STEP(1, view_id_0, float(s.directions.view.ids.x))   \
+    STEP(1, view_id_1, float(s.directions.view.ids.y))   \
+    STEP(1, view_id_2, float(s.directions.view.ids.z))   \
+    STEP(1, light_weight_0, s.directions.light.w.x)      \
+    STEP(1, light_weight_1, s.directions.light.w.y)      \
+    STEP(1, light_weight_2, s.directions.light.w.z)      \
+    STEP(1, light_id_0, float(s.directions.light.ids.x)) \
+    STEP(1, light_id_1, float(s.directions.light.ids.y)) \
+    STEP(1, light_id_2, float(s.directions.light.ids.z)) \
+    STEP(2, exit_distance, s.depth.exitDistance)         \
+    STEP(2, coverage, s.depth.coverage)                  \
+    STEP(2, distance_sum, s.depth.distanceSum)           \
+    STEP(2, keep, float(s.depth.keep))                   \
+    STEP(2, depth, s.depth.depth)                        \
+    STEP(2, point_x, s.depth.point.x)                    \
+    STEP(2, point_y, s.depth.point.y)                    \
+    STEP(2, point_z, s.depth.point.z)                    \
+    STEP(3, coefficient_y0, s.coefficients[0].x)         \
+    STEP(3, coefficient_y1, s.coefficients[0].y)         \
+    STEP(3, coefficient_y2, s.coefficients[0].z)         \
+    STEP(3, coefficient_y3, s.coefficients[0].w)         \
+    STEP(3, coefficient_cb0, s.coefficients[1].x)        \
+    STEP(3, coefficient_cb1, s.coefficients[1].y)        \
+    STEP(3, coefficient_cb2, s.coefficients[1].z)        \
+    STEP(3, coefficient_cb3, s.coefficients[1].w)        \
+    STEP(3, coefficient_cr0, s.coefficients[2].x)        \
+    STEP(3, coefficient_cr1, s.coefficients[2].y)        \
+    STEP(3, coefficient_cr2, s.coefficients[2].z)        \
+    STEP(3, coefficient_cr3, s.coefficients[2].w)        \
+    STEP(4, y, s.ycbcr.x)                                \
+    STEP(4, cb, s.ycbcr.y)                               \
+    STEP(4, cr, s.ycbcr.z)                               \
+    STEP(5, horizon, s.sun.horizon)                      \
+    STEP(5, visibility, s.sun.visibility)                \
+    STEP(5, self_shadow, s.sun.selfShadow)               \
+    STEP(5, direct, s.sun.direct)                        \
+    STEP(5, sky_y, s.sun.sky.x)                          \
+    STEP(5, sky_cb, s.sun.sky.y)                         \
+    STEP(5, sky_cr, s.sun.sky.z)                         \
+    STEP(6, red, s.fragment.color.x)                     \
+    STEP(6, green, s.fragment.color.y)                   \
+    STEP(6, blue, s.fragment.color.z)                    \
+    STEP(6, alpha, s.fragment.color.w)
+
+#define TURF_COUNT_STEP(stage, name, value) +1
+const int GRASS_STEP_VALUES = 0 TURF_GRASS_STEP_VALUES(TURF_COUNT_STEP);
+
 // The fragment stage: the seven steps (depth before colour; parallax
 // between them).
-GrassFragment grassFragment(GrassInputs inputs, GrassParams p, isampler2D viewTopology,
-                            sampler2D viewPoints, isampler2D lightTopology, sampler2D lightPoints,
-                            sampler2D mean, sampler3D eigenY, sampler3D eigenCb, sampler3D eigenCr,
-                            sampler2D weightsY, sampler2D weightsCb, sampler2D weightsCr,
-                            sampler3D depthMaps, sampler3D skyMaps, sampler2D shadowMap) {
+GrassSteps grassSteps(GrassInputs inputs, GrassParams p, isampler2D viewTopology, sampler2D viewPoints,
+                      isampler2D lightTopology, sampler2D lightPoints, sampler2D mean, sampler3D eigenY,
+                      sampler3D eigenCb, sampler3D eigenCr, sampler2D weightsY, sampler2D weightsCb,
+                      sampler2D weightsCr, sampler3D depthMaps, sampler3D skyMaps, sampler2D shadowMap) {
     GrassDirections d = grassDirections(inputs, p, viewTopology, viewPoints, lightTopology, lightPoints);
     PyramidLod lod = pyramidLod(inputs.worldPos, inputs.viewLocal, p);
     TexelFootprint f = pyramidFootprint(inputs.uv, lod, p);
@@ -744,7 +812,12 @@ GrassFragment grassFragment(GrassInputs inputs, GrassParams p, isampler2D viewTo
     // do not feed it, so the order changes no bit).
     GrassDepth z = grassDepth(d, f, inputs, p, depthMaps);
     ViewFootprints vf = viewFootprints(d, f, lod, inputs, z, p, viewPoints);
+    GrassSteps st;
     vec3 ycbcr;
+    vec4 zero = vec4(0.0f, 0.0f, 0.0f, 0.0f);
+    st.coefficients[0] = zero;
+    st.coefficients[1] = zero;
+    st.coefficients[2] = zero;
     if (p.parallax != 0) {
         ycbcr = blendViews(grassViewTexels(d, vf, inputs, p, mean, eigenY, eigenCb, eigenCr, weightsY,
                                            weightsCb, weightsCr));
@@ -752,9 +825,28 @@ GrassFragment grassFragment(GrassInputs inputs, GrassParams p, isampler2D viewTo
         GrassTexels t = grassTexels(d, f, inputs, p, mean, eigenY, eigenCb, eigenCr, weightsY, weightsCb,
                                     weightsCr);
         ycbcr = blendTexels(t, f, p);
+        st.coefficients[0] = t.first[0];
+        st.coefficients[1] = t.first[1];
+        st.coefficients[2] = t.first[2];
     }
     // Run-time self-shadowing follows the bake's rays: level 0's texels.
     GrassSun s = grassSun(d, texelFootprint(inputs.uv, p), vf, inputs, z, p, viewTopology, viewPoints,
                           depthMaps, skyMaps, shadowMap);
-    return grassOutput(sunlit(ycbcr, s, p), z, p);
+    st.directions = d;
+    st.depth = z;
+    st.ycbcr = ycbcr;
+    st.sun = s;
+    st.fragment = grassOutput(sunlit(ycbcr, s, p), z, p);
+    return st;
+}
+
+// The fragment stage's output alone (what a render keeps).
+GrassFragment grassFragment(GrassInputs inputs, GrassParams p, isampler2D viewTopology,
+                            sampler2D viewPoints, isampler2D lightTopology, sampler2D lightPoints,
+                            sampler2D mean, sampler3D eigenY, sampler3D eigenCb, sampler3D eigenCr,
+                            sampler2D weightsY, sampler2D weightsCb, sampler2D weightsCr,
+                            sampler3D depthMaps, sampler3D skyMaps, sampler2D shadowMap) {
+    return grassSteps(inputs, p, viewTopology, viewPoints, lightTopology, lightPoints, mean, eigenY, eigenCb,
+                      eigenCr, weightsY, weightsCb, weightsCr, depthMaps, skyMaps, shadowMap)
+        .fragment;
 }

@@ -54,7 +54,8 @@ TEST(Glsl, EveryStageCompilesWithGlslangValidator) {
         std::string defines;
     };
     std::vector<Case> cases;
-    for (gpu::Program p : {gpu::Program::Grass, gpu::Program::GrassReplay, gpu::Program::Lambert})
+    for (gpu::Program p : {gpu::Program::Grass, gpu::Program::GrassReplay, gpu::Program::GrassReplaySteps,
+                           gpu::Program::Lambert, gpu::Program::ShadowCaster})
         for (const gpu::ShaderStage& st : gpu::programStages(p)) cases.push_back({st, ""});
     for (const gpu::ShaderStage& st : gpu::programStages(gpu::Program::Grass))
         if (st.type == GL_FRAGMENT_SHADER) cases.push_back({st, "#define TURF_WRITES_DEPTH 1\n"});
@@ -149,7 +150,18 @@ void expectParity(const Frame& f) {
     SCOPED_TRACE(r.summary());
     EXPECT_GT(r.replayPixels, 1000u);
     EXPECT_EQ(r.replayDiffering, 0u);
+    // Every step of every fragment replayed.
+    EXPECT_EQ(r.stepFragments, r.replayPixels);
+    EXPECT_EQ(r.stepMaxUlp[5], 0u);  // the output: replay's own
     if (r.renderer.find("llvmpipe") != std::string::npos) {
+        // On llvmpipe every step's value is the oracle's but one: the
+        // layer's exit distance, which the program that stores it computes
+        // up to a few ULP apart in ~0.1 % of fragments (docs/parity.md);
+        // its use, a threshold, changes no output.
+        const auto& names = raster::grassStepValues();
+        for (std::size_t k = 0; k < names.size(); ++k)
+            EXPECT_LE(r.stepValueMaxUlp[k], std::string(names[k].name) == "exit_distance" ? 8u : 0u)
+                << names[k].name;
         EXPECT_EQ(r.clipper, "llvmpipe");
         EXPECT_EQ(r.coverageDiffering, 0u);
         EXPECT_EQ(r.colorDiffering, 0u);

@@ -72,6 +72,10 @@ assert r["pixels"] > 1000 and r["differing"] == 0 and r["max_ulp"] == 0, r
 assert r["ulp_histogram"]["0"] == r["pixels"], r
 assert "llvmpipe" in j["renderer"] or j["renderer"], j
 assert "pipeline" not in j, "a kit's comparison has no pipeline section"
+s = j["steps"]
+assert 0 < s["fragments"] <= 4096 and s["stride"] >= 1, s
+assert s["first_divergence"]["output"] == 0 and s["max_ulp"]["output"] == 0, s
+assert set(s["max_ulp_by_value"]) <= {"exit_distance"}, s
 EOF
   [ -f "$kit/report/replay_ulp.png" ] || fail "no heat-map from --compare"
 

@@ -21,3 +21,9 @@ GrassFragment shadeGrass(GrassInputs inputs) {
                          u_eigenCr, u_weightsY, u_weightsCb, u_weightsCr, u_depthMaps, u_skyMaps,
                          u_shadowMap);
 }
+
+GrassSteps shadeGrassSteps(GrassInputs inputs) {
+    return grassSteps(inputs, u_grass, u_viewTopology, u_viewPoints, u_lightTopology, u_lightPoints, u_mean,
+                      u_eigenY, u_eigenCb, u_eigenCr, u_weightsY, u_weightsCb, u_weightsCr, u_depthMaps,
+                      u_skyMaps, u_shadowMap);
+}
