@@ -267,8 +267,8 @@ void writeGpuOutputs(const fs::path& dir, const std::vector<std::vector<float>>&
     writeFileReplacing(out / "run.json", text.data(), text.size());
 }
 
-std::vector<std::vector<float>> readGpuOutputs(const fs::path& dir, const ReplayKit& kit,
-                                               nlohmann::json* run, std::vector<float>* steps) {
+std::vector<std::vector<float>> readGpuOutputs(const fs::path& dir, const ReplayKit& kit, nlohmann::json* run,
+                                               std::vector<float>* steps) {
     const fs::path runFile = dir / "gpu" / "run.json";
     if (!fs::exists(runFile))
         throw KitError(runFile.string() + ": missing; run " + (dir / "turf-replay").string() + " first");
