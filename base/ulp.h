@@ -14,9 +14,12 @@ namespace turf {
 inline std::uint32_t ulpDistance(float a, float b) {
     if (std::isnan(a) && std::isnan(b)) return 0;
     if (std::isnan(a) || std::isnan(b)) return 0xFFFFFFFFu;
+    // Signed magnitude to a line: -0 and +0 both 0, the smallest
+    // denormals -1 and 1.
     auto key = [](float f) {
-        std::int64_t i = std::bit_cast<std::int32_t>(f);
-        return i < 0 ? std::int64_t(0x80000000LL) - i : std::int64_t(0x80000000LL) + i;
+        const std::uint32_t u = std::bit_cast<std::uint32_t>(f);
+        const std::int64_t magnitude = std::int64_t(u & 0x7FFFFFFFu);
+        return (u & 0x80000000u) ? -magnitude : magnitude;
     };
     std::int64_t d = key(a) - key(b);
     d = d < 0 ? -d : d;

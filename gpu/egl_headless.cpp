@@ -155,6 +155,12 @@ Display openDisplay(const char* device) {
             }
             d.error = "EGL device " + std::to_string(wanted) + " does not initialise (eglInitialize error " +
                       hex(unsigned(e.getError())) + ")";
+            // A device asked for by name is that device or nothing: no silent
+            // fall back to Mesa's software renderer.
+            if (choice && *choice) {
+                d.badChoice = true;
+                return d;
+            }
         }
     }
     if (hasExtension(client, "EGL_MESA_platform_surfaceless") && e.getPlatformDisplay) {

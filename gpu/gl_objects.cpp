@@ -29,6 +29,13 @@ std::size_t texelBytes(GLenum format, GLenum type) {
     return type == GL_FLOAT || type == GL_INT || type == GL_UNSIGNED_INT ? 4 * channels : 0;
 }
 
+bool uploadFormatKnown(GLenum internalFormat, GLenum format, GLenum type) {
+    return (internalFormat == GL_RGBA32F && format == GL_RGBA && type == GL_FLOAT) ||
+           (internalFormat == GL_RG32F && format == GL_RG && type == GL_FLOAT) ||
+           (internalFormat == GL_R32F && format == GL_RED && type == GL_FLOAT) ||
+           (internalFormat == GL_RGBA32I && format == GL_RGBA_INTEGER && type == GL_INT);
+}
+
 GLuint uploadTexture(const TextureSpec& t) {
     GLuint id;
     glGenTextures(1, &id);
@@ -68,16 +75,24 @@ FloatTarget::FloatTarget(int w, int h, int colorCount, GLenum colorFormat) : wid
     glBindTexture(GL_TEXTURE_2D, depth);
     glTexImage2D(GL_TEXTURE_2D, 0, GL_DEPTH_COMPONENT32F, w, h, 0, GL_DEPTH_COMPONENT, GL_FLOAT, nullptr);
     glFramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, depth, 0);
-    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
+        release();  // a constructor that throws runs no destructor
         throw std::runtime_error("float render target incomplete");
+    }
     glViewport(0, 0, w, h);
 }
 
 FloatTarget::~FloatTarget() {
+    release();
+}
+
+void FloatTarget::release() {
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
-    glDeleteTextures(GLsizei(colors.size()), colors.data());
-    glDeleteTextures(1, &depth);
-    glDeleteFramebuffers(1, &fbo);
+    if (!colors.empty()) glDeleteTextures(GLsizei(colors.size()), colors.data());
+    if (depth) glDeleteTextures(1, &depth);
+    if (fbo) glDeleteFramebuffers(1, &fbo);
+    colors.clear();
+    depth = fbo = 0;
 }
 
 std::vector<float> FloatTarget::read(int i) const {

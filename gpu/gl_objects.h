@@ -27,6 +27,9 @@ struct TextureSpec {
 GLuint uploadTexture(const TextureSpec& t);
 // Bytes per texel of the formats turf uses (0 for any other).
 std::size_t texelBytes(GLenum format, GLenum type);
+// Whether (internal format, format, type) is one of the uploads turf makes:
+// RGBA32F, RG32F, R32F from floats, RGBA32I from ints.
+bool uploadFormatKnown(GLenum internalFormat, GLenum format, GLenum type);
 
 // A framebuffer of `colorCount` float colour textures and a 32-bit float depth texture.
 struct FloatTarget {
@@ -39,6 +42,9 @@ struct FloatTarget {
     FloatTarget& operator=(const FloatTarget&) = delete;
     // Attachment i as RGBA floats, bottom row first.
     std::vector<float> read(int i) const;
+
+private:
+    void release();
 };
 
 // Compiles one stage; throws std::runtime_error with the driver's log, naming `what`.

@@ -7,8 +7,11 @@
 #include <glm/gtc/type_ptr.hpp>
 
 #include "gpu/gl_program.h"
+#include "gpu/replay_kit.h"
 
 namespace turf::gpu {
+
+static_assert(kKitStepValues == shader::kGrassStepValues, "gpu/replay_kit.h: kKitStepValues");
 
 namespace {
 

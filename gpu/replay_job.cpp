@@ -20,9 +20,6 @@ namespace {
 void setUniform(GLuint p, const ReplayUniform& u) {
     const GLint at = glGetUniformLocation(p, u.name.c_str());
     if (at < 0) return;  // not active in this program (the test of the field lists checks the names)
-    if (int(u.bits.size()) != uniformComponents(u.type))
-        throw std::runtime_error("uniform " + u.name + ": " + std::to_string(u.bits.size()) +
-                                 " components for a " + u.type);
     if (u.type == "int" || u.type == "ivec4") {
         std::vector<GLint> v(u.bits.size());
         std::memcpy(v.data(), u.bits.data(), 4 * v.size());
@@ -44,6 +41,28 @@ void setUniform(GLuint p, const ReplayUniform& u) {
 
 }  // namespace
 
+namespace {
+
+// The GL objects of one run, released however the run ends.
+struct RunObjects {
+    GLuint program = 0, vao = 0, vbo = 0, ssbo = 0;
+    std::vector<GLuint> textures;
+    ~RunObjects() {
+        glUseProgram(0);
+        if (ssbo) {
+            glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, 0);
+            glDeleteBuffers(1, &ssbo);
+        }
+        if (vbo) glDeleteBuffers(1, &vbo);
+        if (vao) glDeleteVertexArrays(1, &vao);
+        if (!textures.empty()) glDeleteTextures(GLsizei(textures.size()), textures.data());
+        if (program) glDeleteProgram(program);
+        glEnable(GL_DEPTH_TEST);
+    }
+};
+
+}  // namespace
+
 ReplayResult runReplayJob(const ReplayJob& job) {
     if (job.width < 1 || job.height < 1) throw std::runtime_error("replay: an empty grid");
     GLint units = 0;
@@ -51,47 +70,60 @@ ReplayResult runReplayJob(const ReplayJob& job) {
     if (int(job.textures.size()) > units)
         throw std::runtime_error("replay: " + std::to_string(job.textures.size()) +
                                  " textures, the driver has " + std::to_string(units) + " units");
-    const GLuint prog =
-        linkProgram({compileShader(GL_VERTEX_SHADER, job.vertexSource, "the replay vertex stage"),
-                     compileShader(GL_FRAGMENT_SHADER, job.fragmentSource, "the replay fragment stage")});
-    for (const ReplayUniform& u : job.uniforms) setUniform(prog, u);
-    std::vector<GLuint> textures;
-    for (std::size_t i = 0; i < job.textures.size(); ++i) {
-        const ReplayTexture& t = job.textures[i];
+    // Every size before any GL work.
+    for (const ReplayTexture& t : job.textures) {
         const std::size_t want =
             texelBytes(t.spec.format, t.spec.type) * std::size_t(t.spec.width) * t.spec.height * t.spec.depth;
         if (want == 0 || t.spec.bytes != want)
             throw std::runtime_error("replay: texture " + t.sampler + " has " + std::to_string(t.spec.bytes) +
                                      " bytes, its size and format need " + std::to_string(want));
+    }
+    for (const ReplayUniform& u : job.uniforms)
+        if (int(u.bits.size()) != uniformComponents(u.type))
+            throw std::runtime_error("uniform " + u.name + ": " + std::to_string(u.bits.size()) +
+                                     " components for a " + u.type);
+    RunObjects o;
+    {
+        const GLuint vs = compileShader(GL_VERTEX_SHADER, job.vertexSource, "the replay vertex stage");
+        GLuint fs = 0;
+        try {
+            fs = compileShader(GL_FRAGMENT_SHADER, job.fragmentSource, "the replay fragment stage");
+        } catch (...) {
+            glDeleteShader(vs);
+            throw;
+        }
+        o.program = linkProgram({vs, fs});
+    }
+    for (const ReplayUniform& u : job.uniforms) setUniform(o.program, u);
+    for (std::size_t i = 0; i < job.textures.size(); ++i) {
+        const ReplayTexture& t = job.textures[i];
         glActiveTexture(GL_TEXTURE0 + GLenum(i));
-        textures.push_back(uploadTexture(t.spec));
-        glProgramUniform1i(prog, glGetUniformLocation(prog, t.sampler.c_str()), GLint(i));
+        o.textures.push_back(uploadTexture(t.spec));
+        glProgramUniform1i(o.program, glGetUniformLocation(o.program, t.sampler.c_str()), GLint(i));
     }
     // Two triangles inside [-1, 1]: no triangle is clipped and every pixel
     // centre is shaded exactly once.
     const float quad[12] = {-1, -1, 1, -1, 1, 1, -1, -1, 1, 1, -1, 1};
-    GLuint vao, vbo;
-    glGenVertexArrays(1, &vao);
-    glBindVertexArray(vao);
-    glGenBuffers(1, &vbo);
-    glBindBuffer(GL_ARRAY_BUFFER, vbo);
+    glGenVertexArrays(1, &o.vao);
+    glBindVertexArray(o.vao);
+    glGenBuffers(1, &o.vbo);
+    glBindBuffer(GL_ARRAY_BUFFER, o.vbo);
     glBufferData(GL_ARRAY_BUFFER, sizeof quad, quad, GL_STATIC_DRAW);
     glEnableVertexAttribArray(0);
     glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 0, nullptr);
-    GLuint ssbo = 0;
     const std::size_t storageCount = std::size_t(job.storageFloats) * std::size_t(job.width) * job.height;
     if (storageCount > 0) {
         const std::vector<float> zero(storageCount, 0.0f);
-        glGenBuffers(1, &ssbo);
-        glBindBuffer(GL_SHADER_STORAGE_BUFFER, ssbo);
+        glGenBuffers(1, &o.ssbo);
+        glBindBuffer(GL_SHADER_STORAGE_BUFFER, o.ssbo);
         glBufferData(GL_SHADER_STORAGE_BUFFER, GLsizeiptr(storageCount * 4), zero.data(), GL_DYNAMIC_READ);
-        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, ssbo);
+        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, o.ssbo);
     }
     ReplayResult r;
     {
         FloatTarget target(job.width, job.height, job.outputs);
         glDisable(GL_DEPTH_TEST);
-        glUseProgram(prog);
+        glUseProgram(o.program);
         const auto t0 = std::chrono::steady_clock::now();
         glDrawArrays(GL_TRIANGLES, 0, 6);
         glFinish();
@@ -99,20 +131,12 @@ ReplayResult runReplayJob(const ReplayJob& job) {
             std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
         for (int i = 0; i < job.outputs; ++i) r.outputs.push_back(target.read(i));
     }
-    if (ssbo) {
+    if (o.ssbo) {
         glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);
         r.storage.resize(storageCount);
-        glBindBuffer(GL_SHADER_STORAGE_BUFFER, ssbo);
+        glBindBuffer(GL_SHADER_STORAGE_BUFFER, o.ssbo);
         glGetBufferSubData(GL_SHADER_STORAGE_BUFFER, 0, GLsizeiptr(storageCount * 4), r.storage.data());
-        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, 0);
-        glDeleteBuffers(1, &ssbo);
     }
-    glUseProgram(0);
-    glDeleteBuffers(1, &vbo);
-    glDeleteVertexArrays(1, &vao);
-    glDeleteTextures(GLsizei(textures.size()), textures.data());
-    glDeleteProgram(prog);
-    glEnable(GL_DEPTH_TEST);
     if (const GLenum e = glGetError(); e != GL_NO_ERROR) {
         char b[16];
         std::snprintf(b, sizeof b, "0x%04x", unsigned(e));

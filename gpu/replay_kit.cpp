@@ -38,7 +38,15 @@ const GlName kGlNames[] = {{GL_TEXTURE_2D, "GL_TEXTURE_2D"},
                            {GL_FLOAT, "GL_FLOAT"},
                            {GL_INT, "GL_INT"}};
 
+// A text file of the kit (kit.json, a shader): a regular file of at most
+// 64 MiB (not a device, a FIFO or a link to one).
 std::string readAll(const fs::path& p) {
+    std::error_code ec;
+    if (!fs::is_regular_file(p, ec))
+        throw KitError(p.string() + ": cannot be read (missing, or not a file?)");
+    const auto size = fs::file_size(p, ec);
+    if (ec || size > (std::uintmax_t(64) << 20))
+        throw KitError(p.string() + ": " + (ec ? "cannot be read" : "over 64 MiB: not a kit's file"));
     std::ifstream f(p, std::ios::binary);
     if (!f) throw KitError(p.string() + ": cannot be read (missing?)");
     return std::string(std::istreambuf_iterator<char>(f), {});
@@ -89,7 +97,8 @@ struct Fields {
 std::string relativeFile(const Fields& f, const std::string& key) {
     const std::string name = f.str(key);
     const fs::path p(name);
-    if (name.empty() || p.is_absolute() || name.find("..") != std::string::npos)
+    if (name.empty() || p.is_absolute() || name.find("..") != std::string::npos ||
+        name.find('\0') != std::string::npos)
         f.fail(key, "is \"" + name + "\"; must be a path inside the kit");
     return name;
 }
@@ -97,6 +106,8 @@ std::string relativeFile(const Fields& f, const std::string& key) {
 // A file of the kit that must have exactly `bytes` bytes.
 std::vector<std::uint8_t> readSized(const fs::path& p, std::size_t bytes, const std::string& what) {
     std::error_code ec;
+    if (!fs::is_regular_file(p, ec))
+        throw KitError(p.string() + " (" + what + "): cannot be read (missing, or not a file?)");
     const auto size = fs::file_size(p, ec);
     if (ec) throw KitError(p.string() + " (" + what + "): cannot be read (missing?)");
     if (size != bytes)
@@ -151,8 +162,10 @@ ReplayKit readReplayKit(const fs::path& dir) {
     const std::uint64_t cells = std::uint64_t(kit.job.width) * std::uint64_t(kit.job.height);
     kit.fragments = std::uint64_t(top.integer("fragments", 0, std::int64_t(cells)));
     const Fields frame = top.at(top.get("frame"), "frame");
-    kit.frameWidth = int(frame.integer("width", 1, 1 << 16));
-    kit.frameHeight = int(frame.integer("height", 1, 1 << 16));
+    kit.frameWidth = int(frame.integer("width", 1, 16384));
+    kit.frameHeight = int(frame.integer("height", 1, 16384));
+    if (std::int64_t(kit.frameWidth) * kit.frameHeight > (std::int64_t(1) << 26))
+        frame.fail("width", "and height make a frame over 64 megapixels");
     const std::uint64_t framePixels = std::uint64_t(kit.frameWidth) * std::uint64_t(kit.frameHeight);
 
     const Fields program = top.at(top.get("program"), "program");
@@ -172,7 +185,8 @@ ReplayKit readReplayKit(const fs::path& dir) {
         r.spec.height = int(t.integer("height", 1, 16384));
         r.spec.depth = int(t.integer("depth", 1, 16384));
         const std::size_t texel = texelBytes(r.spec.format, r.spec.type);
-        if (texel == 0) t.fail("format", "and type name no texel size turf knows");
+        if (!uploadFormatKnown(r.spec.internalFormat, r.spec.format, r.spec.type))
+            t.fail("internal_format", "format and type are not one of the uploads turf makes");
         const std::uint64_t bytes =
             std::uint64_t(texel) * std::uint64_t(r.spec.width) * r.spec.height * r.spec.depth;
         if (bytes > (std::uint64_t(1) << 32)) t.fail("width", "height and depth make a texture over 4 GiB");
@@ -205,6 +219,15 @@ ReplayKit readReplayKit(const fs::path& dir) {
         }
         kit.job.uniforms.push_back(std::move(r));
     }
+    // Replay's own inputs: the last texture, four RGBA32F layers over the grid.
+    const auto inputsOk = [](const ReplayTexture& t, int w, int h) {
+        return t.sampler == "u_inputs" && t.spec.target == GL_TEXTURE_2D_ARRAY &&
+               t.spec.internalFormat == GL_RGBA32F && t.spec.width == w && t.spec.height == h &&
+               t.spec.depth == 4;
+    };
+    if (kit.job.textures.empty() || !inputsOk(kit.job.textures.back(), kit.job.width, kit.job.height))
+        top.fail("textures",
+                 "must end with u_inputs: a GL_TEXTURE_2D_ARRAY, GL_RGBA32F, the grid's size, depth 4");
     kit.job.outputs = int(std::size(kKitOutputs));
     const std::size_t outputBytes = std::size_t(cells) * 16;
     for (const char* name : kKitOutputs)
@@ -212,7 +235,7 @@ ReplayKit readReplayKit(const fs::path& dir) {
                                                 "the oracle's " + std::string(name))));
     const auto pix = readSized(dir / "pixels.u32", std::size_t(kit.fragments) * 4, "the fragments' pixels");
     kit.pixels.resize(std::size_t(kit.fragments));
-    std::memcpy(kit.pixels.data(), pix.data(), pix.size());
+    if (!pix.empty()) std::memcpy(kit.pixels.data(), pix.data(), pix.size());
     for (std::size_t i = 0; i < kit.pixels.size(); ++i)
         if (kit.pixels[i] >= framePixels)
             throw KitError((dir / "pixels.u32").string() + ": fragment " + std::to_string(i) +
@@ -222,7 +245,7 @@ ReplayKit readReplayKit(const fs::path& dir) {
     if (j.contains("steps")) {
         const Fields st = top.at(top.get("steps"), "steps");
         kit.hasSteps = true;
-        kit.stepValues = int(st.integer("values", 1, 4096));
+        kit.stepValues = int(st.integer("values", kKitStepValues, kKitStepValues));
         kit.stepStride = std::uint32_t(st.integer("stride", 1, 1 << 30));
         kit.stepFragments = std::uint64_t(st.integer("fragments", 0, std::int64_t(kit.fragments)));
         ReplayJob& sj = kit.stepsJob;
@@ -235,8 +258,6 @@ ReplayKit readReplayKit(const fs::path& dir) {
         sj.fragmentSource = readAll(dir / relativeFile(st, "fragment"));
         sj.outputs = 1;
         sj.storageFloats = kit.stepValues;
-        if (sj.textures.empty() || sj.textures.back().sampler != "u_inputs")
-            top.fail("textures", "must end with u_inputs (the replay's inputs)");
         ReplayTexture& in = sj.textures.back();
         in.spec.width = sj.width;
         in.spec.height = sj.height;

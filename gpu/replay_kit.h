@@ -26,6 +26,9 @@ inline constexpr const char* kKitFormat = "turf-replay-kit";
 inline constexpr int kKitVersion = 1;
 // The outputs of replay.frag, attachment i named kKitOutputs[i].
 inline constexpr const char* kKitOutputs[] = {"color", "depth_keep"};
+// Values per fragment of the steps' replay (replay_steps.frag writes
+// GRASS_STEP_VALUES: shaders/interface.h kGrassStepValues).
+inline constexpr int kKitStepValues = 46;
 
 struct ReplayKit {
     ReplayJob job;

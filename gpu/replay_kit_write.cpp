@@ -89,7 +89,16 @@ Grid pixels past the kit's `fragments` hold no fragment; they are shaded and ign
 }  // namespace
 
 void writeReplayKit(const fs::path& dir, const ReplayKit& kit, const fs::path& runner) {
-    if (fs::exists(dir) && !fs::exists(dir / "kit.json") && !(fs::is_directory(dir) && fs::is_empty(dir)))
+    // An earlier kit is replaced whole; anything else is left alone.
+    const auto isKit = [&] {
+        try {
+            std::ifstream f(dir / "kit.json");
+            return fs::is_directory(dir) && f && nlohmann::json::parse(f).value("format", "") == kKitFormat;
+        } catch (const std::exception&) {
+            return false;
+        }
+    };
+    if (fs::exists(dir) && !(fs::is_directory(dir) && fs::is_empty(dir)) && !isKit())
         throw InputError(dir.string(), "--kit", "exists and is not a replay kit; not replacing it");
     if (!fs::exists(runner))
         throw InputError(runner.string(), "turf-replay",

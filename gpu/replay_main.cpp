@@ -69,6 +69,10 @@ int main(int argc, char** argv) {
         const ReplayKit kit = readReplayKit(kitDir);
         const EglHeadless ctx = makeEglHeadlessContext(device.empty() ? nullptr : device.c_str());
         if (!ctx.context) throw std::runtime_error("no OpenGL context: " + ctx.error);
+        struct Release {
+            void* c;
+            ~Release() { destroyEglHeadlessContext(c); }
+        } release{ctx.context};
         const std::string missing = loadGl(eglProc);
         if (!missing.empty()) throw std::runtime_error("the GL driver lacks " + missing);
         const ReplayResult r = runReplayJob(kit.job);
@@ -88,7 +92,6 @@ int main(int argc, char** argv) {
                                     {"differing", differing},
                                     {"max_ulp", maxUlp}};
         writeGpuOutputs(kitDir, r.outputs, steps.storage, run);
-        destroyEglHeadlessContext(ctx.context);
         if (!quiet)
             std::printf(
                 "turf-replay: %s (%s): %s of %s fragments differ from the oracle's bits (max %u ULP), "

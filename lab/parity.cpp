@@ -374,9 +374,14 @@ ParityReport compareParityKit(const fs::path& kitDir, const fs::path& out) {
     }
     ParityReport r;
     r.hasPipeline = false;
-    r.renderer = run.value("renderer", std::string("(unknown)"));
-    r.context = run.value("context", std::string("(unknown)"));
-    r.glMs = run.value("milliseconds", 0.0);
+    try {
+        r.renderer = run.value("renderer", std::string("(unknown)"));
+        r.context = run.value("context", std::string("(unknown)"));
+        r.glMs = run.value("milliseconds", 0.0);
+    } catch (const nlohmann::json::exception& e) {
+        throw InputError((kitDir / "gpu" / "run.json").string(), "renderer",
+                         std::string("malformed: ") + e.what());
+    }
     const int W = kit.frameWidth, H = kit.frameHeight;
     std::vector<glm::vec3> heatmap(std::size_t(W) * H, kNotReplayed);
     addReplay(r, kit.oracle, gpuOut, kit.pixels, heatmap);

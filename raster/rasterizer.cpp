@@ -152,7 +152,7 @@ void setupClipped(const ClipVertex* c[3], int n, int width, int height, int draw
 // every triangle with a vertex outside the view volume before llvmpipe's
 // setup sees it. Reproduced operation for operation: the vertex stage's clip
 // mask, the planes in ascending order, the choice of which end of an edge
-// the interpolation starts from, the C code's viewport transform of a new
+// the interpolation starts from (the nearer the plane), the C code's viewport transform of a new
 // vertex (no multiply-add: it is not LLVM's), and the fan the polygon is
 // sent as (provoking vertex last, GL's default).
 
@@ -230,8 +230,8 @@ void setupLlvmpipeClipped(const ClipVertex* in[3], int n, int width, int height,
                 crosses = !(dp < 0.0f);
             }
             if (crosses) {
-                // Interpolate from the end farther from the plane, so that an
-                // edge shared by two triangles gives the same new vertex.
+                // Interpolate from the end nearer the plane (t < 1/2), as
+                // draw does; the choice decides the new vertex's bits.
                 const float denom = dp - dpPrev;
                 if (dp < 0.0f) {
                     if (-dp < dpPrev)

@@ -6,6 +6,7 @@
 #include "base/error.h"
 #include "base/image_metrics.h"
 #include "base/keyed_random.h"
+#include "base/ulp.h"
 
 using namespace turf;
 
@@ -96,4 +97,16 @@ TEST(Coverage, ComesFromAlphaElseFromDepth) {
     EXPECT_EQ(coverageOf(render, "r"), (std::vector<float>{1.0f, 0.0f}));
     FloatImage rgb{1, 1, {"R", "G", "B"}, {0, 0, 0}};
     EXPECT_THROW(coverageOf(rgb, "rgb"), InputError);
+}
+
+// ULP distance (base/ulp.h): a line through zero, signs on either side.
+TEST(Ulp, DistanceIsContinuousThroughZero) {
+    const float tiny = std::nextafter(0.0f, 1.0f);
+    EXPECT_EQ(turf::ulpDistance(0.0f, -0.0f), 0u);
+    EXPECT_EQ(turf::ulpDistance(tiny, -tiny), 2u);
+    EXPECT_EQ(turf::ulpDistance(1.0f, std::nextafter(1.0f, 2.0f)), 1u);
+    EXPECT_EQ(turf::ulpDistance(-1.0f, std::nextafter(-1.0f, -2.0f)), 1u);
+    EXPECT_EQ(turf::ulpDistance(std::nanf(""), std::nanf("")), 0u);
+    EXPECT_EQ(turf::ulpDistance(1.0f, std::nanf("")), 0xFFFFFFFFu);
+    EXPECT_EQ(turf::ulpDistance(-1.0f, 1.0f), 2u * 0x3F800000u);
 }

@@ -50,6 +50,11 @@ kit)
     case "$lib" in linux-vdso.so.*|libc.so.*|libm.so.*|libdl.so.*|libpthread.so.*|/lib64/ld-linux*|ld-linux*) ;;
       *) fail "ldd of turf-replay lists $lib" ;; esac
   done <"$out/ldd.txt"
+  # The newest C library it needs (static libstdc++ and libgcc bring
+  # arc4random, 2.36, and _dl_find_object, 2.35): documented in docs/parity.md.
+  glibc=$(objdump -T "$runner" | grep -o 'GLIBC_[0-9.]*' | sort -uV | tail -1)
+  echo "needs $glibc"
+  case "$glibc" in GLIBC_2.[0-9]|GLIBC_2.[0-2][0-9]|GLIBC_2.3[0-6]) ;; *) fail "turf-replay needs $glibc (docs/parity.md says 2.36)" ;; esac
   fi
   kb=$(du -sk "$out/made/occ" | cut -f1)
   [ "$kb" -lt 30720 ] || fail "the kit is $kb KB"
@@ -70,7 +75,7 @@ j = json.load(open(sys.argv[1]))
 r = j["replay"]
 assert r["pixels"] > 1000 and r["differing"] == 0 and r["max_ulp"] == 0, r
 assert r["ulp_histogram"]["0"] == r["pixels"], r
-assert "llvmpipe" in j["renderer"] or j["renderer"], j
+assert j["renderer"] and j["renderer"] != "(unknown)", j
 assert "pipeline" not in j, "a kit's comparison has no pipeline section"
 s = j["steps"]
 assert 0 < s["fragments"] <= 4096 and s["stride"] >= 1, s
@@ -121,6 +126,9 @@ EOF
   mkdir -p "$out/precious" && echo keep >"$out/precious/notes.txt"
   refuse "kit over a folder" "exists and is not a replay kit" "$turf" parity "$src/tests/scenes/pole.json" --kit "$out/precious"
   [ "$(cat "$out/precious/notes.txt")" = keep ] || fail "the folder was touched"
+  echo '{"my": "data"}' >"$out/precious/kit.json"  # a kit.json that is not a kit's
+  refuse "kit over a folder with another kit.json" "exists and is not a replay kit" "$turf" parity "$src/tests/scenes/pole.json" --kit "$out/precious"
+  [ "$(cat "$out/precious/notes.txt")" = keep ] || fail "the folder with a foreign kit.json was touched"
   # A kit over an earlier kit is replaced whole.
   "$turf" parity "$src/tests/scenes/pole.json" --kit "$out/made/occ" >/dev/null
   grep -q '"fragments": 19200' "$out/made/occ/kit.json" || fail "the earlier kit was not replaced"

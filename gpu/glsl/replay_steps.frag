@@ -13,9 +13,12 @@ void main() {
                                   texelFetch(u_inputs, ivec3(p.x, p.y, 2), 0), texelFetch(u_inputs, ivec3(p.x, p.y, 3), 0));
     precise GrassSteps s = shadeGrassSteps(unpackGrassInputs(c));
     int k = (p.y * u_gridWidth + p.x) * GRASS_STEP_VALUES;
+    // A buffer smaller than the grid (a kit's bad sizes) is left alone.
+    if (k + GRASS_STEP_VALUES <= u_steps.values.length()) {
 #define TURF_WRITE_STEP(stage, name, value) \
     u_steps.values[k] = value;              \
     k = k + 1;
-    TURF_GRASS_STEP_VALUES(TURF_WRITE_STEP)
+        TURF_GRASS_STEP_VALUES(TURF_WRITE_STEP)
+    }
     o_color = s.fragment.color;
 }
