@@ -27,6 +27,8 @@ target_include_directories(turf-replay PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(turf-replay PRIVATE nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 if(NOT TURF_SANITIZE)
   target_link_options(turf-replay PRIVATE -static-libstdc++ -static-libgcc $<$<CONFIG:Release>:-s>)
+  # The two glibc functions newer than 2.34 that the static runtime calls.
+  target_sources(turf-replay PRIVATE replay_glibc.cpp)
 endif()
 # turf parity --kit copies the runner from beside turf.
 add_dependencies(turf_gpu turf-replay)

@@ -50,11 +50,15 @@ kit)
     case "$lib" in linux-vdso.so.*|libc.so.*|libm.so.*|libdl.so.*|libpthread.so.*|/lib64/ld-linux*|ld-linux*) ;;
       *) fail "ldd of turf-replay lists $lib" ;; esac
   done <"$out/ldd.txt"
-  # The newest C library it needs (static libstdc++ and libgcc bring
-  # arc4random, 2.36, and _dl_find_object, 2.35): documented in docs/parity.md.
+  # The newest C library it needs: 2.34 (RHEL 9, Ubuntu 22.04), with
+  # gpu/replay_glibc.cpp standing in for the static runtime's arc4random
+  # (2.36) and _dl_find_object (2.35), unexported.
   glibc=$(objdump -T "$runner" | grep -o 'GLIBC_[0-9.]*' | sort -uV | tail -1)
   echo "needs $glibc"
-  case "$glibc" in GLIBC_2.[0-9]|GLIBC_2.[0-2][0-9]|GLIBC_2.3[0-6]) ;; *) fail "turf-replay needs $glibc (docs/parity.md says 2.36)" ;; esac
+  case "$glibc" in GLIBC_2.[0-9]|GLIBC_2.[0-2][0-9]|GLIBC_2.3[0-4]) ;; *) fail "turf-replay needs $glibc (docs/parity.md says 2.34)" ;; esac
+  if objdump -T "$runner" | grep -qE ' (arc4random|_dl_find_object)$'; then
+    fail "turf-replay exports its arc4random or _dl_find_object (the driver would call them)"
+  fi
   fi
   kb=$(du -sk "$out/made/occ" | cut -f1)
   [ "$kb" -lt 30720 ] || fail "the kit is $kb KB"
