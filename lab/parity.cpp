@@ -403,7 +403,6 @@ ParityReport compareParityKit(const fs::path& kitDir, const fs::path& out) {
 nlohmann::json ParityReport::toJson() const {
     nlohmann::json j = {{"renderer", renderer},
                         {"context", context},
-                        {"clipper", clipper},
                         {"replay",
                          {{"pixels", replayPixels},
                           {"differing", replayDiffering},
@@ -417,8 +416,11 @@ nlohmann::json ParityReport::toJson() const {
                             {"4-15", replayUlpHistogram[3]},
                             {"16-255", replayUlpHistogram[4]},
                             {">=256", replayUlpHistogram[5]}}}}},
-                        {"cpu_ms", cpuMs},
                         {"gl_ms", glMs}};
+    if (hasPipeline) {  // a kit's comparison ran no oracle and no clipper here
+        j["clipper"] = clipper;
+        j["cpu_ms"] = cpuMs;
+    }
     if (stepFragments > 0) {
         nlohmann::json first = {{"none", stepFirstDivergence[0]}}, maxUlp;
         for (std::size_t k = 0; k < 6; ++k) {
@@ -451,21 +453,34 @@ nlohmann::json ParityReport::toJson() const {
 }
 
 std::string ParityReport::summary() const {
-    char buf[768];
+    char buf[1024];
+    // Every step: how many fragments leave the oracle's bits, and where first.
+    std::string steps;
+    if (stepFragments > 0) {
+        const std::uint64_t diverging = stepFragments - stepFirstDivergence[0];
+        steps = "; steps: " + std::to_string(diverging) + " of " + std::to_string(stepFragments) +
+                " fragments diverge";
+        std::string where;
+        for (std::size_t k = 0; k < 6; ++k)
+            if (stepFirstDivergence[k + 1])
+                where += (where.empty() ? "" : ", ") + std::to_string(stepFirstDivergence[k + 1]) +
+                         " first at " + raster::kGrassStages[k];
+        if (!where.empty()) steps += " (" + where + ")";
+    }
     if (!hasPipeline) {
-        std::snprintf(buf, sizeof buf, "replay on %s: %llu/%llu fragments differ (max %u ULP)",
+        std::snprintf(buf, sizeof buf, "replay on %s: %llu/%llu fragments differ (max %u ULP)%s",
                       renderer.c_str(), (unsigned long long)replayDiffering, (unsigned long long)replayPixels,
-                      replayMaxUlp);
+                      replayMaxUlp, steps.c_str());
         return buf;
     }
     std::snprintf(
         buf, sizeof buf,
-        "parity on %s (oracle clipping: %s): replay %llu/%llu pixels differ (max %u ULP); pipeline %llu "
+        "parity on %s (oracle clipping: %s): replay %llu/%llu fragments differ (max %u ULP)%s; pipeline %llu "
         "coverage, %llu colour, "
         "%llu depth of %llu pixels differ (%llu clipped, %llu edge, %llu other; max colour error %.3g, "
         "99.9th %.3g); %llu of %llu covered pixels (%.0f %%) compared to the bit",
         renderer.c_str(), clipper.c_str(), (unsigned long long)replayDiffering,
-        (unsigned long long)replayPixels, replayMaxUlp, (unsigned long long)coverageDiffering,
+        (unsigned long long)replayPixels, replayMaxUlp, steps.c_str(), (unsigned long long)coverageDiffering,
         (unsigned long long)colorDiffering, (unsigned long long)depthDiffering, (unsigned long long)pixels,
         (unsigned long long)differingClipped, (unsigned long long)differingEdge,
         (unsigned long long)differingOther, maxColorError, p999ColorError, (unsigned long long)comparedPixels,
