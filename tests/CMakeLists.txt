@@ -92,6 +92,8 @@ add_test(NAME Kit.GpuParityBundleOfEveryParityScene COMMAND ${_kit} bundle)
 set_tests_properties(Kit.ReplaysBitIdenticalFromAnEmptyFolder Kit.GpuParityBundleOfEveryParityScene
                      PROPERTIES TIMEOUT 400 SKIP_RETURN_CODE 77
                      ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0;TURF_SANITIZED=${TURF_SANITIZE}")
+# The bundle takes a minute and a half: started first, it overlaps the rest.
+set_tests_properties(Kit.GpuParityBundleOfEveryParityScene PROPERTIES COST 1000)
 # The layering of docs/design.md §7, checked on every #include.
 add_test(NAME Layering.IncludesFollowTheGraph COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/layering_test.sh ${PROJECT_SOURCE_DIR})
 turf_test(silhouette_test)
