@@ -40,7 +40,7 @@ void writeOutputs(const raster::Framebuffer& fb, const std::string& out, const s
 }
 
 int renderScene(const Scene& scene, const std::string& out, const std::string& exr,
-                const std::string& backend = "cpu") {
+                const std::string& backend = "cpu", int lanes = 1) {
     if (!out.empty()) checkImageOutput(out, "-o");
     if (!exr.empty() && checkImageOutput(exr, "--exr") != ImageFormat::Exr)
         throw InputError(exr, "--exr", "must end in .exr");
@@ -59,13 +59,20 @@ int renderScene(const Scene& scene, const std::string& out, const std::string& e
         std::printf("rendered %dx%d on %s (%s) in %.1f ms\n", img.width, img.height, ctx.renderer().c_str(),
                     ctx.description().c_str(), img.milliseconds);
     } else {
-        raster::RenderOutput r = raster::renderCpu(frame);
+        raster::RenderOptions o;
+        o.wide = lanes > 1;
+        raster::RenderOutput r = raster::renderCpu(frame, o);
         writeOutputs(r.fb, out, exr);
         if (scene.camera.samples > 1) std::printf("%d samples per pixel\n", scene.camera.samples);
         std::printf(
             "rendered %dx%d in %.1f ms (%llu triangles, %llu fragments shaded, %llu rejected early)\n",
             r.fb.width, r.fb.height, r.milliseconds, (unsigned long long)r.stats.triangles,
             (unsigned long long)r.stats.fragmentsShaded, (unsigned long long)r.stats.fragmentsEarlyRejected);
+        if (o.wide)
+            std::printf(
+                "grass fragment stage: %llu groups of up to %d lanes, %llu shaded again lane by lane\n",
+                (unsigned long long)r.grassGroups.groups, raster::kFragmentGroup,
+                (unsigned long long)r.grassGroups.diverged);
     }
     for (const std::string& p : {out, exr})
         if (!p.empty()) std::printf("wrote %s\n", std::filesystem::absolute(p).c_str());
@@ -78,8 +85,14 @@ void addRenderCommands(CLI::App& app, SetRun setRun) {
     auto* render =
         app.add_subcommand("render", "Render a scene with the CPU oracle (default) or the GL back end");
     static std::string scene, png, exr, backend = "cpu";
-    static int samples = 0;
+    static int samples = 0, lanes = 1;
     render->add_option("scene", scene, "scene JSON")->required();
+    render
+        ->add_option("--lanes", lanes,
+                     "grass fragments the oracle shades at once: 1 (as trace does) or " +
+                         std::to_string(raster::kFragmentGroup) + " (the wide stage); the bits are the same")
+        ->check(CLI::IsMember({1, raster::kFragmentGroup}))
+        ->capture_default_str();
     render
         ->add_option("--samples", samples,
                      "samples per pixel, 1, 4 or 16 (default: the scene's camera.samples)")
@@ -95,7 +108,10 @@ void addRenderCommands(CLI::App& app, SetRun setRun) {
                 throw InputError("turf render", "-o", "give -o out.png and/or --exr out.exr");
             Scene s = readScene(scene);
             if (samples > 0) s.camera.samples = samples;
-            return renderScene(s, png, exr, backend);
+            if (backend == "gl" && lanes != 1)
+                throw InputError("turf render", "--lanes",
+                                 "is the CPU oracle's; GL shades as the driver does");
+            return renderScene(s, png, exr, backend, lanes);
         });
     });
 

@@ -13,7 +13,8 @@ std::string readShaderFile(const std::string& name) {
 }
 
 std::vector<ShaderStage> programStages(Program program) {
-    const std::vector<std::string> grass = {"interface.glsl", "btf_common.glsl", "sun.glsl", "grass.glsl"};
+    const std::vector<std::string> grass = {"lanes.glsl", "interface.glsl", "btf_common.glsl", "sun.glsl",
+                                            "grass.glsl"};
     auto with = [](std::vector<std::string> v, std::initializer_list<std::string> more) {
         v.insert(v.end(), more);
         return v;
@@ -29,13 +30,13 @@ std::vector<ShaderStage> programStages(Program program) {
             return {{GL_VERTEX_SHADER, {"replay.vert"}},
                     {GL_FRAGMENT_SHADER, with(grass, {"grass_samplers.glsl", "replay_steps.frag"})}};
         case Program::ShadowCaster:
-            return {{GL_VERTEX_SHADER, {"btf_common.glsl", "sun.glsl", "shadow.vert"}},
+            return {{GL_VERTEX_SHADER, {"lanes.glsl", "btf_common.glsl", "sun.glsl", "shadow.vert"}},
                     {GL_FRAGMENT_SHADER, {"shadow.frag"}}};
         case Program::Lambert:
             break;
     }
-    const std::vector<std::string> lambert = {"interface.glsl", "btf_common.glsl", "sun.glsl", "grass.glsl",
-                                              "lambert.glsl"};
+    const std::vector<std::string> lambert = {"lanes.glsl", "interface.glsl", "btf_common.glsl",
+                                              "sun.glsl",   "grass.glsl",     "lambert.glsl"};
     return {{GL_VERTEX_SHADER, with(lambert, {"lambert.vert"})},
             {GL_FRAGMENT_SHADER, with(lambert, {"lambert.frag"})}};
 }

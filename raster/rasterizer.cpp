@@ -389,11 +389,22 @@ struct TileCounts {
     std::vector<std::uint64_t> perDraw;
 };
 
+// A triangle's fragments that passed early depth rejection, waiting to be
+// shaded together (FragmentProgram::shadeGroup). They lie at distinct
+// pixels, so shading them in a group and then writing them in order gives
+// the bits of one at a time.
+struct FragmentGroup {
+    std::array<FragmentContext, kFragmentGroup> f;
+    std::array<std::array<float, kMaxVaryings>, kFragmentGroup> var;
+    std::array<std::size_t, kFragmentGroup> pix;
+    int n = 0;
+};
+
 // Per fragment: interpolation at the pixel centre (llvmpipe's fused
-// multiply-adds), early depth rejection where the program leaves depth alone,
-// the fragment program, the depth test and the writes.
-void shadeFragment(Framebuffer& fb, const SetupTriangle& s, std::uint32_t ti, const Draw& dr, int px, int py,
-                   TileCounts& counts, CoverageIds* coverage) {
+// multiply-adds) and early depth rejection where the program leaves depth
+// alone; a fragment that goes on joins the group.
+void startFragment(const Framebuffer& fb, const SetupTriangle& s, const Draw& dr, int px, int py,
+                   TileCounts& counts, FragmentGroup& g) {
     const int n = dr.numVaryings;
     const bool early = !dr.program->writesDepth();
     const float fx = float(px), fy = float(py);
@@ -404,47 +415,72 @@ void shadeFragment(Framebuffer& fb, const SetupTriangle& s, std::uint32_t ti, co
         ++counts.rejected;
         return;
     }
-    std::array<float, kMaxVaryings> var;
+    std::array<float, kMaxVaryings>& var = g.var[std::size_t(g.n)];
     float w = 1.0f / interp(n);
     for (int k = 0; k < n; ++k) var[k] = interp(k) * w;
-    FragmentContext f;
+    FragmentContext& f = g.f[std::size_t(g.n)];
+    f = FragmentContext{};
     f.x = px;
     f.y = py;
     f.fragCoordZ = z;
     f.varyings = var.data();
+    g.pix[std::size_t(g.n)] = pix;
+    ++g.n;
     ++counts.shaded;
     ++counts.perDraw[s.draw];
-    if (!dr.program->shade(f)) return;
-    float depth = early ? z : std::clamp(f.fragDepth, 0.0f, 1.0f);
-    if (!(depth < fb.depth[pix])) return;
-    if (!fb.color.empty()) fb.color[pix] = f.fragColor;
-    fb.depth[pix] = depth;
-    if (dr.capture && fb.captureStride > 0) {
-        float* c = &fb.capture[pix * fb.captureStride];
-        for (int k = 0; k < n && k + 1 < fb.captureStride; ++k) c[k] = var[k];
-        c[fb.captureStride - 1] = z;
+}
+
+// The group's fragment program, then per fragment in order the depth test
+// and the writes.
+void finishGroup(Framebuffer& fb, const SetupTriangle& s, std::uint32_t ti, const Draw& dr, FragmentGroup& g,
+                 CoverageIds* coverage) {
+    if (g.n == 0) return;
+    bool keep[kFragmentGroup];
+    dr.program->shadeGroup(g.f.data(), g.n, keep);
+    const bool early = !dr.program->writesDepth();
+    const int n = dr.numVaryings;
+    for (int i = 0; i < g.n; ++i) {
+        if (!keep[i]) continue;
+        const FragmentContext& f = g.f[std::size_t(i)];
+        const std::size_t pix = g.pix[std::size_t(i)];
+        float depth = early ? f.fragCoordZ : std::clamp(f.fragDepth, 0.0f, 1.0f);
+        if (!(depth < fb.depth[pix])) continue;
+        if (!fb.color.empty()) fb.color[pix] = f.fragColor;
+        fb.depth[pix] = depth;
+        if (dr.capture && fb.captureStride > 0) {
+            float* c = &fb.capture[pix * fb.captureStride];
+            for (int k = 0; k < n && k + 1 < fb.captureStride; ++k) c[k] = f.varyings[k];
+            c[fb.captureStride - 1] = f.fragCoordZ;
+        }
+        if (coverage) {
+            coverage->triangle[pix] = std::int32_t(ti);
+            coverage->clipped[pix] = s.clipped;
+            coverage->source[pix] = s.source;
+            coverage->draw[pix] = std::int16_t(s.draw);
+        }
     }
-    if (coverage) {
-        coverage->triangle[pix] = std::int32_t(ti);
-        coverage->clipped[pix] = s.clipped;
-        coverage->source[pix] = s.source;
-        coverage->draw[pix] = std::int16_t(s.draw);
-    }
+    g.n = 0;
 }
 
 // Per tile: the tile's triangles in submission order, each over the pixels
-// of the tile it covers. A tile's pixels belong to it alone, so tiles run in
-// parallel and every pixel sees its fragments in the serial order.
+// of the tile it covers, in groups of up to kFragmentGroup fragments. A
+// tile's pixels belong to it alone, so tiles run in parallel and every pixel
+// sees its fragments in the serial order.
 void shadeTile(Framebuffer& fb, const std::vector<Draw>& draws, const std::vector<SetupTriangle>& tris,
                const std::vector<std::uint32_t>& bin, int tx0, int ty0, TileCounts& counts,
                CoverageIds* coverage) {
     const int tx1 = std::min(tx0 + kTile, fb.width) - 1, ty1 = std::min(ty0 + kTile, fb.height) - 1;
+    FragmentGroup g;
     for (std::uint32_t ti : bin) {
         const SetupTriangle& s = tris[ti];
         const Draw& dr = draws[s.draw];
         for (int py = std::max(s.minY, ty0); py <= std::min(s.maxY, ty1); ++py)
             for (int px = std::max(s.minX, tx0); px <= std::min(s.maxX, tx1); ++px)
-                if (s.covers(px, py)) shadeFragment(fb, s, ti, dr, px, py, counts, coverage);
+                if (s.covers(px, py)) {
+                    startFragment(fb, s, dr, px, py, counts, g);
+                    if (g.n == kFragmentGroup) finishGroup(fb, s, ti, dr, g, coverage);
+                }
+        finishGroup(fb, s, ti, dr, g, coverage);
     }
 }
 

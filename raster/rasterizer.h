@@ -33,11 +33,20 @@ struct FragmentContext {
     float fragDepth = 0;  // written by programs with writesDepth()
 };
 
+// The most fragments the rasterizer hands a program at once (shadeGroup).
+inline constexpr int kFragmentGroup = 4;
+
 class FragmentProgram {
 public:
     virtual ~FragmentProgram() = default;
     // Returns false to discard.
     virtual bool shade(FragmentContext& f) const = 0;
+    // n <= kFragmentGroup fragments of one triangle, each at its own pixel:
+    // keep[i] = shade(f[i]), with the same bits; a program may shade them
+    // together (the wide oracle, raster/wide_grass.h).
+    virtual void shadeGroup(FragmentContext* f, int n, bool* keep) const {
+        for (int i = 0; i < n; ++i) keep[i] = shade(f[i]);
+    }
     // A program that writes gl_FragDepth cannot use early depth rejection.
     virtual bool writesDepth() const = 0;
 };

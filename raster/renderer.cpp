@@ -1,5 +1,6 @@
 #include "raster/renderer.h"
 
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <sstream>
@@ -9,6 +10,7 @@
 #include "base/denormals.h"
 #include "base/interrupt.h"
 #include "raster/cpu_shaders.h"
+#include "raster/wide_grass.h"
 #include "scene/pixel_samples.h"
 
 namespace turf::raster {
@@ -42,7 +44,8 @@ sh::GrassInputs grassInputsAt(const float* varyings, float fragCoordZ) {
 
 class GrassProgram final : public FragmentProgram {
 public:
-    GrassProgram(const Frame& f, const ShadowMap& sm, const GrassUniforms& u) : frame_(f), map_(sm), p_(u) {}
+    GrassProgram(const Frame& f, const ShadowMap& sm, const GrassUniforms& u, bool wide)
+        : frame_(f), map_(sm), p_(u), wide_(wide) {}
     bool writesDepth() const override { return p_.depthOffset != 0; }
     bool shade(FragmentContext& f) const override {
         sh::GrassFragment r = runGrass(frame_, map_, p_, grassInputsAt(f.varyings, f.fragCoordZ));
@@ -50,12 +53,31 @@ public:
         f.fragDepth = r.depth;
         return r.keep;
     }
+    // The wide fragment stage (raster/wide_grass.h), the same bits.
+    void shadeGroup(FragmentContext* f, int n, bool* keep) const override {
+        if (!wide_) return FragmentProgram::shadeGroup(f, n, keep);
+        sh::GrassInputs in[kGrassLanes]{};
+        sh::GrassFragment out[kGrassLanes];
+        for (int i = 0; i < n; ++i) in[i] = grassInputsAt(f[i].varyings, f[i].fragCoordZ);
+        const bool wide = shadeGrassGroup(frame_, map_, p_, in, n, out);
+        ++groups_;
+        if (!wide) ++diverged_;
+        for (int i = 0; i < n; ++i) {
+            f[i].fragColor = out[i].color;
+            f[i].fragDepth = out[i].depth;
+            keep[i] = out[i].keep;
+        }
+    }
+    GrassGroupCounts counts() const { return {groups_.load(), diverged_.load()}; }
 
 private:
     const Frame& frame_;
     const ShadowMap& map_;
     sh::GrassParams p_;
+    bool wide_;
+    mutable std::atomic<std::uint64_t> groups_{0}, diverged_{0};
 };
+static_assert(kGrassLanes == kFragmentGroup, "a rasterizer group fills the lanes");
 
 class LambertProgram final : public FragmentProgram {
 public:
@@ -177,7 +199,7 @@ void renderPass(const Frame& fr, const RenderOptions& opt, const PassUniforms& u
     std::vector<LambertProgram> occluders;
     occluders.reserve(u.occluders.size());
     for (const auto& o : u.occluders) occluders.emplace_back(fr, o, out.shadowMap);
-    GrassProgram grass(fr, out.shadowMap, u.grass);
+    GrassProgram grass(fr, out.shadowMap, u.grass, opt.wide);
     // Occluders first, then the grass: its depth offset must see them in the
     // depth buffer (paper §3.3, external occlusion). Draw indices:
     // grassDrawIndex in renderer.h.
@@ -189,6 +211,9 @@ void renderPass(const Frame& fr, const RenderOptions& opt, const PassUniforms& u
     out.stats = {};
     rasterize(out.fb, draws, &out.stats, opt.coverage ? &out.coverage : nullptr, opt.clip);
     out.grassFragments += out.stats.shadedPerDraw[u.occluders.size()];
+    const GrassGroupCounts c = grass.counts();
+    out.grassGroups.groups += c.groups;
+    out.grassGroups.diverged += c.diverged;
 }
 
 }  // namespace
@@ -197,7 +222,7 @@ RenderOutput renderCpu(const Frame& fr, const RenderOptions& opt) {
     DenormalsFlushed denormals;  // the vertex stage too
     auto t0 = std::chrono::steady_clock::now();
     const int samples = fr.scene.camera.samples;
-    RenderOutput out{renderShadowMap(fr, opt.clip), Framebuffer(0, 0, glm::vec4(0)), {}, {}, {}, 0, 0};
+    RenderOutput out{renderShadowMap(fr, opt.clip), Framebuffer(0, 0, glm::vec4(0)), {}, {}, {}, 0, 0, {}};
     if (samples == 1) {
         out.captureUniforms = samplePass(fr, 0).grass;
         renderPass(fr, opt, samplePass(fr, 0), out);
@@ -214,7 +239,7 @@ RenderOutput renderCpu(const Frame& fr, const RenderOptions& opt) {
             throwIfInterrupted();  // between passes: a long supersampled render stops cleanly
             RenderOptions o = opt;
             o.captureGrass = opt.captureGrass && s == 0;
-            RenderOutput pass{{}, Framebuffer(0, 0, glm::vec4(0)), {}, {}, {}, 0, 0};
+            RenderOutput pass{{}, Framebuffer(0, 0, glm::vec4(0)), {}, {}, {}, 0, 0, {}};
             pass.shadowMap = std::move(out.shadowMap);
             const PassUniforms u = samplePass(fr, s);
             renderPass(fr, o, u, pass);
@@ -240,6 +265,8 @@ RenderOutput renderCpu(const Frame& fr, const RenderOptions& opt) {
             for (std::size_t d = 0; d < pass.stats.shadedPerDraw.size(); ++d)
                 total.shadedPerDraw[d] += pass.stats.shadedPerDraw[d];
             out.grassFragments += pass.grassFragments;
+            out.grassGroups.groups += pass.grassGroups.groups;
+            out.grassGroups.diverged += pass.grassGroups.diverged;
         }
         finishResolve(sum, samples);
         out.fb.color = std::move(sum);

@@ -21,6 +21,17 @@ struct RenderOptions {
     // Clipping (raster/rasterizer.h): a GPU's guard band, or llvmpipe's
     // clipper when the oracle is compared with llvmpipe pixel for pixel.
     ClipMode clip = ClipMode::GuardBand;
+    // The grass fragment stage kFragmentGroup fragments at a time
+    // (raster/wide_grass.h), or one at a time; the bits are the same. Off by
+    // default while it is the slower of the two (docs/performance.md).
+    bool wide = false;
+};
+
+// Groups the wide fragment stage shaded, and those it shaded again lane by
+// lane because their lanes took different branches.
+struct GrassGroupCounts {
+    std::uint64_t groups = 0;
+    std::uint64_t diverged = 0;
 };
 
 // The sun's shadow map (shaders/sun.glsl): window depth of the nearest
@@ -43,6 +54,7 @@ struct RenderOutput {
     GrassUniforms captureUniforms;  // the grass uniforms of the pass fb.capture holds
     double milliseconds = 0;
     std::uint64_t grassFragments = 0;
+    GrassGroupCounts grassGroups;  // RenderOptions::wide
 };
 
 RenderOutput renderCpu(const Frame& frame, const RenderOptions& options = {});

@@ -42,8 +42,7 @@ vec3 ycbcrToRgb(float y, float cb, float cr) {
 // (W, H - (H >> (k - 1))). Level 0's coordinates are those without a
 // pyramid. Written by btf/btf_textures.cpp, the one packer.
 ivec2 levelOrigin(int k, int width, int height) {
-    if (k == 0) return ivec2(0, 0);
-    return ivec2(width, height - (height >> (k - 1)));
+    return pick(k == 0, ivec2(0, 0), ivec2(width, height - (height >> max(k - 1, 0))));
 }
 
 // ---- Three-direction interpolation (docs/design.md §2; paper §3.3) --------------
@@ -78,17 +77,17 @@ vec2 pointAt(sampler2D points, int i) {
 // pole). Scaling by the largest component first keeps tiny vectors exact.
 vec2 paraboloidPoint(vec3 d) {
     float m = max(abs(d.x), max(abs(d.y), abs(d.z)));
-    if (!(m > 0.0f) || !(m <= 3.0e38f)) return vec2(0.0f, 0.0f);
     vec3 u = d / m;
     vec3 n = normalize3(u);
-    if (n.z < 0.0f) {
-        float h2 = n.x * n.x + n.y * n.y;
-        if (!(h2 > 0.0f)) return vec2(0.0f, 0.0f);
-        float s = 1.0f / sqrt(h2);
-        return vec2(n.x * s, n.y * s);
-    }
     float k = 1.0f / (1.0f + n.z);
-    return vec2(n.x * k, n.y * k);
+    vec2 q = vec2(n.x * k, n.y * k);
+    bool below = n.z < 0.0f;
+    if (anyLane(below)) {
+        float h2 = n.x * n.x + n.y * n.y;
+        float s = 1.0f / sqrt(h2);
+        q = pick(below, pick(h2 > 0.0f, vec2(n.x * s, n.y * s), vec2(0.0f, 0.0f)), q);
+    }
+    return pick(m > 0.0f && m <= 3.0e38f, q, vec2(0.0f, 0.0f));
 }
 
 vec3 barycentric(vec2 p, vec2 a, vec2 b, vec2 c) {
@@ -114,29 +113,29 @@ DirectionWeights directionWeights(vec3 d, isampler2D topology, sampler2D points)
 
     // The triangle in which p is deepest: near a shared edge either neighbour
     // gives the same weights to within rounding, so the choice is harmless.
+    // (The cells' lists differ in length: the loop runs while any lane's
+    // list goes on, and a lane past its own end keeps what it has.)
     float bestMin = -3.0e38f;
     ivec3 bestIds = ivec3(0, 0, 0);
     vec3 bestW = vec3(1.0f, 0.0f, 0.0f);
-    for (int k = 0; k < cell.y; ++k) {
+    for (int k = 0; anyLane(k < cell.y); ++k) {
         int t = topologyAt(topology, offsets.w + cell.x + k).x;
         ivec4 tri = topologyAt(topology, offsets.x + t);
         vec3 b = barycentric(p, pointAt(points, tri.x), pointAt(points, tri.y),
                              pointAt(points, tri.z));
         float m = min(b.x, min(b.y, b.z));
-        if (m > bestMin) {
-            bestMin = m;
-            bestIds = ivec3(tri.x, tri.y, tri.z);
-            bestW = b;
-        }
+        bool better = k < cell.y && m > bestMin;
+        bestMin = pick(better, m, bestMin);
+        bestIds = pick(better, ivec3(tri.x, tri.y, tri.z), bestIds);
+        bestW = pick(better, b, bestW);
     }
-    if (bestMin >= -HULL_EPSILON) {
-        vec3 w = max(bestW, vec3(0.0f, 0.0f, 0.0f));
-        float s = (w.x + w.y) + w.z;
-        DirectionWeights inside;
-        inside.ids = bestIds;
-        inside.w = w / s;
-        return inside;
-    }
+    bool inside = bestMin >= -HULL_EPSILON;
+    vec3 w = max(bestW, vec3(0.0f, 0.0f, 0.0f));
+    float s = (w.x + w.y) + w.z;
+    DirectionWeights weights;
+    weights.ids = bestIds;
+    weights.w = w / s;
+    if (!anyLane(!inside)) return weights;
 
     // Outside the hull: nearest point on the hull boundary.
     float bestD2 = 3.0e38f;
@@ -154,14 +153,12 @@ DirectionWeights directionWeights(vec3 d, isampler2D topology, sampler2D points)
         float qx = p.x - (a.x + t * ex);
         float qy = p.y - (a.y + t * ey);
         float d2 = qx * qx + qy * qy;
-        if (d2 < bestD2) {
-            bestD2 = d2;
-            edgeIds = ivec3(ia, ib, ib);
-            edgeT = t;
-        }
+        bool nearer = d2 < bestD2;
+        bestD2 = pick(nearer, d2, bestD2);
+        edgeIds = pick(nearer, ivec3(ia, ib, ib), edgeIds);
+        edgeT = pick(nearer, t, edgeT);
     }
-    DirectionWeights edge;
-    edge.ids = edgeIds;
-    edge.w = vec3(1.0f - edgeT, edgeT, 0.0f);
-    return edge;
+    weights.ids = pick(inside, weights.ids, edgeIds);
+    weights.w = pick(inside, weights.w, vec3(1.0f - edgeT, edgeT, 0.0f));
+    return weights;
 }

@@ -32,6 +32,15 @@ inline int clamp(int x, int lo, int hi) {
     return min(max(x, lo), hi);
 }
 
+// The lane vocabulary (shaders/lanes.glsl): one fragment is one lane.
+inline bool anyLane(bool c) {
+    return c;
+}
+template <class T>
+inline T pick(bool c, T a, T b) {
+    return c ? a : b;
+}
+
 // GLSL's `precise` forbids contraction; the CPU build already compiles with
 // -ffp-contract=off, so the qualifier has nothing to do here.
 #define precise

@@ -14,7 +14,10 @@
 //                   sun hidden, the sky's part alone
 //   shadowMap       sampler2D  the sun's shadow map (sun.glsl)
 
-const int MAX_GROUPS = 64;  // up to 256 coefficients per channel
+// Up to 256 coefficients per channel. A preprocessor constant, as every
+// array size in the subset: the wide oracle's `int` is a lane type, which no
+// array can be sized by (raster/wide_shaders.h).
+#define MAX_GROUPS 64
 const float PI = 3.14159265f;
 
 struct GrassVarying {
@@ -108,13 +111,12 @@ ImagePairs imagePairs(DirectionWeights lw, DirectionWeights vw, int numViews) {
 vec4 coefficientGroup(sampler2D weights, int k, ImagePairs q, int count) {
     vec4 acc = vec4(0.0f, 0.0f, 0.0f, 0.0f);
     for (int j = 0; j < 9; ++j) {
-        if (q.w[j] != 0.0f) {
-            acc = acc + texelFetch(weights, ivec2(k, q.image[j]), 0) * q.w[j];
-        }
+        bool weighs = q.w[j] != 0.0f;
+        if (anyLane(weighs)) acc = pick(weighs, acc + texelFetch(weights, ivec2(k, q.image[j]), 0) * q.w[j], acc);
     }
     int c = 4 * k;
-    vec4 mask = vec4(c < count ? 1.0f : 0.0f, c + 1 < count ? 1.0f : 0.0f,
-                     c + 2 < count ? 1.0f : 0.0f, c + 3 < count ? 1.0f : 0.0f);
+    vec4 mask = vec4(pick(c < count, 1.0f, 0.0f), pick(c + 1 < count, 1.0f, 0.0f),
+                     pick(c + 2 < count, 1.0f, 0.0f), pick(c + 3 < count, 1.0f, 0.0f));
     return acc * mask;
 }
 
@@ -122,8 +124,8 @@ vec4 coefficientGroup(sampler2D weights, int k, ImagePairs q, int count) {
 // (one per vec4 lane, k = 0 .. groups-1 in order) reduced as (x+y)+(z+w).
 float eigenSum(sampler3D eigen, ivec2 texel, vec4 g[MAX_GROUPS], int groups) {
     vec4 acc = vec4(0.0f, 0.0f, 0.0f, 0.0f);
-    for (int k = 0; k < groups; ++k) {
-        acc = acc + texelFetch(eigen, ivec3(texel.x, texel.y, k), 0) * g[k];
+    for (int k = 0; anyLane(k < groups); ++k) {
+        acc = pick(k < groups, acc + texelFetch(eigen, ivec3(texel.x, texel.y, k), 0) * g[k], acc);
     }
     return (acc.x + acc.y) + (acc.z + acc.w);
 }
@@ -204,15 +206,28 @@ PyramidLod pyramidLod(vec3 worldPos, vec3 viewLocal, GrassParams p) {
     vec3 d = worldPos - p.eye;
     float across = sqrt(dot3(d, d)) * p.pixelAngle * float(p.btfWidth) / p.tileSize;
     float vz = normalize3(viewLocal).z;
-    float cosView = vz > 0.01f ? vz : 0.01f;  // a select: NaN gives 0.01 on both back ends
+    float cosView = pick(vz > 0.01f, vz, 0.01f);  // a select: NaN gives 0.01 on both back ends
     float side = across / sqrt(cosView);
     float lo = 1.0f;
-    while (l.level + 1 < p.pyramidLevels && !(side < 2.0f * lo)) {
-        l.level = l.level + 1;
-        lo = 2.0f * lo;
+    bool climbs = !(side < 2.0f * lo);  // pyramidLevels > 1: level 1 exists
+    while (anyLane(climbs)) {
+        l.level = pick(climbs, l.level + 1, l.level);
+        lo = pick(climbs, 2.0f * lo, lo);
+        climbs = climbs && l.level + 1 < p.pyramidLevels && !(side < 2.0f * lo);
     }
-    if (l.level + 1 < p.pyramidLevels && side > lo) l.frac = min((side - lo) / lo, 1.0f);
+    l.frac = pick(l.level + 1 < p.pyramidLevels && side > lo, min((side - lo) / lo, 1.0f), l.frac);
     return l;
+}
+
+// A pick of footprints (shaders/lanes.glsl), field by field.
+TexelFootprint pickFootprint(bool c, TexelFootprint a, TexelFootprint b) {
+    TexelFootprint f;
+    for (int i = 0; i < 8; ++i) {
+        f.texel[i] = pick(c, a.texel[i], b.texel[i]);
+        f.w[i] = pick(c, a.w[i], b.w[i]);
+    }
+    f.count = pick(c, a.count, b.count);
+    return f;
 }
 
 // Level k's footprint of uv, in atlas coordinates (levelOrigin).
@@ -229,7 +244,8 @@ TexelFootprint levelFootprint(vec2 uv, int k, GrassParams p) {
 TexelFootprint pyramidFootprint(vec2 uv, PyramidLod l, GrassParams p) {
     if (p.pyramidLevels <= 1) return texelFootprint(uv, p);
     TexelFootprint a = levelFootprint(uv, l.level, p);
-    if (!(l.frac > 0.0f)) return a;
+    bool blends = l.frac > 0.0f;
+    if (!anyLane(blends)) return a;
     TexelFootprint b = levelFootprint(uv, l.level + 1, p);
     TexelFootprint f = a;
     for (int i = 0; i < a.count; ++i) f.w[i] = a.w[i] * (1.0f - l.frac);
@@ -238,7 +254,7 @@ TexelFootprint pyramidFootprint(vec2 uv, PyramidLod l, GrassParams p) {
         f.w[a.count + i] = b.w[i] * l.frac;
     }
     f.count = a.count + b.count;
-    return f;
+    return pickFootprint(blends, f, a);
 }
 
 // Grass shadows on what stands in it (docs/design.md §5): the fraction of
@@ -265,7 +281,7 @@ float sunPathClear(vec3 l, DirectionWeights lw, vec2 uv, float height, float lay
     for (int b = 0; b < 3; ++b) {
         for (int t = 0; t < 4; ++t) {
             float d = texelFetch(depthMaps, ivec3(f.texel[t].x, f.texel[t].y, lw.ids[b]), 0).x;
-            if (d < 0.0f || !(d < sTiles - 1.0f / float(btfWidth))) passed = passed + lw.w[b] * f.w[t];
+            passed = pick(d < 0.0f || !(d < sTiles - 1.0f / float(btfWidth)), passed + lw.w[b] * f.w[t], passed);
         }
     }
     return min(passed, 1.0f);
@@ -305,13 +321,13 @@ vec3 directionOfPoint(vec2 q) {
 float layerExit(vec3 viewLocal, vec3 curvature, float layerHeight) {
     vec3 v = normalize3(viewLocal);
     float sin2 = v.x * v.x + v.y * v.y;
-    if (!(sin2 > 0.0f)) return -1.0f;
     float k = (curvature.x * v.x * v.x + 2.0f * curvature.y * v.x * v.y + curvature.z * v.y * v.y) / sin2;
-    if (!(k > 0.0f)) return -1.0f;
-    if (!(v.z > 0.0f)) return 0.0f;
     float g = 1.0f + layerHeight * k;
-    if (sin2 * g * g < 1.0f) return -1.0f;
-    return 2.0f * v.z * g / k;
+    // The tests in the order they decide, the last outermost.
+    float exit = pick(sin2 * g * g < 1.0f, -1.0f, 2.0f * v.z * g / k);
+    exit = pick(!(v.z > 0.0f), 0.0f, exit);
+    exit = pick(!(k > 0.0f), -1.0f, exit);
+    return pick(!(sin2 > 0.0f), -1.0f, exit);
 }
 
 // Silhouettes and depth from the view-dependent depth map (§3.3), filtered
@@ -331,14 +347,13 @@ vec2 depthCoverage(TexelFootprint f, DirectionWeights vw, sampler3D depthMaps, f
     float coverage = 0.0f;
     float dist = 0.0f;
     for (int b = 0; b < 3; ++b) {
-        for (int t = 0; t < f.count; ++t) {
+        for (int t = 0; anyLane(t < f.count); ++t) {
             float w = vw.w[b] * f.w[t];
             vec4 s = texelFetch(depthMaps, ivec3(f.texel[t].x, f.texel[t].y, vw.ids[b]), 0);
             float d = s.x;  // a level-0 texel: the distance and 1 (the same bits as w and w d)
-            if (d >= 0.0f && (exitTiles < 0.0f || d < exitTiles)) {
-                coverage = coverage + w * s.y;
-                dist = dist + w * (s.y * d);
-            }
+            bool reached = t < f.count && d >= 0.0f && (exitTiles < 0.0f || d < exitTiles);
+            coverage = pick(reached, coverage + w * s.y, coverage);
+            dist = pick(reached, dist + w * (s.y * d), dist);
         }
     }
     return vec2(coverage, dist);
@@ -352,30 +367,33 @@ vec2 depthCoverage(TexelFootprint f, DirectionWeights vw, sampler3D depthMaps, f
 // behind its own soil). The depth offset projects this point; the shadow
 // lookup starts from it, so blade tips rise out of a rock's shadow.
 vec3 bladePoint(vec3 worldPos, vec3 viewLocal, vec2 coverageDist, GrassParams p) {
-    if (!(coverageDist.x > 0.0f)) return worldPos;
+    bool reached = coverageDist.x > 0.0f;
+    if (!anyLane(reached)) return worldPos;
     float cosView = max(normalize3(viewLocal).z, 0.001f);
     float meters = min((coverageDist.y / coverageDist.x) * p.tileSize,
                        0.999f * p.layerHeight / cosView);
     vec3 ray = normalize3(worldPos - p.eye);
-    return worldPos + ray * meters;
+    return pick(reached, worldPos + ray * meters, worldPos);
 }
 
 // External occlusion (§3.3), done geometrically (docs/design.md §2): the
 // window depth of the blade point.
 float offsetDepth(vec3 point, vec2 coverageDist, float fragCoordZ, GrassParams p) {
-    if (p.depthOffset == 0 || !(coverageDist.x > 0.0f)) return fragCoordZ;
+    bool reached = coverageDist.x > 0.0f;
+    if (p.depthOffset == 0 || !anyLane(reached)) return fragCoordZ;
     vec4 clip = transformPoint(p.viewProj, point);
-    return (clip.z / clip.w) * 0.5f + 0.5f;
+    return pick(reached, (clip.z / clip.w) * 0.5f + 0.5f, fragCoordZ);
 }
 
 // Nearest-direction interpolation, the study's alternative to three
 // directions: the largest weight takes everything (the first on a tie).
 DirectionWeights nearestOnly(DirectionWeights d) {
-    int best = 0;
-    if (d.w[1] > d.w[best]) best = 1;
-    if (d.w[2] > d.w[best]) best = 2;
+    bool second = d.w[1] > d.w[0];
+    float bestW = pick(second, d.w[1], d.w[0]);
+    int best = pick(second, d.ids[1], d.ids[0]);
+    best = pick(d.w[2] > bestW, d.ids[2], best);
     DirectionWeights o;
-    o.ids = ivec3(d.ids[best], d.ids[best], d.ids[best]);
+    o.ids = ivec3(best, best, best);
     o.w = vec3(1.0f, 0.0f, 0.0f);
     return o;
 }
@@ -389,15 +407,18 @@ int lodCoefficients(GrassInputs inputs, GrassParams p) {
         // With the pyramid the count follows its level: the coefficients whose
         // energy at that level is no more than what coefY drops at level 0
         // are left out (scene/frame.cpp levelCoefficients).
+        // (A uniform array read at each fragment's own level: picks.)
         int k = pyramidLod(inputs.worldPos, inputs.viewLocal, p).level;
-        return k < 4 ? p.levelCoefY0[k] : p.levelCoefY1[k - 4];
+        int n = p.levelCoefY0.x;
+        for (int i = 1; i < 4; ++i) n = pick(k == i, p.levelCoefY0[i], n);
+        for (int i = 0; i < 4; ++i) n = pick(k == 4 + i, p.levelCoefY1[i], n);
+        return n;
     }
     vec3 worldPos = inputs.worldPos;
     vec3 d = worldPos - p.eye;
     float texelsPerPixel = sqrt(dot3(d, d)) * p.lodPixelAngle * float(p.btfWidth) / p.tileSize;
-    if (!(texelsPerPixel > 1.0f)) return p.coefY;
     int c = int(ceil(float(p.coefY) / (texelsPerPixel * texelsPerPixel)));
-    return clamp(c, min(4, p.coefY), p.coefY);
+    return pick(!(texelsPerPixel > 1.0f), p.coefY, clamp(c, min(4, p.coefY), p.coefY));
 }
 
 // The coefficients a fragment uses per channel (Y, Cb, Cr): the level of
@@ -460,25 +481,32 @@ GrassTexels grassTexels(GrassDirections d, TexelFootprint f, GrassInputs inputs,
     vec4 gCb[MAX_GROUPS];
     vec4 gCr[MAX_GROUPS];
     ImagePairs q = imagePairs(d.light, d.view, p.numViews);
-    for (int k = 0; k < groupsY; ++k) gY[k] = coefficientGroup(weightsY, k, q, t.count[0]);
-    for (int k = 0; k < groupsCb; ++k) gCb[k] = coefficientGroup(weightsCb, k, q, t.count[1]);
-    for (int k = 0; k < groupsCr; ++k) gCr[k] = coefficientGroup(weightsCr, k, q, t.count[2]);
+    // (Lanes past their own group count compute groups that weigh nothing,
+    // which eigenSum leaves out.)
+    for (int k = 0; anyLane(k < groupsY); ++k) gY[k] = coefficientGroup(weightsY, k, q, t.count[0]);
+    for (int k = 0; anyLane(k < groupsCb); ++k) gCb[k] = coefficientGroup(weightsCb, k, q, t.count[1]);
+    for (int k = 0; anyLane(k < groupsCr); ++k) gCr[k] = coefficientGroup(weightsCr, k, q, t.count[2]);
     vec4 zero = vec4(0.0f, 0.0f, 0.0f, 0.0f);
-    t.first[0] = groupsY > 0 ? gY[0] : zero;
-    t.first[1] = groupsCb > 0 ? gCb[0] : zero;
-    t.first[2] = groupsCr > 0 ? gCr[0] : zero;
-    for (int k = 0; k < f.count; ++k) {
-        vec4 m = texelFetch(mean, f.texel[k], 0);
-        t.mean[k] = vec3(m.x, m.y, m.z);
-        t.sum[k] = vec3(eigenSum(eigenY, f.texel[k], gY, groupsY), 0.0f, 0.0f);
-        if (p.chroma != 0) {
-            t.sum[k].y = eigenSum(eigenCb, f.texel[k], gCb, groupsCb);
-            t.sum[k].z = eigenSum(eigenCr, f.texel[k], gCr, groupsCr);
-        }
-    }
-    for (int k = f.count; k < 8; ++k) {  // unused, but defined
+    t.first[0] = zero;
+    t.first[1] = zero;
+    t.first[2] = zero;
+    if (anyLane(groupsY > 0)) t.first[0] = pick(groupsY > 0, gY[0], zero);
+    if (anyLane(groupsCb > 0)) t.first[1] = pick(groupsCb > 0, gCb[0], zero);
+    if (anyLane(groupsCr > 0)) t.first[2] = pick(groupsCr > 0, gCr[0], zero);
+    for (int k = 0; k < 8; ++k) {  // the unused texels are defined too: zero
+        bool used = k < f.count;
         t.mean[k] = vec3(0.0f, 0.0f, 0.0f);
         t.sum[k] = vec3(0.0f, 0.0f, 0.0f);
+        if (anyLane(used)) {
+            vec4 m = texelFetch(mean, f.texel[k], 0);
+            vec3 sum = vec3(eigenSum(eigenY, f.texel[k], gY, groupsY), 0.0f, 0.0f);
+            if (p.chroma != 0) {
+                sum.y = eigenSum(eigenCb, f.texel[k], gCb, groupsCb);
+                sum.z = eigenSum(eigenCr, f.texel[k], gCr, groupsCr);
+            }
+            t.mean[k] = pick(used, vec3(m.x, m.y, m.z), t.mean[k]);
+            t.sum[k] = pick(used, sum, t.sum[k]);
+        }
     }
     return t;
 }
@@ -489,11 +517,12 @@ vec3 blendTexels(GrassTexels t, TexelFootprint f, GrassParams p) {
     float y = 0.0f;
     float cb = 0.0f;
     float cr = 0.0f;
-    for (int k = 0; k < f.count; ++k) {
-        y = y + f.w[k] * (t.mean[k].x + t.sum[k].x);
+    for (int k = 0; anyLane(k < f.count); ++k) {
+        bool used = k < f.count;
+        y = pick(used, y + f.w[k] * (t.mean[k].x + t.sum[k].x), y);
         if (p.chroma != 0) {
-            cb = cb + f.w[k] * (t.mean[k].y + t.sum[k].y);
-            cr = cr + f.w[k] * (t.mean[k].z + t.sum[k].z);
+            cb = pick(used, cb + f.w[k] * (t.mean[k].y + t.sum[k].y), cb);
+            cr = pick(used, cr + f.w[k] * (t.mean[k].z + t.sum[k].z), cr);
         }
     }
     return vec3(y, cb, cr);
@@ -517,7 +546,7 @@ GrassDepth grassDepth(GrassDirections d, TexelFootprint f, GrassInputs inputs, G
                       sampler3D depthMaps) {
     GrassDepth z;
     z.exitDistance = p.silhouettes != 0 ? layerExit(inputs.viewLocal, inputs.curvature, p.layerHeight) : -1.0f;
-    float exitTiles = z.exitDistance < 0.0f ? -1.0f : z.exitDistance / p.tileSize;
+    float exitTiles = pick(z.exitDistance < 0.0f, -1.0f, z.exitDistance / p.tileSize);
     vec2 cd = depthCoverage(f, d.view, depthMaps, exitTiles);
     z.coverage = cd.x;
     z.distanceSum = cd.y;
@@ -551,17 +580,20 @@ ViewFootprints viewFootprints(GrassDirections d, TexelFootprint f, PyramidLod lo
         o.view[b] = f;
     }
     vec3 v = normalize3(inputs.viewLocal);
-    if (p.parallax == 0 || !(z.coverage > 0.0f) || !(v.z > 0.0f)) return o;
+    bool moves = z.coverage > 0.0f && v.z > 0.0f;
+    if (p.parallax == 0 || !anyLane(moves)) return o;
     float h = p.layerHeight / p.tileSize;  // tile units
     float t = min(z.distanceSum / z.coverage, 0.999f * h / max(v.z, 0.001f));
     float below = v.z * t;
     vec2 hit = vec2(inputs.uv.x - v.x * t, inputs.uv.y - v.y * t);
     for (int b = 0; b < 3; ++b) {
-        if (d.view.w[b] != 0.0f) {
+        bool moved = moves && d.view.w[b] != 0.0f;
+        if (anyLane(moved)) {
             vec3 vb = directionOfPoint(pointAt(viewPoints, d.view.ids[b]));
             float s = below / max(vb.z, 0.01f);
-            o.uv[b] = vec2(hit.x + vb.x * s, hit.y + vb.y * s);
-            o.view[b] = pyramidFootprint(o.uv[b], lod, p);
+            vec2 uv = vec2(hit.x + vb.x * s, hit.y + vb.y * s);
+            o.view[b] = pickFootprint(moved, pyramidFootprint(uv, lod, p), o.view[b]);
+            o.uv[b] = pick(moved, uv, o.uv[b]);
         }
     }
     return o;
@@ -597,22 +629,26 @@ GrassViewTexels grassViewTexels(GrassDirections d, ViewFootprints vf, GrassInput
     for (int b = 0; b < 3; ++b) {
         t.view[b] = vec3(0.0f, 0.0f, 0.0f);
         float wv = d.view.w[b];
-        if (wv != 0.0f) {
+        bool weighs = wv != 0.0f;
+        if (anyLane(weighs)) {
             ImagePairs q = all;  // view b's three pairs; the others weigh 0 (skipped, exact)
             for (int j = 0; j < 9; ++j) {
                 if (j % 3 != b) q.w[j] = 0.0f;
             }
-            for (int k = 0; k < groupsY; ++k) gY[k] = coefficientGroup(weightsY, k, q, t.count[0]);
-            for (int k = 0; k < groupsCb; ++k) gCb[k] = coefficientGroup(weightsCb, k, q, t.count[1]);
-            for (int k = 0; k < groupsCr; ++k) gCr[k] = coefficientGroup(weightsCr, k, q, t.count[2]);
+            for (int k = 0; anyLane(k < groupsY); ++k) gY[k] = coefficientGroup(weightsY, k, q, t.count[0]);
+            for (int k = 0; anyLane(k < groupsCb); ++k) gCb[k] = coefficientGroup(weightsCb, k, q, t.count[1]);
+            for (int k = 0; anyLane(k < groupsCr); ++k) gCr[k] = coefficientGroup(weightsCr, k, q, t.count[2]);
             TexelFootprint f = vf.view[b];
-            for (int k = 0; k < f.count; ++k) {
+            for (int k = 0; anyLane(k < f.count); ++k) {
+                bool used = weighs && k < f.count;
                 vec4 m = texelFetch(mean, f.texel[k], 0);
-                t.view[b].x = t.view[b].x + f.w[k] * (m.x * wv + eigenSum(eigenY, f.texel[k], gY, groupsY));
+                vec3 sum = t.view[b];
+                sum.x = sum.x + f.w[k] * (m.x * wv + eigenSum(eigenY, f.texel[k], gY, groupsY));
                 if (p.chroma != 0) {
-                    t.view[b].y = t.view[b].y + f.w[k] * (m.y * wv + eigenSum(eigenCb, f.texel[k], gCb, groupsCb));
-                    t.view[b].z = t.view[b].z + f.w[k] * (m.z * wv + eigenSum(eigenCr, f.texel[k], gCr, groupsCr));
+                    sum.y = sum.y + f.w[k] * (m.y * wv + eigenSum(eigenCb, f.texel[k], gCb, groupsCb));
+                    sum.z = sum.z + f.w[k] * (m.z * wv + eigenSum(eigenCr, f.texel[k], gCr, groupsCr));
                 }
+                t.view[b] = pick(used, sum, t.view[b]);
             }
         }
     }
@@ -631,7 +667,7 @@ vec3 blendViews(GrassViewTexels t) {
 // measured better: RMSE crest 0.0709 -> 0.0702, occluders 0.0930 -> 0.0924,
 // flat_top 0.03718 -> 0.03713 (docs/stability.md). A select, not max():
 // -0 and NaN give +0 on both back ends alike.
-float nonNegative(float x) { return x > 0.0f ? x : 0.0f; }
+float nonNegative(float x) { return pick(x > 0.0f, x, 0.0f); }
 
 // Step 6 (docs/design.md §5, shadows): how much direct sun reaches the
 // blade point — the local horizon (sunAboveHorizon), then the shadow map —
@@ -657,29 +693,33 @@ struct GrassSun {
 float runtimeSelfShadow(DirectionWeights vw, TexelFootprint f, GrassInputs inputs, GrassParams p,
                         isampler2D viewTopology, sampler2D viewPoints, sampler3D depthMaps) {
     vec3 l = normalize3(inputs.lightLocal);
-    if (!(l.z > 0.0f)) return 1.0f;
+    bool sunUp = l.z > 0.0f;
+    if (!anyLane(sunUp)) return 1.0f;
     DirectionWeights lw = directionWeights(l, viewTopology, viewPoints);
     float lit = 0.0f;
     for (int b = 0; b < 3; ++b) {
-        if (vw.w[b] != 0.0f) {
+        bool weighs = vw.w[b] != 0.0f;
+        if (anyLane(weighs)) {
             vec3 v = directionOfPoint(pointAt(viewPoints, vw.ids[b]));
-            for (int t = 0; t < f.count; ++t) {
+            for (int t = 0; anyLane(t < f.count); ++t) {
+                bool used = weighs && t < f.count;
                 float w = vw.w[b] * f.w[t];
                 float d = texelFetch(depthMaps, ivec3(f.texel[t].x, f.texel[t].y, vw.ids[b]), 0).x;
                 float clear = 1.0f;
-                if (d >= 0.0f && w != 0.0f) {
+                bool hits = used && d >= 0.0f && w != 0.0f;
+                if (anyLane(hits)) {
                     vec2 centre = vec2((float(f.texel[t].x) + 0.5f) / float(p.btfWidth),
                                        (float(f.texel[t].y) + 0.5f) / float(p.btfHeight));
                     vec2 hit = vec2(centre.x - v.x * d, centre.y - v.y * d);
                     float height = p.layerHeight - v.z * d * p.tileSize;
-                    clear = sunPathClear(l, lw, hit, height, p.layerHeight, p.tileSize, p.btfWidth, p.btfHeight,
-                                         depthMaps);
+                    clear = pick(hits, sunPathClear(l, lw, hit, height, p.layerHeight, p.tileSize, p.btfWidth,
+                                                    p.btfHeight, depthMaps), clear);
                 }
-                lit = lit + w * clear;
+                lit = pick(used, lit + w * clear, lit);
             }
         }
     }
-    return min(lit, 1.0f);
+    return pick(sunUp, min(lit, 1.0f), 1.0f);
 }
 
 GrassSun grassSun(GrassDirections d, TexelFootprint f, ViewFootprints vf, GrassInputs inputs, GrassDepth z,
@@ -689,22 +729,27 @@ GrassSun grassSun(GrassDirections d, TexelFootprint f, ViewFootprints vf, GrassI
     float lightZ = normalize3(inputs.lightLocal).z;
     s.horizon = sunAboveHorizon(lightZ, p.lowestLightZ);
     s.visibility = 1.0f;
-    if (p.shadows != 0 && s.horizon > 0.0f)
-        s.visibility = sunVisibility(z.point, lightZ, p.sunDirection, p.sunViewProj, p.shadowMapSize,
-                                     p.shadowTexelMeters, shadowMap);
+    bool sunUp = s.horizon > 0.0f;
+    if (p.shadows != 0 && anyLane(sunUp))
+        s.visibility = pick(sunUp, sunVisibility(z.point, lightZ, p.sunDirection, p.sunViewProj, p.shadowMapSize,
+                                                 p.shadowTexelMeters, shadowMap), 1.0f);
     s.selfShadow = 1.0f;
-    if (p.selfShadows != 0 && s.horizon > 0.0f && s.visibility > 0.0f)
-        s.selfShadow = runtimeSelfShadow(d.view, f, inputs, p, viewTopology, viewPoints, depthMaps);
+    bool sunReaches = sunUp && s.visibility > 0.0f;
+    if (p.selfShadows != 0 && anyLane(sunReaches))
+        s.selfShadow = pick(sunReaches, runtimeSelfShadow(d.view, f, inputs, p, viewTopology, viewPoints, depthMaps),
+                            1.0f);
     s.direct = (s.horizon * s.visibility) * s.selfShadow;
     s.sky = vec3(0.0f, 0.0f, 0.0f);
-    if (s.direct < 1.0f) {
+    bool shaded = s.direct < 1.0f;
+    if (anyLane(shaded)) {
         for (int b = 0; b < 3; ++b) {
             TexelFootprint fb = vf.view[b];  // the colour's footprint of view b (parallax)
-            for (int t = 0; t < fb.count; ++t) {
+            for (int t = 0; anyLane(t < fb.count); ++t) {
                 float w = d.view.w[b] * fb.w[t];
-                if (w != 0.0f) {
+                bool adds = shaded && t < fb.count && w != 0.0f;
+                if (anyLane(adds)) {
                     vec4 q = texelFetch(skyMaps, ivec3(fb.texel[t].x, fb.texel[t].y, d.view.ids[b]), 0);
-                    s.sky = s.sky + vec3(q.x, q.y, q.z) * w;
+                    s.sky = pick(adds, s.sky + vec3(q.x, q.y, q.z) * w, s.sky);
                 }
             }
         }
@@ -714,9 +759,9 @@ GrassSun grassSun(GrassDirections d, TexelFootprint f, ViewFootprints vf, GrassI
 
 // The colour with step 6's sun: unchanged (every bit) where all of it arrives.
 vec3 sunlit(vec3 ycbcr, GrassSun s, GrassParams p) {
-    if (!(s.direct < 1.0f)) return ycbcr;
+    if (!anyLane(s.direct < 1.0f)) return ycbcr;
     vec3 sky = p.chroma != 0 ? s.sky : vec3(s.sky.x, 0.0f, 0.0f);
-    return sky + (ycbcr - sky) * s.direct;
+    return pick(s.direct < 1.0f, sky + (ycbcr - sky) * s.direct, ycbcr);
 }
 
 // Step 7: YCbCr -> linear RGB under this scene's sun, with step 5's verdict.

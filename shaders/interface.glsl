@@ -56,6 +56,9 @@
 
 #define TURF_DECLARE_FIELD(type, name) type name;
 
+// The wide oracle keeps the uniforms scalar: it declares these itself
+// (raster/wide_shaders.h).
+#ifndef TURF_UNIFORM_STRUCTS_DECLARED
 struct GrassParams {
     TURF_GRASS_PARAMS(TURF_DECLARE_FIELD)
 };
@@ -63,6 +66,7 @@ struct GrassParams {
 struct LambertParams {
     TURF_LAMBERT_PARAMS(TURF_DECLARE_FIELD)
 };
+#endif
 
 // What the grass fragment stage reads: the interpolated varyings and
 // gl_FragCoord.z. Fragment replay, `turf trace` and `turf explain` keep it per

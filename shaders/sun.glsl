@@ -17,9 +17,7 @@ vec4 shadowCasterVertex(vec3 position, mat4 sunViewProj) { return transformPoint
 // the direct part fades linearly in z to zero instead of taking the last
 // ring's image at full strength; at and above lowestLightZ it is 1 exactly.
 float sunAboveHorizon(float lightZ, float lowestLightZ) {
-    if (!(lightZ > 0.0f)) return 0.0f;
-    if (!(lightZ < lowestLightZ)) return 1.0f;
-    return lightZ / lowestLightZ;
+    return pick(!(lightZ > 0.0f), 0.0f, pick(!(lightZ < lowestLightZ), 1.0f, lightZ / lowestLightZ));
 }
 
 // The bias rule, written once: the receiver moves toward the sun by one
@@ -59,14 +57,12 @@ float sunVisibility(vec3 point, float cosTheta, vec3 sunDirection, mat4 sunViewP
             int x = x0 + i;
             int y = y0 + j;
             float d = 1.0f;
-            if (x >= 0 && y >= 0 && x < size && y < size) d = texelFetch(shadowMap, ivec2(x, y), 0).x;
-            if (z <= d) {
-                lit = lit + wx[i] * wy[j];
-                passed = passed + 1;
-            }
+            bool onMap = x >= 0 && y >= 0 && x < size && y < size;
+            if (anyLane(onMap)) d = pick(onMap, texelFetch(shadowMap, ivec2(x, y), 0).x, d);
+            bool passes = z <= d;
+            lit = pick(passes, lit + wx[i] * wy[j], lit);
+            passed = pick(passes, passed + 1, passed);
         }
     }
-    if (passed == 16) return 1.0f;
-    if (passed == 0) return 0.0f;
-    return min(lit / 9.0f, 1.0f);
+    return pick(passed == 16, 1.0f, pick(passed == 0, 0.0f, min(lit / 9.0f, 1.0f)));
 }

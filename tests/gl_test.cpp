@@ -114,7 +114,7 @@ TEST(GlProbe, SharedFunctionsAgreeBitForBit) {
          }},
     };
     for (const Case& c : cases) {
-        auto gl = gpu::runProbe({"btf_common.glsl"}, c.glsl, a, b);
+        auto gl = gpu::runProbe({"lanes.glsl", "btf_common.glsl"}, c.glsl, a, b);
         int differing = 0;
         for (std::size_t i = 0; i < a.size(); ++i) {
             glm::vec4 e = c.cpu(a[i], b[i]);

@@ -1,0 +1,95 @@
+#include "raster/wide_grass.h"
+
+#include "base/denormals.h"
+#include "base/error.h"
+#include "raster/wide_shaders.h"
+
+namespace turf::raster {
+
+namespace sh = turf::shader;
+namespace wd = turf::wide;
+
+static_assert(kGrassLanes == lanes::kLanes, "raster/wide_grass.h: kGrassLanes");
+
+namespace {
+
+// The lanes' inputs through the one pack (scalar) and the one unpack (wide):
+// lane l holds in[l], the lanes past n repeat in[0] so that they take its
+// branches and never make a group diverge.
+wd::GrassInputs laneInputs(const sh::GrassInputs* in, int n) {
+    wd::GrassCapture c;
+    for (int l = 0; l < kGrassLanes; ++l) {
+        float f[sh::kCaptureFloats];
+        sh::captureToFloats(sh::packGrassInputs(in[l < n ? l : 0]), f);
+        for (int k = 0; k < 4; ++k) {
+            c.t0[k].setLane(l, f[k]);
+            c.t1[k].setLane(l, f[4 + k]);
+            c.t2[k].setLane(l, f[8 + k]);
+            c.t3[k].setLane(l, f[12 + k]);
+        }
+    }
+    return wd::unpackGrassInputs(c);
+}
+
+wd::GrassSteps runSteps(const Frame& fr, const ShadowMap& sm, const sh::GrassParams& p,
+                        const wd::GrassInputs& in) {
+    const BtfTextures& t = fr.btf;
+    return wd::grassSteps(in, p, t.views.topologySampler(), t.views.pointSampler(),
+                          t.lights.topologySampler(), t.lights.pointSampler(), t.meanSampler(),
+                          t.eigenSampler(0), t.eigenSampler(1), t.eigenSampler(2), t.weightSampler(0),
+                          t.weightSampler(1), t.weightSampler(2), t.depthSampler(), t.skySampler(),
+                          sm.sampler());
+}
+
+wd::GrassFragment runFragment(const Frame& fr, const ShadowMap& sm, const sh::GrassParams& p,
+                              const wd::GrassInputs& in) {
+    const BtfTextures& t = fr.btf;
+    return wd::grassFragment(in, p, t.views.topologySampler(), t.views.pointSampler(),
+                             t.lights.topologySampler(), t.lights.pointSampler(), t.meanSampler(),
+                             t.eigenSampler(0), t.eigenSampler(1), t.eigenSampler(2), t.weightSampler(0),
+                             t.weightSampler(1), t.weightSampler(2), t.depthSampler(), t.skySampler(),
+                             sm.sampler());
+}
+
+}  // namespace
+
+bool shadeGrassGroup(const Frame& fr, const ShadowMap& sm, const GrassUniforms& u, const sh::GrassInputs* in,
+                     int n, sh::GrassFragment* out) {
+    TURF_CHECK(n >= 1 && n <= kGrassLanes, "a grass group holds 1 to kGrassLanes fragments");
+    DenormalsFlushed denormals;
+    lanes::divergence() = false;
+    const wd::GrassFragment w = runFragment(fr, sm, u, laneInputs(in, n));
+    if (lanes::divergence()) {
+        for (int l = 0; l < n; ++l) out[l] = shadeGrass(fr, sm, u, in[l]);
+        return false;
+    }
+    for (int l = 0; l < n; ++l) {
+        out[l].color = glm::vec4(w.color.x.lane(l), w.color.y.lane(l), w.color.z.lane(l), w.color.w.lane(l));
+        out[l].depth = w.depth.lane(l);
+        out[l].keep = w.keep.lane(l);
+    }
+    return true;
+}
+
+bool shadeGrassStepsGroup(const Frame& fr, const ShadowMap& sm, const GrassUniforms& u,
+                          const sh::GrassInputs* in, int n, std::array<float, sh::kGrassStepValues>* out) {
+    TURF_CHECK(n >= 1 && n <= kGrassLanes, "a grass group holds 1 to kGrassLanes fragments");
+    DenormalsFlushed denormals;
+    lanes::divergence() = false;
+    const wd::GrassSteps s = runSteps(fr, sm, u, laneInputs(in, n));
+    if (lanes::divergence()) return false;
+    // The list's values are shader expressions (float(...) of ints and
+    // bools): lane expressions here.
+    lanes::Float v[sh::kGrassStepValues];
+    int k = 0;
+#define float ::turf::lanes::Float
+#define TURF_STEP_VALUE(stage, name, value) v[k++] = value;
+    TURF_GRASS_STEP_VALUES(TURF_STEP_VALUE)
+#undef TURF_STEP_VALUE
+#undef float
+    for (int l = 0; l < n; ++l)
+        for (int j = 0; j < sh::kGrassStepValues; ++j) out[l][std::size_t(j)] = v[j].lane(l);
+    return true;
+}
+
+}  // namespace turf::raster

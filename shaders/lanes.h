@@ -1,0 +1,253 @@
+// Lanes: the value types of the wide oracle (docs/design.md §3, the wide
+// fragment stage). A Float, Int or Bool holds one value per fragment of a
+// group of kLanes fragments; every operation is the scalar operation on each
+// lane (IEEE add, subtract, multiply, divide, sqrt, each correctly rounded;
+// comparisons and selects exactly as GLM's scalar code writes them), so a
+// lane computes the bits the scalar oracle computes. Built on the
+// compiler's generic vectors (GCC and Clang `vector_size`), which lower to
+// whatever SIMD the target has and never reassociate or contract.
+//
+// Control flow stays scalar: `if`, `for`, `?:` and array subscripts take
+// one decision for the whole group. Where every lane agrees (a uniform, a
+// loop counter, a branch all fragments take) that is each lane's own
+// decision. Where lanes disagree the group has diverged: the decision is
+// lane 0's, `divergence()` records it, and the caller shades that group
+// again lane by lane with the scalar path. The shader avoids divergence
+// where it costs (pick() and anyLane(), shaders/glsl_wide.h).
+#pragma once
+
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
+#include <type_traits>
+
+namespace turf::lanes {
+
+inline constexpr int kLanes = 4;
+
+using FloatBits = float __attribute__((vector_size(4 * kLanes)));
+using IntBits = std::int32_t __attribute__((vector_size(4 * kLanes)));
+
+// Set when a group's lanes took different decisions (see above); the
+// shading loop clears it before a group and reads it after.
+inline bool& divergence() {
+    thread_local bool diverged = false;
+    return diverged;
+}
+
+struct Bool;
+struct Int;
+
+#ifdef TURF_LANES_TRACE
+// A debugging build (-g -DTURF_LANES_TRACE) names the places groups diverge:
+// each divergent decision's return address, for addr2line -i.
+void traceDivergence(void* where);
+#endif
+
+// One decision for the group: lane 0's, with divergence recorded.
+#ifdef TURF_LANES_TRACE
+[[gnu::noinline]]
+#endif
+inline bool
+groupDecision(IntBits m) {
+    const std::int32_t first = m[0];
+    bool same = true;
+    for (int l = 1; l < kLanes; ++l) same = same && m[l] == first;
+    if (!same) {
+        divergence() = true;
+#ifdef TURF_LANES_TRACE
+        traceDivergence(__builtin_return_address(0));
+#endif
+    }
+    return first != 0;
+}
+
+struct Bool {
+    IntBits m;  // all ones (true) or zero per lane
+    Bool() : m{} {}
+    Bool(bool b) : m(IntBits{} + (b ? -1 : 0)) {}  // NOLINT: a uniform in lane form
+    explicit Bool(IntBits bits) : m(bits) {}
+    explicit operator bool() const { return groupDecision(m); }
+    bool lane(int l) const { return m[l] != 0; }
+    void setLane(int l, bool b) { m[l] = b ? -1 : 0; }
+    friend Bool operator!(Bool a) { return Bool(~a.m); }
+    friend Bool operator&&(Bool a, Bool b) { return Bool(a.m & b.m); }
+    friend Bool operator||(Bool a, Bool b) { return Bool(a.m | b.m); }
+    friend Bool operator&&(bool a, Bool b) { return Bool(a) && b; }
+    friend Bool operator&&(Bool a, bool b) { return a && Bool(b); }
+    friend Bool operator||(bool a, Bool b) { return Bool(a) || b; }
+    friend Bool operator||(Bool a, bool b) { return a || Bool(b); }
+    friend Bool operator==(Bool a, Bool b) { return Bool(IntBits(a.m == b.m)); }
+    friend Bool operator!=(Bool a, Bool b) { return Bool(IntBits(a.m != b.m)); }
+};
+
+// True where any lane is: a branch that skips work no lane needs.
+inline bool anyLaneOf(Bool b) {
+    std::int32_t any = 0;
+    for (int l = 0; l < kLanes; ++l) any |= b.m[l];
+    return any != 0;
+}
+
+struct Float {
+    FloatBits v;
+    Float() : v{} {}
+    Float(float f) : v(FloatBits{} + f) {}  // NOLINT: a uniform or a literal in lane form
+    explicit Float(FloatBits bits) : v(bits) {}
+    explicit Float(Int i);
+    explicit Float(Bool b);
+    float lane(int l) const { return v[l]; }
+    void setLane(int l, float f) { v[l] = f; }
+    Float operator-() const { return Float(-v); }
+};
+
+struct Int {
+    IntBits v;
+    constexpr Int() : v{} {}
+    constexpr Int(int i) : v(IntBits{} + i) {}  // NOLINT: a uniform or a literal in lane form
+    explicit Int(IntBits bits) : v(bits) {}
+    // GLSL's int(x): truncation toward zero, lane by lane as the scalar cast.
+    explicit Int(Float f) {
+        for (int l = 0; l < kLanes; ++l) v[l] = std::int32_t(f.v[l]);
+    }
+    // An array subscript or a loop bound: one value for the group.
+    // Constant where the shader's constants are (array sizes).
+    constexpr operator std::ptrdiff_t() const {  // NOLINT: subscripts need it implicit
+        if (!std::is_constant_evaluated()) groupDecision(IntBits(v == v[0]));
+        return v[0];
+    }
+    int lane(int l) const { return v[l]; }
+    void setLane(int l, int i) { v[l] = i; }
+    Int operator-() const { return Int(-v); }
+    Int& operator++() {
+        v += 1;
+        return *this;
+    }
+};
+
+inline Float::Float(Int i) : v(__builtin_convertvector(i.v, FloatBits)) {}
+inline Float::Float(Bool b) : v(__builtin_convertvector(b.m & 1, FloatBits)) {}
+
+// Lane-wise select: where c, a; elsewhere b. No arithmetic, so every bit
+// (signed zeros, NaN payloads) is carried as it is.
+inline Float select(Bool c, Float a, Float b) {
+    IntBits ai, bi;
+    std::memcpy(&ai, &a.v, sizeof ai);
+    std::memcpy(&bi, &b.v, sizeof bi);
+    const IntBits r = (c.m & ai) | (~c.m & bi);
+    Float out;
+    std::memcpy(&out.v, &r, sizeof r);
+    return out;
+}
+inline Int select(Bool c, Int a, Int b) {
+    return Int((c.m & a.v) | (~c.m & b.v));
+}
+inline Bool select(Bool c, Bool a, Bool b) {
+    return Bool((c.m & a.m) | (~c.m & b.m));
+}
+
+// Arithmetic, comparisons: one overload per mix of lane and scalar operand,
+// so that no conversion is ambiguous.
+#define TURF_LANE_ARITH(T, S, OP)         \
+    inline T operator OP(T a, T b) {      \
+        return T(a.v OP b.v);             \
+    }                                     \
+    inline T operator OP(T a, S b) {      \
+        return T(a.v OP b);               \
+    }                                     \
+    inline T operator OP(S a, T b) {      \
+        return T(a OP b.v);               \
+    }                                     \
+    inline T& operator OP##=(T& a, T b) { \
+        return a = a OP b;                \
+    }
+#define TURF_LANE_COMPARE(T, S, OP)       \
+    inline Bool operator OP(T a, T b) {   \
+        return Bool(IntBits(a.v OP b.v)); \
+    }                                     \
+    inline Bool operator OP(T a, S b) {   \
+        return Bool(IntBits(a.v OP b));   \
+    }                                     \
+    inline Bool operator OP(S a, T b) {   \
+        return Bool(IntBits(a OP b.v));   \
+    }
+#define TURF_LANE_OPS(T, S)     \
+    TURF_LANE_ARITH(T, S, +)    \
+    TURF_LANE_ARITH(T, S, -)    \
+    TURF_LANE_ARITH(T, S, *)    \
+    TURF_LANE_COMPARE(T, S, <)  \
+    TURF_LANE_COMPARE(T, S, <=) \
+    TURF_LANE_COMPARE(T, S, >)  \
+    TURF_LANE_COMPARE(T, S, >=) \
+    TURF_LANE_COMPARE(T, S, ==) \
+    TURF_LANE_COMPARE(T, S, !=)
+TURF_LANE_OPS(Float, float)
+TURF_LANE_ARITH(Float, float, /)
+TURF_LANE_OPS(Int, int)
+TURF_LANE_ARITH(Int, int, >>)
+TURF_LANE_ARITH(Int, int, <<)
+#undef TURF_LANE_OPS
+#undef TURF_LANE_COMPARE
+#undef TURF_LANE_ARITH
+
+// Integer division and remainder. A lane a pick discards may divide by
+// zero (the scalar path never runs that code): its divisor counts as 1
+// there, so no group traps; every lane the scalar path would divide in
+// gets its scalar result.
+inline IntBits safeDivisor(IntBits b) {
+    return b - IntBits(b == 0);
+}
+inline Int operator/(Int a, Int b) {
+    return Int(a.v / safeDivisor(b.v));
+}
+inline Int operator%(Int a, Int b) {
+    return Int(a.v % safeDivisor(b.v));
+}
+inline Int operator/(Int a, int b) {
+    return a / Int(b);
+}
+inline Int operator%(Int a, int b) {
+    return a % Int(b);
+}
+inline Int operator/(int a, Int b) {
+    return Int(a) / b;
+}
+inline Int operator%(int a, Int b) {
+    return Int(a) % b;
+}
+
+// GLM's scalar min, max and abs, lane by lane, in their own words:
+// min = (y < x) ? y : x, max = (x < y) ? y : x, abs = x >= 0 ? x : -x.
+inline Float min(Float x, Float y) {
+    return select(y < x, y, x);
+}
+inline Float max(Float x, Float y) {
+    return select(x < y, y, x);
+}
+inline Int min(Int x, Int y) {
+    return select(y < x, y, x);
+}
+inline Int max(Int x, Int y) {
+    return select(x < y, y, x);
+}
+inline Float abs(Float x) {
+    return select(x >= 0.0f, x, -x);
+}
+
+inline Float sqrt(Float x) {
+    Float r;
+    for (int l = 0; l < kLanes; ++l) r.v[l] = std::sqrt(x.v[l]);
+    return r;
+}
+inline Float floor(Float x) {
+    Float r;
+    for (int l = 0; l < kLanes; ++l) r.v[l] = std::floor(x.v[l]);
+    return r;
+}
+inline Float ceil(Float x) {
+    Float r;
+    for (int l = 0; l < kLanes; ++l) r.v[l] = std::ceil(x.v[l]);
+    return r;
+}
+
+}  // namespace turf::lanes

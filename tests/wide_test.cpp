@@ -1,0 +1,276 @@
+// The wide fragment stage (raster/wide_grass.h, docs/design.md §3): the
+// shared shader compiled over lanes gives the scalar oracle's bits on every
+// step value of every fragment, and whole renders are unchanged.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "raster/renderer.h"
+#include "raster/wide_grass.h"
+#include "shaders/glsl_wide.h"
+#include "test_support.h"
+
+using namespace turf;
+namespace sh = turf::shader;
+
+namespace {
+
+std::vector<std::string> allScenes() {
+    std::vector<std::string> names;
+    for (const auto& e : std::filesystem::directory_iterator(test::sourceDir() / "tests" / "scenes"))
+        if (e.path().extension() == ".json") names.push_back(e.path().stem().string());
+    std::sort(names.begin(), names.end());
+    return names;
+}
+
+std::uint32_t bitsOf(float f) {
+    std::uint32_t b;
+    std::memcpy(&b, &f, 4);
+    return b;
+}
+
+// The bits, signed zeros included; any NaN equals any NaN (the compiler may
+// commute the operands of + and *, which picks another NaN's sign and
+// payload: not part of the promise, as base/ulp.h counts it).
+bool sameBits(float a, float b) {
+    return bitsOf(a) == bitsOf(b) || (std::isnan(a) && std::isnan(b));
+}
+
+struct WideCheck {
+    std::size_t fragments = 0, groups = 0, diverged = 0, valuesDiffering = 0;
+};
+
+// Every captured grass fragment, in groups of kGrassLanes in pixel order.
+WideCheck checkSteps(const Frame& f) {
+    raster::RenderOptions o;
+    o.captureGrass = true;
+    const raster::RenderOutput r = raster::renderCpu(f, o);
+    std::vector<sh::GrassInputs> in;
+    const std::size_t pixels = std::size_t(r.fb.width) * r.fb.height;
+    for (std::size_t p = 0; p < pixels; ++p)
+        if (r.fb.capture[p * sh::kCaptureFloats + sh::kCaptureFloats - 1] != 0.0f)
+            in.push_back(raster::capturedInputs(r.fb, p));
+    WideCheck c;
+    c.fragments = in.size();
+    std::array<float, sh::kGrassStepValues> wide[raster::kGrassLanes];
+    for (std::size_t i = 0; i < in.size(); i += raster::kGrassLanes) {
+        const int n = int(std::min<std::size_t>(raster::kGrassLanes, in.size() - i));
+        ++c.groups;
+        if (!raster::shadeGrassStepsGroup(f, r.shadowMap, r.captureUniforms, &in[i], n, wide)) {
+            ++c.diverged;
+            continue;
+        }
+        for (int l = 0; l < n; ++l) {
+            const auto scalar = raster::shadeGrassSteps(f, r.shadowMap, r.captureUniforms, in[i + l]);
+            for (int k = 0; k < sh::kGrassStepValues; ++k)
+                if (!sameBits(scalar[k], wide[l][k])) {
+                    if (c.valuesDiffering++ < 5)
+                        std::printf("fragment %zu: %s scalar %a wide %a\n", i + l,
+                                    raster::grassStepValues()[k].name, double(scalar[k]), double(wide[l][k]));
+                }
+        }
+    }
+    return c;
+}
+
+}  // namespace
+
+// Every test scene's captured fragments, grouped sixteen at a time in pixel
+// order: all 46 step values to the bit. No group diverges on these scenes:
+// a lane-varying `if` added to the shader without pick() shows here (it
+// costs speed, not bits).
+TEST(Wide, EveryStepValueOfEveryFragmentIsTheScalarBits) {
+    for (const std::string& name : allScenes()) {
+        const Frame f = test::loadFrame(name);
+        const WideCheck c = checkSteps(f);
+        std::printf("%-18s %7zu fragments, %5zu groups, %5zu diverged (%.1f %%)\n", name.c_str(), c.fragments,
+                    c.groups, c.diverged, c.groups ? 100.0 * c.diverged / c.groups : 0.0);
+        EXPECT_EQ(c.valuesDiffering, 0u) << name;
+        EXPECT_GT(c.fragments, 0u) << name;
+        EXPECT_EQ(c.diverged, 0u) << name << ": a lane-varying branch in the shader (shaders/lanes.glsl)";
+    }
+}
+
+// The whole render, wide against one fragment at a time: the same bytes,
+// and the counts say the wide stage ran.
+TEST(Wide, RendersAreByteIdenticalToOneFragmentAtATime) {
+    for (const std::string& name : allScenes()) {
+        const Frame f = test::loadFrame(name);
+        raster::RenderOptions wide, scalar;
+        wide.wide = true;
+        scalar.wide = false;
+        const raster::RenderOutput a = raster::renderCpu(f, wide);
+        const raster::RenderOutput b = raster::renderCpu(f, scalar);
+        ASSERT_EQ(a.fb.color.size(), b.fb.color.size());
+        EXPECT_EQ(std::memcmp(a.fb.color.data(), b.fb.color.data(), a.fb.color.size() * sizeof(glm::vec4)), 0)
+            << name;
+        EXPECT_EQ(std::memcmp(a.fb.depth.data(), b.fb.depth.data(), a.fb.depth.size() * sizeof(float)), 0)
+            << name;
+        EXPECT_GT(a.grassGroups.groups, a.grassFragments / raster::kGrassLanes) << name;
+        EXPECT_EQ(b.grassGroups.groups, 0u) << name;
+    }
+}
+
+namespace {
+
+// Fragment inputs no render makes: special values in every field,
+// directions on the direction sets' hull vertices, between them and on the
+// lookup grid's cell edges, uv on texel and tile edges. Seeded.
+std::vector<sh::GrassInputs> fuzzedInputs(const Frame& f, unsigned seed, int count) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+    const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+    const float special[] = {0.0f, -0.0f, 1.0f, -1.0f, 0.5f, 1e-30f, -1e-30f, 1e-45f, 3e38f, inf, -inf, nan};
+    auto pick = [&](float normal) {
+        return (rng() % 5 == 0) ? special[rng() % (sizeof special / sizeof special[0])] : normal;
+    };
+    // The sampled directions' paraboloid points (hull vertices among them).
+    const glsl::sampler2D pts = f.btf.views.pointSampler();
+    const int points = f.btf.views.topology[1 * 4 + 0] >= 0 ? int(f.btf.views.points.size() / 4) : 0;
+    auto directionOf = [](float qx, float qy) {
+        const float r2 = qx * qx + qy * qy, k = 1.0f / (1.0f + r2);
+        return glm::vec3(2.0f * qx * k, 2.0f * qy * k, (1.0f - r2) * k);
+    };
+    const int grid = f.btf.views.topology[2];
+    std::vector<sh::GrassInputs> out;
+    for (int i = 0; i < count; ++i) {
+        sh::GrassInputs in{};
+        const int kind = int(rng() % 6);
+        glm::vec3 v(u(rng), u(rng), std::abs(u(rng)));
+        if (kind == 1 && points > 0) {  // a sampled direction, or halfway to the next
+            const int a = int(rng() % unsigned(points)), b = (a + 1) % points;
+            const float t = rng() % 2 ? 0.0f : 0.5f;
+            v = directionOf(pts.texels[4 * a] + t * (pts.texels[4 * b] - pts.texels[4 * a]),
+                            pts.texels[4 * a + 1] + t * (pts.texels[4 * b + 1] - pts.texels[4 * a + 1]));
+        } else if (kind == 2 && grid > 0) {  // on a grid cell's edge
+            const float e = -1.0f + 2.0f * float(rng() % unsigned(grid + 1)) / float(grid);
+            v = rng() % 2 ? directionOf(e, 0.3f * u(rng)) : directionOf(0.3f * u(rng), e);
+        } else if (kind == 3) {  // below the horizon, or along it
+            v.z = rng() % 2 ? -std::abs(v.z) : 0.0f;
+        }
+        in.viewLocal = glm::vec3(pick(v.x), pick(v.y), pick(v.z));
+        glm::vec3 l(u(rng), u(rng), std::abs(u(rng)) + (kind == 4 ? -1.0f : 0.0f));
+        in.lightLocal = glm::vec3(pick(l.x), pick(l.y), pick(l.z));
+        const float texel = 1.0f / float(f.grass.btfWidth);
+        in.uv = kind == 5 ? glm::vec2(float(rng() % 9) * texel * 0.5f, 1.0f - float(rng() % 3) * texel)
+                          : glm::vec2(pick(u(rng) * 3.0f), pick(u(rng) * 3.0f));
+        in.worldPos = glm::vec3(pick(u(rng) * 4.0f), pick(u(rng) * 4.0f), pick(u(rng) * 0.2f));
+        in.curvature = glm::vec3(pick(u(rng) * 2.0f), pick(u(rng)), pick(u(rng) * 2.0f));
+        in.fragCoordZ = pick(std::abs(u(rng)));
+        out.push_back(in);
+    }
+    return out;
+}
+
+}  // namespace
+
+// Fuzzed fragment inputs (NaN, infinities, +-0, values denormals flush to
+// zero, hull vertices and edges, grid cell edges, texel and tile edges)
+// under every effect the fragment stage has: the wide stage, and the
+// scalar path it falls back to where a group diverges, give the scalar
+// bits on every output; where it stays wide, every step value too.
+TEST(Wide, FuzzedInputsUnderEveryEffectAreTheScalarBits) {
+    struct Variant {
+        const char* scene;
+        void (*tweak)(GrassUniforms&);
+    };
+    const Variant variants[] = {
+        {"flat_top", [](GrassUniforms&) {}},
+        {"crest", [](GrassUniforms&) {}},
+        {"shadow_behind", [](GrassUniforms& p) { p.selfShadows = 1; }},
+        {"pyramid_far", [](GrassUniforms& p) { p.parallax = 1; }},
+        {"far_field_lod", [](GrassUniforms& p) { p.nearestDirection = 1; }},
+        {"parallax_samples",
+         [](GrassUniforms& p) {
+             p.seamBlending = 0;
+             p.chroma = 0;
+         }},
+    };
+    std::size_t groups = 0, diverged = 0;
+    for (const Variant& v : variants) {
+        const Frame f = test::loadFrame(v.scene);
+        const raster::ShadowMap sm = raster::renderShadowMap(f);
+        GrassUniforms p = f.grass;
+        v.tweak(p);
+        const std::vector<sh::GrassInputs> in = fuzzedInputs(f, 17u, 2048);
+        std::array<float, sh::kGrassStepValues> wide[raster::kGrassLanes];
+        sh::GrassFragment out[raster::kGrassLanes];
+        std::size_t differing = 0;
+        for (std::size_t i = 0; i < in.size(); i += raster::kGrassLanes) {
+            const int n = int(std::min<std::size_t>(raster::kGrassLanes, in.size() - i));
+            ++groups;
+            if (!raster::shadeGrassGroup(f, sm, p, &in[i], n, out)) ++diverged;
+            const bool stepsWide = raster::shadeGrassStepsGroup(f, sm, p, &in[i], n, wide);
+            for (int l = 0; l < n; ++l) {
+                const sh::GrassFragment s = raster::shadeGrass(f, sm, p, in[i + l]);
+                for (int k = 0; k < 4; ++k) differing += !sameBits(s.color[k], out[l].color[k]);
+                differing += !sameBits(s.depth, out[l].depth);
+                differing += s.keep != out[l].keep;
+                if (!stepsWide) continue;
+                const auto steps = raster::shadeGrassSteps(f, sm, p, in[i + l]);
+                for (int k = 0; k < sh::kGrassStepValues; ++k) {
+                    if (sameBits(steps[k], wide[l][k])) continue;
+                    if (differing++ < 5)
+                        std::printf("%s fragment %zu: %s scalar %a wide %a\n", v.scene, i + l,
+                                    raster::grassStepValues()[k].name, double(steps[k]), double(wide[l][k]));
+                }
+            }
+        }
+        EXPECT_EQ(differing, 0u) << v.scene;
+    }
+    std::printf("%zu fuzzed groups, %zu diverged\n", groups, diverged);
+}
+
+// The lane types' own rules: each operation is GLM's scalar one per lane,
+// signed zeros and NaN included; a decision the lanes disagree on is
+// recorded; integer division in a discarded lane never traps.
+TEST(Wide, LaneOperationsAreGlmsScalarOnes) {
+    using lanes::Bool;
+    using lanes::Float;
+    using lanes::Int;
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    const float values[] = {0.0f, -0.0f, 1.0f, -2.5f, nan, -nan, std::numeric_limits<float>::infinity(),
+                            3e38f};
+    const int n = int(sizeof values / sizeof values[0]);
+    Float a, b;
+    for (int l = 0; l < lanes::kLanes; ++l) {
+        a.setLane(l, values[l % n]);
+        b.setLane(l, values[(l / n + l * 3) % n]);
+    }
+    const Float mn = wide::min(a, b), mx = wide::max(a, b), ab = wide::abs(a), q = a / b;
+    const Float sel = wide::pick(a < b, a, b);
+    for (int l = 0; l < lanes::kLanes; ++l) {
+        const float x = a.lane(l), y = b.lane(l);
+        EXPECT_EQ(bitsOf(mn.lane(l)), bitsOf(glm::min(x, y))) << l;
+        EXPECT_EQ(bitsOf(mx.lane(l)), bitsOf(glm::max(x, y))) << l;
+        EXPECT_EQ(bitsOf(ab.lane(l)), bitsOf(glm::abs(x))) << l;
+        EXPECT_EQ(bitsOf(q.lane(l)), bitsOf(x / y)) << l;
+        EXPECT_EQ(bitsOf(sel.lane(l)), bitsOf(x < y ? x : y)) << l;
+    }
+    lanes::divergence() = false;
+    Int same(7);
+    if (same == 7) {
+        EXPECT_FALSE(lanes::divergence());
+    }
+    Int mixed(0);
+    mixed.setLane(3, 1);
+    if (mixed > 0) {
+        ADD_FAILURE() << "lane 0's decision is false";
+    }
+    EXPECT_TRUE(lanes::divergence());
+    lanes::divergence() = false;
+    const float arr[2] = {1.0f, 2.0f};
+    EXPECT_EQ(arr[mixed], 1.0f);  // a subscript the lanes disagree on: lane 0's, recorded
+    EXPECT_TRUE(lanes::divergence());
+    lanes::divergence() = false;
+    const Int quotient = Int(12) / mixed;  // lanes dividing by zero are discarded, never trap
+    EXPECT_EQ(quotient.lane(3), 12);
+    EXPECT_FALSE(lanes::divergence());
+}
