@@ -6,7 +6,7 @@ target_include_directories(turf_shaders INTERFACE $<BUILD_INTERFACE:${PROJECT_SO
 target_link_libraries(turf_shaders INTERFACE glm::glm)
 # The shader code compiles into whoever includes it (the installed headers
 # too): no contraction of a*b+c into an FMA, or the bits differ from GL's.
-# -Wno-psabi: the wide oracle's 64-byte lane vectors (shaders/lanes.h) make
-# GCC note that passing them by value differs with AVX-512; every function
+# -Wno-psabi: the wide oracle's lane vectors (shaders/lanes.h, up to 64
+# bytes) make GCC note that passing them by value differs with AVX; every function
 # that takes them is inline in one translation unit, so no ABI is crossed.
 target_compile_options(turf_shaders INTERFACE -ffp-contract=off -Wno-psabi)

@@ -11,9 +11,13 @@
 // TURF_WIDE_END (raster/wide_shaders.h), around the shader files alone.
 #pragma once
 
+#include <cstring>
 #include <type_traits>
 
 #include <glm/glm.hpp>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "shaders/glsl_cpu.h"
 #include "shaders/lanes.h"
@@ -213,8 +217,78 @@ typename LaneKind<B>::type > inline typename LaneKind<A>::type pick(Bool c, cons
     return pickLanes(c, L(a), L(b));
 }
 
-// texelFetch: each lane's texel, by the scalar prelude's fetch.
+// texelFetch: each lane's texel, the scalar prelude's values
+// (glsl::fetchRgba). The common case — every lane inside the texture, RGBA
+// or RG texels, indices that fit an int — computes the indices lane-wise
+// and loads each lane's texel whole; anything else goes lane by lane
+// through the scalar fetch itself.
+[[gnu::always_inline]] inline bool fetchFast(const glsl::FloatTexture& t, const ivec3& p,
+                                             lanes::IntBits& index) {
+    using lanes::IntBits;
+    const IntBits x = p.x.v, y = p.y.v, z = p.z.v;
+    const IntBits inside = (x >= 0) & (y >= 0) & (z >= 0) & (x < t.width) & (y < t.height) & (z < t.depth);
+    if (lanes::lanesDiffer(inside) || inside[0] == 0 || (t.channels != 4 && t.channels != 2)) return false;
+    if (std::size_t(t.width) * std::size_t(t.height) * std::size_t(t.depth) > std::size_t(0x7fffffff))
+        return false;
+    index = t.layersInnermost ? (y * t.width + x) * t.depth + z : (z * t.height + y) * t.width + x;
+    return true;
+}
+
+// Four lanes' texels loaded whole and transposed into lanes.
+#if defined(__SSE2__)
+[[gnu::always_inline]] inline void transposeInto(__m128 a, __m128 b, __m128 c, __m128 d, void* x, void* y,
+                                                 void* z, void* w) {
+    _MM_TRANSPOSE4_PS(a, b, c, d);
+    std::memcpy(x, &a, 16);
+    std::memcpy(y, &b, 16);
+    std::memcpy(z, &c, 16);
+    std::memcpy(w, &d, 16);
+}
+#endif
+
 inline vec4 texelFetch(const glsl::FloatTexture& t, const ivec3& p, int) {
+    lanes::IntBits index;
+    if (fetchFast(t, p, index)) {
+        vec4 r;
+#if defined(__SSE2__)
+        if constexpr (kLanes == 4) {
+            const float* q = t.texels;
+            if (t.channels == 4) {
+                transposeInto(_mm_loadu_ps(q + std::size_t(index[0]) * 4),
+                              _mm_loadu_ps(q + std::size_t(index[1]) * 4),
+                              _mm_loadu_ps(q + std::size_t(index[2]) * 4),
+                              _mm_loadu_ps(q + std::size_t(index[3]) * 4), &r.x.v, &r.y.v, &r.z.v, &r.w.v);
+                return r;
+            }
+            // RG: (r, g, 0, 1), as GL reads it.
+            __m128 lo = _mm_setzero_ps(), hi = _mm_setzero_ps();
+            lo = _mm_loadl_pi(lo, reinterpret_cast<const __m64*>(q + std::size_t(index[0]) * 2));
+            lo = _mm_loadh_pi(lo, reinterpret_cast<const __m64*>(q + std::size_t(index[1]) * 2));
+            hi = _mm_loadl_pi(hi, reinterpret_cast<const __m64*>(q + std::size_t(index[2]) * 2));
+            hi = _mm_loadh_pi(hi, reinterpret_cast<const __m64*>(q + std::size_t(index[3]) * 2));
+            const __m128 xs = _mm_shuffle_ps(lo, hi, _MM_SHUFFLE(2, 0, 2, 0));
+            const __m128 ys = _mm_shuffle_ps(lo, hi, _MM_SHUFFLE(3, 1, 3, 1));
+            std::memcpy(&r.x.v, &xs, 16);
+            std::memcpy(&r.y.v, &ys, 16);
+            r.z = Float(0.0f);
+            r.w = Float(1.0f);
+            return r;
+        }
+#endif
+        alignas(64) float c[4][kLanes];
+        for (int l = 0; l < kLanes; ++l) {
+            const float* q = t.texels + std::size_t(index[l]) * std::size_t(t.channels);
+            c[0][l] = q[0];
+            c[1][l] = q[1];
+            c[2][l] = t.channels == 4 ? q[2] : 0.0f;  // RG: (r, g, 0, 1), as GL reads it
+            c[3][l] = t.channels == 4 ? q[3] : 1.0f;
+        }
+        std::memcpy(&r.x.v, c[0], sizeof r.x.v);
+        std::memcpy(&r.y.v, c[1], sizeof r.y.v);
+        std::memcpy(&r.z.v, c[2], sizeof r.z.v);
+        std::memcpy(&r.w.v, c[3], sizeof r.w.v);
+        return r;
+    }
     vec4 r;
     for (int l = 0; l < kLanes; ++l) {
         const glm::vec4 v = glsl::fetchRgba(t, p.x.lane(l), p.y.lane(l), p.z.lane(l));
@@ -230,6 +304,24 @@ inline vec4 texelFetch(const glsl::FloatTexture& t, const ivec2& p, int) {
 }
 inline ivec4 texelFetch(const glsl::IntTexture& t, const ivec2& p, int) {
     ivec4 r;
+#if defined(__SSE2__)
+    if constexpr (kLanes == 4) {
+        using lanes::IntBits;
+        const IntBits x = p.x.v, y = p.y.v;
+        const IntBits inside = (x >= 0) & (y >= 0) & (x < t.width) & (y < t.height);
+        if (t.channels == 4 && !t.layersInnermost && !lanes::lanesDiffer(inside) && inside[0] != 0 &&
+            std::size_t(t.width) * std::size_t(t.height) <= std::size_t(0x7fffffff)) {
+            const IntBits index = y * t.width + x;
+            const std::int32_t* q = t.texels;
+            auto load = [&](int l) {
+                return _mm_castsi128_ps(
+                    _mm_loadu_si128(reinterpret_cast<const __m128i*>(q + std::size_t(index[l]) * 4)));
+            };
+            transposeInto(load(0), load(1), load(2), load(3), &r.x.v, &r.y.v, &r.z.v, &r.w.v);
+            return r;
+        }
+    }
+#endif
     for (int l = 0; l < kLanes; ++l) {
         const glm::ivec4 v = glsl::texelFetch(t, glm::ivec2(p.x.lane(l), p.y.lane(l)), 0);
         r.x.setLane(l, v.x);

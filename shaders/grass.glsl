@@ -158,8 +158,10 @@ TexelFootprint texelFootprintOf(vec2 uv, int btfWidth, int btfHeight, int seamBl
         ax = 0.0f;
         ay = 0.0f;
     }
-    int x0 = wrapTexel(int(x0f), btfWidth);
-    int y0 = wrapTexel(int(y0f), btfHeight);
+    // x0f, y0f lie in [-1, size] for every finite uv; a non-finite uv reads
+    // texel 0 rather than converting NaN to int (undefined in C++ and GLSL).
+    int x0 = wrapTexel(int(pick(x0f >= -1.0f && x0f <= float(btfWidth), x0f, 0.0f)), btfWidth);
+    int y0 = wrapTexel(int(pick(y0f >= -1.0f && y0f <= float(btfHeight), y0f, 0.0f)), btfHeight);
     int x1 = wrapTexel(x0 + 1, btfWidth);
     int y1 = wrapTexel(y0 + 1, btfHeight);
     TexelFootprint f;
@@ -417,8 +419,11 @@ int lodCoefficients(GrassInputs inputs, GrassParams p) {
     vec3 worldPos = inputs.worldPos;
     vec3 d = worldPos - p.eye;
     float texelsPerPixel = sqrt(dot3(d, d)) * p.lodPixelAngle * float(p.btfWidth) / p.tileSize;
-    int c = int(ceil(float(p.coefY) / (texelsPerPixel * texelsPerPixel)));
-    return pick(!(texelsPerPixel > 1.0f), p.coefY, clamp(c, min(4, p.coefY), p.coefY));
+    // At most one texel per pixel (or NaN) keeps coefY: q = 1 gives it,
+    // and no quotient then overflows an int.
+    float q = pick(texelsPerPixel > 1.0f, texelsPerPixel, 1.0f);
+    int c = int(ceil(float(p.coefY) / (q * q)));
+    return clamp(c, min(4, p.coefY), p.coefY);
 }
 
 // The coefficients a fragment uses per channel (Y, Cb, Cr): the level of

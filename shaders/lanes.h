@@ -21,6 +21,9 @@
 #include <cstdint>
 #include <cstring>
 #include <type_traits>
+#if defined(__SSE__)
+#include <xmmintrin.h>
+#endif
 
 namespace turf::lanes {
 
@@ -45,22 +48,38 @@ struct Int;
 void traceDivergence(void* where);
 #endif
 
+static_assert(kLanes % 2 == 0, "lanes are reduced two at a time");
+
+// Whether any lane has a bit set: the lanes OR-ed as 64-bit words.
+[[gnu::always_inline]] inline bool anyBits(IntBits v) {
+    std::uint64_t w[kLanes / 2];
+    std::memcpy(w, &v, sizeof v);
+    std::uint64_t any = 0;
+    for (int i = 0; i < kLanes / 2; ++i) any |= w[i];
+    return any != 0;
+}
+
+// Whether the lanes differ from lane 0.
+[[gnu::always_inline]] inline bool lanesDiffer(IntBits v) {
+    return anyBits(v ^ (IntBits{} + v[0]));
+}
+
+// A decision the lanes disagree on (see the top of this file).
+#ifdef TURF_LANES_TRACE
+[[gnu::noinline]] inline void recordDivergence() {
+    divergence() = true;
+    traceDivergence(__builtin_return_address(0));
+}
+#else
+inline void recordDivergence() {
+    divergence() = true;
+}
+#endif
+
 // One decision for the group: lane 0's, with divergence recorded.
-#ifdef TURF_LANES_TRACE
-[[gnu::noinline]]
-#endif
-inline bool
-groupDecision(IntBits m) {
-    const std::int32_t first = m[0];
-    bool same = true;
-    for (int l = 1; l < kLanes; ++l) same = same && m[l] == first;
-    if (!same) {
-        divergence() = true;
-#ifdef TURF_LANES_TRACE
-        traceDivergence(__builtin_return_address(0));
-#endif
-    }
-    return first != 0;
+inline bool groupDecision(IntBits m) {
+    if (lanesDiffer(m)) recordDivergence();
+    return m[0] != 0;
 }
 
 struct Bool {
@@ -84,9 +103,7 @@ struct Bool {
 
 // True where any lane is: a branch that skips work no lane needs.
 inline bool anyLaneOf(Bool b) {
-    std::int32_t any = 0;
-    for (int l = 0; l < kLanes; ++l) any |= b.m[l];
-    return any != 0;
+    return anyBits(b.m);
 }
 
 struct Float {
@@ -107,13 +124,11 @@ struct Int {
     constexpr Int(int i) : v(IntBits{} + i) {}  // NOLINT: a uniform or a literal in lane form
     explicit Int(IntBits bits) : v(bits) {}
     // GLSL's int(x): truncation toward zero, lane by lane as the scalar cast.
-    explicit Int(Float f) {
-        for (int l = 0; l < kLanes; ++l) v[l] = std::int32_t(f.v[l]);
-    }
+    explicit Int(Float f) : v(__builtin_convertvector(f.v, IntBits)) {}
     // An array subscript or a loop bound: one value for the group.
     // Constant where the shader's constants are (array sizes).
     constexpr operator std::ptrdiff_t() const {  // NOLINT: subscripts need it implicit
-        if (!std::is_constant_evaluated()) groupDecision(IntBits(v == v[0]));
+        if (!std::is_constant_evaluated() && lanesDiffer(v)) recordDivergence();
         return v[0];
     }
     int lane(int l) const { return v[l]; }
@@ -234,8 +249,21 @@ inline Float abs(Float x) {
     return select(x >= 0.0f, x, -x);
 }
 
+// sqrt is correctly rounded in IEEE arithmetic, the packed instruction as
+// the scalar one.
 inline Float sqrt(Float x) {
     Float r;
+#if defined(__SSE__)
+    if constexpr (kLanes % 4 == 0) {
+        for (int l = 0; l < kLanes; l += 4) {
+            __m128 q;
+            std::memcpy(&q, reinterpret_cast<const float*>(&x.v) + l, sizeof q);
+            q = _mm_sqrt_ps(q);
+            std::memcpy(reinterpret_cast<float*>(&r.v) + l, &q, sizeof q);
+        }
+        return r;
+    }
+#endif
     for (int l = 0; l < kLanes; ++l) r.v[l] = std::sqrt(x.v[l]);
     return r;
 }

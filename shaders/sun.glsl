@@ -48,8 +48,11 @@ float sunVisibility(vec3 point, float cosTheta, vec3 sunDirection, mat4 sunViewP
     float fy = sy - y0f;
     vec4 wx = vec4(1.0f - fx, 1.0f, 1.0f, fx);
     vec4 wy = vec4(1.0f - fy, 1.0f, 1.0f, fy);
-    int x0 = int(x0f) - 1;
-    int y0 = int(y0f) - 1;
+    // A point more than two texels off the map has every tap off it (no
+    // caster): its corner is moved to -3, which keeps that, so that no
+    // far or non-finite coordinate converts to int out of range.
+    int x0 = int(pick(x0f >= -3.0f && x0f <= float(size + 1), x0f, -3.0f)) - 1;
+    int y0 = int(pick(y0f >= -3.0f && y0f <= float(size + 1), y0f, -3.0f)) - 1;
     float lit = 0.0f;
     int passed = 0;
     for (int j = 0; j < 4; ++j) {
