@@ -119,47 +119,83 @@ int runBench(bool quick, const std::string& jsonPath) {
                 preset.c_str());
     BtfAsset asset = loadGrassAsset("preset:" + preset);
 
-    // 1. The oracle and llvmpipe on the default scene.
+    // 1. The oracle and llvmpipe on the default scene, interleaved: each
+    //    round renders on the oracle with 1 thread, with 2 threads, with 2
+    //    threads and the wide fragment stage (RenderOptions::wide), then on
+    //    llvmpipe (LP_NUM_THREADS=2), so that the machine's drift falls on
+    //    all four alike. Each ratio is the median of the rounds' own ratios,
+    //    with its interquartile range.
     std::vector<std::pair<int, int>> sizes = {{640, 480}};
     if (!quick) sizes.push_back({1920, 1080});
+    const int rounds = quick ? 3 : 9;
     for (auto [w, h] : sizes) {
         Frame f = benchFrame(asset, w, h);
-        std::string tag = std::to_string(w) + "x" + std::to_string(h);
-        double ms2 = 0, fragments = 0;
-        for (int threads : {1, 2}) {
+        const std::string tag = std::to_string(w) + "x" + std::to_string(h);
+        std::string why;
+        std::unique_ptr<gpu::GlContext> ctx;
+        std::unique_ptr<gpu::GlRenderer> gl;
+        if (gpu::GlContext::available(&why)) {
+            ctx = std::make_unique<gpu::GlContext>(w, h);
+            gl = std::make_unique<gpu::GlRenderer>(f);
+            gl->render(false);  // warm: shader compilation
+        }
+        double fragments = 0;
+        auto oracle = [&](int threads, bool wide) {
             tbb::global_control g(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
-            std::vector<double> t;
-            raster::renderCpu(f);  // warm
-            for (int r = 0; r < reps; ++r) {
-                raster::RenderOutput out = raster::renderCpu(f);
-                t.push_back(out.milliseconds);
-                fragments = double(out.grassFragments);
+            raster::RenderOptions o;
+            o.wide = wide;
+            const raster::RenderOutput out = raster::renderCpu(f, o);
+            fragments = double(out.grassFragments);
+            return out.milliseconds;
+        };
+        oracle(2, false);  // warm
+        oracle(2, true);
+        std::vector<double> t1, t2, t2wide, tgl, scaling, wideGain, vsGl;
+        for (int r = 0; r < rounds; ++r) {
+            t1.push_back(oracle(1, false));
+            t2.push_back(oracle(2, false));
+            t2wide.push_back(oracle(2, true));
+            scaling.push_back(t1.back() / t2.back());
+            wideGain.push_back(t2.back() / t2wide.back());
+            if (gl) {
+                tgl.push_back(gl->render(false).milliseconds);
+                vsGl.push_back(tgl.back() / t2.back());
             }
-            double ms = median(t);
-            double products = fragments * productsPerFragment(f) / (ms * 1e-3);
+        }
+        auto spread = [](const std::vector<double>& v) { return fmt(" (IQR %.2f)", iqr(v)); };
+        for (int threads : {1, 2}) {
+            const std::vector<double>& t = threads == 1 ? t1 : t2;
+            const double ms = median(t), products = fragments * productsPerFragment(f) / (ms * 1e-3);
             j["oracle_ms_" + tag + "_t" + std::to_string(threads)] = ms;
             j["oracle_products_per_s_" + tag + "_t" + std::to_string(threads)] = products;
-            rows.push_back({"oracle " + tag + ", " + std::to_string(threads) + " thread(s)",
-                            fmt("%.1f ms", ms),
-                            fmt("%.2f G fragment-coefficient products/s", products * 1e-9), ""});
-            if (threads == 2) ms2 = ms;
+            Row row{"oracle " + tag + ", " + std::to_string(threads) + " thread(s)",
+                    fmt("%.1f ms", ms) + fmt(" (IQR %.1f)", iqr(t)),
+                    fmt("%.2f G fragment-coefficient products/s", products * 1e-9), ""};
+            if (threads == 2) {
+                j["oracle_scaling_" + tag] = median(scaling);
+                row.against = fmt("1 thread %.1f ms", median(t1));
+                row.ratio = fmt("scaling %.2fx", median(scaling)) + spread(scaling);
+            }
+            rows.push_back(row);
         }
-        std::string why;
-        if (gpu::GlContext::available(&why)) {
-            gpu::GlContext ctx(w, h);
-            gpu::GlRenderer gl(f);
-            gl.render(false);  // warm: shader compilation
-            std::vector<double> t;
-            for (int r = 0; r < reps; ++r) t.push_back(gl.render(false).milliseconds);
-            double ms = median(t);
+        j["oracle_wide_ms_" + tag + "_t2"] = median(t2wide);
+        j["oracle_wide_vs_scalar_" + tag] = median(wideGain);
+        rows.push_back({"oracle " + tag + ", 2 threads, " + std::to_string(raster::kFragmentGroup) + " lanes",
+                        fmt("%.1f ms", median(t2wide)) + fmt(" (IQR %.1f)", iqr(t2wide)),
+                        fmt("one fragment at a time %.1f ms", median(t2)),
+                        fmt("%.2fx as fast", median(wideGain)) + spread(wideGain)});
+        if (gl) {
+            const double ms = median(tgl), ratio = median(vsGl);
             j["llvmpipe_ms_" + tag] = ms;
-            j["oracle_vs_llvmpipe_" + tag] = ms / ms2;
-            rows.push_back({"GL " + tag + " (" + ctx.renderer() + ", LP_NUM_THREADS=2)", fmt("%.1f ms", ms),
-                            fmt("oracle on 2 threads %.1f ms", ms2), fmt("oracle %.2fx faster", ms / ms2)});
+            j["oracle_vs_llvmpipe_" + tag] = ratio;
+            rows.push_back({"GL " + tag + " (" + ctx->renderer() + ", LP_NUM_THREADS=2)",
+                            fmt("%.1f ms", ms) + fmt(" (IQR %.1f)", iqr(tgl)),
+                            fmt("oracle on 2 threads %.1f ms", median(t2)),
+                            fmt("oracle %.2fx faster", ratio) + spread(vsGl)});
             if (w == 640) {
                 j["llvmpipe_ms"] = ms;
-                j["oracle_ms"] = ms2;
-                j["oracle_vs_llvmpipe"] = ms / ms2;
+                j["oracle_ms"] = median(t2);
+                j["oracle_vs_llvmpipe"] = ratio;
             }
         } else {
             rows.push_back({"GL " + tag, "no GL context", why, ""});

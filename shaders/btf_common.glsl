@@ -87,7 +87,11 @@ vec2 paraboloidPoint(vec3 d) {
         float s = 1.0f / sqrt(h2);
         q = pick(below, pick(h2 > 0.0f, vec2(n.x * s, n.y * s), vec2(0.0f, 0.0f)), q);
     }
-    return pick(m > 0.0f && m <= 3.0e38f, q, vec2(0.0f, 0.0f));
+    // Every component is tested: GLM's max lets a NaN through only in its
+    // first operand, so m alone missed (0.3, NaN, 0.9), whose NaN point
+    // then reached int() in directionWeights.
+    bool finite = m > 0.0f && abs(d.x) <= 3.0e38f && abs(d.y) <= 3.0e38f && abs(d.z) <= 3.0e38f;
+    return pick(finite, q, vec2(0.0f, 0.0f));
 }
 
 vec3 barycentric(vec2 p, vec2 a, vec2 b, vec2 c) {
