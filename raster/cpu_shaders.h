@@ -22,3 +22,12 @@ namespace {
 
 }  // namespace
 }  // namespace turf::shader
+
+// The frame's textures in the order the grass fragment stage takes them
+// (grassFragment and grassSteps, shaders/grass.glsl): one list for the
+// scalar and the wide oracle. `btf` a BtfTextures, `shadow` a ShadowMap.
+#define TURF_GRASS_TEXTURES(btf, shadow)                                                                \
+    (btf).views.topologySampler(), (btf).views.pointSampler(), (btf).lights.topologySampler(),          \
+        (btf).lights.pointSampler(), (btf).meanSampler(), (btf).eigenSampler(0), (btf).eigenSampler(1), \
+        (btf).eigenSampler(2), (btf).weightSampler(0), (btf).weightSampler(1), (btf).weightSampler(2),  \
+        (btf).depthSampler(), (btf).skySampler(), (shadow).sampler()

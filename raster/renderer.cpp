@@ -24,12 +24,7 @@ namespace {
 // docs/performance.md); inlining changes no arithmetic.
 [[gnu::flatten]] sh::GrassFragment runGrass(const Frame& fr, const ShadowMap& sm, const sh::GrassParams& p,
                                             const sh::GrassInputs& in) {
-    const BtfTextures& t = fr.btf;
-    return sh::grassFragment(in, p, t.views.topologySampler(), t.views.pointSampler(),
-                             t.lights.topologySampler(), t.lights.pointSampler(), t.meanSampler(),
-                             t.eigenSampler(0), t.eigenSampler(1), t.eigenSampler(2), t.weightSampler(0),
-                             t.weightSampler(1), t.weightSampler(2), t.depthSampler(), t.skySampler(),
-                             sm.sampler());
+    return sh::grassFragment(in, p, TURF_GRASS_TEXTURES(fr.btf, sm));
 }
 
 // The rasterizer's varyings of the grass draw and its G-buffer are the
@@ -294,12 +289,7 @@ static_assert(sh::GRASS_STEP_VALUES == sh::kGrassStepValues, "shaders/interface.
 std::array<float, sh::kGrassStepValues> shadeGrassSteps(const Frame& fr, const ShadowMap& sm,
                                                         const GrassUniforms& p, const sh::GrassInputs& in) {
     DenormalsFlushed denormals;
-    const BtfTextures& t = fr.btf;
-    const sh::GrassSteps s =
-        sh::grassSteps(in, p, t.views.topologySampler(), t.views.pointSampler(), t.lights.topologySampler(),
-                       t.lights.pointSampler(), t.meanSampler(), t.eigenSampler(0), t.eigenSampler(1),
-                       t.eigenSampler(2), t.weightSampler(0), t.weightSampler(1), t.weightSampler(2),
-                       t.depthSampler(), t.skySampler(), sm.sampler());
+    const sh::GrassSteps s = sh::grassSteps(in, p, TURF_GRASS_TEXTURES(fr.btf, sm));
     std::array<float, sh::kGrassStepValues> v{};
     int k = 0;
 #define TURF_STEP_VALUE(stage, name, value) v[std::size_t(k++)] = value;

@@ -33,22 +33,12 @@ wd::GrassInputs laneInputs(const sh::GrassInputs* in, int n) {
 
 wd::GrassSteps runSteps(const Frame& fr, const ShadowMap& sm, const sh::GrassParams& p,
                         const wd::GrassInputs& in) {
-    const BtfTextures& t = fr.btf;
-    return wd::grassSteps(in, p, t.views.topologySampler(), t.views.pointSampler(),
-                          t.lights.topologySampler(), t.lights.pointSampler(), t.meanSampler(),
-                          t.eigenSampler(0), t.eigenSampler(1), t.eigenSampler(2), t.weightSampler(0),
-                          t.weightSampler(1), t.weightSampler(2), t.depthSampler(), t.skySampler(),
-                          sm.sampler());
+    return wd::grassSteps(in, p, TURF_GRASS_TEXTURES(fr.btf, sm));
 }
 
 wd::GrassFragment runFragment(const Frame& fr, const ShadowMap& sm, const sh::GrassParams& p,
                               const wd::GrassInputs& in) {
-    const BtfTextures& t = fr.btf;
-    return wd::grassFragment(in, p, t.views.topologySampler(), t.views.pointSampler(),
-                             t.lights.topologySampler(), t.lights.pointSampler(), t.meanSampler(),
-                             t.eigenSampler(0), t.eigenSampler(1), t.eigenSampler(2), t.weightSampler(0),
-                             t.weightSampler(1), t.weightSampler(2), t.depthSampler(), t.skySampler(),
-                             sm.sampler());
+    return wd::grassFragment(in, p, TURF_GRASS_TEXTURES(fr.btf, sm));
 }
 
 }  // namespace
