@@ -4,6 +4,36 @@
 #include "base/error.h"
 #include "raster/wide_shaders.h"
 
+#ifdef TURF_LANES_TRACE
+#include <cstdio>
+#include <map>
+#include <mutex>
+
+// Where groups diverge (shaders/lanes.h): each divergent decision's return
+// address and count, printed at exit for `addr2line -i -e BINARY ADDRESS`
+// (a -no-pie build names them directly).
+namespace turf::lanes {
+namespace {
+struct DivergenceLog {
+    std::mutex mutex;
+    std::map<void*, long> count;
+    ~DivergenceLog() {
+        for (const auto& [where, n] : count) std::fprintf(stderr, "lanes diverged at %p: %ld\n", where, n);
+    }
+};
+DivergenceLog& divergenceLog() {
+    static DivergenceLog log;
+    return log;
+}
+}  // namespace
+void traceDivergence(void* where) {
+    DivergenceLog& log = divergenceLog();
+    std::lock_guard<std::mutex> lock(log.mutex);
+    ++log.count[where];
+}
+}  // namespace turf::lanes
+#endif
+
 namespace turf::raster {
 
 namespace sh = turf::shader;
