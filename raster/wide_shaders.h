@@ -14,7 +14,7 @@ namespace turf::wide {
 namespace {
 using GrassParams = ::turf::shader::GrassParams;
 using LambertParams = ::turf::shader::LambertParams;
-TURF_WIDE_BEGIN
+TURF_SHADER_BEGIN
 #define TURF_UNIFORM_STRUCTS_DECLARED
 #define float ::turf::lanes::Float
 #define int ::turf::lanes::Int
@@ -29,6 +29,6 @@ TURF_WIDE_BEGIN
 #undef int
 #undef float
 #undef TURF_UNIFORM_STRUCTS_DECLARED
-TURF_WIDE_END
+TURF_SHADER_END
 }  // namespace
 }  // namespace turf::wide

@@ -7,8 +7,8 @@
 // so out-of-range reads are zero on both paths alike.
 //
 // The three scalar keywords the shader declares values with, `float`, `int`
-// and `bool`, name lane types only between TURF_WIDE_BEGIN and
-// TURF_WIDE_END (raster/wide_shaders.h), around the shader files alone.
+// and `bool`, name lane types only between TURF_SHADER_BEGIN and
+// TURF_SHADER_END (raster/wide_shaders.h), around the shader files alone.
 #pragma once
 
 #include <cstring>
@@ -20,7 +20,15 @@
 #endif
 
 #include "shaders/glsl_cpu.h"
+#include "shaders/glsl_vectors.h"
 #include "shaders/lanes.h"
+
+namespace turf::glsl_vectors {
+template <>
+struct IsVarying<lanes::Float> : std::true_type {};
+template <>
+struct IsVarying<lanes::Int> : std::true_type {};
+}  // namespace turf::glsl_vectors
 
 namespace turf::wide {
 
@@ -33,188 +41,46 @@ using lanes::Float;
 using lanes::Int;
 using lanes::kLanes;
 
-struct vec2 {
-    Float x, y;
-    vec2() = default;
-    vec2(Float a) : x(a), y(a) {}  // NOLINT
-    vec2(Float a, Float b) : x(a), y(b) {}
-    vec2(const glm::vec2& v) : x(v.x), y(v.y) {}  // NOLINT: a uniform
-    Float& operator[](std::ptrdiff_t i) { return (&x)[i]; }
-    const Float& operator[](std::ptrdiff_t i) const { return (&x)[i]; }
-};
-struct vec3 {
-    Float x, y, z;
-    vec3() = default;
-    vec3(Float a) : x(a), y(a), z(a) {}  // NOLINT
-    vec3(Float a, Float b, Float c) : x(a), y(b), z(c) {}
-    vec3(const glm::vec3& v) : x(v.x), y(v.y), z(v.z) {}  // NOLINT: a uniform
-    Float& operator[](std::ptrdiff_t i) { return (&x)[i]; }
-    const Float& operator[](std::ptrdiff_t i) const { return (&x)[i]; }
-};
-struct vec4 {
-    Float x, y, z, w;
-    vec4() = default;
-    vec4(Float a) : x(a), y(a), z(a), w(a) {}  // NOLINT
-    vec4(Float a, Float b, Float c, Float d) : x(a), y(b), z(c), w(d) {}
-    vec4(const glm::vec4& v) : x(v.x), y(v.y), z(v.z), w(v.w) {}  // NOLINT: a uniform
-    Float& operator[](std::ptrdiff_t i) { return (&x)[i]; }
-    const Float& operator[](std::ptrdiff_t i) const { return (&x)[i]; }
-};
-struct ivec2 {
-    Int x, y;
-    ivec2() = default;
-    ivec2(Int a, Int b) : x(a), y(b) {}
-    Int& operator[](std::ptrdiff_t i) { return (&x)[i]; }
-    const Int& operator[](std::ptrdiff_t i) const { return (&x)[i]; }
-};
-struct ivec3 {
-    Int x, y, z;
-    ivec3() = default;
-    ivec3(Int a, Int b, Int c) : x(a), y(b), z(c) {}
-    Int& operator[](std::ptrdiff_t i) { return (&x)[i]; }
-    const Int& operator[](std::ptrdiff_t i) const { return (&x)[i]; }
-};
-struct ivec4 {
-    Int x, y, z, w;
-    ivec4() = default;
-    ivec4(Int a, Int b, Int c, Int d) : x(a), y(b), z(c), w(d) {}
-    ivec4(const glm::ivec4& v) : x(v.x), y(v.y), z(v.z), w(v.w) {}  // NOLINT: a uniform
-    Int& operator[](std::ptrdiff_t i) { return (&x)[i]; }
-    const Int& operator[](std::ptrdiff_t i) const { return (&x)[i]; }
-};
-
-// Component-wise arithmetic, as GLM's: vector with vector, vector with
-// scalar (either side).
-#define TURF_WIDE_VEC_OP(V, OP)                                                       \
-    inline V operator OP(const V& a, const V& b) {                                    \
-        V r;                                                                          \
-        for (int i = 0; i < int(sizeof(V) / sizeof(Float)); ++i) r[i] = a[i] OP b[i]; \
-        return r;                                                                     \
-    }                                                                                 \
-    inline V operator OP(const V& a, Float b) {                                       \
-        V r;                                                                          \
-        for (int i = 0; i < int(sizeof(V) / sizeof(Float)); ++i) r[i] = a[i] OP b;    \
-        return r;                                                                     \
-    }                                                                                 \
-    inline V operator OP(Float a, const V& b) {                                       \
-        V r;                                                                          \
-        for (int i = 0; i < int(sizeof(V) / sizeof(Float)); ++i) r[i] = a OP b[i];    \
-        return r;                                                                     \
-    }
-#define TURF_WIDE_VEC(V)                                                                        \
-    TURF_WIDE_VEC_OP(V, +)                                                                      \
-    TURF_WIDE_VEC_OP(V, -)                                                                      \
-    TURF_WIDE_VEC_OP(V, *)                                                                      \
-    TURF_WIDE_VEC_OP(V, /)                                                                      \
-    inline V operator-(const V& a) {                                                            \
-        V r;                                                                                    \
-        for (int i = 0; i < int(sizeof(V) / sizeof(Float)); ++i) r[i] = -a[i];                  \
-        return r;                                                                               \
-    }                                                                                           \
-    inline V max(const V& a, const V& b) {                                                      \
-        V r;                                                                                    \
-        for (int i = 0; i < int(sizeof(V) / sizeof(Float)); ++i) r[i] = lanes::max(a[i], b[i]); \
-        return r;                                                                               \
-    }                                                                                           \
-    inline V min(const V& a, const V& b) {                                                      \
-        V r;                                                                                    \
-        for (int i = 0; i < int(sizeof(V) / sizeof(Float)); ++i) r[i] = lanes::min(a[i], b[i]); \
-        return r;                                                                               \
-    }
-TURF_WIDE_VEC(vec2)
-TURF_WIDE_VEC(vec3)
-TURF_WIDE_VEC(vec4)
-#undef TURF_WIDE_VEC
-#undef TURF_WIDE_VEC_OP
+// The vector types and their component-wise builtins: shaders/glsl_vectors.h
+// over lanes.
+using vec2 = glsl_vectors::Vec2<Float>;
+using vec3 = glsl_vectors::Vec3<Float>;
+using vec4 = glsl_vectors::Vec4<Float>;
+using ivec2 = glsl_vectors::IVec2<Int>;
+using ivec3 = glsl_vectors::IVec3<Int>;
+using ivec4 = glsl_vectors::IVec4<Int>;
+TURF_VECTOR_OPERATORS(vec2, Float)
+TURF_VECTOR_OPERATORS(vec3, Float)
+TURF_VECTOR_OPERATORS(vec4, Float)
 
 // The builtins the subset allows, lane by lane.
 // Uniform operands keep the scalar builtins (shaders/glsl_cpu.h).
 using glm::max;
 using glm::min;
 using glsl::clamp;
+using glsl_vectors::clamp;
+using glsl_vectors::max;
+using glsl_vectors::min;
 using lanes::abs;
 using lanes::ceil;
 using lanes::floor;
 using lanes::max;
 using lanes::min;
 using lanes::sqrt;
-inline Float clamp(Float x, Float lo, Float hi) {
-    return min(max(x, lo), hi);
-}
-inline Int clamp(Int x, Int lo, Int hi) {
-    return min(max(x, lo), hi);
-}
-
-// A lane operand mixed with scalars: the lane form, by exact match (an Int
-// also converts to a scalar index, which would make the plain overloads
-// ambiguous).
-template <class T>
-concept Lane = std::is_same_v<T, Float> || std::is_same_v<T, Int>;
-template <class A, class B>
-concept MixedLanes = (Lane<A> || Lane<B>)&&!std::is_same_v<A, B>;
-template <class A, class B>
-using LaneOf = std::conditional_t<Lane<A>, A, B>;
-template <class A, class B>
-requires MixedLanes<A, B>
-inline LaneOf<A, B> min(A x, B y) {
-    return min(LaneOf<A, B>(x), LaneOf<A, B>(y));
-}
-template <class A, class B>
-requires MixedLanes<A, B>
-inline LaneOf<A, B> max(A x, B y) {
-    return max(LaneOf<A, B>(x), LaneOf<A, B>(y));
-}
-template <class A, class B, class C>
-requires(Lane<A> || Lane<B> || Lane<C>) &&
-    (!(std::is_same_v<A, B> && std::is_same_v<B, C>)) inline auto clamp(A x, B lo, C hi) {
-    using L = std::conditional_t<Lane<A>, A, std::conditional_t<Lane<B>, B, C>>;
-    return clamp(L(x), L(lo), L(hi));
-}
 
 // The lane vocabulary (shaders/lanes.glsl): pick is a select per lane,
 // anyLane true where any lane is.
+struct Family {
+    using Float = lanes::Float;
+    using Int = lanes::Int;
+    using Bool = lanes::Bool;
+};
 inline bool anyLane(Bool c) {
     return lanes::anyLaneOf(c);
 }
-inline Float pickLanes(Bool c, Float a, Float b) {
-    return lanes::select(c, a, b);
-}
-inline Int pickLanes(Bool c, Int a, Int b) {
-    return lanes::select(c, a, b);
-}
-inline Bool pickLanes(Bool c, Bool a, Bool b) {
-    return lanes::select(c, a, b);
-}
-template <class V>
-inline V pickLanes(Bool c, const V& a, const V& b) {
-    V r;
-    for (int i = 0; i < int(sizeof(V) / sizeof(a[0])); ++i) r[i] = lanes::select(c, a[i], b[i]);
-    return r;
-}
-// The lane type a pick's operand belongs to: a literal or a uniform joins
-// the lanes of its kind (exact matches only: an Int also converts to a
-// scalar index, which would make plain overloads ambiguous).
-template <class T>
-struct LaneKind {
-    using type = T;
-};
-template <>
-struct LaneKind<float> {
-    using type = Float;
-};
-template <>
-struct LaneKind<int> {
-    using type = Int;
-};
-template <>
-struct LaneKind<bool> {
-    using type = Bool;
-};
 template <class A, class B>
-requires std::is_same_v < typename LaneKind<A>::type,
-typename LaneKind<B>::type > inline typename LaneKind<A>::type pick(Bool c, const A& a, const B& b) {
-    using L = typename LaneKind<A>::type;
-    return pickLanes(c, L(a), L(b));
+inline auto pick(Bool c, const A& a, const B& b) -> decltype(glsl_vectors::pickOf<Family>(c, a, b)) {
+    return glsl_vectors::pickOf<Family>(c, a, b);
 }
 
 // texelFetch: each lane's texel, the scalar prelude's values
@@ -333,7 +199,3 @@ inline ivec4 texelFetch(const glsl::IntTexture& t, const ivec2& p, int) {
 }
 
 }  // namespace turf::wide
-
-// Around the shader files only (see the top of this file).
-#define TURF_WIDE_BEGIN _Pragma("GCC diagnostic push") _Pragma("GCC diagnostic ignored \"-Wunused-function\"")
-#define TURF_WIDE_END _Pragma("GCC diagnostic pop")

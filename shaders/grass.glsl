@@ -429,7 +429,7 @@ int lodCoefficients(GrassInputs inputs, GrassParams p) {
 // The coefficients a fragment uses per channel (Y, Cb, Cr): the level of
 // detail may lower the luma count, chroma off uses none.
 ivec3 coefficientCounts(GrassInputs inputs, GrassParams p) {
-    return ivec3(lodCoefficients(inputs, p), p.chroma != 0 ? p.coefCb : 0, p.chroma != 0 ? p.coefCr : 0);
+    return ivec3(lodCoefficients(inputs, p), pick(p.chroma != 0, p.coefCb, 0), pick(p.chroma != 0, p.coefCr, 0));
 }
 
 // ---- The fragment stage, step by step ---------------------------------------

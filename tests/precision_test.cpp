@@ -1,0 +1,215 @@
+// The precision verdict (raster/interval_grass.h, shaders/interval.h,
+// docs/design.md §3): each operation's range holds what GLSL allows and no
+// more than it allows; the shader compiled over ranges computes the
+// oracle's own bits as its value, inside every range, on every fragment of
+// every test scene.
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <random>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "base/denormals.h"
+#include "raster/interval_grass.h"
+#include "raster/renderer.h"
+#include "shaders/interval.h"
+#include "test_support.h"
+
+using namespace turf;
+namespace sh = turf::shader;
+using interval::Float;
+
+namespace {
+
+std::vector<std::string> allScenes() {
+    std::vector<std::string> names;
+    for (const auto& e : std::filesystem::directory_iterator(test::sourceDir() / "tests" / "scenes"))
+        if (e.path().extension() == ".json") names.push_back(e.path().stem().string());
+    std::sort(names.begin(), names.end());
+    return names;
+}
+
+bool sameBits(float a, float b) {
+    return std::bit_cast<std::uint32_t>(a) == std::bit_cast<std::uint32_t>(b) ||
+           (std::isnan(a) && std::isnan(b));
+}
+
+float steps(float f, int n) {
+    for (; n > 0; --n) f = std::nextafter(f, INFINITY);
+    for (; n < 0; ++n) f = std::nextafter(f, -INFINITY);
+    return f;
+}
+
+// Floats over many binades, both signs.
+std::vector<float> samples(unsigned seed, int n) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<float> m(1.0f, 2.0f);
+    std::uniform_int_distribution<int> e(-40, 40);
+    std::vector<float> v;
+    for (int i = 0; i < n; ++i) v.push_back(std::ldexp(m(rng), e(rng)) * (rng() % 2 ? 1.0f : -1.0f));
+    return v;
+}
+
+}  // namespace
+
+// a + b, a - b, a * b: both roundings of the exact result and nothing
+// further; a * b + c holds both the fused and the unfused result.
+TEST(Precision, CorrectlyRoundedOperationsAndContraction) {
+    const auto a = samples(1, 4000), b = samples(2, 4000), c = samples(3, 4000);
+    int checked = 0;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        const Float s = Float(a[i]) + Float(b[i]), p = Float(a[i]) * Float(b[i]);
+        const float rs = a[i] + b[i], rp = a[i] * b[i];
+        ASSERT_TRUE(s.allows(rs) && p.allows(rp)) << a[i] << " " << b[i];
+        EXPECT_FALSE(s.allows(steps(rs, 2)) || s.allows(steps(rs, -2))) << a[i] << " + " << b[i];
+        EXPECT_FALSE(p.allows(steps(rp, 2)) || p.allows(steps(rp, -2))) << a[i] << " * " << b[i];
+        // At most the two roundings.
+        EXPECT_LE(std::abs(std::bit_cast<std::int32_t>(s.hi) - std::bit_cast<std::int32_t>(s.lo)), 1);
+        const Float madd = Float(a[i]) * Float(b[i]) + Float(c[i]);
+        EXPECT_TRUE(madd.allows(std::fma(a[i], b[i], c[i]))) << a[i] << " " << b[i] << " " << c[i];
+        EXPECT_TRUE(madd.allows(rp + c[i]));
+        EXPECT_EQ(madd.v, rp + c[i]);
+        ++checked;
+    }
+    EXPECT_EQ(checked, 4000);
+}
+
+// a / b: 2.5 ULP of the exact quotient (so the correctly rounded one and
+// two ULP either side of it), never 4; sqrt: 1 / inversesqrt, each with
+// its allowance (so a few ULP, never 16).
+TEST(Precision, DivisionAndSquareRootAllowances) {
+    const auto a = samples(4, 4000), b = samples(5, 4000);
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        const Float q = Float(a[i]) / Float(b[i]);
+        const float rq = a[i] / b[i];
+        EXPECT_EQ(q.v, rq);
+        EXPECT_TRUE(q.allows(rq) && q.allows(steps(rq, 2)) && q.allows(steps(rq, -2)))
+            << a[i] << " / " << b[i];
+        EXPECT_FALSE(q.allows(steps(rq, 4)) || q.allows(steps(rq, -4))) << a[i] << " / " << b[i];
+        const float x = std::fabs(a[i]);
+        const Float r = interval::sqrt(Float(x));
+        const float rr = std::sqrt(x);
+        // What a GPU computes: the reciprocal of an inversesqrt 2 ULP off,
+        // itself rounded either way.
+        const float isq = float(1.0 / std::sqrt(double(x)));
+        for (int e = -2; e <= 2; ++e) EXPECT_TRUE(r.allows(1.0f / steps(isq, e))) << x << " " << e;
+        EXPECT_TRUE(r.allows(rr));
+        EXPECT_FALSE(r.allows(steps(rr, 16)) || r.allows(steps(rr, -16))) << x;
+    }
+    // Outside [2^-126, 2^126] division is undefined: anything.
+    EXPECT_TRUE((Float(1.0f) / Float(0.0f)).nan);
+    EXPECT_TRUE((Float(1.0f) / Float(0x1p127f)).allows(-5.0f));
+}
+
+// Denormals may be flushed: a range that holds one holds 0; with the
+// oracle's flushing on, its value stays inside.
+TEST(Precision, DenormalsMayFlushToZero) {
+    DenormalsFlushed flushed;
+    const float tiny = 0x1p-140f;
+    const Float t(tiny);
+    EXPECT_TRUE(t.allows(0.0f) && t.allows(tiny));
+    const Float big = t * Float(0x1p100f);
+    EXPECT_TRUE(big.allows(0.0f)) << "a flushed input";
+    EXPECT_TRUE(big.allows(0x1p-40f)) << "a kept one";
+    EXPECT_TRUE(big.allows(big.v));
+    const Float small = Float(0x1p-100f) * Float(0x1p-30f);
+    EXPECT_TRUE(small.allows(0.0f) && small.allows(0x1p-130f));
+    EXPECT_TRUE(small.allows(small.v));
+}
+
+// A condition some allowed value decides otherwise: a pick takes both
+// sides, an `if` voids the verdict.
+TEST(Precision, UncertainDecisions) {
+    const Float x = Float(1.0f) / Float(3.0f);  // 2.5 ULP either way
+    const interval::Bool c = x < Float(x.v);
+    EXPECT_FALSE(c.certain());
+    const Float p = interval::select(c, Float(1.0f), Float(2.0f));
+    EXPECT_TRUE(p.allows(1.0f) && p.allows(2.0f));
+    EXPECT_EQ(p.v, 2.0f);  // the oracle's choice
+    // An `if` is a choice: the oracle's way on its own path.
+    interval::Choices& ch = interval::choices();
+    ch = {};
+    EXPECT_FALSE(bool(c));
+    ASSERT_EQ(ch.taken.size(), 1u);
+    EXPECT_EQ(ch.taken[0], std::make_pair(2, 1));
+    ch = {};
+    ch.forced = {0};
+    EXPECT_TRUE(bool(c)) << "the other path";
+    EXPECT_FALSE(bool(Float(1.0f) < Float(0.5f)));
+    EXPECT_EQ(ch.taken.size(), 1u) << "a certain condition is no choice";
+    // int() of a range that straddles an integer: one path per integer.
+    ch = {};
+    const Float nearTwo = Float(2.0f) - Float(1e-7f) * Float(x.v);  // rounds to 2 or just below
+    const interval::Int i(nearTwo);
+    ASSERT_EQ(ch.taken.size(), 1u);
+    EXPECT_EQ(ch.taken[0].first, 2);
+    EXPECT_EQ(i.v, int(nearTwo.v));
+    ch = {};
+}
+
+// Every kStride-th grass fragment of every test scene (all of them take
+// minutes: a fragment with a verdict runs 1 to kGrassPathBudget paths): the
+// value of each step is the oracle's bits, inside its own range; most
+// fragments get a verdict.
+constexpr std::size_t kStride = 8;
+TEST(Precision, OracleBitsInsideTheRangesOnEveryScene) {
+    for (const std::string& name : allScenes()) {
+        const Frame f = test::loadFrame(name);
+        raster::RenderOptions o;
+        o.captureGrass = true;
+        const raster::RenderOutput r = raster::renderCpu(f, o);
+        std::size_t fragments = 0, certain = 0, differing = 0, outside = 0, paths = 0, maxPaths = 0;
+        double widest = 0;
+        const char* widestName = "";
+        const std::size_t pixels = std::size_t(r.fb.width) * r.fb.height;
+        std::size_t seen = 0;
+        for (std::size_t px = 0; px < pixels; ++px) {
+            if (r.fb.capture[px * sh::kCaptureFloats + sh::kCaptureFloats - 1] == 0.0f) continue;
+            if (seen++ % kStride != 0) continue;
+            const sh::GrassInputs in = raster::capturedInputs(r.fb, px);
+            const auto oracle = raster::shadeGrassSteps(f, r.shadowMap, r.captureUniforms, in);
+            const raster::GrassStepBounds b =
+                raster::shadeGrassStepBounds(f, r.shadowMap, r.captureUniforms, in);
+            ++fragments;
+            certain += b.certain;
+            paths += std::size_t(b.paths);
+            maxPaths = std::max(maxPaths, std::size_t(b.paths));
+            for (int k = 0; k < sh::kGrassStepValues; ++k) {
+                if (!sameBits(oracle[k], b.value[k]) && differing++ < 5)
+                    std::printf("%s px %zu %s: oracle %a, interval's value %a\n", name.c_str(), px,
+                                raster::grassStepValues()[k].name, double(oracle[k]), double(b.value[k]));
+                if (!b.allows(k, oracle[k]) && outside++ < 5)
+                    std::printf("%s px %zu %s: %a outside [%a, %a]\n", name.c_str(), px,
+                                raster::grassStepValues()[k].name, double(oracle[k]), double(b.lo[k]),
+                                double(b.hi[k]));
+                if (b.certain && !b.nan[k] && std::isfinite(b.lo[k]) && std::isfinite(b.hi[k]))
+                    if (double(b.hi[k]) - double(b.lo[k]) > widest) {
+                        widest = double(b.hi[k]) - double(b.lo[k]);
+                        widestName = raster::grassStepValues()[k].name;
+                    }
+            }
+        }
+        std::printf(
+            "%-18s %6zu fragments, %6zu with a verdict (%.2f %%), paths %.2f per fragment (at most %zu), "
+            "widest range %.3g (%s)\n",
+            name.c_str(), fragments, certain, 100.0 * certain / std::max<std::size_t>(fragments, 1),
+            double(paths) / std::max<std::size_t>(fragments, 1), maxPaths, widest, widestName);
+        EXPECT_GT(fragments, 0u) << name;
+        EXPECT_EQ(differing, 0u) << name;
+        EXPECT_EQ(outside, 0u) << name;
+        // The sun on the light set's pole (pole) and in its plane x = 0
+        // (shadow_behind) lies on the lookup grid's cell edges and on
+        // sample directions shared by many triangles: every fragment's light
+        // lookup has more ways than kGrassPathBudget. Elsewhere such edges
+        // are met by few fragments.
+        if (name == "pole" || name == "shadow_behind")
+            EXPECT_EQ(certain, 0u) << name << ": a verdict here would be news (raise the expectation)";
+        else
+            EXPECT_GE(certain, fragments * 9 / 10) << name;
+    }
+}
