@@ -270,6 +270,11 @@ ReplayKit readReplayKit(const fs::path& dir) {
         kit.oracleSteps = asFloats(readSized(dir / relativeFile(st, "oracle"),
                                              std::size_t(stepCells) * std::size_t(kit.stepValues) * 4,
                                              "the oracle's steps"));
+        const auto allowance = readSized(dir / relativeFile(st, "allowance"),
+                                         std::size_t(kit.stepFragments) * std::size_t(kit.stepValues) * 4,
+                                         "the steps' allowance");
+        kit.stepAllowance.resize(allowance.size() / 2);
+        std::memcpy(kit.stepAllowance.data(), allowance.data(), allowance.size());
     }
     return kit;
 }

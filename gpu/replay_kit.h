@@ -23,7 +23,7 @@ struct KitError : std::runtime_error {
 };
 
 inline constexpr const char* kKitFormat = "turf-replay-kit";
-inline constexpr int kKitVersion = 1;
+inline constexpr int kKitVersion = 2;  // 2: the steps carry their allowance
 // The outputs of replay.frag, attachment i named kKitOutputs[i].
 inline constexpr const char* kKitOutputs[] = {"color", "depth_keep"};
 // Values per fragment of the steps' replay (replay_steps.frag writes
@@ -46,6 +46,10 @@ struct ReplayKit {
     std::uint32_t stepStride = 1;
     int stepValues = 0;              // floats per fragment
     std::vector<float> oracleSteps;  // stepValues per grid pixel of stepsJob
+    // The precision verdict's allowance of each step value of each of the
+    // stepFragments (turf's raster/interval_grass.h): 2 per value, the ULP
+    // GLSL allows below and above the oracle's value.
+    std::vector<std::uint16_t> stepAllowance;
 };
 
 // Writes the kit into `dir` (which must not exist, or be an earlier kit) and

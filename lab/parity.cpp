@@ -15,6 +15,7 @@
 #include "gpu/gl_renderer.h"
 #include "gpu/replay_frame.h"
 #include "gpu/replay_kit.h"
+#include "raster/interval_grass.h"
 #include "raster/renderer.h"
 
 namespace turf {
@@ -133,12 +134,18 @@ ReplayCapture captureReplay(const Frame& frame, const raster::RenderOutput& cpu)
 }
 
 // The oracle's values of every step on every `stride`-th fragment of a
-// capture, and those fragments' inputs on a grid of their own.
+// capture, and those fragments' inputs on a grid of their own; with the
+// precision verdict's allowance of each value (raster/interval_grass.h)
+// where asked for.
 struct StepsCapture {
     int width = 1, height = 1;
     std::uint64_t fragments = 0;
     std::vector<float> inputs, oracle;
+    std::vector<std::uint32_t> pixels;     // the frame pixel of each
+    std::vector<std::uint16_t> allowance;  // 2 per value per fragment
 };
+
+constexpr std::size_t kAllowancePerFragment = 2 * shader::kGrassStepValues;
 
 StepsCapture captureSteps(const Frame& frame, const raster::RenderOutput& cpu, const ReplayCapture& c,
                           std::uint32_t stride) {
@@ -150,8 +157,10 @@ StepsCapture captureSteps(const Frame& frame, const raster::RenderOutput& cpu, c
     const std::size_t cells = std::size_t(st.width) * st.height;
     st.inputs.assign(cells * shader::kCaptureFloats, 0.0f);
     st.oracle.assign(cells * shader::kGrassStepValues, 0.0f);
+    st.pixels.resize(n);
     tbb::parallel_for(std::size_t(0), n, [&](std::size_t k) {
         const std::size_t f = k * stride;
+        st.pixels[k] = c.pixels[f];
         std::copy_n(&c.inputs[f * shader::kCaptureFloats], shader::kCaptureFloats,
                     &st.inputs[k * shader::kCaptureFloats]);
         const auto v = raster::shadeGrassSteps(frame, cpu.shadowMap, cpu.captureUniforms,
@@ -161,24 +170,81 @@ StepsCapture captureSteps(const Frame& frame, const raster::RenderOutput& cpu, c
     return st;
 }
 
-// The per-step report: for each fragment, the first stage whose values differ.
+// The allowance of the fragments `which` (indices into st), the others'
+// left as no verdict: the verdict costs 1 to 16 runs of the shader over
+// intervals, so in process only the fragments that differ get one.
+void addAllowance(const Frame& frame, const raster::RenderOutput& cpu, StepsCapture& st,
+                  const std::vector<std::size_t>& which) {
+    st.allowance.resize(st.fragments * kAllowancePerFragment);
+    for (std::size_t k = 0; k < st.fragments; ++k)
+        raster::encodeNoVerdict(&st.allowance[k * kAllowancePerFragment]);
+    tbb::parallel_for(std::size_t(0), which.size(), [&](std::size_t i) {
+        const std::size_t k = which[i];
+        const raster::GrassStepBounds b = raster::shadeGrassStepBounds(
+            frame, cpu.shadowMap, cpu.captureUniforms, raster::capturedInputs(cpu.fb, st.pixels[k]));
+        std::uint16_t* out = &st.allowance[k * kAllowancePerFragment];
+        if (b.certain)
+            raster::encodeAllowance(b, out);
+        else
+            raster::encodeNoVerdict(out);
+    });
+}
+
+// The fragments whose steps differ anywhere.
+std::vector<std::size_t> differingFragments(const std::vector<float>& oracle, const std::vector<float>& gl,
+                                            std::uint64_t n) {
+    std::vector<std::size_t> out;
+    for (std::size_t k = 0; k < n; ++k)
+        for (std::size_t j = 0; j < std::size_t(shader::kGrassStepValues); ++j) {
+            const std::size_t i = k * shader::kGrassStepValues + j;
+            if (ulpDistance(oracle[i], gl[i]) != 0) {
+                out.push_back(k);
+                break;
+            }
+        }
+    return out;
+}
+
+// The per-step report: for each fragment, the first stage whose values
+// differ, and whether every difference lies within what GLSL allows.
 void addSteps(ParityReport& r, const std::vector<float>& oracle, const std::vector<float>& gl,
-              std::uint64_t n, std::uint32_t stride) {
+              const std::vector<std::uint16_t>& allowance, std::uint64_t n, std::uint32_t stride) {
     const auto& names = raster::grassStepValues();
     r.stepFragments = n;
     r.stepStride = stride;
     r.stepValueMaxUlp.assign(names.size(), 0);
+    r.stepValueOutside.assign(names.size(), 0);
     for (std::size_t k = 0; k < n; ++k) {
         int first = 0;
+        bool outside = false, noVerdict = false;
         for (std::size_t j = 0; j < names.size(); ++j) {
             const std::size_t i = k * names.size() + j;
             const std::uint32_t u = ulpDistance(oracle[i], gl[i]);
             const int stage = names[j].stage;
             r.stepMaxUlp[std::size_t(stage - 1)] = std::max(r.stepMaxUlp[std::size_t(stage - 1)], u);
             r.stepValueMaxUlp[j] = std::max(r.stepValueMaxUlp[j], u);
-            if (u != 0 && first == 0) first = stage;  // the list is in the order computed
+            if (u == 0) continue;
+            if (first == 0) first = stage;  // the list is in the order computed
+            switch (raster::stepVerdict(oracle[i], gl[i], &allowance[k * kAllowancePerFragment + 2 * j])) {
+                case raster::StepVerdict::Outside:
+                    outside = true;
+                    ++r.stepValueOutside[j];
+                    break;
+                case raster::StepVerdict::NoVerdict:
+                    noVerdict = true;
+                    break;
+                default:
+                    break;
+            }
         }
         r.stepFirstDivergence[std::size_t(first)]++;
+        if (first == 0) continue;
+        if (outside)
+            ++r.stepOutsideGlsl;
+        else if (noVerdict)
+            ++r.stepNoVerdict;
+        else
+            ++r.stepWithinGlsl;
     }
 }
 
@@ -259,11 +325,12 @@ ParityReport runParity(const Frame& frame, const fs::path& dir, ParityClipper cl
                                                  cpu.shadowMap.depth, cpu.shadowMap.size));
         addReplay(r, c.oracle, rep.outputs, c.pixels, replayHeat);
         // Every step of every fragment.
-        const StepsCapture st = captureSteps(frame, cpu, c, 1);
+        StepsCapture st = captureSteps(frame, cpu, c, 1);
         const gpu::ReplayResult steps =
             gpu::runReplayJob(gpu::makeReplayJob(frame, cpu.captureUniforms, st.inputs, st.width, st.height,
                                                  cpu.shadowMap.depth, cpu.shadowMap.size, true));
-        addSteps(r, st.oracle, steps.storage, st.fragments, 1);
+        addAllowance(frame, cpu, st, differingFragments(st.oracle, steps.storage, st.fragments));
+        addSteps(r, st.oracle, steps.storage, st.allowance, st.fragments, 1);
     }
 
     // 2. Whole pipeline.
@@ -347,6 +414,11 @@ std::uint64_t writeParityKit(const Frame& frame, const fs::path& dir, const fs::
     const std::uint32_t stride =
         std::uint32_t(std::max<std::uint64_t>(1, (kit.fragments + kKitStepSample - 1) / kKitStepSample));
     StepsCapture st = captureSteps(frame, cpu, c, stride);
+    // A kit does not know which fragments a GPU will change: all get their
+    // allowance.
+    std::vector<std::size_t> all(st.fragments);
+    for (std::size_t k = 0; k < all.size(); ++k) all[k] = k;
+    addAllowance(frame, cpu, st, all);
     kit.hasSteps = true;
     kit.stepsJob = gpu::makeReplayJob(frame, cpu.captureUniforms, st.inputs, st.width, st.height,
                                       cpu.shadowMap.depth, cpu.shadowMap.size, true);
@@ -354,6 +426,7 @@ std::uint64_t writeParityKit(const Frame& frame, const fs::path& dir, const fs::
     kit.stepStride = stride;
     kit.stepValues = shader::kGrassStepValues;
     kit.oracleSteps = std::move(st.oracle);
+    kit.stepAllowance = std::move(st.allowance);
     kit.pixels = std::move(c.pixels);
     kit.oracle = std::move(c.oracle);
     kit.about = about;
@@ -390,7 +463,7 @@ ParityReport compareParityKit(const fs::path& kitDir, const fs::path& out) {
             throw InputError(kitDir.string(), "--compare",
                              "the kit's steps have " + std::to_string(kit.stepValues) +
                                  " values, this turf's " + std::to_string(shader::kGrassStepValues));
-        addSteps(r, kit.oracleSteps, gpuSteps, kit.stepFragments, kit.stepStride);
+        addSteps(r, kit.oracleSteps, gpuSteps, kit.stepAllowance, kit.stepFragments, kit.stepStride);
     }
     fs::create_directories(out);
     writeReplayHeatmap(out / "replay_ulp.png", W, H, heatmap);
@@ -430,11 +503,20 @@ nlohmann::json ParityReport::toJson() const {
         nlohmann::json byValue = nlohmann::json::object();  // the values that differ anywhere
         for (std::size_t k = 0; k < stepValueMaxUlp.size(); ++k)
             if (stepValueMaxUlp[k] != 0) byValue[raster::grassStepValues()[k].name] = stepValueMaxUlp[k];
+        nlohmann::json outsideByValue = nlohmann::json::object();
+        for (std::size_t k = 0; k < stepValueOutside.size(); ++k)
+            if (stepValueOutside[k] != 0)
+                outsideByValue[raster::grassStepValues()[k].name] = stepValueOutside[k];
         j["steps"] = {{"fragments", stepFragments},
                       {"stride", stepStride},
                       {"first_divergence", first},
                       {"max_ulp", maxUlp},
-                      {"max_ulp_by_value", byValue}};
+                      {"max_ulp_by_value", byValue},
+                      {"precision",
+                       {{"within_glsl", stepWithinGlsl},
+                        {"outside_glsl", stepOutsideGlsl},
+                        {"no_verdict", stepNoVerdict},
+                        {"outside_by_value", outsideByValue}}}};
     }
     if (hasPipeline)
         j["pipeline"] = {{"pixels", pixels},
@@ -466,6 +548,10 @@ std::string ParityReport::summary() const {
                 where += (where.empty() ? "" : ", ") + std::to_string(stepFirstDivergence[k + 1]) +
                          " first at " + raster::kGrassStages[k];
         if (!where.empty()) steps += " (" + where + ")";
+        if (diverging > 0)
+            steps += ", " + std::to_string(stepWithinGlsl) + " within GLSL's precision, " +
+                     std::to_string(stepOutsideGlsl) + " outside, " + std::to_string(stepNoVerdict) +
+                     " without a verdict";
     }
     if (!hasPipeline) {
         std::snprintf(buf, sizeof buf, "replay on %s: %llu/%llu fragments differ (max %u ULP)%s",

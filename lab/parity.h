@@ -26,7 +26,13 @@ struct ParityReport {
     std::uint32_t stepStride = 1;
     std::array<std::uint64_t, 7> stepFirstDivergence{};
     std::array<std::uint32_t, 6> stepMaxUlp{};
-    std::vector<std::uint32_t> stepValueMaxUlp;         // per value of raster::grassStepValues
+    std::vector<std::uint32_t> stepValueMaxUlp;  // per value of raster::grassStepValues
+    // The precision verdict of each fragment whose steps differ
+    // (raster/interval_grass.h): every difference within what GLSL allows,
+    // some outside it, or no verdict; and per value, the fragments where it
+    // lies outside.
+    std::uint64_t stepWithinGlsl = 0, stepOutsideGlsl = 0, stepNoVerdict = 0;
+    std::vector<std::uint64_t> stepValueOutside;
     std::array<std::uint64_t, 6> replayUlpHistogram{};  // 0, 1, 2-3, 4-15, 16-255, >= 256
     // Whole pipeline.
     std::uint64_t pixels = 0, coverageDiffering = 0, colorDiffering = 0, depthDiffering = 0;

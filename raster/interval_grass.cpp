@@ -1,6 +1,10 @@
 #include "raster/interval_grass.h"
 
+#include <algorithm>
+#include <cmath>
+
 #include "base/denormals.h"
+#include "base/ulp.h"
 #include "raster/interval_shaders.h"
 
 namespace turf::raster {
@@ -12,6 +16,35 @@ bool GrassStepBounds::allows(int k, float gpu) const {
     interval::Float r = interval::Float::of(value[std::size_t(k)], lo[std::size_t(k)], hi[std::size_t(k)],
                                             nan[std::size_t(k)]);
     return r.allows(gpu);
+}
+
+void encodeAllowance(const GrassStepBounds& b, std::uint16_t* out) {
+    // A distance that does not fit claims no bound: the allowance may grow,
+    // never shrink, so that no difference GLSL allows is called outside.
+    auto side = [](float from, float to) -> std::uint16_t {
+        if (std::isinf(to) || std::isnan(to)) return kAnyValue;
+        const std::uint32_t d = ulpDistance(from, to);
+        return d >= kNoVerdict ? kAnyValue : std::uint16_t(d);
+    };
+    for (std::size_t j = 0; j < b.value.size(); ++j) {
+        const bool any = b.nan[j] || std::isnan(b.value[j]);
+        out[2 * j] = any ? kAnyValue : side(b.value[j], b.lo[j]);
+        out[2 * j + 1] = any ? kAnyValue : side(b.value[j], b.hi[j]);
+    }
+}
+
+void encodeNoVerdict(std::uint16_t* out) {
+    std::fill(out, out + 2 * sh::kGrassStepValues, kNoVerdict);
+}
+
+StepVerdict stepVerdict(float oracle, float gpu, const std::uint16_t* allowance) {
+    if (ulpDistance(oracle, gpu) == 0) return StepVerdict::Same;
+    const std::uint16_t below = allowance[0], above = allowance[1];
+    if (below == kNoVerdict) return StepVerdict::NoVerdict;
+    if (std::isnan(gpu) || std::isnan(oracle))
+        return below == kAnyValue && above == kAnyValue ? StepVerdict::Within : StepVerdict::Outside;
+    const std::uint16_t side = gpu < oracle ? below : above;
+    return side == kAnyValue || ulpDistance(oracle, gpu) <= side ? StepVerdict::Within : StepVerdict::Outside;
 }
 
 namespace {

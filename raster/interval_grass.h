@@ -8,6 +8,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 
 #include "raster/renderer.h"
 
@@ -29,6 +30,19 @@ struct GrassStepBounds {
     bool certain = true;
     bool allows(int k, float gpu) const;
 };
+
+// A step value's allowance in a compact form (what `turf parity` compares
+// with and a kit stores, oracle/steps_allowance.u16): how many ULP below and
+// above the oracle's value GLSL allows, two per value. kAnyValue on a side:
+// no bound there (also where NaN is allowed); kNoVerdict on every value of
+// a fragment without a verdict.
+inline constexpr std::uint16_t kAnyValue = 0xFFFF, kNoVerdict = 0xFFFE;
+void encodeAllowance(const GrassStepBounds& b, std::uint16_t* out);
+void encodeNoVerdict(std::uint16_t* out);
+
+// A GPU's value of a step against the oracle's and its allowance.
+enum class StepVerdict { Same, Within, Outside, NoVerdict };
+StepVerdict stepVerdict(float oracle, float gpu, const std::uint16_t* allowance);
 
 GrassStepBounds shadeGrassStepBounds(const Frame& frame, const ShadowMap& shadowMap, const GrassUniforms& u,
                                      const shader::GrassInputs& in);

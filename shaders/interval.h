@@ -255,10 +255,12 @@ inline Float operator/(Float a, Float b) {
     const double q[4] = {al / bl, al / bh, ah / bl, ah / bh};
     double lo = std::min(std::min(q[0], q[1]), std::min(q[2], q[3]));
     double hi = std::max(std::max(q[0], q[1]), std::max(q[2], q[3]));
-    // 2.5 ULP, plus the double quotient's own rounding (2^-52 relative).
+    // The floats within 2.5 ULP of an exact quotient (the double quotient's
+    // own rounding, 2^-52 relative, widens the real bounds a hair first):
+    // rounded inward, since the allowance is already on the float result.
     if (std::isfinite(lo)) lo -= 2.5 * ulpOf(lo) + std::fabs(lo) * 0x1p-50;
     if (std::isfinite(hi)) hi += 2.5 * ulpOf(hi) + std::fabs(hi) * 0x1p-50;
-    return fromExact(v, lo, 0.0, hi, 0.0, false);
+    return Float::of(v, roundUp(lo), roundDown(hi), false);
 }
 inline Float operator+(Float a, float b) {
     return a + Float(b);
@@ -297,29 +299,33 @@ inline Float& operator/=(Float& a, Float b) {
     return a = a / b;
 }
 
-// sqrt(x) = 1 / inversesqrt(x): inversesqrt within 2 ULP, the reciprocal
-// within 2.5 ULP of that (GLSL's "inherited" precision).
+// sqrt(x) = 1 / inversesqrt(x): a float r within 2 ULP of the exact
+// inversesqrt, then a float within 2.5 ULP of the exact 1 / r (GLSL's
+// "inherited" precision). The extremes: the largest and the smallest such
+// r, their reciprocals, 2.5 ULP further out, each rounded inward to the
+// floats that are allowed (a hair wider for the double arithmetic).
 inline double sqrtBoundLow(double x) {
     if (x <= 0.0) return 0.0;
     if (std::isinf(x)) return x;
     const double r = 1.0 / std::sqrt(x);
-    double s = 1.0 / (r + 2.0 * ulpOf(r) + r * 0x1p-50);
-    return s - 2.5 * ulpOf(s) - s * 0x1p-50;
+    const double rMax = toDouble(roundDown(r + 2.0 * ulpOf(r) + r * 0x1p-50));
+    const double s = 1.0 / rMax;
+    return toDouble(roundUp(s - 2.5 * ulpOf(s) - s * 0x1p-50));
 }
 inline double sqrtBoundHigh(double x) {
     if (x <= 0.0) return 0.0;
     if (std::isinf(x)) return x;
     const double r = 1.0 / std::sqrt(x);
-    const double rl = r - 2.0 * ulpOf(r) - r * 0x1p-50;
-    if (!(rl > 0.0)) return std::numeric_limits<double>::infinity();
-    double s = 1.0 / rl;
-    return s + 2.5 * ulpOf(s) + s * 0x1p-50;
+    const double rMin = toDouble(roundUp(r - 2.0 * ulpOf(r) - r * 0x1p-50));
+    if (!(rMin > 0.0)) return std::numeric_limits<double>::infinity();
+    const double s = 1.0 / rMin;
+    return toDouble(roundDown(s + 2.5 * ulpOf(s) + s * 0x1p-50));
 }
 inline Float sqrt(Float x) {
     const float v = std::sqrt(x.v);
     const double l = toDouble(x.lo), h = toDouble(x.hi);
     if (x.nan || l < 0.0) return Float::of(v, -INFINITY, INFINITY, true);
-    return fromExact(v, std::max(0.0, sqrtBoundLow(l)), 0.0, sqrtBoundHigh(h), 0.0, false);
+    return Float::of(v, roundDown(std::max(0.0, sqrtBoundLow(l))), roundUp(sqrtBoundHigh(h)), false);
 }
 
 // Exact operations: on both ends.

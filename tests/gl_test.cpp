@@ -162,6 +162,11 @@ void expectParity(const Frame& f) {
         for (std::size_t k = 0; k < names.size(); ++k)
             EXPECT_LE(r.stepValueMaxUlp[k], std::string(names[k].name) == "exit_distance" ? 8u : 0u)
                 << names[k].name;
+        // ... and each of those differences is one GLSL allows
+        // (raster/interval_grass.h), or without a verdict.
+        EXPECT_EQ(r.stepOutsideGlsl, 0u);
+        EXPECT_EQ(r.stepWithinGlsl + r.stepOutsideGlsl + r.stepNoVerdict,
+                  r.stepFragments - r.stepFirstDivergence[0]);
         EXPECT_EQ(r.clipper, "llvmpipe");
         EXPECT_EQ(r.coverageDiffering, 0u);
         EXPECT_EQ(r.colorDiffering, 0u);

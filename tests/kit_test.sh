@@ -85,6 +85,9 @@ s = j["steps"]
 assert 0 < s["fragments"] <= 4096 and s["stride"] >= 1, s
 assert s["first_divergence"]["output"] == 0 and s["max_ulp"]["output"] == 0, s
 assert set(s["max_ulp_by_value"]) <= {"exit_distance"}, s
+p = s["precision"]
+diverging = s["fragments"] - s["first_divergence"]["none"]
+assert p["within_glsl"] + p["outside_glsl"] + p["no_verdict"] == diverging and p["outside_glsl"] == 0, s
 EOF
   [ -f "$kit/report/replay_ulp.png" ] || fail "no heat-map from --compare"
 
@@ -106,6 +109,44 @@ EOF
   [ $rc = 2 ] || fail "--compare of a differing kit exits $rc, not 2"
   grep -q "1/[0-9]* fragments differ (max 1 ULP)" "$out/flipped-compare.txt" || fail "--compare: $(cat "$out/flipped-compare.txt")"
 
+  # The precision verdict: a GPU's step value moved to the edge of its
+  # allowance is within GLSL's precision, one ULP past it outside.
+  cp -r "$kit" "$out/moved"
+  python3 - "$out/moved" <<'EOF' || fail "no step value with an allowance to move"
+import struct, sys, json, os
+d = sys.argv[1]
+n = json.load(open(os.path.join(d, "kit.json")))["steps"]["values"]
+allow = open(os.path.join(d, "oracle", "steps_allowance.u16"), "rb").read()
+oracle = open(os.path.join(d, "oracle", "steps.f32"), "rb").read()
+gpu = bytearray(open(os.path.join(d, "gpu", "steps.f32"), "rb").read())
+def u16(i): return struct.unpack_from("<H", allow, 2 * i)[0]
+def move(k, j, ulps):  # away from zero by `ulps` ULP
+    bits = struct.unpack_from("<I", oracle, 4 * (k * n + j))[0]
+    struct.pack_into("<I", gpu, 4 * (k * n + j), bits + ulps)
+found = []
+for k in range(len(allow) // (4 * n)):
+    for j in range(n):
+        bits = struct.unpack_from("<I", oracle, 4 * (k * n + j))[0]
+        away = u16(2 * (k * n + j) + (1 if bits >> 31 == 0 else 0))  # above for +, below for -
+        if 0 < away < 1000 and bits & 0x7F800000 not in (0, 0x7F800000):
+            found.append((k, j, away))
+            break
+    if len(found) == 2: break
+assert len(found) == 2, found
+(k0, j0, a0), (k1, j1, a1) = found
+move(k0, j0, a0)      # at the edge: allowed
+move(k1, j1, a1 + 1)  # one past it
+open(os.path.join(d, "gpu", "steps.f32"), "wb").write(gpu)
+EOF
+  rc=0
+  "$turf" parity --compare "$out/moved" >"$out/moved.txt" || rc=$?
+  python3 - "$out/moved/report/summary.json" <<'EOF' || fail "the verdict of moved step values: $(cat "$out/moved.txt")"
+import json, sys
+p = json.load(open(sys.argv[1]))["steps"]["precision"]
+assert p["within_glsl"] >= 1 and p["outside_glsl"] == 1 and sum(p["outside_by_value"].values()) == 1, p
+EOF
+  grep -q "1 outside" "$out/moved.txt" || fail "--compare's line: $(cat "$out/moved.txt")"
+
   # Refusals, each naming the file and what is wrong; nothing written.
   refuse() {  # WHAT EXPECTED-TEXT COMMAND...
     local what="$1" want="$2"; shift 2
@@ -121,9 +162,9 @@ EOF
   refuse "truncated texture" "05-u_eigenY.bin (texture u_eigenY): 1000 bytes; the kit says 65536" "$out/bad/turf-replay"
   [ ! -e "$out/bad/gpu" ] || fail "a refused kit got outputs"
   cp "$out/made/occ/textures/05-u_eigenY.bin" "$out/bad/textures/"
-  sed -i 's/^ "version": 1$/ "version": 7/' "$out/bad/kit.json"
-  refuse "another version" "kit.json: version is not 1" "$out/bad/turf-replay"
-  sed -i 's/^ "version": 7$/ "version": 1/; 0,/"internal_format": "GL_RGBA32I"/s//"internal_format": "GL_RGBA9"/' "$out/bad/kit.json"
+  sed -i 's/^ "version": 2$/ "version": 7/' "$out/bad/kit.json"
+  refuse "another version" "kit.json: version is not 2" "$out/bad/turf-replay"
+  sed -i 's/^ "version": 7$/ "version": 2/; 0,/"internal_format": "GL_RGBA32I"/s//"internal_format": "GL_RGBA9"/' "$out/bad/kit.json"
   refuse "unknown GL name" "textures[0].internal_format is \"GL_RGBA9\"" "$out/bad/turf-replay"
   refuse "not a kit" "kit.json: cannot be read" "$out/made/occ/turf-replay" "$out/elsewhere"
   refuse "compare before running" "gpu/run.json: missing" "$turf" parity --compare "$out/made/occ"
@@ -150,6 +191,9 @@ bundle)
     fail "not every scene replayed bit-identical: $(cat "$out/there/OUT/replay.txt")"
   TURF="$turf" "$src/scripts/gpu-parity" report "$out/bundle.tar.xz" "$out/there/OUT/results.tar.xz" "$out/report"
   [ "$(grep -c '^| [a-z_]* | .* | [0-9]* | 0 | 0 |' "$out/report/report.md")" = 14 ] || fail "report.md"
+  # Every step difference on this GL within GLSL's precision (or without a
+  # verdict): none outside.
+  [ "$(grep -c '| [0-9]* | 0 | [0-9]* | none |$' "$out/report/report.md")" = 14 ] || fail "report.md: a step outside GLSL's precision"
   ;;
 *) fail "unknown part $part" ;;
 esac

@@ -91,6 +91,14 @@ TEST(Precision, DivisionAndSquareRootAllowances) {
         EXPECT_TRUE(q.allows(rq) && q.allows(steps(rq, 2)) && q.allows(steps(rq, -2)))
             << a[i] << " / " << b[i];
         EXPECT_FALSE(q.allows(steps(rq, 4)) || q.allows(steps(rq, -4))) << a[i] << " / " << b[i];
+        // Exactly 2.5 ULP of the exact quotient e: the floats inside
+        // [e - 2.5 ULP, e + 2.5 ULP] are allowed, the next ones out are not.
+        const double e = double(a[i]) / double(b[i]), u = interval::ulpOf(e);
+        EXPECT_TRUE(q.allows(interval::roundUp(e - 2.5 * u)) && q.allows(interval::roundDown(e + 2.5 * u)))
+            << a[i] << " / " << b[i];
+        EXPECT_FALSE(q.allows(interval::nextDown(interval::roundDown(e - 2.5 * u))) ||
+                     q.allows(interval::nextUp(interval::roundUp(e + 2.5 * u))))
+            << a[i] << " / " << b[i];
         const float x = std::fabs(a[i]);
         const Float r = interval::sqrt(Float(x));
         const float rr = std::sqrt(x);
