@@ -19,17 +19,24 @@ bool GrassStepBounds::allows(int k, float gpu) const {
 }
 
 void encodeAllowance(const GrassStepBounds& b, std::uint16_t* out) {
-    // A distance that does not fit claims no bound: the allowance may grow,
-    // never shrink, so that no difference GLSL allows is called outside.
-    auto side = [](float from, float to) -> std::uint16_t {
-        if (std::isinf(to) || std::isnan(to)) return kAnyValue;
+    // An infinite end bounds nothing on its side; a finite one too far to
+    // count in 16 bits (a range across zero: 2^23 ULP per binade there)
+    // leaves that value without a verdict rather than claim either way.
+    constexpr std::uint32_t kTooFar = 0x10000;
+    auto side = [](float from, float to) -> std::uint32_t {
+        if (std::isinf(to)) return kAnyValue;
         const std::uint32_t d = ulpDistance(from, to);
-        return d >= kNoVerdict ? kAnyValue : std::uint16_t(d);
+        return d >= kNoVerdict ? kTooFar : d;
     };
     for (std::size_t j = 0; j < b.value.size(); ++j) {
-        const bool any = b.nan[j] || std::isnan(b.value[j]);
-        out[2 * j] = any ? kAnyValue : side(b.value[j], b.lo[j]);
-        out[2 * j + 1] = any ? kAnyValue : side(b.value[j], b.hi[j]);
+        std::uint32_t below = kAnyValue, above = kAnyValue;  // NaN allowed: any value
+        if (!b.nan[j] && !std::isnan(b.value[j])) {
+            below = side(b.value[j], b.lo[j]);
+            above = side(b.value[j], b.hi[j]);
+        }
+        if (below == kTooFar || above == kTooFar) below = above = kNoVerdict;
+        out[2 * j] = std::uint16_t(below);
+        out[2 * j + 1] = std::uint16_t(above);
     }
 }
 
@@ -40,10 +47,12 @@ void encodeNoVerdict(std::uint16_t* out) {
 StepVerdict stepVerdict(float oracle, float gpu, const std::uint16_t* allowance) {
     if (ulpDistance(oracle, gpu) == 0) return StepVerdict::Same;
     const std::uint16_t below = allowance[0], above = allowance[1];
-    if (below == kNoVerdict) return StepVerdict::NoVerdict;
+    if (below == kNoVerdict || above == kNoVerdict) return StepVerdict::NoVerdict;
     if (std::isnan(gpu) || std::isnan(oracle))
         return below == kAnyValue && above == kAnyValue ? StepVerdict::Within : StepVerdict::Outside;
-    const std::uint16_t side = gpu < oracle ? below : above;
+    // Which side, compared exactly (a float comparison under DAZ takes a
+    // denormal for 0).
+    const std::uint16_t side = interval::toDouble(gpu) < interval::toDouble(oracle) ? below : above;
     return side == kAnyValue || ulpDistance(oracle, gpu) <= side ? StepVerdict::Within : StepVerdict::Outside;
 }
 

@@ -34,8 +34,9 @@ struct GrassStepBounds {
 // A step value's allowance in a compact form (what `turf parity` compares
 // with and a kit stores, oracle/steps_allowance.u16): how many ULP below and
 // above the oracle's value GLSL allows, two per value. kAnyValue on a side:
-// no bound there (also where NaN is allowed); kNoVerdict on every value of
-// a fragment without a verdict.
+// no bound there (on both: NaN is allowed too); kNoVerdict on both sides of
+// a value whose bound is too far to count in 16 bits (a range across zero),
+// and on every value of a fragment without a verdict.
 inline constexpr std::uint16_t kAnyValue = 0xFFFF, kNoVerdict = 0xFFFE;
 void encodeAllowance(const GrassStepBounds& b, std::uint16_t* out);
 void encodeNoVerdict(std::uint16_t* out);

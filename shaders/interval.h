@@ -156,6 +156,33 @@ inline double ulpOf(double x) {
     return std::ldexp(1.0, std::ilogb(a) - 23);
 }
 
+// The lowest and the highest real within `ulps` ULP of some exact result in
+// [lo, hi] (lo <= hi, finite), a hair wider for the double arithmetic
+// (2^-50 relative). Not simply at the ends: a ULP doubles at each power of
+// two, so below a positive range the lowest may lie under the first power
+// of two inside it (above a negative one, symmetrically).
+inline double lowestWithin(double lo, double hi, double ulps) {
+    double best = lo - ulps * ulpOf(lo) - std::fabs(lo) * 0x1p-50;
+    if (lo > 0.0) {
+        const double p = std::ldexp(1.0, std::ilogb(lo) + 1);
+        if (p <= hi) best = std::min(best, p - ulps * ulpOf(p) - p * 0x1p-50);
+    }
+    return best;
+}
+inline double highestWithin(double lo, double hi, double ulps) {
+    return -lowestWithin(-hi, -lo, ulps);
+}
+// The floats in [lo, hi] (reals): rounded inward, since an allowance of so
+// many ULP is already on the float result. Beyond the largest float the
+// result may be that float or the infinity.
+inline float floatAtOrAbove(double x) {
+    if (x > double(FLT_MAX)) return FLT_MAX;
+    return roundUp(x);
+}
+inline float floatAtOrBelow(double x) {
+    return -floatAtOrAbove(-x);
+}
+
 // ---- Float ------------------------------------------------------------------
 
 struct Bool;
@@ -255,12 +282,10 @@ inline Float operator/(Float a, Float b) {
     const double q[4] = {al / bl, al / bh, ah / bl, ah / bh};
     double lo = std::min(std::min(q[0], q[1]), std::min(q[2], q[3]));
     double hi = std::max(std::max(q[0], q[1]), std::max(q[2], q[3]));
-    // The floats within 2.5 ULP of an exact quotient (the double quotient's
-    // own rounding, 2^-52 relative, widens the real bounds a hair first):
-    // rounded inward, since the allowance is already on the float result.
-    if (std::isfinite(lo)) lo -= 2.5 * ulpOf(lo) + std::fabs(lo) * 0x1p-50;
-    if (std::isfinite(hi)) hi += 2.5 * ulpOf(hi) + std::fabs(hi) * 0x1p-50;
-    return Float::of(v, roundUp(lo), roundDown(hi), false);
+    // The floats within 2.5 ULP of an exact quotient.
+    const float l = std::isfinite(lo) ? floatAtOrAbove(lowestWithin(lo, hi, 2.5)) : -INFINITY;
+    const float h = std::isfinite(hi) ? floatAtOrBelow(highestWithin(lo, hi, 2.5)) : INFINITY;
+    return Float::of(v, l, std::isfinite(hi) && hi > double(FLT_MAX) ? INFINITY : h, false);
 }
 inline Float operator+(Float a, float b) {
     return a + Float(b);
@@ -301,31 +326,28 @@ inline Float& operator/=(Float& a, Float b) {
 
 // sqrt(x) = 1 / inversesqrt(x): a float r within 2 ULP of the exact
 // inversesqrt, then a float within 2.5 ULP of the exact 1 / r (GLSL's
-// "inherited" precision). The extremes: the largest and the smallest such
-// r, their reciprocals, 2.5 ULP further out, each rounded inward to the
-// floats that are allowed (a hair wider for the double arithmetic).
-inline double sqrtBoundLow(double x) {
-    if (x <= 0.0) return 0.0;
-    if (std::isinf(x)) return x;
-    const double r = 1.0 / std::sqrt(x);
-    const double rMax = toDouble(roundDown(r + 2.0 * ulpOf(r) + r * 0x1p-50));
-    const double s = 1.0 / rMax;
-    return toDouble(roundUp(s - 2.5 * ulpOf(s) - s * 0x1p-50));
-}
-inline double sqrtBoundHigh(double x) {
-    if (x <= 0.0) return 0.0;
-    if (std::isinf(x)) return x;
-    const double r = 1.0 / std::sqrt(x);
-    const double rMin = toDouble(roundUp(r - 2.0 * ulpOf(r) - r * 0x1p-50));
-    if (!(rMin > 0.0)) return std::numeric_limits<double>::infinity();
-    const double s = 1.0 / rMin;
-    return toDouble(roundDown(s + 2.5 * ulpOf(s) + s * 0x1p-50));
-}
+// "inherited" precision). r ranges over the floats within 2 ULP of
+// [1/sqrt(h), 1/sqrt(l)], and the result over the floats within 2.5 ULP of
+// their reciprocals.
 inline Float sqrt(Float x) {
     const float v = std::sqrt(x.v);
     const double l = toDouble(x.lo), h = toDouble(x.hi);
     if (x.nan || l < 0.0) return Float::of(v, -INFINITY, INFINITY, true);
-    return Float::of(v, roundDown(std::max(0.0, sqrtBoundLow(l))), roundUp(sqrtBoundHigh(h)), false);
+    if (std::isinf(h)) return Float::of(v, l == h ? INFINITY : 0.0f, INFINITY, false);
+    if (h == 0.0) return Float::of(v, 0.0f, 0.0f, false);
+    // The exact inversesqrt over [l, h] (l = 0: no upper end).
+    const double rLow = 1.0 / std::sqrt(h);
+    const double rHigh = l > 0.0 ? 1.0 / std::sqrt(l) : std::numeric_limits<double>::infinity();
+    const double rMin =
+        toDouble(floatAtOrAbove(lowestWithin(rLow, std::isinf(rHigh) ? DBL_MAX : rHigh, 2.0)));
+    float lo = 0.0f;
+    if (std::isfinite(rHigh)) {
+        const double rMax = toDouble(floatAtOrBelow(highestWithin(rLow, rHigh, 2.0)));
+        lo = floatAtOrAbove(lowestWithin(1.0 / rMax, 1.0 / rMin, 2.5));
+    }
+    if (!(rMin > 0.0)) return Float::of(v, lo, INFINITY, false);
+    const float hi = floatAtOrBelow(highestWithin(1.0 / rMin, 1.0 / rMin, 2.5));  // positive: at the top
+    return Float::of(v, lo, hi, false);
 }
 
 // Exact operations: on both ends.

@@ -5,6 +5,7 @@
 // every test scene.
 #include <algorithm>
 #include <bit>
+#include <cfloat>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -220,4 +221,62 @@ TEST(Precision, OracleBitsInsideTheRangesOnEveryScene) {
         else
             EXPECT_GE(certain, fragments * 9 / 10) << name;
     }
+}
+
+// A range holds what each of its points allows: division and sqrt over
+// ranges that cross a power of two, where a ULP doubles (the lowest
+// allowed value then lies under that power, not under the range's end).
+TEST(Precision, RangesHoldWhatTheirEndsAllow) {
+    auto holds = [](const Float& range, const Float& point) {
+        return interval::toDouble(range.lo) <= interval::toDouble(point.lo) &&
+               interval::toDouble(point.hi) <= interval::toDouble(range.hi);
+    };
+    const auto a = samples(7, 2000);
+    std::mt19937 rng(8);
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        const int e = int(rng() % 40) - 20;
+        const float b0 = steps(std::ldexp(1.0f, e), -int(rng() % 3) - 1), b1 = steps(b0, 4);  // across 2^e
+        const Float b = Float::of(b0, b0, b1, false);
+        for (const float n : {a[i], 1.0f, -1.0f}) {
+            const Float q = Float(n) / b;
+            EXPECT_TRUE(holds(q, Float(n) / Float(b0)) && holds(q, Float(n) / Float(b1))) << n << " / " << b0;
+        }
+        const Float r = interval::sqrt(b);
+        EXPECT_TRUE(holds(r, interval::sqrt(Float(b0))) && holds(r, interval::sqrt(Float(b1)))) << b0;
+    }
+    // The case a review found: 1 / [1, 1 + 2^-23] allows 1 - 5 * 2^-24, which
+    // is 2.5 ULP under 1 / 1.
+    const Float q = Float(1.0f) / Float::of(1.0f, 1.0f, steps(1.0f, 1), false);
+    EXPECT_TRUE(q.allows(std::bit_cast<float>(0x3F7FFFFBu)));
+    EXPECT_FALSE(q.allows(std::bit_cast<float>(0x3F7FFFFAu)));
+    // Past the largest float: the largest float or the infinity.
+    const Float big = Float(0x1p100f) / Float(0x1p-30f);
+    EXPECT_TRUE(big.allows(INFINITY) && big.allows(FLT_MAX));
+}
+
+// The compact allowance a kit stores: the side of a difference is found
+// exactly (with denormals flushed, as the tests run), and a bound too far
+// to count is no verdict, never "within".
+TEST(Precision, AllowanceSidesAndSaturation) {
+    DenormalsFlushed flushed;
+    const float den = std::bit_cast<float>(0x80000001u);  // -1 denormal ULP
+    const std::uint16_t below1[2] = {1, 0};
+    EXPECT_EQ(raster::stepVerdict(-0.0f, den, below1), raster::StepVerdict::Within);
+    const std::uint16_t above1[2] = {0, 1};
+    EXPECT_EQ(raster::stepVerdict(-0.0f, den, above1), raster::StepVerdict::Outside);
+    raster::GrassStepBounds b;
+    b.value.fill(0.0f);
+    b.lo.fill(-1e-9f);
+    b.hi.fill(1e-9f);
+    b.value[1] = 1.0f;
+    b.lo[1] = steps(1.0f, -3);
+    b.hi[1] = steps(1.0f, 2);
+    std::uint16_t out[2 * sh::kGrassStepValues];
+    raster::encodeAllowance(b, out);
+    EXPECT_EQ(raster::stepVerdict(0.0f, 5.0f, &out[0]), raster::StepVerdict::NoVerdict);
+    EXPECT_EQ(out[2], 3);
+    EXPECT_EQ(out[3], 2);
+    EXPECT_EQ(raster::stepVerdict(1.0f, steps(1.0f, 2), &out[2]), raster::StepVerdict::Within);
+    EXPECT_EQ(raster::stepVerdict(1.0f, steps(1.0f, 3), &out[2]), raster::StepVerdict::Outside);
+    EXPECT_EQ(raster::stepVerdict(1.0f, NAN, &out[2]), raster::StepVerdict::Outside);
 }
