@@ -106,3 +106,7 @@ turf_test(wide_test)
 target_link_libraries(wide_test PRIVATE turf_raster)
 turf_test(precision_test)
 target_link_libraries(precision_test PRIVATE turf_raster)
+# Under the sanitizers (about ten times slower) a quarter of the fragments.
+if(TURF_SANITIZE)
+  target_compile_definitions(precision_test PRIVATE TURF_PRECISION_STRIDE=32)
+endif()

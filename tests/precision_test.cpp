@@ -165,7 +165,10 @@ TEST(Precision, UncertainDecisions) {
 // minutes: a fragment with a verdict runs 1 to kGrassPathBudget paths): the
 // value of each step is the oracle's bits, inside its own range; most
 // fragments get a verdict.
-constexpr std::size_t kStride = 8;
+#ifndef TURF_PRECISION_STRIDE
+#define TURF_PRECISION_STRIDE 8
+#endif
+constexpr std::size_t kStride = TURF_PRECISION_STRIDE;
 TEST(Precision, OracleBitsInsideTheRangesOnEveryScene) {
     for (const std::string& name : allScenes()) {
         const Frame f = test::loadFrame(name);
