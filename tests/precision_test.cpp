@@ -27,19 +27,6 @@ using interval::Float;
 
 namespace {
 
-std::vector<std::string> allScenes() {
-    std::vector<std::string> names;
-    for (const auto& e : std::filesystem::directory_iterator(test::sourceDir() / "tests" / "scenes"))
-        if (e.path().extension() == ".json") names.push_back(e.path().stem().string());
-    std::sort(names.begin(), names.end());
-    return names;
-}
-
-bool sameBits(float a, float b) {
-    return std::bit_cast<std::uint32_t>(a) == std::bit_cast<std::uint32_t>(b) ||
-           (std::isnan(a) && std::isnan(b));
-}
-
 float steps(float f, int n) {
     for (; n > 0; --n) f = std::nextafter(f, INFINITY);
     for (; n < 0; ++n) f = std::nextafter(f, -INFINITY);
@@ -170,7 +157,7 @@ TEST(Precision, UncertainDecisions) {
 #endif
 constexpr std::size_t kStride = TURF_PRECISION_STRIDE;
 TEST(Precision, OracleBitsInsideTheRangesOnEveryScene) {
-    for (const std::string& name : allScenes()) {
+    for (const std::string& name : test::allScenes()) {
         const Frame f = test::loadFrame(name);
         raster::RenderOptions o;
         o.captureGrass = true;
@@ -192,7 +179,7 @@ TEST(Precision, OracleBitsInsideTheRangesOnEveryScene) {
             paths += std::size_t(b.paths);
             maxPaths = std::max(maxPaths, std::size_t(b.paths));
             for (int k = 0; k < sh::kGrassStepValues; ++k) {
-                if (!sameBits(oracle[k], b.value[k]) && differing++ < 5)
+                if (!test::sameBits(oracle[k], b.value[k]) && differing++ < 5)
                     std::printf("%s px %zu %s: oracle %a, interval's value %a\n", name.c_str(), px,
                                 raster::grassStepValues()[k].name, double(oracle[k]), double(b.value[k]));
                 if (!b.allows(k, oracle[k]) && outside++ < 5)

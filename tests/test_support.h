@@ -1,8 +1,13 @@
 // Helpers shared by the render, golden and parity tests.
 #pragma once
 
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "btf/asset.h"
 #include "scene/frame.h"
@@ -29,6 +34,23 @@ inline Frame loadFrame(const std::string& name, Scene* out = nullptr) {
     Scene s = readScene(sceneFile(name));
     if (out) *out = s;
     return prepareFrame(s, loadAsset(s.grass.btf));
+}
+
+// Every scene of tests/scenes, by name, sorted.
+inline std::vector<std::string> allScenes() {
+    std::vector<std::string> names;
+    for (const auto& e : std::filesystem::directory_iterator(sourceDir() / "tests" / "scenes"))
+        if (e.path().extension() == ".json") names.push_back(e.path().stem().string());
+    std::sort(names.begin(), names.end());
+    return names;
+}
+
+// The same float bits, signed zeros included; any NaN equals any NaN (the
+// compiler may commute the operands of + and *, which picks another NaN's
+// sign and payload: not part of the promise, as base/ulp.h counts it).
+inline bool sameBits(float a, float b) {
+    return std::bit_cast<std::uint32_t>(a) == std::bit_cast<std::uint32_t>(b) ||
+           (std::isnan(a) && std::isnan(b));
 }
 
 // The scenes that have golden images in reference_images/.

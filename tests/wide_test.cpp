@@ -2,6 +2,7 @@
 // shared shader compiled over lanes gives the scalar oracle's bits on every
 // step value of every fragment, and whole renders are unchanged.
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -21,27 +22,6 @@ using namespace turf;
 namespace sh = turf::shader;
 
 namespace {
-
-std::vector<std::string> allScenes() {
-    std::vector<std::string> names;
-    for (const auto& e : std::filesystem::directory_iterator(test::sourceDir() / "tests" / "scenes"))
-        if (e.path().extension() == ".json") names.push_back(e.path().stem().string());
-    std::sort(names.begin(), names.end());
-    return names;
-}
-
-std::uint32_t bitsOf(float f) {
-    std::uint32_t b;
-    std::memcpy(&b, &f, 4);
-    return b;
-}
-
-// The bits, signed zeros included; any NaN equals any NaN (the compiler may
-// commute the operands of + and *, which picks another NaN's sign and
-// payload: not part of the promise, as base/ulp.h counts it).
-bool sameBits(float a, float b) {
-    return bitsOf(a) == bitsOf(b) || (std::isnan(a) && std::isnan(b));
-}
 
 struct WideCheck {
     std::size_t fragments = 0, groups = 0, diverged = 0, valuesDiffering = 0;
@@ -70,7 +50,7 @@ WideCheck checkSteps(const Frame& f) {
         for (int l = 0; l < n; ++l) {
             const auto scalar = raster::shadeGrassSteps(f, r.shadowMap, r.captureUniforms, in[i + l]);
             for (int k = 0; k < sh::kGrassStepValues; ++k)
-                if (!sameBits(scalar[k], wide[l][k])) {
+                if (!test::sameBits(scalar[k], wide[l][k])) {
                     if (c.valuesDiffering++ < 5)
                         std::printf("fragment %zu: %s scalar %a wide %a\n", i + l,
                                     raster::grassStepValues()[k].name, double(scalar[k]), double(wide[l][k]));
@@ -87,7 +67,7 @@ WideCheck checkSteps(const Frame& f) {
 // a lane-varying `if` added to the shader without pick() shows here (it
 // costs speed, not bits).
 TEST(Wide, EveryStepValueOfEveryFragmentIsTheScalarBits) {
-    for (const std::string& name : allScenes()) {
+    for (const std::string& name : test::allScenes()) {
         const Frame f = test::loadFrame(name);
         const WideCheck c = checkSteps(f);
         std::printf("%-18s %7zu fragments, %5zu groups, %5zu diverged (%.1f %%)\n", name.c_str(), c.fragments,
@@ -101,7 +81,7 @@ TEST(Wide, EveryStepValueOfEveryFragmentIsTheScalarBits) {
 // The whole render, wide against one fragment at a time: the same bytes,
 // and the counts say the wide stage ran.
 TEST(Wide, RendersAreByteIdenticalToOneFragmentAtATime) {
-    for (const std::string& name : allScenes()) {
+    for (const std::string& name : test::allScenes()) {
         const Frame f = test::loadFrame(name);
         raster::RenderOptions wide, scalar;
         wide.wide = true;
@@ -210,13 +190,13 @@ TEST(Wide, FuzzedInputsUnderEveryEffectAreTheScalarBits) {
             const bool stepsWide = raster::shadeGrassStepsGroup(f, sm, p, &in[i], n, wide);
             for (int l = 0; l < n; ++l) {
                 const sh::GrassFragment s = raster::shadeGrass(f, sm, p, in[i + l]);
-                for (int k = 0; k < 4; ++k) differing += !sameBits(s.color[k], out[l].color[k]);
-                differing += !sameBits(s.depth, out[l].depth);
+                for (int k = 0; k < 4; ++k) differing += !test::sameBits(s.color[k], out[l].color[k]);
+                differing += !test::sameBits(s.depth, out[l].depth);
                 differing += s.keep != out[l].keep;
                 if (!stepsWide) continue;
                 const auto steps = raster::shadeGrassSteps(f, sm, p, in[i + l]);
                 for (int k = 0; k < sh::kGrassStepValues; ++k) {
-                    if (sameBits(steps[k], wide[l][k])) continue;
+                    if (test::sameBits(steps[k], wide[l][k])) continue;
                     if (differing++ < 5)
                         std::printf("%s fragment %zu: %s scalar %a wide %a\n", v.scene, i + l,
                                     raster::grassStepValues()[k].name, double(steps[k]), double(wide[l][k]));
@@ -248,11 +228,14 @@ TEST(Wide, LaneOperationsAreGlmsScalarOnes) {
     const Float sel = wide::pick(a < b, a, b);
     for (int l = 0; l < lanes::kLanes; ++l) {
         const float x = a.lane(l), y = b.lane(l);
-        EXPECT_EQ(bitsOf(mn.lane(l)), bitsOf(glm::min(x, y))) << l;
-        EXPECT_EQ(bitsOf(mx.lane(l)), bitsOf(glm::max(x, y))) << l;
-        EXPECT_EQ(bitsOf(ab.lane(l)), bitsOf(glm::abs(x))) << l;
-        EXPECT_EQ(bitsOf(q.lane(l)), bitsOf(x / y)) << l;
-        EXPECT_EQ(bitsOf(sel.lane(l)), bitsOf(x < y ? x : y)) << l;
+        EXPECT_EQ(std::bit_cast<std::uint32_t>(mn.lane(l)), std::bit_cast<std::uint32_t>(glm::min(x, y)))
+            << l;
+        EXPECT_EQ(std::bit_cast<std::uint32_t>(mx.lane(l)), std::bit_cast<std::uint32_t>(glm::max(x, y)))
+            << l;
+        EXPECT_EQ(std::bit_cast<std::uint32_t>(ab.lane(l)), std::bit_cast<std::uint32_t>(glm::abs(x))) << l;
+        EXPECT_EQ(std::bit_cast<std::uint32_t>(q.lane(l)), std::bit_cast<std::uint32_t>(x / y)) << l;
+        EXPECT_EQ(std::bit_cast<std::uint32_t>(sel.lane(l)), std::bit_cast<std::uint32_t>(x < y ? x : y))
+            << l;
     }
     lanes::divergence() = false;
     Int same(7);
