@@ -56,28 +56,9 @@ struct mat4 {
     const vec4& operator[](std::ptrdiff_t c) const { return column[c]; }
 };
 
-using glsl_vectors::clamp;
-using glsl_vectors::max;
-using glsl_vectors::min;
-using interval::abs;
-using interval::ceil;
-using interval::floor;
-using interval::max;
-using interval::min;
-using interval::sqrt;
-
-struct Family {
-    using Float = interval::Float;
-    using Int = interval::Int;
-    using Bool = interval::Bool;
-};
-inline bool anyLane(Bool c) {
-    return interval::anyLaneOf(c);
-}
-template <class A, class B>
-inline auto pick(Bool c, const A& a, const B& b) -> decltype(glsl_vectors::pickOf<Family>(c, a, b)) {
-    return glsl_vectors::pickOf<Family>(c, a, b);
-}
+// pick over an uncertain condition: the hull; anyLane: runs what either
+// side may need (shaders/interval.h).
+TURF_PRELUDE_BUILTINS(interval)
 
 // texelFetch is exact in GLSL: the texel itself (integers are one value per
 // path, shaders/interval.h). A texel outside the texture is undefined in GL:

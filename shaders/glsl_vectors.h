@@ -210,6 +210,33 @@ typename KindOf<Family, B>::type >
 
 }  // namespace turf::glsl_vectors
 
+// The builtins and the lane vocabulary (shaders/lanes.glsl) of a prelude
+// whose number types are NS::Float, NS::Int and NS::Bool, with NS::select
+// and NS::anyLaneOf: expanded in the prelude's own namespace, so that the
+// wide and the interval preludes say it once.
+#define TURF_PRELUDE_BUILTINS(NS)                                                                           \
+    using glsl_vectors::clamp;                                                                              \
+    using glsl_vectors::max;                                                                                \
+    using glsl_vectors::min;                                                                                \
+    using NS::abs;                                                                                          \
+    using NS::ceil;                                                                                         \
+    using NS::floor;                                                                                        \
+    using NS::max;                                                                                          \
+    using NS::min;                                                                                          \
+    using NS::sqrt;                                                                                         \
+    struct Family {                                                                                         \
+        using Float = NS::Float;                                                                            \
+        using Int = NS::Int;                                                                                \
+        using Bool = NS::Bool;                                                                              \
+    };                                                                                                      \
+    inline bool anyLane(NS::Bool c) {                                                                       \
+        return NS::anyLaneOf(c);                                                                            \
+    }                                                                                                       \
+    template <class A, class B>                                                                             \
+    inline auto pick(NS::Bool c, const A& a, const B& b)->decltype(glsl_vectors::pickOf<Family>(c, a, b)) { \
+        return glsl_vectors::pickOf<Family>(c, a, b);                                                       \
+    }
+
 // Around the shader files of a second instantiation only (a prelude's
 // `float`, `int`, `bool` macros live between these): the shader's helper
 // functions need not all be used there.

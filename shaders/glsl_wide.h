@@ -58,30 +58,9 @@ TURF_VECTOR_OPERATORS(vec4, Float)
 using glm::max;
 using glm::min;
 using glsl::clamp;
-using glsl_vectors::clamp;
-using glsl_vectors::max;
-using glsl_vectors::min;
-using lanes::abs;
-using lanes::ceil;
-using lanes::floor;
-using lanes::max;
-using lanes::min;
-using lanes::sqrt;
-
-// The lane vocabulary (shaders/lanes.glsl): pick is a select per lane,
-// anyLane true where any lane is.
-struct Family {
-    using Float = lanes::Float;
-    using Int = lanes::Int;
-    using Bool = lanes::Bool;
-};
-inline bool anyLane(Bool c) {
-    return lanes::anyLaneOf(c);
-}
-template <class A, class B>
-inline auto pick(Bool c, const A& a, const B& b) -> decltype(glsl_vectors::pickOf<Family>(c, a, b)) {
-    return glsl_vectors::pickOf<Family>(c, a, b);
-}
+// The lane vocabulary: pick is a select per lane, anyLane true where any
+// lane is.
+TURF_PRELUDE_BUILTINS(lanes)
 
 // texelFetch: each lane's texel, the scalar prelude's values
 // (glsl::fetchRgba). The common case — every lane inside the texture, RGBA
