@@ -19,6 +19,7 @@
 #include "lab/parity.h"
 #include "lab/study.h"
 #include "raster/renderer.h"
+#include "raster/wide_grass.h"
 #include "scene/frame.h"
 #include "truth/ground_truth.h"
 #include "truth/truth_parts.h"
@@ -40,7 +41,7 @@ void writeOutputs(const raster::Framebuffer& fb, const std::string& out, const s
 }
 
 int renderScene(const Scene& scene, const std::string& out, const std::string& exr,
-                const std::string& backend = "cpu", int lanes = 1) {
+                const std::string& backend = "cpu", int lanes = 0) {
     if (!out.empty()) checkImageOutput(out, "-o");
     if (!exr.empty() && checkImageOutput(exr, "--exr") != ImageFormat::Exr)
         throw InputError(exr, "--exr", "must end in .exr");
@@ -60,7 +61,7 @@ int renderScene(const Scene& scene, const std::string& out, const std::string& e
                     ctx.description().c_str(), img.milliseconds);
     } else {
         raster::RenderOptions o;
-        o.wide = lanes > 1;
+        o.lanes = lanes;
         raster::RenderOutput r = raster::renderCpu(frame, o);
         writeOutputs(r.fb, out, exr);
         if (scene.camera.samples > 1) std::printf("%d samples per pixel\n", scene.camera.samples);
@@ -68,11 +69,11 @@ int renderScene(const Scene& scene, const std::string& out, const std::string& e
             "rendered %dx%d in %.1f ms (%llu triangles, %llu fragments shaded, %llu rejected early)\n",
             r.fb.width, r.fb.height, r.milliseconds, (unsigned long long)r.stats.triangles,
             (unsigned long long)r.stats.fragmentsShaded, (unsigned long long)r.stats.fragmentsEarlyRejected);
-        if (o.wide)
+        const int used = lanes == 0 ? raster::autoGrassLanes() : lanes;
+        if (used > 1)
             std::printf(
                 "grass fragment stage: %llu groups of up to %d lanes, %llu shaded again lane by lane\n",
-                (unsigned long long)r.grassGroups.groups, raster::kFragmentGroup,
-                (unsigned long long)r.grassGroups.diverged);
+                (unsigned long long)r.grassGroups.groups, used, (unsigned long long)r.grassGroups.diverged);
     }
     for (const std::string& p : {out, exr})
         if (!p.empty()) std::printf("wrote %s\n", std::filesystem::absolute(p).c_str());
@@ -85,13 +86,14 @@ void addRenderCommands(CLI::App& app, SetRun setRun) {
     auto* render =
         app.add_subcommand("render", "Render a scene with the CPU oracle (default) or the GL back end");
     static std::string scene, png, exr, backend = "cpu";
-    static int samples = 0, lanes = 1;
+    static int samples = 0;
+    static std::string lanes = "auto";
     render->add_option("scene", scene, "scene JSON")->required();
     render
         ->add_option("--lanes", lanes,
-                     "grass fragments the oracle shades at once: 1 (as trace does) or " +
-                         std::to_string(raster::kFragmentGroup) + " (the wide stage); the bits are the same")
-        ->check(CLI::IsMember({1, raster::kFragmentGroup}))
+                     "grass fragments the oracle shades at once: 1 (as trace does), 4 (SSE2), 16 (AVX-512) "
+                     "or auto (the fastest this CPU runs); the bits are the same")
+        ->check(CLI::IsMember({"auto", "1", "4", "16"}))
         ->capture_default_str();
     render
         ->add_option("--samples", samples,
@@ -108,10 +110,13 @@ void addRenderCommands(CLI::App& app, SetRun setRun) {
                 throw InputError("turf render", "-o", "give -o out.png and/or --exr out.exr");
             Scene s = readScene(scene);
             if (samples > 0) s.camera.samples = samples;
-            if (backend == "gl" && lanes != 1)
+            if (backend == "gl" && lanes != "auto")
                 throw InputError("turf render", "--lanes",
                                  "is the CPU oracle's; GL shades as the driver does");
-            return renderScene(s, png, exr, backend, lanes);
+            const int n = lanes == "auto" ? 0 : std::stoi(lanes);
+            std::string why;
+            if (n != 0 && !raster::grassLanesRun(n, &why)) throw InputError("turf render", "--lanes", why);
+            return renderScene(s, png, exr, backend, n);
         });
     });
 

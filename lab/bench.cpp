@@ -24,6 +24,7 @@
 #include "lab/asset_cache.h"
 #include "lab/scene_library.h"
 #include "raster/renderer.h"
+#include "raster/wide_grass.h"
 
 namespace turf {
 
@@ -121,7 +122,8 @@ int runBench(bool quick, const std::string& jsonPath) {
 
     // 1. The oracle and llvmpipe on the default scene, interleaved: each
     //    round renders on the oracle with 1 thread, with 2 threads, with 2
-    //    threads and the wide fragment stage (RenderOptions::wide), then on
+    //    threads one fragment at a time (RenderOptions::lanes = 1, against the
+    //    lanes auto picks for the other two), then on
     //    llvmpipe (LP_NUM_THREADS=2), so that the machine's drift falls on
     //    all four alike. Each ratio is the median of the rounds' own ratios,
     //    with its interquartile range.
@@ -140,23 +142,24 @@ int runBench(bool quick, const std::string& jsonPath) {
             gl->render(false);  // warm: shader compilation
         }
         double fragments = 0;
-        auto oracle = [&](int threads, bool wide) {
+        auto oracle = [&](int threads, int lanes) {
             tbb::global_control g(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
             raster::RenderOptions o;
-            o.wide = wide;
+            o.lanes = lanes;
             const raster::RenderOutput out = raster::renderCpu(f, o);
             fragments = double(out.grassFragments);
             return out.milliseconds;
         };
-        oracle(2, false);  // warm
-        oracle(2, true);
-        std::vector<double> t1, t2, t2wide, tgl, scaling, wideGain, vsGl;
+        const int lanes = raster::autoGrassLanes();
+        oracle(2, 0);  // warm
+        oracle(2, 1);
+        std::vector<double> t1, t2, t2one, tgl, scaling, wideGain, vsGl;
         for (int r = 0; r < rounds; ++r) {
-            t1.push_back(oracle(1, false));
-            t2.push_back(oracle(2, false));
-            t2wide.push_back(oracle(2, true));
+            t1.push_back(oracle(1, 0));
+            t2.push_back(oracle(2, 0));
+            t2one.push_back(oracle(2, 1));
             scaling.push_back(t1.back() / t2.back());
-            wideGain.push_back(t2.back() / t2wide.back());
+            wideGain.push_back(t2one.back() / t2.back());
             if (gl) {
                 tgl.push_back(gl->render(false).milliseconds);
                 vsGl.push_back(tgl.back() / t2.back());
@@ -178,12 +181,14 @@ int runBench(bool quick, const std::string& jsonPath) {
             }
             rows.push_back(row);
         }
-        j["oracle_wide_ms_" + tag + "_t2"] = median(t2wide);
+        j["oracle_lanes"] = lanes;
+        j["oracle_one_at_a_time_ms_" + tag + "_t2"] = median(t2one);
         j["oracle_wide_vs_scalar_" + tag] = median(wideGain);
-        rows.push_back({"oracle " + tag + ", 2 threads, " + std::to_string(raster::kFragmentGroup) + " lanes",
-                        fmt("%.1f ms", median(t2wide)) + fmt(" (IQR %.1f)", iqr(t2wide)),
-                        fmt("one fragment at a time %.1f ms", median(t2)),
-                        fmt("%.2fx as fast", median(wideGain)) + spread(wideGain)});
+        rows.push_back(
+            {"oracle " + tag + ", 2 threads, one fragment at a time",
+             fmt("%.1f ms", median(t2one)) + fmt(" (IQR %.1f)", iqr(t2one)),
+             std::to_string(lanes) + fmt(" lanes (auto) %.1f ms", median(t2)),
+             std::to_string(lanes) + fmt(" lanes %.2fx faster", median(wideGain)) + spread(wideGain)});
         if (gl) {
             const double ms = median(tgl), ratio = median(vsGl);
             j["llvmpipe_ms_" + tag] = ms;

@@ -389,22 +389,33 @@ struct TileCounts {
     std::vector<std::uint64_t> perDraw;
 };
 
-// A triangle's fragments that passed early depth rejection, waiting to be
-// shaded together (FragmentProgram::shadeGroup). They lie at distinct
-// pixels, so shading them in a group and then writing them in order gives
-// the bits of one at a time.
+// Fragments of one draw that passed early depth rejection, waiting to be
+// shaded together (FragmentProgram::shadeGroup), from one triangle or from
+// several of the tile's in a row. They lie at distinct pixels: a fragment
+// at a pixel the group already holds first sends the group on. So each
+// pixel still sees its fragments tested and written in submission order,
+// and shading them in a group gives the bits of one at a time.
 struct FragmentGroup {
     std::array<FragmentContext, kFragmentGroup> f;
     std::array<std::array<float, kMaxVaryings>, kFragmentGroup> var;
     std::array<std::size_t, kFragmentGroup> pix;
+    std::array<std::uint32_t, kFragmentGroup> tri;  // the fragment's triangle (index into the setup list)
+    const Draw* draw = nullptr;
     int n = 0;
+    // The tile's pixels the group holds, one bit each (kTile x kTile).
+    std::array<std::uint64_t, kTile * kTile / 64> held{};
+    static int bit(int px, int py) { return (py % kTile) * kTile + px % kTile; }
+    bool holds(int px, int py) const {
+        const int b = bit(px, py);
+        return (held[std::size_t(b / 64)] >> (b % 64)) & 1u;
+    }
 };
 
 // Per fragment: interpolation at the pixel centre (llvmpipe's fused
 // multiply-adds) and early depth rejection where the program leaves depth
 // alone; a fragment that goes on joins the group.
-void startFragment(const Framebuffer& fb, const SetupTriangle& s, const Draw& dr, int px, int py,
-                   TileCounts& counts, FragmentGroup& g) {
+void startFragment(const Framebuffer& fb, const SetupTriangle& s, std::uint32_t ti, const Draw& dr, int px,
+                   int py, TileCounts& counts, FragmentGroup& g) {
     const int n = dr.numVaryings;
     const bool early = !dr.program->writesDepth();
     const float fx = float(px), fy = float(py);
@@ -425,6 +436,10 @@ void startFragment(const Framebuffer& fb, const SetupTriangle& s, const Draw& dr
     f.fragCoordZ = z;
     f.varyings = var.data();
     g.pix[std::size_t(g.n)] = pix;
+    g.tri[std::size_t(g.n)] = ti;
+    g.draw = &dr;
+    const int b = FragmentGroup::bit(px, py);
+    g.held[std::size_t(b / 64)] |= std::uint64_t(1) << (b % 64);
     ++g.n;
     ++counts.shaded;
     ++counts.perDraw[s.draw];
@@ -432,16 +447,19 @@ void startFragment(const Framebuffer& fb, const SetupTriangle& s, const Draw& dr
 
 // The group's fragment program, then per fragment in order the depth test
 // and the writes.
-void finishGroup(Framebuffer& fb, const SetupTriangle& s, std::uint32_t ti, const Draw& dr, FragmentGroup& g,
+void finishGroup(Framebuffer& fb, const std::vector<SetupTriangle>& tris, FragmentGroup& g,
                  CoverageIds* coverage) {
     if (g.n == 0) return;
+    const Draw& dr = *g.draw;
     bool keep[kFragmentGroup];
     dr.program->shadeGroup(g.f.data(), g.n, keep);
     const bool early = !dr.program->writesDepth();
     const int n = dr.numVaryings;
     for (int i = 0; i < g.n; ++i) {
-        if (!keep[i]) continue;
         const FragmentContext& f = g.f[std::size_t(i)];
+        const int b = FragmentGroup::bit(f.x, f.y);
+        g.held[std::size_t(b / 64)] &= ~(std::uint64_t(1) << (b % 64));
+        if (!keep[i]) continue;
         const std::size_t pix = g.pix[std::size_t(i)];
         float depth = early ? f.fragCoordZ : std::clamp(f.fragDepth, 0.0f, 1.0f);
         if (!(depth < fb.depth[pix])) continue;
@@ -453,6 +471,8 @@ void finishGroup(Framebuffer& fb, const SetupTriangle& s, std::uint32_t ti, cons
             c[fb.captureStride - 1] = f.fragCoordZ;
         }
         if (coverage) {
+            const std::uint32_t ti = g.tri[std::size_t(i)];
+            const SetupTriangle& s = tris[ti];
             coverage->triangle[pix] = std::int32_t(ti);
             coverage->clipped[pix] = s.clipped;
             coverage->source[pix] = s.source;
@@ -463,9 +483,9 @@ void finishGroup(Framebuffer& fb, const SetupTriangle& s, std::uint32_t ti, cons
 }
 
 // Per tile: the tile's triangles in submission order, each over the pixels
-// of the tile it covers, in groups of up to kFragmentGroup fragments. A
-// tile's pixels belong to it alone, so tiles run in parallel and every pixel
-// sees its fragments in the serial order.
+// of the tile it covers, in groups of up to kFragmentGroup fragments of one
+// draw. A tile's pixels belong to it alone, so tiles run in parallel and
+// every pixel sees its fragments in the serial order.
 void shadeTile(Framebuffer& fb, const std::vector<Draw>& draws, const std::vector<SetupTriangle>& tris,
                const std::vector<std::uint32_t>& bin, int tx0, int ty0, TileCounts& counts,
                CoverageIds* coverage) {
@@ -474,14 +494,17 @@ void shadeTile(Framebuffer& fb, const std::vector<Draw>& draws, const std::vecto
     for (std::uint32_t ti : bin) {
         const SetupTriangle& s = tris[ti];
         const Draw& dr = draws[s.draw];
+        if (g.n > 0 && g.draw != &dr) finishGroup(fb, tris, g, coverage);
         for (int py = std::max(s.minY, ty0); py <= std::min(s.maxY, ty1); ++py)
             for (int px = std::max(s.minX, tx0); px <= std::min(s.maxX, tx1); ++px)
                 if (s.covers(px, py)) {
-                    startFragment(fb, s, dr, px, py, counts, g);
-                    if (g.n == kFragmentGroup) finishGroup(fb, s, ti, dr, g, coverage);
+                    // An earlier fragment here must be tested and written first.
+                    if (g.holds(px, py)) finishGroup(fb, tris, g, coverage);
+                    startFragment(fb, s, ti, dr, px, py, counts, g);
+                    if (g.n == kFragmentGroup) finishGroup(fb, tris, g, coverage);
                 }
-        finishGroup(fb, s, ti, dr, g, coverage);
     }
+    finishGroup(fb, tris, g, coverage);
 }
 
 }  // namespace

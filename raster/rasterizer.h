@@ -34,7 +34,7 @@ struct FragmentContext {
 };
 
 // The most fragments the rasterizer hands a program at once (shadeGroup).
-inline constexpr int kFragmentGroup = 4;
+inline constexpr int kFragmentGroup = 16;
 
 class FragmentProgram {
 public:

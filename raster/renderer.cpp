@@ -1,5 +1,6 @@
 #include "raster/renderer.h"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -8,6 +9,7 @@
 #include <tbb/parallel_for.h>
 
 #include "base/denormals.h"
+#include "base/error.h"
 #include "base/interrupt.h"
 #include "raster/cpu_shaders.h"
 #include "raster/wide_grass.h"
@@ -39,8 +41,8 @@ sh::GrassInputs grassInputsAt(const float* varyings, float fragCoordZ) {
 
 class GrassProgram final : public FragmentProgram {
 public:
-    GrassProgram(const Frame& f, const ShadowMap& sm, const GrassUniforms& u, bool wide)
-        : frame_(f), map_(sm), p_(u), wide_(wide) {}
+    GrassProgram(const Frame& f, const ShadowMap& sm, const GrassUniforms& u, int lanes)
+        : frame_(f), map_(sm), p_(u), lanes_(lanes) {}
     bool writesDepth() const override { return p_.depthOffset != 0; }
     bool shade(FragmentContext& f) const override {
         sh::GrassFragment r = runGrass(frame_, map_, p_, grassInputsAt(f.varyings, f.fragCoordZ));
@@ -49,14 +51,18 @@ public:
         return r.keep;
     }
     // The wide fragment stage (raster/wide_grass.h), the same bits.
+    // The rasterizer's group in groups of the program's width.
     void shadeGroup(FragmentContext* f, int n, bool* keep) const override {
-        if (!wide_) return FragmentProgram::shadeGroup(f, n, keep);
-        sh::GrassInputs in[kGrassLanes]{};
-        sh::GrassFragment out[kGrassLanes];
+        if (lanes_ == 1) return FragmentProgram::shadeGroup(f, n, keep);
+        sh::GrassInputs in[kFragmentGroup]{};
+        sh::GrassFragment out[kFragmentGroup];
         for (int i = 0; i < n; ++i) in[i] = grassInputsAt(f[i].varyings, f[i].fragCoordZ);
-        const bool wide = shadeGrassGroup(frame_, map_, p_, in, n, out);
-        ++groups_;
-        if (!wide) ++diverged_;
+        for (int first = 0; first < n; first += lanes_) {
+            const int m = std::min(lanes_, n - first);
+            const bool wide = shadeGrassGroup(lanes_, frame_, map_, p_, in + first, m, out + first);
+            ++groups_;
+            if (!wide) ++diverged_;
+        }
         for (int i = 0; i < n; ++i) {
             f[i].fragColor = out[i].color;
             f[i].fragDepth = out[i].depth;
@@ -69,10 +75,9 @@ private:
     const Frame& frame_;
     const ShadowMap& map_;
     sh::GrassParams p_;
-    bool wide_;
+    int lanes_;
     mutable std::atomic<std::uint64_t> groups_{0}, diverged_{0};
 };
-static_assert(kGrassLanes == kFragmentGroup, "a rasterizer group fills the lanes");
 
 class LambertProgram final : public FragmentProgram {
 public:
@@ -194,7 +199,9 @@ void renderPass(const Frame& fr, const RenderOptions& opt, const PassUniforms& u
     std::vector<LambertProgram> occluders;
     occluders.reserve(u.occluders.size());
     for (const auto& o : u.occluders) occluders.emplace_back(fr, o, out.shadowMap);
-    GrassProgram grass(fr, out.shadowMap, u.grass, opt.wide);
+    std::string why;
+    TURF_CHECK(grassLanesRun(opt.lanes == 0 ? 1 : opt.lanes, &why), why.c_str());
+    GrassProgram grass(fr, out.shadowMap, u.grass, opt.lanes == 0 ? autoGrassLanes() : opt.lanes);
     // Occluders first, then the grass: its depth offset must see them in the
     // depth buffer (paper §3.3, external occlusion). Draw indices:
     // grassDrawIndex in renderer.h.

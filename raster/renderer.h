@@ -21,10 +21,10 @@ struct RenderOptions {
     // Clipping (raster/rasterizer.h): a GPU's guard band, or llvmpipe's
     // clipper when the oracle is compared with llvmpipe pixel for pixel.
     ClipMode clip = ClipMode::GuardBand;
-    // The grass fragment stage kFragmentGroup fragments at a time
-    // (raster/wide_grass.h), or one at a time; the bits are the same. Off by
-    // default while it is the slower of the two (docs/performance.md).
-    bool wide = false;
+    // The grass fragment stage's lanes (raster/wide_grass.h): 1, one
+    // fragment at a time (as trace does); 4 or 16, that many at once; 0,
+    // the fastest this machine runs (autoGrassLanes). The bits are the same.
+    int lanes = 0;
 };
 
 // Groups the wide fragment stage shaded, and those it shaded again lane by

@@ -1,7 +1,18 @@
+// One width of the wide fragment stage (raster/wide_grass.h): compiled once
+// per width, with TURF_LANES set (raster/CMakeLists.txt). Its entry points
+// live in turf::raster::widthN, the lane code in lanes::widthN and
+// wide::widthN.
+//
+// The 16-lane object is compiled for AVX-512 (-march=x86-64-v4), so it must
+// hold nothing that runs before the choice of width (no dynamic
+// initialisation) and nothing another object could take in its place (no
+// weak symbol outside its own namespaces: the linker keeps one copy of an
+// inline function, perhaps this one). tests/wide_isa_test.sh checks both.
+// That is why nothing here builds a std::string, and why the checks call
+// out to grass_lanes.cpp.
 #include "raster/wide_grass.h"
 
 #include "base/denormals.h"
-#include "base/error.h"
 #include "raster/wide_shaders.h"
 
 #ifdef TURF_LANES_TRACE
@@ -13,6 +24,7 @@
 // address and count, printed at exit for `addr2line -i -e BINARY ADDRESS`
 // (a -no-pie build names them directly).
 namespace turf::lanes {
+inline namespace TURF_LANES_NAMESPACE {
 namespace {
 struct DivergenceLog {
     std::mutex mutex;
@@ -31,15 +43,18 @@ void traceDivergence(void* where) {
     std::lock_guard<std::mutex> lock(log.mutex);
     ++log.count[where];
 }
+}  // namespace TURF_LANES_NAMESPACE
 }  // namespace turf::lanes
 #endif
 
 namespace turf::raster {
+namespace TURF_LANES_NAMESPACE {
 
 namespace sh = turf::shader;
 namespace wd = turf::wide;
 
-static_assert(kGrassLanes == lanes::kLanes, "raster/wide_grass.h: kGrassLanes");
+constexpr int kGrassLanes = lanes::kLanes;
+static_assert(kGrassLanes <= kMaxGrassLanes, "raster/wide_grass.h: kMaxGrassLanes");
 
 namespace {
 
@@ -66,8 +81,8 @@ wd::GrassSteps runSteps(const Frame& fr, const ShadowMap& sm, const sh::GrassPar
     return wd::grassSteps(in, p, TURF_GRASS_TEXTURES(fr.btf, sm));
 }
 
-wd::GrassFragment runFragment(const Frame& fr, const ShadowMap& sm, const sh::GrassParams& p,
-                              const wd::GrassInputs& in) {
+[[gnu::flatten]] wd::GrassFragment runFragment(const Frame& fr, const ShadowMap& sm, const sh::GrassParams& p,
+                                               const wd::GrassInputs& in) {
     return wd::grassFragment(in, p, TURF_GRASS_TEXTURES(fr.btf, sm));
 }
 
@@ -75,7 +90,7 @@ wd::GrassFragment runFragment(const Frame& fr, const ShadowMap& sm, const sh::Gr
 
 bool shadeGrassGroup(const Frame& fr, const ShadowMap& sm, const GrassUniforms& u, const sh::GrassInputs* in,
                      int n, sh::GrassFragment* out) {
-    TURF_CHECK(n >= 1 && n <= kGrassLanes, "a grass group holds 1 to kGrassLanes fragments");
+    if (n < 1 || n > kGrassLanes) grassGroupSizeInvalid(n, kGrassLanes);
     DenormalsFlushed denormals;
     lanes::divergence() = false;
     const wd::GrassFragment w = runFragment(fr, sm, u, laneInputs(in, n));
@@ -93,7 +108,7 @@ bool shadeGrassGroup(const Frame& fr, const ShadowMap& sm, const GrassUniforms& 
 
 bool shadeGrassStepsGroup(const Frame& fr, const ShadowMap& sm, const GrassUniforms& u,
                           const sh::GrassInputs* in, int n, std::array<float, sh::kGrassStepValues>* out) {
-    TURF_CHECK(n >= 1 && n <= kGrassLanes, "a grass group holds 1 to kGrassLanes fragments");
+    if (n < 1 || n > kGrassLanes) grassGroupSizeInvalid(n, kGrassLanes);
     DenormalsFlushed denormals;
     lanes::divergence() = false;
     const wd::GrassSteps s = runSteps(fr, sm, u, laneInputs(in, n));
@@ -112,4 +127,13 @@ bool shadeGrassStepsGroup(const Frame& fr, const ShadowMap& sm, const GrassUnifo
     return true;
 }
 
+const char* instructionSet() {
+#if defined(__AVX512F__)
+    return "x86-64-v4";
+#else
+    return "";
+#endif
+}
+
+}  // namespace TURF_LANES_NAMESPACE
 }  // namespace turf::raster

@@ -15,9 +15,6 @@
 #include <type_traits>
 
 #include <glm/glm.hpp>
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
 
 #include "shaders/glsl_cpu.h"
 #include "shaders/glsl_vectors.h"
@@ -31,6 +28,7 @@ struct IsVarying<lanes::Int> : std::true_type {};
 }  // namespace turf::glsl_vectors
 
 namespace turf::wide {
+inline namespace TURF_LANES_NAMESPACE {
 
 using glm::mat4;
 using glsl::isampler2D;
@@ -91,6 +89,35 @@ TURF_PRELUDE_BUILTINS(lanes)
 }
 #endif
 
+// One channel of every lane's texel: base[offset[l]], gathered where the
+// lanes fill one AVX2 or AVX-512 register; false where they do not.
+template <class Bits, class Element>
+[[gnu::always_inline]] inline bool gatherChannel(const Element* base, const lanes::IntBits& offset,
+                                                 Bits& out) {
+    static_assert(sizeof(Bits) == sizeof(offset) && sizeof(Element) == 4);
+#if defined(TURF_LANES_HAVE_AVX512)
+    if constexpr (sizeof(Bits) == 64) {
+        __m512i o;
+        std::memcpy(&o, &offset, 64);
+        const __m512i v = _mm512_i32gather_epi32(o, base, 4);
+        std::memcpy(&out, &v, 64);
+        return true;
+    }
+#endif
+#if defined(TURF_LANES_HAVE_AVX2)
+    if constexpr (sizeof(Bits) == 32) {
+        __m256i o;
+        std::memcpy(&o, &offset, 32);
+        const __m256i v = _mm256_i32gather_epi32(reinterpret_cast<const int*>(base), o, 4);
+        std::memcpy(&out, &v, 32);
+        return true;
+    }
+#endif
+    (void)base;
+    (void)out;
+    return false;
+}
+
 inline vec4 texelFetch(const glsl::FloatTexture& t, const ivec3& p, int) {
     lanes::IntBits index;
     if (fetchFast(t, p, index)) {
@@ -118,6 +145,33 @@ inline vec4 texelFetch(const glsl::FloatTexture& t, const ivec3& p, int) {
             r.z = Float(0.0f);
             r.w = Float(1.0f);
             return r;
+        }
+#endif
+        // Every lane the same texel (a coefficient row that the group's
+        // directions share): one load, broadcast.
+        if (!lanes::lanesDiffer(index)) {
+            const glm::vec4 v = glsl::fetchRgba(t, p.x.lane(0), p.y.lane(0), p.z.lane(0));
+            r.x = Float(v.x);
+            r.y = Float(v.y);
+            r.z = Float(v.z);
+            r.w = Float(v.w);
+            return r;
+        }
+#if defined(TURF_LANES_HAVE_AVX2)
+        // A gather per channel, by 32-bit float offsets where they fit.
+        if (std::size_t(t.width) * std::size_t(t.height) * std::size_t(t.depth) * std::size_t(t.channels) <=
+            std::size_t(0x7fffffff)) {
+            const lanes::IntBits offset = index * t.channels;
+            if (gatherChannel(t.texels, offset, r.x.v) && gatherChannel(t.texels + 1, offset, r.y.v)) {
+                if (t.channels == 4) {
+                    gatherChannel(t.texels + 2, offset, r.z.v);
+                    gatherChannel(t.texels + 3, offset, r.w.v);
+                } else {  // RG: (r, g, 0, 1), as GL reads it
+                    r.z = Float(0.0f);
+                    r.w = Float(1.0f);
+                }
+                return r;
+            }
         }
 #endif
         alignas(64) float c[4][kLanes];
@@ -167,6 +221,23 @@ inline ivec4 texelFetch(const glsl::IntTexture& t, const ivec2& p, int) {
         }
     }
 #endif
+#if defined(TURF_LANES_HAVE_AVX2)
+    {
+        using lanes::IntBits;
+        const IntBits x = p.x.v, y = p.y.v;
+        const IntBits inside = (x >= 0) & (y >= 0) & (x < t.width) & (y < t.height);
+        if (t.channels == 4 && !t.layersInnermost && !lanes::lanesDiffer(inside) && inside[0] != 0 &&
+            std::size_t(t.width) * std::size_t(t.height) * 4 <= std::size_t(0x7fffffff)) {
+            const IntBits offset = (y * t.width + x) * 4;
+            if (gatherChannel(t.texels, offset, r.x.v)) {
+                gatherChannel(t.texels + 1, offset, r.y.v);
+                gatherChannel(t.texels + 2, offset, r.z.v);
+                gatherChannel(t.texels + 3, offset, r.w.v);
+                return r;
+            }
+        }
+    }
+#endif
     for (int l = 0; l < kLanes; ++l) {
         const glm::ivec4 v = glsl::texelFetch(t, glm::ivec2(p.x.lane(l), p.y.lane(l)), 0);
         r.x.setLane(l, v.x);
@@ -177,4 +248,5 @@ inline ivec4 texelFetch(const glsl::IntTexture& t, const ivec2& p, int) {
     return r;
 }
 
+}  // namespace TURF_LANES_NAMESPACE
 }  // namespace turf::wide

@@ -21,13 +21,33 @@
 #include <cstdint>
 #include <cstring>
 #include <type_traits>
-#if defined(__SSE__)
-#include <xmmintrin.h>
+#if defined(__SSE2__)
+#include <immintrin.h>
+#endif
+// The instruction sets the lane code may use: the object's own target
+// (the 16-lane build is compiled for AVX-512, raster/CMakeLists.txt).
+#if defined(__AVX512F__)
+#define TURF_LANES_HAVE_AVX512 1
+#endif
+#if defined(__AVX2__)
+#define TURF_LANES_HAVE_AVX2 1
 #endif
 
-namespace turf::lanes {
+// The width is the build's: raster/ compiles the wide stage once per width
+// (TURF_LANES 4 for any x86-64, 16 for AVX-512; raster/wide_grass.cpp),
+// each in its own inline namespace, so that no two widths ever share a
+// symbol.
+#ifndef TURF_LANES
+#define TURF_LANES 4
+#endif
+#define TURF_LANES_NAMESPACE_OF(n) width##n
+#define TURF_LANES_NAMESPACE_EXPAND(n) TURF_LANES_NAMESPACE_OF(n)
+#define TURF_LANES_NAMESPACE TURF_LANES_NAMESPACE_EXPAND(TURF_LANES)
 
-inline constexpr int kLanes = 4;
+namespace turf::lanes {
+inline namespace TURF_LANES_NAMESPACE {
+
+inline constexpr int kLanes = TURF_LANES;
 
 using FloatBits = float __attribute__((vector_size(4 * kLanes)));
 using IntBits = std::int32_t __attribute__((vector_size(4 * kLanes)));
@@ -108,8 +128,8 @@ inline bool anyLaneOf(Bool b) {
 
 struct Float {
     FloatBits v;
-    Float() : v{} {}
-    Float(float f) : v(FloatBits{} + f) {}  // NOLINT: a uniform or a literal in lane form
+    constexpr Float() : v{} {}
+    constexpr Float(float f) : v(FloatBits{} + f) {}  // NOLINT: a uniform or a literal in lane form
     explicit Float(FloatBits bits) : v(bits) {}
     explicit Float(Int i);
     explicit Float(Bool b);
@@ -212,10 +232,23 @@ TURF_LANE_ARITH(Int, int, <<)
 inline IntBits safeDivisor(IntBits b) {
     return b - IntBits(b == 0);
 }
+// SIMD has no integer division: the lanes divide one at a time. The
+// shader's divisors are mostly one power of two for the group
+// (TOPOLOGY_WIDTH, the BTF's size), and there, with no lane negative, a
+// shift and a mask give exactly the quotient and the remainder.
+inline int uniformPowerOfTwoShift(IntBits a, IntBits b) {
+    const int d = b[0];
+    if (d <= 0 || (d & (d - 1)) != 0 || lanesDiffer(b) || anyBits(IntBits(a < 0))) return -1;
+    return __builtin_ctz(unsigned(d));
+}
 inline Int operator/(Int a, Int b) {
+    const int shift = uniformPowerOfTwoShift(a.v, b.v);
+    if (shift >= 0) return Int(a.v >> shift);
     return Int(a.v / safeDivisor(b.v));
 }
 inline Int operator%(Int a, Int b) {
+    const int shift = uniformPowerOfTwoShift(a.v, b.v);
+    if (shift >= 0) return Int(a.v & ((1 << shift) - 1));
     return Int(a.v % safeDivisor(b.v));
 }
 inline Int operator/(Int a, int b) {
@@ -253,6 +286,15 @@ inline Float abs(Float x) {
 // the scalar one.
 inline Float sqrt(Float x) {
     Float r;
+#if defined(TURF_LANES_HAVE_AVX512)
+    if constexpr (kLanes == 16) {
+        __m512 q;
+        std::memcpy(&q, &x.v, sizeof q);
+        q = _mm512_sqrt_ps(q);
+        std::memcpy(&r.v, &q, sizeof q);
+        return r;
+    }
+#endif
 #if defined(__SSE__)
     if constexpr (kLanes % 4 == 0) {
         for (int l = 0; l < kLanes; l += 4) {
@@ -267,15 +309,36 @@ inline Float sqrt(Float x) {
     for (int l = 0; l < kLanes; ++l) r.v[l] = std::sqrt(x.v[l]);
     return r;
 }
+// floor and ceil round exactly (no result is ever inexact), NaN stays NaN:
+// the packed rounding is the scalar function's.
 inline Float floor(Float x) {
     Float r;
+#if defined(TURF_LANES_HAVE_AVX512)
+    if constexpr (kLanes == 16) {
+        __m512 q;
+        std::memcpy(&q, &x.v, sizeof q);
+        q = _mm512_roundscale_ps(q, _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC);
+        std::memcpy(&r.v, &q, sizeof q);
+        return r;
+    }
+#endif
     for (int l = 0; l < kLanes; ++l) r.v[l] = std::floor(x.v[l]);
     return r;
 }
 inline Float ceil(Float x) {
     Float r;
+#if defined(TURF_LANES_HAVE_AVX512)
+    if constexpr (kLanes == 16) {
+        __m512 q;
+        std::memcpy(&q, &x.v, sizeof q);
+        q = _mm512_roundscale_ps(q, _MM_FROUND_TO_POS_INF | _MM_FROUND_NO_EXC);
+        std::memcpy(&r.v, &q, sizeof q);
+        return r;
+    }
+#endif
     for (int l = 0; l < kLanes; ++l) r.v[l] = std::ceil(x.v[l]);
     return r;
 }
 
+}  // namespace TURF_LANES_NAMESPACE
 }  // namespace turf::lanes

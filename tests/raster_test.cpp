@@ -1,7 +1,9 @@
 // Rasterization rules (docs/design.md §8): fill rule, watertight coverage,
 // degenerate input, clipping, perspective-correct interpolation.
+#include <algorithm>
 #include <cmath>
 #include <random>
+#include <utility>
 
 #include <gtest/gtest.h>
 
@@ -234,4 +236,46 @@ TEST(Raster, FramebufferDepthTestAndDiscard) {
         for (const auto& c : fb.color) EXPECT_EQ(c, glm::vec4(1, 0, 0, 1));
         for (float d : fb.depth) EXPECT_FLOAT_EQ(d, 0.25f);
     }
+}
+
+TEST(Raster, GroupsSpanTrianglesAndEachPixelSeesItsFragmentsInOrder) {
+    // One draw: a near 3 x 3 quad, the same quad farther, then one beside
+    // them. Groups run across triangles (the near quad's two triangles are
+    // shaded together), but a fragment at a pixel the group holds sends it
+    // on first, so the far quad meets the near one's depth and is rejected
+    // early, every fragment of it, as one fragment at a time would be.
+    struct Counting : FragmentProgram {
+        mutable int shaded = 0, largestGroup = 0;
+        bool shade(FragmentContext& f) const override {
+            f.fragColor = glm::vec4(1);
+            ++shaded;
+            return true;
+        }
+        void shadeGroup(FragmentContext* f, int n, bool* keep) const override {
+            largestGroup = std::max(largestGroup, n);
+            FragmentProgram::shadeGroup(f, n, keep);
+        }
+        bool writesDepth() const override { return false; }
+    };
+    const int W = 16, H = 16;
+    Counting prog;
+    Draw d;
+    d.program = &prog;
+    auto quad = [&](float x0, float z) {
+        const auto base = std::uint32_t(d.vertices.size());
+        for (auto [x, y] : {std::pair{x0, 0.0f}, {x0 + 3, 0.0f}, {x0 + 3, 3.0f}, {x0, 3.0f}})
+            d.vertices.push_back(win(x, y, W, H, z));
+        for (std::uint32_t i : {0u, 1u, 2u, 0u, 2u, 3u}) d.indices.push_back(base + i);
+    };
+    quad(0, -0.5f);
+    quad(0, 0.5f);
+    quad(8, 0.5f);
+    Framebuffer fb(W, H, glm::vec4(0));
+    RasterStats stats;
+    rasterize(fb, {d}, &stats);
+    EXPECT_EQ(stats.fragmentsShaded, 18u);
+    EXPECT_EQ(stats.fragmentsEarlyRejected, 9u);
+    EXPECT_EQ(prog.shaded, 18);
+    EXPECT_GE(prog.largestGroup, 9);  // both triangles of a quad in one group
+    EXPECT_FLOAT_EQ(fb.depth[0], 0.25f);
 }

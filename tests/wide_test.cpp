@@ -27,8 +27,22 @@ struct WideCheck {
     std::size_t fragments = 0, groups = 0, diverged = 0, valuesDiffering = 0;
 };
 
-// Every captured grass fragment, in groups of kGrassLanes in pixel order.
-WideCheck checkSteps(const Frame& f) {
+// The widths built that this machine runs; the others are named as
+// skipped, with why (a 16-lane build on a CPU without AVX-512).
+std::vector<int> runnableWidths() {
+    std::vector<int> out;
+    for (int lanes : raster::kGrassLaneWidths) {
+        std::string why;
+        if (raster::grassLanesRun(lanes, &why))
+            out.push_back(lanes);
+        else
+            std::printf("%d lanes: not run here: %s\n", lanes, why.c_str());
+    }
+    return out;
+}
+
+// Every captured grass fragment, in groups of `lanes` in pixel order.
+WideCheck checkSteps(const Frame& f, int lanes) {
     raster::RenderOptions o;
     o.captureGrass = true;
     const raster::RenderOutput r = raster::renderCpu(f, o);
@@ -39,11 +53,11 @@ WideCheck checkSteps(const Frame& f) {
             in.push_back(raster::capturedInputs(r.fb, p));
     WideCheck c;
     c.fragments = in.size();
-    std::array<float, sh::kGrassStepValues> wide[raster::kGrassLanes];
-    for (std::size_t i = 0; i < in.size(); i += raster::kGrassLanes) {
-        const int n = int(std::min<std::size_t>(raster::kGrassLanes, in.size() - i));
+    std::array<float, sh::kGrassStepValues> wide[raster::kMaxGrassLanes];
+    for (std::size_t i = 0; i < in.size(); i += std::size_t(lanes)) {
+        const int n = int(std::min<std::size_t>(std::size_t(lanes), in.size() - i));
         ++c.groups;
-        if (!raster::shadeGrassStepsGroup(f, r.shadowMap, r.captureUniforms, &in[i], n, wide)) {
+        if (!raster::shadeGrassStepsGroup(lanes, f, r.shadowMap, r.captureUniforms, &in[i], n, wide)) {
             ++c.diverged;
             continue;
         }
@@ -52,7 +66,7 @@ WideCheck checkSteps(const Frame& f) {
             for (int k = 0; k < sh::kGrassStepValues; ++k)
                 if (!test::sameBits(scalar[k], wide[l][k])) {
                     if (c.valuesDiffering++ < 5)
-                        std::printf("fragment %zu: %s scalar %a wide %a\n", i + l,
+                        std::printf("%d lanes, fragment %zu: %s scalar %a wide %a\n", lanes, i + l,
                                     raster::grassStepValues()[k].name, double(scalar[k]), double(wide[l][k]));
                 }
         }
@@ -62,39 +76,57 @@ WideCheck checkSteps(const Frame& f) {
 
 }  // namespace
 
-// Every test scene's captured fragments, grouped sixteen at a time in pixel
+// The 4-lane width runs on every x86-64; 16 lanes where AVX-512 does.
+TEST(Wide, TheBaselineWidthRunsEverywhere) {
+    EXPECT_TRUE(raster::grassLanesRun(1));
+    EXPECT_TRUE(raster::grassLanesRun(4));
+    EXPECT_FALSE(raster::grassLanesRun(8));
+    const int lanes = raster::autoGrassLanes();
+    EXPECT_TRUE(lanes == 1 || lanes == 16) << lanes;
+    EXPECT_TRUE(raster::grassLanesRun(lanes));
+}
+
+// Every test scene's captured fragments, grouped at each width in pixel
 // order: all 46 step values to the bit. No group diverges on these scenes:
 // a lane-varying `if` added to the shader without pick() shows here (it
 // costs speed, not bits).
 TEST(Wide, EveryStepValueOfEveryFragmentIsTheScalarBits) {
-    for (const std::string& name : test::allScenes()) {
-        const Frame f = test::loadFrame(name);
-        const WideCheck c = checkSteps(f);
-        std::printf("%-18s %7zu fragments, %5zu groups, %5zu diverged (%.1f %%)\n", name.c_str(), c.fragments,
-                    c.groups, c.diverged, c.groups ? 100.0 * c.diverged / c.groups : 0.0);
-        EXPECT_EQ(c.valuesDiffering, 0u) << name;
-        EXPECT_GT(c.fragments, 0u) << name;
-        EXPECT_EQ(c.diverged, 0u) << name << ": a lane-varying branch in the shader (shaders/lanes.glsl)";
+    for (int lanes : runnableWidths()) {
+        for (const std::string& name : test::allScenes()) {
+            const Frame f = test::loadFrame(name);
+            const WideCheck c = checkSteps(f, lanes);
+            std::printf("%2d lanes %-18s %7zu fragments, %5zu groups, %5zu diverged (%.1f %%)\n", lanes,
+                        name.c_str(), c.fragments, c.groups, c.diverged,
+                        c.groups ? 100.0 * c.diverged / c.groups : 0.0);
+            EXPECT_EQ(c.valuesDiffering, 0u) << name << ", " << lanes << " lanes";
+            EXPECT_GT(c.fragments, 0u) << name;
+            EXPECT_EQ(c.diverged, 0u) << name << ", " << lanes
+                                      << " lanes: a lane-varying branch in the shader (shaders/lanes.glsl)";
+        }
     }
 }
 
 // The whole render, wide against one fragment at a time: the same bytes,
 // and the counts say the wide stage ran.
 TEST(Wide, RendersAreByteIdenticalToOneFragmentAtATime) {
-    for (const std::string& name : test::allScenes()) {
-        const Frame f = test::loadFrame(name);
-        raster::RenderOptions wide, scalar;
-        wide.wide = true;
-        scalar.wide = false;
-        const raster::RenderOutput a = raster::renderCpu(f, wide);
-        const raster::RenderOutput b = raster::renderCpu(f, scalar);
-        ASSERT_EQ(a.fb.color.size(), b.fb.color.size());
-        EXPECT_EQ(std::memcmp(a.fb.color.data(), b.fb.color.data(), a.fb.color.size() * sizeof(glm::vec4)), 0)
-            << name;
-        EXPECT_EQ(std::memcmp(a.fb.depth.data(), b.fb.depth.data(), a.fb.depth.size() * sizeof(float)), 0)
-            << name;
-        EXPECT_GT(a.grassGroups.groups, a.grassFragments / raster::kGrassLanes) << name;
-        EXPECT_EQ(b.grassGroups.groups, 0u) << name;
+    for (int lanes : runnableWidths()) {
+        for (const std::string& name : test::allScenes()) {
+            const Frame f = test::loadFrame(name);
+            raster::RenderOptions wide, scalar;
+            wide.lanes = lanes;
+            scalar.lanes = 1;
+            const raster::RenderOutput a = raster::renderCpu(f, wide);
+            const raster::RenderOutput b = raster::renderCpu(f, scalar);
+            ASSERT_EQ(a.fb.color.size(), b.fb.color.size());
+            EXPECT_EQ(
+                std::memcmp(a.fb.color.data(), b.fb.color.data(), a.fb.color.size() * sizeof(glm::vec4)), 0)
+                << name << ", " << lanes << " lanes";
+            EXPECT_EQ(std::memcmp(a.fb.depth.data(), b.fb.depth.data(), a.fb.depth.size() * sizeof(float)), 0)
+                << name << ", " << lanes << " lanes";
+            EXPECT_GE(a.grassGroups.groups * std::uint64_t(lanes), a.grassFragments) << name;
+            EXPECT_GT(a.grassGroups.groups, 0u) << name;
+            EXPECT_EQ(b.grassGroups.groups, 0u) << name;
+        }
     }
 }
 
@@ -174,36 +206,39 @@ TEST(Wide, FuzzedInputsUnderEveryEffectAreTheScalarBits) {
          }},
     };
     std::size_t groups = 0, diverged = 0;
-    for (const Variant& v : variants) {
-        const Frame f = test::loadFrame(v.scene);
-        const raster::ShadowMap sm = raster::renderShadowMap(f);
-        GrassUniforms p = f.grass;
-        v.tweak(p);
-        const std::vector<sh::GrassInputs> in = fuzzedInputs(f, 17u, 2048);
-        std::array<float, sh::kGrassStepValues> wide[raster::kGrassLanes];
-        sh::GrassFragment out[raster::kGrassLanes];
-        std::size_t differing = 0;
-        for (std::size_t i = 0; i < in.size(); i += raster::kGrassLanes) {
-            const int n = int(std::min<std::size_t>(raster::kGrassLanes, in.size() - i));
-            ++groups;
-            if (!raster::shadeGrassGroup(f, sm, p, &in[i], n, out)) ++diverged;
-            const bool stepsWide = raster::shadeGrassStepsGroup(f, sm, p, &in[i], n, wide);
-            for (int l = 0; l < n; ++l) {
-                const sh::GrassFragment s = raster::shadeGrass(f, sm, p, in[i + l]);
-                for (int k = 0; k < 4; ++k) differing += !test::sameBits(s.color[k], out[l].color[k]);
-                differing += !test::sameBits(s.depth, out[l].depth);
-                differing += s.keep != out[l].keep;
-                if (!stepsWide) continue;
-                const auto steps = raster::shadeGrassSteps(f, sm, p, in[i + l]);
-                for (int k = 0; k < sh::kGrassStepValues; ++k) {
-                    if (test::sameBits(steps[k], wide[l][k])) continue;
-                    if (differing++ < 5)
-                        std::printf("%s fragment %zu: %s scalar %a wide %a\n", v.scene, i + l,
-                                    raster::grassStepValues()[k].name, double(steps[k]), double(wide[l][k]));
+    for (int lanes : runnableWidths()) {
+        for (const Variant& v : variants) {
+            const Frame f = test::loadFrame(v.scene);
+            const raster::ShadowMap sm = raster::renderShadowMap(f);
+            GrassUniforms p = f.grass;
+            v.tweak(p);
+            const std::vector<sh::GrassInputs> in = fuzzedInputs(f, 17u, 2048);
+            std::array<float, sh::kGrassStepValues> wide[raster::kMaxGrassLanes];
+            sh::GrassFragment out[raster::kMaxGrassLanes];
+            std::size_t differing = 0;
+            for (std::size_t i = 0; i < in.size(); i += std::size_t(lanes)) {
+                const int n = int(std::min<std::size_t>(std::size_t(lanes), in.size() - i));
+                ++groups;
+                if (!raster::shadeGrassGroup(lanes, f, sm, p, &in[i], n, out)) ++diverged;
+                const bool stepsWide = raster::shadeGrassStepsGroup(lanes, f, sm, p, &in[i], n, wide);
+                for (int l = 0; l < n; ++l) {
+                    const sh::GrassFragment s = raster::shadeGrass(f, sm, p, in[i + l]);
+                    for (int k = 0; k < 4; ++k) differing += !test::sameBits(s.color[k], out[l].color[k]);
+                    differing += !test::sameBits(s.depth, out[l].depth);
+                    differing += s.keep != out[l].keep;
+                    if (!stepsWide) continue;
+                    const auto steps = raster::shadeGrassSteps(f, sm, p, in[i + l]);
+                    for (int k = 0; k < sh::kGrassStepValues; ++k) {
+                        if (test::sameBits(steps[k], wide[l][k])) continue;
+                        if (differing++ < 5)
+                            std::printf("%d lanes, %s fragment %zu: %s scalar %a wide %a\n", lanes, v.scene,
+                                        i + l, raster::grassStepValues()[k].name, double(steps[k]),
+                                        double(wide[l][k]));
+                    }
                 }
             }
+            EXPECT_EQ(differing, 0u) << v.scene << ", " << lanes << " lanes";
         }
-        EXPECT_EQ(differing, 0u) << v.scene;
     }
     std::printf("%zu fuzzed groups, %zu diverged\n", groups, diverged);
 }
@@ -256,4 +291,30 @@ TEST(Wide, LaneOperationsAreGlmsScalarOnes) {
     const Int quotient = Int(12) / mixed;  // lanes dividing by zero are discarded, never trap
     EXPECT_EQ(quotient.lane(3), 12);
     EXPECT_FALSE(lanes::divergence());
+    // Division by one power of two for the whole group is a shift and a
+    // mask where no lane is negative; C++'s truncation where one is.
+    const int dividends[] = {0, 1, 1023, 1024, 1025, 70000, -1, -1025};
+    for (int d : {1, 2, 64, 1024, 3, 100}) {
+        for (int first = 0; first < 2; ++first) {
+            Int a;
+            for (int l = 0; l < lanes::kLanes; ++l) a.setLane(l, dividends[(first * 4 + l) % 8]);
+            const Int div = a / d, rem = a % d, wrapped = (a + d) % Int(d);
+            for (int l = 0; l < lanes::kLanes; ++l) {
+                EXPECT_EQ(div.lane(l), a.lane(l) / d) << a.lane(l) << " / " << d;
+                EXPECT_EQ(rem.lane(l), a.lane(l) % d) << a.lane(l) << " % " << d;
+                EXPECT_EQ(wrapped.lane(l), (a.lane(l) + d) % d) << a.lane(l) << " wrapped by " << d;
+            }
+        }
+    }
+    // floor and ceil, exact, NaN and signed zeros kept.
+    Float f;
+    const float roundings[] = {-0.0f, 0.5f, -0.5f, 2.0f, -2.5f, 1e30f, nan, 8388607.5f};
+    for (int l = 0; l < lanes::kLanes; ++l) f.setLane(l, roundings[l % 8]);
+    const Float fl = wide::floor(f), ce = wide::ceil(f);
+    for (int l = 0; l < lanes::kLanes; ++l) {
+        EXPECT_EQ(std::bit_cast<std::uint32_t>(fl.lane(l)),
+                  std::bit_cast<std::uint32_t>(std::floor(f.lane(l))));
+        EXPECT_EQ(std::bit_cast<std::uint32_t>(ce.lane(l)),
+                  std::bit_cast<std::uint32_t>(std::ceil(f.lane(l))));
+    }
 }

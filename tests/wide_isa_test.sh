@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# The 16-lane object of the wide fragment stage (raster/wide_grass.cpp) is
+# compiled for AVX-512, so nothing in it may run before grass_lanes.cpp has
+# asked the CPU, and no symbol of it may stand in for another object's:
+#   - no dynamic initialisation (a static initialiser runs at start-up, on
+#     any CPU);
+#   - no global or weak symbol outside its own namespaces (the linker keeps
+#     one copy of an inline function or template, perhaps this object's).
+# And it is what the docs say: AVX-512 code where GCC built it for x86-64.
+#   wide_isa_test.sh OBJECT EXPECT_AVX512(0|1)
+set -euo pipefail
+obj="$1"
+expect_avx512="$2"
+fail=0
+if objdump -h "$obj" | grep -qE '\.init_array|\.ctors'; then
+  echo "FAIL: $obj has a static initialiser:"
+  nm -C "$obj" | grep -E '_GLOBAL__sub_I|__static_initialization' || true
+  fail=1
+fi
+# Defined symbols that other objects can see: T/W/V/u/D/B/R (upper case,
+# plus u for unique globals). DW.ref.__gxx_personality_v0 is the exception
+# tables' pointer to the C++ runtime, data the same in every object.
+foreign=$(nm -C --defined-only "$obj" | awk '$2 ~ /^[TWVuDBRGS]$/' | grep -v 'DW\.ref\.__gxx_personality_v0' |
+  grep -v '::width16::' || true)
+if [ -n "$foreign" ]; then
+  echo "FAIL: $obj defines symbols outside its width16 namespaces (another object could link to them):"
+  echo "$foreign"
+  fail=1
+fi
+zmm=$(objdump -d --no-show-raw-insn "$obj" | grep -c '%zmm' || true)
+echo "$obj: $zmm instructions on zmm registers"
+if [ "$expect_avx512" = 1 ] && [ "$zmm" -eq 0 ]; then
+  echo "FAIL: the 16-lane object was to be compiled for AVX-512 and holds no AVX-512 code"
+  fail=1
+fi
+[ "$fail" = 0 ] && echo "ok: nothing runs or links outside width16"
+exit "$fail"
