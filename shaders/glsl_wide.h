@@ -118,6 +118,38 @@ template <class Bits, class Element>
     return false;
 }
 
+#if defined(TURF_LANES_HAVE_AVX512)
+// Sixteen lanes' 4-channel texels (q + 4 index[l], floats or ints, moved as
+// bits): sixteen 128-bit loads and a transposition, cheaper than four
+// gathers. The loads are placed so that no lane needs moving across
+// 128-bit lanes: register a holds texels 0, 4, 8, 12, b 1, 5, 9, 13, ...,
+// so each 128-bit lane i transposes texels 4i .. 4i+3 in place.
+template <class Bits>
+[[gnu::always_inline]] inline void loadTransposed16(const void* texels, const lanes::IntBits& index, Bits& x,
+                                                    Bits& y, Bits& z, Bits& w) {
+    static_assert(sizeof(Bits) == 64);
+    const float* q = static_cast<const float*>(texels);
+    auto at = [&](int l) { return _mm_loadu_ps(q + std::size_t(index[l]) * 4); };
+    auto four = [&](int first) {
+        __m512 v = _mm512_castps128_ps512(at(first));
+        v = _mm512_insertf32x4(v, at(first + 4), 1);
+        v = _mm512_insertf32x4(v, at(first + 8), 2);
+        return _mm512_insertf32x4(v, at(first + 12), 3);
+    };
+    const __m512 a = four(0), b = four(1), c = four(2), d = four(3);
+    const __m512 ab0 = _mm512_unpacklo_ps(a, b), ab1 = _mm512_unpackhi_ps(a, b);  // a.x b.x a.y b.y | z, w
+    const __m512 cd0 = _mm512_unpacklo_ps(c, d), cd1 = _mm512_unpackhi_ps(c, d);
+    const __m512 xs = _mm512_shuffle_ps(ab0, cd0, _MM_SHUFFLE(1, 0, 1, 0));  // a.x b.x c.x d.x
+    const __m512 ys = _mm512_shuffle_ps(ab0, cd0, _MM_SHUFFLE(3, 2, 3, 2));
+    const __m512 zs = _mm512_shuffle_ps(ab1, cd1, _MM_SHUFFLE(1, 0, 1, 0));
+    const __m512 ws = _mm512_shuffle_ps(ab1, cd1, _MM_SHUFFLE(3, 2, 3, 2));
+    std::memcpy(&x, &xs, 64);
+    std::memcpy(&y, &ys, 64);
+    std::memcpy(&z, &zs, 64);
+    std::memcpy(&w, &ws, 64);
+}
+#endif
+
 inline vec4 texelFetch(const glsl::FloatTexture& t, const ivec3& p, int) {
     lanes::IntBits index;
     if (fetchFast(t, p, index)) {
@@ -157,6 +189,14 @@ inline vec4 texelFetch(const glsl::FloatTexture& t, const ivec3& p, int) {
             r.w = Float(v.w);
             return r;
         }
+#if defined(TURF_LANES_HAVE_AVX512)
+        if constexpr (kLanes == 16) {
+            if (t.channels == 4) {
+                loadTransposed16(t.texels, index, r.x.v, r.y.v, r.z.v, r.w.v);
+                return r;
+            }
+        }
+#endif
 #if defined(TURF_LANES_HAVE_AVX2)
         // A gather per channel, by 32-bit float offsets where they fit.
         if (std::size_t(t.width) * std::size_t(t.height) * std::size_t(t.depth) * std::size_t(t.channels) <=
@@ -228,6 +268,20 @@ inline ivec4 texelFetch(const glsl::IntTexture& t, const ivec2& p, int) {
         const IntBits inside = (x >= 0) & (y >= 0) & (x < t.width) & (y < t.height);
         if (t.channels == 4 && !t.layersInnermost && !lanes::lanesDiffer(inside) && inside[0] != 0 &&
             std::size_t(t.width) * std::size_t(t.height) * 4 <= std::size_t(0x7fffffff)) {
+            if (!lanes::lanesDiffer(x) && !lanes::lanesDiffer(y)) {  // one texel: a load, broadcast
+                const glm::ivec4 v = glsl::texelFetch(t, glm::ivec2(x[0], y[0]), 0);
+                r.x = Int(v.x);
+                r.y = Int(v.y);
+                r.z = Int(v.z);
+                r.w = Int(v.w);
+                return r;
+            }
+#if defined(TURF_LANES_HAVE_AVX512)
+            if constexpr (kLanes == 16) {
+                loadTransposed16(t.texels, y * t.width + x, r.x.v, r.y.v, r.z.v, r.w.v);
+                return r;
+            }
+#endif
             const IntBits offset = (y * t.width + x) * 4;
             if (gatherChannel(t.texels, offset, r.x.v)) {
                 gatherChannel(t.texels + 1, offset, r.y.v);
