@@ -13,8 +13,12 @@ namespace {
 
 // Whether this CPU (and its OS, which must save the wider registers) runs
 // code compiled for `isa`, an -march level; "" is the build's own.
+// TURF_LANES_BASELINE=1 answers as a CPU with the build's own instruction
+// set alone would: how the tests check, on any machine, what a CPU
+// without AVX-512 gets.
 bool cpuRuns(const std::string& isa) {
     if (isa.empty()) return true;
+    if (const char* e = std::getenv("TURF_LANES_BASELINE"); e && *e && std::string(e) != "0") return false;
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
     __builtin_cpu_init();
     if (isa == "x86-64-v4") return __builtin_cpu_supports("x86-64-v4");

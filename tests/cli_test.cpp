@@ -4,8 +4,11 @@
 // scene file and field that led to a bad asset. Each runs the real binary.
 #include <sys/wait.h>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -112,6 +115,33 @@ TEST(Cli, EveryUserErrorExitsOne) {
         EXPECT_EQ(r.status, 1) << r.output;
         EXPECT_EQ(r.output.rfind("turf: ", 0), 0u) << "one line starting turf: " << r.output;
     }
+}
+
+// The lanes: a width the CPU lacks is refused by name before any work, and
+// auto falls back to one fragment at a time, the same bytes
+// (TURF_LANES_BASELINE=1 plays a CPU without AVX-512).
+TEST(Cli, LanesTheCpuLacksAreRefusedAndAutoFallsBack) {
+    const fs::path a = scratch("lanes_auto.png"), b = scratch("lanes_baseline.png"),
+                   c = scratch("lanes_16.png");
+    Outcome fast = runTurf({"render", scene("flat_top"), "-o", a.string()});
+    ASSERT_EQ(fast.status, 0) << fast.output;
+    ASSERT_EQ(setenv("TURF_LANES_BASELINE", "1", 1), 0);
+    Outcome slow = runTurf({"render", scene("flat_top"), "-o", b.string()});
+    Outcome refused = runTurf({"render", scene("flat_top"), "--lanes", "16", "-o", c.string()});
+    unsetenv("TURF_LANES_BASELINE");
+    ASSERT_EQ(slow.status, 0) << slow.output;
+    EXPECT_EQ(slow.output.find("lanes,"), std::string::npos) << "one fragment at a time: " << slow.output;
+    std::ifstream fa(a, std::ios::binary), fb(b, std::ios::binary);
+    const std::string bytesA((std::istreambuf_iterator<char>(fa)), {}),
+        bytesB((std::istreambuf_iterator<char>(fb)), {});
+    EXPECT_FALSE(bytesA.empty());
+    EXPECT_EQ(bytesA, bytesB) << "auto's width changes no byte";
+    EXPECT_EQ(refused.status, 1) << refused.output;
+    EXPECT_NE(refused.output.find("--lanes"), std::string::npos) << refused.output;
+    EXPECT_NE(refused.output.find("AVX-512"), std::string::npos) << refused.output;
+    EXPECT_FALSE(fs::exists(c)) << "nothing written";
+    Outcome odd = runTurf({"render", scene("flat_top"), "--lanes", "8", "-o", c.string()});
+    EXPECT_EQ(odd.status, 1) << odd.output;
 }
 
 TEST(Cli, DidYouMeanForCommandsAndOptions) {
