@@ -89,6 +89,17 @@ TURF_PRELUDE_BUILTINS(lanes)
 }
 #endif
 
+// A texel every lane reads: its four channels in every lane.
+template <class V, class Texel>
+[[gnu::always_inline]] inline V broadcast(const Texel& v) {
+    V r;
+    r.x = v.x;
+    r.y = v.y;
+    r.z = v.z;
+    r.w = v.w;
+    return r;
+}
+
 // One channel of every lane's texel: base[offset[l]], gathered where the
 // lanes fill one AVX2 or AVX-512 register; false where they do not.
 template <class Bits, class Element>
@@ -181,14 +192,8 @@ inline vec4 texelFetch(const glsl::FloatTexture& t, const ivec3& p, int) {
 #endif
         // Every lane the same texel (a coefficient row that the group's
         // directions share): one load, broadcast.
-        if (!lanes::lanesDiffer(index)) {
-            const glm::vec4 v = glsl::fetchRgba(t, p.x.lane(0), p.y.lane(0), p.z.lane(0));
-            r.x = Float(v.x);
-            r.y = Float(v.y);
-            r.z = Float(v.z);
-            r.w = Float(v.w);
-            return r;
-        }
+        if (!lanes::lanesDiffer(index))
+            return broadcast<vec4>(glsl::fetchRgba(t, p.x.lane(0), p.y.lane(0), p.z.lane(0)));
 #if defined(TURF_LANES_HAVE_AVX512)
         if constexpr (kLanes == 16) {
             if (t.channels == 4) {
@@ -268,14 +273,8 @@ inline ivec4 texelFetch(const glsl::IntTexture& t, const ivec2& p, int) {
         const IntBits inside = (x >= 0) & (y >= 0) & (x < t.width) & (y < t.height);
         if (t.channels == 4 && !t.layersInnermost && !lanes::lanesDiffer(inside) && inside[0] != 0 &&
             std::size_t(t.width) * std::size_t(t.height) * 4 <= std::size_t(0x7fffffff)) {
-            if (!lanes::lanesDiffer(x) && !lanes::lanesDiffer(y)) {  // one texel: a load, broadcast
-                const glm::ivec4 v = glsl::texelFetch(t, glm::ivec2(x[0], y[0]), 0);
-                r.x = Int(v.x);
-                r.y = Int(v.y);
-                r.z = Int(v.z);
-                r.w = Int(v.w);
-                return r;
-            }
+            if (!lanes::lanesDiffer(x) && !lanes::lanesDiffer(y))  // one texel: a load, broadcast
+                return broadcast<ivec4>(glsl::texelFetch(t, glm::ivec2(x[0], y[0]), 0));
 #if defined(TURF_LANES_HAVE_AVX512)
             if constexpr (kLanes == 16) {
                 loadTransposed16(t.texels, y * t.width + x, r.x.v, r.y.v, r.z.v, r.w.v);

@@ -310,35 +310,38 @@ inline Float sqrt(Float x) {
     return r;
 }
 // floor and ceil round exactly (no result is ever inexact), NaN stays NaN:
-// the packed rounding is the scalar function's.
-inline Float floor(Float x) {
+// the packed rounding (mode: _MM_FROUND_TO_NEG_INF or _POS_INF) is the
+// scalar function's.
+template <int Mode>
+inline Float roundedLanes(Float x, float (*scalar)(float)) {
     Float r;
 #if defined(TURF_LANES_HAVE_AVX512)
     if constexpr (kLanes == 16) {
         __m512 q;
         std::memcpy(&q, &x.v, sizeof q);
-        q = _mm512_roundscale_ps(q, _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC);
+        q = _mm512_roundscale_ps(q, Mode | _MM_FROUND_NO_EXC);
         std::memcpy(&r.v, &q, sizeof q);
         return r;
     }
 #endif
-    for (int l = 0; l < kLanes; ++l) r.v[l] = std::floor(x.v[l]);
+    for (int l = 0; l < kLanes; ++l) r.v[l] = scalar(x.v[l]);
     return r;
+}
+#if defined(__SSE2__)
+inline Float floor(Float x) {
+    return roundedLanes<_MM_FROUND_TO_NEG_INF>(x, [](float f) { return std::floor(f); });
 }
 inline Float ceil(Float x) {
-    Float r;
-#if defined(TURF_LANES_HAVE_AVX512)
-    if constexpr (kLanes == 16) {
-        __m512 q;
-        std::memcpy(&q, &x.v, sizeof q);
-        q = _mm512_roundscale_ps(q, _MM_FROUND_TO_POS_INF | _MM_FROUND_NO_EXC);
-        std::memcpy(&r.v, &q, sizeof q);
-        return r;
-    }
-#endif
-    for (int l = 0; l < kLanes; ++l) r.v[l] = std::ceil(x.v[l]);
-    return r;
+    return roundedLanes<_MM_FROUND_TO_POS_INF>(x, [](float f) { return std::ceil(f); });
 }
+#else
+inline Float floor(Float x) {
+    return roundedLanes<0>(x, [](float f) { return std::floor(f); });
+}
+inline Float ceil(Float x) {
+    return roundedLanes<0>(x, [](float f) { return std::ceil(f); });
+}
+#endif
 
 }  // namespace TURF_LANES_NAMESPACE
 }  // namespace turf::lanes
