@@ -110,7 +110,7 @@ void addRenderCommands(CLI::App& app, SetRun setRun) {
                 throw InputError("turf render", "-o", "give -o out.png and/or --exr out.exr");
             Scene s = readScene(scene);
             if (samples > 0) s.camera.samples = samples;
-            if (backend == "gl" && lanes != "auto")
+            if (backend == "gl" && lanes != "auto" && lanes != "1")
                 throw InputError("turf render", "--lanes",
                                  "is the CPU oracle's; GL shades as the driver does");
             const int n = lanes == "auto" ? 0 : std::stoi(lanes);

@@ -11,14 +11,18 @@ namespace turf::raster {
 
 namespace {
 
+// TURF_LANES_BASELINE=1 answers as a CPU without AVX-512 would (16 lanes
+// do not run, whatever they were compiled for): how the tests check, on
+// any machine, what such a CPU gets.
+bool playingBaseline() {
+    const char* e = std::getenv("TURF_LANES_BASELINE");
+    return e && *e && std::string(e) != "0";
+}
+
 // Whether this CPU (and its OS, which must save the wider registers) runs
 // code compiled for `isa`, an -march level; "" is the build's own.
-// TURF_LANES_BASELINE=1 answers as a CPU with the build's own instruction
-// set alone would: how the tests check, on any machine, what a CPU
-// without AVX-512 gets.
 bool cpuRuns(const std::string& isa) {
     if (isa.empty()) return true;
-    if (const char* e = std::getenv("TURF_LANES_BASELINE"); e && *e && std::string(e) != "0") return false;
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
     __builtin_cpu_init();
     if (isa == "x86-64-v4") return __builtin_cpu_supports("x86-64-v4");
@@ -26,8 +30,11 @@ bool cpuRuns(const std::string& isa) {
     return false;
 }
 
+// The instruction set each width was compiled for, from the build
+// (raster/CMakeLists.txt), so that nothing of a wider object is called to
+// learn it.
 const char* instructionSetOf(int lanes) {
-    return lanes == 16 ? width16::instructionSet() : width4::instructionSet();
+    return lanes == 16 ? TURF_WIDTH16_ISA : "";
 }
 
 }  // namespace
@@ -44,6 +51,10 @@ bool grassLanesRun(int lanes, std::string* why) {
         if (why) *why = "the widths built are 1, 4 and 16 lanes";
         return false;
     }
+    if (lanes == 16 && playingBaseline()) {
+        if (why) *why = "16 lanes are not run: TURF_LANES_BASELINE plays a CPU without AVX-512";
+        return false;
+    }
     const std::string isa = instructionSetOf(lanes);
     if (cpuRuns(isa)) return true;
     if (why)
@@ -54,8 +65,7 @@ bool grassLanesRun(int lanes, std::string* why) {
 int autoGrassLanes() {
     // 16 lanes on AVX-512 measured faster than one fragment at a time; 4
     // lanes (SSE2) slower (docs/performance.md).
-    static const int lanes =
-        std::string(width16::instructionSet()) == "x86-64-v4" && grassLanesRun(16) ? 16 : 1;
+    static const int lanes = std::string(instructionSetOf(16)) == "x86-64-v4" && grassLanesRun(16) ? 16 : 1;
     return lanes;
 }
 

@@ -54,7 +54,7 @@ struct RenderOutput {
     GrassUniforms captureUniforms;  // the grass uniforms of the pass fb.capture holds
     double milliseconds = 0;
     std::uint64_t grassFragments = 0;
-    GrassGroupCounts grassGroups;  // RenderOptions::wide
+    GrassGroupCounts grassGroups;  // the wide stage (RenderOptions::lanes > 1)
 };
 
 RenderOutput renderCpu(const Frame& frame, const RenderOptions& options = {});

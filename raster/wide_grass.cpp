@@ -127,13 +127,5 @@ bool shadeGrassStepsGroup(const Frame& fr, const ShadowMap& sm, const GrassUnifo
     return true;
 }
 
-const char* instructionSet() {
-#if defined(__AVX512F__)
-    return "x86-64-v4";
-#else
-    return "";
-#endif
-}
-
 }  // namespace TURF_LANES_NAMESPACE
 }  // namespace turf::raster

@@ -56,8 +56,6 @@ bool shadeGrassStepsGroup(int lanes, const Frame& frame, const ShadowMap& shadow
     bool shadeGrassStepsGroup(const Frame& frame, const ShadowMap& shadowMap, const GrassUniforms& u, \
                               const shader::GrassInputs* in, int n,                                   \
                               std::array<float, shader::kGrassStepValues>* out);                      \
-    /* The instruction set the width was compiled for: "" for the build's own. */                     \
-    const char* instructionSet();                                                                     \
     }
 TURF_DECLARE_GRASS_WIDTH(width4)
 TURF_DECLARE_GRASS_WIDTH(width16)

@@ -21,6 +21,7 @@
 #include <cstdint>
 #include <cstring>
 #include <type_traits>
+#include <utility>
 #if defined(__SSE2__)
 #include <immintrin.h>
 #endif
@@ -128,8 +129,15 @@ inline bool anyLaneOf(Bool b) {
 
 struct Float {
     FloatBits v;
+    template <std::size_t... I>
+    static constexpr FloatBits splat(float f, std::index_sequence<I...>) {
+        return FloatBits{((void)I, f)...};
+    }
     constexpr Float() : v{} {}
-    constexpr Float(float f) : v(FloatBits{} + f) {}  // NOLINT: a uniform or a literal in lane form
+    // A uniform or a literal in lane form: its bits in every lane (a splat,
+    // not `FloatBits{} + f`, which would turn -0 into +0 and, under DAZ, a
+    // denormal into 0).
+    constexpr Float(float f) : v(splat(f, std::make_index_sequence<kLanes>{})) {}  // NOLINT
     explicit Float(FloatBits bits) : v(bits) {}
     explicit Float(Int i);
     explicit Float(Bool b);

@@ -105,13 +105,10 @@ target_link_libraries(shadow_test PRIVATE turf_raster turf_truth)
 turf_test(wide_test)
 target_link_libraries(wide_test PRIVATE turf_raster)
 # The AVX-512 object holds nothing that runs or links outside its width.
-if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
-  set(_avx512 1)
-else()
-  set(_avx512 0)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND NOT TURF_SANITIZE)
+  add_test(NAME Wide.AvxObjectRunsNothingBeforeTheChoice
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/wide_isa_test.sh $<TARGET_OBJECTS:turf_wide_grass16> 1)
 endif()
-add_test(NAME Wide.AvxObjectRunsNothingBeforeTheChoice
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/wide_isa_test.sh $<TARGET_OBJECTS:turf_wide_grass16> ${_avx512})
 turf_test(precision_test)
 target_link_libraries(precision_test PRIVATE turf_raster)
 # Under the sanitizers (about ten times slower) a quarter of the fragments.

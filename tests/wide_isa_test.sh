@@ -7,27 +7,40 @@
 #   - no global or weak symbol outside its own namespaces (the linker keeps
 #     one copy of an inline function or template, perhaps this object's).
 # And it is what the docs say: AVX-512 code where GCC built it for x86-64.
+# This holds for an optimised build, where the shared headers' helpers are
+# inlined into the lane code; a Debug build would emit them (GLM, the
+# scalar fetch) here too, and this test then fails, as it should. Run for
+# GCC without sanitizers only (raster/CMakeLists.txt compiles the 16 lanes
+# for AVX-512 there alone; a sanitizer adds its own constructors).
 #   wide_isa_test.sh OBJECT EXPECT_AVX512(0|1)
 set -euo pipefail
 obj="$1"
 expect_avx512="$2"
 fail=0
-if objdump -h "$obj" | grep -qE '\.init_array|\.ctors'; then
+for tool in nm objdump; do
+  command -v "$tool" > /dev/null || { echo "FAIL: $tool is needed to read $obj"; exit 1; }
+done
+[ -f "$obj" ] || { echo "FAIL: no object $obj"; exit 1; }
+# Whole outputs first, then grep: no pipe a grep could close early.
+sections=$(objdump -h "$obj")
+symbols=$(nm -C --defined-only "$obj")
+code=$(objdump -d --no-show-raw-insn "$obj")
+if grep -qE '\.init_array|\.ctors' <<< "$sections"; then
   echo "FAIL: $obj has a static initialiser:"
-  nm -C "$obj" | grep -E '_GLOBAL__sub_I|__static_initialization' || true
+  grep -E '_GLOBAL__sub_I|__static_initialization' <<< "$symbols" || true
   fail=1
 fi
 # Defined symbols that other objects can see: T/W/V/u/D/B/R (upper case,
 # plus u for unique globals). DW.ref.__gxx_personality_v0 is the exception
 # tables' pointer to the C++ runtime, data the same in every object.
-foreign=$(nm -C --defined-only "$obj" | awk '$2 ~ /^[TWVuDBRGS]$/' | grep -v 'DW\.ref\.__gxx_personality_v0' |
+foreign=$(awk '$2 ~ /^[TWVuDBRGS]$/' <<< "$symbols" | grep -v 'DW\.ref\.__gxx_personality_v0' |
   grep -v '::width16::' || true)
 if [ -n "$foreign" ]; then
   echo "FAIL: $obj defines symbols outside its width16 namespaces (another object could link to them):"
   echo "$foreign"
   fail=1
 fi
-zmm=$(objdump -d --no-show-raw-insn "$obj" | grep -c '%zmm' || true)
+zmm=$(grep -c '%zmm' <<< "$code" || true)
 echo "$obj: $zmm instructions on zmm registers"
 if [ "$expect_avx512" = 1 ] && [ "$zmm" -eq 0 ]; then
   echo "FAIL: the 16-lane object was to be compiled for AVX-512 and holds no AVX-512 code"

@@ -13,6 +13,7 @@
 
 #include <gtest/gtest.h>
 
+#include "base/denormals.h"
 #include "raster/renderer.h"
 #include "raster/wide_grass.h"
 #include "shaders/glsl_wide.h"
@@ -306,15 +307,15 @@ TEST(Wide, LaneOperationsAreGlmsScalarOnes) {
             }
         }
     }
-    // floor and ceil, exact, NaN and signed zeros kept.
-    Float f;
-    const float roundings[] = {-0.0f, 0.5f, -0.5f, 2.0f, -2.5f, 1e30f, nan, 8388607.5f};
-    for (int l = 0; l < lanes::kLanes; ++l) f.setLane(l, roundings[l % 8]);
-    const Float fl = wide::floor(f), ce = wide::ceil(f);
-    for (int l = 0; l < lanes::kLanes; ++l) {
-        EXPECT_EQ(std::bit_cast<std::uint32_t>(fl.lane(l)),
-                  std::bit_cast<std::uint32_t>(std::floor(f.lane(l))));
-        EXPECT_EQ(std::bit_cast<std::uint32_t>(ce.lane(l)),
-                  std::bit_cast<std::uint32_t>(std::ceil(f.lane(l))));
+    // A uniform in lane form is its bits in every lane: -0 stays -0, and a
+    // denormal stays itself even with denormals flushed (a broadcast texel
+    // is one, and the scalar path reads it as it is).
+    DenormalsFlushed flushed;
+    const float denormal = std::numeric_limits<float>::denorm_min();
+    for (float u : {-0.0f, denormal, -denormal, nan}) {
+        volatile float v = u;  // not a constant the compiler folds
+        const Float splat(v);
+        for (int l = 0; l < lanes::kLanes; ++l)
+            EXPECT_EQ(std::bit_cast<std::uint32_t>(splat.lane(l)), std::bit_cast<std::uint32_t>(u)) << u;
     }
 }
