@@ -42,7 +42,7 @@ const char* instructionSetOf(int lanes) {
 void grassGroupSizeInvalid(int n, int lanes) {
     TURF_CHECK(false, "a grass group of " + std::to_string(n) + " fragments for " + std::to_string(lanes) +
                           " lanes (1 to the width)");
-    std::abort();
+    std::abort();  // not reached (invariantFailed aborts); for [[noreturn]]
 }
 
 bool grassLanesRun(int lanes, std::string* why) {

@@ -50,8 +50,8 @@ public:
         f.fragDepth = r.depth;
         return r.keep;
     }
-    // The wide fragment stage (raster/wide_grass.h), the same bits.
-    // The rasterizer's group in groups of the program's width.
+    // The wide fragment stage (raster/wide_grass.h), the same bits: the
+    // rasterizer's group in groups of the program's width.
     void shadeGroup(FragmentContext* f, int n, bool* keep) const override {
         if (lanes_ == 1) return FragmentProgram::shadeGroup(f, n, keep);
         sh::GrassInputs in[kFragmentGroup]{};

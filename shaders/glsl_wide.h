@@ -101,7 +101,7 @@ template <class V, class Texel>
 }
 
 // One channel of every lane's texel: base[offset[l]], gathered where the
-// lanes fill one AVX2 or AVX-512 register; false where they do not.
+// lanes fill one AVX-512 register; false where they do not.
 template <class Bits, class Element>
 [[gnu::always_inline]] inline bool gatherChannel(const Element* base, const lanes::IntBits& offset,
                                                  Bits& out) {
@@ -112,15 +112,6 @@ template <class Bits, class Element>
         std::memcpy(&o, &offset, 64);
         const __m512i v = _mm512_i32gather_epi32(o, base, 4);
         std::memcpy(&out, &v, 64);
-        return true;
-    }
-#endif
-#if defined(TURF_LANES_HAVE_AVX2)
-    if constexpr (sizeof(Bits) == 32) {
-        __m256i o;
-        std::memcpy(&o, &offset, 32);
-        const __m256i v = _mm256_i32gather_epi32(reinterpret_cast<const int*>(base), o, 4);
-        std::memcpy(&out, &v, 32);
         return true;
     }
 #endif
@@ -202,8 +193,9 @@ inline vec4 texelFetch(const glsl::FloatTexture& t, const ivec3& p, int) {
             }
         }
 #endif
-#if defined(TURF_LANES_HAVE_AVX2)
-        // A gather per channel, by 32-bit float offsets where they fit.
+#if defined(TURF_LANES_HAVE_AVX512)
+        // A gather per channel (the RG depth maps), by 32-bit float offsets
+        // where they fit.
         if (std::size_t(t.width) * std::size_t(t.height) * std::size_t(t.depth) * std::size_t(t.channels) <=
             std::size_t(0x7fffffff)) {
             const lanes::IntBits offset = index * t.channels;
@@ -266,8 +258,8 @@ inline ivec4 texelFetch(const glsl::IntTexture& t, const ivec2& p, int) {
         }
     }
 #endif
-#if defined(TURF_LANES_HAVE_AVX2)
-    {
+#if defined(TURF_LANES_HAVE_AVX512)
+    if constexpr (kLanes == 16) {
         using lanes::IntBits;
         const IntBits x = p.x.v, y = p.y.v;
         const IntBits inside = (x >= 0) & (y >= 0) & (x < t.width) & (y < t.height);
@@ -275,19 +267,8 @@ inline ivec4 texelFetch(const glsl::IntTexture& t, const ivec2& p, int) {
             std::size_t(t.width) * std::size_t(t.height) * 4 <= std::size_t(0x7fffffff)) {
             if (!lanes::lanesDiffer(x) && !lanes::lanesDiffer(y))  // one texel: a load, broadcast
                 return broadcast<ivec4>(glsl::texelFetch(t, glm::ivec2(x[0], y[0]), 0));
-#if defined(TURF_LANES_HAVE_AVX512)
-            if constexpr (kLanes == 16) {
-                loadTransposed16(t.texels, y * t.width + x, r.x.v, r.y.v, r.z.v, r.w.v);
-                return r;
-            }
-#endif
-            const IntBits offset = (y * t.width + x) * 4;
-            if (gatherChannel(t.texels, offset, r.x.v)) {
-                gatherChannel(t.texels + 1, offset, r.y.v);
-                gatherChannel(t.texels + 2, offset, r.z.v);
-                gatherChannel(t.texels + 3, offset, r.w.v);
-                return r;
-            }
+            loadTransposed16(t.texels, y * t.width + x, r.x.v, r.y.v, r.z.v, r.w.v);
+            return r;
         }
     }
 #endif

@@ -25,13 +25,10 @@
 #if defined(__SSE2__)
 #include <immintrin.h>
 #endif
-// The instruction sets the lane code may use: the object's own target
+// The instruction set the lane code may use: the object's own target
 // (the 16-lane build is compiled for AVX-512, raster/CMakeLists.txt).
 #if defined(__AVX512F__)
 #define TURF_LANES_HAVE_AVX512 1
-#endif
-#if defined(__AVX2__)
-#define TURF_LANES_HAVE_AVX2 1
 #endif
 
 // The width is the build's: raster/ compiles the wide stage once per width
