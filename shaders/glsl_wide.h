@@ -238,15 +238,22 @@ inline vec4 texelFetch(const glsl::FloatTexture& t, const ivec3& p, int) {
 inline vec4 texelFetch(const glsl::FloatTexture& t, const ivec2& p, int) {
     return texelFetch(t, ivec3(p.x, p.y, 0), 0);
 }
+// An integer fetch's common case: every lane inside the texture, RGBA
+// texels in the GL layout, offsets that fit an int.
+[[gnu::always_inline]] inline bool intFetchFast(const glsl::IntTexture& t, const lanes::IntBits& x,
+                                                const lanes::IntBits& y) {
+    const lanes::IntBits inside = (x >= 0) & (y >= 0) & (x < t.width) & (y < t.height);
+    return t.channels == 4 && !t.layersInnermost && !lanes::lanesDiffer(inside) && inside[0] != 0 &&
+           std::size_t(t.width) * std::size_t(t.height) * 4 <= std::size_t(0x7fffffff);
+}
+
 inline ivec4 texelFetch(const glsl::IntTexture& t, const ivec2& p, int) {
     ivec4 r;
 #if defined(__SSE2__)
     if constexpr (kLanes == 4) {
         using lanes::IntBits;
         const IntBits x = p.x.v, y = p.y.v;
-        const IntBits inside = (x >= 0) & (y >= 0) & (x < t.width) & (y < t.height);
-        if (t.channels == 4 && !t.layersInnermost && !lanes::lanesDiffer(inside) && inside[0] != 0 &&
-            std::size_t(t.width) * std::size_t(t.height) <= std::size_t(0x7fffffff)) {
+        if (intFetchFast(t, x, y)) {
             const IntBits index = y * t.width + x;
             const std::int32_t* q = t.texels;
             auto load = [&](int l) {
@@ -262,9 +269,7 @@ inline ivec4 texelFetch(const glsl::IntTexture& t, const ivec2& p, int) {
     if constexpr (kLanes == 16) {
         using lanes::IntBits;
         const IntBits x = p.x.v, y = p.y.v;
-        const IntBits inside = (x >= 0) & (y >= 0) & (x < t.width) & (y < t.height);
-        if (t.channels == 4 && !t.layersInnermost && !lanes::lanesDiffer(inside) && inside[0] != 0 &&
-            std::size_t(t.width) * std::size_t(t.height) * 4 <= std::size_t(0x7fffffff)) {
+        if (intFetchFast(t, x, y)) {
             if (!lanes::lanesDiffer(x) && !lanes::lanesDiffer(y))  // one texel: a load, broadcast
                 return broadcast<ivec4>(glsl::texelFetch(t, glm::ivec2(x[0], y[0]), 0));
             loadTransposed16(t.texels, y * t.width + x, r.x.v, r.y.v, r.z.v, r.w.v);
