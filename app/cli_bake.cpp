@@ -44,6 +44,7 @@ void addBakeCommands(CLI::App& app, std::function<void(std::function<int()>)> se
                                       "folder -o; join the parts with --merge (docs/cluster.md)");
     bake->add_option("--merge", merge, "PART...: check the parts of a sharded bake and compress them into -o")
         ->expected(1, -1)
+        ->check(mergeParts())
         ->excludes(presetOpt)
         ->excludes(configOpt)
         ->excludes(resumeOpt)

@@ -107,15 +107,14 @@ void addRenderCommands(CLI::App& app, SetRun setRun) {
     render->callback([=] {
         setRun([] {
             if (png.empty() && exr.empty())
-                throw InputError("turf render", "-o", "give -o out.png and/or --exr out.exr");
+                throw InputError("render", "-o", "give -o out.png and/or --exr out.exr");
             Scene s = readScene(scene);
             if (samples > 0) s.camera.samples = samples;
             if (backend == "gl" && lanes != "auto" && lanes != "1")
-                throw InputError("turf render", "--lanes",
-                                 "is the CPU oracle's; GL shades as the driver does");
+                throw InputError("render", "--lanes", "is the CPU oracle's; GL shades as the driver does");
             const int n = lanes == "auto" ? 0 : std::stoi(lanes);
             std::string why;
-            if (n != 0 && !raster::grassLanesRun(n, &why)) throw InputError("turf render", "--lanes", why);
+            if (n != 0 && !raster::grassLanesRun(n, &why)) throw InputError("render", "--lanes", why);
             return renderScene(s, png, exr, backend, n);
         });
     });
@@ -287,7 +286,9 @@ void addRenderCommands(CLI::App& app, SetRun setRun) {
     static std::uint64_t truthSeed = 1;
     truth->add_option("scene", truthScene, "scene JSON (empty: the default scene)");
     truth->add_option("-o,--output", truthOut, "truth.exr (linear) or truth.png (sRGB)")->required();
-    truth->add_option("--spp", truthSpp, "paths per pixel")->capture_default_str();
+    truth->add_option("--spp", truthSpp, "paths per pixel")
+        ->check(CLI::Range(1, 1 << 16))
+        ->capture_default_str();
     truth->add_option("--seed", truthSeed, "keys every random number with (pixel, sample)")
         ->capture_default_str();
     static double truthMaxMemoryGb = 0;
@@ -307,6 +308,7 @@ void addRenderCommands(CLI::App& app, SetRun setRun) {
     truth
         ->add_option("--merge", truthMerge, "PART.exr...: check the parts of a sharded truth and assemble -o")
         ->expected(1, -1)
+        ->check(mergeParts())
         ->excludes(truthShardOpt);
     truth->callback([=] {
         setRun([truth] {
@@ -314,12 +316,11 @@ void addRenderCommands(CLI::App& app, SetRun setRun) {
             const ImageFormat format = checkImageOutput(out, "-o");
             if (!truthMerge.empty()) {
                 if (!truthScene.empty())
-                    throw InputError("turf truth", "--merge",
-                                     "takes no scene: the parts carry what they are");
+                    throw InputError("truth", "--merge", "takes no scene: the parts carry what they are");
                 for (const char* o : {"--spp", "--seed", "--max-memory", "--no-cull"})
                     if (truth->count(o) > 0)
                         throw InputError(
-                            "turf truth", "--merge",
+                            "truth", "--merge",
                             std::string("takes no ") + o + ": the parts were rendered with theirs");
                 std::vector<std::filesystem::path> parts(truthMerge.begin(), truthMerge.end());
                 std::error_code ec;
@@ -402,7 +403,11 @@ void addRenderCommands(CLI::App& app, SetRun setRun) {
                 throw InputError("--pixel", pixel, "must be X,Y");
             Scene s = sceneOrDefault(traceScene);
             if (x < 0 || y < 0 || x >= s.camera.width || y >= s.camera.height)
-                throw InputError("--pixel", pixel, "is outside the image");
+                throw InputError("--pixel", pixel,
+                                 "is outside the " + std::to_string(s.camera.width) + " x " +
+                                     std::to_string(s.camera.height) + " image (X from 0 to " +
+                                     std::to_string(s.camera.width - 1) + ", Y from 0 to " +
+                                     std::to_string(s.camera.height - 1) + ")");
             // A trace follows one fragment: the pixel's centre, one sample.
             if (s.camera.samples > 1)
                 std::printf("(trace: camera.samples %d; traced with 1 sample, at the pixel's centre)\n",

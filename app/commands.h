@@ -14,4 +14,16 @@ void addBakeCommands(CLI::App& app, SetRun setRun);
 void addRenderCommands(CLI::App& app, SetRun setRun);
 void addCompareCommands(CLI::App& app, SetRun setRun);
 
+// The check of a --merge list. CLI11 takes the word after --merge as its
+// first value even when it is an option, so "--merge -o X" would merge the
+// parts "-o" and "X" and then ask for -o.
+inline CLI::Validator mergeParts() {
+    return CLI::Validator(
+        [](std::string& v) -> std::string {
+            if (v.rfind("-", 0) != 0) return "";
+            return "names no part before " + v + " (give the PART folders or files after --merge)";
+        },
+        "PART");
+}
+
 }  // namespace turf

@@ -1,6 +1,7 @@
 // turf: a thin command line over the libraries (parse, call, report).
 // Every user error, on the command line or in a file, is one line
 // "turf: file: field: what is wrong" and exit 1; an interrupt exits 130.
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -25,14 +26,13 @@ bool unknownCommand(const CLI::App& app, int argc, char** argv) {
             if ((a == "--threads" || a == "--gl-device") && i + 1 < argc) ++i;  // its value
             continue;
         }
-        std::string best;
-        int bestDistance = 1 << 30;
+        std::vector<std::string> names;
         for (const CLI::App* sub : app.get_subcommands({})) {
             if (sub->get_name() == a) return false;
-            int d = turf::editDistance(a, sub->get_name());
-            if (d < bestDistance) bestDistance = d, best = sub->get_name();
+            names.push_back(sub->get_name());
         }
-        std::string hint = bestDistance <= 3 ? "; did you mean \"" + best + "\"?" : "";
+        const std::string best = turf::nearestWord(a, names);
+        std::string hint = best.empty() ? "" : "; did you mean \"" + best + "\"?";
         std::fprintf(stderr, "turf: %s: unknown command%s (turf --help lists them)\n", a.c_str(),
                      hint.c_str());
         return true;
@@ -49,16 +49,15 @@ std::string optionHint(const CLI::App& app, int argc, char** argv, const std::st
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         if (a.rfind("--", 0) != 0 || message.find(a) == std::string::npos) continue;
+        // A flag typed right whose value is wrong needs no suggestion.
         const std::string name = a.substr(0, a.find('='));
-        std::string best;
-        int bestDistance = 1 << 30;
+        std::vector<std::string> flags;
         for (const CLI::App* owner : {cmd, &app})
             for (const CLI::Option* o : owner->get_options())
-                for (const std::string& l : o->get_lnames()) {
-                    int d = turf::editDistance(name, "--" + l);
-                    if (d < bestDistance) bestDistance = d, best = "--" + l;
-                }
-        if (bestDistance <= 3) return "; did you mean " + best + "?";
+                for (const std::string& l : o->get_lnames()) flags.push_back("--" + l);
+        if (std::find(flags.begin(), flags.end(), name) != flags.end()) continue;
+        const std::string best = turf::nearestWord(name, flags);
+        if (!best.empty()) return "; did you mean " + best + "?";
     }
     return "";
 }

@@ -289,7 +289,7 @@ BakeStats bakeShard(const BakeConfig& c, Shard shard, const fs::path& part, cons
 }
 
 BakeStats mergeShards(const std::vector<fs::path>& parts, const fs::path& dir, const BakeOptions& opt) {
-    if (parts.empty()) throw InputError("turf bake", "--merge", "names no part");
+    if (parts.empty()) throw InputError("bake", "--merge", "names no part");
     checkMergeOutput(dir, parts);
     for (std::size_t i = 0; i < parts.size(); ++i)
         for (std::size_t j = 0; j < i; ++j) {
@@ -359,7 +359,7 @@ BakeStats mergeShards(const std::vector<fs::path>& parts, const fs::path& dir, c
     }
     if (int(owner.size()) != nV) {
         const MissingItems missing = missingItems(nV, [&](int v) { return owner.count(v) > 0; });
-        throw InputError("turf bake", "--merge",
+        throw InputError("bake", "--merge",
                          std::to_string(missing.count) + " of the bake's " + std::to_string(nV) +
                              " views are in no part (views " + missing.first + "): merge every shard's part");
     }

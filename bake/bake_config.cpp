@@ -53,7 +53,10 @@ BakeConfig presetConfig(const std::string& name) {
         c.width = c.height = 128;
         c.effects.bounces = 2;
     } else {
-        throw InputError("--preset", name, "unknown preset (known: test, demo, paper, best, dense)");
+        const std::string near = nearestWord(name, {"test", "demo", "paper", "best", "dense"});
+        throw InputError("--preset", name,
+                         "unknown preset (known: test, demo, paper, best, dense)" +
+                             (near.empty() ? std::string() : "; did you mean \"" + near + "\"?"));
     }
     return c;
 }

@@ -36,6 +36,16 @@ void JsonReader::fail(const std::string& key, const std::string& what) const {
     throw InputError(file_, field(key), what);
 }
 
+// A required key that is absent: a key of this object that nothing read and
+// that is spelled nearly like it is most likely the typo ("positon").
+void JsonReader::failMissing(const std::string& key) const {
+    std::vector<std::string> unread;
+    for (auto it = j_.begin(); it != j_.end(); ++it)
+        if (!read_.count(it.key())) unread.push_back(it.key());
+    const std::string near = nearestWord(key, unread);
+    fail(key, near.empty() ? "missing" : "missing (found \"" + near + "\": did you mean \"" + key + "\"?)");
+}
+
 namespace {
 
 std::string rangeText(double lo, double hi) {
@@ -115,7 +125,7 @@ double JsonReader::number(const std::string& key, double fallback, double lo, do
 }
 
 double JsonReader::requiredNumber(const std::string& key, double lo, double hi) {
-    if (!has(key)) fail(key, "missing");
+    if (!has(key)) failMissing(key);
     return number(key, 0, lo, hi);
 }
 
@@ -126,13 +136,13 @@ int JsonReader::integer(const std::string& key, int fallback, int lo, int hi) {
 }
 
 int JsonReader::requiredInteger(const std::string& key, int lo, int hi) {
-    if (!has(key)) fail(key, "missing");
+    if (!has(key)) failMissing(key);
     return integer(key, 0, lo, hi);
 }
 
 std::int64_t JsonReader::requiredInteger64(const std::string& key, std::int64_t lo, std::int64_t hi) {
     const json* v = lookup(key);
-    if (!v) fail(key, "missing");
+    if (!v) failMissing(key);
     return checkedInteger(*v, lo, hi, file_, field(key));
 }
 
@@ -144,7 +154,7 @@ bool JsonReader::boolean(const std::string& key, bool fallback) {
 }
 
 bool JsonReader::requiredBoolean(const std::string& key) {
-    if (!has(key)) fail(key, "missing");
+    if (!has(key)) failMissing(key);
     return boolean(key, false);
 }
 
@@ -156,7 +166,7 @@ std::string JsonReader::string(const std::string& key, const std::string& fallba
 }
 
 std::string JsonReader::requiredString(const std::string& key) {
-    if (!has(key)) fail(key, "missing");
+    if (!has(key)) failMissing(key);
     return string(key, "");
 }
 
@@ -182,7 +192,7 @@ std::vector<double> JsonReader::numberArray(const std::string& key, std::size_t 
 
 const json& JsonReader::list(const std::string& key, std::size_t minLength, std::size_t maxLength) {
     const json* v = lookup(key);
-    if (!v) fail(key, "missing");
+    if (!v) failMissing(key);
     if (!v->is_array()) fail(key, "must be an array");
     if (v->size() < minLength || v->size() > maxLength)
         fail(key, "has " + std::to_string(v->size()) + " entries, " +
@@ -237,15 +247,8 @@ std::vector<JsonReader> JsonReader::objects(const std::string& key) {
 void JsonReader::finish() const {
     for (auto it = j_.begin(); it != j_.end(); ++it) {
         if (read_.count(it.key())) continue;
-        std::string best;
-        int bestD = 1 << 30;
-        for (const std::string& k : read_) {
-            int d = editDistance(it.key(), k);
-            if (d < bestD) bestD = d, best = k;
-        }
-        std::string hint = (!best.empty() && bestD <= std::max<int>(2, int(best.size()) / 2))
-                               ? " (did you mean \"" + best + "\"?)"
-                               : "";
+        const std::string best = nearestWord(it.key(), std::vector<std::string>(read_.begin(), read_.end()));
+        std::string hint = !best.empty() ? " (did you mean \"" + best + "\"?)" : "";
         throw InputError(file_, field(it.key()), "unknown key" + hint);
     }
 }
@@ -290,6 +293,16 @@ int editDistance(const std::string& a, const std::string& b) {
         std::swap(prev, cur);
     }
     return prev[b.size()];
+}
+
+std::string nearestWord(const std::string& word, const std::vector<std::string>& candidates) {
+    std::string best;
+    int bestD = 1 << 30;
+    for (const std::string& c : candidates) {
+        const int d = editDistance(word, c);
+        if (d < bestD) bestD = d, best = c;
+    }
+    return !best.empty() && bestD > 0 && bestD <= std::max<int>(2, int(best.size()) / 2) ? best : "";
 }
 
 }  // namespace turf

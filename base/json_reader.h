@@ -100,6 +100,7 @@ private:
                                          std::size_t maxLength);
     const nlohmann::json* lookup(const std::string& key);
     [[noreturn]] void fail(const std::string& key, const std::string& what) const;
+    [[noreturn]] void failMissing(const std::string& key) const;
     std::vector<double> numberArray(const std::string& key, std::size_t n, double lo, double hi);
 
     nlohmann::json j_;
@@ -111,7 +112,7 @@ template <std::size_t N>
 std::array<double, N> JsonReader::numbers(const std::string& key, std::array<double, N> fallback, double lo,
                                           double hi, bool required) {
     if (!has(key)) {
-        if (required) fail(key, "missing");
+        if (required) failMissing(key);
         read_.insert(key);
         return fallback;
     }
@@ -148,5 +149,9 @@ nlohmann::json parseJsonFile(const std::string& path);
 
 // Levenshtein distance, for "did you mean" suggestions.
 int editDistance(const std::string& a, const std::string& b);
+// The candidate nearest to `word` when it is near enough to be a typo of it
+// (at most 2 edits, or half its length), else "". `word` itself is no
+// suggestion: a word that is already right needs none.
+std::string nearestWord(const std::string& word, const std::vector<std::string>& candidates);
 
 }  // namespace turf

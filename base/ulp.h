@@ -1,4 +1,7 @@
-// Distance between two floats in units in the last place: 0 for equal bits,
+// Two measures of how two floats differ. bitsDiffer is what "bit-identical"
+// means in every count and claim (replay, the steps, the whole pipeline):
+// +0 and -0 differ, and so do NaNs of different payloads. ulpDistance is
+// the size of a difference, reported beside the count: 0 for equal bits,
 // for +0 and -0, and for two NaNs; the largest value when one only is NaN.
 // Header-only, so that turf-replay (which links none of turf's libraries)
 // counts differences the same way.
@@ -10,6 +13,10 @@
 #include <cstdint>
 
 namespace turf {
+
+inline bool bitsDiffer(float a, float b) {
+    return std::bit_cast<std::uint32_t>(a) != std::bit_cast<std::uint32_t>(b);
+}
 
 inline std::uint32_t ulpDistance(float a, float b) {
     if (std::isnan(a) && std::isnan(b)) return 0;

@@ -316,17 +316,21 @@ std::vector<std::vector<float>> readGpuOutputs(const fs::path& dir, const Replay
     return v;
 }
 
-std::vector<std::uint32_t> fragmentUlp(const std::vector<std::vector<float>>& a,
-                                       const std::vector<std::vector<float>>& b, std::uint64_t fragments) {
-    std::vector<std::uint32_t> worst(std::size_t(fragments), 0);
-    for (std::size_t i = 0; i < worst.size(); ++i) {
-        std::uint32_t w = 0;
-        for (int k = 0; k < 4; ++k) w = std::max(w, ulpDistance(a[0][4 * i + k], b[0][4 * i + k]));
-        w = std::max(w, ulpDistance(a[1][4 * i], b[1][4 * i]));
-        if ((a[1][4 * i + 1] > 0.5f) != (b[1][4 * i + 1] > 0.5f)) w = 0xFFFFFFFFu;
-        worst[i] = w;
+std::vector<FragmentDifference> fragmentDifferences(const std::vector<std::vector<float>>& a,
+                                                    const std::vector<std::vector<float>>& b,
+                                                    std::uint64_t fragments) {
+    std::vector<FragmentDifference> out(static_cast<std::size_t>(fragments));
+    for (std::size_t i = 0; i < out.size(); ++i) {
+        FragmentDifference& d = out[i];
+        auto add = [&](float x, float y) {
+            d.bits = d.bits || bitsDiffer(x, y);
+            d.ulp = std::max(d.ulp, ulpDistance(x, y));
+        };
+        for (int k = 0; k < 4; ++k) add(a[0][4 * i + k], b[0][4 * i + k]);
+        add(a[1][4 * i], b[1][4 * i]);
+        if ((a[1][4 * i + 1] > 0.5f) != (b[1][4 * i + 1] > 0.5f)) d.bits = true, d.ulp = 0xFFFFFFFFu;
     }
-    return worst;
+    return out;
 }
 
 }  // namespace turf::gpu

@@ -67,9 +67,15 @@ std::vector<std::vector<float>> readGpuOutputs(const std::filesystem::path& dir,
                                                nlohmann::json* run = nullptr,
                                                std::vector<float>* steps = nullptr);
 
-// The worst ULP distance of each fragment between two sets of outputs
-// (colour's four channels, depth, and keep: 0xFFFFFFFF when keep differs).
-std::vector<std::uint32_t> fragmentUlp(const std::vector<std::vector<float>>& oracle,
-                                       const std::vector<std::vector<float>>& gpu, std::uint64_t fragments);
+// How each fragment differs between two sets of outputs (colour's four
+// channels, depth, and keep): whether any bit does (base/ulp.h), and the
+// worst ULP distance (0xFFFFFFFF when keep differs).
+struct FragmentDifference {
+    bool bits = false;
+    std::uint32_t ulp = 0;
+};
+std::vector<FragmentDifference> fragmentDifferences(const std::vector<std::vector<float>>& oracle,
+                                                    const std::vector<std::vector<float>>& gpu,
+                                                    std::uint64_t fragments);
 
 }  // namespace turf::gpu

@@ -77,10 +77,10 @@ int main(int argc, char** argv) {
         if (!missing.empty()) throw std::runtime_error("the GL driver lacks " + missing);
         const ReplayResult r = runReplayJob(kit.job);
         const ReplayResult steps = kit.hasSteps ? runReplayJob(kit.stepsJob) : ReplayResult{};
-        const std::vector<std::uint32_t> ulp = fragmentUlp(kit.oracle, r.outputs, kit.fragments);
         std::uint64_t differing = 0;
         std::uint32_t maxUlp = 0;
-        for (std::uint32_t u : ulp) differing += u != 0, maxUlp = std::max(maxUlp, u);
+        for (const FragmentDifference& d : fragmentDifferences(kit.oracle, r.outputs, kit.fragments))
+            differing += d.bits, maxUlp = std::max(maxUlp, d.ulp);
         const std::string renderer = glString(GL_RENDERER);
         const nlohmann::json run = {{"renderer", renderer},
                                     {"vendor", glString(GL_VENDOR)},

@@ -449,7 +449,12 @@ int runExplain(const std::string& scenePath, const std::string& preset, const fs
             for (glm::vec3 p : frame.geometry.occluders[0].positions) c += p;
             c /= float(frame.geometry.occluders[0].positions.size());
             glm::vec4 clip = frame.grass.viewProj * glm::vec4(c, 1.0f);
-            int cx = int((clip.x / clip.w * 0.5f + 0.5f) * W), cy = int((0.5f - clip.y / clip.w * 0.5f) * H);
+            // Clamped as floats before the conversion: an occluder behind
+            // the camera (w <= 0) would put its centre anywhere, NaN included.
+            const float px = clip.w > 0 ? (clip.x / clip.w * 0.5f + 0.5f) * float(W) : 0.0f,
+                        py = clip.w > 0 ? (0.5f - clip.y / clip.w * 0.5f) * float(H) : 0.0f;
+            const int cx = px >= 0.0f ? int(std::min(px, float(W - 1))) : 0,
+                      cy = py >= 0.0f ? int(std::min(py, float(H - 1))) : 0;
             const int R = 40;
             Rgb z(2 * R, 2 * R);
             for (int y = 0; y < 2 * R; ++y)

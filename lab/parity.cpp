@@ -33,6 +33,12 @@ int bucket(std::uint32_t ulp) {
     return 5;
 }
 
+// A fragment whose bits differ by 0 ULP (+0 against -0, two NaNs) is in the
+// first bucket that differs, not in "identical".
+int bucket(const gpu::FragmentDifference& d) {
+    return d.bits ? std::max(1, bucket(d.ulp)) : 0;
+}
+
 // The pipeline heat-map's colours for a differing pixel, and the replay
 // heat-map's for a pixel with no grass fragment to replay.
 const glm::vec3 kClipped{1, 0.5f, 0}, kEdge{0, 0.6f, 1}, kOther{1, 0, 1}, kNotReplayed{0.05f};
@@ -197,7 +203,7 @@ std::vector<std::size_t> differingFragments(const std::vector<float>& oracle, co
     for (std::size_t k = 0; k < n; ++k)
         for (std::size_t j = 0; j < std::size_t(shader::kGrassStepValues); ++j) {
             const std::size_t i = k * shader::kGrassStepValues + j;
-            if (ulpDistance(oracle[i], gl[i]) != 0) {
+            if (bitsDiffer(oracle[i], gl[i])) {
                 out.push_back(k);
                 break;
             }
@@ -223,7 +229,7 @@ void addSteps(ParityReport& r, const std::vector<float>& oracle, const std::vect
             const int stage = names[j].stage;
             r.stepMaxUlp[std::size_t(stage - 1)] = std::max(r.stepMaxUlp[std::size_t(stage - 1)], u);
             r.stepValueMaxUlp[j] = std::max(r.stepValueMaxUlp[j], u);
-            if (u == 0) continue;
+            if (!bitsDiffer(oracle[i], gl[i])) continue;
             if (first == 0) first = stage;  // the list is in the order computed
             switch (raster::stepVerdict(oracle[i], gl[i], &allowance[k * kAllowancePerFragment + 2 * j])) {
                 case raster::StepVerdict::Outside:
@@ -262,14 +268,14 @@ raster::RenderOutput renderForParity(const Frame& frame,
 void addReplay(ParityReport& r, const std::vector<std::vector<float>>& oracle,
                const std::vector<std::vector<float>>& gl, const std::vector<std::uint32_t>& pixels,
                std::vector<glm::vec3>& heatmap) {
-    const std::vector<std::uint32_t> ulp = gpu::fragmentUlp(oracle, gl, pixels.size());
-    std::vector<int> srgb(ulp.size(), 0);
-    for (std::size_t k = 0; k < ulp.size(); ++k) {
+    const std::vector<gpu::FragmentDifference> diff = gpu::fragmentDifferences(oracle, gl, pixels.size());
+    std::vector<int> srgb(diff.size(), 0);
+    for (std::size_t k = 0; k < diff.size(); ++k) {
         ++r.replayPixels;
-        r.replayDiffering += ulp[k] != 0;
-        r.replayMaxUlp = std::max(r.replayMaxUlp, ulp[k]);
-        r.replayUlpHistogram[std::size_t(bucket(ulp[k]))]++;
-        heatmap[pixels[k]] = heat(bucket(ulp[k]));
+        r.replayDiffering += diff[k].bits;
+        r.replayMaxUlp = std::max(r.replayMaxUlp, diff[k].ulp);
+        r.replayUlpHistogram[std::size_t(bucket(diff[k]))]++;
+        heatmap[pixels[k]] = heat(bucket(diff[k]));
         for (std::size_t c = 0; c < 3; ++c)
             srgb[k] = std::max(srgb[k], std::abs(int(encodeSrgb8(oracle[0][4 * k + c])) -
                                                  int(encodeSrgb8(gl[0][4 * k + c]))));
@@ -286,7 +292,7 @@ void writeReplayHeatmap(const fs::path& p, int W, int H, const std::vector<glm::
     writeHeatmap(p, W, H, heatmap, "ULP, GL against the oracle:",
                  {{kNotReplayed, "not grass"},
                   {heat(0), "0"},
-                  {heat(1), "1"},
+                  {heat(1), "1 (or +0 / -0)"},
                   {heat(2), "2-3"},
                   {heat(3), "4-15"},
                   {heat(4), "16-255"},
@@ -342,19 +348,22 @@ ParityReport runParity(const Frame& frame, const fs::path& dir, ParityClipper cl
         bool cov = cpu.fb.depth[i] < 1.0f, covGl = img.depth[i] < 1.0f;
         double err = 0;
         std::uint32_t ulp = 0;
+        bool colorBits = false;
         for (int k = 0; k < 3; ++k) {
             err = std::max(err, double(std::abs(a[k] - b[k])));
             ulp = std::max(ulp, ulpDistance(a[k], b[k]));
+            colorBits = colorBits || bitsDiffer(a[k], b[k]);
         }
         double derr = std::abs(double(cpu.fb.depth[i]) - double(img.depth[i]));
-        bool differs = cov != covGl || ulp != 0 || cpu.fb.depth[i] != img.depth[i];
+        const bool depthBits = bitsDiffer(cpu.fb.depth[i], img.depth[i]);
+        bool differs = cov != covGl || colorBits || depthBits;
         r.coveredPixels += cov;
         // With the guard band, pixels of triangles llvmpipe clips cannot
         // match its bits and are excused; with its clipper, none is.
         r.comparedPixels += cov && (llvmpipe || !cpu.coverage.clipped[i]);
         r.coverageDiffering += cov != covGl;
-        r.colorDiffering += ulp != 0;
-        r.depthDiffering += cpu.fb.depth[i] != img.depth[i];
+        r.colorDiffering += colorBits;
+        r.depthDiffering += depthBits;
         r.maxColorError = std::max(r.maxColorError, err);
         r.maxDepthError = std::max(r.maxDepthError, derr);
         colorErrors.push_back(err);

@@ -45,9 +45,11 @@ void encodeNoVerdict(std::uint16_t* out) {
 }
 
 StepVerdict stepVerdict(float oracle, float gpu, const std::uint16_t* allowance) {
-    if (ulpDistance(oracle, gpu) == 0) return StepVerdict::Same;
+    if (!bitsDiffer(oracle, gpu)) return StepVerdict::Same;
     const std::uint16_t below = allowance[0], above = allowance[1];
     if (below == kNoVerdict || above == kNoVerdict) return StepVerdict::NoVerdict;
+    // GLSL gives NaN no payload: two NaNs are the same value.
+    if (std::isnan(gpu) && std::isnan(oracle)) return StepVerdict::Within;
     if (std::isnan(gpu) || std::isnan(oracle))
         return below == kAnyValue && above == kAnyValue ? StepVerdict::Within : StepVerdict::Outside;
     // Which side, compared exactly (a float comparison under DAZ takes a

@@ -8,6 +8,16 @@
 
 namespace turf {
 
+namespace {
+
+// The cell of a coordinate in cells, clamped to [0, n - 1] before it is
+// converted to an integer (NaN to 0).
+int cellOf(float f, int n) {
+    return f >= 0.0f ? int(std::min(std::floor(f), float(n - 1))) : 0;
+}
+
+}  // namespace
+
 SoilLocator::SoilLocator(const Mesh& soil) : soil_(soil) {
     glm::vec2 lo(std::numeric_limits<float>::infinity()), hi(-std::numeric_limits<float>::infinity());
     for (const glm::vec3& p : soil.positions) {
@@ -28,10 +38,8 @@ SoilLocator::SoilLocator(const Mesh& soil) : soil_(soil) {
             a = glm::min(a, q);
             b = glm::max(b, q);
         }
-        const int x0 = std::clamp(int((a.x - lo_.x) / cell_.x), 0, nx_ - 1),
-                  x1 = std::clamp(int((b.x - lo_.x) / cell_.x), 0, nx_ - 1);
-        const int y0 = std::clamp(int((a.y - lo_.y) / cell_.y), 0, ny_ - 1),
-                  y1 = std::clamp(int((b.y - lo_.y) / cell_.y), 0, ny_ - 1);
+        const int x0 = cellOf((a.x - lo_.x) / cell_.x, nx_), x1 = cellOf((b.x - lo_.x) / cell_.x, nx_);
+        const int y0 = cellOf((a.y - lo_.y) / cell_.y, ny_), y1 = cellOf((b.y - lo_.y) / cell_.y, ny_);
         for (int y = y0; y <= y1; ++y)
             for (int x = x0; x <= x1; ++x) cells_[std::size_t(y) * nx_ + x].push_back(std::uint32_t(t));
     }
@@ -41,9 +49,12 @@ SoilPoint SoilLocator::below(glm::vec3 p) const {
     SoilPoint out;
     out.height = std::numeric_limits<float>::infinity();
     if (cells_.empty()) return out;
-    const int cx = int(std::floor((p.x - lo_.x) / cell_.x)), cy = int(std::floor((p.y - lo_.y) / cell_.y));
+    // Compared as floats before any conversion: a point far outside (or NaN)
+    // has no cell, and converting its index would be undefined behaviour.
+    const float fx = std::floor((p.x - lo_.x) / cell_.x), fy = std::floor((p.y - lo_.y) / cell_.y);
     // On the far border (cx == nx_) the last cell still holds the edge's triangles.
-    if (cx < 0 || cy < 0 || cx > nx_ || cy > ny_) return out;
+    if (!(fx >= 0.0f && fy >= 0.0f && fx <= float(nx_) && fy <= float(ny_))) return out;
+    const int cx = int(fx), cy = int(fy);
     const auto& cell = cells_[std::size_t(std::min(cy, ny_ - 1)) * nx_ + std::min(cx, nx_ - 1)];
     float best = std::numeric_limits<float>::infinity();
     for (std::uint32_t t : cell) {

@@ -3,6 +3,8 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include <tiny_obj_loader.h>
 
@@ -11,36 +13,99 @@
 
 namespace turf {
 
+namespace {
+
+// tinyobjloader's messages end in newlines and may span several.
+std::string oneLine(std::string s) {
+    while (!s.empty() && (s.back() == '\n' || s.back() == '\r')) s.pop_back();
+    for (char& c : s)
+        if (c == '\n' || c == '\r') c = ';';
+    return s;
+}
+
+bool finiteNumber(const std::string& tok) {
+    char* end = nullptr;
+    const double x = std::strtod(tok.c_str(), &end);
+    return end != tok.c_str() && *end == '\0' && std::isfinite(x);
+}
+
+// A face corner: v, v/t, v//n or v/t/n, each a non-zero integer.
+bool faceCorner(const std::string& tok) {
+    std::size_t parts = 0, at = 0;
+    while (true) {
+        const std::size_t slash = tok.find('/', at);
+        const std::string part = tok.substr(at, slash == std::string::npos ? std::string::npos : slash - at);
+        ++parts;
+        const bool optional = parts == 2 && slash != std::string::npos;  // v//n
+        if (!(part.empty() && optional)) {
+            char* end = nullptr;
+            const long i = std::strtol(part.c_str(), &end, 10);
+            if (part.empty() || *end != '\0' || i == 0) return false;
+        }
+        if (slash == std::string::npos) break;
+        at = slash + 1;
+    }
+    return parts <= 3;
+}
+
+// Every line checked before tinyobjloader reads the file, which takes
+// "nan" and "inf" as 0, a "v" with two coordinates, and any unknown line
+// without a word: each is refused here with its line number.
+void checkObjLines(const std::filesystem::path& path) {
+    const std::string file = path.string();
+    std::ifstream in(path);
+    std::string line;
+    for (int no = 1; std::getline(in, line); ++no) {
+        const std::string at = file + ":" + std::to_string(no);
+        std::istringstream ss(line);
+        std::string key, tok;
+        if (!(ss >> key) || key[0] == '#') continue;
+        std::vector<std::string> args;
+        while (ss >> tok) args.push_back(tok);
+        const std::size_t n = args.size();
+        auto numbers = [&](std::size_t lo, std::size_t hi, const char* what) {
+            if (n < lo || n > hi) throw InputError(at, key, "has " + std::to_string(n) + " values; " + what);
+            for (const std::string& a : args)
+                if (!finiteNumber(a)) throw InputError(at, key, "\"" + a + "\" is not a finite number");
+        };
+        if (key == "v") {
+            numbers(3, n == 6 ? 6 : 4, "a vertex is x y z [w] or x y z r g b");
+        } else if (key == "vn") {
+            numbers(3, 3, "a normal is x y z");
+        } else if (key == "vt") {
+            numbers(1, 3, "a texture coordinate is u [v [w]]");
+        } else if (key == "f" || key == "l" || key == "p") {
+            const std::size_t least = key == "f" ? 3 : key == "l" ? 2 : 1;
+            if (n < least)
+                throw InputError(
+                    at, key,
+                    "has " + std::to_string(n) + " corners; needs at least " + std::to_string(least));
+            for (const std::string& a : args)
+                if (!faceCorner(a))
+                    throw InputError(at, key,
+                                     "\"" + a + "\" is not a vertex reference (v, v/t, v//n or v/t/n)");
+        } else if (key != "o" && key != "g" && key != "s" && key != "usemtl" && key != "mtllib") {
+            throw InputError(at, key,
+                             "is not an OBJ statement (v, vn, vt, f, l, p, o, g, s, usemtl, mtllib)");
+        }
+    }
+}
+
+}  // namespace
+
 Mesh loadObj(const std::filesystem::path& path) {
     const std::string file = path.string();
     if (!std::filesystem::exists(path)) throw InputError(file, "(file)", "does not exist");
     // Bounded before parsing: a 512 MiB OBJ is far beyond a proxy surface.
     if (std::filesystem::file_size(path) > (512u << 20))
         throw InputError(file, "(file)", "is larger than 512 MiB");
-    // tinyobjloader reads "nan" and "inf" as 0 without a word: check every
-    // vertex line first, so a bad number is named with its line.
-    {
-        std::ifstream in(path);
-        std::string line;
-        for (int no = 1; std::getline(in, line); ++no) {
-            if (line.size() < 2 || line[0] != 'v' || (line[1] != ' ' && line[1] != '\t')) continue;
-            std::istringstream ss(line.substr(2));
-            std::string tok;
-            for (int k = 0; ss >> tok && k < 3; ++k) {
-                char* end = nullptr;
-                double x = std::strtod(tok.c_str(), &end);
-                if (end == tok.c_str() || *end != '\0' || !std::isfinite(x))
-                    throw InputError(file + ":" + std::to_string(no), "v",
-                                     "\"" + tok + "\" is not a finite number");
-            }
-        }
-    }
+    checkObjLines(path);
     tinyobj::ObjReaderConfig cfg;
     cfg.triangulate = true;
     cfg.vertex_color = false;
     tinyobj::ObjReader reader;
     if (!reader.ParseFromFile(file, cfg))
-        throw InputError(file, "(obj)", "cannot be parsed: " + reader.Error());
+        throw InputError(file, "(obj)", "cannot be parsed: " + oneLine(reader.Error()));
     const auto& attrib = reader.GetAttrib();
     const std::size_t nv = attrib.vertices.size() / 3;
     if (nv == 0) throw InputError(file, "v", "has no vertices");

@@ -1,4 +1,6 @@
 #include <cmath>
+#include <filesystem>
+#include <system_error>
 
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
@@ -39,6 +41,20 @@ Toggle toggle(JsonReader& r, const std::string& key, Toggle fallback) {
 std::filesystem::path resolve(const std::filesystem::path& base, const std::string& p) {
     std::filesystem::path path(p);
     return path.is_absolute() ? path : base / path;
+}
+
+// A mesh file the scene names, checked here so that the error names the
+// scene and the field, not only a path.
+std::filesystem::path meshFile(JsonReader& r, const std::string& key, const std::filesystem::path& base) {
+    const std::string given = r.requiredString(key);
+    const std::filesystem::path path = resolve(base, given);
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec))
+        throw InputError(r.file(), r.field(key),
+                         "\"" + given + "\" " +
+                             (std::filesystem::exists(path, ec) ? "is not a file" : "does not exist") +
+                             (path.string() == given ? "" : " (looked for " + path.string() + ")"));
+    return path;
 }
 
 }  // namespace
@@ -111,7 +127,7 @@ Scene sceneFromJsonText(const std::string& text, const std::string& name,
             throw InputError(name, "terrain.resolution", "must be whole numbers");
         ter.amplitude = float(t.number("amplitude", double(ter.amplitude), -1e4, 1e4));
         ter.seed = std::uint64_t(t.integer("seed", int(ter.seed), 0, 1 << 30));
-        if (ter.kind == "mesh") ter.path = resolve(baseDir, t.requiredString("path"));
+        if (ter.kind == "mesh") ter.path = meshFile(t, "path", baseDir);
         t.finish();
     }
     {
@@ -144,7 +160,7 @@ Scene sceneFromJsonText(const std::string& text, const std::string& name,
             oc.seed = std::uint64_t(o.integer("seed", int(oc.seed), 0, 1 << 30));
             oc.color = glm::vec3(0.42f, 0.40f, 0.37f);
         } else {
-            oc.path = resolve(baseDir, o.requiredString("path"));
+            oc.path = meshFile(o, "path", baseDir);
             oc.translate = vec3Of(o, "translate", oc.translate, -kHuge, kHuge);
             oc.scale = float(o.number("scale", double(oc.scale), 1e-6, 1e6));
         }

@@ -114,4 +114,5 @@ target_link_libraries(precision_test PRIVATE turf_raster)
 # Under the sanitizers (about ten times slower) a quarter of the fragments.
 if(TURF_SANITIZE)
   target_compile_definitions(precision_test PRIVATE TURF_PRECISION_STRIDE=32)
+  target_compile_definitions(interrupt_test PRIVATE TURF_SANITIZED_BUILD=1)
 endif()

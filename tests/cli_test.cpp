@@ -153,6 +153,34 @@ TEST(Cli, DidYouMeanForCommandsAndOptions) {
     EXPECT_NE(t.output.find("whole number"), std::string::npos) << t.output;
 }
 
+// Errors that point at the fix (issue 31, item 8): a wrong value of a flag
+// typed right suggests no flag; a preset typo gets the preset; --merge
+// with no part before the next option says so; --spp is refused before any
+// planting, without "turf: turf truth:"; a pixel outside the image gives
+// the image's size.
+TEST(Cli, ErrorsPointAtTheFix) {
+    Outcome samples = runTurf({"render", scene("flat_top"), "--samples", "8", "-o", "x.png"});
+    EXPECT_EQ(samples.status, 1) << samples.output;
+    EXPECT_NE(samples.output.find("--samples"), std::string::npos) << samples.output;
+    EXPECT_EQ(samples.output.find("did you mean"), std::string::npos) << samples.output;
+    Outcome preset = runTurf({"bake", "--preset", "dmeo", "-o", scratch("p.btf").string()});
+    EXPECT_EQ(preset.status, 1) << preset.output;
+    EXPECT_NE(preset.output.find("did you mean \"demo\""), std::string::npos) << preset.output;
+    for (const char* cmd : {"bake", "truth"}) {
+        Outcome merge = runTurf({cmd, "--merge", "-o", scratch("m.exr").string()});
+        EXPECT_EQ(merge.status, 1) << merge.output;
+        EXPECT_NE(merge.output.find("--merge: names no part before -o"), std::string::npos) << merge.output;
+    }
+    Outcome spp = runTurf({"truth", scene("flat_top"), "--spp", "0", "-o", scratch("t.exr").string()});
+    EXPECT_EQ(spp.status, 1) << spp.output;
+    EXPECT_NE(spp.output.find("--spp"), std::string::npos) << spp.output;
+    EXPECT_EQ(spp.output.find("planting"), std::string::npos) << "refused before any work: " << spp.output;
+    EXPECT_EQ(spp.output.find("turf: turf"), std::string::npos) << spp.output;
+    Outcome pixel = runTurf({"trace", scene("flat_top"), "--pixel", "5000,3"});
+    EXPECT_EQ(pixel.status, 1) << pixel.output;
+    EXPECT_NE(pixel.output.find(" x "), std::string::npos) << "the image's size: " << pixel.output;
+}
+
 TEST(Cli, VersionAndHelpExitZero) {
     Outcome v = runTurf({"--version"});
     EXPECT_EQ(v.status, 0);

@@ -18,6 +18,7 @@
 #include "gpu/gl_probe.h"
 #include "gpu/gl_program.h"
 #include "gpu/gl_renderer.h"
+#include "gpu/replay_kit.h"
 #include "gpu/viewer.h"
 #include "lab/parity.h"
 #include "raster/renderer.h"
@@ -175,6 +176,23 @@ void expectParity(const Frame& f) {
         EXPECT_GT(r.coveredPixels, 1000u);
     }
     EXPECT_LT(r.maxColorError, 0.05);
+}
+
+// Replay counts bits (base/ulp.h): a fragment whose colour is -0 where the
+// oracle's is +0 differs, by 0 ULP; one whose keep differs is the worst.
+TEST(Replay, ASignedZeroIsADifferenceOfZeroUlp) {
+    const std::vector<std::vector<float>> oracle = {{0.0f, 0.25f, 0.5f, 1.0f, 0.0f, 0.25f, 0.5f, 1.0f},
+                                                    {0.5f, 1.0f, 0.0f, 0.0f, 0.5f, 1.0f, 0.0f, 0.0f}};
+    std::vector<std::vector<float>> gpu = oracle;
+    gpu[0][0] = -0.0f;
+    gpu[1][5] = 0.0f;  // the second fragment discarded
+    const auto d = gpu::fragmentDifferences(oracle, gpu, 2);
+    ASSERT_EQ(d.size(), 2u);
+    EXPECT_TRUE(d[0].bits);
+    EXPECT_EQ(d[0].ulp, 0u);
+    EXPECT_TRUE(d[1].bits);
+    EXPECT_EQ(d[1].ulp, 0xFFFFFFFFu);
+    EXPECT_FALSE(gpu::fragmentDifferences(oracle, oracle, 2)[0].bits);
 }
 
 TEST_P(Parity, ReplayAndWholePipelineBitIdentical) {

@@ -1,4 +1,5 @@
 // SSIM against its closed forms, and the comparison the study reports.
+#include <bit>
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -97,6 +98,17 @@ TEST(Coverage, ComesFromAlphaElseFromDepth) {
     EXPECT_EQ(coverageOf(render, "r"), (std::vector<float>{1.0f, 0.0f}));
     FloatImage rgb{1, 1, {"R", "G", "B"}, {0, 0, 0}};
     EXPECT_THROW(coverageOf(rgb, "rgb"), InputError);
+}
+
+// Bits are bits (base/ulp.h): +0 and -0 differ, and so do two NaNs of
+// different payloads, though their ULP distance is 0.
+TEST(Ulp, BitsDifferWhereTheDistanceIsZero) {
+    EXPECT_TRUE(turf::bitsDiffer(0.0f, -0.0f));
+    EXPECT_EQ(turf::ulpDistance(0.0f, -0.0f), 0u);
+    const float nanA = std::bit_cast<float>(0x7FC00000u), nanB = std::bit_cast<float>(0x7FC00001u);
+    EXPECT_TRUE(turf::bitsDiffer(nanA, nanB));
+    EXPECT_FALSE(turf::bitsDiffer(nanA, nanA));
+    EXPECT_FALSE(turf::bitsDiffer(1.0f, 1.0f));
 }
 
 // ULP distance (base/ulp.h): a line through zero, signs on either side.

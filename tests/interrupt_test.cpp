@@ -4,6 +4,7 @@
 #include <fcntl.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <chrono>
 #include <csignal>
 #include <filesystem>
 #include <fstream>
@@ -18,9 +19,10 @@ namespace fs = std::filesystem;
 namespace {
 
 // Runs turf with `args`. With `sig`, sends it `delayMs` after turf printed
-// its first line (it has started real work by then). Returns the exit status
-// (128 + signal when killed).
-int runTurf(const std::vector<std::string>& args, int sig = 0, int delayMs = 0) {
+// its first line (it has started real work by then); `answered` gets the
+// seconds from the signal to the exit. Returns the exit status (128 +
+// signal when killed).
+int runTurf(const std::vector<std::string>& args, int sig = 0, int delayMs = 0, double* answered = nullptr) {
     int out[2];
     if (pipe(out) != 0) return -1;
     pid_t pid = fork();
@@ -46,12 +48,15 @@ int runTurf(const std::vector<std::string>& args, int sig = 0, int delayMs = 0) 
         std::this_thread::sleep_for(std::chrono::milliseconds(delayMs));
         kill(pid, sig);
     }
+    const auto signalled = std::chrono::steady_clock::now();
     char buf[256];
     while (read(out[0], buf, sizeof buf) > 0) {
     }
     close(out[0]);
     int status = 0;
     waitpid(pid, &status, 0);
+    if (answered)
+        *answered = std::chrono::duration<double>(std::chrono::steady_clock::now() - signalled).count();
     return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
 
@@ -61,6 +66,15 @@ fs::path scratch(const std::string& name) {
     fs::create_directories(p.parent_path());
     return p;
 }
+
+// Every long loop polls between units short enough that a signal is
+// answered within a second (issue 31); sanitized builds run several times
+// slower.
+#ifdef TURF_SANITIZED_BUILD
+constexpr double kAnswerSeconds = 3.0;
+#else
+constexpr double kAnswerSeconds = 1.0;
+#endif
 
 bool noTemporaries(const fs::path& dir) {
     for (auto& e : fs::directory_iterator(dir))
@@ -79,7 +93,10 @@ TEST(Interrupt, BakeLeavesNoAssetAndResumesToTheSameBytes) {
     for (int sig : {SIGINT, SIGTERM}) {
         fs::remove_all(cut);
         fs::remove_all(cut.string() + ".partial");
-        EXPECT_EQ(runTurf({"bake", "--preset", "test", "--config", cfg, "-o", cut}, sig, 300), 130) << sig;
+        double answered = 0;
+        EXPECT_EQ(runTurf({"bake", "--preset", "test", "--config", cfg, "-o", cut}, sig, 300, &answered), 130)
+            << sig;
+        EXPECT_LT(answered, kAnswerSeconds) << sig;
         EXPECT_FALSE(fs::exists(cut)) << "an interrupted bake must leave no asset";
         EXPECT_TRUE(noTemporaries(cut.parent_path()));
         EXPECT_TRUE(fs::exists(cut.string() + ".partial")) << "its finished views stay for --resume";
@@ -102,7 +119,9 @@ TEST(Interrupt, RenderWritesNothing) {
     src.replace(src.find("../data/small.btf"), 17, data.string());
     std::ofstream(scene) << src;
     fs::path png = scratch("big.png");
-    EXPECT_EQ(runTurf({"render", scene, "-o", png}, SIGTERM, 200), 130);
+    double answered = 0;
+    EXPECT_EQ(runTurf({"render", scene, "-o", png}, SIGTERM, 200, &answered), 130);
+    EXPECT_LT(answered, kAnswerSeconds);
     EXPECT_FALSE(fs::exists(png));
     EXPECT_TRUE(noTemporaries(png.parent_path()));
 }
@@ -115,9 +134,27 @@ TEST(Interrupt, TruthWritesNothing) {
     src.replace(src.find("../data/small.btf"), 17, data.string());
     std::ofstream(scene) << src;
     fs::path exr = scratch("truth.exr");
-    EXPECT_EQ(runTurf({"truth", scene, "-o", exr, "--spp", "64"}, SIGINT, 300), 130);
+    double answered = 0;
+    EXPECT_EQ(runTurf({"truth", scene, "-o", exr, "--spp", "64"}, SIGINT, 300, &answered), 130);
+    EXPECT_LT(answered, kAnswerSeconds);
     EXPECT_FALSE(fs::exists(exr));
     EXPECT_TRUE(noTemporaries(exr.parent_path()));
+}
+
+// Planning a field of 16 million tiles takes seconds: SIGTERM during it is
+// answered within a second (it took 50 s before the planner polled).
+TEST(Interrupt, TruthPlanningAnswersWithinASecond) {
+    fs::path scene = scratch("meadow.json");
+    auto data = fs::path(TURF_SOURCE_DIR) / "tests" / "data" / "small.btf";
+    std::ofstream(scene) << R"({ "camera": { "position": [0, -3, 1.5], "look_at": [0, 0, 1.4], "far": 800 },
+        "terrain": { "kind": "plane", "size": [4000, 4000], "resolution": [4, 4] },
+        "grass": { "btf": ")"
+                         << data.string() << R"(", "tile_size": 0.25 } })";
+    fs::path exr = scratch("meadow.exr");
+    double answered = 0;
+    EXPECT_EQ(runTurf({"truth", scene, "-o", exr, "--spp", "1"}, SIGTERM, 300, &answered), 130);
+    EXPECT_LT(answered, kAnswerSeconds);
+    EXPECT_FALSE(fs::exists(exr));
 }
 
 TEST(BadInput, ExitOneWithOneLineAndNoOutput) {

@@ -206,11 +206,55 @@ TEST(Precision, OracleBitsInsideTheRangesOnEveryScene) {
         // sample directions shared by many triangles: every fragment's light
         // lookup has more ways than kGrassPathBudget. Elsewhere such edges
         // are met by few fragments.
-        if (name == "pole" || name == "shadow_behind")
-            EXPECT_EQ(certain, 0u) << name << ": a verdict here would be news (raise the expectation)";
-        else
-            EXPECT_GE(certain, fragments * 9 / 10) << name;
+        // They are held to the bits and the ranges above, and to no share
+        // of verdicts, so that a better verdict there fails nothing.
+        if (name != "pole" && name != "shadow_behind") EXPECT_GE(certain, fragments * 9 / 10) << name;
     }
+}
+
+// What a GPU could compute that GLSL 4.50 §4.7.1 does not allow comes out
+// outside: a quotient 3 ULP off (division is allowed 2.5), a sum
+// reassociated where the shader's order is fixed (GLSL allows no
+// reassociation: only contraction into fma), a term of a sum dropped. The
+// values a GPU may give come out within beside each.
+TEST(Precision, WhatGlslForbidsIsOutside) {
+    // 1/3 rounds 1/3 ULP up: 2 ULP either side is within 2.5 ULP of the
+    // exact quotient, 3 either side is not.
+    const Float third = Float(1.0f) / Float(3.0f);
+    const float q = 1.0f / 3.0f;
+    EXPECT_TRUE(third.allows(steps(q, 2)) && third.allows(steps(q, -2)));
+    EXPECT_FALSE(third.allows(steps(q, 3)));
+    EXPECT_FALSE(third.allows(steps(q, -3)));
+    // (a + b) + c against a + (b + c): 1 against 0.
+    const float a = 1e8f, b = -1e8f, c = 1.0f;
+    const Float ordered = (Float(a) + Float(b)) + Float(c);
+    EXPECT_TRUE(ordered.allows((a + b) + c));
+    EXPECT_FALSE(ordered.allows(a + (b + c))) << a + (b + c);
+    // A weighted sum of four eigen-texture terms (eq. 4) with its last term
+    // dropped; the sum contracted into fmas is allowed.
+    const float w[4] = {0.61f, 0.27f, 0.09f, 0.03f}, t[4] = {0.8f, -0.35f, 1.7f, 0.52f};
+    Float sum(0.0f);
+    float contracted = 0.0f, dropped = 0.0f;
+    for (int k = 0; k < 4; ++k) {
+        sum = Float(w[k]) * Float(t[k]) + sum;
+        contracted = std::fma(w[k], t[k], contracted);
+        if (k < 3) dropped = w[k] * t[k] + dropped;
+    }
+    EXPECT_TRUE(sum.allows(contracted));
+    EXPECT_FALSE(sum.allows(dropped)) << dropped;
+    // Through the stored allowance, as parity judges a GPU: 3 ULP past the
+    // quotient's own allowance is outside.
+    raster::GrassStepBounds bounds;
+    bounds.value.fill(q);
+    bounds.lo.fill(third.lo);
+    bounds.hi.fill(third.hi);
+    std::uint16_t allowance[2 * sh::kGrassStepValues];
+    raster::encodeAllowance(bounds, allowance);
+    EXPECT_EQ(raster::stepVerdict(q, steps(q, 2), allowance), raster::StepVerdict::Within);
+    EXPECT_EQ(raster::stepVerdict(q, steps(q, 3), allowance), raster::StepVerdict::Outside);
+    // Bits, not ULP: +0 against -0 is a difference (within: 0 ULP), never
+    // "the same".
+    EXPECT_EQ(raster::stepVerdict(0.0f, -0.0f, allowance), raster::StepVerdict::Within);
 }
 
 // A range holds what each of its points allows: division and sqrt over

@@ -1,10 +1,14 @@
 // Scene files: every mistake is one line naming the file and the field.
+#include <cmath>
+#include <filesystem>
 #include <fstream>
+#include <string>
 
 #include <gtest/gtest.h>
 
 #include "base/error.h"
 #include "scene/frame.h"
+#include "scene/geometry.h"
 #include "scene/mesh.h"
 #include "scene/scene.h"
 #include "test_support.h"
@@ -101,6 +105,57 @@ TEST(Obj, GarbageAndBadIndicesAreNamed) {
     EXPECT_THROW(loadObj(p), InputError);
     std::ofstream(p) << "v 0 0 0\nv 1 0 nan\nv 0 1 0\nf 1 2 3\n";
     EXPECT_THROW(loadObj(p), InputError);
+    // Each malformed line is refused with its number, in one line of text.
+    auto errorOfObj = [&](const std::string& text) {
+        std::ofstream(p) << text;
+        try {
+            loadObj(p);
+        } catch (const InputError& e) {
+            return std::string(e.what());
+        }
+        return std::string();
+    };
+    const std::string at = p.string() + ":";
+    EXPECT_EQ(errorOfObj("v 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"),
+              at + "1: v: has 2 values; a vertex is x y z [w] or x y z r g b");
+    EXPECT_EQ(errorOfObj("v 0 0 0\nv 1 0 0\nv 0 1 0\nhello world\nf 1 2 3\n"),
+              at + "4: hello: is not an OBJ statement (v, vn, vt, f, l, p, o, g, s, usemtl, mtllib)");
+    EXPECT_EQ(errorOfObj("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 x\n"),
+              at + "4: f: \"x\" is not a vertex reference (v, v/t, v//n or v/t/n)");
+    EXPECT_EQ(errorOfObj("v 0 0 0\nv 1 0 0\nf 1 2\n"), at + "3: f: has 2 corners; needs at least 3");
+    // What an OBJ exporter writes is accepted: comments, groups, materials,
+    // v//n corners, colours after a vertex, quads.
+    EXPECT_EQ(errorOfObj("# made by hand\nmtllib m.mtl\no box\nv 0 0 0 1 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n"
+                         "vt 0 0\nvn 0 0 1\ng side\nusemtl stone\ns off\nf 1//1 2//1 3//1 4//1\n"),
+              "");
+    std::filesystem::remove(p);
+}
+
+// A required key spelled wrong gets the key it was meant to be; a mesh file
+// that is not there names the scene and the field.
+TEST(SceneFile, MistakesPointAtTheFix) {
+    EXPECT_EQ(errorOf(R"({"camera": {"positon": [0,-3,1], "look_at": [0,0,0]}})"),
+              "s.json: camera.position: missing (found \"positon\": did you mean \"position\"?)");
+    EXPECT_EQ(errorOf("{" + kCamera + R"(, "occluders": [{"kind": "mesh", "path": "no_such.obj"}]})"),
+              "s.json: occluders[0].path: \"no_such.obj\" does not exist (looked for ./no_such.obj)");
+    EXPECT_EQ(errorOf("{" + kCamera + R"(, "terrain": {"kind": "mesh", "path": "/no/such.obj"}})"),
+              "s.json: terrain.path: \"/no/such.obj\" does not exist");
+}
+
+// A point far off the terrain, or NaN, has no soil below it, and finding
+// that converts no float out of int's range (UBSan's float-cast-overflow
+// fails this test without the check before the conversion).
+TEST(Terrain, PointsFarOffTheTerrainHaveNoSoil) {
+    Terrain t;
+    t.kind = "hills";
+    t.size = {4, 4};
+    t.resolution = {8, 8};
+    const Mesh m = buildTerrain(t, 0.25f);
+    const SoilLocator soil(m);
+    EXPECT_TRUE(std::isfinite(soil.below(glm::vec3(0.3f, -0.2f, 1.0f)).height));
+    for (const glm::vec3 p : {glm::vec3(1e30f, 0, 0), glm::vec3(0, -1e30f, 0), glm::vec3(3e9f, 3e9f, 0),
+                              glm::vec3(std::nanf(""), 0, 0)})
+        EXPECT_TRUE(std::isinf(soil.below(p).height)) << p.x << " " << p.y;
 }
 
 TEST(Terrain, TileCoordinatesRepeatEveryTileSize) {

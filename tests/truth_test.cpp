@@ -1,7 +1,9 @@
 // The ground truth (truth/ground_truth.h): it agrees with the bake where the
 // two must agree, plants a field without holes on curved terrain, and gives
 // the same bits on any thread count.
+#include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 
 #include <gtest/gtest.h>
@@ -204,6 +206,66 @@ TEST(Truth, RefusesAFieldThatDoesNotFitBeforePlanting) {
     } catch (const InputError& e) {
         EXPECT_NE(std::string(e.what()).find("--max-memory"), std::string::npos) << e.what();
         EXPECT_NE(std::string(e.what()).find("GB"), std::string::npos) << "names the estimate: " << e.what();
+    }
+}
+
+// A 4 km and a 1,000 km plane (issue 31): planned from the view's
+// footprint, not from every tile of the terrain, so a near view plants a
+// few thousand tiles of trillions at once; a view (or --no-cull) that takes
+// in more tiles than turf plans is refused at once with the estimate.
+// Before this, the 4 km plane did not finish planning in 90 s.
+TEST(Truth, HugeFieldsArePlannedFromTheViewOrRefusedAtOnce) {
+    BakeConfig bake = bakeConfigFromJson(testAsset().bake, "test asset", BakeConfig{});
+    for (const char* size : {"4000", "1000000"}) {
+        const std::string plane = std::string(R"({ "kind": "plane", "size": [)") + size + ", " + size +
+                                  R"(], "resolution": [4, 4] })";
+        SCOPED_TRACE(size);
+        const Scene nearView = sceneFrom(kCornerCamera, kLowSun, plane);
+        const Frame f = prepareFrame(nearView, testAsset());
+        TruthOptions o;
+        const auto t0 = std::chrono::steady_clock::now();
+        const TruthEstimate e = estimateGroundTruth(f, bake, o);
+        EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 2.0);
+        const double side = std::atof(size) / 0.25;
+        EXPECT_EQ(double(e.tilesOverTerrain), side * side);
+        EXPECT_GT(e.tilesPlanted, 0u);
+        EXPECT_LT(e.tilesPlanted, 20000u);
+        Scene farView = nearView;
+        farView.camera.farPlane = 5000;
+        farView.camera.lookAt = farView.camera.position + glm::vec3(1, 1, 0);
+        for (bool cull : {true, false}) {
+            TruthOptions c;
+            c.cull = cull;
+            const Frame ff = prepareFrame(cull ? farView : nearView, testAsset());
+            const auto t1 = std::chrono::steady_clock::now();
+            try {
+                estimateGroundTruth(ff, bake, c);
+                ADD_FAILURE() << "the far view" << (cull ? "" : " without culling") << " is planned";
+            } catch (const InputError& err) {
+                const std::string what = err.what();
+                EXPECT_NE(what.find("would examine"), std::string::npos) << what;
+                EXPECT_NE(what.find("blades"), std::string::npos) << "the estimate: " << what;
+                EXPECT_NE(what.find(cull ? "camera.far" : "--no-cull"), std::string::npos) << what;
+            }
+            EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count(), 2.0);
+        }
+    }
+}
+
+// Tiles too far from the origin for a float to hold their index are
+// refused, not converted out of range.
+TEST(Truth, TileIndicesPastAFloatAreRefused) {
+    const Scene s = sceneFromJsonText(
+        R"({ "camera": { "position": [0, -3, 1], "look_at": [0, 0, 0] },
+             "terrain": { "kind": "plane", "size": [1000000, 1000000], "resolution": [2, 2] },
+             "grass": { "btf": "preset:test", "tile_size": 0.01 } })",
+        "truth_test", ".");
+    BakeConfig bake = bakeConfigFromJson(testAsset().bake, "test asset", BakeConfig{});
+    try {
+        estimateGroundTruth(prepareFrame(s, testAsset()), bake, TruthOptions{});
+        FAIL() << "no error";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("grass.tile_size"), std::string::npos) << e.what();
     }
 }
 

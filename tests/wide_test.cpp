@@ -5,10 +5,13 @@
 #include <bit>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <limits>
 #include <random>
+#include <sstream>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -28,18 +31,34 @@ struct WideCheck {
     std::size_t fragments = 0, groups = 0, diverged = 0, valuesDiffering = 0;
 };
 
-// The widths built that this machine runs; the others are named as
-// skipped, with why (a 16-lane build on a CPU without AVX-512).
-std::vector<int> runnableWidths() {
-    std::vector<int> out;
-    for (int lanes : raster::kGrassLaneWidths) {
+// One test per width built (4, 16). A width this CPU cannot run is a
+// visible skip, with why (a 16-lane build on a CPU without AVX-512); with
+// TURF_REQUIRE_LANES="16" (scripts/test sets it where /proc/cpuinfo shows
+// AVX-512) that skip is a failure, so a CPU check that wrongly says no
+// cannot pass unseen.
+class Width : public testing::TestWithParam<int> {
+protected:
+    void SetUp() override {
         std::string why;
-        if (raster::grassLanesRun(lanes, &why))
-            out.push_back(lanes);
-        else
-            std::printf("%d lanes: not run here: %s\n", lanes, why.c_str());
+        if (raster::grassLanesRun(GetParam(), &why)) return;
+        const char* required = std::getenv("TURF_REQUIRE_LANES");
+        if (required && namesWidth(required, GetParam()))
+            FAIL() << GetParam() << " lanes are required here (TURF_REQUIRE_LANES=" << required
+                   << ") but do not run: " << why;
+        GTEST_SKIP() << GetParam() << " lanes: not run here: " << why;
     }
-    return out;
+    // Whether the space-separated list names the width.
+    static bool namesWidth(const std::string& list, int lanes) {
+        std::istringstream ss(list);
+        int w = 0;
+        while (ss >> w)
+            if (w == lanes) return true;
+        return false;
+    }
+};
+
+std::string widthName(const testing::TestParamInfo<int>& info) {
+    return std::to_string(info.param) + "lanes";
 }
 
 // Every captured grass fragment, in groups of `lanes` in pixel order.
@@ -91,8 +110,9 @@ TEST(Wide, TheBaselineWidthRunsEverywhere) {
 // order: all 46 step values to the bit. No group diverges on these scenes:
 // a lane-varying `if` added to the shader without pick() shows here (it
 // costs speed, not bits).
-TEST(Wide, EveryStepValueOfEveryFragmentIsTheScalarBits) {
-    for (int lanes : runnableWidths()) {
+TEST_P(Width, EveryStepValueOfEveryFragmentIsTheScalarBits) {
+    {
+        const int lanes = GetParam();
         for (const std::string& name : test::allScenes()) {
             const Frame f = test::loadFrame(name);
             const WideCheck c = checkSteps(f, lanes);
@@ -109,8 +129,9 @@ TEST(Wide, EveryStepValueOfEveryFragmentIsTheScalarBits) {
 
 // The whole render, wide against one fragment at a time: the same bytes,
 // and the counts say the wide stage ran.
-TEST(Wide, RendersAreByteIdenticalToOneFragmentAtATime) {
-    for (int lanes : runnableWidths()) {
+TEST_P(Width, RendersAreByteIdenticalToOneFragmentAtATime) {
+    {
+        const int lanes = GetParam();
         for (const std::string& name : test::allScenes()) {
             const Frame f = test::loadFrame(name);
             raster::RenderOptions wide, scalar;
@@ -189,7 +210,7 @@ std::vector<sh::GrassInputs> fuzzedInputs(const Frame& f, unsigned seed, int cou
 // under every effect the fragment stage has: the wide stage, and the
 // scalar path it falls back to where a group diverges, give the scalar
 // bits on every output; where it stays wide, every step value too.
-TEST(Wide, FuzzedInputsUnderEveryEffectAreTheScalarBits) {
+TEST_P(Width, FuzzedInputsUnderEveryEffectAreTheScalarBits) {
     struct Variant {
         const char* scene;
         void (*tweak)(GrassUniforms&);
@@ -207,7 +228,8 @@ TEST(Wide, FuzzedInputsUnderEveryEffectAreTheScalarBits) {
          }},
     };
     std::size_t groups = 0, diverged = 0;
-    for (int lanes : runnableWidths()) {
+    {
+        const int lanes = GetParam();
         for (const Variant& v : variants) {
             const Frame f = test::loadFrame(v.scene);
             const raster::ShadowMap sm = raster::renderShadowMap(f);
@@ -242,7 +264,13 @@ TEST(Wide, FuzzedInputsUnderEveryEffectAreTheScalarBits) {
         }
     }
     std::printf("%zu fuzzed groups, %zu diverged\n", groups, diverged);
+    // The shader decides per group (shaders/lanes.glsl): fuzzed values that
+    // disagree on a branch would only cost speed, but none does, and
+    // docs/design.md §3 says so.
+    EXPECT_EQ(diverged, 0u) << GetParam() << " lanes";
 }
+
+INSTANTIATE_TEST_SUITE_P(Wide, Width, testing::ValuesIn(raster::kGrassLaneWidths), widthName);
 
 // The lane types' own rules: each operation is GLM's scalar one per lane,
 // signed zeros and NaN included; a decision the lanes disagree on is

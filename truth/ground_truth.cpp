@@ -58,7 +58,7 @@ public:
 
     // False where no triangle lies under (x, y).
     bool locate(glm::vec2 q, glm::vec3& position, glm::vec3& normal) const {
-        if (q.x < lo_.x || q.y < lo_.y || q.x > hi_.x || q.y > hi_.y) return false;
+        if (!(q.x >= lo_.x && q.y >= lo_.y && q.x <= hi_.x && q.y <= hi_.y)) return false;  // NaN too
         glm::ivec2 c = cell(q);
         for (std::uint32_t t : cells_[std::size_t(c.y) * n_ + c.x]) {
             glm::vec2 a = corner(t, 0), b = corner(t, 1), d = corner(t, 2);
@@ -133,6 +133,65 @@ struct FieldPlan {
     std::uint64_t bytes() const { return storedTriangles() * kTruthBytesPerTriangle + blocks.size() * 256; }
 };
 
+// The tiles a truth examines one by one, at most: planning costs about
+// 0.1 us a tile here, so this bounds it to a few seconds. Past it the truth
+// is refused at once, with the estimate and what to change.
+constexpr double kMaxPlannedTiles = double(1 << 24);
+
+// Tile indices [lo, hi] along one axis, as 64-bit integers checked before
+// the conversion (a float index out of range is undefined behaviour).
+struct TileSpan {
+    std::int64_t lo = 0, hi = -1;
+    double count() const { return hi >= lo ? double(hi - lo + 1) : 0.0; }
+};
+
+// Indices stay within 2^24, where a float (the planted blades' positions)
+// still holds every whole tile.
+TileSpan tileSpan(double from, double to, double T) {
+    const double lo = std::floor(from / T), hi = std::ceil(to / T) - 1;
+    constexpr double kLimit = 0x1p24;
+    if (!(std::abs(lo) < kLimit && std::abs(hi) < kLimit)) {
+        char buf[256];
+        std::snprintf(buf, sizeof buf,
+                      "the terrain reaches %g m from the origin, more than 2^24 tiles of %g m: raise "
+                      "grass.tile_size or bring the terrain nearer the origin",
+                      std::max(std::abs(from), std::abs(to)), T);
+        throw InputError("truth", "grass.tile_size", buf);
+    }
+    return {std::int64_t(lo), std::int64_t(hi)};
+}
+
+// The box in plan view (x, y) of the view frustum's part in the slab
+// zLo <= z <= zHi: the frustum's corners inside the slab and its twelve
+// edges' crossings of the slab's planes are the vertices of that part.
+// False when the frustum misses the slab.
+bool frustumFootprint(const glm::mat4& viewProjection, double zLo, double zHi, glm::dvec2& lo,
+                      glm::dvec2& hi) {
+    const glm::dmat4 inv = glm::inverse(glm::dmat4(viewProjection));
+    glm::dvec3 corner[8];
+    for (int c = 0; c < 8; ++c) {
+        const glm::dvec4 p = inv * glm::dvec4(c & 1 ? 1 : -1, c & 2 ? 1 : -1, c & 4 ? 1 : -1, 1);
+        corner[c] = glm::dvec3(p) / p.w;
+    }
+    lo = glm::dvec2(std::numeric_limits<double>::infinity());
+    hi = -lo;
+    auto add = [&](glm::dvec3 p) {
+        lo = glm::min(lo, glm::dvec2(p));
+        hi = glm::max(hi, glm::dvec2(p));
+    };
+    for (const glm::dvec3& p : corner)
+        if (p.z >= zLo && p.z <= zHi) add(p);
+    for (int a = 0; a < 8; ++a)
+        for (int bit = 1; bit < 8; bit <<= 1) {
+            if (a & bit) continue;
+            const glm::dvec3 p = corner[a], q = corner[a | bit];
+            for (double z : {zLo, zHi})
+                if ((p.z - z) * (q.z - z) < 0) add(p + (q - p) * ((z - p.z) / (q.z - p.z)));
+        }
+    return lo.x <= hi.x && std::isfinite(lo.x) && std::isfinite(hi.x) && std::isfinite(lo.y) &&
+           std::isfinite(hi.y);
+}
+
 FieldPlan planField(const TileMesh& tile, const TerrainSurface& surface, const Frame& frame, bool cull,
                     bool instance) {
     FieldPlan plan;
@@ -147,38 +206,70 @@ FieldPlan planField(const TileMesh& tile, const TerrainSurface& surface, const F
     const float cotElevation = std::sqrt(std::max(0.0f, 1.0f - sinElevation * sinElevation)) / sinElevation;
     const float margin = T + h * std::min(cotElevation, 20.0f);
     const glm::mat4 vp = frame.scene.camera.viewProjection();
-    // Tiles in whole blocks, aligned to multiples of kBlock.
-    const glm::ivec2 t0(glm::floor(surface.lo() / T) - 1.0f), t1(glm::ceil(surface.hi() / T));
-    const glm::ivec2 b0 = glm::ivec2(glm::floor(glm::vec2(t0) / float(kBlock))),
-                     b1 = glm::ivec2(glm::floor(glm::vec2(t1) / float(kBlock)));
-    struct TileInfo {
-        bool over = false, level = false, visible = false;
-        float z = 0;
-    };
-    std::vector<TileInfo> info(std::size_t(kBlock) * kBlock);
     // The terrain's height range: the box of a tile whose samples all miss a
     // non-rectangular mesh.
     float terrainLo = std::numeric_limits<float>::infinity(), terrainHi = -terrainLo;
     for (const glm::vec3& p : frame.geometry.soil.positions)
         terrainLo = std::min(terrainLo, p.z), terrainHi = std::max(terrainHi, p.z);
+    const glm::vec2 lo = surface.lo(), hi = surface.hi();
+    // Every tile whose open square meets the terrain's extent, counted (a
+    // tile that only touches its edge roots no blade).
+    const TileSpan overX = tileSpan(lo.x, hi.x, T), overY = tileSpan(lo.y, hi.y, T);
+    plan.tilesOverTerrain = std::uint64_t(std::min(overX.count() * overY.count(), 0x1p63));
+    // The tiles examined: those over the terrain, and with culling only
+    // those under the frustum's footprint in the blade layer's slab, grown
+    // by two boxes of the cull test below (a box that no single plane of
+    // the frustum puts wholly outside lies within its own size of it).
+    glm::dvec2 from(lo), to(hi);
+    if (cull) {
+        glm::dvec2 flo, fhi;
+        const double zLo = double(terrainLo) - double(margin),
+                     zHi = double(terrainHi) + double(h) + double(margin);
+        if (!frustumFootprint(vp, zLo, zHi, flo, fhi)) return plan;
+        const double grow = 2.0 * (double(T) + 2.0 * double(margin) + (zHi - zLo));
+        from = glm::max(from, flo - grow);
+        to = glm::min(to, fhi + grow);
+        if (!(from.x < to.x && from.y < to.y)) return plan;
+    }
+    const TileSpan spanX = tileSpan(from.x, to.x, T), spanY = tileSpan(from.y, to.y, T);
+    const double examined = spanX.count() * spanY.count();
+    if (examined > kMaxPlannedTiles) {
+        char buf[512];
+        std::snprintf(buf, sizeof buf,
+                      "the truth would examine %.3g tiles of %g m (%s %.4g x %.4g m, about %.3g blades); "
+                      "turf truth plans at most %.3g: %s",
+                      examined, double(T), cull ? "the view's footprint," : "the whole terrain,",
+                      spanX.count() * double(T), spanY.count() * double(T),
+                      examined * double(plan.bladesPerTile), kMaxPlannedTiles,
+                      cull ? "bring camera.far nearer, raise grass.tile_size, or shrink the terrain"
+                           : "leave out --no-cull, raise grass.tile_size, or shrink the terrain");
+        throw InputError("truth", "the field", buf);
+    }
+    // Tiles in whole blocks, aligned to multiples of kBlock (floor division).
+    auto blockOf = [](std::int64_t i) { return i >= 0 ? i / kBlock : -((-i + kBlock - 1) / kBlock); };
+    const std::int64_t b0x = blockOf(spanX.lo), b1x = blockOf(spanX.hi), b0y = blockOf(spanY.lo),
+                       b1y = blockOf(spanY.hi);
+    struct TileInfo {
+        bool over = false, level = false, visible = false;
+        float z = 0;
+    };
+    std::vector<TileInfo> info(std::size_t(kBlock) * kBlock);
     // Only a plane is level everywhere; a mesh may hide a bump between any
     // samples, so its tiles are always planted blade by blade.
     const bool plane = frame.scene.terrain.kind == "plane";
-    const glm::vec2 lo = surface.lo(), hi = surface.hi();
-    for (int bj = b0.y; bj <= b1.y; ++bj)
-        for (int bi = b0.x; bi <= b1.x; ++bi) {
+    for (std::int64_t bj = b0y; bj <= b1y; ++bj) {
+        throwIfInterrupted();  // a row of blocks takes milliseconds
+        for (std::int64_t bi = b0x; bi <= b1x; ++bi) {
             bool blockLevel = true, blockVisible = false;
             int over = 0;
             for (int k = 0; k < kBlock * kBlock; ++k) {
-                const int i = bi * kBlock + k % kBlock, j = bj * kBlock + k / kBlock;
+                const std::int64_t i = bi * kBlock + k % kBlock, j = bj * kBlock + k / kBlock;
                 TileInfo& ti = info[std::size_t(k)];
                 ti = TileInfo{};
                 // Over the terrain: the tile's open square meets the
-                // terrain's extent (a tile that only touches its edge roots
-                // no blade). Blades whose roots miss the mesh are skipped
-                // when planting, so this is never too few.
-                if (!(float(i + 1) * T > lo.x && float(i) * T<hi.x&& float(j + 1) * T> lo.y &&
-                      float(j) * T < hi.y)) {
+                // terrain's extent. Blades whose roots miss the mesh are
+                // skipped when planting, so this is never too few.
+                if (i < overX.lo || i > overX.hi || j < overY.lo || j > overY.hi) {
                     blockLevel = false;
                     continue;
                 }
@@ -187,7 +278,7 @@ FieldPlan planField(const TileMesh& tile, const TerrainSurface& surface, const F
                 for (glm::vec2 c :
                      {glm::vec2(0), glm::vec2(1, 0), glm::vec2(0, 1), glm::vec2(1), glm::vec2(0.5f)}) {
                     glm::vec3 p, n;
-                    const glm::vec2 q = (glm::vec2(i, j) + c) * T;
+                    const glm::vec2 q = (glm::vec2(float(i), float(j)) + c) * T;
                     if (surface.locate(q, p, n) || surface.locate(glm::clamp(q, lo, hi), p, n))
                         zlo = std::min(zlo, p.z), zhi = std::max(zhi, p.z);
                 }
@@ -198,8 +289,8 @@ FieldPlan planField(const TileMesh& tile, const TerrainSurface& surface, const F
                 ti.z = zlo;
                 ti.visible = true;
                 if (cull) {
-                    const glm::vec3 blo(glm::vec2(i, j) * T - margin, zlo - margin);
-                    const glm::vec3 bhi(glm::vec2(i + 1, j + 1) * T + margin, zhi + h + margin);
+                    const glm::vec3 blo(glm::vec2(float(i), float(j)) * T - margin, zlo - margin);
+                    const glm::vec3 bhi(glm::vec2(float(i + 1), float(j + 1)) * T + margin, zhi + h + margin);
                     int outside[6] = {0, 0, 0, 0, 0, 0};
                     for (int c = 0; c < 8; ++c) {
                         const glm::vec4 v = vp * glm::vec4(c & 1 ? bhi.x : blo.x, c & 2 ? bhi.y : blo.y,
@@ -216,7 +307,6 @@ FieldPlan planField(const TileMesh& tile, const TerrainSurface& surface, const F
                 blockLevel = blockLevel && ti.level && ti.z == info[0].z;
                 blockVisible = blockVisible || ti.visible;
             }
-            plan.tilesOverTerrain += std::uint64_t(over);
             if (!blockVisible) continue;
             if (blockLevel && instance) {
                 plan.blocks.push_back({float(bi * kBlock), float(bj * kBlock), info[0].z});
@@ -225,8 +315,9 @@ FieldPlan planField(const TileMesh& tile, const TerrainSurface& surface, const F
             }
             for (int k = 0; k < kBlock * kBlock; ++k)
                 if (info[std::size_t(k)].over && info[std::size_t(k)].visible)
-                    plan.tiles.push_back({bi * kBlock + k % kBlock, bj * kBlock + k / kBlock});
+                    plan.tiles.push_back({int(bi * kBlock + k % kBlock), int(bj * kBlock + k / kBlock)});
         }
+    }
     std::sort(plan.tiles.begin(), plan.tiles.end(),
               [](glm::ivec2 a, glm::ivec2 b) { return a.y != b.y ? a.y < b.y : a.x < b.x; });
     return plan;
@@ -270,8 +361,9 @@ FieldBlades plantField(const TileMesh& tile, const TerrainSurface& surface, cons
     }
     const float rise = layerMetres / tile.layerHeight;  // metres per tile unit of height
     std::vector<glm::vec3> placed;
-    for (const glm::ivec2 ij : plan.tiles) {
-        const int i = ij.x, j = ij.y;
+    for (std::size_t at = 0; at < plan.tiles.size(); ++at) {
+        if (at % 64 == 0) throwIfInterrupted();
+        const int i = plan.tiles[at].x, j = plan.tiles[at].y;
         for (std::size_t b = 0; b < tile.blades.size(); ++b) {
             const Range& r = ranges[b];
             if (r.triCount == 0) continue;
@@ -354,6 +446,7 @@ public:
             scene_ = top;
             rtcCommitScene(blockScene_);
             for (const glm::vec3& b : plan.blocks) {
+                if ((&b - plan.blocks.data()) % 4096 == 0) throwIfInterrupted();
                 RTCGeometry g = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_INSTANCE);
                 rtcSetGeometryInstancedScene(g, blockScene_);
                 const float xfm[12] = {1, 0, 0, 0, 1, 0, 0, 0, 1, b.x, b.y, b.z / T};  // column-major 3x4
@@ -469,7 +562,7 @@ FloatImage renderGroundTruth(const Frame& frame, const BakeConfig& bake, const T
     const Scene& s = frame.scene;
     const int W = s.camera.width, H = s.camera.height, spp = opt.samplesPerPixel;
     if (spp < 1 || spp > 1 << 16)
-        throw InputError("turf truth", "--spp", "is " + std::to_string(spp) + "; give 1 to 65536");
+        throw InputError("--spp", std::to_string(spp), "give 1 to 65536 paths per pixel");
     const int rowBegin = opt.rowBegin, rowEnd = opt.rowEnd < 0 ? H : opt.rowEnd;
     TURF_CHECK(rowBegin >= 0 && rowBegin <= rowEnd && rowEnd <= H, "rows outside the image");
     throwIfInterrupted();
@@ -480,7 +573,7 @@ FloatImage renderGroundTruth(const Frame& frame, const BakeConfig& bake, const T
     TruthStats st;
     st.estimate = estimateOf(plan, opt);
     if (st.estimate.bytes > st.estimate.maxMemoryBytes)
-        throw InputError("turf truth", "--max-memory",
+        throw InputError("truth", "--max-memory",
                          "the field does not fit: " + st.estimate.summary() +
                              "; raise --max-memory, or shrink the terrain or the view");
     FieldWorld world(frame, bake, tile, surface, plan);
@@ -514,6 +607,7 @@ FloatImage renderGroundTruth(const Frame& frame, const BakeConfig& bake, const T
         tbb::parallel_for(y0, std::min(rowEnd, y0 + batch), [&](int y) {
             std::uint64_t n = 0;
             for (int x = 0; x < W; ++x) {
+                if (interruptRequested()) return;  // thrown below, once the batch has stopped
                 const std::uint64_t pixel = std::uint64_t(y) * W + x;
                 glm::vec3 sum(0);
                 int hits = 0;
@@ -549,6 +643,7 @@ FloatImage renderGroundTruth(const Frame& frame, const BakeConfig& bake, const T
             }
             rays += n;
         });
+        throwIfInterrupted();
         progress.update(std::min(rowEnd, y0 + batch) - rowBegin, rays.load());
     }
     progress.finish();

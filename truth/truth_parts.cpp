@@ -46,7 +46,7 @@ void writeTruthPart(const fs::path& path, const FloatImage& rows, Shard shard, i
 }
 
 FloatImage mergeTruthParts(const std::vector<fs::path>& parts) {
-    if (parts.empty()) throw InputError("turf truth", "--merge", "names no part");
+    if (parts.empty()) throw InputError("truth", "--merge", "names no part");
     std::string key;
     int N = 0, W = 0, H = 0;
     std::vector<std::string> channels;
@@ -90,7 +90,7 @@ FloatImage mergeTruthParts(const std::vector<fs::path>& parts) {
         int first = 0;
         while (bands.count(first)) ++first;
         const auto [y0, y1] = Shard{first, N}.band(H);
-        throw InputError("turf truth", "--merge",
+        throw InputError("truth", "--merge",
                          std::to_string(missing.count) + " of the " + std::to_string(N) +
                              " shards missing: shard " + missing.first + " (the first holds " +
                              rowsText(y0, y1) + ")");
