@@ -109,6 +109,7 @@ std::string tracePixel(const Frame& fr, int x, int yTop) {
     const glm::vec4 written = r.fb.color[pix];
     Out o;
     o("turf trace: pixel (%d, %d) of %dx%d (GL window row %d)\n", x, yTop, W, H, y);
+    for (const std::string& w : fr.effects.warnings) o("  warning: %s\n", w.c_str());
     const int drawId = r.coverage.draw[pix];
     if (drawId != grassDrawIndex(fr)) {
         const char* what = drawId < 0 ? "the sky (nothing was drawn here, or the grass was a silhouette)"

@@ -46,7 +46,68 @@ bool outsideView(const glm::mat4& vp, const std::vector<glm::vec3>& points) {
 std::string EffectPlan::summary() const {
     std::string s = "effects:";
     for (std::size_t i = 0; i < reasons.size(); ++i) s += (i ? "; " : " ") + reasons[i];
+    for (const std::string& w : warnings) s += "\nwarning: " + w;
     return s;
+}
+
+namespace {
+
+// Whether a point lies inside a closed mesh: a ray from it crosses the
+// surface an odd number of times. The ray leans in a direction no mesh
+// turf builds has an edge or a vertex along (a sphere's pole sits right
+// above its centre), and each crossing is Moller and Trumbore's test.
+bool insideClosedMesh(const Mesh& m, glm::vec3 p) {
+    const glm::vec3 d = glm::normalize(glm::vec3(0.2113249f, 0.1547005f, 0.9651491f));
+    int crossings = 0;
+    for (std::size_t t = 0; t < m.triangleCount(); ++t) {
+        const glm::vec3 a = m.positions[m.indices[3 * t]], b = m.positions[m.indices[3 * t + 1]],
+                        c = m.positions[m.indices[3 * t + 2]];
+        const glm::vec3 e1 = b - a, e2 = c - a, q = glm::cross(d, e2);
+        const float det = glm::dot(e1, q);
+        if (!(std::abs(det) > 0.0f)) continue;
+        const glm::vec3 s = p - a;
+        const float u = glm::dot(s, q) / det;
+        const glm::vec3 r = glm::cross(s, e1);
+        const float v = glm::dot(d, r) / det;
+        if (u < 0.0f || v < 0.0f || u + v > 1.0f) continue;
+        crossings += glm::dot(e2, r) / det > 0.0f;
+    }
+    return crossings % 2 == 1;
+}
+
+std::string metres(float m) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.3g m", double(m));
+    return buf;
+}
+
+}  // namespace
+
+std::vector<std::string> cameraWarnings(glm::vec3 eye, const SceneGeometry& geometry, float layerHeight) {
+    std::vector<std::string> out;
+    const SoilPoint soil = SoilLocator(geometry.soil).below(eye);
+    if (std::isfinite(soil.height)) {
+        if (soil.height < 0.0f) {
+            out.push_back(
+                "camera.position is " + metres(-soil.height) +
+                " under the terrain: the frame shows the soil from below (sky above and below a dark "
+                "band); move the camera above the terrain");
+        } else if (soil.height < 2.0f * layerHeight) {
+            // The BTF holds the layer as seen from above its top (paper §3):
+            // from inside it, or grazing it, there are no blades to show.
+            out.push_back("camera.position is " + metres(soil.height) + " above the soil, " +
+                          (soil.height < layerHeight ? "inside" : "grazing") + " the " + metres(layerHeight) +
+                          " blade layer: the BTF shows the layer from above its top only (paper §3), so "
+                          "the grass is a smeared carpet under a straight horizon where the truth has "
+                          "blades against the sky; raise the camera above " +
+                          metres(2.0f * layerHeight) + " or see the blades with turf truth");
+        }
+    }
+    for (std::size_t k = 0; k < geometry.occluders.size(); ++k)
+        if (insideClosedMesh(geometry.occluders[k], eye))
+            out.push_back("camera.position is inside occluders[" + std::to_string(k) +
+                          "]: the frame shows its inside faces (a grey smear); move the camera out of it");
+    return out;
 }
 
 // The largest principal curvature of a (kTT, kTB, kBB) tensor.
@@ -208,11 +269,19 @@ EffectPlan planEffects(const Scene& scene, const SceneGeometry& geometry, float 
     p.terrainCastsShadows = terrainMayShadowItself(geometry.soil, sun);
     if (fx.shadows == Toggle::Auto) {
         const SunShadow fit = fitSunShadow(geometry, sun, scene.shadowMapSize, p.terrainCastsShadows);
+        std::size_t occludersInView = 0;
+        for (const Mesh& o : geometry.occluders) occludersInView += !outsideView(vp, o.positions);
         std::string why;
+        bool on = false;
         if (fit.casterCount == 0) {
             why = "nothing casts: no occluders, and the terrain cannot shadow itself under this sun";
-        } else if (p.terrainCastsShadows && !inViewTriangles.empty()) {
-            why = "the terrain can shadow itself under this sun";
+        } else if (p.terrainCastsShadows && (!inViewTriangles.empty() || occludersInView > 0)) {
+            // The soil's shadow falls on the grass and on the occluders
+            // standing on it alike.
+            on = true;
+            why = !inViewTriangles.empty() ? "the terrain can shadow itself under this sun"
+                                           : "the terrain can shadow the " + std::to_string(occludersInView) +
+                                                 " occluders in view under this sun";
         } else {
             float floorZ = std::numeric_limits<float>::infinity();
             for (const glm::vec3& q : geometry.soil.positions) floorZ = std::min(floorZ, q.z);
@@ -226,12 +295,12 @@ EffectPlan planEffects(const Scene& scene, const SceneGeometry& geometry, float 
             std::size_t reaching = 0;
             for (const Mesh& o : geometry.occluders)
                 reaching += !outsideView(vpDeeper, shadowVolumeCorners(o, sun, floorZ, margin));
-            if (reaching > 0)
-                why = std::to_string(reaching) + " of " + std::to_string(geometry.occluders.size()) +
-                      " occluders can shadow what is in view";
+            on = reaching > 0;
+            why = on ? std::to_string(reaching) + " of " + std::to_string(geometry.occluders.size()) +
+                           " occluders can shadow what is in view"
+                     : "no occluder's shadow can reach the view";
         }
-        p.shadows = !why.empty() && why.rfind("nothing", 0) != 0;
-        if (!p.shadows && why.empty()) why = "no occluder's shadow can reach the view";
+        p.shadows = on;
         p.reasons.push_back("shadows: " + onOff(p.shadows) + " (auto: " + why + ")");
     } else {
         p.shadows = fx.shadows == Toggle::On;
@@ -278,6 +347,7 @@ EffectPlan planEffects(const Scene& scene, const SceneGeometry& geometry, float 
     if (!(sun.z > 0.0f))
         p.reasons.push_back("sun: below the horizon (z = " + std::to_string(sun.z).substr(0, 6) +
                             "): direct sun only on slopes that face it, the sky's part elsewhere");
+    p.warnings = cameraWarnings(scene.camera.position, geometry, layerHeight);
     return p;
 }
 

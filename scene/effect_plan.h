@@ -25,8 +25,16 @@ struct EffectPlan {
     // "default" (the value Effects{} starts with; the Scene cannot tell
     // whether its file also named it) or "auto: REASON" (decided here).
     std::vector<std::string> reasons;
-    std::string summary() const;  // one line
+    // Where the method itself cannot show the scene (a camera under the
+    // terrain, inside an occluder, in or grazing the blade layer): what the
+    // picture will be, why, and what to do. Printed after the effects line
+    // by render and trace as "warning: ...".
+    std::vector<std::string> warnings;
+    std::string summary() const;  // the effects line, then one line per warning
 };
+
+// The warnings above for a camera at `eye` (exposed for tests).
+std::vector<std::string> cameraWarnings(glm::vec3 eye, const SceneGeometry& geometry, float layerHeight);
 
 // What `auto` needs to know of the BTF.
 struct BtfTraits {

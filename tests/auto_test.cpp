@@ -49,8 +49,14 @@ bool expectAutoKeepsTheColour(Scene s, const BtfAsset& asset, const Knob& k, con
     Frame b = prepareFrame(s, asset);
     EXPECT_TRUE(decidedOn(b.effects, k));
     const auto ra = raster::renderCpu(a), rb = raster::renderCpu(b);
+    // Bits, not float ==: -0 against +0 is a change.
     std::size_t differ = 0;
-    for (std::size_t i = 0; i < ra.fb.color.size(); ++i) differ += !(ra.fb.color[i] == rb.fb.color[i]);
+    for (std::size_t i = 0; i < ra.fb.color.size(); ++i)
+        for (int c = 0; c < 4; ++c) {
+            if (test::sameBits(ra.fb.color[i][c], rb.fb.color[i][c])) continue;
+            ++differ;
+            break;
+        }
     EXPECT_EQ(differ, 0u) << what << ": " << k.name << " auto (" << a.effects.summary() << ") changed "
                           << differ << " pixels";
     return !decidedOn(a.effects, k);
@@ -74,6 +80,29 @@ TEST(Auto, NeverChangesTheColourOfAnyTestScene) {
     EXPECT_LT(skipped["external_occlusion"], int(testScenes().size())) << "the occluder scenes keep it";
     EXPECT_GT(skipped["shadows"], 0);
     EXPECT_LT(skipped["shadows"], int(testScenes().size())) << "the occluder scenes keep them";
+}
+
+// Shadows: where the terrain can shadow itself, an occluder in view is
+// reason enough to keep them on, whether or not grass is in view; the
+// reason says which.
+TEST(Auto, TheTerrainsShadowOnAnOccluderKeepsShadowsOn) {
+    Scene s = readScene(test::sceneFile("hillside_low_sun"));
+    const BtfAsset a = loadAsset(s.grass.btf);
+    s.effects.shadows = Toggle::Auto;
+    s.occluders.clear();
+    Occluder ball;
+    ball.kind = "sphere";
+    ball.radius = 0.3f;
+    ball.center = s.camera.position + glm::vec3(0, 0, 3);
+    s.occluders.push_back(ball);
+    // Looking straight up at the ball: no grass in view.
+    s.camera.lookAt = ball.center;
+    s.camera.up = glm::vec3(0, 1, 0);
+    const Frame f = prepareFrame(s, a);
+    ASSERT_TRUE(f.effects.terrainCastsShadows) << f.effects.summary();
+    EXPECT_TRUE(f.effects.shadows) << f.effects.summary();
+    EXPECT_NE(f.effects.summary().find("the terrain can shadow the 1 occluders in view"), std::string::npos)
+        << f.effects.summary();
 }
 
 // Chroma: auto turns it off only for a BTF whose chroma is all zeros, and

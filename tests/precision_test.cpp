@@ -208,7 +208,9 @@ TEST(Precision, OracleBitsInsideTheRangesOnEveryScene) {
         // are met by few fragments.
         // They are held to the bits and the ranges above, and to no share
         // of verdicts, so that a better verdict there fails nothing.
-        if (name != "pole" && name != "shadow_behind") EXPECT_GE(certain, fragments * 9 / 10) << name;
+        if (name != "pole" && name != "shadow_behind") {
+            EXPECT_GE(certain, fragments * 9 / 10) << name;
+        }
     }
 }
 

@@ -7,6 +7,8 @@
 #include <gtest/gtest.h>
 
 #include "base/error.h"
+#include "btf/asset.h"
+#include "scene/effect_plan.h"
 #include "scene/frame.h"
 #include "scene/geometry.h"
 #include "scene/mesh.h"
@@ -156,6 +158,40 @@ TEST(Terrain, PointsFarOffTheTerrainHaveNoSoil) {
     for (const glm::vec3 p : {glm::vec3(1e30f, 0, 0), glm::vec3(0, -1e30f, 0), glm::vec3(3e9f, 3e9f, 0),
                               glm::vec3(std::nanf(""), 0, 0)})
         EXPECT_TRUE(std::isinf(soil.below(p).height)) << p.x << " " << p.y;
+}
+
+// A camera the method cannot serve gets a warning that says what the
+// picture will be and what to do (issue 31, item 7); an ordinary one none.
+TEST(EffectPlan, CamerasTheMethodCannotServeAreWarnedOf) {
+    auto warningsAt = [](const std::string& position) {
+        const Scene s = sceneFromJsonText(R"({"camera": {"position": )" + position +
+                                              R"(, "look_at": [0, 0, 0.5], "width": 32, "height": 24},
+                "terrain": {"kind": "hills", "size": [8, 8], "resolution": [32, 32], "amplitude": 0.3},
+                "occluders": [{"kind": "sphere", "center": [2, 2, 1.5], "radius": 0.5},
+                              {"kind": "rock", "center": [-2, 2, 0.3], "size": 0.6, "seed": 3}]})",
+                                          "s.json", ".");
+        const Frame f = prepareFrame(s, loadAsset(test::sourceDir() / "tests" / "data" / "small.btf"));
+        std::string all;
+        for (const std::string& w : f.effects.warnings) all += w + "\n";
+        EXPECT_EQ(f.effects.summary().find("\nwarning: ") != std::string::npos, !all.empty());
+        return all;
+    };
+    EXPECT_EQ(warningsAt("[0, -3, 1.5]"), "");
+    EXPECT_NE(warningsAt("[0, -1, -2]").find("under the terrain"), std::string::npos);
+    EXPECT_NE(warningsAt("[2, 2, 1.5]").find("inside occluders[0]"), std::string::npos);
+    EXPECT_NE(warningsAt("[-2, 2, 0.3]").find("inside occluders[1]"), std::string::npos);
+    EXPECT_EQ(warningsAt("[2, 2, 2.2]"), "") << "just above the sphere";
+    // Inside the blade layer and grazing it: measured from the soil below.
+    const Scene s = sceneFromJsonText(R"({"camera": {"position": [0, -3, 1], "look_at": [0, 0, 0]},
+                                          "terrain": {"kind": "plane"}})",
+                                      "s.json", ".");
+    const Frame f = prepareFrame(s, loadAsset(test::sourceDir() / "tests" / "data" / "small.btf"));
+    const float layer = f.layerHeight;
+    EXPECT_NE(cameraWarnings({0, -3, 0.5f * layer}, f.geometry, layer).at(0).find("inside the"),
+              std::string::npos);
+    EXPECT_NE(cameraWarnings({0, -3, 1.5f * layer}, f.geometry, layer).at(0).find("grazing the"),
+              std::string::npos);
+    EXPECT_TRUE(cameraWarnings({0, -3, 2.5f * layer}, f.geometry, layer).empty());
 }
 
 TEST(Terrain, TileCoordinatesRepeatEveryTileSize) {
