@@ -1,6 +1,7 @@
 // The commands that render a scene: render, demo, parity, view, bench,
 // explain, study, budget, truth and trace. Each parses its options and calls lab/
 // or a renderer; errors are reported by main().
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 
@@ -50,15 +51,24 @@ int renderScene(const Scene& scene, const std::string& out, const std::string& e
     std::fflush(stdout);
     if (backend == "gl") {
         gpu::GlContext ctx(scene.camera.width, scene.camera.height);
+        const auto t0 = std::chrono::steady_clock::now();
         gpu::GlRenderer gl(frame);
+        const double setupMs =
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+        // A driver may compile its shader variants at the first draw: the
+        // first frame's time holds that, the second's is the frame alone.
+        const double firstMs = gl.render(false).milliseconds;
         gpu::GlImage img = gl.render();
         raster::Framebuffer fb(img.width, img.height, glm::vec4(0));
         if (scene.camera.samples > 1) std::printf("%d samples per pixel\n", scene.camera.samples);
         fb.color = img.color;
         fb.depth = img.depth;
         writeOutputs(fb, out, exr);
-        std::printf("rendered %dx%d on %s (%s) in %.1f ms\n", img.width, img.height, ctx.renderer().c_str(),
-                    ctx.description().c_str(), img.milliseconds);
+        std::printf(
+            "rendered %dx%d on %s (%s) in %.1f ms (the first frame, with the driver's shader compilation, %.1f "
+            "ms; compiling, linking and uploading before it %.1f ms)\n",
+            img.width, img.height, ctx.renderer().c_str(), ctx.description().c_str(), img.milliseconds, firstMs,
+            setupMs);
     } else {
         raster::RenderOptions o;
         o.lanes = lanes;

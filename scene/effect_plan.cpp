@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <map>
+#include <utility>
 
 #include <glm/geometric.hpp>
 
@@ -82,6 +84,28 @@ std::string metres(float m) {
 }
 
 }  // namespace
+
+// The proxy's boundary edges (those of one triangle only) that have a
+// point inside the view: where the ground ends in the picture.
+std::size_t boundaryEdgesInView(const Mesh& proxy, const glm::mat4& vp) {
+    std::map<std::pair<std::uint32_t, std::uint32_t>, int> uses;
+    for (std::size_t t = 0; t < proxy.triangleCount(); ++t)
+        for (int k = 0; k < 3; ++k) {
+            const std::uint32_t a = proxy.indices[3 * t + k], b = proxy.indices[3 * t + (k + 1) % 3];
+            ++uses[{std::min(a, b), std::max(a, b)}];
+        }
+    auto inside = [&](glm::vec3 p) {
+        const glm::vec4 c = vp * glm::vec4(p, 1.0f);
+        return c.w > 0 && std::abs(c.x) < c.w && std::abs(c.y) < c.w && c.z > -c.w && c.z < c.w;
+    };
+    std::size_t n = 0;
+    for (const auto& [edge, count] : uses) {
+        if (count != 1) continue;
+        const glm::vec3 a = proxy.positions[edge.first], b = proxy.positions[edge.second];
+        n += inside(a) || inside(b) || inside(0.5f * (a + b));
+    }
+    return n;
+}
 
 std::vector<std::string> cameraWarnings(glm::vec3 eye, const SceneGeometry& geometry, float layerHeight) {
     std::vector<std::string> out;
@@ -346,8 +370,23 @@ EffectPlan planEffects(const Scene& scene, const SceneGeometry& geometry, float 
     // ground faces away from it (sunAboveHorizon), the sky everywhere.
     if (!(sun.z > 0.0f))
         p.reasons.push_back("sun: below the horizon (z = " + std::to_string(sun.z).substr(0, 6) +
-                            "): direct sun only on slopes that face it, the sky's part elsewhere");
+                            "): direct sun only on slopes that face it, the sky's part elsewhere; the sky "
+                            "itself stays the bake's daylight sky x sun.radiance: for a dusk set sky.radiance "
+                            "(the background) and lower sun.radiance (the sky light on grass and occluders)");
     p.warnings = cameraWarnings(scene.camera.position, geometry, layerHeight);
+    // The default terrain is small (8 m): a camera that sees its edge sees
+    // the world end, which nobody who left terrain.size out expects. A
+    // scene that sets the size has chosen its field.
+    if (scene.terrain.kind != "mesh" && !scene.terrain.sizeGiven)
+        if (const std::size_t edges = boundaryEdgesInView(proxy, vp); edges > 0) {
+            char size[64];
+            std::snprintf(size, sizeof size, "%g x %g m", double(scene.terrain.size[0]),
+                          double(scene.terrain.size[1]));
+            p.warnings.push_back(std::string("the default terrain (") + size + ") ends in view (" +
+                                 std::to_string(edges) +
+                                 " of its edges): the background shows where the ground ends; set "
+                                 "terrain.size (and terrain.resolution with it, about 8 cells a metre)");
+        }
     return p;
 }
 

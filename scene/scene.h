@@ -26,6 +26,7 @@ struct Camera {
 struct Terrain {
     std::string kind = "plane";  // plane | hills | mesh
     std::array<float, 2> size{8, 8};
+    bool sizeGiven = false;  // the scene file set terrain.size (else the 8 m default)
     std::array<int, 2> resolution{64, 64};
     float amplitude = 2.0f;
     std::uint64_t seed = 1;

@@ -118,6 +118,7 @@ Scene sceneFromJsonText(const std::string& text, const std::string& name,
         JsonReader t = r.object("terrain");
         Terrain& ter = s.terrain;
         ter.kind = t.choice("kind", ter.kind, {"plane", "hills", "mesh"});
+        ter.sizeGiven = t.has("size");
         auto size = t.numbers<2>("size", {double(ter.size[0]), double(ter.size[1])}, 1e-3, kHuge);
         ter.size = {float(size[0]), float(size[1])};
         auto res =

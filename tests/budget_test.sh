@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # `turf budget --quick` on two scenes: every term is a number, each noise
-# is below the total, the terms added in quadrature come within 15 % of the
-# measured total (quick mode is noisy; docs/study/budget.md has the full
-# run), the BTF agrees with the tile truth at its own samples, flat
-# ground's proxy term is small against crest's, and the plot is a real PNG.
+# is in (0, total), the terms added in quadrature come within 5 % of the
+# measured total (docs/study/budget.md has the full run), each term lies
+# near its measured value, the BTF agrees with the tile truth at its own
+# samples, flat ground's proxy term is small against crest's, and the plot
+# is a real PNG.
 set -euo pipefail
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
@@ -11,21 +12,41 @@ trap 'rm -rf "$out"' EXIT
 header=$(head -1 "$out/budget.csv")
 want="scene,pixels,truth_noise,bake_noise,bake_noise_uncompressed,texel_truth_noise,sampled_truth_noise,exact_truth_noise,consistency,consistency_sys,pca,texels,directions,proxy,texels_sys,directions_sys,proxy_sys,total,total_sys,budget,budget_sys,worst_correlation,silhouette_iou,coverage_difference,seconds,pca_noise,pca_sys,worst_pair"
 [ "$header" = "$want" ] || { echo "FAIL: header is '$header'"; exit 1; }
-awk -F, 'NR > 1 { for (i = 3; i <= 24; ++i) if (!($i >= -1)) { print "FAIL: column " i " of " $1 " is " $i; bad = 1 }
-                  if (!($2 > 1000)) { print "FAIL: " $1 " has " $2 " grass pixels"; bad = 1 }
-                  if (!($3 < $18 && $4 < $18)) { print "FAIL: " $1 ": a noise is above the total"; bad = 1 }
-                  r = $20 / $18; if (r < 0.85 || r > 1.15) { print "FAIL: " $1 ": budget / total = " r; bad = 1 }
-                  # The BTF and the tile truth at its own samples are one function: noise alone.
-                  if (!($10 < 0.25 * $18)) { print "FAIL: " $1 ": check " $10 " against total " $18; bad = 1 }
-                  proxy[$1] = $17 }
-         END { if (!(proxy["flat_top"] < 0.5 * proxy["crest"])) { print "FAIL: proxy term flat_top " proxy["flat_top"] " vs crest " proxy["crest"]; bad = 1 }
-               exit bad }' "$out/budget.csv"
+# Numbers as numbers (awk compares a word such as "nan" as a string); every
+# noise in (0, total); each term within 25 % of what this seeded run
+# measured on 2026-12-24 (the same bytes on every run: a change past that
+# is a change of the method, to be looked at and the band moved on purpose).
+awk -F, -v want_flat_top="0.0370 0.0260 0.0151 0.0314 0.0408 0.0266" \
+        -v want_crest="0.0612 0.0508 0.0144 0.0377 0.0420 0.0543" '
+  function number(v) { return v ~ /^-?[0-9]+(\.[0-9]*)?([eE][-+]?[0-9]+)?$/ }
+  NR > 1 {
+    for (i = 2; i <= 27; ++i) if (!number($i)) { print "FAIL: column " i " of " $1 " is " $i; bad = 1 }
+    if (!($2 > 1000)) { print "FAIL: " $1 " has " $2 " grass pixels"; bad = 1 }
+    split("3 4 5 6 7 8 26", noise, " ")
+    for (k in noise) { i = noise[k]; if (!($i > 0 && $i < $18)) { print "FAIL: " $1 ": noise column " i " is " $i " against the total " $18; bad = 1 } }
+    r = $20 / $18; if (r < 0.95 || r > 1.05) { print "FAIL: " $1 ": budget / total = " r; bad = 1 }
+    # The BTF and the tile truth at its own samples are one function: noise alone.
+    if (!($10 < 0.2 * $18)) { print "FAIL: " $1 ": check " $10 " against total " $18; bad = 1 }
+    want = $1 == "flat_top" ? want_flat_top : $1 == "crest" ? want_crest : ""
+    if (want == "") { print "FAIL: unexpected scene " $1; bad = 1; next }
+    split(want, w, " "); split("18 19 11 12 13 14", col, " ")
+    for (k = 1; k <= 6; ++k) { v = $(col[k]); if (v < 0.75 * w[k] || v > 1.25 * w[k]) { print "FAIL: " $1 ": column " col[k] " is " v ", measured " w[k] " (25 % band)"; bad = 1 } }
+    proxy[$1] = $17; seen[$1] = 1 }
+  END { if (!seen["flat_top"] || !seen["crest"]) { print "FAIL: a scene is missing"; bad = 1 }
+        # Measured: 0.0033 against 0.0449.
+        if (!(proxy["flat_top"] < 0.2 * proxy["crest"])) { print "FAIL: proxy term flat_top " proxy["flat_top"] " vs crest " proxy["crest"]; bad = 1 }
+        exit bad }' "$out/budget.csv"
 [ "$(head -c 4 "$out/budget.png" | od -An -c | tr -d ' ')" = "211PNG" ] || { echo "FAIL: budget.png is not a PNG"; exit 1; }
 grep -q '| crest |' "$out/budget.md" || { echo "FAIL: budget.md has no crest row"; exit 1; }
-# The render knobs' table: every scene, the paper's row and four knobs, numbers in (0, 1).
+# The render knobs' table: every scene, the paper's row and four knobs,
+# numbers in (0, 1); on crest all the knobs together beat the paper's
+# configuration (measured 0.0406 against 0.0612).
 [ "$(head -1 "$out/budget_knobs.csv")" = "scene,knob,total,texels" ] || { echo "FAIL: budget_knobs.csv header"; exit 1; }
-awk -F, 'NR > 1 { n[$1]++; if (!($3 > 0 && $3 < 1 && $4 > 0 && $4 < 1)) { print "FAIL: " $0; bad = 1 } }
+awk -F, 'function number(v) { return v ~ /^[0-9]+(\.[0-9]*)?([eE][-+]?[0-9]+)?$/ }
+         NR > 1 { n[$1]++; if (!(number($3) && number($4) && $3 > 0 && $3 < 1 && $4 > 0 && $4 < 1)) { print "FAIL: " $0; bad = 1 }
+                  total[$1 "," $2] = $3 }
          END { if (n["flat_top"] != 5 || n["crest"] != 5) { print "FAIL: knob rows " n["flat_top"] ", " n["crest"]; bad = 1 }
+               if (!(total["crest,pyramid + parallax + 16 samples"] < 0.8 * total["crest,paper"])) { print "FAIL: the knobs on crest"; bad = 1 }
                exit bad }' "$out/budget_knobs.csv"
 grep -q '^## The render knobs closer to the truth' "$out/budget.md" || { echo "FAIL: no knob table"; exit 1; }
 echo "budget: ok"

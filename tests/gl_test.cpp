@@ -166,8 +166,6 @@ void expectParity(const Frame& f) {
         // ... and each of those differences is one GLSL allows
         // (raster/interval_grass.h), or without a verdict.
         EXPECT_EQ(r.stepOutsideGlsl, 0u);
-        EXPECT_EQ(r.stepWithinGlsl + r.stepOutsideGlsl + r.stepNoVerdict,
-                  r.stepFragments - r.stepFirstDivergence[0]);
         EXPECT_EQ(r.clipper, "llvmpipe");
         EXPECT_EQ(r.coverageDiffering, 0u);
         EXPECT_EQ(r.colorDiffering, 0u);

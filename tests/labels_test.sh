@@ -5,8 +5,10 @@
 #            from: "(default)" for a value the scene did not change (no
 #            "(scene)" for a scene without an "effects" object), "(scene)"
 #            for one it did, "(auto: why)" for one decided from the scene;
+#            and a camera under the terrain gets a "warning:" line after it;
 #   parity   both heat-maps of `turf parity` are taller than the frame by a
-#            legend strip holding a swatch of every colour they use;
+#            legend strip holding a swatch of every colour they use; the GL
+#            render reports its first frame (the driver's compilation) apart;
 #   study    (run from tests/study_test.sh on its own study output)
 #            the study's figure5.png has a caption band under each of its
 #            four panels (white text, a different caption on each), and
@@ -51,6 +53,15 @@ effects)
     echo "lod auto, chroma off: $l"
     case "$l" in *"lod: off (auto: "?*")"*) ;; *) fail "lod auto must give auto's reason" ;; esac
     case "$l" in *"chroma: off (scene)"*) ;; *) fail "chroma off in the scene: want 'chroma: off (scene)'" ;; esac
+    # A camera under the terrain: a warning line after the effects line.
+    sed -e 's|"../data/small.btf"|"'"$src"'/tests/data/small.btf"|' -e 's|"position": \[[^]]*\]|"position": [0.3, -0.2, -1]|' \
+        "$src/tests/scenes/flat_top.json" > "$out/under.json"
+    "$turf" render "$out/under.json" -o "$out/x.png" > "$out/under.log"
+    grep -q '^warning: camera.position is .* under the terrain' "$out/under.log" ||
+        fail "a camera under the terrain gets no warning"
+    "$turf" render "$src/tests/scenes/flat_top.json" -o "$out/x.png" > "$out/flat.log"
+    ! grep -q '^warning:' "$out/flat.log" || fail "flat_top's camera gets a warning"
+    echo "warnings: a camera under the terrain is warned of, flat_top's is not"
     ;;
 parity)
     if ! "$turf" parity "$src/tests/scenes/flat_top.json" -o "$out/p" > "$out/parity.log" 2>&1; then
@@ -60,6 +71,10 @@ parity)
         fi
         fail "turf parity failed"
     fi
+    # The GL render's time leaves the driver's first-draw compilation out and says so.
+    "$turf" render "$src/tests/scenes/flat_top.json" --backend gl -o "$out/gl.png" > "$out/gl.log"
+    grep -q 'the first frame, with the driver.s shader compilation' "$out/gl.log" ||
+        fail "turf render --backend gl does not report the first frame apart"
     H=160  # tests/scenes/flat_top.json: 240 x 160
     check_legend() {  # png, then the "R G B" of every swatch that must be in the legend
         local png="$1"; shift

@@ -192,6 +192,20 @@ TEST(EffectPlan, CamerasTheMethodCannotServeAreWarnedOf) {
     EXPECT_NE(cameraWarnings({0, -3, 1.5f * layer}, f.geometry, layer).at(0).find("grazing the"),
               std::string::npos);
     EXPECT_TRUE(cameraWarnings({0, -3, 2.5f * layer}, f.geometry, layer).empty());
+    // A level camera over the default 8 m terrain sees the world end; over
+    // a terrain the scene sized, that is the scene's choice.
+    auto level = [](const std::string& terrain) {
+        const Scene s = sceneFromJsonText(
+            R"({"camera": {"position": [0, -3, 1.5], "look_at": [0, 0, 1.2]}, "terrain": )" + terrain + "}",
+            "s.json", ".");
+        const Frame f = prepareFrame(s, loadAsset(test::sourceDir() / "tests" / "data" / "small.btf"));
+        return f.effects.warnings;
+    };
+    const auto byDefault = level(R"({"kind": "plane"})");
+    ASSERT_EQ(byDefault.size(), 1u);
+    EXPECT_NE(byDefault[0].find("the default terrain (8 x 8 m) ends in view"), std::string::npos)
+        << byDefault[0];
+    EXPECT_TRUE(level(R"({"kind": "plane", "size": [8, 8]})").empty());
 }
 
 TEST(Terrain, TileCoordinatesRepeatEveryTileSize) {

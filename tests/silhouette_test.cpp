@@ -137,8 +137,8 @@ TEST(Silhouettes, FlatGroundNeverDiscards) {
         on.grass.silhouettes = 1;
         off.grass.silhouettes = 0;
         auto a = raster::renderCpu(on), b = raster::renderCpu(off);
-        EXPECT_EQ(a.fb.color, b.fb.color) << name;
-        EXPECT_EQ(a.fb.depth, b.fb.depth) << name;
+        EXPECT_TRUE(test::sameBits(a.fb.color, b.fb.color)) << name;
+        EXPECT_TRUE(test::sameBits(a.fb.depth, b.fb.depth)) << name;
         EXPECT_EQ(a.grassFragments, b.grassFragments) << name;
     }
 }
@@ -157,7 +157,7 @@ TEST(Silhouettes, HillsDiscardOnlyWhereTheRayLeavesTheLayer) {
         auto a = raster::renderCpu(on), b = raster::renderCpu(off, opt);
         std::size_t changed = 0;
         for (std::size_t i = 0; i < a.fb.color.size(); ++i) {
-            if (a.fb.color[i] == b.fb.color[i]) continue;
+            if (std::memcmp(&a.fb.color[i], &b.fb.color[i], sizeof(glm::vec4)) == 0) continue;
             ++changed;
             ASSERT_EQ(b.coverage.draw[i], raster::grassDrawIndex(off)) << name;
             sh::GrassInputs in = raster::capturedInputs(b.fb, i);
@@ -167,9 +167,11 @@ TEST(Silhouettes, HillsDiscardOnlyWhereTheRayLeavesTheLayer) {
                                              on.scene.camera.position, on.layerHeight))
                 << name << " " << i;
         }
-        // Measured: crest 5, hillside_low_sun 4 of 38,400 pixels.
-        EXPECT_GT(changed, 0u) << name << " has a silhouette";
-        EXPECT_LT(changed, a.fb.color.size() / 50) << name << ": only at the crest";
+        // Measured: crest 5, hillside_low_sun 4 of 38,400 pixels (the crest's
+        // few pixels against the sky); a band of 3 to 12 holds them and
+        // fails a rule that discards along a whole row.
+        EXPECT_GE(changed, 3u) << name << " has a silhouette";
+        EXPECT_LE(changed, 12u) << name << ": only at the crest";
         std::printf("%s: silhouettes change %zu pixels\n", name, changed);
     }
 }

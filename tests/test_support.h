@@ -53,6 +53,21 @@ inline bool sameBits(float a, float b) {
            (std::isnan(a) && std::isnan(b));
 }
 
+// Every float of two buffers (float, glm::vec4, ...) the same bits, as
+// sameBits: the check for "bit-identical", never vector ==, which takes
+// -0 for +0.
+template <class V>
+bool sameBits(const std::vector<V>& a, const std::vector<V>& b) {
+    static_assert(sizeof(V) % sizeof(float) == 0);
+    if (a.size() != b.size()) return false;
+    const std::size_t n = a.size() * (sizeof(V) / sizeof(float));
+    const float* x = reinterpret_cast<const float*>(a.data());
+    const float* y = reinterpret_cast<const float*>(b.data());
+    for (std::size_t i = 0; i < n; ++i)
+        if (!sameBits(x[i], y[i])) return false;
+    return true;
+}
+
 // The scenes that have golden images in reference_images/.
 inline const char* const kGoldenScenes[] = {
     "flat_top",         "grazing",       "crest",       "occluders",        "walking_height",

@@ -310,19 +310,50 @@ TEST(TileTruth, AtTheSampledDirectionsItIsTheBake) {
         const auto point = renderTileTruth(bake, px, glm::vec3(1.0f), o);
         const int m = a.imageIndex(light, view);
         for (int c = 0; c < 3; ++c) {
-            double baked = 0, tt = 0, pt = 0, d2 = 0, spread = 0;
+            auto bakedAt = [&](int t) { return double(a.images[(std::size_t(m) * T + t) * 3 + c]); };
+            double baked = 0, tt = 0, pt = 0;
             for (int t = 0; t < T; ++t) {
-                const double b = double(a.images[(std::size_t(m) * T + t) * 3 + c]);
-                baked += b;
+                baked += bakedAt(t);
                 tt += double(texel[t][c]);
                 pt += double(point[t][c]);
-                d2 += (double(texel[t][c]) - b) * (double(texel[t][c]) - b);
-                spread += b * b;
             }
             EXPECT_NEAR(tt / baked, 1.0, 0.03) << "view " << view << " light " << light << " channel " << c;
             EXPECT_NEAR(pt / baked, 1.0, 0.05) << "view " << view << " light " << light << " channel " << c;
-            // Texel by texel well below the signal: the same texels, not a shifted or mirrored tile.
-            EXPECT_LT(std::sqrt(d2 / T), 0.5 * std::sqrt(spread / T)) << "view " << view << " channel " << c;
+            // Registered texel by texel: the mean square difference against
+            // the bake is under the bake's variance (not its second moment,
+            // which a constant image would satisfy; the rest is the two
+            // estimates' noise), and clearly smaller than against the bake
+            // shifted by one texel in any direction, or mirrored.
+            const double mean = baked / T;
+            double variance = 0;
+            for (int t = 0; t < T; ++t) variance += (bakedAt(t) - mean) * (bakedAt(t) - mean);
+            variance /= T;
+            auto meanSquare = [&](int dx, int dy, bool mirror) {
+                double d2 = 0;
+                for (int t = 0; t < T; ++t) {
+                    int x = t % W, y = t / W;
+                    if (mirror) x = W - 1 - x;
+                    x = (x + dx + W) % W;
+                    y = (y + dy + H) % H;
+                    const double d = double(texel[t][c]) - bakedAt(y * W + x);
+                    d2 += d * d;
+                }
+                return d2 / T;
+            };
+            const double registered = meanSquare(0, 0, false);
+            double nearestShift = 1e30;
+            for (int dy = -1; dy <= 1; ++dy)
+                for (int dx = -1; dx <= 1; ++dx)
+                    for (bool mirror : {false, true})
+                        if (dx != 0 || dy != 0 || mirror)
+                            nearestShift = std::min(nearestShift, meanSquare(dx, dy, mirror));
+            std::printf("view %d light %d channel %d: mean square difference / variance %.3f registered, %.3f "
+                        "at the nearest shift or mirror\n",
+                        view, light, c, registered / variance, nearestShift / variance);
+            // Measured (seeded): 0.32 to 0.47 of the variance registered, the
+            // nearest shift 0.80 to 1.69, the ratio of the two at most 0.59.
+            EXPECT_LT(registered, 0.6 * variance) << "view " << view << " channel " << c;
+            EXPECT_LT(registered, 0.7 * nearestShift) << "view " << view << " channel " << c;
         }
     }
 }
