@@ -65,10 +65,11 @@ int renderScene(const Scene& scene, const std::string& out, const std::string& e
         fb.depth = img.depth;
         writeOutputs(fb, out, exr);
         std::printf(
-            "rendered %dx%d on %s (%s) in %.1f ms (the first frame, with the driver's shader compilation, %.1f "
+            "rendered %dx%d on %s (%s) in %.1f ms (the first frame, with the driver's shader compilation, "
+            "%.1f "
             "ms; compiling, linking and uploading before it %.1f ms)\n",
-            img.width, img.height, ctx.renderer().c_str(), ctx.description().c_str(), img.milliseconds, firstMs,
-            setupMs);
+            img.width, img.height, ctx.renderer().c_str(), ctx.description().c_str(), img.milliseconds,
+            firstMs, setupMs);
     } else {
         raster::RenderOptions o;
         o.lanes = lanes;

@@ -369,10 +369,11 @@ EffectPlan planEffects(const Scene& scene, const SceneGeometry& geometry, float 
     // A sun below the world horizon is a sunset: no direct sun where the
     // ground faces away from it (sunAboveHorizon), the sky everywhere.
     if (!(sun.z > 0.0f))
-        p.reasons.push_back("sun: below the horizon (z = " + std::to_string(sun.z).substr(0, 6) +
-                            "): direct sun only on slopes that face it, the sky's part elsewhere; the sky "
-                            "itself stays the bake's daylight sky x sun.radiance: for a dusk set sky.radiance "
-                            "(the background) and lower sun.radiance (the sky light on grass and occluders)");
+        p.reasons.push_back(
+            "sun: below the horizon (z = " + std::to_string(sun.z).substr(0, 6) +
+            "): direct sun only on slopes that face it, the sky's part elsewhere; the sky "
+            "itself stays the bake's daylight sky x sun.radiance: for a dusk set sky.radiance "
+            "(the background) and lower sun.radiance (the sky light on grass and occluders)");
     p.warnings = cameraWarnings(scene.camera.position, geometry, layerHeight);
     // The default terrain is small (8 m): a camera that sees its edge sees
     // the world end, which nobody who left terrain.size out expects. A

@@ -212,7 +212,8 @@ TEST(Capture, ShadingTheCaptureGivesThePixel) {
     for (std::size_t i = 0; i < r.fb.color.size(); ++i) {
         if (r.coverage.draw[i] != raster::grassDrawIndex(f)) continue;
         const shader::GrassFragment o = raster::shadeGrass(f, r.shadowMap, raster::capturedInputs(r.fb, i));
-        for (int c = 0; c < 4; ++c) ASSERT_TRUE(test::sameBits(o.color[c], r.fb.color[i][c])) << "pixel " << i;
+        for (int c = 0; c < 4; ++c)
+            ASSERT_TRUE(test::sameBits(o.color[c], r.fb.color[i][c])) << "pixel " << i;
         ++checked;
     }
     EXPECT_GT(checked, 1000);

@@ -347,9 +347,10 @@ TEST(TileTruth, AtTheSampledDirectionsItIsTheBake) {
                     for (bool mirror : {false, true})
                         if (dx != 0 || dy != 0 || mirror)
                             nearestShift = std::min(nearestShift, meanSquare(dx, dy, mirror));
-            std::printf("view %d light %d channel %d: mean square difference / variance %.3f registered, %.3f "
-                        "at the nearest shift or mirror\n",
-                        view, light, c, registered / variance, nearestShift / variance);
+            std::printf(
+                "view %d light %d channel %d: mean square difference / variance %.3f registered, %.3f "
+                "at the nearest shift or mirror\n",
+                view, light, c, registered / variance, nearestShift / variance);
             // Measured (seeded): 0.32 to 0.47 of the variance registered, the
             // nearest shift 0.80 to 1.69, the ratio of the two at most 0.59.
             EXPECT_LT(registered, 0.6 * variance) << "view " << view << " channel " << c;
