@@ -251,7 +251,12 @@ void addRenderCommands(CLI::App& app, SetRun setRun) {
     explain->add_option("scene", explainScene, "scene JSON (empty: the default scene)");
     explain->add_option("--preset", explainPreset, "the tile to bake and explain")->capture_default_str();
     explain->add_option("-o,--output", explainDir, "output folder (index.html and its images)")->required();
-    explain->callback([=] { setRun([] { return runExplain(explainScene, explainPreset, explainDir); }); });
+    static int explainSpp = 16;
+    explain->add_option("--spp", explainSpp, "paths per pixel of the ground truth in the last step")
+        ->check(CLI::Range(1, 1 << 16))
+        ->capture_default_str();
+    explain->callback(
+        [=] { setRun([] { return runExplain(explainScene, explainPreset, explainDir, explainSpp); }); });
 
     auto* study =
         app.add_subcommand("study", "What accuracy costs in time: every knob against the ground truth");

@@ -20,25 +20,27 @@ std::string cacheFolder() {
     return ".turf-cache";
 }
 
-BtfAsset loadGrassAsset(const std::string& btf, bool quiet) {
-    if (btf.rfind("preset:", 0) != 0) return loadAsset(btf);
-    std::string name = btf.substr(7);
-    BakeConfig c = presetConfig(name);
+BtfAsset cachedBake(const BakeConfig& c, const std::string& label, const std::string& what, bool quiet) {
     std::string cfg = toJson(c).dump();
     // The asset version is in the name: a cache from an older turf is
     // rebaked, not refused.
-    fs::path dir = fs::path(cacheFolder()) / ("preset-" + name + "-v" + std::to_string(kAssetVersion) + "-" +
+    fs::path dir = fs::path(cacheFolder()) / (label + "-v" + std::to_string(kAssetVersion) + "-" +
                                               checksumHex(cfg.data(), cfg.size()) + ".btf");
     if (!fs::exists(dir / "manifest.json")) {
-        if (!quiet)
-            std::fprintf(stderr, "turf: baking preset \"%s\" into %s (once)\n", name.c_str(), dir.c_str());
+        if (!quiet) std::fprintf(stderr, "turf: baking %s into %s (once)\n", what.c_str(), dir.c_str());
         fs::create_directories(dir.parent_path());
         BakeOptions opt;
         opt.resume = true;
         opt.progress = !quiet;
         bakeAsset(c, dir, opt);
     }
-    return loadAsset(dir);
+    return loadAsset(dir, c.storeImages);
+}
+
+BtfAsset loadGrassAsset(const std::string& btf, bool quiet) {
+    if (btf.rfind("preset:", 0) != 0) return loadAsset(btf);
+    const std::string name = btf.substr(7);
+    return cachedBake(presetConfig(name), "preset-" + name, "preset \"" + name + "\"", quiet);
 }
 
 BtfAsset loadGrassAsset(const Scene& scene, bool quiet) {

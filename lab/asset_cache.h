@@ -6,6 +6,7 @@
 
 #include <string>
 
+#include "bake/bake_config.h"
 #include "btf/asset.h"
 #include "scene/frame.h"
 #include "scene/scene.h"
@@ -17,6 +18,12 @@ namespace turf {
 BtfAsset loadGrassAsset(const Scene& scene, bool quiet = false);
 BtfAsset loadGrassAsset(const std::string& btf, bool quiet = false);
 std::string cacheFolder();
+// The asset baked from `config`, from the cache folder when an earlier run
+// baked it (the folder is named by `label`, the asset version and a
+// checksum of the config), else baked there once; `what` names it in the
+// line that says so ("preset \"demo\"").
+BtfAsset cachedBake(const BakeConfig& config, const std::string& label, const std::string& what,
+                    bool quiet = false);
 
 // The scene's asset and the frame prepared from it; `asset` (optional)
 // receives the asset too (the ground truth needs its bake config).

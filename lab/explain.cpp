@@ -11,6 +11,7 @@
 #include <glm/geometric.hpp>
 
 #include "bake/bake.h"
+#include "base/error.h"
 #include "base/files.h"
 #include "base/float_image.h"
 #include "base/image_metrics.h"
@@ -216,13 +217,16 @@ std::vector<int> explainCounts(int kept) {
 
 }  // namespace
 
-int runExplain(const std::string& scenePath, const std::string& preset, const fs::path& dir) {
-    fs::create_directories(dir);
+int runExplain(const std::string& scenePath, const std::string& preset, const fs::path& dir, int truthSpp) {
     BakeConfig cfg = presetConfig(preset);
-    cfg.storeImages = true;
-    std::printf("explain: baking preset %s in memory (with its images)\n", preset.c_str());
-    BtfAsset a = bakeInMemory(cfg);
+    if (truthSpp < 1 || truthSpp > 1 << 16)
+        throw InputError("--spp", std::to_string(truthSpp), "give 1 to 65536 paths per pixel");
     Scene scene = scenePath.empty() ? defaultScene() : readScene(scenePath);
+    fs::create_directories(dir);
+    cfg.storeImages = true;
+    std::printf("explain: preset %s with its images (baked once into the cache)\n", preset.c_str());
+    std::fflush(stdout);
+    BtfAsset a = cachedBake(cfg, "explain-" + preset, "preset \"" + preset + "\" with its images");
     scene.camera.width = std::min(scene.camera.width, 960);
     scene.camera.height = std::min(scene.camera.height, 540);
     Frame frame = prepareFrame(scene, a);
@@ -274,15 +278,27 @@ int runExplain(const std::string& scenePath, const std::string& preset, const fs
         }
         save(dir, "acquisition.png", mosaic(grid, int(views.size())), 3.0f);
         save(dir, "depth.png", mosaic(depth, int(views.size())));
+        // Whether the views shown hold the sentinel: the caption says what red is only where red is.
+        std::size_t sentinels = 0;
+        for (int v : views)
+            for (int t = 0; t < a.texels(); ++t) sentinels += a.depth[std::size_t(v) * a.texels() + t] < 0;
+        const std::string sentinelText =
+            sentinels > 0
+                ? "<b>red is the sentinel -1</b> (" + std::to_string(sentinels) +
+                      " texels: the ray left the tile's layer within its travel limit without "
+                      "meeting a blade or the soil)"
+                : "no texel holds the sentinel -1 here (every ray meets a blade or the soil within its "
+                  "travel limit; a texel that did not would be red)";
         page.section(
             "Acquisition", "§3.1, eq. 1", "bake/acquisition.cpp Acquisition::renderView",
             "One image per (light, view) pair: " + std::to_string(nV) + " views x " + std::to_string(nL) +
                 " lights of " + std::to_string(a.width) + "x" + std::to_string(a.height) +
                 " texels, parallel rays entering the top of the layer at each texel. Columns: the first "
                 "view of each ring (0 to 75 degrees); rows: the first light of each ring. Below, each "
-                "view's depth map: dark is far, <b>red is the sentinel -1</b> (the ray reached the soil).",
+                "view's depth map: dark is far, " +
+                sentinelText + ".",
             img("acquisition.png", "images over views (columns) x lights (rows)", 720) +
-                img("depth.png", "depth maps; red = -1", 720));
+                img("depth.png", sentinels > 0 ? "depth maps; red = -1" : "depth maps (dark is far)", 720));
     }
     // 3. YCbCr.
     const int m = a.imageIndex(std::min(1, nL - 1), std::min(nV - 1, nV / 2));
@@ -527,10 +543,10 @@ int runExplain(const std::string& scenePath, const std::string& preset, const fs
         }
         // The ground truth: the same scene with every blade ray-traced.
         TruthOptions topt;
-        topt.samplesPerPixel = 16;
+        topt.samplesPerPixel = truthSpp;
         topt.progress = false;
         TruthStats tst;
-        std::printf("explain: tracing the ground truth (16 paths per pixel)\n");
+        std::printf("explain: tracing the ground truth (%d paths per pixel)\n", truthSpp);
         std::fflush(stdout);
         FloatImage truth = renderGroundTruth(frame, cfg, topt, &tst);
         writePngSrgb(dir / "truth.png", truth);
@@ -553,7 +569,10 @@ int runExplain(const std::string& scenePath, const std::string& preset, const fs
             "The BTF costs the same whatever the tile holds; the truth's cost grows with the blades "
             "(<code>turf study</code> measures both).",
             img("frame.png", "the frame (BTF, CPU oracle)", 480) +
-                img("truth.png", "the ground truth (full geometry, 16 paths per pixel)", 480) + numbers);
+                img("truth.png",
+                    "the ground truth (full geometry, " + std::to_string(truthSpp) + " paths per pixel)",
+                    480) +
+                numbers);
     }
 
     std::string html = R"(<!DOCTYPE html>

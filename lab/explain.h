@@ -7,8 +7,10 @@
 
 namespace turf {
 
-// `scenePath` empty: the default scene. The tile is baked in memory from
-// `preset` with its uncompressed images kept.
-int runExplain(const std::string& scenePath, const std::string& preset, const std::filesystem::path& dir);
+// `scenePath` empty: the default scene. The tile is `preset` baked with its
+// uncompressed images kept, from the cache after the first run
+// (lab/asset_cache.h); the ground truth traces `truthSpp` paths per pixel.
+int runExplain(const std::string& scenePath, const std::string& preset, const std::filesystem::path& dir,
+               int truthSpp = 16);
 
 }  // namespace turf

@@ -3,12 +3,23 @@
 # loads the page from disk, takes a screenshot, and the page's own check
 # (written into <body data-check>) must report every image loaded and no
 # script error; the console must show no error either. Before that, step 5
-# must show the coefficient counts the asset has, each once.
+# must show the coefficient counts the asset has, each once, the tile must
+# come from the cache on a second run, and the depth caption must say what
+# red is only where there is red.
 set -euo pipefail
 turf="$1"
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
-"$turf" explain "$2" --preset test -o "$out/page" >/dev/null
+# The first run bakes the preset with its images into the cache, a second
+# reuses it (it baked again on every run before); --spp sets the truth's paths.
+TURF_CACHE="$out/cache" "$turf" explain "$2" --preset test --spp 4 -o "$out/page" > "$out/first.log" 2>&1
+grep -q 'baking preset "test" with its images' "$out/first.log" || { echo "FAIL: the first run did not bake"; cat "$out/first.log"; exit 1; }
+grep -q 'ground truth (4 paths per pixel)' "$out/first.log" || { echo "FAIL: --spp 4 not used"; cat "$out/first.log"; exit 1; }
+TURF_CACHE="$out/cache" "$turf" explain "$2" --preset test --spp 4 -o "$out/page" > "$out/second.log" 2>&1
+! grep -q 'baking' "$out/second.log" || { echo "FAIL: the second run baked again"; cat "$out/second.log"; exit 1; }
+# The depth caption names red only where a depth map holds the sentinel.
+grep -q 'no texel holds the sentinel\|red is the sentinel -1</b> ([0-9]* texels' "$out/page/index.html" ||
+  { echo "FAIL: the depth caption"; exit 1; }
 # Step 5 reconstructs with counts the asset really has: the spectrum's own
 # "Y (N kept)" gives N; the heading names ascending counts, none twice, none
 # above N, ending at N; one reconstruction image per count, no two the same.

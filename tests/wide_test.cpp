@@ -283,10 +283,14 @@ TEST(Wide, LaneOperationsAreGlmsScalarOnes) {
     const float values[] = {0.0f, -0.0f, 1.0f, -2.5f, nan, -nan, std::numeric_limits<float>::infinity(),
                             3e38f};
     const int n = int(sizeof values / sizeof values[0]);
+    // Read through a volatile, so that no compiler folds the lanes' NaNs at
+    // compile time (clang's folding gives 0 / 0 the positive NaN, x86's
+    // division the negative one: the TSan build saw the two).
+    const volatile float* src = values;
     Float a, b;
     for (int l = 0; l < lanes::kLanes; ++l) {
-        a.setLane(l, values[l % n]);
-        b.setLane(l, values[(l / n + l * 3) % n]);
+        a.setLane(l, src[l % n]);
+        b.setLane(l, src[(l / n + l * 3) % n]);
     }
     const Float mn = wide::min(a, b), mx = wide::max(a, b), ab = wide::abs(a), q = a / b;
     const Float sel = wide::pick(a < b, a, b);
