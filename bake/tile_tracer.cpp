@@ -19,7 +19,7 @@ namespace turf {
 namespace {
 
 void embreeError(void*, RTCError code, const char* str) {
-    // Fail fast (STYLE.md habit 9): an Embree error is a bug in turf.
+    // Fail fast (docs/style.md §9): an Embree error is a bug in turf.
     invariantFailed("embree", __FILE__, __LINE__,
                     "error " + std::to_string(int(code)) + ": " + (str ? str : ""));
 }

@@ -1,4 +1,4 @@
-// User errors versus broken invariants (STYLE.md habit 6). Bad input — a scene,
+// User errors versus broken invariants (docs/style.md §6). Bad input — a scene,
 // a bake config, an asset — raises InputError, whose message is one line:
 // "file: field: what is wrong". The command line prints it and exits 1.
 #pragma once

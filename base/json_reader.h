@@ -1,4 +1,4 @@
-// Strict reading of a JSON object (STYLE.md habit 7: reject what nobody read).
+// Strict reading of a JSON object (docs/style.md §7: reject what nobody read).
 // Every getter records the key; finish() turns any key that nothing asked for
 // into an error that names it and suggests the nearest known key. Every error
 // is "file: field: what is wrong".

@@ -1,4 +1,4 @@
-// Counter-based random numbers (STYLE.md habit 5): a value is a pure function
+// Counter-based random numbers (docs/style.md §5): a value is a pure function
 // of what it belongs to — (seed, texel, image, sample, dimension) — never of
 // the thread or the order in which work ran.
 #pragma once

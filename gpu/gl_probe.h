@@ -1,6 +1,6 @@
 // Runs a small fragment function over a grid of inputs on the GL back end and
 // reads the results back: the unit-level parity check of shader functions
-// (tests/gl_probe_test.cpp). `body` defines `vec4 probe(vec4 a, vec4 b)` and
+// (tests/gl_test.cpp, GlProbe.SharedFunctionsAgreeBitForBit). `body` defines `vec4 probe(vec4 a, vec4 b)` and
 // may use everything in `files` (from shaders/).
 #pragma once
 

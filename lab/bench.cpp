@@ -18,6 +18,7 @@
 #include "bake/tile.h"
 #include "bake/tile_tracer.h"
 #include "base/files.h"
+#include "base/measure.h"
 #include "btf/ycbcr.h"
 #include "gpu/gl_context.h"
 #include "gpu/gl_renderer.h"
@@ -30,18 +31,9 @@ namespace turf {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-double median(std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    return v.empty() ? 0 : v[v.size() / 2];
-}
-
 // The interquartile range: the spread quoted beside a median.
 double iqr(std::vector<double> v) {
-    if (v.size() < 2) return 0;
-    std::sort(v.begin(), v.end());
-    return v[(3 * (v.size() - 1)) / 4] - v[(v.size() - 1) / 4];
+    return v.size() < 2 ? 0 : spreadOf(std::move(v)).iqr();
 }
 
 double timeMs(const std::function<void()>& f) {
@@ -55,9 +47,7 @@ struct Row {
 };
 
 std::string fmt(const char* f, double v) {
-    char b[64];
-    std::snprintf(b, sizeof b, f, v);
-    return b;
+    return formatNumber(f, v);
 }
 
 // The arithmetic floor: separate multiply and add (what a bit-exact oracle

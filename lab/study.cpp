@@ -16,6 +16,7 @@
 #include "base/float_image.h"
 #include "base/image_metrics.h"
 #include "base/interrupt.h"
+#include "base/measure.h"
 #include "base/picture_text.h"
 #include "gpu/gl_context.h"
 #include "gpu/gl_renderer.h"
@@ -31,26 +32,6 @@ namespace turf {
 namespace fs = std::filesystem;
 
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-// A timing's median and interquartile range (-1 when nothing was timed).
-struct Spread {
-    double median = -1, q1 = -1, q3 = -1;
-};
-
-Spread spreadOf(std::vector<double> v) {
-    Spread s;
-    if (v.empty()) return s;
-    std::sort(v.begin(), v.end());
-    auto at = [&](double q) {  // linear interpolation between order statistics
-        const double i = q * double(v.size() - 1);
-        const std::size_t lo = std::size_t(i);
-        return lo + 1 < v.size() ? v[lo] + (i - double(lo)) * (v[lo + 1] - v[lo]) : v[lo];
-    };
-    s.median = at(0.5), s.q1 = at(0.25), s.q3 = at(0.75);
-    return s;
-}
 
 struct Times {
     Spread cpu, gl;
@@ -222,9 +203,7 @@ Scene rowScene(Scene s, const Row& r, const StudyBake& b) {
 }
 
 std::string fmt(const char* f, double v) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, f, v);
-    return buf;
+    return formatNumber(f, v);
 }
 
 std::string psnrText(double p) {

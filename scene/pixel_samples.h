@@ -1,4 +1,4 @@
-// Supersampling (docs/design.md §2.6): `camera.samples` = n x n positions per
+// Supersampling (docs/design.md §1.4): `camera.samples` = n x n positions per
 // pixel on an ordered grid, one full pass of the pipeline per position, and
 // a box resolve — the pixel filter of the ground truth (truth/, a stratified
 // n x n grid of paths per pixel), so a render and its truth are compared with

@@ -96,6 +96,10 @@ set_tests_properties(Kit.ReplaysBitIdenticalFromAnEmptyFolder Kit.GpuParityBundl
 set_tests_properties(Kit.GpuParityBundleOfEveryParityScene PROPERTIES COST 1000)
 # The layering of docs/design.md §7, checked on every #include.
 add_test(NAME Layering.IncludesFollowTheGraph COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/layering_test.sh ${PROJECT_SOURCE_DIR})
+# The docs checked like the include graph (tests/docs_test.sh).
+add_test(NAME Docs.EveryFileIsNamedInItsFolderReadme COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/docs_test.sh ${PROJECT_SOURCE_DIR} readmes)
+add_test(NAME Docs.EveryCitedSectionExists COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/docs_test.sh ${PROJECT_SOURCE_DIR} sections)
+add_test(NAME Docs.EveryCitedFileIsInTheRepository COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/docs_test.sh ${PROJECT_SOURCE_DIR} files)
 turf_test(silhouette_test)
 target_link_libraries(silhouette_test PRIVATE turf_raster)
 turf_test(auto_test)

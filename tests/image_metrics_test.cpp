@@ -7,6 +7,7 @@
 #include "base/error.h"
 #include "base/image_metrics.h"
 #include "base/keyed_random.h"
+#include "base/measure.h"
 #include "base/ulp.h"
 
 using namespace turf;
@@ -121,4 +122,19 @@ TEST(Ulp, DistanceIsContinuousThroughZero) {
     EXPECT_EQ(turf::ulpDistance(std::nanf(""), std::nanf("")), 0u);
     EXPECT_EQ(turf::ulpDistance(1.0f, std::nanf("")), 0xFFFFFFFFu);
     EXPECT_EQ(turf::ulpDistance(-1.0f, 1.0f), 2u * 0x3F800000u);
+}
+
+// The statistics quoted beside a measurement (base/measure.h), one
+// definition for bench, study and budget: quartiles by linear
+// interpolation between order statistics, whatever the order of the runs.
+TEST(Measure, MedianAndQuartilesInterpolate) {
+    const turf::Spread s = turf::spreadOf({4, 1, 3, 2});
+    EXPECT_DOUBLE_EQ(s.median, 2.5);
+    EXPECT_DOUBLE_EQ(s.q1, 1.75);
+    EXPECT_DOUBLE_EQ(s.q3, 3.25);
+    EXPECT_DOUBLE_EQ(s.iqr(), 1.5);
+    EXPECT_DOUBLE_EQ(turf::median({5, 1, 9}), 5);
+    EXPECT_DOUBLE_EQ(turf::spreadOf({7}).iqr(), 0);
+    EXPECT_EQ(turf::spreadOf({}).median, -1);
+    EXPECT_EQ(turf::formatNumber("%.2f ms", 3.14159), "3.14 ms");
 }

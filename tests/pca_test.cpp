@@ -1,4 +1,4 @@
-// PCA (paper §3.2): analytic cases first (STYLE.md habit 10), then the error
+// PCA (paper §3.2): analytic cases first (docs/style.md §10), then the error
 // against Eigen's exact BDCSVD on the same matrix.
 #include <cmath>
 #include <random>

@@ -20,17 +20,12 @@
 #include "bake/tile.h"
 #include "base/error.h"
 #include "base/interrupt.h"
+#include "base/measure.h"
 #include "base/progress.h"
 
 namespace turf {
 
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double secondsSince(Clock::time_point t) {
-    return std::chrono::duration<double>(Clock::now() - t).count();
-}
 
 // The terrain as a height field over (x, y): which triangle lies under a
 // point, and the position and normal interpolated there, linearly, as the
