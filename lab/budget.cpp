@@ -11,6 +11,7 @@
 #include "bake/bake.h"
 #include "bake/tile.h"
 #include "bake/tile_tracer.h"
+#include "base/denormals.h"
 #include "base/error.h"
 #include "base/files.h"
 #include "base/image_metrics.h"
@@ -196,24 +197,16 @@ GrassPixels grassPixels(const Frame& f, const raster::RenderOutput& r) {
             t.duvdy = derivative(x, y, 0, 1);
             t.viewLocal = in.viewLocal;
             t.lightLocal = in.lightLocal;
-            // The shader's own step 1 (grass.glsl grassDirections) picks the
-            // pairs and weights, so the sampled tile truth blends what the
-            // render blends; its step 6 (grassSun) says how much sun the
-            // render let through: both tile truths keep the shadow map's
-            // share, the sampled one the horizon rule's too (the exact one
-            // meets the horizon in its own light path).
-            const BtfTextures& tx = f.btf;
-            const sh::GrassDirections d =
-                sh::grassDirections(in, f.grass, tx.views.topologySampler(), tx.views.pointSampler(),
-                                    tx.lights.topologySampler(), tx.lights.pointSampler());
-            const sh::PyramidLod lod = sh::pyramidLod(in.worldPos, in.viewLocal, f.grass);
-            const sh::TexelFootprint foot = sh::pyramidFootprint(in.uv, lod, f.grass);
-            const sh::GrassDepth z = sh::grassDepth(d, foot, in, f.grass, tx.depthSampler());
-            const sh::ViewFootprints vf =
-                sh::viewFootprints(d, foot, lod, in, z, f.grass, tx.views.pointSampler());
-            const sh::GrassSun sun = sh::grassSun(d, sh::texelFootprint(in.uv, f.grass), vf, in, z, f.grass,
-                                                  tx.views.topologySampler(), tx.views.pointSampler(),
-                                                  tx.depthSampler(), tx.skySampler(), r.shadowMap.sampler());
+            // The render's own steps (grass.glsl grassSteps, called, not
+            // re-assembled): its directions pick the pairs and weights, so the
+            // sampled tile truth blends what the render blends, and its sun
+            // step says how much sun the render let through: both tile truths
+            // keep the shadow map's share, the sampled one the horizon rule's
+            // too (the exact one meets the horizon in its own light path).
+            DenormalsFlushed denormals;  // as the render runs the stage
+            const sh::GrassSteps steps = sh::grassSteps(in, f.grass, TURF_GRASS_TEXTURES(f.btf, r.shadowMap));
+            const sh::GrassDirections& d = steps.directions;
+            const sh::GrassSun& sun = steps.sun;
             t.sunShare = sun.visibility;
             g.index.push_back(r.fb.index(x, y));
             g.exact.push_back(t);

@@ -166,3 +166,54 @@ DirectionWeights directionWeights(vec3 d, isampler2D topology, sampler2D points)
     weights.w = pick(inside, weights.w, vec3(1.0f - edgeT, edgeT, 0.0f));
     return weights;
 }
+
+// i in [-n, n]: GLSL leaves % of negative numbers undefined, so shift first.
+int wrapTexel(int i, int n) { return (i + n) % n; }
+
+// The four texels around uv and their bilinear weights, wrapping across tile
+// edges so that neighbouring tiles blend without a seam (paper §3.3). With
+// seam blending off: the nearest texel alone (weight 1).
+struct TexelFootprint {
+    ivec2 texel[8];
+    float w[8];
+    int count;  // texels the later steps fetch: 4, or 1 with seam blending off; twice that between
+                // two pyramid levels (pyramidFootprint)
+};
+
+TexelFootprint texelFootprintOf(vec2 uv, int btfWidth, int btfHeight, int seamBlending) {
+    float fu = uv.x - floor(uv.x);
+    float fv = uv.y - floor(uv.y);
+    float sx = fu * float(btfWidth) - 0.5f;
+    float sy = fv * float(btfHeight) - 0.5f;
+    float x0f = floor(sx);
+    float y0f = floor(sy);
+    float ax = sx - x0f;
+    float ay = sy - y0f;
+    if (seamBlending == 0) {
+        x0f = floor(sx + 0.5f);
+        y0f = floor(sy + 0.5f);
+        ax = 0.0f;
+        ay = 0.0f;
+    }
+    // x0f, y0f lie in [-1, size] for every finite uv; a non-finite uv reads
+    // texel 0 rather than converting NaN to int (undefined in C++ and GLSL).
+    int x0 = wrapTexel(int(pick(x0f >= -1.0f && x0f <= float(btfWidth), x0f, 0.0f)), btfWidth);
+    int y0 = wrapTexel(int(pick(y0f >= -1.0f && y0f <= float(btfHeight), y0f, 0.0f)), btfHeight);
+    int x1 = wrapTexel(x0 + 1, btfWidth);
+    int y1 = wrapTexel(y0 + 1, btfHeight);
+    TexelFootprint f;
+    f.texel[0] = ivec2(x0, y0);
+    f.texel[1] = ivec2(x1, y0);
+    f.texel[2] = ivec2(x0, y1);
+    f.texel[3] = ivec2(x1, y1);
+    f.w[0] = (1.0f - ax) * (1.0f - ay);
+    f.w[1] = ax * (1.0f - ay);
+    f.w[2] = (1.0f - ax) * ay;
+    f.w[3] = ax * ay;
+    f.count = seamBlending != 0 ? 4 : 1;
+    for (int k = 4; k < 8; ++k) {  // unused, but defined
+        f.texel[k] = ivec2(0, 0);
+        f.w[k] = 0.0f;
+    }
+    return f;
+}

@@ -14,6 +14,7 @@
 #include "base/error.h"
 #include "base/interrupt.h"
 #include "base/keyed_random.h"
+#include "btf/shader_cpu.h"
 
 namespace turf {
 
@@ -79,20 +80,13 @@ std::vector<glm::vec3> renderTileTruth(const BakeConfig& bake, const std::vector
             out[p] = sum / float(S) * sunRadiance;
             return;
         }
-        // The shader's footprint (grass.glsl texelFootprint), in double: the
-        // four texels around uv and their bilinear weights, wrapped.
-        const double fu = double(px.uv.x) - std::floor(double(px.uv.x));
-        const double fv = double(px.uv.y) - std::floor(double(px.uv.y));
-        const double sx = fu * W - 0.5, sy = fv * H - 0.5;
-        double x0 = std::floor(sx), y0 = std::floor(sy), ax = sx - x0, ay = sy - y0;
-        if (!opt.seamBlending) {
-            x0 = std::floor(sx + 0.5), y0 = std::floor(sy + 0.5);
-            ax = ay = 0;
-        }
-        const double w[4] = {(1 - ax) * (1 - ay), ax * (1 - ay), (1 - ax) * ay, ax * ay};
-        for (int t = 0; t < 4; ++t) {
-            if (w[t] == 0) continue;
-            const int tx = ((int(x0) + (t & 1)) % W + W) % W, ty = ((int(y0) + (t >> 1)) % H + H) % H;
+        // The shader's own footprint (btf_common.glsl texelFootprintOf, called,
+        // not copied): the texels around uv and their bilinear weights, wrapped,
+        // the very texels the render blends.
+        const shader::TexelFootprint foot = shader::texelFootprintOf(px.uv, W, H, opt.seamBlending ? 1 : 0);
+        for (int t = 0; t < foot.count; ++t) {
+            if (foot.w[t] == 0.0f) continue;
+            const int tx = foot.texel[t].x, ty = foot.texel[t].y;
             glm::vec3 texel(0);
             for (int k = 0; k < S; ++k) {
                 KeyedRandom rng(opt.seed, std::uint64_t(p), std::uint64_t(t), std::uint64_t(k));
@@ -104,7 +98,7 @@ std::vector<glm::vec3> renderTileTruth(const BakeConfig& bake, const std::vector
                                       glm::vec2((float(tx) + jx) / float(W), (float(ty) + jy) / float(H)), v,
                                       l, px.sunShare, rng);
             }
-            sum += texel / float(S) * float(w[t]);
+            sum += texel / float(S) * foot.w[t];
         }
         out[p] = sum * sunRadiance;
     });
