@@ -201,7 +201,7 @@ std::string triangulationSvg(const DirectionSet& s, glm::vec3 query, const Direc
     return o.str();
 }
 
-// The coefficient counts step 5 reconstructs with, for an asset that keeps
+// The coefficient counts the reconstruction section shows, for an asset that keeps
 // `kept` per channel: 4 (the paper's fewest; fewer if the asset has fewer),
 // the geometric middle between that and `kept`, and `kept`; ascending, no
 // count twice.
@@ -395,7 +395,8 @@ int runExplain(const std::string& scenePath, const std::string& preset, const fs
                                      : glm::vec3(0.3f, 0.2f, 0.9f);
         DirectionSample w = directionWeights(frame.btf.views, vl);
         page.section(
-            "Three-direction interpolation", "§3.3", "shaders/btf_common.glsl directionWeights",
+            "The directions step: three-direction interpolation", "§3.3",
+            "shaders/btf_common.glsl directionWeights",
             "The view set triangulated in the paraboloid map (x, y)/(1 + z): rings stay round and no "
             "trigonometry is needed. A fragment's local view direction (red) falls in one triangle; its "
             "barycentric weights pick and blend three sampled views (blue, sized by weight). Lights are "
@@ -403,7 +404,7 @@ int runExplain(const std::string& scenePath, const std::string& preset, const fs
             triangulationSvg(a.views, vl, w));
         std::string trace = px >= 0 ? raster::tracePixel(frame, px, py) : "no grass pixel found";
         page.section(
-            "One pixel's weighted sum", "§3.3, eq. 5", "raster/trace.cpp (turf trace)",
+            "One pixel through every step", "§3.3, eq. 5", "raster/trace.cpp (turf trace)",
             "The whole fragment stage for pixel (" + std::to_string(px) + ", " + std::to_string(py) +
                 ") of the frame below, printed by <code>turf trace</code> from the very functions the "
                 "renderers run; it ends in the bits <code>turf render</code> wrote.",
@@ -443,7 +444,7 @@ int runExplain(const std::string& scenePath, const std::string& preset, const fs
         save(dir, "silhouettes.png", mask);
         save(dir, "depth_offset.png", offs);
         page.section(
-            "Silhouettes and the depth offset", "§3.3",
+            "The depth step: silhouettes and the depth offset", "§3.3",
             "shaders/grass.glsl layerExit, depthCoverage, offsetDepth",
             "A depth-map sample is reached when the view ray travels that far before it leaves the curved "
             "blade layer (grass.glsl layerExit: only past a convex crest, seen grazing). Where less than "
@@ -529,7 +530,7 @@ int runExplain(const std::string& scenePath, const std::string& preset, const fs
             save(dir, "shadows.png", lost);
             body += img("shadows.png", "the light the shadows take (brighter: more)", 480);
             page.section(
-                "Shadows", "§5 (future work); docs/design.md §5",
+                "The sun step: shadows", "§5 (future work); docs/design.md §5",
                 "shaders/sun.glsl sunVisibility; grass.glsl grassSun, bladeTransmittance",
                 "The BTF knows nothing of the rocks, so a rock's shadow is drawn at run time: a depth-only "
                 "pass from the sun (the same rasterizer) records the nearest caster, and each grass "

@@ -220,17 +220,24 @@ void addSteps(ParityReport& r, const std::vector<float>& oracle, const std::vect
     r.stepStride = stride;
     r.stepValueMaxUlp.assign(names.size(), 0);
     r.stepValueOutside.assign(names.size(), 0);
+    r.stepsSame = 0;
+    r.stepFirstDivergence.clear();
+    r.stepMaxUlp.clear();
+    for (const auto& v : names) {
+        r.stepFirstDivergence[v.step] = 0;
+        r.stepMaxUlp[v.step] = 0;
+    }
     for (std::size_t k = 0; k < n; ++k) {
-        int first = 0;
+        const char* first = nullptr;
         bool outside = false, noVerdict = false;
         for (std::size_t j = 0; j < names.size(); ++j) {
             const std::size_t i = k * names.size() + j;
             const std::uint32_t u = ulpDistance(oracle[i], gl[i]);
-            const int stage = names[j].stage;
-            r.stepMaxUlp[std::size_t(stage - 1)] = std::max(r.stepMaxUlp[std::size_t(stage - 1)], u);
+            std::uint32_t& stepMax = r.stepMaxUlp[names[j].step];
+            stepMax = std::max(stepMax, u);
             r.stepValueMaxUlp[j] = std::max(r.stepValueMaxUlp[j], u);
             if (!bitsDiffer(oracle[i], gl[i])) continue;
-            if (first == 0) first = stage;  // the list is in the order computed
+            if (!first) first = names[j].step;  // the list is in the order computed
             switch (raster::stepVerdict(oracle[i], gl[i], &allowance[k * kAllowancePerFragment + 2 * j])) {
                 case raster::StepVerdict::Outside:
                     outside = true;
@@ -243,8 +250,11 @@ void addSteps(ParityReport& r, const std::vector<float>& oracle, const std::vect
                     break;
             }
         }
-        r.stepFirstDivergence[std::size_t(first)]++;
-        if (first == 0) continue;
+        if (!first) {
+            ++r.stepsSame;
+            continue;
+        }
+        ++r.stepFirstDivergence[first];
         if (outside)
             ++r.stepOutsideGlsl;
         else if (noVerdict)
@@ -504,10 +514,11 @@ nlohmann::json ParityReport::toJson() const {
         j["cpu_ms"] = cpuMs;
     }
     if (stepFragments > 0) {
-        nlohmann::json first = {{"none", stepFirstDivergence[0]}}, maxUlp;
-        for (std::size_t k = 0; k < 6; ++k) {
-            first[raster::kGrassStages[k]] = stepFirstDivergence[k + 1];
-            maxUlp[raster::kGrassStages[k]] = stepMaxUlp[k];
+        nlohmann::json first = {{"none", stepsSame}}, maxUlp;
+        for (const char* step : raster::kGrassSteps) {  // the steps with values, in their order
+            if (!stepFirstDivergence.count(step)) continue;
+            first[step] = stepFirstDivergence.at(step);
+            maxUlp[step] = stepMaxUlp.at(step);
         }
         nlohmann::json byValue = nlohmann::json::object();  // the values that differ anywhere
         for (std::size_t k = 0; k < stepValueMaxUlp.size(); ++k)
@@ -548,14 +559,14 @@ std::string ParityReport::summary() const {
     // Every step: how many fragments leave the oracle's bits, and where first.
     std::string steps;
     if (stepFragments > 0) {
-        const std::uint64_t diverging = stepFragments - stepFirstDivergence[0];
+        const std::uint64_t diverging = stepFragments - stepsSame;
         steps = "; steps: " + std::to_string(diverging) + " of " + std::to_string(stepFragments) +
                 " fragments diverge";
         std::string where;
-        for (std::size_t k = 0; k < 6; ++k)
-            if (stepFirstDivergence[k + 1])
-                where += (where.empty() ? "" : ", ") + std::to_string(stepFirstDivergence[k + 1]) +
-                         " first at " + raster::kGrassStages[k];
+        for (const char* step : raster::kGrassSteps)
+            if (stepFirstDivergence.count(step) && stepFirstDivergence.at(step))
+                where += (where.empty() ? "" : ", ") + std::to_string(stepFirstDivergence.at(step)) +
+                         " first at the " + step + " step";
         if (!where.empty()) steps += " (" + where + ")";
         if (diverging > 0)
             steps += ", " + std::to_string(stepWithinGlsl) + " within GLSL's precision, " +

@@ -20,12 +20,13 @@ struct ParityReport {
     std::uint32_t replayMaxUlp = 0;
     int replayMaxSrgb8 = 0, replayP999Srgb8 = 0;  // colour, in 8-bit sRGB levels
     // Replay of every step (raster::grassStepValues) on every stepStride-th
-    // fragment: per fragment, the first stage (in the order computed) whose
-    // values differ, [0] for none; and each stage's largest difference.
-    std::uint64_t stepFragments = 0;
+    // fragment: the fragments whose every value is the oracle's bits; per
+    // step name (raster::kGrassSteps), the fragments whose first differing
+    // value is that step's, and each step's largest difference in ULP.
+    std::uint64_t stepFragments = 0, stepsSame = 0;
     std::uint32_t stepStride = 1;
-    std::array<std::uint64_t, 7> stepFirstDivergence{};
-    std::array<std::uint32_t, 6> stepMaxUlp{};
+    std::map<std::string, std::uint64_t> stepFirstDivergence;
+    std::map<std::string, std::uint32_t> stepMaxUlp;
     std::vector<std::uint32_t> stepValueMaxUlp;  // per value of raster::grassStepValues
     // The precision verdict of each fragment whose steps differ
     // (raster/interval_grass.h): every difference within what GLSL allows,

@@ -68,7 +68,7 @@ void runPath(const Frame& fr, const ShadowMap& sm, const bd::GrassParams& p, con
     // The list's values are shader expressions (float(...) of ints and
     // bools): interval expressions here.
 #define float ::turf::interval::Float
-#define TURF_STEP_VALUE(stage, name, value) v[k++] = value;
+#define TURF_STEP_VALUE(step, name, value) v[k++] = value;
     TURF_GRASS_STEP_VALUES(TURF_STEP_VALUE)
 #undef TURF_STEP_VALUE
 #undef float

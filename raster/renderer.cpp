@@ -299,14 +299,14 @@ std::array<float, sh::kGrassStepValues> shadeGrassSteps(const Frame& fr, const S
     const sh::GrassSteps s = sh::grassSteps(in, p, TURF_GRASS_TEXTURES(fr.btf, sm));
     std::array<float, sh::kGrassStepValues> v{};
     int k = 0;
-#define TURF_STEP_VALUE(stage, name, value) v[std::size_t(k++)] = value;
+#define TURF_STEP_VALUE(step, name, value) v[std::size_t(k++)] = value;
     TURF_GRASS_STEP_VALUES(TURF_STEP_VALUE)
 #undef TURF_STEP_VALUE
     return v;
 }
 
 const std::array<GrassStepValue, sh::kGrassStepValues>& grassStepValues() {
-#define TURF_STEP_NAME(stage, name, value) GrassStepValue{stage, #name},
+#define TURF_STEP_NAME(step, name, value) GrassStepValue{stepIndex(#step), #step, #name},
     static const std::array<GrassStepValue, sh::kGrassStepValues> names = {
         TURF_GRASS_STEP_VALUES(TURF_STEP_NAME)};
 #undef TURF_STEP_NAME

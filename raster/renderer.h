@@ -4,6 +4,7 @@
 
 #include <array>
 #include <string>
+#include <string_view>
 
 #include "raster/framebuffer.h"
 #include "raster/rasterizer.h"
@@ -72,15 +73,26 @@ shader::GrassFragment shadeGrass(const Frame& frame, const ShadowMap& shadowMap,
 std::array<float, shader::kGrassStepValues> shadeGrassSteps(const Frame& frame, const ShadowMap& shadowMap,
                                                             const GrassUniforms& u,
                                                             const shader::GrassInputs& in);
-// Each value's stage (1 directions, 2 depth, 3 coefficients, 4 colour, 5 sun,
-// 6 output) and name.
+// The fragment stage's steps by name, in the order grassSteps runs them
+// (shaders/grass.glsl): the one naming that the shader's comments, the
+// STEP list, `turf trace`, `turf explain` and the parity reports share.
+// The footprint step has no value of its own in the list.
+inline constexpr const char* kGrassSteps[] = {"directions", "footprint", "depth", "coefficients",
+                                              "colour",     "sun",       "output"};
+inline constexpr std::size_t kGrassStepCount = sizeof kGrassSteps / sizeof kGrassSteps[0];
+// The position of a step's name in kGrassSteps (kGrassStepCount for none).
+constexpr std::size_t stepIndex(std::string_view step) {
+    for (std::size_t i = 0; i < kGrassStepCount; ++i)
+        if (step == kGrassSteps[i]) return i;
+    return kGrassStepCount;
+}
+// Each value's step and its own name.
 struct GrassStepValue {
-    int stage;
+    std::size_t stepIndex;  // into kGrassSteps
+    const char* step;
     const char* name;
 };
 const std::array<GrassStepValue, shader::kGrassStepValues>& grassStepValues();
-inline constexpr const char* kGrassStages[] = {"directions", "depth", "coefficients",
-                                               "colour",     "sun",   "output"};
 
 // The grass inputs the render captured at a pixel (RenderOptions::captureGrass).
 shader::GrassInputs capturedInputs(const Framebuffer& fb, std::size_t pixel);

@@ -126,7 +126,7 @@ std::string tracePixel(const Frame& fr, int x, int yTop) {
     const sh::GrassParams& p = fr.grass;
     const Steps steps{fr.btf};
 
-    o("\n0. Inputs (interpolated varyings, shaders/grass.glsl grassVertex)\n");
+    o("\nInputs (interpolated varyings, shaders/grass.glsl grassVertex)\n");
     o("    tile coordinates  uv = (%.7g, %.7g)\n", double(in.uv.x), double(in.uv.y));
     o("    view, local frame     (%.7f, %.7f, %.7f)\n", double(in.viewLocal.x), double(in.viewLocal.y),
       double(in.viewLocal.z));
@@ -143,7 +143,7 @@ std::string tracePixel(const Frame& fr, int x, int yTop) {
     o(";  light theta %.2f deg, phi %.2f deg\n", th, ph);
 
     const sh::GrassDirections d = steps.directions(in, p);
-    o("\n1. Three-direction interpolation (paper §3.3; grass.glsl grassDirections)\n");
+    o("\nStep directions: three-direction interpolation (paper §3.3; grass.glsl grassDirections)\n");
     if (p.nearestDirection != 0)
         o("    nearest-direction interpolation (grass.direction_interpolation): one view, one light\n");
     printWeights(o, "view ", d.view, fr.views);
@@ -151,7 +151,7 @@ std::string tracePixel(const Frame& fr, int x, int yTop) {
 
     const sh::PyramidLod lod = sh::pyramidLod(in.worldPos, in.viewLocal, p);
     const sh::TexelFootprint f = sh::pyramidFootprint(in.uv, lod, p);
-    o("\n2. Texel footprint, wrapping across tiles (§3.3; grass.glsl texelFootprint)\n");
+    o("\nStep footprint: the texels, wrapping across tiles (§3.3; grass.glsl texelFootprint)\n");
     if (p.pyramidLevels > 1)
         o("    pyramid (grass.glsl pyramidLod): level %d of %d at weight %.6f, level %d at %.6f (atlas "
           "coordinates)\n",
@@ -159,9 +159,27 @@ std::string tracePixel(const Frame& fr, int x, int yTop) {
     for (int k = 0; k < f.count; ++k)
         o("    texel (%3d, %3d)  weight %.7f\n", f.texel[k].x, f.texel[k].y, double(f.w[k]));
 
-    // Step 5 runs first in grassFragment (parallax reads its distance); it
-    // is printed in its place below.
+    // The depth step runs before the coefficients, as in grassSteps (parallax
+    // reads its distance).
     const sh::GrassDepth z = steps.depth(d, f, in, p);
+    o("\nStep depth: silhouette and depth (§3.3; grass.glsl grassDepth)\n");
+    if (z.exitDistance < 0)
+        o("    the view ray never leaves the layer (grass.glsl layerExit): every depth sample but the "
+          "sentinel is reached\n");
+    else
+        o("    the view ray leaves the curved layer after %.6g m (grass.glsl layerExit): only samples before "
+          "that are reached\n",
+          double(z.exitDistance));
+    o("    coverage %.6f (weight of the reached samples), mean distance %.6f tile units\n",
+      double(z.coverage), z.coverage > 0 ? double(z.distanceSum / z.coverage) : -1.0);
+    o("    silhouette test %s: %s\n", p.silhouettes ? "on" : "off",
+      z.keep ? "kept" : "discarded (coverage below 0.5)");
+    o("    depth offset %s: window depth %.9g -> %.9g\n", p.depthOffset ? "on" : "off", double(in.fragCoordZ),
+      double(z.depth));
+
+    o("    blade point (where the view ray meets the blades) (%.6g, %.6g, %.6g)\n", double(z.point.x),
+      double(z.point.y), double(z.point.z));
+
     const sh::ViewFootprints vf = steps.footprints(d, f, lod, in, z, p);
     sh::vec3 ycbcr;
     auto lodLine = [&](int used) {
@@ -170,7 +188,8 @@ std::string tracePixel(const Frame& fr, int x, int yTop) {
               used, p.coefY);
     };
     if (p.parallax != 0) {
-        o("\n2b. Parallax: where each sampled view saw the point the view ray meets (docs/design.md §1.4;\n"
+        o("\nStep footprint, parallax: where each sampled view saw the point the view ray meets "
+          "(docs/design.md §1.4;\n"
           "    grass.glsl viewFootprints)\n");
         for (int b = 0; b < 3; ++b) {
             if (d.view.w[b] == 0.0f) continue;
@@ -181,18 +200,20 @@ std::string tracePixel(const Frame& fr, int x, int yTop) {
             o("\n");
         }
         const sh::GrassViewTexels t = steps.viewTexels(d, vf, in, p);
-        o("\n3. Per sampled view: g_b = sum over lights wl wv_b F' (eq. 5), mean + U g_b at that view's own\n"
+        o("\nStep coefficients, per sampled view: g_b = sum over lights wl wv_b F' (eq. 5), mean + U g_b at "
+          "that view's own\n"
           "   footprint (eq. 4; grass.glsl grassViewTexels)\n");
         lodLine(t.count[0]);
         for (int b = 0; b < 3; ++b)
             o("    view %2d (weight %.6f): Y %.7f  Cb %+.7f  Cr %+.7f\n", d.view.ids[b], double(d.view.w[b]),
               double(t.view[b].x), double(t.view[b].y), double(t.view[b].z));
         ycbcr = sh::blendViews(t);
-        o("\n4. The three views summed (grass.glsl blendViews)\n");
+        o("\nStep colour: the three views summed (grass.glsl blendViews)\n");
         o("    Y %.7f  Cb %+.7f  Cr %+.7f\n", double(ycbcr.x), double(ycbcr.y), double(ycbcr.z));
     } else {
         const sh::GrassTexels t = steps.texels(d, f, in, p);
-        o("\n3. Coefficients g = sum wl wv F' (eq. 5) and eigen-texture sums per texel, mean + U g (eq. 4;\n"
+        o("\nStep coefficients: g = sum wl wv F' (eq. 5) and eigen-texture sums per texel, mean + U g (eq. "
+          "4;\n"
           "   grass.glsl grassTexels)\n");
         lodLine(t.count[0]);
         for (int ch = 0; ch < 3; ++ch) {
@@ -211,30 +232,12 @@ std::string tracePixel(const Frame& fr, int x, int yTop) {
         }
 
         ycbcr = sh::blendTexels(t, f, p);
-        o("\n4. Blended with the footprint's weights (grass.glsl blendTexels)\n");
+        o("\nStep colour: blended with the footprint's weights (grass.glsl blendTexels)\n");
         o("    Y %.7f  Cb %+.7f  Cr %+.7f\n", double(ycbcr.x), double(ycbcr.y), double(ycbcr.z));
     }
 
-    o("\n5. Silhouette and depth (§3.3; grass.glsl grassDepth)\n");
-    if (z.exitDistance < 0)
-        o("    the view ray never leaves the layer (grass.glsl layerExit): every depth sample but the "
-          "sentinel is reached\n");
-    else
-        o("    the view ray leaves the curved layer after %.6g m (grass.glsl layerExit): only samples before "
-          "that are reached\n",
-          double(z.exitDistance));
-    o("    coverage %.6f (weight of the reached samples), mean distance %.6f tile units\n",
-      double(z.coverage), z.coverage > 0 ? double(z.distanceSum / z.coverage) : -1.0);
-    o("    silhouette test %s: %s\n", p.silhouettes ? "on" : "off",
-      z.keep ? "kept" : "discarded (coverage below 0.5)");
-    o("    depth offset %s: window depth %.9g -> %.9g\n", p.depthOffset ? "on" : "off", double(in.fragCoordZ),
-      double(z.depth));
-
-    o("    blade point (where the view ray meets the blades) (%.6g, %.6g, %.6g)\n", double(z.point.x),
-      double(z.point.y), double(z.point.z));
-
     const sh::GrassSun sun = steps.sun(d, sh::texelFootprint(in.uv, p), vf, in, z, p, r.shadowMap);
-    o("\n6. Direct sun: the local horizon and the shadow map (docs/design.md §5; grass.glsl grassSun)\n");
+    o("\nStep sun: the local horizon and the shadow map (docs/design.md §5; grass.glsl grassSun)\n");
     o("    above the local horizon (sun.glsl sunAboveHorizon, lowest sampled light z %.4f): %.6f\n",
       double(p.lowestLightZ), double(sun.horizon));
     if (p.shadows != 0)
@@ -253,11 +256,11 @@ std::string tracePixel(const Frame& fr, int x, int yTop) {
         o("    sky + %.6f (btf - sky) = Y %.7f  Cb %+.7f  Cr %+.7f\n", double(sun.direct), double(lit.x),
           double(lit.y), double(lit.z));
     } else {
-        o("    all of the sun arrives: the colour of step 4 unchanged\n");
+        o("    all of the sun arrives: the colour step's colour unchanged\n");
     }
 
     const sh::GrassFragment frag = sh::grassOutput(sh::sunlit(ycbcr, sun, p), z, p);
-    o("\n7. YCbCr -> linear RGB under the sun (grass.glsl grassOutput)\n");
+    o("\nStep output: YCbCr -> linear RGB under the sun (grass.glsl grassOutput)\n");
     o("    rgb = (%.7g, %.7g, %.7g)\n", double(frag.color.x), double(frag.color.y), double(frag.color.z));
     bool same = std::bit_cast<std::uint32_t>(frag.color.x) == std::bit_cast<std::uint32_t>(written.x) &&
                 std::bit_cast<std::uint32_t>(frag.color.y) == std::bit_cast<std::uint32_t>(written.y) &&

@@ -118,7 +118,7 @@ bool shadeGrassStepsGroup(const Frame& fr, const ShadowMap& sm, const GrassUnifo
     lanes::Float v[sh::kGrassStepValues];
     int k = 0;
 #define float ::turf::lanes::Float
-#define TURF_STEP_VALUE(stage, name, value) v[k++] = value;
+#define TURF_STEP_VALUE(step, name, value) v[k++] = value;
     TURF_GRASS_STEP_VALUES(TURF_STEP_VALUE)
 #undef TURF_STEP_VALUE
 #undef float

@@ -1,8 +1,29 @@
 // The grass: vertex and fragment stages of the BTF proxy surface (paper §3.3,
-// docs/design.md §1.4). Shared by both back ends; needs interface.glsl and
-// btf_common.glsl and sun.glsl first. The fragment stage is a sequence of named steps
-// (grassFragment at the end); `turf trace` and `turf explain` call the same
-// steps and print what each returns, so no decision exists twice.
+// docs/design.md §1.4), one source for both back ends; needs interface.glsl,
+// btf_common.glsl and sun.glsl first.
+//
+// The paper's fragment stage. A BTF image of light l and view v is, per
+// channel Y, Cb, Cr and texel t (eq. 4), the mean plus c eigen-textures:
+//     F(t; l, v) = mean(t) + sum_k U_k(t) F'_k(l, v)
+// and the fragment's own directions get coefficients interpolated from the
+// three sampled lights a and views b around them (eq. 5):
+//     g_k = sum_a sum_b wl_a wv_b F'_k(l_a, v_b),   colour(t) = mean(t) + sum_k U_k(t) g_k
+// The steps, by name, in the order grassSteps runs them (grassFragment at
+// the end of the file; `turf trace`, `turf explain` and the parity reports
+// use the same names and call the same functions):
+//   directions    the three sampled views and lights and their weights (§3.3)
+//   footprint     the texels around uv and their bilinear weights, wrapped (§3.3)
+//   depth         silhouette and depth offset from the view's depth maps (§3.3)
+//   coefficients  g_k (eq. 5) and the eigen-texture sums per texel (eq. 4)
+//   colour        the texels blended with the footprint's weights
+//   sun           how much direct sun arrives (turf's: shadows, docs/design.md §5)
+//   output        YCbCr -> linear RGB under the sun, with the depth step's verdict
+// turf's additions beside the paper: the pyramid (footprint), parallax
+// (coefficients and colour per view), level of detail, shadows (sun).
+//
+// Reading the lanes (lanes.glsl): pick(c, a, b) is c ? a : b, and anyLane(c)
+// is c; the oracle also runs the stage over groups of fragments, where they
+// select per fragment and ask whether any fragment of the group needs c.
 //
 // Textures (packed by btf/btf_textures.cpp, the one packer):
 //   mean            sampler2D  W x H, RGBA32F: (Y, Cb, Cr, 0) per texel
@@ -385,7 +406,7 @@ ivec3 coefficientCounts(GrassInputs inputs, GrassParams p) {
 
 // ---- The fragment stage, step by step ---------------------------------------
 
-// Step 1 (§3.3): the three sampled views and lights around the local
+// Step directions (§3.3): the three sampled views and lights around the local
 // directions, with their barycentric weights; directionWeights renormalises
 // the interpolated vectors itself. Nearest-direction interpolation (the
 // study's alternative) keeps the largest weight alone.
@@ -406,10 +427,10 @@ GrassDirections grassDirections(GrassInputs inputs, GrassParams p, isampler2D vi
     return d;
 }
 
-// Step 2 (§3.3): the four texels around uv and their bilinear weights
+// Step footprint (§3.3): the four texels around uv and their bilinear weights
 // (texelFootprint above).
 
-// Step 3 (eq. 5, then eq. 4): the interpolated coefficients of each channel,
+// Step coefficients (eq. 5, then eq. 4): the interpolated coefficients of each channel,
 // g = sum over the nine (light, view) pairs of wl wv F', and at each texel of
 // the footprint the mean and the weighted eigen-texture sum U g. The counts
 // are what this fragment uses: the level of detail may lower the luminance
@@ -467,7 +488,7 @@ GrassTexels grassTexels(GrassDirections d, TexelFootprint f, GrassInputs inputs,
     return t;
 }
 
-// Step 4 (§3.3): the reconstructed texels blended with the footprint's
+// Step colour (§3.3): the reconstructed texels blended with the footprint's
 // weights, in texel order: (Y, Cb, Cr). Chroma off leaves Cb = Cr = 0.
 vec3 blendTexels(GrassTexels t, TexelFootprint f, GrassParams p) {
     float y = 0.0f;
@@ -484,7 +505,7 @@ vec3 blendTexels(GrassTexels t, TexelFootprint f, GrassParams p) {
     return vec3(y, cb, cr);
 }
 
-// Step 5 (§3.3): silhouette and depth from the depth maps, filtered with the
+// Step depth (§3.3): silhouette and depth from the depth maps, filtered with the
 // same view and texel weights. With silhouettes on, a sample is reached only
 // before the view ray leaves the curved layer (layerExit), and a fragment
 // where less than half the weight is reached is a silhouette; the depth
@@ -515,7 +536,7 @@ GrassDepth grassDepth(GrassDirections d, TexelFootprint f, GrassInputs inputs, G
 // Parallax-corrected view interpolation (docs/design.md §1.4): the three
 // sampled views saw the blades from directions up to a ring apart, so the
 // same (u, v) in their images shows different blades, and blending them
-// ghosts the blades. The point the current view ray meets (step 5's
+// ghosts the blades. The point the current view ray meets (the depth step's
 // filtered distance t along it, clamped to the layer as bladePoint clamps
 // it) lies `below` = v.z t under the top at uv - v.xy t; sampled view b saw
 // it through the top at that point + vb.xy below / vb.z. Each view is looked
@@ -555,13 +576,13 @@ ViewFootprints viewFootprints(GrassDirections d, TexelFootprint f, PyramidLod lo
     return o;
 }
 
-// Steps 3 and 4 with parallax: per sampled view b, the coefficients of its
+// Steps coefficients and colour with parallax: per sampled view b, the coefficients of its
 // three (light, view b) pairs, g_b = sum over a of wl_a wv_b F'(l_a, v_b)
 // (eq. 5 split by view), and at each texel of view b's own footprint the
 // mean (weighted wv_b) plus U g_b, blended with that footprint's weights.
 // The three views' colours sum to the fragment's (eq. 4 is linear: with
 // equal footprints this is the nine-pair sum, up to rounding). Three
-// footprints: three times the eigen-texture sums of steps 3-4.
+// footprints: three times the eigen-texture sums of the coefficients step.
 struct GrassViewTexels {
     int count[3];   // coefficients used: Y, Cb, Cr
     vec3 view[3];   // (Y, Cb, Cr) contributed by sampled view b
@@ -625,7 +646,7 @@ vec3 blendViews(GrassViewTexels t) {
 // -0 and NaN give +0 on both back ends alike.
 float nonNegative(float x) { return pick(x > 0.0f, x, 0.0f); }
 
-// Step 6 (docs/design.md §5, shadows): how much direct sun reaches the
+// Step sun (docs/design.md §5, shadows): how much direct sun reaches the
 // blade point — the local horizon (sunAboveHorizon), then the shadow map —
 // and, where not all of it does, the sky's part alone from the sky maps,
 // filtered with the same view and texel weights as the colour. The colour
@@ -713,14 +734,14 @@ GrassSun grassSun(GrassDirections d, TexelFootprint f, ViewFootprints vf, GrassI
     return s;
 }
 
-// The colour with step 6's sun: unchanged (every bit) where all of it arrives.
+// The colour with the sun step's sun: unchanged (every bit) where all of it arrives.
 vec3 sunlit(vec3 ycbcr, GrassSun s, GrassParams p) {
     if (!anyLane(s.direct < 1.0f)) return ycbcr;
     vec3 sky = p.chroma != 0 ? s.sky : vec3(s.sky.x, 0.0f, 0.0f);
     return pick(s.direct < 1.0f, sky + (ycbcr - sky) * s.direct, ycbcr);
 }
 
-// Step 7: YCbCr -> linear RGB under this scene's sun, with step 5's verdict.
+// Step output: YCbCr -> linear RGB under this scene's sun, with the depth step's verdict.
 GrassFragment grassOutput(vec3 ycbcr, GrassDepth z, GrassParams p) {
     vec3 linear = ycbcrToRgb(ycbcr.x, ycbcr.y, ycbcr.z) * p.sunRadiance;
     vec3 rgb = vec3(nonNegative(linear.x), nonNegative(linear.y), nonNegative(linear.z));
@@ -736,68 +757,69 @@ GrassFragment grassOutput(vec3 ycbcr, GrassDepth z, GrassParams p) {
 // leaves the oracle's (docs/parity.md). A render keeps only `fragment`; the
 // rest is dead code there.
 struct GrassSteps {
-    GrassDirections directions;  // step 1
-    GrassDepth depth;            // step 5 (computed before the colour)
-    vec4 coefficients[3];        // step 3: coefficients 0..3 of Y, Cb, Cr (zero with parallax: a set per view)
-    vec3 ycbcr;                  // step 4: the blended texels, before the sun
-    GrassSun sun;                // step 6
-    GrassFragment fragment;      // step 7
+    GrassDirections directions;  // step directions
+    GrassDepth depth;            // step depth (computed before the colour)
+    vec4 coefficients[3];        // step coefficients: 0..3 of Y, Cb, Cr (zero with parallax: a set per view)
+    vec3 ycbcr;                  // step colour: the blended texels, before the sun
+    GrassSun sun;                // step sun
+    GrassFragment fragment;      // step output
 };
 
-// The steps' values as one list: STEP(stage, name, value of a GrassSteps s),
+// The steps' values as one list: STEP(step, name, value of a GrassSteps s),
 // expanded by the GL replay of the steps (gpu/glsl/replay_steps.frag) and by
-// the oracle (raster/renderer.h grassStepValues). Stages, in the order they
-// are computed: 1 directions, 2 depth, 3 coefficients, 4 colour, 5 sun,
-// 6 output. Only /* */ comments inside the list.
-#define TURF_GRASS_STEP_VALUES(STEP)                     \
-    STEP(1, view_weight_0, s.directions.view.w.x)        \
-    STEP(1, view_weight_1, s.directions.view.w.y)        \
-    STEP(1, view_weight_2, s.directions.view.w.z)        \
-    STEP(1, view_id_0, float(s.directions.view.ids.x))   \
-    STEP(1, view_id_1, float(s.directions.view.ids.y))   \
-    STEP(1, view_id_2, float(s.directions.view.ids.z))   \
-    STEP(1, light_weight_0, s.directions.light.w.x)      \
-    STEP(1, light_weight_1, s.directions.light.w.y)      \
-    STEP(1, light_weight_2, s.directions.light.w.z)      \
-    STEP(1, light_id_0, float(s.directions.light.ids.x)) \
-    STEP(1, light_id_1, float(s.directions.light.ids.y)) \
-    STEP(1, light_id_2, float(s.directions.light.ids.z)) \
-    STEP(2, exit_distance, s.depth.exitDistance)         \
-    STEP(2, coverage, s.depth.coverage)                  \
-    STEP(2, distance_sum, s.depth.distanceSum)           \
-    STEP(2, keep, float(s.depth.keep))                   \
-    STEP(2, depth, s.depth.depth)                        \
-    STEP(2, point_x, s.depth.point.x)                    \
-    STEP(2, point_y, s.depth.point.y)                    \
-    STEP(2, point_z, s.depth.point.z)                    \
-    STEP(3, coefficient_y0, s.coefficients[0].x)         \
-    STEP(3, coefficient_y1, s.coefficients[0].y)         \
-    STEP(3, coefficient_y2, s.coefficients[0].z)         \
-    STEP(3, coefficient_y3, s.coefficients[0].w)         \
-    STEP(3, coefficient_cb0, s.coefficients[1].x)        \
-    STEP(3, coefficient_cb1, s.coefficients[1].y)        \
-    STEP(3, coefficient_cb2, s.coefficients[1].z)        \
-    STEP(3, coefficient_cb3, s.coefficients[1].w)        \
-    STEP(3, coefficient_cr0, s.coefficients[2].x)        \
-    STEP(3, coefficient_cr1, s.coefficients[2].y)        \
-    STEP(3, coefficient_cr2, s.coefficients[2].z)        \
-    STEP(3, coefficient_cr3, s.coefficients[2].w)        \
-    STEP(4, y, s.ycbcr.x)                                \
-    STEP(4, cb, s.ycbcr.y)                               \
-    STEP(4, cr, s.ycbcr.z)                               \
-    STEP(5, horizon, s.sun.horizon)                      \
-    STEP(5, visibility, s.sun.visibility)                \
-    STEP(5, self_shadow, s.sun.selfShadow)               \
-    STEP(5, direct, s.sun.direct)                        \
-    STEP(5, sky_y, s.sun.sky.x)                          \
-    STEP(5, sky_cb, s.sun.sky.y)                         \
-    STEP(5, sky_cr, s.sun.sky.z)                         \
-    STEP(6, red, s.fragment.color.x)                     \
-    STEP(6, green, s.fragment.color.y)                   \
-    STEP(6, blue, s.fragment.color.z)                    \
-    STEP(6, alpha, s.fragment.color.w)
+// the oracle (raster/renderer.h grassStepValues), in the order they are
+// computed; `step` is the step's name (the footprint step has no value of
+// its own here: its texels and weights show in what follows). Only /* */
+// comments inside the list.
+#define TURF_GRASS_STEP_VALUES(STEP)                              \
+    STEP(directions, view_weight_0, s.directions.view.w.x)        \
+    STEP(directions, view_weight_1, s.directions.view.w.y)        \
+    STEP(directions, view_weight_2, s.directions.view.w.z)        \
+    STEP(directions, view_id_0, float(s.directions.view.ids.x))   \
+    STEP(directions, view_id_1, float(s.directions.view.ids.y))   \
+    STEP(directions, view_id_2, float(s.directions.view.ids.z))   \
+    STEP(directions, light_weight_0, s.directions.light.w.x)      \
+    STEP(directions, light_weight_1, s.directions.light.w.y)      \
+    STEP(directions, light_weight_2, s.directions.light.w.z)      \
+    STEP(directions, light_id_0, float(s.directions.light.ids.x)) \
+    STEP(directions, light_id_1, float(s.directions.light.ids.y)) \
+    STEP(directions, light_id_2, float(s.directions.light.ids.z)) \
+    STEP(depth, exit_distance, s.depth.exitDistance)              \
+    STEP(depth, coverage, s.depth.coverage)                       \
+    STEP(depth, distance_sum, s.depth.distanceSum)                \
+    STEP(depth, keep, float(s.depth.keep))                        \
+    STEP(depth, depth, s.depth.depth)                             \
+    STEP(depth, point_x, s.depth.point.x)                         \
+    STEP(depth, point_y, s.depth.point.y)                         \
+    STEP(depth, point_z, s.depth.point.z)                         \
+    STEP(coefficients, coefficient_y0, s.coefficients[0].x)       \
+    STEP(coefficients, coefficient_y1, s.coefficients[0].y)       \
+    STEP(coefficients, coefficient_y2, s.coefficients[0].z)       \
+    STEP(coefficients, coefficient_y3, s.coefficients[0].w)       \
+    STEP(coefficients, coefficient_cb0, s.coefficients[1].x)      \
+    STEP(coefficients, coefficient_cb1, s.coefficients[1].y)      \
+    STEP(coefficients, coefficient_cb2, s.coefficients[1].z)      \
+    STEP(coefficients, coefficient_cb3, s.coefficients[1].w)      \
+    STEP(coefficients, coefficient_cr0, s.coefficients[2].x)      \
+    STEP(coefficients, coefficient_cr1, s.coefficients[2].y)      \
+    STEP(coefficients, coefficient_cr2, s.coefficients[2].z)      \
+    STEP(coefficients, coefficient_cr3, s.coefficients[2].w)      \
+    STEP(colour, y, s.ycbcr.x)                                    \
+    STEP(colour, cb, s.ycbcr.y)                                   \
+    STEP(colour, cr, s.ycbcr.z)                                   \
+    STEP(sun, horizon, s.sun.horizon)                             \
+    STEP(sun, visibility, s.sun.visibility)                       \
+    STEP(sun, self_shadow, s.sun.selfShadow)                      \
+    STEP(sun, direct, s.sun.direct)                               \
+    STEP(sun, sky_y, s.sun.sky.x)                                 \
+    STEP(sun, sky_cb, s.sun.sky.y)                                \
+    STEP(sun, sky_cr, s.sun.sky.z)                                \
+    STEP(output, red, s.fragment.color.x)                         \
+    STEP(output, green, s.fragment.color.y)                       \
+    STEP(output, blue, s.fragment.color.z)                        \
+    STEP(output, alpha, s.fragment.color.w)
 
-#define TURF_COUNT_STEP(stage, name, value) +1
+#define TURF_COUNT_STEP(step, name, value) +1
 const int GRASS_STEP_VALUES = 0 TURF_GRASS_STEP_VALUES(TURF_COUNT_STEP);
 
 // The fragment stage: the seven steps (depth before colour; parallax
@@ -809,8 +831,8 @@ GrassSteps grassSteps(GrassInputs inputs, GrassParams p, isampler2D viewTopology
     GrassDirections d = grassDirections(inputs, p, viewTopology, viewPoints, lightTopology, lightPoints);
     PyramidLod lod = pyramidLod(inputs.worldPos, inputs.viewLocal, p);
     TexelFootprint f = pyramidFootprint(inputs.uv, lod, p);
-    // Step 5 first: its distance places parallax's footprints (steps 3-4
-    // do not feed it, so the order changes no bit).
+    // The depth step first: its distance places parallax's footprints (the
+    // coefficients and colour steps do not feed it, so the order changes no bit).
     GrassDepth z = grassDepth(d, f, inputs, p, depthMaps);
     ViewFootprints vf = viewFootprints(d, f, lod, inputs, z, p, viewPoints);
     GrassSteps st;

@@ -153,7 +153,7 @@ void expectParity(const Frame& f) {
     EXPECT_EQ(r.replayDiffering, 0u);
     // Every step of every fragment replayed.
     EXPECT_EQ(r.stepFragments, r.replayPixels);
-    EXPECT_EQ(r.stepMaxUlp[5], 0u);  // the output: replay's own
+    EXPECT_EQ(r.stepMaxUlp.at("output"), 0u);  // replay's own
     if (r.renderer.find("llvmpipe") != std::string::npos) {
         // On llvmpipe every step's value is the oracle's but one: the
         // layer's exit distance, which the program that stores it computes

@@ -15,7 +15,7 @@ void main() {
     int k = (p.y * u_gridWidth + p.x) * GRASS_STEP_VALUES;
     // A buffer smaller than the grid (a kit's bad sizes) is left alone.
     if (k + GRASS_STEP_VALUES <= u_steps.values.length()) {
-#define TURF_WRITE_STEP(stage, name, value) \
+#define TURF_WRITE_STEP(step, name, value) \
     u_steps.values[k] = value;              \
     k = k + 1;
         TURF_GRASS_STEP_VALUES(TURF_WRITE_STEP)
