@@ -413,6 +413,12 @@ ParityReport runParity(const Frame& frame, const fs::path& dir, ParityClipper cl
                       {kClipped, "clipped triangle"},
                       {kEdge, "triangle edge"},
                       {kOther, "other"}});
+        // The two frames themselves, to look at beside the heat-maps.
+        writePngSrgb(dir / "oracle.png", raster::toImage(cpu.fb));
+        raster::Framebuffer glFrame(W, H, glm::vec4(0));
+        glFrame.color = img.color;
+        glFrame.depth = img.depth;
+        writePngSrgb(dir / "gl.png", raster::toImage(glFrame));
         writeFileAtomic(dir / "summary.json", r.toJson().dump(2) + "\n");
     }
     return r;

@@ -57,8 +57,11 @@ bool expectAutoKeepsTheColour(Scene s, const BtfAsset& asset, const Knob& k, con
             ++differ;
             break;
         }
-    EXPECT_EQ(differ, 0u) << what << ": " << k.name << " auto (" << a.effects.summary() << ") changed "
-                          << differ << " pixels";
+    if (differ != 0)
+        ADD_FAILURE() << what << ": " << k.name << " auto (" << a.effects.summary() << ") changed " << differ
+                      << " pixels; auto's picture, on's and the difference in "
+                      << test::writeFailureImages("auto", what + "_" + k.name, raster::toImage(ra.fb),
+                                                  raster::toImage(rb.fb));
     return !decidedOn(a.effects, k);
 }
 

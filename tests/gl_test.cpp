@@ -146,8 +146,21 @@ class Parity : public ::testing::TestWithParam<ParityScene> {};
 
 // Replay bit-identical; on llvmpipe, with its clipper in the oracle, the
 // whole pipeline too, on every pixel.
-void expectParity(const Frame& f) {
+void expectParity(const Frame& f, const std::string& name) {
     ParityReport r = runParity(f, "");
+    // A failure leaves the heat-maps, both frames and summary.json (a second
+    // run of the same, deterministic comparison, into the failure folder).
+    struct OnFailure {
+        const Frame& f;
+        std::string name;
+        ~OnFailure() {
+            if (!::testing::Test::HasFailure()) return;
+            const std::filesystem::path d = test::failureDir("parity/" + name);
+            runParity(f, d);
+            ADD_FAILURE() << name << ": parity heat-maps, the oracle's and GL's frames and summary.json in "
+                          << d.string();
+        }
+    } onFailure{f, name};
     SCOPED_TRACE(r.summary());
     EXPECT_GT(r.replayPixels, 1000u);
     EXPECT_EQ(r.replayDiffering, 0u);
@@ -198,7 +211,7 @@ TEST_P(Parity, ReplayAndWholePipelineBitIdentical) {
     Scene s;
     test::loadFrame(GetParam().name, &s);
     for (int& r : s.terrain.resolution) r *= GetParam().tessellation;
-    expectParity(prepareFrame(s, loadAsset(s.grass.btf)));
+    expectParity(prepareFrame(s, loadAsset(s.grass.btf)), GetParam().name);
 }
 
 // Self-shadowing at run time (a BTF baked without shadows) on the tall
@@ -212,7 +225,7 @@ TEST(Parity, RuntimeSelfShadowsOfAShadowFreeBtf) {
     for (int& r : s.terrain.resolution) r *= 4;
     Frame f = prepareFrame(s, bakeInMemory(free));
     ASSERT_TRUE(f.effects.selfShadows);
-    expectParity(f);
+    expectParity(f, "runtime_self_shadows");
 }
 
 // Supersampling: every pass jittered alike on both back ends, the same
@@ -223,7 +236,7 @@ TEST(Parity, SupersampledFrame) {
     test::loadFrame("occluders", &s);
     for (int& r : s.terrain.resolution) r *= 2;
     s.camera.samples = 4;
-    expectParity(prepareFrame(s, loadAsset(s.grass.btf)));
+    expectParity(prepareFrame(s, loadAsset(s.grass.btf)), "supersampled");
 }
 
 // The guard-band oracle (what a GPU is compared with) against llvmpipe: the
@@ -313,8 +326,12 @@ TEST(GlRender, ShadowMapIsTheOraclesToTheBit) {
             casters += c.depth[i] < 1.0f;
         }
         EXPECT_GT(casters, 1000u) << name;
-        if (ctx.renderer().find("llvmpipe") != std::string::npos) {
-            EXPECT_EQ(differ, 0u) << name;
+        if (ctx.renderer().find("llvmpipe") != std::string::npos && differ != 0) {
+            ADD_FAILURE() << name << ": " << differ
+                          << " shadow-map texels differ; GL's map, the oracle's and "
+                          << "the difference in "
+                          << test::writeFailureImages("shadow_map", name, test::greyImage(c.size, c.size, g),
+                                                      test::greyImage(c.size, c.size, c.depth));
         }
         std::printf("%s: shadow map %d^2, %zu caster texels, %zu differ\n", name, c.size, casters, differ);
     }

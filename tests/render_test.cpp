@@ -46,8 +46,6 @@ TEST_P(Golden, MatchesReferenceToTheBit) {
     FloatImage expected = readExr(ref, actual.width, actual.height, 4, name);
     std::size_t differing = 0;
     double maxErr = 0;
-    FloatImage diff{actual.width, actual.height, {"R", "G", "B"}, {}};
-    diff.pixels.resize(std::size_t(actual.width) * actual.height * 3, 0.0f);
     for (std::size_t p = 0; p < std::size_t(actual.width) * actual.height; ++p) {
         bool d = false;
         for (int c = 0; c < 4; ++c) {
@@ -56,20 +54,10 @@ TEST_P(Golden, MatchesReferenceToTheBit) {
             maxErr = std::max(maxErr, double(std::abs(a - e)));
         }
         differing += d;
-        if (d) diff.pixels[p * 3] = 1.0f;
     }
-    fs::path out;
-    if (differing) {
-        out = test::failureDir("golden");
-        fs::create_directories(out);
-        writeExr(out / (name + "_actual.exr"), actual);
-        writeExr(out / (name + "_expected.exr"), expected);
-        writePngSrgb(out / (name + "_actual.png"), actual);
-        writePngSrgb(out / (name + "_expected.png"), expected);
-        writePngSrgb(out / (name + "_diff.png"), diff);
-    }
+    const std::string out = differing ? test::writeFailureImages("golden", name, actual, expected) : "";
     EXPECT_EQ(differing, 0u) << name << ": " << differing << " pixels differ (max " << maxErr
-                             << "); actual, expected and difference images in " << out.string();
+                             << "); actual, expected and difference images in " << out;
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenes, Golden, ::testing::ValuesIn(test::kGoldenScenes));

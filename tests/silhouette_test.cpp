@@ -137,7 +137,10 @@ TEST(Silhouettes, FlatGroundNeverDiscards) {
         on.grass.silhouettes = 1;
         off.grass.silhouettes = 0;
         auto a = raster::renderCpu(on), b = raster::renderCpu(off);
-        EXPECT_TRUE(test::sameBits(a.fb.color, b.fb.color)) << name;
+        if (!test::sameBits(a.fb.color, b.fb.color))
+            ADD_FAILURE() << name << ": silhouettes on changed the picture; images in "
+                          << test::writeFailureImages("silhouettes", name, raster::toImage(a.fb),
+                                                      raster::toImage(b.fb));
         EXPECT_TRUE(test::sameBits(a.fb.depth, b.fb.depth)) << name;
         EXPECT_EQ(a.grassFragments, b.grassFragments) << name;
     }

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "base/float_image.h"
 #include "btf/asset.h"
 #include "scene/frame.h"
 #include "scene/scene.h"
@@ -25,6 +26,42 @@ inline std::filesystem::path failureDir(const std::string& what) {
     std::filesystem::create_directories(d);
     return d;
 }
+// A failing image comparison leaves its pictures there (docs/style.md §17):
+// `name`_actual and _expected as EXR (the values) and sRGB PNG (to look at),
+// and _diff.png, white where any channel's bits differ. The images are top
+// row first, of the same size. Returns the folder, for the failure message.
+inline std::string writeFailureImages(const std::string& what, const std::string& name,
+                                      const FloatImage& actual, const FloatImage& expected) {
+    const std::filesystem::path d = failureDir(what);
+    writeExr(d / (name + "_actual.exr"), actual);
+    writeExr(d / (name + "_expected.exr"), expected);
+    writePngSrgb(d / (name + "_actual.png"), firstChannels(actual, 3));
+    writePngSrgb(d / (name + "_expected.png"), firstChannels(expected, 3));
+    FloatImage diff{actual.width, actual.height, {"R", "G", "B"}, {}};
+    diff.pixels.assign(std::size_t(actual.width) * actual.height * 3, 0.0f);
+    const std::size_t n = std::size_t(actual.width) * actual.height, ca = actual.channels.size(),
+                      ce = expected.channels.size();
+    for (std::size_t p = 0; p < n && p * ce < expected.pixels.size(); ++p)
+        for (std::size_t c = 0; c < std::min(ca, ce); ++c)
+            if (std::bit_cast<std::uint32_t>(actual.pixels[p * ca + c]) !=
+                std::bit_cast<std::uint32_t>(expected.pixels[p * ce + c]))
+                diff.pixels[p * 3] = diff.pixels[p * 3 + 1] = diff.pixels[p * 3 + 2] = 1.0f;
+    writePngSrgb(d / (name + "_diff.png"), diff);
+    return d.string();
+}
+
+// A single-channel buffer (a depth or shadow map), bottom row first as GL
+// reads it, as a grey image top row first: for writeFailureImages.
+inline FloatImage greyImage(int width, int height, const std::vector<float>& v) {
+    FloatImage img{width, height, {"R", "G", "B"}, {}};
+    img.pixels.resize(std::size_t(width) * height * 3);
+    for (int y = 0; y < height; ++y)
+        for (int x = 0; x < width; ++x)
+            for (int c = 0; c < 3; ++c)
+                img.pixels[(std::size_t(height - 1 - y) * width + x) * 3 + c] = v[std::size_t(y) * width + x];
+    return img;
+}
+
 inline std::filesystem::path sceneFile(const std::string& name) {
     return sourceDir() / "tests" / "scenes" / (name + ".json");
 }

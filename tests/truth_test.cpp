@@ -114,7 +114,9 @@ TEST(Truth, SameBitsOnOneAndTwoThreads) {
         trace(s, 2, &two);
     }
     ASSERT_EQ(one.pixels.size(), two.pixels.size());
-    EXPECT_EQ(std::memcmp(one.pixels.data(), two.pixels.data(), one.pixels.size() * sizeof(float)), 0);
+    if (std::memcmp(one.pixels.data(), two.pixels.data(), one.pixels.size() * sizeof(float)) != 0)
+        ADD_FAILURE() << "two threads differ from one; images in "
+                      << test::writeFailureImages("truth", "threads", two, one);
     double sum = 0;
     for (float v : one.pixels) {
         ASSERT_TRUE(std::isfinite(v));
@@ -165,7 +167,9 @@ TEST(Truth, CullingDropsUnseenTilesAndKeepsThePicture) {
     TruthStats c = trace(s, 2, &culled), f = trace(s, 2, &full, all);
     EXPECT_LT(c.estimate.tilesPlanted * 4, f.estimate.tilesPlanted) << "most tiles are out of view";
     EXPECT_EQ(c.estimate.tilesOverTerrain, f.estimate.tilesOverTerrain);
-    EXPECT_EQ(maxAbsDifference(culled, full), 0.0);
+    if (maxAbsDifference(culled, full) != 0.0)
+        ADD_FAILURE() << "culling changed the picture by up to " << maxAbsDifference(culled, full)
+                      << "; images in " << test::writeFailureImages("truth", "culled", culled, full);
 }
 
 // On level ground every tile is the same blades shifted: blocks of tiles

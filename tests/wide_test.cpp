@@ -140,9 +140,10 @@ TEST_P(Width, RendersAreByteIdenticalToOneFragmentAtATime) {
             const raster::RenderOutput a = raster::renderCpu(f, wide);
             const raster::RenderOutput b = raster::renderCpu(f, scalar);
             ASSERT_EQ(a.fb.color.size(), b.fb.color.size());
-            EXPECT_EQ(
-                std::memcmp(a.fb.color.data(), b.fb.color.data(), a.fb.color.size() * sizeof(glm::vec4)), 0)
-                << name << ", " << lanes << " lanes";
+            if (std::memcmp(a.fb.color.data(), b.fb.color.data(), a.fb.color.size() * sizeof(glm::vec4)) != 0)
+                ADD_FAILURE() << name << ", " << lanes << " lanes: the colour differs; images in "
+                              << test::writeFailureImages("wide", name + "_" + std::to_string(lanes),
+                                                          raster::toImage(a.fb), raster::toImage(b.fb));
             EXPECT_EQ(std::memcmp(a.fb.depth.data(), b.fb.depth.data(), a.fb.depth.size() * sizeof(float)), 0)
                 << name << ", " << lanes << " lanes";
             EXPECT_GE(a.grassGroups.groups * std::uint64_t(lanes), a.grassFragments) << name;
