@@ -11,7 +11,10 @@ namespace turf {
 // the function to run (so errors are reported in one place).
 using SetRun = std::function<void(std::function<int()>)>;
 void addBakeCommands(CLI::App& app, SetRun setRun);
-void addRenderCommands(CLI::App& app, SetRun setRun);
+void addRenderCommands(CLI::App& app, SetRun setRun);  // render, demo, view, trace
+void addParityCommand(CLI::App& app, SetRun setRun);
+void addTruthCommand(CLI::App& app, SetRun setRun);
+void addLabCommands(CLI::App& app, SetRun setRun);  // bench, explain, study, budget
 void addCompareCommands(CLI::App& app, SetRun setRun);
 
 // The check of a --merge list. CLI11 takes the word after --merge as its

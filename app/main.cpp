@@ -95,6 +95,9 @@ int main(int argc, char** argv) {
     auto setRun = [&](std::function<int()> f) { run = std::move(f); };
     turf::addBakeCommands(app, setRun);
     turf::addRenderCommands(app, setRun);
+    turf::addParityCommand(app, setRun);
+    turf::addTruthCommand(app, setRun);
+    turf::addLabCommands(app, setRun);
     turf::addCompareCommands(app, setRun);
     for (CLI::App* sub : app.get_subcommands({}))
         sub->footer(
