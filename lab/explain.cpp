@@ -215,6 +215,373 @@ std::vector<int> explainCounts(int kept) {
     return c;
 }
 
+// The image the YCbCr and reconstruction sections show: the second light,
+// a middle view.
+int shownImage(const BtfAsset& a) {
+    return a.imageIndex(std::min(1, a.lights.size() - 1), std::min(a.views.size() - 1, a.views.size() / 2));
+}
+
+// What every section of the walk-through reads: the output folder, the
+// bake, its asset, the frame, the page the sections go into.
+struct Walk {
+    const fs::path& dir;
+    const BakeConfig& cfg;
+    const BtfAsset& a;
+    const Frame& frame;
+    Page& page;
+    int nV, nL;
+    int truthSpp;
+};
+
+// The oracle's render of the frame, and the grass pixel the trace follows.
+struct Rendered {
+    const raster::RenderOutput& out;
+    int W, H, px, py;
+};
+
+// Section: the tile (§3.1, Figure 2).
+void explainTile(const Walk& walk) {
+    const auto& [dir, cfg, a, frame, page, nV, nL, truthSpp] = walk;
+    int oblique = 0;
+    for (int v = 0; v < nV; ++v)
+        if (a.views.directions[v].z < 0.55f) {
+            oblique = v;
+            break;
+        }
+    save(dir, "tile_top.png", btfImage(a, a.imageIndex(0, 0)), 3.0f);
+    save(dir, "tile_oblique.png", btfImage(a, a.imageIndex(0, oblique)), 3.0f);
+    page.section(
+        "The tile", "§3.1, Figure 2", "bake/tile.cpp makeTileMesh",
+        "A square tile of " + std::to_string(cfg.tile.blades) +
+            " procedural blades: cubic Hermite ribbons with random facing, lean, height and colour, "
+            "periodic across its edges. Here it is as the bake's own path tracer sees it, from above "
+            "and from 60 degrees, with the sun overhead.",
+        img("tile_top.png", "from above") + img("tile_oblique.png", "from 60 degrees"));
+}
+
+// Section: the acquisition, images over views and lights, and the depth maps (§3.1).
+void explainAcquisition(const Walk& walk) {
+    const auto& [dir, cfg, a, frame, page, nV, nL, truthSpp] = walk;
+    std::vector<int> views, lights;
+    for (std::size_t r = 0, base = 0; r < a.views.rings.size(); base += a.views.rings[r].count, ++r)
+        views.push_back(int(base));
+    for (std::size_t r = 0, base = 0; r < a.lights.rings.size(); base += a.lights.rings[r].count, ++r)
+        lights.push_back(int(base));
+    std::vector<Rgb> grid, depth;
+    for (int l : lights)
+        for (int v : views) grid.push_back(btfImage(a, a.imageIndex(l, v)));
+    for (int v : views) {
+        Rgb d(a.width, a.height);
+        float maxD = 1e-6f;
+        for (int t = 0; t < a.texels(); ++t) maxD = std::max(maxD, a.depth[std::size_t(v) * a.texels() + t]);
+        for (int t = 0; t < a.texels(); ++t) {
+            float x = a.depth[std::size_t(v) * a.texels() + t];
+            float* p = &d.px[std::size_t(t) * 3];
+            if (x < 0)
+                p[0] = 1, p[1] = 0, p[2] = 0;
+            else
+                p[0] = p[1] = p[2] = 1.0f - 0.85f * x / maxD;
+        }
+        depth.push_back(d);
+    }
+    save(dir, "acquisition.png", mosaic(grid, int(views.size())), 3.0f);
+    save(dir, "depth.png", mosaic(depth, int(views.size())));
+    // Whether the views shown hold the sentinel: the caption says what red is only where red is.
+    std::size_t sentinels = 0;
+    for (int v : views)
+        for (int t = 0; t < a.texels(); ++t) sentinels += a.depth[std::size_t(v) * a.texels() + t] < 0;
+    const std::string sentinelText =
+        sentinels > 0 ? "<b>red is the sentinel -1</b> (" + std::to_string(sentinels) +
+                            " texels: the ray left the tile's layer within its travel limit without "
+                            "meeting a blade or the soil)"
+                      : "no texel holds the sentinel -1 here (every ray meets a blade or the soil within its "
+                        "travel limit; a texel that did not would be red)";
+    page.section(
+        "Acquisition", "§3.1, eq. 1", "bake/acquisition.cpp Acquisition::renderView",
+        "One image per (light, view) pair: " + std::to_string(nV) + " views x " + std::to_string(nL) +
+            " lights of " + std::to_string(a.width) + "x" + std::to_string(a.height) +
+            " texels, parallel rays entering the top of the layer at each texel. Columns: the first "
+            "view of each ring (0 to 75 degrees); rows: the first light of each ring. Below, each "
+            "view's depth map: dark is far, " +
+            sentinelText + ".",
+        img("acquisition.png", "images over views (columns) x lights (rows)", 720) +
+            img("depth.png", sentinels > 0 ? "depth maps; red = -1" : "depth maps (dark is far)", 720));
+}
+
+// Section: one image in YCbCr (§3.2).
+void explainYcbcr(const Walk& walk) {
+    const auto& [dir, cfg, a, frame, page, nV, nL, truthSpp] = walk;
+    const int m = shownImage(a);
+    Rgb rgb = btfImage(a, m);
+    std::vector<float> ch[3];
+    for (int t = 0; t < a.texels(); ++t) {
+        auto y = rgbToYcbcr(rgb.px[t * 3], rgb.px[t * 3 + 1], rgb.px[t * 3 + 2]);
+        for (int k = 0; k < 3; ++k) ch[k].push_back(y[k]);
+    }
+    Rgb yimg(a.width, a.height);
+    for (int t = 0; t < a.texels(); ++t) yimg.px[t * 3] = yimg.px[t * 3 + 1] = yimg.px[t * 3 + 2] = ch[0][t];
+    save(dir, "y.png", yimg, 4.0f);
+    save(dir, "cb.png", signedImage(ch[1].data(), a.width, a.height));
+    save(dir, "cr.png", signedImage(ch[2].data(), a.width, a.height));
+    page.section("YCbCr", "§3.2", "btf/ycbcr.h rgbToYcbcr",
+                 "Each image is split into luminance and two chroma channels (BT.709 weights, linear). Grass "
+                 "is green everywhere, so chroma varies little and compresses far better than luminance.",
+                 img("y.png", "Y") + img("cb.png", "Cb (red +, blue -)") + img("cr.png", "Cr"));
+}
+
+// Section: the PCA spectrum and the first eigen-textures (§3.2).
+void explainSpectrum(const Walk& walk) {
+    const auto& [dir, cfg, a, frame, page, nV, nL, truthSpp] = walk;
+    std::string eig;
+    for (int k = 0; k < std::min(4, a.channels[0].count); ++k) {
+        std::string name = "eigen" + std::to_string(k) + ".png";
+        save(dir, name, signedImage(&a.channels[0].eigen[std::size_t(k) * a.texels()], a.width, a.height));
+        eig += img(name, "Y eigen-texture " + std::to_string(k), 160);
+    }
+    char energy[160];
+    std::snprintf(energy, sizeof energy,
+                  "The kept coefficients hold %.1f %% (Y), %.1f %% (Cb), %.1f %% (Cr) of the variance.",
+                  100 * a.channels[0].energy, 100 * a.channels[1].energy, 100 * a.channels[2].energy);
+    page.section(
+        "PCA: the spectrum and the eigen-textures", "§3.2, eq. 2-4", "bake/pca.cpp computePca",
+        "Each channel's images form a matrix F (texels x images); after subtracting the per-texel "
+        "mean, its leading singular vectors U are the eigen-textures and F' = U<sup>T</sup>(F - mean) "
+        "their weights per image. " +
+            std::string(energy),
+        spectrumSvg(a) + "<div>" + eig + "</div>");
+}
+
+// Section: reconstructions with the luminance counts the asset has (§3.2, eq. 4).
+void explainReconstruction(const Walk& walk) {
+    const auto& [dir, cfg, a, frame, page, nV, nL, truthSpp] = walk;
+    const int m = shownImage(a);
+    Rgb orig = btfImage(a, m);
+    save(dir, "original.png", orig, 3.0f);
+    const int kept = a.channels[0].count;
+    const std::vector<int> counts = explainCounts(kept);
+    std::string row = img("original.png", "original", 180), err, list;
+    for (std::size_t k = 0; k < counts.size(); ++k) {
+        const int c = counts[k];
+        Rgb r = reconstruct(a, m, c);
+        Rgb e(a.width, a.height);
+        for (std::size_t i = 0; i < e.px.size(); ++i) e.px[i] = std::abs(r.px[i] - orig.px[i]) * 10.0f;
+        std::string n = std::to_string(c);
+        save(dir, "rec" + n + ".png", r, 3.0f);
+        save(dir, "err" + n + ".png", e);
+        std::string label = n + " Y coefficients" + (c == kept ? " (all this bake has)" : "");
+        row += img("rec" + n + ".png", label, 180);
+        err += img("err" + n + ".png", "error x10, " + label, 180);
+        list += (k == 0 ? "" : k + 1 == counts.size() ? " and " : ", ") + n;
+    }
+    std::string why =
+        "This bake keeps " + std::to_string(kept) + " luminance coefficients, so the panels show ";
+    if (counts.size() == 1)
+        why += "only " + list + ", all of them.";
+    else
+        why += std::to_string(counts.front()) + " (" +
+               (counts.front() == 4 ? "the paper's fewest" : "the fewest there are") + ")" +
+               (counts.size() == 3 ? ", " + std::to_string(counts[1]) + " (the geometric middle)" : "") +
+               " and " + std::to_string(kept) + " (every one it has).";
+    page.section("Reconstruction with " + list + " coefficients", "§3.2 eq. 4, §4, Figure 5",
+                 "shaders/grass.glsl eigenSum",
+                 "The image rebuilt from the first c eigen-textures (chroma with all it has), next to the "
+                 "original, with the absolute error ten times brighter. Few coefficients blur the blades. " +
+                     why +
+                     " The paper's Figure 5 used 4, 40 and 140 for luminance; the paper preset keeps 140.",
+                 "<div>" + row + "</div><div>" + err + "</div>");
+}
+
+// Sections: the directions step on the traced pixel, and that pixel through every step (§3.3, eq. 5).
+void explainDirectionsAndPixel(const Walk& walk, const Rendered& r) {
+    const auto& [dir, cfg, a, frame, page, nV, nL, truthSpp] = walk;
+    const auto& [out, W, H, px, py] = r;
+    const glm::vec3 vl = px >= 0 ? raster::capturedInputs(out.fb, out.fb.index(px, H - 1 - py)).viewLocal
+                                 : glm::vec3(0.3f, 0.2f, 0.9f);
+    DirectionSample w = directionWeights(frame.btf.views, vl);
+    page.section("The directions step: three-direction interpolation", "§3.3",
+                 "shaders/btf_common.glsl directionWeights",
+                 "The view set triangulated in the paraboloid map (x, y)/(1 + z): rings stay round and no "
+                 "trigonometry is needed. A fragment's local view direction (red) falls in one triangle; its "
+                 "barycentric weights pick and blend three sampled views (blue, sized by weight). Lights are "
+                 "done the same way, and the nine (light, view) pairs are blended.",
+                 triangulationSvg(a.views, vl, w));
+    std::string trace = px >= 0 ? raster::tracePixel(frame, px, py) : "no grass pixel found";
+    page.section("One pixel through every step", "§3.3, eq. 5", "raster/trace.cpp (turf trace)",
+                 "The whole fragment stage for pixel (" + std::to_string(px) + ", " + std::to_string(py) +
+                     ") of the frame below, printed by <code>turf trace</code> from the very functions the "
+                     "renderers run; it ends in the bits <code>turf render</code> wrote.",
+                 "<pre>" + esc(trace) + "</pre>");
+}
+
+// Section: silhouettes and the depth offset (§3.3).
+void explainDepth(const Walk& walk, const Rendered& r) {
+    const auto& [dir, cfg, a, frame, page, nV, nL, truthSpp] = walk;
+    const auto& [out, W, H, px, py] = r;
+    Frame flat = frame;
+    flat.grass.depthOffset = 0;
+    raster::RenderOutput noOffset = raster::renderCpu(flat);
+    // Silhouettes: what the proxy draws without the test and not with it.
+    Frame solid = frame;
+    solid.grass.silhouettes = 0;
+    raster::RenderOptions ids;
+    ids.coverage = true;
+    raster::RenderOutput noSilhouettes = raster::renderCpu(solid, ids);
+    Rgb mask(W, H), offs(W, H);
+    float maxOff = 1e-9f;
+    for (int y = 0; y < H; ++y)
+        for (int x = 0; x < W; ++x) {
+            std::size_t i = out.fb.index(x, H - 1 - y);
+            maxOff = std::max(maxOff, std::abs(out.fb.depth[i] - noOffset.fb.depth[i]));
+        }
+    for (int y = 0; y < H; ++y)
+        for (int x = 0; x < W; ++x) {
+            std::size_t i = out.fb.index(x, H - 1 - y);
+            int d = out.coverage.draw[i];
+            float* p = mask.at(x, y);
+            bool discarded = d < 0 && noSilhouettes.coverage.draw[i] == raster::grassDrawIndex(frame);
+            bool sky = d < 0 && !discarded;
+            p[0] = discarded ? 1.0f : sky ? 0.8f : 0.1f;
+            p[1] = discarded ? 0.2f : sky ? 0.85f : 0.35f;
+            p[2] = discarded ? 0.1f : sky ? 0.95f : 0.1f;
+            float o = std::abs(out.fb.depth[i] - noOffset.fb.depth[i]) / maxOff;
+            offs.at(x, y)[0] = offs.at(x, y)[1] = offs.at(x, y)[2] = std::sqrt(o);
+        }
+    save(dir, "silhouettes.png", mask);
+    save(dir, "depth_offset.png", offs);
+    page.section(
+        "The depth step: silhouettes and the depth offset", "§3.3",
+        "shaders/grass.glsl layerExit, depthCoverage, offsetDepth",
+        "A depth-map sample is reached when the view ray travels that far before it leaves the curved "
+        "blade layer (grass.glsl layerExit: only past a convex crest, seen grazing). Where less than "
+        "half "
+        "of the filtered samples are reached, the proxy's fragment is discarded (orange) and what lies "
+        "behind shows: the crest's ragged edge against the sky. Flat ground never discards. Everywhere "
+        "else the fragment's "
+        "depth moves back along the view ray by the depth-map distance (brighter: moved further).",
+        img("silhouettes.png", "orange: discarded by the silhouette test", 480) +
+            img("depth_offset.png", "depth offset (square root of the change)", 480));
+}
+
+// Sections: external occlusion, shadows, and the frame beside its ground truth (§3.3, §4).
+void explainFrame(const Walk& walk, const Rendered& r) {
+    const auto& [dir, cfg, a, frame, page, nV, nL, truthSpp] = walk;
+    const auto& [out, W, H, px, py] = r;
+    FloatImage full = raster::toImage(out.fb);
+    writePngSrgb(dir / "frame.png", full);
+    std::string crop = "<p>(The scene has no occluders.)</p>";
+    if (!frame.geometry.occluders.empty()) {
+        glm::vec3 c(0);
+        for (glm::vec3 p : frame.geometry.occluders[0].positions) c += p;
+        c /= float(frame.geometry.occluders[0].positions.size());
+        glm::vec4 clip = frame.grass.viewProj * glm::vec4(c, 1.0f);
+        // Clamped as floats before the conversion: an occluder behind
+        // the camera (w <= 0) would put its centre anywhere, NaN included.
+        const float px = clip.w > 0 ? (clip.x / clip.w * 0.5f + 0.5f) * float(W) : 0.0f,
+                    py = clip.w > 0 ? (0.5f - clip.y / clip.w * 0.5f) * float(H) : 0.0f;
+        const int cx = px >= 0.0f ? int(std::min(px, float(W - 1))) : 0,
+                  cy = py >= 0.0f ? int(std::min(py, float(H - 1))) : 0;
+        const int R = 40;
+        Rgb z(2 * R, 2 * R);
+        for (int y = 0; y < 2 * R; ++y)
+            for (int x = 0; x < 2 * R; ++x) {
+                int sx = std::clamp(cx - R + x, 0, W - 1), sy = std::clamp(cy - R + y, 0, H - 1);
+                std::copy_n(&full.pixels[(std::size_t(sy) * W + sx) * 4], 3, z.at(x, y));
+            }
+        save(dir, "occluder.png", z);
+        crop = img("occluder.png", "blades in front of the first occluder (4x)", 320);
+    }
+    page.section(
+        "External occlusion", "§3.3, Figure 4", "raster/renderer.cpp renderCpu (draw order)",
+        "Occluders are drawn first; the grass then writes its offset depth, so blades whose depth-map "
+        "distance puts them in front of a rock cover it, and the rock covers the rest.",
+        crop);
+    // Shadows: the sun's shadow map, and where the frame loses sun to it.
+    {
+        Frame unshadowed = frame;
+        unshadowed.effects.shadows = unshadowed.effects.grassShadows = false;
+        refreshShadow(unshadowed);
+        const raster::RenderOutput lit = raster::renderCpu(unshadowed);
+        std::string body;
+        const raster::ShadowMap& sm = out.shadowMap;
+        if (sm.size > 1) {
+            // The map, nearest caster dark, no caster white; at most 480 texels a side.
+            const int step = std::max(1, sm.size / 480), n = sm.size / step;
+            float lo = 1.0f, hi = 0.0f;
+            for (float d : sm.depth) {
+                lo = std::min(lo, d);
+                if (d < 1.0f) hi = std::max(hi, d);
+            }
+            Rgb map(n, n);
+            for (int y = 0; y < n; ++y)
+                for (int x = 0; x < n; ++x) {
+                    const float d = sm.depth[std::size_t(sm.size - 1 - y * step) * sm.size + x * step];
+                    const float v = d >= 1.0f ? 1.0f : 0.1f + 0.7f * (d - lo) / std::max(1e-6f, hi - lo);
+                    map.at(x, y)[0] = map.at(x, y)[1] = map.at(x, y)[2] = v;
+                }
+            save(dir, "shadow_map.png", map);
+            body +=
+                img("shadow_map.png",
+                    "the sun's shadow map (" + std::to_string(sm.size) + "^2): the casters seen from the sun",
+                    320);
+        }
+        Rgb lost(W, H);
+        for (int y = 0; y < H; ++y)
+            for (int x = 0; x < W; ++x) {
+                const std::size_t i = out.fb.index(x, H - 1 - y);
+                const float a = lit.fb.color[i].y, b = out.fb.color[i].y;
+                const float f = a > 0.0f ? std::clamp(1.0f - b / a, 0.0f, 1.0f) : 0.0f;
+                float* q = lost.at(x, y);
+                q[0] = 0.1f + 0.9f * f;
+                q[1] = 0.1f + 0.4f * f;
+                q[2] = 0.15f;
+            }
+        save(dir, "shadows.png", lost);
+        body += img("shadows.png", "the light the shadows take (brighter: more)", 480);
+        page.section(
+            "The sun step: shadows", "§5 (future work); docs/design.md §5",
+            "shaders/sun.glsl sunVisibility; grass.glsl grassSun, bladeTransmittance",
+            "The BTF knows nothing of the rocks, so a rock's shadow is drawn at run time: a depth-only "
+            "pass from the sun (the same rasterizer) records the nearest caster, and each grass "
+            "fragment looks itself up there at the point where its view ray meets the blades, through "
+            "a fixed 4 x 4 filter. In shadow a fragment keeps the sky's part alone, which the bake "
+            "stores beside the images. The part of a rock inside the blade layer is shaded by the "
+            "blades: the depth maps, looked up along the sun as if it were a view, say how many sun "
+            "rays reach it. " +
+                esc(frame.effects.summary()),
+            body);
+    }
+    // The ground truth: the same scene with every blade ray-traced.
+    TruthOptions topt;
+    topt.samplesPerPixel = truthSpp;
+    topt.progress = false;
+    TruthStats tst;
+    std::printf("explain: tracing the ground truth (%d paths per pixel)\n", truthSpp);
+    std::fflush(stdout);
+    FloatImage truth = renderGroundTruth(frame, cfg, topt, &tst);
+    writePngSrgb(dir / "truth.png", truth);
+    ImageError err = compareImages(full, truth);
+    char numbers[512];
+    std::snprintf(numbers, sizeof numbers,
+                  "<p>%s</p><p>The truth planted %llu blades (%llu triangles) in %.1f s and traced them in "
+                  "%.1f s; the BTF frame took %.0f ms. Against the truth: RMSE %.4f, PSNR %.1f dB, SSIM "
+                  "%.3f.</p>",
+                  esc(frame.effects.summary()).c_str(), (unsigned long long)tst.blades,
+                  (unsigned long long)tst.triangles, tst.buildSeconds, tst.traceSeconds, out.milliseconds,
+                  err.rmse, err.psnr, err.ssim);
+    page.section(
+        "The frame and the ground truth", "§4, Figure 1; docs/design.md §6",
+        "turf render / turf demo; truth/ground_truth.cpp renderGroundTruth",
+        "The whole frame from the CPU oracle (the GL back end gives the same bits on every pixel of "
+        "an unclipped triangle: <code>turf parity</code>), beside the ground truth: the same scene "
+        "ray-traced by the bake's own path tracer with every blade of the field planted on the terrain. "
+        "The BTF costs the same whatever the tile holds; the truth's cost grows with the blades "
+        "(<code>turf study</code> measures both).",
+        img("frame.png", "the frame (BTF, CPU oracle)", 480) +
+            img("truth.png",
+                "the ground truth (full geometry, " + std::to_string(truthSpp) + " paths per pixel)", 480) +
+            numbers);
+}
+
 }  // namespace
 
 int runExplain(const std::string& scenePath, const std::string& preset, const fs::path& dir, int truthSpp) {
@@ -233,153 +600,13 @@ int runExplain(const std::string& scenePath, const std::string& preset, const fs
     const int nV = a.views.size(), nL = a.lights.size();
     Page page;
 
-    // 1. The tile.
-    {
-        int oblique = 0;
-        for (int v = 0; v < nV; ++v)
-            if (a.views.directions[v].z < 0.55f) {
-                oblique = v;
-                break;
-            }
-        save(dir, "tile_top.png", btfImage(a, a.imageIndex(0, 0)), 3.0f);
-        save(dir, "tile_oblique.png", btfImage(a, a.imageIndex(0, oblique)), 3.0f);
-        page.section(
-            "The tile", "§3.1, Figure 2", "bake/tile.cpp makeTileMesh",
-            "A square tile of " + std::to_string(cfg.tile.blades) +
-                " procedural blades: cubic Hermite ribbons with random facing, lean, height and colour, "
-                "periodic across its edges. Here it is as the bake's own path tracer sees it, from above "
-                "and from 60 degrees, with the sun overhead.",
-            img("tile_top.png", "from above") + img("tile_oblique.png", "from 60 degrees"));
-    }
-    // 2. Acquisition.
-    {
-        std::vector<int> views, lights;
-        for (std::size_t r = 0, base = 0; r < a.views.rings.size(); base += a.views.rings[r].count, ++r)
-            views.push_back(int(base));
-        for (std::size_t r = 0, base = 0; r < a.lights.rings.size(); base += a.lights.rings[r].count, ++r)
-            lights.push_back(int(base));
-        std::vector<Rgb> grid, depth;
-        for (int l : lights)
-            for (int v : views) grid.push_back(btfImage(a, a.imageIndex(l, v)));
-        for (int v : views) {
-            Rgb d(a.width, a.height);
-            float maxD = 1e-6f;
-            for (int t = 0; t < a.texels(); ++t)
-                maxD = std::max(maxD, a.depth[std::size_t(v) * a.texels() + t]);
-            for (int t = 0; t < a.texels(); ++t) {
-                float x = a.depth[std::size_t(v) * a.texels() + t];
-                float* p = &d.px[std::size_t(t) * 3];
-                if (x < 0)
-                    p[0] = 1, p[1] = 0, p[2] = 0;
-                else
-                    p[0] = p[1] = p[2] = 1.0f - 0.85f * x / maxD;
-            }
-            depth.push_back(d);
-        }
-        save(dir, "acquisition.png", mosaic(grid, int(views.size())), 3.0f);
-        save(dir, "depth.png", mosaic(depth, int(views.size())));
-        // Whether the views shown hold the sentinel: the caption says what red is only where red is.
-        std::size_t sentinels = 0;
-        for (int v : views)
-            for (int t = 0; t < a.texels(); ++t) sentinels += a.depth[std::size_t(v) * a.texels() + t] < 0;
-        const std::string sentinelText =
-            sentinels > 0
-                ? "<b>red is the sentinel -1</b> (" + std::to_string(sentinels) +
-                      " texels: the ray left the tile's layer within its travel limit without "
-                      "meeting a blade or the soil)"
-                : "no texel holds the sentinel -1 here (every ray meets a blade or the soil within its "
-                  "travel limit; a texel that did not would be red)";
-        page.section(
-            "Acquisition", "§3.1, eq. 1", "bake/acquisition.cpp Acquisition::renderView",
-            "One image per (light, view) pair: " + std::to_string(nV) + " views x " + std::to_string(nL) +
-                " lights of " + std::to_string(a.width) + "x" + std::to_string(a.height) +
-                " texels, parallel rays entering the top of the layer at each texel. Columns: the first "
-                "view of each ring (0 to 75 degrees); rows: the first light of each ring. Below, each "
-                "view's depth map: dark is far, " +
-                sentinelText + ".",
-            img("acquisition.png", "images over views (columns) x lights (rows)", 720) +
-                img("depth.png", sentinels > 0 ? "depth maps; red = -1" : "depth maps (dark is far)", 720));
-    }
-    // 3. YCbCr.
-    const int m = a.imageIndex(std::min(1, nL - 1), std::min(nV - 1, nV / 2));
-    {
-        Rgb rgb = btfImage(a, m);
-        std::vector<float> ch[3];
-        for (int t = 0; t < a.texels(); ++t) {
-            auto y = rgbToYcbcr(rgb.px[t * 3], rgb.px[t * 3 + 1], rgb.px[t * 3 + 2]);
-            for (int k = 0; k < 3; ++k) ch[k].push_back(y[k]);
-        }
-        Rgb yimg(a.width, a.height);
-        for (int t = 0; t < a.texels(); ++t)
-            yimg.px[t * 3] = yimg.px[t * 3 + 1] = yimg.px[t * 3 + 2] = ch[0][t];
-        save(dir, "y.png", yimg, 4.0f);
-        save(dir, "cb.png", signedImage(ch[1].data(), a.width, a.height));
-        save(dir, "cr.png", signedImage(ch[2].data(), a.width, a.height));
-        page.section(
-            "YCbCr", "§3.2", "btf/ycbcr.h rgbToYcbcr",
-            "Each image is split into luminance and two chroma channels (BT.709 weights, linear). Grass "
-            "is green everywhere, so chroma varies little and compresses far better than luminance.",
-            img("y.png", "Y") + img("cb.png", "Cb (red +, blue -)") + img("cr.png", "Cr"));
-    }
-    // 4. Spectrum and eigen-textures.
-    {
-        std::string eig;
-        for (int k = 0; k < std::min(4, a.channels[0].count); ++k) {
-            std::string name = "eigen" + std::to_string(k) + ".png";
-            save(dir, name,
-                 signedImage(&a.channels[0].eigen[std::size_t(k) * a.texels()], a.width, a.height));
-            eig += img(name, "Y eigen-texture " + std::to_string(k), 160);
-        }
-        char energy[160];
-        std::snprintf(energy, sizeof energy,
-                      "The kept coefficients hold %.1f %% (Y), %.1f %% (Cb), %.1f %% (Cr) of the variance.",
-                      100 * a.channels[0].energy, 100 * a.channels[1].energy, 100 * a.channels[2].energy);
-        page.section(
-            "PCA: the spectrum and the eigen-textures", "§3.2, eq. 2-4", "bake/pca.cpp computePca",
-            "Each channel's images form a matrix F (texels x images); after subtracting the per-texel "
-            "mean, its leading singular vectors U are the eigen-textures and F' = U<sup>T</sup>(F - mean) "
-            "their weights per image. " +
-                std::string(energy),
-            spectrumSvg(a) + "<div>" + eig + "</div>");
-    }
-    // 5. Reconstructions, with the luminance counts this asset really has.
-    {
-        Rgb orig = btfImage(a, m);
-        save(dir, "original.png", orig, 3.0f);
-        const int kept = a.channels[0].count;
-        const std::vector<int> counts = explainCounts(kept);
-        std::string row = img("original.png", "original", 180), err, list;
-        for (std::size_t k = 0; k < counts.size(); ++k) {
-            const int c = counts[k];
-            Rgb r = reconstruct(a, m, c);
-            Rgb e(a.width, a.height);
-            for (std::size_t i = 0; i < e.px.size(); ++i) e.px[i] = std::abs(r.px[i] - orig.px[i]) * 10.0f;
-            std::string n = std::to_string(c);
-            save(dir, "rec" + n + ".png", r, 3.0f);
-            save(dir, "err" + n + ".png", e);
-            std::string label = n + " Y coefficients" + (c == kept ? " (all this bake has)" : "");
-            row += img("rec" + n + ".png", label, 180);
-            err += img("err" + n + ".png", "error x10, " + label, 180);
-            list += (k == 0 ? "" : k + 1 == counts.size() ? " and " : ", ") + n;
-        }
-        std::string why =
-            "This bake keeps " + std::to_string(kept) + " luminance coefficients, so the panels show ";
-        if (counts.size() == 1)
-            why += "only " + list + ", all of them.";
-        else
-            why += std::to_string(counts.front()) + " (" +
-                   (counts.front() == 4 ? "the paper's fewest" : "the fewest there are") + ")" +
-                   (counts.size() == 3 ? ", " + std::to_string(counts[1]) + " (the geometric middle)" : "") +
-                   " and " + std::to_string(kept) + " (every one it has).";
-        page.section(
-            "Reconstruction with " + list + " coefficients", "§3.2 eq. 4, §4, Figure 5",
-            "shaders/grass.glsl eigenSum",
-            "The image rebuilt from the first c eigen-textures (chroma with all it has), next to the "
-            "original, with the absolute error ten times brighter. Few coefficients blur the blades. " +
-                why + " The paper's Figure 5 used 4, 40 and 140 for luminance; the paper preset keeps 140.",
-            "<div>" + row + "</div><div>" + err + "</div>");
-    }
-    // 6 and 7: one pixel, traced.
+    const Walk walk{dir, cfg, a, frame, page, nV, nL, truthSpp};
+    explainTile(walk);
+    explainAcquisition(walk);
+    explainYcbcr(walk);
+    explainSpectrum(walk);
+    explainReconstruction(walk);
+    // The frame, rendered once by the oracle, and a grass pixel to trace.
     raster::RenderOptions opt;
     opt.captureGrass = true;
     opt.coverage = true;
@@ -390,191 +617,10 @@ int runExplain(const std::string& scenePath, const std::string& preset, const fs
         for (int x = W / 3; x < W && px < 0; x += 11)
             if (out.coverage.draw[out.fb.index(x, H - 1 - y)] == raster::grassDrawIndex(frame))
                 px = x, py = y;
-    {
-        const glm::vec3 vl = px >= 0 ? raster::capturedInputs(out.fb, out.fb.index(px, H - 1 - py)).viewLocal
-                                     : glm::vec3(0.3f, 0.2f, 0.9f);
-        DirectionSample w = directionWeights(frame.btf.views, vl);
-        page.section(
-            "The directions step: three-direction interpolation", "§3.3",
-            "shaders/btf_common.glsl directionWeights",
-            "The view set triangulated in the paraboloid map (x, y)/(1 + z): rings stay round and no "
-            "trigonometry is needed. A fragment's local view direction (red) falls in one triangle; its "
-            "barycentric weights pick and blend three sampled views (blue, sized by weight). Lights are "
-            "done the same way, and the nine (light, view) pairs are blended.",
-            triangulationSvg(a.views, vl, w));
-        std::string trace = px >= 0 ? raster::tracePixel(frame, px, py) : "no grass pixel found";
-        page.section(
-            "One pixel through every step", "§3.3, eq. 5", "raster/trace.cpp (turf trace)",
-            "The whole fragment stage for pixel (" + std::to_string(px) + ", " + std::to_string(py) +
-                ") of the frame below, printed by <code>turf trace</code> from the very functions the "
-                "renderers run; it ends in the bits <code>turf render</code> wrote.",
-            "<pre>" + esc(trace) + "</pre>");
-    }
-    // 8. Silhouettes and depth offset.
-    {
-        Frame flat = frame;
-        flat.grass.depthOffset = 0;
-        raster::RenderOutput noOffset = raster::renderCpu(flat);
-        // Silhouettes: what the proxy draws without the test and not with it.
-        Frame solid = frame;
-        solid.grass.silhouettes = 0;
-        raster::RenderOptions ids;
-        ids.coverage = true;
-        raster::RenderOutput noSilhouettes = raster::renderCpu(solid, ids);
-        Rgb mask(W, H), offs(W, H);
-        float maxOff = 1e-9f;
-        for (int y = 0; y < H; ++y)
-            for (int x = 0; x < W; ++x) {
-                std::size_t i = out.fb.index(x, H - 1 - y);
-                maxOff = std::max(maxOff, std::abs(out.fb.depth[i] - noOffset.fb.depth[i]));
-            }
-        for (int y = 0; y < H; ++y)
-            for (int x = 0; x < W; ++x) {
-                std::size_t i = out.fb.index(x, H - 1 - y);
-                int d = out.coverage.draw[i];
-                float* p = mask.at(x, y);
-                bool discarded = d < 0 && noSilhouettes.coverage.draw[i] == raster::grassDrawIndex(frame);
-                bool sky = d < 0 && !discarded;
-                p[0] = discarded ? 1.0f : sky ? 0.8f : 0.1f;
-                p[1] = discarded ? 0.2f : sky ? 0.85f : 0.35f;
-                p[2] = discarded ? 0.1f : sky ? 0.95f : 0.1f;
-                float o = std::abs(out.fb.depth[i] - noOffset.fb.depth[i]) / maxOff;
-                offs.at(x, y)[0] = offs.at(x, y)[1] = offs.at(x, y)[2] = std::sqrt(o);
-            }
-        save(dir, "silhouettes.png", mask);
-        save(dir, "depth_offset.png", offs);
-        page.section(
-            "The depth step: silhouettes and the depth offset", "§3.3",
-            "shaders/grass.glsl layerExit, depthCoverage, offsetDepth",
-            "A depth-map sample is reached when the view ray travels that far before it leaves the curved "
-            "blade layer (grass.glsl layerExit: only past a convex crest, seen grazing). Where less than "
-            "half "
-            "of the filtered samples are reached, the proxy's fragment is discarded (orange) and what lies "
-            "behind shows: the crest's ragged edge against the sky. Flat ground never discards. Everywhere "
-            "else the fragment's "
-            "depth moves back along the view ray by the depth-map distance (brighter: moved further).",
-            img("silhouettes.png", "orange: discarded by the silhouette test", 480) +
-                img("depth_offset.png", "depth offset (square root of the change)", 480));
-    }
-    // 9 and 10: blades in front of an occluder, the frame.
-    {
-        FloatImage full = raster::toImage(out.fb);
-        writePngSrgb(dir / "frame.png", full);
-        std::string crop = "<p>(The scene has no occluders.)</p>";
-        if (!frame.geometry.occluders.empty()) {
-            glm::vec3 c(0);
-            for (glm::vec3 p : frame.geometry.occluders[0].positions) c += p;
-            c /= float(frame.geometry.occluders[0].positions.size());
-            glm::vec4 clip = frame.grass.viewProj * glm::vec4(c, 1.0f);
-            // Clamped as floats before the conversion: an occluder behind
-            // the camera (w <= 0) would put its centre anywhere, NaN included.
-            const float px = clip.w > 0 ? (clip.x / clip.w * 0.5f + 0.5f) * float(W) : 0.0f,
-                        py = clip.w > 0 ? (0.5f - clip.y / clip.w * 0.5f) * float(H) : 0.0f;
-            const int cx = px >= 0.0f ? int(std::min(px, float(W - 1))) : 0,
-                      cy = py >= 0.0f ? int(std::min(py, float(H - 1))) : 0;
-            const int R = 40;
-            Rgb z(2 * R, 2 * R);
-            for (int y = 0; y < 2 * R; ++y)
-                for (int x = 0; x < 2 * R; ++x) {
-                    int sx = std::clamp(cx - R + x, 0, W - 1), sy = std::clamp(cy - R + y, 0, H - 1);
-                    std::copy_n(&full.pixels[(std::size_t(sy) * W + sx) * 4], 3, z.at(x, y));
-                }
-            save(dir, "occluder.png", z);
-            crop = img("occluder.png", "blades in front of the first occluder (4x)", 320);
-        }
-        page.section(
-            "External occlusion", "§3.3, Figure 4", "raster/renderer.cpp renderCpu (draw order)",
-            "Occluders are drawn first; the grass then writes its offset depth, so blades whose depth-map "
-            "distance puts them in front of a rock cover it, and the rock covers the rest.",
-            crop);
-        // Shadows: the sun's shadow map, and where the frame loses sun to it.
-        {
-            Frame unshadowed = frame;
-            unshadowed.effects.shadows = unshadowed.effects.grassShadows = false;
-            refreshShadow(unshadowed);
-            const raster::RenderOutput lit = raster::renderCpu(unshadowed);
-            std::string body;
-            const raster::ShadowMap& sm = out.shadowMap;
-            if (sm.size > 1) {
-                // The map, nearest caster dark, no caster white; at most 480 texels a side.
-                const int step = std::max(1, sm.size / 480), n = sm.size / step;
-                float lo = 1.0f, hi = 0.0f;
-                for (float d : sm.depth) {
-                    lo = std::min(lo, d);
-                    if (d < 1.0f) hi = std::max(hi, d);
-                }
-                Rgb map(n, n);
-                for (int y = 0; y < n; ++y)
-                    for (int x = 0; x < n; ++x) {
-                        const float d = sm.depth[std::size_t(sm.size - 1 - y * step) * sm.size + x * step];
-                        const float v = d >= 1.0f ? 1.0f : 0.1f + 0.7f * (d - lo) / std::max(1e-6f, hi - lo);
-                        map.at(x, y)[0] = map.at(x, y)[1] = map.at(x, y)[2] = v;
-                    }
-                save(dir, "shadow_map.png", map);
-                body += img(
-                    "shadow_map.png",
-                    "the sun's shadow map (" + std::to_string(sm.size) + "^2): the casters seen from the sun",
-                    320);
-            }
-            Rgb lost(W, H);
-            for (int y = 0; y < H; ++y)
-                for (int x = 0; x < W; ++x) {
-                    const std::size_t i = out.fb.index(x, H - 1 - y);
-                    const float a = lit.fb.color[i].y, b = out.fb.color[i].y;
-                    const float f = a > 0.0f ? std::clamp(1.0f - b / a, 0.0f, 1.0f) : 0.0f;
-                    float* q = lost.at(x, y);
-                    q[0] = 0.1f + 0.9f * f;
-                    q[1] = 0.1f + 0.4f * f;
-                    q[2] = 0.15f;
-                }
-            save(dir, "shadows.png", lost);
-            body += img("shadows.png", "the light the shadows take (brighter: more)", 480);
-            page.section(
-                "The sun step: shadows", "§5 (future work); docs/design.md §5",
-                "shaders/sun.glsl sunVisibility; grass.glsl grassSun, bladeTransmittance",
-                "The BTF knows nothing of the rocks, so a rock's shadow is drawn at run time: a depth-only "
-                "pass from the sun (the same rasterizer) records the nearest caster, and each grass "
-                "fragment looks itself up there at the point where its view ray meets the blades, through "
-                "a fixed 4 x 4 filter. In shadow a fragment keeps the sky's part alone, which the bake "
-                "stores beside the images. The part of a rock inside the blade layer is shaded by the "
-                "blades: the depth maps, looked up along the sun as if it were a view, say how many sun "
-                "rays reach it. " +
-                    esc(frame.effects.summary()),
-                body);
-        }
-        // The ground truth: the same scene with every blade ray-traced.
-        TruthOptions topt;
-        topt.samplesPerPixel = truthSpp;
-        topt.progress = false;
-        TruthStats tst;
-        std::printf("explain: tracing the ground truth (%d paths per pixel)\n", truthSpp);
-        std::fflush(stdout);
-        FloatImage truth = renderGroundTruth(frame, cfg, topt, &tst);
-        writePngSrgb(dir / "truth.png", truth);
-        ImageError err = compareImages(full, truth);
-        char numbers[512];
-        std::snprintf(
-            numbers, sizeof numbers,
-            "<p>%s</p><p>The truth planted %llu blades (%llu triangles) in %.1f s and traced them in "
-            "%.1f s; the BTF frame took %.0f ms. Against the truth: RMSE %.4f, PSNR %.1f dB, SSIM "
-            "%.3f.</p>",
-            esc(frame.effects.summary()).c_str(), (unsigned long long)tst.blades,
-            (unsigned long long)tst.triangles, tst.buildSeconds, tst.traceSeconds, out.milliseconds, err.rmse,
-            err.psnr, err.ssim);
-        page.section(
-            "The frame and the ground truth", "§4, Figure 1; docs/design.md §6",
-            "turf render / turf demo; truth/ground_truth.cpp renderGroundTruth",
-            "The whole frame from the CPU oracle (the GL back end gives the same bits on every pixel of "
-            "an unclipped triangle: <code>turf parity</code>), beside the ground truth: the same scene "
-            "ray-traced by the bake's own path tracer with every blade of the field planted on the terrain. "
-            "The BTF costs the same whatever the tile holds; the truth's cost grows with the blades "
-            "(<code>turf study</code> measures both).",
-            img("frame.png", "the frame (BTF, CPU oracle)", 480) +
-                img("truth.png",
-                    "the ground truth (full geometry, " + std::to_string(truthSpp) + " paths per pixel)",
-                    480) +
-                numbers);
-    }
+    const Rendered r{out, W, H, px, py};
+    explainDirectionsAndPixel(walk, r);
+    explainDepth(walk, r);
+    explainFrame(walk, r);
 
     std::string html = R"(<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8"><title>turf: the algorithm, step by step</title>
