@@ -97,26 +97,25 @@ double productsPerFragment(const Frame& f) {
     return 13.0 * c;
 }
 
-}  // namespace
+// What every part of the bench reads and adds to: its size, the asset it
+// renders, the JSON figures and the table's rows.
+struct BenchRun {
+    bool quick;
+    int reps;
+    const BtfAsset& asset;
+    nlohmann::json& j;
+    std::vector<Row>& rows;
+};
 
-int runBench(bool quick, const std::string& jsonPath) {
-    // llvmpipe reads its thread count once, when the first context is made.
-    setenv("LP_NUM_THREADS", "2", 1);
-    nlohmann::json j;
-    std::vector<Row> rows;
-    const int reps = quick ? 3 : 7;
-    const std::string preset = quick ? "demo" : "paper";
-    std::printf("bench: %s, medians of %d runs; preset %s for rendering\n", quick ? "quick" : "full", reps,
-                preset.c_str());
-    BtfAsset asset = loadGrassAsset("preset:" + preset);
-
-    // 1. The oracle and llvmpipe on the default scene, interleaved: each
-    //    round renders on the oracle with 1 thread, with 2 threads, with 2
-    //    threads one fragment at a time (RenderOptions::lanes = 1, against the
-    //    lanes auto picks for the other two), then on
-    //    llvmpipe (LP_NUM_THREADS=2), so that the machine's drift falls on
-    //    all four alike. Each ratio is the median of the rounds' own ratios,
-    //    with its interquartile range.
+// 1. The oracle and llvmpipe on the default scene, interleaved: each
+//    round renders on the oracle with 1 thread, with 2 threads, with 2
+//    threads one fragment at a time (RenderOptions::lanes = 1, against the
+//    lanes auto picks for the other two), then on
+//    llvmpipe (LP_NUM_THREADS=2), so that the machine's drift falls on
+//    all four alike. Each ratio is the median of the rounds' own ratios,
+//    with its interquartile range.
+void benchOracleAndLlvmpipe(const BenchRun& run) {
+    const auto& [quick, reps, asset, j, rows] = run;
     std::vector<std::pair<int, int>> sizes = {{640, 480}};
     if (!quick) sizes.push_back({1920, 1080});
     const int rounds = quick ? 3 : 9;
@@ -196,267 +195,291 @@ int runBench(bool quick, const std::string& jsonPath) {
             rows.push_back({"GL " + tag, "no GL context", why, ""});
         }
     }
+}
 
-    // 1b. What auto's skips save (docs/design.md §5): on every built-in
-    //     scene, each effect auto turned off, timed against the same frame
-    //     with it forced on, interleaved (ABAB...), medians with their
-    //     interquartile ranges. A skip changes no bit of the colour
-    //     (Auto.NeverChangesTheColourOfAnyTestScene), so this is its whole
-    //     effect.
-    {
-        const int skipReps = std::max(reps, 9);
-        for (const char* name : {"flat_top", "grazing", "walking_height", "occluders", "ball_close_up",
-                                 "crest", "hillside_low_sun"}) {
-            NamedScene ns = findScene(name);
-            BtfAsset sceneAsset = loadGrassAsset(ns.scene, true);
-            struct Knob {
-                const char* what;
-                Toggle Effects::*toggle;
-                bool EffectPlan::*decided;
-            };
-            for (const Knob& k :
-                 {Knob{"silhouettes", &Effects::silhouettes, &EffectPlan::silhouettes},
-                  Knob{"external occlusion", &Effects::externalOcclusion, &EffectPlan::externalOcclusion},
-                  Knob{"chroma", &Effects::chroma, &EffectPlan::chroma}}) {
-                Scene autoScene = ns.scene, onScene = ns.scene;
-                autoScene.effects.*k.toggle = Toggle::Auto;
-                onScene.effects.*k.toggle = Toggle::On;
-                const Frame skipped = prepareFrame(autoScene, sceneAsset),
-                            forced = prepareFrame(onScene, sceneAsset);
-                if (skipped.effects.*k.decided) continue;  // auto kept it: nothing skipped
-                std::vector<double> a, b;
-                raster::renderCpu(skipped);
-                raster::renderCpu(forced);
-                for (int r = 0; r < skipReps; ++r) {
-                    a.push_back(raster::renderCpu(skipped).milliseconds);
-                    b.push_back(raster::renderCpu(forced).milliseconds);
-                }
-                const double ma = median(a), mb = median(b);
-                const std::string key = std::string("skip_") + k.what + "_" + name;
-                j[key + "_ms"] = ma;
-                j[key + "_forced_ms"] = mb;
-                const bool beyond = std::abs(mb - ma) > 0.5 * (iqr(a) + iqr(b));
-                rows.push_back(
-                    {std::string(name) + ": " + k.what + " auto (off)",
-                     fmt("%.2f ms", ma) + fmt(" (IQR %.2f)", iqr(a)),
-                     fmt("forced on %.2f ms", mb) + fmt(" (IQR %.2f)", iqr(b)),
-                     fmt("saves %.0f %%", 100.0 * (1.0 - ma / mb)) + (beyond ? "" : " (within the spread)")});
-            }
-        }
-    }
-
-    // 1c. What shadows cost on the default scene at 640 x 480: the shadow
-    //     pass alone as a fraction of the frame, and the frame with shadows
-    //     on against off (pass and lookups together), interleaved, on the
-    //     CPU oracle and on GL.
-    {
-        Scene s = defaultScene();
-        s.camera.width = 640;
-        s.camera.height = 480;
-        s.effects.shadows = Toggle::On;
-        const Frame on = prepareFrame(s, asset);
-        s.effects.shadows = Toggle::Off;
-        const Frame off = prepareFrame(s, asset);
-        const int shadowReps = std::max(reps, 9);
-        std::vector<double> pass, frameOn, frameOff;
-        raster::renderCpu(on);
-        raster::renderCpu(off);
-        for (int r = 0; r < shadowReps; ++r) {
-            const raster::RenderOutput o = raster::renderCpu(on);
-            pass.push_back(o.shadowMap.milliseconds);
-            frameOn.push_back(o.milliseconds);
-            frameOff.push_back(raster::renderCpu(off).milliseconds);
-        }
-        auto addRows = [&](const std::string& who, const std::vector<double>& p, const std::vector<double>& a,
-                           const std::vector<double>& b) {
-            const double mp = median(p), ma = median(a), mb = median(b);
-            const bool beyond = std::abs(ma - mb) > 0.5 * (iqr(a) + iqr(b));
-            j["shadow_pass_ms_" + who] = mp;
-            j["shadows_on_ms_" + who] = ma;
-            j["shadows_off_ms_" + who] = mb;
-            rows.push_back(
-                {who + ": shadow pass, default scene 640x480 (" + std::to_string(on.shadow.size) + "^2 map)",
-                 fmt("%.2f ms", mp) + fmt(" (IQR %.2f)", iqr(p)),
-                 fmt("of a %.1f ms frame", ma) + fmt(" (IQR %.1f)", iqr(a)),
-                 fmt("%.1f %% of the frame", 100.0 * mp / ma)});
-            rows.push_back(
-                {who + ": shadows on against off (pass and lookups)",
-                 fmt("%.1f ms", ma) + fmt(" (IQR %.1f)", iqr(a)),
-                 fmt("off %.1f ms", mb) + fmt(" (IQR %.1f)", iqr(b)),
-                 fmt("costs %+.0f %%", 100.0 * (ma / mb - 1.0)) + (beyond ? "" : " (within the spread)")});
-        };
-        addRows("oracle", pass, frameOn, frameOff);
-        std::string why;
-        if (gpu::GlContext::available(&why)) {
-            gpu::GlContext ctx(640, 480);
-            gpu::GlRenderer glOn(on), glOff(off);
-            glOn.render(false);
-            glOff.render(false);
-            std::vector<double> gp, ga, gb;
-            for (int r = 0; r < shadowReps; ++r) {
-                const gpu::GlImage img = glOn.render(false);
-                gp.push_back(img.shadowMilliseconds);
-                ga.push_back(img.milliseconds);
-                gb.push_back(glOff.render(false).milliseconds);
-            }
-            addRows("GL (" + ctx.renderer() + ")", gp, ga, gb);
-        }
-    }
-
-    // 1d. What the knobs closer to the truth cost (docs/design.md §1.4) on
-    //     the default scene at 640 x 480: each against the paper's frame,
-    //     interleaved (ABAB...), medians with their interquartile ranges,
-    //     on the CPU oracle and on GL.
-    {
-        Scene base = defaultScene();
-        base.camera.width = 640;
-        base.camera.height = 480;
+// 1b. What auto's skips save (docs/design.md §5): on every built-in
+//     scene, each effect auto turned off, timed against the same frame
+//     with it forced on, interleaved (ABAB...), medians with their
+//     interquartile ranges. A skip changes no bit of the colour
+//     (Auto.NeverChangesTheColourOfAnyTestScene), so this is its whole
+//     effect.
+void benchAutoSkips(const BenchRun& run) {
+    const auto& [quick, reps, asset, j, rows] = run;
+    const int skipReps = std::max(reps, 9);
+    for (const char* name : {"flat_top", "grazing", "walking_height", "occluders", "ball_close_up", "crest",
+                             "hillside_low_sun"}) {
+        NamedScene ns = findScene(name);
+        BtfAsset sceneAsset = loadGrassAsset(ns.scene, true);
         struct Knob {
             const char* what;
-            std::function<void(Scene&)> set;
+            Toggle Effects::*toggle;
+            bool EffectPlan::*decided;
         };
-        const Knob knobs[] = {
-            {"parallax-corrected view interpolation", [](Scene& s) { s.grass.parallax = true; }},
-            {"the BTF pyramid", [](Scene& s) { s.effects.pyramid = Toggle::On; }},
-            {"4 samples per pixel", [](Scene& s) { s.camera.samples = 4; }},
-            {"pyramid + parallax + 4 samples",
-             [](Scene& s) {
-                 s.effects.pyramid = Toggle::On;
-                 s.grass.parallax = true;
-                 s.camera.samples = 4;
-             }},
-        };
-        const Frame paper = prepareFrame(base, asset);
-        const int knobReps = quick ? 3 : std::max(reps, 9);  // quick: the test of the table
-        std::string why;
-        const bool gl = gpu::GlContext::available(&why);
-        std::unique_ptr<gpu::GlContext> ctx;
-        if (gl) ctx = std::make_unique<gpu::GlContext>(640, 480);
-        for (const Knob& k : knobs) {
-            Scene s = base;
-            k.set(s);
-            const Frame on = prepareFrame(s, asset);
-            auto addRow = [&](const std::string& who, const std::vector<double>& a,
-                              const std::vector<double>& b) {
-                const double ma = median(a), mb = median(b);
-                const bool beyond = std::abs(ma - mb) > 0.5 * (iqr(a) + iqr(b));
-                j[std::string("knob_") + k.what + "_ms_" + who] = ma;
-                j[std::string("knob_") + k.what + "_paper_ms_" + who] = mb;
-                rows.push_back({who + ": " + k.what, fmt("%.1f ms", ma) + fmt(" (IQR %.1f)", iqr(a)),
-                                fmt("paper's frame %.1f ms", mb) + fmt(" (IQR %.1f)", iqr(b)),
-                                fmt("%.2fx", ma / mb) + (beyond ? "" : " (within the spread)")});
-            };
+        for (const Knob& k :
+             {Knob{"silhouettes", &Effects::silhouettes, &EffectPlan::silhouettes},
+              Knob{"external occlusion", &Effects::externalOcclusion, &EffectPlan::externalOcclusion},
+              Knob{"chroma", &Effects::chroma, &EffectPlan::chroma}}) {
+            Scene autoScene = ns.scene, onScene = ns.scene;
+            autoScene.effects.*k.toggle = Toggle::Auto;
+            onScene.effects.*k.toggle = Toggle::On;
+            const Frame skipped = prepareFrame(autoScene, sceneAsset),
+                        forced = prepareFrame(onScene, sceneAsset);
+            if (skipped.effects.*k.decided) continue;  // auto kept it: nothing skipped
             std::vector<double> a, b;
-            raster::renderCpu(on);
-            raster::renderCpu(paper);
+            raster::renderCpu(skipped);
+            raster::renderCpu(forced);
+            for (int r = 0; r < skipReps; ++r) {
+                a.push_back(raster::renderCpu(skipped).milliseconds);
+                b.push_back(raster::renderCpu(forced).milliseconds);
+            }
+            const double ma = median(a), mb = median(b);
+            const std::string key = std::string("skip_") + k.what + "_" + name;
+            j[key + "_ms"] = ma;
+            j[key + "_forced_ms"] = mb;
+            const bool beyond = std::abs(mb - ma) > 0.5 * (iqr(a) + iqr(b));
+            rows.push_back(
+                {std::string(name) + ": " + k.what + " auto (off)",
+                 fmt("%.2f ms", ma) + fmt(" (IQR %.2f)", iqr(a)),
+                 fmt("forced on %.2f ms", mb) + fmt(" (IQR %.2f)", iqr(b)),
+                 fmt("saves %.0f %%", 100.0 * (1.0 - ma / mb)) + (beyond ? "" : " (within the spread)")});
+        }
+    }
+}
+
+// 1c. What shadows cost on the default scene at 640 x 480: the shadow
+//     pass alone as a fraction of the frame, and the frame with shadows
+//     on against off (pass and lookups together), interleaved, on the
+//     CPU oracle and on GL.
+void benchShadows(const BenchRun& run) {
+    const auto& [quick, reps, asset, j, rows] = run;
+    Scene s = defaultScene();
+    s.camera.width = 640;
+    s.camera.height = 480;
+    s.effects.shadows = Toggle::On;
+    const Frame on = prepareFrame(s, asset);
+    s.effects.shadows = Toggle::Off;
+    const Frame off = prepareFrame(s, asset);
+    const int shadowReps = std::max(reps, 9);
+    std::vector<double> pass, frameOn, frameOff;
+    raster::renderCpu(on);
+    raster::renderCpu(off);
+    for (int r = 0; r < shadowReps; ++r) {
+        const raster::RenderOutput o = raster::renderCpu(on);
+        pass.push_back(o.shadowMap.milliseconds);
+        frameOn.push_back(o.milliseconds);
+        frameOff.push_back(raster::renderCpu(off).milliseconds);
+    }
+    auto addRows = [&](const std::string& who, const std::vector<double>& p, const std::vector<double>& a,
+                       const std::vector<double>& b) {
+        const double mp = median(p), ma = median(a), mb = median(b);
+        const bool beyond = std::abs(ma - mb) > 0.5 * (iqr(a) + iqr(b));
+        j["shadow_pass_ms_" + who] = mp;
+        j["shadows_on_ms_" + who] = ma;
+        j["shadows_off_ms_" + who] = mb;
+        rows.push_back(
+            {who + ": shadow pass, default scene 640x480 (" + std::to_string(on.shadow.size) + "^2 map)",
+             fmt("%.2f ms", mp) + fmt(" (IQR %.2f)", iqr(p)),
+             fmt("of a %.1f ms frame", ma) + fmt(" (IQR %.1f)", iqr(a)),
+             fmt("%.1f %% of the frame", 100.0 * mp / ma)});
+        rows.push_back(
+            {who + ": shadows on against off (pass and lookups)",
+             fmt("%.1f ms", ma) + fmt(" (IQR %.1f)", iqr(a)),
+             fmt("off %.1f ms", mb) + fmt(" (IQR %.1f)", iqr(b)),
+             fmt("costs %+.0f %%", 100.0 * (ma / mb - 1.0)) + (beyond ? "" : " (within the spread)")});
+    };
+    addRows("oracle", pass, frameOn, frameOff);
+    std::string why;
+    if (gpu::GlContext::available(&why)) {
+        gpu::GlContext ctx(640, 480);
+        gpu::GlRenderer glOn(on), glOff(off);
+        glOn.render(false);
+        glOff.render(false);
+        std::vector<double> gp, ga, gb;
+        for (int r = 0; r < shadowReps; ++r) {
+            const gpu::GlImage img = glOn.render(false);
+            gp.push_back(img.shadowMilliseconds);
+            ga.push_back(img.milliseconds);
+            gb.push_back(glOff.render(false).milliseconds);
+        }
+        addRows("GL (" + ctx.renderer() + ")", gp, ga, gb);
+    }
+}
+
+// 1d. What the knobs closer to the truth cost (docs/design.md §1.4) on
+//     the default scene at 640 x 480: each against the paper's frame,
+//     interleaved (ABAB...), medians with their interquartile ranges,
+//     on the CPU oracle and on GL.
+void benchKnobs(const BenchRun& run) {
+    const auto& [quick, reps, asset, j, rows] = run;
+    Scene base = defaultScene();
+    base.camera.width = 640;
+    base.camera.height = 480;
+    struct Knob {
+        const char* what;
+        std::function<void(Scene&)> set;
+    };
+    const Knob knobs[] = {
+        {"parallax-corrected view interpolation", [](Scene& s) { s.grass.parallax = true; }},
+        {"the BTF pyramid", [](Scene& s) { s.effects.pyramid = Toggle::On; }},
+        {"4 samples per pixel", [](Scene& s) { s.camera.samples = 4; }},
+        {"pyramid + parallax + 4 samples",
+         [](Scene& s) {
+             s.effects.pyramid = Toggle::On;
+             s.grass.parallax = true;
+             s.camera.samples = 4;
+         }},
+    };
+    const Frame paper = prepareFrame(base, asset);
+    const int knobReps = quick ? 3 : std::max(reps, 9);  // quick: the test of the table
+    std::string why;
+    const bool gl = gpu::GlContext::available(&why);
+    std::unique_ptr<gpu::GlContext> ctx;
+    if (gl) ctx = std::make_unique<gpu::GlContext>(640, 480);
+    for (const Knob& k : knobs) {
+        Scene s = base;
+        k.set(s);
+        const Frame on = prepareFrame(s, asset);
+        auto addRow = [&](const std::string& who, const std::vector<double>& a,
+                          const std::vector<double>& b) {
+            const double ma = median(a), mb = median(b);
+            const bool beyond = std::abs(ma - mb) > 0.5 * (iqr(a) + iqr(b));
+            j[std::string("knob_") + k.what + "_ms_" + who] = ma;
+            j[std::string("knob_") + k.what + "_paper_ms_" + who] = mb;
+            rows.push_back({who + ": " + k.what, fmt("%.1f ms", ma) + fmt(" (IQR %.1f)", iqr(a)),
+                            fmt("paper's frame %.1f ms", mb) + fmt(" (IQR %.1f)", iqr(b)),
+                            fmt("%.2fx", ma / mb) + (beyond ? "" : " (within the spread)")});
+        };
+        std::vector<double> a, b;
+        raster::renderCpu(on);
+        raster::renderCpu(paper);
+        for (int r = 0; r < knobReps; ++r) {
+            a.push_back(raster::renderCpu(on).milliseconds);
+            b.push_back(raster::renderCpu(paper).milliseconds);
+        }
+        addRow("oracle", a, b);
+        // Quick (the test of the table) leaves the slowest GL row out.
+        const bool last = &k == &knobs[std::size(knobs) - 1];
+        if (gl && !(quick && last)) {
+            gpu::GlRenderer glOn(on), glPaper(paper);
+            glOn.render(false);
+            glPaper.render(false);
+            std::vector<double> ga, gb;
             for (int r = 0; r < knobReps; ++r) {
-                a.push_back(raster::renderCpu(on).milliseconds);
-                b.push_back(raster::renderCpu(paper).milliseconds);
+                ga.push_back(glOn.render(false).milliseconds);
+                gb.push_back(glPaper.render(false).milliseconds);
             }
-            addRow("oracle", a, b);
-            // Quick (the test of the table) leaves the slowest GL row out.
-            const bool last = &k == &knobs[std::size(knobs) - 1];
-            if (gl && !(quick && last)) {
-                gpu::GlRenderer glOn(on), glPaper(paper);
-                glOn.render(false);
-                glPaper.render(false);
-                std::vector<double> ga, gb;
-                for (int r = 0; r < knobReps; ++r) {
-                    ga.push_back(glOn.render(false).milliseconds);
-                    gb.push_back(glPaper.render(false).milliseconds);
-                }
-                addRow("GL", ga, gb);
-            }
+            addRow("GL", ga, gb);
         }
     }
+}
 
-    // 2. The oracle against the arithmetic floor: renders and floor loops
-    //    interleaved (ABAB...), the ratio of the two medians.
-    {
-        Frame f = benchFrame(asset, 640, 480);
-        raster::renderCpu(f);  // warm
-        std::vector<double> products, floors;
-        for (int r = 0; r < std::max(reps, 5); ++r) {
-            raster::RenderOutput out = raster::renderCpu(f);
-            products.push_back(double(out.grassFragments) * productsPerFragment(f) /
-                               (out.milliseconds * 1e-3));
-            floors.push_back(multiplyAddFloor(quick ? 0.1 : 0.3));
+// 2. The oracle against the arithmetic floor: renders and floor loops
+//    interleaved (ABAB...), the ratio of the two medians.
+void benchFloor(const BenchRun& run) {
+    const auto& [quick, reps, asset, j, rows] = run;
+    Frame f = benchFrame(asset, 640, 480);
+    raster::renderCpu(f);  // warm
+    std::vector<double> products, floors;
+    for (int r = 0; r < std::max(reps, 5); ++r) {
+        raster::RenderOutput out = raster::renderCpu(f);
+        products.push_back(double(out.grassFragments) * productsPerFragment(f) / (out.milliseconds * 1e-3));
+        floors.push_back(multiplyAddFloor(quick ? 0.1 : 0.3));
+    }
+    const double p = median(products), floor = median(floors);
+    j["floor_products_per_s"] = floor;
+    j["oracle_products_per_s"] = p;
+    j["fraction_of_floor"] = p / floor;
+    rows.push_back(
+        {"oracle fragment-coefficient products/s",
+         fmt("%.3f G/s", p * 1e-9) + fmt(" (IQR %.3f)", iqr(products) * 1e-9),
+         fmt("bare multiply-add loop %.2f G/s", floor * 1e-9) + fmt(" (IQR %.2f)", iqr(floors) * 1e-9),
+         fmt("%.3f of the floor (medians)", p / floor)});
+}
+
+// 3. Bake throughput against a bare Embree loop over the same tile.
+void benchBakeAndCompression(const BenchRun& run) {
+    const auto& [quick, reps, asset, j, rows] = run;
+    BakeConfig c = presetConfig(quick ? "test" : "demo");
+    c.storeImages = true;
+    BakeStats stats;
+    BtfAsset baked = bakeInMemory(c, &stats);
+    double bakeRate = double(stats.rays) / stats.acquisitionSeconds;
+    TileMesh mesh = makeTileMesh(c.tile);
+    TileTracer tracer(mesh);
+    std::vector<double> bare;
+    for (int r = 0; r < 3; ++r)
+        bare.push_back(tracer.barePrimaryRaysPerSecond(quick ? 400000 : 2000000,
+                                                       glm::normalize(glm::vec3(-0.6f, -0.35f, -0.7f))));
+    double embree = median(bare);
+    j["bake_rays_per_s"] = bakeRate;
+    j["embree_rays_per_s"] = embree;
+    j["bake_vs_embree"] = bakeRate / embree;
+    rows.push_back({"bake (" + c.name + " preset) rays/s", fmt("%.2f Mrays/s", bakeRate * 1e-6),
+                    fmt("bare Embree primary loop %.2f Mrays/s", embree * 1e-6),
+                    fmt("%.2f", bakeRate / embree)});
+
+    // 4. Compression against Eigen's BDCSVD on the same matrix (Y).
+    const int T = baked.texels(), M = baked.numImages(), k = c.coefficients[0];
+    std::vector<float> F(std::size_t(T) * M);
+    for (int m = 0; m < M; ++m)
+        for (int t = 0; t < T; ++t) {
+            const float* rgb = &baked.images[(std::size_t(m) * T + t) * 3];
+            F[std::size_t(m) * T + t] = rgbToYcbcr(rgb[0], rgb[1], rgb[2])[0];
         }
-        const double p = median(products), floor = median(floors);
-        j["floor_products_per_s"] = floor;
-        j["oracle_products_per_s"] = p;
-        j["fraction_of_floor"] = p / floor;
-        rows.push_back(
-            {"oracle fragment-coefficient products/s",
-             fmt("%.3f G/s", p * 1e-9) + fmt(" (IQR %.3f)", iqr(products) * 1e-9),
-             fmt("bare multiply-add loop %.2f G/s", floor * 1e-9) + fmt(" (IQR %.2f)", iqr(floors) * 1e-9),
-             fmt("%.3f of the floor (medians)", p / floor)});
-    }
+    PcaResult pca;
+    std::vector<double> tp;
+    for (int r = 0; r < 3; ++r) tp.push_back(timeMs([&] { pca = computePca(F, T, M, k); }));
+    double pcaMs = median(tp);
+    Eigen::MatrixXd A(T, M);
+    for (int m = 0; m < M; ++m)
+        for (int t = 0; t < T; ++t) A(t, m) = double(F[std::size_t(m) * T + t]) - double(pca.mean[t]);
+    Eigen::VectorXd sv;
+    double svdMs =
+        timeMs([&] { sv = Eigen::BDCSVD<Eigen::MatrixXd>(A, Eigen::ComputeThinU).singularValues(); });
+    double optimal = 0;
+    for (int i = k; i < sv.size(); ++i) optimal += sv[i] * sv[i];
+    optimal = std::sqrt(optimal / (double(T) * M));
+    double ours = 0;
+    for (int m = 0; m < M; ++m)
+        for (int t = 0; t < T; ++t) {
+            double v = double(pca.mean[t]);
+            for (int i = 0; i < k; ++i)
+                v += double(pca.eigen[std::size_t(i) * T + t]) * double(pca.weights[std::size_t(m) * k + i]);
+            double d = v - double(F[std::size_t(m) * T + t]);
+            ours += d * d;
+        }
+    ours = std::sqrt(ours / (double(T) * M));
+    j["compress_ms"] = pcaMs;
+    j["bdcsvd_ms"] = svdMs;
+    j["compress_vs_bdcsvd"] = svdMs / pcaMs;
+    j["compress_error_vs_optimal"] = ours / optimal;
+    rows.push_back({"compression " + std::to_string(T) + "x" + std::to_string(M) + ", c=" + std::to_string(k),
+                    fmt("%.0f ms", pcaMs), fmt("BDCSVD %.0f ms (one run)", svdMs),
+                    fmt("%.1fx faster", svdMs / pcaMs)});
+    rows.push_back({"compression error (RMSE)", fmt("%.5g", ours), fmt("optimal rank-c %.5g", optimal),
+                    fmt("%.4f of optimal", ours / optimal)});
+}
 
-    // 3. Bake throughput against a bare Embree loop over the same tile.
-    {
-        BakeConfig c = presetConfig(quick ? "test" : "demo");
-        c.storeImages = true;
-        BakeStats stats;
-        BtfAsset baked = bakeInMemory(c, &stats);
-        double bakeRate = double(stats.rays) / stats.acquisitionSeconds;
-        TileMesh mesh = makeTileMesh(c.tile);
-        TileTracer tracer(mesh);
-        std::vector<double> bare;
-        for (int r = 0; r < 3; ++r)
-            bare.push_back(tracer.barePrimaryRaysPerSecond(quick ? 400000 : 2000000,
-                                                           glm::normalize(glm::vec3(-0.6f, -0.35f, -0.7f))));
-        double embree = median(bare);
-        j["bake_rays_per_s"] = bakeRate;
-        j["embree_rays_per_s"] = embree;
-        j["bake_vs_embree"] = bakeRate / embree;
-        rows.push_back({"bake (" + c.name + " preset) rays/s", fmt("%.2f Mrays/s", bakeRate * 1e-6),
-                        fmt("bare Embree primary loop %.2f Mrays/s", embree * 1e-6),
-                        fmt("%.2f", bakeRate / embree)});
+}  // namespace
 
-        // 4. Compression against Eigen's BDCSVD on the same matrix (Y).
-        const int T = baked.texels(), M = baked.numImages(), k = c.coefficients[0];
-        std::vector<float> F(std::size_t(T) * M);
-        for (int m = 0; m < M; ++m)
-            for (int t = 0; t < T; ++t) {
-                const float* rgb = &baked.images[(std::size_t(m) * T + t) * 3];
-                F[std::size_t(m) * T + t] = rgbToYcbcr(rgb[0], rgb[1], rgb[2])[0];
-            }
-        PcaResult pca;
-        std::vector<double> tp;
-        for (int r = 0; r < 3; ++r) tp.push_back(timeMs([&] { pca = computePca(F, T, M, k); }));
-        double pcaMs = median(tp);
-        Eigen::MatrixXd A(T, M);
-        for (int m = 0; m < M; ++m)
-            for (int t = 0; t < T; ++t) A(t, m) = double(F[std::size_t(m) * T + t]) - double(pca.mean[t]);
-        Eigen::VectorXd sv;
-        double svdMs =
-            timeMs([&] { sv = Eigen::BDCSVD<Eigen::MatrixXd>(A, Eigen::ComputeThinU).singularValues(); });
-        double optimal = 0;
-        for (int i = k; i < sv.size(); ++i) optimal += sv[i] * sv[i];
-        optimal = std::sqrt(optimal / (double(T) * M));
-        double ours = 0;
-        for (int m = 0; m < M; ++m)
-            for (int t = 0; t < T; ++t) {
-                double v = double(pca.mean[t]);
-                for (int i = 0; i < k; ++i)
-                    v += double(pca.eigen[std::size_t(i) * T + t]) *
-                         double(pca.weights[std::size_t(m) * k + i]);
-                double d = v - double(F[std::size_t(m) * T + t]);
-                ours += d * d;
-            }
-        ours = std::sqrt(ours / (double(T) * M));
-        j["compress_ms"] = pcaMs;
-        j["bdcsvd_ms"] = svdMs;
-        j["compress_vs_bdcsvd"] = svdMs / pcaMs;
-        j["compress_error_vs_optimal"] = ours / optimal;
-        rows.push_back(
-            {"compression " + std::to_string(T) + "x" + std::to_string(M) + ", c=" + std::to_string(k),
-             fmt("%.0f ms", pcaMs), fmt("BDCSVD %.0f ms (one run)", svdMs),
-             fmt("%.1fx faster", svdMs / pcaMs)});
-        rows.push_back({"compression error (RMSE)", fmt("%.5g", ours), fmt("optimal rank-c %.5g", optimal),
-                        fmt("%.4f of optimal", ours / optimal)});
-    }
+int runBench(bool quick, const std::string& jsonPath) {
+    // llvmpipe reads its thread count once, when the first context is made.
+    setenv("LP_NUM_THREADS", "2", 1);
+    nlohmann::json j;
+    std::vector<Row> rows;
+    const int reps = quick ? 3 : 7;
+    const std::string preset = quick ? "demo" : "paper";
+    std::printf("bench: %s, medians of %d runs; preset %s for rendering\n", quick ? "quick" : "full", reps,
+                preset.c_str());
+    BtfAsset asset = loadGrassAsset("preset:" + preset);
+
+    const BenchRun run{quick, reps, asset, j, rows};
+    benchOracleAndLlvmpipe(run);
+    benchAutoSkips(run);
+    benchShadows(run);
+    benchKnobs(run);
+    benchFloor(run);
+    benchBakeAndCompression(run);
 
     // The table: each column as wide as its widest cell (the GL row's renderer
     // string is as long as the driver makes it), two spaces between columns,
