@@ -160,26 +160,28 @@ bool triangleMayExitLayer(const Mesh& proxy, std::size_t t, glm::vec3 eye, float
     return (1.0f - cosMin * cosMin) * g * g >= 1.0f - 1e-3f;
 }
 
-EffectPlan planEffects(const Scene& scene, const SceneGeometry& geometry, float layerHeight,
-                       const BtfTraits& btf) {
-    const Mesh& proxy = geometry.proxy;
-    EffectPlan p;
-    const Effects& fx = scene.effects;
-    const Effects byDefault;
-    const glm::mat4 vp = scene.camera.viewProjection();
+namespace {
 
-    // The proxy triangles in view: all but those whose three vertices lie
-    // outside one clip plane.
-    std::vector<std::size_t> inViewTriangles;
-    for (std::size_t t = 0; t < proxy.triangleCount(); ++t) {
-        std::vector<glm::vec3> corners;
-        for (int k = 0; k < 3; ++k) corners.push_back(proxy.positions[proxy.indices[3 * t + k]]);
-        if (!outsideView(vp, corners)) inViewTriangles.push_back(t);
-    }
+// What each decision of planEffects reads: the scene, its geometry, the
+// BTF's traits, the effects as the scene set them and as Effects{} starts,
+// the camera's matrix and the proxy triangles in view.
+struct PlanInputs {
+    const Scene& scene;
+    const SceneGeometry& geometry;
+    float layerHeight;
+    const BtfTraits& btf;
+    const Mesh& proxy;
+    const Effects& fx;
+    const Effects& byDefault;
+    const glm::mat4& vp;
+    const std::vector<std::size_t>& inViewTriangles;
+};
 
-    // Silhouettes: with them off every fragment is kept. With them on a
-    // fragment is discarded only where its ray leaves the layer or meets the
-    // sentinel, so off changes nothing where no triangle in view can do either.
+// Silhouettes: with them off every fragment is kept. With them on a
+// fragment is discarded only where its ray leaves the layer or meets the
+// sentinel, so off changes nothing where no triangle in view can do either.
+void planSilhouettes(const PlanInputs& in, EffectPlan& p) {
+    const auto& [scene, geometry, layerHeight, btf, proxy, fx, byDefault, vp, inViewTriangles] = in;
     if (fx.silhouettes == Toggle::Auto) {
         const std::size_t inView = inViewTriangles.size();
         std::size_t mayExit = 0;
@@ -201,14 +203,17 @@ EffectPlan planEffects(const Scene& scene, const SceneGeometry& geometry, float 
         p.silhouettes = fx.silhouettes == Toggle::On;
         p.reasons.push_back(fixedReason("silhouettes", fx.silhouettes, byDefault.silhouettes));
     }
+}
 
-    // External occlusion: the offset depth decides which of two fragments
-    // in a pixel wins, and can push one past the far plane. Off keeps every
-    // bit of the colour (the depth buffer, Z, differs) only where no pixel
-    // holds two fragments — no occluders, and a proxy that cannot overlap
-    // itself on screen — and no grass lies within the largest offset of the
-    // far plane. A graph over a rectangle (plane, hills) overlaps itself
-    // only where a triangle in view faces away from the eye.
+// External occlusion: the offset depth decides which of two fragments
+// in a pixel wins, and can push one past the far plane. Off keeps every
+// bit of the colour (the depth buffer, Z, differs) only where no pixel
+// holds two fragments — no occluders, and a proxy that cannot overlap
+// itself on screen — and no grass lies within the largest offset of the
+// far plane. A graph over a rectangle (plane, hills) overlaps itself
+// only where a triangle in view faces away from the eye.
+void planExternalOcclusion(const PlanInputs& in, EffectPlan& p) {
+    const auto& [scene, geometry, layerHeight, btf, proxy, fx, byDefault, vp, inViewTriangles] = in;
     if (fx.externalOcclusion == Toggle::Auto) {
         std::string why;
         if (!scene.occluders.empty()) {
@@ -247,7 +252,11 @@ EffectPlan planEffects(const Scene& scene, const SceneGeometry& geometry, float 
         p.reasons.push_back(
             fixedReason("external occlusion", fx.externalOcclusion, byDefault.externalOcclusion));
     }
+}
 
+// Seam blending, chroma, level of detail and the pyramid.
+void planTilesAndColour(const PlanInputs& in, EffectPlan& p) {
+    const auto& [scene, geometry, layerHeight, btf, proxy, fx, byDefault, vp, inViewTriangles] = in;
     if (fx.seamBlending == Toggle::Auto) {
         p.seamBlending = true;
         p.reasons.push_back("seam blending: on (auto: tiles repeat across the terrain)");
@@ -281,14 +290,17 @@ EffectPlan planEffects(const Scene& scene, const SceneGeometry& geometry, float 
         fx.pyramid == Toggle::Auto
             ? "pyramid: off (auto: filtering changes the picture, so only the scene turns it on)"
             : fixedReason("pyramid", fx.pyramid, byDefault.pyramid));
+}
 
-    // Shadows: with them on, a fragment's direct sun is what the sun's
-    // shadow map lets through (shaders/sun.glsl). Off gives the same bits
-    // where that is all of it for every fragment in view: where no caster's
-    // shadow volume (its box swept along the sun, grown by the filter's
-    // reach and the largest bias) reaches the view. The soil casts only
-    // where it can shadow itself (terrainMayShadowItself), with shadows on
-    // or auto alike, since otherwise it darkens nothing.
+// Shadows: with them on, a fragment's direct sun is what the sun's
+// shadow map lets through (shaders/sun.glsl). Off gives the same bits
+// where that is all of it for every fragment in view: where no caster's
+// shadow volume (its box swept along the sun, grown by the filter's
+// reach and the largest bias) reaches the view. The soil casts only
+// where it can shadow itself (terrainMayShadowItself), with shadows on
+// or auto alike, since otherwise it darkens nothing.
+void planShadowMap(const PlanInputs& in, EffectPlan& p) {
+    const auto& [scene, geometry, layerHeight, btf, proxy, fx, byDefault, vp, inViewTriangles] = in;
     const glm::vec3 sun = scene.sunDirection;
     p.terrainCastsShadows = terrainMayShadowItself(geometry.soil, sun);
     if (fx.shadows == Toggle::Auto) {
@@ -330,9 +342,13 @@ EffectPlan planEffects(const Scene& scene, const SceneGeometry& geometry, float 
         p.shadows = fx.shadows == Toggle::On;
         p.reasons.push_back(fixedReason("shadows", fx.shadows, byDefault.shadows));
     }
-    // Grass shadows on occluders, the same toggle: off is the same bits where
-    // no occluder in view reaches into the blade layer (bladeTransmittance
-    // is 1 above it; a millimetre of margin for the interpolated height).
+}
+
+// Grass shadows on occluders, the same toggle: off is the same bits where
+// no occluder in view reaches into the blade layer (bladeTransmittance
+// is 1 above it; a millimetre of margin for the interpolated height).
+void planGrassShadows(const PlanInputs& in, EffectPlan& p) {
+    const auto& [scene, geometry, layerHeight, btf, proxy, fx, byDefault, vp, inViewTriangles] = in;
     if (fx.shadows == Toggle::Auto) {
         std::size_t inLayer = 0, inView = 0;
         for (const Mesh& o : geometry.occluders) {
@@ -352,10 +368,13 @@ EffectPlan planEffects(const Scene& scene, const SceneGeometry& geometry, float 
         p.grassShadows = fx.shadows == Toggle::On;
         p.reasons.push_back(fixedReason("grass shadows on occluders", fx.shadows, byDefault.shadows));
     }
+}
 
-    // Self-shadowing at run time (the paper's §5): for a BTF baked without
-    // the blades' shadows. It changes the picture, so auto follows the
-    // asset: on exactly when the bake left the shadows out.
+// Self-shadowing at run time (the paper's §5): for a BTF baked without
+// the blades' shadows. It changes the picture, so auto follows the
+// asset: on exactly when the bake left the shadows out.
+void planSelfShadows(const PlanInputs& in, EffectPlan& p) {
+    const auto& [scene, geometry, layerHeight, btf, proxy, fx, byDefault, vp, inViewTriangles] = in;
     if (fx.selfShadows == Toggle::Auto) {
         p.selfShadows = !btf.bakedShadows;
         p.reasons.push_back(std::string("self-shadows at run time: ") + onOff(p.selfShadows) +
@@ -365,9 +384,13 @@ EffectPlan planEffects(const Scene& scene, const SceneGeometry& geometry, float 
         p.selfShadows = fx.selfShadows == Toggle::On;
         p.reasons.push_back(fixedReason("self-shadows at run time", fx.selfShadows, byDefault.selfShadows));
     }
+}
 
-    // A sun below the world horizon is a sunset: no direct sun where the
-    // ground faces away from it (sunAboveHorizon), the sky everywhere.
+// A sun below the world horizon is a sunset: no direct sun where the
+// ground faces away from it (sunAboveHorizon), the sky everywhere.
+void planSunAndCamera(const PlanInputs& in, EffectPlan& p) {
+    const auto& [scene, geometry, layerHeight, btf, proxy, fx, byDefault, vp, inViewTriangles] = in;
+    const glm::vec3 sun = scene.sunDirection;
     if (!(sun.z > 0.0f))
         p.reasons.push_back(
             "sun: below the horizon (z = " + std::to_string(sun.z).substr(0, 6) +
@@ -388,6 +411,35 @@ EffectPlan planEffects(const Scene& scene, const SceneGeometry& geometry, float 
                                  " of its edges): the background shows where the ground ends; set "
                                  "terrain.size (and terrain.resolution with it, about 8 cells a metre)");
         }
+}
+
+}  // namespace
+
+EffectPlan planEffects(const Scene& scene, const SceneGeometry& geometry, float layerHeight,
+                       const BtfTraits& btf) {
+    const Mesh& proxy = geometry.proxy;
+    EffectPlan p;
+    const Effects& fx = scene.effects;
+    const Effects byDefault;
+    const glm::mat4 vp = scene.camera.viewProjection();
+
+    // The proxy triangles in view: all but those whose three vertices lie
+    // outside one clip plane.
+    std::vector<std::size_t> inViewTriangles;
+    for (std::size_t t = 0; t < proxy.triangleCount(); ++t) {
+        std::vector<glm::vec3> corners;
+        for (int k = 0; k < 3; ++k) corners.push_back(proxy.positions[proxy.indices[3 * t + k]]);
+        if (!outsideView(vp, corners)) inViewTriangles.push_back(t);
+    }
+
+    const PlanInputs in{scene, geometry, layerHeight, btf, proxy, fx, byDefault, vp, inViewTriangles};
+    planSilhouettes(in, p);
+    planExternalOcclusion(in, p);
+    planTilesAndColour(in, p);
+    planShadowMap(in, p);
+    planGrassShadows(in, p);
+    planSelfShadows(in, p);
+    planSunAndCamera(in, p);
     return p;
 }
 
