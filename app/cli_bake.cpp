@@ -26,9 +26,9 @@ double peakResidentGb() {
     return double(u.ru_maxrss) / (1024.0 * 1024.0);  // ru_maxrss is in KB on Linux
 }
 
-}  // namespace
-
-void addBakeCommands(CLI::App& app, std::function<void(std::function<int()>)> setRun) {
+// turf bake: a preset (or a config on top of one) into NAME.btf, a shard's
+// part, or the merge of the parts.
+void addBake(CLI::App& app, SetRun setRun) {
     auto* bake = app.add_subcommand("bake", "Ray-trace a grass tile and compress it into a BTF asset");
     static std::string preset = "test", config, out, shard;
     static std::vector<std::string> merge;
@@ -125,7 +125,10 @@ void addBakeCommands(CLI::App& app, std::function<void(std::function<int()>)> se
             return 0;
         });
     });
+}
 
+// turf info NAME.btf: the asset's manifest in words.
+void addInfo(CLI::App& app, SetRun setRun) {
     auto* info = app.add_subcommand("info", "Describe a BTF asset");
     static std::string dir;
     info->add_option("asset", dir, "NAME.btf folder")->required();
@@ -170,6 +173,13 @@ void addBakeCommands(CLI::App& app, std::function<void(std::function<int()>)> se
             return 0;
         });
     });
+}
+
+}  // namespace
+
+void addBakeCommands(CLI::App& app, SetRun setRun) {
+    addBake(app, setRun);
+    addInfo(app, setRun);
 }
 
 }  // namespace turf
