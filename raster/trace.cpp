@@ -98,6 +98,156 @@ double traceDepthDistance(const Frame& fr, const sh::GrassInputs& in) {
     return z.coverage > 0 ? double(z.distanceSum) / double(z.coverage) : -1.0;
 }
 
+namespace {
+
+// What each step returned, printed; tracePixel calls the steps.
+void printInputs(Out& o, const sh::GrassInputs& in) {
+    o("\nInputs (interpolated varyings, shaders/grass.glsl grassVertex)\n");
+    o("    tile coordinates  uv = (%.7g, %.7g)\n", double(in.uv.x), double(in.uv.y));
+    o("    view, local frame     (%.7f, %.7f, %.7f)\n", double(in.viewLocal.x), double(in.viewLocal.y),
+      double(in.viewLocal.z));
+    o("    light, local frame    (%.7f, %.7f, %.7f)\n", double(in.lightLocal.x), double(in.lightLocal.y),
+      double(in.lightLocal.z));
+    o("    world position        (%.7g, %.7g, %.7g), gl_FragCoord.z = %.9g\n", double(in.worldPos.x),
+      double(in.worldPos.y), double(in.worldPos.z), double(in.fragCoordZ));
+    o("    soil curvature (T, B) kTT %.6g  kTB %.6g  kBB %.6g per metre\n", double(in.curvature.x),
+      double(in.curvature.y), double(in.curvature.z));
+    double th, ph;
+    angles(in.viewLocal, th, ph);
+    o("    view  theta %.2f deg, phi %.2f deg", th, ph);
+    angles(in.lightLocal, th, ph);
+    o(";  light theta %.2f deg, phi %.2f deg\n", th, ph);
+}
+
+void printDirections(Out& o, const sh::GrassDirections& d, const sh::GrassParams& p, const Frame& fr) {
+    o("\nStep directions: three-direction interpolation (paper §3.3; grass.glsl grassDirections)\n");
+    if (p.nearestDirection != 0)
+        o("    nearest-direction interpolation (grass.direction_interpolation): one view, one light\n");
+    printWeights(o, "view ", d.view, fr.views);
+    printWeights(o, "light", d.light, fr.lights);
+}
+
+void printFootprint(Out& o, const sh::PyramidLod& lod, const sh::TexelFootprint& f,
+                    const sh::GrassParams& p) {
+    o("\nStep footprint: the texels, wrapping across tiles (§3.3; grass.glsl texelFootprint)\n");
+    if (p.pyramidLevels > 1)
+        o("    pyramid (grass.glsl pyramidLod): level %d of %d at weight %.6f, level %d at %.6f (atlas "
+          "coordinates)\n",
+          lod.level, p.pyramidLevels, double(1.0f - lod.frac), lod.level + 1, double(lod.frac));
+    for (int k = 0; k < f.count; ++k)
+        o("    texel (%3d, %3d)  weight %.7f\n", f.texel[k].x, f.texel[k].y, double(f.w[k]));
+}
+
+void printDepth(Out& o, const sh::GrassDepth& z, const sh::GrassInputs& in, const sh::GrassParams& p) {
+    o("\nStep depth: silhouette and depth (§3.3; grass.glsl grassDepth)\n");
+    if (z.exitDistance < 0)
+        o("    the view ray never leaves the layer (grass.glsl layerExit): every depth sample but the "
+          "sentinel is reached\n");
+    else
+        o("    the view ray leaves the curved layer after %.6g m (grass.glsl layerExit): only samples before "
+          "that are reached\n",
+          double(z.exitDistance));
+    o("    coverage %.6f (weight of the reached samples), mean distance %.6f tile units\n",
+      double(z.coverage), z.coverage > 0 ? double(z.distanceSum / z.coverage) : -1.0);
+    o("    silhouette test %s: %s\n", p.silhouettes ? "on" : "off",
+      z.keep ? "kept" : "discarded (coverage below 0.5)");
+    o("    depth offset %s: window depth %.9g -> %.9g\n", p.depthOffset ? "on" : "off", double(in.fragCoordZ),
+      double(z.depth));
+
+    o("    blade point (where the view ray meets the blades) (%.6g, %.6g, %.6g)\n", double(z.point.x),
+      double(z.point.y), double(z.point.z));
+}
+
+void printLod(Out& o, int used, const sh::GrassParams& p) {
+    if (used != p.coefY)
+        o("    level of detail (grass.glsl lodCoefficients): %d of %d luminance coefficients here\n", used,
+          p.coefY);
+}
+
+// The coefficients and colour steps with parallax: a footprint per sampled view.
+sh::vec3 printParallaxColour(Out& o, const Steps& steps, const sh::GrassDirections& d,
+                             const sh::ViewFootprints& vf, const sh::GrassInputs& in,
+                             const sh::GrassParams& p) {
+    o("\nStep footprint, parallax: where each sampled view saw the point the view ray meets "
+      "(docs/design.md §1.4;\n"
+      "    grass.glsl viewFootprints)\n");
+    for (int b = 0; b < 3; ++b) {
+        if (d.view.w[b] == 0.0f) continue;
+        o("    view %2d: uv (%.6f, %.6f), moved (%+.6f, %+.6f) tiles;", d.view.ids[b], double(vf.uv[b].x),
+          double(vf.uv[b].y), double(vf.uv[b].x - in.uv.x), double(vf.uv[b].y - in.uv.y));
+        for (int k = 0; k < vf.view[b].count; ++k)
+            o(" (%d, %d) %.4f", vf.view[b].texel[k].x, vf.view[b].texel[k].y, double(vf.view[b].w[k]));
+        o("\n");
+    }
+    const sh::GrassViewTexels t = steps.viewTexels(d, vf, in, p);
+    o("\nStep coefficients, per sampled view: g_b = sum over lights wl wv_b F' (eq. 5), mean + U g_b at "
+      "that view's own\n"
+      "   footprint (eq. 4; grass.glsl grassViewTexels)\n");
+    printLod(o, t.count[0], p);
+    for (int b = 0; b < 3; ++b)
+        o("    view %2d (weight %.6f): Y %.7f  Cb %+.7f  Cr %+.7f\n", d.view.ids[b], double(d.view.w[b]),
+          double(t.view[b].x), double(t.view[b].y), double(t.view[b].z));
+    const sh::vec3 ycbcr = sh::blendViews(t);
+    o("\nStep colour: the three views summed (grass.glsl blendViews)\n");
+    o("    Y %.7f  Cb %+.7f  Cr %+.7f\n", double(ycbcr.x), double(ycbcr.y), double(ycbcr.z));
+    return ycbcr;
+}
+
+// The coefficients and colour steps on the footprint's texels.
+sh::vec3 printTexelColour(Out& o, const Steps& steps, const sh::GrassDirections& d,
+                          const sh::TexelFootprint& f, const sh::GrassInputs& in, const sh::GrassParams& p) {
+    const sh::GrassTexels t = steps.texels(d, f, in, p);
+    o("\nStep coefficients: g = sum wl wv F' (eq. 5) and eigen-texture sums per texel, mean + U g (eq. "
+      "4;\n"
+      "   grass.glsl grassTexels)\n");
+    printLod(o, t.count[0], p);
+    for (int ch = 0; ch < 3; ++ch) {
+        o("    %-2s  %3d coefficients; first: ", kChannelNames[ch], t.count[ch]);
+        for (int i = 0; i < std::min(4, t.count[ch]); ++i) o("%+.6f ", double(t.first[ch][i]));
+        o("\n");
+    }
+    for (int k = 0; k < f.count; ++k) {
+        o("    texel %d:", k);
+        for (int ch = 0; ch < 3; ++ch) {
+            if (t.count[ch] == 0 && ch > 0) continue;
+            o("  %s = mean %.5f + sum %+.5f = %.6f;", kChannelNames[ch], double(t.mean[k][ch]),
+              double(t.sum[k][ch]), double(t.mean[k][ch] + t.sum[k][ch]));
+        }
+        o("\n");
+    }
+
+    const sh::vec3 ycbcr = sh::blendTexels(t, f, p);
+    o("\nStep colour: blended with the footprint's weights (grass.glsl blendTexels)\n");
+    o("    Y %.7f  Cb %+.7f  Cr %+.7f\n", double(ycbcr.x), double(ycbcr.y), double(ycbcr.z));
+    return ycbcr;
+}
+
+void printSun(Out& o, const sh::GrassSun& sun, sh::vec3 ycbcr, const sh::GrassParams& p) {
+    o("\nStep sun: the local horizon and the shadow map (docs/design.md §5; grass.glsl grassSun)\n");
+    o("    above the local horizon (sun.glsl sunAboveHorizon, lowest sampled light z %.4f): %.6f\n",
+      double(p.lowestLightZ), double(sun.horizon));
+    if (p.shadows != 0)
+        o("    shadow map %dx%d, %.3g mm texels (sun.glsl sunVisibility, 4x4 filter at the blade point): "
+          "visibility %.6f\n",
+          p.shadowMapSize, p.shadowMapSize, double(p.shadowTexelMeters) * 1000.0, double(sun.visibility));
+    else
+        o("    shadows off: visibility 1\n");
+    if (p.selfShadows != 0)
+        o("    self-shadowing at run time (grass.glsl runtimeSelfShadow, a shadow-free BTF): %.6f\n",
+          double(sun.selfShadow));
+    if (sun.direct < 1.0f) {
+        o("    sky's part alone (sky maps, same weights): Y %.7f  Cb %+.7f  Cr %+.7f\n", double(sun.sky.x),
+          double(sun.sky.y), double(sun.sky.z));
+        const sh::vec3 lit = sh::sunlit(ycbcr, sun, p);
+        o("    sky + %.6f (btf - sky) = Y %.7f  Cb %+.7f  Cr %+.7f\n", double(sun.direct), double(lit.x),
+          double(lit.y), double(lit.z));
+    } else {
+        o("    all of the sun arrives: the colour step's colour unchanged\n");
+    }
+}
+
+}  // namespace
+
 std::string tracePixel(const Frame& fr, int x, int yTop) {
     const int W = fr.scene.camera.width, H = fr.scene.camera.height;
     const int y = H - 1 - yTop;  // GL rows count from the bottom
@@ -126,138 +276,26 @@ std::string tracePixel(const Frame& fr, int x, int yTop) {
     const sh::GrassParams& p = fr.grass;
     const Steps steps{fr.btf};
 
-    o("\nInputs (interpolated varyings, shaders/grass.glsl grassVertex)\n");
-    o("    tile coordinates  uv = (%.7g, %.7g)\n", double(in.uv.x), double(in.uv.y));
-    o("    view, local frame     (%.7f, %.7f, %.7f)\n", double(in.viewLocal.x), double(in.viewLocal.y),
-      double(in.viewLocal.z));
-    o("    light, local frame    (%.7f, %.7f, %.7f)\n", double(in.lightLocal.x), double(in.lightLocal.y),
-      double(in.lightLocal.z));
-    o("    world position        (%.7g, %.7g, %.7g), gl_FragCoord.z = %.9g\n", double(in.worldPos.x),
-      double(in.worldPos.y), double(in.worldPos.z), double(in.fragCoordZ));
-    o("    soil curvature (T, B) kTT %.6g  kTB %.6g  kBB %.6g per metre\n", double(in.curvature.x),
-      double(in.curvature.y), double(in.curvature.z));
-    double th, ph;
-    angles(in.viewLocal, th, ph);
-    o("    view  theta %.2f deg, phi %.2f deg", th, ph);
-    angles(in.lightLocal, th, ph);
-    o(";  light theta %.2f deg, phi %.2f deg\n", th, ph);
+    printInputs(o, in);
 
     const sh::GrassDirections d = steps.directions(in, p);
-    o("\nStep directions: three-direction interpolation (paper §3.3; grass.glsl grassDirections)\n");
-    if (p.nearestDirection != 0)
-        o("    nearest-direction interpolation (grass.direction_interpolation): one view, one light\n");
-    printWeights(o, "view ", d.view, fr.views);
-    printWeights(o, "light", d.light, fr.lights);
+    printDirections(o, d, p, fr);
 
     const sh::PyramidLod lod = sh::pyramidLod(in.worldPos, in.viewLocal, p);
     const sh::TexelFootprint f = sh::pyramidFootprint(in.uv, lod, p);
-    o("\nStep footprint: the texels, wrapping across tiles (§3.3; grass.glsl texelFootprint)\n");
-    if (p.pyramidLevels > 1)
-        o("    pyramid (grass.glsl pyramidLod): level %d of %d at weight %.6f, level %d at %.6f (atlas "
-          "coordinates)\n",
-          lod.level, p.pyramidLevels, double(1.0f - lod.frac), lod.level + 1, double(lod.frac));
-    for (int k = 0; k < f.count; ++k)
-        o("    texel (%3d, %3d)  weight %.7f\n", f.texel[k].x, f.texel[k].y, double(f.w[k]));
+    printFootprint(o, lod, f, p);
 
     // The depth step runs before the coefficients, as in grassSteps (parallax
     // reads its distance).
     const sh::GrassDepth z = steps.depth(d, f, in, p);
-    o("\nStep depth: silhouette and depth (§3.3; grass.glsl grassDepth)\n");
-    if (z.exitDistance < 0)
-        o("    the view ray never leaves the layer (grass.glsl layerExit): every depth sample but the "
-          "sentinel is reached\n");
-    else
-        o("    the view ray leaves the curved layer after %.6g m (grass.glsl layerExit): only samples before "
-          "that are reached\n",
-          double(z.exitDistance));
-    o("    coverage %.6f (weight of the reached samples), mean distance %.6f tile units\n",
-      double(z.coverage), z.coverage > 0 ? double(z.distanceSum / z.coverage) : -1.0);
-    o("    silhouette test %s: %s\n", p.silhouettes ? "on" : "off",
-      z.keep ? "kept" : "discarded (coverage below 0.5)");
-    o("    depth offset %s: window depth %.9g -> %.9g\n", p.depthOffset ? "on" : "off", double(in.fragCoordZ),
-      double(z.depth));
-
-    o("    blade point (where the view ray meets the blades) (%.6g, %.6g, %.6g)\n", double(z.point.x),
-      double(z.point.y), double(z.point.z));
+    printDepth(o, z, in, p);
 
     const sh::ViewFootprints vf = steps.footprints(d, f, lod, in, z, p);
-    sh::vec3 ycbcr;
-    auto lodLine = [&](int used) {
-        if (used != p.coefY)
-            o("    level of detail (grass.glsl lodCoefficients): %d of %d luminance coefficients here\n",
-              used, p.coefY);
-    };
-    if (p.parallax != 0) {
-        o("\nStep footprint, parallax: where each sampled view saw the point the view ray meets "
-          "(docs/design.md §1.4;\n"
-          "    grass.glsl viewFootprints)\n");
-        for (int b = 0; b < 3; ++b) {
-            if (d.view.w[b] == 0.0f) continue;
-            o("    view %2d: uv (%.6f, %.6f), moved (%+.6f, %+.6f) tiles;", d.view.ids[b], double(vf.uv[b].x),
-              double(vf.uv[b].y), double(vf.uv[b].x - in.uv.x), double(vf.uv[b].y - in.uv.y));
-            for (int k = 0; k < vf.view[b].count; ++k)
-                o(" (%d, %d) %.4f", vf.view[b].texel[k].x, vf.view[b].texel[k].y, double(vf.view[b].w[k]));
-            o("\n");
-        }
-        const sh::GrassViewTexels t = steps.viewTexels(d, vf, in, p);
-        o("\nStep coefficients, per sampled view: g_b = sum over lights wl wv_b F' (eq. 5), mean + U g_b at "
-          "that view's own\n"
-          "   footprint (eq. 4; grass.glsl grassViewTexels)\n");
-        lodLine(t.count[0]);
-        for (int b = 0; b < 3; ++b)
-            o("    view %2d (weight %.6f): Y %.7f  Cb %+.7f  Cr %+.7f\n", d.view.ids[b], double(d.view.w[b]),
-              double(t.view[b].x), double(t.view[b].y), double(t.view[b].z));
-        ycbcr = sh::blendViews(t);
-        o("\nStep colour: the three views summed (grass.glsl blendViews)\n");
-        o("    Y %.7f  Cb %+.7f  Cr %+.7f\n", double(ycbcr.x), double(ycbcr.y), double(ycbcr.z));
-    } else {
-        const sh::GrassTexels t = steps.texels(d, f, in, p);
-        o("\nStep coefficients: g = sum wl wv F' (eq. 5) and eigen-texture sums per texel, mean + U g (eq. "
-          "4;\n"
-          "   grass.glsl grassTexels)\n");
-        lodLine(t.count[0]);
-        for (int ch = 0; ch < 3; ++ch) {
-            o("    %-2s  %3d coefficients; first: ", kChannelNames[ch], t.count[ch]);
-            for (int i = 0; i < std::min(4, t.count[ch]); ++i) o("%+.6f ", double(t.first[ch][i]));
-            o("\n");
-        }
-        for (int k = 0; k < f.count; ++k) {
-            o("    texel %d:", k);
-            for (int ch = 0; ch < 3; ++ch) {
-                if (t.count[ch] == 0 && ch > 0) continue;
-                o("  %s = mean %.5f + sum %+.5f = %.6f;", kChannelNames[ch], double(t.mean[k][ch]),
-                  double(t.sum[k][ch]), double(t.mean[k][ch] + t.sum[k][ch]));
-            }
-            o("\n");
-        }
-
-        ycbcr = sh::blendTexels(t, f, p);
-        o("\nStep colour: blended with the footprint's weights (grass.glsl blendTexels)\n");
-        o("    Y %.7f  Cb %+.7f  Cr %+.7f\n", double(ycbcr.x), double(ycbcr.y), double(ycbcr.z));
-    }
+    const sh::vec3 ycbcr = p.parallax != 0 ? printParallaxColour(o, steps, d, vf, in, p)
+                                           : printTexelColour(o, steps, d, f, in, p);
 
     const sh::GrassSun sun = steps.sun(d, sh::texelFootprint(in.uv, p), vf, in, z, p, r.shadowMap);
-    o("\nStep sun: the local horizon and the shadow map (docs/design.md §5; grass.glsl grassSun)\n");
-    o("    above the local horizon (sun.glsl sunAboveHorizon, lowest sampled light z %.4f): %.6f\n",
-      double(p.lowestLightZ), double(sun.horizon));
-    if (p.shadows != 0)
-        o("    shadow map %dx%d, %.3g mm texels (sun.glsl sunVisibility, 4x4 filter at the blade point): "
-          "visibility %.6f\n",
-          p.shadowMapSize, p.shadowMapSize, double(p.shadowTexelMeters) * 1000.0, double(sun.visibility));
-    else
-        o("    shadows off: visibility 1\n");
-    if (p.selfShadows != 0)
-        o("    self-shadowing at run time (grass.glsl runtimeSelfShadow, a shadow-free BTF): %.6f\n",
-          double(sun.selfShadow));
-    if (sun.direct < 1.0f) {
-        o("    sky's part alone (sky maps, same weights): Y %.7f  Cb %+.7f  Cr %+.7f\n", double(sun.sky.x),
-          double(sun.sky.y), double(sun.sky.z));
-        const sh::vec3 lit = sh::sunlit(ycbcr, sun, p);
-        o("    sky + %.6f (btf - sky) = Y %.7f  Cb %+.7f  Cr %+.7f\n", double(sun.direct), double(lit.x),
-          double(lit.y), double(lit.z));
-    } else {
-        o("    all of the sun arrives: the colour step's colour unchanged\n");
-    }
+    printSun(o, sun, ycbcr, p);
 
     const sh::GrassFragment frag = sh::grassOutput(sh::sunlit(ycbcr, sun, p), z, p);
     o("\nStep output: YCbCr -> linear RGB under the sun (grass.glsl grassOutput)\n");
