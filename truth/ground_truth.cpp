@@ -187,6 +187,54 @@ bool frustumFootprint(const glm::mat4& viewProjection, double zLo, double zHi, g
            std::isfinite(hi.y);
 }
 
+// Whether a box may be in view: false only where one plane of the view
+// frustum leaves all eight corners outside (conservative).
+bool boxMayBeInView(const glm::mat4& vp, glm::vec3 lo, glm::vec3 hi) {
+    int outside[6] = {0, 0, 0, 0, 0, 0};
+    for (int c = 0; c < 8; ++c) {
+        const glm::vec4 v =
+            vp * glm::vec4(c & 1 ? hi.x : lo.x, c & 2 ? hi.y : lo.y, c & 4 ? hi.z : lo.z, 1.0f);
+        outside[0] += (v.x < -v.w);
+        outside[1] += (v.x > v.w);
+        outside[2] += (v.y < -v.w);
+        outside[3] += (v.y > v.w);
+        outside[4] += (v.z < -v.w);
+        outside[5] += (v.z > v.w);
+    }
+    return std::find(std::begin(outside), std::end(outside), 8) == std::end(outside);
+}
+
+// The terrain's height range beneath tile (i, j): its corners and centre;
+// the whole terrain's range where all of them miss a non-rectangular mesh.
+glm::vec2 tileHeights(const TerrainSurface& surface, std::int64_t i, std::int64_t j, float T, float terrainLo,
+                      float terrainHi) {
+    float zlo = std::numeric_limits<float>::infinity(), zhi = -zlo;
+    for (glm::vec2 c : {glm::vec2(0), glm::vec2(1, 0), glm::vec2(0, 1), glm::vec2(1), glm::vec2(0.5f)}) {
+        glm::vec3 p, n;
+        const glm::vec2 q = (glm::vec2(float(i), float(j)) + c) * T;
+        if (surface.locate(q, p, n) || surface.locate(glm::clamp(q, surface.lo(), surface.hi()), p, n))
+            zlo = std::min(zlo, p.z), zhi = std::max(zhi, p.z);
+    }
+    return zlo <= zhi ? glm::vec2(zlo, zhi) : glm::vec2(terrainLo, terrainHi);
+}
+
+// More tiles to examine than kMaxPlannedTiles: refused at once, with the
+// estimate and what to change.
+[[noreturn]] void refuseToPlan(const TileSpan& x, const TileSpan& y, float T, std::uint64_t bladesPerTile,
+                               bool cull) {
+    const double examined = x.count() * y.count();
+    char buf[512];
+    std::snprintf(buf, sizeof buf,
+                  "the truth would examine %.3g tiles of %g m (%s %.4g x %.4g m, about %.3g blades); "
+                  "turf truth plans at most %.3g: %s",
+                  examined, double(T), cull ? "the view's footprint," : "the whole terrain,",
+                  x.count() * double(T), y.count() * double(T), examined * double(bladesPerTile),
+                  kMaxPlannedTiles,
+                  cull ? "bring camera.far nearer, raise grass.tile_size, or shrink the terrain"
+                       : "leave out --no-cull, raise grass.tile_size, or shrink the terrain");
+    throw InputError("truth", "the field", buf);
+}
+
 FieldPlan planField(const TileMesh& tile, const TerrainSurface& surface, const Frame& frame, bool cull,
                     bool instance) {
     FieldPlan plan;
@@ -228,18 +276,7 @@ FieldPlan planField(const TileMesh& tile, const TerrainSurface& surface, const F
     }
     const TileSpan spanX = tileSpan(from.x, to.x, T), spanY = tileSpan(from.y, to.y, T);
     const double examined = spanX.count() * spanY.count();
-    if (examined > kMaxPlannedTiles) {
-        char buf[512];
-        std::snprintf(buf, sizeof buf,
-                      "the truth would examine %.3g tiles of %g m (%s %.4g x %.4g m, about %.3g blades); "
-                      "turf truth plans at most %.3g: %s",
-                      examined, double(T), cull ? "the view's footprint," : "the whole terrain,",
-                      spanX.count() * double(T), spanY.count() * double(T),
-                      examined * double(plan.bladesPerTile), kMaxPlannedTiles,
-                      cull ? "bring camera.far nearer, raise grass.tile_size, or shrink the terrain"
-                           : "leave out --no-cull, raise grass.tile_size, or shrink the terrain");
-        throw InputError("truth", "the field", buf);
-    }
+    if (examined > kMaxPlannedTiles) refuseToPlan(spanX, spanY, T, plan.bladesPerTile, cull);
     // Tiles in whole blocks, aligned to multiples of kBlock (floor division).
     auto blockOf = [](std::int64_t i) { return i >= 0 ? i / kBlock : -((-i + kBlock - 1) / kBlock); };
     const std::int64_t b0x = blockOf(spanX.lo), b1x = blockOf(spanX.hi), b0y = blockOf(spanY.lo),
@@ -268,37 +305,17 @@ FieldPlan planField(const TileMesh& tile, const TerrainSurface& surface, const F
                     blockLevel = false;
                     continue;
                 }
-                // The terrain beneath the tile: its corners and centre.
-                float zlo = std::numeric_limits<float>::infinity(), zhi = -zlo;
-                for (glm::vec2 c :
-                     {glm::vec2(0), glm::vec2(1, 0), glm::vec2(0, 1), glm::vec2(1), glm::vec2(0.5f)}) {
-                    glm::vec3 p, n;
-                    const glm::vec2 q = (glm::vec2(float(i), float(j)) + c) * T;
-                    if (surface.locate(q, p, n) || surface.locate(glm::clamp(q, lo, hi), p, n))
-                        zlo = std::min(zlo, p.z), zhi = std::max(zhi, p.z);
-                }
-                if (!(zlo <= zhi)) zlo = terrainLo, zhi = terrainHi;
+                const glm::vec2 heights = tileHeights(surface, i, j, T, terrainLo, terrainHi);
+                const float zlo = heights.x, zhi = heights.y;
                 ti.over = true;
                 ++over;
                 ti.level = plane && zlo == zhi;
                 ti.z = zlo;
                 ti.visible = true;
-                if (cull) {
-                    const glm::vec3 blo(glm::vec2(float(i), float(j)) * T - margin, zlo - margin);
-                    const glm::vec3 bhi(glm::vec2(float(i + 1), float(j + 1)) * T + margin, zhi + h + margin);
-                    int outside[6] = {0, 0, 0, 0, 0, 0};
-                    for (int c = 0; c < 8; ++c) {
-                        const glm::vec4 v = vp * glm::vec4(c & 1 ? bhi.x : blo.x, c & 2 ? bhi.y : blo.y,
-                                                           c & 4 ? bhi.z : blo.z, 1.0f);
-                        outside[0] += (v.x < -v.w);
-                        outside[1] += (v.x > v.w);
-                        outside[2] += (v.y < -v.w);
-                        outside[3] += (v.y > v.w);
-                        outside[4] += (v.z < -v.w);
-                        outside[5] += (v.z > v.w);
-                    }
-                    ti.visible = std::find(std::begin(outside), std::end(outside), 8) == std::end(outside);
-                }
+                if (cull)
+                    ti.visible = boxMayBeInView(
+                        vp, glm::vec3(glm::vec2(float(i), float(j)) * T - margin, zlo - margin),
+                        glm::vec3(glm::vec2(float(i + 1), float(j + 1)) * T + margin, zhi + h + margin));
                 blockLevel = blockLevel && ti.level && ti.z == info[0].z;
                 blockVisible = blockVisible || ti.visible;
             }
