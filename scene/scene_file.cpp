@@ -57,98 +57,93 @@ std::filesystem::path meshFile(JsonReader& r, const std::string& key, const std:
     return path;
 }
 
-}  // namespace
+// camera: where it is, where it looks, its lens and its image.
+void readCamera(JsonReader& r, const std::string& name, Camera& cam) {
+    JsonReader c = r.object("camera");
+    cam.position = vec3Of(c, "position", cam.position, -kHuge, kHuge, true);
+    cam.lookAt = vec3Of(c, "look_at", cam.lookAt, -kHuge, kHuge, true);
+    cam.up = vec3Of(c, "up", cam.up, -kHuge, kHuge);
+    cam.fovYDeg = float(c.number("fov_y_deg", double(cam.fovYDeg), 1, 179));
+    cam.nearPlane = float(c.number("near", double(cam.nearPlane), 1e-4, kHuge));
+    cam.farPlane = float(c.number("far", double(cam.farPlane), 1e-4, kHuge));
+    cam.width = c.integer("width", cam.width, 1, 16384);
+    cam.height = c.integer("height", cam.height, 1, 16384);
+    cam.samples = c.integer("samples", cam.samples, 1, 16);
+    c.finish();
+    if (!(cam.farPlane > cam.nearPlane))
+        throw InputError(name, "camera.far", "must be greater than camera.near");
+    if (double(cam.farPlane) / double(cam.nearPlane) > 1e7)
+        throw InputError(name, "camera.far", "far / near above 1e7 leaves no depth precision");
+    if (double(cam.width) * cam.height > 64.0 * 1024 * 1024)
+        throw InputError(name, "camera.width", "width x height above 64 Mpixels");
+    if (cam.samples != 1 && cam.samples != 4 && cam.samples != 16)
+        throw InputError(name, "camera.samples", "must be 1, 4 or 16, found " + std::to_string(cam.samples));
+    glm::vec3 fwd = cam.lookAt - cam.position;
+    if (glm::length(fwd) < 1e-6f) throw InputError(name, "camera.look_at", "coincides with camera.position");
+    if (glm::length(cam.up) < 1e-6f) throw InputError(name, "camera.up", "is a zero vector");
+    if (glm::length(glm::cross(glm::normalize(fwd), glm::normalize(cam.up))) < 1e-4f)
+        throw InputError(name, "camera.up", "is parallel to the view direction");
+}
 
-Scene sceneFromJsonText(const std::string& text, const std::string& name,
-                        const std::filesystem::path& baseDir) {
-    json j;
-    try {
-        j = json::parse(text);
-    } catch (const json::exception& e) {
-        throw InputError(name, "(json)", std::string("invalid JSON: ") + jsonMessage(e));
-    }
-    Scene s;
-    s.file = name;
-    JsonReader r(j, name, "");
-    {
-        JsonReader c = r.object("camera");
-        Camera& cam = s.camera;
-        cam.position = vec3Of(c, "position", cam.position, -kHuge, kHuge, true);
-        cam.lookAt = vec3Of(c, "look_at", cam.lookAt, -kHuge, kHuge, true);
-        cam.up = vec3Of(c, "up", cam.up, -kHuge, kHuge);
-        cam.fovYDeg = float(c.number("fov_y_deg", double(cam.fovYDeg), 1, 179));
-        cam.nearPlane = float(c.number("near", double(cam.nearPlane), 1e-4, kHuge));
-        cam.farPlane = float(c.number("far", double(cam.farPlane), 1e-4, kHuge));
-        cam.width = c.integer("width", cam.width, 1, 16384);
-        cam.height = c.integer("height", cam.height, 1, 16384);
-        cam.samples = c.integer("samples", cam.samples, 1, 16);
-        c.finish();
-        if (!(cam.farPlane > cam.nearPlane))
-            throw InputError(name, "camera.far", "must be greater than camera.near");
-        if (double(cam.farPlane) / double(cam.nearPlane) > 1e7)
-            throw InputError(name, "camera.far", "far / near above 1e7 leaves no depth precision");
-        if (double(cam.width) * cam.height > 64.0 * 1024 * 1024)
-            throw InputError(name, "camera.width", "width x height above 64 Mpixels");
-        if (cam.samples != 1 && cam.samples != 4 && cam.samples != 16)
-            throw InputError(name, "camera.samples",
-                             "must be 1, 4 or 16, found " + std::to_string(cam.samples));
-        glm::vec3 fwd = cam.lookAt - cam.position;
-        if (glm::length(fwd) < 1e-6f)
-            throw InputError(name, "camera.look_at", "coincides with camera.position");
-        if (glm::length(cam.up) < 1e-6f) throw InputError(name, "camera.up", "is a zero vector");
-        if (glm::length(glm::cross(glm::normalize(fwd), glm::normalize(cam.up))) < 1e-4f)
-            throw InputError(name, "camera.up", "is parallel to the view direction");
-    }
-    {
-        JsonReader sun = r.object("sun");
-        glm::vec3 d = vec3Of(sun, "direction", s.sunDirection, -kHuge, kHuge);
-        if (!(glm::length(d) > 1e-6f)) throw InputError(name, "sun.direction", "is a zero vector");
-        s.sunDirection = glm::normalize(d);
-        s.sunRadiance = vec3Of(sun, "radiance", s.sunRadiance, 0, 1e4);
-        s.shadowMapSize = sun.integer("shadow_map_size", s.shadowMapSize, 16, 8192);
-        sun.finish();
-    }
+// sun: its direction, radiance and shadow map.
+void readSun(JsonReader& r, const std::string& name, Scene& s) {
+    JsonReader sun = r.object("sun");
+    glm::vec3 d = vec3Of(sun, "direction", s.sunDirection, -kHuge, kHuge);
+    if (!(glm::length(d) > 1e-6f)) throw InputError(name, "sun.direction", "is a zero vector");
+    s.sunDirection = glm::normalize(d);
+    s.sunRadiance = vec3Of(sun, "radiance", s.sunRadiance, 0, 1e4);
+    s.shadowMapSize = sun.integer("shadow_map_size", s.shadowMapSize, 16, 8192);
+    sun.finish();
+}
+
+// sky: the background (by default the bake's sky times the sun).
+void readSky(JsonReader& r, Scene& s) {
     if (r.has("sky")) {
         JsonReader sky = r.object("sky");
         s.skyRadiance = vec3Of(sky, "radiance", s.skyRadiance, 0, 1e4, true);
         s.skyGiven = true;
         sky.finish();
     }
-    {
-        JsonReader t = r.object("terrain");
-        Terrain& ter = s.terrain;
-        ter.kind = t.choice("kind", ter.kind, {"plane", "hills", "mesh"});
-        ter.sizeGiven = t.has("size");
-        auto size = t.numbers<2>("size", {double(ter.size[0]), double(ter.size[1])}, 1e-3, kHuge);
-        ter.size = {float(size[0]), float(size[1])};
-        auto res =
-            t.numbers<2>("resolution", {double(ter.resolution[0]), double(ter.resolution[1])}, 1, 2048);
-        ter.resolution = {int(res[0]), int(res[1])};
-        if (res[0] != ter.resolution[0] || res[1] != ter.resolution[1])
-            throw InputError(name, "terrain.resolution", "must be whole numbers");
-        ter.amplitude = float(t.number("amplitude", double(ter.amplitude), -1e4, 1e4));
-        ter.seed = std::uint64_t(t.integer("seed", int(ter.seed), 0, 1 << 30));
-        if (ter.kind == "mesh") ter.path = meshFile(t, "path", baseDir);
-        t.finish();
-    }
-    {
-        JsonReader g = r.object("grass");
-        Grass& gr = s.grass;
-        gr.btf = g.string("btf", gr.btf);
-        if (gr.btf.rfind("preset:", 0) != 0) gr.btf = resolve(baseDir, gr.btf).string();
-        gr.tileSize = float(g.number("tile_size", double(gr.tileSize), 1e-4, 1e4));
-        gr.layerHeight = float(g.number("layer_height", double(gr.layerHeight), 0, 1e3));
-        gr.lumaCoefficients = g.integer("luma_coefficients", gr.lumaCoefficients, 1, 256);
-        gr.chromaCoefficients = g.integer("chroma_coefficients", gr.chromaCoefficients, 1, 256);
-        const std::string interp = g.choice("direction_interpolation",
-                                            gr.nearestDirection ? "nearest"
-                                            : gr.parallax       ? "parallax"
-                                                                : "three",
-                                            {"three", "parallax", "nearest"});
-        gr.nearestDirection = interp == "nearest";
-        gr.parallax = interp == "parallax";
-        g.finish();
-    }
+}
+
+// terrain: its kind, size and resolution, or its mesh file.
+void readTerrain(JsonReader& r, const std::string& name, const std::filesystem::path& baseDir, Terrain& ter) {
+    JsonReader t = r.object("terrain");
+    ter.kind = t.choice("kind", ter.kind, {"plane", "hills", "mesh"});
+    ter.sizeGiven = t.has("size");
+    auto size = t.numbers<2>("size", {double(ter.size[0]), double(ter.size[1])}, 1e-3, kHuge);
+    ter.size = {float(size[0]), float(size[1])};
+    auto res = t.numbers<2>("resolution", {double(ter.resolution[0]), double(ter.resolution[1])}, 1, 2048);
+    ter.resolution = {int(res[0]), int(res[1])};
+    if (res[0] != ter.resolution[0] || res[1] != ter.resolution[1])
+        throw InputError(name, "terrain.resolution", "must be whole numbers");
+    ter.amplitude = float(t.number("amplitude", double(ter.amplitude), -1e4, 1e4));
+    ter.seed = std::uint64_t(t.integer("seed", int(ter.seed), 0, 1 << 30));
+    if (ter.kind == "mesh") ter.path = meshFile(t, "path", baseDir);
+    t.finish();
+}
+
+// grass: the BTF, the tile and layer sizes, the coefficients, the interpolation.
+void readGrass(JsonReader& r, const std::filesystem::path& baseDir, Grass& gr) {
+    JsonReader g = r.object("grass");
+    gr.btf = g.string("btf", gr.btf);
+    if (gr.btf.rfind("preset:", 0) != 0) gr.btf = resolve(baseDir, gr.btf).string();
+    gr.tileSize = float(g.number("tile_size", double(gr.tileSize), 1e-4, 1e4));
+    gr.layerHeight = float(g.number("layer_height", double(gr.layerHeight), 0, 1e3));
+    gr.lumaCoefficients = g.integer("luma_coefficients", gr.lumaCoefficients, 1, 256);
+    gr.chromaCoefficients = g.integer("chroma_coefficients", gr.chromaCoefficients, 1, 256);
+    const std::string interp = g.choice("direction_interpolation",
+                                        gr.nearestDirection ? "nearest"
+                                        : gr.parallax       ? "parallax"
+                                                            : "three",
+                                        {"three", "parallax", "nearest"});
+    gr.nearestDirection = interp == "nearest";
+    gr.parallax = interp == "parallax";
+    g.finish();
+}
+
+// occluders[]: spheres, rocks and meshes.
+void readOccluders(JsonReader& r, const std::filesystem::path& baseDir, std::vector<Occluder>& out) {
     for (JsonReader& o : r.objects("occluders")) {
         Occluder oc;
         oc.kind = o.choice("kind", "", {"sphere", "rock", "mesh"});
@@ -168,21 +163,44 @@ Scene sceneFromJsonText(const std::string& text, const std::string& name,
         oc.color = vec3Of(o, "color", oc.color, 0, 1);
         oc.onTerrain = o.boolean("on_terrain", oc.onTerrain);
         o.finish();
-        s.occluders.push_back(oc);
+        out.push_back(oc);
     }
-    {
-        JsonReader e = r.object("effects");
-        Effects& fx = s.effects;
-        fx.silhouettes = toggle(e, "silhouettes", fx.silhouettes);
-        fx.externalOcclusion = toggle(e, "external_occlusion", fx.externalOcclusion);
-        fx.seamBlending = toggle(e, "seam_blending", fx.seamBlending);
-        fx.chroma = toggle(e, "chroma", fx.chroma);
-        fx.lod = toggle(e, "lod", fx.lod);
-        fx.pyramid = toggle(e, "pyramid", fx.pyramid);
-        fx.shadows = toggle(e, "shadows", fx.shadows);
-        fx.selfShadows = toggle(e, "self_shadows", fx.selfShadows);
-        e.finish();
+}
+
+// effects: on, off or auto for each (docs/design.md §5).
+void readEffects(JsonReader& r, Effects& fx) {
+    JsonReader e = r.object("effects");
+    fx.silhouettes = toggle(e, "silhouettes", fx.silhouettes);
+    fx.externalOcclusion = toggle(e, "external_occlusion", fx.externalOcclusion);
+    fx.seamBlending = toggle(e, "seam_blending", fx.seamBlending);
+    fx.chroma = toggle(e, "chroma", fx.chroma);
+    fx.lod = toggle(e, "lod", fx.lod);
+    fx.pyramid = toggle(e, "pyramid", fx.pyramid);
+    fx.shadows = toggle(e, "shadows", fx.shadows);
+    fx.selfShadows = toggle(e, "self_shadows", fx.selfShadows);
+    e.finish();
+}
+
+}  // namespace
+
+Scene sceneFromJsonText(const std::string& text, const std::string& name,
+                        const std::filesystem::path& baseDir) {
+    json j;
+    try {
+        j = json::parse(text);
+    } catch (const json::exception& e) {
+        throw InputError(name, "(json)", std::string("invalid JSON: ") + jsonMessage(e));
     }
+    Scene s;
+    s.file = name;
+    JsonReader r(j, name, "");
+    readCamera(r, name, s.camera);
+    readSun(r, name, s);
+    readSky(r, s);
+    readTerrain(r, name, baseDir, s.terrain);
+    readGrass(r, baseDir, s.grass);
+    readOccluders(r, baseDir, s.occluders);
+    readEffects(r, s.effects);
     r.finish();
     return s;
 }
