@@ -280,172 +280,168 @@ std::string f4(double v) {
     return b;
 }
 
-}  // namespace
+// The error images telescope: total = the sum of the steps, exactly,
+// and the intermediate images' noise cancels in it. So total^2 =
+// the terms^2 + the render's and the truth's noise^2 + twice the
+// terms' cross products: what quadrature leaves out is the terms'
+// correlation. Two neighbouring steps share an image whose noise
+// enters them with opposite signs (-sigma^2 in their product); that
+// is taken out, so r is the correlation of the systematic parts.
+void addWorstCorrelation(SceneBudget& b, const std::array<const Pixels*, 5>& chain) {
+    const Pixels& pca = *chain[0];
+    const char* names[4] = {"PCA", "texels", "directions", "proxy"};
+    const double sys[4] = {b.pcaSys, b.texelsSys, b.directionsSys, b.proxySys};
+    // Noise of the image steps i and i + 1 share (the PCA render and
+    // the uncompressed one come from one bake: not independent).
+    const double shared[3] = {0.0, b.sampledTruthNoise, b.exactTruthNoise};
+    const double n = 3.0 * double(pca.size());
+    for (int i = 0; i < 4; ++i)
+        for (int j = i + 1; j < 4; ++j) {
+            double dot = 0;
+            for (std::size_t p = 0; p < pca.size(); ++p)
+                for (int c = 0; c < 3; ++c)
+                    dot += double((*chain[i])[p][c] - (*chain[i + 1])[p][c]) *
+                           double((*chain[j])[p][c] - (*chain[j + 1])[p][c]);
+            double cross = dot / n;
+            if (j == i + 1) cross += shared[i] * shared[i];
+            const double r = sys[i] > 0 && sys[j] > 0 ? cross / (sys[i] * sys[j]) : 0.0;
+            if (std::abs(r) > std::abs(b.worstCorrelation)) {
+                b.worstCorrelation = r;
+                b.worstPair = std::string(names[i]) + " / " + names[j];
+            }
+        }
+}
 
-int runBudget(const BudgetOptions& opt) {
-    std::vector<std::string> scenes = opt.scenes;
-    if (scenes.empty())
-        scenes = {"flat_top", "crest", "occluders", "walking_height", "hillside_low_sun", "ball_close_up"};
-    std::map<std::string, Scene> sceneByName;
-    for (std::string& n : scenes) {  // every scene found before any work
-        NamedScene found = findScene(n);
-        n = found.name;
-        sceneByName.emplace(n, std::move(found.scene));
+// What every scene's budget reads: the options, the scenes, the two bakes
+// (seeds 1 and 2), their assets and their uncompressed assets, and the
+// samples.
+struct BudgetRun {
+    const BudgetOptions& opt;
+    const std::map<std::string, Scene>& sceneByName;
+    const BakeConfig &bakeA, &bakeB;
+    const BtfAsset &assetA, &assetB, &fullA, &fullB;
+    int all, truthSpp, tileSamples;
+};
+
+// One scene's budget: its renders, tile truths and truths, each twice, the
+// chain's terms with their noise, the knobs, the silhouettes and the axis
+// profiles.
+SceneBudget budgetScene(const BudgetRun& run, const std::string& name) {
+    const auto& [opt, sceneByName, bakeA, bakeB, assetA, assetB, fullA, fullB, all, truthSpp, tileSamples] =
+        run;
+    const auto t0 = Clock::now();
+    Scene s = sceneByName.at(name);
+    s.grass.layerHeight = -1;  // the layer of the budget's bake
+    s.grass.lumaCoefficients = std::min(140, all);
+    s.grass.chromaCoefficients = std::min(6, all);
+    Scene full = s;
+    full.grass.lumaCoefficients = full.grass.chromaCoefficients = all;
+
+    raster::RenderOptions capture;
+    capture.captureGrass = true;
+    capture.coverage = true;
+    const Frame frameA = prepareFrame(s, assetA);
+    const raster::RenderOutput renderA = raster::renderCpu(frameA, capture);
+    const GrassPixels g = grassPixels(frameA, renderA);
+    if (g.index.empty()) throw InputError(name, "camera", "sees no grass: nothing to budget");
+
+    SceneBudget b;
+    b.scene = name;
+    b.pixels = g.index.size();
+    const Pixels pca = renderedAt(renderA, g);
+    const Pixels pcaB = renderedAt(raster::renderCpu(prepareFrame(s, assetB)), g);
+    const Pixels unc = renderedAt(raster::renderCpu(prepareFrame(full, fullA)), g);
+    const Pixels uncB = renderedAt(raster::renderCpu(prepareFrame(full, fullB)), g);
+
+    TileTruthOptions tt;
+    tt.samples = tileSamples;
+    tt.seamBlending = frameA.grass.seamBlending != 0;
+    auto tileTruth = [&](const std::vector<TilePixel>& px, bool texels, std::uint64_t seed) {
+        tt.texelResolution = texels;
+        tt.seed = seed;
+        return renderTileTruth(bakeA, px, s.sunRadiance, tt);
+    };
+    const Pixels checkA = tileTruth(g.sampled, true, 1), checkB = tileTruth(g.sampled, true, 2);
+    const Pixels sampledA = tileTruth(g.sampled, false, 1), sampledB = tileTruth(g.sampled, false, 2);
+    const Pixels exactA = tileTruth(g.exact, false, 1), exactB = tileTruth(g.exact, false, 2);
+
+    TruthOptions to;
+    to.samplesPerPixel = truthSpp;
+    to.progress = false;
+    const FloatImage truth1 = renderGroundTruth(frameA, bakeA, to);
+    to.seed = 2;
+    const FloatImage truth2 = renderGroundTruth(frameA, bakeA, to);
+    const Pixels tA = truthAt(truth1, g), tB = truthAt(truth2, g);
+
+    // Noise per image: two independent estimates differ by sqrt(2) sigma;
+    // the mean of the two has sigma / sqrt(2), i.e. half their difference.
+    const Pixels check = mean(checkA, checkB), sampled = mean(sampledA, sampledB),
+                 exact = mean(exactA, exactB), truth = mean(tA, tB);
+    b.bakeNoise = rmse(pca, pcaB) / std::sqrt(2.0);
+    b.bakeNoiseUncompressed = rmse(unc, uncB) / std::sqrt(2.0);
+    b.texelTruthNoise = rmse(checkA, checkB) / 2;
+    b.sampledTruthNoise = rmse(sampledA, sampledB) / 2;
+    b.exactTruthNoise = rmse(exactA, exactB) / 2;
+    b.truthNoise = rmse(tA, tB) / 2;
+    b.consistency = rmse(unc, check);
+    b.consistencySys = withoutNoise(b.consistency, {b.bakeNoiseUncompressed, b.texelTruthNoise});
+    // The chain, one approximation per step.
+    b.pca = rmse(pca, unc);
+    // The PCA's own difference carries the bake's noise too (the basis
+    // and what truncation removes change with the seed): the two bakes'
+    // differences differ by sqrt(2) times that noise.
+    {
+        Pixels dA(pca.size()), dB(pca.size());
+        for (std::size_t i = 0; i < pca.size(); ++i) dA[i] = pca[i] - unc[i], dB[i] = pcaB[i] - uncB[i];
+        b.pcaNoise = rmse(dA, dB) / std::sqrt(2.0);
+        b.pcaSys = withoutNoise(b.pca, {b.pcaNoise});
     }
-    fs::create_directories(opt.dir);
-    const auto started = Clock::now();
-    const int truthSpp = opt.quick ? 8 : 64, tileSamples = opt.quick ? 4 : 32;
-    const BakeConfig bakeA = budgetBake(opt.quick, 1), bakeB = budgetBake(opt.quick, 2);
-    std::printf("budget: two bakes of %dx%d texels, %d samples per texel (seeds 1 and 2)\n", bakeA.width,
-                bakeA.height, bakeA.samplesPerTexel);
+    b.texels = rmse(unc, sampled);
+    b.directions = rmse(sampled, exact);
+    b.proxy = rmse(exact, truth);
+    b.total = rmse(pca, truth);
+    b.texelsSys = withoutNoise(b.texels, {b.bakeNoiseUncompressed, b.sampledTruthNoise});
+    b.directionsSys = withoutNoise(b.directions, {b.sampledTruthNoise, b.exactTruthNoise});
+    b.proxySys = withoutNoise(b.proxy, {b.exactTruthNoise, b.truthNoise});
+    b.totalSys = withoutNoise(b.total, {b.bakeNoise, b.truthNoise});
+    addWorstCorrelation(b, {&pca, &unc, &sampled, &exact, &truth});
+
+    for (const RenderKnob& k : kRenderKnobs) {
+        const Pixels withK = renderedAt(raster::renderCpu(prepareFrame(withKnob(s, k), assetA)), g);
+        const Pixels uncK = renderedAt(raster::renderCpu(prepareFrame(withKnob(full, k), fullA)), g);
+        b.knobTotal.push_back(rmse(withK, truth));
+        b.knobTexels.push_back(rmse(uncK, sampled));
+    }
+
+    std::vector<float> truthCoverage = coverageOf(truth1, name + " truth");
+    const std::vector<float> c2 = coverageOf(truth2, name + " truth");
+    for (std::size_t i = 0; i < truthCoverage.size(); ++i)
+        truthCoverage[i] = 0.5f * (truthCoverage[i] + c2[i]);
+    const CoverageAgreement ca =
+        compareCoverage(renderCoverage(renderA), truthCoverage, renderA.fb.width, renderA.fb.height, 8);
+    b.iou = ca.iou;
+    std::vector<double> fromAxis;
+    for (const TilePixel& t : g.exact) fromAxis.push_back(degreesFromAxis(t.viewLocal));
+    b.axisRender = axisProfile(pca, fromAxis);
+    b.axisTile = axisProfile(exact, fromAxis);
+    b.axisTruth = axisProfile(truth, fromAxis);
+    b.coverageDifference = ca.meanAbsDifference;
+    b.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+    std::printf(
+        "  %-16s %6zu px  pca %.4f  texels %.4f  directions %.4f  proxy %.4f  | noise bake %.4f truth "
+        "%.4f"
+        "  | total %.4f, budget %.4f (%.0f %%), worst r %+.2f (%s), check %.4f  %.0f s\n",
+        name.c_str(), b.pixels, b.pcaSys, b.texelsSys, b.directionsSys, b.proxySys, b.bakeNoise, b.truthNoise,
+        b.total, b.budget(), 100.0 * b.budget() / b.total, b.worstCorrelation, b.worstPair.c_str(),
+        b.consistencySys, b.seconds);
     std::fflush(stdout);
-    const BtfAsset assetA = bakeInMemory(bakeA), assetB = bakeInMemory(bakeB);
-    const BtfAsset fullA = identityAsset(assetA), fullB = identityAsset(assetB);
-    const int all = bakeA.coefficients[0];
+    return b;
+}
 
-    std::vector<SceneBudget> rows;
-    for (const std::string& name : scenes) {
-        const auto t0 = Clock::now();
-        Scene s = sceneByName.at(name);
-        s.grass.layerHeight = -1;  // the layer of the budget's bake
-        s.grass.lumaCoefficients = std::min(140, all);
-        s.grass.chromaCoefficients = std::min(6, all);
-        Scene full = s;
-        full.grass.lumaCoefficients = full.grass.chromaCoefficients = all;
-
-        raster::RenderOptions capture;
-        capture.captureGrass = true;
-        capture.coverage = true;
-        const Frame frameA = prepareFrame(s, assetA);
-        const raster::RenderOutput renderA = raster::renderCpu(frameA, capture);
-        const GrassPixels g = grassPixels(frameA, renderA);
-        if (g.index.empty()) throw InputError(name, "camera", "sees no grass: nothing to budget");
-
-        SceneBudget b;
-        b.scene = name;
-        b.pixels = g.index.size();
-        const Pixels pca = renderedAt(renderA, g);
-        const Pixels pcaB = renderedAt(raster::renderCpu(prepareFrame(s, assetB)), g);
-        const Pixels unc = renderedAt(raster::renderCpu(prepareFrame(full, fullA)), g);
-        const Pixels uncB = renderedAt(raster::renderCpu(prepareFrame(full, fullB)), g);
-
-        TileTruthOptions tt;
-        tt.samples = tileSamples;
-        tt.seamBlending = frameA.grass.seamBlending != 0;
-        auto tileTruth = [&](const std::vector<TilePixel>& px, bool texels, std::uint64_t seed) {
-            tt.texelResolution = texels;
-            tt.seed = seed;
-            return renderTileTruth(bakeA, px, s.sunRadiance, tt);
-        };
-        const Pixels checkA = tileTruth(g.sampled, true, 1), checkB = tileTruth(g.sampled, true, 2);
-        const Pixels sampledA = tileTruth(g.sampled, false, 1), sampledB = tileTruth(g.sampled, false, 2);
-        const Pixels exactA = tileTruth(g.exact, false, 1), exactB = tileTruth(g.exact, false, 2);
-
-        TruthOptions to;
-        to.samplesPerPixel = truthSpp;
-        to.progress = false;
-        const FloatImage truth1 = renderGroundTruth(frameA, bakeA, to);
-        to.seed = 2;
-        const FloatImage truth2 = renderGroundTruth(frameA, bakeA, to);
-        const Pixels tA = truthAt(truth1, g), tB = truthAt(truth2, g);
-
-        // Noise per image: two independent estimates differ by sqrt(2) sigma;
-        // the mean of the two has sigma / sqrt(2), i.e. half their difference.
-        const Pixels check = mean(checkA, checkB), sampled = mean(sampledA, sampledB),
-                     exact = mean(exactA, exactB), truth = mean(tA, tB);
-        b.bakeNoise = rmse(pca, pcaB) / std::sqrt(2.0);
-        b.bakeNoiseUncompressed = rmse(unc, uncB) / std::sqrt(2.0);
-        b.texelTruthNoise = rmse(checkA, checkB) / 2;
-        b.sampledTruthNoise = rmse(sampledA, sampledB) / 2;
-        b.exactTruthNoise = rmse(exactA, exactB) / 2;
-        b.truthNoise = rmse(tA, tB) / 2;
-        b.consistency = rmse(unc, check);
-        b.consistencySys = withoutNoise(b.consistency, {b.bakeNoiseUncompressed, b.texelTruthNoise});
-        // The chain, one approximation per step.
-        b.pca = rmse(pca, unc);
-        // The PCA's own difference carries the bake's noise too (the basis
-        // and what truncation removes change with the seed): the two bakes'
-        // differences differ by sqrt(2) times that noise.
-        {
-            Pixels dA(pca.size()), dB(pca.size());
-            for (std::size_t i = 0; i < pca.size(); ++i) dA[i] = pca[i] - unc[i], dB[i] = pcaB[i] - uncB[i];
-            b.pcaNoise = rmse(dA, dB) / std::sqrt(2.0);
-            b.pcaSys = withoutNoise(b.pca, {b.pcaNoise});
-        }
-        b.texels = rmse(unc, sampled);
-        b.directions = rmse(sampled, exact);
-        b.proxy = rmse(exact, truth);
-        b.total = rmse(pca, truth);
-        b.texelsSys = withoutNoise(b.texels, {b.bakeNoiseUncompressed, b.sampledTruthNoise});
-        b.directionsSys = withoutNoise(b.directions, {b.sampledTruthNoise, b.exactTruthNoise});
-        b.proxySys = withoutNoise(b.proxy, {b.exactTruthNoise, b.truthNoise});
-        b.totalSys = withoutNoise(b.total, {b.bakeNoise, b.truthNoise});
-        // The error images telescope: total = the sum of the steps, exactly,
-        // and the intermediate images' noise cancels in it. So total^2 =
-        // the terms^2 + the render's and the truth's noise^2 + twice the
-        // terms' cross products: what quadrature leaves out is the terms'
-        // correlation. Two neighbouring steps share an image whose noise
-        // enters them with opposite signs (-sigma^2 in their product); that
-        // is taken out, so r is the correlation of the systematic parts.
-        {
-            const Pixels* chain[5] = {&pca, &unc, &sampled, &exact, &truth};
-            const char* names[4] = {"PCA", "texels", "directions", "proxy"};
-            const double sys[4] = {b.pcaSys, b.texelsSys, b.directionsSys, b.proxySys};
-            // Noise of the image steps i and i + 1 share (the PCA render and
-            // the uncompressed one come from one bake: not independent).
-            const double shared[3] = {0.0, b.sampledTruthNoise, b.exactTruthNoise};
-            const double n = 3.0 * double(pca.size());
-            for (int i = 0; i < 4; ++i)
-                for (int j = i + 1; j < 4; ++j) {
-                    double dot = 0;
-                    for (std::size_t p = 0; p < pca.size(); ++p)
-                        for (int c = 0; c < 3; ++c)
-                            dot += double((*chain[i])[p][c] - (*chain[i + 1])[p][c]) *
-                                   double((*chain[j])[p][c] - (*chain[j + 1])[p][c]);
-                    double cross = dot / n;
-                    if (j == i + 1) cross += shared[i] * shared[i];
-                    const double r = sys[i] > 0 && sys[j] > 0 ? cross / (sys[i] * sys[j]) : 0.0;
-                    if (std::abs(r) > std::abs(b.worstCorrelation)) {
-                        b.worstCorrelation = r;
-                        b.worstPair = std::string(names[i]) + " / " + names[j];
-                    }
-                }
-        }
-
-        for (const RenderKnob& k : kRenderKnobs) {
-            const Pixels withK = renderedAt(raster::renderCpu(prepareFrame(withKnob(s, k), assetA)), g);
-            const Pixels uncK = renderedAt(raster::renderCpu(prepareFrame(withKnob(full, k), fullA)), g);
-            b.knobTotal.push_back(rmse(withK, truth));
-            b.knobTexels.push_back(rmse(uncK, sampled));
-        }
-
-        std::vector<float> truthCoverage = coverageOf(truth1, name + " truth");
-        const std::vector<float> c2 = coverageOf(truth2, name + " truth");
-        for (std::size_t i = 0; i < truthCoverage.size(); ++i)
-            truthCoverage[i] = 0.5f * (truthCoverage[i] + c2[i]);
-        const CoverageAgreement ca =
-            compareCoverage(renderCoverage(renderA), truthCoverage, renderA.fb.width, renderA.fb.height, 8);
-        b.iou = ca.iou;
-        std::vector<double> fromAxis;
-        for (const TilePixel& t : g.exact) fromAxis.push_back(degreesFromAxis(t.viewLocal));
-        b.axisRender = axisProfile(pca, fromAxis);
-        b.axisTile = axisProfile(exact, fromAxis);
-        b.axisTruth = axisProfile(truth, fromAxis);
-        b.coverageDifference = ca.meanAbsDifference;
-        b.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
-        std::printf(
-            "  %-16s %6zu px  pca %.4f  texels %.4f  directions %.4f  proxy %.4f  | noise bake %.4f truth "
-            "%.4f"
-            "  | total %.4f, budget %.4f (%.0f %%), worst r %+.2f (%s), check %.4f  %.0f s\n",
-            name.c_str(), b.pixels, b.pcaSys, b.texelsSys, b.directionsSys, b.proxySys, b.bakeNoise,
-            b.truthNoise, b.total, b.budget(), 100.0 * b.budget() / b.total, b.worstCorrelation,
-            b.worstPair.c_str(), b.consistencySys, b.seconds);
-        std::fflush(stdout);
-        rows.push_back(b);
-    }
-
+// budget.csv, budget_knobs.csv, budget.dat and the stacked bar plot.
+void writeBudgetData(const std::vector<SceneBudget>& rows, const fs::path& dir) {
     // budget.csv: every number; budget.dat: the squared terms for the plot.
-    std::ostringstream csv, dat, md, gp;
+    std::ostringstream csv, dat, gp;
     // clang-format off
     csv << "scene,pixels,truth_noise,bake_noise,bake_noise_uncompressed,texel_truth_noise,sampled_truth_noise,"
            "exact_truth_noise,consistency,consistency_sys,pca,texels,directions,proxy,texels_sys,directions_sys,"
@@ -466,7 +462,7 @@ int runBudget(const BudgetOptions& opt) {
         dat << '\n';
     }
     // clang-format on
-    writeFileAtomic(opt.dir / "budget.csv", csv.str());
+    writeFileAtomic(dir / "budget.csv", csv.str());
     {
         std::ostringstream kcsv;
         kcsv << "scene,knob,total,texels\n";
@@ -476,9 +472,9 @@ int runBudget(const BudgetOptions& opt) {
                 kcsv << b.scene << ',' << kRenderKnobs[k].name << ',' << b.knobTotal[k] << ','
                      << b.knobTexels[k] << '\n';
         }
-        writeFileAtomic(opt.dir / "budget_knobs.csv", kcsv.str());
+        writeFileAtomic(dir / "budget_knobs.csv", kcsv.str());
     }
-    writeFileAtomic(opt.dir / "budget.dat", dat.str());
+    writeFileAtomic(dir / "budget.dat", dat.str());
     gp << "set terminal pngcairo noenhanced size 960,540\nset output out\n"
           "set style data histograms\nset style histogram rowstacked\nset style fill solid 0.85 border -1\n"
           "set boxwidth 0.6\nset key outside right top\nset grid ytics\nset xtics rotate by -20\n"
@@ -488,9 +484,15 @@ int runBudget(const BudgetOptions& opt) {
           "'' using 4 title 'direction sampling', '' using 5 title 'proxy approximation', "
           "'' using 6 title 'bake noise', '' using 7 title 'truth noise', "
           "'' using 0:8 with points pt 7 ps 2 lc rgb 'black' title 'measured total'\n";
-    writeFileAtomic(opt.dir / "budget.gp", gp.str());
-    gnuplot(opt.dir, "budget.gp", "budget.png");
+    writeFileAtomic(dir / "budget.gp", gp.str());
+    gnuplot(dir, "budget.gp", "budget.png");
+}
 
+// budget.md: the tables, what each term means, the knobs, the tile axes.
+void writeBudgetReport(const BudgetRun& run, const std::vector<SceneBudget>& rows) {
+    const auto& [opt, sceneByName, bakeA, bakeB, assetA, assetB, fullA, fullB, all, truthSpp, tileSamples] =
+        run;
+    std::ostringstream md;
     md << "# The error budget\n\n"
        << "Written by `turf budget" << (opt.quick ? " --quick" : "")
        << "` (lab/budget.cpp; docs/design.md §6). "
@@ -590,6 +592,38 @@ int runBudget(const BudgetOptions& opt) {
         }
     }
     writeFileAtomic(opt.dir / "budget.md", md.str());
+}
+
+}  // namespace
+
+int runBudget(const BudgetOptions& opt) {
+    std::vector<std::string> scenes = opt.scenes;
+    if (scenes.empty())
+        scenes = {"flat_top", "crest", "occluders", "walking_height", "hillside_low_sun", "ball_close_up"};
+    std::map<std::string, Scene> sceneByName;
+    for (std::string& n : scenes) {  // every scene found before any work
+        NamedScene found = findScene(n);
+        n = found.name;
+        sceneByName.emplace(n, std::move(found.scene));
+    }
+    fs::create_directories(opt.dir);
+    const auto started = Clock::now();
+    const int truthSpp = opt.quick ? 8 : 64, tileSamples = opt.quick ? 4 : 32;
+    const BakeConfig bakeA = budgetBake(opt.quick, 1), bakeB = budgetBake(opt.quick, 2);
+    std::printf("budget: two bakes of %dx%d texels, %d samples per texel (seeds 1 and 2)\n", bakeA.width,
+                bakeA.height, bakeA.samplesPerTexel);
+    std::fflush(stdout);
+    const BtfAsset assetA = bakeInMemory(bakeA), assetB = bakeInMemory(bakeB);
+    const BtfAsset fullA = identityAsset(assetA), fullB = identityAsset(assetB);
+    const int all = bakeA.coefficients[0];
+
+    std::vector<SceneBudget> rows;
+    const BudgetRun run{opt,   sceneByName, bakeA, bakeB,    assetA,     assetB,
+                        fullA, fullB,       all,   truthSpp, tileSamples};
+    for (const std::string& name : scenes) rows.push_back(budgetScene(run, name));
+
+    writeBudgetData(rows, opt.dir);
+    writeBudgetReport(run, rows);
     std::printf("budget: %.0f s; wrote %s (budget.md, budget.csv, budget_knobs.csv, budget.png)\n",
                 std::chrono::duration<double>(Clock::now() - started).count(), opt.dir.c_str());
     return 0;
