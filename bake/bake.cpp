@@ -284,20 +284,23 @@ BakeStats bakeShard(const BakeConfig& c, Shard shard, const fs::path& part, cons
     return st;
 }
 
-BakeStats mergeShards(const std::vector<fs::path>& parts, const fs::path& dir, const BakeOptions& opt) {
-    if (parts.empty()) throw InputError("bake", "--merge", "names no part");
-    checkMergeOutput(dir, parts);
-    for (std::size_t i = 0; i < parts.size(); ++i)
-        for (std::size_t j = 0; j < i; ++j) {
-            std::error_code ec;
-            if (fs::equivalent(parts[i], parts[j], ec))
-                throw InputError(parts[i].string(), "--merge", "is given twice");
-        }
-    // 1. The manifests: one bake, every view exactly once.
-    BakeConfig c;
+namespace {
+
+// The parts' manifests, checked: one bake (the same config, untouched),
+// every view exactly once.
+struct PartManifests {
+    BakeConfig config;
     std::string configSum;
-    int nV = -1;
+    int views = -1;
     std::map<int, std::pair<fs::path, std::string>> owner;  // view -> (part, checksum)
+};
+
+PartManifests readPartManifests(const std::vector<fs::path>& parts) {
+    PartManifests pm;
+    BakeConfig& c = pm.config;
+    std::string& configSum = pm.configSum;
+    int& nV = pm.views;
+    auto& owner = pm.owner;
     for (const fs::path& part : parts) {
         const fs::path mf = part / kPartManifest;
         const std::string where = mf.string();
@@ -359,6 +362,49 @@ BakeStats mergeShards(const std::vector<fs::path>& parts, const fs::path& dir, c
                          std::to_string(missing.count) + " of the bake's " + std::to_string(nV) +
                              " views are in no part (views " + missing.first + "): merge every shard's part");
     }
+    return pm;
+}
+
+// The parts' own times and ray counts, summed into st (informational: a
+// part without its timing.json, or with a value of the wrong type, adds
+// nothing).
+void addPartTimings(const std::vector<fs::path>& parts, BakeStats& st) {
+    // Wall-clock times and ray counts are not part of the asset (a resumed
+    // or sharded bake gives the same bytes): the parts' sums go to timing.json.
+    for (const fs::path& part : parts) {
+        std::error_code ec;
+        if (!fs::is_regular_file(part / "timing.json", ec)) continue;
+        json t = json::parse(readFileBytes(part / "timing.json"), nullptr, false);
+        if (!t.is_object()) continue;
+        // Informational: a value of the wrong type is skipped, never fatal.
+        auto number = [&](const char* key) {
+            const auto it = t.find(key);
+            return it != t.end() && it->is_number() ? it->get<double>() : 0.0;
+        };
+        st.acquisitionSeconds += number("acquisition_seconds");
+        st.rays += std::uint64_t(std::max(0.0, number("rays")));
+        st.viewsTraced += int(number("views_traced"));
+        st.viewsReused += int(number("views_reused"));
+    }
+}
+
+}  // namespace
+
+BakeStats mergeShards(const std::vector<fs::path>& parts, const fs::path& dir, const BakeOptions& opt) {
+    if (parts.empty()) throw InputError("bake", "--merge", "names no part");
+    checkMergeOutput(dir, parts);
+    for (std::size_t i = 0; i < parts.size(); ++i)
+        for (std::size_t j = 0; j < i; ++j) {
+            std::error_code ec;
+            if (fs::equivalent(parts[i], parts[j], ec))
+                throw InputError(parts[i].string(), "--merge", "is given twice");
+        }
+    // 1. The manifests: one bake, every view exactly once.
+    const PartManifests pm = readPartManifests(parts);
+    const BakeConfig& c = pm.config;
+    const std::string& configSum = pm.configSum;
+    const int nV = pm.views;
+    const auto& owner = pm.owner;
 
     // 2. Every view file whole and the one its manifest names.
     BtfAsset a = assetFrame(c);
@@ -372,12 +418,12 @@ BakeStats mergeShards(const std::vector<fs::path>& parts, const fs::path& dir, c
         Progress progress(opt.progress, nV, "merge: checking", "view");
         for (int v = 0; v < nV; ++v) {
             throwIfInterrupted();
-            const fs::path file = owner[v].first / viewFileName(v);
+            const fs::path file = owner.at(v).first / viewFileName(v);
             ViewImages img;
             std::string sum;
             const std::string wrong = readViewFile(file, configSum, v, nL, T, img, &sum);
             if (!wrong.empty()) throw InputError(file.string(), "view " + std::to_string(v), wrong);
-            if (sum != owner[v].second)
+            if (sum != owner.at(v).second)
                 throw InputError(file.string(), "view " + std::to_string(v),
                                  "is not the file its part's manifest lists (checksum differs)");
             placeView(a, c, v, img);
@@ -401,23 +447,7 @@ BakeStats mergeShards(const std::vector<fs::path>& parts, const fs::path& dir, c
     st.compressionSeconds = secondsSince(t0);
     throwIfInterrupted();
     saveAsset(a, dir);
-    // Wall-clock times and ray counts are not part of the asset (a resumed
-    // or sharded bake gives the same bytes): the parts' sums go to timing.json.
-    for (const fs::path& part : parts) {
-        std::error_code ec;
-        if (!fs::is_regular_file(part / "timing.json", ec)) continue;
-        json t = json::parse(readFileBytes(part / "timing.json"), nullptr, false);
-        if (!t.is_object()) continue;
-        // Informational: a value of the wrong type is skipped, never fatal.
-        auto number = [&](const char* key) {
-            const auto it = t.find(key);
-            return it != t.end() && it->is_number() ? it->get<double>() : 0.0;
-        };
-        st.acquisitionSeconds += number("acquisition_seconds");
-        st.rays += std::uint64_t(std::max(0.0, number("rays")));
-        st.viewsTraced += int(number("views_traced"));
-        st.viewsReused += int(number("views_reused"));
-    }
+    addPartTimings(parts, st);
     json timing = {{"acquisition_seconds", st.acquisitionSeconds},
                    {"compression_seconds", st.compressionSeconds},
                    {"rays", st.rays},
