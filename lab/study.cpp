@@ -247,6 +247,141 @@ BakeConfig studyBaseConfig(bool quick) {
     return c;
 }
 
+namespace {
+
+// Render time against blade count (the paper's central claim): the BTF
+// costs the same whatever the tile holds; the full geometry does not.
+struct BladeRow {
+    int blades;
+    double cpuMs, glMs = -1, truthBuildS, truthTraceS;
+    Spread cpu, gl;
+};
+
+std::vector<BladeRow> studyBladeCounts(const std::map<std::string, Scene>& sceneByName,
+                                       const std::vector<std::string>& scenes, bool quick, int reps,
+                                       bool gl) {
+    std::vector<BladeRow> bladeRows;
+    Scene s = sceneByName.at(scenes.front());
+    if (!quick) s.camera.width *= 2, s.camera.height *= 2;
+    s.grass.lumaCoefficients = 40;
+    s.grass.chromaCoefficients = 6;
+    std::printf("study: render time against blades per tile (%s, 40/6/6 coefficients)\n",
+                scenes.front().c_str());
+    const std::vector<int> counts =
+        quick ? std::vector<int>{100, 400, 1600} : std::vector<int>{100, 200, 400, 800, 1600, 3200};
+    std::vector<Frame> frames;
+    frames.reserve(counts.size());
+    for (int n : counts) {
+        throwIfInterrupted();
+        BakeConfig c = studyBaseConfig(true);  // 32^2: the count of texels does not change the render cost
+        c.tile.blades = n;
+        StudyBake b = bakeFor(c);
+        frames.push_back(prepareFrame(s, b.asset));
+        const Frame& f = frames.back();
+        BladeRow br{n, 0, -1, 0, 0, {}, {}};
+        TruthOptions topt;
+        topt.samplesPerPixel = quick ? 4 : 16;
+        topt.progress = false;
+        TruthStats tst;
+        renderGroundTruth(f, b.config, topt, &tst);
+        br.truthBuildS = tst.buildSeconds;
+        br.truthTraceS = tst.traceSeconds;
+        bladeRows.push_back(br);
+    }
+    std::vector<const Frame*> timed;
+    for (const Frame& f : frames) timed.push_back(&f);
+    const std::vector<Times> times = timeInterleaved(timed, reps, gl);
+    for (std::size_t i = 0; i < bladeRows.size(); ++i) {
+        BladeRow& br = bladeRows[i];
+        br.cpu = times[i].cpu, br.gl = times[i].gl;
+        br.cpuMs = br.cpu.median, br.glMs = br.gl.median;
+        std::printf("  %5d blades: cpu %7.1f ms  gl %7.1f ms  truth %.2f s planting + %.2f s tracing\n",
+                    br.blades, br.cpuMs, br.glMs, br.truthBuildS, br.truthTraceS);
+    }
+    std::fflush(stdout);
+    return bladeRows;
+}
+
+// Render time against pixels x coefficients: the fragment stage's work
+// is (fragments) x 13 x (cY + cCb + cCr) multiply-adds (docs/performance.md).
+struct ScaleRow {
+    int width, height, coefY;
+    double fragments, products, cpuMs;
+    Spread cpu;
+};
+
+std::vector<ScaleRow> studyPixelsAndCoefficients(const std::map<std::string, Scene>& sceneByName,
+                                                 const std::vector<std::string>& scenes, const StudyBake& b0,
+                                                 int reps) {
+    std::vector<ScaleRow> scaleRows;
+    Scene s = sceneByName.at(scenes.front());
+    std::printf("study: render time against pixels x coefficients (%s)\n", scenes.front().c_str());
+    const int w0 = s.camera.width, h0 = s.camera.height;
+    std::vector<Frame> frames;
+    frames.reserve(9);
+    for (int scale : {1, 2, 4})
+        for (int c : {4, 40, 140}) {
+            throwIfInterrupted();
+            s.camera.width = w0 * scale;
+            s.camera.height = h0 * scale;
+            s.grass.lumaCoefficients = std::min(c, b0.all);
+            s.grass.chromaCoefficients = 6;
+            frames.push_back(prepareFrame(s, b0.asset));
+            const Frame& f = frames.back();
+            raster::RenderOutput out = raster::renderCpu(f);
+            ScaleRow sr{s.camera.width, s.camera.height, f.grass.coefY, double(out.grassFragments), 0, 0, {}};
+            sr.products = sr.fragments * 13.0 * (f.grass.coefY + f.grass.coefCb + f.grass.coefCr);
+            scaleRows.push_back(sr);
+        }
+    std::vector<const Frame*> timed;
+    for (const Frame& f : frames) timed.push_back(&f);
+    const std::vector<Times> times = timeInterleaved(timed, reps, false);  // CPU only
+    for (std::size_t i = 0; i < scaleRows.size(); ++i) {
+        ScaleRow& sr = scaleRows[i];
+        sr.cpu = times[i].cpu;
+        sr.cpuMs = sr.cpu.median;
+        std::printf("  %4dx%-4d luma %3d: %8.0f fragments, %6.2f G products, cpu %7.1f ms\n", sr.width,
+                    sr.height, sr.coefY, sr.fragments, sr.products * 1e-9, sr.cpuMs);
+    }
+    std::fflush(stdout);
+    return scaleRows;
+}
+
+}  // namespace
+
+namespace {
+
+// study.csv: every row's configuration, times and errors.
+void writeStudyCsv(const std::vector<Row>& rows, const std::map<std::string, StudyBake>& bakes,
+                   const std::map<std::string, double>& truthNoise, const fs::path& dir) {
+    std::ostringstream csv;
+    csv << "scene,knob,value,btf_resolution,views,lights,bake_samples,luma_coefficients,chroma_coefficients,"
+           "seam_blending,direction_interpolation,lod,cpu_ms,gl_ms,memory_mib,rmse_vs_truth,psnr_vs_truth,"
+           "ssim_vs_truth,rmse_vs_uncompressed,psnr_vs_uncompressed,ssim_vs_uncompressed,uncompressed_exact,"
+           "truth_noise_rmse,cpu_q1_ms,cpu_q3_ms,gl_q1_ms,gl_q3_ms,samples,pyramid\n";
+    for (const Row& r : rows) {
+        const StudyBake& b = bakes.at(r.bake);
+        char line[768];
+        std::snprintf(line, sizeof line,
+                      "%s,%s,%s,%d,%d,%d,%d,%d,%d,%d,%s,%d,%.3f,%.3f,%.4f,%.6g,%.3f,%.5f,%.6g,%.3f,%.5f,%d,%."
+                      "6g,%.3f,%.3f,%.3f,"
+                      "%.3f,%d,%d\n",
+                      r.scene.c_str(), r.knob.c_str(), r.value.c_str(), b.config.width, b.asset.views.size(),
+                      b.asset.lights.size(), b.config.samplesPerTexel, r.usedY, r.usedC, r.seams ? 1 : 0,
+                      r.nearest    ? "nearest"
+                      : r.parallax ? "parallax"
+                                   : "three",
+                      r.lod ? 1 : 0, r.cpuMs, r.glMs, r.memoryMiB, r.vsTruth.rmse, r.vsTruth.psnr,
+                      r.vsTruth.ssim, r.vsUncompressed.rmse, r.vsUncompressed.psnr, r.vsUncompressed.ssim,
+                      b.uncompressed ? 1 : 0, truthNoise.at(r.scene), r.cpu.q1, r.cpu.q3, r.gl.q1, r.gl.q3,
+                      r.samples, r.pyramid ? 1 : 0);
+        csv << line;
+    }
+    writeFileAtomic(dir / "study.csv", csv.str());
+}
+
+}  // namespace
+
 int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::string> scenes,
              const std::vector<std::string>& knobs) {
     const bool everything = knobs.empty();  // a knob filter skips the sections beyond the rows
@@ -531,123 +666,14 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
         }
     }
 
-    // Render time against blade count (the paper's central claim): the BTF
-    // costs the same whatever the tile holds; the full geometry does not.
-    struct BladeRow {
-        int blades;
-        double cpuMs, glMs = -1, truthBuildS, truthTraceS;
-        Spread cpu, gl;
-    };
-    std::vector<BladeRow> bladeRows;
-    if (everything) {
-        Scene s = sceneByName.at(scenes.front());
-        if (!quick) s.camera.width *= 2, s.camera.height *= 2;
-        s.grass.lumaCoefficients = 40;
-        s.grass.chromaCoefficients = 6;
-        std::printf("study: render time against blades per tile (%s, 40/6/6 coefficients)\n",
-                    scenes.front().c_str());
-        const std::vector<int> counts =
-            quick ? std::vector<int>{100, 400, 1600} : std::vector<int>{100, 200, 400, 800, 1600, 3200};
-        std::vector<Frame> frames;
-        frames.reserve(counts.size());
-        for (int n : counts) {
-            throwIfInterrupted();
-            BakeConfig c =
-                studyBaseConfig(true);  // 32^2: the count of texels does not change the render cost
-            c.tile.blades = n;
-            StudyBake b = bakeFor(c);
-            frames.push_back(prepareFrame(s, b.asset));
-            const Frame& f = frames.back();
-            BladeRow br{n, 0, -1, 0, 0, {}, {}};
-            TruthOptions topt;
-            topt.samplesPerPixel = quick ? 4 : 16;
-            topt.progress = false;
-            TruthStats tst;
-            renderGroundTruth(f, b.config, topt, &tst);
-            br.truthBuildS = tst.buildSeconds;
-            br.truthTraceS = tst.traceSeconds;
-            bladeRows.push_back(br);
-        }
-        std::vector<const Frame*> timed;
-        for (const Frame& f : frames) timed.push_back(&f);
-        const std::vector<Times> times = timeInterleaved(timed, reps, gl);
-        for (std::size_t i = 0; i < bladeRows.size(); ++i) {
-            BladeRow& br = bladeRows[i];
-            br.cpu = times[i].cpu, br.gl = times[i].gl;
-            br.cpuMs = br.cpu.median, br.glMs = br.gl.median;
-            std::printf("  %5d blades: cpu %7.1f ms  gl %7.1f ms  truth %.2f s planting + %.2f s tracing\n",
-                        br.blades, br.cpuMs, br.glMs, br.truthBuildS, br.truthTraceS);
-        }
-        std::fflush(stdout);
-    }
-
-    // Render time against pixels x coefficients: the fragment stage's work
-    // is (fragments) x 13 x (cY + cCb + cCr) multiply-adds (docs/performance.md).
-    struct ScaleRow {
-        int width, height, coefY;
-        double fragments, products, cpuMs;
-        Spread cpu;
-    };
-    std::vector<ScaleRow> scaleRows;
-    if (everything) {
-        Scene s = sceneByName.at(scenes.front());
-        std::printf("study: render time against pixels x coefficients (%s)\n", scenes.front().c_str());
-        const int w0 = s.camera.width, h0 = s.camera.height;
-        std::vector<Frame> frames;
-        frames.reserve(9);
-        for (int scale : {1, 2, 4})
-            for (int c : {4, 40, 140}) {
-                throwIfInterrupted();
-                s.camera.width = w0 * scale;
-                s.camera.height = h0 * scale;
-                s.grass.lumaCoefficients = std::min(c, b0.all);
-                s.grass.chromaCoefficients = 6;
-                frames.push_back(prepareFrame(s, b0.asset));
-                const Frame& f = frames.back();
-                raster::RenderOutput out = raster::renderCpu(f);
-                ScaleRow sr{
-                    s.camera.width, s.camera.height, f.grass.coefY, double(out.grassFragments), 0, 0, {}};
-                sr.products = sr.fragments * 13.0 * (f.grass.coefY + f.grass.coefCb + f.grass.coefCr);
-                scaleRows.push_back(sr);
-            }
-        std::vector<const Frame*> timed;
-        for (const Frame& f : frames) timed.push_back(&f);
-        const std::vector<Times> times = timeInterleaved(timed, reps, false);  // CPU only
-        for (std::size_t i = 0; i < scaleRows.size(); ++i) {
-            ScaleRow& sr = scaleRows[i];
-            sr.cpu = times[i].cpu;
-            sr.cpuMs = sr.cpu.median;
-            std::printf("  %4dx%-4d luma %3d: %8.0f fragments, %6.2f G products, cpu %7.1f ms\n", sr.width,
-                        sr.height, sr.coefY, sr.fragments, sr.products * 1e-9, sr.cpuMs);
-        }
-        std::fflush(stdout);
-    }
+    // Render time against blade count, and against pixels x coefficients.
+    const std::vector<BladeRow> bladeRows =
+        everything ? studyBladeCounts(sceneByName, scenes, quick, reps, gl) : std::vector<BladeRow>{};
+    const std::vector<ScaleRow> scaleRows =
+        everything ? studyPixelsAndCoefficients(sceneByName, scenes, b0, reps) : std::vector<ScaleRow>{};
 
     // Outputs: CSV, Markdown, plots, the strip.
-    std::ostringstream csv;
-    csv << "scene,knob,value,btf_resolution,views,lights,bake_samples,luma_coefficients,chroma_coefficients,"
-           "seam_blending,direction_interpolation,lod,cpu_ms,gl_ms,memory_mib,rmse_vs_truth,psnr_vs_truth,"
-           "ssim_vs_truth,rmse_vs_uncompressed,psnr_vs_uncompressed,ssim_vs_uncompressed,uncompressed_exact,"
-           "truth_noise_rmse,cpu_q1_ms,cpu_q3_ms,gl_q1_ms,gl_q3_ms,samples,pyramid\n";
-    for (const Row& r : rows) {
-        const StudyBake& b = bakes.at(r.bake);
-        char line[768];
-        std::snprintf(line, sizeof line,
-                      "%s,%s,%s,%d,%d,%d,%d,%d,%d,%d,%s,%d,%.3f,%.3f,%.4f,%.6g,%.3f,%.5f,%.6g,%.3f,%.5f,%d,%."
-                      "6g,%.3f,%.3f,%.3f,"
-                      "%.3f,%d,%d\n",
-                      r.scene.c_str(), r.knob.c_str(), r.value.c_str(), b.config.width, b.asset.views.size(),
-                      b.asset.lights.size(), b.config.samplesPerTexel, r.usedY, r.usedC, r.seams ? 1 : 0,
-                      r.nearest    ? "nearest"
-                      : r.parallax ? "parallax"
-                                   : "three",
-                      r.lod ? 1 : 0, r.cpuMs, r.glMs, r.memoryMiB, r.vsTruth.rmse, r.vsTruth.psnr,
-                      r.vsTruth.ssim, r.vsUncompressed.rmse, r.vsUncompressed.psnr, r.vsUncompressed.ssim,
-                      b.uncompressed ? 1 : 0, truthNoise[r.scene], r.cpu.q1, r.cpu.q3, r.gl.q1, r.gl.q3,
-                      r.samples, r.pyramid ? 1 : 0);
-        csv << line;
-    }
-    writeFileAtomic(dir / "study.csv", csv.str());
+    writeStudyCsv(rows, bakes, truthNoise, dir);
 
     std::ostringstream md;
     md << "Made by `turf study" << (quick ? " --quick" : "") << " -o " << dir.filename().string()
