@@ -382,6 +382,394 @@ void writeStudyCsv(const std::vector<Row>& rows, const std::map<std::string, Stu
 
 }  // namespace
 
+namespace {
+
+// The rows a scene is measured with, in order: every knob's values, each a
+// Row of what it changes from the base configuration; with --knob only
+// those knobs' rows.
+std::vector<Row> studyPlan(const std::string& name, int all, int shadowFreeAll,
+                           const std::string (&baseValue)[3],
+                           const std::vector<std::pair<std::string, std::string>>& bakeRows, bool quick,
+                           const std::vector<std::string>& knobs, bool everything) {
+    std::vector<Row> plan;
+    auto add = [&](const std::string& knob, const std::string& value) -> Row& {
+        Row r;
+        r.scene = name;
+        r.knob = knob;
+        r.value = value;
+        return plan.emplace_back(r);
+    };
+    for (int c : {1, 2, 4, 8, 16, 40, 80, 140})
+        if (c < all) {
+            Row& r = add("luma", std::to_string(c));
+            r.coefY = c;
+            r.coefC = -1;  // the luma sweep keeps every chroma coefficient
+        }
+    {
+        Row& r = add("luma", "all");
+        r.coefY = r.coefC = -1;
+    }
+    for (int c : {1, 2, 6, 16, 40}) {
+        Row& r = add("chroma", std::to_string(c));
+        r.coefY = -1;
+        r.coefC = c;
+    }
+    {
+        Row& r = add("chroma", "all");
+        r.coefY = r.coefC = -1;
+    }
+    add("seam_blending", "off").seams = false;
+    // Shadows: off and on (the base row is auto), the shadow map's size,
+    // and self-shadowing baked against at run time.
+    add("shadows", "off").shadows = Toggle::Off;
+    add("shadows", "on").shadows = Toggle::On;
+    for (int size : {512, 1024, 2048, 4096}) {
+        Row& r = add("shadow_map", std::to_string(size));
+        r.shadows = Toggle::On;
+        r.shadowMap = size;
+    }
+    add("self_shadowing", "baked");
+    {
+        Row& r = add("self_shadowing", "run time");
+        r.bake = "shadow-free";
+    }
+    {
+        Row& r = add("self_shadowing", "none");
+        r.bake = "shadow-free";
+        r.selfShadows = Toggle::Off;
+    }
+    for (int c : {1, 2, 4, 8, 16, 40, 80, 140})
+        if (c < shadowFreeAll) {
+            Row& r = add("luma_shadow_free", std::to_string(c));
+            r.bake = "shadow-free";
+            r.coefY = c;
+            r.coefC = -1;
+        }
+    add("direction_interpolation", "nearest").nearest = true;
+    // The most samples per pixel a row takes: 16, 4 in the quick study
+    // (16 passes per timed run cost the test more than the rest together).
+    const int many = quick ? 4 : 16;
+    const std::string manyText = " + " + std::to_string(many) + " samples";
+    add("direction_interpolation", "parallax").parallax = true;
+    {
+        Row& r = add("direction_interpolation", "parallax" + manyText);
+        r.parallax = true;
+        r.samples = many;
+    }
+    // Supersampling: the truth's pixel filter (a box), 1 is the base.
+    add("samples", "1");
+    for (int n : {4, 16})
+        if (n <= many) add("samples", std::to_string(n)).samples = n;
+    add("lod", "on").lod = true;
+    // Filtering: the BTF pyramid, alone, with its level of detail, and
+    // with parallax and 16 samples (everything this study can turn on).
+    add("pyramid", "off");
+    add("pyramid", "on").pyramid = true;
+    {
+        Row& r = add("pyramid", "on + lod");
+        r.pyramid = r.lod = true;
+    }
+    {
+        Row& r = add("pyramid", "on + parallax");
+        r.pyramid = r.parallax = true;
+    }
+    {
+        Row& r = add("pyramid", "on + parallax" + manyText);
+        r.pyramid = r.parallax = true;
+        r.samples = many;
+    }
+    // The bake-side knobs: the base value, then the variants.
+    const char* bakeKnobs[] = {"btf_resolution", "direction_set", "bake_samples"};
+    for (int k = 0; k < 3; ++k) {
+        add(bakeKnobs[k], baseValue[k]);
+        for (const auto& [knob, value] : bakeRows)
+            if (knob == bakeKnobs[k]) add(knob, value).bake = knob + "=" + value;
+    }
+    // The resolutions again, filtered: the pyramid makes a finer BTF no worse.
+    add("btf_resolution_pyramid", baseValue[0]).pyramid = true;
+    for (const auto& [knob, value] : bakeRows)
+        if (knob == "btf_resolution") {
+            Row& r = add("btf_resolution_pyramid", value);
+            r.bake = knob + "=" + value;
+            r.pyramid = true;
+        }
+    // The knobs together: the densest direction set with the pyramid,
+    // then parallax (about 2x the paper's time), then the most samples,
+    // against the paper's configuration (its 81 x 21 directions, the
+    // rest as the paper).
+    add("combined", "paper (81x21)").bake = "direction_set=81x21";
+    for (int k = 0; k < 3; ++k) {
+        Row& r = add("combined", std::string("137x43 + pyramid") + (k > 0 ? " + parallax" : "") +
+                                     (k > 1 ? manyText : ""));
+        r.bake = "direction_set=137x43";
+        r.pyramid = true;
+        r.parallax = k > 0;
+        r.samples = k > 1 ? many : 1;
+    }
+    if (!everything)
+        plan.erase(std::remove_if(plan.begin(), plan.end(),
+                                  [&](const Row& r) {
+                                      return std::find(knobs.begin(), knobs.end(), r.knob) == knobs.end();
+                                  }),
+                   plan.end());
+    return plan;
+}
+
+}  // namespace
+
+namespace {
+
+// A scene's planned rows measured: each row's picture against the truth
+// and against its uncompressed BTF (the paper's Figure 5 panels collected
+// into `strip` on the first scene), then every row's frame timed
+// round-robin. The rows are appended to `rows`.
+void measureRows(const std::vector<Row>& plan, const Scene& s, const std::string& name, bool firstScene,
+                 const FloatImage& truth, int truthSpp, int reps, bool gl,
+                 const std::function<const StudyBake&(const std::string&)>& bakeOf, std::vector<Row>& rows,
+                 FloatImage& strip) {
+    // First the pictures and their errors, then the times: every row's
+    // frame timed round-robin (timeInterleaved).
+    std::vector<Frame> frames;
+    frames.reserve(plan.size());
+    const std::size_t firstRow = rows.size();
+    for (Row r : plan) {
+        throwIfInterrupted();
+        const StudyBake& b = bakeOf(r.bake);
+        frames.push_back(prepareFrame(rowScene(s, r, b), b.asset));
+        const Frame& f = frames.back();
+        r.usedY = f.grass.coefY;
+        r.usedC = f.grass.coefCb;
+        raster::RenderOutput out = raster::renderCpu(f);
+        // The same bake, rendered the same way, from its uncompressed
+        // images (or, past the shader's limit, with every coefficient).
+        Row full = r;
+        full.coefY = full.coefC = -1;
+        FloatImage img = rgbOf(out.fb);
+        FloatImage uncompressed = rgbOf(
+            raster::renderCpu(prepareFrame(rowScene(s, full, b), b.uncompressed ? *b.uncompressed : b.asset))
+                .fb);
+        r.vsTruth = compareImages(img, truth);
+        r.vsUncompressed = compareImages(img, uncompressed);
+        r.memoryMiB = memoryMiB(b.asset, r.usedY, r.usedC, r.pyramid);
+        rows.push_back(r);
+        std::printf("  %-10s %-23s %-7s %7.2f MiB  truth rmse %.4f ssim %.3f  uncompressed rmse %.2g\n",
+                    r.scene.c_str(), r.knob.c_str(), r.value.c_str(), r.memoryMiB, r.vsTruth.rmse,
+                    r.vsTruth.ssim, r.vsUncompressed.rmse);
+        std::fflush(stdout);
+        // The paper's Figure 5: 4, 40 and 140 luminance coefficients
+        // beside the ground truth, on the first scene, each panel named.
+        if (firstScene && r.knob == "luma" && (r.value == "4" || r.value == "40" || r.value == "140")) {
+            FloatImage panel = captioned(img, std::to_string(r.usedY) + " luma coefficients");
+            strip = strip.width == 0 ? panel : sideBySide({strip, panel});
+            if (r.value == "140")
+                strip = sideBySide(
+                    {strip, captioned(firstChannels(truth, 3),
+                                      "ground truth (" + std::to_string(truthSpp) + " paths/pixel)")});
+        }
+    }
+    std::printf("  %s: timing %zu rows, %d rounds, interleaved\n", name.c_str(), frames.size(), reps);
+    std::fflush(stdout);
+    std::vector<const Frame*> timed;
+    for (const Frame& f : frames) timed.push_back(&f);
+    const std::vector<Times> times = timeInterleaved(timed, reps, gl);
+    for (std::size_t i = 0; i < times.size(); ++i) {
+        Row& r = rows[firstRow + i];
+        r.cpu = times[i].cpu;
+        r.gl = times[i].gl;
+        r.cpuMs = r.cpu.median;
+        r.glMs = r.gl.median;
+    }
+}
+
+}  // namespace
+
+namespace {
+
+// The paper's §5 hypothesis: a BTF without shadows compresses better.
+// Against its own uncompressed images the luma error of c coefficients
+// is the PCA's tail, sqrt(sum of sigma_k^2 for k >= c over T M), when the
+// spectrum holds every singular value (the full eigen-decomposition; the
+// randomized one keeps c + 16 and is left out); against the truth, the
+// `luma` and `luma_shadow_free` rows of the first scene.
+void studyShadowFree(const StudyBake& b0, const StudyBake& free, const std::vector<Row>& rows,
+                     const std::vector<std::string>& scenes, const fs::path& dir, std::ostringstream& md) {
+    auto tail = [](const BtfAsset& a, int c) {
+        const std::vector<double>& sv = a.channels[0].spectrum;
+        double t = 0;
+        for (std::size_t k = std::size_t(c); k < sv.size(); ++k) t += sv[k] * sv[k];
+        return std::sqrt(t / (double(a.texels()) * double(a.numImages())));
+    };
+    auto rmsY = [](const BtfAsset& a) {  // of the baked images, luma
+        double s2 = 0;
+        for (std::size_t i = 0; i < a.images.size(); i += 3) {
+            const double y = 0.2126 * double(a.images[i]) + 0.7152 * double(a.images[i + 1]) +
+                             0.0722 * double(a.images[i + 2]);
+            s2 += y * y;
+        }
+        return std::sqrt(s2 / double(std::max<std::size_t>(1, a.images.size() / 3)));
+    };
+    const double rmsBaked = rmsY(b0.asset), rmsFree = rmsY(free.asset);
+    auto complete = [](const BtfAsset& a) {
+        return a.channels[0].spectrum.size() == std::size_t(std::min(a.texels(), a.numImages()));
+    };
+    if (!complete(b0.asset) || !complete(free.asset))
+        md << "### shadow-free BTF (the paper's §5)\n\nThe PCA kept only part of the spectrum (a "
+              "randomized "
+              "decomposition): the coefficients-for-an-error table needs the whole of it.\n\n";
+    std::ostringstream fcsv;
+    fcsv << "coefficients,pca_rmse_shadowed,pca_rmse_shadow_free,pca_relative_shadowed,pca_relative_"
+            "shadow_free\n";
+    const int n = std::min(b0.all, free.all);
+    for (int c = 1; c <= n; ++c)
+        fcsv << c << "," << fmt("%.6g", tail(b0.asset, c)) << "," << fmt("%.6g", tail(free.asset, c)) << ","
+             << fmt("%.6g", tail(b0.asset, c) / rmsBaked) << "," << fmt("%.6g", tail(free.asset, c) / rmsFree)
+             << "\n";
+    writeFileAtomic(dir / "shadow_free.csv", fcsv.str());
+    auto needed = [&](const BtfAsset& a, double rms, double target) {
+        for (int c = 1; c <= n; ++c)
+            if (tail(a, c) / rms <= target) return std::to_string(c);
+        return std::string("> ") + std::to_string(n);
+    };
+    if (complete(b0.asset) && complete(free.asset)) {
+        md << "### shadow-free BTF (the paper's §5)\n\nLuma coefficients a BTF needs to reach a relative "
+              "error against its own uncompressed images (the PCA's tail over the RMS of the images' "
+              "luma: "
+              "shadowed "
+           << fmt("%.4f", rmsBaked) << ", shadow-free " << fmt("%.4f", rmsFree)
+           << "); the same bake settings, the blades' shadows traced or not. The error against the truth "
+              "of "
+              "each, the shadow-free one shadowed at run time, is in the `luma` and `luma_shadow_free` "
+              "tables "
+              "above; `shadow_free.png` plots both.\n\n| relative error | shadowed | shadow-free "
+              "|\n|---|---|---|\n";
+        for (double target : {0.2, 0.1, 0.05, 0.02, 0.01})
+            md << "| " << fmt("%.2f", target) << " | " << needed(b0.asset, rmsBaked, target) << " | "
+               << needed(free.asset, rmsFree, target) << " |\n";
+        md << "\n";
+    }
+    std::ostringstream truthDat;
+    for (const char* k : {"luma", "luma_shadow_free"}) {
+        truthDat << "# " << k << "\n";
+        for (const Row& r : rows)
+            if (r.scene == scenes.front() && r.knob == k)
+                truthDat << r.usedY << "," << fmt("%.6g", r.vsTruth.rmse) << "\n";
+        truthDat << "\n\n";
+    }
+    writeFileAtomic(dir / "shadow_free_truth.dat", truthDat.str());
+    std::ostringstream fgp;
+    fgp << "set terminal pngcairo noenhanced size 900,560\nset output out\nset logscale x\n"
+           "set datafile separator ','\nset xlabel 'luma coefficients (log scale)'\n"
+           "set ylabel 'RMSE'\nset key right center box opaque\nset xrange [1:256]\nset grid\n"
+           "set title 'shadowed against shadow-free BTF: error against coefficients'\n"
+           "plot 'shadow_free.csv' every ::1 using 1:2 with lines lw 2 title 'shadowed, against its own "
+           "images', "
+           "'shadow_free.csv' every ::1 using 1:3 with lines lw 2 title 'shadow-free, against its own "
+           "images', "
+           "'shadow_free_truth.dat' index 0 using 1:2 with linespoints pt 7 title 'shadowed, against the "
+           "truth ("
+        << scenes.front()
+        << ")', 'shadow_free_truth.dat' index 1 using 1:2 with linespoints pt 5 title 'shadow-free + "
+           "run-time "
+           "shadows, against the truth ("
+        << scenes.front() << ")'\n";
+    writeFileAtomic(dir / "shadow_free.gp", fgp.str());
+}
+
+// The plots' data and scripts: error against time (pareto), time against
+// blades per tile, time against pixels x coefficients.
+void writeStudyPlots(const std::vector<Row>& rows, const std::vector<std::string>& scenes,
+                     const std::vector<ScaleRow>& scaleRows, bool gl, const fs::path& dir) {
+    // Pareto: error against the truth over CPU time, one series per scene:
+    // every row; the front (no row both faster and better) of the paper's
+    // own methods (no parallax, pyramid or supersampling) dashed, the front
+    // of every row solid; the paper's configuration (its 81 x 21 directions)
+    // marked.
+    std::ostringstream dat;
+    auto paperMethods = [](const Row* r) { return !r->parallax && !r->pyramid && r->samples == 1; };
+    auto front = [&](std::vector<const Row*> rs, const std::string& title) {
+        std::sort(rs.begin(), rs.end(), [](const Row* a, const Row* b) { return a->cpuMs < b->cpuMs; });
+        dat << "# " << title << "\n";
+        double best = 1e30;
+        for (const Row* r : rs)
+            if (r->vsTruth.rmse < best) {
+                best = r->vsTruth.rmse;
+                dat << fmt("%.3f", r->cpuMs) << " " << fmt("%.6g", r->vsTruth.rmse) << "\n";
+            }
+        dat << "\n\n";
+    };
+    for (const std::string& name : scenes) {
+        std::vector<const Row*> rs, old;
+        for (const Row& r : rows)
+            if (r.scene == name) {
+                rs.push_back(&r);
+                if (paperMethods(&r)) old.push_back(&r);
+            }
+        dat << "# " << name << "\n";
+        for (const Row* r : rs) dat << fmt("%.3f", r->cpuMs) << " " << fmt("%.6g", r->vsTruth.rmse) << "\n";
+        dat << "\n\n";
+        front(old, name + " front, the paper's methods");
+        front(rs, name + " front, every row");
+        dat << "# " << name << " the paper's configuration\n";
+        for (const Row* r : rs)
+            if (r->knob == "direction_set" && r->value == "81x21")
+                dat << fmt("%.3f", r->cpuMs) << " " << fmt("%.6g", r->vsTruth.rmse) << "\n";
+        dat << "\n\n";
+    }
+    writeFileAtomic(dir / "pareto.dat", dat.str());
+    std::ostringstream gp;
+    gp << "set terminal pngcairo noenhanced size 1000,640\nset output out\nset logscale x\n"
+          "set xlabel 'CPU oracle render time (ms, median, log scale)'\n"
+          "set ylabel 'RMSE against the ground truth'\n"
+          "set title 'error against time: dashed, the front of the paper''s methods; solid, of every row'\n"
+          "set key outside right top box font ',8' title 'scene'\nset grid\nplot ";
+    for (std::size_t i = 0; i < scenes.size(); ++i)
+        gp << (i ? ", " : "") << "'pareto.dat' index " << 4 * i << " with points pt 7 ps 0.6 lc " << i + 1
+           << " title '" << scenes[i] << "', 'pareto.dat' index " << 4 * i + 1 << " with lines dt 2 lc "
+           << i + 1 << " title '" << scenes[i] << ": front, the paper''s methods', 'pareto.dat' index "
+           << 4 * i + 2 << " with lines lw 2 lc " << i + 1 << " title '" << scenes[i]
+           << ": front, every row', 'pareto.dat' index " << 4 * i + 3 << " with points pt 3 ps 2.5 lw 2 lc "
+           << i + 1 << " title '" << scenes[i] << ": the paper''s 81 x 21'";
+    gp << "\n";
+    writeFileAtomic(dir / "pareto.gp", gp.str());
+    std::ostringstream bgp;
+    bgp << "set terminal pngcairo noenhanced size 900,560\nset output out\nset logscale xy\nset datafile "
+           "separator ','\n"
+           "set xlabel 'blades per tile (log scale)'\n"
+           "set ylabel 'seconds per frame (log scale)'\n"
+           "set key top left\nset grid\n"
+           "set title 'render time against blade count ("
+        << scenes.front()
+        << ")'\n"
+           "plot 'blades.csv' every ::1 using 1:($2/1000) with linespoints pt 7 "
+           "title 'turf, CPU oracle (median)', "
+           "'blades.csv' every ::1 using 1:($3 > 0 ? $3/1000 : 1/0) with linespoints pt 5 "
+           "title 'turf, GL (median)"
+        << (gl ? "" : " (no GL context: no points)")
+        << "', "
+           "'blades.csv' every ::1 using 1:($4+$5) with linespoints pt 9 title 'ground truth (plant + "
+           "trace, one run)'\n";
+    writeFileAtomic(dir / "blades.gp", bgp.str());
+    // Time per grass fragment against the coefficients: linear in the
+    // coefficients, and the same line at every size (linear in pixels).
+    std::ostringstream sgp;
+    sgp << "set terminal pngcairo noenhanced size 900,560\nset output out\nset datafile separator ','\n"
+           "set xlabel 'coefficients per fragment (luma + 2 x 6 chroma)'\n"
+           "set ylabel 'CPU oracle microseconds per grass fragment'\n"
+           "set key top left\nset grid\nset title 'render time against pixels x coefficients ("
+        << scenes.front()
+        << ")'\nset fit quiet\nset fit logfile '/dev/null'\nf(x) = a * x + b\n"
+           "fit f(x) 'scaling.csv' every ::1 using ($3+12):($6*1000/$4) via a, b\nplot ";
+    for (std::size_t i = 0; i < scaleRows.size(); i += 3)
+        sgp << "'scaling.csv' every ::" << i + 1 << "::" << i + 3
+            << " using ($3+12):($6*1000/$4) with linespoints pt 7 ps 1.2 title '" << scaleRows[i].width << "x"
+            << scaleRows[i].height << " pixels', ";
+    sgp << "f(x) with lines dt 2 lc rgb 'black' title sprintf('fit: %.3f us + %.4f us per coefficient', b, "
+           "a)\n";
+    writeFileAtomic(dir / "scaling.gp", sgp.str());
+}
+
+}  // namespace
+
 int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::string> scenes,
              const std::vector<std::string>& knobs) {
     const bool everything = knobs.empty();  // a knob filter skips the sections beyond the rows
@@ -488,182 +876,10 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
                     name.c_str(), truth.width, truth.height, (unsigned long long)tst.blades,
                     tst.buildSeconds + tst.traceSeconds, noise);
 
-        std::vector<Row> plan;
-        auto add = [&](const std::string& knob, const std::string& value) -> Row& {
-            Row r;
-            r.scene = name;
-            r.knob = knob;
-            r.value = value;
-            return plan.emplace_back(r);
-        };
-        for (int c : {1, 2, 4, 8, 16, 40, 80, 140})
-            if (c < b0.all) {
-                Row& r = add("luma", std::to_string(c));
-                r.coefY = c;
-                r.coefC = -1;  // the luma sweep keeps every chroma coefficient
-            }
-        {
-            Row& r = add("luma", "all");
-            r.coefY = r.coefC = -1;
-        }
-        for (int c : {1, 2, 6, 16, 40}) {
-            Row& r = add("chroma", std::to_string(c));
-            r.coefY = -1;
-            r.coefC = c;
-        }
-        {
-            Row& r = add("chroma", "all");
-            r.coefY = r.coefC = -1;
-        }
-        add("seam_blending", "off").seams = false;
-        // Shadows: off and on (the base row is auto), the shadow map's size,
-        // and self-shadowing baked against at run time.
-        add("shadows", "off").shadows = Toggle::Off;
-        add("shadows", "on").shadows = Toggle::On;
-        for (int size : {512, 1024, 2048, 4096}) {
-            Row& r = add("shadow_map", std::to_string(size));
-            r.shadows = Toggle::On;
-            r.shadowMap = size;
-        }
-        add("self_shadowing", "baked");
-        {
-            Row& r = add("self_shadowing", "run time");
-            r.bake = "shadow-free";
-        }
-        {
-            Row& r = add("self_shadowing", "none");
-            r.bake = "shadow-free";
-            r.selfShadows = Toggle::Off;
-        }
-        for (int c : {1, 2, 4, 8, 16, 40, 80, 140})
-            if (c < allCoefficients(bakeConfigs.at("shadow-free"))) {
-                Row& r = add("luma_shadow_free", std::to_string(c));
-                r.bake = "shadow-free";
-                r.coefY = c;
-                r.coefC = -1;
-            }
-        add("direction_interpolation", "nearest").nearest = true;
-        // The most samples per pixel a row takes: 16, 4 in the quick study
-        // (16 passes per timed run cost the test more than the rest together).
-        const int many = quick ? 4 : 16;
-        const std::string manyText = " + " + std::to_string(many) + " samples";
-        add("direction_interpolation", "parallax").parallax = true;
-        {
-            Row& r = add("direction_interpolation", "parallax" + manyText);
-            r.parallax = true;
-            r.samples = many;
-        }
-        // Supersampling: the truth's pixel filter (a box), 1 is the base.
-        add("samples", "1");
-        for (int n : {4, 16})
-            if (n <= many) add("samples", std::to_string(n)).samples = n;
-        add("lod", "on").lod = true;
-        // Filtering: the BTF pyramid, alone, with its level of detail, and
-        // with parallax and 16 samples (everything this study can turn on).
-        add("pyramid", "off");
-        add("pyramid", "on").pyramid = true;
-        {
-            Row& r = add("pyramid", "on + lod");
-            r.pyramid = r.lod = true;
-        }
-        {
-            Row& r = add("pyramid", "on + parallax");
-            r.pyramid = r.parallax = true;
-        }
-        {
-            Row& r = add("pyramid", "on + parallax" + manyText);
-            r.pyramid = r.parallax = true;
-            r.samples = many;
-        }
-        // The bake-side knobs: the base value, then the variants.
-        const char* bakeKnobs[] = {"btf_resolution", "direction_set", "bake_samples"};
-        for (int k = 0; k < 3; ++k) {
-            add(bakeKnobs[k], baseValue[k]);
-            for (const auto& [knob, value] : bakeRows)
-                if (knob == bakeKnobs[k]) add(knob, value).bake = knob + "=" + value;
-        }
-        // The resolutions again, filtered: the pyramid makes a finer BTF no worse.
-        add("btf_resolution_pyramid", baseValue[0]).pyramid = true;
-        for (const auto& [knob, value] : bakeRows)
-            if (knob == "btf_resolution") {
-                Row& r = add("btf_resolution_pyramid", value);
-                r.bake = knob + "=" + value;
-                r.pyramid = true;
-            }
-        // The knobs together: the densest direction set with the pyramid,
-        // then parallax (about 2x the paper's time), then the most samples,
-        // against the paper's configuration (its 81 x 21 directions, the
-        // rest as the paper).
-        add("combined", "paper (81x21)").bake = "direction_set=81x21";
-        for (int k = 0; k < 3; ++k) {
-            Row& r = add("combined", std::string("137x43 + pyramid") + (k > 0 ? " + parallax" : "") +
-                                         (k > 1 ? manyText : ""));
-            r.bake = "direction_set=137x43";
-            r.pyramid = true;
-            r.parallax = k > 0;
-            r.samples = k > 1 ? many : 1;
-        }
-        if (!everything)
-            plan.erase(std::remove_if(plan.begin(), plan.end(),
-                                      [&](const Row& r) {
-                                          return std::find(knobs.begin(), knobs.end(), r.knob) == knobs.end();
-                                      }),
-                       plan.end());
+        const std::vector<Row> plan = studyPlan(name, b0.all, allCoefficients(bakeConfigs.at("shadow-free")),
+                                                baseValue, bakeRows, quick, knobs, everything);
 
-        // First the pictures and their errors, then the times: every row's
-        // frame timed round-robin (timeInterleaved).
-        std::vector<Frame> frames;
-        frames.reserve(plan.size());
-        const std::size_t firstRow = rows.size();
-        for (Row r : plan) {
-            throwIfInterrupted();
-            const StudyBake& b = bakeOf(r.bake);
-            frames.push_back(prepareFrame(rowScene(s, r, b), b.asset));
-            const Frame& f = frames.back();
-            r.usedY = f.grass.coefY;
-            r.usedC = f.grass.coefCb;
-            raster::RenderOutput out = raster::renderCpu(f);
-            // The same bake, rendered the same way, from its uncompressed
-            // images (or, past the shader's limit, with every coefficient).
-            Row full = r;
-            full.coefY = full.coefC = -1;
-            FloatImage img = rgbOf(out.fb);
-            FloatImage uncompressed =
-                rgbOf(raster::renderCpu(
-                          prepareFrame(rowScene(s, full, b), b.uncompressed ? *b.uncompressed : b.asset))
-                          .fb);
-            r.vsTruth = compareImages(img, truth);
-            r.vsUncompressed = compareImages(img, uncompressed);
-            r.memoryMiB = memoryMiB(b.asset, r.usedY, r.usedC, r.pyramid);
-            rows.push_back(r);
-            std::printf("  %-10s %-23s %-7s %7.2f MiB  truth rmse %.4f ssim %.3f  uncompressed rmse %.2g\n",
-                        r.scene.c_str(), r.knob.c_str(), r.value.c_str(), r.memoryMiB, r.vsTruth.rmse,
-                        r.vsTruth.ssim, r.vsUncompressed.rmse);
-            std::fflush(stdout);
-            // The paper's Figure 5: 4, 40 and 140 luminance coefficients
-            // beside the ground truth, on the first scene, each panel named.
-            if (name == scenes.front() && r.knob == "luma" &&
-                (r.value == "4" || r.value == "40" || r.value == "140")) {
-                FloatImage panel = captioned(img, std::to_string(r.usedY) + " luma coefficients");
-                strip = strip.width == 0 ? panel : sideBySide({strip, panel});
-                if (r.value == "140")
-                    strip = sideBySide(
-                        {strip, captioned(firstChannels(truth, 3),
-                                          "ground truth (" + std::to_string(truthSpp) + " paths/pixel)")});
-            }
-        }
-        std::printf("  %s: timing %zu rows, %d rounds, interleaved\n", name.c_str(), frames.size(), reps);
-        std::fflush(stdout);
-        std::vector<const Frame*> timed;
-        for (const Frame& f : frames) timed.push_back(&f);
-        const std::vector<Times> times = timeInterleaved(timed, reps, gl);
-        for (std::size_t i = 0; i < times.size(); ++i) {
-            Row& r = rows[firstRow + i];
-            r.cpu = times[i].cpu;
-            r.gl = times[i].gl;
-            r.cpuMs = r.cpu.median;
-            r.glMs = r.gl.median;
-        }
+        measureRows(plan, s, name, name == scenes.front(), truth, truthSpp, reps, gl, bakeOf, rows, strip);
     }
 
     // Render time against blade count, and against pixels x coefficients.
@@ -740,187 +956,13 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
         scsv << sr.width << "," << sr.height << "," << sr.coefY << "," << fmt("%.0f", sr.fragments) << ","
              << fmt("%.0f", sr.products) << "," << fmt("%.3f", sr.cpuMs) << "\n";
     }
-    // The paper's §5 hypothesis: a BTF without shadows compresses better.
-    // Against its own uncompressed images the luma error of c coefficients
-    // is the PCA's tail, sqrt(sum of sigma_k^2 for k >= c over T M), when the
-    // spectrum holds every singular value (the full eigen-decomposition; the
-    // randomized one keeps c + 16 and is left out); against the truth, the
-    // `luma` and `luma_shadow_free` rows of the first scene.
-    if (everything) {
-        const StudyBake& free = bakeOf("shadow-free");
-        auto tail = [](const BtfAsset& a, int c) {
-            const std::vector<double>& sv = a.channels[0].spectrum;
-            double t = 0;
-            for (std::size_t k = std::size_t(c); k < sv.size(); ++k) t += sv[k] * sv[k];
-            return std::sqrt(t / (double(a.texels()) * double(a.numImages())));
-        };
-        auto rmsY = [](const BtfAsset& a) {  // of the baked images, luma
-            double s2 = 0;
-            for (std::size_t i = 0; i < a.images.size(); i += 3) {
-                const double y = 0.2126 * double(a.images[i]) + 0.7152 * double(a.images[i + 1]) +
-                                 0.0722 * double(a.images[i + 2]);
-                s2 += y * y;
-            }
-            return std::sqrt(s2 / double(std::max<std::size_t>(1, a.images.size() / 3)));
-        };
-        const double rmsBaked = rmsY(b0.asset), rmsFree = rmsY(free.asset);
-        auto complete = [](const BtfAsset& a) {
-            return a.channels[0].spectrum.size() == std::size_t(std::min(a.texels(), a.numImages()));
-        };
-        if (!complete(b0.asset) || !complete(free.asset))
-            md << "### shadow-free BTF (the paper's §5)\n\nThe PCA kept only part of the spectrum (a "
-                  "randomized "
-                  "decomposition): the coefficients-for-an-error table needs the whole of it.\n\n";
-        std::ostringstream fcsv;
-        fcsv << "coefficients,pca_rmse_shadowed,pca_rmse_shadow_free,pca_relative_shadowed,pca_relative_"
-                "shadow_free\n";
-        const int n = std::min(b0.all, free.all);
-        for (int c = 1; c <= n; ++c)
-            fcsv << c << "," << fmt("%.6g", tail(b0.asset, c)) << "," << fmt("%.6g", tail(free.asset, c))
-                 << "," << fmt("%.6g", tail(b0.asset, c) / rmsBaked) << ","
-                 << fmt("%.6g", tail(free.asset, c) / rmsFree) << "\n";
-        writeFileAtomic(dir / "shadow_free.csv", fcsv.str());
-        auto needed = [&](const BtfAsset& a, double rms, double target) {
-            for (int c = 1; c <= n; ++c)
-                if (tail(a, c) / rms <= target) return std::to_string(c);
-            return std::string("> ") + std::to_string(n);
-        };
-        if (complete(b0.asset) && complete(free.asset)) {
-            md << "### shadow-free BTF (the paper's §5)\n\nLuma coefficients a BTF needs to reach a relative "
-                  "error against its own uncompressed images (the PCA's tail over the RMS of the images' "
-                  "luma: "
-                  "shadowed "
-               << fmt("%.4f", rmsBaked) << ", shadow-free " << fmt("%.4f", rmsFree)
-               << "); the same bake settings, the blades' shadows traced or not. The error against the truth "
-                  "of "
-                  "each, the shadow-free one shadowed at run time, is in the `luma` and `luma_shadow_free` "
-                  "tables "
-                  "above; `shadow_free.png` plots both.\n\n| relative error | shadowed | shadow-free "
-                  "|\n|---|---|---|\n";
-            for (double target : {0.2, 0.1, 0.05, 0.02, 0.01})
-                md << "| " << fmt("%.2f", target) << " | " << needed(b0.asset, rmsBaked, target) << " | "
-                   << needed(free.asset, rmsFree, target) << " |\n";
-            md << "\n";
-        }
-        std::ostringstream truthDat;
-        for (const char* k : {"luma", "luma_shadow_free"}) {
-            truthDat << "# " << k << "\n";
-            for (const Row& r : rows)
-                if (r.scene == scenes.front() && r.knob == k)
-                    truthDat << r.usedY << "," << fmt("%.6g", r.vsTruth.rmse) << "\n";
-            truthDat << "\n\n";
-        }
-        writeFileAtomic(dir / "shadow_free_truth.dat", truthDat.str());
-        std::ostringstream fgp;
-        fgp << "set terminal pngcairo noenhanced size 900,560\nset output out\nset logscale x\n"
-               "set datafile separator ','\nset xlabel 'luma coefficients (log scale)'\n"
-               "set ylabel 'RMSE'\nset key right center box opaque\nset xrange [1:256]\nset grid\n"
-               "set title 'shadowed against shadow-free BTF: error against coefficients'\n"
-               "plot 'shadow_free.csv' every ::1 using 1:2 with lines lw 2 title 'shadowed, against its own "
-               "images', "
-               "'shadow_free.csv' every ::1 using 1:3 with lines lw 2 title 'shadow-free, against its own "
-               "images', "
-               "'shadow_free_truth.dat' index 0 using 1:2 with linespoints pt 7 title 'shadowed, against the "
-               "truth ("
-            << scenes.front()
-            << ")', 'shadow_free_truth.dat' index 1 using 1:2 with linespoints pt 5 title 'shadow-free + "
-               "run-time "
-               "shadows, against the truth ("
-            << scenes.front() << ")'\n";
-        writeFileAtomic(dir / "shadow_free.gp", fgp.str());
-    }
+    if (everything) studyShadowFree(b0, bakeOf("shadow-free"), rows, scenes, dir, md);
 
     writeFileAtomic(dir / "study.md", md.str());
     writeFileAtomic(dir / "scaling.csv", scsv.str());
     writeFileAtomic(dir / "blades.csv", bcsv.str());
 
-    // Pareto: error against the truth over CPU time, one series per scene:
-    // every row; the front (no row both faster and better) of the paper's
-    // own methods (no parallax, pyramid or supersampling) dashed, the front
-    // of every row solid; the paper's configuration (its 81 x 21 directions)
-    // marked.
-    std::ostringstream dat;
-    auto paperMethods = [](const Row* r) { return !r->parallax && !r->pyramid && r->samples == 1; };
-    auto front = [&](std::vector<const Row*> rs, const std::string& title) {
-        std::sort(rs.begin(), rs.end(), [](const Row* a, const Row* b) { return a->cpuMs < b->cpuMs; });
-        dat << "# " << title << "\n";
-        double best = 1e30;
-        for (const Row* r : rs)
-            if (r->vsTruth.rmse < best) {
-                best = r->vsTruth.rmse;
-                dat << fmt("%.3f", r->cpuMs) << " " << fmt("%.6g", r->vsTruth.rmse) << "\n";
-            }
-        dat << "\n\n";
-    };
-    for (const std::string& name : scenes) {
-        std::vector<const Row*> rs, old;
-        for (const Row& r : rows)
-            if (r.scene == name) {
-                rs.push_back(&r);
-                if (paperMethods(&r)) old.push_back(&r);
-            }
-        dat << "# " << name << "\n";
-        for (const Row* r : rs) dat << fmt("%.3f", r->cpuMs) << " " << fmt("%.6g", r->vsTruth.rmse) << "\n";
-        dat << "\n\n";
-        front(old, name + " front, the paper's methods");
-        front(rs, name + " front, every row");
-        dat << "# " << name << " the paper's configuration\n";
-        for (const Row* r : rs)
-            if (r->knob == "direction_set" && r->value == "81x21")
-                dat << fmt("%.3f", r->cpuMs) << " " << fmt("%.6g", r->vsTruth.rmse) << "\n";
-        dat << "\n\n";
-    }
-    writeFileAtomic(dir / "pareto.dat", dat.str());
-    std::ostringstream gp;
-    gp << "set terminal pngcairo noenhanced size 1000,640\nset output out\nset logscale x\n"
-          "set xlabel 'CPU oracle render time (ms, median, log scale)'\n"
-          "set ylabel 'RMSE against the ground truth'\n"
-          "set title 'error against time: dashed, the front of the paper''s methods; solid, of every row'\n"
-          "set key outside right top box font ',8' title 'scene'\nset grid\nplot ";
-    for (std::size_t i = 0; i < scenes.size(); ++i)
-        gp << (i ? ", " : "") << "'pareto.dat' index " << 4 * i << " with points pt 7 ps 0.6 lc " << i + 1
-           << " title '" << scenes[i] << "', 'pareto.dat' index " << 4 * i + 1 << " with lines dt 2 lc "
-           << i + 1 << " title '" << scenes[i] << ": front, the paper''s methods', 'pareto.dat' index "
-           << 4 * i + 2 << " with lines lw 2 lc " << i + 1 << " title '" << scenes[i]
-           << ": front, every row', 'pareto.dat' index " << 4 * i + 3 << " with points pt 3 ps 2.5 lw 2 lc "
-           << i + 1 << " title '" << scenes[i] << ": the paper''s 81 x 21'";
-    gp << "\n";
-    writeFileAtomic(dir / "pareto.gp", gp.str());
-    std::ostringstream bgp;
-    bgp << "set terminal pngcairo noenhanced size 900,560\nset output out\nset logscale xy\nset datafile "
-           "separator ','\n"
-           "set xlabel 'blades per tile (log scale)'\n"
-           "set ylabel 'seconds per frame (log scale)'\n"
-           "set key top left\nset grid\n"
-           "set title 'render time against blade count ("
-        << scenes.front()
-        << ")'\n"
-           "plot 'blades.csv' every ::1 using 1:($2/1000) with linespoints pt 7 "
-           "title 'turf, CPU oracle (median)', "
-           "'blades.csv' every ::1 using 1:($3 > 0 ? $3/1000 : 1/0) with linespoints pt 5 "
-           "title 'turf, GL (median)"
-        << (gl ? "" : " (no GL context: no points)")
-        << "', "
-           "'blades.csv' every ::1 using 1:($4+$5) with linespoints pt 9 title 'ground truth (plant + "
-           "trace, one run)'\n";
-    writeFileAtomic(dir / "blades.gp", bgp.str());
-    // Time per grass fragment against the coefficients: linear in the
-    // coefficients, and the same line at every size (linear in pixels).
-    std::ostringstream sgp;
-    sgp << "set terminal pngcairo noenhanced size 900,560\nset output out\nset datafile separator ','\n"
-           "set xlabel 'coefficients per fragment (luma + 2 x 6 chroma)'\n"
-           "set ylabel 'CPU oracle microseconds per grass fragment'\n"
-           "set key top left\nset grid\nset title 'render time against pixels x coefficients ("
-        << scenes.front()
-        << ")'\nset fit quiet\nset fit logfile '/dev/null'\nf(x) = a * x + b\n"
-           "fit f(x) 'scaling.csv' every ::1 using ($3+12):($6*1000/$4) via a, b\nplot ";
-    for (std::size_t i = 0; i < scaleRows.size(); i += 3)
-        sgp << "'scaling.csv' every ::" << i + 1 << "::" << i + 3
-            << " using ($3+12):($6*1000/$4) with linespoints pt 7 ps 1.2 title '" << scaleRows[i].width << "x"
-            << scaleRows[i].height << " pixels', ";
-    sgp << "f(x) with lines dt 2 lc rgb 'black' title sprintf('fit: %.3f us + %.4f us per coefficient', b, "
-           "a)\n";
-    writeFileAtomic(dir / "scaling.gp", sgp.str());
+    writeStudyPlots(rows, scenes, scaleRows, gl, dir);
     gnuplot(dir, "pareto.gp", "pareto.png");
     if (everything) {  // a knob filter leaves these sections out
         gnuplot(dir, "blades.gp", "blades.png");
