@@ -208,6 +208,31 @@ private:
     int rowBlocks_ = 0, total_ = 0, done_ = 0;
 };
 
+// One channel's result: its mean, the spectrum, the energy the c
+// eigen-textures keep and the RMSE they leave, and U and F' as floats.
+PcaResult channelResult(std::vector<float> mean, const std::vector<double>& lambda, double total,
+                        const MatrixXd& U, const MatrixXd& W, int c) {
+    const Eigen::Index T = U.rows(), M = W.cols();
+    PcaResult p;
+    p.mean = std::move(mean);
+    double kept = 0;
+    for (std::size_t i = 0; i < lambda.size(); ++i) {
+        if (int(i) < c) kept += lambda[i];
+        p.spectrum.push_back(std::sqrt(lambda[i]));
+    }
+    p.energy = total > 0 ? kept / total : 1.0;
+    p.rmse = std::sqrt(std::max(0.0, total - kept) / (double(T) * double(M)));
+    p.eigen.resize(std::size_t(T) * std::size_t(c));
+    for (int j = 0; j < c; ++j)
+        for (Eigen::Index t = 0; t < T; ++t)
+            p.eigen[std::size_t(j) * std::size_t(T) + std::size_t(t)] = float(U(t, j));
+    p.weights.resize(std::size_t(M) * std::size_t(c));
+    for (Eigen::Index m = 0; m < M; ++m)
+        for (int j = 0; j < c; ++j)
+            p.weights[std::size_t(m) * std::size_t(c) + std::size_t(j)] = float(W(j, m));
+    return p;
+}
+
 }  // namespace
 
 std::vector<PcaResult> computePca(const BtfMatrixBlocks& F, const std::vector<int>& counts,
@@ -320,24 +345,8 @@ std::vector<PcaResult> computePca(const BtfMatrixBlocks& F, const std::vector<in
             });
         }
 
-    for (int k = 0; k < C; ++k) {
-        const int c = counts[k];
-        PcaResult& p = r[k];
-        p.mean = std::move(means[k]);
-        double kept = 0;
-        for (std::size_t i = 0; i < lambda[k].size(); ++i) {
-            if (int(i) < c) kept += lambda[k][i];
-            p.spectrum.push_back(std::sqrt(lambda[k][i]));
-        }
-        p.energy = total[k] > 0 ? kept / total[k] : 1.0;
-        p.rmse = std::sqrt(std::max(0.0, total[k] - kept) / (double(T) * M));
-        p.eigen.resize(std::size_t(T) * c);
-        for (int j = 0; j < c; ++j)
-            for (int t = 0; t < T; ++t) p.eigen[std::size_t(j) * T + t] = float(U[k](t, j));
-        p.weights.resize(std::size_t(M) * c);
-        for (int m = 0; m < M; ++m)
-            for (int j = 0; j < c; ++j) p.weights[std::size_t(m) * c + j] = float(W[k](j, m));
-    }
+    for (int k = 0; k < C; ++k)
+        r[k] = channelResult(std::move(means[k]), lambda[k], total[k], U[k], W[k], counts[k]);
     return r;
 }
 
