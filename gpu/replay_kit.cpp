@@ -140,6 +140,89 @@ void writeFileReplacing(const fs::path& p, const void* data, std::size_t bytes) 
     fs::rename(tmp, p);
 }
 
+// textures[i]: its GL target and formats by name, its size, and its bytes
+// from its file, checked against the size and format.
+ReplayTexture readKitTexture(const Fields& t, const fs::path& dir) {
+    ReplayTexture r;
+    r.sampler = t.str("sampler");
+    r.spec.target = t.glEnum("target");
+    r.spec.internalFormat = t.glEnum("internal_format");
+    r.spec.format = t.glEnum("format");
+    r.spec.type = t.glEnum("type");
+    r.spec.width = int(t.integer("width", 1, 16384));
+    r.spec.height = int(t.integer("height", 1, 16384));
+    r.spec.depth = int(t.integer("depth", 1, 16384));
+    const std::size_t texel = texelBytes(r.spec.format, r.spec.type);
+    if (!uploadFormatKnown(r.spec.internalFormat, r.spec.format, r.spec.type))
+        t.fail("internal_format", "format and type are not one of the uploads turf makes");
+    const std::uint64_t bytes =
+        std::uint64_t(texel) * std::uint64_t(r.spec.width) * r.spec.height * r.spec.depth;
+    if (bytes > (std::uint64_t(1) << 32)) t.fail("width", "height and depth make a texture over 4 GiB");
+    if (std::uint64_t(t.integer("bytes", 0, std::int64_t(1) << 40)) != bytes)
+        t.fail("bytes", "disagrees with the size and format (" + std::to_string(bytes) + ")");
+    auto storage = std::make_shared<std::vector<std::uint8_t>>(
+        readSized(dir / relativeFile(t, "file"), bytes, "texture " + r.sampler));
+    r.spec.data = storage->data();
+    r.spec.bytes = storage->size();
+    r.storage = storage;
+    return r;
+}
+
+// uniforms[i]: its name, GLSL type and the components' bits as hex.
+ReplayUniform readKitUniform(const Fields& u) {
+    ReplayUniform r{u.str("name"), u.str("type"), {}};
+    const int n = uniformComponents(r.type);
+    if (n == 0) u.fail("type", "is \"" + r.type + "\"; one of float, int, vec3, ivec4, mat4");
+    const nlohmann::json& bits = u.array("bits");
+    if (int(bits.size()) != n) u.fail("bits", "must hold " + std::to_string(n) + " values for a " + r.type);
+    for (const auto& b : bits) {
+        if (!b.is_string()) u.fail("bits", "must be hex strings such as \"0x3f800000\"");
+        const std::string s = b.get<std::string>();
+        char* end = nullptr;
+        const unsigned long v = std::strtoul(s.c_str(), &end, 16);
+        if (s.size() != 10 || s.compare(0, 2, "0x") != 0 || *end != '\0' || v > 0xFFFFFFFFul)
+            u.fail("bits", "holds \"" + s + "\"; must be 0x and 8 hex digits");
+        r.bits.push_back(std::uint32_t(v));
+    }
+    return r;
+}
+
+// steps: the replay of every step on every stride-th fragment, its own
+// grid of inputs, the oracle's values and their allowance.
+void readKitSteps(const Fields& st, const fs::path& dir, ReplayKit& kit) {
+    kit.hasSteps = true;
+    kit.stepValues = int(st.integer("values", kKitStepValues, kKitStepValues));
+    kit.stepStride = std::uint32_t(st.integer("stride", 1, 1 << 30));
+    kit.stepFragments = std::uint64_t(st.integer("fragments", 0, std::int64_t(kit.fragments)));
+    ReplayJob& sj = kit.stepsJob;
+    sj = kit.job;
+    const Fields sg = st.at(st.get("grid"), "grid");
+    sj.width = int(sg.integer("width", 1, 16384));
+    sj.height = int(sg.integer("height", 1, 16384));
+    const std::uint64_t stepCells = std::uint64_t(sj.width) * std::uint64_t(sj.height);
+    if (kit.stepFragments > stepCells) st.fail("fragments", "exceeds its grid");
+    sj.fragmentSource = readAll(dir / relativeFile(st, "fragment"));
+    sj.outputs = 1;
+    sj.storageFloats = kit.stepValues;
+    ReplayTexture& in = sj.textures.back();
+    in.spec.width = sj.width;
+    in.spec.height = sj.height;
+    auto storage = std::make_shared<std::vector<std::uint8_t>>(
+        readSized(dir / relativeFile(st, "inputs"), std::size_t(stepCells) * 64, "the steps' inputs"));
+    in.spec.data = storage->data();
+    in.spec.bytes = storage->size();
+    in.storage = storage;
+    sj.uniforms.push_back({"u_gridWidth", "int", {std::uint32_t(sj.width)}});
+    kit.oracleSteps =
+        asFloats(readSized(dir / relativeFile(st, "oracle"),
+                           std::size_t(stepCells) * std::size_t(kit.stepValues) * 4, "the oracle's steps"));
+    const auto allowance =
+        readSized(dir / relativeFile(st, "allowance"),
+                  std::size_t(kit.stepFragments) * std::size_t(kit.stepValues) * 4, "the steps' allowance");
+    kit.stepAllowance.resize(allowance.size() / 2);
+    std::memcpy(kit.stepAllowance.data(), allowance.data(), allowance.size());
+}
+
 }  // namespace
 
 ReplayKit readReplayKit(const fs::path& dir) {
@@ -175,48 +258,13 @@ ReplayKit readReplayKit(const fs::path& dir) {
     const nlohmann::json& textures = top.array("textures");
     for (std::size_t i = 0; i < textures.size(); ++i) {
         const Fields t = top.at(textures[i], "textures[" + std::to_string(i) + "]");
-        ReplayTexture r;
-        r.sampler = t.str("sampler");
-        r.spec.target = t.glEnum("target");
-        r.spec.internalFormat = t.glEnum("internal_format");
-        r.spec.format = t.glEnum("format");
-        r.spec.type = t.glEnum("type");
-        r.spec.width = int(t.integer("width", 1, 16384));
-        r.spec.height = int(t.integer("height", 1, 16384));
-        r.spec.depth = int(t.integer("depth", 1, 16384));
-        const std::size_t texel = texelBytes(r.spec.format, r.spec.type);
-        if (!uploadFormatKnown(r.spec.internalFormat, r.spec.format, r.spec.type))
-            t.fail("internal_format", "format and type are not one of the uploads turf makes");
-        const std::uint64_t bytes =
-            std::uint64_t(texel) * std::uint64_t(r.spec.width) * r.spec.height * r.spec.depth;
-        if (bytes > (std::uint64_t(1) << 32)) t.fail("width", "height and depth make a texture over 4 GiB");
-        if (std::uint64_t(t.integer("bytes", 0, std::int64_t(1) << 40)) != bytes)
-            t.fail("bytes", "disagrees with the size and format (" + std::to_string(bytes) + ")");
-        auto storage = std::make_shared<std::vector<std::uint8_t>>(
-            readSized(dir / relativeFile(t, "file"), bytes, "texture " + r.sampler));
-        r.spec.data = storage->data();
-        r.spec.bytes = storage->size();
-        r.storage = storage;
+        ReplayTexture r = readKitTexture(t, dir);
         kit.job.textures.push_back(std::move(r));
     }
     const nlohmann::json& uniforms = top.array("uniforms");
     for (std::size_t i = 0; i < uniforms.size(); ++i) {
         const Fields u = top.at(uniforms[i], "uniforms[" + std::to_string(i) + "]");
-        ReplayUniform r{u.str("name"), u.str("type"), {}};
-        const int n = uniformComponents(r.type);
-        if (n == 0) u.fail("type", "is \"" + r.type + "\"; one of float, int, vec3, ivec4, mat4");
-        const nlohmann::json& bits = u.array("bits");
-        if (int(bits.size()) != n)
-            u.fail("bits", "must hold " + std::to_string(n) + " values for a " + r.type);
-        for (const auto& b : bits) {
-            if (!b.is_string()) u.fail("bits", "must be hex strings such as \"0x3f800000\"");
-            const std::string s = b.get<std::string>();
-            char* end = nullptr;
-            const unsigned long v = std::strtoul(s.c_str(), &end, 16);
-            if (s.size() != 10 || s.compare(0, 2, "0x") != 0 || *end != '\0' || v > 0xFFFFFFFFul)
-                u.fail("bits", "holds \"" + s + "\"; must be 0x and 8 hex digits");
-            r.bits.push_back(std::uint32_t(v));
-        }
+        ReplayUniform r = readKitUniform(u);
         kit.job.uniforms.push_back(std::move(r));
     }
     // Replay's own inputs: the last texture, four RGBA32F layers over the grid.
@@ -242,40 +290,7 @@ ReplayKit readReplayKit(const fs::path& dir) {
                            " names pixel " + std::to_string(kit.pixels[i]) + ", outside the " +
                            std::to_string(kit.frameWidth) + " x " + std::to_string(kit.frameHeight) +
                            " frame");
-    if (j.contains("steps")) {
-        const Fields st = top.at(top.get("steps"), "steps");
-        kit.hasSteps = true;
-        kit.stepValues = int(st.integer("values", kKitStepValues, kKitStepValues));
-        kit.stepStride = std::uint32_t(st.integer("stride", 1, 1 << 30));
-        kit.stepFragments = std::uint64_t(st.integer("fragments", 0, std::int64_t(kit.fragments)));
-        ReplayJob& sj = kit.stepsJob;
-        sj = kit.job;
-        const Fields sg = st.at(st.get("grid"), "grid");
-        sj.width = int(sg.integer("width", 1, 16384));
-        sj.height = int(sg.integer("height", 1, 16384));
-        const std::uint64_t stepCells = std::uint64_t(sj.width) * std::uint64_t(sj.height);
-        if (kit.stepFragments > stepCells) st.fail("fragments", "exceeds its grid");
-        sj.fragmentSource = readAll(dir / relativeFile(st, "fragment"));
-        sj.outputs = 1;
-        sj.storageFloats = kit.stepValues;
-        ReplayTexture& in = sj.textures.back();
-        in.spec.width = sj.width;
-        in.spec.height = sj.height;
-        auto storage = std::make_shared<std::vector<std::uint8_t>>(
-            readSized(dir / relativeFile(st, "inputs"), std::size_t(stepCells) * 64, "the steps' inputs"));
-        in.spec.data = storage->data();
-        in.spec.bytes = storage->size();
-        in.storage = storage;
-        sj.uniforms.push_back({"u_gridWidth", "int", {std::uint32_t(sj.width)}});
-        kit.oracleSteps = asFloats(readSized(dir / relativeFile(st, "oracle"),
-                                             std::size_t(stepCells) * std::size_t(kit.stepValues) * 4,
-                                             "the oracle's steps"));
-        const auto allowance = readSized(dir / relativeFile(st, "allowance"),
-                                         std::size_t(kit.stepFragments) * std::size_t(kit.stepValues) * 4,
-                                         "the steps' allowance");
-        kit.stepAllowance.resize(allowance.size() / 2);
-        std::memcpy(kit.stepAllowance.data(), allowance.data(), allowance.size());
-    }
+    if (j.contains("steps")) readKitSteps(top.at(top.get("steps"), "steps"), dir, kit);
     return kit;
 }
 
