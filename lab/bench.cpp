@@ -115,7 +115,10 @@ struct BenchRun {
 //    all four alike. Each ratio is the median of the rounds' own ratios,
 //    with its interquartile range.
 void benchOracleAndLlvmpipe(const BenchRun& run) {
-    const auto& [quick, reps, asset, j, rows] = run;
+    auto& quick = run.quick;
+    auto& asset = run.asset;
+    auto& j = run.j;
+    auto& rows = run.rows;
     std::vector<std::pair<int, int>> sizes = {{640, 480}};
     if (!quick) sizes.push_back({1920, 1080});
     const int rounds = quick ? 3 : 9;
@@ -204,7 +207,9 @@ void benchOracleAndLlvmpipe(const BenchRun& run) {
 //     (Auto.NeverChangesTheColourOfAnyTestScene), so this is its whole
 //     effect.
 void benchAutoSkips(const BenchRun& run) {
-    const auto& [quick, reps, asset, j, rows] = run;
+    auto& reps = run.reps;
+    auto& j = run.j;
+    auto& rows = run.rows;
     const int skipReps = std::max(reps, 9);
     for (const char* name : {"flat_top", "grazing", "walking_height", "occluders", "ball_close_up", "crest",
                              "hillside_low_sun"}) {
@@ -251,7 +256,10 @@ void benchAutoSkips(const BenchRun& run) {
 //     on against off (pass and lookups together), interleaved, on the
 //     CPU oracle and on GL.
 void benchShadows(const BenchRun& run) {
-    const auto& [quick, reps, asset, j, rows] = run;
+    auto& reps = run.reps;
+    auto& asset = run.asset;
+    auto& j = run.j;
+    auto& rows = run.rows;
     Scene s = defaultScene();
     s.camera.width = 640;
     s.camera.height = 480;
@@ -310,7 +318,11 @@ void benchShadows(const BenchRun& run) {
 //     interleaved (ABAB...), medians with their interquartile ranges,
 //     on the CPU oracle and on GL.
 void benchKnobs(const BenchRun& run) {
-    const auto& [quick, reps, asset, j, rows] = run;
+    auto& quick = run.quick;
+    auto& reps = run.reps;
+    auto& asset = run.asset;
+    auto& j = run.j;
+    auto& rows = run.rows;
     Scene base = defaultScene();
     base.camera.width = 640;
     base.camera.height = 480;
@@ -376,7 +388,11 @@ void benchKnobs(const BenchRun& run) {
 // 2. The oracle against the arithmetic floor: renders and floor loops
 //    interleaved (ABAB...), the ratio of the two medians.
 void benchFloor(const BenchRun& run) {
-    const auto& [quick, reps, asset, j, rows] = run;
+    auto& quick = run.quick;
+    auto& reps = run.reps;
+    auto& asset = run.asset;
+    auto& j = run.j;
+    auto& rows = run.rows;
     Frame f = benchFrame(asset, 640, 480);
     raster::renderCpu(f);  // warm
     std::vector<double> products, floors;
@@ -398,7 +414,9 @@ void benchFloor(const BenchRun& run) {
 
 // 3. Bake throughput against a bare Embree loop over the same tile.
 void benchBakeAndCompression(const BenchRun& run) {
-    const auto& [quick, reps, asset, j, rows] = run;
+    auto& quick = run.quick;
+    auto& j = run.j;
+    auto& rows = run.rows;
     BakeConfig c = presetConfig(quick ? "test" : "demo");
     c.storeImages = true;
     BakeStats stats;

@@ -327,8 +327,15 @@ struct BudgetRun {
 // chain's terms with their noise, the knobs, the silhouettes and the axis
 // profiles.
 SceneBudget budgetScene(const BudgetRun& run, const std::string& name) {
-    const auto& [opt, sceneByName, bakeA, bakeB, assetA, assetB, fullA, fullB, all, truthSpp, tileSamples] =
-        run;
+    auto& sceneByName = run.sceneByName;
+    auto& bakeA = run.bakeA;
+    auto& assetA = run.assetA;
+    auto& assetB = run.assetB;
+    auto& fullA = run.fullA;
+    auto& fullB = run.fullB;
+    auto& all = run.all;
+    auto& truthSpp = run.truthSpp;
+    auto& tileSamples = run.tileSamples;
     const auto t0 = Clock::now();
     Scene s = sceneByName.at(name);
     s.grass.layerHeight = -1;  // the layer of the budget's bake
@@ -490,8 +497,10 @@ void writeBudgetData(const std::vector<SceneBudget>& rows, const fs::path& dir) 
 
 // budget.md: the tables, what each term means, the knobs, the tile axes.
 void writeBudgetReport(const BudgetRun& run, const std::vector<SceneBudget>& rows) {
-    const auto& [opt, sceneByName, bakeA, bakeB, assetA, assetB, fullA, fullB, all, truthSpp, tileSamples] =
-        run;
+    auto& opt = run.opt;
+    auto& bakeA = run.bakeA;
+    auto& truthSpp = run.truthSpp;
+    auto& tileSamples = run.tileSamples;
     std::ostringstream md;
     md << "# The error budget\n\n"
        << "Written by `turf budget" << (opt.quick ? " --quick" : "")

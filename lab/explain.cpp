@@ -241,7 +241,11 @@ struct Rendered {
 
 // Section: the tile (§3.1, Figure 2).
 void explainTile(const Walk& walk) {
-    const auto& [dir, cfg, a, frame, page, nV, nL, truthSpp] = walk;
+    auto& dir = walk.dir;
+    auto& cfg = walk.cfg;
+    auto& a = walk.a;
+    auto& page = walk.page;
+    auto& nV = walk.nV;
     int oblique = 0;
     for (int v = 0; v < nV; ++v)
         if (a.views.directions[v].z < 0.55f) {
@@ -261,7 +265,11 @@ void explainTile(const Walk& walk) {
 
 // Section: the acquisition, images over views and lights, and the depth maps (§3.1).
 void explainAcquisition(const Walk& walk) {
-    const auto& [dir, cfg, a, frame, page, nV, nL, truthSpp] = walk;
+    auto& dir = walk.dir;
+    auto& a = walk.a;
+    auto& page = walk.page;
+    auto& nV = walk.nV;
+    auto& nL = walk.nL;
     std::vector<int> views, lights;
     for (std::size_t r = 0, base = 0; r < a.views.rings.size(); base += a.views.rings[r].count, ++r)
         views.push_back(int(base));
@@ -310,7 +318,9 @@ void explainAcquisition(const Walk& walk) {
 
 // Section: one image in YCbCr (§3.2).
 void explainYcbcr(const Walk& walk) {
-    const auto& [dir, cfg, a, frame, page, nV, nL, truthSpp] = walk;
+    auto& dir = walk.dir;
+    auto& a = walk.a;
+    auto& page = walk.page;
     const int m = shownImage(a);
     Rgb rgb = btfImage(a, m);
     std::vector<float> ch[3];
@@ -331,7 +341,9 @@ void explainYcbcr(const Walk& walk) {
 
 // Section: the PCA spectrum and the first eigen-textures (§3.2).
 void explainSpectrum(const Walk& walk) {
-    const auto& [dir, cfg, a, frame, page, nV, nL, truthSpp] = walk;
+    auto& dir = walk.dir;
+    auto& a = walk.a;
+    auto& page = walk.page;
     std::string eig;
     for (int k = 0; k < std::min(4, a.channels[0].count); ++k) {
         std::string name = "eigen" + std::to_string(k) + ".png";
@@ -353,7 +365,9 @@ void explainSpectrum(const Walk& walk) {
 
 // Section: reconstructions with the luminance counts the asset has (§3.2, eq. 4).
 void explainReconstruction(const Walk& walk) {
-    const auto& [dir, cfg, a, frame, page, nV, nL, truthSpp] = walk;
+    auto& dir = walk.dir;
+    auto& a = walk.a;
+    auto& page = walk.page;
     const int m = shownImage(a);
     Rgb orig = btfImage(a, m);
     save(dir, "original.png", orig, 3.0f);
@@ -393,8 +407,13 @@ void explainReconstruction(const Walk& walk) {
 
 // Sections: the directions step on the traced pixel, and that pixel through every step (§3.3, eq. 5).
 void explainDirectionsAndPixel(const Walk& walk, const Rendered& r) {
-    const auto& [dir, cfg, a, frame, page, nV, nL, truthSpp] = walk;
-    const auto& [out, W, H, px, py] = r;
+    auto& a = walk.a;
+    auto& frame = walk.frame;
+    auto& page = walk.page;
+    auto& out = r.out;
+    auto& H = r.H;
+    auto& px = r.px;
+    auto& py = r.py;
     const glm::vec3 vl = px >= 0 ? raster::capturedInputs(out.fb, out.fb.index(px, H - 1 - py)).viewLocal
                                  : glm::vec3(0.3f, 0.2f, 0.9f);
     DirectionSample w = directionWeights(frame.btf.views, vl);
@@ -415,8 +434,12 @@ void explainDirectionsAndPixel(const Walk& walk, const Rendered& r) {
 
 // Section: silhouettes and the depth offset (§3.3).
 void explainDepth(const Walk& walk, const Rendered& r) {
-    const auto& [dir, cfg, a, frame, page, nV, nL, truthSpp] = walk;
-    const auto& [out, W, H, px, py] = r;
+    auto& dir = walk.dir;
+    auto& frame = walk.frame;
+    auto& page = walk.page;
+    auto& out = r.out;
+    auto& W = r.W;
+    auto& H = r.H;
     Frame flat = frame;
     flat.grass.depthOffset = 0;
     raster::RenderOutput noOffset = raster::renderCpu(flat);
@@ -464,8 +487,14 @@ void explainDepth(const Walk& walk, const Rendered& r) {
 
 // Sections: external occlusion, shadows, and the frame beside its ground truth (§3.3, §4).
 void explainFrame(const Walk& walk, const Rendered& r) {
-    const auto& [dir, cfg, a, frame, page, nV, nL, truthSpp] = walk;
-    const auto& [out, W, H, px, py] = r;
+    auto& dir = walk.dir;
+    auto& cfg = walk.cfg;
+    auto& frame = walk.frame;
+    auto& page = walk.page;
+    auto& truthSpp = walk.truthSpp;
+    auto& out = r.out;
+    auto& W = r.W;
+    auto& H = r.H;
     FloatImage full = raster::toImage(out.fb);
     writePngSrgb(dir / "frame.png", full);
     std::string crop = "<p>(The scene has no occluders.)</p>";

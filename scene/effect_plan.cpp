@@ -83,8 +83,6 @@ std::string metres(float m) {
     return buf;
 }
 
-}  // namespace
-
 // The proxy's boundary edges (those of one triangle only) that have a
 // point inside the view: where the ground ends in the picture.
 std::size_t boundaryEdgesInView(const Mesh& proxy, const glm::mat4& vp) {
@@ -106,6 +104,8 @@ std::size_t boundaryEdgesInView(const Mesh& proxy, const glm::mat4& vp) {
     }
     return n;
 }
+
+}  // namespace
 
 std::vector<std::string> cameraWarnings(glm::vec3 eye, const SceneGeometry& geometry, float layerHeight) {
     std::vector<std::string> out;
@@ -181,7 +181,13 @@ struct PlanInputs {
 // fragment is discarded only where its ray leaves the layer or meets the
 // sentinel, so off changes nothing where no triangle in view can do either.
 void planSilhouettes(const PlanInputs& in, EffectPlan& p) {
-    const auto& [scene, geometry, layerHeight, btf, proxy, fx, byDefault, vp, inViewTriangles] = in;
+    auto& scene = in.scene;
+    auto& layerHeight = in.layerHeight;
+    auto& btf = in.btf;
+    auto& proxy = in.proxy;
+    auto& fx = in.fx;
+    auto& byDefault = in.byDefault;
+    auto& inViewTriangles = in.inViewTriangles;
     if (fx.silhouettes == Toggle::Auto) {
         const std::size_t inView = inViewTriangles.size();
         std::size_t mayExit = 0;
@@ -213,7 +219,12 @@ void planSilhouettes(const PlanInputs& in, EffectPlan& p) {
 // far plane. A graph over a rectangle (plane, hills) overlaps itself
 // only where a triangle in view faces away from the eye.
 void planExternalOcclusion(const PlanInputs& in, EffectPlan& p) {
-    const auto& [scene, geometry, layerHeight, btf, proxy, fx, byDefault, vp, inViewTriangles] = in;
+    auto& scene = in.scene;
+    auto& btf = in.btf;
+    auto& proxy = in.proxy;
+    auto& fx = in.fx;
+    auto& byDefault = in.byDefault;
+    auto& inViewTriangles = in.inViewTriangles;
     if (fx.externalOcclusion == Toggle::Auto) {
         std::string why;
         if (!scene.occluders.empty()) {
@@ -256,7 +267,9 @@ void planExternalOcclusion(const PlanInputs& in, EffectPlan& p) {
 
 // Seam blending, chroma, level of detail and the pyramid.
 void planTilesAndColour(const PlanInputs& in, EffectPlan& p) {
-    const auto& [scene, geometry, layerHeight, btf, proxy, fx, byDefault, vp, inViewTriangles] = in;
+    auto& btf = in.btf;
+    auto& fx = in.fx;
+    auto& byDefault = in.byDefault;
     if (fx.seamBlending == Toggle::Auto) {
         p.seamBlending = true;
         p.reasons.push_back("seam blending: on (auto: tiles repeat across the terrain)");
@@ -300,7 +313,13 @@ void planTilesAndColour(const PlanInputs& in, EffectPlan& p) {
 // where it can shadow itself (terrainMayShadowItself), with shadows on
 // or auto alike, since otherwise it darkens nothing.
 void planShadowMap(const PlanInputs& in, EffectPlan& p) {
-    const auto& [scene, geometry, layerHeight, btf, proxy, fx, byDefault, vp, inViewTriangles] = in;
+    auto& scene = in.scene;
+    auto& geometry = in.geometry;
+    auto& btf = in.btf;
+    auto& fx = in.fx;
+    auto& byDefault = in.byDefault;
+    auto& vp = in.vp;
+    auto& inViewTriangles = in.inViewTriangles;
     const glm::vec3 sun = scene.sunDirection;
     p.terrainCastsShadows = terrainMayShadowItself(geometry.soil, sun);
     if (fx.shadows == Toggle::Auto) {
@@ -348,7 +367,11 @@ void planShadowMap(const PlanInputs& in, EffectPlan& p) {
 // no occluder in view reaches into the blade layer (bladeTransmittance
 // is 1 above it; a millimetre of margin for the interpolated height).
 void planGrassShadows(const PlanInputs& in, EffectPlan& p) {
-    const auto& [scene, geometry, layerHeight, btf, proxy, fx, byDefault, vp, inViewTriangles] = in;
+    auto& geometry = in.geometry;
+    auto& layerHeight = in.layerHeight;
+    auto& fx = in.fx;
+    auto& byDefault = in.byDefault;
+    auto& vp = in.vp;
     if (fx.shadows == Toggle::Auto) {
         std::size_t inLayer = 0, inView = 0;
         for (const Mesh& o : geometry.occluders) {
@@ -374,7 +397,9 @@ void planGrassShadows(const PlanInputs& in, EffectPlan& p) {
 // the blades' shadows. It changes the picture, so auto follows the
 // asset: on exactly when the bake left the shadows out.
 void planSelfShadows(const PlanInputs& in, EffectPlan& p) {
-    const auto& [scene, geometry, layerHeight, btf, proxy, fx, byDefault, vp, inViewTriangles] = in;
+    auto& btf = in.btf;
+    auto& fx = in.fx;
+    auto& byDefault = in.byDefault;
     if (fx.selfShadows == Toggle::Auto) {
         p.selfShadows = !btf.bakedShadows;
         p.reasons.push_back(std::string("self-shadows at run time: ") + onOff(p.selfShadows) +
@@ -389,7 +414,11 @@ void planSelfShadows(const PlanInputs& in, EffectPlan& p) {
 // A sun below the world horizon is a sunset: no direct sun where the
 // ground faces away from it (sunAboveHorizon), the sky everywhere.
 void planSunAndCamera(const PlanInputs& in, EffectPlan& p) {
-    const auto& [scene, geometry, layerHeight, btf, proxy, fx, byDefault, vp, inViewTriangles] = in;
+    auto& scene = in.scene;
+    auto& geometry = in.geometry;
+    auto& layerHeight = in.layerHeight;
+    auto& proxy = in.proxy;
+    auto& vp = in.vp;
     const glm::vec3 sun = scene.sunDirection;
     if (!(sun.z > 0.0f))
         p.reasons.push_back(

@@ -257,7 +257,8 @@ FieldPlan planField(const TileMesh& tile, const TerrainSurface& surface, const F
     const glm::vec2 lo = surface.lo(), hi = surface.hi();
     // Every tile whose open square meets the terrain's extent, counted (a
     // tile that only touches its edge roots no blade).
-    const TileSpan overX = tileSpan(lo.x, hi.x, T), overY = tileSpan(lo.y, hi.y, T);
+    const TileSpan overX = tileSpan(double(lo.x), double(hi.x), double(T)),
+                   overY = tileSpan(double(lo.y), double(hi.y), double(T));
     plan.tilesOverTerrain = std::uint64_t(std::min(overX.count() * overY.count(), 0x1p63));
     // The tiles examined: those over the terrain, and with culling only
     // those under the frustum's footprint in the blade layer's slab, grown
@@ -274,7 +275,7 @@ FieldPlan planField(const TileMesh& tile, const TerrainSurface& surface, const F
         to = glm::min(to, fhi + grow);
         if (!(from.x < to.x && from.y < to.y)) return plan;
     }
-    const TileSpan spanX = tileSpan(from.x, to.x, T), spanY = tileSpan(from.y, to.y, T);
+    const TileSpan spanX = tileSpan(from.x, to.x, double(T)), spanY = tileSpan(from.y, to.y, double(T));
     const double examined = spanX.count() * spanY.count();
     if (examined > kMaxPlannedTiles) refuseToPlan(spanX, spanY, T, plan.bladesPerTile, cull);
     // Tiles in whole blocks, aligned to multiples of kBlock (floor division).
