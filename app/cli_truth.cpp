@@ -110,8 +110,10 @@ void addTruthCommand(CLI::App& app, SetRun setRun) {
                 truthMaxMemoryGb > 0
                     ? std::max<std::uint64_t>(1, std::uint64_t(truthMaxMemoryGb * double(1ull << 30)))
                     : 0;
-            std::printf("truth: %s\n", estimateGroundTruth(frame, bake, opt).summary().c_str());
-            std::fflush(stdout);
+            opt.onEstimate = [](const TruthEstimate& e) {
+                std::printf("truth: %s\n", e.summary().c_str());
+                std::fflush(stdout);
+            };
             opt.rowBegin = rowBegin;
             opt.rowEnd = rowEnd;
             TruthStats st;

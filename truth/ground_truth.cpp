@@ -585,6 +585,7 @@ FloatImage renderGroundTruth(const Frame& frame, const BakeConfig& bake, const T
     const FieldPlan plan = planField(tile, surface, frame, opt.cull, opt.instance);
     TruthStats st;
     st.estimate = estimateOf(plan, opt);
+    if (opt.onEstimate) opt.onEstimate(st.estimate);
     if (st.estimate.bytes > st.estimate.maxMemoryBytes)
         throw InputError("truth", "--max-memory",
                          "the field does not fit: " + st.estimate.summary() +

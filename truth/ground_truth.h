@@ -10,6 +10,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 
 #include "bake/bake_config.h"
@@ -22,6 +23,16 @@ namespace turf {
 // BVH and the process around them), measured on the default scene: 6.81 M
 // triangles, 1.07 GB resident = 160 bytes; rounded up so the limit holds.
 inline constexpr std::uint64_t kTruthBytesPerTriangle = 170;
+
+// What planting will cost, known before it starts.
+struct TruthEstimate {
+    std::uint64_t tilesOverTerrain = 0, tilesPlanted = 0, tilesInstanced = 0;
+    std::uint64_t blades = 0;     // in the field, instanced ones included
+    std::uint64_t triangles = 0;  // stored (an instanced block counts once)
+    std::uint64_t bytes = 0;
+    std::uint64_t maxMemoryBytes = 0;  // the limit it is held to
+    std::string summary() const;       // one line: blades, triangles, GB, tiles kept
+};
 
 struct TruthOptions {
     int samplesPerPixel = 16;
@@ -38,16 +49,9 @@ struct TruthOptions {
     // Only rows [rowBegin, rowEnd) (a shard's band; -1: to the last row).
     // Their pixels are the same bits as in the whole image.
     int rowBegin = 0, rowEnd = -1;
-};
-
-// What planting will cost, known before it starts.
-struct TruthEstimate {
-    std::uint64_t tilesOverTerrain = 0, tilesPlanted = 0, tilesInstanced = 0;
-    std::uint64_t blades = 0;     // in the field, instanced ones included
-    std::uint64_t triangles = 0;  // stored (an instanced block counts once)
-    std::uint64_t bytes = 0;
-    std::uint64_t maxMemoryBytes = 0;  // the limit it is held to
-    std::string summary() const;       // one line: blades, triangles, GB, tiles kept
+    // Called with the estimate once the field is planned, before the memory
+    // check and the planting (the command line prints it): one plan, not two.
+    std::function<void(const TruthEstimate&)> onEstimate;
 };
 
 struct TruthStats {
