@@ -31,7 +31,7 @@ bool unknownCommand(const CLI::App& app, int argc, char** argv) {
             if (sub->get_name() == a) return false;
             names.push_back(sub->get_name());
         }
-        const std::string best = turf::nearestWord(a, names);
+        const std::string best = turf::nearestWord(a, names, 3);  // 3 edits, as before
         std::string hint = best.empty() ? "" : "; did you mean \"" + best + "\"?";
         std::fprintf(stderr, "turf: %s: unknown command%s (turf --help lists them)\n", a.c_str(),
                      hint.c_str());
@@ -56,7 +56,7 @@ std::string optionHint(const CLI::App& app, int argc, char** argv, const std::st
             for (const CLI::Option* o : owner->get_options())
                 for (const std::string& l : o->get_lnames()) flags.push_back("--" + l);
         if (std::find(flags.begin(), flags.end(), name) != flags.end()) continue;
-        const std::string best = turf::nearestWord(name, flags);
+        const std::string best = turf::nearestWord(name, flags, 3);
         if (!best.empty()) return "; did you mean " + best + "?";
     }
     return "";

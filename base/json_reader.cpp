@@ -295,14 +295,15 @@ int editDistance(const std::string& a, const std::string& b) {
     return prev[b.size()];
 }
 
-std::string nearestWord(const std::string& word, const std::vector<std::string>& candidates) {
+std::string nearestWord(const std::string& word, const std::vector<std::string>& candidates, int maxEdits) {
     std::string best;
     int bestD = 1 << 30;
     for (const std::string& c : candidates) {
         const int d = editDistance(word, c);
         if (d < bestD) bestD = d, best = c;
     }
-    return !best.empty() && bestD > 0 && bestD <= std::max<int>(2, int(best.size()) / 2) ? best : "";
+    const int limit = maxEdits >= 0 ? maxEdits : std::max<int>(2, int(best.size()) / 2);
+    return !best.empty() && bestD > 0 && bestD <= limit ? best : "";
 }
 
 }  // namespace turf

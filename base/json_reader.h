@@ -149,9 +149,11 @@ nlohmann::json parseJsonFile(const std::string& path);
 
 // Levenshtein distance, for "did you mean" suggestions.
 int editDistance(const std::string& a, const std::string& b);
-// The candidate nearest to `word` when it is near enough to be a typo of it
-// (at most 2 edits, or half its length), else "". `word` itself is no
+// The candidate nearest to `word` when it is near enough to be a typo of it,
+// else "": at most `maxEdits` edits, or by default 2 or half the
+// candidate's length, whichever is more (scene keys). `word` itself is no
 // suggestion: a word that is already right needs none.
-std::string nearestWord(const std::string& word, const std::vector<std::string>& candidates);
+std::string nearestWord(const std::string& word, const std::vector<std::string>& candidates,
+                        int maxEdits = -1);
 
 }  // namespace turf

@@ -302,7 +302,7 @@ void writeReplayHeatmap(const fs::path& p, int W, int H, const std::vector<glm::
     writeHeatmap(p, W, H, heatmap, "ULP, GL against the oracle:",
                  {{kNotReplayed, "not grass"},
                   {heat(0), "0"},
-                  {heat(1), "1 (or +0 / -0)"},
+                  {heat(1), "1 (or 0: +0 / -0, NaNs)"},
                   {heat(2), "2-3"},
                   {heat(3), "4-15"},
                   {heat(4), "16-255"},

@@ -1,6 +1,7 @@
 #include "scene/effect_plan.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -83,26 +84,51 @@ std::string metres(float m) {
     return buf;
 }
 
-// The proxy's boundary edges (those of one triangle only) that have a
-// point inside the view: where the ground ends in the picture.
-std::size_t boundaryEdgesInView(const Mesh& proxy, const glm::mat4& vp) {
-    std::map<std::pair<std::uint32_t, std::uint32_t>, int> uses;
-    for (std::size_t t = 0; t < proxy.triangleCount(); ++t)
-        for (int k = 0; k < 3; ++k) {
-            const std::uint32_t a = proxy.indices[3 * t + k], b = proxy.indices[3 * t + (k + 1) % 3];
-            ++uses[{std::min(a, b), std::max(a, b)}];
-        }
-    auto inside = [&](glm::vec3 p) {
-        const glm::vec4 c = vp * glm::vec4(p, 1.0f);
-        return c.w > 0 && std::abs(c.x) < c.w && std::abs(c.y) < c.w && c.z > -c.w && c.z < c.w;
-    };
+// The soil's border vertices (a plane's or hills' grid: those on its
+// bounding rectangle), raised to the top of the blade layer, that lie in
+// view: where the ground ends in the picture. Linear in the vertices.
+std::size_t borderVerticesInView(const Mesh& soil, float layerHeight, const glm::mat4& vp) {
+    glm::vec2 lo(std::numeric_limits<float>::infinity()), hi(-std::numeric_limits<float>::infinity());
+    for (const glm::vec3& p : soil.positions)
+        lo = glm::min(lo, glm::vec2(p)), hi = glm::max(hi, glm::vec2(p));
     std::size_t n = 0;
-    for (const auto& [edge, count] : uses) {
-        if (count != 1) continue;
-        const glm::vec3 a = proxy.positions[edge.first], b = proxy.positions[edge.second];
-        n += inside(a) || inside(b) || inside(0.5f * (a + b));
+    for (const glm::vec3& p : soil.positions) {
+        if (!(p.x == lo.x || p.x == hi.x || p.y == lo.y || p.y == hi.y)) continue;
+        const glm::vec4 c = vp * glm::vec4(p.x, p.y, p.z + layerHeight, 1.0f);
+        n += c.w > 0 && std::abs(c.x) < c.w && std::abs(c.y) < c.w && c.z > -c.w && c.z < c.w;
     }
     return n;
+}
+
+// Whether every edge of the mesh is shared by exactly two triangles: only
+// then has it an inside (an open mesh, a roof or a post without its foot,
+// has none).
+bool closedMesh(const Mesh& m) {
+    // Vertices by position, to a millionth of the mesh's size: a sphere's
+    // seam and poles repeat a position under other indices (its sin and cos
+    // of 0 and 2 pi differ in the last bits), and a pole's triangles have an
+    // edge of length 0.
+    glm::vec3 lo(std::numeric_limits<float>::infinity()), hi(-std::numeric_limits<float>::infinity());
+    for (const glm::vec3& p : m.positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
+    const double cell = std::max(1e-30, 1e-6 * double(glm::length(hi - lo)));
+    std::map<std::array<long long, 3>, std::uint32_t> byPosition;
+    std::vector<std::uint32_t> same(m.positions.size());
+    for (std::size_t v = 0; v < m.positions.size(); ++v) {
+        const glm::vec3 q = m.positions[v] - lo;
+        const std::array<long long, 3> key = {std::llround(double(q.x) / cell),
+                                              std::llround(double(q.y) / cell),
+                                              std::llround(double(q.z) / cell)};
+        same[v] = byPosition.try_emplace(key, std::uint32_t(v)).first->second;
+    }
+    std::map<std::pair<std::uint32_t, std::uint32_t>, int> uses;
+    for (std::size_t t = 0; t < m.triangleCount(); ++t)
+        for (int k = 0; k < 3; ++k) {
+            const std::uint32_t a = same[m.indices[3 * t + k]], b = same[m.indices[3 * t + (k + 1) % 3]];
+            if (a != b) ++uses[{std::min(a, b), std::max(a, b)}];
+        }
+    for (const auto& [edge, count] : uses)
+        if (count != 2) return false;
+    return !uses.empty();
 }
 
 }  // namespace
@@ -128,7 +154,7 @@ std::vector<std::string> cameraWarnings(glm::vec3 eye, const SceneGeometry& geom
         }
     }
     for (std::size_t k = 0; k < geometry.occluders.size(); ++k)
-        if (insideClosedMesh(geometry.occluders[k], eye))
+        if (closedMesh(geometry.occluders[k]) && insideClosedMesh(geometry.occluders[k], eye))
             out.push_back("camera.position is inside occluders[" + std::to_string(k) +
                           "]: the frame shows its inside faces (a grey smear); move the camera out of it");
     return out;
@@ -417,7 +443,6 @@ void planSunAndCamera(const PlanInputs& in, EffectPlan& p) {
     auto& scene = in.scene;
     auto& geometry = in.geometry;
     auto& layerHeight = in.layerHeight;
-    auto& proxy = in.proxy;
     auto& vp = in.vp;
     const glm::vec3 sun = scene.sunDirection;
     if (!(sun.z > 0.0f))
@@ -431,13 +456,13 @@ void planSunAndCamera(const PlanInputs& in, EffectPlan& p) {
     // the world end, which nobody who left terrain.size out expects. A
     // scene that sets the size has chosen its field.
     if (scene.terrain.kind != "mesh" && !scene.terrain.sizeGiven)
-        if (const std::size_t edges = boundaryEdgesInView(proxy, vp); edges > 0) {
+        if (const std::size_t edges = borderVerticesInView(geometry.soil, layerHeight, vp); edges > 0) {
             char size[64];
             std::snprintf(size, sizeof size, "%g x %g m", double(scene.terrain.size[0]),
                           double(scene.terrain.size[1]));
             p.warnings.push_back(std::string("the default terrain (") + size + ") ends in view (" +
                                  std::to_string(edges) +
-                                 " of its edges): the background shows where the ground ends; set "
+                                 " of its border points): the background shows where the ground ends; set "
                                  "terrain.size (and terrain.resolution with it, about 8 cells a metre)");
         }
 }

@@ -9,6 +9,7 @@
 #include <tiny_obj_loader.h>
 
 #include "base/error.h"
+#include "base/files.h"
 #include "scene/mesh.h"
 
 namespace turf {
@@ -48,46 +49,69 @@ bool faceCorner(const std::string& tok) {
     return parts <= 3;
 }
 
+// The statements of the OBJ format, and tinyobjloader's own `t` and `vw`:
+// known, so accepted; those turf reads are checked.
+bool objStatement(const std::string& key) {
+    static const char* const known[] = {
+        "v",      "vn",         "vt",        "vp",     "f",        "l",        "p",    "o",
+        "g",      "s",          "usemtl",    "mtllib", "cstype",   "deg",      "bmat", "step",
+        "curv",   "curv2",      "surf",      "parm",   "trim",     "hole",     "scrv", "sp",
+        "end",    "con",        "mg",        "bevel",  "c_interp", "d_interp", "lod",  "usemap",
+        "maplib", "shadow_obj", "trace_obj", "ctech",  "stech",    "t",        "vw"};
+    for (const char* k : known)
+        if (key == k) return true;
+    return false;
+}
+
+// One line, `at` its file:line. A # starts a comment, except after a face,
+// line or point (tinyobjloader refuses it there: said here in words).
+void checkObjLine(const std::string& at, const std::string& line) {
+    std::istringstream ss(line.substr(0, line.find('#')));
+    std::string key, tok;
+    if (!(ss >> key)) return;
+    std::vector<std::string> args;
+    while (ss >> tok) args.push_back(tok);
+    const std::size_t n = args.size();
+    auto numbers = [&](std::size_t lo, std::size_t hi, const char* what) {
+        if (n < lo || n > hi) throw InputError(at, key, "has " + std::to_string(n) + " values; " + what);
+        for (const std::string& a : args)
+            if (!finiteNumber(a)) throw InputError(at, key, "\"" + a + "\" is not a finite number");
+    };
+    if (key == "v") {
+        numbers(3, n == 6 ? 6 : 4, "a vertex is x y z [w] or x y z r g b");
+    } else if (key == "vn") {
+        numbers(3, 3, "a normal is x y z");
+    } else if (key == "vt") {
+        numbers(1, 3, "a texture coordinate is u [v [w]]");
+    } else if (key == "f" || key == "l" || key == "p") {
+        if (line.find('#') != std::string::npos)
+            throw InputError(at, key, "has a comment after it; put the comment on a line of its own");
+        const std::size_t least = key == "f" ? 3 : key == "l" ? 2 : 1;
+        if (n < least)
+            throw InputError(
+                at, key, "has " + std::to_string(n) + " corners; needs at least " + std::to_string(least));
+        for (const std::string& a : args)
+            if (!faceCorner(a))
+                throw InputError(at, key, "\"" + a + "\" is not a vertex reference (v, v/t, v//n or v/t/n)");
+    } else if (!objStatement(key)) {
+        throw InputError(at, key, "is not an OBJ statement (v, vn, vt, f, l, p, o, g, s, usemtl, ...)");
+    }
+}
+
 // Every line checked before tinyobjloader reads the file, which takes
 // "nan" and "inf" as 0, a "v" with two coordinates, and any unknown line
-// without a word: each is refused here with its line number.
+// without a word: each is refused here with its line number. A line ends at
+// \n, \r\n or a lone \r, as tinyobjloader splits them.
 void checkObjLines(const std::filesystem::path& path) {
-    const std::string file = path.string();
-    std::ifstream in(path);
-    std::string line;
-    for (int no = 1; std::getline(in, line); ++no) {
-        const std::string at = file + ":" + std::to_string(no);
-        std::istringstream ss(line);
-        std::string key, tok;
-        if (!(ss >> key) || key[0] == '#') continue;
-        std::vector<std::string> args;
-        while (ss >> tok) args.push_back(tok);
-        const std::size_t n = args.size();
-        auto numbers = [&](std::size_t lo, std::size_t hi, const char* what) {
-            if (n < lo || n > hi) throw InputError(at, key, "has " + std::to_string(n) + " values; " + what);
-            for (const std::string& a : args)
-                if (!finiteNumber(a)) throw InputError(at, key, "\"" + a + "\" is not a finite number");
-        };
-        if (key == "v") {
-            numbers(3, n == 6 ? 6 : 4, "a vertex is x y z [w] or x y z r g b");
-        } else if (key == "vn") {
-            numbers(3, 3, "a normal is x y z");
-        } else if (key == "vt") {
-            numbers(1, 3, "a texture coordinate is u [v [w]]");
-        } else if (key == "f" || key == "l" || key == "p") {
-            const std::size_t least = key == "f" ? 3 : key == "l" ? 2 : 1;
-            if (n < least)
-                throw InputError(
-                    at, key,
-                    "has " + std::to_string(n) + " corners; needs at least " + std::to_string(least));
-            for (const std::string& a : args)
-                if (!faceCorner(a))
-                    throw InputError(at, key,
-                                     "\"" + a + "\" is not a vertex reference (v, v/t, v//n or v/t/n)");
-        } else if (key != "o" && key != "g" && key != "s" && key != "usemtl" && key != "mtllib") {
-            throw InputError(at, key,
-                             "is not an OBJ statement (v, vn, vt, f, l, p, o, g, s, usemtl, mtllib)");
-        }
+    const std::string file = path.string(), text = readFileBytes(path);
+    int no = 1;
+    std::size_t start = 0;
+    for (std::size_t i = 0; i <= text.size(); ++i) {
+        if (i < text.size() && text[i] != '\n' && text[i] != '\r') continue;
+        checkObjLine(file + ":" + std::to_string(no), text.substr(start, i - start));
+        if (i + 1 < text.size() && text[i] == '\r' && text[i + 1] == '\n') ++i;  // \r\n is one end
+        ++no;
+        start = i + 1;
     }
 }
 

@@ -12,8 +12,18 @@ cd "$1"
 part="${2:-all}"
 bad=0
 fail() { echo "FAIL: $*"; bad=1; }
-tracked() { git ls-files -- "$@" 2>/dev/null || find "$@" -type f | sed 's|^\./||'; }
+# The repository's files: git's list, else (no git) every file but .git and
+# build trees; never empty, or every check would pass by reading nothing.
+tracked() {
+  local files
+  files=$(git ls-files -- "$@" 2>/dev/null) ||
+    files=$(find "$@" \( -name .git -o -name 'build*' \) -prune -o -type f -print | sed 's|^\./||')
+  [ -n "$files" ] || { echo "FAIL: no files found under $*" >&2; exit 1; }
+  printf '%s\n' "$files"
+}
 folders="app bake base btf cluster gpu lab raster reference_images scene scripts shaders tests truth"
+all=$(tracked .)  # set -e: an empty list ends the test here, failed
+grep -qx "tests/docs_test.sh" <<< "$all" || { echo "FAIL: the file list does not hold this test"; exit 1; }
 
 if [ "$part" = all ] || [ "$part" = readmes ]; then
   for d in $folders; do
@@ -46,7 +56,6 @@ if [ "$part" = all ] || [ "$part" = sections ]; then
 fi
 
 if [ "$part" = all ] || [ "$part" = files ]; then
-  all=$(tracked .)
   roots=$(echo $folders docs cmake | sed 's/ /|/g')
   while IFS=: read -r file line path; do
     path="${path%.}"

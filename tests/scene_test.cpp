@@ -121,10 +121,19 @@ TEST(Obj, GarbageAndBadIndicesAreNamed) {
     EXPECT_EQ(errorOfObj("v 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"),
               at + "1: v: has 2 values; a vertex is x y z [w] or x y z r g b");
     EXPECT_EQ(errorOfObj("v 0 0 0\nv 1 0 0\nv 0 1 0\nhello world\nf 1 2 3\n"),
-              at + "4: hello: is not an OBJ statement (v, vn, vt, f, l, p, o, g, s, usemtl, mtllib)");
+              at + "4: hello: is not an OBJ statement (v, vn, vt, f, l, p, o, g, s, usemtl, ...)");
     EXPECT_EQ(errorOfObj("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 x\n"),
               at + "4: f: \"x\" is not a vertex reference (v, v/t, v//n or v/t/n)");
     EXPECT_EQ(errorOfObj("v 0 0 0\nv 1 0 0\nf 1 2\n"), at + "3: f: has 2 corners; needs at least 3");
+    EXPECT_EQ(errorOfObj("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3 # one\n"),
+              at + "4: f: has a comment after it; put the comment on a line of its own");
+    // Windows (\r\n) and old Mac (\r) line ends, the format's other
+    // statements, a comment after a vertex: all read.
+    EXPECT_EQ(errorOfObj("v 0 0 0\r\nv 1 0 0\r\nv 0 1 0\r\nf 1 2 3\r\n"), "");
+    EXPECT_EQ(errorOfObj("v 0 0 0\rv 1 0 0\rv 0 1 0\rf 1 2 3\r"), "");
+    EXPECT_EQ(errorOfObj("v 0 0 0 # origin\nv 1 0 0\nv 0 1 0\nvp 0.5 0.5\ncstype bezier\nf -3 -2 -1\n"), "");
+    EXPECT_EQ(errorOfObj("v 0 0 0\r\nv 1 0\r\n"),
+              at + "2: v: has 2 values; a vertex is x y z [w] or x y z r g b");
     // What an OBJ exporter writes is accepted: comments, groups, materials,
     // v//n corners, colours after a vertex, quads.
     EXPECT_EQ(errorOfObj("# made by hand\nmtllib m.mtl\no box\nv 0 0 0 1 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n"
@@ -181,6 +190,20 @@ TEST(EffectPlan, CamerasTheMethodCannotServeAreWarnedOf) {
     EXPECT_NE(warningsAt("[2, 2, 1.5]").find("inside occluders[0]"), std::string::npos);
     EXPECT_NE(warningsAt("[-2, 2, 0.3]").find("inside occluders[1]"), std::string::npos);
     EXPECT_EQ(warningsAt("[2, 2, 2.2]"), "") << "just above the sphere";
+    // An open mesh has no inside: the post without its foot, the camera in
+    // it, gets no warning.
+    {
+        const Scene open = sceneFromJsonText(
+            R"({"camera": {"position": [1, 1, 0.9], "look_at": [0, 0, 0.5]},
+                "terrain": {"kind": "plane", "size": [8, 8]},
+                "occluders": [{"kind": "mesh", "path": ")" +
+                (test::sourceDir() / "tests" / "scenes" / "post.obj").string() +
+                R"(", "translate": [1, 1, 0.5]}]})",
+            "s.json", ".");
+        const Frame f = prepareFrame(open, loadAsset(test::sourceDir() / "tests" / "data" / "small.btf"));
+        for (const std::string& w : f.effects.warnings)
+            EXPECT_EQ(w.find("inside occluders"), std::string::npos) << w;
+    }
     // Inside the blade layer and grazing it: measured from the soil below.
     const Scene s = sceneFromJsonText(R"({"camera": {"position": [0, -3, 1], "look_at": [0, 0, 0]},
                                           "terrain": {"kind": "plane"}})",

@@ -82,9 +82,11 @@ inline std::vector<std::string> allScenes() {
     return names;
 }
 
-// The same float bits, signed zeros included; any NaN equals any NaN (the
+// The same float bits, signed zeros included; any NaN equals any NaN: for
+// the oracle against itself (the wide stage, thread counts), where the
 // compiler may commute the operands of + and *, which picks another NaN's
-// sign and payload: not part of the promise, as base/ulp.h counts it).
+// sign and payload. Parity against a GPU counts such a pair as differing
+// bits (base/ulp.h bitsDiffer) that GLSL's precision allows.
 inline bool sameBits(float a, float b) {
     return std::bit_cast<std::uint32_t>(a) == std::bit_cast<std::uint32_t>(b) ||
            (std::isnan(a) && std::isnan(b));

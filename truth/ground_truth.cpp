@@ -262,8 +262,10 @@ FieldPlan planField(const TileMesh& tile, const TerrainSurface& surface, const F
     plan.tilesOverTerrain = std::uint64_t(std::min(overX.count() * overY.count(), 0x1p63));
     // The tiles examined: those over the terrain, and with culling only
     // those under the frustum's footprint in the blade layer's slab, grown
-    // by two boxes of the cull test below (a box that no single plane of
-    // the frustum puts wholly outside lies within its own size of it).
+    // by two boxes of the cull test below. Every tile box that meets the
+    // frustum is among them; a box the per-plane test keeps though it
+    // misses the frustum (near its edges) may not be, which plants fewer
+    // unseen tiles than before and changes no visible blade.
     glm::dvec2 from(lo), to(hi);
     if (cull) {
         glm::dvec2 flo, fhi;
