@@ -105,6 +105,12 @@ struct BenchRun {
     const BtfAsset& asset;
     nlohmann::json& j;
     std::vector<Row>& rows;
+    void benchOracleAndLlvmpipe() const;
+    void benchAutoSkips() const;
+    void benchShadows() const;
+    void benchKnobs() const;
+    void benchFloor() const;
+    void benchBakeAndCompression() const;
 };
 
 // 1. The oracle and llvmpipe on the default scene, interleaved: each
@@ -114,11 +120,7 @@ struct BenchRun {
 //    llvmpipe (LP_NUM_THREADS=2), so that the machine's drift falls on
 //    all four alike. Each ratio is the median of the rounds' own ratios,
 //    with its interquartile range.
-void benchOracleAndLlvmpipe(const BenchRun& run) {
-    auto& quick = run.quick;
-    auto& asset = run.asset;
-    auto& j = run.j;
-    auto& rows = run.rows;
+void BenchRun::benchOracleAndLlvmpipe() const {
     std::vector<std::pair<int, int>> sizes = {{640, 480}};
     if (!quick) sizes.push_back({1920, 1080});
     const int rounds = quick ? 3 : 9;
@@ -206,10 +208,7 @@ void benchOracleAndLlvmpipe(const BenchRun& run) {
 //     interquartile ranges. A skip changes no bit of the colour
 //     (Auto.NeverChangesTheColourOfAnyTestScene), so this is its whole
 //     effect.
-void benchAutoSkips(const BenchRun& run) {
-    auto& reps = run.reps;
-    auto& j = run.j;
-    auto& rows = run.rows;
+void BenchRun::benchAutoSkips() const {
     const int skipReps = std::max(reps, 9);
     for (const char* name : {"flat_top", "grazing", "walking_height", "occluders", "ball_close_up", "crest",
                              "hillside_low_sun"}) {
@@ -255,11 +254,7 @@ void benchAutoSkips(const BenchRun& run) {
 //     pass alone as a fraction of the frame, and the frame with shadows
 //     on against off (pass and lookups together), interleaved, on the
 //     CPU oracle and on GL.
-void benchShadows(const BenchRun& run) {
-    auto& reps = run.reps;
-    auto& asset = run.asset;
-    auto& j = run.j;
-    auto& rows = run.rows;
+void BenchRun::benchShadows() const {
     Scene s = defaultScene();
     s.camera.width = 640;
     s.camera.height = 480;
@@ -317,12 +312,7 @@ void benchShadows(const BenchRun& run) {
 //     the default scene at 640 x 480: each against the paper's frame,
 //     interleaved (ABAB...), medians with their interquartile ranges,
 //     on the CPU oracle and on GL.
-void benchKnobs(const BenchRun& run) {
-    auto& quick = run.quick;
-    auto& reps = run.reps;
-    auto& asset = run.asset;
-    auto& j = run.j;
-    auto& rows = run.rows;
+void BenchRun::benchKnobs() const {
     Scene base = defaultScene();
     base.camera.width = 640;
     base.camera.height = 480;
@@ -387,12 +377,7 @@ void benchKnobs(const BenchRun& run) {
 
 // 2. The oracle against the arithmetic floor: renders and floor loops
 //    interleaved (ABAB...), the ratio of the two medians.
-void benchFloor(const BenchRun& run) {
-    auto& quick = run.quick;
-    auto& reps = run.reps;
-    auto& asset = run.asset;
-    auto& j = run.j;
-    auto& rows = run.rows;
+void BenchRun::benchFloor() const {
     Frame f = benchFrame(asset, 640, 480);
     raster::renderCpu(f);  // warm
     std::vector<double> products, floors;
@@ -413,10 +398,7 @@ void benchFloor(const BenchRun& run) {
 }
 
 // 3. Bake throughput against a bare Embree loop over the same tile.
-void benchBakeAndCompression(const BenchRun& run) {
-    auto& quick = run.quick;
-    auto& j = run.j;
-    auto& rows = run.rows;
+void BenchRun::benchBakeAndCompression() const {
     BakeConfig c = presetConfig(quick ? "test" : "demo");
     c.storeImages = true;
     BakeStats stats;
@@ -492,12 +474,12 @@ int runBench(bool quick, const std::string& jsonPath) {
     BtfAsset asset = loadGrassAsset("preset:" + preset);
 
     const BenchRun run{quick, reps, asset, j, rows};
-    benchOracleAndLlvmpipe(run);
-    benchAutoSkips(run);
-    benchShadows(run);
-    benchKnobs(run);
-    benchFloor(run);
-    benchBakeAndCompression(run);
+    run.benchOracleAndLlvmpipe();
+    run.benchAutoSkips();
+    run.benchShadows();
+    run.benchKnobs();
+    run.benchFloor();
+    run.benchBakeAndCompression();
 
     // The table: each column as wide as its widest cell (the GL row's renderer
     // string is as long as the driver makes it), two spaces between columns,

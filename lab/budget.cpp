@@ -321,21 +321,14 @@ struct BudgetRun {
     const BakeConfig &bakeA, &bakeB;
     const BtfAsset &assetA, &assetB, &fullA, &fullB;
     int all, truthSpp, tileSamples;
+    SceneBudget budgetScene(const std::string& name) const;
+    void writeBudgetReport(const std::vector<SceneBudget>& rows) const;
 };
 
 // One scene's budget: its renders, tile truths and truths, each twice, the
 // chain's terms with their noise, the knobs, the silhouettes and the axis
 // profiles.
-SceneBudget budgetScene(const BudgetRun& run, const std::string& name) {
-    auto& sceneByName = run.sceneByName;
-    auto& bakeA = run.bakeA;
-    auto& assetA = run.assetA;
-    auto& assetB = run.assetB;
-    auto& fullA = run.fullA;
-    auto& fullB = run.fullB;
-    auto& all = run.all;
-    auto& truthSpp = run.truthSpp;
-    auto& tileSamples = run.tileSamples;
+SceneBudget BudgetRun::budgetScene(const std::string& name) const {
     const auto t0 = Clock::now();
     Scene s = sceneByName.at(name);
     s.grass.layerHeight = -1;  // the layer of the budget's bake
@@ -496,11 +489,7 @@ void writeBudgetData(const std::vector<SceneBudget>& rows, const fs::path& dir) 
 }
 
 // budget.md: the tables, what each term means, the knobs, the tile axes.
-void writeBudgetReport(const BudgetRun& run, const std::vector<SceneBudget>& rows) {
-    auto& opt = run.opt;
-    auto& bakeA = run.bakeA;
-    auto& truthSpp = run.truthSpp;
-    auto& tileSamples = run.tileSamples;
+void BudgetRun::writeBudgetReport(const std::vector<SceneBudget>& rows) const {
     std::ostringstream md;
     md << "# The error budget\n\n"
        << "Written by `turf budget" << (opt.quick ? " --quick" : "")
@@ -629,10 +618,10 @@ int runBudget(const BudgetOptions& opt) {
     std::vector<SceneBudget> rows;
     const BudgetRun run{opt,   sceneByName, bakeA, bakeB,    assetA,     assetB,
                         fullA, fullB,       all,   truthSpp, tileSamples};
-    for (const std::string& name : scenes) rows.push_back(budgetScene(run, name));
+    for (const std::string& name : scenes) rows.push_back(run.budgetScene(name));
 
     writeBudgetData(rows, opt.dir);
-    writeBudgetReport(run, rows);
+    run.writeBudgetReport(rows);
     std::printf("budget: %.0f s; wrote %s (budget.md, budget.csv, budget_knobs.csv, budget.png)\n",
                 std::chrono::duration<double>(Clock::now() - started).count(), opt.dir.c_str());
     return 0;

@@ -223,6 +223,8 @@ int shownImage(const BtfAsset& a) {
 
 // What every section of the walk-through reads: the output folder, the
 // bake, its asset, the frame, the page the sections go into.
+struct Rendered;
+
 struct Walk {
     const fs::path& dir;
     const BakeConfig& cfg;
@@ -231,6 +233,14 @@ struct Walk {
     Page& page;
     int nV, nL;
     int truthSpp;
+    void explainTile() const;
+    void explainAcquisition() const;
+    void explainYcbcr() const;
+    void explainSpectrum() const;
+    void explainReconstruction() const;
+    void explainDirectionsAndPixel(const Rendered& r) const;
+    void explainDepth(const Rendered& r) const;
+    void explainFrame(const Rendered& r) const;
 };
 
 // The oracle's render of the frame, and the grass pixel the trace follows.
@@ -240,12 +250,7 @@ struct Rendered {
 };
 
 // Section: the tile (§3.1, Figure 2).
-void explainTile(const Walk& walk) {
-    auto& dir = walk.dir;
-    auto& cfg = walk.cfg;
-    auto& a = walk.a;
-    auto& page = walk.page;
-    auto& nV = walk.nV;
+void Walk::explainTile() const {
     int oblique = 0;
     for (int v = 0; v < nV; ++v)
         if (a.views.directions[v].z < 0.55f) {
@@ -264,12 +269,7 @@ void explainTile(const Walk& walk) {
 }
 
 // Section: the acquisition, images over views and lights, and the depth maps (§3.1).
-void explainAcquisition(const Walk& walk) {
-    auto& dir = walk.dir;
-    auto& a = walk.a;
-    auto& page = walk.page;
-    auto& nV = walk.nV;
-    auto& nL = walk.nL;
+void Walk::explainAcquisition() const {
     std::vector<int> views, lights;
     for (std::size_t r = 0, base = 0; r < a.views.rings.size(); base += a.views.rings[r].count, ++r)
         views.push_back(int(base));
@@ -317,10 +317,7 @@ void explainAcquisition(const Walk& walk) {
 }
 
 // Section: one image in YCbCr (§3.2).
-void explainYcbcr(const Walk& walk) {
-    auto& dir = walk.dir;
-    auto& a = walk.a;
-    auto& page = walk.page;
+void Walk::explainYcbcr() const {
     const int m = shownImage(a);
     Rgb rgb = btfImage(a, m);
     std::vector<float> ch[3];
@@ -340,10 +337,7 @@ void explainYcbcr(const Walk& walk) {
 }
 
 // Section: the PCA spectrum and the first eigen-textures (§3.2).
-void explainSpectrum(const Walk& walk) {
-    auto& dir = walk.dir;
-    auto& a = walk.a;
-    auto& page = walk.page;
+void Walk::explainSpectrum() const {
     std::string eig;
     for (int k = 0; k < std::min(4, a.channels[0].count); ++k) {
         std::string name = "eigen" + std::to_string(k) + ".png";
@@ -364,10 +358,7 @@ void explainSpectrum(const Walk& walk) {
 }
 
 // Section: reconstructions with the luminance counts the asset has (§3.2, eq. 4).
-void explainReconstruction(const Walk& walk) {
-    auto& dir = walk.dir;
-    auto& a = walk.a;
-    auto& page = walk.page;
+void Walk::explainReconstruction() const {
     const int m = shownImage(a);
     Rgb orig = btfImage(a, m);
     save(dir, "original.png", orig, 3.0f);
@@ -406,10 +397,7 @@ void explainReconstruction(const Walk& walk) {
 }
 
 // Sections: the directions step on the traced pixel, and that pixel through every step (§3.3, eq. 5).
-void explainDirectionsAndPixel(const Walk& walk, const Rendered& r) {
-    auto& a = walk.a;
-    auto& frame = walk.frame;
-    auto& page = walk.page;
+void Walk::explainDirectionsAndPixel(const Rendered& r) const {
     auto& out = r.out;
     auto& H = r.H;
     auto& px = r.px;
@@ -433,10 +421,7 @@ void explainDirectionsAndPixel(const Walk& walk, const Rendered& r) {
 }
 
 // Section: silhouettes and the depth offset (§3.3).
-void explainDepth(const Walk& walk, const Rendered& r) {
-    auto& dir = walk.dir;
-    auto& frame = walk.frame;
-    auto& page = walk.page;
+void Walk::explainDepth(const Rendered& r) const {
     auto& out = r.out;
     auto& W = r.W;
     auto& H = r.H;
@@ -486,12 +471,7 @@ void explainDepth(const Walk& walk, const Rendered& r) {
 }
 
 // Sections: external occlusion, shadows, and the frame beside its ground truth (§3.3, §4).
-void explainFrame(const Walk& walk, const Rendered& r) {
-    auto& dir = walk.dir;
-    auto& cfg = walk.cfg;
-    auto& frame = walk.frame;
-    auto& page = walk.page;
-    auto& truthSpp = walk.truthSpp;
+void Walk::explainFrame(const Rendered& r) const {
     auto& out = r.out;
     auto& W = r.W;
     auto& H = r.H;
@@ -630,11 +610,11 @@ int runExplain(const std::string& scenePath, const std::string& preset, const fs
     Page page;
 
     const Walk walk{dir, cfg, a, frame, page, nV, nL, truthSpp};
-    explainTile(walk);
-    explainAcquisition(walk);
-    explainYcbcr(walk);
-    explainSpectrum(walk);
-    explainReconstruction(walk);
+    walk.explainTile();
+    walk.explainAcquisition();
+    walk.explainYcbcr();
+    walk.explainSpectrum();
+    walk.explainReconstruction();
     // The frame, rendered once by the oracle, and a grass pixel to trace.
     raster::RenderOptions opt;
     opt.captureGrass = true;
@@ -647,9 +627,9 @@ int runExplain(const std::string& scenePath, const std::string& preset, const fs
             if (out.coverage.draw[out.fb.index(x, H - 1 - y)] == raster::grassDrawIndex(frame))
                 px = x, py = y;
     const Rendered r{out, W, H, px, py};
-    explainDirectionsAndPixel(walk, r);
-    explainDepth(walk, r);
-    explainFrame(walk, r);
+    walk.explainDirectionsAndPixel(r);
+    walk.explainDepth(r);
+    walk.explainFrame(r);
 
     std::string html = R"(<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8"><title>turf: the algorithm, step by step</title>

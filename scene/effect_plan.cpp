@@ -201,19 +201,19 @@ struct PlanInputs {
     const Effects& byDefault;
     const glm::mat4& vp;
     const std::vector<std::size_t>& inViewTriangles;
+    void planSilhouettes(EffectPlan& p) const;
+    void planExternalOcclusion(EffectPlan& p) const;
+    void planTilesAndColour(EffectPlan& p) const;
+    void planShadowMap(EffectPlan& p) const;
+    void planGrassShadows(EffectPlan& p) const;
+    void planSelfShadows(EffectPlan& p) const;
+    void planSunAndCamera(EffectPlan& p) const;
 };
 
 // Silhouettes: with them off every fragment is kept. With them on a
 // fragment is discarded only where its ray leaves the layer or meets the
 // sentinel, so off changes nothing where no triangle in view can do either.
-void planSilhouettes(const PlanInputs& in, EffectPlan& p) {
-    auto& scene = in.scene;
-    auto& layerHeight = in.layerHeight;
-    auto& btf = in.btf;
-    auto& proxy = in.proxy;
-    auto& fx = in.fx;
-    auto& byDefault = in.byDefault;
-    auto& inViewTriangles = in.inViewTriangles;
+void PlanInputs::planSilhouettes(EffectPlan& p) const {
     if (fx.silhouettes == Toggle::Auto) {
         const std::size_t inView = inViewTriangles.size();
         std::size_t mayExit = 0;
@@ -244,13 +244,7 @@ void planSilhouettes(const PlanInputs& in, EffectPlan& p) {
 // itself on screen — and no grass lies within the largest offset of the
 // far plane. A graph over a rectangle (plane, hills) overlaps itself
 // only where a triangle in view faces away from the eye.
-void planExternalOcclusion(const PlanInputs& in, EffectPlan& p) {
-    auto& scene = in.scene;
-    auto& btf = in.btf;
-    auto& proxy = in.proxy;
-    auto& fx = in.fx;
-    auto& byDefault = in.byDefault;
-    auto& inViewTriangles = in.inViewTriangles;
+void PlanInputs::planExternalOcclusion(EffectPlan& p) const {
     if (fx.externalOcclusion == Toggle::Auto) {
         std::string why;
         if (!scene.occluders.empty()) {
@@ -292,10 +286,7 @@ void planExternalOcclusion(const PlanInputs& in, EffectPlan& p) {
 }
 
 // Seam blending, chroma, level of detail and the pyramid.
-void planTilesAndColour(const PlanInputs& in, EffectPlan& p) {
-    auto& btf = in.btf;
-    auto& fx = in.fx;
-    auto& byDefault = in.byDefault;
+void PlanInputs::planTilesAndColour(EffectPlan& p) const {
     if (fx.seamBlending == Toggle::Auto) {
         p.seamBlending = true;
         p.reasons.push_back("seam blending: on (auto: tiles repeat across the terrain)");
@@ -338,14 +329,7 @@ void planTilesAndColour(const PlanInputs& in, EffectPlan& p) {
 // reach and the largest bias) reaches the view. The soil casts only
 // where it can shadow itself (terrainMayShadowItself), with shadows on
 // or auto alike, since otherwise it darkens nothing.
-void planShadowMap(const PlanInputs& in, EffectPlan& p) {
-    auto& scene = in.scene;
-    auto& geometry = in.geometry;
-    auto& btf = in.btf;
-    auto& fx = in.fx;
-    auto& byDefault = in.byDefault;
-    auto& vp = in.vp;
-    auto& inViewTriangles = in.inViewTriangles;
+void PlanInputs::planShadowMap(EffectPlan& p) const {
     const glm::vec3 sun = scene.sunDirection;
     p.terrainCastsShadows = terrainMayShadowItself(geometry.soil, sun);
     if (fx.shadows == Toggle::Auto) {
@@ -392,12 +376,7 @@ void planShadowMap(const PlanInputs& in, EffectPlan& p) {
 // Grass shadows on occluders, the same toggle: off is the same bits where
 // no occluder in view reaches into the blade layer (bladeTransmittance
 // is 1 above it; a millimetre of margin for the interpolated height).
-void planGrassShadows(const PlanInputs& in, EffectPlan& p) {
-    auto& geometry = in.geometry;
-    auto& layerHeight = in.layerHeight;
-    auto& fx = in.fx;
-    auto& byDefault = in.byDefault;
-    auto& vp = in.vp;
+void PlanInputs::planGrassShadows(EffectPlan& p) const {
     if (fx.shadows == Toggle::Auto) {
         std::size_t inLayer = 0, inView = 0;
         for (const Mesh& o : geometry.occluders) {
@@ -422,10 +401,7 @@ void planGrassShadows(const PlanInputs& in, EffectPlan& p) {
 // Self-shadowing at run time (the paper's §5): for a BTF baked without
 // the blades' shadows. It changes the picture, so auto follows the
 // asset: on exactly when the bake left the shadows out.
-void planSelfShadows(const PlanInputs& in, EffectPlan& p) {
-    auto& btf = in.btf;
-    auto& fx = in.fx;
-    auto& byDefault = in.byDefault;
+void PlanInputs::planSelfShadows(EffectPlan& p) const {
     if (fx.selfShadows == Toggle::Auto) {
         p.selfShadows = !btf.bakedShadows;
         p.reasons.push_back(std::string("self-shadows at run time: ") + onOff(p.selfShadows) +
@@ -439,11 +415,7 @@ void planSelfShadows(const PlanInputs& in, EffectPlan& p) {
 
 // A sun below the world horizon is a sunset: no direct sun where the
 // ground faces away from it (sunAboveHorizon), the sky everywhere.
-void planSunAndCamera(const PlanInputs& in, EffectPlan& p) {
-    auto& scene = in.scene;
-    auto& geometry = in.geometry;
-    auto& layerHeight = in.layerHeight;
-    auto& vp = in.vp;
+void PlanInputs::planSunAndCamera(EffectPlan& p) const {
     const glm::vec3 sun = scene.sunDirection;
     if (!(sun.z > 0.0f))
         p.reasons.push_back(
@@ -487,13 +459,13 @@ EffectPlan planEffects(const Scene& scene, const SceneGeometry& geometry, float 
     }
 
     const PlanInputs in{scene, geometry, layerHeight, btf, proxy, fx, byDefault, vp, inViewTriangles};
-    planSilhouettes(in, p);
-    planExternalOcclusion(in, p);
-    planTilesAndColour(in, p);
-    planShadowMap(in, p);
-    planGrassShadows(in, p);
-    planSelfShadows(in, p);
-    planSunAndCamera(in, p);
+    in.planSilhouettes(p);
+    in.planExternalOcclusion(p);
+    in.planTilesAndColour(p);
+    in.planShadowMap(p);
+    in.planGrassShadows(p);
+    in.planSelfShadows(p);
+    in.planSunAndCamera(p);
     return p;
 }
 
