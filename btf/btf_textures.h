@@ -1,5 +1,5 @@
 // The asset packed into the textures the grass shader reads (layouts in
-// shaders/grass.glsl). The one packer: the CPU oracle samples these arrays
+// shaders/interface.glsl, TURF_GRASS_TEXTURES). The one packer: the CPU oracle samples these arrays
 // and the GL back end uploads them unchanged, so both see the same bits.
 #pragma once
 

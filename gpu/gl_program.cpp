@@ -12,33 +12,61 @@ std::string readShaderFile(const std::string& name) {
     throw std::runtime_error("shader file not embedded: " + name);
 }
 
+// A manifest's files (shaders/grass_stage.glsl): its `#include "shaders/X"`
+// lines, expanded in order, for GL, which has no #include; a file without
+// them stands for itself. A manifest holds nothing but includes and comments.
+std::vector<std::string> shaderFiles(const std::string& name) {
+    const std::string text = readShaderFile(name);
+    const std::string tag = "#include \"shaders/";
+    if (text.find(tag) == std::string::npos) return {name};
+    std::vector<std::string> files;
+    std::size_t at = 0;
+    while (at < text.size()) {
+        std::size_t end = text.find('\n', at);
+        if (end == std::string::npos) end = text.size();
+        const std::string line = text.substr(at, end - at);
+        at = end + 1;
+        if (line.empty() || line.rfind("//", 0) == 0) continue;
+        if (line.rfind(tag, 0) != 0 || line.back() != '"')
+            throw std::runtime_error("shader manifest " + name + ": not an #include line: " + line);
+        for (const std::string& f : shaderFiles(line.substr(tag.size(), line.size() - tag.size() - 1)))
+            files.push_back(f);
+    }
+    return files;
+}
+
 std::vector<ShaderStage> programStages(Program program) {
-    const std::vector<std::string> grass = {"lanes.glsl", "interface.glsl", "btf_common.glsl", "sun.glsl",
-                                            "grass.glsl"};
-    auto with = [](std::vector<std::string> v, std::initializer_list<std::string> more) {
-        v.insert(v.end(), more);
+    auto files = [](std::initializer_list<std::string> names) {
+        std::vector<std::string> v;
+        for (const std::string& n : names)
+            for (const std::string& f : shaderFiles(n)) v.push_back(f);
+        return v;
+    };
+    // The grass stage after its prerequisites (the order: grass_stage.glsl).
+    const auto grass = [&](std::initializer_list<std::string> more) {
+        std::vector<std::string> v =
+            files({"lanes.glsl", "interface.glsl", "btf_common.glsl", "grass_stage.glsl"});
+        for (const std::string& f : files(more)) v.push_back(f);
         return v;
     };
     switch (program) {
         case Program::Grass:
-            return {{GL_VERTEX_SHADER, with(grass, {"grass.vert"})},
-                    {GL_FRAGMENT_SHADER, with(grass, {"grass_samplers.glsl", "grass.frag"})}};
+            return {{GL_VERTEX_SHADER, grass({"grass.vert"})},
+                    {GL_FRAGMENT_SHADER, grass({"grass_samplers.glsl", "grass.frag"})}};
         case Program::GrassReplay:
             return {{GL_VERTEX_SHADER, {"replay.vert"}},
-                    {GL_FRAGMENT_SHADER, with(grass, {"grass_samplers.glsl", "replay.frag"})}};
+                    {GL_FRAGMENT_SHADER, grass({"grass_samplers.glsl", "replay.frag"})}};
         case Program::GrassReplaySteps:
             return {{GL_VERTEX_SHADER, {"replay.vert"}},
-                    {GL_FRAGMENT_SHADER, with(grass, {"grass_samplers.glsl", "replay_steps.frag"})}};
+                    {GL_FRAGMENT_SHADER, grass({"grass_samplers.glsl", "replay_steps.frag"})}};
         case Program::ShadowCaster:
             return {{GL_VERTEX_SHADER, {"lanes.glsl", "btf_common.glsl", "sun.glsl", "shadow.vert"}},
                     {GL_FRAGMENT_SHADER, {"shadow.frag"}}};
         case Program::Lambert:
             break;
     }
-    const std::vector<std::string> lambert = {"lanes.glsl", "interface.glsl", "btf_common.glsl",
-                                              "sun.glsl",   "grass.glsl",     "lambert.glsl"};
-    return {{GL_VERTEX_SHADER, with(lambert, {"lambert.vert"})},
-            {GL_FRAGMENT_SHADER, with(lambert, {"lambert.frag"})}};
+    return {{GL_VERTEX_SHADER, grass({"lambert.glsl", "lambert.vert"})},
+            {GL_FRAGMENT_SHADER, grass({"lambert.glsl", "lambert.frag"})}};
 }
 
 std::string stageSource(const ShaderStage& stage, const std::string& defines) {

@@ -24,6 +24,10 @@ struct ShaderStage {
     std::vector<std::string> files;
 };
 
+// The files a manifest of shaders/ lists (shaders/grass_stage.glsl), in
+// order; a file that is not a manifest stands for itself.
+std::vector<std::string> shaderFiles(const std::string& name);
+
 // The stages of turf's programs: the files of shaders/ in dependency order,
 // then the wrapper with main() from gpu/glsl/. The one list, used by the
 // renderer and by the tests that compile every stage offline.

@@ -6,6 +6,7 @@
 #include <iterator>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 #include <glm/gtc/type_ptr.hpp>
 
@@ -113,14 +114,20 @@ void setLambertUniforms(GLuint p, const LambertUniforms& u) {
 #undef TURF_SET_LAMBERT
 }
 
-// The grass program's samplers, unit i for kSamplers[i]; the shadow map,
-// drawn per frame, takes the unit after them.
-const char* kSamplers[] = {"u_viewTopology", "u_viewPoints", "u_lightTopology", "u_lightPoints",
-                           "u_mean",         "u_eigenY",     "u_eigenCb",       "u_eigenCr",
-                           "u_weightsY",     "u_weightsCb",  "u_weightsCr",     "u_depthMaps",
-                           "u_skyMaps"};
-constexpr int kSamplerCount = int(std::size(kSamplers));
-constexpr int kShadowUnit = kSamplerCount;  // 13
+// The grass program's textures, unit i for kGrassTextures[i], from the one
+// list (TURF_GRASS_TEXTURES); the last, the shadow map, is drawn per frame,
+// the others are the BTF's (textures[i]).
+struct GrassTextureUnit {
+    const char* uniform;
+    GLenum target;
+};
+#define TURF_TEXTURE_UNIT(type, name) \
+    {"u_textures." #name,             \
+     std::string_view(#type) == "sampler3D" ? GLenum(GL_TEXTURE_3D) : GLenum(GL_TEXTURE_2D)},
+const GrassTextureUnit kGrassTextures[] = {TURF_GRASS_TEXTURES(TURF_TEXTURE_UNIT)};
+#undef TURF_TEXTURE_UNIT
+constexpr int kSamplerCount = int(std::size(kGrassTextures)) - 1;  // the BTF's
+constexpr int kShadowUnit = kSamplerCount;
 
 }  // namespace
 
@@ -144,7 +151,7 @@ struct GlRenderer::Impl {
     // The grass program twice: writing gl_FragDepth (depth offset on) or not,
     // so that a scene without occluders keeps early depth rejection.
     GLuint grassProgram = 0, grassDepthProgram = 0, lambertProgram = 0, casterProgram = 0;
-    std::vector<GLuint> textures;  // in kSamplers order
+    std::vector<GLuint> textures;  // in kGrassTextures order, less the shadow map
     GpuMesh proxy, soil;
     std::vector<GpuMesh> occluders;
     // The sun's shadow map: an R32F target of frame.shadow.size, or a 1 x 1
@@ -232,16 +239,11 @@ struct GlRenderer::Impl {
     }
 
     void bindGrassTextures(GLuint prog) {
-        for (int i = 0; i < kSamplerCount; ++i) {
+        for (int i = 0; i <= kShadowUnit; ++i) {
             glActiveTexture(GL_TEXTURE0 + i);
-            GLenum target =
-                (i == 5 || i == 6 || i == 7 || i == 11 || i == 12) ? GL_TEXTURE_3D : GL_TEXTURE_2D;
-            glBindTexture(target, textures[i]);
-            glProgramUniform1i(prog, loc(prog, kSamplers[i]), i);
+            glBindTexture(kGrassTextures[i].target, i == kShadowUnit ? shadowTexture() : textures[i]);
+            glProgramUniform1i(prog, loc(prog, kGrassTextures[i].uniform), i);
         }
-        glActiveTexture(GL_TEXTURE0 + kShadowUnit);
-        glBindTexture(GL_TEXTURE_2D, shadowTexture());
-        glProgramUniform1i(prog, loc(prog, "u_shadowMap"), kShadowUnit);
     }
 };
 
@@ -252,7 +254,12 @@ GlRenderer::GlRenderer(const Frame& f) : impl_(std::make_unique<Impl>()) {
     m.grassDepthProgram = buildProgram(programStages(Program::Grass), "#define TURF_WRITES_DEPTH 1\n");
     m.lambertProgram = buildProgram(programStages(Program::Lambert));
     m.casterProgram = buildProgram(programStages(Program::ShadowCaster));
-    for (const ReplayTexture& t : grassTextures(f)) m.textures.push_back(uploadTexture(t.spec));
+    for (const ReplayTexture& t : grassTextures(f)) {
+        // The replay's list and the unit list must agree, texture for texture.
+        if (t.sampler != kGrassTextures[m.textures.size()].uniform)
+            throw std::logic_error("grass textures out of TURF_GRASS_TEXTURES order: " + t.sampler);
+        m.textures.push_back(uploadTexture(t.spec));
+    }
     const float one = 1.0f;
     m.noShadow = texture(GL_TEXTURE_2D, GL_R32F, GL_RED, GL_FLOAT, 1, 1, 1, &one);
     m.proxy = upload(f.geometry.proxy, MeshKind::Grass);

@@ -61,28 +61,29 @@ ReplayUniform field(const char* name, const char* type, int v) {
 std::vector<ReplayTexture> grassTextures(const Frame& f) {
     const BtfTextures& t = f.btf;
     std::vector<ReplayTexture> v = {
-        texture("u_viewTopology", GL_TEXTURE_2D, GL_RGBA32I, GL_RGBA_INTEGER, GL_INT, t.views.width,
+        texture("u_textures.viewTopology", GL_TEXTURE_2D, GL_RGBA32I, GL_RGBA_INTEGER, GL_INT, t.views.width,
                 t.views.topologyRows, 1, t.views.topology),
-        texture("u_viewPoints", GL_TEXTURE_2D, GL_RGBA32F, GL_RGBA, GL_FLOAT, t.views.width,
+        texture("u_textures.viewPoints", GL_TEXTURE_2D, GL_RGBA32F, GL_RGBA, GL_FLOAT, t.views.width,
                 t.views.pointRows, 1, t.views.points),
-        texture("u_lightTopology", GL_TEXTURE_2D, GL_RGBA32I, GL_RGBA_INTEGER, GL_INT, t.lights.width,
-                t.lights.topologyRows, 1, t.lights.topology),
-        texture("u_lightPoints", GL_TEXTURE_2D, GL_RGBA32F, GL_RGBA, GL_FLOAT, t.lights.width,
+        texture("u_textures.lightTopology", GL_TEXTURE_2D, GL_RGBA32I, GL_RGBA_INTEGER, GL_INT,
+                t.lights.width, t.lights.topologyRows, 1, t.lights.topology),
+        texture("u_textures.lightPoints", GL_TEXTURE_2D, GL_RGBA32F, GL_RGBA, GL_FLOAT, t.lights.width,
                 t.lights.pointRows, 1, t.lights.points),
-        texture("u_mean", GL_TEXTURE_2D, GL_RGBA32F, GL_RGBA, GL_FLOAT, t.atlasWidth, t.height, 1, t.mean)};
+        texture("u_textures.mean", GL_TEXTURE_2D, GL_RGBA32F, GL_RGBA, GL_FLOAT, t.atlasWidth, t.height, 1,
+                t.mean)};
     // The tile's textures are atlases of the pyramid's levels (t.atlasWidth wide).
-    const char* eigen[3] = {"u_eigenY", "u_eigenCb", "u_eigenCr"};
-    const char* weights[3] = {"u_weightsY", "u_weightsCb", "u_weightsCr"};
+    const char* eigen[3] = {"u_textures.eigenY", "u_textures.eigenCb", "u_textures.eigenCr"};
+    const char* weights[3] = {"u_textures.weightsY", "u_textures.weightsCb", "u_textures.weightsCr"};
     for (int c = 0; c < 3; ++c)
         v.push_back(texture(eigen[c], GL_TEXTURE_3D, GL_RGBA32F, GL_RGBA, GL_FLOAT, t.atlasWidth, t.height,
                             t.groups[c], t.eigen[c]));
     for (int c = 0; c < 3; ++c)
         v.push_back(texture(weights[c], GL_TEXTURE_2D, GL_RGBA32F, GL_RGBA, GL_FLOAT, t.groups[c],
                             t.numImages, 1, t.weights[c]));
-    v.push_back(texture("u_depthMaps", GL_TEXTURE_3D, GL_RG32F, GL_RG, GL_FLOAT, t.atlasWidth, t.height,
-                        t.numViews, t.depth));
-    v.push_back(texture("u_skyMaps", GL_TEXTURE_3D, GL_RGBA32F, GL_RGBA, GL_FLOAT, t.atlasWidth, t.height,
-                        t.numViews, t.sky));
+    v.push_back(texture("u_textures.depthMaps", GL_TEXTURE_3D, GL_RG32F, GL_RG, GL_FLOAT, t.atlasWidth,
+                        t.height, t.numViews, t.depth));
+    v.push_back(texture("u_textures.skyMaps", GL_TEXTURE_3D, GL_RGBA32F, GL_RGBA, GL_FLOAT, t.atlasWidth,
+                        t.height, t.numViews, t.sky));
     return v;
 }
 
@@ -109,8 +110,8 @@ ReplayJob makeReplayJob(const Frame& frame, const GrassUniforms& uniforms, const
     job.textures = grassTextures(frame);
     // The oracle's shadow map: replay compares the fragment stage alone, so
     // the casters' rasterization must not enter it.
-    job.textures.push_back(owned("u_shadowMap", GL_TEXTURE_2D, GL_R32F, GL_RED, shadowSize, shadowSize, 1,
-                                 shadowMap.data(), shadowMap.size() * 4));
+    job.textures.push_back(owned("u_textures.shadowMap", GL_TEXTURE_2D, GL_R32F, GL_RED, shadowSize,
+                                 shadowSize, 1, shadowMap.data(), shadowMap.size() * 4));
     // The capture's four texels as the four layers of one RGBA32F array
     // texture (replay.frag reads them back).
     std::vector<glm::vec4> planes(N * 4);

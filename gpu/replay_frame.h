@@ -23,7 +23,7 @@ std::vector<ReplayUniform> grassUniforms(const GrassUniforms& u);
 // (shadowSize^2 floats, 1 x 1 without shadows). The job owns its inputs
 // and shadow map; the BTF's textures point into `frame`.
 // With `steps`, the job runs replay_steps.frag instead: every step's values
-// (TURF_GRASS_STEP_VALUES in shaders/grass.glsl) into a storage buffer,
+// (TURF_GRASS_STEP_VALUES in shaders/grass_steps.glsl) into a storage buffer,
 // kGrassStepValues floats per grid pixel, and the colour alone to attachment 0.
 ReplayJob makeReplayJob(const Frame& frame, const GrassUniforms& uniforms, const std::vector<float>& inputs,
                         int width, int height, const std::vector<float>& shadowMap, int shadowSize,

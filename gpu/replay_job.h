@@ -17,7 +17,7 @@
 namespace turf::gpu {
 
 struct ReplayTexture {
-    std::string sampler;  // the sampler uniform set to this unit, e.g. "u_mean"
+    std::string sampler;  // the sampler uniform set to this unit, e.g. "u_textures.mean"
     TextureSpec spec;     // spec.data points into `storage` or into the Frame the job was made from
     std::shared_ptr<const std::vector<std::uint8_t>> storage;
 };

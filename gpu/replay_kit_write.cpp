@@ -80,7 +80,7 @@ All binary files are little-endian, tightly packed, bottom row first.
 | textures/NN-SAMPLER.bin | texture unit NN: the BTF (view and light sets, mean, eigen-textures, weights, depth and sky maps), the oracle's shadow map, and u_inputs (the captured inputs: 4 RGBA32F layers over the grid) |
 | pixels.u32 | for fragment k (grid pixel k, row-major from the bottom row), the frame pixel y * width + x it came from |
 | oracle/color.f32, oracle/depth_keep.f32 | the oracle's outputs over the grid, RGBA32F: colour; (depth, keep, 0, 1) |
-| steps (in kit.json), shaders/replay_steps.frag, textures/steps-u_inputs.bin, oracle/steps.f32 | the replay of every step on every `stride`-th fragment: its own grid of inputs, and `values` floats per fragment (the intermediates TURF_GRASS_STEP_VALUES lists in turf's shaders/grass.glsl, in that order) |
+| steps (in kit.json), shaders/replay_steps.frag, textures/steps-u_inputs.bin, oracle/steps.f32 | the replay of every step on every `stride`-th fragment: its own grid of inputs, and `values` floats per fragment (the intermediates TURF_GRASS_STEP_VALUES lists in turf's shaders/grass_steps.glsl, in that order) |
 | oracle/steps_allowance.u16 | for each of the steps' `fragments` and each value, two little-endian uint16: how many ULP below and above the oracle's value GLSL's precision rules allow (turf's raster/interval_grass.h); 65535 on a side: no bound there (on both: NaN allowed too); 65534 on both sides: no verdict for that value (a bound too far to count in 16 bits), on every value: none for the fragment |
 | gpu/ | written by turf-replay: the same files from the GPU (color.f32, depth_keep.f32, steps.f32), and run.json (renderer, context, time, the count of differing fragments) |
 

@@ -91,7 +91,7 @@ void onKey(GLFWwindow* w, int key, int, int action, int) {
             refreshShadow(*s.frame);
             break;
         case GLFW_KEY_8:
-            // Parallax-corrected view interpolation (shaders/grass.glsl viewFootprints).
+            // Parallax-corrected view interpolation (shaders/grass_additions.glsl viewFootprints).
             g.parallax ^= 1;
             break;
         case GLFW_KEY_EQUAL:

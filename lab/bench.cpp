@@ -26,6 +26,7 @@
 #include "lab/scene_library.h"
 #include "raster/renderer.h"
 #include "raster/wide_grass.h"
+#include "scene/render_knobs.h"
 
 namespace turf {
 
@@ -318,18 +319,13 @@ void BenchRun::benchKnobs() const {
     base.camera.height = 480;
     struct Knob {
         const char* what;
-        std::function<void(Scene&)> set;
+        RenderKnobs knobs;
     };
     const Knob knobs[] = {
-        {"parallax-corrected view interpolation", [](Scene& s) { s.grass.parallax = true; }},
-        {"the BTF pyramid", [](Scene& s) { s.effects.pyramid = Toggle::On; }},
-        {"4 samples per pixel", [](Scene& s) { s.camera.samples = 4; }},
-        {"pyramid + parallax + 4 samples",
-         [](Scene& s) {
-             s.effects.pyramid = Toggle::On;
-             s.grass.parallax = true;
-             s.camera.samples = 4;
-         }},
+        {"parallax-corrected view interpolation", {.parallax = true}},
+        {"the BTF pyramid", {.pyramid = Toggle::On}},
+        {"4 samples per pixel", {.samples = 4}},
+        {"pyramid + parallax + 4 samples", {.pyramid = Toggle::On, .parallax = true, .samples = 4}},
     };
     const Frame paper = prepareFrame(base, asset);
     const int knobReps = quick ? 3 : std::max(reps, 9);  // quick: the test of the table
@@ -338,9 +334,7 @@ void BenchRun::benchKnobs() const {
     std::unique_ptr<gpu::GlContext> ctx;
     if (gl) ctx = std::make_unique<gpu::GlContext>(640, 480);
     for (const Knob& k : knobs) {
-        Scene s = base;
-        k.set(s);
-        const Frame on = prepareFrame(s, asset);
+        const Frame on = prepareFrame(withKnobs(base, k.knobs), asset);
         auto addRow = [&](const std::string& who, const std::vector<double>& a,
                           const std::vector<double>& b) {
             const double ma = median(a), mb = median(b);

@@ -23,6 +23,7 @@
 #include "raster/cpu_shaders.h"
 #include "raster/renderer.h"
 #include "scene/frame.h"
+#include "scene/render_knobs.h"
 #include "truth/ground_truth.h"
 #include "truth/tile_truth.h"
 
@@ -51,22 +52,15 @@ BakeConfig budgetBake(bool quick, std::uint64_t seed) {
 }
 
 // The render-side knobs of docs/design.md §1.4, the budget's second table.
-struct RenderKnob {
+struct NamedKnobs {
     const char* name;
-    bool parallax, pyramid;
-    int samples;
+    RenderKnobs knobs;
 };
-constexpr RenderKnob kRenderKnobs[] = {{"parallax", true, false, 1},
-                                       {"pyramid", false, true, 1},
-                                       {"pyramid + parallax", true, true, 1},
-                                       {"pyramid + parallax + 16 samples", true, true, 16}};
-
-Scene withKnob(Scene s, const RenderKnob& k) {
-    s.grass.parallax = k.parallax;
-    s.effects.pyramid = k.pyramid ? Toggle::On : Toggle::Off;
-    s.camera.samples = k.samples;
-    return s;
-}
+const NamedKnobs kRenderKnobs[] = {
+    {"parallax", {.pyramid = Toggle::Off, .parallax = true, .samples = 1}},
+    {"pyramid", {.pyramid = Toggle::On, .parallax = false, .samples = 1}},
+    {"pyramid + parallax", {.pyramid = Toggle::On, .parallax = true, .samples = 1}},
+    {"pyramid + parallax + 16 samples", {.pyramid = Toggle::On, .parallax = true, .samples = 16}}};
 
 double rmse(const Pixels& a, const Pixels& b) {
     double s = 0;
@@ -197,14 +191,15 @@ GrassPixels grassPixels(const Frame& f, const raster::RenderOutput& r) {
             t.duvdy = derivative(x, y, 0, 1);
             t.viewLocal = in.viewLocal;
             t.lightLocal = in.lightLocal;
-            // The render's own steps (grass.glsl grassSteps, called, not
+            // The render's own steps (grass_steps.glsl grassSteps, called, not
             // re-assembled): its directions pick the pairs and weights, so the
             // sampled tile truth blends what the render blends, and its sun
             // step says how much sun the render let through: both tile truths
             // keep the shadow map's share, the sampled one the horizon rule's
             // too (the exact one meets the horizon in its own light path).
             DenormalsFlushed denormals;  // as the render runs the stage
-            const sh::GrassSteps steps = sh::grassSteps(in, f.grass, TURF_GRASS_TEXTURES(f.btf, r.shadowMap));
+            const sh::GrassSteps steps =
+                sh::grassSteps(in, f.grass, sh::grassTextures(f.btf, r.shadowMap.sampler()));
             const sh::GrassDirections& d = steps.directions;
             const sh::GrassSun& sun = steps.sun;
             t.sunShare = sun.visibility;
@@ -406,9 +401,9 @@ SceneBudget BudgetRun::budgetScene(const std::string& name) const {
     b.totalSys = withoutNoise(b.total, {b.bakeNoise, b.truthNoise});
     addWorstCorrelation(b, {&pca, &unc, &sampled, &exact, &truth});
 
-    for (const RenderKnob& k : kRenderKnobs) {
-        const Pixels withK = renderedAt(raster::renderCpu(prepareFrame(withKnob(s, k), assetA)), g);
-        const Pixels uncK = renderedAt(raster::renderCpu(prepareFrame(withKnob(full, k), fullA)), g);
+    for (const NamedKnobs& k : kRenderKnobs) {
+        const Pixels withK = renderedAt(raster::renderCpu(prepareFrame(withKnobs(s, k.knobs), assetA)), g);
+        const Pixels uncK = renderedAt(raster::renderCpu(prepareFrame(withKnobs(full, k.knobs), fullA)), g);
         b.knobTotal.push_back(rmse(withK, truth));
         b.knobTexels.push_back(rmse(uncK, sampled));
     }
@@ -539,7 +534,7 @@ void BudgetRun::writeBudgetReport(const std::vector<SceneBudget>& rows) const {
           "truth averages the pixel's footprint through the nine pairs the paper blends, so parallax, which "
           "departs from that blend, moves this term while it lowers the total).\n\n| scene | paper total "
           "| paper texels |";
-    for (const RenderKnob& k : kRenderKnobs) md << " " << k.name << " total | texels |";
+    for (const NamedKnobs& k : kRenderKnobs) md << " " << k.name << " total | texels |";
     md << "\n|---|---|---|";
     for (std::size_t k = 0; k < std::size(kRenderKnobs); ++k) md << "---|---|";
     md << "\n";

@@ -548,7 +548,7 @@ void Walk::explainFrame(const Rendered& r) const {
         body += img("shadows.png", "the light the shadows take (brighter: more)", 480);
         page.section(
             "The sun step: shadows", "§5 (future work); docs/design.md §5",
-            "shaders/sun.glsl sunVisibility; grass.glsl grassSun, bladeTransmittance",
+            "shaders/sun.glsl sunVisibility; grass_additions.glsl grassSun, bladeTransmittance",
             "The BTF knows nothing of the rocks, so a rock's shadow is drawn at run time: a depth-only "
             "pass from the sun (the same rasterizer) records the nearest caster, and each grass "
             "fragment looks itself up there at the point where its view ray meets the blades, through "

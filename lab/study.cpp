@@ -25,6 +25,7 @@
 #include "lab/uncompressed.h"
 #include "raster/renderer.h"
 #include "scene/frame.h"
+#include "scene/render_knobs.h"
 #include "truth/ground_truth.h"
 
 namespace turf {
@@ -96,11 +97,11 @@ struct StudyBake {
 
 struct Row {
     std::string scene, knob, value, bake = "base";
-    int coefY = 140, coefC = 6;  // < 0: all the bake has
-    bool seams = true, nearest = false, lod = false, parallax = false, pyramid = false;
-    Toggle shadows = Toggle::Auto, selfShadows = Toggle::Auto;
-    int shadowMap = 0;  // > 0: sun.shadow_map_size
-    int samples = 1;    // camera.samples (supersampling)
+    // What the row changes from the study's base configuration (140 luma
+    // and 6 chroma coefficients, seams blended, the rest the paper's);
+    // coefficients < 0: all the bake has.
+    RenderKnobs knobs{140,   6,  Toggle::On, Toggle::Off, Toggle::Off, Toggle::Auto, Toggle::Auto, false,
+                      false, {}, 1};
     // Measured.
     int usedY = 0, usedC = 0;
     double cpuMs = 0, glMs = -1, memoryMiB = 0;  // medians
@@ -187,19 +188,16 @@ FloatImage sideBySide(const std::vector<FloatImage>& parts) {
     return out;
 }
 
-Scene rowScene(Scene s, const Row& r, const StudyBake& b) {
-    s.grass.lumaCoefficients = r.coefY < 0 ? b.all : std::min(r.coefY, b.all);
-    s.grass.chromaCoefficients = r.coefC < 0 ? b.all : std::min(r.coefC, b.all);
-    s.effects.seamBlending = r.seams ? Toggle::On : Toggle::Off;
-    s.effects.lod = r.lod ? Toggle::On : Toggle::Off;
-    s.grass.nearestDirection = r.nearest;
-    s.grass.parallax = r.parallax;
-    s.effects.pyramid = r.pyramid ? Toggle::On : Toggle::Off;
-    s.effects.shadows = r.shadows;
-    s.effects.selfShadows = r.selfShadows;
-    if (r.shadowMap > 0) s.shadowMapSize = r.shadowMap;
-    s.camera.samples = r.samples;
-    return s;
+// The row's scene: its knobs, the coefficients within what its bake has.
+Scene rowScene(const Scene& s, const Row& r, const StudyBake& b) {
+    RenderKnobs k = r.knobs;
+    for (std::optional<int>* c : {&k.lumaCoefficients, &k.chromaCoefficients})
+        *c = **c < 0 ? b.all : std::min(**c, b.all);
+    return withKnobs(s, k);
+}
+
+bool on(const std::optional<Toggle>& t) {
+    return t == Toggle::On;
 }
 
 std::string fmt(const char* f, double v) {
@@ -367,14 +365,15 @@ void writeStudyCsv(const std::vector<Row>& rows, const std::map<std::string, Stu
                       "6g,%.3f,%.3f,%.3f,"
                       "%.3f,%d,%d\n",
                       r.scene.c_str(), r.knob.c_str(), r.value.c_str(), b.config.width, b.asset.views.size(),
-                      b.asset.lights.size(), b.config.samplesPerTexel, r.usedY, r.usedC, r.seams ? 1 : 0,
-                      r.nearest    ? "nearest"
-                      : r.parallax ? "parallax"
-                                   : "three",
-                      r.lod ? 1 : 0, r.cpuMs, r.glMs, r.memoryMiB, r.vsTruth.rmse, r.vsTruth.psnr,
+                      b.asset.lights.size(), b.config.samplesPerTexel, r.usedY, r.usedC,
+                      on(r.knobs.seamBlending),
+                      *r.knobs.nearestDirection ? "nearest"
+                      : *r.knobs.parallax       ? "parallax"
+                                                : "three",
+                      on(r.knobs.lod), r.cpuMs, r.glMs, r.memoryMiB, r.vsTruth.rmse, r.vsTruth.psnr,
                       r.vsTruth.ssim, r.vsUncompressed.rmse, r.vsUncompressed.psnr, r.vsUncompressed.ssim,
                       b.uncompressed ? 1 : 0, truthNoise.at(r.scene), r.cpu.q1, r.cpu.q3, r.gl.q1, r.gl.q3,
-                      r.samples, r.pyramid ? 1 : 0);
+                      *r.knobs.samples, on(r.knobs.pyramid));
         csv << line;
     }
     writeFileAtomic(dir / "study.csv", csv.str());
@@ -384,6 +383,127 @@ void writeStudyCsv(const std::vector<Row>& rows, const std::map<std::string, Stu
 
 namespace {
 
+// A study plan under construction: add() appends a row of one knob's value.
+struct PlanRows {
+    const std::string& scene;
+    std::vector<Row> rows;
+    RenderKnobs& add(const std::string& knob, const std::string& value, const std::string& bake = "base") {
+        Row r;
+        r.scene = scene;
+        r.knob = knob;
+        r.value = value;
+        r.bake = bake;
+        return rows.emplace_back(r).knobs;
+    }
+};
+
+// The render-side knobs' rows: coefficients, seams, shadows, directions,
+// samples, level of detail.
+void addRenderRows(PlanRows& p, int all, int shadowFreeAll, int many) {
+    for (int c : {1, 2, 4, 8, 16, 40, 80, 140})
+        if (c < all) {
+            RenderKnobs& k = p.add("luma", std::to_string(c));
+            k.lumaCoefficients = c;
+            k.chromaCoefficients = -1;  // the luma sweep keeps every chroma coefficient
+        }
+    {
+        RenderKnobs& k = p.add("luma", "all");
+        k.lumaCoefficients = k.chromaCoefficients = -1;
+    }
+    for (int c : {1, 2, 6, 16, 40}) {
+        RenderKnobs& k = p.add("chroma", std::to_string(c));
+        k.lumaCoefficients = -1;
+        k.chromaCoefficients = c;
+    }
+    {
+        RenderKnobs& k = p.add("chroma", "all");
+        k.lumaCoefficients = k.chromaCoefficients = -1;
+    }
+    p.add("seam_blending", "off").seamBlending = Toggle::Off;
+    // Shadows: off and on (the base row is auto), the shadow map's size,
+    // and self-shadowing baked against at run time.
+    p.add("shadows", "off").shadows = Toggle::Off;
+    p.add("shadows", "on").shadows = Toggle::On;
+    for (int size : {512, 1024, 2048, 4096}) {
+        RenderKnobs& k = p.add("shadow_map", std::to_string(size));
+        k.shadows = Toggle::On;
+        k.shadowMapSize = size;
+    }
+    p.add("self_shadowing", "baked");
+    p.add("self_shadowing", "run time", "shadow-free");
+    p.add("self_shadowing", "none", "shadow-free").selfShadows = Toggle::Off;
+    for (int c : {1, 2, 4, 8, 16, 40, 80, 140})
+        if (c < shadowFreeAll) {
+            RenderKnobs& k = p.add("luma_shadow_free", std::to_string(c), "shadow-free");
+            k.lumaCoefficients = c;
+            k.chromaCoefficients = -1;
+        }
+    p.add("direction_interpolation", "nearest").nearestDirection = true;
+    const std::string manyText = " + " + std::to_string(many) + " samples";
+    p.add("direction_interpolation", "parallax").parallax = true;
+    {
+        RenderKnobs& k = p.add("direction_interpolation", "parallax" + manyText);
+        k.parallax = true;
+        k.samples = many;
+    }
+    // Supersampling: the truth's pixel filter (a box), 1 is the base.
+    p.add("samples", "1");
+    for (int n : {4, 16})
+        if (n <= many) p.add("samples", std::to_string(n)).samples = n;
+    p.add("lod", "on").lod = Toggle::On;
+}
+
+// Filtering, the bake-side knobs and the knobs together.
+void addFilterAndBakeRows(PlanRows& p, const std::string (&baseValue)[3],
+                          const std::vector<std::pair<std::string, std::string>>& bakeRows, int many) {
+    const std::string manyText = " + " + std::to_string(many) + " samples";
+    // Filtering: the BTF pyramid, alone, with its level of detail, and
+    // with parallax and 16 samples (everything this study can turn on).
+    p.add("pyramid", "off");
+    p.add("pyramid", "on").pyramid = Toggle::On;
+    {
+        RenderKnobs& k = p.add("pyramid", "on + lod");
+        k.pyramid = k.lod = Toggle::On;
+    }
+    {
+        RenderKnobs& k = p.add("pyramid", "on + parallax");
+        k.pyramid = Toggle::On;
+        k.parallax = true;
+    }
+    {
+        RenderKnobs& k = p.add("pyramid", "on + parallax" + manyText);
+        k.pyramid = Toggle::On;
+        k.parallax = true;
+        k.samples = many;
+    }
+    // The bake-side knobs: the base value, then the variants.
+    const char* bakeKnobs[] = {"btf_resolution", "direction_set", "bake_samples"};
+    for (int k = 0; k < 3; ++k) {
+        p.add(bakeKnobs[k], baseValue[k]);
+        for (const auto& [knob, value] : bakeRows)
+            if (knob == bakeKnobs[k]) p.add(knob, value, knob + "=" + value);
+    }
+    // The resolutions again, filtered: the pyramid makes a finer BTF no worse.
+    p.add("btf_resolution_pyramid", baseValue[0]).pyramid = Toggle::On;
+    for (const auto& [knob, value] : bakeRows)
+        if (knob == "btf_resolution")
+            p.add("btf_resolution_pyramid", value, knob + "=" + value).pyramid = Toggle::On;
+    // The knobs together: the densest direction set with the pyramid,
+    // then parallax (about 2x the paper's time), then the most samples,
+    // against the paper's configuration (its 81 x 21 directions, the
+    // rest as the paper).
+    p.add("combined", "paper (81x21)", "direction_set=81x21");
+    for (int k = 0; k < 3; ++k) {
+        RenderKnobs& r =
+            p.add("combined",
+                  std::string("137x43 + pyramid") + (k > 0 ? " + parallax" : "") + (k > 1 ? manyText : ""),
+                  "direction_set=137x43");
+        r.pyramid = Toggle::On;
+        r.parallax = k > 0;
+        r.samples = k > 1 ? many : 1;
+    }
+}
+
 // The rows a scene is measured with, in order: every knob's values, each a
 // Row of what it changes from the base configuration; with --knob only
 // those knobs' rows.
@@ -391,121 +511,13 @@ std::vector<Row> studyPlan(const std::string& name, int all, int shadowFreeAll,
                            const std::string (&baseValue)[3],
                            const std::vector<std::pair<std::string, std::string>>& bakeRows, bool quick,
                            const std::vector<std::string>& knobs, bool everything) {
-    std::vector<Row> plan;
-    auto add = [&](const std::string& knob, const std::string& value) -> Row& {
-        Row r;
-        r.scene = name;
-        r.knob = knob;
-        r.value = value;
-        return plan.emplace_back(r);
-    };
-    for (int c : {1, 2, 4, 8, 16, 40, 80, 140})
-        if (c < all) {
-            Row& r = add("luma", std::to_string(c));
-            r.coefY = c;
-            r.coefC = -1;  // the luma sweep keeps every chroma coefficient
-        }
-    {
-        Row& r = add("luma", "all");
-        r.coefY = r.coefC = -1;
-    }
-    for (int c : {1, 2, 6, 16, 40}) {
-        Row& r = add("chroma", std::to_string(c));
-        r.coefY = -1;
-        r.coefC = c;
-    }
-    {
-        Row& r = add("chroma", "all");
-        r.coefY = r.coefC = -1;
-    }
-    add("seam_blending", "off").seams = false;
-    // Shadows: off and on (the base row is auto), the shadow map's size,
-    // and self-shadowing baked against at run time.
-    add("shadows", "off").shadows = Toggle::Off;
-    add("shadows", "on").shadows = Toggle::On;
-    for (int size : {512, 1024, 2048, 4096}) {
-        Row& r = add("shadow_map", std::to_string(size));
-        r.shadows = Toggle::On;
-        r.shadowMap = size;
-    }
-    add("self_shadowing", "baked");
-    {
-        Row& r = add("self_shadowing", "run time");
-        r.bake = "shadow-free";
-    }
-    {
-        Row& r = add("self_shadowing", "none");
-        r.bake = "shadow-free";
-        r.selfShadows = Toggle::Off;
-    }
-    for (int c : {1, 2, 4, 8, 16, 40, 80, 140})
-        if (c < shadowFreeAll) {
-            Row& r = add("luma_shadow_free", std::to_string(c));
-            r.bake = "shadow-free";
-            r.coefY = c;
-            r.coefC = -1;
-        }
-    add("direction_interpolation", "nearest").nearest = true;
+    PlanRows p{name, {}};
     // The most samples per pixel a row takes: 16, 4 in the quick study
     // (16 passes per timed run cost the test more than the rest together).
     const int many = quick ? 4 : 16;
-    const std::string manyText = " + " + std::to_string(many) + " samples";
-    add("direction_interpolation", "parallax").parallax = true;
-    {
-        Row& r = add("direction_interpolation", "parallax" + manyText);
-        r.parallax = true;
-        r.samples = many;
-    }
-    // Supersampling: the truth's pixel filter (a box), 1 is the base.
-    add("samples", "1");
-    for (int n : {4, 16})
-        if (n <= many) add("samples", std::to_string(n)).samples = n;
-    add("lod", "on").lod = true;
-    // Filtering: the BTF pyramid, alone, with its level of detail, and
-    // with parallax and 16 samples (everything this study can turn on).
-    add("pyramid", "off");
-    add("pyramid", "on").pyramid = true;
-    {
-        Row& r = add("pyramid", "on + lod");
-        r.pyramid = r.lod = true;
-    }
-    {
-        Row& r = add("pyramid", "on + parallax");
-        r.pyramid = r.parallax = true;
-    }
-    {
-        Row& r = add("pyramid", "on + parallax" + manyText);
-        r.pyramid = r.parallax = true;
-        r.samples = many;
-    }
-    // The bake-side knobs: the base value, then the variants.
-    const char* bakeKnobs[] = {"btf_resolution", "direction_set", "bake_samples"};
-    for (int k = 0; k < 3; ++k) {
-        add(bakeKnobs[k], baseValue[k]);
-        for (const auto& [knob, value] : bakeRows)
-            if (knob == bakeKnobs[k]) add(knob, value).bake = knob + "=" + value;
-    }
-    // The resolutions again, filtered: the pyramid makes a finer BTF no worse.
-    add("btf_resolution_pyramid", baseValue[0]).pyramid = true;
-    for (const auto& [knob, value] : bakeRows)
-        if (knob == "btf_resolution") {
-            Row& r = add("btf_resolution_pyramid", value);
-            r.bake = knob + "=" + value;
-            r.pyramid = true;
-        }
-    // The knobs together: the densest direction set with the pyramid,
-    // then parallax (about 2x the paper's time), then the most samples,
-    // against the paper's configuration (its 81 x 21 directions, the
-    // rest as the paper).
-    add("combined", "paper (81x21)").bake = "direction_set=81x21";
-    for (int k = 0; k < 3; ++k) {
-        Row& r = add("combined", std::string("137x43 + pyramid") + (k > 0 ? " + parallax" : "") +
-                                     (k > 1 ? manyText : ""));
-        r.bake = "direction_set=137x43";
-        r.pyramid = true;
-        r.parallax = k > 0;
-        r.samples = k > 1 ? many : 1;
-    }
+    addRenderRows(p, all, shadowFreeAll, many);
+    addFilterAndBakeRows(p, baseValue, bakeRows, many);
+    std::vector<Row>& plan = p.rows;
     if (!everything)
         plan.erase(std::remove_if(plan.begin(), plan.end(),
                                   [&](const Row& r) {
@@ -543,14 +555,14 @@ void measureRows(const std::vector<Row>& plan, const Scene& s, const std::string
         // The same bake, rendered the same way, from its uncompressed
         // images (or, past the shader's limit, with every coefficient).
         Row full = r;
-        full.coefY = full.coefC = -1;
+        full.knobs.lumaCoefficients = full.knobs.chromaCoefficients = -1;
         FloatImage img = rgbOf(out.fb);
         FloatImage uncompressed = rgbOf(
             raster::renderCpu(prepareFrame(rowScene(s, full, b), b.uncompressed ? *b.uncompressed : b.asset))
                 .fb);
         r.vsTruth = compareImages(img, truth);
         r.vsUncompressed = compareImages(img, uncompressed);
-        r.memoryMiB = memoryMiB(b.asset, r.usedY, r.usedC, r.pyramid);
+        r.memoryMiB = memoryMiB(b.asset, r.usedY, r.usedC, on(r.knobs.pyramid));
         rows.push_back(r);
         std::printf("  %-10s %-23s %-7s %7.2f MiB  truth rmse %.4f ssim %.3f  uncompressed rmse %.2g\n",
                     r.scene.c_str(), r.knob.c_str(), r.value.c_str(), r.memoryMiB, r.vsTruth.rmse,
@@ -685,7 +697,9 @@ void writeStudyPlots(const std::vector<Row>& rows, const std::vector<std::string
     // of every row solid; the paper's configuration (its 81 x 21 directions)
     // marked.
     std::ostringstream dat;
-    auto paperMethods = [](const Row* r) { return !r->parallax && !r->pyramid && r->samples == 1; };
+    auto paperMethods = [](const Row* r) {
+        return !*r->knobs.parallax && !on(r->knobs.pyramid) && *r->knobs.samples == 1;
+    };
     auto front = [&](std::vector<const Row*> rs, const std::string& title) {
         std::sort(rs.begin(), rs.end(), [](const Row* a, const Row* b) { return a->cpuMs < b->cpuMs; });
         dat << "# " << title << "\n";
@@ -770,49 +784,31 @@ void writeStudyPlots(const std::vector<Row>& rows, const std::vector<std::string
 
 }  // namespace
 
-int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::string> scenes,
-             const std::vector<std::string>& knobs) {
-    const bool everything = knobs.empty();  // a knob filter skips the sections beyond the rows
-    for (const std::string& k : knobs)
-        if (std::find(kKnobs.begin(), kKnobs.end(), k) == kKnobs.end()) {
-            std::string known;
-            for (const std::string& n : kKnobs) known += (known.empty() ? "" : ", ") + n;
-            throw InputError("--knob", k, "is not a knob of the study (known: " + known + ")");
-        }
-    const int reps = repeats > 0 ? repeats : quick ? 3 : 9;
-    const int truthSpp = quick ? 16 : 64;
-    if (scenes.empty())
-        scenes = {"flat_top", "crest", "occluders", "walking_height", "hillside_low_sun", "ball_close_up"};
-    // Every scene is found and read before any work: a typo costs nothing.
-    std::map<std::string, Scene> sceneByName;
-    for (std::string& n : scenes) {
-        NamedScene found = findScene(n);
-        n = found.name;
-        sceneByName.emplace(n, std::move(found.scene));
-    }
-    fs::create_directories(dir);
-    auto started = Clock::now();
+namespace {
 
-    // The bakes: the base and one per value of the bake-side knobs.
-    std::printf("study: %s, %d timed runs per row, truth at %d spp\n", quick ? "quick" : "full", reps,
-                truthSpp);
-    // Registered here, baked when a row first needs one (a knob filter
-    // bakes only its rows').
-    std::map<std::string, BakeConfig> bakeConfigs;
-    std::map<std::string, StudyBake> bakes;
-    auto bakeOf = [&](const std::string& key) -> const StudyBake& {
-        auto it = bakes.find(key);
-        if (it == bakes.end()) it = bakes.emplace(key, bakeFor(bakeConfigs.at(key))).first;
-        return it->second;
-    };
-    const BakeConfig base = studyBaseConfig(quick);
-    bakeConfigs["base"] = base;
+// The study's bakes: the base and one per value of the bake-side knobs,
+// registered at once and baked when a row first needs one (a knob filter
+// bakes only its rows').
+struct StudyBakes {
+    BakeConfig base;
+    std::map<std::string, BakeConfig> configs;
+    std::map<std::string, StudyBake> baked;
     std::vector<std::pair<std::string, std::string>> bakeRows;  // (knob, value) -> bake key
-    auto variant = [&](const std::string& knob, const std::string& value, BakeConfig c) {
-        std::string key = knob + "=" + value;
-        bakeConfigs[key] = c;
+
+    explicit StudyBakes(bool quick);
+    const StudyBake& of(const std::string& key) {
+        auto it = baked.find(key);
+        if (it == baked.end()) it = baked.emplace(key, bakeFor(configs.at(key))).first;
+        return it->second;
+    }
+    void variant(const std::string& knob, const std::string& value, const BakeConfig& c) {
+        configs[knob + "=" + value] = c;
         bakeRows.push_back({knob, value});
-    };
+    }
+};
+
+StudyBakes::StudyBakes(bool quick) : base(studyBaseConfig(quick)) {
+    configs["base"] = base;
     for (int res : quick ? std::vector<int>{64, 128} : std::vector<int>{32, 128}) {
         BakeConfig c = base;
         c.width = c.height = res;
@@ -836,61 +832,23 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
         variant("bake_samples", std::to_string(spp), c);
     }
     // The paper's §5: the same bake without the blades' shadows, shadowed at
-    // run time (grass.glsl runtimeSelfShadow).
-    {
-        BakeConfig c = base;
-        c.effects.shadows = false;
-        bakeConfigs["shadow-free"] = c;
-    }
-    const StudyBake& b0 = bakeOf("base");
-    const std::string baseValue[] = {std::to_string(base.width), "23x9",
-                                     std::to_string(base.samplesPerTexel)};
+    // run time (grass_additions.glsl runtimeSelfShadow).
+    BakeConfig c = base;
+    c.effects.shadows = false;
+    configs["shadow-free"] = c;
+}
 
-    std::string why;
-    const bool gl = gpu::GlContext::available(&why);
-    if (!gl) std::printf("study: no GL context (%s): GL times are left out\n", why.c_str());
-    std::unique_ptr<gpu::GlContext> ctx;
-    std::vector<Row> rows;
-    std::map<std::string, double> truthNoise;  // RMSE between two truths of a scene
-    FloatImage strip;
+// What study.md says of the rows, the blade counts and the scaling; the
+// blade and scaling tables also as CSV.
+struct StudyTables {
+    std::string md, bladesCsv, scalingCsv;
+};
 
-    for (const std::string& name : scenes) {
-        Scene s = sceneByName.at(name);
-        if (!quick) s.camera.width *= 2, s.camera.height *= 2;
-        if (gl && !ctx) ctx = std::make_unique<gpu::GlContext>(s.camera.width, s.camera.height);
-
-        // The ground truth: the same tile, the full blade geometry.
-        TruthOptions topt;
-        topt.samplesPerPixel = truthSpp;
-        topt.progress = false;
-        TruthStats tst;
-        FloatImage truth = renderGroundTruth(prepareFrame(s, b0.asset), b0.config, topt, &tst);
-        writePngSrgb(dir / ("truth_" + name + ".png"), truth);
-        // The truth's own noise: a second truth with other random numbers.
-        // No render can score much below this against it.
-        topt.seed = 2;
-        const double noise =
-            compareImages(truth, renderGroundTruth(prepareFrame(s, b0.asset), b0.config, topt)).rmse;
-        truthNoise[name] = noise;
-        std::printf("  %s: ground truth %dx%d, %llu blades, %.1f s; two truths differ by rmse %.4f\n",
-                    name.c_str(), truth.width, truth.height, (unsigned long long)tst.blades,
-                    tst.buildSeconds + tst.traceSeconds, noise);
-
-        const std::vector<Row> plan = studyPlan(name, b0.all, allCoefficients(bakeConfigs.at("shadow-free")),
-                                                baseValue, bakeRows, quick, knobs, everything);
-
-        measureRows(plan, s, name, name == scenes.front(), truth, truthSpp, reps, gl, bakeOf, rows, strip);
-    }
-
-    // Render time against blade count, and against pixels x coefficients.
-    const std::vector<BladeRow> bladeRows =
-        everything ? studyBladeCounts(sceneByName, scenes, quick, reps, gl) : std::vector<BladeRow>{};
-    const std::vector<ScaleRow> scaleRows =
-        everything ? studyPixelsAndCoefficients(sceneByName, scenes, b0, reps) : std::vector<ScaleRow>{};
-
-    // Outputs: CSV, Markdown, plots, the strip.
-    writeStudyCsv(rows, bakes, truthNoise, dir);
-
+StudyTables studyTables(bool quick, const fs::path& dir, int reps, int truthSpp,
+                        const std::vector<std::string>& scenes, const std::vector<Row>& rows,
+                        const std::map<std::string, StudyBake>& bakes,
+                        std::map<std::string, double>& truthNoise, const std::vector<BladeRow>& bladeRows,
+                        const std::vector<ScaleRow>& scaleRows) {
     std::ostringstream md;
     md << "Made by `turf study" << (quick ? " --quick" : "") << " -o " << dir.filename().string()
        << "`: " << scenes.size() << " scenes, " << reps
@@ -956,11 +914,100 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
         scsv << sr.width << "," << sr.height << "," << sr.coefY << "," << fmt("%.0f", sr.fragments) << ","
              << fmt("%.0f", sr.products) << "," << fmt("%.3f", sr.cpuMs) << "\n";
     }
+    return {md.str(), bcsv.str(), scsv.str()};
+}
+
+}  // namespace
+
+int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::string> scenes,
+             const std::vector<std::string>& knobs) {
+    const bool everything = knobs.empty();  // a knob filter skips the sections beyond the rows
+    for (const std::string& k : knobs)
+        if (std::find(kKnobs.begin(), kKnobs.end(), k) == kKnobs.end()) {
+            std::string known;
+            for (const std::string& n : kKnobs) known += (known.empty() ? "" : ", ") + n;
+            throw InputError("--knob", k, "is not a knob of the study (known: " + known + ")");
+        }
+    const int reps = repeats > 0 ? repeats : quick ? 3 : 9;
+    const int truthSpp = quick ? 16 : 64;
+    if (scenes.empty())
+        scenes = {"flat_top", "crest", "occluders", "walking_height", "hillside_low_sun", "ball_close_up"};
+    // Every scene is found and read before any work: a typo costs nothing.
+    std::map<std::string, Scene> sceneByName;
+    for (std::string& n : scenes) {
+        NamedScene found = findScene(n);
+        n = found.name;
+        sceneByName.emplace(n, std::move(found.scene));
+    }
+    fs::create_directories(dir);
+    auto started = Clock::now();
+
+    // The bakes: the base and one per value of the bake-side knobs.
+    std::printf("study: %s, %d timed runs per row, truth at %d spp\n", quick ? "quick" : "full", reps,
+                truthSpp);
+    StudyBakes bakes(quick);
+    const BakeConfig& base = bakes.base;
+    auto bakeOf = [&](const std::string& key) -> const StudyBake& { return bakes.of(key); };
+    const std::vector<std::pair<std::string, std::string>>& bakeRows = bakes.bakeRows;
+    const StudyBake& b0 = bakeOf("base");
+    const std::string baseValue[] = {std::to_string(base.width), "23x9",
+                                     std::to_string(base.samplesPerTexel)};
+
+    std::string why;
+    const bool gl = gpu::GlContext::available(&why);
+    if (!gl) std::printf("study: no GL context (%s): GL times are left out\n", why.c_str());
+    std::unique_ptr<gpu::GlContext> ctx;
+    std::vector<Row> rows;
+    std::map<std::string, double> truthNoise;  // RMSE between two truths of a scene
+    FloatImage strip;
+
+    for (const std::string& name : scenes) {
+        Scene s = sceneByName.at(name);
+        if (!quick) s.camera.width *= 2, s.camera.height *= 2;
+        if (gl && !ctx) ctx = std::make_unique<gpu::GlContext>(s.camera.width, s.camera.height);
+
+        // The ground truth: the same tile, the full blade geometry.
+        TruthOptions topt;
+        topt.samplesPerPixel = truthSpp;
+        topt.progress = false;
+        TruthStats tst;
+        FloatImage truth = renderGroundTruth(prepareFrame(s, b0.asset), b0.config, topt, &tst);
+        writePngSrgb(dir / ("truth_" + name + ".png"), truth);
+        // The truth's own noise: a second truth with other random numbers.
+        // No render can score much below this against it.
+        topt.seed = 2;
+        const double noise =
+            compareImages(truth, renderGroundTruth(prepareFrame(s, b0.asset), b0.config, topt)).rmse;
+        truthNoise[name] = noise;
+        std::printf("  %s: ground truth %dx%d, %llu blades, %.1f s; two truths differ by rmse %.4f\n",
+                    name.c_str(), truth.width, truth.height, (unsigned long long)tst.blades,
+                    tst.buildSeconds + tst.traceSeconds, noise);
+
+        const std::vector<Row> plan =
+            studyPlan(name, b0.all, allCoefficients(bakes.configs.at("shadow-free")), baseValue, bakeRows,
+                      quick, knobs, everything);
+
+        measureRows(plan, s, name, name == scenes.front(), truth, truthSpp, reps, gl, bakeOf, rows, strip);
+    }
+
+    // Render time against blade count, and against pixels x coefficients.
+    const std::vector<BladeRow> bladeRows =
+        everything ? studyBladeCounts(sceneByName, scenes, quick, reps, gl) : std::vector<BladeRow>{};
+    const std::vector<ScaleRow> scaleRows =
+        everything ? studyPixelsAndCoefficients(sceneByName, scenes, b0, reps) : std::vector<ScaleRow>{};
+
+    // Outputs: CSV, Markdown, plots, the strip.
+    writeStudyCsv(rows, bakes.baked, truthNoise, dir);
+
+    StudyTables tables =
+        studyTables(quick, dir, reps, truthSpp, scenes, rows, bakes.baked, truthNoise, bladeRows, scaleRows);
+    std::ostringstream md;
+    md << tables.md;
     if (everything) studyShadowFree(b0, bakeOf("shadow-free"), rows, scenes, dir, md);
 
     writeFileAtomic(dir / "study.md", md.str());
-    writeFileAtomic(dir / "scaling.csv", scsv.str());
-    writeFileAtomic(dir / "blades.csv", bcsv.str());
+    writeFileAtomic(dir / "scaling.csv", tables.scalingCsv);
+    writeFileAtomic(dir / "blades.csv", tables.bladesCsv);
 
     writeStudyPlots(rows, scenes, scaleRows, gl, dir);
     gnuplot(dir, "pareto.gp", "pareto.png");

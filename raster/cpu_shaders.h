@@ -12,10 +12,8 @@ namespace turf::shader {
 namespace {
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wunused-function"
-// In dependency order, not sorted: sun.glsl first.
 // clang-format off
-#include "shaders/sun.glsl"
-#include "shaders/grass.glsl"
+#include "shaders/grass_stage.glsl"
 #include "shaders/lambert.glsl"
 // clang-format on
 #pragma GCC diagnostic pop
@@ -23,11 +21,24 @@ namespace {
 }  // namespace
 }  // namespace turf::shader
 
-// The frame's textures in the order the grass fragment stage takes them
-// (grassFragment and grassSteps, shaders/grass.glsl): one list for the
-// scalar and the wide oracle. `btf` a BtfTextures, `shadow` a ShadowMap.
-#define TURF_GRASS_TEXTURES(btf, shadow)                                                                \
-    (btf).views.topologySampler(), (btf).views.pointSampler(), (btf).lights.topologySampler(),          \
-        (btf).lights.pointSampler(), (btf).meanSampler(), (btf).eigenSampler(0), (btf).eigenSampler(1), \
-        (btf).eigenSampler(2), (btf).weightSampler(0), (btf).weightSampler(1), (btf).weightSampler(2),  \
-        (btf).depthSampler(), (btf).skySampler(), (shadow).sampler()
+namespace turf::shader {
+// The frame's textures as the grass fragment stage takes them
+// (TURF_GRASS_TEXTURES, shaders/interface.glsl), for the scalar and the wide
+// oracle and the precision verdict alike.
+inline GrassTextures grassTextures(const BtfTextures& btf, sampler2D shadowMap) {
+    return {btf.views.topologySampler(),
+            btf.views.pointSampler(),
+            btf.lights.topologySampler(),
+            btf.lights.pointSampler(),
+            btf.meanSampler(),
+            btf.eigenSampler(0),
+            btf.eigenSampler(1),
+            btf.eigenSampler(2),
+            btf.weightSampler(0),
+            btf.weightSampler(1),
+            btf.weightSampler(2),
+            btf.depthSampler(),
+            btf.skySampler(),
+            shadowMap};
+}
+}  // namespace turf::shader

@@ -63,7 +63,7 @@ namespace {
 // One path (shaders/interval.h): every step value's interval.
 void runPath(const Frame& fr, const ShadowMap& sm, const bd::GrassParams& p, const bd::GrassInputs& in,
              interval::Float* v) {
-    const bd::GrassSteps s = bd::grassSteps(in, p, TURF_GRASS_TEXTURES(fr.btf, sm));
+    const bd::GrassSteps s = bd::grassSteps(in, p, sh::grassTextures(fr.btf, sm.sampler()));
     int k = 0;
     // The list's values are shader expressions (float(...) of ints and
     // bools): interval expressions here.

@@ -12,16 +12,18 @@
 
 namespace turf::bounds {
 namespace {
+using GrassTextures = ::turf::shader::GrassTextures;
 TURF_SHADER_BEGIN
 #define float ::turf::interval::Float
 #define int ::turf::interval::Int
 #define bool ::turf::interval::Bool
+#define TURF_TEXTURE_STRUCT_DECLARED
 // clang-format off
 #include "shaders/interface.glsl"
 #include "shaders/btf_common.glsl"
-#include "shaders/sun.glsl"
-#include "shaders/grass.glsl"
+#include "shaders/grass_stage.glsl"
 // clang-format on
+#undef TURF_TEXTURE_STRUCT_DECLARED
 
 GrassParams uniformsOf(const ::turf::shader::GrassParams& p) {
     GrassParams r;

@@ -26,11 +26,11 @@ namespace {
 // docs/performance.md); inlining changes no arithmetic.
 [[gnu::flatten]] sh::GrassFragment runGrass(const Frame& fr, const ShadowMap& sm, const sh::GrassParams& p,
                                             const sh::GrassInputs& in) {
-    return sh::grassFragment(in, p, TURF_GRASS_TEXTURES(fr.btf, sm));
+    return sh::grassFragment(in, p, sh::grassTextures(fr.btf, sm.sampler()));
 }
 
 // The rasterizer's varyings of the grass draw and its G-buffer are the
-// capture layout (packGrassInputs in shaders/grass.glsl) less its last float,
+// capture layout (packGrassInputs in shaders/grass_inputs.glsl) less its last float,
 // gl_FragCoord.z, which the rasterizer appends.
 sh::GrassInputs grassInputsAt(const float* varyings, float fragCoordZ) {
     float c[sh::kCaptureFloats];
@@ -296,7 +296,7 @@ static_assert(sh::GRASS_STEP_VALUES == sh::kGrassStepValues, "shaders/interface.
 std::array<float, sh::kGrassStepValues> shadeGrassSteps(const Frame& fr, const ShadowMap& sm,
                                                         const GrassUniforms& p, const sh::GrassInputs& in) {
     DenormalsFlushed denormals;
-    const sh::GrassSteps s = sh::grassSteps(in, p, TURF_GRASS_TEXTURES(fr.btf, sm));
+    const sh::GrassSteps s = sh::grassSteps(in, p, sh::grassTextures(fr.btf, sm.sampler()));
     std::array<float, sh::kGrassStepValues> v{};
     int k = 0;
 #define TURF_STEP_VALUE(step, name, value) v[std::size_t(k++)] = value;

@@ -12,7 +12,7 @@
 
 namespace turf::raster {
 
-// Varyings of the grass draw: the capture layout (shaders/grass.glsl
+// Varyings of the grass draw: the capture layout (shaders/grass_inputs.glsl
 // packGrassInputs) less gl_FragCoord.z, its last float.
 inline constexpr int kGrassVaryings = shader::kCaptureFloats - 1;
 
@@ -68,13 +68,13 @@ shader::GrassFragment shadeGrass(const Frame& frame, const ShadowMap& shadowMap,
 shader::GrassFragment shadeGrass(const Frame& frame, const ShadowMap& shadowMap, const GrassUniforms& u,
                                  const shader::GrassInputs& in);
 // Every step's values of the fragment stage on given inputs, in the order of
-// TURF_GRASS_STEP_VALUES (shaders/grass.glsl): what GL's replay of the steps
+// TURF_GRASS_STEP_VALUES (shaders/grass_steps.glsl): what GL's replay of the steps
 // writes, for the per-step parity report.
 std::array<float, shader::kGrassStepValues> shadeGrassSteps(const Frame& frame, const ShadowMap& shadowMap,
                                                             const GrassUniforms& u,
                                                             const shader::GrassInputs& in);
 // The fragment stage's steps by name, in the order grassSteps runs them
-// (shaders/grass.glsl): the one naming that the shader's comments, the
+// (shaders/grass_steps.glsl): the one naming that the shader's comments, the
 // STEP list, `turf trace`, `turf explain` and the parity reports share.
 // The footprint step has no value of its own in the list.
 inline constexpr const char* kGrassSteps[] = {"directions", "footprint", "depth", "coefficients",

@@ -102,7 +102,7 @@ namespace {
 
 // What each step returned, printed; tracePixel calls the steps.
 void printInputs(Out& o, const sh::GrassInputs& in) {
-    o("\nInputs (interpolated varyings, shaders/grass.glsl grassVertex)\n");
+    o("\nInputs (interpolated varyings, shaders/grass_inputs.glsl grassVertex)\n");
     o("    tile coordinates  uv = (%.7g, %.7g)\n", double(in.uv.x), double(in.uv.y));
     o("    view, local frame     (%.7f, %.7f, %.7f)\n", double(in.viewLocal.x), double(in.viewLocal.y),
       double(in.viewLocal.z));
@@ -131,7 +131,8 @@ void printFootprint(Out& o, const sh::PyramidLod& lod, const sh::TexelFootprint&
                     const sh::GrassParams& p) {
     o("\nStep footprint: the texels, wrapping across tiles (§3.3; grass.glsl texelFootprint)\n");
     if (p.pyramidLevels > 1)
-        o("    pyramid (grass.glsl pyramidLod): level %d of %d at weight %.6f, level %d at %.6f (atlas "
+        o("    pyramid (grass_additions.glsl pyramidLod): level %d of %d at weight %.6f, level %d at %.6f "
+          "(atlas "
           "coordinates)\n",
           lod.level, p.pyramidLevels, double(1.0f - lod.frac), lod.level + 1, double(lod.frac));
     for (int k = 0; k < f.count; ++k)
@@ -160,8 +161,9 @@ void printDepth(Out& o, const sh::GrassDepth& z, const sh::GrassInputs& in, cons
 
 void printLod(Out& o, int used, const sh::GrassParams& p) {
     if (used != p.coefY)
-        o("    level of detail (grass.glsl lodCoefficients): %d of %d luminance coefficients here\n", used,
-          p.coefY);
+        o("    level of detail (grass_additions.glsl lodCoefficients): %d of %d luminance coefficients "
+          "here\n",
+          used, p.coefY);
 }
 
 // The coefficients and colour steps with parallax: a footprint per sampled view.
@@ -170,7 +172,7 @@ sh::vec3 printParallaxColour(Out& o, const Steps& steps, const sh::GrassDirectio
                              const sh::GrassParams& p) {
     o("\nStep footprint, parallax: where each sampled view saw the point the view ray meets "
       "(docs/design.md §1.4;\n"
-      "    grass.glsl viewFootprints)\n");
+      "    grass_additions.glsl viewFootprints)\n");
     for (int b = 0; b < 3; ++b) {
         if (d.view.w[b] == 0.0f) continue;
         o("    view %2d: uv (%.6f, %.6f), moved (%+.6f, %+.6f) tiles;", d.view.ids[b], double(vf.uv[b].x),
@@ -182,13 +184,13 @@ sh::vec3 printParallaxColour(Out& o, const Steps& steps, const sh::GrassDirectio
     const sh::GrassViewTexels t = steps.viewTexels(d, vf, in, p);
     o("\nStep coefficients, per sampled view: g_b = sum over lights wl wv_b F' (eq. 5), mean + U g_b at "
       "that view's own\n"
-      "   footprint (eq. 4; grass.glsl grassViewTexels)\n");
+      "   footprint (eq. 4; grass_additions.glsl grassViewTexels)\n");
     printLod(o, t.count[0], p);
     for (int b = 0; b < 3; ++b)
         o("    view %2d (weight %.6f): Y %.7f  Cb %+.7f  Cr %+.7f\n", d.view.ids[b], double(d.view.w[b]),
           double(t.view[b].x), double(t.view[b].y), double(t.view[b].z));
     const sh::vec3 ycbcr = sh::blendViews(t);
-    o("\nStep colour: the three views summed (grass.glsl blendViews)\n");
+    o("\nStep colour: the three views summed (grass_additions.glsl blendViews)\n");
     o("    Y %.7f  Cb %+.7f  Cr %+.7f\n", double(ycbcr.x), double(ycbcr.y), double(ycbcr.z));
     return ycbcr;
 }
@@ -223,7 +225,8 @@ sh::vec3 printTexelColour(Out& o, const Steps& steps, const sh::GrassDirections&
 }
 
 void printSun(Out& o, const sh::GrassSun& sun, sh::vec3 ycbcr, const sh::GrassParams& p) {
-    o("\nStep sun: the local horizon and the shadow map (docs/design.md §5; grass.glsl grassSun)\n");
+    o("\nStep sun: the local horizon and the shadow map (docs/design.md §5; grass_additions.glsl "
+      "grassSun)\n");
     o("    above the local horizon (sun.glsl sunAboveHorizon, lowest sampled light z %.4f): %.6f\n",
       double(p.lowestLightZ), double(sun.horizon));
     if (p.shadows != 0)
@@ -233,7 +236,8 @@ void printSun(Out& o, const sh::GrassSun& sun, sh::vec3 ycbcr, const sh::GrassPa
     else
         o("    shadows off: visibility 1\n");
     if (p.selfShadows != 0)
-        o("    self-shadowing at run time (grass.glsl runtimeSelfShadow, a shadow-free BTF): %.6f\n",
+        o("    self-shadowing at run time (grass_additions.glsl runtimeSelfShadow, a shadow-free BTF): "
+          "%.6f\n",
           double(sun.selfShadow));
     if (sun.direct < 1.0f) {
         o("    sky's part alone (sky maps, same weights): Y %.7f  Cb %+.7f  Cr %+.7f\n", double(sun.sky.x),
@@ -269,7 +273,7 @@ std::string tracePixel(const Frame& fr, int x, int yTop) {
         return o.text;
     }
 
-    // The steps of grassFragment (shaders/grass.glsl), called in its order;
+    // The steps of grassFragment (shaders/grass_steps.glsl), called in its order;
     // every decision is made inside them, this only prints what they return.
     DenormalsFlushed denormals;
     const sh::GrassInputs in = capturedInputs(r.fb, pix);

@@ -78,12 +78,12 @@ wd::GrassInputs laneInputs(const sh::GrassInputs* in, int n) {
 
 wd::GrassSteps runSteps(const Frame& fr, const ShadowMap& sm, const sh::GrassParams& p,
                         const wd::GrassInputs& in) {
-    return wd::grassSteps(in, p, TURF_GRASS_TEXTURES(fr.btf, sm));
+    return wd::grassSteps(in, p, sh::grassTextures(fr.btf, sm.sampler()));
 }
 
 [[gnu::flatten]] wd::GrassFragment runFragment(const Frame& fr, const ShadowMap& sm, const sh::GrassParams& p,
                                                const wd::GrassInputs& in) {
-    return wd::grassFragment(in, p, TURF_GRASS_TEXTURES(fr.btf, sm));
+    return wd::grassFragment(in, p, sh::grassTextures(fr.btf, sm.sampler()));
 }
 
 }  // namespace

@@ -14,17 +14,19 @@ namespace turf::wide {
 namespace {
 using GrassParams = ::turf::shader::GrassParams;
 using LambertParams = ::turf::shader::LambertParams;
+using GrassTextures = ::turf::shader::GrassTextures;
 TURF_SHADER_BEGIN
 #define TURF_UNIFORM_STRUCTS_DECLARED
 #define float ::turf::lanes::Float
 #define int ::turf::lanes::Int
 #define bool ::turf::lanes::Bool
+#define TURF_TEXTURE_STRUCT_DECLARED
 // clang-format off
 #include "shaders/interface.glsl"
 #include "shaders/btf_common.glsl"
-#include "shaders/sun.glsl"
-#include "shaders/grass.glsl"
+#include "shaders/grass_stage.glsl"
 // clang-format on
+#undef TURF_TEXTURE_STRUCT_DECLARED
 #undef bool
 #undef int
 #undef float

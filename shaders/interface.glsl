@@ -48,11 +48,31 @@
     FIELD(mat4, sunViewProj)                                      \
     FIELD(int, shadowMapSize)                                     \
     FIELD(float, shadowTexelMeters)                               \
-    FIELD(int, grassShadows)  /* 1: the blades shade it (grass.glsl) */ \
+    FIELD(int, grassShadows)  /* 1: the blades shade it (grass_additions.glsl) */ \
     FIELD(float, layerHeight)                                     \
     FIELD(float, tileSize)                                        \
     FIELD(int, btfWidth)                                          \
     FIELD(int, btfHeight)
+
+// The grass fragment stage's textures, in one list: FIELD(type, name). Packed
+// by btf/btf_textures.cpp, the one packer; W is the pyramid atlas's width
+// (levelOrigin, btf_common.glsl), H the tile's height.
+#define TURF_GRASS_TEXTURES(FIELD)                                                           \
+    FIELD(isampler2D, viewTopology)  /* the view set's lookup grid and triangles */         \
+    FIELD(sampler2D, viewPoints)     /* its directions' paraboloid points */                \
+    FIELD(isampler2D, lightTopology) /* the light set's, alike */                           \
+    FIELD(sampler2D, lightPoints)                                                           \
+    FIELD(sampler2D, mean)           /* W x H, RGBA32F: (Y, Cb, Cr, 0) per texel */         \
+    FIELD(sampler3D, eigenY)         /* W x H x groups, RGBA32F: eigen-textures 4k..4k+3 */ \
+    FIELD(sampler3D, eigenCb)                                                               \
+    FIELD(sampler3D, eigenCr)                                                               \
+    FIELD(sampler2D, weightsY)       /* groups x images, RGBA32F: F' of image m */          \
+    FIELD(sampler2D, weightsCb)                                                             \
+    FIELD(sampler2D, weightsCr)                                                             \
+    FIELD(sampler3D, depthMaps)      /* W x H x views, RG32F: distance to the first hit     \
+                                        (blade or soil) or -1, and the coverage (pyramid) */  \
+    FIELD(sampler3D, skyMaps)        /* W x H x views, RGBA32F: (Y, Cb, Cr, 0), sun hidden */ \
+    FIELD(sampler2D, shadowMap)      /* the sun's shadow map (sun.glsl) */
 
 #define TURF_DECLARE_FIELD(type, name) type name;
 
@@ -68,10 +88,18 @@ struct LambertParams {
 };
 #endif
 
+// The textures as one value (a uniform struct on GL). The wide oracle and the
+// precision verdict read the scalar oracle's (raster/wide_shaders.h).
+#ifndef TURF_TEXTURE_STRUCT_DECLARED
+struct GrassTextures {
+    TURF_GRASS_TEXTURES(TURF_DECLARE_FIELD)
+};
+#endif
+
 // What the grass fragment stage reads: the interpolated varyings and
 // gl_FragCoord.z. Fragment replay, `turf trace` and `turf explain` keep it per
 // pixel in the capture layout (GrassCapture, four RGBA32F texels); the one
-// pack and unpack are packGrassInputs / unpackGrassInputs in grass.glsl.
+// pack and unpack are packGrassInputs / unpackGrassInputs in grass_inputs.glsl.
 struct GrassInputs {
     vec2 uv;          // tile coordinates
     vec3 viewLocal;   // toward the eye, in the local frame (T, B, N)

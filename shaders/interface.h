@@ -16,7 +16,7 @@ using namespace turf::glsl;
 // to which float is decided by packGrassInputs alone.
 inline constexpr int kCaptureFloats = 16;
 // The values of every step of the grass fragment stage (TURF_GRASS_STEP_VALUES
-// in shaders/grass.glsl; raster/renderer.cpp checks the count).
+// in shaders/grass_steps.glsl; raster/renderer.cpp checks the count).
 inline constexpr int kGrassStepValues = 46;
 inline void captureToFloats(const GrassCapture& c, float* out) {
     for (int k = 0; k < 4; ++k) {

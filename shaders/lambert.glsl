@@ -2,8 +2,8 @@
 // is part of the grass BTF). Lambert under the same sun, plus a sky term
 // weighted by how much of the sky the normal sees; the sun's part is what
 // the shadow map lets through (sun.glsl) and, where the surface stands in the
-// blade layer, what the grass lets through (grass.glsl bladeTransmittance).
-// Needs interface.glsl, btf_common.glsl, sun.glsl and grass.glsl.
+// blade layer, what the grass lets through (bladeTransmittance, grass_additions.glsl).
+// Needs interface.glsl, btf_common.glsl and the grass stage (grass_stage.glsl).
 
 struct LambertVarying {
     vec4 position;

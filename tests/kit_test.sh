@@ -158,10 +158,10 @@ EOF
   }
   cp -r "$out/made/occ" "$out/bad"
   rm -rf "$out/bad/gpu"
-  truncate -s 1000 "$out/bad/textures/05-u_eigenY.bin"
-  refuse "truncated texture" "05-u_eigenY.bin (texture u_eigenY): 1000 bytes; the kit says 65536" "$out/bad/turf-replay"
+  truncate -s 1000 "$out/bad/textures/05-u_textures.eigenY.bin"
+  refuse "truncated texture" "05-u_textures.eigenY.bin (texture u_textures.eigenY): 1000 bytes; the kit says 65536" "$out/bad/turf-replay"
   [ ! -e "$out/bad/gpu" ] || fail "a refused kit got outputs"
-  cp "$out/made/occ/textures/05-u_eigenY.bin" "$out/bad/textures/"
+  cp "$out/made/occ/textures/05-u_textures.eigenY.bin" "$out/bad/textures/"
   sed -i 's/^ "version": 2$/ "version": 7/' "$out/bad/kit.json"
   refuse "another version" "kit.json: version is not 2" "$out/bad/turf-replay"
   sed -i 's/^ "version": 7$/ "version": 2/; 0,/"internal_format": "GL_RGBA32I"/s//"internal_format": "GL_RGBA9"/' "$out/bad/kit.json"

@@ -1,4 +1,4 @@
-// Parallax-corrected view interpolation (shaders/grass.glsl viewFootprints,
+// Parallax-corrected view interpolation (shaders/grass_additions.glsl viewFootprints,
 // grassViewTexels; docs/design.md §1.4): each sampled view is looked up
 // where it saw the point the view ray meets.
 #include <cmath>

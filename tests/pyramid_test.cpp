@@ -1,4 +1,4 @@
-// The BTF pyramid (btf/btf_textures.cpp, shaders/grass.glsl pyramidLod and
+// The BTF pyramid (btf/btf_textures.cpp, shaders/grass_additions.glsl pyramidLod and
 // pyramidFootprint; docs/design.md §1.4): exact box-filtered levels, the
 // level from the footprint, the coefficient level of detail that follows
 // it, and what it is for.

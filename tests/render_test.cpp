@@ -159,7 +159,7 @@ TEST(Effects, LevelOfDetailChangesOnlyTheFarField) {
     EXPECT_GT(farDiffering, std::size_t(W * H / 10));
 }
 
-// The capture layout (shaders/grass.glsl packGrassInputs) round-trips every
+// The capture layout (shaders/grass_inputs.glsl packGrassInputs) round-trips every
 // input exactly, uses each float once, and keeps gl_FragCoord.z last:
 // raster/renderer.cpp interpolates the first kGrassVaryings floats of the
 // packed vertex and the rasterizer appends z, which holds only if z is last.
@@ -207,7 +207,7 @@ TEST(Capture, ShadingTheCaptureGivesThePixel) {
     EXPECT_GT(checked, 1000);
 }
 
-// The policy for values the method can make negative (shaders/grass.glsl
+// The policy for values the method can make negative (shaders/grass_additions.glsl
 // nonNegative): linear output is never below zero, on any test scene. The
 // truncated PCA undershoots on every one of them without it.
 TEST(Render, LinearOutputIsNeverNegative) {

@@ -41,7 +41,7 @@ struct TilePixel {
     std::array<DirectionPair, 9> pairs{};
     int numPairs = 0;
     // The share of the direct sun the render let through here (its shadow
-    // map, and with sampled pairs its horizon rule: grass.glsl grassSun):
+    // map, and with sampled pairs its horizon rule: grass_additions.glsl grassSun):
     // each path keeps its sky part and this share of the rest, so the tile
     // truth sees the render's shadows and the steps between them do not.
     float sunShare = 1.0f;

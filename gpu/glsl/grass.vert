@@ -1,5 +1,5 @@
 // GL wrapper of the grass vertex stage: attributes in, varyings out. The
-// algorithm is grassVertex() in shaders/grass.glsl.
+// algorithm is grassVertex() in shaders/grass_inputs.glsl.
 layout(location = 0) in vec3 a_position;
 layout(location = 1) in vec3 a_normal;
 layout(location = 2) in vec3 a_tangent;

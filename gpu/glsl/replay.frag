@@ -1,5 +1,5 @@
 // Fragment replay: the oracle's per-fragment inputs in (the capture layout of
-// shaders/grass.glsl: one RGBA32F array texture, layer k the GrassCapture's
+// shaders/grass_inputs.glsl: one RGBA32F array texture, layer k the GrassCapture's
 // texel k), the grass fragment stage's outputs out, bit for bit comparable.
 uniform sampler2DArray u_inputs;
 layout(location = 0) out vec4 o_color;

@@ -1,5 +1,5 @@
 // Fragment replay of every step (docs/parity.md): as replay.frag, but each
-// fragment writes the values TURF_GRASS_STEP_VALUES lists (shaders/grass.glsl)
+// fragment writes the values TURF_GRASS_STEP_VALUES lists (shaders/grass_steps.glsl)
 // into a storage buffer, GRASS_STEP_VALUES floats per grid pixel.
 uniform sampler2DArray u_inputs;
 uniform int u_gridWidth;

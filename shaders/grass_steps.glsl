@@ -1,0 +1,119 @@
+// The grass fragment stage composed: grassSteps runs the paper's steps
+// (grass.glsl) and turf's additions (grass_additions.glsl) in order and keeps
+// every step's values; grassFragment is what a render keeps. The step list
+// TURF_GRASS_STEP_VALUES is what the parity reports, `turf trace` and the
+// oracle's step replay read, by step name.
+
+// The intermediates of every step, in the order they are computed: what
+// `turf parity` compares step by step to say where a GPU's arithmetic first
+// leaves the oracle's (docs/parity.md). A render keeps only `fragment`; the
+// rest is dead code there.
+struct GrassSteps {
+    GrassDirections directions;  // step directions
+    GrassDepth depth;            // step depth (computed before the colour)
+    vec4 coefficients[3];        // step coefficients: 0..3 of Y, Cb, Cr (zero with parallax: a set per view)
+    vec3 ycbcr;                  // step colour: the blended texels, before the sun
+    GrassSun sun;                // step sun
+    GrassFragment fragment;      // step output
+};
+
+// The steps' values as one list: STEP(step, name, value of a GrassSteps s),
+// expanded by the GL replay of the steps (gpu/glsl/replay_steps.frag) and by
+// the oracle (raster/renderer.h grassStepValues), in the order they are
+// computed; `step` is the step's name (the footprint step has no value of
+// its own here: its texels and weights show in what follows). Only /* */
+// comments inside the list.
+#define TURF_GRASS_STEP_VALUES(STEP)                              \
+    STEP(directions, view_weight_0, s.directions.view.w.x)        \
+    STEP(directions, view_weight_1, s.directions.view.w.y)        \
+    STEP(directions, view_weight_2, s.directions.view.w.z)        \
+    STEP(directions, view_id_0, float(s.directions.view.ids.x))   \
+    STEP(directions, view_id_1, float(s.directions.view.ids.y))   \
+    STEP(directions, view_id_2, float(s.directions.view.ids.z))   \
+    STEP(directions, light_weight_0, s.directions.light.w.x)      \
+    STEP(directions, light_weight_1, s.directions.light.w.y)      \
+    STEP(directions, light_weight_2, s.directions.light.w.z)      \
+    STEP(directions, light_id_0, float(s.directions.light.ids.x)) \
+    STEP(directions, light_id_1, float(s.directions.light.ids.y)) \
+    STEP(directions, light_id_2, float(s.directions.light.ids.z)) \
+    STEP(depth, exit_distance, s.depth.exitDistance)              \
+    STEP(depth, coverage, s.depth.coverage)                       \
+    STEP(depth, distance_sum, s.depth.distanceSum)                \
+    STEP(depth, keep, float(s.depth.keep))                        \
+    STEP(depth, depth, s.depth.depth)                             \
+    STEP(depth, point_x, s.depth.point.x)                         \
+    STEP(depth, point_y, s.depth.point.y)                         \
+    STEP(depth, point_z, s.depth.point.z)                         \
+    STEP(coefficients, coefficient_y0, s.coefficients[0].x)       \
+    STEP(coefficients, coefficient_y1, s.coefficients[0].y)       \
+    STEP(coefficients, coefficient_y2, s.coefficients[0].z)       \
+    STEP(coefficients, coefficient_y3, s.coefficients[0].w)       \
+    STEP(coefficients, coefficient_cb0, s.coefficients[1].x)      \
+    STEP(coefficients, coefficient_cb1, s.coefficients[1].y)      \
+    STEP(coefficients, coefficient_cb2, s.coefficients[1].z)      \
+    STEP(coefficients, coefficient_cb3, s.coefficients[1].w)      \
+    STEP(coefficients, coefficient_cr0, s.coefficients[2].x)      \
+    STEP(coefficients, coefficient_cr1, s.coefficients[2].y)      \
+    STEP(coefficients, coefficient_cr2, s.coefficients[2].z)      \
+    STEP(coefficients, coefficient_cr3, s.coefficients[2].w)      \
+    STEP(colour, y, s.ycbcr.x)                                    \
+    STEP(colour, cb, s.ycbcr.y)                                   \
+    STEP(colour, cr, s.ycbcr.z)                                   \
+    STEP(sun, horizon, s.sun.horizon)                             \
+    STEP(sun, visibility, s.sun.visibility)                       \
+    STEP(sun, self_shadow, s.sun.selfShadow)                      \
+    STEP(sun, direct, s.sun.direct)                               \
+    STEP(sun, sky_y, s.sun.sky.x)                                 \
+    STEP(sun, sky_cb, s.sun.sky.y)                                \
+    STEP(sun, sky_cr, s.sun.sky.z)                                \
+    STEP(output, red, s.fragment.color.x)                         \
+    STEP(output, green, s.fragment.color.y)                       \
+    STEP(output, blue, s.fragment.color.z)                        \
+    STEP(output, alpha, s.fragment.color.w)
+
+#define TURF_COUNT_STEP(step, name, value) +1
+const int GRASS_STEP_VALUES = 0 TURF_GRASS_STEP_VALUES(TURF_COUNT_STEP);
+
+// The fragment stage: the seven steps (depth before colour; parallax
+// between them). `tex` holds the textures of TURF_GRASS_TEXTURES.
+GrassSteps grassSteps(GrassInputs inputs, GrassParams p, GrassTextures tex) {
+    GrassDirections d =
+        grassDirections(inputs, p, tex.viewTopology, tex.viewPoints, tex.lightTopology, tex.lightPoints);
+    PyramidLod lod = pyramidLod(inputs.worldPos, inputs.viewLocal, p);
+    TexelFootprint f = pyramidFootprint(inputs.uv, lod, p);
+    // The depth step first: its distance places parallax's footprints (the
+    // coefficients and colour steps do not feed it, so the order changes no bit).
+    GrassDepth z = grassDepth(d, f, inputs, p, tex.depthMaps);
+    ViewFootprints vf = viewFootprints(d, f, lod, inputs, z, p, tex.viewPoints);
+    GrassSteps st;
+    vec3 ycbcr;
+    vec4 zero = vec4(0.0f, 0.0f, 0.0f, 0.0f);
+    st.coefficients[0] = zero;
+    st.coefficients[1] = zero;
+    st.coefficients[2] = zero;
+    if (p.parallax != 0) {
+        ycbcr = blendViews(grassViewTexels(d, vf, inputs, p, tex.mean, tex.eigenY, tex.eigenCb, tex.eigenCr,
+                                           tex.weightsY, tex.weightsCb, tex.weightsCr));
+    } else {
+        GrassTexels t = grassTexels(d, f, inputs, p, tex.mean, tex.eigenY, tex.eigenCb, tex.eigenCr, tex.weightsY,
+                                    tex.weightsCb, tex.weightsCr);
+        ycbcr = blendTexels(t, f, p);
+        st.coefficients[0] = t.first[0];
+        st.coefficients[1] = t.first[1];
+        st.coefficients[2] = t.first[2];
+    }
+    // Run-time self-shadowing follows the bake's rays: level 0's texels.
+    GrassSun s = grassSun(d, texelFootprint(inputs.uv, p), vf, inputs, z, p, tex.viewTopology, tex.viewPoints,
+                          tex.depthMaps, tex.skyMaps, tex.shadowMap);
+    st.directions = d;
+    st.depth = z;
+    st.ycbcr = ycbcr;
+    st.sun = s;
+    st.fragment = grassOutput(sunlit(ycbcr, s, p), z, p);
+    return st;
+}
+
+// The fragment stage's output alone (what a render keeps).
+GrassFragment grassFragment(GrassInputs inputs, GrassParams p, GrassTextures tex) {
+    return grassSteps(inputs, p, tex).fragment;
+}
