@@ -561,44 +561,53 @@ nlohmann::json ParityReport::toJson() const {
 }
 
 std::string ParityReport::summary() const {
-    char buf[1024];
-    // Every step: how many fragments leave the oracle's bits, and where first.
-    std::string steps;
+    auto n = [](std::uint64_t v) { return std::to_string(v); };
+    // The fragment stage on the oracle's inputs, said as a verdict.
+    std::string text =
+        replayDiffering == 0
+            ? "the fragment stage gives the oracle's bits on all " + n(replayPixels) + " grass fragments"
+            : n(replayDiffering) + "/" + n(replayPixels) + " fragments differ (max " +
+                  std::to_string(replayMaxUlp) + " ULP) from the oracle's bits";
+    // Every step: how many fragments leave the oracle's bits, where first,
+    // and whether GLSL allows it.
     if (stepFragments > 0) {
         const std::uint64_t diverging = stepFragments - stepsSame;
-        steps = "; steps: " + std::to_string(diverging) + " of " + std::to_string(stepFragments) +
-                " fragments diverge";
-        std::string where;
-        for (const char* step : raster::kGrassSteps)
-            if (stepFirstDivergence.count(step) && stepFirstDivergence.at(step))
-                where += (where.empty() ? "" : ", ") + std::to_string(stepFirstDivergence.at(step)) +
-                         " first at the " + step + " step";
-        if (!where.empty()) steps += " (" + where + ")";
-        if (diverging > 0)
-            steps += ", " + std::to_string(stepWithinGlsl) + " within GLSL's precision, " +
-                     std::to_string(stepOutsideGlsl) + " outside, " + std::to_string(stepNoVerdict) +
-                     " without a verdict";
+        if (diverging == 0) {
+            text += "; every step of " + n(stepFragments) + " fragments is the oracle's to the bit";
+        } else {
+            std::string where;
+            for (const char* step : raster::kGrassSteps)
+                if (stepFirstDivergence.count(step) && stepFirstDivergence.at(step))
+                    where += (where.empty() ? "" : ", ") + n(stepFirstDivergence.at(step)) + " at the " +
+                             step + " step";
+            text += "; the steps of " + n(diverging) + " of " + n(stepFragments) +
+                    " fragments differ (first: " + where + "): ";
+            text += stepOutsideGlsl + stepNoVerdict == 0
+                        ? "all within GLSL's precision"
+                        : n(stepWithinGlsl) + " within GLSL's precision, " + n(stepOutsideGlsl) +
+                              " outside it, " + n(stepNoVerdict) + " without a verdict";
+        }
     }
-    if (!hasPipeline) {
-        std::snprintf(buf, sizeof buf, "replay on %s: %llu/%llu fragments differ (max %u ULP)%s",
-                      renderer.c_str(), (unsigned long long)replayDiffering, (unsigned long long)replayPixels,
-                      replayMaxUlp, steps.c_str());
-        return buf;
-    }
-    std::snprintf(
-        buf, sizeof buf,
-        "parity on %s (oracle clipping: %s): replay %llu/%llu fragments differ (max %u ULP)%s; pipeline %llu "
-        "coverage, %llu colour, "
-        "%llu depth of %llu pixels differ (%llu clipped, %llu edge, %llu other; max colour error %.3g, "
-        "99.9th %.3g); %llu of %llu covered pixels (%.0f %%) compared to the bit",
-        renderer.c_str(), clipper.c_str(), (unsigned long long)replayDiffering,
-        (unsigned long long)replayPixels, replayMaxUlp, steps.c_str(), (unsigned long long)coverageDiffering,
-        (unsigned long long)colorDiffering, (unsigned long long)depthDiffering, (unsigned long long)pixels,
-        (unsigned long long)differingClipped, (unsigned long long)differingEdge,
-        (unsigned long long)differingOther, maxColorError, p999ColorError, (unsigned long long)comparedPixels,
-        (unsigned long long)coveredPixels,
-        coveredPixels ? 100.0 * double(comparedPixels) / double(coveredPixels) : 0.0);
-    return buf;
+    if (!hasPipeline) return "replay on " + renderer + ": " + text;
+    char buf[640];
+    if (coverageDiffering + colorDiffering + depthDiffering == 0)
+        std::snprintf(buf, sizeof buf,
+                      "; the whole pipeline (oracle clipping: %s) is identical on all %llu pixels",
+                      clipper.c_str(), (unsigned long long)pixels);
+    else
+        std::snprintf(
+            buf, sizeof buf,
+            "; the whole pipeline (oracle clipping: %s) differs: coverage on %llu, colour on %llu, depth "
+            "on %llu of %llu pixels (%llu on triangles llvmpipe clips, %llu at triangle edges, %llu "
+            "elsewhere; max colour error %.3g, 99.9th percentile %.3g), with no per-pixel verdict "
+            "(docs/parity.md); %llu of %llu covered pixels (%.0f %%) compared to the bit",
+            clipper.c_str(), (unsigned long long)coverageDiffering, (unsigned long long)colorDiffering,
+            (unsigned long long)depthDiffering, (unsigned long long)pixels,
+            (unsigned long long)differingClipped, (unsigned long long)differingEdge,
+            (unsigned long long)differingOther, maxColorError, p999ColorError,
+            (unsigned long long)comparedPixels, (unsigned long long)coveredPixels,
+            coveredPixels ? 100.0 * double(comparedPixels) / double(coveredPixels) : 0.0);
+    return "parity on " + renderer + ": " + text + buf;
 }
 
 }  // namespace turf

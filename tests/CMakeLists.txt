@@ -67,6 +67,12 @@ add_test(NAME Budget.QuickTermsAddUpToTheTotal COMMAND ${CMAKE_CURRENT_SOURCE_DI
 set_tests_properties(Budget.QuickTermsAddUpToTheTotal PROPERTIES TIMEOUT 300 ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
 add_test(NAME Study.QuickCsvAndFallingError COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/study_test.sh $<TARGET_FILE:turf>)
 set_tests_properties(Study.QuickCsvAndFallingError PROPERTIES TIMEOUT 300 ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+# softpipe, the second GL implementation (tests/softpipe_test.sh): needs the X
+# display scripts/test starts for it (77 = skipped without one).
+add_test(NAME Softpipe.ReplayBitIdenticalOnEveryScene
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/softpipe_test.sh $<TARGET_FILE:turf> ${PROJECT_SOURCE_DIR})
+set_tests_properties(Softpipe.ReplayBitIdenticalOnEveryScene PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900
+                     ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
 # Library use: install turf, build a consumer with find_package(turf) and
 # render a golden to the bit (not under the sanitizers: the consumer is an
 # ordinary build).

@@ -107,7 +107,7 @@ EOF
   rc=0
   "$turf" parity --compare "$out/flipped" >"$out/flipped-compare.txt" || rc=$?
   [ $rc = 2 ] || fail "--compare of a differing kit exits $rc, not 2"
-  grep -q "1/[0-9]* fragments differ (max 1 ULP)" "$out/flipped-compare.txt" || fail "--compare: $(cat "$out/flipped-compare.txt")"
+  grep -q "1/[0-9]* fragments differ (max 1 ULP) from the oracle" "$out/flipped-compare.txt" || fail "--compare: $(cat "$out/flipped-compare.txt")"
 
   # The precision verdict: a GPU's step value moved to the edge of its
   # allowance is within GLSL's precision, one ULP past it outside.
@@ -145,7 +145,7 @@ import json, sys
 p = json.load(open(sys.argv[1]))["steps"]["precision"]
 assert p["within_glsl"] >= 1 and p["outside_glsl"] == 1 and sum(p["outside_by_value"].values()) == 1, p
 EOF
-  grep -q "1 outside" "$out/moved.txt" || fail "--compare's line: $(cat "$out/moved.txt")"
+  grep -q "1 outside it" "$out/moved.txt" || fail "--compare's line: $(cat "$out/moved.txt")"
 
   # Refusals, each naming the file and what is wrong; nothing written.
   refuse() {  # WHAT EXPECTED-TEXT COMMAND...
