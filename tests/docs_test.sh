@@ -45,14 +45,16 @@ fi
 if [ "$part" = all ] || [ "$part" = sections ]; then
   sections=$(grep -oE '^#{2,3} §[0-9]+(\.[0-9]+)?' docs/design.md | sed 's/^#* //' | sort -u)
   habits=$(grep -oE '^[0-9]+\. \*\*' docs/style.md | sed 's/\..*//' | sort -un)
+  # A cite may list sections: "design.md §1.4, §5" checks both.
   while IFS=: read -r file line cite; do
-    n=$(echo "$cite" | grep -oE '§[0-9]+(\.[0-9]+)?$')
-    case "$cite" in
-      *style.md*) grep -qx "${n#§}" <<< "$habits" || fail "$file:$line cites $cite: docs/style.md has no habit ${n#§}" ;;
-      *) grep -qxF "$n" <<< "$sections" || fail "$file:$line cites $cite: docs/design.md has no section $n" ;;
-    esac
+    for n in $(echo "$cite" | grep -oE '§[0-9]+(\.[0-9]+)?'); do
+      case "$cite" in
+        *style.md*) grep -qx "${n#§}" <<< "$habits" || fail "$file:$line cites $cite: docs/style.md has no habit ${n#§}" ;;
+        *) grep -qxF "$n" <<< "$sections" || fail "$file:$line cites $cite: docs/design.md has no section $n" ;;
+      esac
+    done
   done < <(tracked . | grep -vE '^tests/(fuzz/corpus|data)/' | grep -E '\.(cpp|h|glsl|frag|vert|md|sh|txt|cmake)$|^scripts/' |
-           xargs grep -noE '(design|style)\.md,? §[0-9]+(\.[0-9]+)?' 2>/dev/null || true)
+           xargs grep -noE '(design|style)\.md,? §[0-9]+(\.[0-9]+)?((, | and | or )§[0-9]+(\.[0-9]+)?)*' 2>/dev/null || true)
 fi
 
 if [ "$part" = all ] || [ "$part" = files ]; then
