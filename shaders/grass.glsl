@@ -54,10 +54,10 @@ GrassDirections grassDirections(GrassInputs inputs, GrassParams p, isampler2D vi
     return d;
 }
 
-// Step footprint (§3.3): the four texels around uv and their bilinear weights
-// (texelFootprint above).
-// The texel footprint (wrapTexel, TexelFootprint, texelFootprintOf) is in
-// btf_common.glsl: the tile truth (truth/tile_truth.cpp) reads the same texels.
+// Step footprint (§3.3): the four texels around uv and their bilinear
+// weights, wrapped across tiles. The footprint itself (wrapTexel,
+// TexelFootprint, texelFootprintOf) is in btf_common.glsl: the tile truth
+// (truth/tile_truth.cpp) reads the same texels.
 TexelFootprint texelFootprint(vec2 uv, GrassParams p) {
     return texelFootprintOf(uv, p.btfWidth, p.btfHeight, p.seamBlending);
 }
