@@ -139,6 +139,57 @@ ReplayCapture captureReplay(const Frame& frame, const raster::RenderOutput& cpu)
     return c;
 }
 
+// Fragments of a capture again, each alone in a 2x2 quad of its own (four
+// copies of its inputs and of the oracle's outputs). A fragment shader
+// invocation's outputs depend on its own inputs alone: the only values GL
+// shares across a quad are derivatives, and turf's stage takes none. So a
+// fragment that differs beside its neighbours but not alone was changed by
+// them: the implementation's fault, not rounding.
+ReplayCapture aloneInQuads(const ReplayCapture& c, const std::vector<std::size_t>& fragments) {
+    constexpr std::size_t kPerRow = kReplayGridWidth / 2;
+    ReplayCapture a;
+    const std::size_t n = fragments.size();
+    a.width = int(2 * std::clamp<std::size_t>(n, 1, kPerRow));
+    a.height = int(2 * std::max<std::size_t>(1, (n + kPerRow - 1) / kPerRow));
+    const std::size_t W = std::size_t(a.width), cells = W * std::size_t(a.height);
+    a.inputs.assign(cells * shader::kCaptureFloats, 0.0f);
+    a.oracle.assign(2, std::vector<float>(cells * 4, 0.0f));
+    for (std::size_t q = 0; q < n; ++q) {
+        const std::size_t k = fragments[q], x = 2 * (q % kPerRow), y = 2 * (q / kPerRow);
+        a.pixels.push_back(c.pixels[k]);
+        for (std::size_t cell : {y * W + x, y * W + x + 1, (y + 1) * W + x, (y + 1) * W + x + 1}) {
+            std::copy_n(&c.inputs[k * shader::kCaptureFloats], shader::kCaptureFloats,
+                        &a.inputs[cell * shader::kCaptureFloats]);
+            for (std::size_t m = 0; m < 2; ++m) std::copy_n(&c.oracle[m][k * 4], 4, &a.oracle[m][cell * 4]);
+        }
+    }
+    return a;
+}
+
+// Of the replayed fragments that differ, those that are the oracle's bits
+// when each is alone in its quad (aloneInQuads; all four copies must agree).
+void checkAloneInQuads(ParityReport& r, const Frame& frame, const raster::RenderOutput& cpu,
+                       const ReplayCapture& c, const std::vector<std::vector<float>>& gl) {
+    const std::vector<gpu::FragmentDifference> diff = gpu::fragmentDifferences(c.oracle, gl, c.pixels.size());
+    std::vector<std::size_t> differing;
+    for (std::size_t k = 0; k < diff.size(); ++k)
+        if (diff[k].bits) differing.push_back(k);
+    if (differing.empty()) return;
+    const ReplayCapture a = aloneInQuads(c, differing);
+    const gpu::ReplayResult rep = gpu::runReplayJob(gpu::makeReplayJob(
+        frame, cpu.captureUniforms, a.inputs, a.width, a.height, cpu.shadowMap.depth, cpu.shadowMap.size));
+    const std::size_t W = std::size_t(a.width), cells = W * std::size_t(a.height), perRow = W / 2;
+    const std::vector<gpu::FragmentDifference> alone = gpu::fragmentDifferences(a.oracle, rep.outputs, cells);
+    r.replayAloneChecked = differing.size();
+    for (std::size_t q = 0; q < differing.size(); ++q) {
+        const std::size_t x = 2 * (q % perRow), y = 2 * (q / perRow);
+        bool same = true;
+        for (std::size_t cell : {y * W + x, y * W + x + 1, (y + 1) * W + x, (y + 1) * W + x + 1})
+            same = same && !alone[cell].bits;
+        r.replayAloneIdentical += same;
+    }
+}
+
 // The oracle's values of every step on every `stride`-th fragment of a
 // capture, and those fragments' inputs on a grid of their own; with the
 // precision verdict's allowance of each value (raster/interval_grass.h)
@@ -340,6 +391,7 @@ ParityReport runParity(const Frame& frame, const fs::path& dir, ParityClipper cl
             gpu::runReplayJob(gpu::makeReplayJob(frame, cpu.captureUniforms, c.inputs, c.width, c.height,
                                                  cpu.shadowMap.depth, cpu.shadowMap.size));
         addReplay(r, c.oracle, rep.outputs, c.pixels, replayHeat);
+        checkAloneInQuads(r, frame, cpu, c, rep.outputs);
         // Every step of every fragment.
         StepsCapture st = captureSteps(frame, cpu, c, 1);
         const gpu::ReplayResult steps =
@@ -499,22 +551,25 @@ ParityReport compareParityKit(const fs::path& kitDir, const fs::path& out) {
 }
 
 nlohmann::json ParityReport::toJson() const {
-    nlohmann::json j = {{"renderer", renderer},
-                        {"context", context},
-                        {"replay",
-                         {{"pixels", replayPixels},
-                          {"differing", replayDiffering},
-                          {"max_ulp", replayMaxUlp},
-                          {"max_srgb8_error", replayMaxSrgb8},
-                          {"p999_srgb8_error", replayP999Srgb8},
-                          {"ulp_histogram",
-                           {{"0", replayUlpHistogram[0]},
-                            {"1", replayUlpHistogram[1]},
-                            {"2-3", replayUlpHistogram[2]},
-                            {"4-15", replayUlpHistogram[3]},
-                            {"16-255", replayUlpHistogram[4]},
-                            {">=256", replayUlpHistogram[5]}}}}},
-                        {"gl_ms", glMs}};
+    nlohmann::json j = {
+        {"renderer", renderer},
+        {"context", context},
+        {"replay",
+         {{"pixels", replayPixels},
+          {"differing", replayDiffering},
+          {"max_ulp", replayMaxUlp},
+          {"max_srgb8_error", replayMaxSrgb8},
+          {"p999_srgb8_error", replayP999Srgb8},
+          {"ulp_histogram",
+           {{"0", replayUlpHistogram[0]},
+            {"1", replayUlpHistogram[1]},
+            {"2-3", replayUlpHistogram[2]},
+            {"4-15", replayUlpHistogram[3]},
+            {"16-255", replayUlpHistogram[4]},
+            {">=256", replayUlpHistogram[5]}}},
+          // The differing fragments replayed again, each alone in a 2x2 quad.
+          {"alone_in_quad", {{"checked", replayAloneChecked}, {"identical", replayAloneIdentical}}}}},
+        {"gl_ms", glMs}};
     if (hasPipeline) {  // a kit's comparison ran no oracle and no clipper here
         j["clipper"] = clipper;
         j["cpu_ms"] = cpuMs;
@@ -568,6 +623,11 @@ std::string ParityReport::summary() const {
             ? "the fragment stage gives the oracle's bits on all " + n(replayPixels) + " grass fragments"
             : n(replayDiffering) + "/" + n(replayPixels) + " fragments differ (max " +
                   std::to_string(replayMaxUlp) + " ULP) from the oracle's bits";
+    if (replayAloneIdentical > 0)
+        text += " (" + n(replayAloneIdentical) + " of the " + n(replayAloneChecked) +
+                " are the oracle's bits when each is alone in a 2x2 quad: their neighbours changed them, "
+                "which GL "
+                "does not allow in a stage without derivatives, a fault of this implementation)";
     // Every step: how many fragments leave the oracle's bits, where first,
     // and whether GLSL allows it.
     if (stepFragments > 0) {

@@ -19,6 +19,9 @@ struct ParityReport {
     std::uint64_t replayPixels = 0, replayDiffering = 0;
     std::uint32_t replayMaxUlp = 0;
     int replayMaxSrgb8 = 0, replayP999Srgb8 = 0;  // colour, in 8-bit sRGB levels
+    // The differing fragments replayed again, each alone in a 2x2 quad, and
+    // those that are the oracle's bits then: changed by their neighbours.
+    std::uint64_t replayAloneChecked = 0, replayAloneIdentical = 0;
     // Replay of every step (raster::grassStepValues) on every stepStride-th
     // fragment: the fragments whose every value is the oracle's bits; per
     // step name (raster::kGrassSteps), the fragments whose first differing

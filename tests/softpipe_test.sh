@@ -16,11 +16,13 @@ if [ -z "${DISPLAY:-}" ]; then
   echo "skipped: no X display"; exit 77
 fi
 export GALLIUM_DRIVER=softpipe MESA_GL_VERSION_OVERRIDE=4.5FC MESA_GLSL_VERSION_OVERRIDE=450
-# Where softpipe leaves GLSL's precision (docs/parity.md, "On softpipe"): the
-# scenes whose fragment stage runs loops with a trip count that differs from
+# Where softpipe's replay differs (docs/parity.md, "On softpipe"): the scenes
+# whose fragment stage runs loops with a trip count that differs from
 # fragment to fragment (level of detail's coefficient groups, the pyramid's
-# level walk and blend, parallax's per-view skips); the values are far off
-# (up to 1e9 ULP), not rounding. Measured on Mesa 22.3.6.
+# level walk and blend, parallax's per-view skips); far off (up to 1e9 ULP).
+# Every such fragment is the oracle's bits when replayed alone in its 2x2
+# quad: softpipe lets a fragment's neighbours change its result, and the
+# test requires parity to say so of each one. Measured on Mesa 22.3.6.
 known=" far_field_lod pyramid_far parallax_samples "
 out="$(mktemp -d)"
 trap 'rm -rf "$out"' EXIT
@@ -51,13 +53,18 @@ outside = s["precision"]["outside_glsl"]
 if expect == "clean":
     if r["differing"] != 0: bad.append(f'replay: {r["differing"]} fragments differ (max {r["max_ulp"]} ULP)')
     if outside != 0: bad.append(f'steps: {outside} outside GLSL\'s precision')
-elif outside == 0:
+elif r["differing"] == 0:
     bad.append('a known softpipe difference is gone: take the scene off the list (tests/softpipe_test.sh)')
 else:
-    print(f'  (known: {outside} fragments outside GLSL\'s precision, replay {r["differing"]} differ)')
+    alone = r["alone_in_quad"]
+    if alone["checked"] != r["differing"] or alone["identical"] != r["differing"]:
+        bad.append(f'of {r["differing"]} differing fragments {alone["identical"]} are the oracle\'s bits alone '
+                   f'in a quad ({alone["checked"]} checked): not all the neighbours\' doing')
+    else: print(f'  (softpipe\'s fault: {r["differing"]} fragments differ beside their neighbours, all identical alone '
+          f'in a 2x2 quad)')
 for b in bad: print(f'FAIL: {name}: {b}')
 sys.exit(1 if bad else 0)
 PY
 done
 [ $failed = 0 ] || exit 1
-echo "softpipe: replay bit-identical and every step within GLSL's precision on every scene"
+echo "softpipe: replay bit-identical and every step within GLSL's precision on every scene but the listed ones, where every difference is its neighbours' doing"
