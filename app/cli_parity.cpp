@@ -73,11 +73,13 @@ void addParityCommand(CLI::App& app, SetRun setRun) {
             std::printf("%s\nwrote %s\n", r.summary().c_str(),
                         (std::filesystem::path(parityDir) / "summary.json").c_str());
             // Fragment replay must be bit-identical; with llvmpipe's clipper
-            // the whole pipeline too, with the guard band except on the
-            // triangles llvmpipe clips.
+            // the whole pipeline too; elsewhere no pixel may be outside GL's
+            // rules (the per-pixel verdict; a supersampled frame, which has
+            // none, as before: only the triangles llvmpipe clips may differ).
             const bool pipelineOk = r.clipper == "llvmpipe"
                                         ? r.coverageDiffering + r.colorDiffering + r.depthDiffering == 0
-                                        : r.differingEdge + r.differingOther == 0;
+                                    : r.hasVerdict ? r.verdictOutside == 0
+                                                   : r.differingEdge + r.differingOther == 0;
             return (r.replayDiffering == 0 && pipelineOk) ? 0 : 2;
         });
     });

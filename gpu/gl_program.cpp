@@ -1,5 +1,6 @@
 #include "gpu/gl_program.h"
 
+#include <cstdlib>
 #include <stdexcept>
 
 #include "gpu/gl_objects.h"
@@ -53,6 +54,9 @@ std::vector<ShaderStage> programStages(Program program) {
         case Program::Grass:
             return {{GL_VERTEX_SHADER, grass({"grass.vert"})},
                     {GL_FRAGMENT_SHADER, grass({"grass_samplers.glsl", "grass.frag"})}};
+        case Program::GrassCapture:
+            return {{GL_VERTEX_SHADER, grass({"grass.vert"})},
+                    {GL_FRAGMENT_SHADER, grass({"grass_samplers.glsl", "grass_capture.frag"})}};
         case Program::GrassReplay:
             return {{GL_VERTEX_SHADER, {"replay.vert"}},
                     {GL_FRAGMENT_SHADER, grass({"grass_samplers.glsl", "replay.frag"})}};
@@ -69,12 +73,61 @@ std::vector<ShaderStage> programStages(Program program) {
             {GL_FRAGMENT_SHADER, grass({"lambert.glsl", "lambert.frag"})}};
 }
 
+// Deliberate faults in the GL side alone, for the tests that show parity's
+// verdict can say "outside" (docs/parity.md, "Evidence"): each replaces
+// every occurrence of a text of the shader source in the stages that hold it.
+struct GlMutation {
+    const char* name;
+    const char* original;
+    const char* mutated;
+};
+constexpr GlMutation kGlMutations[] = {
+    // A varying 1e-3 off: a hundred times GL's 1e-5 tolerance, past a sixteenth of a pixel's change.
+    {"varying", "v_uv = o.uv;", "v_uv = o.uv * 1.001f;"},
+    // The last coefficient of every channel left out of eq. 5's sum.
+    {"coefficient", "int c = 4 * k;", "int c = 4 * k + 1;"},
+    // YCbCr -> RGB's green reassociated, which `precise` forbids.
+    {"reassociate", "(y - 0.187324273f * cb) - 0.468124273f * cr",
+     "y - (0.187324273f * cb + 0.468124273f * cr)"},
+    // The grass drawn a quarter pixel (at 240 wide) to the right: coverage and inputs move.
+    {"coverage", "gl_Position = o.position;\n    v_uv",
+     "gl_Position = o.position + vec4(0.002f * o.position.w, 0.0f, 0.0f, 0.0f);\n    v_uv"},
+    // YCbCr -> RGB with a coefficient in its fifth digit off.
+    {"ycbcr", "1.5748f * cr", "1.5749f * cr"},
+};
+
+const GlMutation* glMutation() {
+    const char* want = std::getenv("TURF_GL_MUTATION");
+    if (!want || !*want) return nullptr;
+    for (const GlMutation& m : kGlMutations)
+        if (std::string(want) == m.name) return &m;
+    std::string known;
+    for (const GlMutation& m : kGlMutations) known += std::string(known.empty() ? "" : ", ") + m.name;
+    throw std::runtime_error(std::string("TURF_GL_MUTATION: no mutation ") + want + " (known: " + known +
+                             ")");
+}
+
+std::string mutated(std::string src) {
+    const GlMutation* m = glMutation();
+    if (!m) return src;
+    const std::string from = m->original, to = m->mutated;
+    for (std::size_t at = src.find(from); at != std::string::npos; at = src.find(from, at + to.size()))
+        src.replace(at, from.size(), to);
+    return src;
+}
+
+std::vector<std::string> glMutationNames() {
+    std::vector<std::string> v;
+    for (const GlMutation& m : kGlMutations) v.push_back(m.name);
+    return v;
+}
+
 std::string stageSource(const ShaderStage& stage, const std::string& defines) {
     std::string src = "#version 450 core\n" + defines;
     // "#line 1 N": driver messages name file N of stage.files (0-based).
     for (std::size_t i = 0; i < stage.files.size(); ++i)
         src += "#line 1 " + std::to_string(i) + "\n" + readShaderFile(stage.files[i]) + "\n";
-    return src;
+    return mutated(src);
 }
 
 GLuint buildProgram(const std::vector<ShaderStage>& stages, const std::string& defines) {

@@ -31,7 +31,7 @@ std::vector<std::string> shaderFiles(const std::string& name);
 // The stages of turf's programs: the files of shaders/ in dependency order,
 // then the wrapper with main() from gpu/glsl/. The one list, used by the
 // renderer and by the tests that compile every stage offline.
-enum class Program { Grass, GrassReplay, GrassReplaySteps, Lambert, ShadowCaster };
+enum class Program { Grass, GrassCapture, GrassReplay, GrassReplaySteps, Lambert, ShadowCaster };
 std::vector<ShaderStage> programStages(Program program);
 
 // Compiles and links; on failure throws with the driver's log and the
@@ -39,7 +39,10 @@ std::vector<ShaderStage> programStages(Program program);
 GLuint buildProgram(const std::vector<ShaderStage>& stages, const std::string& defines = "");
 
 // The concatenated source of one stage, as given to the driver (tests feed
-// it to glslangValidator).
+// it to glslangValidator). With TURF_GL_MUTATION=NAME set, one of the
+// deliberate faults of glMutationNames() is applied to it (the tests of
+// parity's verdict; docs/parity.md).
 std::string stageSource(const ShaderStage& stage, const std::string& defines = "");
+std::vector<std::string> glMutationNames();
 
 }  // namespace turf::gpu

@@ -151,7 +151,8 @@ struct GlRenderer::Impl {
     // The grass program twice: writing gl_FragDepth (depth offset on) or not,
     // so that a scene without occluders keeps early depth rejection.
     GLuint grassProgram = 0, grassDepthProgram = 0, lambertProgram = 0, casterProgram = 0;
-    std::vector<GLuint> textures;  // in kGrassTextures order, less the shadow map
+    GLuint captureProgram = 0, captureDepthProgram = 0;  // built on the first renderCapture
+    std::vector<GLuint> textures;                        // in kGrassTextures order, less the shadow map
     GpuMesh proxy, soil;
     std::vector<GpuMesh> occluders;
     // The sun's shadow map: an R32F target of frame.shadow.size, or a 1 x 1
@@ -202,13 +203,24 @@ struct GlRenderer::Impl {
     std::unique_ptr<Target> target;  // kept between frames (the viewer)
     int targetW = 0, targetH = 0;
 
-    void drawPass(const PassUniforms& u, int W, int H) {
+    // One pass into `into`; with `capture`, the grass through the capture
+    // program (grass_capture.frag), whose inputs go to attachments 1-4,
+    // cleared to zero and written by the grass alone.
+    void drawPass(const PassUniforms& u, int W, int H, Target& into, bool capture = false) {
         const Frame& f = *frame;
-        glBindFramebuffer(GL_FRAMEBUFFER, target->fbo);
+        glBindFramebuffer(GL_FRAMEBUFFER, into.fbo);
         glViewport(0, 0, W, H);
         glClearColor(f.background.x, f.background.y, f.background.z, 1.0f);
         glClearDepth(1.0);
         glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+        const GLenum all[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2,
+                              GL_COLOR_ATTACHMENT3, GL_COLOR_ATTACHMENT4};
+        const GLenum colorOnly[] = {GL_COLOR_ATTACHMENT0, GL_NONE, GL_NONE, GL_NONE, GL_NONE};
+        if (capture) {
+            const float zero[4] = {0, 0, 0, 0};
+            for (int i = 1; i < 5; ++i) glClearBufferfv(GL_COLOR, i, zero);
+            glDrawBuffers(5, colorOnly);
+        }
         glEnable(GL_DEPTH_TEST);
         glDepthFunc(GL_LESS);
         // Occluders, then the grass proxy: the oracle's order.
@@ -230,7 +242,9 @@ struct GlRenderer::Impl {
             glBindVertexArray(occluders[i].vao);
             glDrawElements(GL_TRIANGLES, occluders[i].count, GL_UNSIGNED_INT, nullptr);
         }
-        const GLuint grass = u.grass.depthOffset ? grassDepthProgram : grassProgram;
+        const GLuint grass = capture ? (u.grass.depthOffset ? captureDepthProgram : captureProgram)
+                                     : (u.grass.depthOffset ? grassDepthProgram : grassProgram);
+        if (capture) glDrawBuffers(5, all);
         setGrassUniforms(grass, u.grass);
         glUseProgram(grass);
         bindGrassTextures(grass);
@@ -281,6 +295,8 @@ GlRenderer::~GlRenderer() {
     m.target.reset();
     glDeleteProgram(m.lambertProgram);
     glDeleteProgram(m.casterProgram);
+    if (m.captureProgram) glDeleteProgram(m.captureProgram);
+    if (m.captureDepthProgram) glDeleteProgram(m.captureDepthProgram);
 }
 
 std::vector<std::string> GlRenderer::grassUniformNames() {
@@ -349,7 +365,7 @@ GlImage GlRenderer::render(bool readBack, int windowWidth, int windowHeight) {
     for (int s = 0; s < samples; ++s) {
         const PassUniforms u = samplePass(f, s);
         auto tp = std::chrono::steady_clock::now();
-        m.drawPass(u, W, H);
+        m.drawPass(u, W, H, target);
         glFinish();
         ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - tp).count();
         if (!readBack) continue;
@@ -385,6 +401,48 @@ GlImage GlRenderer::render(bool readBack, int windowWidth, int windowHeight) {
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
     glBindVertexArray(0);
     return img;
+}
+
+GlCapture GlRenderer::renderCapture() {
+    Impl& m = *impl_;
+    const Frame& f = *m.frame;
+    if (f.scene.camera.samples != 1)
+        throw std::runtime_error("the GL capture takes one sample per pixel (camera.samples is " +
+                                 std::to_string(f.scene.camera.samples) + ")");
+    if (!m.captureProgram) {
+        m.captureProgram = buildProgram(programStages(Program::GrassCapture));
+        m.captureDepthProgram =
+            buildProgram(programStages(Program::GrassCapture), "#define TURF_WRITES_DEPTH 1\n");
+    }
+    const int W = f.scene.camera.width, H = f.scene.camera.height;
+    Target target(W, H, 5);
+    glDisable(GL_CULL_FACE);
+    glDisable(GL_BLEND);
+    glDisable(GL_MULTISAMPLE);
+    m.drawShadowMap();
+    m.drawPass(samplePass(f, 0), W, H, target, true);
+    glFinish();
+    GlCapture c;
+    c.width = W;
+    c.height = H;
+    glGetIntegerv(GL_SUBPIXEL_BITS, &c.subpixelBits);
+    c.color = target.readColor(0, W, H);
+    const std::size_t N = std::size_t(W) * H;
+    c.inputs.assign(N * shader::kCaptureFloats, 0.0f);
+    c.grass.assign(N, 0);
+    for (int t = 0; t < 4; ++t) {
+        const std::vector<float> plane = target.read(1 + t);
+        for (std::size_t i = 0; i < N; ++i)
+            for (int k = 0; k < 4; ++k)
+                c.inputs[i * shader::kCaptureFloats + std::size_t(4 * t + k)] = plane[i * 4 + std::size_t(k)];
+    }
+    for (std::size_t i = 0; i < N; ++i) {
+        c.grass[i] = c.inputs[i * shader::kCaptureFloats + 14] == 1.0f;  // t3.z, the grass mark
+        c.inputs[i * shader::kCaptureFloats + 14] = 0.0f;                // the layout's spare float
+    }
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    glBindVertexArray(0);
+    return c;
 }
 
 }  // namespace turf::gpu

@@ -4,6 +4,7 @@
 // gpu/replay_job.h.
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -23,6 +24,18 @@ struct GlImage {
     double shadowMilliseconds = 0;  // the shadow pass alone
 };
 
+// One pass of the whole pipeline with the grass's own inputs kept (parity's
+// per-pixel verdict, docs/parity.md): the colour, and per pixel the inputs GL
+// interpolated for the grass fragment that won it, in the capture layout
+// (shader::kCaptureFloats each), where `grass` is 1.
+struct GlCapture {
+    int width = 0, height = 0;
+    std::vector<glm::vec4> color;  // bottom row first
+    std::vector<float> inputs;
+    std::vector<std::uint8_t> grass;
+    int subpixelBits = 0;  // GL_SUBPIXEL_BITS of the context
+};
+
 class GlRenderer {
 public:
     // Needs a current GL 4.5 context (gpu/gl_context.h).
@@ -34,6 +47,8 @@ public:
     // Draws the frame; reads it back unless told not to, and blits it to the
     // current window's framebuffer when a window size is given.
     GlImage render(bool readBack = true, int windowWidth = 0, int windowHeight = 0);
+    // The pass again through the capture program (one sample per pixel).
+    GlCapture renderCapture();
     // The GrassParams fields as the C++ side sets them, and the ones the
     // linked GL program has (sorted): a test holds the two equal.
     static std::vector<std::string> grassUniformNames();

@@ -5,7 +5,7 @@
 # below it (bake, truth, raster, gpu, scene, btf, base); the only library
 # that sees both back ends.
 add_library(turf_lab asset_cache.cpp bench.cpp budget.cpp explain.cpp parity.cpp scene_library.cpp study.cpp
-  gnuplot.cpp run.cpp uncompressed.cpp)
+  gnuplot.cpp pixel_verdict.cpp run.cpp uncompressed.cpp)
 target_include_directories(turf_lab PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/turf>)
 target_link_libraries(turf_lab PUBLIC turf_bake turf_truth turf_raster turf_gpu turf_scene turf_btf
   PRIVATE TBB::tbb Eigen3::Eigen OpenImageIO::OpenImageIO)

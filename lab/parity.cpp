@@ -1,4 +1,5 @@
 #include "lab/parity.h"
+#include "lab/pixel_verdict.h"
 
 #include <algorithm>
 #include <bit>
@@ -349,6 +350,22 @@ void addReplay(ParityReport& r, const std::vector<std::vector<float>>& oracle,
     }
 }
 
+glm::vec3 verdictColour(PixelVerdict v) {
+    switch (v) {
+        case PixelVerdict::Same:
+            return glm::vec3(0);
+        case PixelVerdict::Interpolation:
+            return glm::vec3(0.1f, 0.45f, 0.1f);
+        case PixelVerdict::Stage:
+            return glm::vec3(0.2f, 0.5f, 0.9f);
+        case PixelVerdict::Outside:
+            return glm::vec3(1.0f, 0.1f, 0.1f);
+        case PixelVerdict::NoVerdict:
+            break;
+    }
+    return glm::vec3(0.9f, 0.8f, 0.1f);
+}
+
 void writeReplayHeatmap(const fs::path& p, int W, int H, const std::vector<glm::vec3>& heatmap) {
     writeHeatmap(p, W, H, heatmap, "ULP, GL against the oracle:",
                  {{kNotReplayed, "not grass"},
@@ -452,6 +469,29 @@ ParityReport runParity(const Frame& frame, const fs::path& dir, ParityClipper cl
             pipeHeat[i] = kOther;
         }
     }
+    // 3. A verdict for every differing pixel, from GL's own inputs (lab/pixel_verdict.h).
+    std::vector<glm::vec3> verdictHeat(N, glm::vec3(0));
+    if (frame.scene.camera.samples == 1) {
+        const gpu::GlCapture capture = gl.renderCapture();
+        for (std::size_t i = 0; i < N; ++i)
+            for (int k = 0; k < 4; ++k)
+                r.captureUnlikeRender += bitsDiffer(capture.color[i][k], img.color[i][k]);
+        const PixelVerdicts v = judgePixels(frame, cpu, img, capture, gl.shadowMap(), cpu.captureUniforms);
+        r.hasVerdict = true;
+        r.verdictDiffering = v.differing;
+        r.verdictInterpolation = v.interpolation;
+        r.verdictStage = v.stage;
+        r.verdictOutside = v.outside;
+        r.verdictNoCoverageRule = v.coverage;
+        r.verdictOccluder = v.notGrass;
+        r.verdictStageUnknown = v.stageUnknown;
+        r.firstOutsideX = v.firstX, r.firstOutsideY = v.firstY;
+        r.firstOutsideWhat = v.firstWhat;
+        r.firstOutsideBy = v.firstBy;
+        r.subpixelBits = v.subpixelBits;
+        r.verdictMs = v.milliseconds;
+        for (std::size_t i = 0; i < N; ++i) verdictHeat[i] = verdictColour(v.pixel[i]);
+    }
     if (!colorErrors.empty()) {
         std::size_t k = std::size_t(0.999 * double(colorErrors.size() - 1));
         std::nth_element(colorErrors.begin(), colorErrors.begin() + std::ptrdiff_t(k), colorErrors.end());
@@ -465,6 +505,13 @@ ParityReport runParity(const Frame& frame, const fs::path& dir, ParityClipper cl
                       {kClipped, "clipped triangle"},
                       {kEdge, "triangle edge"},
                       {kOther, "other"}});
+        if (r.hasVerdict)
+            writeHeatmap(dir / "pipeline_verdict.png", W, H, verdictHeat, "pixels, by verdict:",
+                         {{verdictColour(PixelVerdict::Same), "same bits"},
+                          {verdictColour(PixelVerdict::Interpolation), "within: interpolation"},
+                          {verdictColour(PixelVerdict::Stage), "within: GLSL precision"},
+                          {verdictColour(PixelVerdict::Outside), "OUTSIDE"},
+                          {verdictColour(PixelVerdict::NoVerdict), "no verdict"}});
         // The two frames themselves, to look at beside the heat-maps.
         writePngSrgb(dir / "oracle.png", raster::toImage(cpu.fb));
         raster::Framebuffer glFrame(W, H, glm::vec4(0));
@@ -574,6 +621,23 @@ nlohmann::json ParityReport::toJson() const {
         j["clipper"] = clipper;
         j["cpu_ms"] = cpuMs;
     }
+    if (hasVerdict)
+        j["pipeline_verdict"] = {{"differing", verdictDiffering},
+                                 {"within_interpolation", verdictInterpolation},
+                                 {"within_stage_precision", verdictStage},
+                                 {"outside", verdictOutside},
+                                 {"no_verdict",
+                                  {{"coverage_rule_not_modelled", verdictNoCoverageRule},
+                                   {"occluder", verdictOccluder},
+                                   {"stage_without_verdict", verdictStageUnknown}}},
+                                 {"first_outside",
+                                  {{"x", firstOutsideX},
+                                   {"y", firstOutsideY},
+                                   {"what", firstOutsideWhat},
+                                   {"ulp_past_allowance", firstOutsideBy}}},
+                                 {"subpixel_bits", subpixelBits},
+                                 {"capture_unlike_render", captureUnlikeRender},
+                                 {"ms", verdictMs}};
     if (stepFragments > 0) {
         nlohmann::json first = {{"none", stepsSame}}, maxUlp;
         for (const char* step : raster::kGrassSteps) {  // the steps with values, in their order
@@ -659,15 +723,31 @@ std::string ParityReport::summary() const {
             buf, sizeof buf,
             "; the whole pipeline (oracle clipping: %s) differs: coverage on %llu, colour on %llu, depth "
             "on %llu of %llu pixels (%llu on triangles llvmpipe clips, %llu at triangle edges, %llu "
-            "elsewhere; max colour error %.3g, 99.9th percentile %.3g), with no per-pixel verdict "
-            "(docs/parity.md); %llu of %llu covered pixels (%.0f %%) compared to the bit",
+            "elsewhere; max colour error %.3g, 99.9th percentile %.3g); %llu of %llu covered pixels (%.0f "
+            "%%) compared to the bit",
             clipper.c_str(), (unsigned long long)coverageDiffering, (unsigned long long)colorDiffering,
             (unsigned long long)depthDiffering, (unsigned long long)pixels,
             (unsigned long long)differingClipped, (unsigned long long)differingEdge,
             (unsigned long long)differingOther, maxColorError, p999ColorError,
             (unsigned long long)comparedPixels, (unsigned long long)coveredPixels,
             coveredPixels ? 100.0 * double(comparedPixels) / double(coveredPixels) : 0.0);
-    return "parity on " + renderer + ": " + text + buf;
+    std::string verdict;
+    if (hasVerdict && verdictDiffering > 0) {
+        verdict = verdictOutside == 0
+                      ? "; of the " + n(verdictDiffering) + " differing pixels, " +
+                            n(verdictInterpolation + verdictStage) +
+                            " are within GL's rules (interpolation: " + n(verdictInterpolation) +
+                            ", stage: " + n(verdictStage) + ")"
+                      : "; " + n(verdictOutside) + " of the " + n(verdictDiffering) +
+                            " differing pixels are OUTSIDE GL's rules: the first at pixel (" +
+                            std::to_string(firstOutsideX) + ", " + std::to_string(firstOutsideY) + "), " +
+                            firstOutsideWhat + ", by " + std::to_string(std::llround(firstOutsideBy)) +
+                            " ULP past its allowance";
+        if (verdictNone() > 0)
+            verdict += "; " + n(verdictNone()) + " without a verdict (coverage: " + n(verdictNoCoverageRule) +
+                       ", occluders: " + n(verdictOccluder) + ", stage: " + n(verdictStageUnknown) + ")";
+    }
+    return "parity on " + renderer + ": " + text + buf + verdict;
 }
 
 }  // namespace turf

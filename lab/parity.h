@@ -45,6 +45,19 @@ struct ParityReport {
     std::uint64_t coveredPixels = 0, comparedPixels = 0;
     std::uint64_t differingClipped = 0, differingEdge = 0, differingOther = 0;
     double maxColorError = 0, p999ColorError = 0, maxDepthError = 0;
+    // The verdict of every differing pixel (lab/pixel_verdict.h), on GL's own
+    // inputs: within the rules by interpolation or by GLSL's precision of the
+    // stage; outside; without a verdict by reason. The first outside pixel.
+    bool hasVerdict = false;  // one sample per pixel, a pipeline run
+    std::uint64_t verdictDiffering = 0, verdictInterpolation = 0, verdictStage = 0, verdictOutside = 0;
+    std::uint64_t verdictNoCoverageRule = 0, verdictOccluder = 0, verdictStageUnknown = 0;
+    std::uint64_t captureUnlikeRender = 0;  // capture pass colour floats unlike the render's (should be 0)
+    int firstOutsideX = -1, firstOutsideY = -1, subpixelBits = 0;
+    std::string firstOutsideWhat;
+    double firstOutsideBy = 0, verdictMs = 0;
+    std::uint64_t verdictNone() const {
+        return verdictNoCoverageRule + verdictOccluder + verdictStageUnknown;
+    }
     std::string renderer;
     std::string context;  // how the GL context was made (GlContext::description)
     std::string clipper;  // the oracle's clipping: "llvmpipe" or "guard band"

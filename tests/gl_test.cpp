@@ -55,8 +55,8 @@ TEST(Glsl, EveryStageCompilesWithGlslangValidator) {
         std::string defines;
     };
     std::vector<Case> cases;
-    for (gpu::Program p : {gpu::Program::Grass, gpu::Program::GrassReplay, gpu::Program::GrassReplaySteps,
-                           gpu::Program::Lambert, gpu::Program::ShadowCaster})
+    for (gpu::Program p : {gpu::Program::Grass, gpu::Program::GrassCapture, gpu::Program::GrassReplay,
+                           gpu::Program::GrassReplaySteps, gpu::Program::Lambert, gpu::Program::ShadowCaster})
         for (const gpu::ShaderStage& st : gpu::programStages(p)) cases.push_back({st, ""});
     for (const gpu::ShaderStage& st : gpu::programStages(gpu::Program::Grass))
         if (st.type == GL_FRAGMENT_SHADER) cases.push_back({st, "#define TURF_WRITES_DEPTH 1\n"});
@@ -257,6 +257,36 @@ TEST(Parity, GuardBandDiffersOnlyOnTrianglesLlvmpipeClips) {
     EXPECT_GT(r.differingClipped,
               1000u);  // the scene's clipping is real: else the clipper test proves nothing
     EXPECT_LT(r.comparedPixels, r.coveredPixels);
+    // Every pixel the guard band changes gets a verdict from llvmpipe's own
+    // inputs (lab/pixel_verdict.h), no pixel excused for where it lies: all
+    // within GL's rules, none outside; occluder pixels have none yet.
+    ASSERT_TRUE(r.hasVerdict);
+    EXPECT_EQ(r.captureUnlikeRender, 0u);
+    EXPECT_EQ(r.verdictOutside, 0u);
+    EXPECT_EQ(r.verdictNoCoverageRule + r.verdictStageUnknown, 0u);
+    EXPECT_GT(r.verdictInterpolation + r.verdictStage, 1000u);
+    EXPECT_LE(r.verdictOccluder, r.verdictDiffering / 10);
+}
+
+// The verdict can say "outside": each deliberate fault of the GL side
+// (gpu/gl_program.cpp, TURF_GL_MUTATION) puts pixels outside GL's rules,
+// with the first one named. tests/softpipe_test.sh does the same on softpipe.
+TEST(Parity, GlMutationsAreReportedOutside) {
+    NEED_GL();
+    Scene s;
+    test::loadFrame("crest", &s);
+    const Frame f = prepareFrame(s, loadAsset(s.grass.btf));
+    for (const char* m : {"varying", "coefficient", "coverage", "ycbcr"}) {
+        ::setenv("TURF_GL_MUTATION", m, 1);
+        const ParityReport r = runParity(f, "");
+        ::unsetenv("TURF_GL_MUTATION");
+        SCOPED_TRACE(std::string(m) + ": " + r.summary());
+        ASSERT_TRUE(r.hasVerdict);
+        EXPECT_GT(r.verdictOutside, 100u);
+        EXPECT_GE(r.firstOutsideX, 0);
+        EXPECT_FALSE(r.firstOutsideWhat.empty());
+        EXPECT_GT(r.firstOutsideBy, 0.0);
+    }
 }
 
 // llvmpipe's clipper on cameras the scenes do not have: low, wide, looking

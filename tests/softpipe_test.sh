@@ -27,7 +27,7 @@ known=" far_field_lod pyramid_far parallax_samples "
 out="$(mktemp -d)"
 trap 'rm -rf "$out"' EXIT
 failed=0
-printf '%-18s %8s %6s %9s %7s %7s %7s %7s %7s %9s\n' scene fragments replay steps_out colour depth clipped edge other compared
+printf '%-18s %8s %6s %9s %7s %7s %7s %7s %7s %7s %7s %7s\n' scene fragments replay steps_out differ interp stage outside cover occl stage? verdict_ms
 for scene in "$src"/tests/scenes/*.json; do
   name="$(basename "$scene" .json)"
   rc=0
@@ -38,21 +38,38 @@ for scene in "$src"/tests/scenes/*.json; do
   fi
   expect=clean
   case "$known" in *" $name "*) expect=known ;; esac
-  python3 - "$out/$name/summary.json" "$name" "$expect" <<'PY' || failed=1
+  # The pixels without a verdict a scene may have (measured on Mesa 22.3.6,
+  # then about 20 % more): occluder pixels (Lambert's inputs are not
+  # captured) and grass on one side only (no coverage rule is modelled).
+  case "$name" in
+    ball_close_up) bound=3200 ;; occluders) bound=950 ;; tall_shadow) bound=260 ;; low_sun) bound=120 ;;
+    *) bound=10 ;;
+  esac
+  python3 - "$out/$name/summary.json" "$name" "$expect" "$bound" <<'PY' || failed=1
 import json, sys
-j = json.load(open(sys.argv[1])); name, expect = sys.argv[2], sys.argv[3]
+j = json.load(open(sys.argv[1])); name, expect, bound = sys.argv[2], sys.argv[3], sys.argv[4]
 p, r, s = j["pipeline"], j["replay"], j["steps"]
+v = j.get("pipeline_verdict")
+if v is None:  # a supersampled frame: its passes are resolved, no pass is captured
+    v = {"differing": p["color_differing"], "within_interpolation": 0, "within_stage_precision": 0, "outside": 0,
+         "ms": 0, "no_verdict": {"coverage_rule_not_modelled": 0, "occluder": 0, "stage_without_verdict": 0,
+                                 "supersampled": p["color_differing"]}}
+nv = v["no_verdict"]
 print(f'{name:18s} {r["pixels"]:8d} {r["differing"]:6d} {s["precision"]["outside_glsl"]:9d} '
-      f'{p["color_differing"]:7d} {p["depth_differing"]:7d} {p["differing_clipped_triangle"]:7d} '
-      f'{p["differing_triangle_edge"]:7d} {p["differing_other"]:7d} '
-      f'{100.0 * p["compared"] / max(1, p["covered"]):8.0f}%')
+      f'{v["differing"]:7d} {v["within_interpolation"]:7d} {v["within_stage_precision"]:7d} {v["outside"]:7d} '
+      f'{nv["coverage_rule_not_modelled"]:7d} {nv["occluder"]:7d} {nv["stage_without_verdict"]:7d} {v["ms"]:7.0f}')
 bad = []
 if j["renderer"] != "softpipe": bad.append(f'ran on {j["renderer"]}, not softpipe')
 if r["pixels"] < 1000: bad.append(f'only {r["pixels"]} grass fragments replayed')
 outside = s["precision"]["outside_glsl"]
+unjudged = sum(nv.values())
+if "supersampled" in nv: print(f'  ({unjudged} pixels without a verdict: supersampled, no pass captured)')
+elif unjudged > int(bound):
+    bad.append(f'{unjudged} pixels without a verdict, more than the {bound} this scene allows: {nv}')
 if expect == "clean":
     if r["differing"] != 0: bad.append(f'replay: {r["differing"]} fragments differ (max {r["max_ulp"]} ULP)')
     if outside != 0: bad.append(f'steps: {outside} outside GLSL\'s precision')
+    if v["outside"] != 0: bad.append(f'pipeline: {v["outside"]} pixels outside GL\'s rules: {v["first_outside"]}')
 elif r["differing"] == 0:
     bad.append('a known softpipe difference is gone: take the scene off the list (tests/softpipe_test.sh)')
 else:
@@ -66,5 +83,17 @@ for b in bad: print(f'FAIL: {name}: {b}')
 sys.exit(1 if bad else 0)
 PY
 done
+# The verdict can say "outside" here too: each deliberate fault of the GL
+# side (gpu/gl_program.cpp kGlMutations) on crest must put pixels outside.
+for mutation in varying coefficient coverage ycbcr; do
+  rc=0
+  TURF_GL_MUTATION=$mutation "$turf" parity "$src/tests/scenes/crest.json" -o "$out/m-$mutation" >"$out/m-$mutation.txt" 2>&1 || rc=$?
+  line=$(grep -o "[0-9]* of the [0-9]* differing pixels are OUTSIDE[^;]*" "$out/m-$mutation.txt" || true)
+  if [ $rc != 2 ] || [ -z "$line" ]; then
+    echo "FAIL: mutation $mutation: exit $rc, not reported outside: $(head -c 600 "$out/m-$mutation.txt")"; failed=1
+  else
+    echo "mutation $mutation: $line"
+  fi
+done
 [ $failed = 0 ] || exit 1
-echo "softpipe: replay bit-identical and every step within GLSL's precision on every scene but the listed ones, where every difference is its neighbours' doing"
+echo "softpipe: replay bit-identical, every step within GLSL's precision and no pixel outside GL's rules on every scene but the listed ones, where every difference is its neighbours' doing; every mutation outside"

@@ -1,0 +1,175 @@
+#include "lab/pixel_verdict.h"
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <memory>
+
+#include "base/ulp.h"
+#include "raster/interval_grass.h"
+
+namespace turf {
+namespace {
+
+// The capture layout's floats by name (packGrassInputs, grass_inputs.glsl);
+// float 14 is spare.
+constexpr std::array<const char*, 16> kInputNames = {
+    "uv.x",         "uv.y",         "viewLocal.x",  "viewLocal.y", "viewLocal.z",
+    "lightLocal.x", "lightLocal.y", "lightLocal.z", "worldPos.x",  "worldPos.y",
+    "worldPos.z",   "curvature.x",  "curvature.y",  "curvature.z", "",
+    "fragCoord.z"};
+
+double ulpOf(float v) {
+    const float a = std::abs(v);
+    return double(std::nextafter(a, INFINITY)) - double(a);
+}
+
+struct Judge {
+    const Frame& frame;
+    const raster::RenderOutput& oracle;
+    const gpu::GlImage& gl;
+    const gpu::GlCapture& capture;
+    raster::ShadowMap glShadow;
+    const GrassUniforms& u;
+    int W, H, grassDraw;
+    double delta;  // how far GL may move the sample point, per axis, in pixels
+
+    bool oracleGrass(int x, int y) const {
+        return x >= 0 && y >= 0 && x < W && y < H &&
+               oracle.coverage.draw[std::size_t(y) * W + x] == grassDraw;
+    }
+    float oracleInput(int x, int y, int k) const {
+        return oracle.fb.capture[(std::size_t(y) * W + x) * shader::kCaptureFloats + std::size_t(k)];
+    }
+
+    // The interpolation allowance of input k at (x, y): the sample point
+    // anywhere within `delta` of the centre on each axis (dEQP's rasterization
+    // verifier: a square of side 2 / 2^subpixelBits), times the input's
+    // change per pixel there (the oracle's neighbours in its draw), plus GL's
+    // "1 part in 10^5" of the input's size around the pixel.
+    double allowance(int x, int y, int k) const {
+        const double a = oracleInput(x, y, k);
+        double slope[2] = {0, 0}, size = std::abs(a);
+        for (int axis = 0; axis < 2; ++axis)
+            for (int s : {-1, 1}) {
+                const int xx = x + (axis == 0 ? s : 0), yy = y + (axis == 1 ? s : 0);
+                if (!oracleGrass(xx, yy)) continue;
+                const double b = oracleInput(xx, yy, k);
+                slope[axis] = std::max(slope[axis], std::abs(b - a));
+                size = std::max(size, std::abs(b));
+            }
+        return delta * (slope[0] + slope[1]) + 1e-5 * size;
+    }
+
+    void outside(PixelVerdicts& v, int x, int y, const std::string& what, double by) const {
+        ++v.outside;
+        if (v.firstX >= 0) return;
+        v.firstX = x, v.firstY = y, v.firstWhat = what, v.firstBy = by;
+    }
+
+    PixelVerdict judgeGrass(PixelVerdicts& v, int x, int y) const {
+        const std::size_t i = std::size_t(y) * W + x;
+        const shader::GrassInputs in = raster::capturedInputs(glFrame(), i);
+        const shader::GrassFragment f = raster::shadeGrass(frame, glShadow, u, in);
+        bool same = !bitsDiffer(f.depth, gl.depth[i]);
+        for (int c = 0; c < 3; ++c) same = same && !bitsDiffer(f.color[c], gl.color[i][c]);
+        if (same) {
+            // The stage gives GL's bits on GL's inputs: the difference is in
+            // the inputs. Each within its allowance, or the worst past it.
+            double worst = 0;
+            int worstK = -1;
+            for (int k = 0; k < shader::kCaptureFloats; ++k) {
+                if (k == 14) continue;
+                const float g = capture.inputs[i * shader::kCaptureFloats + std::size_t(k)];
+                const float o = oracleInput(x, y, k);
+                if (!bitsDiffer(g, o)) continue;
+                const double past = (std::abs(double(g) - double(o)) - allowance(x, y, k)) / ulpOf(o);
+                if (!(past <= 0) && (worstK < 0 || past > worst)) worst = past, worstK = k;
+            }
+            if (worstK < 0) return ++v.interpolation, PixelVerdict::Interpolation;
+            outside(v, x, y, std::string("input ") + kInputNames[std::size_t(worstK)], worst);
+            return PixelVerdict::Outside;
+        }
+        // The stage differs on GL's own inputs: GLSL's precision decides.
+        const raster::GrassStepBounds b = raster::shadeGrassStepBounds(frame, glShadow, u, in);
+        if (!b.certain) return ++v.stageUnknown, PixelVerdict::NoVerdict;
+        const auto& values = raster::grassStepValues();
+        const float glValue[4] = {gl.color[i][0], gl.color[i][1], gl.color[i][2], gl.depth[i]};
+        const char* names[4] = {"red", "green", "blue", "depth"};
+        for (int c = 0; c < 4; ++c)
+            for (int k = 0; k < shader::kGrassStepValues; ++k)
+                if (std::string_view(values[std::size_t(k)].name) == names[c] && !b.allows(k, glValue[c])) {
+                    outside(v, x, y, std::string("stage value ") + names[c],
+                            double(ulpDistance(glValue[c], glValue[c] < b.lo[std::size_t(k)]
+                                                               ? b.lo[std::size_t(k)]
+                                                               : b.hi[std::size_t(k)])));
+                    return PixelVerdict::Outside;
+                }
+        return ++v.stage, PixelVerdict::Stage;
+    }
+
+    // GL's capture as a framebuffer, for raster::capturedInputs.
+    const raster::Framebuffer& glFrame() const {
+        if (!glFb) {
+            glFb = std::make_shared<raster::Framebuffer>(0, 0, glm::vec4(0));
+            glFb->width = W, glFb->height = H;
+            glFb->captureStride = shader::kCaptureFloats;
+            glFb->capture = capture.inputs;
+        }
+        return *glFb;
+    }
+    mutable std::shared_ptr<raster::Framebuffer> glFb;
+};
+
+}  // namespace
+
+PixelVerdicts judgePixels(const Frame& frame, const raster::RenderOutput& oracle, const gpu::GlImage& gl,
+                          const gpu::GlCapture& capture, const std::vector<float>& glShadow,
+                          const GrassUniforms& u) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const int W = frame.scene.camera.width, H = frame.scene.camera.height;
+    raster::ShadowMap sm;
+    if (!glShadow.empty()) {
+        sm.size = int(std::lround(std::sqrt(double(glShadow.size()))));
+        sm.depth = glShadow;
+    }
+    Judge j{frame,
+            oracle,
+            gl,
+            capture,
+            sm,
+            u,
+            W,
+            H,
+            raster::grassDrawIndex(frame),
+            std::ldexp(1.0, -capture.subpixelBits),
+            {}};
+    PixelVerdicts v;
+    v.subpixelBits = capture.subpixelBits;
+    v.pixel.assign(std::size_t(W) * H, PixelVerdict::Same);
+    for (int y = 0; y < H; ++y)
+        for (int x = 0; x < W; ++x) {
+            const std::size_t i = std::size_t(y) * W + x;
+            bool differs = bitsDiffer(oracle.fb.depth[i], gl.depth[i]);
+            for (int c = 0; c < 3; ++c)
+                differs = differs || bitsDiffer(oracle.fb.color[i][c], gl.color[i][c]);
+            if (!differs) continue;
+            ++v.differing;
+            const bool og = j.oracleGrass(x, y), gg = capture.grass[i] != 0;
+            PixelVerdict& p = v.pixel[i];
+            if (og != gg) {
+                ++v.coverage;
+                p = PixelVerdict::NoVerdict;
+            } else if (!og) {
+                ++v.notGrass;
+                p = PixelVerdict::NoVerdict;
+            } else {
+                p = j.judgeGrass(v, x, y);
+            }
+        }
+    v.milliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    return v;
+}
+
+}  // namespace turf
