@@ -80,7 +80,7 @@ void addParityCommand(CLI::App& app, SetRun setRun) {
                                         ? r.coverageDiffering + r.colorDiffering + r.depthDiffering == 0
                                     : r.hasVerdict ? r.verdictOutside == 0
                                                    : r.differingEdge + r.differingOther == 0;
-            return (r.replayDiffering == 0 && pipelineOk) ? 0 : 2;
+            return (r.replayDiffering == 0 && pipelineOk && r.renderDefaultOutside == 0) ? 0 : 2;
         });
     });
 }

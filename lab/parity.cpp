@@ -491,6 +491,19 @@ ParityReport runParity(const Frame& frame, const fs::path& dir, ParityClipper cl
         r.subpixelBits = v.subpixelBits;
         r.verdictMs = v.milliseconds;
         for (std::size_t i = 0; i < N; ++i) verdictHeat[i] = verdictColour(v.pixel[i]);
+        // With llvmpipe's clipper every pixel is compared to the bit; what
+        // `turf render` gives by default (the guard band) is judged too, so
+        // a user who renders on both back ends learns why the two differ.
+        if (llvmpipe) {
+            const raster::RenderOutput byDefault = renderForParity(frame, raster::ClipMode::GuardBand);
+            const PixelVerdicts d =
+                judgePixels(frame, byDefault, img, capture, gl.shadowMap(), byDefault.captureUniforms);
+            r.hasRenderDefault = true;
+            r.renderDefaultDiffering = d.differing;
+            r.renderDefaultWithin = d.interpolation + d.stage;
+            r.renderDefaultOutside = d.outside;
+            r.renderDefaultNone = d.coverage + d.notGrass + d.stageUnknown;
+        }
     }
     if (!colorErrors.empty()) {
         std::size_t k = std::size_t(0.999 * double(colorErrors.size() - 1));
@@ -638,6 +651,11 @@ nlohmann::json ParityReport::toJson() const {
                                  {"subpixel_bits", subpixelBits},
                                  {"capture_unlike_render", captureUnlikeRender},
                                  {"ms", verdictMs}};
+    if (hasRenderDefault)
+        j["render_default_guard_band"] = {{"differing", renderDefaultDiffering},
+                                          {"within", renderDefaultWithin},
+                                          {"outside", renderDefaultOutside},
+                                          {"no_verdict", renderDefaultNone}};
     if (stepFragments > 0) {
         nlohmann::json first = {{"none", stepsSame}}, maxUlp;
         for (const char* step : raster::kGrassSteps) {  // the steps with values, in their order
@@ -747,6 +765,13 @@ std::string ParityReport::summary() const {
             verdict += "; " + n(verdictNone()) + " without a verdict (coverage: " + n(verdictNoCoverageRule) +
                        ", occluders: " + n(verdictOccluder) + ", stage: " + n(verdictStageUnknown) + ")";
     }
+    if (hasRenderDefault)
+        verdict += "; `turf render`'s default (the guard band) against it: " + n(renderDefaultDiffering) +
+                   " pixels differ, " +
+                   (renderDefaultOutside + renderDefaultNone == 0
+                        ? std::string("all within GL's rules")
+                        : n(renderDefaultWithin) + " within GL's rules, " + n(renderDefaultOutside) +
+                              " outside, " + n(renderDefaultNone) + " without a verdict");
     return "parity on " + renderer + ": " + text + buf + verdict;
 }
 

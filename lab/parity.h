@@ -55,6 +55,11 @@ struct ParityReport {
     int firstOutsideX = -1, firstOutsideY = -1, subpixelBits = 0;
     std::string firstOutsideWhat;
     double firstOutsideBy = 0, verdictMs = 0;
+    // On llvmpipe: what `turf render` gives by default (the guard band)
+    // against llvmpipe, judged pixel by pixel the same way.
+    bool hasRenderDefault = false;
+    std::uint64_t renderDefaultDiffering = 0, renderDefaultWithin = 0, renderDefaultOutside = 0,
+                  renderDefaultNone = 0;
     std::uint64_t verdictNone() const {
         return verdictNoCoverageRule + verdictOccluder + verdictStageUnknown;
     }

@@ -185,6 +185,13 @@ void expectParity(const Frame& f, const std::string& name) {
         EXPECT_EQ(r.depthDiffering, 0u);
         EXPECT_EQ(r.comparedPixels, r.coveredPixels);
         EXPECT_GT(r.coveredPixels, 1000u);
+        // What `turf render` gives by default (the guard band), judged
+        // against llvmpipe: every differing pixel within GL's rules.
+        if (r.hasVerdict) {
+            EXPECT_TRUE(r.hasRenderDefault);
+            EXPECT_EQ(r.renderDefaultOutside, 0u);
+            EXPECT_EQ(r.renderDefaultNone, 0u);
+        }
     }
     EXPECT_LT(r.maxColorError, 0.05);
 }
