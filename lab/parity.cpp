@@ -358,6 +358,8 @@ glm::vec3 verdictColour(PixelVerdict v) {
             return glm::vec3(0.1f, 0.45f, 0.1f);
         case PixelVerdict::Stage:
             return glm::vec3(0.2f, 0.5f, 0.9f);
+        case PixelVerdict::Coverage:
+            return glm::vec3(0.6f, 0.3f, 0.8f);
         case PixelVerdict::Outside:
             return glm::vec3(1.0f, 0.1f, 0.1f);
         case PixelVerdict::NoVerdict:
@@ -483,6 +485,8 @@ ParityReport runParity(const Frame& frame, const fs::path& dir, ParityClipper cl
         r.verdictStage = v.stage;
         r.verdictOutside = v.outside;
         r.verdictNoCoverageRule = v.coverage;
+        r.verdictCoverage = v.coverageEdge;
+        r.verdictDepthOrder = v.depthOrder;
         r.verdictOccluder = v.notGrass;
         r.verdictStageUnknown = v.stageUnknown;
         r.firstOutsideX = v.firstX, r.firstOutsideY = v.firstY;
@@ -500,9 +504,9 @@ ParityReport runParity(const Frame& frame, const fs::path& dir, ParityClipper cl
                 judgePixels(frame, byDefault, img, capture, gl.shadowMap(), byDefault.captureUniforms);
             r.hasRenderDefault = true;
             r.renderDefaultDiffering = d.differing;
-            r.renderDefaultWithin = d.interpolation + d.stage;
+            r.renderDefaultWithin = d.interpolation + d.stage + d.coverageEdge;
             r.renderDefaultOutside = d.outside;
-            r.renderDefaultNone = d.coverage + d.notGrass + d.stageUnknown;
+            r.renderDefaultNone = d.coverage + d.depthOrder + d.notGrass + d.stageUnknown;
         }
     }
     if (!colorErrors.empty()) {
@@ -523,6 +527,7 @@ ParityReport runParity(const Frame& frame, const fs::path& dir, ParityClipper cl
                          {{verdictColour(PixelVerdict::Same), "same bits"},
                           {verdictColour(PixelVerdict::Interpolation), "within: interpolation"},
                           {verdictColour(PixelVerdict::Stage), "within: GLSL precision"},
+                          {verdictColour(PixelVerdict::Coverage), "within: coverage at an edge"},
                           {verdictColour(PixelVerdict::Outside), "OUTSIDE"},
                           {verdictColour(PixelVerdict::NoVerdict), "no verdict"}});
         // The two frames themselves, to look at beside the heat-maps.
@@ -638,9 +643,11 @@ nlohmann::json ParityReport::toJson() const {
         j["pipeline_verdict"] = {{"differing", verdictDiffering},
                                  {"within_interpolation", verdictInterpolation},
                                  {"within_stage_precision", verdictStage},
+                                 {"within_coverage_at_an_edge", verdictCoverage},
                                  {"outside", verdictOutside},
                                  {"no_verdict",
-                                  {{"coverage_rule_not_modelled", verdictNoCoverageRule},
+                                  {{"coverage_of_a_clipped_triangle", verdictNoCoverageRule},
+                                   {"depth_order_against_an_occluder", verdictDepthOrder},
                                    {"occluder", verdictOccluder},
                                    {"stage_without_verdict", verdictStageUnknown}}},
                                  {"first_outside",
@@ -753,16 +760,18 @@ std::string ParityReport::summary() const {
     if (hasVerdict && verdictDiffering > 0) {
         verdict = verdictOutside == 0
                       ? "; of the " + n(verdictDiffering) + " differing pixels, " +
-                            n(verdictInterpolation + verdictStage) +
+                            n(verdictInterpolation + verdictStage + verdictCoverage) +
                             " are within GL's rules (interpolation: " + n(verdictInterpolation) +
-                            ", stage: " + n(verdictStage) + ")"
+                            ", stage: " + n(verdictStage) + ", coverage at edges: " + n(verdictCoverage) + ")"
                       : "; " + n(verdictOutside) + " of the " + n(verdictDiffering) +
                             " differing pixels are OUTSIDE GL's rules: the first at pixel (" +
                             std::to_string(firstOutsideX) + ", " + std::to_string(firstOutsideY) + "), " +
                             firstOutsideWhat + ", by " + std::to_string(std::llround(firstOutsideBy)) +
                             " ULP past its allowance";
         if (verdictNone() > 0)
-            verdict += "; " + n(verdictNone()) + " without a verdict (coverage: " + n(verdictNoCoverageRule) +
+            verdict += "; " + n(verdictNone()) +
+                       " without a verdict (coverage of clipped triangles: " + n(verdictNoCoverageRule) +
+                       ", depth order against occluders: " + n(verdictDepthOrder) +
                        ", occluders: " + n(verdictOccluder) + ", stage: " + n(verdictStageUnknown) + ")";
     }
     if (hasRenderDefault)

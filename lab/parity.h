@@ -50,7 +50,9 @@ struct ParityReport {
     // stage; outside; without a verdict by reason. The first outside pixel.
     bool hasVerdict = false;  // one sample per pixel, a pipeline run
     std::uint64_t verdictDiffering = 0, verdictInterpolation = 0, verdictStage = 0, verdictOutside = 0;
-    std::uint64_t verdictNoCoverageRule = 0, verdictOccluder = 0, verdictStageUnknown = 0;
+    std::uint64_t verdictCoverage = 0;  // within: grass on one side only, at a grass edge
+    std::uint64_t verdictNoCoverageRule = 0, verdictDepthOrder = 0, verdictOccluder = 0,
+                  verdictStageUnknown = 0;
     std::uint64_t captureUnlikeRender = 0;  // capture pass colour floats unlike the render's (should be 0)
     int firstOutsideX = -1, firstOutsideY = -1, subpixelBits = 0;
     std::string firstOutsideWhat;
@@ -61,7 +63,7 @@ struct ParityReport {
     std::uint64_t renderDefaultDiffering = 0, renderDefaultWithin = 0, renderDefaultOutside = 0,
                   renderDefaultNone = 0;
     std::uint64_t verdictNone() const {
-        return verdictNoCoverageRule + verdictOccluder + verdictStageUnknown;
+        return verdictNoCoverageRule + verdictDepthOrder + verdictOccluder + verdictStageUnknown;
     }
     std::string renderer;
     std::string context;  // how the GL context was made (GlContext::description)

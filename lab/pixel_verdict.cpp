@@ -6,6 +6,9 @@
 #include <cmath>
 #include <memory>
 
+#include <glm/geometric.hpp>
+#include <glm/mat4x4.hpp>
+
 #include "base/ulp.h"
 #include "raster/interval_grass.h"
 
@@ -60,6 +63,48 @@ struct Judge {
                 size = std::max(size, std::abs(b));
             }
         return delta * (slope[0] + slope[1]) + 1e-5 * size;
+    }
+
+    // The grass proxy's triangle edges in window coordinates (pixels, from
+    // the bottom left), built on the first coverage question; triangles
+    // with a vertex behind the eye are left out (clipped: no verdict).
+    mutable std::vector<std::array<glm::dvec2, 2>> edges;
+    mutable bool edgesBuilt = false, anyClipped = false;
+    void buildEdges() const {
+        edgesBuilt = true;
+        const Mesh& m = frame.geometry.proxy;
+        auto window = [&](std::uint32_t k, bool& behind) {
+            const glm::dvec4 c = glm::dmat4(u.viewProj) * glm::dvec4(glm::dvec3(m.positions[k]), 1.0);
+            behind = behind || !(c.w > 0);
+            return glm::dvec2((c.x / c.w * 0.5 + 0.5) * W, (c.y / c.w * 0.5 + 0.5) * H);
+        };
+        for (std::size_t t = 0; t + 2 < m.indices.size(); t += 3) {
+            bool behind = false;
+            const glm::dvec2 a = window(m.indices[t], behind), b = window(m.indices[t + 1], behind),
+                             c = window(m.indices[t + 2], behind);
+            if (behind) {
+                anyClipped = true;
+                continue;
+            }
+            edges.push_back({a, b});
+            edges.push_back({b, c});
+            edges.push_back({c, a});
+        }
+    }
+    // Whether a grass edge passes within the sample square around the
+    // pixel centre (half-side delta; tested as its circumscribed circle):
+    // there GL's rules let the sample fall on either side of the edge.
+    bool nearGrassEdge(int x, int y) const {
+        if (!edgesBuilt) buildEdges();
+        const glm::dvec2 p(x + 0.5, y + 0.5);
+        const double reach = delta * std::sqrt(2.0);
+        for (const auto& e : edges) {
+            const glm::dvec2 d = e[1] - e[0];
+            const double len2 = glm::dot(d, d);
+            const double t = len2 > 0 ? std::clamp(glm::dot(p - e[0], d) / len2, 0.0, 1.0) : 0.0;
+            if (glm::length(p - (e[0] + t * d)) <= reach) return true;
+        }
+        return false;
     }
 
     void outside(PixelVerdicts& v, int x, int y, const std::string& what, double by) const {
@@ -159,8 +204,26 @@ PixelVerdicts judgePixels(const Frame& frame, const raster::RenderOutput& oracle
             const bool og = j.oracleGrass(x, y), gg = capture.grass[i] != 0;
             PixelVerdict& p = v.pixel[i];
             if (og != gg) {
-                ++v.coverage;
-                p = PixelVerdict::NoVerdict;
+                // Grass on one side only. Against an occluder it is the depth
+                // test that differs (no verdict); against the background
+                // the coverage rule decides.
+                const bool occluderThere = og ? gl.depth[i] < 1.0f : oracle.fb.depth[i] < 1.0f;
+                if (occluderThere) {
+                    ++v.depthOrder;
+                    p = PixelVerdict::NoVerdict;
+                } else if (j.nearGrassEdge(x, y)) {
+                    ++v.coverageEdge;
+                    p = PixelVerdict::Coverage;
+                } else if (j.anyClipped) {
+                    ++v.coverage;  // a triangle behind the eye: its edges are not known here
+                    p = PixelVerdict::NoVerdict;
+                } else {
+                    j.outside(v, x, y,
+                              og ? "coverage: the oracle's grass, GL's background, no edge near"
+                                 : "coverage: GL's grass, the oracle's background, no edge near",
+                              0);
+                    p = PixelVerdict::Outside;
+                }
             } else if (!og) {
                 ++v.notGrass;
                 p = PixelVerdict::NoVerdict;

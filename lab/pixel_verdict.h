@@ -20,15 +20,17 @@ enum class PixelVerdict : std::uint8_t {
     Interpolation,  // within: the stage gives GL's bits on GL's own inputs, and those are within the
                     // interpolation allowance of the oracle's
     Stage,          // within: on GL's own inputs the stage differs, within GLSL's precision
+    Coverage,       // within: grass on one side only, a grass edge within the sample point's freedom
     Outside,        // outside: an input past its allowance, or the stage outside GLSL's precision
     NoVerdict,      // see PixelVerdicts::why
 };
 
 struct PixelVerdicts {
     std::vector<PixelVerdict> pixel;
-    std::uint64_t differing = 0, interpolation = 0, stage = 0, outside = 0;
+    std::uint64_t differing = 0, interpolation = 0, stage = 0, coverageEdge = 0, outside = 0;
     // Without a verdict, by reason.
-    std::uint64_t coverage = 0;      // grass on one side only: no coverage rule modelled yet
+    std::uint64_t coverage = 0;      // grass against the background where a grass triangle is clipped
+    std::uint64_t depthOrder = 0;    // grass on one side, an occluder on the other: the depth test
     std::uint64_t notGrass = 0;      // an occluder on both sides: Lambert's inputs are not captured
     std::uint64_t stageUnknown = 0;  // the stage differs and the precision verdict has none
     // The first outside pixel (row-major from the bottom row): where, what, by how much.

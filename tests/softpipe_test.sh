@@ -27,7 +27,7 @@ known=" far_field_lod pyramid_far parallax_samples "
 out="$(mktemp -d)"
 trap 'rm -rf "$out"' EXIT
 failed=0
-printf '%-18s %8s %6s %9s %7s %7s %7s %7s %7s %7s %7s %7s\n' scene fragments replay steps_out differ interp stage outside cover occl stage? verdict_ms
+printf '%-18s %8s %6s %9s %7s %7s %7s %7s %7s %7s %7s %7s %7s\n' scene fragments replay steps_out differ interp stage edge outside clipped depth occl stage? ms
 for scene in "$src"/tests/scenes/*.json; do
   name="$(basename "$scene" .json)"
   rc=0
@@ -40,7 +40,8 @@ for scene in "$src"/tests/scenes/*.json; do
   case "$known" in *" $name "*) expect=known ;; esac
   # The pixels without a verdict a scene may have (measured on Mesa 22.3.6,
   # then about 20 % more): occluder pixels (Lambert's inputs are not
-  # captured) and grass on one side only (no coverage rule is modelled).
+  # captured), grass against an occluder (the depth test) and against the
+  # background where a grass triangle is clipped.
   case "$name" in
     ball_close_up) bound=3200 ;; occluders) bound=950 ;; tall_shadow) bound=260 ;; low_sun) bound=120 ;;
     *) bound=10 ;;
@@ -52,12 +53,13 @@ p, r, s = j["pipeline"], j["replay"], j["steps"]
 v = j.get("pipeline_verdict")
 if v is None:  # a supersampled frame: its passes are resolved, no pass is captured
     v = {"differing": p["color_differing"], "within_interpolation": 0, "within_stage_precision": 0, "outside": 0,
-         "ms": 0, "no_verdict": {"coverage_rule_not_modelled": 0, "occluder": 0, "stage_without_verdict": 0,
-                                 "supersampled": p["color_differing"]}}
+         "ms": 0, "no_verdict": {"occluder": 0, "stage_without_verdict": 0, "supersampled": p["color_differing"]}}
 nv = v["no_verdict"]
 print(f'{name:18s} {r["pixels"]:8d} {r["differing"]:6d} {s["precision"]["outside_glsl"]:9d} '
-      f'{v["differing"]:7d} {v["within_interpolation"]:7d} {v["within_stage_precision"]:7d} {v["outside"]:7d} '
-      f'{nv["coverage_rule_not_modelled"]:7d} {nv["occluder"]:7d} {nv["stage_without_verdict"]:7d} {v["ms"]:7.0f}')
+      f'{v["differing"]:7d} {v["within_interpolation"]:7d} {v["within_stage_precision"]:7d} '
+      f'{v.get("within_coverage_at_an_edge", 0):7d} {v["outside"]:7d} '
+      f'{nv.get("coverage_of_a_clipped_triangle", 0):7d} {nv.get("depth_order_against_an_occluder", 0):7d} '
+      f'{nv["occluder"]:7d} {nv["stage_without_verdict"]:7d} {v["ms"]:7.0f}')
 bad = []
 if j["renderer"] != "softpipe": bad.append(f'ran on {j["renderer"]}, not softpipe')
 if r["pixels"] < 1000: bad.append(f'only {r["pixels"]} grass fragments replayed')
