@@ -486,6 +486,7 @@ ParityReport runParity(const Frame& frame, const fs::path& dir, ParityClipper cl
         r.verdictOutside = v.outside;
         r.verdictNoCoverageRule = v.coverage;
         r.verdictCoverage = v.coverageEdge;
+        r.verdictOutsideCoverage = v.outsideCoverage;
         r.verdictDepthOrder = v.depthOrder;
         r.verdictOccluder = v.notGrass;
         r.verdictStageUnknown = v.stageUnknown;
@@ -644,6 +645,7 @@ nlohmann::json ParityReport::toJson() const {
                                  {"within_interpolation", verdictInterpolation},
                                  {"within_stage_precision", verdictStage},
                                  {"within_coverage_at_an_edge", verdictCoverage},
+                                 {"outside_coverage", verdictOutsideCoverage},
                                  {"outside", verdictOutside},
                                  {"no_verdict",
                                   {{"coverage_of_a_clipped_triangle", verdictNoCoverageRule},
@@ -766,8 +768,11 @@ std::string ParityReport::summary() const {
                       : "; " + n(verdictOutside) + " of the " + n(verdictDiffering) +
                             " differing pixels are OUTSIDE GL's rules: the first at pixel (" +
                             std::to_string(firstOutsideX) + ", " + std::to_string(firstOutsideY) + "), " +
-                            firstOutsideWhat + ", by " + std::to_string(std::llround(firstOutsideBy)) +
-                            " ULP past its allowance";
+                            firstOutsideWhat +
+                            (firstOutsideWhat.rfind("coverage", 0) == 0
+                                 ? std::string()
+                                 : ", by " + std::to_string(std::llround(firstOutsideBy)) +
+                                       " ULP past its allowance");
         if (verdictNone() > 0)
             verdict += "; " + n(verdictNone()) +
                        " without a verdict (coverage of clipped triangles: " + n(verdictNoCoverageRule) +

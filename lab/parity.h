@@ -50,7 +50,8 @@ struct ParityReport {
     // stage; outside; without a verdict by reason. The first outside pixel.
     bool hasVerdict = false;  // one sample per pixel, a pipeline run
     std::uint64_t verdictDiffering = 0, verdictInterpolation = 0, verdictStage = 0, verdictOutside = 0;
-    std::uint64_t verdictCoverage = 0;  // within: grass on one side only, at a grass edge
+    std::uint64_t verdictCoverage = 0;         // within: grass on one side only, at a grass edge
+    std::uint64_t verdictOutsideCoverage = 0;  // of verdictOutside: the same with no grass edge near
     std::uint64_t verdictNoCoverageRule = 0, verdictDepthOrder = 0, verdictOccluder = 0,
                   verdictStageUnknown = 0;
     std::uint64_t captureUnlikeRender = 0;  // capture pass colour floats unlike the render's (should be 0)

@@ -218,6 +218,7 @@ PixelVerdicts judgePixels(const Frame& frame, const raster::RenderOutput& oracle
                     ++v.coverage;  // a triangle behind the eye: its edges are not known here
                     p = PixelVerdict::NoVerdict;
                 } else {
+                    ++v.outsideCoverage;
                     j.outside(v, x, y,
                               og ? "coverage: the oracle's grass, GL's background, no edge near"
                                  : "coverage: GL's grass, the oracle's background, no edge near",

@@ -28,6 +28,7 @@ enum class PixelVerdict : std::uint8_t {
 struct PixelVerdicts {
     std::vector<PixelVerdict> pixel;
     std::uint64_t differing = 0, interpolation = 0, stage = 0, coverageEdge = 0, outside = 0;
+    std::uint64_t outsideCoverage = 0;  // of `outside`: grass against the background with no edge near
     // Without a verdict, by reason.
     std::uint64_t coverage = 0;      // grass against the background where a grass triangle is clipped
     std::uint64_t depthOrder = 0;    // grass on one side, an occluder on the other: the depth test

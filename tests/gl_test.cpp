@@ -275,6 +275,31 @@ TEST(Parity, GuardBandDiffersOnlyOnTrianglesLlvmpipeClips) {
     EXPECT_LE(r.verdictOccluder, r.verdictDiffering / 10);
 }
 
+// The coverage rule on a view of the field's corner against the sky, no
+// triangle behind the eye: with the grass drawn a quarter pixel aside
+// (the coverage mutation) the pixels it newly covers or uncovers lie
+// farther from the oracle's edges than GL lets a sample move: outside.
+TEST(Parity, CoverageOffTheEdgeIsOutside) {
+    NEED_GL();
+    Scene s;
+    test::loadFrame("crest", &s);
+    s.terrain.kind = "plane";
+    s.terrain.size = {2.0f, 2.0f};
+    s.terrain.sizeGiven = true;
+    s.camera.position = {2.5f, 2.0f, 2.5f};
+    s.camera.lookAt = {0.0f, 0.0f, 0.0f};
+    const Frame f = prepareFrame(s, loadAsset(s.grass.btf));
+    const ParityReport clean = runParity(f, "", ParityClipper::GuardBand);
+    SCOPED_TRACE("clean: " + clean.summary());
+    ASSERT_TRUE(clean.hasVerdict);
+    EXPECT_EQ(clean.verdictOutside, 0u);
+    ::setenv("TURF_GL_MUTATION", "coverage", 1);
+    const ParityReport r = runParity(f, "", ParityClipper::GuardBand);
+    ::unsetenv("TURF_GL_MUTATION");
+    SCOPED_TRACE("coverage mutation: " + r.summary());
+    EXPECT_GT(r.verdictOutsideCoverage, 10u);
+}
+
 // The verdict can say "outside": each deliberate fault of the GL side
 // (gpu/gl_program.cpp, TURF_GL_MUTATION) puts pixels outside GL's rules,
 // with the first one named. tests/softpipe_test.sh does the same on softpipe.
