@@ -46,7 +46,7 @@ void addParityCommand(CLI::App& app, SetRun setRun) {
                     parityDir.empty() ? fs::path(compareDir) / "report" : fs::path(parityDir);
                 ParityReport r = compareParityKit(compareDir, out);
                 std::printf("%s\nwrote %s\n", r.summary().c_str(), (out / "summary.json").c_str());
-                return r.replayDiffering == 0 ? 0 : 2;
+                return r.passes() ? 0 : 2;
             }
             if (kitDir.empty() && parityDir.empty())
                 throw InputError("parity", "-o", "give -o DIR (compare here), --kit DIR or --compare KIT");
@@ -72,15 +72,7 @@ void addParityCommand(CLI::App& app, SetRun setRun) {
             ParityReport r = runParity(frame, parityDir, c);
             std::printf("%s\nwrote %s\n", r.summary().c_str(),
                         (std::filesystem::path(parityDir) / "summary.json").c_str());
-            // Fragment replay must be bit-identical; with llvmpipe's clipper
-            // the whole pipeline too; elsewhere no pixel may be outside GL's
-            // rules (the per-pixel verdict; a supersampled frame, which has
-            // none, as before: only the triangles llvmpipe clips may differ).
-            const bool pipelineOk = r.clipper == "llvmpipe"
-                                        ? r.coverageDiffering + r.colorDiffering + r.depthDiffering == 0
-                                    : r.hasVerdict ? r.verdictOutside == 0
-                                                   : r.differingEdge + r.differingOther == 0;
-            return (r.replayDiffering == 0 && pipelineOk && r.renderDefaultOutside == 0) ? 0 : 2;
+            return r.passes() ? 0 : 2;  // lab/parity.h says what passes
         });
     });
 }

@@ -538,6 +538,7 @@ ParityReport runParity(const Frame& frame, const fs::path& dir, ParityClipper cl
         glFrame.depth = img.depth;
         writePngSrgb(dir / "gl.png", raster::toImage(glFrame));
         writeFileAtomic(dir / "summary.json", r.toJson().dump(2) + "\n");
+        writeFileAtomic(dir / "report.md", r.reportMarkdown());
     }
     return r;
 }
@@ -613,6 +614,7 @@ ParityReport compareParityKit(const fs::path& kitDir, const fs::path& out) {
     nlohmann::json j = r.toJson();
     j["kit"] = kit.about;
     writeFileAtomic(out / "summary.json", j.dump(2) + "\n");
+    writeFileAtomic(out / "report.md", r.reportMarkdown());
     return r;
 }
 
@@ -704,6 +706,76 @@ nlohmann::json ParityReport::toJson() const {
                          {"p999_color_error", p999ColorError},
                          {"max_depth_error", maxDepthError}};
     return j;
+}
+
+bool ParityReport::passes() const {
+    if (replayDiffering != 0) return false;
+    if (!hasPipeline) return true;  // a kit's comparison: replay alone
+    // With llvmpipe's clipper the whole pipeline to the bit, and the
+    // render's default within GL's rules; elsewhere no pixel outside them
+    // (a supersampled frame, which has no verdict: only the triangles
+    // llvmpipe clips may differ).
+    if (clipper == "llvmpipe")
+        return coverageDiffering + colorDiffering + depthDiffering == 0 && renderDefaultOutside == 0;
+    return hasVerdict ? verdictOutside == 0 : differingEdge + differingOther == 0;
+}
+
+// report.md: the verdict in words, then the counts behind it, for a reader
+// without docs/parity.md open.
+std::string ParityReport::reportMarkdown() const {
+    auto n = [](std::uint64_t v) { return std::to_string(v); };
+    const bool pass = passes();
+    std::string md = "# turf parity on " + renderer + "\n\n";
+    md += pass ? "**Pass.** Nothing this run compared lies outside what GL allows an implementation.\n\n"
+               : "**Fail.** Something lies outside what GL allows; the first case is named below.\n\n";
+    md +=
+        "- Fragment replay (the oracle's inputs through this GL's fragment stage): " +
+        (replayDiffering == 0 ? "all " + n(replayPixels) + " grass fragments give the oracle's bits."
+                              : n(replayDiffering) + " of " + n(replayPixels) +
+                                    " fragments differ, by up to " + std::to_string(replayMaxUlp) + " ULP.") +
+        "\n";
+    if (replayAloneIdentical > 0)
+        md +=
+            "- Of those, " + n(replayAloneIdentical) +
+            " give the oracle's bits when each is alone in a 2x2 quad: their neighbours changed them, which "
+            "GL does not allow a stage without derivatives. That is this implementation's fault.\n";
+    else if (replayAloneChecked > 0)
+        md +=
+            "- None of them gives the oracle's bits alone in a 2x2 quad either: each difference is the "
+            "fragment's own.\n";
+    if (hasVerdict) {
+        md += "- The whole pipeline: " + n(verdictDiffering) + " of " + n(pixels) +
+              " pixels differ from the oracle. ";
+        md += "Within GL's rules: " + n(verdictInterpolation) +
+              " by interpolation (the stage gives this GL's bits "
+              "on its own inputs, which lie within the sample point's and interpolation's freedom), " +
+              n(verdictStage) + " by GLSL's precision of the stage, " + n(verdictCoverage) +
+              " by coverage at a grass edge. Outside: " + n(verdictOutside) +
+              ". Without a verdict: " + n(verdictNone()) +
+              " (coverage where a grass triangle is behind the eye " + n(verdictNoCoverageRule) +
+              ", grass against an occluder " + n(verdictDepthOrder) + ", occluder pixels " +
+              n(verdictOccluder) + ", the stage's precision unknown " + n(verdictStageUnknown) + ").\n";
+        if (verdictOutside > 0)
+            md += "- The first pixel outside: (" + std::to_string(firstOutsideX) + ", " +
+                  std::to_string(firstOutsideY) + "), " + firstOutsideWhat +
+                  (firstOutsideWhat.rfind("coverage", 0) == 0
+                       ? std::string()
+                       : ", " + std::to_string(std::llround(firstOutsideBy)) + " ULP past its allowance") +
+                  ". pipeline_verdict.png shows every pixel's verdict.\n";
+    } else if (hasPipeline) {
+        md += "- The whole pipeline: " + n(colorDiffering) + " colour and " + n(depthDiffering) +
+              " depth pixels of " + n(pixels) +
+              " differ; this frame has no per-pixel verdict (a supersampled frame's passes are resolved).\n";
+    }
+    if (hasRenderDefault)
+        md += "- What `turf render` gives by default (the guard band) against this GL: " +
+              n(renderDefaultDiffering) + " pixels differ, " + n(renderDefaultWithin) +
+              " within GL's rules, " + n(renderDefaultOutside) + " outside, " + n(renderDefaultNone) +
+              " without a verdict.\n";
+    md += "\nThe line `turf parity` printed:\n\n    " + summary() +
+          "\n\nFiles: summary.json (every count), replay_ulp.png, pipeline_diff.png, pipeline_verdict.png, "
+          "oracle.png, gl.png. How each verdict is reached: docs/parity.md in turf's repository.\n";
+    return md;
 }
 
 std::string ParityReport::summary() const {

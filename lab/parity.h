@@ -72,7 +72,9 @@ struct ParityReport {
     double cpuMs = 0, glMs = 0;
     bool hasPipeline = true;  // false for a kit's comparison: replay only
     nlohmann::json toJson() const;
-    std::string summary() const;  // one line
+    std::string summary() const;         // one line
+    std::string reportMarkdown() const;  // report.md: the verdict in words
+    bool passes() const;                 // the verdict `turf parity` exits by (0 pass, 2 fail)
 };
 
 // How the oracle clips for the whole-pipeline comparison: Auto is
