@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 
@@ -474,6 +475,7 @@ ParityReport runParity(const Frame& frame, const fs::path& dir, ParityClipper cl
     // 3. A verdict for every differing pixel, from GL's own inputs (lab/pixel_verdict.h).
     std::vector<glm::vec3> verdictHeat(N, glm::vec3(0));
     if (frame.scene.camera.samples == 1) {
+        const auto verdictStart = std::chrono::steady_clock::now();
         const gpu::GlCapture capture = gl.renderCapture();
         for (std::size_t i = 0; i < N; ++i)
             for (int k = 0; k < 4; ++k)
@@ -509,6 +511,11 @@ ParityReport runParity(const Frame& frame, const fs::path& dir, ParityClipper cl
             r.renderDefaultOutside = d.outside;
             r.renderDefaultNone = d.coverage + d.depthOrder + d.notGrass + d.stageUnknown;
         }
+        // What the verdict adds to `turf parity`: the capture pass, the
+        // judging, and on llvmpipe the render's default and its judging.
+        r.verdictAllMs =
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - verdictStart)
+                .count();
     }
     if (!colorErrors.empty()) {
         std::size_t k = std::size_t(0.999 * double(colorErrors.size() - 1));
@@ -661,7 +668,8 @@ nlohmann::json ParityReport::toJson() const {
                                    {"ulp_past_allowance", firstOutsideBy}}},
                                  {"subpixel_bits", subpixelBits},
                                  {"capture_unlike_render", captureUnlikeRender},
-                                 {"ms", verdictMs}};
+                                 {"ms", verdictMs},
+                                 {"ms_with_capture", verdictAllMs}};
     if (hasRenderDefault)
         j["render_default_guard_band"] = {{"differing", renderDefaultDiffering},
                                           {"within", renderDefaultWithin},

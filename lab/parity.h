@@ -58,6 +58,7 @@ struct ParityReport {
     int firstOutsideX = -1, firstOutsideY = -1, subpixelBits = 0;
     std::string firstOutsideWhat;
     double firstOutsideBy = 0, verdictMs = 0;
+    double verdictAllMs = 0;  // capture pass + judging (+ on llvmpipe the render's default)
     // On llvmpipe: what `turf render` gives by default (the guard band)
     // against llvmpipe, judged pixel by pixel the same way.
     bool hasRenderDefault = false;
