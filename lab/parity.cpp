@@ -490,6 +490,8 @@ ParityReport runParity(const Frame& frame, const fs::path& dir, ParityClipper cl
         r.verdictCoverage = v.coverageEdge;
         r.verdictOutsideCoverage = v.outsideCoverage;
         r.verdictDepthOrder = v.depthOrder;
+        r.verdictSilhouette = v.silhouette;
+        r.verdictUnexplained = v.unexplained;
         r.verdictOccluder = v.notGrass;
         r.verdictStageUnknown = v.stageUnknown;
         r.firstOutsideX = v.firstX, r.firstOutsideY = v.firstY;
@@ -509,7 +511,8 @@ ParityReport runParity(const Frame& frame, const fs::path& dir, ParityClipper cl
             r.renderDefaultDiffering = d.differing;
             r.renderDefaultWithin = d.interpolation + d.stage + d.coverageEdge;
             r.renderDefaultOutside = d.outside;
-            r.renderDefaultNone = d.coverage + d.depthOrder + d.notGrass + d.stageUnknown;
+            r.renderDefaultNone =
+                d.coverage + d.depthOrder + d.silhouette + d.unexplained + d.notGrass + d.stageUnknown;
         }
         // What the verdict adds to `turf parity`: the capture pass, the
         // judging, and on llvmpipe the render's default and its judging.
@@ -659,6 +662,8 @@ nlohmann::json ParityReport::toJson() const {
                                  {"no_verdict",
                                   {{"coverage_of_a_clipped_triangle", verdictNoCoverageRule},
                                    {"depth_order_against_an_occluder", verdictDepthOrder},
+                                   {"silhouette_discard", verdictSilhouette},
+                                   {"same_inputs_other_output", verdictUnexplained},
                                    {"occluder", verdictOccluder},
                                    {"stage_without_verdict", verdictStageUnknown}}},
                                  {"first_outside",
@@ -725,7 +730,8 @@ bool ParityReport::passes() const {
     // llvmpipe clips may differ).
     if (clipper == "llvmpipe")
         return coverageDiffering + colorDiffering + depthDiffering == 0 && renderDefaultOutside == 0;
-    return hasVerdict ? verdictOutside == 0 : differingEdge + differingOther == 0;
+    // The verdict holds only where the capture pass drew what the render did.
+    return hasVerdict ? verdictOutside == 0 && captureUnlikeRender == 0 : differingEdge + differingOther == 0;
 }
 
 // report.md: the verdict in words, then the counts behind it, for a reader
@@ -761,8 +767,10 @@ std::string ParityReport::reportMarkdown() const {
               " by coverage at a grass edge. Outside: " + n(verdictOutside) +
               ". Without a verdict: " + n(verdictNone()) +
               " (coverage where a grass triangle is behind the eye " + n(verdictNoCoverageRule) +
-              ", grass against an occluder " + n(verdictDepthOrder) + ", occluder pixels " +
-              n(verdictOccluder) + ", the stage's precision unknown " + n(verdictStageUnknown) + ").\n";
+              ", grass against an occluder " + n(verdictDepthOrder) + ", a silhouette's discard " +
+              n(verdictSilhouette) + ", the same inputs with another output " + n(verdictUnexplained) +
+              ", occluder pixels " + n(verdictOccluder) + ", the stage's precision unknown " +
+              n(verdictStageUnknown) + ").\n";
         if (verdictOutside > 0)
             md += "- The first pixel outside: (" + std::to_string(firstOutsideX) + ", " +
                   std::to_string(firstOutsideY) + "), " + firstOutsideWhat +
@@ -853,10 +861,15 @@ std::string ParityReport::summary() const {
                                  ? std::string()
                                  : ", by " + std::to_string(std::llround(firstOutsideBy)) +
                                        " ULP past its allowance");
+        if (captureUnlikeRender > 0)
+            verdict += "; the capture pass drew " + n(captureUnlikeRender) +
+                       " colour floats unlike the render: the verdict does not hold";
         if (verdictNone() > 0)
             verdict += "; " + n(verdictNone()) +
                        " without a verdict (coverage of clipped triangles: " + n(verdictNoCoverageRule) +
                        ", depth order against occluders: " + n(verdictDepthOrder) +
+                       ", silhouette discards: " + n(verdictSilhouette) +
+                       ", same inputs, other output: " + n(verdictUnexplained) +
                        ", occluders: " + n(verdictOccluder) + ", stage: " + n(verdictStageUnknown) + ")";
     }
     if (hasRenderDefault)

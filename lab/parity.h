@@ -54,6 +54,7 @@ struct ParityReport {
     std::uint64_t verdictOutsideCoverage = 0;  // of verdictOutside: the same with no grass edge near
     std::uint64_t verdictNoCoverageRule = 0, verdictDepthOrder = 0, verdictOccluder = 0,
                   verdictStageUnknown = 0;
+    std::uint64_t verdictSilhouette = 0, verdictUnexplained = 0;
     std::uint64_t captureUnlikeRender = 0;  // capture pass colour floats unlike the render's (should be 0)
     int firstOutsideX = -1, firstOutsideY = -1, subpixelBits = 0;
     std::string firstOutsideWhat;
@@ -65,7 +66,8 @@ struct ParityReport {
     std::uint64_t renderDefaultDiffering = 0, renderDefaultWithin = 0, renderDefaultOutside = 0,
                   renderDefaultNone = 0;
     std::uint64_t verdictNone() const {
-        return verdictNoCoverageRule + verdictDepthOrder + verdictOccluder + verdictStageUnknown;
+        return verdictNoCoverageRule + verdictDepthOrder + verdictSilhouette + verdictUnexplained +
+               verdictOccluder + verdictStageUnknown;
     }
     std::string renderer;
     std::string context;  // how the GL context was made (GlContext::description)

@@ -4,6 +4,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <map>
 #include <memory>
 
 #include <glm/geometric.hpp>
@@ -75,20 +76,33 @@ struct Judge {
         const Mesh& m = frame.geometry.proxy;
         auto window = [&](std::uint32_t k, bool& behind) {
             const glm::dvec4 c = glm::dmat4(u.viewProj) * glm::dvec4(glm::dvec3(m.positions[k]), 1.0);
-            behind = behind || !(c.w > 0);
+            // Clipped: behind the eye, or past the near or far plane.
+            behind = behind || !(c.w > 0) || !(c.z >= -c.w) || !(c.z <= c.w);
             return glm::dvec2((c.x / c.w * 0.5 + 0.5) * W, (c.y / c.w * 0.5 + 0.5) * H);
         };
+        // The proxy's outline only: an edge two triangles share is no
+        // boundary of the grass, and a gap along it is a fault.
+        std::map<std::pair<std::uint32_t, std::uint32_t>, int> uses;
+        for (std::size_t t = 0; t + 2 < m.indices.size(); t += 3)
+            for (int e = 0; e < 3; ++e) {
+                const std::uint32_t i = m.indices[t + std::size_t(e)],
+                                    k = m.indices[t + std::size_t(e + 1) % 3];
+                ++uses[{std::min(i, k), std::max(i, k)}];
+            }
         for (std::size_t t = 0; t + 2 < m.indices.size(); t += 3) {
             bool behind = false;
-            const glm::dvec2 a = window(m.indices[t], behind), b = window(m.indices[t + 1], behind),
-                             c = window(m.indices[t + 2], behind);
+            for (int e = 0; e < 3; ++e) window(m.indices[t + std::size_t(e)], behind);
             if (behind) {
                 anyClipped = true;
                 continue;
             }
-            edges.push_back({a, b});
-            edges.push_back({b, c});
-            edges.push_back({c, a});
+            for (int e = 0; e < 3; ++e) {
+                const std::uint32_t i = m.indices[t + std::size_t(e)],
+                                    k = m.indices[t + std::size_t(e + 1) % 3];
+                if (uses[{std::min(i, k), std::max(i, k)}] != 1) continue;
+                bool unused = false;
+                edges.push_back({window(i, unused), window(k, unused)});
+            }
         }
     }
     // Whether a grass edge passes within the sample square around the
@@ -124,15 +138,24 @@ struct Judge {
             // the inputs. Each within its allowance, or the worst past it.
             double worst = 0;
             int worstK = -1;
+            bool anyInputDiffers = false;
             for (int k = 0; k < shader::kCaptureFloats; ++k) {
                 if (k == 14) continue;
                 const float g = capture.inputs[i * shader::kCaptureFloats + std::size_t(k)];
                 const float o = oracleInput(x, y, k);
                 if (!bitsDiffer(g, o)) continue;
-                const double past = (std::abs(double(g) - double(o)) - allowance(x, y, k)) / ulpOf(o);
+                anyInputDiffers = true;
+                double past = (std::abs(double(g) - double(o)) - allowance(x, y, k)) / ulpOf(o);
+                if (std::isnan(past)) past = INFINITY;  // a non-finite input or allowance: outside
                 if (!(past <= 0) && (worstK < 0 || past > worst)) worst = past, worstK = k;
             }
+            // Same inputs, same stage, other output: the shadow map or the
+            // uniforms differ, which nothing here judges.
+            if (!anyInputDiffers) return ++v.unexplained, PixelVerdict::NoVerdict;
             if (worstK < 0) return ++v.interpolation, PixelVerdict::Interpolation;
+            // Another grass fragment won the pixel at an edge of the proxy:
+            // its inputs are another triangle's, which the coverage rule allows.
+            if (nearGrassEdge(x, y)) return ++v.coverageEdge, PixelVerdict::Coverage;
             outside(v, x, y, std::string("input ") + kInputNames[std::size_t(worstK)], worst);
             return PixelVerdict::Outside;
         }
@@ -140,9 +163,10 @@ struct Judge {
         const raster::GrassStepBounds b = raster::shadeGrassStepBounds(frame, glShadow, u, in);
         if (!b.certain) return ++v.stageUnknown, PixelVerdict::NoVerdict;
         const auto& values = raster::grassStepValues();
-        const float glValue[4] = {gl.color[i][0], gl.color[i][1], gl.color[i][2], gl.depth[i]};
-        const char* names[4] = {"red", "green", "blue", "depth"};
-        for (int c = 0; c < 4; ++c)
+        // GL kept the fragment: keep = 1 must be allowed too.
+        const float glValue[5] = {gl.color[i][0], gl.color[i][1], gl.color[i][2], gl.depth[i], 1.0f};
+        const char* names[5] = {"red", "green", "blue", "depth", "keep"};
+        for (int c = 0; c < 5; ++c)
             for (int k = 0; k < shader::kGrassStepValues; ++k)
                 if (std::string_view(values[std::size_t(k)].name) == names[c] && !b.allows(k, glValue[c])) {
                     outside(v, x, y, std::string("stage value ") + names[c],
@@ -214,6 +238,11 @@ PixelVerdicts judgePixels(const Frame& frame, const raster::RenderOutput& oracle
                 } else if (j.nearGrassEdge(x, y)) {
                     ++v.coverageEdge;
                     p = PixelVerdict::Coverage;
+                } else if (u.silhouettes != 0) {
+                    // Inside the proxy a silhouette discards: the depth maps'
+                    // coverage crossed 0.5 on one side only (no rule here).
+                    ++v.silhouette;
+                    p = PixelVerdict::NoVerdict;
                 } else if (j.anyClipped) {
                     ++v.coverage;  // a triangle behind the eye: its edges are not known here
                     p = PixelVerdict::NoVerdict;

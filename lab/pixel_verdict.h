@@ -32,6 +32,8 @@ struct PixelVerdicts {
     // Without a verdict, by reason.
     std::uint64_t coverage = 0;      // grass against the background where a grass triangle is clipped
     std::uint64_t depthOrder = 0;    // grass on one side, an occluder on the other: the depth test
+    std::uint64_t silhouette = 0;    // grass on one side off any proxy edge, silhouettes on: a discard
+    std::uint64_t unexplained = 0;   // the same inputs and stage bits, other output: shadow map or uniforms
     std::uint64_t notGrass = 0;      // an occluder on both sides: Lambert's inputs are not captured
     std::uint64_t stageUnknown = 0;  // the stage differs and the precision verdict has none
     // The first outside pixel (row-major from the bottom row): where, what, by how much.

@@ -288,6 +288,7 @@ TEST(Parity, CoverageOffTheEdgeIsOutside) {
     s.terrain.sizeGiven = true;
     s.camera.position = {2.5f, 2.0f, 2.5f};
     s.camera.lookAt = {0.0f, 0.0f, 0.0f};
+    s.effects.silhouettes = Toggle::Off;  // with them a discard decides inside the proxy too
     const Frame f = prepareFrame(s, loadAsset(s.grass.btf));
     const ParityReport clean = runParity(f, "", ParityClipper::GuardBand);
     SCOPED_TRACE("clean: " + clean.summary());
