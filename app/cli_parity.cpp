@@ -8,6 +8,7 @@
 
 #include "app/commands.h"
 #include "base/error.h"
+#include "base/files.h"
 #include "lab/asset_cache.h"
 #include "lab/parity.h"
 #include "lab/run.h"
@@ -59,7 +60,12 @@ void addParityCommand(CLI::App& app, SetRun setRun) {
                     {"scene", parityScene.empty() ? "(default)" : parityScene},
                     {"turf_version", TURF_VERSION},
                     {"frame", {{"width", s.camera.width}, {"height", s.camera.height}}}};
-                const std::uint64_t n = writeParityKit(frame, kitDir, runner, about);
+                KitScene text{defaultSceneJson(), fs::current_path()};
+                if (!parityScene.empty()) {
+                    text.json = readFileBytes(parityScene);
+                    text.base = fs::absolute(parityScene).parent_path();
+                }
+                const std::uint64_t n = writeParityKit(frame, kitDir, runner, about, text);
                 std::printf(
                     "wrote the replay kit %s (%llu grass fragments); run %s/turf-replay there, then "
                     "turf parity --compare %s\n",

@@ -20,11 +20,15 @@ target_link_libraries(turf_gpu PUBLIC turf_scene turf_btf PkgConfig::EPOXY glfw 
 # turf, with its own GL loader instead of libepoxy; static libstdc++ and
 # libgcc; libEGL.so.1 opened at run time. Needs the C library alone
 # (tests/kit_test.sh checks its ldd).
+# It draws a kit's whole frame with turf's own GL renderer (the pipeline
+# verdict), so that renderer's files and the one scene/ function it calls
+# beyond the Frame's fields are compiled in too.
 add_executable(turf-replay replay_main.cpp egl_headless.cpp gl_loader.cpp gl_objects.cpp replay_job.cpp
-  replay_kit.cpp)
+  replay_kit.cpp gl_program.cpp gl_renderer.cpp replay_frame.cpp ${_turf_embedded}
+  ${PROJECT_SOURCE_DIR}/scene/sample_pass.cpp ${PROJECT_SOURCE_DIR}/scene/pixel_samples.cpp)
 target_compile_definitions(turf-replay PRIVATE TURF_OWN_GL_LOADER=1)
 target_include_directories(turf-replay PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(turf-replay PRIVATE nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
+target_link_libraries(turf-replay PRIVATE nlohmann_json::nlohmann_json glm::glm ${CMAKE_DL_LIBS})
 if(NOT TURF_SANITIZE)
   target_link_options(turf-replay PRIVATE -static-libstdc++ -static-libgcc $<$<CONFIG:Release>:-s>)
   # The two glibc functions newer than 2.34 that the static runtime calls.

@@ -1,5 +1,5 @@
-// turf-replay's OpenGL loader: the entry points gl_objects.cpp and
-// replay_job.cpp call, as pointers filled from eglGetProcAddress (EGL 1.5
+// turf-replay's OpenGL loader: the entry points gl_objects.cpp,
+// replay_job.cpp, gl_program.cpp and gl_renderer.cpp call, as pointers filled from eglGetProcAddress (EGL 1.5
 // returns core functions too). Only for builds with TURF_OWN_GL_LOADER;
 // turf itself uses libepoxy.
 #pragma once
@@ -16,8 +16,13 @@
     X(PFNGLBINDFRAMEBUFFERPROC, glBindFramebuffer)                 \
     X(PFNGLBINDTEXTUREPROC, glBindTexture)                         \
     X(PFNGLBINDVERTEXARRAYPROC, glBindVertexArray)                 \
+    X(PFNGLBLITFRAMEBUFFERPROC, glBlitFramebuffer)                 \
     X(PFNGLBUFFERDATAPROC, glBufferData)                           \
     X(PFNGLCHECKFRAMEBUFFERSTATUSPROC, glCheckFramebufferStatus)   \
+    X(PFNGLCLEARPROC, glClear)                                     \
+    X(PFNGLCLEARBUFFERFVPROC, glClearBufferfv)                     \
+    X(PFNGLCLEARCOLORPROC, glClearColor)                           \
+    X(PFNGLCLEARDEPTHPROC, glClearDepth)                           \
     X(PFNGLCOMPILESHADERPROC, glCompileShader)                     \
     X(PFNGLCREATEPROGRAMPROC, glCreateProgram)                     \
     X(PFNGLCREATESHADERPROC, glCreateShader)                       \
@@ -27,9 +32,11 @@
     X(PFNGLDELETESHADERPROC, glDeleteShader)                       \
     X(PFNGLDELETETEXTURESPROC, glDeleteTextures)                   \
     X(PFNGLDELETEVERTEXARRAYSPROC, glDeleteVertexArrays)           \
+    X(PFNGLDEPTHFUNCPROC, glDepthFunc)                             \
     X(PFNGLDISABLEPROC, glDisable)                                 \
     X(PFNGLDRAWARRAYSPROC, glDrawArrays)                           \
     X(PFNGLDRAWBUFFERSPROC, glDrawBuffers)                         \
+    X(PFNGLDRAWELEMENTSPROC, glDrawElements)                       \
     X(PFNGLENABLEPROC, glEnable)                                   \
     X(PFNGLENABLEVERTEXATTRIBARRAYPROC, glEnableVertexAttribArray) \
     X(PFNGLFINISHPROC, glFinish)                                   \
@@ -38,6 +45,7 @@
     X(PFNGLGENFRAMEBUFFERSPROC, glGenFramebuffers)                 \
     X(PFNGLGENTEXTURESPROC, glGenTextures)                         \
     X(PFNGLGENVERTEXARRAYSPROC, glGenVertexArrays)                 \
+    X(PFNGLGETACTIVEUNIFORMPROC, glGetActiveUniform)               \
     X(PFNGLGETBUFFERSUBDATAPROC, glGetBufferSubData)               \
     X(PFNGLGETERRORPROC, glGetError)                               \
     X(PFNGLGETINTEGERVPROC, glGetIntegerv)                         \
@@ -50,10 +58,12 @@
     X(PFNGLLINKPROGRAMPROC, glLinkProgram)                         \
     X(PFNGLMEMORYBARRIERPROC, glMemoryBarrier)                     \
     X(PFNGLPIXELSTOREIPROC, glPixelStorei)                         \
+    X(PFNGLPROGRAMUNIFORM1FPROC, glProgramUniform1f)               \
     X(PFNGLPROGRAMUNIFORM1FVPROC, glProgramUniform1fv)             \
-    X(PFNGLPROGRAMUNIFORM1IVPROC, glProgramUniform1iv)             \
     X(PFNGLPROGRAMUNIFORM1IPROC, glProgramUniform1i)               \
+    X(PFNGLPROGRAMUNIFORM1IVPROC, glProgramUniform1iv)             \
     X(PFNGLPROGRAMUNIFORM3FVPROC, glProgramUniform3fv)             \
+    X(PFNGLPROGRAMUNIFORM4IPROC, glProgramUniform4i)               \
     X(PFNGLPROGRAMUNIFORM4IVPROC, glProgramUniform4iv)             \
     X(PFNGLPROGRAMUNIFORMMATRIX4FVPROC, glProgramUniformMatrix4fv) \
     X(PFNGLREADBUFFERPROC, glReadBuffer)                           \

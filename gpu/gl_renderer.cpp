@@ -261,14 +261,16 @@ struct GlRenderer::Impl {
     }
 };
 
-GlRenderer::GlRenderer(const Frame& f) : impl_(std::make_unique<Impl>()) {
+GlRenderer::GlRenderer(const Frame& f, const std::vector<ReplayTexture>* given)
+    : impl_(std::make_unique<Impl>()) {
     Impl& m = *impl_;
     m.frame = &f;
     m.grassProgram = buildProgram(programStages(Program::Grass));
     m.grassDepthProgram = buildProgram(programStages(Program::Grass), "#define TURF_WRITES_DEPTH 1\n");
     m.lambertProgram = buildProgram(programStages(Program::Lambert));
     m.casterProgram = buildProgram(programStages(Program::ShadowCaster));
-    for (const ReplayTexture& t : grassTextures(f)) {
+    const std::vector<ReplayTexture> own = given ? std::vector<ReplayTexture>{} : grassTextures(f);
+    for (const ReplayTexture& t : given ? *given : own) {
         // The replay's list and the unit list must agree, texture for texture.
         if (t.sampler != kGrassTextures[m.textures.size()].uniform)
             throw std::logic_error("grass textures out of TURF_GRASS_TEXTURES order: " + t.sampler);

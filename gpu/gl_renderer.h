@@ -11,6 +11,7 @@
 
 #include <glm/vec4.hpp>
 
+#include "gpu/replay_job.h"
 #include "scene/frame.h"
 
 namespace turf::gpu {
@@ -38,8 +39,11 @@ struct GlCapture {
 
 class GlRenderer {
 public:
-    // Needs a current GL 4.5 context (gpu/gl_context.h).
-    explicit GlRenderer(const Frame& frame);
+    // Needs a current GL 4.5 context (gpu/gl_context.h). The grass's
+    // textures are the frame's BTF (gpu/replay_frame.h grassTextures), or
+    // `textures` where given, in that order (a kit's, which turf-replay
+    // draws with a Frame that holds no BTF).
+    explicit GlRenderer(const Frame& frame, const std::vector<ReplayTexture>* textures = nullptr);
     ~GlRenderer();
     GlRenderer(const GlRenderer&) = delete;
     GlRenderer& operator=(const GlRenderer&) = delete;

@@ -95,6 +95,47 @@ std::vector<ReplayUniform> grassUniforms(const GrassUniforms& u) {
     return v;
 }
 
+std::vector<ReplayUniform> lambertUniforms(const LambertUniforms& u) {
+    std::vector<ReplayUniform> v;
+#define TURF_LAMBERT_UNIFORM(type, name) v.push_back(field("u_lambert." #name, #type, u.name));
+    TURF_LAMBERT_PARAMS(TURF_LAMBERT_UNIFORM)
+#undef TURF_LAMBERT_UNIFORM
+    return v;
+}
+
+namespace {
+
+// One field back from its uniform's bits: the same name, the same type.
+template <class T>
+void fieldFrom(const std::vector<ReplayUniform>& v, const std::string& name, const char* type, T& out) {
+    for (const ReplayUniform& u : v) {
+        if (u.name != name) continue;
+        if (u.type != type || u.bits.size() * 4 != sizeof(T))
+            throw std::invalid_argument(name + " is a " + u.type + ", not a " + type);
+        std::memcpy(static_cast<void*>(&out), u.bits.data(), sizeof(T));
+        return;
+    }
+    throw std::invalid_argument(name + " is missing");
+}
+
+}  // namespace
+
+GrassUniforms grassUniformsFrom(const std::vector<ReplayUniform>& v) {
+    GrassUniforms u{};
+#define TURF_GRASS_FROM(type, name) fieldFrom(v, "u_grass." #name, #type, u.name);
+    TURF_GRASS_PARAMS(TURF_GRASS_FROM)
+#undef TURF_GRASS_FROM
+    return u;
+}
+
+LambertUniforms lambertUniformsFrom(const std::vector<ReplayUniform>& v) {
+    LambertUniforms u{};
+#define TURF_LAMBERT_FROM(type, name) fieldFrom(v, "u_lambert." #name, #type, u.name);
+    TURF_LAMBERT_PARAMS(TURF_LAMBERT_FROM)
+#undef TURF_LAMBERT_FROM
+    return u;
+}
+
 ReplayJob makeReplayJob(const Frame& frame, const GrassUniforms& uniforms, const std::vector<float>& inputs,
                         int W, int H, const std::vector<float>& shadowMap, int shadowSize, bool steps) {
     const std::size_t N = std::size_t(W) * H;

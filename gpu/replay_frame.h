@@ -15,8 +15,14 @@ namespace turf::gpu {
 // (spec.data points into the frame). The renderer and replay upload these.
 std::vector<ReplayTexture> grassTextures(const Frame& frame);
 
-// The GrassParams fields as uniforms "u_grass.NAME", from the one field list.
+// The GrassParams fields as uniforms "u_grass.NAME", from the one field list,
+// and the LambertParams fields as "u_lambert.NAME".
 std::vector<ReplayUniform> grassUniforms(const GrassUniforms& u);
+std::vector<ReplayUniform> lambertUniforms(const LambertUniforms& u);
+// Back from such a list (a kit's): every field by name and type, or a
+// std::invalid_argument naming the first one missing or of another type.
+GrassUniforms grassUniformsFrom(const std::vector<ReplayUniform>& v);
+LambertUniforms lambertUniformsFrom(const std::vector<ReplayUniform>& v);
 
 // `inputs`: 16 floats per grid pixel (shader::kCaptureFloats, the oracle's
 // capture layout), bottom row first; `shadowMap` the oracle's

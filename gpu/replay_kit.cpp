@@ -10,6 +10,7 @@
 #include <iterator>
 
 #include "base/ulp.h"
+#include "gpu/replay_frame.h"
 
 namespace turf::gpu {
 
@@ -223,6 +224,122 @@ void readKitSteps(const Fields& st, const fs::path& dir, ReplayKit& kit) {
     std::memcpy(kit.stepAllowance.data(), allowance.data(), allowance.size());
 }
 
+// n floats from their bits, "0x3f800000" each.
+void floatsFromBits(const Fields& f, const std::string& key, int n, float* out) {
+    const nlohmann::json& a = f.array(key);
+    if (int(a.size()) != n) f.fail(key, "must hold " + std::to_string(n) + " values");
+    for (int i = 0; i < n; ++i) {
+        const std::string s = a[std::size_t(i)].is_string() ? a[std::size_t(i)].get<std::string>() : "";
+        char* end = nullptr;
+        const unsigned long v = std::strtoul(s.c_str(), &end, 16);
+        if (s.size() != 10 || s.compare(0, 2, "0x") != 0 || *end != '\0' || v > 0xFFFFFFFFul)
+            f.fail(key, "must hold 0x and 8 hex digits per value");
+        out[i] = std::bit_cast<float>(std::uint32_t(v));
+    }
+}
+
+bool flag(const Fields& f, const std::string& key) {
+    const nlohmann::json& v = f.get(key);
+    if (!v.is_boolean()) f.fail(key, "must be true or false");
+    return v.get<bool>();
+}
+
+std::vector<ReplayUniform> readUniformList(const Fields& f, const std::string& key) {
+    std::vector<ReplayUniform> out;
+    const nlohmann::json& a = f.array(key);
+    for (std::size_t i = 0; i < a.size(); ++i)
+        out.push_back(readKitUniform(f.at(a[i], key + "[" + std::to_string(i) + "]")));
+    return out;
+}
+
+template <class T>
+void takeArray(const std::vector<std::uint8_t>& bytes, std::size_t& at, std::size_t count,
+               std::vector<T>& out) {
+    out.resize(count);
+    if (count) std::memcpy(out.data(), bytes.data() + at, count * sizeof(T));
+    at += count * sizeof(T);
+}
+
+// A mesh of the pipeline (replay_kit_write.cpp writeMesh): every array of
+// the vertex count or empty, indices inside it.
+Mesh readKitMesh(const Fields& m, const fs::path& dir) {
+    const Fields a = m.at(m.get("arrays"), "arrays");
+    const std::int64_t kMax = std::int64_t(1) << 24;
+    const std::size_t n = std::size_t(a.integer("positions", 0, kMax));
+    const char* names[] = {"normals",      "tangents",      "uvs",         "curvatures",
+                           "soil_normals", "soil_tangents", "soil_heights"};
+    const std::size_t sizes[] = {12, 12, 8, 12, 12, 12, 4};
+    std::size_t counts[7], bytes = n * 12;
+    for (int i = 0; i < 7; ++i) {
+        counts[i] = std::size_t(a.integer(names[i], 0, kMax));
+        if (counts[i] != 0 && counts[i] != n) a.fail(names[i], "must be 0 or the vertex count (positions)");
+        bytes += counts[i] * sizes[i];
+    }
+    const std::size_t indices = std::size_t(m.integer("indices", 0, 3 * kMax));
+    if (indices % 3) m.fail("indices", "must be a multiple of 3 (triangles)");
+    bytes += indices * 4;
+    if (std::uint64_t(m.integer("bytes", 0, std::int64_t(1) << 40)) != bytes)
+        m.fail("bytes", "disagrees with the arrays (" + std::to_string(bytes) + ")");
+    const std::vector<std::uint8_t> b = readSized(dir / relativeFile(m, "file"), bytes, "a mesh");
+    Mesh out;
+    std::size_t at = 0;
+    takeArray(b, at, n, out.positions);
+    takeArray(b, at, counts[0], out.normals);
+    takeArray(b, at, counts[1], out.tangents);
+    takeArray(b, at, counts[2], out.uvs);
+    takeArray(b, at, counts[3], out.curvatures);
+    takeArray(b, at, counts[4], out.soilNormals);
+    takeArray(b, at, counts[5], out.soilTangents);
+    takeArray(b, at, counts[6], out.soilHeights);
+    takeArray(b, at, indices, out.indices);
+    for (std::uint32_t i : out.indices)
+        if (i >= n)
+            m.fail("file",
+                   "has an index " + std::to_string(i) + " past its " + std::to_string(n) + " vertices");
+    return out;
+}
+
+// kit.json's "pipeline" into a Frame that turf's GL renderer draws.
+void readKitPipeline(const Fields& p, const fs::path& dir, ReplayKit& kit) {
+    kit.hasPipeline = true;
+    Frame& f = kit.pipeline;
+    f.scene.camera.width = int(p.integer("width", 1, 16384));
+    f.scene.camera.height = int(p.integer("height", 1, 16384));
+    if (f.scene.camera.width != kit.frameWidth || f.scene.camera.height != kit.frameHeight)
+        p.fail("width", "and height must be the frame's");
+    f.scene.camera.samples = 1;
+    floatsFromBits(p, "background", 3, &f.background.x);
+    const Fields sh = p.at(p.get("shadow"), "shadow");
+    f.effects.shadows = flag(sh, "on");
+    f.shadow.size = int(sh.integer("size", 0, 16384));
+    floatsFromBits(sh, "view_proj", 16, &f.shadow.viewProj[0][0]);
+    floatsFromBits(sh, "texel_meters", 1, &f.shadow.texelMeters);
+    f.shadow.terrainCasts = flag(sh, "terrain_casts");
+    f.shadow.casterCount = std::size_t(sh.integer("casters", 0, 1 << 20));
+    if (f.effects.shadows && f.shadow.casterCount > 0 && f.shadow.size < 1)
+        sh.fail("size", "must be at least 1 with casters");
+    f.geometry.proxy = readKitMesh(p.at(p.get("proxy"), "proxy"), dir);
+    f.geometry.soil = readKitMesh(p.at(p.get("soil"), "soil"), dir);
+    try {
+        f.grass = grassUniformsFrom(readUniformList(p, "grass_uniforms"));
+    } catch (const std::invalid_argument& e) {
+        p.fail("grass_uniforms", e.what());
+    }
+    const nlohmann::json& occ = p.array("occluders");
+    for (std::size_t i = 0; i < occ.size(); ++i) {
+        const Fields o = p.at(occ[i], "occluders[" + std::to_string(i) + "]");
+        f.geometry.occluders.push_back(readKitMesh(o.at(o.get("mesh"), "mesh"), dir));
+        try {
+            f.occluders.push_back(lambertUniformsFrom(readUniformList(o, "uniforms")));
+        } catch (const std::invalid_argument& e) {
+            o.fail("uniforms", e.what());
+        }
+    }
+    if (f.shadow.casterCount > f.geometry.occluders.size() + 1) sh.fail("casters", "exceeds the meshes");
+    kit.sceneJson = readAll(dir / relativeFile(p, "scene"));
+    kit.sceneBase = p.str("scene_base");
+}
+
 }  // namespace
 
 ReplayKit readReplayKit(const fs::path& dir) {
@@ -291,6 +408,7 @@ ReplayKit readReplayKit(const fs::path& dir) {
                            std::to_string(kit.frameWidth) + " x " + std::to_string(kit.frameHeight) +
                            " frame");
     if (j.contains("steps")) readKitSteps(top.at(top.get("steps"), "steps"), dir, kit);
+    if (j.contains("pipeline")) readKitPipeline(top.at(top.get("pipeline"), "pipeline"), dir, kit);
     return kit;
 }
 
@@ -306,6 +424,136 @@ void writeGpuOutputs(const fs::path& dir, const std::vector<std::vector<float>>&
     if (!steps.empty()) writeFileReplacing(out / "steps.f32", steps.data(), steps.size() * 4);
     const std::string text = run.dump(2) + "\n";
     writeFileReplacing(out / "run.json", text.data(), text.size());
+}
+
+namespace {
+
+template <class T>
+void writeVector(const fs::path& p, const std::vector<T>& v) {
+    writeFileReplacing(p, v.data(), v.size() * sizeof(T));
+}
+
+template <class T>
+std::vector<T> readVector(const fs::path& p, std::size_t count, const std::string& what) {
+    const std::vector<std::uint8_t> b = readSized(p, count * sizeof(T), what);
+    std::vector<T> v(count);
+    if (count) std::memcpy(v.data(), b.data(), b.size());
+    return v;
+}
+
+}  // namespace
+
+void writeGpuPipeline(const fs::path& dir, const GpuPipeline& g) {
+    const fs::path out = dir / "gpu" / "pipeline";
+    fs::create_directories(out);
+    writeVector(out / "render_color.f32", g.render.color);
+    writeVector(out / "render_depth.f32", g.render.depth);
+    writeVector(out / "capture_color.f32", g.capture.color);
+    writeVector(out / "capture_inputs.f32", g.capture.inputs);
+    writeVector(out / "capture_grass.u8", g.capture.grass);
+    writeVector(out / "shadow_map.f32", g.shadowMap);
+    const nlohmann::json about = {{"subpixel_bits", g.capture.subpixelBits},
+                                  {"milliseconds", g.render.milliseconds},
+                                  {"shadow_milliseconds", g.render.shadowMilliseconds},
+                                  {"shadow_map_floats", g.shadowMap.size()}};
+    const std::string text = about.dump(2) + "\n";
+    writeFileReplacing(out / "pipeline.json", text.data(), text.size());
+}
+
+GpuPipeline readGpuPipeline(const fs::path& dir, const ReplayKit& kit) {
+    const fs::path in = dir / "gpu" / "pipeline";
+    const fs::path about = in / "pipeline.json";
+    if (!fs::exists(about))
+        throw KitError(about.string() + ": missing; the kit has a pipeline, run " +
+                       (dir / "turf-replay").string() + " of this turf again");
+    nlohmann::json j;
+    try {
+        j = nlohmann::json::parse(readAll(about));
+    } catch (const nlohmann::json::exception& e) {
+        throw KitError(about.string() + ": not JSON (" + e.what() + ")");
+    }
+    const Fields f{about, j, ""};
+    const int W = kit.pipeline.scene.camera.width, H = kit.pipeline.scene.camera.height;
+    const std::size_t N = std::size_t(W) * std::size_t(H);
+    GpuPipeline g;
+    g.render.width = g.capture.width = W;
+    g.render.height = g.capture.height = H;
+    g.capture.subpixelBits = int(f.integer("subpixel_bits", 0, 32));
+    const std::size_t shadowFloats = std::size_t(f.integer("shadow_map_floats", 0, std::int64_t(1) << 28));
+    const std::size_t n = std::size_t(kit.pipeline.shadow.size);
+    if (shadowFloats != 0 && shadowFloats != n * n)
+        f.fail("shadow_map_floats", "must be 0 or the kit's shadow size squared");
+    const nlohmann::json& ms = f.get("milliseconds");
+    g.render.milliseconds = ms.is_number() ? ms.get<double>() : 0.0;
+    g.render.color = readVector<glm::vec4>(in / "render_color.f32", N, "the GPU's render");
+    g.render.depth = readVector<float>(in / "render_depth.f32", N, "the GPU's depth");
+    g.capture.color = readVector<glm::vec4>(in / "capture_color.f32", N, "the GPU's capture pass");
+    g.capture.inputs =
+        readVector<float>(in / "capture_inputs.f32", N * shader::kCaptureFloats, "the GPU's grass inputs");
+    g.capture.grass = readVector<std::uint8_t>(in / "capture_grass.u8", N, "the GPU's grass mask");
+    g.shadowMap = readVector<float>(in / "shadow_map.f32", shadowFloats, "the GPU's shadow map");
+    return g;
+}
+
+std::vector<ReplayTexture> pipelineTextures(const ReplayKit& kit) {
+    std::vector<ReplayTexture> v;
+    for (const ReplayTexture& t : kit.job.textures)
+        if (t.sampler.rfind("u_textures.", 0) == 0 && t.sampler != "u_textures.shadowMap") v.push_back(t);
+    return v;
+}
+
+namespace {
+
+template <class T>
+bool sameBytes(const std::vector<T>& a, const std::vector<T>& b) {
+    return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
+}
+
+std::string meshDifference(const Mesh& a, const Mesh& b, const std::string& name) {
+    if (!sameBytes(a.positions, b.positions)) return name + ".positions";
+    if (!sameBytes(a.normals, b.normals)) return name + ".normals";
+    if (!sameBytes(a.tangents, b.tangents)) return name + ".tangents";
+    if (!sameBytes(a.uvs, b.uvs)) return name + ".uvs";
+    if (!sameBytes(a.curvatures, b.curvatures)) return name + ".curvatures";
+    if (!sameBytes(a.soilNormals, b.soilNormals)) return name + ".soil_normals";
+    if (!sameBytes(a.soilTangents, b.soilTangents)) return name + ".soil_tangents";
+    if (!sameBytes(a.soilHeights, b.soilHeights)) return name + ".soil_heights";
+    if (!sameBytes(a.indices, b.indices)) return name + ".indices";
+    return "";
+}
+
+std::string uniformDifference(const std::vector<ReplayUniform>& a, const std::vector<ReplayUniform>& b) {
+    for (std::size_t i = 0; i < std::min(a.size(), b.size()); ++i)
+        if (a[i].name != b[i].name || a[i].bits != b[i].bits) return a[i].name;
+    return a.size() == b.size() ? "" : "the uniform count";
+}
+
+}  // namespace
+
+std::string pipelineDifference(const Frame& a, const Frame& b) {
+    if (a.scene.camera.width != b.scene.camera.width || a.scene.camera.height != b.scene.camera.height)
+        return "width and height";
+    if (std::memcmp(&a.background, &b.background, sizeof a.background)) return "background";
+    if (a.effects.shadows != b.effects.shadows || a.shadow.size != b.shadow.size ||
+        a.shadow.terrainCasts != b.shadow.terrainCasts || a.shadow.casterCount != b.shadow.casterCount ||
+        std::memcmp(&a.shadow.viewProj, &b.shadow.viewProj, sizeof a.shadow.viewProj) ||
+        std::memcmp(&a.shadow.texelMeters, &b.shadow.texelMeters, sizeof(float)))
+        return "shadow";
+    for (const std::string& d : {meshDifference(a.geometry.proxy, b.geometry.proxy, "proxy"),
+                                 meshDifference(a.geometry.soil, b.geometry.soil, "soil"),
+                                 uniformDifference(grassUniforms(a.grass), grassUniforms(b.grass))})
+        if (!d.empty()) return d;
+    if (a.geometry.occluders.size() != b.geometry.occluders.size() ||
+        a.occluders.size() != b.occluders.size())
+        return "occluders";
+    for (std::size_t i = 0; i < a.occluders.size(); ++i) {
+        const std::string name = "occluders[" + std::to_string(i) + "]";
+        std::string d = meshDifference(a.geometry.occluders[i], b.geometry.occluders[i], name + ".mesh");
+        if (d.empty())
+            d = uniformDifference(lambertUniforms(a.occluders[i]), lambertUniforms(b.occluders[i]));
+        if (!d.empty()) return d;
+    }
+    return "";
 }
 
 std::vector<std::vector<float>> readGpuOutputs(const fs::path& dir, const ReplayKit& kit, nlohmann::json* run,

@@ -13,7 +13,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "gpu/gl_renderer.h"
 #include "gpu/replay_job.h"
+#include "scene/frame.h"
 
 namespace turf::gpu {
 
@@ -23,7 +25,7 @@ struct KitError : std::runtime_error {
 };
 
 inline constexpr const char* kKitFormat = "turf-replay-kit";
-inline constexpr int kKitVersion = 2;  // 2: the steps carry their allowance
+inline constexpr int kKitVersion = 3;  // 2: the steps carry their allowance; 3: the whole frame
 // The outputs of replay.frag, attachment i named kKitOutputs[i].
 inline constexpr const char* kKitOutputs[] = {"color", "depth_keep"};
 // Values per fragment of the steps' replay (replay_steps.frag writes
@@ -50,6 +52,23 @@ struct ReplayKit {
     // stepFragments (turf's raster/interval_grass.h): 2 per value, the ULP
     // GLSL allows below and above the oracle's value.
     std::vector<std::uint16_t> stepAllowance;
+    // The whole frame (docs/parity.md, "the verdict on a machine you never
+    // see"): what turf's GL renderer draws, so that the runner draws it with
+    // that renderer and captures its own grass inputs. `pipeline` holds the
+    // camera's size, effects.shadows, the shadow's projection, the meshes,
+    // both uniform sets and the background; its BTF is the job's textures.
+    bool hasPipeline = false;
+    Frame pipeline;
+    std::string sceneJson;  // the scene, for `--compare` to prepare the oracle's frame again
+    std::string sceneBase;  // the folder the scene's relative paths were read from
+};
+
+// What the runner's GL drew of a kit's whole frame: the render, the capture
+// pass with its inputs, and the shadow map (empty without shadows).
+struct GpuPipeline {
+    GlImage render;
+    GlCapture capture;
+    std::vector<float> shadowMap;
 };
 
 // Writes the kit into `dir` (which must not exist, or be an earlier kit) and
@@ -63,6 +82,15 @@ ReplayKit readReplayKit(const std::filesystem::path& dir);
 // `steps`: the steps job's storage (empty when the kit has none).
 void writeGpuOutputs(const std::filesystem::path& dir, const std::vector<std::vector<float>>& outputs,
                      const std::vector<float>& steps, const nlohmann::json& run);
+// The runner's whole frame: DIR/gpu/pipeline/ (written before run.json).
+void writeGpuPipeline(const std::filesystem::path& dir, const GpuPipeline& p);
+GpuPipeline readGpuPipeline(const std::filesystem::path& dir, const ReplayKit& kit);
+// The kit's frame with the kit's textures, as turf-replay draws it.
+std::vector<ReplayTexture> pipelineTextures(const ReplayKit& kit);
+// The first field in which two frames' drawn parts differ ("" if none):
+// `--compare` checks that the scene still gives the kit's frame.
+std::string pipelineDifference(const Frame& a, const Frame& b);
+
 std::vector<std::vector<float>> readGpuOutputs(const std::filesystem::path& dir, const ReplayKit& kit,
                                                nlohmann::json* run = nullptr,
                                                std::vector<float>* steps = nullptr);

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "gpu/egl_headless.h"
+#include "gpu/gl_renderer.h"
 #include "gpu/replay_kit.h"
 
 namespace fs = std::filesystem;
@@ -91,14 +92,34 @@ int main(int argc, char** argv) {
                                     {"fragments", kit.fragments},
                                     {"differing", differing},
                                     {"max_ulp", maxUlp}};
-        writeGpuOutputs(kitDir, r.outputs, steps.storage, run);
+        // The whole frame through turf's own GL renderer, and its grass
+        // inputs (the per-pixel verdict of `turf parity --compare`).
+        std::string pipeline;
+        if (kit.hasPipeline) {
+            std::error_code ec;
+            fs::remove(kitDir / "gpu" / "run.json", ec);  // written last: the outputs are complete
+            const std::vector<ReplayTexture> textures = pipelineTextures(kit);
+            GlRenderer gl(kit.pipeline, &textures);
+            GpuPipeline g;
+            g.render = gl.render();
+            g.capture = gl.renderCapture();
+            g.shadowMap = gl.shadowMap();
+            writeGpuPipeline(kitDir, g);
+            char line[160];
+            std::snprintf(line, sizeof line, "; the whole %d x %d frame drawn and captured (%.1f ms)",
+                          g.render.width, g.render.height, g.render.milliseconds);
+            pipeline = line;
+        }
+        nlohmann::json withPipeline = run;
+        withPipeline["pipeline"] = kit.hasPipeline;
+        writeGpuOutputs(kitDir, r.outputs, steps.storage, withPipeline);
         if (!quiet)
             std::printf(
                 "turf-replay: %s (%s): %s of %s fragments differ from the oracle's bits (max %u ULP), "
-                "%.1f ms; outputs in %s; report: turf parity --compare %s\n",
+                "%.1f ms%s; outputs in %s; report: turf parity --compare %s\n",
                 renderer.c_str(), ctx.description.c_str(), grouped(differing).c_str(),
-                grouped(kit.fragments).c_str(), maxUlp, r.milliseconds, (kitDir / "gpu").c_str(),
-                kitDir.c_str());
+                grouped(kit.fragments).c_str(), maxUlp, r.milliseconds, pipeline.c_str(),
+                (kitDir / "gpu").c_str(), kitDir.c_str());
         return 0;
     } catch (const std::exception& e) {
         std::fprintf(stderr, "turf-replay: %s\n", e.what());

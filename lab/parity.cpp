@@ -17,6 +17,7 @@
 #include "gpu/gl_renderer.h"
 #include "gpu/replay_frame.h"
 #include "gpu/replay_kit.h"
+#include "lab/asset_cache.h"
 #include "raster/interval_grass.h"
 #include "raster/renderer.h"
 
@@ -380,48 +381,16 @@ void writeReplayHeatmap(const fs::path& p, int W, int H, const std::vector<glm::
                   {heat(5), ">=256"}});
 }
 
-}  // namespace
-
-ParityReport runParity(const Frame& frame, const fs::path& dir, ParityClipper clipper) {
-    ParityReport r;
+// 2. The whole pipeline against the oracle's render `cpu`, pixel by pixel,
+// and 3. the verdict of every differing pixel from GL's own inputs
+// (`capture`; null with several samples per pixel: no verdict); the
+// heat-maps and both frames into `dir` when it is not empty. `llvmpipe`: the
+// oracle clipped as llvmpipe does, so the render's default is judged too.
+void addPipeline(ParityReport& r, const Frame& frame, const raster::RenderOutput& cpu, bool llvmpipe,
+                 const gpu::GlImage& img, const gpu::GlCapture* capture, const std::vector<float>& glShadow,
+                 const fs::path& dir) {
     const int W = frame.scene.camera.width, H = frame.scene.camera.height;
-    gpu::GlContext ctx(W, H);
-    r.renderer = ctx.renderer();
-    r.context = ctx.description();
-    // The oracle clips as llvmpipe does when it is compared with llvmpipe:
-    // then every pixel of the whole pipeline is compared to the bit.
-    const bool llvmpipe =
-        clipper == ParityClipper::Llvmpipe ||
-        (clipper == ParityClipper::Auto && r.renderer.find("llvmpipe") != std::string::npos);
-    r.clipper = llvmpipe ? "llvmpipe" : "guard band";
-    raster::RenderOutput cpu =
-        renderForParity(frame, llvmpipe ? raster::ClipMode::Llvmpipe : raster::ClipMode::GuardBand);
-    r.cpuMs = cpu.milliseconds;
-    gpu::GlRenderer gl(frame);
-    gpu::GlImage img = gl.render();
-    r.glMs = img.milliseconds;
-
-    // 1. Fragment replay: the oracle's grass inputs through the GL fragment
-    //    stage, the same job a kit holds (gpu/replay_job.h).
     const std::size_t N = std::size_t(W) * H;
-    std::vector<glm::vec3> replayHeat(N, kNotReplayed);
-    {
-        const ReplayCapture c = captureReplay(frame, cpu);
-        const gpu::ReplayResult rep =
-            gpu::runReplayJob(gpu::makeReplayJob(frame, cpu.captureUniforms, c.inputs, c.width, c.height,
-                                                 cpu.shadowMap.depth, cpu.shadowMap.size));
-        addReplay(r, c.oracle, rep.outputs, c.pixels, replayHeat);
-        checkAloneInQuads(r, frame, cpu, c, rep.outputs);
-        // Every step of every fragment.
-        StepsCapture st = captureSteps(frame, cpu, c, 1);
-        const gpu::ReplayResult steps =
-            gpu::runReplayJob(gpu::makeReplayJob(frame, cpu.captureUniforms, st.inputs, st.width, st.height,
-                                                 cpu.shadowMap.depth, cpu.shadowMap.size, true));
-        addAllowance(frame, cpu, st, differingFragments(st.oracle, steps.storage, st.fragments));
-        addSteps(r, st.oracle, steps.storage, st.allowance, st.fragments, 1);
-    }
-
-    // 2. Whole pipeline.
     std::vector<glm::vec3> pipeHeat(N, glm::vec3(0));
     std::vector<double> colorErrors;
     for (std::size_t i = 0; i < N; ++i) {
@@ -474,13 +443,12 @@ ParityReport runParity(const Frame& frame, const fs::path& dir, ParityClipper cl
     }
     // 3. A verdict for every differing pixel, from GL's own inputs (lab/pixel_verdict.h).
     std::vector<glm::vec3> verdictHeat(N, glm::vec3(0));
-    if (frame.scene.camera.samples == 1) {
+    if (capture) {
         const auto verdictStart = std::chrono::steady_clock::now();
-        const gpu::GlCapture capture = gl.renderCapture();
         for (std::size_t i = 0; i < N; ++i)
             for (int k = 0; k < 4; ++k)
-                r.captureUnlikeRender += bitsDiffer(capture.color[i][k], img.color[i][k]);
-        const PixelVerdicts v = judgePixels(frame, cpu, img, capture, gl.shadowMap(), cpu.captureUniforms);
+                r.captureUnlikeRender += bitsDiffer(capture->color[i][k], img.color[i][k]);
+        const PixelVerdicts v = judgePixels(frame, cpu, img, *capture, glShadow, cpu.captureUniforms);
         r.hasVerdict = true;
         r.verdictDiffering = v.differing;
         r.verdictInterpolation = v.interpolation;
@@ -506,7 +474,7 @@ ParityReport runParity(const Frame& frame, const fs::path& dir, ParityClipper cl
         if (llvmpipe) {
             const raster::RenderOutput byDefault = renderForParity(frame, raster::ClipMode::GuardBand);
             const PixelVerdicts d =
-                judgePixels(frame, byDefault, img, capture, gl.shadowMap(), byDefault.captureUniforms);
+                judgePixels(frame, byDefault, img, *capture, glShadow, byDefault.captureUniforms);
             r.hasRenderDefault = true;
             r.renderDefaultDiffering = d.differing;
             r.renderDefaultWithin = d.interpolation + d.stage + d.coverageEdge;
@@ -514,8 +482,9 @@ ParityReport runParity(const Frame& frame, const fs::path& dir, ParityClipper cl
             r.renderDefaultNone =
                 d.coverage + d.depthOrder + d.silhouette + d.unexplained + d.notGrass + d.stageUnknown;
         }
-        // What the verdict adds to `turf parity`: the capture pass, the
-        // judging, and on llvmpipe the render's default and its judging.
+        // What the verdict adds to `turf parity`: the judging, and on
+        // llvmpipe the render's default and its judging (runParity adds
+        // the capture pass).
         r.verdictAllMs =
             std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - verdictStart)
                 .count();
@@ -527,7 +496,6 @@ ParityReport runParity(const Frame& frame, const fs::path& dir, ParityClipper cl
     }
     if (!dir.empty()) {
         fs::create_directories(dir);
-        writeReplayHeatmap(dir / "replay_ulp.png", W, H, replayHeat);
         writeHeatmap(dir / "pipeline_diff.png", W, H, pipeHeat, "pixels, GL against the oracle:",
                      {{glm::vec3(0), "same bits"},
                       {kClipped, "clipped triangle"},
@@ -547,6 +515,61 @@ ParityReport runParity(const Frame& frame, const fs::path& dir, ParityClipper cl
         glFrame.color = img.color;
         glFrame.depth = img.depth;
         writePngSrgb(dir / "gl.png", raster::toImage(glFrame));
+    }
+}
+
+}  // namespace
+
+ParityReport runParity(const Frame& frame, const fs::path& dir, ParityClipper clipper) {
+    ParityReport r;
+    const int W = frame.scene.camera.width, H = frame.scene.camera.height;
+    gpu::GlContext ctx(W, H);
+    r.renderer = ctx.renderer();
+    r.context = ctx.description();
+    // The oracle clips as llvmpipe does when it is compared with llvmpipe:
+    // then every pixel of the whole pipeline is compared to the bit.
+    const bool llvmpipe =
+        clipper == ParityClipper::Llvmpipe ||
+        (clipper == ParityClipper::Auto && r.renderer.find("llvmpipe") != std::string::npos);
+    r.clipper = llvmpipe ? "llvmpipe" : "guard band";
+    raster::RenderOutput cpu =
+        renderForParity(frame, llvmpipe ? raster::ClipMode::Llvmpipe : raster::ClipMode::GuardBand);
+    r.cpuMs = cpu.milliseconds;
+    gpu::GlRenderer gl(frame);
+    gpu::GlImage img = gl.render();
+    r.glMs = img.milliseconds;
+
+    // 1. Fragment replay: the oracle's grass inputs through the GL fragment
+    //    stage, the same job a kit holds (gpu/replay_job.h).
+    const std::size_t N = std::size_t(W) * H;
+    std::vector<glm::vec3> replayHeat(N, kNotReplayed);
+    {
+        const ReplayCapture c = captureReplay(frame, cpu);
+        const gpu::ReplayResult rep =
+            gpu::runReplayJob(gpu::makeReplayJob(frame, cpu.captureUniforms, c.inputs, c.width, c.height,
+                                                 cpu.shadowMap.depth, cpu.shadowMap.size));
+        addReplay(r, c.oracle, rep.outputs, c.pixels, replayHeat);
+        checkAloneInQuads(r, frame, cpu, c, rep.outputs);
+        // Every step of every fragment.
+        StepsCapture st = captureSteps(frame, cpu, c, 1);
+        const gpu::ReplayResult steps =
+            gpu::runReplayJob(gpu::makeReplayJob(frame, cpu.captureUniforms, st.inputs, st.width, st.height,
+                                                 cpu.shadowMap.depth, cpu.shadowMap.size, true));
+        addAllowance(frame, cpu, st, differingFragments(st.oracle, steps.storage, st.fragments));
+        addSteps(r, st.oracle, steps.storage, st.allowance, st.fragments, 1);
+    }
+
+    // 2. and 3. The whole pipeline, and a verdict for every differing pixel.
+    const auto captureStart = std::chrono::steady_clock::now();
+    const gpu::GlCapture capture = frame.scene.camera.samples == 1 ? gl.renderCapture() : gpu::GlCapture{};
+    const double captureMs =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - captureStart).count();
+    addPipeline(r, frame, cpu, llvmpipe, img, frame.scene.camera.samples == 1 ? &capture : nullptr,
+                gl.shadowMap(), dir);
+    if (r.hasVerdict) r.verdictAllMs += captureMs;
+    if (!dir.empty()) {
+        fs::create_directories(dir);
+        writeReplayHeatmap(dir / "replay_ulp.png", W, H, replayHeat);
         writeFileAtomic(dir / "summary.json", r.toJson().dump(2) + "\n");
         writeFileAtomic(dir / "report.md", r.reportMarkdown());
     }
@@ -554,7 +577,7 @@ ParityReport runParity(const Frame& frame, const fs::path& dir, ParityClipper cl
 }
 
 std::uint64_t writeParityKit(const Frame& frame, const fs::path& dir, const fs::path& runner,
-                             const nlohmann::json& about) {
+                             const nlohmann::json& about, const KitScene& scene) {
     const raster::RenderOutput cpu = renderForParity(frame);
     ReplayCapture c = captureReplay(frame, cpu);
     gpu::ReplayKit kit;
@@ -584,9 +607,54 @@ std::uint64_t writeParityKit(const Frame& frame, const fs::path& dir, const fs::
     kit.pixels = std::move(c.pixels);
     kit.oracle = std::move(c.oracle);
     kit.about = about;
+    // The whole frame, for the per-pixel verdict (one sample per pixel,
+    // as the capture pass takes).
+    if (frame.scene.camera.samples == 1) {
+        kit.hasPipeline = true;
+        kit.pipeline.scene.camera = frame.scene.camera;
+        kit.pipeline.effects.shadows = frame.effects.shadows;
+        kit.pipeline.shadow = frame.shadow;
+        kit.pipeline.geometry = frame.geometry;
+        kit.pipeline.grass = frame.grass;
+        kit.pipeline.occluders = frame.occluders;
+        kit.pipeline.background = frame.background;
+        kit.sceneJson = scene.json;
+        kit.sceneBase = scene.base.string();
+    }
     gpu::writeReplayKit(dir, kit, runner);
     return kit.fragments;
 }
+
+namespace {
+
+// A kit's whole frame (gpu/replay_kit.h): the scene prepared again, checked
+// to give the frame the kit holds, then compared and judged as `turf parity`
+// does (the runner's renderer picks the clipper, as --clipper auto).
+void addKitPipeline(ParityReport& r, const fs::path& kitDir, const gpu::ReplayKit& kit, const fs::path& out) {
+    gpu::GpuPipeline g;
+    try {
+        g = gpu::readGpuPipeline(kitDir, kit);
+    } catch (const gpu::KitError& e) {
+        throw InputError(kitDir.string(), "--compare", e.what());
+    }
+    const fs::path sceneFile = kitDir / "pipeline" / "scene.json";
+    const Frame frame = loadFrame(sceneFromJsonText(kit.sceneJson, sceneFile.string(), kit.sceneBase));
+    const std::string differs = gpu::pipelineDifference(frame, kit.pipeline);
+    if (!differs.empty())
+        throw InputError(sceneFile.string(), "pipeline",
+                         "this turf prepares the scene into another frame than the kit's (" + differs +
+                             " differs): a kit of another turf version, or another BTF asset");
+    const bool llvmpipe = r.renderer.find("llvmpipe") != std::string::npos;
+    r.hasPipeline = true;
+    r.clipper = llvmpipe ? "llvmpipe" : "guard band";
+    const raster::RenderOutput cpu =
+        renderForParity(frame, llvmpipe ? raster::ClipMode::Llvmpipe : raster::ClipMode::GuardBand);
+    r.cpuMs = cpu.milliseconds;
+    r.glMs = g.render.milliseconds;
+    addPipeline(r, frame, cpu, llvmpipe, g.render, &g.capture, g.shadowMap, out);
+}
+
+}  // namespace
 
 ParityReport compareParityKit(const fs::path& kitDir, const fs::path& out) {
     gpu::ReplayKit kit;
@@ -620,6 +688,9 @@ ParityReport compareParityKit(const fs::path& kitDir, const fs::path& out) {
         addSteps(r, kit.oracleSteps, gpuSteps, kit.stepAllowance, kit.stepFragments, kit.stepStride);
     }
     fs::create_directories(out);
+    // The whole frame the runner drew, judged pixel by pixel against the
+    // oracle's frame, prepared here again from the kit's scene.
+    if (kit.hasPipeline) addKitPipeline(r, kitDir, kit, out);
     writeReplayHeatmap(out / "replay_ulp.png", W, H, heatmap);
     nlohmann::json j = r.toJson();
     j["kit"] = kit.about;

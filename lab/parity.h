@@ -93,8 +93,15 @@ ParityReport runParity(const Frame& frame, const std::filesystem::path& dir,
 // `turf parity SCENE --kit DIR`: the oracle's side of fragment replay as a
 // portable kit (gpu/replay_kit.h) with `runner` (turf-replay) copied in;
 // needs no GL. Returns the number of grass fragments in it.
+// `scene` is the scene's text and the folder its paths are relative to:
+// `--compare` prepares the oracle's frame from them again.
+struct KitScene {
+    std::string json;
+    std::filesystem::path base;
+};
 std::uint64_t writeParityKit(const Frame& frame, const std::filesystem::path& dir,
-                             const std::filesystem::path& runner, const nlohmann::json& about);
+                             const std::filesystem::path& runner, const nlohmann::json& about,
+                             const KitScene& scene);
 
 // `turf parity --compare DIR`: turf-replay's outputs in DIR/gpu against the
 // kit's oracle; writes replay_ulp.png and summary.json into `out`.

@@ -69,7 +69,7 @@ struct Judge {
     // The grass proxy's triangle edges in window coordinates (pixels, from
     // the bottom left), built on the first coverage question; triangles
     // with a vertex behind the eye are left out (clipped: no verdict).
-    mutable std::vector<std::array<glm::dvec2, 2>> edges;
+    mutable std::vector<std::array<glm::dvec2, 2>> edges{};
     mutable bool edgesBuilt = false, anyClipped = false;
     void buildEdges() const {
         edgesBuilt = true;
@@ -188,7 +188,7 @@ struct Judge {
         }
         return *glFb;
     }
-    mutable std::shared_ptr<raster::Framebuffer> glFb;
+    mutable std::shared_ptr<raster::Framebuffer> glFb{};
 };
 
 }  // namespace
@@ -212,8 +212,7 @@ PixelVerdicts judgePixels(const Frame& frame, const raster::RenderOutput& oracle
             W,
             H,
             raster::grassDrawIndex(frame),
-            std::ldexp(1.0, -capture.subpixelBits),
-            {}};
+            std::ldexp(1.0, -capture.subpixelBits)};
     PixelVerdicts v;
     v.subpixelBits = capture.subpixelBits;
     v.pixel.assign(std::size_t(W) * H, PixelVerdict::Same);

@@ -125,16 +125,6 @@ std::array<int, 8> levelCoefficients(const BtfTextures& t, int coefY) {
     return n;
 }
 
-PassUniforms samplePass(const Frame& f, int s) {
-    const Camera& cam = f.scene.camera;
-    const glm::vec2 offset = sampleOffset(cam.samples, s);
-    PassUniforms u{f.grass, f.occluders};
-    u.grass.viewProj = jitteredViewProj(f.grass.viewProj, offset, cam.width, cam.height);
-    for (LambertUniforms& o : u.occluders)
-        o.viewProj = jitteredViewProj(o.viewProj, offset, cam.width, cam.height);
-    return u;
-}
-
 void refreshShadow(Frame& f) {
     // The soil casts where it can shadow itself under this sun (planEffects).
     f.effects.terrainCastsShadows = terrainMayShadowItself(f.geometry.soil, f.scene.sunDirection);

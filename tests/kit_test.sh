@@ -2,13 +2,16 @@
 # The portable replay kit (docs/parity.md), as a GPU machine would meet it.
 #   kit_test.sh TURF SOURCE_DIR PART, PART one of:
 #   kit     a kit of one scene, copied into an empty folder, runs with a clean
-#           environment from another folder and replays bit-identical; its
+#           environment from another folder and replays bit-identical, and
+#           its whole frame is judged pixel by pixel (a mutated GL side of
+#           the runner: outside); its
 #           runner needs only the C library (ldd, readelf); `turf parity
 #           --compare` reads it back; one changed bit of the oracle's outputs
 #           is found; a truncated texture, a bad field, a kit of another
 #           version and a folder that is not a kit are refused by name;
 #   bundle  scripts/gpu-parity make / run / report over every parity scene:
-#           under 30 MB, every scene bit-identical on this machine's GL.
+#           under 30 MB, every scene bit-identical on this machine's GL,
+#           replay and the whole frame.
 # Exit 77 (skipped) without a GL context unless TURF_REQUIRE_GL=1.
 set -euo pipefail
 turf="$1"
@@ -80,7 +83,15 @@ r = j["replay"]
 assert r["pixels"] > 1000 and r["differing"] == 0 and r["max_ulp"] == 0, r
 assert r["ulp_histogram"]["0"] == r["pixels"], r
 assert j["renderer"] and j["renderer"] != "(unknown)", j
-assert "pipeline" not in j, "a kit's comparison has no pipeline section"
+# The whole frame the runner drew: on llvmpipe, clipped as llvmpipe does,
+# every pixel the oracle's bits; what `turf render` gives by default
+# judged within GL's rules.
+pl, v = j["pipeline"], j["pipeline_verdict"]
+assert j["clipper"] == "llvmpipe" and pl["pixels"] == 240 * 160, j
+assert pl["coverage_differing"] == pl["color_differing"] == pl["depth_differing"] == 0, pl
+assert v["differing"] == 0 and v["outside"] == 0 and v["capture_unlike_render"] == 0 and v["subpixel_bits"] > 0, v
+d = j["render_default_guard_band"]
+assert d["differing"] > 0 and d["outside"] == 0 and d["no_verdict"] == 0, d
 s = j["steps"]
 assert 0 < s["fragments"] <= 4096 and s["stride"] >= 1, s
 assert s["first_divergence"]["output"] == 0 and s["max_ulp"]["output"] == 0, s
@@ -89,7 +100,23 @@ p = s["precision"]
 diverging = s["fragments"] - s["first_divergence"]["none"]
 assert p["within_glsl"] + p["outside_glsl"] + p["no_verdict"] == diverging and p["outside_glsl"] == 0, s
 EOF
-  [ -f "$kit/report/replay_ulp.png" ] || fail "no heat-map from --compare"
+  [ -f "$kit/report/replay_ulp.png" ] && [ -f "$kit/report/pipeline_verdict.png" ] || fail "no heat-maps from --compare"
+  [ -f "$kit/gpu/pipeline/capture_inputs.f32" ] || fail "turf-replay drew no whole frame"
+
+  # The GL side broken on the machine of the kit (the runner's own program,
+  # TURF_GL_MUTATION as in Parity.GlMutationsAreReportedOutside): the
+  # per-pixel verdict says outside, and --compare exits 2.
+  for m in coverage varying; do
+    cp -r "$kit" "$out/mutated-$m"
+    (cd "$out/elsewhere" && "${clean_env[@]}" TURF_GL_MUTATION=$m "$out/mutated-$m/turf-replay" --quiet)
+    rc=0
+    "$turf" parity --compare "$out/mutated-$m" >"$out/mutated-$m.txt" || rc=$?
+    [ $rc = 2 ] || fail "--compare of the $m mutation exits $rc, not 2: $(cat "$out/mutated-$m.txt")"
+    grep -q "pixels are OUTSIDE GL's rules: the first at pixel" "$out/mutated-$m.txt" ||
+      fail "the $m mutation: $(cat "$out/mutated-$m.txt")"
+    grep -q "^\*\*Fail" "$out/mutated-$m/report/report.md" || fail "the $m mutation: report.md says no fail"
+    echo "mutation $m: $(grep -o "[0-9]* of the [0-9]* differing pixels are OUTSIDE[^;]*" "$out/mutated-$m.txt")"
+  done
 
   # One bit of the oracle's colour flipped: both the runner and --compare see it.
   cp -r "$out/made/occ" "$out/flipped"
@@ -162,10 +189,29 @@ EOF
   refuse "truncated texture" "05-u_textures.eigenY.bin (texture u_textures.eigenY): 1000 bytes; the kit says 65536" "$out/bad/turf-replay"
   [ ! -e "$out/bad/gpu" ] || fail "a refused kit got outputs"
   cp "$out/made/occ/textures/05-u_textures.eigenY.bin" "$out/bad/textures/"
-  sed -i 's/^ "version": 2$/ "version": 7/' "$out/bad/kit.json"
-  refuse "another version" "kit.json: version is not 2" "$out/bad/turf-replay"
-  sed -i 's/^ "version": 7$/ "version": 2/; 0,/"internal_format": "GL_RGBA32I"/s//"internal_format": "GL_RGBA9"/' "$out/bad/kit.json"
+  sed -i 's/^ "version": 3$/ "version": 7/' "$out/bad/kit.json"
+  refuse "another version" "kit.json: version is not 3" "$out/bad/turf-replay"
+  sed -i 's/^ "version": 7$/ "version": 3/; 0,/"internal_format": "GL_RGBA32I"/s//"internal_format": "GL_RGBA9"/' "$out/bad/kit.json"
   refuse "unknown GL name" "textures[0].internal_format is \"GL_RGBA9\"" "$out/bad/turf-replay"
+  cp "$out/made/occ/kit.json" "$out/bad/kit.json"
+  truncate -s 1000 "$out/bad/pipeline/proxy.mesh"
+  refuse "truncated mesh" "pipeline/proxy.mesh (a mesh): 1000 bytes; the kit says" "$out/bad/turf-replay"
+  cp "$out/made/occ/pipeline/proxy.mesh" "$out/bad/pipeline/"
+  # An index past the mesh's vertices (the GPU would read past its buffer).
+  python3 - "$out/bad/pipeline/proxy.mesh" <<'EOF'
+import os, struct, sys
+with open(sys.argv[1], "r+b") as f:
+    f.seek(os.path.getsize(sys.argv[1]) - 4)
+    f.write(struct.pack("<I", 0x7FFFFFFF))
+EOF
+  refuse "index past the vertices" "pipeline.proxy.file has an index 2147483647 past its" "$out/bad/turf-replay"
+  [ ! -e "$out/bad/gpu" ] || fail "a refused kit got outputs"
+  # The kit's scene changed after the kit was made: --compare cannot judge
+  # the frame the GPU drew against another one.
+  cp -r "$kit" "$out/rescened"
+  sed -i 's/"width": *240/"width": 236/' "$out/rescened/pipeline/scene.json"
+  grep -q '"width": *236' "$out/rescened/pipeline/scene.json" || fail "the scene has no width 240 to change"
+  refuse "another scene" "prepares the scene into another frame than the kit's (width and height differs)" "$turf" parity --compare "$out/rescened"
   refuse "not a kit" "kit.json: cannot be read" "$out/made/occ/turf-replay" "$out/elsewhere"
   refuse "compare before running" "gpu/run.json: missing" "$turf" parity --compare "$out/made/occ"
   mkdir -p "$out/precious" && echo keep >"$out/precious/notes.txt"
@@ -190,10 +236,18 @@ bundle)
   [ "$(grep -c "fragments differ from the oracle's bits (max 0 ULP)" "$out/there/OUT/replay.txt")" = 14 ] ||
     fail "not every scene replayed bit-identical: $(cat "$out/there/OUT/replay.txt")"
   TURF="$turf" "$src/scripts/gpu-parity" report "$out/bundle.tar.xz" "$out/there/OUT/results.tar.xz" "$out/report"
-  [ "$(grep -c '^| [a-z_]* | .* | [0-9]* | 0 | 0 |' "$out/report/report.md")" = 14 ] || fail "report.md"
+  sed '/^The whole frame/,$d' "$out/report/report.md" >"$out/replay-table.md"
+  sed -n '/^The whole frame/,$p' "$out/report/report.md" >"$out/frame-table.md"
+  [ "$(grep -c '^| [a-z_]* | .* | [0-9]* | 0 | 0 |' "$out/replay-table.md")" = 14 ] || fail "report.md"
   # Every step difference on this GL within GLSL's precision (or without a
   # verdict): none outside.
-  [ "$(grep -c '| [0-9]* | 0 | [0-9]* | none |$' "$out/report/report.md")" = 14 ] || fail "report.md: a step outside GLSL's precision"
+  [ "$(grep -c '| [0-9]* | 0 | [0-9]* | none |$' "$out/replay-table.md")" = 14 ] || fail "report.md: a step outside GLSL's precision"
+  # The whole frame of every scene of one sample per pixel, drawn there: on
+  # llvmpipe every pixel the oracle's bits (0 differing, 0 outside); the
+  # supersampled one (parallax_samples) says it has none.
+  [ "$(grep -c '^| [a-z_]* | llvmpipe | [0-9]* | 0 | 0 | 0 | 0 | 0 | 0 | 0 | 0 | 0 | 0 | 0 | none |$' "$out/frame-table.md")" = 13 ] &&
+    grep -q '^| parallax_samples | (no whole frame' "$out/frame-table.md" ||
+    fail "report.md, the whole frame: $(cat "$out/frame-table.md")"
   ;;
 *) fail "unknown part $part" ;;
 esac
