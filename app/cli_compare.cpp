@@ -40,6 +40,13 @@ void addCompareCommands(CLI::App& app, SetRun setRun) {
             std::printf(
                 "silhouettes (%zu pixels within %d of an edge): iou %.4f  mean |coverage difference| %.4f\n",
                 g.pixels, band, g.iou, g.meanAbsDifference);
+            const EdgeBandError eb = compareEdgeBand(a, coverageOf(a, first), b, coverageOf(b, second));
+            std::printf(
+                "edges (%s's partial coverage grown by 2 px, %zu pixels): rmse %.5f;  interior (%zu pixels): "
+                "rmse %.5f;  edge position error %.3f px (signed %+.3f: + where %s covers more) over %.0f px "
+                "of edge\n",
+                second.c_str(), eb.bandPixels, eb.bandRmse, eb.interiorPixels, eb.interiorRmse,
+                eb.positionError, eb.signedPositionError, first.c_str(), eb.edgeLength);
             return 0;
         });
     });

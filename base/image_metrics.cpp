@@ -135,6 +135,70 @@ CoverageAgreement compareCoverage(const std::vector<float>& a, const std::vector
     return g;
 }
 
+EdgeBandError compareEdgeBand(const FloatImage& a, const std::vector<float>& ca, const FloatImage& ref,
+                              const std::vector<float>& cr, int grow) {
+    const int w = ref.width, h = ref.height;
+    const std::size_t n = std::size_t(w) * std::size_t(h);
+    TURF_CHECK(a.width == w && a.height == h && ca.size() == n && cr.size() == n,
+               "images of different sizes");
+    TURF_CHECK(a.channels.size() >= 3 && ref.channels.size() >= 3, "images without RGB");
+    // The band: the reference's partial pixels, grown by a summed-area table.
+    std::vector<std::uint32_t> sat((std::size_t(w) + 1) * (std::size_t(h) + 1), 0);
+    auto at = [&](int x, int y) -> std::uint32_t& { return sat[std::size_t(y) * (w + 1) + x]; };
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const float c = cr[std::size_t(y) * w + x];
+            at(x + 1, y + 1) = (c > 0.0f && c < 1.0f ? 1u : 0u) + at(x, y + 1) + at(x + 1, y) - at(x, y);
+        }
+    EdgeBandError e;
+    double band = 0, interior = 0, area = 0, signedArea = 0;
+    const std::size_t sa = a.channels.size(), sr = ref.channels.size();
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const std::size_t i = std::size_t(y) * w + x;
+            const int x0 = std::max(0, x - grow), x1 = std::min(w, x + grow + 1), y0 = std::max(0, y - grow),
+                      y1 = std::min(h, y + grow + 1);
+            const bool inBand = at(x1, y1) - at(x0, y1) - at(x1, y0) + at(x0, y0) > 0;
+            double sq = 0;
+            for (std::size_t k = 0; k < 3; ++k) {
+                const double d = double(a.pixels[i * sa + k]) - double(ref.pixels[i * sr + k]);
+                sq += d * d;
+            }
+            (inBand ? band : interior) += sq;
+            (inBand ? e.bandPixels : e.interiorPixels) += 1;
+            area += std::abs(double(ca[i]) - double(cr[i]));
+            signedArea += double(ca[i]) - double(cr[i]);
+        }
+    e.bandRmse = e.bandPixels ? std::sqrt(band / (3.0 * double(e.bandPixels))) : 0.0;
+    e.interiorRmse = e.interiorPixels ? std::sqrt(interior / (3.0 * double(e.interiorPixels))) : 0.0;
+    // The edge's length: the total variation of the box-filtered reference.
+    std::vector<double> box(n, 0.0);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            double s = 0;
+            int count = 0;
+            for (int dy = -1; dy <= 1; ++dy)
+                for (int dx = -1; dx <= 1; ++dx) {
+                    const int xx = x + dx, yy = y + dy;
+                    if (xx < 0 || yy < 0 || xx >= w || yy >= h) continue;
+                    s += double(cr[std::size_t(yy) * w + xx]);
+                    ++count;
+                }
+            box[std::size_t(y) * w + x] = s / count;
+        }
+    for (int y = 0; y + 1 < h; ++y)
+        for (int x = 0; x + 1 < w; ++x) {
+            const double c = box[std::size_t(y) * w + x];
+            e.edgeLength +=
+                std::hypot(box[std::size_t(y) * w + x + 1] - c, box[std::size_t(y + 1) * w + x] - c);
+        }
+    if (e.edgeLength > 0) {
+        e.positionError = area / e.edgeLength;
+        e.signedPositionError = signedArea / e.edgeLength;
+    }
+    return e;
+}
+
 std::vector<float> coverageOf(const FloatImage& img, const std::string& what) {
     const int nc = int(img.channels.size());
     for (const char* name : {"A", "Z"})

@@ -40,6 +40,24 @@ struct CoverageAgreement {
 };
 CoverageAgreement compareCoverage(const std::vector<float>& a, const std::vector<float>& b, int w, int h,
                                   int bandRadius);
+// Edges apart from the rest (docs/design.md §6): the colour error in the
+// edge band — the reference's partial coverage (0 < A < 1: some of its
+// paths missed), grown by `grow` pixels (Chebyshev) — and in the interior,
+// every other pixel; and where the edge lies. The edge's position error is
+// the area between the two coverages (every pixel) per pixel of the
+// reference's edge length, in pixels: a straight edge moved by d pixels
+// gives d. The length is the total variation of the reference's coverage
+// after a 3 x 3 box filter, which keeps a clean edge's and calms a noisy
+// truth's. Signed: positive where `a` covers more than the reference.
+struct EdgeBandError {
+    std::size_t bandPixels = 0, interiorPixels = 0;
+    double bandRmse = 0, interiorRmse = 0;  // linear RGB, all three channels
+    double edgeLength = 0;                  // pixels
+    double positionError = 0, signedPositionError = 0;
+};
+EdgeBandError compareEdgeBand(const FloatImage& a, const std::vector<float>& coverageA, const FloatImage& ref,
+                              const std::vector<float>& coverageRef, int grow = 2);
+
 // The coverage of an image: its "A" channel, else Z < 1, else it has none
 // (InputError naming `what`).
 std::vector<float> coverageOf(const FloatImage& img, const std::string& what);

@@ -92,6 +92,47 @@ TEST(Coverage, BandScoresOnlyNearAnEdgeOfEitherMask) {
     EXPECT_LT(compareCoverage(a, holed, w, h, 3).iou, 1.0);
 }
 
+// A field's far edge, straight and slanted (one pixel up per eight across):
+// the reference's coverage exact per pixel, a binary render's edge moved by
+// d pixels. The position error is d within a tenth of a pixel, signed by
+// who covers more; the colour error splits into the band and the rest.
+TEST(EdgeBand, PositionErrorIsTheShiftInPixels) {
+    const int w = 96, h = 64;
+    auto field = [&](double edge, bool binary) {  // covered below the line y = edge + x / 8
+        FloatImage img{w, h, {"R", "G", "B"}, std::vector<float>(std::size_t(w) * h * 3, 0.8f)};
+        std::vector<float> cov(std::size_t(w) * h);
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x) {
+                // The covered share of pixel (x, y), sampled 64 x 64.
+                int in = 0;
+                for (int sy = 0; sy < 64; ++sy)
+                    for (int sx = 0; sx < 64; ++sx)
+                        in += y + (sy + 0.5) / 64 > edge + (x + (sx + 0.5) / 64) / 8;
+                double c = in / 4096.0;
+                if (binary) c = c >= 0.5 ? 1.0 : 0.0;
+                cov[std::size_t(y) * w + x] = float(c);
+                for (int k = 0; k < 3; ++k)
+                    img.pixels[(std::size_t(y) * w + x) * 3 + k] = float(0.2 * c + 0.8 * (1 - c));
+            }
+        return std::pair{img, cov};
+    };
+    const auto [truth, truthCov] = field(20.3, false);
+    for (double d : {0.0, 0.5, 2.0, -3.0}) {
+        const auto [render, renderCov] = field(20.3 - d, true);  // its edge d pixels higher: covers more
+        const EdgeBandError e = compareEdgeBand(render, renderCov, truth, truthCov);
+        EXPECT_NEAR(e.signedPositionError, d, 0.1) << d;
+        EXPECT_NEAR(e.positionError, std::max(std::abs(d), 0.0), d == 0.0 ? 0.3 : 0.1) << d;
+        EXPECT_NEAR(e.edgeLength, std::hypot(96.0, 12.0), 3.0);
+        EXPECT_GT(e.bandPixels, 5u * w / 2);
+        EXPECT_LT(e.bandPixels, 7u * w);
+        EXPECT_EQ(e.bandPixels + e.interiorPixels, std::size_t(w) * h);
+        if (std::abs(d) <= 2.0) {
+            EXPECT_EQ(e.interiorRmse, 0.0) << d;  // every change within the band
+        }
+        EXPECT_GT(e.bandRmse, 0.0);
+    }
+}
+
 TEST(Coverage, ComesFromAlphaElseFromDepth) {
     FloatImage truth{2, 1, {"R", "G", "B", "A"}, {0, 0, 0, 0.25f, 0, 0, 0, 1}};
     FloatImage render{2, 1, {"R", "G", "B", "Z"}, {0, 0, 0, 0.3f, 0, 0, 0, 1}};
