@@ -107,9 +107,9 @@ AxisProfile axisProfile(const Pixels& img, const std::vector<double>& fromAxis) 
     return p;
 }
 
-std::string fmtSigned(double v) {
+std::string fmt(const char* f, double v) {
     char b[32];
-    std::snprintf(b, sizeof b, "%+.3f", v);
+    std::snprintf(b, sizeof b, f, v);
     return b;
 }
 
@@ -131,6 +131,10 @@ struct SceneBudget {
     double pca = 0, directions = 0, texels = 0, proxy = 0, total = 0;
     double directionsSys = 0, texelsSys = 0, proxySys = 0, totalSys = 0;
     double iou = 0, coverageDifference = 0;
+    // The whole frame against the truth, the edge band and the interior
+    // apart (base/image_metrics.h compareEdgeBand), and the frame's RMSE.
+    EdgeBandError edges;
+    double frameRmse = 0;
     // The line along the tile axes: luminance against the angle of the
     // local view azimuth from the nearest tile axis, in the render, the
     // exact tile truth and the truth.
@@ -415,6 +419,11 @@ SceneBudget BudgetRun::budgetScene(const std::string& name) const {
     const CoverageAgreement ca =
         compareCoverage(renderCoverage(renderA), truthCoverage, renderA.fb.width, renderA.fb.height, 8);
     b.iou = ca.iou;
+    {
+        const FloatImage frame = raster::toImage(renderA.fb);
+        b.edges = compareEdgeBand(frame, coverageOf(frame, name + " render"), truth1, truthCoverage);
+        b.frameRmse = compareImages(frame, truth1).rmse;
+    }
     std::vector<double> fromAxis;
     for (const TilePixel& t : g.exact) fromAxis.push_back(degreesFromAxis(t.viewLocal));
     b.axisRender = axisProfile(pca, fromAxis);
@@ -441,14 +450,16 @@ void writeBudgetData(const std::vector<SceneBudget>& rows, const fs::path& dir) 
     csv << "scene,pixels,truth_noise,bake_noise,bake_noise_uncompressed,texel_truth_noise,sampled_truth_noise,"
            "exact_truth_noise,consistency,consistency_sys,pca,texels,directions,proxy,texels_sys,directions_sys,"
            "proxy_sys,total,total_sys,budget,budget_sys,worst_correlation,silhouette_iou,coverage_difference,"
-           "seconds,pca_noise,pca_sys,worst_pair\n";
+           "seconds,pca_noise,pca_sys,frame_rmse,edge_pixels,edge_rmse,interior_rmse,edge_position_px,"
+           "edge_signed_px,worst_pair\n";
     for (const SceneBudget& b : rows) {
         csv << b.scene << ',' << b.pixels;
         for (double v : {b.truthNoise, b.bakeNoise, b.bakeNoiseUncompressed, b.texelTruthNoise,
                          b.sampledTruthNoise, b.exactTruthNoise, b.consistency, b.consistencySys, b.pca, b.texels,
                          b.directions, b.proxy, b.texelsSys, b.directionsSys, b.proxySys, b.total, b.totalSys,
                          b.budget(), b.budgetSys(), b.worstCorrelation, b.iou, b.coverageDifference, b.seconds,
-                         b.pcaNoise, b.pcaSys})
+                         b.pcaNoise, b.pcaSys, b.frameRmse, double(b.edges.bandPixels), b.edges.bandRmse,
+                         b.edges.interiorRmse, b.edges.positionError, b.edges.signedPositionError})
             csv << ',' << v;
         csv << ',' << b.worstPair << '\n';
         dat << b.scene;
@@ -526,6 +537,24 @@ void BudgetRun::writeBudgetReport(const std::vector<SceneBudget>& rows) const {
            << ") | " << b.dominant() << " | " << f4(b.consistencySys) << " | " << f4(b.iou) << " |\n";
     md << "\nRaw (noise included) step RMSEs and every noise estimate: "
           "budget.csv.\n\n![budget](budget.png)\n";
+    md << "\n## Edges and interior\n\n"
+       << "The whole frame against the truth (sky included), split into the edge band — the truth's partial "
+          "coverage (some of its paths missed) grown by 2 px — and every other pixel, with where the "
+          "render's edge lies against the truth's: the area between the two coverages per pixel of edge "
+          "length, signed + where the render covers more (`compareEdgeBand`, base/image_metrics.h). "
+          "*band share*: the band's part of the frame's squared error.\n\n"
+          "| scene | frame RMSE | band pixels | band RMSE | interior RMSE | band share | edge position px | "
+          "signed px |\n|---|---|---|---|---|---|---|---|\n";
+    for (const SceneBudget& b : rows) {
+        const double bandSq = b.edges.bandRmse * b.edges.bandRmse * double(b.edges.bandPixels);
+        const double allSq =
+            bandSq + b.edges.interiorRmse * b.edges.interiorRmse * double(b.edges.interiorPixels);
+        md << "| " << b.scene << " | " << f4(b.frameRmse) << " | " << b.edges.bandPixels << " | "
+           << f4(b.edges.bandRmse) << " | " << f4(b.edges.interiorRmse) << " | "
+           << fmt("%.0f %%", allSq > 0 ? 100.0 * bandSq / allSq : 0.0) << " | "
+           << fmt("%.2f", b.edges.positionError) << " | " << fmt("%+.2f", b.edges.signedPositionError)
+           << " |\n";
+    }
     md << "\n## The render knobs closer to the truth\n\n"
        << "The same bake, pixels and truth, rendered with parallax-corrected view interpolation, the BTF "
           "pyramid and supersampling (docs/design.md §1.4). *total*: against the truth, noise included (the "
@@ -561,7 +590,7 @@ void BudgetRun::writeBudgetReport(const std::vector<SceneBudget>& rows) const {
             md << "| " << b.scene << " | " << what << " |";
             for (int k = 0; k < kAxisBinCount; ++k)
                 md << " "
-                   << (std::isfinite(prof->relative[k]) ? fmtSigned(prof->relative[k]) : std::string("—"))
+                   << (std::isfinite(prof->relative[k]) ? fmt("%+.3f", prof->relative[k]) : std::string("—"))
                    << " (" << prof->pixels[k] << ") |";
             md << "\n";
         }
@@ -580,7 +609,7 @@ void BudgetRun::writeBudgetReport(const std::vector<SceneBudget>& rows) const {
         md << "\n";
         for (double theta : {60.0, 75.0, 80.0}) {
             md << "| " << theta << "° |";
-            for (double p : phis) md << " " << fmtSigned(soilFraction(tracer, theta, p)).substr(1) << " |";
+            for (double p : phis) md << " " << fmt("%+.3f", soilFraction(tracer, theta, p)).substr(1) << " |";
             md << "\n";
         }
     }

@@ -107,6 +107,7 @@ struct Row {
     double cpuMs = 0, glMs = -1, memoryMiB = 0;  // medians
     Spread cpu, gl;
     ImageError vsTruth, vsUncompressed;
+    EdgeBandError edges;  // against the truth: the edge band and the interior apart, and where the edge lies
 };
 
 // Bytes of the textures a renderer needs for these counts, as packBtf lays
@@ -356,14 +357,16 @@ void writeStudyCsv(const std::vector<Row>& rows, const std::map<std::string, Stu
     csv << "scene,knob,value,btf_resolution,views,lights,bake_samples,luma_coefficients,chroma_coefficients,"
            "seam_blending,direction_interpolation,lod,cpu_ms,gl_ms,memory_mib,rmse_vs_truth,psnr_vs_truth,"
            "ssim_vs_truth,rmse_vs_uncompressed,psnr_vs_uncompressed,ssim_vs_uncompressed,uncompressed_exact,"
-           "truth_noise_rmse,cpu_q1_ms,cpu_q3_ms,gl_q1_ms,gl_q3_ms,samples,pyramid\n";
+           "truth_noise_rmse,cpu_q1_ms,cpu_q3_ms,gl_q1_ms,gl_q3_ms,samples,pyramid,edge_pixels,edge_rmse_vs_"
+           "truth,"
+           "interior_rmse_vs_truth,edge_position_px,edge_signed_px\n";
     for (const Row& r : rows) {
         const StudyBake& b = bakes.at(r.bake);
         char line[768];
         std::snprintf(line, sizeof line,
                       "%s,%s,%s,%d,%d,%d,%d,%d,%d,%d,%s,%d,%.3f,%.3f,%.4f,%.6g,%.3f,%.5f,%.6g,%.3f,%.5f,%d,%."
                       "6g,%.3f,%.3f,%.3f,"
-                      "%.3f,%d,%d\n",
+                      "%.3f,%d,%d,%zu,%.6g,%.6g,%.4f,%.4f\n",
                       r.scene.c_str(), r.knob.c_str(), r.value.c_str(), b.config.width, b.asset.views.size(),
                       b.asset.lights.size(), b.config.samplesPerTexel, r.usedY, r.usedC,
                       on(r.knobs.seamBlending),
@@ -373,7 +376,8 @@ void writeStudyCsv(const std::vector<Row>& rows, const std::map<std::string, Stu
                       on(r.knobs.lod), r.cpuMs, r.glMs, r.memoryMiB, r.vsTruth.rmse, r.vsTruth.psnr,
                       r.vsTruth.ssim, r.vsUncompressed.rmse, r.vsUncompressed.psnr, r.vsUncompressed.ssim,
                       b.uncompressed ? 1 : 0, truthNoise.at(r.scene), r.cpu.q1, r.cpu.q3, r.gl.q1, r.gl.q3,
-                      *r.knobs.samples, on(r.knobs.pyramid));
+                      *r.knobs.samples, on(r.knobs.pyramid), r.edges.bandPixels, r.edges.bandRmse,
+                      r.edges.interiorRmse, r.edges.positionError, r.edges.signedPositionError);
         csv << line;
     }
     writeFileAtomic(dir / "study.csv", csv.str());
@@ -561,12 +565,17 @@ void measureRows(const std::vector<Row>& plan, const Scene& s, const std::string
             raster::renderCpu(prepareFrame(rowScene(s, full, b), b.uncompressed ? *b.uncompressed : b.asset))
                 .fb);
         r.vsTruth = compareImages(img, truth);
+        r.edges = compareEdgeBand(img, coverageOf(raster::toImage(out.fb), "the render"), truth,
+                                  coverageOf(truth, "the truth"));
         r.vsUncompressed = compareImages(img, uncompressed);
         r.memoryMiB = memoryMiB(b.asset, r.usedY, r.usedC, on(r.knobs.pyramid));
         rows.push_back(r);
-        std::printf("  %-10s %-23s %-7s %7.2f MiB  truth rmse %.4f ssim %.3f  uncompressed rmse %.2g\n",
-                    r.scene.c_str(), r.knob.c_str(), r.value.c_str(), r.memoryMiB, r.vsTruth.rmse,
-                    r.vsTruth.ssim, r.vsUncompressed.rmse);
+        std::printf(
+            "  %-10s %-23s %-7s %7.2f MiB  truth rmse %.4f (edges %.4f, interior %.4f, edge %.2f px) ssim "
+            "%.3f  "
+            "uncompressed rmse %.2g\n",
+            r.scene.c_str(), r.knob.c_str(), r.value.c_str(), r.memoryMiB, r.vsTruth.rmse, r.edges.bandRmse,
+            r.edges.interiorRmse, r.edges.positionError, r.vsTruth.ssim, r.vsUncompressed.rmse);
         std::fflush(stdout);
         // The paper's Figure 5: 4, 40 and 140 luminance coefficients
         // beside the ground truth, on the first scene, each panel named.
@@ -867,27 +876,33 @@ StudyTables studyTables(bool quick, const fs::path& dir, int reps, int truthSpp,
     md << "no render can score much below it.\n\n*vs base* compares a row's CPU time with the base row of "
           "its "
           "scene (the base bake, 140/6 coefficients, seams on, three directions: the first `btf_resolution` "
-          "row): a saving, or a cost, only where the two interquartile ranges do not overlap.\n\n";
+          "row): a saving, or a cost, only where the two interquartile ranges do not overlap.\n\n*RMSE edges "
+          "/ "
+          "interior* splits the RMSE against the truth into the edge band (the truth's partial coverage "
+          "grown "
+          "by 2 px) and every other pixel; *edge px* is where the render's edge lies against the truth's, in "
+          "pixels, + where the render covers more (`compareEdgeBand`, base/image_metrics.h).\n\n";
     std::map<std::string, Spread> baseCpu;
     for (const Row& r : rows)
         if (r.knob == "btf_resolution" && r.bake == "base") baseCpu[r.scene] = r.cpu;
     std::string knob;
     for (const std::string& k : kKnobs) {
         md << "### " << k
-           << "\n\n| scene | value | Y/C coeffs | CPU ms | CPU vs base | GL ms | MiB | RMSE truth | PSNR "
-              "truth | "
-              "SSIM truth | RMSE uncompressed | PSNR uncompressed "
-              "|\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+           << "\n\n| scene | value | Y/C coeffs | CPU ms | CPU vs base | GL ms | MiB | RMSE truth | RMSE "
+              "edges / "
+              "interior | edge px | PSNR truth | SSIM truth | RMSE uncompressed | PSNR uncompressed "
+              "|\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
         for (const Row& r : rows) {
             if (r.knob != k) continue;
             const StudyBake& b = bakes.at(r.bake);
             md << "| " << r.scene << " | " << r.value << " | " << r.usedY << "/" << r.usedC << " | "
                << spreadText(r.cpu) << " | " << againstReference(r.cpu, baseCpu[r.scene]) << " | "
                << spreadText(r.gl) << " | " << fmt("%.2f", r.memoryMiB) << " | "
-               << fmt("%.4f", r.vsTruth.rmse) << " | " << psnrText(r.vsTruth.psnr) << " | "
-               << fmt("%.3f", r.vsTruth.ssim) << " | " << fmt("%.2g", r.vsUncompressed.rmse)
-               << (b.uncompressed ? "" : " (vs all coefficients)") << " | " << psnrText(r.vsUncompressed.psnr)
-               << " |\n";
+               << fmt("%.4f", r.vsTruth.rmse) << " | " << fmt("%.4f", r.edges.bandRmse) << " / "
+               << fmt("%.4f", r.edges.interiorRmse) << " | " << fmt("%+.2f", r.edges.signedPositionError)
+               << " | " << psnrText(r.vsTruth.psnr) << " | " << fmt("%.3f", r.vsTruth.ssim) << " | "
+               << fmt("%.2g", r.vsUncompressed.rmse) << (b.uncompressed ? "" : " (vs all coefficients)")
+               << " | " << psnrText(r.vsUncompressed.psnr) << " |\n";
         }
         md << "\n";
     }

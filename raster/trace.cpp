@@ -141,13 +141,17 @@ void printFootprint(Out& o, const sh::PyramidLod& lod, const sh::TexelFootprint&
 
 void printDepth(Out& o, const sh::GrassDepth& z, const sh::GrassInputs& in, const sh::GrassParams& p) {
     o("\nStep depth: silhouette and depth (§3.3; grass.glsl grassDepth)\n");
+    const float curved = p.silhouettes ? sh::layerExit(in.viewLocal, in.curvature, p.layerHeight) : -1.0f;
     if (z.exitDistance < 0)
-        o("    the view ray never leaves the layer (grass.glsl layerExit): every depth sample but the "
+        o("    the view ray never leaves the layer (grass.glsl layerExit, layerEnd): every depth sample but "
+          "the "
           "sentinel is reached\n");
     else
-        o("    the view ray leaves the curved layer after %.6g m (grass.glsl layerExit): only samples before "
-          "that are reached\n",
-          double(z.exitDistance));
+        o("    the view ray leaves the layer after %.6g m, %s (grass.glsl %s): only samples before that are "
+          "reached\n",
+          double(z.exitDistance),
+          curved >= 0 && curved <= z.exitDistance ? "the curved layer's top" : "the field's end",
+          curved >= 0 && curved <= z.exitDistance ? "layerExit" : "layerEnd");
     o("    coverage %.6f (weight of the reached samples), mean distance %.6f tile units\n",
       double(z.coverage), z.coverage > 0 ? double(z.distanceSum / z.coverage) : -1.0);
     o("    silhouette test %s: %s\n", p.silhouettes ? "on" : "off",

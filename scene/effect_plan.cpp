@@ -186,6 +186,19 @@ bool triangleMayExitLayer(const Mesh& proxy, std::size_t t, glm::vec3 eye, float
     return (1.0f - cosMin * cosMin) * g * g >= 1.0f - 1e-3f;
 }
 
+// The layer's end (layerEnd): a ray entering triangle t travels at most
+// maxOffset metres to a depth sample, so only a triangle within that of the
+// terrain's rectangle, horizontally, can see its ray leave through the end
+// wall. A margin of 1e-3 m covers float rounding in the shader.
+bool triangleMayReachLayerEnd(const Mesh& proxy, std::size_t t, glm::vec2 lo, glm::vec2 hi, float maxOffset) {
+    const float reach = maxOffset + 1e-3f;
+    for (int c = 0; c < 3; ++c) {
+        const glm::vec3 p = proxy.positions[proxy.indices[3 * t + c]];
+        if (p.x - lo.x < reach || hi.x - p.x < reach || p.y - lo.y < reach || hi.y - p.y < reach) return true;
+    }
+    return false;
+}
+
 namespace {
 
 // What each decision of planEffects reads: the scene, its geometry, the
@@ -217,15 +230,18 @@ void PlanInputs::planSilhouettes(EffectPlan& p) const {
     if (fx.silhouettes == Toggle::Auto) {
         const std::size_t inView = inViewTriangles.size();
         std::size_t mayExit = 0;
+        glm::vec2 lo, hi;
+        const bool bounded = terrainRectangle(scene.terrain, lo, hi);
         for (std::size_t t : inViewTriangles)
-            mayExit += triangleMayExitLayer(proxy, t, scene.camera.position, layerHeight);
+            mayExit += triangleMayExitLayer(proxy, t, scene.camera.position, layerHeight) ||
+                       (bounded && triangleMayReachLayerEnd(proxy, t, lo, hi, btf.maxOffset));
         p.silhouettes = inView > 0 && (mayExit > 0 || btf.emptyDepth > 0);
         std::string why;
         if (inView == 0)
             why = "no grass in view";
         else if (mayExit > 0)
             why = std::to_string(mayExit) + " of " + std::to_string(inView) +
-                  " triangles in view can see the ray leave the layer";
+                  " triangles in view can see the ray leave the layer (a crest, or the field's end)";
         else if (btf.emptyDepth > 0)
             why = "the depth maps hold " + std::to_string(btf.emptyDepth) + " empty samples";
         else

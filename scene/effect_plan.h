@@ -55,5 +55,8 @@ EffectPlan planEffects(const Scene& scene, const SceneGeometry& geometry, float 
 // leave the layer (layerExit in shaders/grass.glsl)? Conservative: false
 // only where no point of the triangle can. Exposed for tests.
 bool triangleMayExitLayer(const Mesh& proxy, std::size_t t, glm::vec3 eye, float layerHeight);
+// ... or leave through the field's end wall (layerEnd), the terrain being a
+// graph over [lo, hi] and maxOffset the depth maps' farthest distance, metres?
+bool triangleMayReachLayerEnd(const Mesh& proxy, std::size_t t, glm::vec2 lo, glm::vec2 hi, float maxOffset);
 
 }  // namespace turf

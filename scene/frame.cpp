@@ -75,6 +75,10 @@ Frame prepareFrame(const Scene& s, const BtfAsset& a) {
                    float(s.camera.height * samplesPerSide(s.camera.samples));
     if (f.effects.lod) g.lodPixelAngle = g.pixelAngle;
     g.pyramidLevels = f.btf.levels > 1 ? f.btf.levels : 0;
+    glm::vec2 lo, hi;
+    g.layerBounded = terrainRectangle(s.terrain, lo, hi) ? 1 : 0;
+    g.layerMin = g.layerBounded ? glm::vec3(lo, 0.0f) : glm::vec3(0.0f);
+    g.layerMax = g.layerBounded ? glm::vec3(hi, 0.0f) : glm::vec3(0.0f);
     const std::array<int, 8> perLevel = levelCoefficients(f.btf, g.coefY);
     g.levelCoefY0 = glm::ivec4(perLevel[0], perLevel[1], perLevel[2], perLevel[3]);
     g.levelCoefY1 = glm::ivec4(perLevel[4], perLevel[5], perLevel[6], perLevel[7]);

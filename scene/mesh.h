@@ -34,6 +34,10 @@ float terrainHeight(const Terrain& t, float x, float y);
 // The terrain surface with normals, tangents and tile coordinates that repeat
 // every tileSize metres.
 Mesh buildTerrain(const Terrain& t, float tileSize);
+// Where the blade layer ends (docs/design.md §1.4): a plane or hills is a
+// graph over the rectangle [lo, hi] (x, y), so the layer ends at its walls;
+// false for a mesh, whose boundary turf does not know.
+bool terrainRectangle(const Terrain& t, glm::vec2& lo, glm::vec2& hi);
 // The curvature tensor of each vertex from the normals of its neighbours
 // (per edge ij, (n_i - n_j) . (p_i - p_j) / |p_i - p_j|^2 along the edge,
 // fitted by least squares in (T, B)); needs normals and tangents.

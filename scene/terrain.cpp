@@ -125,6 +125,14 @@ float terrainHeight(const Terrain& t, float x, float y) {
     return 0.0f;
 }
 
+bool terrainRectangle(const Terrain& t, glm::vec2& lo, glm::vec2& hi) {
+    if (t.kind == "mesh") return false;
+    // The grid's own corner coordinates (buildTerrain), to the bit.
+    lo = {-0.5f * t.size[0], -0.5f * t.size[1]};
+    hi = {(1.0f - 0.5f) * t.size[0], (1.0f - 0.5f) * t.size[1]};
+    return true;
+}
+
 Mesh buildTerrain(const Terrain& t, float tileSize) {
     Mesh m;
     if (t.kind == "mesh") {

@@ -87,6 +87,23 @@ float layerExit(vec3 viewLocal, vec3 curvature, float layerHeight) {
     return pick(!(sin2 > 0.0f), -1.0f, exit);
 }
 
+// The layer's end (docs/design.md §1.4): over a terrain that ends at a
+// rectangle, a view ray that enters the top leaves through the field's end
+// wall after the distance to the rectangle's edge along it, whatever the
+// curvature says. Returns the nearer of that and `exit` (layerExit's; -1:
+// never). A ray along an axis never meets that axis's walls.
+float layerEnd(float exit, vec3 worldPos, GrassParams p) {
+    if (p.layerBounded == 0) return exit;
+    vec3 ray = normalize3(worldPos - p.eye);
+    bool alongX = abs(ray.x) > 1.0e-6f, alongY = abs(ray.y) > 1.0e-6f;
+    float wallX = pick(ray.x > 0.0f, p.layerMax.x, p.layerMin.x);
+    float wallY = pick(ray.y > 0.0f, p.layerMax.y, p.layerMin.y);
+    float tx = pick(alongX, (wallX - worldPos.x) / pick(alongX, ray.x, 1.0f), 3.0e38f);
+    float ty = pick(alongY, (wallY - worldPos.y) / pick(alongY, ray.y, 1.0f), 3.0e38f);
+    float wall = max(min(tx, ty), 0.0f);
+    return pick(wall >= 3.0e38f, exit, pick(exit < 0.0f, wall, min(exit, wall)));
+}
+
 // Silhouettes and depth from the view-dependent depth map (§3.3), filtered
 // with the same view and texel weights as the colour. The one rule for the
 // depth samples: a sample is reached when it holds a distance (not the
@@ -148,7 +165,7 @@ float offsetDepth(vec3 point, vec2 coverageDist, float fragCoordZ, GrassParams p
 // where less than half the weight is reached is a silhouette; the depth
 // offset moves the kept fragment back by the filtered distance.
 struct GrassDepth {
-    float exitDistance;  // layerExit, metres; -1: the ray never leaves (or silhouettes off)
+    float exitDistance;  // layerExit or layerEnd, metres; -1: the ray never leaves (or silhouettes off)
     float coverage;      // weight of the reached samples
     float distanceSum;   // their weighted distance sum, tile units
     bool keep;           // false: a silhouette, discarded
@@ -159,7 +176,9 @@ struct GrassDepth {
 GrassDepth grassDepth(GrassDirections d, TexelFootprint f, GrassInputs inputs, GrassParams p,
                       sampler3D depthMaps) {
     GrassDepth z;
-    z.exitDistance = p.silhouettes != 0 ? layerExit(inputs.viewLocal, inputs.curvature, p.layerHeight) : -1.0f;
+    z.exitDistance = p.silhouettes != 0
+                         ? layerEnd(layerExit(inputs.viewLocal, inputs.curvature, p.layerHeight), inputs.worldPos, p)
+                         : -1.0f;
     float exitTiles = pick(z.exitDistance < 0.0f, -1.0f, z.exitDistance / p.tileSize);
     vec2 cd = depthCoverage(f, d.view, depthMaps, exitTiles);
     z.coverage = cd.x;

@@ -36,7 +36,10 @@
     FIELD(int, pyramidLevels)   /* the BTF pyramid's levels; <= 1: no filtering */           \
     FIELD(float, pixelAngle)    /* radians per sample at the image centre */                \
     FIELD(ivec4, levelCoefY0)   /* luma coefficients used at pyramid levels 0-3 (LoD) */     \
-    FIELD(ivec4, levelCoefY1)   /* ... and at levels 4-7 */
+    FIELD(ivec4, levelCoefY1)   /* ... and at levels 4-7 */                                  \
+    FIELD(int, layerBounded)    /* 1: the terrain ends at the rectangle layerMin..layerMax */ \
+    FIELD(vec3, layerMin)       /* world x, y of that rectangle's corners (z unused) */      \
+    FIELD(vec3, layerMax)
 
 #define TURF_LAMBERT_PARAMS(FIELD)                                \
     FIELD(mat4, viewProj)                                         \

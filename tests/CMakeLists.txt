@@ -107,7 +107,7 @@ add_test(NAME Docs.EveryFileIsNamedInItsFolderReadme COMMAND ${CMAKE_CURRENT_SOU
 add_test(NAME Docs.EveryCitedSectionExists COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/docs_test.sh ${PROJECT_SOURCE_DIR} sections)
 add_test(NAME Docs.EveryCitedFileIsInTheRepository COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/docs_test.sh ${PROJECT_SOURCE_DIR} files)
 turf_test(silhouette_test)
-target_link_libraries(silhouette_test PRIVATE turf_raster)
+target_link_libraries(silhouette_test PRIVATE turf_raster turf_truth)
 turf_test(auto_test)
 target_link_libraries(auto_test PRIVATE turf_raster)
 turf_test(shadow_test)

@@ -10,7 +10,7 @@ out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 "$1" budget --quick --scene flat_top --scene crest -o "$out" >/dev/null
 header=$(head -1 "$out/budget.csv")
-want="scene,pixels,truth_noise,bake_noise,bake_noise_uncompressed,texel_truth_noise,sampled_truth_noise,exact_truth_noise,consistency,consistency_sys,pca,texels,directions,proxy,texels_sys,directions_sys,proxy_sys,total,total_sys,budget,budget_sys,worst_correlation,silhouette_iou,coverage_difference,seconds,pca_noise,pca_sys,worst_pair"
+want="scene,pixels,truth_noise,bake_noise,bake_noise_uncompressed,texel_truth_noise,sampled_truth_noise,exact_truth_noise,consistency,consistency_sys,pca,texels,directions,proxy,texels_sys,directions_sys,proxy_sys,total,total_sys,budget,budget_sys,worst_correlation,silhouette_iou,coverage_difference,seconds,pca_noise,pca_sys,frame_rmse,edge_pixels,edge_rmse,interior_rmse,edge_position_px,edge_signed_px,worst_pair"
 [ "$header" = "$want" ] || { echo "FAIL: header is '$header'"; exit 1; }
 # Numbers as numbers (awk compares a word such as "nan" as a string); every
 # noise in (0, total); each term within 25 % of what this seeded run
@@ -20,7 +20,16 @@ awk -F, -v want_flat_top="0.0370 0.0260 0.0151 0.0314 0.0408 0.0266" \
         -v want_crest="0.0612 0.0508 0.0144 0.0377 0.0420 0.0543" '
   function number(v) { return v ~ /^-?[0-9]+(\.[0-9]*)?([eE][-+]?[0-9]+)?$/ }
   NR > 1 {
-    for (i = 2; i <= 27; ++i) if (!number($i)) { print "FAIL: column " i " of " $1 " is " $i; bad = 1 }
+    for (i = 2; i <= 33; ++i) if (!number($i)) { print "FAIL: column " i " of " $1 " is " $i; bad = 1 }
+    # The edge band of the whole frame and interior (frame_rmse 28, edge_pixels
+    # 29, edge_rmse 30, interior_rmse 31, edge_position_px 32): the two
+    # split the frame (its RMSE between theirs; flat_top, seen from above,
+    # has no edge), and on crest, where the sky meets the hill, the band
+    # holds pixels and is the worse part.
+    lo = $29 > 0 && $30 < $31 ? $30 : $31; hi = $29 > 0 && $30 > $31 ? $30 : $31
+    if (!($28 >= lo - 1e-6 && $28 <= hi + 1e-6 && $32 >= 0 && $32 < 5)) {
+      print "FAIL: " $1 ": edges " $28 " " $29 " " $30 " " $31 " " $32; bad = 1 }
+    if ($1 == "crest" && !($29 > 0 && $30 > 2 * $31)) { print "FAIL: crest: the edge band " $30 " against the interior " $31; bad = 1 }
     if (!($2 > 1000)) { print "FAIL: " $1 " has " $2 " grass pixels"; bad = 1 }
     split("3 4 5 6 7 8 26", noise, " ")
     for (k in noise) { i = noise[k]; if (!($i > 0 && $i < $18)) { print "FAIL: " $1 ": noise column " i " is " $i " against the total " $18; bad = 1 } }
@@ -38,6 +47,7 @@ awk -F, -v want_flat_top="0.0370 0.0260 0.0151 0.0314 0.0408 0.0266" \
         exit bad }' "$out/budget.csv"
 [ "$(head -c 4 "$out/budget.png" | od -An -c | tr -d ' ')" = "211PNG" ] || { echo "FAIL: budget.png is not a PNG"; exit 1; }
 grep -q '| crest |' "$out/budget.md" || { echo "FAIL: budget.md has no crest row"; exit 1; }
+grep -q '^## Edges and interior' "$out/budget.md" || { echo "FAIL: budget.md has no edges table"; exit 1; }
 # The render knobs' table: every scene, the paper's row and four knobs,
 # numbers in (0, 1); on crest all the knobs together beat the paper's
 # configuration (measured 0.0406 against 0.0612).

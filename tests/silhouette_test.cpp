@@ -7,11 +7,14 @@
 
 #include <gtest/gtest.h>
 
+#include "bake/bake_config.h"
+#include "base/image_metrics.h"
 #include "raster/cpu_shaders.h"
 #include "raster/renderer.h"
 #include "scene/effect_plan.h"
 #include "scene/mesh.h"
 #include "test_support.h"
+#include "truth/ground_truth.h"
 
 using namespace turf;
 namespace sh = turf::shader;
@@ -146,6 +149,13 @@ TEST(Silhouettes, FlatGroundNeverDiscards) {
     }
 }
 
+// The depth maps' farthest distance in metres (BtfTraits::maxOffset).
+float maxOffset(const Frame& f) {
+    float m = 0;
+    for (std::size_t i = 0; i < f.btf.depth.size(); i += 2) m = std::max(m, f.btf.depth[i]);
+    return m * f.scene.grass.tileSize;
+}
+
 // On hills the rule discards, and only fragments whose ray leaves the
 // layer: every pixel that silhouettes change had layerExit >= 0, and its
 // triangle was one auto keeps the test for.
@@ -158,23 +168,64 @@ TEST(Silhouettes, HillsDiscardOnlyWhereTheRayLeavesTheLayer) {
         opt.captureGrass = true;
         opt.coverage = true;
         auto a = raster::renderCpu(on), b = raster::renderCpu(off, opt);
-        std::size_t changed = 0;
+        std::size_t changed = 0, atCrest = 0;
         for (std::size_t i = 0; i < a.fb.color.size(); ++i) {
             if (std::memcmp(&a.fb.color[i], &b.fb.color[i], sizeof(glm::vec4)) == 0) continue;
             ++changed;
             ASSERT_EQ(b.coverage.draw[i], raster::grassDrawIndex(off)) << name;
             sh::GrassInputs in = raster::capturedInputs(b.fb, i);
-            EXPECT_GE(sh::layerExit(in.viewLocal, in.curvature, on.grass.layerHeight), 0.0f)
+            const float exit = sh::layerExit(in.viewLocal, in.curvature, on.grass.layerHeight);
+            EXPECT_GE(sh::layerEnd(exit, in.worldPos, on.grass), 0.0f) << name << " " << i;
+            const std::size_t t = std::size_t(b.coverage.source[i]);
+            glm::vec2 lo, hi;
+            ASSERT_TRUE(terrainRectangle(on.scene.terrain, lo, hi));
+            EXPECT_TRUE(
+                triangleMayExitLayer(on.geometry.proxy, t, on.scene.camera.position, on.layerHeight) ||
+                triangleMayReachLayerEnd(on.geometry.proxy, t, lo, hi, maxOffset(on)))
                 << name << " " << i;
-            EXPECT_TRUE(triangleMayExitLayer(on.geometry.proxy, std::size_t(b.coverage.source[i]),
-                                             on.scene.camera.position, on.layerHeight))
-                << name << " " << i;
+            atCrest += exit >= 0.0f;
         }
-        // Measured: crest 5, hillside_low_sun 4 of 38,400 pixels (the crest's
-        // few pixels against the sky); a band of 3 to 12 holds them and
-        // fails a rule that discards along a whole row.
-        EXPECT_GE(changed, 3u) << name << " has a silhouette";
-        EXPECT_LE(changed, 12u) << name << ": only at the crest";
-        std::printf("%s: silhouettes change %zu pixels\n", name, changed);
+        // Measured: crest 5, hillside_low_sun 4 of 38,400 pixels at the crest
+        // (the ray leaves the curved layer); a band of 3 to 12 holds them and
+        // fails a rule that discards along a whole row. The rest are at the
+        // field's end (layerEnd).
+        EXPECT_GE(atCrest, 3u) << name << " has a silhouette";
+        EXPECT_LE(atCrest, 12u) << name << ": only at the crest";
+        std::printf("%s: silhouettes change %zu pixels, %zu where the ray leaves the curved layer\n", name,
+                    changed, atCrest);
     }
+}
+
+// The layer's end (layerEnd): on a lawn whose far end and sides are in
+// view, auto turns silhouettes on for the field's end alone, and the edge
+// lands where the truth's blades end. Measured against this 16-path truth
+// (compareEdgeBand): the edge 0.72 px above the truth's without the end
+// wall, 0.08 px below it with it; the edge band's RMSE 0.272 against 0.107.
+TEST(Silhouettes, TheFieldEndsWhereTheTerrainDoes) {
+    Scene s;
+    const Frame on = test::loadFrame("lawn_standing", &s);
+    ASSERT_TRUE(on.effects.silhouettes) << "auto must see the field's end";
+    ASSERT_EQ(on.grass.layerBounded, 1);
+    Frame open = on;  // the same frame with a layer that never ends
+    open.grass.layerBounded = 0;
+    TruthOptions t;
+    t.samplesPerPixel = 16;
+    t.progress = false;
+    const FloatImage truth =
+        renderGroundTruth(on, bakeConfigFromJson(loadAsset(s.grass.btf).bake, "asset", BakeConfig{}), t);
+    const std::vector<float> truthCoverage = coverageOf(truth, "truth");
+    auto edges = [&](const Frame& f) {
+        const FloatImage img = raster::toImage(raster::renderCpu(f).fb);
+        return compareEdgeBand(img, coverageOf(img, "render"), truth, truthCoverage);
+    };
+    const EdgeBandError withEnd = edges(on), without = edges(open);
+    std::printf(
+        "the far edge against the truth: %+.3f px with the end wall, %+.3f px without; band RMSE %.4f, "
+        "%.4f; interior %.4f, %.4f\n",
+        withEnd.signedPositionError, without.signedPositionError, withEnd.bandRmse, without.bandRmse,
+        withEnd.interiorRmse, without.interiorRmse);
+    EXPECT_GT(without.signedPositionError, 0.5) << "the proxy's top stands above the blades";
+    EXPECT_LT(std::abs(withEnd.signedPositionError), 0.3);
+    EXPECT_LT(withEnd.bandRmse, 0.6 * without.bandRmse);
+    EXPECT_EQ(withEnd.interiorRmse, without.interiorRmse) << "the end wall changes the edge alone";
 }

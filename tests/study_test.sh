@@ -9,7 +9,7 @@ out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 "$1" study --quick --repeats 1 --scene flat_top -o "$out" >/dev/null
 header=$(head -1 "$out/study.csv")
-want="scene,knob,value,btf_resolution,views,lights,bake_samples,luma_coefficients,chroma_coefficients,seam_blending,direction_interpolation,lod,cpu_ms,gl_ms,memory_mib,rmse_vs_truth,psnr_vs_truth,ssim_vs_truth,rmse_vs_uncompressed,psnr_vs_uncompressed,ssim_vs_uncompressed,uncompressed_exact,truth_noise_rmse,cpu_q1_ms,cpu_q3_ms,gl_q1_ms,gl_q3_ms,samples,pyramid"
+want="scene,knob,value,btf_resolution,views,lights,bake_samples,luma_coefficients,chroma_coefficients,seam_blending,direction_interpolation,lod,cpu_ms,gl_ms,memory_mib,rmse_vs_truth,psnr_vs_truth,ssim_vs_truth,rmse_vs_uncompressed,psnr_vs_uncompressed,ssim_vs_uncompressed,uncompressed_exact,truth_noise_rmse,cpu_q1_ms,cpu_q3_ms,gl_q1_ms,gl_q3_ms,samples,pyramid,edge_pixels,edge_rmse_vs_truth,interior_rmse_vs_truth,edge_position_px,edge_signed_px"
 [ "$header" = "$want" ] || { echo "FAIL: header is '$header'"; exit 1; }
 [ -s "$out/study.md" ] || { echo "FAIL: no study.md"; exit 1; }
 # Luma rows in order of coefficients: RMSE against the uncompressed BTF
@@ -27,7 +27,11 @@ awk -F, '$2 == "luma" { if (n++ && $19 > prev + 1e-6) { print "FAIL: rmse rises 
 for knob in luma chroma seam_blending direction_interpolation samples lod pyramid btf_resolution btf_resolution_pyramid direction_set bake_samples; do
     grep -q "^flat_top,$knob," "$out/study.csv" || { echo "FAIL: no $knob rows"; exit 1; }
 done
-awk -F, 'NR > 1 { if (!($16 > 0) || $18 < 0 || $18 > 1 || $21 < 0 || $21 > 1.000001 || !($23 > 0)) { print "FAIL: bad errors in " $0; bad = 1 } }
+# The edge band and the interior (columns 30 to 34): the frame's RMSE lies
+# between the two; the edge's position error is a pixel count.
+awk -F, 'NR > 1 { if (!($16 > 0) || $18 < 0 || $18 > 1 || $21 < 0 || $21 > 1.000001 || !($23 > 0)) { print "FAIL: bad errors in " $0; bad = 1 }
+                  lo = $31 < $32 ? $31 : $32; hi = $31 > $32 ? $31 : $32
+                  if (!($30 >= 0 && $16 >= lo - 1e-9 && $16 <= hi + 1e-9 && $33 >= 0 && $33 < 10)) { print "FAIL: edges in " $0; bad = 1 } }
          END { exit bad }' "$out/study.csv"
 for png in pareto.png blades.png scaling.png figure5.png truth_flat_top.png; do
     head -c 8 "$out/$png" | od -An -tx1 | grep -q "89 50 4e 47 0d 0a 1a 0a" || { echo "FAIL: $png is not a PNG"; exit 1; }
