@@ -621,7 +621,8 @@ void BudgetRun::writeBudgetReport(const std::vector<SceneBudget>& rows) const {
 int runBudget(const BudgetOptions& opt) {
     std::vector<std::string> scenes = opt.scenes;
     if (scenes.empty())
-        scenes = {"flat_top", "crest", "occluders", "walking_height", "hillside_low_sun", "ball_close_up"};
+        scenes = {"flat_top",         "crest",         "occluders",     "walking_height",
+                  "hillside_low_sun", "ball_close_up", "lawn_standing", "lawn_sitting"};
     std::map<std::string, Scene> sceneByName;
     for (std::string& n : scenes) {  // every scene found before any work
         NamedScene found = findScene(n);

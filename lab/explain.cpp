@@ -458,13 +458,14 @@ void Walk::explainDepth(const Rendered& r) const {
     save(dir, "depth_offset.png", offs);
     page.section(
         "The depth step: silhouettes and the depth offset", "§3.3",
-        "shaders/grass.glsl layerExit, depthCoverage, offsetDepth",
-        "A depth-map sample is reached when the view ray travels that far before it leaves the curved "
-        "blade layer (grass.glsl layerExit: only past a convex crest, seen grazing). Where less than "
-        "half "
-        "of the filtered samples are reached, the proxy's fragment is discarded (orange) and what lies "
-        "behind shows: the crest's ragged edge against the sky. Flat ground never discards. Everywhere "
-        "else the fragment's "
+        "shaders/grass.glsl layerExit, layerEnd, depthCoverage, offsetDepth",
+        "A depth-map sample is reached when the view ray travels that far before it leaves the blade "
+        "layer: through the curved layer's top (grass.glsl layerExit: only past a convex crest, seen "
+        "grazing) or through the field's end (layerEnd: the terrain's edge ends the layer). Where less "
+        "than half of the filtered samples are reached, the proxy's fragment is discarded (orange) and "
+        "what lies behind shows: the crest's ragged edge against the sky, and the far end of a field "
+        "where its blades end, below the proxy's top. Flat ground inside the field never discards. "
+        "Everywhere else the fragment's "
         "depth moves back along the view ray by the depth-map distance (brighter: moved further).",
         img("silhouettes.png", "orange: discarded by the silhouette test", 480) +
             img("depth_offset.png", "depth offset (square root of the change)", 480));

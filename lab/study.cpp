@@ -946,7 +946,8 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
     const int reps = repeats > 0 ? repeats : quick ? 3 : 9;
     const int truthSpp = quick ? 16 : 64;
     if (scenes.empty())
-        scenes = {"flat_top", "crest", "occluders", "walking_height", "hillside_low_sun", "ball_close_up"};
+        scenes = {"flat_top",         "crest",         "occluders",     "walking_height",
+                  "hillside_low_sun", "ball_close_up", "lawn_standing", "lawn_sitting"};
     // Every scene is found and read before any work: a typo costs nothing.
     std::map<std::string, Scene> sceneByName;
     for (std::string& n : scenes) {
