@@ -66,6 +66,8 @@ std::vector<ShaderStage> programStages(Program program) {
         case Program::ShadowCaster:
             return {{GL_VERTEX_SHADER, {"lanes.glsl", "btf_common.glsl", "sun.glsl", "shadow.vert"}},
                     {GL_FRAGMENT_SHADER, {"shadow.frag"}}};
+        case Program::CoverageComposite:
+            return {{GL_VERTEX_SHADER, {"coverage.vert"}}, {GL_FRAGMENT_SHADER, grass({"coverage.frag"})}};
         case Program::Lambert:
             break;
     }

@@ -31,7 +31,15 @@ std::vector<std::string> shaderFiles(const std::string& name);
 // The stages of turf's programs: the files of shaders/ in dependency order,
 // then the wrapper with main() from gpu/glsl/. The one list, used by the
 // renderer and by the tests that compile every stage offline.
-enum class Program { Grass, GrassCapture, GrassReplay, GrassReplaySteps, Lambert, ShadowCaster };
+enum class Program {
+    Grass,
+    GrassCapture,
+    GrassReplay,
+    GrassReplaySteps,
+    Lambert,
+    ShadowCaster,
+    CoverageComposite
+};
 std::vector<ShaderStage> programStages(Program program);
 
 // Compiles and links; on failure throws with the driver's log and the

@@ -152,6 +152,7 @@ struct GlRenderer::Impl {
     // so that a scene without occluders keeps early depth rejection.
     GLuint grassProgram = 0, grassDepthProgram = 0, lambertProgram = 0, casterProgram = 0;
     GLuint captureProgram = 0, captureDepthProgram = 0;  // built on the first renderCapture
+    GLuint compositeProgram = 0, emptyVao = 0;           // fractional coverage's composite
     std::vector<GLuint> textures;                        // in kGrassTextures order, less the shadow map
     GpuMesh proxy, soil;
     std::vector<GpuMesh> occluders;
@@ -245,12 +246,49 @@ struct GlRenderer::Impl {
         const GLuint grass = capture ? (u.grass.depthOffset ? captureDepthProgram : captureProgram)
                                      : (u.grass.depthOffset ? grassDepthProgram : grassProgram);
         if (capture) glDrawBuffers(5, all);
-        setGrassUniforms(grass, u.grass);
+        // With fractional coverage this is its pass 1 (docs/design.md §1.4).
+        GrassUniforms first = u.grass;
+        if (f.effects.fractionalCoverage) first.coveragePass = 1;
+        setGrassUniforms(grass, first);
         glUseProgram(grass);
         bindGrassTextures(grass);
         glBindVertexArray(proxy.vao);
         glDrawElements(GL_TRIANGLES, proxy.count, GL_UNSIGNED_INT, nullptr);
     }
+
+    // Fractional coverage's pass 2: the partial grass into attachment 1 of
+    // `into` over pass 1's depth, then each pixel composited over pass 1's
+    // (attachment 0) into `out` (coverage.frag, the oracle's order).
+    void drawPartialAndComposite(const PassUniforms& u, int W, int H, Target& into, Target& out) {
+        GrassUniforms second = u.grass;
+        second.coveragePass = 2;
+        glBindFramebuffer(GL_FRAMEBUFFER, into.fbo);
+        const float zero[4] = {0, 0, 0, 0};
+        glClearBufferfv(GL_COLOR, 1, zero);
+        const GLenum partialOnly[] = {GL_COLOR_ATTACHMENT1}, firstOnly[] = {GL_COLOR_ATTACHMENT0};
+        glDrawBuffers(1, partialOnly);
+        const GLuint grass = second.depthOffset ? grassDepthProgram : grassProgram;
+        setGrassUniforms(grass, second);
+        glUseProgram(grass);
+        bindGrassTextures(grass);
+        glBindVertexArray(proxy.vao);
+        glDrawElements(GL_TRIANGLES, proxy.count, GL_UNSIGNED_INT, nullptr);
+        glDrawBuffers(1, firstOnly);
+        glBindFramebuffer(GL_FRAMEBUFFER, out.fbo);
+        glViewport(0, 0, W, H);
+        glDisable(GL_DEPTH_TEST);
+        glUseProgram(compositeProgram);
+        glActiveTexture(GL_TEXTURE0);
+        glBindTexture(GL_TEXTURE_2D, into.colors[1]);
+        glProgramUniform1i(compositeProgram, loc(compositeProgram, "u_partial"), 0);
+        glActiveTexture(GL_TEXTURE1);
+        glBindTexture(GL_TEXTURE_2D, into.colors[0]);
+        glProgramUniform1i(compositeProgram, loc(compositeProgram, "u_behind"), 1);
+        glBindVertexArray(emptyVao);
+        glDrawArrays(GL_TRIANGLES, 0, 3);
+        glEnable(GL_DEPTH_TEST);
+    }
+    std::unique_ptr<Target> composite;  // fractional coverage's output, kept like `target`
 
     void bindGrassTextures(GLuint prog) {
         for (int i = 0; i <= kShadowUnit; ++i) {
@@ -269,6 +307,10 @@ GlRenderer::GlRenderer(const Frame& f, const std::vector<ReplayTexture>* given)
     m.grassDepthProgram = buildProgram(programStages(Program::Grass), "#define TURF_WRITES_DEPTH 1\n");
     m.lambertProgram = buildProgram(programStages(Program::Lambert));
     m.casterProgram = buildProgram(programStages(Program::ShadowCaster));
+    if (f.effects.fractionalCoverage) {
+        m.compositeProgram = buildProgram(programStages(Program::CoverageComposite));
+        glGenVertexArrays(1, &m.emptyVao);
+    }
     const std::vector<ReplayTexture> own = given ? std::vector<ReplayTexture>{} : grassTextures(f);
     for (const ReplayTexture& t : given ? *given : own) {
         // The replay's list and the unit list must agree, texture for texture.
@@ -297,6 +339,9 @@ GlRenderer::~GlRenderer() {
     m.target.reset();
     glDeleteProgram(m.lambertProgram);
     glDeleteProgram(m.casterProgram);
+    m.composite.reset();
+    if (m.compositeProgram) glDeleteProgram(m.compositeProgram);
+    if (m.emptyVao) glDeleteVertexArrays(1, &m.emptyVao);
     if (m.captureProgram) glDeleteProgram(m.captureProgram);
     if (m.captureDepthProgram) glDeleteProgram(m.captureDepthProgram);
 }
@@ -343,13 +388,19 @@ GlImage GlRenderer::render(bool readBack, int windowWidth, int windowHeight) {
     Impl& m = *impl_;
     const Frame& f = *m.frame;
     const int W = f.scene.camera.width, H = f.scene.camera.height;
+    const bool fractional = f.effects.fractionalCoverage;
     if (!m.target || m.targetW != W || m.targetH != H) {
         m.target.reset();
-        m.target = std::make_unique<Target>(W, H, 1);
+        m.composite.reset();
+        // With fractional coverage: pass 1 at attachment 0, pass 2 at 1,
+        // their composite in a target of its own.
+        m.target = std::make_unique<Target>(W, H, fractional ? 2 : 1);
+        if (fractional) m.composite = std::make_unique<Target>(W, H, 1);
         m.targetW = W;
         m.targetH = H;
     }
     Target& target = *m.target;
+    Target& output = fractional ? *m.composite : target;
     glDisable(GL_CULL_FACE);
     glDisable(GL_BLEND);
     glDisable(GL_MULTISAMPLE);
@@ -368,10 +419,11 @@ GlImage GlRenderer::render(bool readBack, int windowWidth, int windowHeight) {
         const PassUniforms u = samplePass(f, s);
         auto tp = std::chrono::steady_clock::now();
         m.drawPass(u, W, H, target);
+        if (fractional) m.drawPartialAndComposite(u, W, H, target, output);
         glFinish();
         ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - tp).count();
         if (!readBack) continue;
-        std::vector<glm::vec4> color = target.readColor(0, W, H);
+        std::vector<glm::vec4> color = output.readColor(0, W, H);
         std::vector<float> depth(std::size_t(W) * H);
         glBindFramebuffer(GL_FRAMEBUFFER, target.fbo);
         glReadPixels(0, 0, W, H, GL_DEPTH_COMPONENT, GL_FLOAT, depth.data());
@@ -393,7 +445,7 @@ GlImage GlRenderer::render(bool readBack, int windowWidth, int windowHeight) {
     img.milliseconds = ms;
     if (windowWidth > 0) {
         // To the window, sRGB-encoded by the blit (GL_FRAMEBUFFER_SRGB).
-        glBindFramebuffer(GL_READ_FRAMEBUFFER, target.fbo);
+        glBindFramebuffer(GL_READ_FRAMEBUFFER, output.fbo);
         glReadBuffer(GL_COLOR_ATTACHMENT0);
         glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
         glEnable(GL_FRAMEBUFFER_SRGB);
@@ -411,6 +463,8 @@ GlCapture GlRenderer::renderCapture() {
     if (f.scene.camera.samples != 1)
         throw std::runtime_error("the GL capture takes one sample per pixel (camera.samples is " +
                                  std::to_string(f.scene.camera.samples) + ")");
+    if (f.effects.fractionalCoverage)
+        throw std::runtime_error("the GL capture is of one grass pass (fractional coverage draws two)");
     if (!m.captureProgram) {
         m.captureProgram = buildProgram(programStages(Program::GrassCapture));
         m.captureDepthProgram =

@@ -561,11 +561,13 @@ ParityReport runParity(const Frame& frame, const fs::path& dir, ParityClipper cl
 
     // 2. and 3. The whole pipeline, and a verdict for every differing pixel.
     const auto captureStart = std::chrono::steady_clock::now();
-    const gpu::GlCapture capture = frame.scene.camera.samples == 1 ? gl.renderCapture() : gpu::GlCapture{};
+    // The capture is one grass pass of one sample: no verdict for a
+    // supersampled frame or fractional coverage's two passes.
+    const bool capturable = frame.scene.camera.samples == 1 && !frame.effects.fractionalCoverage;
+    const gpu::GlCapture capture = capturable ? gl.renderCapture() : gpu::GlCapture{};
     const double captureMs =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - captureStart).count();
-    addPipeline(r, frame, cpu, llvmpipe, img, frame.scene.camera.samples == 1 ? &capture : nullptr,
-                gl.shadowMap(), dir);
+    addPipeline(r, frame, cpu, llvmpipe, img, capturable ? &capture : nullptr, gl.shadowMap(), dir);
     if (r.hasVerdict) r.verdictAllMs += captureMs;
     if (!dir.empty()) {
         fs::create_directories(dir);
@@ -609,7 +611,7 @@ std::uint64_t writeParityKit(const Frame& frame, const fs::path& dir, const fs::
     kit.about = about;
     // The whole frame, for the per-pixel verdict (one sample per pixel,
     // as the capture pass takes).
-    if (frame.scene.camera.samples == 1) {
+    if (frame.scene.camera.samples == 1 && !frame.effects.fractionalCoverage) {
         kit.hasPipeline = true;
         kit.pipeline.scene.camera = frame.scene.camera;
         kit.pipeline.effects.shadows = frame.effects.shadows;

@@ -187,6 +187,48 @@ ShadowMap renderShadowMap(const Frame& fr, ClipMode clip) {
 
 namespace {
 
+// Fractional coverage's pass 2 (docs/design.md §1.4): the partial grass
+// fragments into their own target over pass 1's depth, each pixel it drew
+// then composited over pass 1's (coverageOver, the GL back end's order), its
+// depth, capture and coverage ids kept there.
+GrassGroupCounts partialPass(const Frame& fr, const RenderOptions& opt, const PassUniforms& u,
+                             RenderOutput& out) {
+    GrassUniforms second = u.grass;
+    second.coveragePass = 2;
+    GrassProgram grass(fr, out.shadowMap, second, opt.lanes == 0 ? autoGrassLanes() : opt.lanes);
+    Framebuffer fb(out.fb.width, out.fb.height, glm::vec4(0.0f));
+    fb.depth = out.fb.depth;
+    fb.captureStride = out.fb.captureStride;
+    fb.capture.assign(out.fb.capture.size(), 0.0f);
+    std::vector<Draw> draws{grassDraw(fr.geometry.proxy, second, &grass)};
+    draws.back().capture = opt.captureGrass;
+    RasterStats stats;
+    CoverageIds ids;
+    rasterize(fb, draws, &stats, opt.coverage ? &ids : nullptr, opt.clip);
+    out.grassFragments += stats.shadedPerDraw[0];
+    out.stats.fragmentsShaded += stats.fragmentsShaded;
+    out.stats.fragmentsEarlyRejected += stats.fragmentsEarlyRejected;
+    const int grassDraw = int(u.occluders.size());
+    for (std::size_t i = 0; i < fb.color.size(); ++i) {
+        const glm::vec4 p = fb.color[i], b = out.fb.color[i];
+        if (!(p.w > 0.0f)) continue;
+        const sh::vec4 o = sh::coverageOver(sh::vec4(p.x, p.y, p.z, p.w), sh::vec4(b.x, b.y, b.z, b.w));
+        out.fb.color[i] = glm::vec4(o.x, o.y, o.z, o.w);
+        out.fb.depth[i] = fb.depth[i];
+        if (opt.captureGrass)
+            std::copy_n(&fb.capture[i * std::size_t(fb.captureStride)], fb.captureStride,
+                        &out.fb.capture[i * std::size_t(fb.captureStride)]);
+        if (opt.coverage) {
+            // Pass 2's triangles after pass 1's in the ids (their own setup order).
+            out.coverage.triangle[i] = ids.triangle[i] + (1 << 24);
+            out.coverage.source[i] = ids.source[i];
+            out.coverage.clipped[i] = ids.clipped[i];
+            out.coverage.draw[i] = std::int16_t(grassDraw);
+        }
+    }
+    return grass.counts();
+}
+
 // One pass of the main pipeline with these uniforms (a supersampling
 // sample's, or the frame's own) into `out.fb`.
 void renderPass(const Frame& fr, const RenderOptions& opt, const PassUniforms& u, RenderOutput& out) {
@@ -201,19 +243,28 @@ void renderPass(const Frame& fr, const RenderOptions& opt, const PassUniforms& u
     for (const auto& o : u.occluders) occluders.emplace_back(fr, o, out.shadowMap);
     std::string why;
     TURF_CHECK(grassLanesRun(opt.lanes == 0 ? 1 : opt.lanes, &why), why.c_str());
-    GrassProgram grass(fr, out.shadowMap, u.grass, opt.lanes == 0 ? autoGrassLanes() : opt.lanes);
     // Occluders first, then the grass: its depth offset must see them in the
     // depth buffer (paper §3.3, external occlusion). Draw indices:
     // grassDrawIndex in renderer.h.
+    // With fractional coverage (docs/design.md §1.4) this is its pass 1:
+    // the grass whose rays reach every sample.
+    GrassUniforms first = u.grass;
+    if (fr.effects.fractionalCoverage) first.coveragePass = 1;
+    GrassProgram grass(fr, out.shadowMap, first, opt.lanes == 0 ? autoGrassLanes() : opt.lanes);
     std::vector<Draw> draws;
     for (std::size_t i = 0; i < u.occluders.size(); ++i)
         draws.push_back(lambertDraw(fr.geometry.occluders[i], u.occluders[i], &occluders[i]));
-    draws.push_back(grassDraw(fr.geometry.proxy, u.grass, &grass));
+    draws.push_back(grassDraw(fr.geometry.proxy, first, &grass));
     draws.back().capture = opt.captureGrass;
     out.stats = {};
     rasterize(out.fb, draws, &out.stats, opt.coverage ? &out.coverage : nullptr, opt.clip);
     out.grassFragments += out.stats.shadedPerDraw[u.occluders.size()];
-    const GrassGroupCounts c = grass.counts();
+    GrassGroupCounts c = grass.counts();
+    if (fr.effects.fractionalCoverage) {
+        const GrassGroupCounts c2 = partialPass(fr, opt, u, out);
+        c.groups += c2.groups;
+        c.diverged += c2.diverged;
+    }
     out.grassGroups.groups += c.groups;
     out.grassGroups.diverged += c.diverged;
 }

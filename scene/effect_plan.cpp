@@ -251,6 +251,13 @@ void PlanInputs::planSilhouettes(EffectPlan& p) const {
         p.silhouettes = fx.silhouettes == Toggle::On;
         p.reasons.push_back(fixedReason("silhouettes", fx.silhouettes, byDefault.silhouettes));
     }
+    // Fractional coverage acts where silhouettes cut; with them off there
+    // is nothing to cut.
+    p.fractionalCoverage = p.silhouettes && fx.coverage == "fractional";
+    if (fx.coverage != byDefault.coverage || p.fractionalCoverage)
+        p.reasons.push_back(std::string("coverage: ") + (p.fractionalCoverage ? "fractional" : "discard") +
+                            " (scene" +
+                            (fx.coverage == "fractional" && !p.silhouettes ? "; silhouettes off" : "") + ")");
 }
 
 // External occlusion: the offset depth decides which of two fragments

@@ -20,6 +20,7 @@ struct EffectPlan {
     bool grassShadows = false;         // the blades shade the occluders standing in them
     bool selfShadows = false;          // the blades shade each other at run time (paper §5)
     bool pyramid = false;              // the BTF's box-filtered levels, chosen by the footprint
+    bool fractionalCoverage = false;   // silhouettes by the reached share, in two grass passes
     // One per effect, "name: on|off (why)", why saying where the decision
     // came from: "scene" (the scene's value, one the default does not have),
     // "default" (the value Effects{} starts with; the Scene cannot tell

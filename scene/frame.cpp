@@ -79,6 +79,7 @@ Frame prepareFrame(const Scene& s, const BtfAsset& a) {
     g.layerBounded = terrainRectangle(s.terrain, lo, hi) ? 1 : 0;
     g.layerMin = g.layerBounded ? glm::vec3(lo, 0.0f) : glm::vec3(0.0f);
     g.layerMax = g.layerBounded ? glm::vec3(hi, 0.0f) : glm::vec3(0.0f);
+    g.coveragePass = 0;  // the renderers set 1 and 2 for fractional coverage's passes
     const std::array<int, 8> perLevel = levelCoefficients(f.btf, g.coefY);
     g.levelCoefY0 = glm::ivec4(perLevel[0], perLevel[1], perLevel[2], perLevel[3]);
     g.levelCoefY1 = glm::ivec4(perLevel[4], perLevel[5], perLevel[6], perLevel[7]);

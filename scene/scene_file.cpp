@@ -178,6 +178,7 @@ void readEffects(JsonReader& r, Effects& fx) {
     fx.pyramid = toggle(e, "pyramid", fx.pyramid);
     fx.shadows = toggle(e, "shadows", fx.shadows);
     fx.selfShadows = toggle(e, "self_shadows", fx.selfShadows);
+    fx.coverage = e.choice("coverage", fx.coverage, {"discard", "fractional"});
     e.finish();
 }
 

@@ -116,21 +116,26 @@ float layerEnd(float exit, vec3 worldPos, GrassParams p) {
 // reached is never averaged into a distance. A pyramid texel holds the mean
 // distance of the samples under it that hold one, and their fraction: it
 // counts as reached by that mean, with that fraction's weight. Returns
-// (coverage, weighted distance sum).
-vec2 depthCoverage(TexelFootprint f, DirectionWeights vw, sampler3D depthMaps, float exitTiles) {
+// (coverage, weighted distance sum, open coverage): the last is the
+// coverage had the layer no end, so the two are the same bits where the ray
+// reaches every sample that holds a distance.
+vec3 depthCoverage(TexelFootprint f, DirectionWeights vw, sampler3D depthMaps, float exitTiles) {
     float coverage = 0.0f;
     float dist = 0.0f;
+    float open = 0.0f;
     for (int b = 0; b < 3; ++b) {
         for (int t = 0; anyLane(t < f.count); ++t) {
             float w = vw.w[b] * f.w[t];
             vec4 s = texelFetch(depthMaps, ivec3(f.texel[t].x, f.texel[t].y, vw.ids[b]), 0);
             float d = s.x;  // a level-0 texel: the distance and 1 (the same bits as w and w d)
-            bool reached = t < f.count && d >= 0.0f && (exitTiles < 0.0f || d < exitTiles);
+            bool holds = t < f.count && d >= 0.0f;
+            bool reached = holds && (exitTiles < 0.0f || d < exitTiles);
             coverage = pick(reached, coverage + w * s.y, coverage);
             dist = pick(reached, dist + w * (s.y * d), dist);
+            open = pick(holds, open + w * s.y, open);
         }
     }
-    return vec2(coverage, dist);
+    return vec3(coverage, dist, open);
 }
 
 // Where the view ray meets the blades (§3.3): the fragment moved along the
@@ -161,16 +166,22 @@ float offsetDepth(vec3 point, vec2 coverageDist, float fragCoordZ, GrassParams p
 
 // Step depth (§3.3): silhouette and depth from the depth maps, filtered with the
 // same view and texel weights. With silhouettes on, a sample is reached only
-// before the view ray leaves the curved layer (layerExit), and a fragment
-// where less than half the weight is reached is a silhouette; the depth
-// offset moves the kept fragment back by the filtered distance.
+// before the view ray leaves the layer (layerExit, layerEnd), and a fragment
+// where less than half the weight is reached is a silhouette (the paper's
+// discard, p.coveragePass 0); the depth offset moves the kept fragment back
+// by the filtered distance. Fractional coverage (docs/design.md §1.4) draws
+// the grass twice instead: pass 1 keeps the fragments whose ray reaches
+// every sample (coverage = open coverage), pass 2 the others that reach
+// some, with alpha the share reached, composited over pass 1's picture
+// (coverageOver, grass_additions.glsl).
 struct GrassDepth {
     float exitDistance;  // layerExit or layerEnd, metres; -1: the ray never leaves (or silhouettes off)
     float coverage;      // weight of the reached samples
     float distanceSum;   // their weighted distance sum, tile units
-    bool keep;           // false: a silhouette, discarded
+    bool keep;           // false: a silhouette, discarded (or not this pass's)
     float depth;         // window depth to write
     vec3 point;          // where the view ray meets the blades (bladePoint), world
+    float alpha;         // the share of the open coverage reached (pass 2); 1 otherwise
 };
 
 GrassDepth grassDepth(GrassDirections d, TexelFootprint f, GrassInputs inputs, GrassParams p,
@@ -180,10 +191,14 @@ GrassDepth grassDepth(GrassDirections d, TexelFootprint f, GrassInputs inputs, G
                          ? layerEnd(layerExit(inputs.viewLocal, inputs.curvature, p.layerHeight), inputs.worldPos, p)
                          : -1.0f;
     float exitTiles = pick(z.exitDistance < 0.0f, -1.0f, z.exitDistance / p.tileSize);
-    vec2 cd = depthCoverage(f, d.view, depthMaps, exitTiles);
-    z.coverage = cd.x;
-    z.distanceSum = cd.y;
-    z.keep = p.silhouettes == 0 || cd.x >= 0.5f;
+    vec3 c = depthCoverage(f, d.view, depthMaps, exitTiles);
+    vec2 cd = vec2(c.x, c.y);
+    z.coverage = c.x;
+    z.distanceSum = c.y;
+    bool paperKeep = p.silhouettes == 0 || c.x >= 0.5f;  // the paper's test
+    bool partial = p.silhouettes != 0 && c.x < c.z && c.x > 0.0f;
+    z.keep = pick(p.coveragePass == 1, paperKeep && !partial, pick(p.coveragePass == 2, partial, paperKeep));
+    z.alpha = pick(p.coveragePass == 2 && partial, c.x / pick(partial, c.z, 1.0f), 1.0f);
     z.point = bladePoint(inputs.worldPos, inputs.viewLocal, cd, p);
     z.depth = offsetDepth(z.point, cd, inputs.fragCoordZ, p);
     return z;
@@ -321,7 +336,7 @@ GrassFragment grassOutput(vec3 ycbcr, GrassDepth z, GrassParams p) {
     vec3 linear = ycbcrToRgb(ycbcr.x, ycbcr.y, ycbcr.z) * p.sunRadiance;
     vec3 rgb = vec3(nonNegative(linear.x), nonNegative(linear.y), nonNegative(linear.z));
     GrassFragment frag;
-    frag.color = vec4(rgb.x, rgb.y, rgb.z, 1.0f);
+    frag.color = vec4(rgb.x, rgb.y, rgb.z, z.alpha);
     frag.depth = z.depth;
     frag.keep = z.keep;
     return frag;

@@ -377,3 +377,13 @@ vec3 sunlit(vec3 ycbcr, GrassSun s, GrassParams p) {
 // flat_top 0.03718 -> 0.03713 (docs/stability.md). A select, not max():
 // -0 and NaN give +0 on both back ends alike.
 float nonNegative(float x) { return pick(x > 0.0f, x, 0.0f); }
+
+// Fractional coverage's composite (docs/design.md §1.4): pass 2's partial
+// fragment, alpha its reached share, over pass 1's picture behind it, in
+// this order on both back ends; where pass 2 drew nothing (alpha 0), pass
+// 1's pixel unchanged.
+vec4 coverageOver(vec4 partial, vec4 behind) {
+    vec3 over = vec3(partial.x, partial.y, partial.z) * partial.w +
+                vec3(behind.x, behind.y, behind.z) * (1.0f - partial.w);
+    return pick(partial.w > 0.0f, vec4(over.x, over.y, over.z, 1.0f), behind);
+}

@@ -39,7 +39,8 @@
     FIELD(ivec4, levelCoefY1)   /* ... and at levels 4-7 */                                  \
     FIELD(int, layerBounded)    /* 1: the terrain ends at the rectangle layerMin..layerMax */ \
     FIELD(vec3, layerMin)       /* world x, y of that rectangle's corners (z unused) */      \
-    FIELD(vec3, layerMax)
+    FIELD(vec3, layerMax)                                                                 \
+    FIELD(int, coveragePass)    /* 0 the paper's discard; 1, 2 fractional coverage's passes */
 
 #define TURF_LAMBERT_PARAMS(FIELD)                                \
     FIELD(mat4, viewProj)                                         \

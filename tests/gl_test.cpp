@@ -357,7 +357,8 @@ TEST(Parity, LlvmpipeClipperOnRandomCameras) {
 // the level of detail and nearest-direction interpolation; the study's
 // walking height, low-sun hillside and half-sunk ball; parallax-corrected
 // view interpolation with 4 samples per pixel; the pyramid with its level
-// of detail far away.
+// of detail far away; the two lawns (the field's end), one with fractional
+// coverage's two passes and composite.
 INSTANTIATE_TEST_SUITE_P(Scenes, Parity,
                          ::testing::Values(ParityScene{"flat_top", 1}, ParityScene{"grazing", 4},
                                            ParityScene{"crest", 1}, ParityScene{"occluders", 2},
@@ -366,7 +367,8 @@ INSTANTIATE_TEST_SUITE_P(Scenes, Parity,
                                            ParityScene{"walking_height", 4},
                                            ParityScene{"hillside_low_sun", 1},
                                            ParityScene{"ball_close_up", 4}, ParityScene{"tall_shadow", 4},
-                                           ParityScene{"parallax_samples", 1}, ParityScene{"pyramid_far", 4}),
+                                           ParityScene{"parallax_samples", 1}, ParityScene{"pyramid_far", 4},
+                                           ParityScene{"lawn_standing", 2}, ParityScene{"lawn_fractional", 2}),
                          [](const auto& info) { return std::string(info.param.name); });
 
 // The sun's shadow map of both back ends, texel for texel: the same

@@ -228,4 +228,45 @@ TEST(Silhouettes, TheFieldEndsWhereTheTerrainDoes) {
     EXPECT_LT(std::abs(withEnd.signedPositionError), 0.3);
     EXPECT_LT(withEnd.bandRmse, 0.6 * without.bandRmse);
     EXPECT_EQ(withEnd.interiorRmse, without.interiorRmse) << "the end wall changes the edge alone";
+    // Fractional coverage (two grass passes and their composite) softens
+    // that edge: measured band RMSE 0.107 -> 0.089 here, the interior the
+    // same bits.
+    Frame fractional = on;
+    fractional.effects.fractionalCoverage = true;
+    const EdgeBandError soft = edges(fractional);
+    std::printf("fractional coverage: band RMSE %.4f, interior %.4f\n", soft.bandRmse, soft.interiorRmse);
+    EXPECT_LT(soft.bandRmse, 0.95 * withEnd.bandRmse);
+    EXPECT_EQ(soft.interiorRmse, withEnd.interiorRmse);
+}
+
+// Fractional coverage's two passes change only pixels a partial fragment
+// won, and each by the composite of the paper's fragment over what lies
+// behind: no pixel outside the discard's partial fragments moves, and with
+// silhouettes off (nothing cut) every bit is the paper's.
+TEST(Silhouettes, FractionalCoverageChangesOnlyThePartialPixels) {
+    Frame paper = test::loadFrame("lawn_fractional");
+    ASSERT_TRUE(paper.effects.fractionalCoverage);
+    paper.effects.fractionalCoverage = false;
+    Frame fractional = paper;
+    fractional.effects.fractionalCoverage = true;
+    raster::RenderOptions opt;
+    opt.captureGrass = true;
+    const auto a = raster::renderCpu(paper, opt), b = raster::renderCpu(fractional, opt);
+    std::size_t changed = 0;
+    for (std::size_t i = 0; i < a.fb.color.size(); ++i) {
+        if (std::memcmp(&a.fb.color[i], &b.fb.color[i], sizeof(glm::vec4)) == 0) continue;
+        ++changed;
+        // The pixel's winner in the fractional frame reached only part of its samples.
+        const sh::GrassInputs in = raster::capturedInputs(b.fb, i);
+        GrassUniforms u = fractional.grass;
+        u.coveragePass = 2;
+        const sh::GrassFragment f = raster::shadeGrass(fractional, b.shadowMap, u, in);
+        EXPECT_TRUE(f.keep && f.color.w > 0.0f && f.color.w < 1.0f) << i << " alpha " << f.color.w;
+    }
+    std::printf("fractional coverage changes %zu of %zu pixels\n", changed, a.fb.color.size());
+    EXPECT_GT(changed, 20u);  // measured 56
+    EXPECT_LT(changed, a.fb.color.size() / 20) << "only at the field's end";
+    Frame off = fractional, offPaper = paper;
+    off.grass.silhouettes = offPaper.grass.silhouettes = 0;
+    EXPECT_EQ(raster::renderCpu(off).fb.color, raster::renderCpu(offPaper).fb.color);
 }
