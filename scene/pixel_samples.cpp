@@ -7,10 +7,14 @@ namespace turf {
 
 int samplesPerSide(int samples) {
     switch (samples) {
-        case 1: return 1;
-        case 4: return 2;
-        case 16: return 4;
-        default: throw std::invalid_argument("pixel samples must be 1, 4 or 16, not " + std::to_string(samples));
+        case 1:
+            return 1;
+        case 4:
+            return 2;
+        case 16:
+            return 4;
+        default:
+            throw std::invalid_argument("pixel samples must be 1, 4 or 16, not " + std::to_string(samples));
     }
 }
 
