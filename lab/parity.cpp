@@ -569,6 +569,10 @@ ParityReport runParity(const Frame& frame, const fs::path& dir, ParityClipper cl
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - captureStart).count();
     addPipeline(r, frame, cpu, llvmpipe, img, capturable ? &capture : nullptr, gl.shadowMap(), dir);
     if (r.hasVerdict) r.verdictAllMs += captureMs;
+    if (!capturable)
+        r.noVerdictWhy = frame.scene.camera.samples != 1
+                             ? "supersampled: its passes are resolved, and no pass is captured"
+                             : "fractional coverage: two grass passes and their composite, one capture pass";
     if (!dir.empty()) {
         fs::create_directories(dir);
         writeReplayHeatmap(dir / "replay_ulp.png", W, H, replayHeat);
@@ -725,6 +729,7 @@ nlohmann::json ParityReport::toJson() const {
         j["clipper"] = clipper;
         j["cpu_ms"] = cpuMs;
     }
+    if (!noVerdictWhy.empty()) j["pipeline_verdict_absent"] = noVerdictWhy;
     if (hasVerdict)
         j["pipeline_verdict"] = {{"differing", verdictDiffering},
                                  {"within_interpolation", verdictInterpolation},
@@ -853,8 +858,8 @@ std::string ParityReport::reportMarkdown() const {
                   ". pipeline_verdict.png shows every pixel's verdict.\n";
     } else if (hasPipeline) {
         md += "- The whole pipeline: " + n(colorDiffering) + " colour and " + n(depthDiffering) +
-              " depth pixels of " + n(pixels) +
-              " differ; this frame has no per-pixel verdict (a supersampled frame's passes are resolved).\n";
+              " depth pixels of " + n(pixels) + " differ; this frame has no per-pixel verdict (" +
+              (noVerdictWhy.empty() ? "none captured" : noVerdictWhy) + ").\n";
     }
     if (hasRenderDefault)
         md += "- What `turf render` gives by default (the guard band) against this GL: " +
@@ -945,6 +950,8 @@ std::string ParityReport::summary() const {
                        ", same inputs, other output: " + n(verdictUnexplained) +
                        ", occluders: " + n(verdictOccluder) + ", stage: " + n(verdictStageUnknown) + ")";
     }
+    if (!hasVerdict && !noVerdictWhy.empty() && coverageDiffering + colorDiffering + depthDiffering > 0)
+        verdict += "; no per-pixel verdict (" + noVerdictWhy + ")";
     if (hasRenderDefault)
         verdict += "; `turf render`'s default (the guard band) against it: " + n(renderDefaultDiffering) +
                    " pixels differ, " +

@@ -297,6 +297,21 @@ std::string tracePixel(const Frame& fr, int x, int yTop) {
     // reads its distance).
     const sh::GrassDepth z = steps.depth(d, f, in, p);
     printDepth(o, z, in, p);
+    if (fr.effects.fractionalCoverage) {
+        // Fractional coverage's passes (docs/design.md §1.4): which draws it.
+        sh::GrassParams second = p;
+        second.coveragePass = 2;
+        const sh::GrassDepth z2 = steps.depth(d, f, in, second);
+        if (z2.keep)
+            o("    fractional coverage: the ray reaches a share %.6f of its samples' coverage: pass 2 draws "
+              "it "
+              "at that alpha over what pass 1 drew behind (grass_additions.glsl coverageOver)\n",
+              double(z2.alpha));
+        else
+            o("    fractional coverage: %s\n",
+              z.keep ? "the ray reaches every sample: pass 1 draws it whole"
+                     : "neither pass draws it (no sample reached, or under half with none cut by the layer)");
+    }
 
     const sh::ViewFootprints vf = steps.footprints(d, f, lod, in, z, p);
     const sh::vec3 ycbcr = p.parallax != 0 ? printParallaxColour(o, steps, d, vf, in, p)

@@ -51,9 +51,10 @@ import json, sys
 j = json.load(open(sys.argv[1])); name, expect, bound = sys.argv[2], sys.argv[3], sys.argv[4]
 p, r, s = j["pipeline"], j["replay"], j["steps"]
 v = j.get("pipeline_verdict")
-if v is None:  # a supersampled frame: its passes are resolved, no pass is captured
+absent = j.get("pipeline_verdict_absent")
+if v is None:  # supersampled, or fractional coverage: no capture of its passes, and summary.json says which
     v = {"differing": p["color_differing"], "within_interpolation": 0, "within_stage_precision": 0, "outside": 0,
-         "ms": 0, "no_verdict": {"occluder": 0, "stage_without_verdict": 0, "supersampled": p["color_differing"]}}
+         "ms": 0, "no_verdict": {"occluder": 0, "stage_without_verdict": 0, "whole_frame": p["color_differing"]}}
 nv = v["no_verdict"]
 print(f'{name:18s} {r["pixels"]:8d} {r["differing"]:6d} {s["precision"]["outside_glsl"]:9d} '
       f'{v["differing"]:7d} {v["within_interpolation"]:7d} {v["within_stage_precision"]:7d} '
@@ -65,7 +66,12 @@ if j["renderer"] != "softpipe": bad.append(f'ran on {j["renderer"]}, not softpip
 if r["pixels"] < 1000: bad.append(f'only {r["pixels"]} grass fragments replayed')
 outside = s["precision"]["outside_glsl"]
 unjudged = sum(nv.values())
-if "supersampled" in nv: print(f'  ({unjudged} pixels without a verdict: supersampled, no pass captured)')
+if "whole_frame" in nv:
+    print(f'  ({unjudged} pixels without a verdict: {absent})')
+    # Only the two scenes built so: a frame of another scene without a
+    # verdict is a regression of the verdict.
+    if name not in ("parallax_samples", "lawn_fractional") or not absent:
+        bad.append(f'no per-pixel verdict ({absent})')
 elif unjudged > int(bound):
     bad.append(f'{unjudged} pixels without a verdict, more than the {bound} this scene allows: {nv}')
 if expect == "clean":
