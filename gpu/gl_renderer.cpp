@@ -307,10 +307,6 @@ GlRenderer::GlRenderer(const Frame& f, const std::vector<ReplayTexture>* given)
     m.grassDepthProgram = buildProgram(programStages(Program::Grass), "#define TURF_WRITES_DEPTH 1\n");
     m.lambertProgram = buildProgram(programStages(Program::Lambert));
     m.casterProgram = buildProgram(programStages(Program::ShadowCaster));
-    if (f.effects.fractionalCoverage) {
-        m.compositeProgram = buildProgram(programStages(Program::CoverageComposite));
-        glGenVertexArrays(1, &m.emptyVao);
-    }
     const std::vector<ReplayTexture> own = given ? std::vector<ReplayTexture>{} : grassTextures(f);
     for (const ReplayTexture& t : given ? *given : own) {
         // The replay's list and the unit list must agree, texture for texture.
@@ -389,7 +385,12 @@ GlImage GlRenderer::render(bool readBack, int windowWidth, int windowHeight) {
     const Frame& f = *m.frame;
     const int W = f.scene.camera.width, H = f.scene.camera.height;
     const bool fractional = f.effects.fractionalCoverage;
-    if (!m.target || m.targetW != W || m.targetH != H) {
+    if (fractional &&
+        !m.compositeProgram) {  // built on the first frame that needs it (the viewer toggles it)
+        m.compositeProgram = buildProgram(programStages(Program::CoverageComposite));
+        glGenVertexArrays(1, &m.emptyVao);
+    }
+    if (!m.target || m.targetW != W || m.targetH != H || bool(m.composite) != fractional) {
         m.target.reset();
         m.composite.reset();
         // With fractional coverage: pass 1 at attachment 0, pass 2 at 1,

@@ -94,6 +94,10 @@ void onKey(GLFWwindow* w, int key, int, int action, int) {
             // Parallax-corrected view interpolation (shaders/grass_additions.glsl viewFootprints).
             g.parallax ^= 1;
             break;
+        case GLFW_KEY_9:
+            // Fractional coverage where silhouettes cut (docs/design.md §1.4): two grass passes.
+            s.frame->effects.fractionalCoverage = !s.frame->effects.fractionalCoverage;
+            break;
         case GLFW_KEY_EQUAL:
             g.coefY = std::min(maxY, g.coefY + 4);
             break;
@@ -198,11 +202,14 @@ int runViewer(Frame& frame, const ViewerOptions& opt) {
             std::snprintf(
                 title, sizeof title,
                 "turf view - %.1f ms/frame - Y %d Cb %d Cr %d - [1] silhouettes %s [2] occlusion %s "
-                "[3] seams %s [4] chroma %s [5] lod %s [6] %s directions [7] shadows %s [8] parallax %s",
+                "[3] seams %s [4] chroma %s [5] lod %s [6] %s directions [7] shadows %s [8] parallax %s "
+                "[9] coverage %s",
                 avg, g.coefY, g.coefCb, g.coefCr, g.silhouettes ? "on" : "off", g.depthOffset ? "on" : "off",
                 g.seamBlending ? "on" : "off", g.chroma ? "on" : "off", g.lodPixelAngle > 0 ? "on" : "off",
-                g.nearestDirection ? "nearest" : "three", g.shadows ? "on" : "off",
-                g.parallax ? "on" : "off");
+                g.nearestDirection ? "nearest" : "three", g.shadows ? "on" : "off", g.parallax ? "on" : "off",
+                !g.silhouettes                     ? "uncut"
+                : frame.effects.fractionalCoverage ? "fractional"
+                                                   : "discard");
             glfwSetWindowTitle(w, title);
         }
         if (opt.frames > 0)

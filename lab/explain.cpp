@@ -464,7 +464,10 @@ void Walk::explainDepth(const Rendered& r) const {
         "grazing) or through the field's end (layerEnd: the terrain's edge ends the layer). Where less "
         "than half of the filtered samples are reached, the proxy's fragment is discarded (orange) and "
         "what lies behind shows: the crest's ragged edge against the sky, and the far end of a field "
-        "where its blades end, below the proxy's top. Flat ground inside the field never discards. "
+        "where its blades end, below the proxy's top. Flat ground inside the field never discards. With "
+        "fractional coverage (effects.coverage) such a fragment is not discarded but drawn in a second "
+        "pass at the share of its samples reached, over what lies behind (grass_additions.glsl "
+        "coverageOver). "
         "Everywhere else the fragment's "
         "depth moves back along the view ray by the depth-map distance (brighter: moved further).",
         img("silhouettes.png", "orange: discarded by the silhouette test", 480) +
