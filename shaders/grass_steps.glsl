@@ -84,8 +84,19 @@ GrassSteps grassSteps(GrassInputs inputs, GrassParams p, GrassTextures tex) {
     // The depth step first: its distance places parallax's footprints (the
     // coefficients and colour steps do not feed it, so the order changes no bit).
     GrassDepth z = grassDepth(d, f, inputs, p, tex.depthMaps);
-    ViewFootprints vf = viewFootprints(d, f, lod, inputs, z, p, tex.viewPoints);
     GrassSteps st;
+    // Fractional coverage's passes (grass.glsl grassDepth) each keep few of
+    // the fragments the other draws: where none of them is kept here, the
+    // colour is never seen (the paper's single pass keeps every step).
+    if (p.coveragePass != 0 && !anyLane(z.keep)) {
+        st.directions = d;
+        st.depth = z;
+        st.fragment.color = vec4(0.0f, 0.0f, 0.0f, 0.0f);
+        st.fragment.depth = z.depth;
+        st.fragment.keep = false;
+        return st;
+    }
+    ViewFootprints vf = viewFootprints(d, f, lod, inputs, z, p, tex.viewPoints);
     vec3 ycbcr;
     vec4 zero = vec4(0.0f, 0.0f, 0.0f, 0.0f);
     st.coefficients[0] = zero;

@@ -115,7 +115,7 @@ struct GrassInputs {
 
 // What it writes.
 struct GrassFragment {
-    vec4 color;   // linear RGB, alpha 1
+    vec4 color;   // linear RGB; alpha 1, or the reached share in fractional coverage's pass 2
     float depth;  // window depth to write
     bool keep;    // false: a silhouette, discard
 };
