@@ -263,10 +263,12 @@ struct GlRenderer::Impl {
         GrassUniforms second = u.grass;
         second.coveragePass = 2;
         glBindFramebuffer(GL_FRAMEBUFFER, into.fbo);
-        const float zero[4] = {0, 0, 0, 0};
-        glClearBufferfv(GL_COLOR, 1, zero);
+        // Draw buffer 0 is attachment 1 from here: the clear names the
+        // draw buffer, so it comes after (every pass starts from zero).
         const GLenum partialOnly[] = {GL_COLOR_ATTACHMENT1}, firstOnly[] = {GL_COLOR_ATTACHMENT0};
         glDrawBuffers(1, partialOnly);
+        const float zero[4] = {0, 0, 0, 0};
+        glClearBufferfv(GL_COLOR, 0, zero);
         const GLuint grass = second.depthOffset ? grassDepthProgram : grassProgram;
         setGrassUniforms(grass, second);
         glUseProgram(grass);
@@ -308,10 +310,18 @@ GlRenderer::GlRenderer(const Frame& f, const std::vector<ReplayTexture>* given)
     m.lambertProgram = buildProgram(programStages(Program::Lambert));
     m.casterProgram = buildProgram(programStages(Program::ShadowCaster));
     const std::vector<ReplayTexture> own = given ? std::vector<ReplayTexture>{} : grassTextures(f);
-    for (const ReplayTexture& t : given ? *given : own) {
-        // The replay's list and the unit list must agree, texture for texture.
-        if (t.sampler != kGrassTextures[m.textures.size()].uniform)
-            throw std::logic_error("grass textures out of TURF_GRASS_TEXTURES order: " + t.sampler);
+    const std::vector<ReplayTexture>& list = given ? *given : own;
+    // The replay's list (or a kit's) and the unit list must agree, texture
+    // for texture: its name, its target, and every one of them.
+    if (list.size() != std::size_t(kSamplerCount))
+        throw std::runtime_error("the grass needs " + std::to_string(kSamplerCount) +
+                                 " textures (TURF_GRASS_TEXTURES), not " + std::to_string(list.size()));
+    for (const ReplayTexture& t : list) {
+        const GrassTextureUnit& unit = kGrassTextures[m.textures.size()];
+        if (t.sampler != unit.uniform || t.spec.target != unit.target)
+            throw std::runtime_error("grass texture " + std::to_string(m.textures.size()) + " is " +
+                                     t.sampler + "; TURF_GRASS_TEXTURES has " + unit.uniform +
+                                     " there, of its target");
         m.textures.push_back(uploadTexture(t.spec));
     }
     const float one = 1.0f;

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <initializer_list>
 #include <iterator>
 
 #include "base/ulp.h"
@@ -262,7 +263,7 @@ void takeArray(const std::vector<std::uint8_t>& bytes, std::size_t& at, std::siz
 
 // A mesh of the pipeline (replay_kit_write.cpp writeMesh): every array of
 // the vertex count or empty, indices inside it.
-Mesh readKitMesh(const Fields& m, const fs::path& dir) {
+Mesh readKitMesh(const Fields& m, const fs::path& dir, std::initializer_list<const char*> needed) {
     const Fields a = m.at(m.get("arrays"), "arrays");
     const std::int64_t kMax = std::int64_t(1) << 24;
     const std::size_t n = std::size_t(a.integer("positions", 0, kMax));
@@ -273,6 +274,12 @@ Mesh readKitMesh(const Fields& m, const fs::path& dir) {
     for (int i = 0; i < 7; ++i) {
         counts[i] = std::size_t(a.integer(names[i], 0, kMax));
         if (counts[i] != 0 && counts[i] != n) a.fail(names[i], "must be 0 or the vertex count (positions)");
+        // What the renderer binds for this mesh's role must be there: an
+        // empty attribute buffer would be read past its end.
+        for (const char* want : needed)
+            if (std::string(want) == names[i] && counts[i] != n)
+                a.fail(names[i],
+                       "must hold the vertex count (" + std::to_string(n) + "): this mesh's draw reads it");
         bytes += counts[i] * sizes[i];
     }
     const std::size_t indices = std::size_t(m.integer("indices", 0, 3 * kMax));
@@ -318,8 +325,9 @@ void readKitPipeline(const Fields& p, const fs::path& dir, ReplayKit& kit) {
     f.shadow.casterCount = std::size_t(sh.integer("casters", 0, 1 << 20));
     if (f.effects.shadows && f.shadow.casterCount > 0 && f.shadow.size < 1)
         sh.fail("size", "must be at least 1 with casters");
-    f.geometry.proxy = readKitMesh(p.at(p.get("proxy"), "proxy"), dir);
-    f.geometry.soil = readKitMesh(p.at(p.get("soil"), "soil"), dir);
+    f.geometry.proxy =
+        readKitMesh(p.at(p.get("proxy"), "proxy"), dir, {"normals", "tangents", "uvs", "curvatures"});
+    f.geometry.soil = readKitMesh(p.at(p.get("soil"), "soil"), dir, {"normals"});
     try {
         f.grass = grassUniformsFrom(readUniformList(p, "grass_uniforms"));
     } catch (const std::invalid_argument& e) {
@@ -328,7 +336,9 @@ void readKitPipeline(const Fields& p, const fs::path& dir, ReplayKit& kit) {
     const nlohmann::json& occ = p.array("occluders");
     for (std::size_t i = 0; i < occ.size(); ++i) {
         const Fields o = p.at(occ[i], "occluders[" + std::to_string(i) + "]");
-        f.geometry.occluders.push_back(readKitMesh(o.at(o.get("mesh"), "mesh"), dir));
+        f.geometry.occluders.push_back(
+            readKitMesh(o.at(o.get("mesh"), "mesh"), dir,
+                        {"normals", "uvs", "soil_normals", "soil_tangents", "soil_heights"}));
         try {
             f.occluders.push_back(lambertUniformsFrom(readUniformList(o, "uniforms")));
         } catch (const std::invalid_argument& e) {
@@ -481,8 +491,11 @@ GpuPipeline readGpuPipeline(const fs::path& dir, const ReplayKit& kit) {
     g.capture.subpixelBits = int(f.integer("subpixel_bits", 0, 32));
     const std::size_t shadowFloats = std::size_t(f.integer("shadow_map_floats", 0, std::int64_t(1) << 28));
     const std::size_t n = std::size_t(kit.pipeline.shadow.size);
-    if (shadowFloats != 0 && shadowFloats != n * n)
-        f.fail("shadow_map_floats", "must be 0 or the kit's shadow size squared");
+    const bool drawn = kit.pipeline.effects.shadows && kit.pipeline.shadow.casterCount > 0;
+    if (shadowFloats != (drawn ? n * n : 0))
+        f.fail("shadow_map_floats",
+               drawn ? "must be the kit's shadow size squared (the GPU drew the shadow map)"
+                     : "must be 0 (the kit draws no shadow map)");
     const nlohmann::json& ms = f.get("milliseconds");
     g.render.milliseconds = ms.is_number() ? ms.get<double>() : 0.0;
     g.render.color = readVector<glm::vec4>(in / "render_color.f32", N, "the GPU's render");
@@ -534,6 +547,7 @@ std::string pipelineDifference(const Frame& a, const Frame& b) {
     if (a.scene.camera.width != b.scene.camera.width || a.scene.camera.height != b.scene.camera.height)
         return "width and height";
     if (std::memcmp(&a.background, &b.background, sizeof a.background)) return "background";
+    if (a.effects.fractionalCoverage != b.effects.fractionalCoverage) return "effects.coverage";
     if (a.effects.shadows != b.effects.shadows || a.shadow.size != b.shadow.size ||
         a.shadow.terrainCasts != b.shadow.terrainCasts || a.shadow.casterCount != b.shadow.casterCount ||
         std::memcmp(&a.shadow.viewProj, &b.shadow.viewProj, sizeof a.shadow.viewProj) ||

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 
 #include <tbb/parallel_for.h>
 
@@ -645,7 +646,14 @@ void addKitPipeline(ParityReport& r, const fs::path& kitDir, const gpu::ReplayKi
     }
     const fs::path sceneFile = kitDir / "pipeline" / "scene.json";
     const Frame frame = loadFrame(sceneFromJsonText(kit.sceneJson, sceneFile.string(), kit.sceneBase));
-    const std::string differs = gpu::pipelineDifference(frame, kit.pipeline);
+    std::string differs = gpu::pipelineDifference(frame, kit.pipeline);
+    // The BTF the GPU drew with is the kit's: the one here must be it, byte for byte.
+    const std::vector<gpu::ReplayTexture> here = gpu::grassTextures(frame),
+                                          there = gpu::pipelineTextures(kit);
+    for (std::size_t i = 0; differs.empty() && i < here.size(); ++i)
+        if (i >= there.size() || here[i].spec.bytes != there[i].spec.bytes ||
+            std::memcmp(here[i].spec.data, there[i].spec.data, here[i].spec.bytes) != 0)
+            differs = "the BTF's " + here[i].sampler;
     if (!differs.empty())
         throw InputError(sceneFile.string(), "pipeline",
                          "this turf prepares the scene into another frame than the kit's (" + differs +
@@ -696,7 +704,10 @@ ParityReport compareParityKit(const fs::path& kitDir, const fs::path& out) {
     fs::create_directories(out);
     // The whole frame the runner drew, judged pixel by pixel against the
     // oracle's frame, prepared here again from the kit's scene.
-    if (kit.hasPipeline) addKitPipeline(r, kitDir, kit, out);
+    if (kit.hasPipeline)
+        addKitPipeline(r, kitDir, kit, out);
+    else
+        r.noVerdictWhy = "the kit carries no whole frame (supersampled, or fractional coverage's two passes)";
     writeReplayHeatmap(out / "replay_ulp.png", W, H, heatmap);
     nlohmann::json j = r.toJson();
     j["kit"] = kit.about;

@@ -91,6 +91,15 @@ GrassSteps grassSteps(GrassInputs inputs, GrassParams p, GrassTextures tex) {
     if (p.coveragePass != 0 && !anyLane(z.keep)) {
         st.directions = d;
         st.depth = z;
+        st.coefficients[0] = vec4(0.0f, 0.0f, 0.0f, 0.0f);
+        st.coefficients[1] = vec4(0.0f, 0.0f, 0.0f, 0.0f);
+        st.coefficients[2] = vec4(0.0f, 0.0f, 0.0f, 0.0f);
+        st.ycbcr = vec3(0.0f, 0.0f, 0.0f);
+        st.sun.horizon = 0.0f;
+        st.sun.visibility = 0.0f;
+        st.sun.selfShadow = 0.0f;
+        st.sun.direct = 0.0f;
+        st.sun.sky = vec3(0.0f, 0.0f, 0.0f);
         st.fragment.color = vec4(0.0f, 0.0f, 0.0f, 0.0f);
         st.fragment.depth = z.depth;
         st.fragment.keep = false;

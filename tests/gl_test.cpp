@@ -246,6 +246,22 @@ TEST(Parity, SupersampledFrame) {
     expectParity(prepareFrame(s, loadAsset(s.grass.btf)), "supersampled");
 }
 
+// Fractional coverage's two passes per sample: every pass's partial target
+// starts from zero on GL too (a pass that kept the last one's partial
+// fragments composites them again), checked at 4 samples per pixel, where
+// each pixel's passes differ.
+TEST(Parity, SupersampledFractionalCoverage) {
+    NEED_GL();
+    Scene s;
+    test::loadFrame("lawn_fractional", &s);
+    s.camera.samples = 4;
+    s.camera.width /= 2;  // a quarter of the pixels: the passes are what is tested
+    s.camera.height /= 2;
+    const Frame f = prepareFrame(s, loadAsset(s.grass.btf));
+    ASSERT_TRUE(f.effects.fractionalCoverage);
+    expectParity(f, "supersampled fractional coverage");
+}
+
 // The guard-band oracle (what a GPU is compared with) against llvmpipe: the
 // pixels of triangles llvmpipe clips differ (their varyings are
 // interpolated at new vertices), and nothing else does.

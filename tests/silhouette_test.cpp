@@ -252,6 +252,10 @@ TEST(Silhouettes, FractionalCoverageChangesOnlyThePartialPixels) {
     raster::RenderOptions opt;
     opt.captureGrass = true;
     const auto a = raster::renderCpu(paper, opt), b = raster::renderCpu(fractional, opt);
+    // Pass 1 alone: what lies behind a partial fragment.
+    Frame firstPass = paper;
+    firstPass.grass.coveragePass = 1;
+    const auto behind = raster::renderCpu(firstPass);
     std::size_t changed = 0;
     for (std::size_t i = 0; i < a.fb.color.size(); ++i) {
         if (std::memcmp(&a.fb.color[i], &b.fb.color[i], sizeof(glm::vec4)) == 0) continue;
@@ -262,6 +266,10 @@ TEST(Silhouettes, FractionalCoverageChangesOnlyThePartialPixels) {
         u.coveragePass = 2;
         const sh::GrassFragment f = raster::shadeGrass(fractional, b.shadowMap, u, in);
         EXPECT_TRUE(f.keep && f.color.w > 0.0f && f.color.w < 1.0f) << i << " alpha " << f.color.w;
+        // ... and the pixel is its composite over pass 1's, to the bit.
+        const glm::vec4 p = behind.fb.color[i];
+        const sh::vec4 want = sh::coverageOver(f.color, sh::vec4(p.x, p.y, p.z, p.w));
+        EXPECT_EQ(0, std::memcmp(&want, &b.fb.color[i], sizeof(glm::vec4))) << i;
     }
     std::printf("fractional coverage changes %zu of %zu pixels\n", changed, a.fb.color.size());
     EXPECT_GT(changed, 20u);  // measured 56
