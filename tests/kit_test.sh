@@ -212,6 +212,17 @@ EOF
   sed -i 's/"width": *240/"width": 236/' "$out/rescened/pipeline/scene.json"
   grep -q '"width": *236' "$out/rescened/pipeline/scene.json" || fail "the scene has no width 240 to change"
   refuse "another scene" "prepares the scene into another frame than the kit's (width and height differs)" "$turf" parity --compare "$out/rescened"
+  # Another BTF than this turf's (one texel of the kit's mean changed, the
+  # GPU drew with it): the oracle here would judge another picture.
+  cp -r "$kit" "$out/rebaked"
+  python3 - "$out/rebaked/textures/04-u_textures.mean.bin" <<'EOF'
+import struct, sys
+with open(sys.argv[1], "r+b") as f:
+    v = struct.unpack("<f", f.read(4))[0]
+    f.seek(0)
+    f.write(struct.pack("<f", v + 0.25))
+EOF
+  refuse "another BTF" "(the BTF's u_textures.mean differs)" "$turf" parity --compare "$out/rebaked"
   refuse "not a kit" "kit.json: cannot be read" "$out/made/occ/turf-replay" "$out/elsewhere"
   refuse "compare before running" "gpu/run.json: missing" "$turf" parity --compare "$out/made/occ"
   mkdir -p "$out/precious" && echo keep >"$out/precious/notes.txt"
