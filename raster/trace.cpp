@@ -68,7 +68,7 @@ struct Steps {
     }
     sh::GrassDepth depth(const sh::GrassDirections& d, const sh::TexelFootprint& f, const sh::GrassInputs& in,
                          const sh::GrassParams& p) const {
-        return sh::grassDepth(d, f, in, p, t.depthSampler());
+        return sh::grassDepth(d, f, in, p, t.depthSampler(), t.views.pointSampler());
     }
     sh::ViewFootprints footprints(const sh::GrassDirections& d, const sh::TexelFootprint& f,
                                   const sh::PyramidLod& lod, const sh::GrassInputs& in,
@@ -95,7 +95,7 @@ double traceDepthDistance(const Frame& fr, const sh::GrassInputs& in) {
     const sh::GrassDirections d = steps.directions(in, fr.grass);
     const sh::PyramidLod lod = sh::pyramidLod(in.worldPos, in.viewLocal, fr.grass);
     const sh::GrassDepth z = steps.depth(d, sh::pyramidFootprint(in.uv, lod, fr.grass), in, fr.grass);
-    return z.coverage > 0 ? double(z.distanceSum) / double(z.coverage) : -1.0;
+    return z.reached > 0 ? double(z.distanceSum) / double(z.reached) : -1.0;
 }
 
 namespace {
@@ -147,13 +147,20 @@ void printDepth(Out& o, const sh::GrassDepth& z, const sh::GrassInputs& in, cons
           "the "
           "sentinel is reached\n");
     else
-        o("    the view ray leaves the layer after %.6g m, %s (grass.glsl %s): only samples before that are "
-          "reached\n",
-          double(z.exitDistance),
+        o("    the view ray leaves the layer after %.6g m, %s (grass.glsl %s)\n", double(z.exitDistance),
           curved >= 0 && curved <= z.exitDistance ? "the curved layer's top" : "the field's end",
           curved >= 0 && curved <= z.exitDistance ? "layerExit" : "layerEnd");
-    o("    coverage %.6f (weight of the reached samples), mean distance %.6f tile units\n",
-      double(z.coverage), z.coverage > 0 ? double(z.distanceSum / z.coverage) : -1.0);
+    if (z.reachDepth >= 0 && z.reachDepth < p.layerHeight)
+        o("    before that it gets %.4g m below the top, %.0f %% of the layer (grass.glsl reachDepth): a "
+          "sample "
+          "is reached\n    where its blade lies no deeper, and the share reached grows with the ray's longer "
+          "path (depthCoverage)\n",
+          double(z.reachDepth), 100.0 * double(z.reachDepth / p.layerHeight));
+    else if (z.exitDistance >= 0)
+        o("    before that it gets as deep as the soil (grass.glsl reachDepth): every sample is reached\n");
+    o("    coverage %.6f (the share of the weight its ray meets blades in), reached weight %.6f, mean "
+      "distance %.6f tile units\n",
+      double(z.coverage), double(z.reached), z.reached > 0 ? double(z.distanceSum / z.reached) : -1.0);
     o("    silhouette test %s: %s\n", p.silhouettes ? "on" : "off",
       z.keep ? "kept" : "discarded (coverage below 0.5)");
     o("    depth offset %s: window depth %.9g -> %.9g\n", p.depthOffset ? "on" : "off", double(in.fragCoordZ),

@@ -186,12 +186,22 @@ bool triangleMayExitLayer(const Mesh& proxy, std::size_t t, glm::vec3 eye, float
     return (1.0f - cosMin * cosMin) * g * g >= 1.0f - 1e-3f;
 }
 
-// The layer's end (layerEnd): a ray entering triangle t travels at most
-// maxOffset metres to a depth sample, so only a triangle within that of the
-// terrain's rectangle, horizontally, can see its ray leave through the end
-// wall. A margin of 1e-3 m covers float rounding in the shader.
-bool triangleMayReachLayerEnd(const Mesh& proxy, std::size_t t, glm::vec2 lo, glm::vec2 hi, float maxOffset) {
-    const float reach = maxOffset + 1e-3f;
+// The layer's end (layerEnd): a ray entering the top at angle theta from
+// the normal gets as deep as the soil after h / cos(theta), h tan(theta)
+// horizontally; where the end wall is farther than that it meets every
+// sample (reachDepth >= h, depthCoverage in shaders/grass.glsl). On a planar
+// triangle cos(theta) is least at a vertex (the eye's height over the plane
+// over the distance, which is convex), so the vertices bound it; 1 % and
+// 1e-3 m cover the interpolated normals and float rounding.
+bool triangleMayReachLayerEnd(const Mesh& proxy, std::size_t t, glm::vec3 eye, glm::vec2 lo, glm::vec2 hi,
+                              float h) {
+    float cosMin = 1.0f;
+    for (int c = 0; c < 3; ++c) {
+        const std::uint32_t v = proxy.indices[3 * t + c];
+        cosMin = std::min(cosMin, glm::dot(glm::normalize(eye - proxy.positions[v]), proxy.normals[v]));
+    }
+    if (!(cosMin > 1e-4f)) return true;  // seen edge-on or from below
+    const float reach = 1.01f * h * std::sqrt(std::max(0.0f, 1.0f - cosMin * cosMin)) / cosMin + 1e-3f;
     for (int c = 0; c < 3; ++c) {
         const glm::vec3 p = proxy.positions[proxy.indices[3 * t + c]];
         if (p.x - lo.x < reach || hi.x - p.x < reach || p.y - lo.y < reach || hi.y - p.y < reach) return true;
@@ -233,8 +243,9 @@ void PlanInputs::planSilhouettes(EffectPlan& p) const {
         glm::vec2 lo, hi;
         const bool bounded = terrainRectangle(scene.terrain, lo, hi);
         for (std::size_t t : inViewTriangles)
-            mayExit += triangleMayExitLayer(proxy, t, scene.camera.position, layerHeight) ||
-                       (bounded && triangleMayReachLayerEnd(proxy, t, lo, hi, btf.maxOffset));
+            mayExit +=
+                triangleMayExitLayer(proxy, t, scene.camera.position, layerHeight) ||
+                (bounded && triangleMayReachLayerEnd(proxy, t, scene.camera.position, lo, hi, layerHeight));
         p.silhouettes = inView > 0 && (mayExit > 0 || btf.emptyDepth > 0);
         std::string why;
         if (inView == 0)

@@ -56,8 +56,9 @@ EffectPlan planEffects(const Scene& scene, const SceneGeometry& geometry, float 
 // leave the layer (layerExit in shaders/grass.glsl)? Conservative: false
 // only where no point of the triangle can. Exposed for tests.
 bool triangleMayExitLayer(const Mesh& proxy, std::size_t t, glm::vec3 eye, float layerHeight);
-// ... or leave through the field's end wall (layerEnd), the terrain being a
-// graph over [lo, hi] and maxOffset the depth maps' farthest distance, metres?
-bool triangleMayReachLayerEnd(const Mesh& proxy, std::size_t t, glm::vec2 lo, glm::vec2 hi, float maxOffset);
+// ... or meet the field's end wall (layerEnd) before it gets as deep as the
+// soil, the terrain being a graph over [lo, hi] and the layer h metres deep?
+bool triangleMayReachLayerEnd(const Mesh& proxy, std::size_t t, glm::vec3 eye, glm::vec2 lo, glm::vec2 hi,
+                              float layerHeight);
 
 }  // namespace turf

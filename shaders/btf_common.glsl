@@ -94,6 +94,14 @@ vec2 paraboloidPoint(vec3 d) {
     return pick(finite, q, vec2(0.0f, 0.0f));
 }
 
+// The sampled direction of a direction set's point (the inverse of
+// paraboloidPoint).
+vec3 directionOfPoint(vec2 q) {
+    float r2 = q.x * q.x + q.y * q.y;
+    float k = 1.0f / (1.0f + r2);
+    return vec3(2.0f * q.x * k, 2.0f * q.y * k, (1.0f - r2) * k);
+}
+
 vec3 barycentric(vec2 p, vec2 a, vec2 b, vec2 c) {
     float den = (b.y - c.y) * (a.x - c.x) + (c.x - b.x) * (a.y - c.y);
     float w0 = ((b.y - c.y) * (p.x - c.x) + (c.x - b.x) * (p.y - c.y)) / den;

@@ -104,38 +104,99 @@ float layerEnd(float exit, vec3 worldPos, GrassParams p) {
     return pick(wall >= 3.0e38f, exit, pick(exit < 0.0f, wall, min(exit, wall)));
 }
 
+// How deep below the proxy's top the view ray gets before it leaves the
+// layer (docs/design.md §1.4), metres. Under the curved top (radius R + h)
+// the chord's depth at distance s is v.z s (1 - s / exit), deepest at
+// exit / 2 (the sagitta, v.z exit / 4); a field's end wall cuts the ray at
+// `end` (layerEnd's, the nearer of the two). Without a curved exit the depth
+// grows as v.z s: exact on flat ground, the least it reaches on concave.
+// -1: the ray never leaves, or an eye inside the layer over flat or concave
+// ground (v.z <= 0) looks along it, which keeps its grass as layerExit does.
+float reachDepth(float curvedExit, float end, vec3 viewLocal) {
+    float vz = normalize3(viewLocal).z;
+    bool curved = curvedExit > 0.0f;
+    float s = pick(curved, min(end, 0.5f * curvedExit), end);
+    float depth = pick(curved, vz * s * (1.0f - s / pick(curved, curvedExit, 1.0f)), vz * s);
+    bool inside = curvedExit < 0.0f && !(vz > 0.0f);
+    return pick(end < 0.0f || inside, -1.0f, max(depth, 0.0f));
+}
+
+// base^m for base in [0, 1] and m in [0, 127]: base^floor(m) by squaring,
+// then linear in m's fraction to the next integer power. Multiplications
+// alone, so both back ends round it alike (no exp2 or log2).
+float powerOfMiss(float base, float m) {
+    float n = floor(m);
+    float r = 1.0f;
+    float square = base;
+    float rest = n;
+    for (int i = 0; i < 7; ++i) {
+        float halved = floor(rest * 0.5f);
+        r = pick(rest - 2.0f * halved > 0.5f, r * square, r);
+        square = square * square;
+        rest = halved;
+    }
+    return r * (1.0f - (m - n) * (1.0f - base));
+}
+
 // Silhouettes and depth from the view-dependent depth map (§3.3), filtered
-// with the same view and texel weights as the colour. The one rule for the
-// depth samples: a sample is reached when it holds a distance (not the
-// sentinel -1) that the ray travels before it leaves the layer (`exitTiles`,
-// tile units; < 0: it never leaves). A flat-tile soil hit counts like a
-// blade: on a grazing ray the last view ring's soil hits say little of
-// where that ray meets a blade, and counting them as unreached was measured
-// worse against the truth (docs/design.md §1.4). Coverage is the weight of
-// the reached samples, the distance their weighted mean; a sample not
-// reached is never averaged into a distance. A pyramid texel holds the mean
-// distance of the samples under it that hold one, and their fraction: it
-// counts as reached by that mean, with that fraction's weight. Returns
-// (coverage, weighted distance sum, open coverage): the last is the
-// coverage had the layer no end, so the two are the same bits where the ray
-// reaches every sample that holds a distance.
-vec3 depthCoverage(TexelFootprint f, DirectionWeights vw, sampler3D depthMaps, float exitTiles) {
-    float coverage = 0.0f;
-    float dist = 0.0f;
-    float open = 0.0f;
+// with the same view and texel weights as the colour. A sample holds a
+// distance d (tile units) where its ray met a blade or the flat tile's soil,
+// or the sentinel -1; a pyramid texel holds the mean distance of the samples
+// under it that hold one, and their fraction, and counts as that mean with
+// that fraction's weight. `open` is the weight of the samples that hold a
+// distance: the coverage had the layer no end.
+//
+// Where the view ray leaves the layer (reachTiles >= 0, the deepest it gets
+// below the top, tile units) a sample is reached when the blade it met lies
+// no deeper than that: d cos(theta_s) < reach, theta_s its sampled view's
+// angle. The sampled ray went straight down to that depth; the view's ray
+// skims the same depths for longer, `along` (its horizontal path to the
+// exit, tile units) against the sample's reach tan(theta_s). Blades stand
+// upright, so the chance to meet one grows with the horizontal path: a
+// share q of the sampled rays reached becomes 1 - (1 - q)^m for the view's
+// ray, m = along / (reach tan(theta_s)), up to 64 (docs/design.md §1.4:
+// the grazing views past the last sampled ring, a crest's top). A ray that
+// gets as deep as the soil (reach >= the layer's height) or never leaves
+// reaches every sample that holds a distance, the coverage is `open` to
+// the bit. The distance is the weighted mean of the reached samples alone.
+struct DepthCoverage {
+    float coverage;     // the share of the weight the view's ray meets blades in
+    float reached;      // the weight of the reached samples
+    float distanceSum;  // their weighted distance sum
+    float open;         // the weight of the samples that hold a distance
+};
+
+DepthCoverage depthCoverage(TexelFootprint f, DirectionWeights vw, sampler3D depthMaps, sampler2D viewPoints,
+                            float reachTiles, float along, float layerTiles) {
+    DepthCoverage c;
+    c.coverage = 0.0f;
+    c.reached = 0.0f;
+    c.distanceSum = 0.0f;
+    c.open = 0.0f;
+    bool everything = reachTiles < 0.0f || reachTiles >= layerTiles;
     for (int b = 0; b < 3; ++b) {
+        vec3 sampled = directionOfPoint(pointAt(viewPoints, vw.ids[b]));
+        float openB = 0.0f;
+        float reachedB = 0.0f;
         for (int t = 0; anyLane(t < f.count); ++t) {
             float w = vw.w[b] * f.w[t];
             vec4 s = texelFetch(depthMaps, ivec3(f.texel[t].x, f.texel[t].y, vw.ids[b]), 0);
             float d = s.x;  // a level-0 texel: the distance and 1 (the same bits as w and w d)
             bool holds = t < f.count && d >= 0.0f;
-            bool reached = holds && (exitTiles < 0.0f || d < exitTiles);
-            coverage = pick(reached, coverage + w * s.y, coverage);
-            dist = pick(reached, dist + w * (s.y * d), dist);
-            open = pick(holds, open + w * s.y, open);
+            bool reached = holds && (everything || d * sampled.z < reachTiles);
+            c.reached = pick(reached, c.reached + w * s.y, c.reached);
+            c.distanceSum = pick(reached, c.distanceSum + w * (s.y * d), c.distanceSum);
+            c.open = pick(holds, c.open + w * s.y, c.open);
+            openB = pick(holds, openB + f.w[t] * s.y, openB);
+            reachedB = pick(reached, reachedB + f.w[t] * s.y, reachedB);
         }
+        float tanSampled = sqrt(sampled.x * sampled.x + sampled.y * sampled.y) / max(sampled.z, 0.01f);
+        float m = min(along / max(reachTiles * tanSampled, along / 64.0f), 64.0f);
+        float q = reachedB / pick(openB > 0.0f, openB, 1.0f);
+        c.coverage = c.coverage + vw.w[b] * (openB * (1.0f - powerOfMiss(1.0f - q, m)));
     }
-    return vec3(coverage, dist, open);
+    c.coverage = pick(everything, c.reached, c.coverage);
+    return c;
 }
 
 // Where the view ray meets the blades (§3.3): the fragment moved along the
@@ -165,18 +226,20 @@ float offsetDepth(vec3 point, vec2 coverageDist, float fragCoordZ, GrassParams p
 }
 
 // Step depth (§3.3): silhouette and depth from the depth maps, filtered with the
-// same view and texel weights. With silhouettes on, a sample is reached only
-// before the view ray leaves the layer (layerExit, layerEnd), and a fragment
-// where less than half the weight is reached is a silhouette (the paper's
-// discard, p.coveragePass 0); the depth offset moves the kept fragment back
-// by the filtered distance. Fractional coverage (docs/design.md §1.4) draws
-// the grass twice instead: pass 1 keeps the fragments whose ray reaches
-// every sample (coverage = open coverage), pass 2 the others that reach
-// some, with alpha the share reached, composited over pass 1's picture
-// (coverageOver, grass_additions.glsl).
+// same view and texel weights. With silhouettes on, the view ray's reach
+// below the top (layerExit, layerEnd, reachDepth) decides which samples it
+// meets and its coverage (depthCoverage), and a fragment covered less than
+// half is a silhouette (the paper's discard, p.coveragePass 0); the depth
+// offset moves the kept fragment back by the filtered distance. Fractional
+// coverage (docs/design.md §1.4) draws the grass twice instead: pass 1 keeps
+// the fragments whose ray meets every sample (coverage = open coverage),
+// pass 2 the others that meet some, with alpha the share met, composited
+// over pass 1's picture (coverageOver, grass_additions.glsl).
 struct GrassDepth {
     float exitDistance;  // layerExit or layerEnd, metres; -1: the ray never leaves (or silhouettes off)
-    float coverage;      // weight of the reached samples
+    float reachDepth;    // how deep below the top it gets before that, metres (reachDepth); -1: never leaves
+    float coverage;      // the share of the weight its ray meets blades in (depthCoverage)
+    float reached;       // the weight of the samples it reaches
     float distanceSum;   // their weighted distance sum, tile units
     bool keep;           // false: a silhouette, discarded (or not this pass's)
     float depth;         // window depth to write
@@ -185,20 +248,24 @@ struct GrassDepth {
 };
 
 GrassDepth grassDepth(GrassDirections d, TexelFootprint f, GrassInputs inputs, GrassParams p,
-                      sampler3D depthMaps) {
+                      sampler3D depthMaps, sampler2D viewPoints) {
     GrassDepth z;
-    z.exitDistance = p.silhouettes != 0
-                         ? layerEnd(layerExit(inputs.viewLocal, inputs.curvature, p.layerHeight), inputs.worldPos, p)
-                         : -1.0f;
-    float exitTiles = pick(z.exitDistance < 0.0f, -1.0f, z.exitDistance / p.tileSize);
-    vec3 c = depthCoverage(f, d.view, depthMaps, exitTiles);
-    vec2 cd = vec2(c.x, c.y);
-    z.coverage = c.x;
-    z.distanceSum = c.y;
-    bool paperKeep = p.silhouettes == 0 || c.x >= 0.5f;  // the paper's test
-    bool partial = p.silhouettes != 0 && c.x < c.z && c.x > 0.0f;
+    float curvedExit = p.silhouettes != 0 ? layerExit(inputs.viewLocal, inputs.curvature, p.layerHeight) : -1.0f;
+    z.exitDistance = p.silhouettes != 0 ? layerEnd(curvedExit, inputs.worldPos, p) : -1.0f;
+    z.reachDepth = reachDepth(curvedExit, z.exitDistance, inputs.viewLocal);
+    vec3 v = normalize3(inputs.viewLocal);
+    float along = sqrt(v.x * v.x + v.y * v.y) * z.exitDistance / p.tileSize;
+    float reachTiles = pick(z.reachDepth < 0.0f, -1.0f, z.reachDepth / p.tileSize);
+    DepthCoverage c =
+        depthCoverage(f, d.view, depthMaps, viewPoints, reachTiles, along, p.layerHeight / p.tileSize);
+    vec2 cd = vec2(c.reached, c.distanceSum);
+    z.coverage = c.coverage;
+    z.reached = c.reached;
+    z.distanceSum = c.distanceSum;
+    bool paperKeep = p.silhouettes == 0 || c.coverage >= 0.5f;  // the paper's test
+    bool partial = p.silhouettes != 0 && c.coverage < c.open && c.coverage > 0.0f;
     z.keep = pick(p.coveragePass == 1, paperKeep && !partial, pick(p.coveragePass == 2, partial, paperKeep));
-    z.alpha = pick(p.coveragePass == 2 && partial, c.x / pick(partial, c.z, 1.0f), 1.0f);
+    z.alpha = pick(p.coveragePass == 2 && partial, c.coverage / pick(partial, c.open, 1.0f), 1.0f);
     z.point = bladePoint(inputs.worldPos, inputs.viewLocal, cd, p);
     z.depth = offsetDepth(z.point, cd, inputs.fragCoordZ, p);
     return z;

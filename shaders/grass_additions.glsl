@@ -122,14 +122,6 @@ int lodCoefficients(GrassInputs inputs, GrassParams p) {
     return clamp(c, min(4, p.coefY), p.coefY);
 }
 
-// The sampled direction of a direction set's point (the inverse of
-// paraboloidPoint).
-vec3 directionOfPoint(vec2 q) {
-    float r2 = q.x * q.x + q.y * q.y;
-    float k = 1.0f / (1.0f + r2);
-    return vec3(2.0f * q.x * k, 2.0f * q.y * k, (1.0f - r2) * k);
-}
-
 // Parallax-corrected view interpolation (docs/design.md §1.4): the three
 // sampled views saw the blades from directions up to a ring apart, so the
 // same (u, v) in their images shows different blades, and blending them
@@ -154,10 +146,10 @@ ViewFootprints viewFootprints(GrassDirections d, TexelFootprint f, PyramidLod lo
         o.view[b] = f;
     }
     vec3 v = normalize3(inputs.viewLocal);
-    bool moves = z.coverage > 0.0f && v.z > 0.0f;
+    bool moves = z.reached > 0.0f && v.z > 0.0f;
     if (p.parallax == 0 || !anyLane(moves)) return o;
     float h = p.layerHeight / p.tileSize;  // tile units
-    float t = min(z.distanceSum / z.coverage, 0.999f * h / max(v.z, 0.001f));
+    float t = min(z.distanceSum / z.reached, 0.999f * h / max(v.z, 0.001f));
     float below = v.z * t;
     vec2 hit = vec2(inputs.uv.x - v.x * t, inputs.uv.y - v.y * t);
     for (int b = 0; b < 3; ++b) {

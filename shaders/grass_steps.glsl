@@ -37,7 +37,9 @@ struct GrassSteps {
     STEP(directions, light_id_1, float(s.directions.light.ids.y)) \
     STEP(directions, light_id_2, float(s.directions.light.ids.z)) \
     STEP(depth, exit_distance, s.depth.exitDistance)              \
+    STEP(depth, reach_depth, s.depth.reachDepth)                  \
     STEP(depth, coverage, s.depth.coverage)                       \
+    STEP(depth, reached, s.depth.reached)                         \
     STEP(depth, distance_sum, s.depth.distanceSum)                \
     STEP(depth, keep, float(s.depth.keep))                        \
     STEP(depth, depth, s.depth.depth)                             \
@@ -83,7 +85,7 @@ GrassSteps grassSteps(GrassInputs inputs, GrassParams p, GrassTextures tex) {
     TexelFootprint f = pyramidFootprint(inputs.uv, lod, p);
     // The depth step first: its distance places parallax's footprints (the
     // coefficients and colour steps do not feed it, so the order changes no bit).
-    GrassDepth z = grassDepth(d, f, inputs, p, tex.depthMaps);
+    GrassDepth z = grassDepth(d, f, inputs, p, tex.depthMaps, tex.viewPoints);
     GrassSteps st;
     // Fractional coverage's passes (grass.glsl grassDepth) each keep few of
     // the fragments the other draws: where none of them is kept here, the

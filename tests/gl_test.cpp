@@ -168,14 +168,17 @@ void expectParity(const Frame& f, const std::string& name) {
     EXPECT_EQ(r.stepFragments, r.replayPixels);
     EXPECT_EQ(r.stepMaxUlp.at("output"), 0u);  // replay's own
     if (r.renderer.find("llvmpipe") != std::string::npos) {
-        // On llvmpipe every step's value is the oracle's but one: the
-        // layer's exit distance, which the program that stores it computes
-        // up to a few ULP apart in ~0.1 % of fragments (docs/parity.md);
-        // its use, a threshold, changes no output.
+        // On llvmpipe every step's value is the oracle's but the layer's
+        // exit distance, which the program that stores it computes up to a
+        // few ULP apart in ~0.1 % of fragments (docs/parity.md), and the two
+        // the depth step computes from it (the reach below the top, the
+        // coverage); no output differs.
         const auto& names = raster::grassStepValues();
-        for (std::size_t k = 0; k < names.size(); ++k)
-            EXPECT_LE(r.stepValueMaxUlp[k], std::string(names[k].name) == "exit_distance" ? 8u : 0u)
-                << names[k].name;
+        for (std::size_t k = 0; k < names.size(); ++k) {
+            const std::string n = names[k].name;
+            const bool fromExit = n == "exit_distance" || n == "reach_depth" || n == "coverage";
+            EXPECT_LE(r.stepValueMaxUlp[k], fromExit ? 8u : 0u) << n;
+        }
         // ... and each of those differences is one GLSL allows
         // (raster/interval_grass.h), or without a verdict.
         EXPECT_EQ(r.stepOutsideGlsl, 0u);

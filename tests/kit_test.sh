@@ -95,7 +95,7 @@ assert d["differing"] > 0 and d["outside"] == 0 and d["no_verdict"] == 0, d
 s = j["steps"]
 assert 0 < s["fragments"] <= 4096 and s["stride"] >= 1, s
 assert s["first_divergence"]["output"] == 0 and s["max_ulp"]["output"] == 0, s
-assert set(s["max_ulp_by_value"]) <= {"exit_distance"}, s
+assert set(s["max_ulp_by_value"]) <= {"exit_distance", "reach_depth", "coverage"}, s
 p = s["precision"]
 diverging = s["fragments"] - s["first_divergence"]["none"]
 assert p["within_glsl"] + p["outside_glsl"] + p["no_verdict"] == diverging and p["outside_glsl"] == 0, s
@@ -189,9 +189,11 @@ EOF
   refuse "truncated texture" "05-u_textures.eigenY.bin (texture u_textures.eigenY): 1000 bytes; the kit says 65536" "$out/bad/turf-replay"
   [ ! -e "$out/bad/gpu" ] || fail "a refused kit got outputs"
   cp "$out/made/occ/textures/05-u_textures.eigenY.bin" "$out/bad/textures/"
-  sed -i 's/^ "version": 3$/ "version": 7/' "$out/bad/kit.json"
-  refuse "another version" "kit.json: version is not 3" "$out/bad/turf-replay"
-  sed -i 's/^ "version": 7$/ "version": 3/; 0,/"internal_format": "GL_RGBA32I"/s//"internal_format": "GL_RGBA9"/' "$out/bad/kit.json"
+  version=$(sed -n 's/^ "version": \([0-9]*\)$/\1/p' "$out/bad/kit.json")
+  [ -n "$version" ] || fail "kit.json has no version line"
+  sed -i 's/^ "version": '"$version"'$/ "version": 99/' "$out/bad/kit.json"
+  refuse "another version" "kit.json: version is not $version" "$out/bad/turf-replay"
+  sed -i 's/^ "version": 99$/ "version": '"$version"'/; 0,/"internal_format": "GL_RGBA32I"/s//"internal_format": "GL_RGBA9"/' "$out/bad/kit.json"
   refuse "unknown GL name" "textures[0].internal_format is \"GL_RGBA9\"" "$out/bad/turf-replay"
   cp "$out/made/occ/kit.json" "$out/bad/kit.json"
   truncate -s 1000 "$out/bad/pipeline/proxy.mesh"

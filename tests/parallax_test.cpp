@@ -51,8 +51,9 @@ TEST(Parallax, EachViewIsLookedUpWhereItSawThePoint) {
     const sh::GrassInputs in = inputsAt(glm::normalize(glm::vec3(0.5f, 0.2f, 0.8f)));
     const sh::GrassDirections d = directionsOf(f, in);
     sh::GrassDepth z{};
-    z.coverage = 0.8f;
-    z.distanceSum = 0.8f * 0.1f;  // 0.1 tile units along the ray
+    z.coverage = 0.3f;  // parallax reads the mean of the reached samples, not the coverage
+    z.reached = 0.8f;
+    z.distanceSum = 0.8f * 0.1f;  // 0.1 tile units along the ray (the mean of the reached samples)
     const sh::TexelFootprint own = sh::texelFootprint(in.uv, f.grass);
     const sh::PyramidLod level0{0, 0.0f};
     const sh::ViewFootprints vf =
@@ -81,7 +82,7 @@ TEST(Parallax, EachViewIsLookedUpWhereItSawThePoint) {
         if (off == 0)
             p.parallax = 0;
         else
-            none.coverage = 0.0f;
+            none.reached = 0.0f;
         const sh::ViewFootprints same =
             sh::viewFootprints(d, own, level0, in, none, p, f.btf.views.pointSampler());
         for (int b = 0; b < 3; ++b) {

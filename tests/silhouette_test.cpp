@@ -131,34 +131,65 @@ TEST(LayerExit, MatchesARayThroughTwoSpheres) {
     EXPECT_GE(sh::layerExit(sh::vec3(0.9999f, 0.0f, 0.01f), sh::vec3(1.0f, 0.0f, 0.0f), 0.06f), 0.0f);
 }
 
-// flat_top with silhouettes forced on is bit-identical to silhouettes off:
-// flat ground never discards (the old rule's false holes: 26,349 of 38,400
-// proxy fragments). The same on the grazing plane.
-TEST(Silhouettes, FlatGroundNeverDiscards) {
+// Whether a pixel of the silhouettes-off frame lies within `rows` rows
+// below the proxy's outline: a pixel that shows no grass in the column or
+// either neighbour, up to that many rows above.
+bool nearOutline(const raster::RenderOutput& off, const Frame& f, std::size_t i, int rows) {
+    const int W = f.scene.camera.width, H = f.scene.camera.height;
+    const int x = int(i % std::size_t(W)), y = int(i / std::size_t(W));  // GL rows, bottom first
+    for (int dy = 1; dy <= rows; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+            const int xx = x + dx, yy = y + dy;
+            if (xx < 0 || xx >= W || yy >= H) continue;
+            if (off.coverage.draw[std::size_t(yy) * std::size_t(W) + std::size_t(xx)] !=
+                raster::grassDrawIndex(f))
+                return true;
+        }
+    return false;
+}
+
+// On flat ground the ray never leaves through the top (layerExit -1): with
+// silhouettes forced on the picture changes only where the ray meets the
+// field's end wall before it gets as deep as the soil (layerEnd,
+// reachDepth), which is the far edge, within a few rows of the outline.
+// flat_top, whose end is out of view, is bit-identical (the old rule's
+// false holes: 26,349 of 38,400 proxy fragments).
+TEST(Silhouettes, FlatGroundDiscardsOnlyAtTheFieldsEnd) {
     for (const char* name : {"flat_top", "grazing", "walking_height"}) {
         Frame on = test::loadFrame(name), off = on;
         on.grass.silhouettes = 1;
         off.grass.silhouettes = 0;
-        auto a = raster::renderCpu(on), b = raster::renderCpu(off);
-        if (!test::sameBits(a.fb.color, b.fb.color))
-            ADD_FAILURE() << name << ": silhouettes on changed the picture; images in "
-                          << test::writeFailureImages("silhouettes", name, raster::toImage(a.fb),
-                                                      raster::toImage(b.fb));
-        EXPECT_TRUE(test::sameBits(a.fb.depth, b.fb.depth)) << name;
-        EXPECT_EQ(a.grassFragments, b.grassFragments) << name;
+        raster::RenderOptions opt;
+        opt.captureGrass = true;
+        opt.coverage = true;
+        auto a = raster::renderCpu(on), b = raster::renderCpu(off, opt);
+        std::size_t changed = 0;
+        for (std::size_t i = 0; i < a.fb.color.size(); ++i) {
+            if (std::memcmp(&a.fb.color[i], &b.fb.color[i], sizeof(glm::vec4)) == 0) continue;
+            ++changed;
+            ASSERT_EQ(b.coverage.draw[i], raster::grassDrawIndex(off)) << name;
+            const sh::GrassInputs in = raster::capturedInputs(b.fb, i);
+            const float exit = sh::layerExit(in.viewLocal, in.curvature, on.grass.layerHeight);
+            const float end = sh::layerEnd(exit, in.worldPos, on.grass);
+            EXPECT_EQ(exit, -1.0f) << name << " " << i;
+            EXPECT_GE(end, 0.0f) << name << " " << i << ": the ray meets the field's end";
+            EXPECT_LT(sh::reachDepth(exit, end, in.viewLocal), on.grass.layerHeight) << name << " " << i;
+            EXPECT_TRUE(nearOutline(b, off, i, 3)) << name << " " << i << ": at the far edge";
+        }
+        std::printf("%s: silhouettes change %zu pixels, all at the field's end\n", name, changed);
+        if (std::string(name) == "flat_top") {
+            EXPECT_EQ(changed, 0u);
+            EXPECT_TRUE(test::sameBits(a.fb.depth, b.fb.depth));
+            EXPECT_EQ(a.grassFragments, b.grassFragments);
+        }
     }
 }
 
-// The depth maps' farthest distance in metres (BtfTraits::maxOffset).
-float maxOffset(const Frame& f) {
-    float m = 0;
-    for (std::size_t i = 0; i < f.btf.depth.size(); i += 2) m = std::max(m, f.btf.depth[i]);
-    return m * f.scene.grass.tileSize;
-}
-
 // On hills the rule discards, and only fragments whose ray leaves the
-// layer: every pixel that silhouettes change had layerExit >= 0, and its
-// triangle was one auto keeps the test for.
+// layer: every pixel that silhouettes change had layerEnd >= 0, its ray
+// got less deep than the soil before it left, it lies within a few rows of
+// the proxy's outline (the crest or the field's end), and its triangle was
+// one auto keeps the test for.
 TEST(Silhouettes, HillsDiscardOnlyWhereTheRayLeavesTheLayer) {
     for (const char* name : {"crest", "hillside_low_sun"}) {
         Frame on = test::loadFrame(name), off = on;
@@ -175,22 +206,24 @@ TEST(Silhouettes, HillsDiscardOnlyWhereTheRayLeavesTheLayer) {
             ASSERT_EQ(b.coverage.draw[i], raster::grassDrawIndex(off)) << name;
             sh::GrassInputs in = raster::capturedInputs(b.fb, i);
             const float exit = sh::layerExit(in.viewLocal, in.curvature, on.grass.layerHeight);
-            EXPECT_GE(sh::layerEnd(exit, in.worldPos, on.grass), 0.0f) << name << " " << i;
+            const float end = sh::layerEnd(exit, in.worldPos, on.grass);
+            EXPECT_GE(end, 0.0f) << name << " " << i;
+            EXPECT_LT(sh::reachDepth(exit, end, in.viewLocal), on.grass.layerHeight) << name << " " << i;
+            EXPECT_TRUE(nearOutline(b, off, i, 3)) << name << " " << i << ": at the outline";
             const std::size_t t = std::size_t(b.coverage.source[i]);
             glm::vec2 lo, hi;
             ASSERT_TRUE(terrainRectangle(on.scene.terrain, lo, hi));
             EXPECT_TRUE(
                 triangleMayExitLayer(on.geometry.proxy, t, on.scene.camera.position, on.layerHeight) ||
-                triangleMayReachLayerEnd(on.geometry.proxy, t, lo, hi, maxOffset(on)))
+                triangleMayReachLayerEnd(on.geometry.proxy, t, on.scene.camera.position, lo, hi,
+                                         on.layerHeight))
                 << name << " " << i;
             atCrest += exit >= 0.0f;
         }
-        // Measured: crest 5, hillside_low_sun 4 of 38,400 pixels at the crest
-        // (the ray leaves the curved layer); a band of 3 to 12 holds them and
-        // fails a rule that discards along a whole row. The rest are at the
-        // field's end (layerEnd).
-        EXPECT_GE(atCrest, 3u) << name << " has a silhouette";
-        EXPECT_LE(atCrest, 12u) << name << ": only at the crest";
+        // Measured: the crest's top row, 133 (crest) and 93
+        // (hillside_low_sun) of 38,400 pixels where the ray leaves the
+        // curved layer; the rest at the field's end (layerEnd).
+        EXPECT_GE(atCrest, 40u) << name << " has a silhouette along its crest";
         std::printf("%s: silhouettes change %zu pixels, %zu where the ray leaves the curved layer\n", name,
                     changed, atCrest);
     }
@@ -237,6 +270,40 @@ TEST(Silhouettes, TheFieldEndsWhereTheTerrainDoes) {
     std::printf("fractional coverage: band RMSE %.4f, interior %.4f\n", soft.bandRmse, soft.interiorRmse);
     EXPECT_LT(soft.bandRmse, 0.95 * withEnd.bandRmse);
     EXPECT_EQ(soft.interiorRmse, withEnd.interiorRmse);
+}
+
+// A crest against the sky (reachDepth): the grazing ray dips a centimetre
+// into the layer, so it meets only the tallest blades, and the edge lands
+// where the truth's blades end instead of at the proxy's top. Measured
+// against this 16-path truth: fractional coverage's edge -0.095 px from the
+// truth's, band RMSE 0.132; the paper's discard at half -0.24 px, 0.152.
+// The ray's reach taken 4x as deep: +0.16 px (against 32 paths the rule
+// that compared path lengths gave +0.35 px).
+TEST(Silhouettes, TheCrestStandsWhereTheBladesEnd) {
+    Scene s;
+    Frame paper = test::loadFrame("crest", &s);
+    ASSERT_TRUE(paper.effects.silhouettes);
+    paper.effects.fractionalCoverage = false;
+    Frame fractional = paper;
+    fractional.effects.fractionalCoverage = true;
+    TruthOptions t;
+    t.samplesPerPixel = 16;
+    t.progress = false;
+    const FloatImage truth =
+        renderGroundTruth(paper, bakeConfigFromJson(loadAsset(s.grass.btf).bake, "asset", BakeConfig{}), t);
+    const std::vector<float> truthCoverage = coverageOf(truth, "truth");
+    auto edges = [&](const Frame& f) {
+        const FloatImage img = raster::toImage(raster::renderCpu(f).fb);
+        return compareEdgeBand(img, coverageOf(img, "render"), truth, truthCoverage);
+    };
+    const EdgeBandError a = edges(paper), b = edges(fractional);
+    std::printf("crest against the truth: discard %+.3f px, band RMSE %.4f; fractional %+.3f px, %.4f\n",
+                a.signedPositionError, a.bandRmse, b.signedPositionError, b.bandRmse);
+    EXPECT_LT(std::abs(a.signedPositionError), 0.3);
+    EXPECT_LT(std::abs(b.signedPositionError), 0.15);
+    EXPECT_LT(b.bandRmse, 0.14);
+    EXPECT_LT(b.bandRmse, 0.9 * a.bandRmse);
+    EXPECT_EQ(a.interiorRmse, b.interiorRmse);
 }
 
 // Fractional coverage's two passes change only pixels a partial fragment
