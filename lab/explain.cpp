@@ -458,11 +458,13 @@ void Walk::explainDepth(const Rendered& r) const {
     save(dir, "depth_offset.png", offs);
     page.section(
         "The depth step: silhouettes and the depth offset", "§3.3",
-        "shaders/grass.glsl layerExit, layerEnd, depthCoverage, offsetDepth",
-        "A depth-map sample is reached when the view ray travels that far before it leaves the blade "
-        "layer: through the curved layer's top (grass.glsl layerExit: only past a convex crest, seen "
-        "grazing) or through the field's end (layerEnd: the terrain's edge ends the layer). Where less "
-        "than half of the filtered samples are reached, the proxy's fragment is discarded (orange) and "
+        "shaders/grass.glsl layerExit, layerEnd, reachDepth, depthCoverage, offsetDepth",
+        "A view ray may leave the blade layer: through the curved layer's top (grass.glsl layerExit: "
+        "only past a convex crest, seen grazing) or through the field's end (layerEnd: the terrain's "
+        "edge ends the layer). Before it leaves it gets only so deep below the top (reachDepth), and a "
+        "depth-map sample is reached when the blade it met lies no deeper; a ray that skims the top "
+        "for longer than the sampled one meets more, so the share reached grows with its path "
+        "(depthCoverage). Where the coverage is under half, the proxy's fragment is discarded (orange) and "
         "what lies behind shows: the crest's ragged edge against the sky, and the far end of a field "
         "where its blades end, below the proxy's top. Flat ground inside the field never discards. With "
         "fractional coverage (effects.coverage) such a fragment is not discarded but drawn in a second "

@@ -261,6 +261,36 @@ void printSun(Out& o, const sh::GrassSun& sun, sh::vec3 ycbcr, const sh::GrassPa
     }
 }
 
+// A sky pixel of a frame with silhouettes on: the grass fragment the frame
+// would show there with silhouettes off, and the depth step that cut it.
+void traceCutFragment(Out& o, const Frame& fr, std::size_t pix) {
+    Frame open = fr;
+    open.grass.silhouettes = 0;
+    open.effects.fractionalCoverage = false;
+    RenderOptions opt;
+    opt.captureGrass = true;
+    opt.coverage = true;
+    const RenderOutput r = renderCpu(open, opt);
+    if (r.coverage.draw[pix] != grassDrawIndex(open)) {
+        o("  nothing was drawn here: no proxy triangle covers the pixel's centre.\n");
+        return;
+    }
+    DenormalsFlushed denormals;
+    const sh::GrassInputs in = capturedInputs(r.fb, pix);
+    const sh::GrassParams& p = fr.grass;
+    const Steps steps{fr.btf};
+    o("  the grass was a silhouette: the nearest proxy fragment here, cut by the depth step:\n\n");
+    printInputs(o, in);
+    const sh::GrassDirections d = steps.directions(in, p);
+    printDirections(o, d, p, fr);
+    const sh::PyramidLod lod = sh::pyramidLod(in.worldPos, in.viewLocal, p);
+    const sh::TexelFootprint f = sh::pyramidFootprint(in.uv, lod, p);
+    printFootprint(o, lod, f, p);
+    printDepth(o, steps.depth(d, f, in, p), in, p);
+    if (fr.effects.fractionalCoverage)
+        o("    fractional coverage: no sample reached, so neither pass draws it\n");
+}
+
 }  // namespace
 
 std::string tracePixel(const Frame& fr, int x, int yTop) {
@@ -281,6 +311,7 @@ std::string tracePixel(const Frame& fr, int x, int yTop) {
                                       : "an occluder (Lambert)";
         o("  this pixel shows %s; no grass fragment survived here.\n", what);
         o("  value written: (%.7g, %.7g, %.7g)\n", double(written.x), double(written.y), double(written.z));
+        if (drawId < 0 && fr.grass.silhouettes != 0) traceCutFragment(o, fr, pix);
         return o.text;
     }
 

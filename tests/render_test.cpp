@@ -106,6 +106,32 @@ TEST(Trace, EndsInTheValueRenderWrote) {
     }
 }
 
+// A sky pixel where the grass was cut as a silhouette: trace shows the
+// fragment silhouettes off would draw and the depth step that discarded it;
+// a sky pixel no proxy covers says so.
+TEST(Trace, ShowsTheFragmentASilhouetteCut) {
+    Frame on = test::loadFrame("crest");
+    ASSERT_EQ(on.grass.silhouettes, 1);
+    Frame off = on;
+    off.grass.silhouettes = 0;
+    raster::RenderOptions opt;
+    opt.coverage = true;
+    const auto a = raster::renderCpu(on, opt), b = raster::renderCpu(off, opt);
+    const int W = on.scene.camera.width, H = on.scene.camera.height;
+    int cut = 0;
+    for (std::size_t i = 0; i < a.coverage.draw.size() && cut < 3; ++i) {
+        if (a.coverage.draw[i] >= 0 || b.coverage.draw[i] != raster::grassDrawIndex(off)) continue;
+        const int x = int(i % std::size_t(W)), yTop = H - 1 - int(i / std::size_t(W));
+        const std::string t = raster::tracePixel(on, x, yTop);
+        EXPECT_NE(t.find("the grass was a silhouette"), std::string::npos) << x << "," << yTop << "\n" << t;
+        EXPECT_NE(t.find("discarded (coverage below 0.5)"), std::string::npos) << x << "," << yTop << "\n"
+                                                                               << t;
+        ++cut;
+    }
+    EXPECT_EQ(cut, 3) << "crest has cut pixels";
+    EXPECT_NE(raster::tracePixel(on, 120, 2).find("no proxy triangle covers"), std::string::npos);
+}
+
 // The depth offset against a hand computation in double: the fragment moves
 // along the view ray by the depth-map distance (clamped to the layer) and is
 // projected with the camera's matrix (docs/design.md §2).
