@@ -150,6 +150,15 @@ void printDepth(Out& o, const sh::GrassDepth& z, const sh::GrassInputs& in, cons
         o("    the view ray leaves the layer after %.6g m, %s (grass.glsl %s)\n", double(z.exitDistance),
           curved >= 0 && curved <= z.exitDistance ? "the curved layer's top" : "the field's end",
           curved >= 0 && curved <= z.exitDistance ? "layerExit" : "layerEnd");
+    if (z.entryDistance >= 3e38f)
+        o("    the fragment lies on the proxy's apron, outside the field, and its ray never enters it "
+          "(grass.glsl "
+          "layerEntry): nothing is reached\n");
+    else if (z.entryDistance > 0)
+        o("    the fragment lies on the proxy's apron, outside the field: its ray enters through the side "
+          "wall "
+          "after %.6g m (grass.glsl layerEntry); the samples met before lie outside\n",
+          double(z.entryDistance));
     if (z.reachDepth >= 0 && z.reachDepth < p.layerHeight)
         o("    before that it gets %.4g m below the top, %.0f %% of the layer (grass.glsl reachDepth): a "
           "sample "

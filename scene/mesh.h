@@ -42,6 +42,13 @@ bool terrainRectangle(const Terrain& t, glm::vec2& lo, glm::vec2& hi);
 // (per edge ij, (n_i - n_j) . (p_i - p_j) / |p_i - p_j|^2 along the edge,
 // fitted by least squares in (T, B)); needs normals and tangents.
 std::vector<glm::vec3> curvaturesFromNormals(const Mesh& m);
+// The proxy of a plane or hills with an apron `width` metres wide around
+// its rectangle (docs/design.md §1.4, the field's walls): a view ray that
+// enters the layer through a side wall came through the proxy's plane
+// outside the field, so the proxy reaches out that far and the depth step
+// (layerEntry in shaders/grass.glsl) keeps only what lies inside. A mesh
+// terrain gets none.
+Mesh withApron(const Mesh& proxy, const Terrain& t, float tileSize, float width);
 // The same surface lifted by `height` along its normals: the grass proxy
 // (it keeps the soil's curvatures).
 Mesh liftAlongNormals(const Mesh& m, float height);

@@ -187,6 +187,61 @@ Mesh buildTerrain(const Terrain& t, float tileSize) {
     return m;
 }
 
+Mesh withApron(const Mesh& proxy, const Terrain& t, float tileSize, float width) {
+    Mesh out = proxy;
+    if (t.kind == "mesh" || !(width > 0)) return out;
+    const int nx = t.resolution[0], ny = t.resolution[1];
+    auto at = [&](int i, int j) { return std::uint32_t(j * (nx + 1) + i); };
+    // A copy of vertex v moved `width` outward horizontally, along the
+    // surface's tangent plane (a plane: in it), keeping its frame and
+    // curvature; tile coordinates continue.
+    auto moved = [&](std::uint32_t v, glm::vec2 outward) {
+        const glm::vec3 n = proxy.normals[v], o(outward, 0.0f);
+        glm::vec3 d = o - n * glm::dot(n, o);
+        const float horizontal = glm::length(glm::vec2(d));
+        d *= width / horizontal;
+        const glm::vec3 q = proxy.positions[v] + d;
+        out.positions.push_back(q);
+        out.normals.push_back(n);
+        out.tangents.push_back(proxy.tangents[v]);
+        out.uvs.push_back({q.x / tileSize, q.y / tileSize});
+        out.curvatures.push_back(proxy.curvatures[v]);
+        return std::uint32_t(out.positions.size() - 1);
+    };
+    // One side: the boundary vertices in order and their copies, a quad per
+    // edge, wound as the grid's (counter-clockwise seen from above).
+    auto side = [&](std::vector<std::uint32_t> edge, glm::vec2 outward, bool flip) {
+        std::vector<std::uint32_t> far;
+        for (std::uint32_t v : edge) far.push_back(moved(v, outward));
+        for (std::size_t k = 0; k + 1 < edge.size(); ++k) {
+            std::uint32_t a = edge[k], b = edge[k + 1], c = far[k], d = far[k + 1];
+            if (flip) std::swap(a, c), std::swap(b, d);
+            out.indices.insert(out.indices.end(), {a, c, d, a, d, b});
+        }
+        return far;
+    };
+    std::vector<std::uint32_t> south, north, west, east;
+    for (int i = 0; i <= nx; ++i) south.push_back(at(i, 0)), north.push_back(at(i, ny));
+    for (int j = 0; j <= ny; ++j) west.push_back(at(0, j)), east.push_back(at(nx, j));
+    const auto s = side(south, {0, -1}, false), n = side(north, {0, 1}, true);
+    const auto w = side(west, {-1, 0}, true), e = side(east, {1, 0}, false);
+    // The corners: the corner vertex, its two side copies and a diagonal copy.
+    auto corner = [&](std::uint32_t v, std::uint32_t a, std::uint32_t b, glm::vec2 diagonal, bool flip) {
+        const std::uint32_t d = moved(v, diagonal);
+        const float f = glm::length(glm::vec2(out.positions[d]) - glm::vec2(proxy.positions[v]));
+        out.positions[d] =
+            proxy.positions[v] + (out.positions[d] - proxy.positions[v]) * (1.41421356f * width / f);
+        out.uvs[d] = {out.positions[d].x / tileSize, out.positions[d].y / tileSize};
+        if (flip) std::swap(a, b);
+        out.indices.insert(out.indices.end(), {v, a, d, v, d, b});
+    };
+    corner(at(0, 0), w.front(), s.front(), {-1, -1}, false);
+    corner(at(nx, 0), s.back(), e.front(), {1, -1}, false);
+    corner(at(nx, ny), e.back(), n.back(), {1, 1}, false);
+    corner(at(0, ny), n.front(), w.back(), {-1, 1}, false);
+    return out;
+}
+
 Mesh liftAlongNormals(const Mesh& m, float height) {
     Mesh out = m;
     for (std::size_t v = 0; v < out.positions.size(); ++v) out.positions[v] += out.normals[v] * height;

@@ -104,6 +104,34 @@ float layerEnd(float exit, vec3 worldPos, GrassParams p) {
     return pick(wall >= 3.0e38f, exit, pick(exit < 0.0f, wall, min(exit, wall)));
 }
 
+// The field's walls from outside (docs/design.md §1.4): a fragment of the
+// proxy's apron, outside the rectangle, belongs to a view ray that enters the
+// layer through a side wall. Returns the distance along the ray to that
+// wall (metres): 0 for a fragment inside the rectangle (the same bits
+// everywhere there), 3e38 where the ray never enters.
+float layerEntry(vec3 worldPos, GrassParams p) {
+    if (p.layerBounded == 0) return 0.0f;
+    vec3 ray = normalize3(worldPos - p.eye);
+    bool belowX = worldPos.x < p.layerMin.x, aboveX = worldPos.x > p.layerMax.x;
+    bool belowY = worldPos.y < p.layerMin.y, aboveY = worldPos.y > p.layerMax.y;
+    bool outside = belowX || aboveX || belowY || aboveY;
+    if (!anyLane(outside)) return 0.0f;
+    float wallX = pick(belowX, p.layerMin.x, p.layerMax.x);
+    float wallY = pick(belowY, p.layerMin.y, p.layerMax.y);
+    // Per axis: the entry through that axis's wall where the fragment lies
+    // beyond it (the ray must head back), else 0.
+    bool headsX = pick(belowX, ray.x > 0.0f, ray.x < 0.0f), headsY = pick(belowY, ray.y > 0.0f, ray.y < 0.0f);
+    float tx = pick(belowX || aboveX, pick(headsX, (wallX - worldPos.x) / pick(headsX, ray.x, 1.0f), 3.0e38f), 0.0f);
+    float ty = pick(belowY || aboveY, pick(headsY, (wallY - worldPos.y) / pick(headsY, ray.y, 1.0f), 3.0e38f), 0.0f);
+    float t = max(tx, ty);
+    // Inside on the other axis there, else it passes the field by.
+    vec3 q = worldPos + ray * pick(t < 3.0e38f, t, 0.0f);
+    float margin = 1.0e-4f;
+    bool within = q.x >= p.layerMin.x - margin && q.x <= p.layerMax.x + margin && q.y >= p.layerMin.y - margin &&
+                  q.y <= p.layerMax.y + margin;
+    return pick(!outside, 0.0f, pick(t < 3.0e38f && within, t, 3.0e38f));
+}
+
 // How deep below the proxy's top the view ray gets before it leaves the
 // layer (docs/design.md §1.4), metres. Under the curved top (radius R + h)
 // the chord's depth at distance s is v.z s (1 - s / exit), deepest at
@@ -167,32 +195,36 @@ struct DepthCoverage {
 };
 
 DepthCoverage depthCoverage(TexelFootprint f, DirectionWeights vw, sampler3D depthMaps, sampler2D viewPoints,
-                            float reachTiles, float along, float layerTiles) {
+                            float entryTiles, float reachTiles, float along, float layerTiles) {
     DepthCoverage c;
     c.coverage = 0.0f;
     c.reached = 0.0f;
     c.distanceSum = 0.0f;
     c.open = 0.0f;
-    bool everything = reachTiles < 0.0f || reachTiles >= layerTiles;
+    bool everything = (reachTiles < 0.0f || reachTiles >= layerTiles) && !(entryTiles > 0.0f);
     for (int b = 0; b < 3; ++b) {
         vec3 sampled = directionOfPoint(pointAt(viewPoints, vw.ids[b]));
         float openB = 0.0f;
+        float insideB = 0.0f;
         float reachedB = 0.0f;
         for (int t = 0; anyLane(t < f.count); ++t) {
             float w = vw.w[b] * f.w[t];
             vec4 s = texelFetch(depthMaps, ivec3(f.texel[t].x, f.texel[t].y, vw.ids[b]), 0);
             float d = s.x;  // a level-0 texel: the distance and 1 (the same bits as w and w d)
             bool holds = t < f.count && d >= 0.0f;
-            bool reached = holds && (everything || d * sampled.z < reachTiles);
+            bool inside = holds && !(d * sampled.z < entryTiles);  // its blade lies inside the field
+            bool reached = inside && (everything || d * sampled.z < reachTiles);
             c.reached = pick(reached, c.reached + w * s.y, c.reached);
             c.distanceSum = pick(reached, c.distanceSum + w * (s.y * d), c.distanceSum);
             c.open = pick(holds, c.open + w * s.y, c.open);
             openB = pick(holds, openB + f.w[t] * s.y, openB);
+            insideB = pick(inside, insideB + f.w[t] * s.y, insideB);
             reachedB = pick(reached, reachedB + f.w[t] * s.y, reachedB);
         }
         float tanSampled = sqrt(sampled.x * sampled.x + sampled.y * sampled.y) / max(sampled.z, 0.01f);
-        float m = min(along / max(reachTiles * tanSampled, along / 64.0f), 64.0f);
-        float q = reachedB / pick(openB > 0.0f, openB, 1.0f);
+        float depthRange = reachTiles - entryTiles;
+        float m = min(along / max(depthRange * tanSampled, along / 64.0f), 64.0f);
+        float q = reachedB / pick(insideB > 0.0f, insideB, 1.0f);
         c.coverage = c.coverage + vw.w[b] * (openB * (1.0f - powerOfMiss(1.0f - q, m)));
     }
     c.coverage = pick(everything, c.reached, c.coverage);
@@ -238,6 +270,7 @@ float offsetDepth(vec3 point, vec2 coverageDist, float fragCoordZ, GrassParams p
 struct GrassDepth {
     float exitDistance;  // layerExit or layerEnd, metres; -1: the ray never leaves (or silhouettes off)
     float reachDepth;    // how deep below the top it gets before that, metres (reachDepth); -1: never leaves
+    float entryDistance; // from the apron: the distance to the side wall it enters by (layerEntry); 0 inside
     float coverage;      // the share of the weight its ray meets blades in (depthCoverage)
     float reached;       // the weight of the samples it reaches
     float distanceSum;   // their weighted distance sum, tile units
@@ -254,15 +287,22 @@ GrassDepth grassDepth(GrassDirections d, TexelFootprint f, GrassInputs inputs, G
     z.exitDistance = p.silhouettes != 0 ? layerEnd(curvedExit, inputs.worldPos, p) : -1.0f;
     z.reachDepth = reachDepth(curvedExit, z.exitDistance, inputs.viewLocal);
     vec3 v = normalize3(inputs.viewLocal);
-    float along = sqrt(v.x * v.x + v.y * v.y) * z.exitDistance / p.tileSize;
+    // From the apron (outside the field) the ray enters through a side wall,
+    // as deep as v.z t there: the samples met before lie outside the field.
+    z.entryDistance = layerEntry(inputs.worldPos, p);
+    bool enters = z.entryDistance < 3.0e38f && !(z.exitDistance >= 0.0f && z.entryDistance >= z.exitDistance);
+    float entryTiles = pick(enters, max(v.z, 0.0f) * z.entryDistance / p.tileSize, 0.0f);
+    float along = sqrt(v.x * v.x + v.y * v.y) * (z.exitDistance - pick(enters, z.entryDistance, 0.0f)) / p.tileSize;
     float reachTiles = pick(z.reachDepth < 0.0f, -1.0f, z.reachDepth / p.tileSize);
-    DepthCoverage c =
-        depthCoverage(f, d.view, depthMaps, viewPoints, reachTiles, along, p.layerHeight / p.tileSize);
+    reachTiles = pick(enters, reachTiles, 0.0f);  // it never enters: nothing is reached
+    DepthCoverage c = depthCoverage(f, d.view, depthMaps, viewPoints, entryTiles, reachTiles, along,
+                                    p.layerHeight / p.tileSize);
     vec2 cd = vec2(c.reached, c.distanceSum);
     z.coverage = c.coverage;
     z.reached = c.reached;
     z.distanceSum = c.distanceSum;
-    bool paperKeep = p.silhouettes == 0 || c.coverage >= 0.5f;  // the paper's test
+    // The paper's test; without silhouettes the field ends at its rectangle.
+    bool paperKeep = pick(p.silhouettes == 0, !(z.entryDistance > 0.0f), c.coverage >= 0.5f);
     bool partial = p.silhouettes != 0 && c.coverage < c.open && c.coverage > 0.0f;
     z.keep = pick(p.coveragePass == 1, paperKeep && !partial, pick(p.coveragePass == 2, partial, paperKeep));
     z.alpha = pick(p.coveragePass == 2 && partial, c.coverage / pick(partial, c.open, 1.0f), 1.0f);

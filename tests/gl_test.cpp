@@ -378,16 +378,18 @@ TEST(Parity, LlvmpipeClipperOnRandomCameras) {
 // view interpolation with 4 samples per pixel; the pyramid with its level
 // of detail far away; the two lawns (the field's end), one with fractional
 // coverage's two passes and composite.
-INSTANTIATE_TEST_SUITE_P(
-    Scenes, Parity,
-    ::testing::Values(ParityScene{"flat_top", 1}, ParityScene{"grazing", 4}, ParityScene{"crest", 1},
-                      ParityScene{"occluders", 2}, ParityScene{"pole", 8}, ParityScene{"low_sun", 2},
-                      ParityScene{"far_field_lod", 4}, ParityScene{"nearest", 4},
-                      ParityScene{"walking_height", 4}, ParityScene{"hillside_low_sun", 1},
-                      ParityScene{"ball_close_up", 4}, ParityScene{"tall_shadow", 4},
-                      ParityScene{"parallax_samples", 1}, ParityScene{"pyramid_far", 4},
-                      ParityScene{"lawn_standing", 2}, ParityScene{"lawn_fractional", 2}),
-    [](const auto& info) { return std::string(info.param.name); });
+INSTANTIATE_TEST_SUITE_P(Scenes, Parity,
+                         ::testing::Values(ParityScene{"flat_top", 1}, ParityScene{"grazing", 4},
+                                           ParityScene{"crest", 1}, ParityScene{"occluders", 2},
+                                           ParityScene{"pole", 8}, ParityScene{"low_sun", 2},
+                                           ParityScene{"far_field_lod", 4}, ParityScene{"nearest", 4},
+                                           ParityScene{"walking_height", 4},
+                                           ParityScene{"hillside_low_sun", 1},
+                                           ParityScene{"ball_close_up", 4}, ParityScene{"tall_shadow", 4},
+                                           ParityScene{"parallax_samples", 1}, ParityScene{"pyramid_far", 4},
+                                           ParityScene{"lawn_standing", 2}, ParityScene{"lawn_fractional", 2},
+                                           ParityScene{"lawn_outside", 2}),
+                         [](const auto& info) { return std::string(info.param.name); });
 
 // The sun's shadow map of both back ends, texel for texel: the same
 // rasterization rules (llvmpipe's) give the same bits; elsewhere the

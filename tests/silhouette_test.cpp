@@ -272,6 +272,60 @@ TEST(Silhouettes, TheFieldEndsWhereTheTerrainDoes) {
     EXPECT_EQ(soft.interiorRmse, withEnd.interiorRmse);
 }
 
+// The field's near wall seen from outside (layerEntry, the proxy's apron):
+// rays that enter the layer through the side walls meet the blades there,
+// and the near edge lies where the truth's does instead of a strip of blade
+// sides short. Measured against this 16-path truth: the edge -0.07 px from
+// the truth's with the apron, -1.85 px without it; the band RMSE 0.179
+// against 0.416 (against 32 paths: -0.09 and -1.64 px, 0.176 and 0.433; the
+// frame 0.054 against 0.134).
+TEST(Silhouettes, TheFieldsNearWallShowsItsBlades) {
+    Scene s;
+    const Frame on = test::loadFrame("lawn_outside", &s);
+    ASSERT_TRUE(on.effects.silhouettes);
+    Frame bare = on;  // the proxy without its apron
+    bare.geometry.proxy = liftAlongNormals(on.geometry.soil, on.layerHeight);
+    ASSERT_LT(bare.geometry.proxy.triangleCount(), on.geometry.proxy.triangleCount());
+    TruthOptions t;
+    t.samplesPerPixel = 16;
+    t.progress = false;
+    const FloatImage truth =
+        renderGroundTruth(on, bakeConfigFromJson(loadAsset(s.grass.btf).bake, "asset", BakeConfig{}), t);
+    const std::vector<float> truthCoverage = coverageOf(truth, "truth");
+    auto edges = [&](const Frame& f) {
+        const FloatImage img = raster::toImage(raster::renderCpu(f).fb);
+        return compareEdgeBand(img, coverageOf(img, "render"), truth, truthCoverage);
+    };
+    const EdgeBandError a = edges(on), b = edges(bare);
+    std::printf(
+        "lawn_outside against the truth: %+.3f px with the apron, %+.3f px without; band RMSE %.4f, %.4f\n",
+        a.signedPositionError, b.signedPositionError, a.bandRmse, b.bandRmse);
+    EXPECT_LT(b.signedPositionError, -1.0) << "without the apron the near wall's blades are missing";
+    EXPECT_LT(std::abs(a.signedPositionError), 0.3);
+    EXPECT_LT(a.bandRmse, 0.6 * b.bandRmse);
+    // Inside the field the apron changes no bit: only pixels whose winner
+    // lies outside the rectangle, or was drawn over what the bare proxy left.
+    raster::RenderOptions opt;
+    opt.captureGrass = true;
+    opt.coverage = true;
+    const auto ra = raster::renderCpu(on, opt), rb = raster::renderCpu(bare, opt);
+    glm::vec2 lo, hi;
+    ASSERT_TRUE(terrainRectangle(on.scene.terrain, lo, hi));
+    std::size_t changed = 0;
+    for (std::size_t i = 0; i < ra.fb.color.size(); ++i) {
+        if (std::memcmp(&ra.fb.color[i], &rb.fb.color[i], sizeof(glm::vec4)) == 0) continue;
+        ++changed;
+        if (rb.coverage.draw[i] == raster::grassDrawIndex(bare)) {
+            ADD_FAILURE() << i << ": a pixel the bare proxy drew changed";
+            continue;
+        }
+        ASSERT_EQ(ra.coverage.draw[i], raster::grassDrawIndex(on));
+        const glm::vec3 w = raster::capturedInputs(ra.fb, i).worldPos;
+        EXPECT_TRUE(w.x < lo.x || w.x > hi.x || w.y < lo.y || w.y > hi.y) << i << ": drawn from the apron";
+    }
+    EXPECT_GT(changed, 200u);
+}
+
 // A crest against the sky (reachDepth): the grazing ray dips a centimetre
 // into the layer, so it meets only the tallest blades, and the edge lands
 // where the truth's blades end instead of at the proxy's top. Measured

@@ -108,9 +108,9 @@ bool sameBits(const std::vector<V>& a, const std::vector<V>& b) {
 }
 
 // The scenes that have golden images in reference_images/.
-inline const char* const kGoldenScenes[] = {"flat_top",      "grazing",        "crest",
-                                            "occluders",     "walking_height", "hillside_low_sun",
-                                            "ball_close_up", "tall_shadow",    "parallax_samples",
-                                            "pyramid_far",   "lawn_fractional"};
+inline const char* const kGoldenScenes[] = {"flat_top",      "grazing",         "crest",
+                                            "occluders",     "walking_height",  "hillside_low_sun",
+                                            "ball_close_up", "tall_shadow",     "parallax_samples",
+                                            "pyramid_far",   "lawn_fractional", "lawn_outside"};
 
 }  // namespace turf::test
