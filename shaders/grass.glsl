@@ -185,8 +185,11 @@ float powerOfMiss(float base, float m) {
 // ray, m = along / (reach tan(theta_s)), up to 64 (docs/design.md §1.4:
 // the grazing views past the last sampled ring, a crest's top). A ray that
 // gets as deep as the soil (reach >= the layer's height) or never leaves
-// reaches every sample that holds a distance, the coverage is `open` to
-// the bit. The distance is the weighted mean of the reached samples alone.
+// meets a blade or the soil for sure: its coverage is `open` to the bit.
+// A ray from the apron (entryTiles > 0, the depth at which it enters the
+// field through a side wall, layerEntry) meets only the samples whose blade
+// lies deeper than that, and the share grows with its path inside. The
+// distance is the weighted mean of the reached samples alone.
 struct DepthCoverage {
     float coverage;     // the share of the weight the view's ray meets blades in
     float reached;      // the weight of the reached samples
@@ -201,7 +204,7 @@ DepthCoverage depthCoverage(TexelFootprint f, DirectionWeights vw, sampler3D dep
     c.reached = 0.0f;
     c.distanceSum = 0.0f;
     c.open = 0.0f;
-    bool everything = (reachTiles < 0.0f || reachTiles >= layerTiles) && !(entryTiles > 0.0f);
+    bool everything = reachTiles < 0.0f || reachTiles >= layerTiles;
     for (int b = 0; b < 3; ++b) {
         vec3 sampled = directionOfPoint(pointAt(viewPoints, vw.ids[b]));
         float openB = 0.0f;
@@ -227,7 +230,7 @@ DepthCoverage depthCoverage(TexelFootprint f, DirectionWeights vw, sampler3D dep
         float q = reachedB / pick(insideB > 0.0f, insideB, 1.0f);
         c.coverage = c.coverage + vw.w[b] * (openB * (1.0f - powerOfMiss(1.0f - q, m)));
     }
-    c.coverage = pick(everything, c.reached, c.coverage);
+    c.coverage = pick(everything, c.open, c.coverage);
     return c;
 }
 
@@ -290,8 +293,11 @@ GrassDepth grassDepth(GrassDirections d, TexelFootprint f, GrassInputs inputs, G
     // From the apron (outside the field) the ray enters through a side wall,
     // as deep as v.z t there: the samples met before lie outside the field.
     z.entryDistance = layerEntry(inputs.worldPos, p);
-    bool enters = z.entryDistance < 3.0e38f && !(z.exitDistance >= 0.0f && z.entryDistance >= z.exitDistance);
-    float entryTiles = pick(enters, max(v.z, 0.0f) * z.entryDistance / p.tileSize, 0.0f);
+    float entryTiles = max(v.z, 0.0f) * pick(z.entryDistance < 3.0e38f, z.entryDistance, 0.0f) / p.tileSize;
+    // It enters where it reaches the wall above the soil, before it leaves.
+    bool enters = z.entryDistance < 3.0e38f && !(z.exitDistance >= 0.0f && z.entryDistance >= z.exitDistance) &&
+                  entryTiles < p.layerHeight / p.tileSize;
+    entryTiles = pick(enters, entryTiles, 0.0f);
     float along = sqrt(v.x * v.x + v.y * v.y) * (z.exitDistance - pick(enters, z.entryDistance, 0.0f)) / p.tileSize;
     float reachTiles = pick(z.reachDepth < 0.0f, -1.0f, z.reachDepth / p.tileSize);
     reachTiles = pick(enters, reachTiles, 0.0f);  // it never enters: nothing is reached

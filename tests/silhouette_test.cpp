@@ -275,10 +275,10 @@ TEST(Silhouettes, TheFieldEndsWhereTheTerrainDoes) {
 // The field's near wall seen from outside (layerEntry, the proxy's apron):
 // rays that enter the layer through the side walls meet the blades there,
 // and the near edge lies where the truth's does instead of a strip of blade
-// sides short. Measured against this 16-path truth: the edge -0.07 px from
-// the truth's with the apron, -1.85 px without it; the band RMSE 0.179
-// against 0.416 (against 32 paths: -0.09 and -1.64 px, 0.176 and 0.433; the
-// frame 0.054 against 0.134).
+// sides short. Measured against this 16-path truth: the edge +0.13 px from
+// the truth's with the apron, -1.85 px without it; the band RMSE 0.152
+// against 0.416 (against 32 paths: +0.12 and -1.64 px, 0.135 and 0.433; the
+// frame 0.045 against 0.134).
 TEST(Silhouettes, TheFieldsNearWallShowsItsBlades) {
     Scene s;
     const Frame on = test::loadFrame("lawn_outside", &s);
