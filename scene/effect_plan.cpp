@@ -187,12 +187,13 @@ bool triangleMayExitLayer(const Mesh& proxy, std::size_t t, glm::vec3 eye, float
 }
 
 // The layer's end (layerEnd): a ray entering the top at angle theta from
-// the normal gets as deep as the soil after h / cos(theta), h tan(theta)
-// horizontally; where the end wall is farther than that it meets every
-// sample (reachDepth >= h, depthCoverage in shaders/grass.glsl). On a planar
-// triangle cos(theta) is least at a vertex (the eye's height over the plane
-// over the distance, which is convex), so the vertices bound it; 1 % and
-// 1e-3 m cover the interpolated normals and float rounding.
+// the normal gets as deep as the soil after h / cos(theta) along it (no
+// more than that horizontally, whatever the slope); where the end wall is
+// farther than that it meets every sample (reachDepth >= h, depthCoverage
+// in shaders/grass.glsl). On a planar triangle cos(theta) is least at a
+// vertex (the eye's height over the plane over the distance, which is
+// convex), so the vertices bound it; 1 % and 1e-3 m cover the interpolated
+// normals and float rounding. An apron vertex lies outside: always.
 bool triangleMayReachLayerEnd(const Mesh& proxy, std::size_t t, glm::vec3 eye, glm::vec2 lo, glm::vec2 hi,
                               float h) {
     float cosMin = 1.0f;
@@ -201,7 +202,7 @@ bool triangleMayReachLayerEnd(const Mesh& proxy, std::size_t t, glm::vec3 eye, g
         cosMin = std::min(cosMin, glm::dot(glm::normalize(eye - proxy.positions[v]), proxy.normals[v]));
     }
     if (!(cosMin > 1e-4f)) return true;  // seen edge-on or from below
-    const float reach = 1.01f * h * std::sqrt(std::max(0.0f, 1.0f - cosMin * cosMin)) / cosMin + 1e-3f;
+    const float reach = 1.01f * h / cosMin + 1e-3f;
     for (int c = 0; c < 3; ++c) {
         const glm::vec3 p = proxy.positions[proxy.indices[3 * t + c]];
         if (p.x - lo.x < reach || hi.x - p.x < reach || p.y - lo.y < reach || hi.y - p.y < reach) return true;

@@ -37,6 +37,9 @@ Frame prepareFrame(const Scene& s, const BtfAsset& a) {
     traits.maxOffset = maxDepth * s.grass.tileSize;
     traits.bakedShadows = bakeRecordOf(a).shadows;
     f.effects = planEffects(s, f.geometry, f.layerHeight, traits);
+    // Without silhouettes nothing cuts the apron's fragments to the field:
+    // the proxy ends at the rectangle, the paper's.
+    if (!f.effects.silhouettes) f.geometry.proxy.indices.resize(3 * f.geometry.fieldTriangles);
     f.btf = packBtf(a, f.effects.pyramid);
 
     auto coef = [&](int wanted, int stored, const char* field) {

@@ -87,8 +87,9 @@ SceneGeometry buildGeometry(const Scene& s, float layerHeight) {
     g.soil = buildTerrain(s.terrain, s.grass.tileSize);
     // The apron reaches the rays that enter a side wall at up to 80.5 deg
     // from the normal (tan = 6); a steeper wall is a sliver of a pixel.
-    g.proxy =
-        withApron(liftAlongNormals(g.soil, layerHeight), s.terrain, s.grass.tileSize, 6.0f * layerHeight);
+    g.proxy = liftAlongNormals(g.soil, layerHeight);
+    g.fieldTriangles = g.proxy.triangleCount();
+    g.proxy = withApron(g.proxy, s.terrain, s.grass.tileSize, 6.0f * layerHeight);
     const SoilLocator soil(g.soil);
     for (const Occluder& o : s.occluders) {
         Mesh m = buildOccluder(o, s.terrain);

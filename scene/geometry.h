@@ -9,6 +9,9 @@ namespace turf {
 
 struct SceneGeometry {
     Mesh soil, proxy;
+    // The proxy's triangles over the field; those after them are its apron
+    // (withApron, scene/mesh.h), drawn only with silhouettes on.
+    std::size_t fieldTriangles = 0;
     std::vector<Mesh> occluders;
 };
 

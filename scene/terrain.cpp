@@ -204,7 +204,7 @@ Mesh withApron(const Mesh& proxy, const Terrain& t, float tileSize, float width)
         out.positions.push_back(q);
         out.normals.push_back(n);
         out.tangents.push_back(proxy.tangents[v]);
-        out.uvs.push_back({q.x / tileSize, q.y / tileSize});
+        out.uvs.push_back(proxy.uvs[v] + glm::vec2(d) / tileSize);  // the proxy's own (the soil's)
         out.curvatures.push_back(proxy.curvatures[v]);
         return std::uint32_t(out.positions.size() - 1);
     };
@@ -231,7 +231,7 @@ Mesh withApron(const Mesh& proxy, const Terrain& t, float tileSize, float width)
         const float f = glm::length(glm::vec2(out.positions[d]) - glm::vec2(proxy.positions[v]));
         out.positions[d] =
             proxy.positions[v] + (out.positions[d] - proxy.positions[v]) * (1.41421356f * width / f);
-        out.uvs[d] = {out.positions[d].x / tileSize, out.positions[d].y / tileSize};
+        out.uvs[d] = proxy.uvs[v] + glm::vec2(out.positions[d] - proxy.positions[v]) / tileSize;
         if (flip) std::swap(a, b);
         out.indices.insert(out.indices.end(), {v, a, d, v, d, b});
     };

@@ -226,7 +226,8 @@ DepthCoverage depthCoverage(TexelFootprint f, DirectionWeights vw, sampler3D dep
         }
         float tanSampled = sqrt(sampled.x * sampled.x + sampled.y * sampled.y) / max(sampled.z, 0.01f);
         float depthRange = reachTiles - entryTiles;
-        float m = min(along / max(depthRange * tanSampled, along / 64.0f), 64.0f);
+        // No path inside (past a crest, heading out): m = 0, nothing met.
+        float m = pick(along > 0.0f, min(along / max(depthRange * tanSampled, along / 64.0f), 64.0f), 0.0f);
         float q = reachedB / pick(insideB > 0.0f, insideB, 1.0f);
         c.coverage = c.coverage + vw.w[b] * (openB * (1.0f - powerOfMiss(1.0f - q, m)));
     }
@@ -307,8 +308,7 @@ GrassDepth grassDepth(GrassDirections d, TexelFootprint f, GrassInputs inputs, G
     z.coverage = c.coverage;
     z.reached = c.reached;
     z.distanceSum = c.distanceSum;
-    // The paper's test; without silhouettes the field ends at its rectangle.
-    bool paperKeep = pick(p.silhouettes == 0, !(z.entryDistance > 0.0f), c.coverage >= 0.5f);
+    bool paperKeep = p.silhouettes == 0 || c.coverage >= 0.5f;  // the paper's test (no apron without it)
     bool partial = p.silhouettes != 0 && c.coverage < c.open && c.coverage > 0.0f;
     z.keep = pick(p.coveragePass == 1, paperKeep && !partial, pick(p.coveragePass == 2, partial, paperKeep));
     z.alpha = pick(p.coveragePass == 2 && partial, c.coverage / pick(partial, c.open, 1.0f), 1.0f);

@@ -302,7 +302,8 @@ TEST(Silhouettes, TheFieldsNearWallShowsItsBlades) {
         a.signedPositionError, b.signedPositionError, a.bandRmse, b.bandRmse);
     EXPECT_LT(b.signedPositionError, -1.0) << "without the apron the near wall's blades are missing";
     EXPECT_LT(std::abs(a.signedPositionError), 0.3);
-    EXPECT_LT(a.bandRmse, 0.6 * b.bandRmse);
+    // 0.43 before a ray from the wall down to the soil counted as covered.
+    EXPECT_LT(a.bandRmse, 0.4 * b.bandRmse);
     // Inside the field the apron changes no bit: only pixels whose winner
     // lies outside the rectangle, or was drawn over what the bare proxy left.
     raster::RenderOptions opt;
