@@ -270,6 +270,25 @@ void printSun(Out& o, const sh::GrassSun& sun, sh::vec3 ycbcr, const sh::GrassPa
     }
 }
 
+// The steps before the depth step, printed: the inputs, the directions and
+// the footprint, as grassSteps computes them.
+struct FirstSteps {
+    sh::GrassInputs in;
+    sh::GrassDirections d;
+    sh::PyramidLod lod;
+    sh::TexelFootprint f;
+};
+
+FirstSteps printFirstSteps(Out& o, const Frame& fr, const sh::GrassInputs& in) {
+    const sh::GrassParams& p = fr.grass;
+    FirstSteps s{in, Steps{fr.btf}.directions(in, p), sh::pyramidLod(in.worldPos, in.viewLocal, p), {}};
+    printInputs(o, in);
+    printDirections(o, s.d, p, fr);
+    s.f = sh::pyramidFootprint(in.uv, s.lod, p);
+    printFootprint(o, s.lod, s.f, p);
+    return s;
+}
+
 // A sky pixel of a frame with silhouettes on: the grass fragment the frame
 // would show there with silhouettes off, and the depth step that cut it.
 void traceCutFragment(Out& o, const Frame& fr, std::size_t pix) {
@@ -285,17 +304,9 @@ void traceCutFragment(Out& o, const Frame& fr, std::size_t pix) {
         return;
     }
     DenormalsFlushed denormals;
-    const sh::GrassInputs in = capturedInputs(r.fb, pix);
-    const sh::GrassParams& p = fr.grass;
-    const Steps steps{fr.btf};
     o("  the grass was a silhouette: the nearest proxy fragment here, cut by the depth step:\n\n");
-    printInputs(o, in);
-    const sh::GrassDirections d = steps.directions(in, p);
-    printDirections(o, d, p, fr);
-    const sh::PyramidLod lod = sh::pyramidLod(in.worldPos, in.viewLocal, p);
-    const sh::TexelFootprint f = sh::pyramidFootprint(in.uv, lod, p);
-    printFootprint(o, lod, f, p);
-    printDepth(o, steps.depth(d, f, in, p), in, p);
+    const FirstSteps s = printFirstSteps(o, fr, capturedInputs(r.fb, pix));
+    printDepth(o, Steps{fr.btf}.depth(s.d, s.f, s.in, fr.grass), s.in, fr.grass);
     if (fr.effects.fractionalCoverage)
         o("    fractional coverage: no sample reached, so neither pass draws it\n");
 }
@@ -327,18 +338,13 @@ std::string tracePixel(const Frame& fr, int x, int yTop) {
     // The steps of grassFragment (shaders/grass_steps.glsl), called in its order;
     // every decision is made inside them, this only prints what they return.
     DenormalsFlushed denormals;
-    const sh::GrassInputs in = capturedInputs(r.fb, pix);
     const sh::GrassParams& p = fr.grass;
     const Steps steps{fr.btf};
-
-    printInputs(o, in);
-
-    const sh::GrassDirections d = steps.directions(in, p);
-    printDirections(o, d, p, fr);
-
-    const sh::PyramidLod lod = sh::pyramidLod(in.worldPos, in.viewLocal, p);
-    const sh::TexelFootprint f = sh::pyramidFootprint(in.uv, lod, p);
-    printFootprint(o, lod, f, p);
+    const FirstSteps first = printFirstSteps(o, fr, capturedInputs(r.fb, pix));
+    const sh::GrassInputs& in = first.in;
+    const sh::GrassDirections& d = first.d;
+    const sh::PyramidLod& lod = first.lod;
+    const sh::TexelFootprint& f = first.f;
 
     // The depth step runs before the coefficients, as in grassSteps (parallax
     // reads its distance).

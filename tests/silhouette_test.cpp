@@ -229,6 +229,25 @@ TEST(Silhouettes, HillsDiscardOnlyWhereTheRayLeavesTheLayer) {
     }
 }
 
+// A frame's edges against its scene's 16-path truth (compareEdgeBand): the
+// truth traced once, each frame rendered by the oracle.
+struct EdgesAgainstTruth {
+    FloatImage truth;
+    std::vector<float> truthCoverage;
+    EdgesAgainstTruth(const Frame& f, const Scene& s) {
+        TruthOptions t;
+        t.samplesPerPixel = 16;
+        t.progress = false;
+        truth =
+            renderGroundTruth(f, bakeConfigFromJson(loadAsset(s.grass.btf).bake, "asset", BakeConfig{}), t);
+        truthCoverage = coverageOf(truth, "truth");
+    }
+    EdgeBandError operator()(const Frame& f) const {
+        const FloatImage img = raster::toImage(raster::renderCpu(f).fb);
+        return compareEdgeBand(img, coverageOf(img, "render"), truth, truthCoverage);
+    }
+};
+
 // The layer's end (layerEnd): on a lawn whose far end and sides are in
 // view, auto turns silhouettes on for the field's end alone, and the edge
 // lands where the truth's blades end. Measured against this 16-path truth
@@ -241,16 +260,7 @@ TEST(Silhouettes, TheFieldEndsWhereTheTerrainDoes) {
     ASSERT_EQ(on.grass.layerBounded, 1);
     Frame open = on;  // the same frame with a layer that never ends
     open.grass.layerBounded = 0;
-    TruthOptions t;
-    t.samplesPerPixel = 16;
-    t.progress = false;
-    const FloatImage truth =
-        renderGroundTruth(on, bakeConfigFromJson(loadAsset(s.grass.btf).bake, "asset", BakeConfig{}), t);
-    const std::vector<float> truthCoverage = coverageOf(truth, "truth");
-    auto edges = [&](const Frame& f) {
-        const FloatImage img = raster::toImage(raster::renderCpu(f).fb);
-        return compareEdgeBand(img, coverageOf(img, "render"), truth, truthCoverage);
-    };
+    const EdgesAgainstTruth edges(on, s);
     const EdgeBandError withEnd = edges(on), without = edges(open);
     std::printf(
         "the far edge against the truth: %+.3f px with the end wall, %+.3f px without; band RMSE %.4f, "
@@ -286,16 +296,7 @@ TEST(Silhouettes, TheFieldsNearWallShowsItsBlades) {
     Frame bare = on;  // the proxy without its apron
     bare.geometry.proxy = liftAlongNormals(on.geometry.soil, on.layerHeight);
     ASSERT_LT(bare.geometry.proxy.triangleCount(), on.geometry.proxy.triangleCount());
-    TruthOptions t;
-    t.samplesPerPixel = 16;
-    t.progress = false;
-    const FloatImage truth =
-        renderGroundTruth(on, bakeConfigFromJson(loadAsset(s.grass.btf).bake, "asset", BakeConfig{}), t);
-    const std::vector<float> truthCoverage = coverageOf(truth, "truth");
-    auto edges = [&](const Frame& f) {
-        const FloatImage img = raster::toImage(raster::renderCpu(f).fb);
-        return compareEdgeBand(img, coverageOf(img, "render"), truth, truthCoverage);
-    };
+    const EdgesAgainstTruth edges(on, s);
     const EdgeBandError a = edges(on), b = edges(bare);
     std::printf(
         "lawn_outside against the truth: %+.3f px with the apron, %+.3f px without; band RMSE %.4f, %.4f\n",
@@ -341,16 +342,7 @@ TEST(Silhouettes, TheCrestStandsWhereTheBladesEnd) {
     paper.effects.fractionalCoverage = false;
     Frame fractional = paper;
     fractional.effects.fractionalCoverage = true;
-    TruthOptions t;
-    t.samplesPerPixel = 16;
-    t.progress = false;
-    const FloatImage truth =
-        renderGroundTruth(paper, bakeConfigFromJson(loadAsset(s.grass.btf).bake, "asset", BakeConfig{}), t);
-    const std::vector<float> truthCoverage = coverageOf(truth, "truth");
-    auto edges = [&](const Frame& f) {
-        const FloatImage img = raster::toImage(raster::renderCpu(f).fb);
-        return compareEdgeBand(img, coverageOf(img, "render"), truth, truthCoverage);
-    };
+    const EdgesAgainstTruth edges(paper, s);
     const EdgeBandError a = edges(paper), b = edges(fractional);
     std::printf("crest against the truth: discard %+.3f px, band RMSE %.4f; fractional %+.3f px, %.4f\n",
                 a.signedPositionError, a.bandRmse, b.signedPositionError, b.bandRmse);
