@@ -13,9 +13,14 @@
 
 namespace turf {
 
+namespace {
+// Keys the turned context's cell draws apart from the paths' own numbers.
+constexpr std::uint64_t kCellStream = 0xce11'7a7eULL;
+}  // namespace
+
 Acquisition::Acquisition(const BakeConfig& c, const TileMesh& mesh, const DirectionSet& views,
                          const DirectionSet& lights)
-    : c_(c), mesh_(mesh), views_(views), lights_(lights), tracer_(mesh) {}
+    : c_(c), mesh_(mesh), views_(views), lights_(lights), tracer_(mesh, c.turnedContext) {}
 
 // Adds, for every light, the radiance toward -d of one path; returns nothing
 // else (the sum lands in perLight, 3 floats per light, and its sky part in
@@ -32,9 +37,13 @@ void Acquisition::radianceSample(int texel, int view, int sample, glm::vec3 view
     float jy = (float(sy) + rng.next()) / float(ny);
     int x = texel % c_.width, y = texel / c_.width;
     glm::vec3 o((float(x) + jx) / float(c_.width), (float(y) + jy) / float(c_.height), h);
-    const float inf = std::numeric_limits<float>::infinity();
-    TileWorld world{tracer_, mesh_, c_.tile};
-    PathHit first = world.toPathHit(tracer_.intersect(o, -viewDir, 0.0f, inf));
+    // The turned context's cell of this path, from numbers of its own: the
+    // path's stream is the periodic bake's.
+    const CellFrame frame = CellFrame::drawn(tracer_, KeyedRandom(c_.seed ^ kCellStream, std::uint64_t(texel),
+                                                                  std::uint64_t(view), std::uint64_t(sample))
+                                                          .next());
+    TileWorld world{tracer_, mesh_, c_.tile, frame};
+    PathHit first = world.intersect(o, -viewDir, 0.0f);
     ++rays;
     const glm::vec3 sky(c_.skyRadiance[0], c_.skyRadiance[1], c_.skyRadiance[2]);
     addPathRadiance(world, first, c_.effects, lights_.directions, sky, rng, perLight, rays, skyOnly);
@@ -69,7 +78,9 @@ ViewImages Acquisition::renderView(int v) {
             glm::vec3 o((float(x) + 0.5f) / float(c_.width), (float(y) + 0.5f) / float(c_.height), h);
             const float limit =
                 c_.depthTravelLimit > 0 ? c_.depthTravelLimit * h : std::numeric_limits<float>::infinity();
-            SlabHit hit = tracer_.intersect(o, -viewDir, 0.0f, limit);
+            const CellFrame frame = CellFrame::drawn(
+                tracer_, KeyedRandom(c_.seed ^ kCellStream, std::uint64_t(texel), std::uint64_t(v), 0xdee9).next());
+            SlabHit hit = tracer_.intersect(frame.pointOut(o), frame.directionOut(-viewDir), 0.0f, limit);
             ++rays;
             out.depth[texel] = hit.kind == SlabHit::Blade || hit.kind == SlabHit::Soil ? hit.t : -1.0f;
         }

@@ -130,6 +130,8 @@ BakeConfig bakeConfigFromJson(const json& j, const std::string& file, BakeConfig
     c.seed = std::uint64_t(r.integer("seed", int(c.seed), 0, 1 << 30));
     c.storeImages = r.boolean("store_images", c.storeImages);
     c.depthTravelLimit = float(r.number("depth_travel_limit", double(c.depthTravelLimit), 0.0, 1000.0));
+    c.turnedContext =
+        r.choice("tiling", c.turnedContext ? "turned" : "periodic", {"periodic", "turned"}) == "turned";
     auto sky =
         r.numbers<3>("sky_radiance",
                      {double(c.skyRadiance[0]), double(c.skyRadiance[1]), double(c.skyRadiance[2])}, 0, 100);
@@ -205,6 +207,9 @@ json toJson(const BakeConfig& c) {
     j["seed"] = c.seed;
     j["store_images"] = c.storeImages;
     j["depth_travel_limit"] = c.depthTravelLimit;
+    // Only where it is not the default: every periodic asset's record, and
+    // the preset cache's keys, stay as they were.
+    if (c.turnedContext) j["tiling"] = "turned";
     j["sky_radiance"] = c.skyRadiance;
     j["tile"] = toJson(c.tile);
     j["effects"] = {

@@ -57,6 +57,12 @@ struct BakeConfig {
     // field right (a discarded fragment reveals the soil it really shows).
     // Crest silhouettes come from the horizon fade in the shader instead.
     float depthTravelLimit = 0;
+    // The neighbours a texel's paths see (docs/design.md §1.4, tiling):
+    // false, the periodic tile's own copies; true ("tiling": "turned"), the
+    // cells of a turned arrangement (bake/tile_tracer.h), each path in a cell
+    // of its own, so the texels see the average of turned neighbours, as a
+    // scene with grass.tiling "turned" shows them.
+    bool turnedContext = false;
     std::uint64_t seed = 7;  // keys every random number with (texel, image, sample)
 };
 

@@ -13,6 +13,7 @@
 
 #include "base/error.h"
 #include "base/keyed_random.h"
+#include "btf/tile_turn.h"
 
 namespace turf {
 
@@ -28,7 +29,8 @@ constexpr int kRings = 2;  // instances from -2 to +2 tiles: 1 tile of travel + 
 
 }  // namespace
 
-TileTracer::TileTracer(const TileMesh& mesh) : h_(mesh.layerHeight), mesh_(mesh) {
+TileTracer::TileTracer(const TileMesh& mesh, bool turnedContext)
+    : h_(mesh.layerHeight), period_(turnedContext ? kContextCells : 1), mesh_(mesh) {
     TURF_CHECK(mesh.reach < 0.99f, "blades reach further than one tile from their roots");
     device_ = rtcNewDevice(nullptr);
     TURF_CHECK(device_ != nullptr, "rtcNewDevice failed");
@@ -53,15 +55,26 @@ TileTracer::TileTracer(const TileMesh& mesh) : h_(mesh.layerHeight), mesh_(mesh)
     }
     rtcSetSceneBuildQuality(tile_, RTC_BUILD_QUALITY_HIGH);
     rtcCommitScene(tile_);
+    turns_.assign(std::size_t(period_) * period_, 0);
+    if (turnedContext)
+        for (int b = 0; b < period_; ++b)
+            for (int a = 0; a < period_; ++a) turns_[std::size_t(b * period_ + a)] = cellTurnOf(a, b);
     world_ = rtcNewScene(device_);
-    for (int j = -kRings; j <= kRings; ++j)
-        for (int i = -kRings; i <= kRings; ++i) {
+    for (int j = -kRings; j < period_ + kRings; ++j)
+        for (int i = -kRings; i < period_ + kRings; ++i) {
             RTCGeometry inst = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_INSTANCE);
             rtcSetGeometryInstancedScene(inst, tile_);
-            float xfm[12] = {1, 0, 0, 0, 1, 0, 0, 0, 1, float(i), float(j), 0};
+            // The cell's turn as an affine map of the tile (btf/tile_turn.h):
+            // its columns are the images of the axes, its origin the image of 0.
+            const int turn = turnOfCell(((i % period_) + period_) % period_, ((j % period_) + period_) % period_);
+            const glm::vec3 o = tileToCellPoint(glm::vec3(0), turn);
+            const glm::vec3 ex = tileToCellDirection(glm::vec3(1, 0, 0), turn),
+                            ey = tileToCellDirection(glm::vec3(0, 1, 0), turn);
+            float xfm[12] = {ex.x, ex.y, 0, ey.x, ey.y, 0, 0, 0, 1, o.x + float(i), o.y + float(j), 0};
             rtcSetGeometryTransform(inst, 0, RTC_FORMAT_FLOAT3X4_COLUMN_MAJOR, xfm);
             rtcCommitGeometry(inst);
-            rtcAttachGeometry(world_, inst);
+            instanceTurns_.push_back(turn);
+            TURF_CHECK(rtcAttachGeometry(world_, inst) == instanceTurns_.size() - 1, "instance IDs in order");
             rtcReleaseGeometry(inst);
         }
     rtcCommitScene(world_);
@@ -71,6 +84,18 @@ TileTracer::~TileTracer() {
     rtcReleaseScene(world_);
     rtcReleaseScene(tile_);
     rtcReleaseDevice(device_);
+}
+
+// Into the home tile, or the turned context's arrangement.
+void TileTracer::wrap(glm::vec3& q) const {
+    if (period_ == 1) {
+        q.x -= std::floor(q.x);
+        q.y -= std::floor(q.y);
+        return;
+    }
+    const float n = float(period_);
+    q.x -= n * std::floor(q.x / n);
+    q.y -= n * std::floor(q.y / n);
 }
 
 template <bool AnyHit>
@@ -89,8 +114,7 @@ SlabHit TileTracer::trace(glm::vec3 o, glm::vec3 d, float tnear, float maxTravel
     for (int iter = 0; iter < 100000 && t0 < tEnd; ++iter) {
         float t1 = std::min(t0 + chunk, tEnd);
         glm::vec3 q = o + d * t0;
-        q.x -= std::floor(q.x);
-        q.y -= std::floor(q.y);
+        wrap(q);
         float near = iter == 0 ? tnear : 0.0f;
         if (near < t1 - t0) {
             if constexpr (AnyHit) {
@@ -117,7 +141,9 @@ SlabHit TileTracer::trace(glm::vec3 o, glm::vec3 d, float tnear, float maxTravel
                     h.kind = SlabHit::Blade;
                     h.t = t0 + rh.ray.tfar;
                     h.position = q + d * rh.ray.tfar;
+                    // Embree's Ng is the tile's (object space): turned into the cell's.
                     glm::vec3 n = glm::normalize(glm::vec3(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z));
+                    if (period_ > 1) n = tileToCellDirection(n, instanceTurns_[rh.hit.instID[0]]);
                     // Face-forward: blades are two-sided.
                     h.normal = glm::dot(n, d) > 0 ? -n : n;
                     h.blade = mesh_.triangleBlade[rh.hit.primID];
@@ -132,8 +158,7 @@ SlabHit TileTracer::trace(glm::vec3 o, glm::vec3 d, float tnear, float maxTravel
         h.kind = SlabHit::Soil;
         h.t = tSoil;
         h.position = o + d * tSoil;
-        h.position.x -= std::floor(h.position.x);
-        h.position.y -= std::floor(h.position.y);
+        wrap(h.position);
         h.position.z = 0;
         h.normal = {0, 0, 1};
     } else if (tEnd == tTop && tTop <= maxTravel) {

@@ -3,7 +3,17 @@
 // before each chunk its origin is wrapped back into the home tile, so a
 // fixed 5 x 5 ring of instances is enough for any direction, grazing ones
 // included (docs/design.md §8: at 75 degrees a ray crosses 3.7 x h sideways).
+//
+// The turned context (bake config "tiling": "turned", docs/design.md §1.4,
+// tiling): a repeating arrangement of kContextCells x kContextCells cells,
+// cell (a, b) showing the tile under the render's turn of that cell
+// (btf/tile_turn.h), wrapped back into the arrangement instead of the home
+// tile, with the same ring of two cells around it. Positions and normals
+// are the arrangement's; a path traced in one of its cells (TileWorld's
+// frame) sees turned neighbours on every side.
 #pragma once
+
+#include <vector>
 
 #include <embree3/rtcore.h>
 #include <glm/vec3.hpp>
@@ -20,9 +30,13 @@ struct SlabHit {
     unsigned blade = 0;
 };
 
+// Cells along each side of the turned context: 64 cells, so a texel's paths
+// average 64 neighbourhoods, and every turn occurs in it.
+inline constexpr int kContextCells = 8;
+
 class TileTracer {
 public:
-    explicit TileTracer(const TileMesh& mesh);
+    explicit TileTracer(const TileMesh& mesh, bool turnedContext = false);
     ~TileTracer();
     TileTracer(const TileTracer&) = delete;
     TileTracer& operator=(const TileTracer&) = delete;
@@ -34,6 +48,10 @@ public:
     bool occluded(glm::vec3 o, glm::vec3 d, float tnear) const;
 
     float layerHeight() const { return h_; }
+    // 1 (periodic) or kContextCells (the turned context): the arrangement repeats after it.
+    int period() const { return period_; }
+    // The turn of the context's cell (a, b), a and b in [0, period()); 0 when periodic.
+    int turnOfCell(int a, int b) const { return turns_[std::size_t(b * period_ + a)]; }
 
     // The benchmark's reference: `count` primary rays along `dir` from
     // random points of the top plane, plain rtcIntersect1 into the same
@@ -41,12 +59,16 @@ public:
     double barePrimaryRaysPerSecond(std::size_t count, glm::vec3 dir) const;
 
 private:
+    void wrap(glm::vec3& q) const;
     template <bool AnyHit>
     SlabHit trace(glm::vec3 o, glm::vec3 d, float tnear, float maxTravel) const;
 
     RTCDevice device_ = nullptr;
     RTCScene tile_ = nullptr, world_ = nullptr;
     float h_ = 0;
+    int period_ = 1;
+    std::vector<int> turns_{0};         // per context cell, row by row
+    std::vector<int> instanceTurns_;   // per instance of world_ (its geometry ID)
     const TileMesh& mesh_;
 };
 

@@ -4,19 +4,51 @@
 // both see the same tile.
 #pragma once
 
+#include <algorithm>
 #include <limits>
 
 #include "bake/bake_config.h"
 #include "bake/light_path.h"
 #include "bake/tile.h"
 #include "bake/tile_tracer.h"
+#include "btf/tile_turn.h"
 
 namespace turf {
+
+// Where in the tracer's arrangement a path runs: the tile's frame placed in
+// cell (x, y) under `turn` (the turned context, bake/tile_tracer.h). The
+// path itself stays in the tile's frame: rays go out through the map and
+// hits come back through its inverse, so its directions, lights included,
+// are the tile's.
+struct CellFrame {
+    bool placed = false;  // false: the periodic tile, no map
+    int x = 0, y = 0, turn = 0;
+
+    // A cell of the tracer's arrangement, drawn from `u` in [0, 1).
+    static CellFrame drawn(const TileTracer& tracer, float u) {
+        CellFrame f;
+        if (tracer.period() == 1) return f;
+        const int n = tracer.period(), k = std::min(int(u * float(n * n)), n * n - 1);
+        f.placed = true;
+        f.x = k % n, f.y = k / n;
+        f.turn = tracer.turnOfCell(f.x, f.y);
+        return f;
+    }
+    glm::vec3 pointOut(glm::vec3 t) const {
+        return placed ? tileToCellPoint(t, turn) + glm::vec3(float(x), float(y), 0) : t;
+    }
+    glm::vec3 directionOut(glm::vec3 d) const { return placed ? tileToCellDirection(d, turn) : d; }
+    glm::vec3 pointBack(glm::vec3 p) const {
+        return placed ? cellToTilePoint(p - glm::vec3(float(x), float(y), 0), turn) : p;
+    }
+    glm::vec3 directionBack(glm::vec3 d) const { return placed ? cellToTileDirection(d, turn) : d; }
+};
 
 struct TileWorld {
     const TileTracer& tracer;
     const TileMesh& mesh;
     const TileParams& tile;
+    CellFrame frame{};
 
     PathHit toPathHit(const SlabHit& s) const {
         PathHit h;
@@ -39,14 +71,17 @@ struct TileWorld {
                 h.kind = PathHit::None;
                 break;
         }
-        h.position = s.position;
-        h.normal = s.normal;
+        h.position = frame.pointBack(s.position);
+        h.normal = frame.directionBack(s.normal);
         return h;
     }
     PathHit intersect(glm::vec3 o, glm::vec3 d, float tnear) const {
-        return toPathHit(tracer.intersect(o, d, tnear, std::numeric_limits<float>::infinity()));
+        return toPathHit(tracer.intersect(frame.pointOut(o), frame.directionOut(d), tnear,
+                                          std::numeric_limits<float>::infinity()));
     }
-    bool occluded(glm::vec3 o, glm::vec3 d, float tnear) const { return tracer.occluded(o, d, tnear); }
+    bool occluded(glm::vec3 o, glm::vec3 d, float tnear) const {
+        return tracer.occluded(frame.pointOut(o), frame.directionOut(d), tnear);
+    }
 };
 
 }  // namespace turf

@@ -25,13 +25,13 @@ struct KitError : std::runtime_error {
 };
 
 inline constexpr const char* kKitFormat = "turf-replay-kit";
-inline constexpr int kKitVersion =
-    4;  // 2: the steps carry their allowance; 3: the whole frame; 4: the depth step's reach
+inline constexpr int kKitVersion = 5;  // 2: the steps carry their allowance; 3: the whole frame;
+                                      // 4: the depth step's reach; 5: the cell step, the tiling uniform
 // The outputs of replay.frag, attachment i named kKitOutputs[i].
 inline constexpr const char* kKitOutputs[] = {"color", "depth_keep"};
 // Values per fragment of the steps' replay (replay_steps.frag writes
 // GRASS_STEP_VALUES: shaders/interface.h kGrassStepValues).
-inline constexpr int kKitStepValues = 48;
+inline constexpr int kKitStepValues = 49;
 
 struct ReplayKit {
     ReplayJob job;

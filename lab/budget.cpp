@@ -189,12 +189,21 @@ GrassPixels grassPixels(const Frame& f, const raster::RenderOutput& r) {
         for (int x = 0; x < W; ++x) {
             if (!isGrass(x, y)) continue;
             const shader::GrassInputs in = raster::capturedInputs(r.fb, r.fb.index(x, y));
+            // The tile truths trace the tile itself: the cell's point and
+            // directions in the tile's frame (aperiodic tiling), the
+            // derivatives turned alike (grass_additions.glsl inCellFrame).
+            const sh::TileCell cell = sh::tileCellOf(in.uv, f.grass);
+            const sh::GrassInputs tin = sh::inCellFrame(in, cell, f.grass);
+            auto turned = [&](glm::vec2 d) {
+                const sh::vec3 e = sh::turnedDirection(sh::vec3(d.x, d.y, 0.0f), cell.turn);
+                return glm::vec2(e.x, e.y);
+            };
             TilePixel t;
-            t.uv = in.uv;
-            t.duvdx = derivative(x, y, 1, 0);
-            t.duvdy = derivative(x, y, 0, 1);
-            t.viewLocal = in.viewLocal;
-            t.lightLocal = in.lightLocal;
+            t.uv = tin.uv;
+            t.duvdx = turned(derivative(x, y, 1, 0));
+            t.duvdy = turned(derivative(x, y, 0, 1));
+            t.viewLocal = tin.viewLocal;
+            t.lightLocal = tin.lightLocal;
             // The render's own steps (grass_steps.glsl grassSteps, called, not
             // re-assembled): its directions pick the pairs and weights, so the
             // sampled tile truth blends what the render blends, and its sun

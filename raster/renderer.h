@@ -77,8 +77,8 @@ std::array<float, shader::kGrassStepValues> shadeGrassSteps(const Frame& frame, 
 // (shaders/grass_steps.glsl): the one naming that the shader's comments, the
 // STEP list, `turf trace`, `turf explain` and the parity reports share.
 // The footprint step has no value of its own in the list.
-inline constexpr const char* kGrassSteps[] = {"directions", "footprint", "depth", "coefficients",
-                                              "colour",     "sun",       "output"};
+inline constexpr const char* kGrassSteps[] = {"cell",   "directions", "footprint", "depth",
+                                              "coefficients", "colour",     "sun",       "output"};
 inline constexpr std::size_t kGrassStepCount = sizeof kGrassSteps / sizeof kGrassSteps[0];
 // The position of a step's name in kGrassSteps (kGrassStepCount for none).
 constexpr std::size_t stepIndex(std::string_view step) {

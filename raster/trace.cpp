@@ -89,9 +89,10 @@ struct Steps {
     }
 };
 
-double traceDepthDistance(const Frame& fr, const sh::GrassInputs& in) {
+double traceDepthDistance(const Frame& fr, const sh::GrassInputs& cellInputs) {
     DenormalsFlushed denormals;
     const Steps steps{fr.btf};
+    const sh::GrassInputs in = sh::inCellFrame(cellInputs, sh::tileCellOf(cellInputs.uv, fr.grass), fr.grass);
     const sh::GrassDirections d = steps.directions(in, fr.grass);
     const sh::PyramidLod lod = sh::pyramidLod(in.worldPos, in.viewLocal, fr.grass);
     const sh::GrassDepth z = steps.depth(d, sh::pyramidFootprint(in.uv, lod, fr.grass), in, fr.grass);
@@ -117,6 +118,28 @@ void printInputs(Out& o, const sh::GrassInputs& in) {
     o("    view  theta %.2f deg, phi %.2f deg", th, ph);
     angles(in.lightLocal, th, ph);
     o(";  light theta %.2f deg, phi %.2f deg\n", th, ph);
+}
+
+void printCell(Out& o, const sh::TileCell& c, const sh::GrassInputs& in, const sh::GrassParams& p) {
+    o("\nStep cell: which turn of the tile the fragment's cell shows (grass_additions.glsl tileCellOf)\n");
+    if (p.tiling == 0) {
+        o("    periodic tiling (grass.tiling): cell (%d, %d) shows the one tile as it is\n", c.cell.x, c.cell.y);
+        return;
+    }
+    static const char* const kTurns[8] = {"as it is",
+                                          "mirrored in u",
+                                          "mirrored in v",
+                                          "turned by 180 degrees",
+                                          "mirrored in its diagonal u = v",
+                                          "turned by 270 degrees counter-clockwise",
+                                          "turned by 90 degrees counter-clockwise",
+                                          "mirrored in its diagonal u + v = 1"};
+    o("    turned tiling (grass.tiling): cell (%d, %d) shows the tile %s (turn %d, btf_common.glsl cellTurn)\n",
+      c.cell.x, c.cell.y, kTurns[c.turn & 7], c.turn);
+    o("    in the tile's frame (inCellFrame): uv = (%.7g, %.7g), view (%.7f, %.7f, %.7f), light (%.7f, %.7f, "
+      "%.7f)\n",
+      double(in.uv.x), double(in.uv.y), double(in.viewLocal.x), double(in.viewLocal.y), double(in.viewLocal.z),
+      double(in.lightLocal.x), double(in.lightLocal.y), double(in.lightLocal.z));
 }
 
 void printDirections(Out& o, const sh::GrassDirections& d, const sh::GrassParams& p, const Frame& fr) {
@@ -279,10 +302,13 @@ struct FirstSteps {
     sh::TexelFootprint f;
 };
 
-FirstSteps printFirstSteps(Out& o, const Frame& fr, const sh::GrassInputs& in) {
+FirstSteps printFirstSteps(Out& o, const Frame& fr, const sh::GrassInputs& cellInputs) {
     const sh::GrassParams& p = fr.grass;
+    printInputs(o, cellInputs);
+    const sh::TileCell cell = sh::tileCellOf(cellInputs.uv, p);
+    const sh::GrassInputs in = sh::inCellFrame(cellInputs, cell, p);
+    printCell(o, cell, in, p);
     FirstSteps s{in, Steps{fr.btf}.directions(in, p), sh::pyramidLod(in.worldPos, in.viewLocal, p), {}};
-    printInputs(o, in);
     printDirections(o, s.d, p, fr);
     s.f = sh::pyramidFootprint(in.uv, s.lod, p);
     printFootprint(o, s.lod, s.f, p);

@@ -69,6 +69,7 @@ Frame prepareFrame(const Scene& s, const BtfAsset& a) {
     g.chroma = f.effects.chroma;
     g.nearestDirection = s.grass.nearestDirection ? 1 : 0;
     g.parallax = s.grass.parallax ? 1 : 0;
+    g.tiling = s.grass.turnedTiles ? 1 : 0;
     g.selfShadows = f.effects.selfShadows ? 1 : 0;
     g.lowestLightZ = 1.0f;
     for (const glm::vec3& l : a.lights.directions) g.lowestLightZ = std::min(g.lowestLightZ, l.z);
@@ -102,6 +103,7 @@ Frame prepareFrame(const Scene& s, const BtfAsset& a) {
     base.tileSize = s.grass.tileSize;
     base.btfWidth = a.width;
     base.btfHeight = a.height;
+    base.tiling = g.tiling;
     for (const Occluder& o : s.occluders) {
         LambertUniforms u = base;
         u.albedo = o.color;

@@ -66,6 +66,10 @@ struct Grass {
     int chromaCoefficients = -1;
     bool nearestDirection = false;  // "direction_interpolation": "nearest" (the study's knob)
     bool parallax = false;          // "direction_interpolation": "parallax" (docs/design.md §1.4)
+    // "tiling": "turned" shows each cell of the tile grid under one of the
+    // square's eight symmetries, chosen by a hash of the cell (docs/design.md
+    // §1.4, tiling); "periodic" (the default) repeats the one tile.
+    bool turnedTiles = false;
 };
 
 struct Scene {

@@ -123,7 +123,7 @@ void readTerrain(JsonReader& r, const std::string& name, const std::filesystem::
     t.finish();
 }
 
-// grass: the BTF, the tile and layer sizes, the coefficients, the interpolation.
+// grass: the BTF, the tile and layer sizes, the coefficients, the interpolation, the tiling.
 void readGrass(JsonReader& r, const std::filesystem::path& baseDir, Grass& gr) {
     JsonReader g = r.object("grass");
     gr.btf = g.string("btf", gr.btf);
@@ -139,6 +139,7 @@ void readGrass(JsonReader& r, const std::filesystem::path& baseDir, Grass& gr) {
                                         {"three", "parallax", "nearest"});
     gr.nearestDirection = interp == "nearest";
     gr.parallax = interp == "parallax";
+    gr.turnedTiles = g.choice("tiling", gr.turnedTiles ? "turned" : "periodic", {"periodic", "turned"}) == "turned";
     g.finish();
 }
 

@@ -175,6 +175,57 @@ DirectionWeights directionWeights(vec3 d, isampler2D topology, sampler2D points)
     return weights;
 }
 
+// ---- Aperiodic tiling: the one tile turned per cell (docs/design.md §1.4, tiling) ----
+// With grass.tiling "turned" each cell of the tile grid (the integer part of
+// the tile coordinates) shows the one tile under one of the square's eight
+// symmetries, its "turn": bit 2 swaps the axes, then bit 0 mirrors u and bit
+// 1 mirrors v, going from the cell's frame to the tile's. Each symmetry maps
+// the square onto itself, so every blade stays rooted in its cell (the truth
+// plants the same, truth/ground_truth.cpp), and maps texel centres onto
+// texel centres at every pyramid level.
+//
+// The turn is an integer hash of the cell that every back end computes to
+// the bit: operands of 15 bits, so that no product overflows an int, and
+// only +, *, &, ^, >> (GLSL leaves % of negative numbers undefined). Its
+// period is 32768 cells along each axis.
+int cellTurn(int i, int j) {
+    int a = i & 32767;
+    int b = j & 32767;
+    int h = ((a * 20173) ^ (b * 11311)) & 32767;
+    h = ((h ^ (h >> 7)) * 27705) & 32767;
+    h = ((h ^ (h >> 9)) * 18233) & 32767;
+    h = ((h ^ (h >> 6)) * 21211) & 32767;
+    return (h >> 6) & 7;
+}
+
+// The cell's point f (its fractional tile coordinates, in [0, 1)) in the
+// tile's frame. 1 - f is exact for f >= 1/2 and rounds alike on both back
+// ends below.
+vec2 turnedUv(vec2 f, int turn) {
+    vec2 g = pick((turn & 4) != 0, vec2(f.y, f.x), f);
+    g.x = pick((turn & 1) != 0, 1.0f - g.x, g.x);
+    g.y = pick((turn & 2) != 0, 1.0f - g.y, g.y);
+    return g;
+}
+
+// A direction in the cell's local frame (T, B, N) in the tile's: the same
+// swap and mirrors, no rounding.
+vec3 turnedDirection(vec3 d, int turn) {
+    vec3 e = pick((turn & 4) != 0, vec3(d.y, d.x, d.z), d);
+    e.x = pick((turn & 1) != 0, -e.x, e.x);
+    e.y = pick((turn & 2) != 0, -e.y, e.y);
+    return e;
+}
+
+// The soil's curvature tensor (kTT, kTB, kBB) in the tile's frame: the swap
+// exchanges kTT and kBB, a single mirror negates kTB.
+vec3 turnedCurvature(vec3 k, int turn) {
+    vec3 c = pick((turn & 4) != 0, vec3(k.z, k.y, k.x), k);
+    bool oneMirror = ((turn ^ (turn >> 1)) & 1) != 0;
+    c.y = pick(oneMirror, -c.y, c.y);
+    return c;
+}
+
 // i in [-n, n]: GLSL leaves % of negative numbers undefined, so shift first.
 int wrapTexel(int i, int n) { return (i + n) % n; }
 

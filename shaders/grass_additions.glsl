@@ -6,8 +6,37 @@
 //   coefficients, colour  parallax: each sampled view looked up where it saw the point
 //   sun           the sun's shadow map, the blades' own shade, the sky's part alone
 //   output        the clamp at zero of a truncated reconstruction
+//   cell          aperiodic tiling: the fragment's inputs in the frame of its cell's turn
 // Each is off, and changes no bit of the paper's stage, when the scene turns
 // it off (docs/design.md §5, the effect plan).
+
+// Aperiodic tiling (docs/design.md §1.4, tiling): a cell shows the one tile
+// turned by cellTurn (btf_common.glsl), so every later step reads the tile at
+// the cell's point and directions in the tile's frame. The proxy's geometry
+// (its world position, window depth) is the cell's and stays. Periodic
+// tiling returns the inputs as they are (the same bits as without it).
+struct TileCell {
+    ivec2 cell;  // the integer part of the tile coordinates
+    int turn;    // 0..7 (cellTurn); 0 with periodic tiling
+};
+
+TileCell tileCellOf(vec2 uv, GrassParams p) {
+    TileCell c;
+    c.cell = ivec2(int(floor(uv.x)), int(floor(uv.y)));
+    c.turn = 0;
+    if (p.tiling != 0) c.turn = cellTurn(c.cell.x, c.cell.y);
+    return c;
+}
+
+GrassInputs inCellFrame(GrassInputs i, TileCell c, GrassParams p) {
+    if (p.tiling == 0) return i;
+    GrassInputs t = i;
+    t.uv = turnedUv(vec2(i.uv.x - floor(i.uv.x), i.uv.y - floor(i.uv.y)), c.turn);
+    t.viewLocal = turnedDirection(i.viewLocal, c.turn);
+    t.lightLocal = turnedDirection(i.lightLocal, c.turn);
+    t.curvature = turnedCurvature(i.curvature, c.turn);
+    return t;
+}
 
 // The BTF pyramid (docs/design.md §1.4, filtering): eq. 4 is linear in the
 // eigen-textures, so box-filtered levels of the mean and of every

@@ -9,6 +9,7 @@
 // leaves the oracle's (docs/parity.md). A render keeps only `fragment`; the
 // rest is dead code there.
 struct GrassSteps {
+    TileCell cell;               // step cell (aperiodic tiling; its inputs are the tile frame's)
     GrassDirections directions;  // step directions
     GrassDepth depth;            // step depth (computed before the colour)
     vec4 coefficients[3];        // step coefficients: 0..3 of Y, Cb, Cr (zero with parallax: a set per view)
@@ -24,6 +25,7 @@ struct GrassSteps {
 // its own here: its texels and weights show in what follows). Only /* */
 // comments inside the list.
 #define TURF_GRASS_STEP_VALUES(STEP)                              \
+    STEP(cell, cell_turn, float(s.cell.turn))                     \
     STEP(directions, view_weight_0, s.directions.view.w.x)        \
     STEP(directions, view_weight_1, s.directions.view.w.y)        \
     STEP(directions, view_weight_2, s.directions.view.w.z)        \
@@ -78,7 +80,9 @@ const int GRASS_STEP_VALUES = 0 TURF_GRASS_STEP_VALUES(TURF_COUNT_STEP);
 
 // The fragment stage: the seven steps (depth before colour; parallax
 // between them). `tex` holds the textures of TURF_GRASS_TEXTURES.
-GrassSteps grassSteps(GrassInputs inputs, GrassParams p, GrassTextures tex) {
+GrassSteps grassSteps(GrassInputs cellInputs, GrassParams p, GrassTextures tex) {
+    TileCell cell = tileCellOf(cellInputs.uv, p);
+    GrassInputs inputs = inCellFrame(cellInputs, cell, p);
     GrassDirections d =
         grassDirections(inputs, p, tex.viewTopology, tex.viewPoints, tex.lightTopology, tex.lightPoints);
     PyramidLod lod = pyramidLod(inputs.worldPos, inputs.viewLocal, p);
@@ -87,6 +91,7 @@ GrassSteps grassSteps(GrassInputs inputs, GrassParams p, GrassTextures tex) {
     // coefficients and colour steps do not feed it, so the order changes no bit).
     GrassDepth z = grassDepth(d, f, inputs, p, tex.depthMaps, tex.viewPoints);
     GrassSteps st;
+    st.cell = cell;
     // Fractional coverage's passes (grass.glsl grassDepth) each keep few of
     // the fragments the other draws: where none of them is kept here, the
     // colour is never seen (the paper's single pass keeps every step).

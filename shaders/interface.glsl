@@ -40,7 +40,8 @@
     FIELD(int, layerBounded)    /* 1: the terrain ends at the rectangle layerMin..layerMax */ \
     FIELD(vec3, layerMin)       /* world x, y of that rectangle's corners (z unused) */      \
     FIELD(vec3, layerMax)                                                                 \
-    FIELD(int, coveragePass)    /* 0 the paper's discard; 1, 2 fractional coverage's passes */
+    FIELD(int, coveragePass)    /* 0 the paper's discard; 1, 2 fractional coverage's passes */ \
+    FIELD(int, tiling)          /* 0 the periodic tile; 1 turned per cell (btf_common.glsl cellTurn) */
 
 #define TURF_LAMBERT_PARAMS(FIELD)                                \
     FIELD(mat4, viewProj)                                         \
@@ -56,7 +57,8 @@
     FIELD(float, layerHeight)                                     \
     FIELD(float, tileSize)                                        \
     FIELD(int, btfWidth)                                          \
-    FIELD(int, btfHeight)
+    FIELD(int, btfHeight)                                         \
+    FIELD(int, tiling)
 
 // The grass fragment stage's textures, in one list: FIELD(type, name). Packed
 // by btf/btf_textures.cpp, the one packer; W is the pyramid atlas's width

@@ -508,6 +508,12 @@ inline Int operator>>(Int a, Int b) {
 inline Int operator<<(Int a, Int b) {
     return Int(a.v << b.v);
 }
+inline Int operator&(Int a, Int b) {
+    return Int(a.v & b.v);
+}
+inline Int operator^(Int a, Int b) {
+    return Int(a.v ^ b.v);
+}
 #define TURF_INTERVAL_INT_MIXED(OP)        \
     inline Int operator OP(Int a, int b) { \
         return a OP Int(b);                \
@@ -522,6 +528,8 @@ TURF_INTERVAL_INT_MIXED(/)
 TURF_INTERVAL_INT_MIXED(%)
 TURF_INTERVAL_INT_MIXED(>>)
 TURF_INTERVAL_INT_MIXED(<<)
+TURF_INTERVAL_INT_MIXED(&)
+TURF_INTERVAL_INT_MIXED(^)
 #undef TURF_INTERVAL_INT_MIXED
 inline Int& operator+=(Int& a, Int b) {
     return a = a + b;

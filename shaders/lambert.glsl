@@ -40,9 +40,18 @@ vec4 lambertFragment(LambertVarying v, LambertParams p, sampler2D shadowMap, isa
     if (p.shadows != 0 && c > 0.0f)
         c = c * sunVisibility(v.worldPos, c, p.sunDirection, p.sunViewProj, p.shadowMapSize,
                               p.shadowTexelMeters, shadowMap);
-    if (p.grassShadows != 0 && c > 0.0f)
-        c = c * bladeTransmittance(v.soilLight, v.soilUv, v.soilHeight, p.layerHeight, p.tileSize, p.btfWidth,
-                                   p.btfHeight, viewTopology, viewPoints, depthMaps);
+    if (p.grassShadows != 0 && c > 0.0f) {
+        // In the frame of the tile the soil's cell shows (aperiodic tiling, grass_additions.glsl).
+        vec2 uv = v.soilUv;
+        vec3 light = v.soilLight;
+        if (p.tiling != 0) {
+            int turn = cellTurn(int(floor(uv.x)), int(floor(uv.y)));
+            uv = turnedUv(vec2(uv.x - floor(uv.x), uv.y - floor(uv.y)), turn);
+            light = turnedDirection(light, turn);
+        }
+        c = c * bladeTransmittance(light, uv, v.soilHeight, p.layerHeight, p.tileSize, p.btfWidth, p.btfHeight,
+                                   viewTopology, viewPoints, depthMaps);
+    }
     float skyView = 0.5f + 0.5f * n.z;
     vec3 rgb = p.albedo * (p.sunRadiance * (c * 0.31830988f) + p.skyRadiance * skyView);
     return vec4(rgb.x, rgb.y, rgb.z, 1.0f);

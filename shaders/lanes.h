@@ -226,6 +226,8 @@ TURF_LANE_ARITH(Float, float, /)
 TURF_LANE_OPS(Int, int)
 TURF_LANE_ARITH(Int, int, >>)
 TURF_LANE_ARITH(Int, int, <<)
+TURF_LANE_ARITH(Int, int, &)
+TURF_LANE_ARITH(Int, int, ^)
 #undef TURF_LANE_OPS
 #undef TURF_LANE_COMPARE
 #undef TURF_LANE_ARITH

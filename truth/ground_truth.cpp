@@ -18,6 +18,7 @@
 
 #include "bake/light_path.h"
 #include "bake/tile.h"
+#include "btf/tile_turn.h"
 #include "base/error.h"
 #include "base/interrupt.h"
 #include "base/measure.h"
@@ -109,7 +110,9 @@ struct FieldBlades {
 // one instanced Embree scene, placed by translation alone (exact: the same
 // surface, the normals unchanged), so a meadow of any size costs one block
 // of triangles. Tiles on slopes, curves or the terrain's edge are planted
-// blade by blade, bent into the terrain's frame.
+// blade by blade, bent into the terrain's frame, and so is every tile of
+// turned tiling (grass.tiling), where each cell shows the tile under its own
+// turn (btf/tile_turn.h).
 constexpr int kBlock = 8;
 
 struct FieldPlan {
@@ -356,7 +359,7 @@ TruthEstimate estimateOf(const FieldPlan& plan, const TruthOptions& opt) {
 }
 
 FieldBlades plantField(const TileMesh& tile, const TerrainSurface& surface, const FieldPlan& plan,
-                       float tileSize, float layerMetres) {
+                       float tileSize, float layerMetres, bool turned) {
     FieldBlades f;
     f.vertices.reserve(plan.tiles.size() * plan.verticesPerTile + 1);
     f.triangles.reserve(plan.tiles.size() * plan.trianglesPerTile);
@@ -379,16 +382,18 @@ FieldBlades plantField(const TileMesh& tile, const TerrainSurface& surface, cons
     for (std::size_t at = 0; at < plan.tiles.size(); ++at) {
         if (at % 64 == 0) throwIfInterrupted();
         const int i = plan.tiles[at].x, j = plan.tiles[at].y;
+        // The cell shows the tile under the render's turn (aperiodic tiling).
+        const int turn = turned ? cellTurnOf(i, j) : 0;
         for (std::size_t b = 0; b < tile.blades.size(); ++b) {
             const Range& r = ranges[b];
             if (r.triCount == 0) continue;
             glm::vec3 p, n;
-            const glm::vec3 root = tile.blades[b].root;
+            const glm::vec3 root = tileToCellPoint(tile.blades[b].root, turn);
             if (!surface.locate((glm::vec2(i, j) + glm::vec2(root)) * tileSize, p, n)) continue;
             placed.clear();
             bool ok = true;
             for (unsigned v = r.firstVertex; v <= r.lastVertex && ok; ++v) {
-                const glm::vec3 t = tile.vertices[v];
+                const glm::vec3 t = tileToCellPoint(tile.vertices[v], turn);
                 glm::vec2 q = (glm::vec2(i, j) + glm::vec2(t)) * tileSize;
                 // A blade leaning over the terrain's edge keeps the edge's
                 // frame (height and normal) at its own x, y: on level ground
@@ -427,7 +432,7 @@ public:
                const TerrainSurface& surface, const FieldPlan& plan)
         : tile_(tile), bake_(bake) {
         const float T = frame.scene.grass.tileSize;
-        blades_ = plantField(tile, surface, plan, T, frame.layerHeight);
+        blades_ = plantField(tile, surface, plan, T, frame.layerHeight, frame.grass.tiling != 0);
         device_ = rtcNewDevice(nullptr);
         TURF_CHECK(device_ != nullptr, "rtcNewDevice failed");
         rtcSetDeviceErrorFunction(device_, embreeError, nullptr);
@@ -452,7 +457,7 @@ public:
             level.indices = {0, 1, 2, 0, 2, 3};
             FieldPlan one;
             for (int k = 0; k < kBlock * kBlock; ++k) one.tiles.push_back({k % kBlock, k / kBlock});
-            block_ = plantField(tile, TerrainSurface(level), one, T, frame.layerHeight);
+            block_ = plantField(tile, TerrainSurface(level), one, T, frame.layerHeight, false);
             block_.vertices.push_back(glm::vec3(0));
             blockScene_ = rtcNewScene(device_);
             RTCScene top = scene_;
@@ -584,7 +589,7 @@ FloatImage renderGroundTruth(const Frame& frame, const BakeConfig& bake, const T
     auto t0 = Clock::now();
     const TileMesh tile = makeTileMesh(bake.tile);
     const TerrainSurface surface(frame.geometry.soil);
-    const FieldPlan plan = planField(tile, surface, frame, opt.cull, opt.instance);
+    const FieldPlan plan = planField(tile, surface, frame, opt.cull, opt.instance && frame.grass.tiling == 0);
     TruthStats st;
     st.estimate = estimateOf(plan, opt);
     if (opt.onEstimate) opt.onEstimate(st.estimate);
@@ -673,7 +678,7 @@ FloatImage renderGroundTruth(const Frame& frame, const BakeConfig& bake, const T
 TruthEstimate estimateGroundTruth(const Frame& frame, const BakeConfig& bake, const TruthOptions& opt) {
     const TileMesh tile = makeTileMesh(bake.tile);
     const TerrainSurface surface(frame.geometry.soil);
-    return estimateOf(planField(tile, surface, frame, opt.cull, opt.instance), opt);
+    return estimateOf(planField(tile, surface, frame, opt.cull, opt.instance && frame.grass.tiling == 0), opt);
 }
 
 std::string TruthEstimate::summary() const {

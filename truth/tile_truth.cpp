@@ -23,11 +23,13 @@ namespace {
 // One path from the top plane at (u, v) along -view, lit by `light` (unit
 // irradiance): the bake's radianceSample for one light; `sunShare` of the
 // part that is not the sky's.
-glm::vec3 pathRadiance(const TileWorld& world, const BakeConfig& bake, float h, glm::vec2 uv, glm::vec3 view,
-                       glm::vec3 light, float sunShare, KeyedRandom& rng) {
+glm::vec3 pathRadiance(const TileWorld& tileWorld, const BakeConfig& bake, float h, glm::vec2 uv,
+                       glm::vec3 view, glm::vec3 light, float sunShare, KeyedRandom& rng, KeyedRandom cellDraw) {
     const glm::vec3 o(uv.x - std::floor(uv.x), uv.y - std::floor(uv.y), h);
-    PathHit first =
-        world.toPathHit(world.tracer.intersect(o, -view, 0.0f, std::numeric_limits<float>::infinity()));
+    // A turned context's cell for the path, as the bake draws one (bake/acquisition.cpp).
+    TileWorld world = tileWorld;
+    world.frame = CellFrame::drawn(world.tracer, cellDraw.next());
+    PathHit first = world.intersect(o, -view, 0.0f);
     const glm::vec3 sky(bake.skyRadiance[0], bake.skyRadiance[1], bake.skyRadiance[2]);
     float lit[3] = {0, 0, 0}, skyPart[3] = {0, 0, 0};
     std::uint64_t rays = 0;
@@ -45,7 +47,7 @@ std::vector<glm::vec3> renderTileTruth(const BakeConfig& bake, const std::vector
                                        glm::vec3 sunRadiance, const TileTruthOptions& opt) {
     TURF_CHECK(opt.samples >= 1, "a tile truth needs at least one path");
     const TileMesh mesh = makeTileMesh(bake.tile);
-    const TileTracer tracer(mesh);
+    const TileTracer tracer(mesh, bake.turnedContext);
     const TileWorld world{tracer, mesh, bake.tile};
     const float h = tracer.layerHeight();
     const int W = bake.width, H = bake.height, S = opt.samples;
@@ -75,7 +77,7 @@ std::vector<glm::vec3> renderTileTruth(const BakeConfig& bake, const std::vector
                 const float jx = (float(k % nx) + rng.next()) / float(nx) - 0.5f;
                 const float jy = (float(k / nx) + rng.next()) / float(ny) - 0.5f;
                 sum += pathRadiance(world, bake, h, px.uv + px.duvdx * jx + px.duvdy * jy, v, l, px.sunShare,
-                                    rng);
+                                    rng, KeyedRandom(opt.seed ^ 0xce11, std::uint64_t(p), std::uint64_t(k)));
             }
             out[p] = sum / float(S) * sunRadiance;
             return;
@@ -96,7 +98,9 @@ std::vector<glm::vec3> renderTileTruth(const BakeConfig& bake, const std::vector
                 const float jy = (float(k / nx) + rng.next()) / float(ny);
                 texel += pathRadiance(world, bake, h,
                                       glm::vec2((float(tx) + jx) / float(W), (float(ty) + jy) / float(H)), v,
-                                      l, px.sunShare, rng);
+                                      l, px.sunShare, rng,
+                                      KeyedRandom(opt.seed ^ 0xce11, std::uint64_t(p), std::uint64_t(t),
+                                                  std::uint64_t(k)));
             }
             sum += texel / float(S) * foot.w[t];
         }
