@@ -79,7 +79,8 @@ ViewImages Acquisition::renderView(int v) {
             const float limit =
                 c_.depthTravelLimit > 0 ? c_.depthTravelLimit * h : std::numeric_limits<float>::infinity();
             const CellFrame frame = CellFrame::drawn(
-                tracer_, KeyedRandom(c_.seed ^ kCellStream, std::uint64_t(texel), std::uint64_t(v), 0xdee9).next());
+                tracer_,
+                KeyedRandom(c_.seed ^ kCellStream, std::uint64_t(texel), std::uint64_t(v), 0xdee9).next());
             SlabHit hit = tracer_.intersect(frame.pointOut(o), frame.directionOut(-viewDir), 0.0f, limit);
             ++rays;
             out.depth[texel] = hit.kind == SlabHit::Blade || hit.kind == SlabHit::Soil ? hit.t : -1.0f;

@@ -66,7 +66,8 @@ TileTracer::TileTracer(const TileMesh& mesh, bool turnedContext)
             rtcSetGeometryInstancedScene(inst, tile_);
             // The cell's turn as an affine map of the tile (btf/tile_turn.h):
             // its columns are the images of the axes, its origin the image of 0.
-            const int turn = turnOfCell(((i % period_) + period_) % period_, ((j % period_) + period_) % period_);
+            const int turn =
+                turnOfCell(((i % period_) + period_) % period_, ((j % period_) + period_) % period_);
             const glm::vec3 o = tileToCellPoint(glm::vec3(0), turn);
             const glm::vec3 ex = tileToCellDirection(glm::vec3(1, 0, 0), turn),
                             ey = tileToCellDirection(glm::vec3(0, 1, 0), turn);

@@ -67,8 +67,8 @@ private:
     RTCScene tile_ = nullptr, world_ = nullptr;
     float h_ = 0;
     int period_ = 1;
-    std::vector<int> turns_{0};         // per context cell, row by row
-    std::vector<int> instanceTurns_;   // per instance of world_ (its geometry ID)
+    std::vector<int> turns_{0};       // per context cell, row by row
+    std::vector<int> instanceTurns_;  // per instance of world_ (its geometry ID)
     const TileMesh& mesh_;
 };
 

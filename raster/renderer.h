@@ -77,7 +77,7 @@ std::array<float, shader::kGrassStepValues> shadeGrassSteps(const Frame& frame, 
 // (shaders/grass_steps.glsl): the one naming that the shader's comments, the
 // STEP list, `turf trace`, `turf explain` and the parity reports share.
 // The footprint step has no value of its own in the list.
-inline constexpr const char* kGrassSteps[] = {"cell",   "directions", "footprint", "depth",
+inline constexpr const char* kGrassSteps[] = {"cell",         "directions", "footprint", "depth",
                                               "coefficients", "colour",     "sun",       "output"};
 inline constexpr std::size_t kGrassStepCount = sizeof kGrassSteps / sizeof kGrassSteps[0];
 // The position of a step's name in kGrassSteps (kGrassStepCount for none).

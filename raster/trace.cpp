@@ -123,7 +123,8 @@ void printInputs(Out& o, const sh::GrassInputs& in) {
 void printCell(Out& o, const sh::TileCell& c, const sh::GrassInputs& in, const sh::GrassParams& p) {
     o("\nStep cell: which turn of the tile the fragment's cell shows (grass_additions.glsl tileCellOf)\n");
     if (p.tiling == 0) {
-        o("    periodic tiling (grass.tiling): cell (%d, %d) shows the one tile as it is\n", c.cell.x, c.cell.y);
+        o("    periodic tiling (grass.tiling): cell (%d, %d) shows the one tile as it is\n", c.cell.x,
+          c.cell.y);
         return;
     }
     static const char* const kTurns[8] = {"as it is",
@@ -134,12 +135,13 @@ void printCell(Out& o, const sh::TileCell& c, const sh::GrassInputs& in, const s
                                           "turned by 270 degrees counter-clockwise",
                                           "turned by 90 degrees counter-clockwise",
                                           "mirrored in its diagonal u + v = 1"};
-    o("    turned tiling (grass.tiling): cell (%d, %d) shows the tile %s (turn %d, btf_common.glsl cellTurn)\n",
+    o("    turned tiling (grass.tiling): cell (%d, %d) shows the tile %s (turn %d, btf_common.glsl "
+      "cellTurn)\n",
       c.cell.x, c.cell.y, kTurns[c.turn & 7], c.turn);
     o("    in the tile's frame (inCellFrame): uv = (%.7g, %.7g), view (%.7f, %.7f, %.7f), light (%.7f, %.7f, "
       "%.7f)\n",
-      double(in.uv.x), double(in.uv.y), double(in.viewLocal.x), double(in.viewLocal.y), double(in.viewLocal.z),
-      double(in.lightLocal.x), double(in.lightLocal.y), double(in.lightLocal.z));
+      double(in.uv.x), double(in.uv.y), double(in.viewLocal.x), double(in.viewLocal.y),
+      double(in.viewLocal.z), double(in.lightLocal.x), double(in.lightLocal.y), double(in.lightLocal.z));
 }
 
 void printDirections(Out& o, const sh::GrassDirections& d, const sh::GrassParams& p, const Frame& fr) {

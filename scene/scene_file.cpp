@@ -139,7 +139,8 @@ void readGrass(JsonReader& r, const std::filesystem::path& baseDir, Grass& gr) {
                                         {"three", "parallax", "nearest"});
     gr.nearestDirection = interp == "nearest";
     gr.parallax = interp == "parallax";
-    gr.turnedTiles = g.choice("tiling", gr.turnedTiles ? "turned" : "periodic", {"periodic", "turned"}) == "turned";
+    gr.turnedTiles =
+        g.choice("tiling", gr.turnedTiles ? "turned" : "periodic", {"periodic", "turned"}) == "turned";
     g.finish();
 }
 

@@ -376,8 +376,9 @@ TEST(Parity, LlvmpipeClipperOnRandomCameras) {
 // the level of detail and nearest-direction interpolation; the study's
 // walking height, low-sun hillside and half-sunk ball; parallax-corrected
 // view interpolation with 4 samples per pixel; the pyramid with its level
-// of detail far away; the two lawns (the field's end), one with fractional
-// coverage's two passes and composite.
+// of detail far away; the lawns (the field's end), one with fractional
+// coverage's two passes and composite, one seen from outside, one with
+// turned tiling (the pyramid and a rock's grass shadow in turned cells).
 INSTANTIATE_TEST_SUITE_P(Scenes, Parity,
                          ::testing::Values(ParityScene{"flat_top", 1}, ParityScene{"grazing", 4},
                                            ParityScene{"crest", 1}, ParityScene{"occluders", 2},
@@ -388,7 +389,7 @@ INSTANTIATE_TEST_SUITE_P(Scenes, Parity,
                                            ParityScene{"ball_close_up", 4}, ParityScene{"tall_shadow", 4},
                                            ParityScene{"parallax_samples", 1}, ParityScene{"pyramid_far", 4},
                                            ParityScene{"lawn_standing", 2}, ParityScene{"lawn_fractional", 2},
-                                           ParityScene{"lawn_outside", 2}),
+                                           ParityScene{"lawn_outside", 2}, ParityScene{"lawn_turned", 2}),
                          [](const auto& info) { return std::string(info.param.name); });
 
 // The sun's shadow map of both back ends, texel for texel: the same

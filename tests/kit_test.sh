@@ -241,22 +241,23 @@ bundle)
   TURF="$turf" "$src/scripts/gpu-parity" make "$out/bundle.tar.xz"
   bytes=$(stat -c %s "$out/bundle.tar.xz")
   echo "bundle: $bytes bytes"
-  # 30.2 MB for sixteen scenes (27.8 MB for fourteen), seventeen with
-  # lawn_outside: a bound with room for it, not for a kit that grows.
-  [ "$bytes" -lt 33000000 ] || fail "the bundle of the parity scenes is $bytes bytes (over 33 MB)"
+  # 30.2 MB for sixteen scenes (27.8 MB for fourteen), 31.4 MB for
+  # seventeen, eighteen with lawn_turned: a bound with room for it, not for
+  # a kit that grows.
+  [ "$bytes" -lt 35000000 ] || fail "the bundle of the parity scenes is $bytes bytes (over 35 MB)"
   # As on the GPU machine: only the bundle, the script unpacked from it, no turf.
   mkdir "$out/there"
   cp "$out/bundle.tar.xz" "$out/there/"
   (cd "$out/there" && tar -xJf bundle.tar.xz ./gpu-parity && "${clean_env[@]}" PATH=/usr/bin:/bin bash gpu-parity run bundle.tar.xz OUT)
-  [ "$(grep -c "fragments differ from the oracle's bits (max 0 ULP)" "$out/there/OUT/replay.txt")" = 17 ] ||
+  [ "$(grep -c "fragments differ from the oracle's bits (max 0 ULP)" "$out/there/OUT/replay.txt")" = 18 ] ||
     fail "not every scene replayed bit-identical: $(cat "$out/there/OUT/replay.txt")"
   TURF="$turf" "$src/scripts/gpu-parity" report "$out/bundle.tar.xz" "$out/there/OUT/results.tar.xz" "$out/report"
   sed '/^The whole frame/,$d' "$out/report/report.md" >"$out/replay-table.md"
   sed -n '/^The whole frame/,$p' "$out/report/report.md" >"$out/frame-table.md"
-  [ "$(grep -c '^| [a-z_]* | .* | [0-9]* | 0 | 0 |' "$out/replay-table.md")" = 17 ] || fail "report.md"
+  [ "$(grep -c '^| [a-z_]* | .* | [0-9]* | 0 | 0 |' "$out/replay-table.md")" = 18 ] || fail "report.md"
   # Every step difference on this GL within GLSL's precision (or without a
   # verdict): none outside.
-  [ "$(grep -c '| [0-9]* | 0 | [0-9]* | none |$' "$out/replay-table.md")" = 17 ] || fail "report.md: a step outside GLSL's precision"
+  [ "$(grep -c '| [0-9]* | 0 | [0-9]* | none |$' "$out/replay-table.md")" = 18 ] || fail "report.md: a step outside GLSL's precision"
   # The whole frame of every scene of one grass pass and one sample per
   # pixel, drawn there: on llvmpipe every pixel the oracle's bits (0
   # differing, 0 outside); the supersampled one and the one of fractional

@@ -111,6 +111,7 @@ bool sameBits(const std::vector<V>& a, const std::vector<V>& b) {
 inline const char* const kGoldenScenes[] = {"flat_top",      "grazing",         "crest",
                                             "occluders",     "walking_height",  "hillside_low_sun",
                                             "ball_close_up", "tall_shadow",     "parallax_samples",
-                                            "pyramid_far",   "lawn_fractional", "lawn_outside"};
+                                            "pyramid_far",   "lawn_fractional", "lawn_outside",
+                                            "lawn_turned"};
 
 }  // namespace turf::test

@@ -18,11 +18,11 @@
 
 #include "bake/light_path.h"
 #include "bake/tile.h"
-#include "btf/tile_turn.h"
 #include "base/error.h"
 #include "base/interrupt.h"
 #include "base/measure.h"
 #include "base/progress.h"
+#include "btf/tile_turn.h"
 
 namespace turf {
 
@@ -678,7 +678,8 @@ FloatImage renderGroundTruth(const Frame& frame, const BakeConfig& bake, const T
 TruthEstimate estimateGroundTruth(const Frame& frame, const BakeConfig& bake, const TruthOptions& opt) {
     const TileMesh tile = makeTileMesh(bake.tile);
     const TerrainSurface surface(frame.geometry.soil);
-    return estimateOf(planField(tile, surface, frame, opt.cull, opt.instance && frame.grass.tiling == 0), opt);
+    return estimateOf(planField(tile, surface, frame, opt.cull, opt.instance && frame.grass.tiling == 0),
+                      opt);
 }
 
 std::string TruthEstimate::summary() const {

@@ -24,7 +24,8 @@ namespace {
 // irradiance): the bake's radianceSample for one light; `sunShare` of the
 // part that is not the sky's.
 glm::vec3 pathRadiance(const TileWorld& tileWorld, const BakeConfig& bake, float h, glm::vec2 uv,
-                       glm::vec3 view, glm::vec3 light, float sunShare, KeyedRandom& rng, KeyedRandom cellDraw) {
+                       glm::vec3 view, glm::vec3 light, float sunShare, KeyedRandom& rng,
+                       KeyedRandom cellDraw) {
     const glm::vec3 o(uv.x - std::floor(uv.x), uv.y - std::floor(uv.y), h);
     // A turned context's cell for the path, as the bake draws one (bake/acquisition.cpp).
     TileWorld world = tileWorld;
@@ -96,11 +97,10 @@ std::vector<glm::vec3> renderTileTruth(const BakeConfig& bake, const std::vector
                 // Stratified in the texel, as the bake's radianceSample.
                 const float jx = (float(k % nx) + rng.next()) / float(nx);
                 const float jy = (float(k / nx) + rng.next()) / float(ny);
-                texel += pathRadiance(world, bake, h,
-                                      glm::vec2((float(tx) + jx) / float(W), (float(ty) + jy) / float(H)), v,
-                                      l, px.sunShare, rng,
-                                      KeyedRandom(opt.seed ^ 0xce11, std::uint64_t(p), std::uint64_t(t),
-                                                  std::uint64_t(k)));
+                texel += pathRadiance(
+                    world, bake, h, glm::vec2((float(tx) + jx) / float(W), (float(ty) + jy) / float(H)), v, l,
+                    px.sunShare, rng,
+                    KeyedRandom(opt.seed ^ 0xce11, std::uint64_t(p), std::uint64_t(t), std::uint64_t(k)));
             }
             sum += texel / float(S) * foot.w[t];
         }

@@ -1,0 +1,190 @@
+// Turned tiling (docs/design.md §1.4, tiling): the cell hash is uniform and
+// shows no short period, the turns are the square's eight symmetries with
+// exact inverses, the bake's turned context traces the turned tile, and the
+// truth plants the turns the render draws.
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <set>
+
+#include <gtest/gtest.h>
+
+#include "bake/bake.h"
+#include "bake/tile.h"
+#include "bake/tile_tracer.h"
+#include "base/float_image.h"
+#include "base/image_metrics.h"
+#include "base/keyed_random.h"
+#include "btf/tile_turn.h"
+#include "raster/renderer.h"
+#include "test_support.h"
+#include "truth/ground_truth.h"
+
+using namespace turf;
+
+namespace {
+
+// Cells [-256, 256)^2: negative indices too, where & of a negative int is
+// two's complement.
+constexpr int kLo = -256, kHi = 256;
+
+}  // namespace
+
+// Each turn in 1/8 of the cells, and a cell's turn says nothing about its
+// neighbour's or about the turn a period P further on, for every P up to 64
+// tiles: the pattern has no repeat a viewer could see.
+TEST(Tiling, CellTurnsAreUniformAndShowNoShortPeriod) {
+    std::array<double, 8> count{};
+    double cells = 0;
+    for (int j = kLo; j < kHi; ++j)
+        for (int i = kLo; i < kHi; ++i) {
+            const int t = cellTurnOf(i, j);
+            ASSERT_GE(t, 0);
+            ASSERT_LT(t, 8);
+            count[std::size_t(t)] += 1;
+            cells += 1;
+        }
+    for (int t = 0; t < 8; ++t) EXPECT_NEAR(count[std::size_t(t)] / cells, 0.125, 0.004) << "turn " << t;
+    for (int period = 1; period <= 64; ++period) {
+        double sameX = 0, sameY = 0, sameDiagonal = 0, n = 0;
+        for (int j = kLo; j < kHi - period; ++j)
+            for (int i = kLo; i < kHi - period; ++i) {
+                const int t = cellTurnOf(i, j);
+                sameX += t == cellTurnOf(i + period, j);
+                sameY += t == cellTurnOf(i, j + period);
+                sameDiagonal += t == cellTurnOf(i + period, j + period);
+                n += 1;
+            }
+        EXPECT_NEAR(sameX / n, 0.125, 0.006) << "period " << period << " along x";
+        EXPECT_NEAR(sameY / n, 0.125, 0.006) << "period " << period << " along y";
+        EXPECT_NEAR(sameDiagonal / n, 0.125, 0.006) << "period " << period << " along the diagonal";
+    }
+    // The stated period: 32768 cells (15-bit operands).
+    EXPECT_EQ(cellTurnOf(5, 9), cellTurnOf(5 + 32768, 9 - 32768));
+}
+
+// The eight turns are eight different symmetries of the square; each
+// inverse undoes its turn (directions exactly, points to the rounding of
+// 1 - x); the shader's turnedUv is cellToTilePoint to the bit; the normal
+// curvature along a direction is the same in both frames.
+TEST(Tiling, TurnsAreTheSquaresSymmetriesWithExactInverses) {
+    std::set<std::array<float, 4>> images;
+    KeyedRandom rng(0x7171, 1);
+    for (int turn = 0; turn < 8; ++turn) {
+        const glm::vec3 ex = tileToCellDirection({1, 0, 0}, turn), ey = tileToCellDirection({0, 1, 0}, turn);
+        images.insert({ex.x, ex.y, ey.x, ey.y});
+        for (int n = 0; n < 200; ++n) {
+            const glm::vec3 p(rng.next(), rng.next(), rng.next());
+            const glm::vec3 c = tileToCellPoint(p, turn);
+            EXPECT_TRUE(c.x >= 0 && c.x <= 1 && c.y >= 0 && c.y <= 1) << "turn " << turn;
+            const glm::vec3 back = cellToTilePoint(c, turn);
+            EXPECT_NEAR(back.x, p.x, 1e-7f);
+            EXPECT_NEAR(back.y, p.y, 1e-7f);
+            EXPECT_EQ(back.z, p.z);
+            const shader::vec2 uv = shader::turnedUv(shader::vec2(p.x, p.y), turn);
+            const glm::vec3 q = cellToTilePoint(p, turn);
+            EXPECT_EQ(uv.x, q.x);
+            EXPECT_EQ(uv.y, q.y);
+            const glm::vec3 d = glm::vec3(rng.next(), rng.next(), rng.next()) - 0.5f;
+            EXPECT_EQ(cellToTileDirection(tileToCellDirection(d, turn), turn), d);
+            EXPECT_EQ(tileToCellDirection(cellToTileDirection(d, turn), turn), d);
+            // k(v) = kTT vx^2 + 2 kTB vx vy + kBB vy^2, in either frame.
+            const glm::vec3 k = glm::vec3(rng.next(), rng.next(), rng.next()) - 0.5f;
+            const shader::vec3 kt = shader::turnedCurvature(k, turn);
+            const glm::vec3 dt = cellToTileDirection(d, turn);
+            auto along = [](glm::dvec3 c, glm::dvec3 v) {
+                return c.x * v.x * v.x + 2.0 * c.y * v.x * v.y + c.z * v.y * v.y;
+            };
+            const double inCell = along(glm::dvec3(k), glm::dvec3(d));
+            const double inTile = along(glm::dvec3(kt), glm::dvec3(dt));
+            EXPECT_NEAR(inTile, inCell, 1e-6) << "turn " << turn;
+        }
+    }
+    EXPECT_EQ(images.size(), 8u);
+}
+
+// A ray straight down stays in its cell: in the turned context it meets, in
+// any cell, what the periodic tile's ray meets at the point the cell's turn
+// takes it to, at the same distance, with the normal turned.
+TEST(Tiling, TheTurnedContextTracesEachCellsTurnedTile) {
+    const TileMesh mesh = makeTileMesh(presetConfig("test").tile);
+    const TileTracer periodic(mesh), turned(mesh, true);
+    ASSERT_EQ(turned.period(), kContextCells);
+    const float h = periodic.layerHeight();
+    KeyedRandom rng(0x7172, 2);
+    int blades = 0;
+    std::set<int> turnsSeen;
+    for (int k = 0; k < 400; ++k) {
+        const int a = int(rng.next() * kContextCells) % kContextCells,
+                  b = int(rng.next() * kContextCells) % kContextCells;
+        const int turn = turned.turnOfCell(a, b);
+        ASSERT_EQ(turn, cellTurnOf(a, b));
+        turnsSeen.insert(turn);
+        // Inside the cell by more than a blade's reach: no neighbour's blade
+        // leans over the point (the neighbours differ by design).
+        const float m = mesh.reach + 1e-3f;
+        const glm::vec3 p(m + (1 - 2 * m) * rng.next(), m + (1 - 2 * m) * rng.next(), h), down(0, 0, -1);
+        const SlabHit want = periodic.intersect(p, down, 0.0f, 1e30f);
+        const glm::vec3 o = tileToCellPoint(p, turn) + glm::vec3(float(a), float(b), 0);
+        const SlabHit got = turned.intersect(o, down, 0.0f, 1e30f);
+        ASSERT_EQ(got.kind, want.kind) << "cell (" << a << ", " << b << ")";
+        EXPECT_NEAR(got.t, want.t, 1e-5f);
+        if (want.kind != SlabHit::Blade) continue;
+        ++blades;
+        EXPECT_EQ(got.blade, want.blade);
+        const glm::vec3 n = tileToCellDirection(want.normal, turn);
+        EXPECT_NEAR(got.normal.x, n.x, 1e-5f);
+        EXPECT_NEAR(got.normal.y, n.y, 1e-5f);
+        EXPECT_NEAR(got.normal.z, n.z, 1e-5f);
+    }
+    EXPECT_GT(blades, 40);
+    EXPECT_EQ(turnsSeen.size(), 8u);
+}
+
+// From straight above, the render reads the bake's zenith image in each
+// cell's turn; the truth must plant the blades under the same turn. Against
+// a truth planted in the same turns each render is closer than against the
+// other truth (measured RMSE: turned 0.0197 against 0.0247, periodic 0.0193
+// against 0.0250; the rest is the truth's and the bake's noise).
+TEST(Tiling, TheTruthPlantsTheTurnsTheRenderDraws) {
+    BakeConfig c = presetConfig("test");
+    c.viewRings = {{0, 1}, {30, 6}};
+    c.samplesPerTexel = 16;
+    const BtfAsset asset = bakeInMemory(c);
+    const glm::vec3 L = asset.lights.directions[1];
+    char text[1024];
+    auto scene = [&](const char* tiling) {
+        std::snprintf(text, sizeof text,
+                      R"({ "camera": { "position": [0.5, 0.5, 24], "look_at": [0.5, 0.5, 0], "up": [0, 1, 0],
+                                       "fov_y_deg": 2.4, "near": 1, "far": 40, "width": 96, "height": 96 },
+                           "sun": { "direction": [%.9g, %.9g, %.9g], "radiance": [2, 2, 2] },
+                           "terrain": { "kind": "plane", "size": [4, 4], "resolution": [4, 4] },
+                           "grass": { "btf": "preset:test", "tile_size": 0.25, "tiling": "%s" } })",
+                      double(L.x), double(L.y), double(L.z), tiling);
+        return sceneFromJsonText(text, "tiling_test", ".");
+    };
+    const BakeConfig bake = bakeConfigFromJson(asset.bake, "test asset", BakeConfig{});
+    auto truth = [&](const Scene& s) {
+        TruthOptions o;
+        o.samplesPerPixel = 8;
+        o.progress = false;
+        return firstChannels(renderGroundTruth(prepareFrame(s, asset), bake, o, nullptr), 3);
+    };
+    const Scene turned = scene("turned"), periodic = scene("periodic");
+    const FloatImage render =
+        firstChannels(raster::toImage(raster::renderCpu(prepareFrame(turned, asset)).fb), 3);
+    const FloatImage same = truth(turned), other = truth(periodic);
+    const FloatImage renderPeriodic =
+        firstChannels(raster::toImage(raster::renderCpu(prepareFrame(periodic, asset)).fb), 3);
+    const double near = compareImages(render, same).rmse, far = compareImages(render, other).rmse;
+    const double nearPeriodic = compareImages(renderPeriodic, other).rmse,
+                 farPeriodic = compareImages(renderPeriodic, same).rmse;
+    std::printf(
+        "RMSE: turned render against the turned truth %.4f, the periodic one %.4f; periodic render "
+        "against the periodic truth %.4f, the turned one %.4f\n",
+        near, far, nearPeriodic, farPeriodic);
+    EXPECT_LT(near, 0.9 * far);
+    EXPECT_LT(nearPeriodic, 0.9 * farPeriodic);
+    if (!(near < 0.9 * far))
+        ADD_FAILURE() << "images in " << test::writeFailureImages("tiling", "truth_turns", same, render);
+}
