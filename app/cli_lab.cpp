@@ -59,6 +59,8 @@ void addLabCommands(CLI::App& app, SetRun setRun) {
     static std::string budgetDir;
     budget->add_flag("--quick", budgetOpt.quick, "a small bake and few samples (the test)");
     budget->add_option("--scene", budgetOpt.scenes, "a scene file, or a built-in scene by name (repeatable)");
+    budget->add_flag("--turned", budgetOpt.turnedTiles,
+                     "turned tiling: the bakes' turned context, every scene's grass.tiling \"turned\"");
     budget->add_option("-o,--output", budgetDir, "output folder (budget.md, budget.csv, budget.png)")
         ->required();
     budget->callback([=] {

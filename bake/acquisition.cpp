@@ -39,9 +39,11 @@ void Acquisition::radianceSample(int texel, int view, int sample, glm::vec3 view
     glm::vec3 o((float(x) + jx) / float(c_.width), (float(y) + jy) / float(c_.height), h);
     // The turned context's cell of this path, from numbers of its own: the
     // path's stream is the periodic bake's.
-    const CellFrame frame = CellFrame::drawn(tracer_, KeyedRandom(c_.seed ^ kCellStream, std::uint64_t(texel),
-                                                                  std::uint64_t(view), std::uint64_t(sample))
-                                                          .next());
+    const CellFrame frame = CellFrame::drawn(
+        tracer_,
+        KeyedRandom(c_.seed ^ kCellStream, std::uint64_t(texel), std::uint64_t(view), std::uint64_t(sample))
+            .next(),
+        o);
     TileWorld world{tracer_, mesh_, c_.tile, frame};
     PathHit first = world.intersect(o, -viewDir, 0.0f);
     ++rays;
@@ -80,7 +82,7 @@ ViewImages Acquisition::renderView(int v) {
                 c_.depthTravelLimit > 0 ? c_.depthTravelLimit * h : std::numeric_limits<float>::infinity();
             const CellFrame frame = CellFrame::drawn(
                 tracer_,
-                KeyedRandom(c_.seed ^ kCellStream, std::uint64_t(texel), std::uint64_t(v), 0xdee9).next());
+                KeyedRandom(c_.seed ^ kCellStream, std::uint64_t(texel), std::uint64_t(v), 0xdee9).next(), o);
             SlabHit hit = tracer_.intersect(frame.pointOut(o), frame.directionOut(-viewDir), 0.0f, limit);
             ++rays;
             out.depth[texel] = hit.kind == SlabHit::Blade || hit.kind == SlabHit::Soil ? hit.t : -1.0f;

@@ -89,4 +89,17 @@ TileMesh makeTileMesh(const TileParams& p) {
     return m;
 }
 
+std::vector<BladeRange> bladeRanges(const TileMesh& mesh) {
+    std::vector<BladeRange> ranges(mesh.blades.size());
+    for (unsigned t = 0; t < mesh.triangles.size(); ++t) {
+        BladeRange& r = ranges[mesh.triangleBlade[t]];
+        if (r.triangles++ == 0) r.firstTriangle = t;
+        for (unsigned v : mesh.triangles[t]) {
+            r.firstVertex = std::min(r.firstVertex, v);
+            r.lastVertex = std::max(r.lastVertex, v);
+        }
+    }
+    return ranges;
+}
+
 }  // namespace turf

@@ -37,4 +37,11 @@ glm::vec3 bladeCenter(const Blade& b, float s);
 // a single tip vertex (zero width at the tip).
 TileMesh makeTileMesh(const TileParams& p);
 
+// Each blade's triangles and vertices, contiguous in the mesh
+// (makeTileMesh lays them out so): where a blade is copied on its own.
+struct BladeRange {
+    unsigned firstTriangle = 0, triangles = 0, firstVertex = ~0u, lastVertex = 0;
+};
+std::vector<BladeRange> bladeRanges(const TileMesh& mesh);
+
 }  // namespace turf

@@ -39,50 +39,84 @@ TileTracer::TileTracer(const TileMesh& mesh, bool turnedContext)
     // Triangulated ribbons rather than normal-oriented curves: the same blades
     // traced about 2.3x faster here (1.4 vs 0.6 Mrays/s per thread, measured
     // on a dense tile), and triangles are one-sided-agnostic with a plain Ng.
-    if (!mesh.triangles.empty()) {
-        RTCGeometry g = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
-        auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
-                                                              3 * sizeof(float), mesh.vertices.size()));
-        for (std::size_t i = 0; i < mesh.vertices.size(); ++i)
-            for (int c = 0; c < 3; ++c) v[3 * i + c] = mesh.vertices[i][c];
-        auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
-            g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), mesh.triangles.size()));
-        for (std::size_t i = 0; i < mesh.triangles.size(); ++i)
-            for (int c = 0; c < 3; ++c) idx[3 * i + c] = mesh.triangles[i][c];
-        rtcCommitGeometry(g);
-        rtcAttachGeometry(tile_, g);
-        rtcReleaseGeometry(g);
-    }
+    attachTriangles(tile_, mesh.vertices, mesh.triangles);
     rtcSetSceneBuildQuality(tile_, RTC_BUILD_QUALITY_HIGH);
     rtcCommitScene(tile_);
-    turns_.assign(std::size_t(period_) * period_, 0);
-    if (turnedContext)
-        for (int b = 0; b < period_; ++b)
-            for (int a = 0; a < period_; ++a) turns_[std::size_t(b * period_ + a)] = cellTurnOf(a, b);
     world_ = rtcNewScene(device_);
-    for (int j = -kRings; j < period_ + kRings; ++j)
-        for (int i = -kRings; i < period_ + kRings; ++i) {
-            RTCGeometry inst = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_INSTANCE);
-            rtcSetGeometryInstancedScene(inst, tile_);
-            // The cell's turn as an affine map of the tile (btf/tile_turn.h):
-            // its columns are the images of the axes, its origin the image of 0.
-            const int turn =
-                turnOfCell(((i % period_) + period_) % period_, ((j % period_) + period_) % period_);
-            const glm::vec3 o = tileToCellPoint(glm::vec3(0), turn);
-            const glm::vec3 ex = tileToCellDirection(glm::vec3(1, 0, 0), turn),
-                            ey = tileToCellDirection(glm::vec3(0, 1, 0), turn);
-            float xfm[12] = {ex.x, ex.y, 0, ey.x, ey.y, 0, 0, 0, 1, o.x + float(i), o.y + float(j), 0};
-            rtcSetGeometryTransform(inst, 0, RTC_FORMAT_FLOAT3X4_COLUMN_MAJOR, xfm);
-            rtcCommitGeometry(inst);
-            instanceTurns_.push_back(turn);
-            TURF_CHECK(rtcAttachGeometry(world_, inst) == instanceTurns_.size() - 1, "instance IDs in order");
-            rtcReleaseGeometry(inst);
-        }
+    if (!turnedContext) {
+        for (int j = -kRings; j <= kRings; ++j)
+            for (int i = -kRings; i <= kRings; ++i) attachInstance(world_, tile_, float(i), float(j));
+    } else {
+        // The turned context: its cells' blades placed one by one (a cell's
+        // shift wraps blades around, which no instance transform does), the
+        // arrangement instanced 3 x 3 so that the ring of two cells around it
+        // is there for any ray of one chunk.
+        cells_.resize(std::size_t(period_) * period_);
+        for (int b = 0; b < period_; ++b)
+            for (int a = 0; a < period_; ++a) cells_[std::size_t(b * period_ + a)] = CellTiling::of(a, b);
+        arrangement_ = rtcNewScene(device_);
+        std::vector<glm::vec3> vertices;
+        std::vector<std::array<unsigned, 3>> triangles;
+        const std::vector<BladeRange> ranges = bladeRanges(mesh);
+        for (int b = 0; b < period_; ++b)
+            for (int a = 0; a < period_; ++a) {
+                const CellTiling& cell = cellAt(a, b);
+                for (std::size_t k = 0; k < mesh.blades.size(); ++k) {
+                    const BladeRange& r = ranges[k];
+                    if (r.triangles == 0) continue;
+                    const glm::vec2 offset = cell.bladeOffset(mesh.blades[k].root);
+                    const unsigned base = unsigned(vertices.size());
+                    for (unsigned v = r.firstVertex; v <= r.lastVertex; ++v)
+                        vertices.push_back(cell.inCell(mesh.vertices[v], offset) +
+                                           glm::vec3(float(a), float(b), 0));
+                    for (unsigned t = r.firstTriangle; t < r.firstTriangle + r.triangles; ++t) {
+                        std::array<unsigned, 3> tri = mesh.triangles[t];
+                        for (unsigned& v : tri) v = v - r.firstVertex + base;
+                        triangles.push_back(tri);
+                        arrangementBlade_.push_back(mesh.triangleBlade[t]);
+                    }
+                }
+            }
+        attachTriangles(arrangement_, vertices, triangles);
+        rtcSetSceneBuildQuality(arrangement_, RTC_BUILD_QUALITY_HIGH);
+        rtcCommitScene(arrangement_);
+        for (int j = -1; j <= 1; ++j)
+            for (int i = -1; i <= 1; ++i)
+                attachInstance(world_, arrangement_, float(i * period_), float(j * period_));
+    }
     rtcCommitScene(world_);
+}
+
+void TileTracer::attachInstance(RTCScene to, RTCScene scene, float x, float y) {
+    RTCGeometry inst = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_INSTANCE);
+    rtcSetGeometryInstancedScene(inst, scene);
+    float xfm[12] = {1, 0, 0, 0, 1, 0, 0, 0, 1, x, y, 0};
+    rtcSetGeometryTransform(inst, 0, RTC_FORMAT_FLOAT3X4_COLUMN_MAJOR, xfm);
+    rtcCommitGeometry(inst);
+    rtcAttachGeometry(to, inst);
+    rtcReleaseGeometry(inst);
+}
+
+void TileTracer::attachTriangles(RTCScene to, const std::vector<glm::vec3>& vertices,
+                                 const std::vector<std::array<unsigned, 3>>& triangles) {
+    if (triangles.empty()) return;
+    RTCGeometry g = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
+    auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                                          3 * sizeof(float), vertices.size()));
+    for (std::size_t i = 0; i < vertices.size(); ++i)
+        for (int c = 0; c < 3; ++c) v[3 * i + c] = vertices[i][c];
+    auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                                               3 * sizeof(unsigned), triangles.size()));
+    for (std::size_t i = 0; i < triangles.size(); ++i)
+        for (int c = 0; c < 3; ++c) idx[3 * i + c] = triangles[i][c];
+    rtcCommitGeometry(g);
+    rtcAttachGeometry(to, g);
+    rtcReleaseGeometry(g);
 }
 
 TileTracer::~TileTracer() {
     rtcReleaseScene(world_);
+    if (arrangement_) rtcReleaseScene(arrangement_);
     rtcReleaseScene(tile_);
     rtcReleaseDevice(device_);
 }
@@ -142,12 +176,12 @@ SlabHit TileTracer::trace(glm::vec3 o, glm::vec3 d, float tnear, float maxTravel
                     h.kind = SlabHit::Blade;
                     h.t = t0 + rh.ray.tfar;
                     h.position = q + d * rh.ray.tfar;
-                    // Embree's Ng is the tile's (object space): turned into the cell's.
+                    // Embree's Ng is in object space: instances here only translate.
                     glm::vec3 n = glm::normalize(glm::vec3(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z));
-                    if (period_ > 1) n = tileToCellDirection(n, instanceTurns_[rh.hit.instID[0]]);
                     // Face-forward: blades are two-sided.
                     h.normal = glm::dot(n, d) > 0 ? -n : n;
-                    h.blade = mesh_.triangleBlade[rh.hit.primID];
+                    h.blade =
+                        period_ == 1 ? mesh_.triangleBlade[rh.hit.primID] : arrangementBlade_[rh.hit.primID];
                     return h;
                 }
             }

@@ -6,19 +6,21 @@
 //
 // The turned context (bake config "tiling": "turned", docs/design.md §1.4,
 // tiling): a repeating arrangement of kContextCells x kContextCells cells,
-// cell (a, b) showing the tile under the render's turn of that cell
-// (btf/tile_turn.h), wrapped back into the arrangement instead of the home
-// tile, with the same ring of two cells around it. Positions and normals
-// are the arrangement's; a path traced in one of its cells (TileWorld's
-// frame) sees turned neighbours on every side.
+// cell (a, b) showing the tile turned and shifted as a field's cell (a, b)
+// of turned tiling does (btf/tile_turn.h), wrapped back into the
+// arrangement instead of the home tile. Positions and normals are the
+// arrangement's; a path traced in one of its cells (TileWorld's frame) sees
+// differently turned neighbours on every side.
 #pragma once
 
+#include <array>
 #include <vector>
 
 #include <embree3/rtcore.h>
 #include <glm/vec3.hpp>
 
 #include "bake/tile.h"
+#include "btf/tile_turn.h"
 
 namespace turf {
 
@@ -50,8 +52,8 @@ public:
     float layerHeight() const { return h_; }
     // 1 (periodic) or kContextCells (the turned context): the arrangement repeats after it.
     int period() const { return period_; }
-    // The turn of the context's cell (a, b), a and b in [0, period()); 0 when periodic.
-    int turnOfCell(int a, int b) const { return turns_[std::size_t(b * period_ + a)]; }
+    // How the turned context's cell (a, b) shows the tile, a and b in [0, period()).
+    const CellTiling& cellAt(int a, int b) const { return cells_[std::size_t(b * period_ + a)]; }
 
     // The benchmark's reference: `count` primary rays along `dir` from
     // random points of the top plane, plain rtcIntersect1 into the same
@@ -60,15 +62,19 @@ public:
 
 private:
     void wrap(glm::vec3& q) const;
+    void attachInstance(RTCScene to, RTCScene scene, float x, float y);
+    void attachTriangles(RTCScene to, const std::vector<glm::vec3>& vertices,
+                         const std::vector<std::array<unsigned, 3>>& triangles);
     template <bool AnyHit>
     SlabHit trace(glm::vec3 o, glm::vec3 d, float tnear, float maxTravel) const;
 
     RTCDevice device_ = nullptr;
     RTCScene tile_ = nullptr, world_ = nullptr;
     float h_ = 0;
+    RTCScene arrangement_ = nullptr;  // the turned context's cells, blade by blade
     int period_ = 1;
-    std::vector<int> turns_{0};       // per context cell, row by row
-    std::vector<int> instanceTurns_;  // per instance of world_ (its geometry ID)
+    std::vector<CellTiling> cells_;           // the turned context's, row by row
+    std::vector<unsigned> arrangementBlade_;  // the tile's blade of each arrangement triangle
     const TileMesh& mesh_;
 };
 

@@ -16,32 +16,37 @@
 namespace turf {
 
 // Where in the tracer's arrangement a path runs: the tile's frame placed in
-// cell (x, y) under `turn` (the turned context, bake/tile_tracer.h). The
-// path itself stays in the tile's frame: rays go out through the map and
-// hits come back through its inverse, so its directions, lights included,
-// are the tile's.
+// cell (x, y) of the turned context (bake/tile_tracer.h), turned and shifted
+// as that cell shows the tile, moved by the whole tiles that bring the
+// path's start into the cell. The path itself stays in the tile's frame:
+// rays go out through the map and hits come back through its inverse, so
+// its directions, lights included, are the tile's.
 struct CellFrame {
     bool placed = false;  // false: the periodic tile, no map
-    int x = 0, y = 0, turn = 0;
+    int x = 0, y = 0;
+    CellTiling cell{};
+    glm::vec2 offset{0.0f};
 
-    // A cell of the tracer's arrangement, drawn from `u` in [0, 1).
-    static CellFrame drawn(const TileTracer& tracer, float u) {
+    // A cell of the tracer's arrangement, drawn from `u` in [0, 1), for a
+    // path that starts at `start` (the tile's frame).
+    static CellFrame drawn(const TileTracer& tracer, float u, glm::vec3 start) {
         CellFrame f;
         if (tracer.period() == 1) return f;
         const int n = tracer.period(), k = std::min(int(u * float(n * n)), n * n - 1);
         f.placed = true;
         f.x = k % n, f.y = k / n;
-        f.turn = tracer.turnOfCell(f.x, f.y);
+        f.cell = tracer.cellAt(f.x, f.y);
+        f.offset = f.cell.bladeOffset(start);
         return f;
     }
     glm::vec3 pointOut(glm::vec3 t) const {
-        return placed ? tileToCellPoint(t, turn) + glm::vec3(float(x), float(y), 0) : t;
+        return placed ? cell.inCell(t, offset) + glm::vec3(float(x), float(y), 0) : t;
     }
-    glm::vec3 directionOut(glm::vec3 d) const { return placed ? tileToCellDirection(d, turn) : d; }
+    glm::vec3 directionOut(glm::vec3 d) const { return placed ? tileToCellDirection(d, cell.turn) : d; }
     glm::vec3 pointBack(glm::vec3 p) const {
-        return placed ? cellToTilePoint(p - glm::vec3(float(x), float(y), 0), turn) : p;
+        return placed ? cell.inTile(p - glm::vec3(float(x), float(y), 0), offset) : p;
     }
-    glm::vec3 directionBack(glm::vec3 d) const { return placed ? cellToTileDirection(d, turn) : d; }
+    glm::vec3 directionBack(glm::vec3 d) const { return placed ? cellToTileDirection(d, cell.turn) : d; }
 };
 
 struct TileWorld {

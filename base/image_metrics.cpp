@@ -214,4 +214,42 @@ std::vector<float> coverageOf(const FloatImage& img, const std::string& what) {
     throw InputError(what, "channels", "has neither an A (coverage) nor a Z (depth) channel");
 }
 
+TilePeriodicity tilePeriodicity(const std::vector<double>& values, const std::vector<float>& u,
+                                const std::vector<float>& v, int bins) {
+    TURF_CHECK(values.size() == u.size() && values.size() == v.size() && bins >= 1,
+               "tilePeriodicity's inputs");
+    const std::size_t groups = std::size_t(bins) * std::size_t(bins);
+    std::vector<double> sum(groups, 0.0), sumSq(groups, 0.0);
+    std::vector<std::size_t> count(groups, 0);
+    for (std::size_t i = 0; i < values.size(); ++i) {
+        if (!std::isfinite(values[i]) || !std::isfinite(u[i]) || !std::isfinite(v[i])) continue;
+        const double fu = double(u[i]) - std::floor(double(u[i])),
+                     fv = double(v[i]) - std::floor(double(v[i]));
+        const std::size_t gu = std::min(std::size_t(fu * bins), std::size_t(bins - 1)),
+                          gv = std::min(std::size_t(fv * bins), std::size_t(bins - 1));
+        const std::size_t g = gv * std::size_t(bins) + gu;
+        sum[g] += values[i];
+        sumSq[g] += values[i] * values[i];
+        ++count[g];
+    }
+    TilePeriodicity t;
+    double total = 0, n = 0, k = 0;
+    for (std::size_t g = 0; g < groups; ++g)
+        if (count[g] >= 2) total += sum[g], n += double(count[g]), k += 1;
+    t.pixels = std::size_t(n);
+    if (k < 2 || n <= k) return t;
+    const double mean = total / n;
+    double between = 0, within = 0;
+    for (std::size_t g = 0; g < groups; ++g) {
+        if (count[g] < 2) continue;
+        const double c = double(count[g]), m = sum[g] / c;
+        between += c * (m - mean) * (m - mean);
+        within += sumSq[g] - c * m * m;
+    }
+    within = std::max(within, 0.0);
+    t.share = between + within > 0 ? between / (between + within) : 0.0;
+    t.f = within > 0 ? (between / (k - 1)) / (within / (n - k)) : 0.0;
+    return t;
+}
+
 }  // namespace turf

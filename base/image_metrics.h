@@ -58,6 +58,23 @@ struct EdgeBandError {
 EdgeBandError compareEdgeBand(const FloatImage& a, const std::vector<float>& coverageA, const FloatImage& ref,
                               const std::vector<float>& coverageRef, int grow = 2);
 
+// How much of an image repeats with the tile (docs/design.md §6, tiling):
+// its values grouped by where each pixel lies in its tile cell (the
+// fraction of its tile coordinates, in bins x bins groups), and the
+// one-way analysis of variance's F: the variance between the groups' means
+// per degree of freedom over the variance within them. F is the image's
+// power at the tile's frequency and all its harmonics over the noise
+// floor: about 1 where nothing repeats with the tile, large where the one
+// tile shows. Pixels of any view, perspective included: the grouping is
+// in the tile's coordinates, not the screen's.
+struct TilePeriodicity {
+    double f = 0;            // F of the groups (1: no periodic part beyond noise)
+    double share = 0;        // the variance between the groups' means over all the variance
+    std::size_t pixels = 0;  // values grouped (the groups with at least two)
+};
+TilePeriodicity tilePeriodicity(const std::vector<double>& values, const std::vector<float>& u,
+                                const std::vector<float>& v, int bins = 16);
+
 // The coverage of an image: its "A" channel, else Z < 1, else it has none
 // (InputError naming `what`).
 std::vector<float> coverageOf(const FloatImage& img, const std::string& what);

@@ -31,7 +31,7 @@ inline constexpr int kKitVersion = 5;  // 2: the steps carry their allowance; 3:
 inline constexpr const char* kKitOutputs[] = {"color", "depth_keep"};
 // Values per fragment of the steps' replay (replay_steps.frag writes
 // GRASS_STEP_VALUES: shaders/interface.h kGrassStepValues).
-inline constexpr int kKitStepValues = 49;
+inline constexpr int kKitStepValues = 51;
 
 struct ReplayKit {
     ReplayJob job;

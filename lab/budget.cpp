@@ -40,10 +40,11 @@ using Pixels = std::vector<glm::vec3>;  // one colour per grass pixel of the cha
 // The budget's bake: the study's (studyBaseConfig: its tile and 23 x 9
 // directions, so every coefficient fits the shader and the uncompressed BTF
 // renders exactly), with its images and every coefficient, seeded.
-BakeConfig budgetBake(bool quick, std::uint64_t seed) {
+BakeConfig budgetBake(bool quick, std::uint64_t seed, bool turned) {
     BakeConfig c = studyBaseConfig(quick);
     c.name = "budget";
     c.seed = seed;
+    c.turnedContext = turned;
     const int M = makeDirectionSet(c.viewRings).size() * makeDirectionSet(c.lightRings).size();
     const int all = std::min({kShaderMaxCoefficients, c.width * c.height, M});
     c.coefficients = {all, all, all};
@@ -139,6 +140,15 @@ struct SceneBudget {
     // local view azimuth from the nearest tile axis, in the render, the
     // exact tile truth and the truth.
     AxisProfile axisRender, axisTile, axisTruth;
+    // What repeats with the tile (base/image_metrics.h tilePeriodicity: F of
+    // the luminance grouped by where a pixel lies in its cell; about 1:
+    // nothing), in the render and the truth; and the band along the cells'
+    // edges (within a blade's reach of one, where a neighbour's blades lean
+    // over and a turned cell's seam lies) against the rest, render against
+    // truth.
+    TilePeriodicity periodicRender, periodicTruth;
+    std::size_t seamPixels = 0;
+    double seamRmse = 0, awayFromSeamRmse = 0;
     // The render knobs closer to the truth (kRenderKnobs), each with the
     // same bake, pixels and truth: the total, and the texel term (the
     // uncompressed BTF rendered so against the sampled tile truth, the
@@ -342,6 +352,7 @@ SceneBudget BudgetRun::budgetScene(const std::string& name) const {
     s.grass.layerHeight = -1;  // the layer of the budget's bake
     s.grass.lumaCoefficients = std::min(140, all);
     s.grass.chromaCoefficients = std::min(6, all);
+    s.grass.turnedTiles = opt.turnedTiles;
     Scene full = s;
     full.grass.lumaCoefficients = full.grass.chromaCoefficients = all;
 
@@ -439,6 +450,40 @@ SceneBudget BudgetRun::budgetScene(const std::string& name) const {
     b.axisTile = axisProfile(exact, fromAxis);
     b.axisTruth = axisProfile(truth, fromAxis);
     b.coverageDifference = ca.meanAbsDifference;
+    {
+        // The cells as the viewer sees them: the tile coordinates' own
+        // fraction (not the tile frame's), per grass pixel.
+        std::vector<float> u, v;
+        std::vector<double> yRender, yTruth;
+        const float reach = makeTileMesh(bakeA.tile).reach;
+        double seamSq = 0, awaySq = 0;
+        std::size_t away = 0;
+        for (std::size_t k = 0; k < g.index.size(); ++k) {
+            const glm::vec2 uv = raster::capturedInputs(renderA.fb, g.index[k]).uv;
+            u.push_back(uv.x);
+            v.push_back(uv.y);
+            auto luma = [](glm::vec3 c) {
+                return 0.2126 * double(c.x) + 0.7152 * double(c.y) + 0.0722 * double(c.z);
+            };
+            yRender.push_back(luma(pca[k]));
+            yTruth.push_back(luma(truth[k]));
+            const glm::vec2 f = uv - glm::floor(uv);
+            const float toEdge = std::min({f.x, 1.0f - f.x, f.y, 1.0f - f.y});
+            const glm::vec3 d = pca[k] - truth[k];
+            const double sq = double(glm::dot(d, d)) / 3.0;
+            if (toEdge < reach) {
+                seamSq += sq;
+                ++b.seamPixels;
+            } else {
+                awaySq += sq;
+                ++away;
+            }
+        }
+        b.periodicRender = tilePeriodicity(yRender, u, v);
+        b.periodicTruth = tilePeriodicity(yTruth, u, v);
+        b.seamRmse = b.seamPixels ? std::sqrt(seamSq / double(b.seamPixels)) : 0.0;
+        b.awayFromSeamRmse = away ? std::sqrt(awaySq / double(away)) : 0.0;
+    }
     b.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
     std::printf(
         "  %-16s %6zu px  pca %.4f  texels %.4f  directions %.4f  proxy %.4f  | noise bake %.4f truth "
@@ -460,7 +505,7 @@ void writeBudgetData(const std::vector<SceneBudget>& rows, const fs::path& dir) 
            "exact_truth_noise,consistency,consistency_sys,pca,texels,directions,proxy,texels_sys,directions_sys,"
            "proxy_sys,total,total_sys,budget,budget_sys,worst_correlation,silhouette_iou,coverage_difference,"
            "seconds,pca_noise,pca_sys,frame_rmse,edge_pixels,edge_rmse,interior_rmse,edge_position_px,"
-           "edge_signed_px,worst_pair\n";
+           "edge_signed_px,tile_f_render,tile_f_truth,seam_pixels,seam_rmse,away_from_seam_rmse,worst_pair\n";
     for (const SceneBudget& b : rows) {
         csv << b.scene << ',' << b.pixels;
         for (double v : {b.truthNoise, b.bakeNoise, b.bakeNoiseUncompressed, b.texelTruthNoise,
@@ -468,7 +513,9 @@ void writeBudgetData(const std::vector<SceneBudget>& rows, const fs::path& dir) 
                          b.directions, b.proxy, b.texelsSys, b.directionsSys, b.proxySys, b.total, b.totalSys,
                          b.budget(), b.budgetSys(), b.worstCorrelation, b.iou, b.coverageDifference, b.seconds,
                          b.pcaNoise, b.pcaSys, b.frameRmse, double(b.edges.bandPixels), b.edges.bandRmse,
-                         b.edges.interiorRmse, b.edges.positionError, b.edges.signedPositionError})
+                         b.edges.interiorRmse, b.edges.positionError, b.edges.signedPositionError,
+                         b.periodicRender.f, b.periodicTruth.f, double(b.seamPixels), b.seamRmse,
+                         b.awayFromSeamRmse})
             csv << ',' << v;
         csv << ',' << b.worstPair << '\n';
         dat << b.scene;
@@ -622,6 +669,25 @@ void BudgetRun::writeBudgetReport(const std::vector<SceneBudget>& rows) const {
             md << "\n";
         }
     }
+    md << "\n## What repeats with the tile\n\n"
+       << "Tiling: "
+       << (opt.turnedTiles ? "turned (each cell the tile under one of its eight turns; the bakes' "
+                             "turned context)"
+                           : "periodic (the one tile)")
+       << ", docs/design.md §1.4. *F*: the luminance of the grass pixels grouped by where each lies in its "
+          "cell (16 × 16 groups of the tile coordinates' fraction), the variance between the groups per "
+          "degree of freedom over the variance within them (base/image_metrics.h tilePeriodicity): the "
+          "power at the tile's frequency and its harmonics over the noise floor, about 1 where nothing "
+          "repeats with the tile. *seam band*: the pixels within a blade's reach of a cell's edge (where a "
+          "neighbour's blades lean over), render against truth, and the rest.\n\n"
+       << "| scene | F render | F truth | periodic share render | truth | seam band pixels | seam band RMSE "
+          "| "
+          "elsewhere RMSE |\n|---|---|---|---|---|---|---|---|\n";
+    for (const SceneBudget& b : rows)
+        md << "| " << b.scene << " | " << fmt("%.2f", b.periodicRender.f) << " | "
+           << fmt("%.2f", b.periodicTruth.f) << " | " << fmt("%.4f", b.periodicRender.share) << " | "
+           << fmt("%.4f", b.periodicTruth.share) << " | " << b.seamPixels << " | " << f4(b.seamRmse) << " | "
+           << f4(b.awayFromSeamRmse) << " |\n";
     writeFileAtomic(opt.dir / "budget.md", md.str());
 }
 
@@ -641,7 +707,8 @@ int runBudget(const BudgetOptions& opt) {
     fs::create_directories(opt.dir);
     const auto started = Clock::now();
     const int truthSpp = opt.quick ? 8 : 64, tileSamples = opt.quick ? 4 : 32;
-    const BakeConfig bakeA = budgetBake(opt.quick, 1), bakeB = budgetBake(opt.quick, 2);
+    const BakeConfig bakeA = budgetBake(opt.quick, 1, opt.turnedTiles),
+                     bakeB = budgetBake(opt.quick, 2, opt.turnedTiles);
     std::printf("budget: two bakes of %dx%d texels, %d samples per texel (seeds 1 and 2)\n", bakeA.width,
                 bakeA.height, bakeA.samplesPerTexel);
     std::fflush(stdout);

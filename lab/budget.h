@@ -22,6 +22,9 @@ struct BudgetOptions {
     bool quick = false;  // small bake and few samples (the test)
     std::filesystem::path dir = "docs/study";
     std::vector<std::string> scenes;  // empty: the study scenes
+    // Turned tiling (docs/design.md §1.4): the bakes' turned context and
+    // every scene's grass.tiling "turned"; the truth plants the same turns.
+    bool turnedTiles = false;
 };
 
 int runBudget(const BudgetOptions& options);

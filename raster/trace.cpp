@@ -135,9 +135,10 @@ void printCell(Out& o, const sh::TileCell& c, const sh::GrassInputs& in, const s
                                           "turned by 270 degrees counter-clockwise",
                                           "turned by 90 degrees counter-clockwise",
                                           "mirrored in its diagonal u + v = 1"};
-    o("    turned tiling (grass.tiling): cell (%d, %d) shows the tile %s (turn %d, btf_common.glsl "
-      "cellTurn)\n",
-      c.cell.x, c.cell.y, kTurns[c.turn & 7], c.turn);
+    o("    turned tiling (grass.tiling): cell (%d, %d) shows the tile %s (turn %d) and shifted by (%.6g, "
+      "%.6g) "
+      "tiles (btf_common.glsl cellHash)\n",
+      c.cell.x, c.cell.y, kTurns[c.turn & 7], c.turn, double(c.shift.x), double(c.shift.y));
     o("    in the tile's frame (inCellFrame): uv = (%.7g, %.7g), view (%.7f, %.7f, %.7f), light (%.7f, %.7f, "
       "%.7f)\n",
       double(in.uv.x), double(in.uv.y), double(in.viewLocal.x), double(in.viewLocal.y),

@@ -175,32 +175,41 @@ DirectionWeights directionWeights(vec3 d, isampler2D topology, sampler2D points)
     return weights;
 }
 
-// ---- Aperiodic tiling: the one tile turned per cell (docs/design.md §1.4, tiling) ----
+// ---- Aperiodic tiling: the one tile turned and shifted per cell (docs/design.md §1.4, tiling) ----
 // With grass.tiling "turned" each cell of the tile grid (the integer part of
 // the tile coordinates) shows the one tile under one of the square's eight
-// symmetries, its "turn": bit 2 swaps the axes, then bit 0 mirrors u and bit
-// 1 mirrors v, going from the cell's frame to the tile's. Each symmetry maps
-// the square onto itself, so every blade stays rooted in its cell (the truth
-// plants the same, truth/ground_truth.cpp), and maps texel centres onto
-// texel centres at every pyramid level.
+// symmetries, its turn, and shifted by a multiple of 1/64 of the tile along
+// each axis. From the cell's frame to the tile's: bit 2 of the turn swaps
+// the axes, then bit 0 mirrors u and bit 1 mirrors v, then the shift is
+// added. A turn maps the square onto itself and a shift wraps the tile
+// around, so every blade stays rooted in its cell (the truth plants the
+// same, btf/tile_turn.h): the field is the periodic tiling within a cell
+// and changes only across a cell's edge.
 //
-// The turn is an integer hash of the cell that every back end computes to
-// the bit: operands of 15 bits, so that no product overflows an int, and
-// only +, *, &, ^, >> (GLSL leaves % of negative numbers undefined). Its
+// Turn and shift come from an integer hash of the cell that every back end
+// computes to the bit: operands of 15 bits, so that no product overflows an
+// int, and only +, *, &, ^, >> (GLSL leaves % of negative numbers
+// undefined). Bits 0-2 are the turn, 3-8 and 9-14 the shift in u and v. The
 // period is 32768 cells along each axis.
-int cellTurn(int i, int j) {
+int cellHash(int i, int j) {
     int a = i & 32767;
     int b = j & 32767;
     int h = ((a * 20173) ^ (b * 11311)) & 32767;
     h = ((h ^ (h >> 7)) * 27705) & 32767;
     h = ((h ^ (h >> 9)) * 18233) & 32767;
     h = ((h ^ (h >> 6)) * 21211) & 32767;
-    return (h >> 6) & 7;
+    return h ^ (h >> 8);
+}
+
+int cellTurn(int hash) { return hash & 7; }
+
+vec2 cellShift(int hash) {
+    return vec2(float((hash >> 3) & 63) * 0.015625f, float((hash >> 9) & 63) * 0.015625f);
 }
 
 // The cell's point f (its fractional tile coordinates, in [0, 1)) in the
-// tile's frame. 1 - f is exact for f >= 1/2 and rounds alike on both back
-// ends below.
+// tile's frame, before the shift. 1 - f is exact for f >= 1/2 and rounds
+// alike on both back ends below.
 vec2 turnedUv(vec2 f, int turn) {
     vec2 g = pick((turn & 4) != 0, vec2(f.y, f.x), f);
     g.x = pick((turn & 1) != 0, 1.0f - g.x, g.x);

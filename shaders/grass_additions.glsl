@@ -11,27 +11,35 @@
 // it off (docs/design.md §5, the effect plan).
 
 // Aperiodic tiling (docs/design.md §1.4, tiling): a cell shows the one tile
-// turned by cellTurn (btf_common.glsl), so every later step reads the tile at
-// the cell's point and directions in the tile's frame. The proxy's geometry
-// (its world position, window depth) is the cell's and stays. Periodic
-// tiling returns the inputs as they are (the same bits as without it).
+// turned and shifted (cellHash, btf_common.glsl), so every later step reads
+// the tile at the cell's point and directions in the tile's frame. The
+// proxy's geometry (its world position, window depth) is the cell's and
+// stays. Periodic tiling returns the inputs as they are (the same bits as
+// without it).
 struct TileCell {
     ivec2 cell;  // the integer part of the tile coordinates
     int turn;    // 0..7 (cellTurn); 0 with periodic tiling
+    vec2 shift;  // tile units, multiples of 1/64 (cellShift); 0 with periodic tiling
 };
 
 TileCell tileCellOf(vec2 uv, GrassParams p) {
     TileCell c;
     c.cell = ivec2(int(floor(uv.x)), int(floor(uv.y)));
     c.turn = 0;
-    if (p.tiling != 0) c.turn = cellTurn(c.cell.x, c.cell.y);
+    c.shift = vec2(0.0f, 0.0f);
+    if (p.tiling != 0) {
+        int hash = cellHash(c.cell.x, c.cell.y);
+        c.turn = cellTurn(hash);
+        c.shift = cellShift(hash);
+    }
     return c;
 }
 
 GrassInputs inCellFrame(GrassInputs i, TileCell c, GrassParams p) {
     if (p.tiling == 0) return i;
     GrassInputs t = i;
-    t.uv = turnedUv(vec2(i.uv.x - floor(i.uv.x), i.uv.y - floor(i.uv.y)), c.turn);
+    vec2 g = turnedUv(vec2(i.uv.x - floor(i.uv.x), i.uv.y - floor(i.uv.y)), c.turn);
+    t.uv = vec2(g.x + c.shift.x, g.y + c.shift.y);
     t.viewLocal = turnedDirection(i.viewLocal, c.turn);
     t.lightLocal = turnedDirection(i.lightLocal, c.turn);
     t.curvature = turnedCurvature(i.curvature, c.turn);

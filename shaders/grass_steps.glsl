@@ -9,7 +9,7 @@
 // leaves the oracle's (docs/parity.md). A render keeps only `fragment`; the
 // rest is dead code there.
 struct GrassSteps {
-    TileCell cell;               // step cell (aperiodic tiling; its inputs are the tile frame's)
+    TileCell cell;               // step cell (aperiodic tiling: the cell's turn and shift)
     GrassDirections directions;  // step directions
     GrassDepth depth;            // step depth (computed before the colour)
     vec4 coefficients[3];        // step coefficients: 0..3 of Y, Cb, Cr (zero with parallax: a set per view)
@@ -26,6 +26,8 @@ struct GrassSteps {
 // comments inside the list.
 #define TURF_GRASS_STEP_VALUES(STEP)                              \
     STEP(cell, cell_turn, float(s.cell.turn))                     \
+    STEP(cell, cell_shift_u, s.cell.shift.x)                      \
+    STEP(cell, cell_shift_v, s.cell.shift.y)                      \
     STEP(directions, view_weight_0, s.directions.view.w.x)        \
     STEP(directions, view_weight_1, s.directions.view.w.y)        \
     STEP(directions, view_weight_2, s.directions.view.w.z)        \

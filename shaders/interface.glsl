@@ -41,7 +41,7 @@
     FIELD(vec3, layerMin)       /* world x, y of that rectangle's corners (z unused) */      \
     FIELD(vec3, layerMax)                                                                 \
     FIELD(int, coveragePass)    /* 0 the paper's discard; 1, 2 fractional coverage's passes */ \
-    FIELD(int, tiling)          /* 0 the periodic tile; 1 turned per cell (btf_common.glsl cellTurn) */
+    FIELD(int, tiling)          /* 0 the periodic tile; 1 turned and shifted per cell (btf_common.glsl cellHash) */
 
 #define TURF_LAMBERT_PARAMS(FIELD)                                \
     FIELD(mat4, viewProj)                                         \

@@ -17,7 +17,7 @@ using namespace turf::glsl;
 inline constexpr int kCaptureFloats = 16;
 // The values of every step of the grass fragment stage (TURF_GRASS_STEP_VALUES
 // in shaders/grass_steps.glsl; raster/renderer.cpp checks the count).
-inline constexpr int kGrassStepValues = 49;
+inline constexpr int kGrassStepValues = 51;
 inline void captureToFloats(const GrassCapture& c, float* out) {
     for (int k = 0; k < 4; ++k) {
         out[k] = c.t0[k];

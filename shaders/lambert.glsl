@@ -45,9 +45,11 @@ vec4 lambertFragment(LambertVarying v, LambertParams p, sampler2D shadowMap, isa
         vec2 uv = v.soilUv;
         vec3 light = v.soilLight;
         if (p.tiling != 0) {
-            int turn = cellTurn(int(floor(uv.x)), int(floor(uv.y)));
-            uv = turnedUv(vec2(uv.x - floor(uv.x), uv.y - floor(uv.y)), turn);
-            light = turnedDirection(light, turn);
+            int hash = cellHash(int(floor(uv.x)), int(floor(uv.y)));
+            vec2 g = turnedUv(vec2(uv.x - floor(uv.x), uv.y - floor(uv.y)), cellTurn(hash));
+            vec2 shift = cellShift(hash);
+            uv = vec2(g.x + shift.x, g.y + shift.y);
+            light = turnedDirection(light, cellTurn(hash));
         }
         c = c * bladeTransmittance(light, uv, v.soilHeight, p.layerHeight, p.tileSize, p.btfWidth, p.btfHeight,
                                    viewTopology, viewPoints, depthMaps);

@@ -179,3 +179,33 @@ TEST(Measure, MedianAndQuartilesInterpolate) {
     EXPECT_EQ(turf::spreadOf({}).median, -1);
     EXPECT_EQ(turf::formatNumber("%.2f ms", 3.14159), "3.14 ms");
 }
+
+// A pattern that repeats with the tile stands out of noise however the
+// pixels sample the tile; noise alone, or the pattern shifted per cell by a
+// random amount, gives F near 1.
+TEST(TilePeriodicity, FindsWhatRepeatsWithTheTileAndNothingElse) {
+    KeyedRandom rng(0x7e71, 3);
+    const std::size_t n = 40000;
+    std::vector<double> periodic(n), noise(n), shifted(n);
+    std::vector<float> u(n), v(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        u[i] = 40.0f * rng.next() - 20.0f;  // cells on both sides of 0
+        v[i] = 40.0f * rng.next() - 20.0f;
+        auto pattern = [](double a, double b) { return std::sin(6.2831853 * a) * std::cos(12.566371 * b); };
+        const double e = double(rng.next()) - 0.5;
+        periodic[i] = 0.3 * pattern(double(u[i]), double(v[i])) + e;
+        noise[i] = e;
+        // A shift per cell keyed by the cell: no part of the pattern repeats.
+        const double cu = std::floor(double(u[i])), cv = std::floor(double(v[i]));
+        KeyedRandom cell(0x5e11, std::uint64_t(cu + 100), std::uint64_t(cv + 100));
+        shifted[i] = 0.3 * pattern(double(u[i] + cell.next()), double(v[i] + cell.next())) + e;
+    }
+    const TilePeriodicity p = tilePeriodicity(periodic, u, v), z = tilePeriodicity(noise, u, v),
+                          s = tilePeriodicity(shifted, u, v);
+    EXPECT_EQ(p.pixels, n);
+    EXPECT_GT(p.f, 30.0);      // 1 + (n / 256) x 0.0225 / (1 / 12) = 43
+    EXPECT_GT(p.share, 0.15);  // 0.0225 / (0.0225 + 1 / 12) = 0.21
+    EXPECT_NEAR(z.f, 1.0, 0.15);
+    EXPECT_NEAR(s.f, 1.0, 0.35);
+    EXPECT_LT(z.share, 0.01);
+}

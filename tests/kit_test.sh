@@ -242,7 +242,7 @@ bundle)
   bytes=$(stat -c %s "$out/bundle.tar.xz")
   echo "bundle: $bytes bytes"
   # 30.2 MB for sixteen scenes (27.8 MB for fourteen), 31.4 MB for
-  # seventeen, eighteen with lawn_turned: a bound with room for it, not for
+  # seventeen, 33.9 MB for eighteen with lawn_turned: a bound with room for it, not for
   # a kit that grows.
   [ "$bytes" -lt 35000000 ] || fail "the bundle of the parity scenes is $bytes bytes (over 35 MB)"
   # As on the GPU machine: only the bundle, the script unpacked from it, no turf.
@@ -262,7 +262,7 @@ bundle)
   # pixel, drawn there: on llvmpipe every pixel the oracle's bits (0
   # differing, 0 outside); the supersampled one and the one of fractional
   # coverage say they have none.
-  [ "$(grep -c '^| [a-z_]* | llvmpipe | [0-9]* | 0 | 0 | 0 | 0 | 0 | 0 | 0 | 0 | 0 | 0 | 0 | none |$' "$out/frame-table.md")" = 15 ] &&
+  [ "$(grep -c '^| [a-z_]* | llvmpipe | [0-9]* | 0 | 0 | 0 | 0 | 0 | 0 | 0 | 0 | 0 | 0 | 0 | none |$' "$out/frame-table.md")" = 16 ] &&
     grep -q '^| parallax_samples | (no whole frame' "$out/frame-table.md" &&
     grep -q '^| lawn_fractional | (no whole frame' "$out/frame-table.md" ||
     fail "report.md, the whole frame: $(cat "$out/frame-table.md")"

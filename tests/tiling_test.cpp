@@ -1,7 +1,7 @@
 // Turned tiling (docs/design.md §1.4, tiling): the cell hash is uniform and
 // shows no short period, the turns are the square's eight symmetries with
-// exact inverses, the bake's turned context traces the turned tile, and the
-// truth plants the turns the render draws.
+// exact inverses, the bake's turned context traces each cell's turned and
+// shifted tile, and the truth plants the cells the render draws.
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -30,37 +30,54 @@ constexpr int kLo = -256, kHi = 256;
 
 }  // namespace
 
-// Each turn in 1/8 of the cells, and a cell's turn says nothing about its
-// neighbour's or about the turn a period P further on, for every P up to 64
-// tiles: the pattern has no repeat a viewer could see.
-TEST(Tiling, CellTurnsAreUniformAndShowNoShortPeriod) {
-    std::array<double, 8> count{};
+// Each turn in 1/8 of the cells and each shift step in 1/64, and a cell's
+// turn and shift say nothing about its neighbour's or about the cell a
+// period P further on, for every P up to 64 tiles: the pattern has no
+// repeat a viewer could see.
+TEST(Tiling, CellsAreUniformAndShowNoShortPeriod) {
+    std::array<double, 8> turns{};
+    std::array<double, 64> shiftsU{}, shiftsV{};
     double cells = 0;
     for (int j = kLo; j < kHi; ++j)
         for (int i = kLo; i < kHi; ++i) {
-            const int t = cellTurnOf(i, j);
-            ASSERT_GE(t, 0);
-            ASSERT_LT(t, 8);
-            count[std::size_t(t)] += 1;
+            const CellTiling c = CellTiling::of(i, j);
+            ASSERT_GE(c.turn, 0);
+            ASSERT_LT(c.turn, 8);
+            ASSERT_TRUE(c.shift.x >= 0 && c.shift.x < 1 && c.shift.y >= 0 && c.shift.y < 1);
+            turns[std::size_t(c.turn)] += 1;
+            shiftsU[std::size_t(c.shift.x * 64)] += 1;
+            shiftsV[std::size_t(c.shift.y * 64)] += 1;
             cells += 1;
         }
-    for (int t = 0; t < 8; ++t) EXPECT_NEAR(count[std::size_t(t)] / cells, 0.125, 0.004) << "turn " << t;
+    for (int t = 0; t < 8; ++t) EXPECT_NEAR(turns[std::size_t(t)] / cells, 0.125, 0.004) << "turn " << t;
+    for (int k = 0; k < 64; ++k) {
+        EXPECT_NEAR(shiftsU[std::size_t(k)] / cells, 1.0 / 64, 0.0015) << "shift step " << k << " in u";
+        EXPECT_NEAR(shiftsV[std::size_t(k)] / cells, 1.0 / 64, 0.0015) << "shift step " << k << " in v";
+    }
+    auto same = [](int i, int j, int k, int l) {
+        const CellTiling a = CellTiling::of(i, j), b = CellTiling::of(k, l);
+        return std::array<double, 2>{double(a.turn == b.turn), double(a.shift.x == b.shift.x)};
+    };
     for (int period = 1; period <= 64; ++period) {
-        double sameX = 0, sameY = 0, sameDiagonal = 0, n = 0;
+        std::array<double, 2> sameX{}, sameY{}, sameDiagonal{};
+        double n = 0;
         for (int j = kLo; j < kHi - period; ++j)
             for (int i = kLo; i < kHi - period; ++i) {
-                const int t = cellTurnOf(i, j);
-                sameX += t == cellTurnOf(i + period, j);
-                sameY += t == cellTurnOf(i, j + period);
-                sameDiagonal += t == cellTurnOf(i + period, j + period);
+                const auto x = same(i, j, i + period, j), y = same(i, j, i, j + period),
+                           d = same(i, j, i + period, j + period);
+                for (int k = 0; k < 2; ++k) sameX[k] += x[k], sameY[k] += y[k], sameDiagonal[k] += d[k];
                 n += 1;
             }
-        EXPECT_NEAR(sameX / n, 0.125, 0.006) << "period " << period << " along x";
-        EXPECT_NEAR(sameY / n, 0.125, 0.006) << "period " << period << " along y";
-        EXPECT_NEAR(sameDiagonal / n, 0.125, 0.006) << "period " << period << " along the diagonal";
+        EXPECT_NEAR(sameX[0] / n, 0.125, 0.006) << "turns, period " << period << " along x";
+        EXPECT_NEAR(sameY[0] / n, 0.125, 0.006) << "turns, period " << period << " along y";
+        EXPECT_NEAR(sameDiagonal[0] / n, 0.125, 0.006) << "turns, period " << period << " along the diagonal";
+        EXPECT_NEAR(sameX[1] / n, 1.0 / 64, 0.003) << "shifts, period " << period << " along x";
+        EXPECT_NEAR(sameY[1] / n, 1.0 / 64, 0.003) << "shifts, period " << period << " along y";
+        EXPECT_NEAR(sameDiagonal[1] / n, 1.0 / 64, 0.003)
+            << "shifts, period " << period << " along the diagonal";
     }
     // The stated period: 32768 cells (15-bit operands).
-    EXPECT_EQ(cellTurnOf(5, 9), cellTurnOf(5 + 32768, 9 - 32768));
+    EXPECT_EQ(shader::cellHash(5, 9), shader::cellHash(5 + 32768, 9 - 32768));
 }
 
 // The eight turns are eight different symmetries of the square; each
@@ -105,7 +122,7 @@ TEST(Tiling, TurnsAreTheSquaresSymmetriesWithExactInverses) {
 
 // A ray straight down stays in its cell: in the turned context it meets, in
 // any cell, what the periodic tile's ray meets at the point the cell's turn
-// takes it to, at the same distance, with the normal turned.
+// and shift take it to, at the same distance, with the normal turned.
 TEST(Tiling, TheTurnedContextTracesEachCellsTurnedTile) {
     const TileMesh mesh = makeTileMesh(presetConfig("test").tile);
     const TileTracer periodic(mesh), turned(mesh, true);
@@ -117,25 +134,31 @@ TEST(Tiling, TheTurnedContextTracesEachCellsTurnedTile) {
     for (int k = 0; k < 400; ++k) {
         const int a = int(rng.next() * kContextCells) % kContextCells,
                   b = int(rng.next() * kContextCells) % kContextCells;
-        const int turn = turned.turnOfCell(a, b);
-        ASSERT_EQ(turn, cellTurnOf(a, b));
-        turnsSeen.insert(turn);
+        const CellTiling& cell = turned.cellAt(a, b);
+        ASSERT_EQ(cell.turn, CellTiling::of(a, b).turn);
+        ASSERT_EQ(cell.shift, CellTiling::of(a, b).shift);
+        turnsSeen.insert(cell.turn);
         // Inside the cell by more than a blade's reach: no neighbour's blade
         // leans over the point (the neighbours differ by design).
         const float m = mesh.reach + 1e-3f;
-        const glm::vec3 p(m + (1 - 2 * m) * rng.next(), m + (1 - 2 * m) * rng.next(), h), down(0, 0, -1);
-        const SlabHit want = periodic.intersect(p, down, 0.0f, 1e30f);
-        const glm::vec3 o = tileToCellPoint(p, turn) + glm::vec3(float(a), float(b), 0);
+        const glm::vec3 p(cell.shift.x + m + (1 - 2 * m) * rng.next(),
+                          cell.shift.y + m + (1 - 2 * m) * rng.next(), h);
+        const glm::vec3 down(0, 0, -1);
+        const SlabHit want =
+            periodic.intersect(p - glm::vec3(glm::floor(glm::vec2(p)), 0), down, 0.0f, 1e30f);
+        const glm::vec3 o = cell.inCell(p, cell.bladeOffset(p)) + glm::vec3(float(a), float(b), 0);
         const SlabHit got = turned.intersect(o, down, 0.0f, 1e30f);
         ASSERT_EQ(got.kind, want.kind) << "cell (" << a << ", " << b << ")";
-        EXPECT_NEAR(got.t, want.t, 1e-5f);
+        EXPECT_NEAR(got.t, want.t, 1e-4f);
         if (want.kind != SlabHit::Blade) continue;
         ++blades;
         EXPECT_EQ(got.blade, want.blade);
-        const glm::vec3 n = tileToCellDirection(want.normal, turn);
-        EXPECT_NEAR(got.normal.x, n.x, 1e-5f);
-        EXPECT_NEAR(got.normal.y, n.y, 1e-5f);
-        EXPECT_NEAR(got.normal.z, n.z, 1e-5f);
+        // The arrangement's vertices lie up to 8 tiles out, so their floats
+        // round coarser than the home tile's: a narrow blade's normal to 1e-4.
+        const glm::vec3 n = tileToCellDirection(want.normal, cell.turn);
+        EXPECT_NEAR(got.normal.x, n.x, 1e-4f);
+        EXPECT_NEAR(got.normal.y, n.y, 1e-4f);
+        EXPECT_NEAR(got.normal.z, n.z, 1e-4f);
     }
     EXPECT_GT(blades, 40);
     EXPECT_EQ(turnsSeen.size(), 8u);

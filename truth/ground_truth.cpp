@@ -112,7 +112,7 @@ struct FieldBlades {
 // of triangles. Tiles on slopes, curves or the terrain's edge are planted
 // blade by blade, bent into the terrain's frame, and so is every tile of
 // turned tiling (grass.tiling), where each cell shows the tile under its own
-// turn (btf/tile_turn.h).
+// turn and shift (btf/tile_turn.h).
 constexpr int kBlock = 8;
 
 struct FieldPlan {
@@ -364,36 +364,25 @@ FieldBlades plantField(const TileMesh& tile, const TerrainSurface& surface, cons
     f.vertices.reserve(plan.tiles.size() * plan.verticesPerTile + 1);
     f.triangles.reserve(plan.tiles.size() * plan.trianglesPerTile);
     f.triangleBlade.reserve(plan.tiles.size() * plan.trianglesPerTile);
-    // Each blade's triangles and vertices are contiguous in the tile mesh.
-    struct Range {
-        unsigned firstTri = 0, triCount = 0, firstVertex = ~0u, lastVertex = 0;
-    };
-    std::vector<Range> ranges(tile.blades.size());
-    for (unsigned t = 0; t < tile.triangles.size(); ++t) {
-        Range& r = ranges[tile.triangleBlade[t]];
-        if (r.triCount++ == 0) r.firstTri = t;
-        for (unsigned v : tile.triangles[t]) {
-            r.firstVertex = std::min(r.firstVertex, v);
-            r.lastVertex = std::max(r.lastVertex, v);
-        }
-    }
+    const std::vector<BladeRange> ranges = bladeRanges(tile);
     const float rise = layerMetres / tile.layerHeight;  // metres per tile unit of height
     std::vector<glm::vec3> placed;
     for (std::size_t at = 0; at < plan.tiles.size(); ++at) {
         if (at % 64 == 0) throwIfInterrupted();
         const int i = plan.tiles[at].x, j = plan.tiles[at].y;
-        // The cell shows the tile under the render's turn (aperiodic tiling).
-        const int turn = turned ? cellTurnOf(i, j) : 0;
+        // The cell shows the tile turned and shifted as the render does (aperiodic tiling).
+        const CellTiling cell = turned ? CellTiling::of(i, j) : CellTiling{};
         for (std::size_t b = 0; b < tile.blades.size(); ++b) {
-            const Range& r = ranges[b];
-            if (r.triCount == 0) continue;
+            const BladeRange& r = ranges[b];
+            if (r.triangles == 0) continue;
             glm::vec3 p, n;
-            const glm::vec3 root = tileToCellPoint(tile.blades[b].root, turn);
+            const glm::vec2 offset = cell.bladeOffset(tile.blades[b].root);
+            const glm::vec3 root = cell.inCell(tile.blades[b].root, offset);
             if (!surface.locate((glm::vec2(i, j) + glm::vec2(root)) * tileSize, p, n)) continue;
             placed.clear();
             bool ok = true;
             for (unsigned v = r.firstVertex; v <= r.lastVertex && ok; ++v) {
-                const glm::vec3 t = tileToCellPoint(tile.vertices[v], turn);
+                const glm::vec3 t = cell.inCell(tile.vertices[v], offset);
                 glm::vec2 q = (glm::vec2(i, j) + glm::vec2(t)) * tileSize;
                 // A blade leaning over the terrain's edge keeps the edge's
                 // frame (height and normal) at its own x, y: on level ground
@@ -408,7 +397,7 @@ FieldBlades plantField(const TileMesh& tile, const TerrainSurface& surface, cons
             if (!ok) continue;
             const unsigned base = unsigned(f.vertices.size());
             f.vertices.insert(f.vertices.end(), placed.begin(), placed.end());
-            for (unsigned t = r.firstTri; t < r.firstTri + r.triCount; ++t) {
+            for (unsigned t = r.firstTriangle; t < r.firstTriangle + r.triangles; ++t) {
                 std::array<unsigned, 3> tri = tile.triangles[t];
                 for (unsigned& v : tri) v = v - r.firstVertex + base;
                 f.triangles.push_back(tri);

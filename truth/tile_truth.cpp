@@ -29,7 +29,7 @@ glm::vec3 pathRadiance(const TileWorld& tileWorld, const BakeConfig& bake, float
     const glm::vec3 o(uv.x - std::floor(uv.x), uv.y - std::floor(uv.y), h);
     // A turned context's cell for the path, as the bake draws one (bake/acquisition.cpp).
     TileWorld world = tileWorld;
-    world.frame = CellFrame::drawn(world.tracer, cellDraw.next());
+    world.frame = CellFrame::drawn(world.tracer, cellDraw.next(), o);
     PathHit first = world.intersect(o, -view, 0.0f);
     const glm::vec3 sky(bake.skyRadiance[0], bake.skyRadiance[1], bake.skyRadiance[2]);
     float lit[3] = {0, 0, 0}, skyPart[3] = {0, 0, 0};
