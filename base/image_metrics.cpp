@@ -1,6 +1,7 @@
 #include "base/image_metrics.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 
@@ -8,6 +9,7 @@
 #include <OpenImageIO/imagebufalgo.h>
 
 #include "base/error.h"
+#include "base/keyed_random.h"
 
 namespace turf {
 
@@ -214,17 +216,23 @@ std::vector<float> coverageOf(const FloatImage& img, const std::string& what) {
     throw InputError(what, "channels", "has neither an A (coverage) nor a Z (depth) channel");
 }
 
-TilePeriodicity tilePeriodicity(const std::vector<double>& values, const std::vector<float>& u,
-                                const std::vector<float>& v, int bins) {
-    TURF_CHECK(values.size() == u.size() && values.size() == v.size() && bins >= 1,
-               "tilePeriodicity's inputs");
+namespace {
+
+// F and the between-groups share of values grouped into bins x bins by
+// (u, v)'s fraction, each cell's fraction first moved by `move(cell)`.
+template <class Move>
+void groupedF(const std::vector<double>& values, const std::vector<float>& u, const std::vector<float>& v,
+              int bins, Move move, double& f, double& share, std::size_t& pixels) {
     const std::size_t groups = std::size_t(bins) * std::size_t(bins);
     std::vector<double> sum(groups, 0.0), sumSq(groups, 0.0);
     std::vector<std::size_t> count(groups, 0);
     for (std::size_t i = 0; i < values.size(); ++i) {
         if (!std::isfinite(values[i]) || !std::isfinite(u[i]) || !std::isfinite(v[i])) continue;
-        const double fu = double(u[i]) - std::floor(double(u[i])),
-                     fv = double(v[i]) - std::floor(double(v[i]));
+        const double cu = std::floor(double(u[i])), cv = std::floor(double(v[i]));
+        const std::array<double, 2> m = move(cu, cv);
+        double fu = double(u[i]) - cu + m[0], fv = double(v[i]) - cv + m[1];
+        fu -= std::floor(fu);
+        fv -= std::floor(fv);
         const std::size_t gu = std::min(std::size_t(fu * bins), std::size_t(bins - 1)),
                           gv = std::min(std::size_t(fv * bins), std::size_t(bins - 1));
         const std::size_t g = gv * std::size_t(bins) + gu;
@@ -232,12 +240,12 @@ TilePeriodicity tilePeriodicity(const std::vector<double>& values, const std::ve
         sumSq[g] += values[i] * values[i];
         ++count[g];
     }
-    TilePeriodicity t;
     double total = 0, n = 0, k = 0;
     for (std::size_t g = 0; g < groups; ++g)
         if (count[g] >= 2) total += sum[g], n += double(count[g]), k += 1;
-    t.pixels = std::size_t(n);
-    if (k < 2 || n <= k) return t;
+    pixels = std::size_t(n);
+    f = share = 0;
+    if (k < 2 || n <= k) return;
     const double mean = total / n;
     double between = 0, within = 0;
     for (std::size_t g = 0; g < groups; ++g) {
@@ -247,8 +255,36 @@ TilePeriodicity tilePeriodicity(const std::vector<double>& values, const std::ve
         within += sumSq[g] - c * m * m;
     }
     within = std::max(within, 0.0);
-    t.share = between + within > 0 ? between / (between + within) : 0.0;
-    t.f = within > 0 ? (between / (k - 1)) / (within / (n - k)) : 0.0;
+    share = between + within > 0 ? between / (between + within) : 0.0;
+    f = within > 0 ? (between / (k - 1)) / (within / (n - k)) : 0.0;
+}
+
+}  // namespace
+
+TilePeriodicity tilePeriodicity(const std::vector<double>& values, const std::vector<float>& u,
+                                const std::vector<float>& v, int bins) {
+    TURF_CHECK(values.size() == u.size() && values.size() == v.size() && bins >= 1,
+               "tilePeriodicity's inputs");
+    TilePeriodicity t;
+    groupedF(
+        values, u, v, bins,
+        [](double, double) {
+            return std::array<double, 2>{0.0, 0.0};
+        },
+        t.f, t.share, t.pixels);
+    // The same pixels grouped after a random shift per cell, keyed by the
+    // cell: whatever repeats with the tile is scattered, what neighbouring
+    // pixels share is not.
+    double share = 0;
+    std::size_t pixels = 0;
+    groupedF(
+        values, u, v, bins,
+        [](double cu, double cv) {
+            KeyedRandom r(0x5c4a, std::uint64_t(std::int64_t(cu)), std::uint64_t(std::int64_t(cv)));
+            const double a = double(r.next());
+            return std::array<double, 2>{a, double(r.next())};
+        },
+        t.fScattered, share, pixels);
     return t;
 }
 

@@ -66,9 +66,15 @@ EdgeBandError compareEdgeBand(const FloatImage& a, const std::vector<float>& cov
 // power at the tile's frequency and all its harmonics over the noise
 // floor: about 1 where nothing repeats with the tile, large where the one
 // tile shows. Pixels of any view, perspective included: the grouping is
-// in the tile's coordinates, not the screen's.
+// in the tile's coordinates, not the screen's. Neighbouring pixels that
+// see the same blade raise F too where a bin is a few pixels wide, so the
+// same pixels are grouped again with each cell's fraction moved by a
+// random amount keyed by the cell (fScattered): that scatters what repeats
+// with the tile and keeps what neighbours share. What repeats is F less
+// fScattered.
 struct TilePeriodicity {
     double f = 0;            // F of the groups (1: no periodic part beyond noise)
+    double fScattered = 0;   // F of the groups after a random move per cell
     double share = 0;        // the variance between the groups' means over all the variance
     std::size_t pixels = 0;  // values grouped (the groups with at least two)
 };

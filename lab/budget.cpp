@@ -135,7 +135,7 @@ struct SceneBudget {
     // The whole frame against the truth, the edge band and the interior
     // apart (base/image_metrics.h compareEdgeBand), and the frame's RMSE.
     EdgeBandError edges;
-    double frameRmse = 0;
+    double frameRmse = 0, frameSsim = 0;
     // The line along the tile axes: luminance against the angle of the
     // local view azimuth from the nearest tile axis, in the render, the
     // exact tile truth and the truth.
@@ -442,7 +442,9 @@ SceneBudget BudgetRun::budgetScene(const std::string& name) const {
     {
         const FloatImage frame = raster::toImage(renderA.fb);
         b.edges = compareEdgeBand(frame, coverageOf(frame, name + " render"), truth1, truthCoverage);
-        b.frameRmse = compareImages(frame, truth1).rmse;
+        const ImageError e = compareImages(frame, truth1);
+        b.frameRmse = e.rmse;
+        b.frameSsim = e.ssim;
     }
     std::vector<double> fromAxis;
     for (const TilePixel& t : g.exact) fromAxis.push_back(degreesFromAxis(t.viewLocal));
@@ -505,7 +507,7 @@ void writeBudgetData(const std::vector<SceneBudget>& rows, const fs::path& dir) 
            "exact_truth_noise,consistency,consistency_sys,pca,texels,directions,proxy,texels_sys,directions_sys,"
            "proxy_sys,total,total_sys,budget,budget_sys,worst_correlation,silhouette_iou,coverage_difference,"
            "seconds,pca_noise,pca_sys,frame_rmse,edge_pixels,edge_rmse,interior_rmse,edge_position_px,"
-           "edge_signed_px,tile_f_render,tile_f_truth,seam_pixels,seam_rmse,away_from_seam_rmse,worst_pair\n";
+           "edge_signed_px,tile_f_render,tile_f_render_scattered,tile_f_truth,tile_f_truth_scattered,seam_pixels,seam_rmse,away_from_seam_rmse,frame_ssim,worst_pair\n";
     for (const SceneBudget& b : rows) {
         csv << b.scene << ',' << b.pixels;
         for (double v : {b.truthNoise, b.bakeNoise, b.bakeNoiseUncompressed, b.texelTruthNoise,
@@ -514,8 +516,9 @@ void writeBudgetData(const std::vector<SceneBudget>& rows, const fs::path& dir) 
                          b.budget(), b.budgetSys(), b.worstCorrelation, b.iou, b.coverageDifference, b.seconds,
                          b.pcaNoise, b.pcaSys, b.frameRmse, double(b.edges.bandPixels), b.edges.bandRmse,
                          b.edges.interiorRmse, b.edges.positionError, b.edges.signedPositionError,
-                         b.periodicRender.f, b.periodicTruth.f, double(b.seamPixels), b.seamRmse,
-                         b.awayFromSeamRmse})
+                         b.periodicRender.f, b.periodicRender.fScattered, b.periodicTruth.f,
+                         b.periodicTruth.fScattered, double(b.seamPixels), b.seamRmse,
+                         b.awayFromSeamRmse, b.frameSsim})
             csv << ',' << v;
         csv << ',' << b.worstPair << '\n';
         dat << b.scene;
@@ -678,16 +681,22 @@ void BudgetRun::writeBudgetReport(const std::vector<SceneBudget>& rows) const {
           "cell (16 × 16 groups of the tile coordinates' fraction), the variance between the groups per "
           "degree of freedom over the variance within them (base/image_metrics.h tilePeriodicity): the "
           "power at the tile's frequency and its harmonics over the noise floor, about 1 where nothing "
-          "repeats with the tile. *seam band*: the pixels within a blade's reach of a cell's edge (where a "
-          "neighbour's blades lean over), render against truth, and the rest.\n\n"
-       << "| scene | F render | F truth | periodic share render | truth | seam band pixels | seam band RMSE "
-          "| "
-          "elsewhere RMSE |\n|---|---|---|---|---|---|---|---|\n";
+          "repeats with the tile; *scattered*: the same after a random move of each cell's fraction, which "
+          "scatters "
+          "what repeats and keeps what neighbouring pixels share (what repeats is F less that). *seam band*: "
+          "the pixels within a blade's reach of a cell's edge (where a "
+          "neighbour's blades lean over), render against truth, and the rest; the whole frame's RMSE and "
+          "SSIM "
+          "against the truth.\n\n"
+       << "| scene | F render | scattered | F truth | scattered | periodic share render | truth | seam band "
+          "pixels | seam band RMSE | elsewhere RMSE | frame RMSE | frame SSIM |\n"
+          "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     for (const SceneBudget& b : rows)
         md << "| " << b.scene << " | " << fmt("%.2f", b.periodicRender.f) << " | "
-           << fmt("%.2f", b.periodicTruth.f) << " | " << fmt("%.4f", b.periodicRender.share) << " | "
+           << fmt("%.2f", b.periodicRender.fScattered) << " | " << fmt("%.2f", b.periodicTruth.f) << " | "
+           << fmt("%.2f", b.periodicTruth.fScattered) << " | " << fmt("%.4f", b.periodicRender.share) << " | "
            << fmt("%.4f", b.periodicTruth.share) << " | " << b.seamPixels << " | " << f4(b.seamRmse) << " | "
-           << f4(b.awayFromSeamRmse) << " |\n";
+           << f4(b.awayFromSeamRmse) << " | " << f4(b.frameRmse) << " | " << f4(b.frameSsim) << " |\n";
     writeFileAtomic(opt.dir / "budget.md", md.str());
 }
 

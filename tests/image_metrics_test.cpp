@@ -208,4 +208,9 @@ TEST(TilePeriodicity, FindsWhatRepeatsWithTheTileAndNothingElse) {
     EXPECT_NEAR(z.f, 1.0, 0.15);
     EXPECT_NEAR(s.f, 1.0, 0.35);
     EXPECT_LT(z.share, 0.01);
+    // Scattered, the periodic pattern is gone; noise and the shifted
+    // pattern stay where they were.
+    EXPECT_NEAR(p.fScattered, 1.0, 0.35);
+    EXPECT_NEAR(z.fScattered, z.f, 0.3);
+    EXPECT_NEAR(s.fScattered, s.f, 0.5);
 }
