@@ -186,6 +186,7 @@ BakeRecord bakeRecordFromJson(const json& tile, const json& bake, const std::str
         auto sky = b.numbers<3>("sky_radiance", {0, 0, 0}, 0.0, 100.0, true);
         rec.skyRadiance = {float(sky[0]), float(sky[1]), float(sky[2])};
     }
+    rec.turnedContext = b.choice("tiling", "periodic", {"periodic", "turned"}) == "turned";
     return rec;
 }
 

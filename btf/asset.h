@@ -45,6 +45,9 @@ struct BakeRecord {
     // bake.sky_radiance: the sky the BTF was baked under; required when
     // bake.effects.sky is on, (0, 0, 0) when it is off.
     std::array<float, 3> skyRadiance{};
+    // bake.tiling: "turned" where the paths saw turned neighbours (the
+    // bake's turned context, docs/design.md §1.4); absent: periodic.
+    bool turnedContext = false;
 };
 
 // Reads and validates a BakeRecord from the manifest's "tile" and "bake"

@@ -352,7 +352,7 @@ SceneBudget BudgetRun::budgetScene(const std::string& name) const {
     s.grass.layerHeight = -1;  // the layer of the budget's bake
     s.grass.lumaCoefficients = std::min(140, all);
     s.grass.chromaCoefficients = std::min(6, all);
-    s.grass.turnedTiles = opt.turnedTiles;
+    s.grass.tiling = opt.turnedTiles ? "turned" : "periodic";
     Scene full = s;
     full.grass.lumaCoefficients = full.grass.chromaCoefficients = all;
 

@@ -69,7 +69,8 @@ Frame prepareFrame(const Scene& s, const BtfAsset& a) {
     g.chroma = f.effects.chroma;
     g.nearestDirection = s.grass.nearestDirection ? 1 : 0;
     g.parallax = s.grass.parallax ? 1 : 0;
-    g.tiling = s.grass.turnedTiles ? 1 : 0;
+    // auto: as the asset was baked (its texels saw turned neighbours or the tile's own copies).
+    g.tiling = s.grass.tiling == "turned" || (s.grass.tiling == "auto" && bakeRecordOf(a).turnedContext) ? 1 : 0;
     g.selfShadows = f.effects.selfShadows ? 1 : 0;
     g.lowestLightZ = 1.0f;
     for (const glm::vec3& l : a.lights.directions) g.lowestLightZ = std::min(g.lowestLightZ, l.z);

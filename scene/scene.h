@@ -66,10 +66,11 @@ struct Grass {
     int chromaCoefficients = -1;
     bool nearestDirection = false;  // "direction_interpolation": "nearest" (the study's knob)
     bool parallax = false;          // "direction_interpolation": "parallax" (docs/design.md §1.4)
-    // "tiling": "turned" shows each cell of the tile grid under one of the
-    // square's eight symmetries, chosen by a hash of the cell (docs/design.md
-    // §1.4, tiling); "periodic" (the default) repeats the one tile.
-    bool turnedTiles = false;
+    // "tiling": "turned" shows each cell of the tile grid turned and shifted,
+    // chosen by a hash of the cell (docs/design.md §1.4, tiling); "periodic"
+    // repeats the one tile; "auto" (the default) turns where the asset was
+    // baked in the turned context, else repeats.
+    std::string tiling = "auto";
 };
 
 struct Scene {

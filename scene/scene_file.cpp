@@ -139,8 +139,7 @@ void readGrass(JsonReader& r, const std::filesystem::path& baseDir, Grass& gr) {
                                         {"three", "parallax", "nearest"});
     gr.nearestDirection = interp == "nearest";
     gr.parallax = interp == "parallax";
-    gr.turnedTiles =
-        g.choice("tiling", gr.turnedTiles ? "turned" : "periodic", {"periodic", "turned"}) == "turned";
+    gr.tiling = g.choice("tiling", gr.tiling, {"auto", "periodic", "turned"});
     g.finish();
 }
 

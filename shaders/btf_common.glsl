@@ -178,7 +178,7 @@ DirectionWeights directionWeights(vec3 d, isampler2D topology, sampler2D points)
 // ---- Aperiodic tiling: the one tile turned and shifted per cell (docs/design.md §1.4, tiling) ----
 // With grass.tiling "turned" each cell of the tile grid (the integer part of
 // the tile coordinates) shows the one tile under one of the square's eight
-// symmetries, its turn, and shifted by a multiple of 1/64 of the tile along
+// symmetries, its turn, and shifted by a multiple of 1/8 of the tile along
 // each axis. From the cell's frame to the tile's: bit 2 of the turn swaps
 // the axes, then bit 0 mirrors u and bit 1 mirrors v, then the shift is
 // added. A turn maps the square onto itself and a shift wraps the tile
@@ -189,8 +189,10 @@ DirectionWeights directionWeights(vec3 d, isampler2D topology, sampler2D points)
 // Turn and shift come from an integer hash of the cell that every back end
 // computes to the bit: operands of 15 bits, so that no product overflows an
 // int, and only +, *, &, ^, >> (GLSL leaves % of negative numbers
-// undefined). Bits 0-2 are the turn, 3-8 and 9-14 the shift in u and v. The
-// period is 32768 cells along each axis.
+// undefined). Bits 0-2 are the turn, 3-5 and 6-8 the shift in u and v
+// (eighths: 512 variants of a cell, so that the truth can instance a level
+// field's cells, truth/ground_truth.cpp; finer shifts measured no better).
+// The period is 32768 cells along each axis.
 int cellHash(int i, int j) {
     int a = i & 32767;
     int b = j & 32767;
@@ -204,7 +206,7 @@ int cellHash(int i, int j) {
 int cellTurn(int hash) { return hash & 7; }
 
 vec2 cellShift(int hash) {
-    return vec2(float((hash >> 3) & 63) * 0.015625f, float((hash >> 9) & 63) * 0.015625f);
+    return vec2(float((hash >> 3) & 7) * 0.125f, float((hash >> 6) & 7) * 0.125f);
 }
 
 // The cell's point f (its fractional tile coordinates, in [0, 1)) in the

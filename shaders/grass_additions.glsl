@@ -19,7 +19,7 @@
 struct TileCell {
     ivec2 cell;  // the integer part of the tile coordinates
     int turn;    // 0..7 (cellTurn); 0 with periodic tiling
-    vec2 shift;  // tile units, multiples of 1/64 (cellShift); 0 with periodic tiling
+    vec2 shift;  // tile units, multiples of 1/8 (cellShift); 0 with periodic tiling
 };
 
 TileCell tileCellOf(vec2 uv, GrassParams p) {

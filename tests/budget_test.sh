@@ -3,14 +3,14 @@
 # is in (0, total), the terms added in quadrature come within 5 % of the
 # measured total (docs/study/budget.md has the full run), each term lies
 # near its measured value, the BTF agrees with the tile truth at its own
-# samples, flat ground's proxy term is small against crest's, and the plot
-# is a real PNG.
+# samples, flat ground's proxy term is small against crest's, the plot
+# is a real PNG, and what repeats with the tile shows periodic, not turned.
 set -euo pipefail
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 "$1" budget --quick --scene flat_top --scene crest -o "$out" >/dev/null
 header=$(head -1 "$out/budget.csv")
-want="scene,pixels,truth_noise,bake_noise,bake_noise_uncompressed,texel_truth_noise,sampled_truth_noise,exact_truth_noise,consistency,consistency_sys,pca,texels,directions,proxy,texels_sys,directions_sys,proxy_sys,total,total_sys,budget,budget_sys,worst_correlation,silhouette_iou,coverage_difference,seconds,pca_noise,pca_sys,frame_rmse,edge_pixels,edge_rmse,interior_rmse,edge_position_px,edge_signed_px,worst_pair"
+want="scene,pixels,truth_noise,bake_noise,bake_noise_uncompressed,texel_truth_noise,sampled_truth_noise,exact_truth_noise,consistency,consistency_sys,pca,texels,directions,proxy,texels_sys,directions_sys,proxy_sys,total,total_sys,budget,budget_sys,worst_correlation,silhouette_iou,coverage_difference,seconds,pca_noise,pca_sys,frame_rmse,edge_pixels,edge_rmse,interior_rmse,edge_position_px,edge_signed_px,tile_f_render,tile_f_render_scattered,tile_f_truth,tile_f_truth_scattered,seam_pixels,seam_rmse,away_from_seam_rmse,frame_ssim,worst_pair"
 [ "$header" = "$want" ] || { echo "FAIL: header is '$header'"; exit 1; }
 # Numbers as numbers (awk compares a word such as "nan" as a string); every
 # noise in (0, total); each term within 25 % of what this seeded run
@@ -20,7 +20,13 @@ awk -F, -v want_flat_top="0.0370 0.0260 0.0151 0.0314 0.0408 0.0266" \
         -v want_crest="0.0410 0.0234 0.0144 0.0375 0.0418 0.0316" '
   function number(v) { return v ~ /^-?[0-9]+(\.[0-9]*)?([eE][-+]?[0-9]+)?$/ }
   NR > 1 {
-    for (i = 2; i <= 33; ++i) if (!number($i)) { print "FAIL: column " i " of " $1 " is " $i; bad = 1 }
+    for (i = 2; i <= 41; ++i) if (!number($i)) { print "FAIL: column " i " of " $1 " is " $i; bad = 1 }
+    # What repeats with the tile (tile_f_render 34, its scattered 35,
+    # tile_f_truth 36, 37; frame_ssim 41): the periodic tile shows in the
+    # render of flat_top, seen from above (measured F 27.09 against 1.16
+    # scattered), and the SSIM is a fraction.
+    if ($1 == "flat_top" && !($34 > 5 * $35)) { print "FAIL: flat_top: F " $34 " against " $35 " scattered"; bad = 1 }
+    if (!($41 > 0 && $41 <= 1)) { print "FAIL: " $1 ": SSIM " $41; bad = 1 }
     # The edge band of the whole frame and interior (frame_rmse 28, edge_pixels
     # 29, edge_rmse 30, interior_rmse 31, edge_position_px 32): the two
     # split the frame (its RMSE between theirs; flat_top, seen from above,
@@ -47,6 +53,12 @@ awk -F, -v want_flat_top="0.0370 0.0260 0.0151 0.0314 0.0408 0.0266" \
         if (!(proxy["flat_top"] < 0.5 * proxy["crest"])) { print "FAIL: proxy term flat_top " proxy["flat_top"] " vs crest " proxy["crest"]; bad = 1 }
         exit bad }' "$out/budget.csv"
 [ "$(head -c 4 "$out/budget.png" | od -An -c | tr -d ' ')" = "211PNG" ] || { echo "FAIL: budget.png is not a PNG"; exit 1; }
+# Turned tiling (docs/design.md §1.4): nothing repeats with the tile in the
+# render, F within noise of the scattered grouping's (measured 1.36 against
+# 1.43 on flat_top).
+"$1" budget --quick --turned --scene flat_top -o "$out/turned" >"$out/turned.txt" 2>&1 || { cat "$out/turned.txt"; echo "FAIL: budget --turned"; exit 1; }
+awk -F, 'NR == 2 { if (!($34 < 1.5 * $35)) { print "FAIL: turned flat_top: F " $34 " against " $35 " scattered"; exit 1 } }' "$out/turned/budget.csv" || exit 1
+grep -q '^Tiling: turned' "$out/turned/budget.md" || { echo "FAIL: the turned budget does not say so"; exit 1; }
 grep -q '| crest |' "$out/budget.md" || { echo "FAIL: budget.md has no crest row"; exit 1; }
 grep -q '^## Edges and interior' "$out/budget.md" || { echo "FAIL: budget.md has no edges table"; exit 1; }
 # The render knobs' table: every scene, the paper's row and four knobs,

@@ -30,13 +30,13 @@ constexpr int kLo = -256, kHi = 256;
 
 }  // namespace
 
-// Each turn in 1/8 of the cells and each shift step in 1/64, and a cell's
+// Each turn in 1/8 of the cells and each shift step in 1/8, and a cell's
 // turn and shift say nothing about its neighbour's or about the cell a
 // period P further on, for every P up to 64 tiles: the pattern has no
 // repeat a viewer could see.
 TEST(Tiling, CellsAreUniformAndShowNoShortPeriod) {
     std::array<double, 8> turns{};
-    std::array<double, 64> shiftsU{}, shiftsV{};
+    std::array<double, 8> shiftsU{}, shiftsV{};
     double cells = 0;
     for (int j = kLo; j < kHi; ++j)
         for (int i = kLo; i < kHi; ++i) {
@@ -45,14 +45,14 @@ TEST(Tiling, CellsAreUniformAndShowNoShortPeriod) {
             ASSERT_LT(c.turn, 8);
             ASSERT_TRUE(c.shift.x >= 0 && c.shift.x < 1 && c.shift.y >= 0 && c.shift.y < 1);
             turns[std::size_t(c.turn)] += 1;
-            shiftsU[std::size_t(c.shift.x * 64)] += 1;
-            shiftsV[std::size_t(c.shift.y * 64)] += 1;
+            shiftsU[std::size_t(c.shift.x * 8)] += 1;
+            shiftsV[std::size_t(c.shift.y * 8)] += 1;
             cells += 1;
         }
     for (int t = 0; t < 8; ++t) EXPECT_NEAR(turns[std::size_t(t)] / cells, 0.125, 0.004) << "turn " << t;
-    for (int k = 0; k < 64; ++k) {
-        EXPECT_NEAR(shiftsU[std::size_t(k)] / cells, 1.0 / 64, 0.0015) << "shift step " << k << " in u";
-        EXPECT_NEAR(shiftsV[std::size_t(k)] / cells, 1.0 / 64, 0.0015) << "shift step " << k << " in v";
+    for (int k = 0; k < 8; ++k) {
+        EXPECT_NEAR(shiftsU[std::size_t(k)] / cells, 0.125, 0.004) << "shift step " << k << " in u";
+        EXPECT_NEAR(shiftsV[std::size_t(k)] / cells, 0.125, 0.004) << "shift step " << k << " in v";
     }
     auto same = [](int i, int j, int k, int l) {
         const CellTiling a = CellTiling::of(i, j), b = CellTiling::of(k, l);
@@ -71,10 +71,9 @@ TEST(Tiling, CellsAreUniformAndShowNoShortPeriod) {
         EXPECT_NEAR(sameX[0] / n, 0.125, 0.006) << "turns, period " << period << " along x";
         EXPECT_NEAR(sameY[0] / n, 0.125, 0.006) << "turns, period " << period << " along y";
         EXPECT_NEAR(sameDiagonal[0] / n, 0.125, 0.006) << "turns, period " << period << " along the diagonal";
-        EXPECT_NEAR(sameX[1] / n, 1.0 / 64, 0.003) << "shifts, period " << period << " along x";
-        EXPECT_NEAR(sameY[1] / n, 1.0 / 64, 0.003) << "shifts, period " << period << " along y";
-        EXPECT_NEAR(sameDiagonal[1] / n, 1.0 / 64, 0.003)
-            << "shifts, period " << period << " along the diagonal";
+        EXPECT_NEAR(sameX[1] / n, 0.125, 0.006) << "shifts, period " << period << " along x";
+        EXPECT_NEAR(sameY[1] / n, 0.125, 0.006) << "shifts, period " << period << " along y";
+        EXPECT_NEAR(sameDiagonal[1] / n, 0.125, 0.006) << "shifts, period " << period << " along the diagonal";
     }
     // The stated period: 32768 cells (15-bit operands).
     EXPECT_EQ(shader::cellHash(5, 9), shader::cellHash(5 + 32768, 9 - 32768));
@@ -211,3 +210,41 @@ TEST(Tiling, TheTruthPlantsTheTurnsTheRenderDraws) {
     if (!(near < 0.9 * far))
         ADD_FAILURE() << "images in " << test::writeFailureImages("tiling", "truth_turns", same, render);
 }
+
+// On level ground a turned field's cells are instances of the variants
+// they show: the same field as planted blade by blade, the same picture to
+// float rounding, at a fraction of the memory.
+TEST(Tiling, InstancedCellsAreTheFieldPlantedBladeByBlade) {
+    BakeConfig c = presetConfig("test");
+    c.viewRings = {{0, 1}, {30, 6}};
+    const BtfAsset asset = bakeInMemory(c);
+    const Scene s = sceneFromJsonText(
+        R"({ "camera": { "position": [-0.4, -0.5, 0.35], "look_at": [1.2, 1.4, 0.0], "up": [0, 0, 1],
+                         "fov_y_deg": 60, "near": 0.05, "far": 40, "width": 48, "height": 32 },
+             "sun": { "direction": [0.3, -0.2, 0.5], "radiance": [3, 3, 3] },
+             "terrain": { "kind": "plane", "size": [16, 16], "resolution": [4, 4] },
+             "grass": { "btf": "preset:test", "tile_size": 0.25, "tiling": "turned" } })",
+        "tiling_test", ".");
+    const Frame f = prepareFrame(s, asset);
+    const BakeConfig bake = bakeConfigFromJson(asset.bake, "test asset", BakeConfig{});
+    TruthOptions instanced, explicitBlades;
+    instanced.cull = explicitBlades.cull = false;
+    instanced.samplesPerPixel = explicitBlades.samplesPerPixel = 2;
+    instanced.progress = explicitBlades.progress = false;
+    explicitBlades.instance = false;
+    TruthStats a, b;
+    const FloatImage inst = renderGroundTruth(f, bake, instanced, &a),
+                     expl = renderGroundTruth(f, bake, explicitBlades, &b);
+    EXPECT_EQ(a.estimate.tilesInstanced, 4096u) << "every cell of the 16 m field";
+    EXPECT_EQ(a.blades, b.blades) << "instancing plants the same field";
+    EXPECT_LT(a.triangles * 4, b.triangles) << "but stores a fraction of it (at most 512 tiles)";
+    double sum = 0;
+    int differ = 0;
+    for (std::size_t i = 0; i < inst.pixels.size(); ++i) {
+        sum += double(std::abs(inst.pixels[i] - expl.pixels[i]));
+        differ += std::abs(inst.pixels[i] - expl.pixels[i]) > 1e-3f;
+    }
+    EXPECT_LT(sum / double(inst.pixels.size()), 1e-3);
+    EXPECT_LT(differ, int(inst.pixels.size() / 100));
+}
+

@@ -110,25 +110,38 @@ struct FieldBlades {
 // one instanced Embree scene, placed by translation alone (exact: the same
 // surface, the normals unchanged), so a meadow of any size costs one block
 // of triangles. Tiles on slopes, curves or the terrain's edge are planted
-// blade by blade, bent into the terrain's frame, and so is every tile of
-// turned tiling (grass.tiling), where each cell shows the tile under its own
-// turn and shift (btf/tile_turn.h).
+// blade by blade, bent into the terrain's frame. With turned tiling
+// (grass.tiling) each cell shows the tile under its own turn and shift
+// (btf/tile_turn.h), so a level cell is instead one instance of the tile
+// planted under that cell's turn and shift, one scene per variant the
+// field uses (8 turns x 8 x 8 shifts at most).
 constexpr int kBlock = 8;
+constexpr int kCellVariants = 8 * 64;
+
+int variantOf(const CellTiling& c) {
+    return c.turn * 64 + int(c.shift.x * 8.0f) * 8 + int(c.shift.y * 8.0f);
+}
 
 struct FieldPlan {
     std::vector<glm::ivec2> tiles;  // planted blade by blade, in row order
     std::vector<glm::vec3> blocks;  // instanced blocks: first tile (i, j) and the level height (metres)
+    std::vector<glm::vec3> cells;   // instanced cells of turned tiling: tile (i, j) and the level height
+    std::vector<bool> variantUsed = std::vector<bool>(kCellVariants, false);
+    std::uint64_t variants = 0;  // variants the cells use, one planted tile each
     std::uint64_t tilesOverTerrain = 0, tilesInBlocks = 0;
     std::uint64_t bladesPerTile = 0, trianglesPerTile = 0, verticesPerTile = 0;
     std::uint64_t blades() const { return (tiles.size() + tilesInBlocks) * bladesPerTile; }
-    // Triangles in memory: the explicit tiles and one block (shared by every
-    // instance).
+    // Triangles in memory: the explicit tiles, one block (shared by every
+    // instance) and one tile per cell variant.
     std::uint64_t storedTriangles() const {
-        return (tiles.size() + (blocks.empty() ? 0 : std::uint64_t(kBlock) * kBlock)) * trianglesPerTile;
+        return (tiles.size() + (blocks.empty() ? 0 : std::uint64_t(kBlock) * kBlock) + variants) *
+               trianglesPerTile;
     }
     // Resident bytes: kTruthBytesPerTriangle per stored triangle (arrays and
     // BVH) and about 256 bytes per instance.
-    std::uint64_t bytes() const { return storedTriangles() * kTruthBytesPerTriangle + blocks.size() * 256; }
+    std::uint64_t bytes() const {
+        return storedTriangles() * kTruthBytesPerTriangle + (blocks.size() + cells.size()) * 256;
+    }
 };
 
 // The tiles a truth examines one by one, at most: planning costs about
@@ -239,7 +252,7 @@ glm::vec2 tileHeights(const TerrainSurface& surface, std::int64_t i, std::int64_
 }
 
 FieldPlan planField(const TileMesh& tile, const TerrainSurface& surface, const Frame& frame, bool cull,
-                    bool instance) {
+                    bool instance, bool turned) {
     FieldPlan plan;
     std::vector<bool> bladeUsed(tile.blades.size(), false);
     for (unsigned t = 0; t < tile.triangles.size(); ++t) bladeUsed[tile.triangleBlade[t]] = true;
@@ -326,14 +339,29 @@ FieldPlan planField(const TileMesh& tile, const TerrainSurface& surface, const F
                 blockVisible = blockVisible || ti.visible;
             }
             if (!blockVisible) continue;
-            if (blockLevel && instance) {
+            if (blockLevel && instance && !turned) {
                 plan.blocks.push_back({float(bi * kBlock), float(bj * kBlock), info[0].z});
                 plan.tilesInBlocks += std::uint64_t(kBlock) * kBlock;
                 continue;
             }
-            for (int k = 0; k < kBlock * kBlock; ++k)
-                if (info[std::size_t(k)].over && info[std::size_t(k)].visible)
-                    plan.tiles.push_back({int(bi * kBlock + k % kBlock), int(bj * kBlock + k / kBlock)});
+            for (int k = 0; k < kBlock * kBlock; ++k) {
+                const TileInfo& ti = info[std::size_t(k)];
+                if (!ti.over || !ti.visible) continue;
+                const int i = int(bi * kBlock + k % kBlock), j = int(bj * kBlock + k / kBlock);
+                // Only a cell wholly over the terrain: at its edge blades
+                // rooted off the terrain are left out, blade by blade.
+                const bool inside = float(i) * T >= surface.lo().x && float(i + 1) * T <= surface.hi().x &&
+                                    float(j) * T >= surface.lo().y && float(j + 1) * T <= surface.hi().y;
+                if (turned && instance && ti.level && inside) {
+                    plan.cells.push_back({float(i), float(j), ti.z});
+                    const int variant = variantOf(CellTiling::of(i, j));
+                    if (!plan.variantUsed[std::size_t(variant)]) ++plan.variants;
+                    plan.variantUsed[std::size_t(variant)] = true;
+                    ++plan.tilesInBlocks;
+                    continue;
+                }
+                plan.tiles.push_back({i, j});
+            }
         }
     }
     std::sort(plan.tiles.begin(), plan.tiles.end(),
@@ -358,8 +386,10 @@ TruthEstimate estimateOf(const FieldPlan& plan, const TruthOptions& opt) {
     return e;
 }
 
+// `turned`: each tile as its cell of turned tiling shows it; `variant` >= 0:
+// every tile as that cell variant (variantOf) shows it.
 FieldBlades plantField(const TileMesh& tile, const TerrainSurface& surface, const FieldPlan& plan,
-                       float tileSize, float layerMetres, bool turned) {
+                       float tileSize, float layerMetres, bool turned, int variant = -1) {
     FieldBlades f;
     f.vertices.reserve(plan.tiles.size() * plan.verticesPerTile + 1);
     f.triangles.reserve(plan.tiles.size() * plan.trianglesPerTile);
@@ -371,7 +401,9 @@ FieldBlades plantField(const TileMesh& tile, const TerrainSurface& surface, cons
         if (at % 64 == 0) throwIfInterrupted();
         const int i = plan.tiles[at].x, j = plan.tiles[at].y;
         // The cell shows the tile turned and shifted as the render does (aperiodic tiling).
-        const CellTiling cell = turned ? CellTiling::of(i, j) : CellTiling{};
+        CellTiling cell = turned ? CellTiling::of(i, j) : CellTiling{};
+        if (variant >= 0)
+            cell = CellTiling{variant / 64, glm::vec2(float(variant / 8 % 8), float(variant % 8)) * 0.125f};
         for (std::size_t b = 0; b < tile.blades.size(); ++b) {
             const BladeRange& r = ranges[b];
             if (r.triangles == 0) continue;
@@ -463,19 +495,63 @@ public:
                 commit(g);
             }
         }
+        if (!plan.cells.empty()) {
+            // One tile per cell variant the field uses, planted at the origin
+            // on level ground as that variant shows it; each level cell is an
+            // instance of its variant's scene, placed by translation.
+            Mesh level;
+            level.positions = {{-T, -T, 0}, {2 * T, -T, 0}, {2 * T, 2 * T, 0}, {-T, 2 * T, 0}};
+            level.normals.assign(4, glm::vec3(0, 0, 1));
+            level.indices = {0, 1, 2, 0, 2, 3};
+            FieldPlan one;
+            one.tiles.push_back({0, 0});
+            variants_.resize(kCellVariants);
+            variantScenes_.assign(kCellVariants, nullptr);
+            for (int v = 0; v < kCellVariants; ++v) {
+                if (!plan.variantUsed[std::size_t(v)]) continue;
+                throwIfInterrupted();
+                variants_[std::size_t(v)] =
+                    plantField(tile, TerrainSurface(level), one, T, frame.layerHeight, true, v);
+                variants_[std::size_t(v)].vertices.push_back(glm::vec3(0));
+                variantScenes_[std::size_t(v)] = rtcNewScene(device_);
+                RTCScene top = scene_;
+                scene_ = variantScenes_[std::size_t(v)];
+                addTriangles(variants_[std::size_t(v)].vertices, variants_[std::size_t(v)].triangles.data(),
+                             variants_[std::size_t(v)].triangles.size());
+                scene_ = top;
+                rtcCommitScene(variantScenes_[std::size_t(v)]);
+                variantBlades_ += variants_[std::size_t(v)].blades;
+                variantTriangles_ += variants_[std::size_t(v)].triangles.size();
+            }
+            for (const glm::vec3& c : plan.cells) {
+                if ((&c - plan.cells.data()) % 4096 == 0) throwIfInterrupted();
+                const int v = variantOf(CellTiling::of(int(c.x), int(c.y)));
+                RTCGeometry g = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_INSTANCE);
+                rtcSetGeometryInstancedScene(g, variantScenes_[std::size_t(v)]);
+                const float xfm[12] = {1, 0, 0, 0, 1, 0, 0, 0, 1, c.x, c.y, c.z / T};  // column-major 3x4
+                rtcSetGeometryTransform(g, 0, RTC_FORMAT_FLOAT3X4_COLUMN_MAJOR, xfm);
+                const unsigned id = commit(g);
+                if (instanceVariant_.size() <= id) instanceVariant_.resize(id + 1, -1);
+                instanceVariant_[id] = v;
+                cellBlades_ += variants_[std::size_t(v)].blades;
+            }
+        }
         rtcCommitScene(scene_);
     }
     ~FieldWorld() {
         rtcReleaseScene(scene_);
         if (blockScene_) rtcReleaseScene(blockScene_);
+        for (RTCScene v : variantScenes_)
+            if (v) rtcReleaseScene(v);
         rtcReleaseDevice(device_);
     }
     FieldWorld(const FieldWorld&) = delete;
     FieldWorld& operator=(const FieldWorld&) = delete;
 
     const FieldBlades& blades() const { return blades_; }
-    std::uint64_t instancedTriangles() const { return block_.triangles.size(); }
+    std::uint64_t instancedTriangles() const { return block_.triangles.size() + variantTriangles_; }
     std::uint64_t blockBlades() const { return block_.blades; }
+    std::uint64_t cellBlades() const { return cellBlades_; }
 
     PathHit intersect(glm::vec3 o, glm::vec3 d, float tnear,
                       float tfar = std::numeric_limits<float>::infinity()) const {
@@ -498,8 +574,11 @@ public:
         h.position = o + d * rh.ray.tfar;
         glm::vec3 n = glm::normalize(glm::vec3(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z));
         h.normal = glm::dot(n, d) > 0 ? -n : n;             // every surface is two-sided
-        if (rh.hit.instID[0] != RTC_INVALID_GEOMETRY_ID) {  // a blade of an instanced level block
-            h.albedo = tile_.blades[block_.triangleBlade[rh.hit.primID]].albedo;
+        if (rh.hit.instID[0] != RTC_INVALID_GEOMETRY_ID) {  // a blade of an instanced level block or cell
+            const unsigned inst = rh.hit.instID[0];
+            const int v = inst < instanceVariant_.size() ? instanceVariant_[inst] : -1;
+            const FieldBlades& of = v >= 0 ? variants_[std::size_t(v)] : block_;
+            h.albedo = tile_.blades[of.triangleBlade[rh.hit.primID]].albedo;
             h.transmits = true;
             h.translucency = bake_.tile.translucency;
         } else if (rh.hit.geomID == 0) {
@@ -546,10 +625,11 @@ private:
                                    3 * sizeof(std::uint32_t), count);
         commit(g);
     }
-    void commit(RTCGeometry g) {
+    unsigned commit(RTCGeometry g) {
         rtcCommitGeometry(g);
-        rtcAttachGeometry(scene_, g);
+        const unsigned id = rtcAttachGeometry(scene_, g);
         rtcReleaseGeometry(g);
+        return id;
     }
 
     const TileMesh& tile_;
@@ -557,6 +637,10 @@ private:
     FieldBlades blades_;
     FieldBlades block_;  // one level block, instanced
     RTCScene blockScene_ = nullptr;
+    std::vector<FieldBlades> variants_;    // turned tiling: one tile per cell variant, instanced
+    std::vector<RTCScene> variantScenes_;  // their scenes (null where no cell uses one)
+    std::vector<int> instanceVariant_;     // per geometry of the top scene: its variant, -1 a block
+    std::uint64_t variantBlades_ = 0, variantTriangles_ = 0, cellBlades_ = 0;
     Mesh soil_;
     std::vector<Mesh> occluders_;
     std::vector<glm::vec3> occluderAlbedo_;
@@ -578,7 +662,7 @@ FloatImage renderGroundTruth(const Frame& frame, const BakeConfig& bake, const T
     auto t0 = Clock::now();
     const TileMesh tile = makeTileMesh(bake.tile);
     const TerrainSurface surface(frame.geometry.soil);
-    const FieldPlan plan = planField(tile, surface, frame, opt.cull, opt.instance && frame.grass.tiling == 0);
+    const FieldPlan plan = planField(tile, surface, frame, opt.cull, opt.instance, frame.grass.tiling != 0);
     TruthStats st;
     st.estimate = estimateOf(plan, opt);
     if (opt.onEstimate) opt.onEstimate(st.estimate);
@@ -587,7 +671,7 @@ FloatImage renderGroundTruth(const Frame& frame, const BakeConfig& bake, const T
                          "the field does not fit: " + st.estimate.summary() +
                              "; raise --max-memory, or shrink the terrain or the view");
     FieldWorld world(frame, bake, tile, surface, plan);
-    st.blades = world.blades().blades + plan.blocks.size() * world.blockBlades();
+    st.blades = world.blades().blades + plan.blocks.size() * world.blockBlades() + world.cellBlades();
     st.triangles = world.blades().triangles.size() + world.instancedTriangles();
     st.buildSeconds = secondsSince(t0);
 
@@ -667,8 +751,7 @@ FloatImage renderGroundTruth(const Frame& frame, const BakeConfig& bake, const T
 TruthEstimate estimateGroundTruth(const Frame& frame, const BakeConfig& bake, const TruthOptions& opt) {
     const TileMesh tile = makeTileMesh(bake.tile);
     const TerrainSurface surface(frame.geometry.soil);
-    return estimateOf(planField(tile, surface, frame, opt.cull, opt.instance && frame.grass.tiling == 0),
-                      opt);
+    return estimateOf(planField(tile, surface, frame, opt.cull, opt.instance, frame.grass.tiling != 0), opt);
 }
 
 std::string TruthEstimate::summary() const {
