@@ -41,8 +41,9 @@ void Acquisition::radianceSample(int texel, int view, int sample, glm::vec3 view
     // path's stream is the periodic bake's.
     const CellFrame frame = CellFrame::drawn(
         tracer_,
-        KeyedRandom(c_.seed ^ kCellStream, std::uint64_t(texel), std::uint64_t(view), std::uint64_t(sample))
-            .next(),
+        stratifiedCellDraw(
+            KeyedRandom(c_.seed ^ kCellStream, std::uint64_t(texel), std::uint64_t(view)).next(), sample,
+            c_.samplesPerTexel),
         o);
     TileWorld world{tracer_, mesh_, c_.tile, frame};
     PathHit first = world.intersect(o, -viewDir, 0.0f);

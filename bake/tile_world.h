@@ -5,6 +5,7 @@
 #pragma once
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 #include "bake/bake_config.h"
@@ -48,6 +49,15 @@ struct CellFrame {
     }
     glm::vec3 directionBack(glm::vec3 d) const { return placed ? cellToTileDirection(d, cell.turn) : d; }
 };
+
+// The draw of sample k of a texel's n in CellFrame::drawn: a lattice of n
+// points turned by the texel's own u0, so that its n paths see n different
+// cells of the arrangement (up to its 64), evenly spread: the average over
+// the cells then costs the bake little noise.
+inline float stratifiedCellDraw(float u0, int k, int n) {
+    const float u = u0 + (float(k) + 0.5f) / float(n);
+    return u - std::floor(u);
+}
 
 struct TileWorld {
     const TileTracer& tracer;

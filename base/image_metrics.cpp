@@ -4,6 +4,8 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <map>
+#include <utility>
 
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
@@ -265,9 +267,39 @@ TilePeriodicity tilePeriodicity(const std::vector<double>& values, const std::ve
                                 const std::vector<float>& v, int bins) {
     TURF_CHECK(values.size() == u.size() && values.size() == v.size() && bins >= 1,
                "tilePeriodicity's inputs");
+    // Each value less the mean of the 3 x 3 cells around its own (pixels
+    // weighted alike): what changes over many cells (the light over a
+    // field's distance, the sky's share toward the horizon) goes; the
+    // pattern inside a cell, whose mean is a cell's mean, stays.
+    using Cell = std::pair<std::int64_t, std::int64_t>;
+    std::map<Cell, std::pair<double, double>> cells;  // sum, count
+    auto usable = [&](std::size_t i) {
+        return std::isfinite(values[i]) && std::isfinite(u[i]) && std::isfinite(v[i]);
+    };
+    auto cellOf = [&](std::size_t i) {
+        return Cell(std::int64_t(std::floor(double(u[i]))), std::int64_t(std::floor(double(v[i]))));
+    };
+    for (std::size_t i = 0; i < values.size(); ++i) {
+        if (!usable(i)) continue;
+        auto& c = cells[cellOf(i)];
+        c.first += values[i];
+        c.second += 1;
+    }
+    std::vector<double> residual(values.size(), std::nan(""));
+    for (std::size_t i = 0; i < values.size(); ++i) {
+        if (!usable(i)) continue;
+        const Cell c = cellOf(i);
+        double sum = 0, count = 0;
+        for (std::int64_t dv = -1; dv <= 1; ++dv)
+            for (std::int64_t du = -1; du <= 1; ++du) {
+                const auto it = cells.find({c.first + du, c.second + dv});
+                if (it != cells.end()) sum += it->second.first, count += it->second.second;
+            }
+        residual[i] = values[i] - sum / count;
+    }
     TilePeriodicity t;
     groupedF(
-        values, u, v, bins,
+        residual, u, v, bins,
         [](double, double) {
             return std::array<double, 2>{0.0, 0.0};
         },
@@ -278,7 +310,7 @@ TilePeriodicity tilePeriodicity(const std::vector<double>& values, const std::ve
     double share = 0;
     std::size_t pixels = 0;
     groupedF(
-        values, u, v, bins,
+        residual, u, v, bins,
         [](double cu, double cv) {
             KeyedRandom r(0x5c4a, std::uint64_t(std::int64_t(cu)), std::uint64_t(std::int64_t(cv)));
             const double a = double(r.next());

@@ -70,8 +70,11 @@ EdgeBandError compareEdgeBand(const FloatImage& a, const std::vector<float>& cov
 // see the same blade raise F too where a bin is a few pixels wide, so the
 // same pixels are grouped again with each cell's fraction moved by a
 // random amount keyed by the cell (fScattered): that scatters what repeats
-// with the tile and keeps what neighbours share. What repeats is F less
-// fScattered.
+// with the tile and keeps what neighbours share. What changes over many
+// cells is taken out first (each value less the mean of the 3 x 3 cells
+// around its own): a row of a flat field seen level has one fraction of
+// the tile's v, so the light's fall with distance would otherwise group by
+// v as if it repeated.
 struct TilePeriodicity {
     double f = 0;            // F of the groups (1: no periodic part beyond noise)
     double fScattered = 0;   // F of the groups after a random move per cell

@@ -454,13 +454,19 @@ SceneBudget BudgetRun::budgetScene(const std::string& name) const {
     b.coverageDifference = ca.meanAbsDifference;
     {
         // The cells as the viewer sees them: the tile coordinates' own
-        // fraction (not the tile frame's), per grass pixel.
+        // fraction (not the tile frame's), per grass pixel of the interior
+        // (the truth covers it whole): at a field's end the truth shows sky
+        // where the render shows grass, all at one fraction of the tile, the
+        // end's.
         std::vector<float> u, v;
         std::vector<double> yRender, yTruth;
         const float reach = makeTileMesh(bakeA.tile).reach;
         double seamSq = 0, awaySq = 0;
         std::size_t away = 0;
         for (std::size_t k = 0; k < g.index.size(); ++k) {
+            const std::size_t W = std::size_t(renderA.fb.width), H = std::size_t(renderA.fb.height);
+            const std::size_t x = g.index[k] % W, y = H - 1 - g.index[k] / W;  // the image's rows top first
+            if (truthCoverage[y * W + x] < 1.0f) continue;
             const glm::vec2 uv = raster::capturedInputs(renderA.fb, g.index[k]).uv;
             u.push_back(uv.x);
             v.push_back(uv.y);
@@ -681,7 +687,8 @@ void BudgetRun::writeBudgetReport(const std::vector<SceneBudget>& rows) const {
           "cell (16 × 16 groups of the tile coordinates' fraction), the variance between the groups per "
           "degree of freedom over the variance within them (base/image_metrics.h tilePeriodicity): the "
           "power at the tile's frequency and its harmonics over the noise floor, about 1 where nothing "
-          "repeats with the tile; *scattered*: the same after a random move of each cell's fraction, which "
+          "repeats with the tile (the interior only: pixels the truth covers whole); *scattered*: the same "
+          "after a random move of each cell's fraction, which "
           "scatters "
           "what repeats and keeps what neighbouring pixels share (what repeats is F less that). *seam band*: "
           "the pixels within a blade's reach of a cell's edge (where a "

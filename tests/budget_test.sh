@@ -23,7 +23,7 @@ awk -F, -v want_flat_top="0.0370 0.0260 0.0151 0.0314 0.0408 0.0266" \
     for (i = 2; i <= 41; ++i) if (!number($i)) { print "FAIL: column " i " of " $1 " is " $i; bad = 1 }
     # What repeats with the tile (tile_f_render 34, its scattered 35,
     # tile_f_truth 36, 37; frame_ssim 41): the periodic tile shows in the
-    # render of flat_top, seen from above (measured F 27.09 against 1.16
+    # render of flat_top, seen from above (measured F 28.31 against 1.18
     # scattered), and the SSIM is a fraction.
     if ($1 == "flat_top" && !($34 > 5 * $35)) { print "FAIL: flat_top: F " $34 " against " $35 " scattered"; bad = 1 }
     if (!($41 > 0 && $41 <= 1)) { print "FAIL: " $1 ": SSIM " $41; bad = 1 }
@@ -54,8 +54,8 @@ awk -F, -v want_flat_top="0.0370 0.0260 0.0151 0.0314 0.0408 0.0266" \
         exit bad }' "$out/budget.csv"
 [ "$(head -c 4 "$out/budget.png" | od -An -c | tr -d ' ')" = "211PNG" ] || { echo "FAIL: budget.png is not a PNG"; exit 1; }
 # Turned tiling (docs/design.md §1.4): nothing repeats with the tile in the
-# render, F within noise of the scattered grouping's (measured 1.36 against
-# 1.43 on flat_top).
+# render, F within noise of the scattered grouping's (measured 1.47 against
+# 1.31 on flat_top).
 "$1" budget --quick --turned --scene flat_top -o "$out/turned" >"$out/turned.txt" 2>&1 || { cat "$out/turned.txt"; echo "FAIL: budget --turned"; exit 1; }
 awk -F, 'NR == 2 { if (!($34 < 1.5 * $35)) { print "FAIL: turned flat_top: F " $34 " against " $35 " scattered"; exit 1 } }' "$out/turned/budget.csv" || exit 1
 grep -q '^Tiling: turned' "$out/turned/budget.md" || { echo "FAIL: the turned budget does not say so"; exit 1; }

@@ -214,3 +214,21 @@ TEST(TilePeriodicity, FindsWhatRepeatsWithTheTileAndNothingElse) {
     EXPECT_NEAR(z.fScattered, z.f, 0.3);
     EXPECT_NEAR(s.fScattered, s.f, 0.5);
 }
+
+// A flat field seen level: each image row has one fraction of v, and the
+// light changes from row to row. That is no repetition: taken out over the
+// cells around each value, it leaves F near 1.
+TEST(TilePeriodicity, ALightGradientAlongRowsIsNoRepetition) {
+    KeyedRandom rng(0x7e72, 4);
+    std::vector<double> values;
+    std::vector<float> u, v;
+    for (int row = 0; row < 400; ++row)
+        for (int k = 0; k < 100; ++k) {
+            u.push_back(40.0f * rng.next());
+            v.push_back(0.37f * float(row));
+            values.push_back(0.002 * row + 0.3 * (double(rng.next()) - 0.5));
+        }
+    const TilePeriodicity t = tilePeriodicity(values, u, v);
+    EXPECT_NEAR(t.f, 1.0, 0.3);
+    EXPECT_NEAR(t.fScattered, 1.0, 0.3);
+}

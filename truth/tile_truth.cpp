@@ -24,12 +24,11 @@ namespace {
 // irradiance): the bake's radianceSample for one light; `sunShare` of the
 // part that is not the sky's.
 glm::vec3 pathRadiance(const TileWorld& tileWorld, const BakeConfig& bake, float h, glm::vec2 uv,
-                       glm::vec3 view, glm::vec3 light, float sunShare, KeyedRandom& rng,
-                       KeyedRandom cellDraw) {
+                       glm::vec3 view, glm::vec3 light, float sunShare, KeyedRandom& rng, float cellDraw) {
     const glm::vec3 o(uv.x - std::floor(uv.x), uv.y - std::floor(uv.y), h);
     // A turned context's cell for the path, as the bake draws one (bake/acquisition.cpp).
     TileWorld world = tileWorld;
-    world.frame = CellFrame::drawn(world.tracer, cellDraw.next(), o);
+    world.frame = CellFrame::drawn(world.tracer, cellDraw, o);
     PathHit first = world.intersect(o, -view, 0.0f);
     const glm::vec3 sky(bake.skyRadiance[0], bake.skyRadiance[1], bake.skyRadiance[2]);
     float lit[3] = {0, 0, 0}, skyPart[3] = {0, 0, 0};
@@ -77,8 +76,9 @@ std::vector<glm::vec3> renderTileTruth(const BakeConfig& bake, const std::vector
                 directions(rng, v, l);
                 const float jx = (float(k % nx) + rng.next()) / float(nx) - 0.5f;
                 const float jy = (float(k / nx) + rng.next()) / float(ny) - 0.5f;
-                sum += pathRadiance(world, bake, h, px.uv + px.duvdx * jx + px.duvdy * jy, v, l, px.sunShare,
-                                    rng, KeyedRandom(opt.seed ^ 0xce11, std::uint64_t(p), std::uint64_t(k)));
+                sum += pathRadiance(
+                    world, bake, h, px.uv + px.duvdx * jx + px.duvdy * jy, v, l, px.sunShare, rng,
+                    stratifiedCellDraw(KeyedRandom(opt.seed ^ 0xce11, std::uint64_t(p)).next(), k, S));
             }
             out[p] = sum / float(S) * sunRadiance;
             return;
@@ -100,7 +100,8 @@ std::vector<glm::vec3> renderTileTruth(const BakeConfig& bake, const std::vector
                 texel += pathRadiance(
                     world, bake, h, glm::vec2((float(tx) + jx) / float(W), (float(ty) + jy) / float(H)), v, l,
                     px.sunShare, rng,
-                    KeyedRandom(opt.seed ^ 0xce11, std::uint64_t(p), std::uint64_t(t), std::uint64_t(k)));
+                    stratifiedCellDraw(
+                        KeyedRandom(opt.seed ^ 0xce11, std::uint64_t(p), std::uint64_t(t)).next(), k, S));
             }
             sum += texel / float(S) * foot.w[t];
         }
