@@ -178,6 +178,30 @@ TEST(Asset, ByteIdenticalAcrossThreadCounts) {
     expectSameBytes(one, two);
 }
 
+// The turned context draws each path's cell from numbers keyed by the
+// texel, the view and the sample: the same bytes on any thread count too,
+// an asset that is not the periodic one, and a record that says so (a
+// scene's grass.tiling "auto" reads it).
+TEST(Asset, TurnedContextIsByteIdenticalAcrossThreadCounts) {
+    fs::path one = scratch("u1.btf"), two = scratch("u2.btf"), periodic = scratch("p.btf");
+    BakeConfig c = presetConfig("test");
+    bakeAsset(c, periodic, quiet());
+    c.turnedContext = true;
+    {
+        tbb::global_control g(tbb::global_control::max_allowed_parallelism, 1);
+        bakeAsset(c, one, quiet());
+    }
+    {
+        tbb::global_control g(tbb::global_control::max_allowed_parallelism, 2);
+        bakeAsset(c, two, quiet());
+    }
+    expectSameBytes(one, two);
+    const BtfAsset turned = loadAsset(one), plain = loadAsset(periodic);
+    EXPECT_TRUE(bakeRecordOf(turned).turnedContext);
+    EXPECT_FALSE(bakeRecordOf(plain).turnedContext);
+    EXPECT_NE(turned.mean, plain.mean) << "the turned context changes what the texels saw";
+}
+
 TEST(Asset, InterruptedThenResumedGivesTheSameBytes) {
     fs::path whole = scratch("whole.btf"), resumed = scratch("resumed.btf");
     BakeConfig c = presetConfig("test");

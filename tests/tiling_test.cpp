@@ -73,7 +73,8 @@ TEST(Tiling, CellsAreUniformAndShowNoShortPeriod) {
         EXPECT_NEAR(sameDiagonal[0] / n, 0.125, 0.006) << "turns, period " << period << " along the diagonal";
         EXPECT_NEAR(sameX[1] / n, 0.125, 0.006) << "shifts, period " << period << " along x";
         EXPECT_NEAR(sameY[1] / n, 0.125, 0.006) << "shifts, period " << period << " along y";
-        EXPECT_NEAR(sameDiagonal[1] / n, 0.125, 0.006) << "shifts, period " << period << " along the diagonal";
+        EXPECT_NEAR(sameDiagonal[1] / n, 0.125, 0.006)
+            << "shifts, period " << period << " along the diagonal";
     }
     // The stated period: 32768 cells (15-bit operands).
     EXPECT_EQ(shader::cellHash(5, 9), shader::cellHash(5 + 32768, 9 - 32768));
@@ -248,3 +249,27 @@ TEST(Tiling, InstancedCellsAreTheFieldPlantedBladeByBlade) {
     EXPECT_LT(differ, int(inst.pixels.size() / 100));
 }
 
+// grass.tiling "auto", the default, turns the cells where the asset was
+// baked in the turned context and repeats the tile where it was not; a
+// scene's own choice wins either way.
+TEST(Tiling, AutoFollowsTheAssetsContext) {
+    BakeConfig c = presetConfig("test");
+    c.viewRings = {{0, 1}, {30, 6}};
+    const BtfAsset periodic = bakeInMemory(c);
+    c.turnedContext = true;
+    const BtfAsset turned = bakeInMemory(c);
+    auto tilingOf = [](const char* tiling, const BtfAsset& a) {
+        const std::string text =
+            std::string(
+                R"({ "camera": { "position": [0, -3, 1], "look_at": [0, 0, 0], "width": 16, "height": 12 },
+            "terrain": { "kind": "plane", "size": [4, 4], "resolution": [4, 4] },
+            "grass": { "btf": "preset:test", "tile_size": 0.25)") +
+            (tiling ? std::string(R"(, "tiling": ")") + tiling + "\"" : std::string()) + " } }";
+        return prepareFrame(sceneFromJsonText(text, "tiling_test", "."), a).grass.tiling;
+    };
+    EXPECT_EQ(tilingOf(nullptr, turned), 1);
+    EXPECT_EQ(tilingOf(nullptr, periodic), 0);
+    EXPECT_EQ(tilingOf("auto", turned), 1);
+    EXPECT_EQ(tilingOf("periodic", turned), 0);
+    EXPECT_EQ(tilingOf("turned", periodic), 1);
+}
