@@ -27,6 +27,11 @@ BakeConfig presetConfig(const std::string& name) {
         c.tile.blades = 400;
         c.tile.width = 0.02f;
         c.coefficients = {40, 6, 6};
+        // Turned tiling (docs/design.md §1.4): no line along the tile axes in
+        // the default scene, and nearer the truth on every study scene
+        // (docs/study/turned/README.md); scenes turn their cells with it
+        // (grass.tiling auto).
+        c.turnedContext = true;
     } else if (name == "paper") {
         // The paper's dataset: 81 views x 21 lights x 128^2, 140/6/6 (§3.2, §4).
         c.width = c.height = 128;
@@ -45,6 +50,7 @@ BakeConfig presetConfig(const std::string& name) {
         c.lightRings = {{0, 1}, {20, 6}, {40, 10}, {60, 12}, {80, 14}};
         c.samplesPerTexel = 16;
         c.coefficients = {40, 16, 16};
+        c.turnedContext = true;  // as demo: nearer the truth on every study scene
     } else if (name == "dense") {
         // The bake that outgrows one machine (docs/cluster.md): best's
         // direction sets at the paper's 128^2 with 2 bounces; shard it.

@@ -243,6 +243,7 @@ BakeConfig studyBaseConfig(bool quick) {
     c.lightRings = test.lightRings;
     c.width = c.height = quick ? 32 : 64;
     c.samplesPerTexel = quick ? 2 : 16;
+    c.turnedContext = false;  // the paper's periodic tile; `turf budget --turned` turns it
     return c;
 }
 

@@ -29,6 +29,12 @@ TEST(BakeConfig, PresetsHaveThePapersSizes) {
     EXPECT_EQ(makeDirectionSet(b.viewRings).size(), 137);
     EXPECT_EQ(makeDirectionSet(b.lightRings).size(), 43);
     EXPECT_EQ(b.samplesPerTexel, 16);
+    // Turned tiling where it measured better (docs/study/turned/README.md);
+    // the paper's preset keeps the paper's periodic tile.
+    EXPECT_TRUE(b.turnedContext);
+    EXPECT_TRUE(presetConfig("demo").turnedContext);
+    EXPECT_FALSE(p.turnedContext);
+    EXPECT_FALSE(presetConfig("test").turnedContext);
     // Its coefficients fit what it stores and what the shader takes.
     const int M = 137 * 43, T = b.width * b.height;
     for (int c : b.coefficients) EXPECT_LE(c, std::min({T, M, 256}));

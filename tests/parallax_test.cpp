@@ -120,6 +120,7 @@ TEST(Parallax, CloserToTheTruthOnAFlatField) {
     c.viewRings = presetConfig("test").viewRings;  // 0, 30, 60, 75 degrees
     c.lightRings = presetConfig("test").lightRings;
     c.samplesPerTexel = 4;
+    c.turnedContext = false;  // the periodic tile the measurements below were made with
     const BtfAsset asset = bakeInMemory(c);
     Scene s = readScene(test::sceneFile("flat_top"));
     s.grass.btf = "preset:demo";

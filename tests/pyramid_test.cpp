@@ -218,6 +218,7 @@ TEST(Pyramid, FinerTexelsAreNoLongerWorseAtAnyDistance) {
         // 0.0491 at 0.6 m with 2 samples each).
         c.width = c.height = r == 0 ? 32 : 64;
         c.samplesPerTexel = r == 0 ? 2 : 8;
+        c.turnedContext = false;  // the periodic tile the measurements above were made with
         configs[r] = c;
         assets[r] = bakeInMemory(c);
     }
