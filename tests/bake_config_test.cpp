@@ -58,6 +58,8 @@ TEST(BakeConfig, WrongTypesAndRangesAreNamed) {
     EXPECT_EQ(errorOf({{"tile", {{"height", {0.9, 0.2}}}}}),
               "cfg.json: tile.height: must be [min, max] with min <= max");
     EXPECT_EQ(errorOf(json::array()), "cfg.json: (top level): must be a JSON object");
+    EXPECT_EQ(errorOf({{"tiling", "aperiodic"}}),
+              "cfg.json: tiling: is \"aperiodic\", expected one of \"periodic\", \"turned\"");
 }
 
 TEST(BakeConfig, RoundTripsThroughJson) {

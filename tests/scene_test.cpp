@@ -73,6 +73,8 @@ TEST(SceneFile, TypesRangesAndGeometryAreChecked) {
               "s.json: (json): invalid JSON: number overflow parsing '1e400'");
     EXPECT_EQ(errorOf("{" + kCamera + R"(, "terrain": {"kind": "mountains"}})"),
               "s.json: terrain.kind: is \"mountains\", expected one of \"plane\", \"hills\", \"mesh\"");
+    EXPECT_EQ(errorOf("{" + kCamera + R"(, "grass": {"tiling": "wang"}})"),
+              "s.json: grass.tiling: is \"wang\", expected one of \"auto\", \"periodic\", \"turned\"");
     EXPECT_EQ(errorOf("{" + kCamera + R"(, "terrain": {"resolution": [10.5, 3]}})"),
               "s.json: terrain.resolution: must be whole numbers");
     EXPECT_EQ(errorOf("{" + kCamera + R"(, "occluders": [{"kind": "sphere", "center": [0,0,0]}]})"),

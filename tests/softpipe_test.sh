@@ -44,6 +44,7 @@ for scene in "$src"/tests/scenes/*.json; do
   # background where a grass triangle is clipped.
   case "$name" in
     ball_close_up) bound=3200 ;; occluders) bound=950 ;; tall_shadow) bound=260 ;; low_sun) bound=120 ;;
+    lawn_turned) bound=360 ;;  # its rock: 294 occluder pixels
     *) bound=10 ;;
   esac
   python3 - "$out/$name/summary.json" "$name" "$expect" "$bound" <<'PY' || failed=1
