@@ -10,6 +10,9 @@
 // The steps, by name, in the order grassSteps runs them (grass_steps.glsl).
 // `turf trace`, `turf explain` and every parity report use these names and
 // call these functions:
+//   cell          tileCellOf       the turn and shift of the tile the fragment's cell shows, and
+//                 inCellFrame      its inputs in the tile's frame (turf's, aperiodic tiling:
+//                                  grass_additions.glsl; periodic tiling leaves them as they are)
 //   directions    grassDirections  the three sampled views and lights and their weights
 //   footprint     texelFootprint   the texels around uv and their bilinear weights, wrapped
 //   depth         grassDepth       silhouette and depth offset from the view's depth maps

@@ -80,7 +80,7 @@ struct GrassSteps {
 #define TURF_COUNT_STEP(step, name, value) +1
 const int GRASS_STEP_VALUES = 0 TURF_GRASS_STEP_VALUES(TURF_COUNT_STEP);
 
-// The fragment stage: the seven steps (depth before colour; parallax
+// The fragment stage: the eight steps (depth before colour; parallax
 // between them). `tex` holds the textures of TURF_GRASS_TEXTURES.
 GrassSteps grassSteps(GrassInputs cellInputs, GrassParams p, GrassTextures tex) {
     TileCell cell = tileCellOf(cellInputs.uv, p);
