@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include <gtest/gtest.h>
+
 #include "base/float_image.h"
 #include "btf/asset.h"
 #include "scene/frame.h"
@@ -108,10 +110,25 @@ bool sameBits(const std::vector<V>& a, const std::vector<V>& b) {
 }
 
 // The scenes that have golden images in reference_images/.
-inline const char* const kGoldenScenes[] = {"flat_top",      "grazing",         "crest",
-                                            "occluders",     "walking_height",  "hillside_low_sun",
-                                            "ball_close_up", "tall_shadow",     "parallax_samples",
-                                            "pyramid_far",   "lawn_fractional", "lawn_outside",
-                                            "lawn_turned"};
+// Two truths of one field planted two ways (instanced and blade by blade):
+// the same picture to the rounding of the vertex positions. A path that
+// grazes a blade's edge may go either way after a rounding difference
+// (measured: 6 of 4608 values past 1e-3, mean 3e-4, on truth_test's field).
+inline void expectTheSamePictureToRounding(const FloatImage& a, const FloatImage& b) {
+    ASSERT_EQ(a.pixels.size(), b.pixels.size());
+    double sum = 0;
+    int differ = 0;
+    for (std::size_t i = 0; i < a.pixels.size(); ++i) {
+        sum += double(std::abs(a.pixels[i] - b.pixels[i]));
+        differ += std::abs(a.pixels[i] - b.pixels[i]) > 1e-3f;
+    }
+    EXPECT_LT(sum / double(a.pixels.size()), 1e-3);
+    EXPECT_LT(differ, int(a.pixels.size() / 100));
+}
+
+inline const char* const kGoldenScenes[] = {
+    "flat_top",         "grazing",       "crest",       "occluders",        "walking_height",
+    "hillside_low_sun", "ball_close_up", "tall_shadow", "parallax_samples", "pyramid_far",
+    "lawn_fractional",  "lawn_outside",  "lawn_turned"};
 
 }  // namespace turf::test

@@ -239,14 +239,7 @@ TEST(Tiling, InstancedCellsAreTheFieldPlantedBladeByBlade) {
     EXPECT_EQ(a.estimate.tilesInstanced, 4096u) << "every cell of the 16 m field";
     EXPECT_EQ(a.blades, b.blades) << "instancing plants the same field";
     EXPECT_LT(a.triangles * 4, b.triangles) << "but stores a fraction of it (at most 512 tiles)";
-    double sum = 0;
-    int differ = 0;
-    for (std::size_t i = 0; i < inst.pixels.size(); ++i) {
-        sum += double(std::abs(inst.pixels[i] - expl.pixels[i]));
-        differ += std::abs(inst.pixels[i] - expl.pixels[i]) > 1e-3f;
-    }
-    EXPECT_LT(sum / double(inst.pixels.size()), 1e-3);
-    EXPECT_LT(differ, int(inst.pixels.size() / 100));
+    test::expectTheSamePictureToRounding(inst, expl);
 }
 
 // grass.tiling "auto", the default, turns the cells where the asset was

@@ -186,16 +186,7 @@ TEST(Truth, LevelBlocksAreInstancedWithTheSamePicture) {
     EXPECT_GT(a.estimate.tilesInstanced, 0u);
     EXPECT_EQ(a.blades, b.blades) << "instancing plants the same field";
     EXPECT_LT(a.triangles * 4, b.triangles) << "but stores a fraction of it";
-    double sum = 0;
-    int differ = 0;
-    for (std::size_t i = 0; i < inst.pixels.size(); ++i) {
-        sum += double(std::abs(inst.pixels[i] - expl.pixels[i]));
-        differ += std::abs(inst.pixels[i] - expl.pixels[i]) > 1e-3f;
-    }
-    // A path that grazes a blade's edge may go either way after a rounding
-    // difference (measured: 6 of 4608 values past 1e-3, mean 3e-4).
-    EXPECT_LT(sum / double(inst.pixels.size()), 1e-3);
-    EXPECT_LT(differ, int(inst.pixels.size() / 100));
+    test::expectTheSamePictureToRounding(inst, expl);
 }
 
 // A field that does not fit is refused before planting, with the estimate.
