@@ -50,7 +50,9 @@ BakeConfig presetConfig(const std::string& name) {
         c.lightRings = {{0, 1}, {20, 6}, {40, 10}, {60, 12}, {80, 14}};
         c.samplesPerTexel = 16;
         c.coefficients = {40, 16, 16};
-        c.turnedContext = true;  // as demo: nearer the truth on every study scene
+        // The periodic tile: turned, with the pyramid and parallax, lawn_standing
+        // and lawn_sitting measured 3 % further from the truth, at the edges
+        // (docs/study/turned/README.md); "tiling": "turned" in a config turns it.
     } else if (name == "dense") {
         // The bake that outgrows one machine (docs/cluster.md): best's
         // direction sets at the paper's 128^2 with 2 bounces; shard it.

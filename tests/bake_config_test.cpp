@@ -29,9 +29,10 @@ TEST(BakeConfig, PresetsHaveThePapersSizes) {
     EXPECT_EQ(makeDirectionSet(b.viewRings).size(), 137);
     EXPECT_EQ(makeDirectionSet(b.lightRings).size(), 43);
     EXPECT_EQ(b.samplesPerTexel, 16);
-    // Turned tiling where it measured better (docs/study/turned/README.md);
-    // the paper's preset keeps the paper's periodic tile.
-    EXPECT_TRUE(b.turnedContext);
+    // Turned tiling where it measured better (docs/study/turned/README.md):
+    // demo; best measured worse at the lawns' edges, and the paper's preset
+    // keeps the paper's periodic tile.
+    EXPECT_FALSE(b.turnedContext);
     EXPECT_TRUE(presetConfig("demo").turnedContext);
     EXPECT_FALSE(p.turnedContext);
     EXPECT_FALSE(presetConfig("test").turnedContext);
