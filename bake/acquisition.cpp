@@ -1,7 +1,9 @@
 #include "bake/acquisition.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include <tbb/parallel_for.h>
 #include <glm/geometric.hpp>
@@ -52,6 +54,29 @@ void Acquisition::radianceSample(int texel, int view, int sample, glm::vec3 view
     addPathRadiance(world, first, c_.effects, lights_.directions, sky, rng, perLight, rays, skyOnly);
 }
 
+// The depth map's texel (docs/design.md §1.2): the centre ray's distance to
+// its first hit, or -1 where nothing is met within `limit`. In the turned
+// context the ray is traced in every cell of the arrangement and the median
+// kept (-1 counting as farther than any hit): a depth a random cell would
+// give is the silhouettes' noise, and a mean is no distance any ray has.
+float Acquisition::centreDepth(glm::vec3 o, glm::vec3 viewDir, float limit, std::uint64_t& rays) const {
+    auto depthIn = [&](const CellFrame& frame) {
+        const SlabHit hit = tracer_.intersect(frame.pointOut(o), frame.directionOut(-viewDir), 0.0f, limit);
+        ++rays;
+        return hit.kind == SlabHit::Blade || hit.kind == SlabHit::Soil ? hit.t : -1.0f;
+    };
+    const int cells = tracer_.period() * tracer_.period();
+    if (cells == 1) return depthIn(CellFrame{});
+    std::vector<float> d(static_cast<std::size_t>(cells));
+    for (int k = 0; k < cells; ++k) {
+        const float t = depthIn(CellFrame::at(tracer_, k, o));
+        d[std::size_t(k)] = t < 0 ? std::numeric_limits<float>::infinity() : t;
+    }
+    std::nth_element(d.begin(), d.begin() + cells / 2, d.end());
+    const float m = d[std::size_t(cells / 2)];
+    return std::isinf(m) ? -1.0f : m;
+}
+
 ViewImages Acquisition::renderView(int v) {
     const int T = c_.width * c_.height, nL = lights_.size();
     ViewImages out;
@@ -81,12 +106,7 @@ ViewImages Acquisition::renderView(int v) {
             glm::vec3 o((float(x) + 0.5f) / float(c_.width), (float(y) + 0.5f) / float(c_.height), h);
             const float limit =
                 c_.depthTravelLimit > 0 ? c_.depthTravelLimit * h : std::numeric_limits<float>::infinity();
-            const CellFrame frame = CellFrame::drawn(
-                tracer_,
-                KeyedRandom(c_.seed ^ kCellStream, std::uint64_t(texel), std::uint64_t(v), 0xdee9).next(), o);
-            SlabHit hit = tracer_.intersect(frame.pointOut(o), frame.directionOut(-viewDir), 0.0f, limit);
-            ++rays;
-            out.depth[texel] = hit.kind == SlabHit::Blade || hit.kind == SlabHit::Soil ? hit.t : -1.0f;
+            out.depth[texel] = centreDepth(o, viewDir, limit, rays);
         }
         rays_ += rays;
     });

@@ -32,6 +32,7 @@ public:
 private:
     void radianceSample(int texel, int view, int sample, glm::vec3 viewDir, float* perLight, float* skyOnly,
                         std::uint64_t& rays) const;
+    float centreDepth(glm::vec3 o, glm::vec3 viewDir, float limit, std::uint64_t& rays) const;
 
     const BakeConfig& c_;
     const TileMesh& mesh_;

@@ -29,21 +29,39 @@ constexpr int kRings = 2;  // instances from -2 to +2 tiles: 1 tile of travel + 
 
 }  // namespace
 
+std::vector<CellTiling> balancedCells(int n) {
+    TURF_CHECK(n == 8, "the turned context is 8 x 8 cells: 8 turns and 8 shift steps each");
+    // Every turn 8 times and every shift step of u and of v 8 times (k's
+    // three octal digits, v's mixed so that no two of the three repeat
+    // together), placed by a fixed shuffle so that neighbours are unrelated.
+    std::vector<CellTiling> cells(64);
+    std::vector<int> order(64);
+    for (int k = 0; k < 64; ++k) order[std::size_t(k)] = k;
+    KeyedRandom shuffle(0xa11a9e, 1);
+    for (int k = 63; k > 0; --k)
+        std::swap(order[std::size_t(k)], order[std::size_t(int(shuffle.next() * float(k + 1)) % (k + 1))]);
+    for (int k = 0; k < 64; ++k) {
+        const int turn = k & 7, u = k >> 3, v = (turn + 3 * u) & 7;
+        cells[std::size_t(order[std::size_t(k)])] = CellTiling{turn, glm::vec2(float(u), float(v)) * 0.125f};
+    }
+    return cells;
+}
+
 TileTracer::TileTracer(const TileMesh& mesh, bool turnedContext)
     : h_(mesh.layerHeight), period_(turnedContext ? kContextCells : 1), mesh_(mesh) {
     TURF_CHECK(mesh.reach < 0.99f, "blades reach further than one tile from their roots");
     device_ = rtcNewDevice(nullptr);
     TURF_CHECK(device_ != nullptr, "rtcNewDevice failed");
     rtcSetDeviceErrorFunction(device_, embreeError, nullptr);
-    tile_ = rtcNewScene(device_);
     // Triangulated ribbons rather than normal-oriented curves: the same blades
     // traced about 2.3x faster here (1.4 vs 0.6 Mrays/s per thread, measured
     // on a dense tile), and triangles are one-sided-agnostic with a plain Ng.
-    attachTriangles(tile_, mesh.vertices, mesh.triangles);
-    rtcSetSceneBuildQuality(tile_, RTC_BUILD_QUALITY_HIGH);
-    rtcCommitScene(tile_);
     world_ = rtcNewScene(device_);
     if (!turnedContext) {
+        tile_ = rtcNewScene(device_);
+        attachTriangles(tile_, mesh.vertices, mesh.triangles);
+        rtcSetSceneBuildQuality(tile_, RTC_BUILD_QUALITY_HIGH);
+        rtcCommitScene(tile_);
         for (int j = -kRings; j <= kRings; ++j)
             for (int i = -kRings; i <= kRings; ++i) attachInstance(world_, tile_, float(i), float(j));
     } else {
@@ -51,9 +69,7 @@ TileTracer::TileTracer(const TileMesh& mesh, bool turnedContext)
         // shift wraps blades around, which no instance transform does), the
         // arrangement instanced 3 x 3 so that the ring of two cells around it
         // is there for any ray of one chunk.
-        cells_.resize(std::size_t(period_) * period_);
-        for (int b = 0; b < period_; ++b)
-            for (int a = 0; a < period_; ++a) cells_[std::size_t(b * period_ + a)] = CellTiling::of(a, b);
+        cells_ = balancedCells(period_);
         arrangement_ = rtcNewScene(device_);
         std::vector<glm::vec3> vertices;
         std::vector<std::array<unsigned, 3>> triangles;
@@ -117,7 +133,7 @@ void TileTracer::attachTriangles(RTCScene to, const std::vector<glm::vec3>& vert
 TileTracer::~TileTracer() {
     rtcReleaseScene(world_);
     if (arrangement_) rtcReleaseScene(arrangement_);
-    rtcReleaseScene(tile_);
+    if (tile_) rtcReleaseScene(tile_);
     rtcReleaseDevice(device_);
 }
 

@@ -6,8 +6,8 @@
 //
 // The turned context (bake config "tiling": "turned", docs/design.md §1.4,
 // tiling): a repeating arrangement of kContextCells x kContextCells cells,
-// cell (a, b) showing the tile turned and shifted as a field's cell (a, b)
-// of turned tiling does (btf/tile_turn.h), wrapped back into the
+// each cell showing the tile turned and shifted as a field's cell does
+// (btf/tile_turn.h; balancedCells: every turn and shift equally often), wrapped back into the
 // arrangement instead of the home tile. Positions and normals are the
 // arrangement's; a path traced in one of its cells (TileWorld's frame) sees
 // differently turned neighbours on every side.
@@ -35,6 +35,12 @@ struct SlabHit {
 // Cells along each side of the turned context: 64 cells, so a texel's paths
 // average 64 neighbourhoods, and every turn occurs in it.
 inline constexpr int kContextCells = 8;
+
+// The turned context's n x n cells (n = kContextCells), row by row: every
+// turn and every shift step of u and of v equally often, in a fixed
+// shuffled order, so that a texel's average over the cells is over what a
+// field's cells draw evenly (the field's own hash is not even over 64).
+std::vector<CellTiling> balancedCells(int n);
 
 class TileTracer {
 public:

@@ -31,9 +31,14 @@ struct CellFrame {
     // A cell of the tracer's arrangement, drawn from `u` in [0, 1), for a
     // path that starts at `start` (the tile's frame).
     static CellFrame drawn(const TileTracer& tracer, float u, glm::vec3 start) {
+        const int n = tracer.period();
+        return at(tracer, std::min(int(u * float(n * n)), n * n - 1), start);
+    }
+    // Cell k (row by row) of the tracer's arrangement.
+    static CellFrame at(const TileTracer& tracer, int k, glm::vec3 start) {
         CellFrame f;
         if (tracer.period() == 1) return f;
-        const int n = tracer.period(), k = std::min(int(u * float(n * n)), n * n - 1);
+        const int n = tracer.period();
         f.placed = true;
         f.x = k % n, f.y = k / n;
         f.cell = tracer.cellAt(f.x, f.y);

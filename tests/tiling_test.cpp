@@ -135,8 +135,6 @@ TEST(Tiling, TheTurnedContextTracesEachCellsTurnedTile) {
         const int a = int(rng.next() * kContextCells) % kContextCells,
                   b = int(rng.next() * kContextCells) % kContextCells;
         const CellTiling& cell = turned.cellAt(a, b);
-        ASSERT_EQ(cell.turn, CellTiling::of(a, b).turn);
-        ASSERT_EQ(cell.shift, CellTiling::of(a, b).shift);
         turnsSeen.insert(cell.turn);
         // Inside the cell by more than a blade's reach: no neighbour's blade
         // leans over the point (the neighbours differ by design).
@@ -162,6 +160,20 @@ TEST(Tiling, TheTurnedContextTracesEachCellsTurnedTile) {
     }
     EXPECT_GT(blades, 40);
     EXPECT_EQ(turnsSeen.size(), 8u);
+    // The arrangement is balanced: every turn and shift step 8 times.
+    std::array<int, 8> turns{}, us{}, vs{};
+    for (int b = 0; b < kContextCells; ++b)
+        for (int a = 0; a < kContextCells; ++a) {
+            const CellTiling& c = turned.cellAt(a, b);
+            ++turns[std::size_t(c.turn)];
+            ++us[std::size_t(c.shift.x * 8)];
+            ++vs[std::size_t(c.shift.y * 8)];
+        }
+    for (int k = 0; k < 8; ++k) {
+        EXPECT_EQ(turns[std::size_t(k)], 8);
+        EXPECT_EQ(us[std::size_t(k)], 8);
+        EXPECT_EQ(vs[std::size_t(k)], 8);
+    }
 }
 
 // From straight above, the render reads the bake's zenith image in each
@@ -265,4 +277,18 @@ TEST(Tiling, AutoFollowsTheAssetsContext) {
     EXPECT_EQ(tilingOf("auto", turned), 1);
     EXPECT_EQ(tilingOf("periodic", turned), 0);
     EXPECT_EQ(tilingOf("turned", periodic), 1);
+}
+
+// The turned bake's depth map is the median over every cell of its
+// arrangement: no random number enters it, so two seeds give the same
+// depths (their images differ).
+TEST(Tiling, TheTurnedDepthMapDoesNotDependOnTheSeed) {
+    BakeConfig c = presetConfig("test");
+    c.viewRings = {{0, 1}, {30, 6}, {75, 8}};
+    c.turnedContext = true;
+    const BtfAsset one = bakeInMemory(c);
+    c.seed = 8;
+    const BtfAsset two = bakeInMemory(c);
+    EXPECT_EQ(one.depth, two.depth);
+    EXPECT_NE(one.mean, two.mean);
 }
