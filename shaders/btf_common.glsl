@@ -192,7 +192,7 @@ DirectionWeights directionWeights(vec3 d, isampler2D topology, sampler2D points)
 // undefined). Bits 0-2 are the turn, 3-5 and 6-8 the shift in u and v
 // (eighths: 512 variants of a cell, so that the truth can instance a level
 // field's cells, truth/ground_truth.cpp; finer shifts measured no better).
-// The period is 32768 cells along each axis.
+// The period is 32768 cells along each axis, 16384 along a diagonal.
 int cellHash(int i, int j) {
     int a = i & 32767;
     int b = j & 32767;
