@@ -394,7 +394,7 @@ void BenchRun::benchFloor() const {
 // 3. Bake throughput against a bare Embree loop over the same tile.
 void BenchRun::benchBakeAndCompression() const {
     BakeConfig c = presetConfig(quick ? "test" : "demo");
-    c.turnedContext = false;  // the periodic tile, as the bare loop's tracer (a turned bake: 1.78x its time)
+    c.turnedContext = false;  // the periodic tile, as the bare loop's tracer (a turned bake: 3.4x its time)
     c.storeImages = true;
     BakeStats stats;
     BtfAsset baked = bakeInMemory(c, &stats);
