@@ -123,8 +123,7 @@ void printInputs(Out& o, const sh::GrassInputs& in) {
 void printCell(Out& o, const sh::TileCell& c, const sh::GrassInputs& in, const sh::GrassParams& p) {
     o("\nStep cell: which turn of the tile the fragment's cell shows (grass_additions.glsl tileCellOf)\n");
     if (p.tiling == 0) {
-        o("    periodic tiling (grass.tiling): cell (%d, %d) shows the one tile as it is\n", c.cell.x,
-          c.cell.y);
+        o("    periodic tiling (grass.tiling): every cell shows the one tile as it is\n");
         return;
     }
     static const char* const kTurns[8] = {"as it is",

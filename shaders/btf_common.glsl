@@ -205,6 +205,17 @@ int cellHash(int i, int j) {
 
 int cellTurn(int hash) { return hash & 7; }
 
+// The cell of tile coordinates uv: their integer parts, as ints. int() of
+// NaN or of a float past an int's range is undefined (in GLSL and in C++),
+// so such a coordinate counts as cell 0: the hash needs only its low 15 bits.
+ivec2 cellIndex(vec2 uv) {
+    float fu = floor(uv.x);
+    float fv = floor(uv.y);
+    fu = pick(fu >= -1.0e9f && fu <= 1.0e9f, fu, 0.0f);
+    fv = pick(fv >= -1.0e9f && fv <= 1.0e9f, fv, 0.0f);
+    return ivec2(int(fu), int(fv));
+}
+
 vec2 cellShift(int hash) {
     return vec2(float((hash >> 3) & 7) * 0.125f, float((hash >> 6) & 7) * 0.125f);
 }

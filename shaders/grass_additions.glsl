@@ -24,10 +24,11 @@ struct TileCell {
 
 TileCell tileCellOf(vec2 uv, GrassParams p) {
     TileCell c;
-    c.cell = ivec2(int(floor(uv.x)), int(floor(uv.y)));
+    c.cell = ivec2(0, 0);
     c.turn = 0;
     c.shift = vec2(0.0f, 0.0f);
     if (p.tiling != 0) {
+        c.cell = cellIndex(uv);
         int hash = cellHash(c.cell.x, c.cell.y);
         c.turn = cellTurn(hash);
         c.shift = cellShift(hash);

@@ -45,7 +45,8 @@ vec4 lambertFragment(LambertVarying v, LambertParams p, sampler2D shadowMap, isa
         vec2 uv = v.soilUv;
         vec3 light = v.soilLight;
         if (p.tiling != 0) {
-            int hash = cellHash(int(floor(uv.x)), int(floor(uv.y)));
+            ivec2 cell = cellIndex(uv);
+            int hash = cellHash(cell.x, cell.y);
             vec2 g = turnedUv(vec2(uv.x - floor(uv.x), uv.y - floor(uv.y)), cellTurn(hash));
             vec2 shift = cellShift(hash);
             uv = vec2(g.x + shift.x, g.y + shift.y);
