@@ -75,6 +75,11 @@ add_test(NAME Softpipe.ReplayBitIdenticalOnEveryScene
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/softpipe_test.sh $<TARGET_FILE:turf> ${PROJECT_SOURCE_DIR})
 set_tests_properties(Softpipe.ReplayBitIdenticalOnEveryScene PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900
                      ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+# The longest tests first (COST; CTest orders by it on a machine that has no
+# timings yet, as CI's), so that -j2 does not end on one of them alone.
+set_tests_properties(Softpipe.ReplayBitIdenticalOnEveryScene PROPERTIES COST 2000)
+set_tests_properties(Study.QuickCsvAndFallingError PROPERTIES COST 900)
+set_tests_properties(Budget.QuickTermsAddUpToTheTotal PROPERTIES COST 300)
 # Library use: install turf, build a consumer with find_package(turf) and
 # render a golden to the bit (not under the sanitizers: the consumer is an
 # ordinary build).
@@ -93,6 +98,7 @@ add_test(NAME Labels.BenchTableColumnsLineUp COMMAND ${_labels} bench)
 set_tests_properties(Labels.EffectsLineSaysWhereEachDecisionCameFrom Labels.ParityHeatmapsHaveALegend
                      Labels.BenchTableColumnsLineUp
                      PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77 ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+set_tests_properties(Labels.BenchTableColumnsLineUp PROPERTIES COST 800)
 # The portable replay kit and scripts/gpu-parity (tests/kit_test.sh); 77 = skipped.
 set(_kit ${CMAKE_CURRENT_SOURCE_DIR}/kit_test.sh $<TARGET_FILE:turf> ${PROJECT_SOURCE_DIR})
 add_test(NAME Kit.ReplaysBitIdenticalFromAnEmptyFolder COMMAND ${_kit} kit)

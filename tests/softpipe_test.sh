@@ -11,6 +11,9 @@
 # scripts/test starts. Usage: softpipe_test.sh TURF SOURCE_DIR; 77 = skipped.
 set -euo pipefail
 turf="$1" src="$2"
+# scripts/test names its display TURF_SOFTPIPE_DISPLAY: the other GL tests
+# beside this one run without DISPLAY (EGL's device platform).
+if [ -n "${TURF_SOFTPIPE_DISPLAY:-}" ]; then export DISPLAY="$TURF_SOFTPIPE_DISPLAY"; fi
 if [ -z "${DISPLAY:-}" ]; then
   [ "${TURF_REQUIRE_SOFTPIPE:-0}" = 1 ] && { echo "FAIL: no X display for softpipe"; exit 1; }
   echo "skipped: no X display"; exit 77
