@@ -230,6 +230,14 @@ vec2 turnedUv(vec2 f, int turn) {
     return g;
 }
 
+// A point of the cell that holds tile coordinates uv, in the tile's frame:
+// its fractional part turned, then shifted by the cell's shift (tile units),
+// which the later steps wrap.
+vec2 cellPointInTile(vec2 uv, int turn, vec2 shift) {
+    vec2 g = turnedUv(vec2(uv.x - floor(uv.x), uv.y - floor(uv.y)), turn);
+    return vec2(g.x + shift.x, g.y + shift.y);
+}
+
 // A direction in the cell's local frame (T, B, N) in the tile's: the same
 // swap and mirrors, no rounding.
 vec3 turnedDirection(vec3 d, int turn) {

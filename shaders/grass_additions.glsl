@@ -39,8 +39,7 @@ TileCell tileCellOf(vec2 uv, GrassParams p) {
 GrassInputs inCellFrame(GrassInputs i, TileCell c, GrassParams p) {
     if (p.tiling == 0) return i;
     GrassInputs t = i;
-    vec2 g = turnedUv(vec2(i.uv.x - floor(i.uv.x), i.uv.y - floor(i.uv.y)), c.turn);
-    t.uv = vec2(g.x + c.shift.x, g.y + c.shift.y);
+    t.uv = cellPointInTile(i.uv, c.turn, c.shift);
     t.viewLocal = turnedDirection(i.viewLocal, c.turn);
     t.lightLocal = turnedDirection(i.lightLocal, c.turn);
     t.curvature = turnedCurvature(i.curvature, c.turn);

@@ -47,9 +47,7 @@ vec4 lambertFragment(LambertVarying v, LambertParams p, sampler2D shadowMap, isa
         if (p.tiling != 0) {
             ivec2 cell = cellIndex(uv);
             int hash = cellHash(cell.x, cell.y);
-            vec2 g = turnedUv(vec2(uv.x - floor(uv.x), uv.y - floor(uv.y)), cellTurn(hash));
-            vec2 shift = cellShift(hash);
-            uv = vec2(g.x + shift.x, g.y + shift.y);
+            uv = cellPointInTile(uv, cellTurn(hash), cellShift(hash));
             light = turnedDirection(light, cellTurn(hash));
         }
         c = c * bladeTransmittance(light, uv, v.soilHeight, p.layerHeight, p.tileSize, p.btfWidth, p.btfHeight,
