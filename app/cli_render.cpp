@@ -28,9 +28,9 @@ void addRender(CLI::App& app, SetRun setRun) {
     render->add_option("scene", scene, "scene JSON")->required();
     render
         ->add_option("--lanes", lanes,
-                     "grass fragments the oracle shades at once: 1 (as trace does), 4 (SSE2), 16 (AVX-512) "
-                     "or auto (the fastest this CPU runs); the bits are the same")
-        ->check(CLI::IsMember({"auto", "1", "4", "16"}))
+                     "grass fragments the oracle shades at once: 1 (as trace does), 4 (SSE2), 8 (AVX2), "
+                     "16 (AVX-512) or auto (the fastest this CPU runs); the bits are the same")
+        ->check(CLI::IsMember({"auto", "1", "4", "8", "16"}))
         ->capture_default_str();
     render
         ->add_option("--samples", samples,

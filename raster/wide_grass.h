@@ -5,9 +5,9 @@
 // lane by lane with the scalar path, so the bits never depend on which
 // fragments were grouped, nor on the width.
 //
-// Two widths are built from the one source (raster/CMakeLists.txt): 4 lanes
-// for any x86-64 (SSE2), and 16 lanes for AVX-512, which runs only where the
-// CPU has it (grassLanesRun). Every width gives the same bits
+// Three widths are built from the one source (raster/CMakeLists.txt): 4
+// lanes for any x86-64 (SSE2), 8 lanes for AVX2 (x86-64-v3) and 16 lanes for
+// AVX-512 (x86-64-v4), each run only where the CPU has it (grassLanesRun). Every width gives the same bits
 // (tests/wide_test.cpp checks each one this machine runs).
 #pragma once
 
@@ -21,7 +21,7 @@ inline constexpr int kMaxGrassLanes = 16;
 static_assert(kMaxGrassLanes <= kFragmentGroup, "a rasterizer group fills the widest lanes");
 
 // The widths built, narrowest first.
-inline constexpr std::array<int, 2> kGrassLaneWidths = {4, 16};
+inline constexpr std::array<int, 3> kGrassLaneWidths = {4, 8, 16};
 
 // Whether this machine runs the width `lanes` (1, one fragment at a time,
 // always), and if not, why not.
@@ -58,6 +58,7 @@ bool shadeGrassStepsGroup(int lanes, const Frame& frame, const ShadowMap& shadow
                               std::array<float, shader::kGrassStepValues>* out);                      \
     }
 TURF_DECLARE_GRASS_WIDTH(width4)
+TURF_DECLARE_GRASS_WIDTH(width8)
 TURF_DECLARE_GRASS_WIDTH(width16)
 #undef TURF_DECLARE_GRASS_WIDTH
 

@@ -9,6 +9,7 @@
 
 #include <cstddef>
 #include <type_traits>
+#include <utility>
 
 #include <glm/glm.hpp>
 
@@ -96,46 +97,62 @@ template <class V>
 concept AnyVector = FloatVector<V> || std::is_same_v<V, IVec2<typename V::Component>> ||
     std::is_same_v<V, IVec3<typename V::Component>> || std::is_same_v<V, IVec4<typename V::Component>>;
 
+// Component I of a vector, by name (no pointer arithmetic over the members,
+// so that the compiler keeps a vector's components in registers).
+template <std::size_t I, class V>
+constexpr auto& component(V& v) {
+    static_assert(I < std::remove_const_t<V>::kComponents);
+    if constexpr (I == 0)
+        return v.x;
+    else if constexpr (I == 1)
+        return v.y;
+    else if constexpr (I == 2)
+        return v.z;
+    else
+        return v.w;
+}
+
+// The vector whose component I is f(I) (I as a std::integral_constant),
+// built whole: no default-initialised vector overwritten a component at a
+// time, which the compiler leaves in memory.
+template <class V, class Fn>
+inline V componentwise(Fn&& f) {
+    return [&]<std::size_t... I>(std::index_sequence<I...>) {
+        return V{f(std::integral_constant<std::size_t, I>{})...};
+    }(std::make_index_sequence<V::kComponents>{});
+}
+
 // Component-wise arithmetic, as GLM's: vector with vector, vector with
 // scalar (either side), unary minus, min and max. A prelude expands this in
 // its own namespace for each of its vector types, so that they are plain
 // functions there (a uniform glm::vec3 or a column of a glm::mat4 converts
 // to the operand type, as in GLSL).
-#define TURF_VECTOR_OP(V, F, OP)                                      \
-    inline V operator OP(const V& a, const V& b) {                    \
-        V r;                                                          \
-        for (int i = 0; i < V::kComponents; ++i) r[i] = a[i] OP b[i]; \
-        return r;                                                     \
-    }                                                                 \
-    inline V operator OP(const V& a, F b) {                           \
-        V r;                                                          \
-        for (int i = 0; i < V::kComponents; ++i) r[i] = a[i] OP b;    \
-        return r;                                                     \
-    }                                                                 \
-    inline V operator OP(F a, const V& b) {                           \
-        V r;                                                          \
-        for (int i = 0; i < V::kComponents; ++i) r[i] = a OP b[i];    \
-        return r;                                                     \
+#define TURF_VECTOR_OP(V, F, OP)                                                                               \
+    inline V operator OP(const V& a, const V& b) {                                                             \
+        return glsl_vectors::componentwise<V>(                                                                 \
+            [&](auto i) { return glsl_vectors::component<i>(a) OP glsl_vectors::component<i>(b); });          \
+    }                                                                                                          \
+    inline V operator OP(const V& a, F b) {                                                                    \
+        return glsl_vectors::componentwise<V>([&](auto i) { return glsl_vectors::component<i>(a) OP b; });     \
+    }                                                                                                          \
+    inline V operator OP(F a, const V& b) {                                                                    \
+        return glsl_vectors::componentwise<V>([&](auto i) { return a OP glsl_vectors::component<i>(b); });     \
     }
-#define TURF_VECTOR_OPERATORS(V, F)                                      \
-    TURF_VECTOR_OP(V, F, +)                                              \
-    TURF_VECTOR_OP(V, F, -)                                              \
-    TURF_VECTOR_OP(V, F, *)                                              \
-    TURF_VECTOR_OP(V, F, /)                                              \
-    inline V operator-(const V& a) {                                     \
-        V r;                                                             \
-        for (int i = 0; i < V::kComponents; ++i) r[i] = -a[i];           \
-        return r;                                                        \
-    }                                                                    \
-    inline V max(const V& a, const V& b) {                               \
-        V r;                                                             \
-        for (int i = 0; i < V::kComponents; ++i) r[i] = max(a[i], b[i]); \
-        return r;                                                        \
-    }                                                                    \
-    inline V min(const V& a, const V& b) {                               \
-        V r;                                                             \
-        for (int i = 0; i < V::kComponents; ++i) r[i] = min(a[i], b[i]); \
-        return r;                                                        \
+#define TURF_VECTOR_OPERATORS(V, F)                                                                            \
+    TURF_VECTOR_OP(V, F, +)                                                                                    \
+    TURF_VECTOR_OP(V, F, -)                                                                                    \
+    TURF_VECTOR_OP(V, F, *)                                                                                    \
+    TURF_VECTOR_OP(V, F, /)                                                                                    \
+    inline V operator-(const V& a) {                                                                           \
+        return glsl_vectors::componentwise<V>([&](auto i) { return -glsl_vectors::component<i>(a); });         \
+    }                                                                                                          \
+    inline V max(const V& a, const V& b) {                                                                     \
+        return glsl_vectors::componentwise<V>(                                                                 \
+            [&](auto i) { return max(glsl_vectors::component<i>(a), glsl_vectors::component<i>(b)); });       \
+    }                                                                                                          \
+    inline V min(const V& a, const V& b) {                                                                     \
+        return glsl_vectors::componentwise<V>(                                                                 \
+            [&](auto i) { return min(glsl_vectors::component<i>(a), glsl_vectors::component<i>(b)); });       \
     }
 
 // clamp = min(max(x, lo), hi), GLM's order.
@@ -171,9 +188,7 @@ requires(Varying<A> || Varying<B> || Varying<C>) &&
 // A pick of vectors: the number type's select, component by component.
 template <class Condition, AnyVector V>
 inline V selectVector(Condition c, const V& a, const V& b) {
-    V r;
-    for (int i = 0; i < V::kComponents; ++i) r[i] = select(c, a[i], b[i]);
-    return r;
+    return componentwise<V>([&](auto i) { return select(c, component<i>(a), component<i>(b)); });
 }
 
 // The varying type a pick's operand belongs to: a literal or a uniform joins

@@ -101,7 +101,7 @@ template <class V, class Texel>
 }
 
 // One channel of every lane's texel: base[offset[l]], gathered where the
-// lanes fill one AVX-512 register; false where they do not.
+// lanes fill one AVX-512 or AVX2 register; false where they do not.
 template <class Bits, class Element>
 [[gnu::always_inline]] inline bool gatherChannel(const Element* base, const lanes::IntBits& offset,
                                                  Bits& out) {
@@ -112,6 +112,15 @@ template <class Bits, class Element>
         std::memcpy(&o, &offset, 64);
         const __m512i v = _mm512_i32gather_epi32(o, base, 4);
         std::memcpy(&out, &v, 64);
+        return true;
+    }
+#endif
+#if defined(TURF_LANES_HAVE_AVX2)
+    if constexpr (sizeof(Bits) == 32) {
+        __m256i o;
+        std::memcpy(&o, &offset, 32);
+        const __m256i v = _mm256_i32gather_epi32(reinterpret_cast<const int*>(base), o, 4);
+        std::memcpy(&out, &v, 32);
         return true;
     }
 #endif
@@ -149,6 +158,31 @@ template <class Bits>
     std::memcpy(&y, &ys, 64);
     std::memcpy(&z, &zs, 64);
     std::memcpy(&w, &ws, 64);
+}
+#endif
+
+#if defined(TURF_LANES_HAVE_AVX2)
+// Eight lanes' 4-channel texels: eight 128-bit loads and a transposition,
+// placed as in loadTransposed16 (register a holds texels 0 and 4, b 1 and 5,
+// ...), so each 128-bit lane transposes in place.
+template <class Bits>
+[[gnu::always_inline]] inline void loadTransposed8(const void* texels, const lanes::IntBits& index, Bits& x,
+                                                   Bits& y, Bits& z, Bits& w) {
+    static_assert(sizeof(Bits) == 32);
+    const float* q = static_cast<const float*>(texels);
+    auto at = [&](int l) { return _mm_loadu_ps(q + std::size_t(index[l]) * 4); };
+    auto two = [&](int first) { return _mm256_insertf128_ps(_mm256_castps128_ps256(at(first)), at(first + 4), 1); };
+    const __m256 a = two(0), b = two(1), c = two(2), d = two(3);
+    const __m256 ab0 = _mm256_unpacklo_ps(a, b), ab1 = _mm256_unpackhi_ps(a, b);
+    const __m256 cd0 = _mm256_unpacklo_ps(c, d), cd1 = _mm256_unpackhi_ps(c, d);
+    const __m256 xs = _mm256_shuffle_ps(ab0, cd0, _MM_SHUFFLE(1, 0, 1, 0));
+    const __m256 ys = _mm256_shuffle_ps(ab0, cd0, _MM_SHUFFLE(3, 2, 3, 2));
+    const __m256 zs = _mm256_shuffle_ps(ab1, cd1, _MM_SHUFFLE(1, 0, 1, 0));
+    const __m256 ws = _mm256_shuffle_ps(ab1, cd1, _MM_SHUFFLE(3, 2, 3, 2));
+    std::memcpy(&x, &xs, 32);
+    std::memcpy(&y, &ys, 32);
+    std::memcpy(&z, &zs, 32);
+    std::memcpy(&w, &ws, 32);
 }
 #endif
 
@@ -193,7 +227,15 @@ inline vec4 texelFetch(const glsl::FloatTexture& t, const ivec3& p, int) {
             }
         }
 #endif
-#if defined(TURF_LANES_HAVE_AVX512)
+#if defined(TURF_LANES_HAVE_AVX2)
+        if constexpr (kLanes == 8) {
+            if (t.channels == 4) {
+                loadTransposed8(t.texels, index, r.x.v, r.y.v, r.z.v, r.w.v);
+                return r;
+            }
+        }
+#endif
+#if defined(TURF_LANES_HAVE_AVX512) || defined(TURF_LANES_HAVE_AVX2)
         // A gather per channel (the RG depth maps), by 32-bit float offsets
         // where they fit.
         if (std::size_t(t.width) * std::size_t(t.height) * std::size_t(t.depth) * std::size_t(t.channels) <=
@@ -273,6 +315,18 @@ inline ivec4 texelFetch(const glsl::IntTexture& t, const ivec2& p, int) {
             if (!lanes::lanesDiffer(x) && !lanes::lanesDiffer(y))  // one texel: a load, broadcast
                 return broadcast<ivec4>(glsl::texelFetch(t, glm::ivec2(x[0], y[0]), 0));
             loadTransposed16(t.texels, y * t.width + x, r.x.v, r.y.v, r.z.v, r.w.v);
+            return r;
+        }
+    }
+#endif
+#if defined(TURF_LANES_HAVE_AVX2)
+    if constexpr (kLanes == 8) {
+        using lanes::IntBits;
+        const IntBits x = p.x.v, y = p.y.v;
+        if (intFetchFast(t, x, y)) {
+            if (!lanes::lanesDiffer(x) && !lanes::lanesDiffer(y))  // one texel: a load, broadcast
+                return broadcast<ivec4>(glsl::texelFetch(t, glm::ivec2(x[0], y[0]), 0));
+            loadTransposed8(t.texels, y * t.width + x, r.x.v, r.y.v, r.z.v, r.w.v);
             return r;
         }
     }

@@ -30,9 +30,14 @@
 #if defined(__AVX512F__)
 #define TURF_LANES_HAVE_AVX512 1
 #endif
+// (the 8-lane build for AVX2, x86-64-v3; the 16-lane one has it too)
+#if defined(__AVX2__)
+#define TURF_LANES_HAVE_AVX2 1
+#endif
 
 // The width is the build's: raster/ compiles the wide stage once per width
-// (TURF_LANES 4 for any x86-64, 16 for AVX-512; raster/wide_grass.cpp),
+// (TURF_LANES 4 for any x86-64, 8 for AVX2, 16 for AVX-512;
+// raster/wide_grass.cpp),
 // each in its own inline namespace, so that no two widths ever share a
 // symbol.
 #ifndef TURF_LANES
@@ -302,6 +307,15 @@ inline Float sqrt(Float x) {
         return r;
     }
 #endif
+#if defined(TURF_LANES_HAVE_AVX2)
+    if constexpr (kLanes == 8) {
+        __m256 q;
+        std::memcpy(&q, &x.v, sizeof q);
+        q = _mm256_sqrt_ps(q);
+        std::memcpy(&r.v, &q, sizeof q);
+        return r;
+    }
+#endif
 #if defined(__SSE__)
     if constexpr (kLanes % 4 == 0) {
         for (int l = 0; l < kLanes; l += 4) {
@@ -327,6 +341,15 @@ inline Float roundedLanes(Float x, float (*scalar)(float)) {
         __m512 q;
         std::memcpy(&q, &x.v, sizeof q);
         q = _mm512_roundscale_ps(q, Mode | _MM_FROUND_NO_EXC);
+        std::memcpy(&r.v, &q, sizeof q);
+        return r;
+    }
+#endif
+#if defined(TURF_LANES_HAVE_AVX2)
+    if constexpr (kLanes == 8) {
+        __m256 q;
+        std::memcpy(&q, &x.v, sizeof q);
+        q = _mm256_round_ps(q, Mode | _MM_FROUND_NO_EXC);
         std::memcpy(&r.v, &q, sizeof q);
         return r;
     }

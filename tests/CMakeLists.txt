@@ -54,6 +54,7 @@ turf_test(interrupt_test)
 add_dependencies(interrupt_test turf)
 turf_test(cli_test)
 add_dependencies(cli_test turf)
+target_link_libraries(cli_test PRIVATE turf_raster)
 turf_test(stability_test)
 target_link_libraries(stability_test PRIVATE turf_raster)
 # The explain page in headless Chromium.
@@ -122,10 +123,12 @@ turf_test(shadow_test)
 target_link_libraries(shadow_test PRIVATE turf_raster turf_truth)
 turf_test(wide_test)
 target_link_libraries(wide_test PRIVATE turf_raster)
-# The AVX-512 object holds nothing that runs or links outside its width.
+# The AVX2 and AVX-512 objects hold nothing that runs or links outside their width.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND NOT TURF_SANITIZE)
   add_test(NAME Wide.AvxObjectRunsNothingBeforeTheChoice
-           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/wide_isa_test.sh $<TARGET_OBJECTS:turf_wide_grass16> 1)
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/wide_isa_test.sh $<TARGET_OBJECTS:turf_wide_grass16> 16)
+  add_test(NAME Wide.Avx2ObjectRunsNothingBeforeTheChoice
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/wide_isa_test.sh $<TARGET_OBJECTS:turf_wide_grass8> 8)
 endif()
 turf_test(precision_test)
 target_link_libraries(precision_test PRIVATE turf_raster)

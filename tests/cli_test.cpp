@@ -12,6 +12,7 @@
 
 #include <gtest/gtest.h>
 
+#include "raster/wide_grass.h"
 #include "test_support.h"
 
 namespace fs = std::filesystem;
@@ -118,29 +119,41 @@ TEST(Cli, EveryUserErrorExitsOne) {
 }
 
 // The lanes: a width the CPU lacks is refused by name before any work, and
-// auto falls back to one fragment at a time, the same bytes
-// (TURF_LANES_BASELINE=1 plays a CPU without AVX-512).
+// auto falls back to the widest the CPU runs, the same bytes
+// (TURF_LANES_CPU plays an older CPU: x86-64-v3 one with AVX2 and without
+// AVX-512, x86-64 one with neither).
 TEST(Cli, LanesTheCpuLacksAreRefusedAndAutoFallsBack) {
     const fs::path a = scratch("lanes_auto.png"), b = scratch("lanes_baseline.png"),
-                   c = scratch("lanes_16.png");
+                   v3 = scratch("lanes_v3.png"), c = scratch("lanes_16.png");
     Outcome fast = runTurf({"render", scene("flat_top"), "-o", a.string()});
     ASSERT_EQ(fast.status, 0) << fast.output;
-    ASSERT_EQ(setenv("TURF_LANES_BASELINE", "1", 1), 0);
+    ASSERT_EQ(setenv("TURF_LANES_CPU", "x86-64", 1), 0);
     Outcome slow = runTurf({"render", scene("flat_top"), "-o", b.string()});
+    Outcome refused8 = runTurf({"render", scene("flat_top"), "--lanes", "8", "-o", c.string()});
+    ASSERT_EQ(setenv("TURF_LANES_CPU", "x86-64-v3", 1), 0);
+    Outcome avx2 = runTurf({"render", scene("flat_top"), "-o", v3.string()});
     Outcome refused = runTurf({"render", scene("flat_top"), "--lanes", "16", "-o", c.string()});
-    unsetenv("TURF_LANES_BASELINE");
+    unsetenv("TURF_LANES_CPU");
     ASSERT_EQ(slow.status, 0) << slow.output;
     EXPECT_EQ(slow.output.find("lanes,"), std::string::npos) << "one fragment at a time: " << slow.output;
-    std::ifstream fa(a, std::ios::binary), fb(b, std::ios::binary);
-    const std::string bytesA((std::istreambuf_iterator<char>(fa)), {}),
-        bytesB((std::istreambuf_iterator<char>(fb)), {});
-    EXPECT_FALSE(bytesA.empty());
-    EXPECT_EQ(bytesA, bytesB) << "auto's width changes no byte";
+    ASSERT_EQ(avx2.status, 0) << avx2.output;
+    if (turf::raster::grassLanesRun(8) && turf::raster::autoGrassLanes() >= 8) {
+        EXPECT_NE(avx2.output.find("up to 8 lanes"), std::string::npos) << "AVX2: 8 lanes: " << avx2.output;
+    }
+    auto bytes = [](const fs::path& p) {
+        std::ifstream f(p, std::ios::binary);
+        return std::string((std::istreambuf_iterator<char>(f)), {});
+    };
+    EXPECT_FALSE(bytes(a).empty());
+    EXPECT_EQ(bytes(a), bytes(b)) << "auto's width changes no byte";
+    EXPECT_EQ(bytes(a), bytes(v3)) << "auto's width changes no byte";
     EXPECT_EQ(refused.status, 1) << refused.output;
     EXPECT_NE(refused.output.find("--lanes"), std::string::npos) << refused.output;
     EXPECT_NE(refused.output.find("AVX-512"), std::string::npos) << refused.output;
+    EXPECT_EQ(refused8.status, 1) << refused8.output;
+    EXPECT_NE(refused8.output.find("AVX2"), std::string::npos) << refused8.output;
     EXPECT_FALSE(fs::exists(c)) << "nothing written";
-    Outcome odd = runTurf({"render", scene("flat_top"), "--lanes", "8", "-o", c.string()});
+    Outcome odd = runTurf({"render", scene("flat_top"), "--lanes", "2", "-o", c.string()});
     EXPECT_EQ(odd.status, 1) << odd.output;
 }
 

@@ -17,6 +17,7 @@
 #include <gtest/gtest.h>
 
 #include "base/denormals.h"
+#include "base/error.h"
 #include "raster/renderer.h"
 #include "raster/wide_grass.h"
 #include "shaders/glsl_wide.h"
@@ -31,10 +32,10 @@ struct WideCheck {
     std::size_t fragments = 0, groups = 0, diverged = 0, valuesDiffering = 0;
 };
 
-// One test per width built (4, 16). A width this CPU cannot run is a
+// One test per width built (4, 8, 16). A width this CPU cannot run is a
 // visible skip, with why (a 16-lane build on a CPU without AVX-512); with
-// TURF_REQUIRE_LANES="16" (scripts/test sets it where /proc/cpuinfo shows
-// AVX-512) that skip is a failure, so a CPU check that wrongly says no
+// TURF_REQUIRE_LANES="8 16" (scripts/test names the widths /proc/cpuinfo
+// shows the CPU runs) that skip is a failure, so a CPU check that wrongly says no
 // cannot pass unseen.
 class Width : public testing::TestWithParam<int> {
 protected:
@@ -96,14 +97,45 @@ WideCheck checkSteps(const Frame& f, int lanes) {
 
 }  // namespace
 
-// The 4-lane width runs on every x86-64; 16 lanes where AVX-512 does.
+// The 4-lane width runs on every x86-64; 8 lanes where AVX2 does, 16 where
+// AVX-512 does; no other width is built.
 TEST(Wide, TheBaselineWidthRunsEverywhere) {
     EXPECT_TRUE(raster::grassLanesRun(1));
     EXPECT_TRUE(raster::grassLanesRun(4));
-    EXPECT_FALSE(raster::grassLanesRun(8));
+    EXPECT_FALSE(raster::grassLanesRun(2));
+    EXPECT_FALSE(raster::grassLanesRun(32));
     const int lanes = raster::autoGrassLanes();
-    EXPECT_TRUE(lanes == 1 || lanes == 16) << lanes;
+    EXPECT_TRUE(lanes == 1 || lanes == 8 || lanes == 16) << lanes;
     EXPECT_TRUE(raster::grassLanesRun(lanes));
+}
+
+// TURF_LANES_CPU plays an older CPU: x86-64-v3 (AVX2) runs 8 lanes and not
+// 16, x86-64 neither, and a level turf does not know is an error that names
+// the variable. (autoGrassLanes decides once per process: the CLI test
+// checks what auto picks under each.)
+TEST(Wide, APlayedCpuRunsOnlyItsWidths) {
+    const bool real8 = raster::grassLanesRun(8), real16 = raster::grassLanesRun(16);
+    std::string why;
+    ASSERT_EQ(setenv("TURF_LANES_CPU", "x86-64-v3", 1), 0);
+    EXPECT_FALSE(raster::grassLanesRun(16, &why));
+    EXPECT_NE(why.find("plays a CPU without AVX-512"), std::string::npos) << why;
+    EXPECT_EQ(raster::grassLanesRun(8), real8);
+    EXPECT_TRUE(raster::grassLanesRun(4));
+    ASSERT_EQ(setenv("TURF_LANES_CPU", "x86-64", 1), 0);
+    EXPECT_FALSE(raster::grassLanesRun(8, &why));
+    EXPECT_NE(why.find("plays a CPU without AVX2"), std::string::npos) << why;
+    EXPECT_FALSE(raster::grassLanesRun(16));
+    EXPECT_TRUE(raster::grassLanesRun(4));
+    ASSERT_EQ(setenv("TURF_LANES_CPU", "pentium", 1), 0);
+    try {
+        raster::grassLanesRun(8);
+        ADD_FAILURE() << "an unknown level was accepted";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("TURF_LANES_CPU"), std::string::npos) << e.what();
+    }
+    unsetenv("TURF_LANES_CPU");
+    EXPECT_EQ(raster::grassLanesRun(8), real8);
+    EXPECT_EQ(raster::grassLanesRun(16), real16);
 }
 
 // Every test scene's captured fragments, grouped at each width in pixel
