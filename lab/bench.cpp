@@ -117,9 +117,9 @@ struct BenchRun {
 // 1. The oracle and llvmpipe on the default scene, interleaved: each
 //    round renders on the oracle with 1 thread, with 2 threads, with 2
 //    threads one fragment at a time (RenderOptions::lanes = 1, against the
-//    lanes auto picks for the other two), then on
-//    llvmpipe (LP_NUM_THREADS=2), so that the machine's drift falls on
-//    all four alike. Each ratio is the median of the rounds' own ratios,
+//    lanes auto picks for the other two), with 2 threads at every other
+//    width the CPU runs, then on llvmpipe (LP_NUM_THREADS=2), so that the
+//    machine's drift falls on all of them alike. Each ratio is the median of the rounds' own ratios,
 //    with its interquartile range.
 void BenchRun::benchOracleAndLlvmpipe() const {
     std::vector<std::pair<int, int>> sizes = {{640, 480}};
@@ -146,13 +146,24 @@ void BenchRun::benchOracleAndLlvmpipe() const {
             return out.milliseconds;
         };
         const int lanes = raster::autoGrassLanes();
+        // Every other width this CPU runs (raster/wide_grass.h), each against
+        // one fragment at a time in the same round.
+        std::vector<int> widths;
+        for (int w : raster::kGrassLaneWidths)
+            if (w != lanes && raster::grassLanesRun(w)) widths.push_back(w);
         oracle(2, 0);  // warm
         oracle(2, 1);
+        for (int w : widths) oracle(2, w);
         std::vector<double> t1, t2, t2one, tgl, scaling, wideGain, vsGl;
+        std::vector<std::vector<double>> tw(widths.size()), widthGain(widths.size());
         for (int r = 0; r < rounds; ++r) {
             t1.push_back(oracle(1, 0));
             t2.push_back(oracle(2, 0));
             t2one.push_back(oracle(2, 1));
+            for (std::size_t i = 0; i < widths.size(); ++i) {
+                tw[i].push_back(oracle(2, widths[i]));
+                widthGain[i].push_back(t2one.back() / tw[i].back());
+            }
             scaling.push_back(t1.back() / t2.back());
             wideGain.push_back(t2one.back() / t2.back());
             if (gl) {
@@ -184,6 +195,15 @@ void BenchRun::benchOracleAndLlvmpipe() const {
              fmt("%.1f ms", median(t2one)) + fmt(" (IQR %.1f)", iqr(t2one)),
              std::to_string(lanes) + fmt(" lanes (auto) %.1f ms", median(t2)),
              std::to_string(lanes) + fmt(" lanes %.2fx faster", median(wideGain)) + spread(wideGain)});
+        for (std::size_t i = 0; i < widths.size(); ++i) {
+            const std::string w = std::to_string(widths[i]);
+            j["oracle_lanes" + w + "_ms_" + tag + "_t2"] = median(tw[i]);
+            j["oracle_lanes" + w + "_vs_scalar_" + tag] = median(widthGain[i]);
+            rows.push_back({"oracle " + tag + ", 2 threads, " + w + " lanes",
+                            fmt("%.1f ms", median(tw[i])) + fmt(" (IQR %.1f)", iqr(tw[i])),
+                            fmt("one fragment at a time %.1f ms", median(t2one)),
+                            w + fmt(" lanes %.2fx faster", median(widthGain[i])) + spread(widthGain[i])});
+        }
         if (gl) {
             const double ms = median(tgl), ratio = median(vsGl);
             j["llvmpipe_ms_" + tag] = ms;
