@@ -130,7 +130,7 @@ DirectionWeights directionWeights(vec3 d, isampler2D topology, sampler2D points)
     float bestMin = -3.0e38f;
     ivec3 bestIds = ivec3(0, 0, 0);
     vec3 bestW = vec3(1.0f, 0.0f, 0.0f);
-    for (int k = 0; anyLane(k < cell.y); ++k) {
+    for (uniformInt k = 0; anyLane(k < cell.y); ++k) {
         int t = topologyAt(topology, offsets.w + cell.x + k).x;
         ivec4 tri = topologyAt(topology, offsets.x + t);
         vec3 b = barycentric(p, pointAt(points, tri.x), pointAt(points, tri.y),
@@ -154,7 +154,7 @@ DirectionWeights directionWeights(vec3 d, isampler2D topology, sampler2D points)
     ivec3 edgeIds = ivec3(0, 0, 0);
     float edgeT = 0.0f;
     int n = head.y;
-    for (int j = 0; j < n; ++j) {
+    for (uniformInt j = 0; j < n; ++j) {
         int ia = topologyAt(topology, offsets.y + j).x;
         int ib = topologyAt(topology, offsets.y + (j + 1) % n).x;
         vec2 a = pointAt(points, ia);
@@ -300,7 +300,7 @@ TexelFootprint texelFootprintOf(vec2 uv, int btfWidth, int btfHeight, int seamBl
     f.w[2] = (1.0f - ax) * ay;
     f.w[3] = ax * ay;
     f.count = seamBlending != 0 ? 4 : 1;
-    for (int k = 4; k < 8; ++k) {  // unused, but defined
+    for (uniformInt k = 4; k < 8; ++k) {  // unused, but defined
         f.texel[k] = ivec2(0, 0);
         f.w[k] = 0.0f;
     }

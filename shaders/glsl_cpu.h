@@ -40,6 +40,8 @@ template <class T>
 inline T pick(bool c, T a, T b) {
     return c ? a : b;
 }
+// A loop counter the same for the whole group (shaders/lanes.glsl).
+using uniformInt = int;
 
 // GLSL's `precise` forbids contraction; the CPU build already compiles with
 // -ffp-contract=off, so the qualifier has nothing to do here.

@@ -59,6 +59,9 @@ struct mat4 {
 // pick over an uncertain condition: the hull; anyLane: runs what either
 // side may need (shaders/interval.h).
 TURF_PRELUDE_BUILTINS(interval)
+// A loop counter the same for the whole group (shaders/lanes.glsl): an
+// exact scalar.
+using uniformInt = int;
 
 // texelFetch is exact in GLSL: the texel itself (integers are one value per
 // path, shaders/interval.h). A texel outside the texture is undefined in GL:

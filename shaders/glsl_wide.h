@@ -59,6 +59,9 @@ using glsl::clamp;
 // The lane vocabulary: pick is a select per lane, anyLane true where any
 // lane is.
 TURF_PRELUDE_BUILTINS(lanes)
+// A loop counter the same for the whole group (shaders/lanes.glsl): a
+// scalar, whose loop condition and subscripts need no agreement check.
+using uniformInt = int;
 
 // texelFetch: each lane's texel, the scalar prelude's values
 // (glsl::fetchRgba). The common case — every lane inside the texture, RGBA

@@ -22,8 +22,10 @@
 //   output        grassOutput      YCbCr -> linear RGB under the sun, with the depth's verdict
 //
 // Reading the lanes (lanes.glsl): pick(c, a, b) is c ? a : b, and anyLane(c)
-// is c. The oracle also runs the stage over groups of fragments, where pick
-// selects per fragment and anyLane asks whether any fragment needs c.
+// is c, and a uniformInt is an int. The oracle also runs the stage over
+// groups of fragments, where pick selects per fragment, anyLane asks whether
+// any fragment needs c, and a uniformInt (every loop counter) is one number
+// for the whole group.
 //
 // This file is the paper's part. turf's additions are in grass_additions.glsl
 // (the pyramid, parallax, level of detail, shadows, the clamp at zero); the
@@ -160,7 +162,7 @@ float powerOfMiss(float base, float m) {
     float r = 1.0f;
     float square = base;
     float rest = n;
-    for (int i = 0; i < 7; ++i) {
+    for (uniformInt i = 0; i < 7; ++i) {
         float halved = floor(rest * 0.5f);
         r = pick(rest - 2.0f * halved > 0.5f, r * square, r);
         square = square * square;
@@ -208,12 +210,12 @@ DepthCoverage depthCoverage(TexelFootprint f, DirectionWeights vw, sampler3D dep
     c.distanceSum = 0.0f;
     c.open = 0.0f;
     bool everything = reachTiles < 0.0f || reachTiles >= layerTiles;
-    for (int b = 0; b < 3; ++b) {
+    for (uniformInt b = 0; b < 3; ++b) {
         vec3 sampled = directionOfPoint(pointAt(viewPoints, vw.ids[b]));
         float openB = 0.0f;
         float insideB = 0.0f;
         float reachedB = 0.0f;
-        for (int t = 0; anyLane(t < f.count); ++t) {
+        for (uniformInt t = 0; anyLane(t < f.count); ++t) {
             float w = vw.w[b] * f.w[t];
             vec4 s = texelFetch(depthMaps, ivec3(f.texel[t].x, f.texel[t].y, vw.ids[b]), 0);
             float d = s.x;  // a level-0 texel: the distance and 1 (the same bits as w and w d)
@@ -329,8 +331,8 @@ struct ImagePairs {
 
 ImagePairs imagePairs(DirectionWeights lw, DirectionWeights vw, int numViews) {
     ImagePairs q;
-    for (int a = 0; a < 3; ++a) {
-        for (int b = 0; b < 3; ++b) {
+    for (uniformInt a = 0; a < 3; ++a) {
+        for (uniformInt b = 0; b < 3; ++b) {
             q.w[3 * a + b] = lw.w[a] * vw.w[b];
             q.image[3 * a + b] = lw.ids[a] * numViews + vw.ids[b];
         }
@@ -344,9 +346,9 @@ ImagePairs imagePairs(DirectionWeights lw, DirectionWeights vw, int numViews) {
 // summed in pair order. Coefficients at or beyond `count` are zero. A zero
 // weight adds exactly nothing (the weights are finite), so skipping it
 // changes no bit and saves the fetch.
-vec4 coefficientGroup(sampler2D weights, int k, ImagePairs q, int count) {
+vec4 coefficientGroup(sampler2D weights, uniformInt k, ImagePairs q, int count) {
     vec4 acc = vec4(0.0f, 0.0f, 0.0f, 0.0f);
-    for (int j = 0; j < 9; ++j) {
+    for (uniformInt j = 0; j < 9; ++j) {
         bool weighs = q.w[j] != 0.0f;
         if (anyLane(weighs)) acc = pick(weighs, acc + texelFetch(weights, ivec2(k, q.image[j]), 0) * q.w[j], acc);
     }
@@ -360,7 +362,7 @@ vec4 coefficientGroup(sampler2D weights, int k, ImagePairs q, int count) {
 // (one per vec4 lane, k = 0 .. groups-1 in order) reduced as (x+y)+(z+w).
 float eigenSum(sampler3D eigen, ivec2 texel, vec4 g[MAX_GROUPS], int groups) {
     vec4 acc = vec4(0.0f, 0.0f, 0.0f, 0.0f);
-    for (int k = 0; anyLane(k < groups); ++k) {
+    for (uniformInt k = 0; anyLane(k < groups); ++k) {
         acc = pick(k < groups, acc + texelFetch(eigen, ivec3(texel.x, texel.y, k), 0) * g[k], acc);
     }
     return (acc.x + acc.y) + (acc.z + acc.w);
@@ -402,9 +404,9 @@ GrassTexels grassTexels(GrassDirections d, TexelFootprint f, GrassInputs inputs,
     ImagePairs q = imagePairs(d.light, d.view, p.numViews);
     // (Lanes past their own group count compute groups that weigh nothing,
     // which eigenSum leaves out.)
-    for (int k = 0; anyLane(k < groupsY); ++k) gY[k] = coefficientGroup(weightsY, k, q, t.count[0]);
-    for (int k = 0; anyLane(k < groupsCb); ++k) gCb[k] = coefficientGroup(weightsCb, k, q, t.count[1]);
-    for (int k = 0; anyLane(k < groupsCr); ++k) gCr[k] = coefficientGroup(weightsCr, k, q, t.count[2]);
+    for (uniformInt k = 0; anyLane(k < groupsY); ++k) gY[k] = coefficientGroup(weightsY, k, q, t.count[0]);
+    for (uniformInt k = 0; anyLane(k < groupsCb); ++k) gCb[k] = coefficientGroup(weightsCb, k, q, t.count[1]);
+    for (uniformInt k = 0; anyLane(k < groupsCr); ++k) gCr[k] = coefficientGroup(weightsCr, k, q, t.count[2]);
     vec4 zero = vec4(0.0f, 0.0f, 0.0f, 0.0f);
     t.first[0] = zero;
     t.first[1] = zero;
@@ -412,7 +414,7 @@ GrassTexels grassTexels(GrassDirections d, TexelFootprint f, GrassInputs inputs,
     if (anyLane(groupsY > 0)) t.first[0] = pick(groupsY > 0, gY[0], zero);
     if (anyLane(groupsCb > 0)) t.first[1] = pick(groupsCb > 0, gCb[0], zero);
     if (anyLane(groupsCr > 0)) t.first[2] = pick(groupsCr > 0, gCr[0], zero);
-    for (int k = 0; k < 8; ++k) {  // the unused texels are defined too: zero
+    for (uniformInt k = 0; k < 8; ++k) {  // the unused texels are defined too: zero
         bool used = k < f.count;
         t.mean[k] = vec3(0.0f, 0.0f, 0.0f);
         t.sum[k] = vec3(0.0f, 0.0f, 0.0f);
@@ -436,7 +438,7 @@ vec3 blendTexels(GrassTexels t, TexelFootprint f, GrassParams p) {
     float y = 0.0f;
     float cb = 0.0f;
     float cr = 0.0f;
-    for (int k = 0; anyLane(k < f.count); ++k) {
+    for (uniformInt k = 0; anyLane(k < f.count); ++k) {
         bool used = k < f.count;
         y = pick(used, y + f.w[k] * (t.mean[k].x + t.sum[k].x), y);
         if (p.chroma != 0) {

@@ -85,7 +85,7 @@ PyramidLod pyramidLod(vec3 worldPos, vec3 viewLocal, GrassParams p) {
 // A pick of footprints (shaders/lanes.glsl), field by field.
 TexelFootprint pickFootprint(bool c, TexelFootprint a, TexelFootprint b) {
     TexelFootprint f;
-    for (int i = 0; i < 8; ++i) {
+    for (uniformInt i = 0; i < 8; ++i) {
         f.texel[i] = pick(c, a.texel[i], b.texel[i]);
         f.w[i] = pick(c, a.w[i], b.w[i]);
     }
@@ -97,7 +97,7 @@ TexelFootprint pickFootprint(bool c, TexelFootprint a, TexelFootprint b) {
 TexelFootprint levelFootprint(vec2 uv, int k, GrassParams p) {
     TexelFootprint f = texelFootprintOf(uv, p.btfWidth >> k, p.btfHeight >> k, p.seamBlending);
     ivec2 o = levelOrigin(k, p.btfWidth, p.btfHeight);
-    for (int i = 0; i < f.count; ++i) f.texel[i] = ivec2(f.texel[i].x + o.x, f.texel[i].y + o.y);
+    for (uniformInt i = 0; i < f.count; ++i) f.texel[i] = ivec2(f.texel[i].x + o.x, f.texel[i].y + o.y);
     return f;
 }
 
@@ -111,8 +111,8 @@ TexelFootprint pyramidFootprint(vec2 uv, PyramidLod l, GrassParams p) {
     if (!anyLane(blends)) return a;
     TexelFootprint b = levelFootprint(uv, l.level + 1, p);
     TexelFootprint f = a;
-    for (int i = 0; i < a.count; ++i) f.w[i] = a.w[i] * (1.0f - l.frac);
-    for (int i = 0; i < b.count; ++i) {
+    for (uniformInt i = 0; i < a.count; ++i) f.w[i] = a.w[i] * (1.0f - l.frac);
+    for (uniformInt i = 0; i < b.count; ++i) {
         f.texel[a.count + i] = b.texel[i];
         f.w[a.count + i] = b.w[i] * l.frac;
     }
@@ -145,8 +145,8 @@ int lodCoefficients(GrassInputs inputs, GrassParams p) {
         // (A uniform array read at each fragment's own level: picks.)
         int k = pyramidLod(inputs.worldPos, inputs.viewLocal, p).level;
         int n = p.levelCoefY0.x;
-        for (int i = 1; i < 4; ++i) n = pick(k == i, p.levelCoefY0[i], n);
-        for (int i = 0; i < 4; ++i) n = pick(k == 4 + i, p.levelCoefY1[i], n);
+        for (uniformInt i = 1; i < 4; ++i) n = pick(k == i, p.levelCoefY0[i], n);
+        for (uniformInt i = 0; i < 4; ++i) n = pick(k == 4 + i, p.levelCoefY1[i], n);
         return n;
     }
     vec3 worldPos = inputs.worldPos;
@@ -178,7 +178,7 @@ struct ViewFootprints {
 ViewFootprints viewFootprints(GrassDirections d, TexelFootprint f, PyramidLod lod, GrassInputs inputs,
                               GrassDepth z, GrassParams p, sampler2D viewPoints) {
     ViewFootprints o;
-    for (int b = 0; b < 3; ++b) {
+    for (uniformInt b = 0; b < 3; ++b) {
         o.uv[b] = inputs.uv;
         o.view[b] = f;
     }
@@ -189,7 +189,7 @@ ViewFootprints viewFootprints(GrassDirections d, TexelFootprint f, PyramidLod lo
     float t = min(z.distanceSum / z.reached, 0.999f * h / max(v.z, 0.001f));
     float below = v.z * t;
     vec2 hit = vec2(inputs.uv.x - v.x * t, inputs.uv.y - v.y * t);
-    for (int b = 0; b < 3; ++b) {
+    for (uniformInt b = 0; b < 3; ++b) {
         bool moved = moves && d.view.w[b] != 0.0f;
         if (anyLane(moved)) {
             vec3 vb = directionOfPoint(pointAt(viewPoints, d.view.ids[b]));
@@ -229,20 +229,20 @@ GrassViewTexels grassViewTexels(GrassDirections d, ViewFootprints vf, GrassInput
     vec4 gY[MAX_GROUPS];
     vec4 gCb[MAX_GROUPS];
     vec4 gCr[MAX_GROUPS];
-    for (int b = 0; b < 3; ++b) {
+    for (uniformInt b = 0; b < 3; ++b) {
         t.view[b] = vec3(0.0f, 0.0f, 0.0f);
         float wv = d.view.w[b];
         bool weighs = wv != 0.0f;
         if (anyLane(weighs)) {
             ImagePairs q = all;  // view b's three pairs; the others weigh 0 (skipped, exact)
-            for (int j = 0; j < 9; ++j) {
+            for (uniformInt j = 0; j < 9; ++j) {
                 if (j % 3 != b) q.w[j] = 0.0f;
             }
-            for (int k = 0; anyLane(k < groupsY); ++k) gY[k] = coefficientGroup(weightsY, k, q, t.count[0]);
-            for (int k = 0; anyLane(k < groupsCb); ++k) gCb[k] = coefficientGroup(weightsCb, k, q, t.count[1]);
-            for (int k = 0; anyLane(k < groupsCr); ++k) gCr[k] = coefficientGroup(weightsCr, k, q, t.count[2]);
+            for (uniformInt k = 0; anyLane(k < groupsY); ++k) gY[k] = coefficientGroup(weightsY, k, q, t.count[0]);
+            for (uniformInt k = 0; anyLane(k < groupsCb); ++k) gCb[k] = coefficientGroup(weightsCb, k, q, t.count[1]);
+            for (uniformInt k = 0; anyLane(k < groupsCr); ++k) gCr[k] = coefficientGroup(weightsCr, k, q, t.count[2]);
             TexelFootprint f = vf.view[b];
-            for (int k = 0; anyLane(k < f.count); ++k) {
+            for (uniformInt k = 0; anyLane(k < f.count); ++k) {
                 bool used = weighs && k < f.count;
                 vec4 m = texelFetch(mean, f.texel[k], 0);
                 vec3 sum = t.view[b];
@@ -283,8 +283,8 @@ float sunPathClear(vec3 l, DirectionWeights lw, vec2 uv, float height, float lay
     vec2 entry = vec2(uv.x + l.x * sTiles, uv.y + l.y * sTiles);
     TexelFootprint f = texelFootprintOf(entry, btfWidth, btfHeight, 1);
     float passed = 0.0f;
-    for (int b = 0; b < 3; ++b) {
-        for (int t = 0; t < 4; ++t) {
+    for (uniformInt b = 0; b < 3; ++b) {
+        for (uniformInt t = 0; t < 4; ++t) {
             float d = texelFetch(depthMaps, ivec3(f.texel[t].x, f.texel[t].y, lw.ids[b]), 0).x;
             passed = pick(d < 0.0f || !(d < sTiles - 1.0f / float(btfWidth)), passed + lw.w[b] * f.w[t], passed);
         }
@@ -330,11 +330,11 @@ float runtimeSelfShadow(DirectionWeights vw, TexelFootprint f, GrassInputs input
     if (!anyLane(sunUp)) return 1.0f;
     DirectionWeights lw = directionWeights(l, viewTopology, viewPoints);
     float lit = 0.0f;
-    for (int b = 0; b < 3; ++b) {
+    for (uniformInt b = 0; b < 3; ++b) {
         bool weighs = vw.w[b] != 0.0f;
         if (anyLane(weighs)) {
             vec3 v = directionOfPoint(pointAt(viewPoints, vw.ids[b]));
-            for (int t = 0; anyLane(t < f.count); ++t) {
+            for (uniformInt t = 0; anyLane(t < f.count); ++t) {
                 bool used = weighs && t < f.count;
                 float w = vw.w[b] * f.w[t];
                 float d = texelFetch(depthMaps, ivec3(f.texel[t].x, f.texel[t].y, vw.ids[b]), 0).x;
@@ -375,9 +375,9 @@ GrassSun grassSun(GrassDirections d, TexelFootprint f, ViewFootprints vf, GrassI
     s.sky = vec3(0.0f, 0.0f, 0.0f);
     bool shaded = s.direct < 1.0f;
     if (anyLane(shaded)) {
-        for (int b = 0; b < 3; ++b) {
+        for (uniformInt b = 0; b < 3; ++b) {
             TexelFootprint fb = vf.view[b];  // the colour's footprint of view b (parallax)
-            for (int t = 0; anyLane(t < fb.count); ++t) {
+            for (uniformInt t = 0; anyLane(t < fb.count); ++t) {
                 float w = d.view.w[b] * fb.w[t];
                 bool adds = shaded && t < fb.count && w != 0.0f;
                 if (anyLane(adds)) {

@@ -11,6 +11,12 @@
 
 bool anyLane(bool c) { return c; }
 
+// A loop counter the shader marks as the same for every fragment of a group
+// (it starts at a constant and steps by one; its loop runs while anyLane, or
+// a uniform, says so): the preludes keep it a scalar, so the group asks no
+// lane of it whether they agree. On a GPU it is an int.
+#define uniformInt int
+
 float pick(bool c, float a, float b) { return c ? a : b; }
 vec2 pick(bool c, vec2 a, vec2 b) { return c ? a : b; }
 vec3 pick(bool c, vec3 a, vec3 b) { return c ? a : b; }

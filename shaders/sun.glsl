@@ -55,8 +55,8 @@ float sunVisibility(vec3 point, float cosTheta, vec3 sunDirection, mat4 sunViewP
     int y0 = int(pick(y0f >= -3.0f && y0f <= float(size + 1), y0f, -3.0f)) - 1;
     float lit = 0.0f;
     int passed = 0;
-    for (int j = 0; j < 4; ++j) {
-        for (int i = 0; i < 4; ++i) {
+    for (uniformInt j = 0; j < 4; ++j) {
+        for (uniformInt i = 0; i < 4; ++i) {
             int x = x0 + i;
             int y = y0 + j;
             float d = 1.0f;
