@@ -52,7 +52,9 @@ const char* instructionSetOf(int lanes) {
     return lanes == 16 ? TURF_WIDTH16_ISA : lanes == 8 ? TURF_WIDTH8_ISA : "";
 }
 
-const char* extensionOf(int lanes) { return lanes == 16 ? "AVX-512" : "AVX2"; }
+const char* extensionOf(int lanes) {
+    return lanes == 16 ? "AVX-512" : "AVX2";
+}
 
 }  // namespace
 
@@ -71,7 +73,8 @@ bool grassLanesRun(int lanes, std::string* why) {
     const std::string isa = instructionSetOf(lanes);
     if (!isa.empty() && levelOf(isa) > playedLevel()) {
         if (why)
-            *why = std::to_string(lanes) + " lanes are not run: TURF_LANES_CPU=" + std::getenv("TURF_LANES_CPU") +
+            *why = std::to_string(lanes) +
+                   " lanes are not run: TURF_LANES_CPU=" + std::getenv("TURF_LANES_CPU") +
                    " plays a CPU without " + extensionOf(lanes);
         return false;
     }

@@ -119,7 +119,8 @@ template <class V, class Fn>
 inline V componentwise(Fn&& f) {
     return [&]<std::size_t... I>(std::index_sequence<I...>) {
         return V{f(std::integral_constant<std::size_t, I>{})...};
-    }(std::make_index_sequence<V::kComponents>{});
+    }
+    (std::make_index_sequence<V::kComponents>{});
 }
 
 // Component-wise arithmetic, as GLM's: vector with vector, vector with
@@ -127,32 +128,32 @@ inline V componentwise(Fn&& f) {
 // its own namespace for each of its vector types, so that they are plain
 // functions there (a uniform glm::vec3 or a column of a glm::mat4 converts
 // to the operand type, as in GLSL).
-#define TURF_VECTOR_OP(V, F, OP)                                                                               \
-    inline V operator OP(const V& a, const V& b) {                                                             \
-        return glsl_vectors::componentwise<V>(                                                                 \
-            [&](auto i) { return glsl_vectors::component<i>(a) OP glsl_vectors::component<i>(b); });          \
-    }                                                                                                          \
-    inline V operator OP(const V& a, F b) {                                                                    \
-        return glsl_vectors::componentwise<V>([&](auto i) { return glsl_vectors::component<i>(a) OP b; });     \
-    }                                                                                                          \
-    inline V operator OP(F a, const V& b) {                                                                    \
-        return glsl_vectors::componentwise<V>([&](auto i) { return a OP glsl_vectors::component<i>(b); });     \
+#define TURF_VECTOR_OP(V, F, OP)                                                                           \
+    inline V operator OP(const V& a, const V& b) {                                                         \
+        return glsl_vectors::componentwise<V>(                                                             \
+            [&](auto i) { return glsl_vectors::component<i>(a) OP glsl_vectors::component<i>(b); });       \
+    }                                                                                                      \
+    inline V operator OP(const V& a, F b) {                                                                \
+        return glsl_vectors::componentwise<V>([&](auto i) { return glsl_vectors::component<i>(a) OP b; }); \
+    }                                                                                                      \
+    inline V operator OP(F a, const V& b) {                                                                \
+        return glsl_vectors::componentwise<V>([&](auto i) { return a OP glsl_vectors::component<i>(b); }); \
     }
-#define TURF_VECTOR_OPERATORS(V, F)                                                                            \
-    TURF_VECTOR_OP(V, F, +)                                                                                    \
-    TURF_VECTOR_OP(V, F, -)                                                                                    \
-    TURF_VECTOR_OP(V, F, *)                                                                                    \
-    TURF_VECTOR_OP(V, F, /)                                                                                    \
-    inline V operator-(const V& a) {                                                                           \
-        return glsl_vectors::componentwise<V>([&](auto i) { return -glsl_vectors::component<i>(a); });         \
-    }                                                                                                          \
-    inline V max(const V& a, const V& b) {                                                                     \
-        return glsl_vectors::componentwise<V>(                                                                 \
-            [&](auto i) { return max(glsl_vectors::component<i>(a), glsl_vectors::component<i>(b)); });       \
-    }                                                                                                          \
-    inline V min(const V& a, const V& b) {                                                                     \
-        return glsl_vectors::componentwise<V>(                                                                 \
-            [&](auto i) { return min(glsl_vectors::component<i>(a), glsl_vectors::component<i>(b)); });       \
+#define TURF_VECTOR_OPERATORS(V, F)                                                                     \
+    TURF_VECTOR_OP(V, F, +)                                                                             \
+    TURF_VECTOR_OP(V, F, -)                                                                             \
+    TURF_VECTOR_OP(V, F, *)                                                                             \
+    TURF_VECTOR_OP(V, F, /)                                                                             \
+    inline V operator-(const V& a) {                                                                    \
+        return glsl_vectors::componentwise<V>([&](auto i) { return -glsl_vectors::component<i>(a); });  \
+    }                                                                                                   \
+    inline V max(const V& a, const V& b) {                                                              \
+        return glsl_vectors::componentwise<V>(                                                          \
+            [&](auto i) { return max(glsl_vectors::component<i>(a), glsl_vectors::component<i>(b)); }); \
+    }                                                                                                   \
+    inline V min(const V& a, const V& b) {                                                              \
+        return glsl_vectors::componentwise<V>(                                                          \
+            [&](auto i) { return min(glsl_vectors::component<i>(a), glsl_vectors::component<i>(b)); }); \
     }
 
 // clamp = min(max(x, lo), hi), GLM's order.

@@ -174,7 +174,9 @@ template <class Bits>
     static_assert(sizeof(Bits) == 32);
     const float* q = static_cast<const float*>(texels);
     auto at = [&](int l) { return _mm_loadu_ps(q + std::size_t(index[l]) * 4); };
-    auto two = [&](int first) { return _mm256_insertf128_ps(_mm256_castps128_ps256(at(first)), at(first + 4), 1); };
+    auto two = [&](int first) {
+        return _mm256_insertf128_ps(_mm256_castps128_ps256(at(first)), at(first + 4), 1);
+    };
     const __m256 a = two(0), b = two(1), c = two(2), d = two(3);
     const __m256 ab0 = _mm256_unpacklo_ps(a, b), ab1 = _mm256_unpackhi_ps(a, b);
     const __m256 cd0 = _mm256_unpacklo_ps(c, d), cd1 = _mm256_unpackhi_ps(c, d);
