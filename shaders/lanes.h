@@ -294,28 +294,29 @@ inline Float abs(Float x) {
     return select(x >= 0.0f, x, -x);
 }
 
+// One packed instruction over every lane: the lanes' bits moved into the
+// register type Reg (as wide as the lanes), op, and back.
+template <class Reg, class Op>
+[[gnu::always_inline]] inline Float packedLanes(Float x, Op op) {
+    static_assert(sizeof(Reg) == sizeof(x.v));
+    Reg q;
+    std::memcpy(&q, &x.v, sizeof q);
+    q = op(q);
+    Float r;
+    std::memcpy(&r.v, &q, sizeof q);
+    return r;
+}
+
 // sqrt is correctly rounded in IEEE arithmetic, the packed instruction as
 // the scalar one.
 inline Float sqrt(Float x) {
-    Float r;
 #if defined(TURF_LANES_HAVE_AVX512)
-    if constexpr (kLanes == 16) {
-        __m512 q;
-        std::memcpy(&q, &x.v, sizeof q);
-        q = _mm512_sqrt_ps(q);
-        std::memcpy(&r.v, &q, sizeof q);
-        return r;
-    }
+    if constexpr (kLanes == 16) return packedLanes<__m512>(x, [](__m512 q) { return _mm512_sqrt_ps(q); });
 #endif
 #if defined(TURF_LANES_HAVE_AVX2)
-    if constexpr (kLanes == 8) {
-        __m256 q;
-        std::memcpy(&q, &x.v, sizeof q);
-        q = _mm256_sqrt_ps(q);
-        std::memcpy(&r.v, &q, sizeof q);
-        return r;
-    }
+    if constexpr (kLanes == 8) return packedLanes<__m256>(x, [](__m256 q) { return _mm256_sqrt_ps(q); });
 #endif
+    Float r;
 #if defined(__SSE__)
     if constexpr (kLanes % 4 == 0) {
         for (int l = 0; l < kLanes; l += 4) {
@@ -335,25 +336,16 @@ inline Float sqrt(Float x) {
 // scalar function's.
 template <int Mode>
 inline Float roundedLanes(Float x, float (*scalar)(float)) {
-    Float r;
 #if defined(TURF_LANES_HAVE_AVX512)
-    if constexpr (kLanes == 16) {
-        __m512 q;
-        std::memcpy(&q, &x.v, sizeof q);
-        q = _mm512_roundscale_ps(q, Mode | _MM_FROUND_NO_EXC);
-        std::memcpy(&r.v, &q, sizeof q);
-        return r;
-    }
+    if constexpr (kLanes == 16)
+        return packedLanes<__m512>(
+            x, [](__m512 q) { return _mm512_roundscale_ps(q, Mode | _MM_FROUND_NO_EXC); });
 #endif
 #if defined(TURF_LANES_HAVE_AVX2)
-    if constexpr (kLanes == 8) {
-        __m256 q;
-        std::memcpy(&q, &x.v, sizeof q);
-        q = _mm256_round_ps(q, Mode | _MM_FROUND_NO_EXC);
-        std::memcpy(&r.v, &q, sizeof q);
-        return r;
-    }
+    if constexpr (kLanes == 8)
+        return packedLanes<__m256>(x, [](__m256 q) { return _mm256_round_ps(q, Mode | _MM_FROUND_NO_EXC); });
 #endif
+    Float r;
     for (int l = 0; l < kLanes; ++l) r.v[l] = scalar(x.v[l]);
     return r;
 }
