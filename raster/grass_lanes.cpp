@@ -71,7 +71,9 @@ bool grassLanesRun(int lanes, std::string* why) {
         return false;
     }
     const std::string isa = instructionSetOf(lanes);
-    if (!isa.empty() && levelOf(isa) > playedLevel()) {
+    // The width's own extension, whatever it was compiled for (a clang build
+    // compiles every width for the baseline): what such a CPU gets.
+    if (levelOf(lanes == 16 ? "x86-64-v4" : lanes == 8 ? "x86-64-v3" : "") > playedLevel()) {
         if (why)
             *why = std::to_string(lanes) +
                    " lanes are not run: TURF_LANES_CPU=" + std::getenv("TURF_LANES_CPU") +
