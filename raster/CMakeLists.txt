@@ -18,7 +18,7 @@ foreach(lanes 4 8 16)
   target_sources(turf_raster PRIVATE $<TARGET_OBJECTS:turf_wide_grass${lanes}>)
 endforeach()
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
-  # grass_lanes.cpp learns what the 16 lanes need from here, not from them.
+  # grass_lanes.cpp learns what the 8 and 16 lanes need from here, not from them.
   target_compile_definitions(turf_raster PRIVATE TURF_WIDTH8_ISA="x86-64-v3" TURF_WIDTH16_ISA="x86-64-v4")
   target_compile_options(turf_wide_grass8 PRIVATE -march=x86-64-v3)
   # GCC 12 warns inside its own avx512fintrin.h (_mm512_undefined_*, GCC bug
