@@ -119,8 +119,8 @@ struct BenchRun {
 //    threads one fragment at a time (RenderOptions::lanes = 1, against the
 //    lanes auto picks for the other two), with 2 threads at every other
 //    width the CPU runs, then on llvmpipe (LP_NUM_THREADS=2), so that the
-//    machine's drift falls on all of them alike. Each ratio is the median of the rounds' own ratios,
-//    with its interquartile range.
+//    machine's drift falls on all of them alike. Each ratio is the median
+//    of the rounds' own ratios, with its interquartile range.
 void BenchRun::benchOracleAndLlvmpipe() const {
     std::vector<std::pair<int, int>> sizes = {{640, 480}};
     if (!quick) sizes.push_back({1920, 1080});

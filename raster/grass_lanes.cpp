@@ -11,12 +11,10 @@ namespace turf::raster {
 
 namespace {
 
-// The instruction-set levels the widths are compiled for, lowest first; ""
-// is the build's own.
-int levelOf(const std::string& isa) {
-    if (isa == "x86-64-v3") return 3;
-    if (isa == "x86-64-v4") return 4;
-    return 1;
+// The x86-64 level a width's extension belongs to: 3 for AVX2 (8 lanes),
+// 4 for AVX-512 (16 lanes), 1 for the baseline (4 lanes).
+int levelOf(int lanes) {
+    return lanes == 16 ? 4 : lanes == 8 ? 3 : 1;
 }
 
 // TURF_LANES_CPU=x86-64 | x86-64-v3 answers as a CPU of that level would
@@ -73,7 +71,7 @@ bool grassLanesRun(int lanes, std::string* why) {
     const std::string isa = instructionSetOf(lanes);
     // The width's own extension, whatever it was compiled for (a clang build
     // compiles every width for the baseline): what such a CPU gets.
-    if (levelOf(lanes == 16 ? "x86-64-v4" : lanes == 8 ? "x86-64-v3" : "") > playedLevel()) {
+    if (levelOf(lanes) > playedLevel()) {
         if (why)
             *why = std::to_string(lanes) +
                    " lanes are not run: TURF_LANES_CPU=" + std::getenv("TURF_LANES_CPU") +
