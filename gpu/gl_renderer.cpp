@@ -211,7 +211,7 @@ struct GlRenderer::Impl {
         const Frame& f = *frame;
         glBindFramebuffer(GL_FRAMEBUFFER, into.fbo);
         glViewport(0, 0, W, H);
-        glClearColor(f.background.x, f.background.y, f.background.z, 1.0f);
+        glClearColor(f.background.x, f.background.y, f.background.z, 0.0f);  // the oracle's: alpha 0
         glClearDepth(1.0);
         glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
         const GLenum all[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2,

@@ -259,11 +259,7 @@ Pixels truthAt(const FloatImage& t, const GrassPixels& g) {
 }
 
 std::vector<float> renderCoverage(const raster::RenderOutput& r) {
-    const int W = r.fb.width, H = r.fb.height;
-    std::vector<float> c(std::size_t(W) * H);
-    for (int y = 0; y < H; ++y)
-        for (int x = 0; x < W; ++x) c[std::size_t(y) * W + x] = r.fb.depth[r.fb.index(x, H - 1 - y)] < 1.0f;
-    return c;
+    return coverageOf(raster::toImageWithCoverage(r.fb), "the render");
 }
 
 // The azimuth of a local view direction from the nearest tile axis, degrees.
@@ -440,7 +436,7 @@ SceneBudget BudgetRun::budgetScene(const std::string& name) const {
         compareCoverage(renderCoverage(renderA), truthCoverage, renderA.fb.width, renderA.fb.height, 8);
     b.iou = ca.iou;
     {
-        const FloatImage frame = raster::toImage(renderA.fb);
+        const FloatImage frame = raster::toImageWithCoverage(renderA.fb);
         b.edges = compareEdgeBand(frame, coverageOf(frame, name + " render"), truth1, truthCoverage);
         const ImageError e = compareImages(frame, truth1);
         b.frameRmse = e.rmse;

@@ -458,7 +458,7 @@ void Walk::explainDepth(const Rendered& r) const {
     save(dir, "depth_offset.png", offs);
     page.section(
         "The depth step: silhouettes and the depth offset", "§3.3",
-        "shaders/grass.glsl layerExit, layerEnd, reachDepth, depthCoverage, offsetDepth",
+        "shaders/grass.glsl layerExit, layerEnd, reachDepth, reachFootprint, depthCoverage, offsetDepth",
         "A view ray may leave the blade layer: through the curved layer's top (grass.glsl layerExit: "
         "only past a convex crest, seen grazing) or through the field's end (layerEnd: the terrain's "
         "edge ends the layer). Before it leaves it gets only so deep below the top (reachDepth), and a "
@@ -469,7 +469,9 @@ void Walk::explainDepth(const Rendered& r) const {
         "where its blades end, below the proxy's top. Flat ground inside the field never discards. With "
         "fractional coverage (effects.coverage) such a fragment is not discarded but drawn in a second "
         "pass at the share of its samples reached, over what lies behind (grass_additions.glsl "
-        "coverageOver). "
+        "coverageOver); that share is the mean over four sub-rays across the pixel, each reaching as "
+        "much deeper or less deep as it lies sideways of the centre (grass.glsl reachFootprint), since "
+        "at a crest's outline one pixel spans rays from above the top to the soil. "
         "Everywhere else the fragment's "
         "depth moves back along the view ray by the depth-map distance (brighter: moved further).",
         img("silhouettes.png", "orange: discarded by the silhouette test", 480) +

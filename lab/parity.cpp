@@ -401,7 +401,7 @@ void addPipeline(ParityReport& r, const Frame& frame, const raster::RenderOutput
         double err = 0;
         std::uint32_t ulp = 0;
         bool colorBits = false;
-        for (int k = 0; k < 3; ++k) {
+        for (int k = 0; k < 4; ++k) {  // R, G, B and the coverage, alpha (toImageWithCoverage)
             err = std::max(err, double(std::abs(a[k] - b[k])));
             ulp = std::max(ulp, ulpDistance(a[k], b[k]));
             colorBits = colorBits || bitsDiffer(a[k], b[k]);

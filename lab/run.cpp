@@ -25,7 +25,7 @@ namespace {
 // `-o` is PNG or EXR by its extension; `--exr` (kept for scripts) is always
 // EXR. Both are checked before any work, so a bad path costs nothing.
 void writeOutputs(const raster::Framebuffer& fb, const std::string& out, const std::string& exr) {
-    FloatImage img = raster::toImage(fb);
+    FloatImage img = raster::toImageWithCoverage(fb);
     if (!out.empty()) writeImage(out, img, "-o");
     if (!exr.empty()) writeExr(exr, img);
 }

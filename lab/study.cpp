@@ -566,7 +566,7 @@ void measureRows(const std::vector<Row>& plan, const Scene& s, const std::string
             raster::renderCpu(prepareFrame(rowScene(s, full, b), b.uncompressed ? *b.uncompressed : b.asset))
                 .fb);
         r.vsTruth = compareImages(img, truth);
-        r.edges = compareEdgeBand(img, coverageOf(raster::toImage(out.fb), "the render"), truth,
+        r.edges = compareEdgeBand(img, coverageOf(raster::toImageWithCoverage(out.fb), "the render"), truth,
                                   coverageOf(truth, "the truth"));
         r.vsUncompressed = compareImages(img, uncompressed);
         r.memoryMiB = memoryMiB(b.asset, r.usedY, r.usedC, on(r.knobs.pyramid));

@@ -35,4 +35,11 @@ struct Framebuffer {
 // RGB plus depth as a top-row-first image: channels R, G, B, Z.
 FloatImage toImage(const Framebuffer& fb);
 
+// The same with the coverage, the framebuffer's alpha: channels R, G, B, A,
+// Z. A is the share of the pixel the scene covers (0 where only the
+// background shows, 1 under opaque geometry, fractional coverage's share
+// at a partial edge; the samples' mean when supersampled), the channel a
+// truth's A is compared with (`turf compare`, docs/design.md §6).
+FloatImage toImageWithCoverage(const Framebuffer& fb);
+
 }  // namespace turf::raster

@@ -233,7 +233,8 @@ GrassGroupCounts partialPass(const Frame& fr, const RenderOptions& opt, const Pa
 // sample's, or the frame's own) into `out.fb`.
 void renderPass(const Frame& fr, const RenderOptions& opt, const PassUniforms& u, RenderOutput& out) {
     const Camera& cam = fr.scene.camera;
-    out.fb = Framebuffer(cam.width, cam.height, glm::vec4(fr.background, 1.0f));
+    // Alpha 0: the background covers nothing (toImageWithCoverage's A).
+    out.fb = Framebuffer(cam.width, cam.height, glm::vec4(fr.background, 0.0f));
     if (opt.captureGrass) {
         out.fb.captureStride = sh::kCaptureFloats;
         out.fb.capture.assign(std::size_t(cam.width) * cam.height * out.fb.captureStride, 0.0f);

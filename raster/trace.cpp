@@ -164,6 +164,30 @@ void printFootprint(Out& o, const sh::PyramidLod& lod, const sh::TexelFootprint&
         o("    texel (%3d, %3d)  weight %.7f\n", f.texel[k].x, f.texel[k].y, double(f.w[k]));
 }
 
+// Fractional coverage's footprint (grass.glsl ReachFootprint): the pixel's
+// width at the fragment and how deep each of its four sub-rays gets.
+void printFootprint(Out& o, const sh::GrassDepth& z, const sh::GrassInputs& in, const sh::GrassParams& p) {
+    const float curved = p.silhouettes ? sh::layerExit(in.viewLocal, in.curvature, p.layerHeight) : -1.0f;
+    const sh::ReachFootprint px = sh::reachFootprint(in.worldPos, curved, z.exitDistance, p);
+    const double width = double(px.widthTiles) * double(p.tileSize);
+    if (z.reachDepth < 0) {
+        o("    the pixel's footprint: %.4g m wide here; its rays never leave the layer\n", width);
+        return;
+    }
+    o("    the pixel's footprint (grass.glsl reachFootprint): %.4g m wide here, so its four sub-rays get",
+      width);
+    const char* sep = "";
+    for (double u : {-0.375, -0.125, 0.125, 0.375}) {
+        const double reach = double(z.reachDepth) + u * width;
+        o("%s %.4g m (%s)", sep, reach,
+          reach <= 0                       ? "above the top"
+          : reach >= double(p.layerHeight) ? "the soil"
+                                           : "partial");
+        sep = ",";
+    }
+    o(" below the top; the coverage is their mean (depthCoverage)\n");
+}
+
 void printDepth(Out& o, const sh::GrassDepth& z, const sh::GrassInputs& in, const sh::GrassParams& p) {
     o("\nStep depth: silhouette and depth (§3.3; grass.glsl grassDepth)\n");
     const float curved = p.silhouettes ? sh::layerExit(in.viewLocal, in.curvature, p.layerHeight) : -1.0f;
@@ -383,10 +407,10 @@ std::string tracePixel(const Frame& fr, int x, int yTop) {
         sh::GrassParams second = p;
         second.coveragePass = 2;
         const sh::GrassDepth z2 = steps.depth(d, f, in, second);
+        printFootprint(o, z2, in, second);
         if (z2.keep)
-            o("    fractional coverage: the ray reaches a share %.6f of its samples' coverage: pass 2 draws "
-              "it "
-              "at that alpha over what pass 1 drew behind (grass_additions.glsl coverageOver)\n",
+            o("    fractional coverage: the pixel's rays reach a share %.6f of its samples' coverage: pass 2 "
+              "draws it at that alpha over what pass 1 drew behind (grass_additions.glsl coverageOver)\n",
               double(z2.alpha));
         else
             o("    fractional coverage: %s\n",

@@ -194,7 +194,9 @@ float powerOfMiss(float base, float m) {
 // A ray from the apron (entryTiles > 0, the depth at which it enters the
 // field through a side wall, layerEntry) meets only the samples whose blade
 // lies deeper than that, and the share grows with its path inside. The
-// distance is the weighted mean of the reached samples alone.
+// distance is the weighted mean of the reached samples alone. With
+// fractional coverage the coverage is the mean over the pixel's four
+// sub-rays (ReachFootprint below), each with its own reach.
 struct DepthCoverage {
     float coverage;     // the share of the weight the view's ray meets blades in
     float reached;      // the weight of the reached samples
@@ -202,41 +204,122 @@ struct DepthCoverage {
     float open;         // the weight of the samples that hold a distance
 };
 
+// One view's share of its samples met (the skimming ray's 1 - (1 - q)^m
+// above) for a ray that gets `range` deeper than where it enters, `along`
+// its horizontal path inside: `reached` of the `inside` weight reached.
+float metShare(float reached, float inside, float range, float along, float tanSampled) {
+    // No path inside (past a crest, heading out): m = 0, nothing met.
+    float m = pick(along > 0.0f, min(along / max(range * tanSampled, along / 64.0f), 64.0f), 0.0f);
+    float q = reached / pick(inside > 0.0f, inside, 1.0f);
+    return 1.0f - powerOfMiss(1.0f - q, m);
+}
+
+// The ray's reach over the pixel (docs/design.md §1.4, the pixel's footprint).
+// A ray moved sideways by x metres across the pixel gets x deeper or less
+// deep: under the curved top the reach is the top's radius less the ray's
+// distance from the centre of curvature, and at an end wall the depth where
+// it meets the wall moves with the ray. So the pixel's rays reach
+// reach + u w, w the pixel's width in metres at the fragment, u uniform in
+// [-1/2, 1/2]; four of them, at u = -3/8, -1/8, 1/8, 3/8, carry the partial
+// coverage of an outline pixel, where the reach goes from nothing to the
+// soil across one pixel (a crest's or a field end's first row). A sub-ray
+// reaching no deeper than it enters meets nothing; one as deep as the soil
+// meets its samples for sure. Its horizontal path grows with its reach
+// like the chord under a curved top (as its square root) and in proportion
+// at a wall. widthTiles 0: the pixel's centre ray alone.
+struct ReachFootprint {
+    float widthTiles;  // the pixel's width at the fragment, tile units; 0: its centre ray alone
+    bool curved;       // the curved top ends the ray, not an end wall
+};
+
+// The pixel's footprint at a fragment: its width there (the distance times
+// the angle one sample spans) with fractional coverage, 0 (the centre ray
+// alone) with the paper's discard; and whether the curved top ends the ray
+// (reachDepth's choice between it and an end wall).
+ReachFootprint reachFootprint(vec3 worldPos, float curvedExit, float exitDistance, GrassParams p) {
+    ReachFootprint px;
+    vec3 toFragment = worldPos - p.eye;
+    float width = sqrt(dot3(toFragment, toFragment)) * p.pixelAngle / p.tileSize;
+    px.widthTiles = pick(p.coveragePass != 0, width, 0.0f);
+    px.curved = curvedExit > 0.0f && !(exitDistance < 0.5f * curvedExit);
+    return px;
+}
+
+// One sub-ray's share met: nothing where it reaches no deeper than it
+// enters, its samples for sure where it reaches the soil, else metShare
+// with its horizontal path scaled to its reach (ReachFootprint).
+float subRayShare(float reach, float reached, float inside, float entryTiles, float centreRange, float along,
+                  bool curved, float tanSampled, float layerTiles) {
+    float range = reach - entryTiles;
+    float ratio = range / pick(centreRange > 0.0f, centreRange, 1.0f);
+    float alongHere = along * pick(curved, sqrt(max(ratio, 0.0f)), ratio);
+    float share = metShare(reached, inside, range, alongHere, tanSampled);
+    return pick(reach >= layerTiles, 1.0f, pick(range > 0.0f, share, 0.0f));
+}
+
 DepthCoverage depthCoverage(TexelFootprint f, DirectionWeights vw, sampler3D depthMaps, sampler2D viewPoints,
-                            float entryTiles, float reachTiles, float along, float layerTiles) {
+                            float entryTiles, float reachTiles, float along, float layerTiles,
+                            ReachFootprint px) {
     DepthCoverage c;
     c.coverage = 0.0f;
     c.reached = 0.0f;
     c.distanceSum = 0.0f;
     c.open = 0.0f;
     bool everything = reachTiles < 0.0f || reachTiles >= layerTiles;
+    // The pixel's four sub-rays (ReachFootprint), where its centre ray
+    // reaches past where it enters and some sub-ray does not reach the soil.
+    float range = reachTiles - entryTiles;
+    bool spread = !(reachTiles < 0.0f) && range > 0.0f && px.widthTiles > 0.0f &&
+                  reachTiles - 0.375f * px.widthTiles < layerTiles;
+    float reach0 = reachTiles - 0.375f * px.widthTiles;
+    float reach1 = reachTiles - 0.125f * px.widthTiles;
+    float reach2 = reachTiles + 0.125f * px.widthTiles;
+    float reach3 = reachTiles + 0.375f * px.widthTiles;
+    bool anySpread = anyLane(spread);
     for (uniformInt b = 0; b < 3; ++b) {
         vec3 sampled = directionOfPoint(pointAt(viewPoints, vw.ids[b]));
         float openB = 0.0f;
         float insideB = 0.0f;
         float reachedB = 0.0f;
+        vec4 reachedSub = vec4(0.0f, 0.0f, 0.0f, 0.0f);
         for (uniformInt t = 0; anyLane(t < f.count); ++t) {
             float w = vw.w[b] * f.w[t];
             vec4 s = texelFetch(depthMaps, ivec3(f.texel[t].x, f.texel[t].y, vw.ids[b]), 0);
             float d = s.x;  // a level-0 texel: the distance and 1 (the same bits as w and w d)
             bool holds = t < f.count && d >= 0.0f;
-            bool inside = holds && !(d * sampled.z < entryTiles);  // its blade lies inside the field
-            bool reached = inside && (everything || d * sampled.z < reachTiles);
+            float depth = d * sampled.z;
+            bool inside = holds && !(depth < entryTiles);  // its blade lies inside the field
+            bool reached = inside && (everything || depth < reachTiles);
             c.reached = pick(reached, c.reached + w * s.y, c.reached);
             c.distanceSum = pick(reached, c.distanceSum + w * (s.y * d), c.distanceSum);
             c.open = pick(holds, c.open + w * s.y, c.open);
             openB = pick(holds, openB + f.w[t] * s.y, openB);
             insideB = pick(inside, insideB + f.w[t] * s.y, insideB);
             reachedB = pick(reached, reachedB + f.w[t] * s.y, reachedB);
+            if (anySpread) {
+                float ws = f.w[t] * s.y;
+                reachedSub = vec4(pick(inside && depth < reach0, reachedSub.x + ws, reachedSub.x),
+                                  pick(inside && depth < reach1, reachedSub.y + ws, reachedSub.y),
+                                  pick(inside && depth < reach2, reachedSub.z + ws, reachedSub.z),
+                                  pick(inside && depth < reach3, reachedSub.w + ws, reachedSub.w));
+            }
         }
         float tanSampled = sqrt(sampled.x * sampled.x + sampled.y * sampled.y) / max(sampled.z, 0.01f);
-        float depthRange = reachTiles - entryTiles;
-        // No path inside (past a crest, heading out): m = 0, nothing met.
-        float m = pick(along > 0.0f, min(along / max(depthRange * tanSampled, along / 64.0f), 64.0f), 0.0f);
-        float q = reachedB / pick(insideB > 0.0f, insideB, 1.0f);
-        c.coverage = c.coverage + vw.w[b] * (openB * (1.0f - powerOfMiss(1.0f - q, m)));
+        float share = metShare(reachedB, insideB, range, along, tanSampled);
+        if (anySpread) {
+            float sum = subRayShare(reach0, reachedSub.x, insideB, entryTiles, range, along, px.curved, tanSampled,
+                                    layerTiles);
+            sum = sum + subRayShare(reach1, reachedSub.y, insideB, entryTiles, range, along, px.curved, tanSampled,
+                                    layerTiles);
+            sum = sum + subRayShare(reach2, reachedSub.z, insideB, entryTiles, range, along, px.curved, tanSampled,
+                                    layerTiles);
+            sum = sum + subRayShare(reach3, reachedSub.w, insideB, entryTiles, range, along, px.curved, tanSampled,
+                                    layerTiles);
+            share = pick(spread, 0.25f * sum, share);
+        }
+        c.coverage = c.coverage + vw.w[b] * (openB * share);
     }
-    c.coverage = pick(everything, c.open, c.coverage);
+    c.coverage = pick(everything && !spread, c.open, c.coverage);
     return c;
 }
 
@@ -307,8 +390,9 @@ GrassDepth grassDepth(GrassDirections d, TexelFootprint f, GrassInputs inputs, G
     float along = sqrt(v.x * v.x + v.y * v.y) * (z.exitDistance - pick(enters, z.entryDistance, 0.0f)) / p.tileSize;
     float reachTiles = pick(z.reachDepth < 0.0f, -1.0f, z.reachDepth / p.tileSize);
     reachTiles = pick(enters, reachTiles, 0.0f);  // it never enters: nothing is reached
+    ReachFootprint px = reachFootprint(inputs.worldPos, curvedExit, z.exitDistance, p);
     DepthCoverage c = depthCoverage(f, d.view, depthMaps, viewPoints, entryTiles, reachTiles, along,
-                                    p.layerHeight / p.tileSize);
+                                    p.layerHeight / p.tileSize, px);
     vec2 cd = vec2(c.reached, c.distanceSum);
     z.coverage = c.coverage;
     z.reached = c.reached;

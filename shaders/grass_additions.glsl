@@ -410,9 +410,11 @@ float nonNegative(float x) { return pick(x > 0.0f, x, 0.0f); }
 // Fractional coverage's composite (docs/design.md §1.4): pass 2's partial
 // fragment, alpha its reached share, over pass 1's picture behind it, in
 // this order on both back ends; where pass 2 drew nothing (alpha 0), pass
-// 1's pixel unchanged.
+// 1's pixel unchanged. The alpha is the pixel's coverage: behind is opaque
+// geometry (alpha 1) or the background (alpha 0, which covers nothing).
 vec4 coverageOver(vec4 partial, vec4 behind) {
     vec3 over = vec3(partial.x, partial.y, partial.z) * partial.w +
                 vec3(behind.x, behind.y, behind.z) * (1.0f - partial.w);
-    return pick(partial.w > 0.0f, vec4(over.x, over.y, over.z, 1.0f), behind);
+    float alpha = pick(behind.w > 0.0f, 1.0f, partial.w);
+    return pick(partial.w > 0.0f, vec4(over.x, over.y, over.z, alpha), behind);
 }
