@@ -1,5 +1,5 @@
 // `turf compare`: how far one EXR is from another — RMSE, PSNR and SSIM of
-// the colour, and where both have a coverage (a truth's A, a render's Z) how
+// the colour, and where both have a coverage (an A channel, else Z < 1) how
 // well their silhouettes agree (docs/design.md §6).
 #include <cstdio>
 #include <string>

@@ -28,7 +28,8 @@ double ssim(const std::vector<float>& x, const std::vector<float>& y, int w, int
 
 // Silhouettes (docs/design.md §6): how well two coverage masks agree. A
 // coverage is per pixel in [0, 1]: the truth's A channel (the fraction of
-// its paths that met geometry), a render's Z < 1 (something was drawn).
+// its paths that met geometry), a render's A (its framebuffer's alpha:
+// raster/framebuffer.h toImageWithCoverage), or an older render's Z < 1.
 // Only a band is scored: the pixels within `bandRadius` (Chebyshev) of a
 // mask edge (coverage >= 0.5 next to < 0.5) in either image, so that a
 // false hole far from the true edge counts too; bandRadius < 0 scores every

@@ -372,27 +372,60 @@ struct GrassDepth {
     float alpha;         // the share of the open coverage reached (pass 2); 1 otherwise
 };
 
-GrassDepth grassDepth(GrassDirections d, TexelFootprint f, GrassInputs inputs, GrassParams p,
-                      sampler3D depthMaps, sampler2D viewPoints) {
-    GrassDepth z;
+// The view ray's path through the layer, before any depth sample is read:
+// where it leaves (layerExit, layerEnd) and how deep it gets (reachDepth),
+// where it enters from the apron (layerEntry), its horizontal path inside,
+// and the pixel's footprint (reachFootprint). Tile units but the first three.
+struct LayerRay {
+    float exitDistance;   // GrassDepth's, metres
+    float reachDepth;     // GrassDepth's, metres
+    float entryDistance;  // GrassDepth's, metres
+    float entryTiles;     // how deep it enters (0 inside the field, or where it never enters)
+    float reachTiles;     // how deep it gets; -1: it never leaves; 0: it never enters
+    float along;          // its horizontal path inside
+    ReachFootprint px;
+};
+
+LayerRay layerRay(GrassInputs inputs, GrassParams p) {
+    LayerRay r;
     float curvedExit = p.silhouettes != 0 ? layerExit(inputs.viewLocal, inputs.curvature, p.layerHeight) : -1.0f;
-    z.exitDistance = p.silhouettes != 0 ? layerEnd(curvedExit, inputs.worldPos, p) : -1.0f;
-    z.reachDepth = reachDepth(curvedExit, z.exitDistance, inputs.viewLocal);
+    r.exitDistance = p.silhouettes != 0 ? layerEnd(curvedExit, inputs.worldPos, p) : -1.0f;
+    r.reachDepth = reachDepth(curvedExit, r.exitDistance, inputs.viewLocal);
     vec3 v = normalize3(inputs.viewLocal);
     // From the apron (outside the field) the ray enters through a side wall,
     // as deep as v.z t there: the samples met before lie outside the field.
-    z.entryDistance = layerEntry(inputs.worldPos, p);
-    float entryTiles = max(v.z, 0.0f) * pick(z.entryDistance < 3.0e38f, z.entryDistance, 0.0f) / p.tileSize;
+    r.entryDistance = layerEntry(inputs.worldPos, p);
+    float entryTiles = max(v.z, 0.0f) * pick(r.entryDistance < 3.0e38f, r.entryDistance, 0.0f) / p.tileSize;
     // It enters where it reaches the wall above the soil, before it leaves.
-    bool enters = z.entryDistance < 3.0e38f && !(z.exitDistance >= 0.0f && z.entryDistance >= z.exitDistance) &&
+    bool enters = r.entryDistance < 3.0e38f && !(r.exitDistance >= 0.0f && r.entryDistance >= r.exitDistance) &&
                   entryTiles < p.layerHeight / p.tileSize;
-    entryTiles = pick(enters, entryTiles, 0.0f);
-    float along = sqrt(v.x * v.x + v.y * v.y) * (z.exitDistance - pick(enters, z.entryDistance, 0.0f)) / p.tileSize;
-    float reachTiles = pick(z.reachDepth < 0.0f, -1.0f, z.reachDepth / p.tileSize);
-    reachTiles = pick(enters, reachTiles, 0.0f);  // it never enters: nothing is reached
-    ReachFootprint px = reachFootprint(inputs.worldPos, curvedExit, z.exitDistance, p);
-    DepthCoverage c = depthCoverage(f, d.view, depthMaps, viewPoints, entryTiles, reachTiles, along,
-                                    p.layerHeight / p.tileSize, px);
+    r.entryTiles = pick(enters, entryTiles, 0.0f);
+    r.along = sqrt(v.x * v.x + v.y * v.y) * (r.exitDistance - pick(enters, r.entryDistance, 0.0f)) / p.tileSize;
+    float reachTiles = pick(r.reachDepth < 0.0f, -1.0f, r.reachDepth / p.tileSize);
+    r.reachTiles = pick(enters, reachTiles, 0.0f);  // it never enters: nothing is reached
+    r.px = reachFootprint(inputs.worldPos, curvedExit, r.exitDistance, p);
+    return r;
+}
+
+// Whether fractional coverage's pass 2 may draw the fragment: false where
+// every ray of its pixel meets every sample (it never leaves the layer, or
+// reaches the soil over the whole footprint), whose coverage is the open
+// coverage to the bit (depthCoverage), which pass 1 draws. A test on the
+// ray alone, before any texel is read (grassSteps stops there).
+bool mayBePartial(LayerRay r, GrassParams p) {
+    bool whole = r.reachTiles < 0.0f || r.reachTiles - 0.375f * r.px.widthTiles >= p.layerHeight / p.tileSize;
+    return p.silhouettes != 0 && !whole;
+}
+
+GrassDepth grassDepth(GrassDirections d, TexelFootprint f, GrassInputs inputs, GrassParams p,
+                      sampler3D depthMaps, sampler2D viewPoints) {
+    GrassDepth z;
+    LayerRay r = layerRay(inputs, p);
+    z.exitDistance = r.exitDistance;
+    z.reachDepth = r.reachDepth;
+    z.entryDistance = r.entryDistance;
+    DepthCoverage c = depthCoverage(f, d.view, depthMaps, viewPoints, r.entryTiles, r.reachTiles, r.along,
+                                    p.layerHeight / p.tileSize, r.px);
     vec2 cd = vec2(c.reached, c.distanceSum);
     z.coverage = c.coverage;
     z.reached = c.reached;

@@ -80,11 +80,64 @@ struct GrassSteps {
 #define TURF_COUNT_STEP(step, name, value) +1
 const int GRASS_STEP_VALUES = 0 TURF_GRASS_STEP_VALUES(TURF_COUNT_STEP);
 
+// The steps of a fragment a fractional coverage pass does not draw: the
+// cell, directions and depth so far, the rest zero, and no fragment.
+GrassSteps undrawnSteps(TileCell cell, GrassDirections d, GrassDepth z) {
+    GrassSteps st;
+    st.cell = cell;
+    st.directions = d;
+    st.depth = z;
+    st.coefficients[0] = vec4(0.0f, 0.0f, 0.0f, 0.0f);
+    st.coefficients[1] = vec4(0.0f, 0.0f, 0.0f, 0.0f);
+    st.coefficients[2] = vec4(0.0f, 0.0f, 0.0f, 0.0f);
+    st.ycbcr = vec3(0.0f, 0.0f, 0.0f);
+    st.sun.horizon = 0.0f;
+    st.sun.visibility = 0.0f;
+    st.sun.selfShadow = 0.0f;
+    st.sun.direct = 0.0f;
+    st.sun.sky = vec3(0.0f, 0.0f, 0.0f);
+    st.fragment.color = vec4(0.0f, 0.0f, 0.0f, 0.0f);
+    st.fragment.depth = z.depth;
+    st.fragment.keep = false;
+    return st;
+}
+
+// Pass 2's test before any texel is read (grass.glsl mayBePartial): the
+// depth step of a fragment whose every ray meets every sample, which pass
+// 2 never draws. Its coverage and distances are left 0: not computed.
+GrassDepth wholeDepth(LayerRay r, GrassInputs inputs) {
+    GrassDepth z;
+    z.exitDistance = r.exitDistance;
+    z.reachDepth = r.reachDepth;
+    z.entryDistance = r.entryDistance;
+    z.coverage = 0.0f;
+    z.reached = 0.0f;
+    z.distanceSum = 0.0f;
+    z.keep = false;
+    z.depth = inputs.fragCoordZ;
+    z.point = inputs.worldPos;
+    z.alpha = 1.0f;
+    return z;
+}
+
 // The fragment stage: the eight steps (depth before colour; parallax
 // between them). `tex` holds the textures of TURF_GRASS_TEXTURES.
 GrassSteps grassSteps(GrassInputs cellInputs, GrassParams p, GrassTextures tex) {
     TileCell cell = tileCellOf(cellInputs.uv, p);
     GrassInputs inputs = inCellFrame(cellInputs, cell, p);
+    // Fractional coverage's pass 2 draws only fragments some ray of whose
+    // pixel leaves the layer before the soil: a group with none stops here,
+    // before its directions and texels (the same bits: pass 2 keeps none).
+    if (p.coveragePass == 2) {
+        LayerRay r = layerRay(inputs, p);
+        if (!anyLane(mayBePartial(r, p))) {
+            GrassDirections none;
+            none.view.ids = ivec3(0, 0, 0);
+            none.view.w = vec3(0.0f, 0.0f, 0.0f);
+            none.light = none.view;
+            return undrawnSteps(cell, none, wholeDepth(r, inputs));
+        }
+    }
     GrassDirections d =
         grassDirections(inputs, p, tex.viewTopology, tex.viewPoints, tex.lightTopology, tex.lightPoints);
     PyramidLod lod = pyramidLod(inputs.worldPos, inputs.viewLocal, p);
@@ -97,23 +150,7 @@ GrassSteps grassSteps(GrassInputs cellInputs, GrassParams p, GrassTextures tex) 
     // Fractional coverage's passes (grass.glsl grassDepth) each keep few of
     // the fragments the other draws: where none of them is kept here, the
     // colour is never seen (the paper's single pass keeps every step).
-    if (p.coveragePass != 0 && !anyLane(z.keep)) {
-        st.directions = d;
-        st.depth = z;
-        st.coefficients[0] = vec4(0.0f, 0.0f, 0.0f, 0.0f);
-        st.coefficients[1] = vec4(0.0f, 0.0f, 0.0f, 0.0f);
-        st.coefficients[2] = vec4(0.0f, 0.0f, 0.0f, 0.0f);
-        st.ycbcr = vec3(0.0f, 0.0f, 0.0f);
-        st.sun.horizon = 0.0f;
-        st.sun.visibility = 0.0f;
-        st.sun.selfShadow = 0.0f;
-        st.sun.direct = 0.0f;
-        st.sun.sky = vec3(0.0f, 0.0f, 0.0f);
-        st.fragment.color = vec4(0.0f, 0.0f, 0.0f, 0.0f);
-        st.fragment.depth = z.depth;
-        st.fragment.keep = false;
-        return st;
-    }
+    if (p.coveragePass != 0 && !anyLane(z.keep)) return undrawnSteps(cell, d, z);
     ViewFootprints vf = viewFootprints(d, f, lod, inputs, z, p, tex.viewPoints);
     vec3 ycbcr;
     vec4 zero = vec4(0.0f, 0.0f, 0.0f, 0.0f);
