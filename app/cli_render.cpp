@@ -36,8 +36,9 @@ void addRender(CLI::App& app, SetRun setRun) {
         ->add_option("--samples", samples,
                      "samples per pixel, 1, 4 or 16 (default: the scene's camera.samples)")
         ->check(CLI::IsMember({1, 4, 16}));
-    render->add_option("-o,--output", png, "the picture: out.png (8-bit sRGB) or out.exr (linear float + Z)");
-    render->add_option("--exr", exr, "also linear float RGB + depth (Z) EXR");
+    render->add_option("-o,--output", png,
+                       "the picture: out.png (8-bit sRGB) or out.exr (linear float + coverage A + Z)");
+    render->add_option("--exr", exr, "also linear float RGB + coverage (A) + depth (Z) EXR");
     render->add_option("--backend", backend, "cpu (the oracle) or gl")
         ->check(CLI::IsMember({"cpu", "gl"}))
         ->capture_default_str();
@@ -61,7 +62,7 @@ void addRender(CLI::App& app, SetRun setRun) {
 void addDemo(CLI::App& app, SetRun setRun) {
     auto* demo = app.add_subcommand("demo", "Render the built-in default scene");
     static std::string demoPng = "demo.png";
-    demo->add_option("-o,--output", demoPng, ".png (8-bit sRGB) or .exr (linear float + Z)")
+    demo->add_option("-o,--output", demoPng, ".png (8-bit sRGB) or .exr (linear float + coverage A + Z)")
         ->capture_default_str();
     demo->callback([=] { setRun([] { return renderSceneTo(defaultScene(), demoPng, ""); }); });
 }

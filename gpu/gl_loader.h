@@ -23,6 +23,7 @@
     X(PFNGLCLEARBUFFERFVPROC, glClearBufferfv)                     \
     X(PFNGLCLEARCOLORPROC, glClearColor)                           \
     X(PFNGLCLEARDEPTHPROC, glClearDepth)                           \
+    X(PFNGLCOLORMASKPROC, glColorMask)                             \
     X(PFNGLCOMPILESHADERPROC, glCompileShader)                     \
     X(PFNGLCREATEPROGRAMPROC, glCreateProgram)                     \
     X(PFNGLCREATESHADERPROC, glCreateShader)                       \

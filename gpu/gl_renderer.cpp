@@ -462,6 +462,12 @@ GlImage GlRenderer::render(bool readBack, int windowWidth, int windowHeight) {
         glEnable(GL_FRAMEBUFFER_SRGB);
         glBlitFramebuffer(0, 0, W, H, 0, 0, windowWidth, windowHeight, GL_COLOR_BUFFER_BIT, GL_LINEAR);
         glDisable(GL_FRAMEBUFFER_SRGB);
+        // The frame's alpha is its coverage (0 on the background): the
+        // window's is 1, so that no compositor shows the desktop through it.
+        glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_TRUE);
+        glClearColor(0.0f, 0.0f, 0.0f, 1.0f);
+        glClear(GL_COLOR_BUFFER_BIT);
+        glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
     }
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
     glBindVertexArray(0);

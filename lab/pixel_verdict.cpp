@@ -132,7 +132,8 @@ struct Judge {
         const shader::GrassInputs in = raster::capturedInputs(glFrame(), i);
         const shader::GrassFragment f = raster::shadeGrass(frame, glShadow, u, in);
         bool same = !bitsDiffer(f.depth, gl.depth[i]);
-        for (int c = 0; c < 3; ++c) same = same && !bitsDiffer(f.color[c], gl.color[i][c]);
+        for (int c = 0; c < 4; ++c)
+            same = same && !bitsDiffer(f.color[c], gl.color[i][c]);  // and the coverage
         if (same) {
             // The stage gives GL's bits on GL's inputs: the difference is in
             // the inputs. Each within its allowance, or the worst past it.
@@ -220,7 +221,7 @@ PixelVerdicts judgePixels(const Frame& frame, const raster::RenderOutput& oracle
         for (int x = 0; x < W; ++x) {
             const std::size_t i = std::size_t(y) * W + x;
             bool differs = bitsDiffer(oracle.fb.depth[i], gl.depth[i]);
-            for (int c = 0; c < 3; ++c)
+            for (int c = 0; c < 4; ++c)  // R, G, B and the coverage (alpha), as parity counts them
                 differs = differs || bitsDiffer(oracle.fb.color[i][c], gl.color[i][c]);
             if (!differs) continue;
             ++v.differing;

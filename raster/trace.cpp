@@ -164,28 +164,33 @@ void printFootprint(Out& o, const sh::PyramidLod& lod, const sh::TexelFootprint&
         o("    texel (%3d, %3d)  weight %.7f\n", f.texel[k].x, f.texel[k].y, double(f.w[k]));
 }
 
-// Fractional coverage's footprint (grass.glsl ReachFootprint): the pixel's
-// width at the fragment and how deep each of its four sub-rays gets.
+// Fractional coverage's footprint (grass.glsl ReachFootprint): the spread
+// of the pixel's rays' reach at the fragment and how deep each of its four
+// sub-rays gets, as depthCoverage judges them, and the pass's coverage.
 void printFootprint(Out& o, const sh::GrassDepth& z, const sh::GrassInputs& in, const sh::GrassParams& p) {
-    const float curved = p.silhouettes ? sh::layerExit(in.viewLocal, in.curvature, p.layerHeight) : -1.0f;
-    const sh::ReachFootprint px = sh::reachFootprint(in.worldPos, curved, z.exitDistance, p);
-    const double width = double(px.widthTiles) * double(p.tileSize);
-    if (z.reachDepth < 0) {
-        o("    the pixel's footprint: %.4g m wide here; its rays never leave the layer\n", width);
+    const sh::LayerRay r = sh::layerRay(in, p);
+    const double tile = double(p.tileSize), width = double(r.px.widthTiles) * tile;
+    if (r.reachTiles < 0 || !(r.reachTiles - r.entryTiles > 0) || !(r.px.widthTiles > 0)) {
+        o("    the pixel's footprint (grass.glsl reachFootprint): %.4g m here; %s, so the centre ray "
+          "alone decides\n",
+          width,
+          r.reachTiles < 0 ? "its rays never leave the layer"
+                           : "its centre ray gets no deeper than it enters");
         return;
     }
-    o("    the pixel's footprint (grass.glsl reachFootprint): %.4g m wide here, so its four sub-rays get",
-      width);
+    o("    the pixel's footprint (grass.glsl reachFootprint): its rays' reach spreads %.4g m here (%s), so "
+      "its four sub-rays get",
+      width, r.px.curved ? "under the curved top" : "at an end wall");
     const char* sep = "";
-    for (double u : {-0.375, -0.125, 0.125, 0.375}) {
-        const double reach = double(z.reachDepth) + u * width;
-        o("%s %.4g m (%s)", sep, reach,
-          reach <= 0                       ? "above the top"
-          : reach >= double(p.layerHeight) ? "the soil"
-                                           : "partial");
+    for (float u : {-0.375f, -0.125f, 0.125f, 0.375f}) {
+        const float reach = r.reachTiles + u * r.px.widthTiles;
+        o("%s %.4g m (%s)", sep, double(reach) * tile,
+          reach >= r.layerTiles         ? "the soil"
+          : reach - r.entryTiles > 0.0f ? "partial"
+                                        : "no deeper than it enters: nothing");
         sep = ",";
     }
-    o(" below the top; the coverage is their mean (depthCoverage)\n");
+    o(" below the top; the coverage is their mean, %.6f (depthCoverage)\n", double(z.coverage));
 }
 
 void printDepth(Out& o, const sh::GrassDepth& z, const sh::GrassInputs& in, const sh::GrassParams& p) {

@@ -190,7 +190,8 @@ float powerOfMiss(float base, float m) {
 // ray, m = along / (reach tan(theta_s)), up to 64 (docs/design.md §1.4:
 // the grazing views past the last sampled ring, a crest's top). A ray that
 // gets as deep as the soil (reach >= the layer's height) or never leaves
-// meets a blade or the soil for sure: its coverage is `open` to the bit.
+// meets a blade or the soil for sure: its coverage is `open` to the bit
+// (with fractional coverage, where every ray of the pixel does).
 // A ray from the apron (entryTiles > 0, the depth at which it enters the
 // field through a side wall, layerEntry) meets only the samples whose blade
 // lies deeper than that, and the share grows with its path inside. The
@@ -216,11 +217,12 @@ float metShare(float reached, float inside, float range, float along, float tanS
 
 // The ray's reach over the pixel (docs/design.md §1.4, the pixel's footprint).
 // A ray moved sideways by x metres across the pixel gets x deeper or less
-// deep: under the curved top the reach is the top's radius less the ray's
-// distance from the centre of curvature, and at an end wall the depth where
-// it meets the wall moves with the ray. So the pixel's rays reach
-// reach + u w, w the pixel's width in metres at the fragment, u uniform in
-// [-1/2, 1/2]; four of them, at u = -3/8, -1/8, 1/8, 3/8, carry the partial
+// deep under the curved top (the reach is the top's radius less the ray's
+// distance from the centre of curvature), and x / sin(theta) at an end wall
+// (the depth where it meets the wall moves with the ray's height there,
+// theta the view's angle from the normal). So the pixel's rays reach
+// reach + u w, w the pixel's width in metres at the fragment (over
+// sin(theta) at a wall), u uniform in [-1/2, 1/2]; four of them, at u = -3/8, -1/8, 1/8, 3/8, carry the partial
 // coverage of an outline pixel, where the reach goes from nothing to the
 // soil across one pixel (a crest's or a field end's first row). A sub-ray
 // reaching no deeper than it enters meets nothing; one as deep as the soil
@@ -232,16 +234,21 @@ struct ReachFootprint {
     bool curved;       // the curved top ends the ray, not an end wall
 };
 
-// The pixel's footprint at a fragment: its width there (the distance times
-// the angle one sample spans) with fractional coverage, 0 (the centre ray
-// alone) with the paper's discard; and whether the curved top ends the ray
-// (reachDepth's choice between it and an end wall).
-ReachFootprint reachFootprint(vec3 worldPos, float curvedExit, float exitDistance, GrassParams p) {
+// The pixel's footprint at a fragment: how far its rays' reach spreads, its
+// width there (the distance times the angle one sample spans; over
+// sin(theta), at least 0.1, where an end wall ends the ray) with fractional
+// coverage, 0 (the centre ray alone) with the paper's discard; and whether
+// the curved top ends the ray (reachDepth's choice between it and a wall).
+ReachFootprint reachFootprint(vec3 worldPos, vec3 viewLocal, float curvedExit, float exitDistance,
+                              GrassParams p) {
     ReachFootprint px;
     vec3 toFragment = worldPos - p.eye;
-    float width = sqrt(dot3(toFragment, toFragment)) * p.pixelAngle / p.tileSize;
-    px.widthTiles = pick(p.coveragePass != 0, width, 0.0f);
+    vec3 v = normalize3(viewLocal);
     px.curved = curvedExit > 0.0f && !(exitDistance < 0.5f * curvedExit);
+    float sinView = max(sqrt(v.x * v.x + v.y * v.y), 0.1f);
+    float width = sqrt(dot3(toFragment, toFragment)) * p.pixelAngle / p.tileSize;
+    width = pick(px.curved, width, width / sinView);
+    px.widthTiles = pick(p.coveragePass != 0, width, 0.0f);
     return px;
 }
 
@@ -269,9 +276,8 @@ DepthCoverage depthCoverage(TexelFootprint f, DirectionWeights vw, sampler3D dep
     // The pixel's four sub-rays (ReachFootprint), where its centre ray
     // reaches past where it enters and some sub-ray does not reach the soil.
     float range = reachTiles - entryTiles;
-    bool spread = !(reachTiles < 0.0f) && range > 0.0f && px.widthTiles > 0.0f &&
-                  reachTiles - 0.375f * px.widthTiles < layerTiles;
-    float reach0 = reachTiles - 0.375f * px.widthTiles;
+    float reach0 = reachTiles - 0.375f * px.widthTiles;  // the shallowest (LayerRay's shallowestTiles)
+    bool spread = !(reachTiles < 0.0f) && range > 0.0f && px.widthTiles > 0.0f && reach0 < layerTiles;
     float reach1 = reachTiles - 0.125f * px.widthTiles;
     float reach2 = reachTiles + 0.125f * px.widthTiles;
     float reach3 = reachTiles + 0.375f * px.widthTiles;
@@ -384,6 +390,8 @@ struct LayerRay {
     float reachTiles;     // how deep it gets; -1: it never leaves; 0: it never enters
     float along;          // its horizontal path inside
     ReachFootprint px;
+    float shallowestTiles;  // how deep its pixel's shallowest sub-ray gets (depthCoverage's reach0)
+    float layerTiles;       // the layer's height
 };
 
 LayerRay layerRay(GrassInputs inputs, GrassParams p) {
@@ -403,17 +411,21 @@ LayerRay layerRay(GrassInputs inputs, GrassParams p) {
     r.along = sqrt(v.x * v.x + v.y * v.y) * (r.exitDistance - pick(enters, r.entryDistance, 0.0f)) / p.tileSize;
     float reachTiles = pick(r.reachDepth < 0.0f, -1.0f, r.reachDepth / p.tileSize);
     r.reachTiles = pick(enters, reachTiles, 0.0f);  // it never enters: nothing is reached
-    r.px = reachFootprint(inputs.worldPos, curvedExit, r.exitDistance, p);
+    r.px = reachFootprint(inputs.worldPos, inputs.viewLocal, curvedExit, r.exitDistance, p);
+    r.shallowestTiles = r.reachTiles - 0.375f * r.px.widthTiles;
+    r.layerTiles = p.layerHeight / p.tileSize;
     return r;
 }
 
 // Whether fractional coverage's pass 2 may draw the fragment: false where
 // every ray of its pixel meets every sample (it never leaves the layer, or
 // reaches the soil over the whole footprint), whose coverage is the open
-// coverage to the bit (depthCoverage), which pass 1 draws. A test on the
-// ray alone, before any texel is read (grassSteps stops there).
+// coverage to the bit (depthCoverage): not partial, so pass 2 never draws
+// it. A test on the ray alone, before any texel is read (grassSteps stops
+// there), on the values depthCoverage decides by (no arithmetic of its own,
+// so GL cannot round it otherwise than the full path's).
 bool mayBePartial(LayerRay r, GrassParams p) {
-    bool whole = r.reachTiles < 0.0f || r.reachTiles - 0.375f * r.px.widthTiles >= p.layerHeight / p.tileSize;
+    bool whole = r.reachTiles < 0.0f || r.shallowestTiles >= r.layerTiles;
     return p.silhouettes != 0 && !whole;
 }
 
@@ -425,7 +437,7 @@ GrassDepth grassDepth(GrassDirections d, TexelFootprint f, GrassInputs inputs, G
     z.reachDepth = r.reachDepth;
     z.entryDistance = r.entryDistance;
     DepthCoverage c = depthCoverage(f, d.view, depthMaps, viewPoints, r.entryTiles, r.reachTiles, r.along,
-                                    p.layerHeight / p.tileSize, r.px);
+                                    r.layerTiles, r.px);
     vec2 cd = vec2(c.reached, c.distanceSum);
     z.coverage = c.coverage;
     z.reached = c.reached;

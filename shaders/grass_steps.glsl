@@ -81,7 +81,9 @@ struct GrassSteps {
 const int GRASS_STEP_VALUES = 0 TURF_GRASS_STEP_VALUES(TURF_COUNT_STEP);
 
 // The steps of a fragment a fractional coverage pass does not draw: the
-// cell, directions and depth so far, the rest zero, and no fragment.
+// cell, directions and depth so far, the rest zero, and no fragment. A
+// group that has a lane to draw runs on, so an undrawn fragment's step
+// values depend on its group (its output does not: it is never kept).
 GrassSteps undrawnSteps(TileCell cell, GrassDirections d, GrassDepth z) {
     GrassSteps st;
     st.cell = cell;
@@ -129,7 +131,7 @@ GrassSteps grassSteps(GrassInputs cellInputs, GrassParams p, GrassTextures tex) 
     // pixel leaves the layer before the soil: a group with none stops here,
     // before its directions and texels (the same bits: pass 2 keeps none).
     if (p.coveragePass == 2) {
-        LayerRay r = layerRay(inputs, p);
+        precise LayerRay r = layerRay(inputs, p);  // GL: rounded as the full path's (grass.frag's precise)
         if (!anyLane(mayBePartial(r, p))) {
             GrassDirections none;
             none.view.ids = ivec3(0, 0, 0);

@@ -330,11 +330,9 @@ TEST(Silhouettes, TheFieldsNearWallShowsItsBlades) {
 
 // A crest against the sky (reachDepth): the grazing ray dips a centimetre
 // into the layer, so it meets only the tallest blades, and the edge lands
-// where the truth's blades end instead of at the proxy's top. Measured
-// against this 16-path truth: fractional coverage's edge -0.095 px from the
-// truth's, band RMSE 0.132; the paper's discard at half -0.24 px, 0.152.
-// The ray's reach taken 4x as deep: +0.16 px (against 32 paths the rule
-// that compared path lengths gave +0.35 px).
+// where the truth's blades end instead of at the proxy's top; fractional
+// coverage takes it over the pixel's footprint (ReachFootprint). Measured
+// against this 16-path truth with the render's A (below).
 TEST(Silhouettes, TheCrestStandsWhereTheBladesEnd) {
     Scene s;
     Frame paper = test::loadFrame("crest", &s);
@@ -347,10 +345,10 @@ TEST(Silhouettes, TheCrestStandsWhereTheBladesEnd) {
     std::printf("crest against the truth: discard %+.3f px, band RMSE %.4f; fractional %+.3f px, %.4f\n",
                 a.signedPositionError, a.bandRmse, b.signedPositionError, b.bandRmse);
     // Measured with the render's A (toImageWithCoverage): discard -0.24 px,
-    // 0.152; fractional -0.21 px, 0.101, and 0.116 with the pixel's centre
-    // ray alone (no footprint), 0.76 of the discard's.
+    // 0.152; fractional -0.21 px, 0.101, and -0.24 px, 0.132 with the
+    // pixel's centre ray alone (no footprint), 0.86 of the discard's.
     EXPECT_LT(std::abs(a.signedPositionError), 0.3);
-    EXPECT_LT(std::abs(b.signedPositionError), 0.3);
+    EXPECT_LT(std::abs(b.signedPositionError), std::abs(a.signedPositionError) + 0.02);
     EXPECT_LT(b.bandRmse, 0.12);
     EXPECT_LT(b.bandRmse, 0.72 * a.bandRmse)
         << "the pixel's footprint carries the outline's partial coverage";
