@@ -438,3 +438,49 @@ TEST(Silhouettes, FractionalCoverageChangesOnlyThePartialPixels) {
     off.grass.silhouettes = offPaper.grass.silhouettes = 0;
     EXPECT_EQ(raster::renderCpu(off).fb.color, raster::renderCpu(offPaper).fb.color);
 }
+
+// The pixel's footprint (grass.glsl ReachFootprint): fractional coverage
+// averages four sub-rays whose reach spreads over the pixel's width. It
+// matters at the outline alone, and it is continuous: a footprint a
+// thousandth as wide gives the centre ray's coverage back.
+TEST(Silhouettes, TheFootprintSpreadsTheReachOverThePixel) {
+    // A crest (the curved top ends the rays) and a field's end (a wall does).
+    for (const char* scene : {"crest", "lawn_standing"}) {
+        Frame f = test::loadFrame(scene);
+        ASSERT_TRUE(f.effects.silhouettes) << scene;
+        raster::RenderOptions opt;
+        opt.captureGrass = true;
+        opt.coverage = true;
+        const raster::RenderOutput out = raster::renderCpu(f, opt);
+        const auto& values = raster::grassStepValues();
+        std::size_t coverageAt = values.size();
+        for (std::size_t k = 0; k < values.size(); ++k)
+            if (std::string_view(values[k].name) == "coverage") coverageAt = k;
+        ASSERT_LT(coverageAt, values.size());
+        GrassUniforms centre = f.grass, wide = f.grass, thin = f.grass;
+        centre.coveragePass = 0;                    // the paper's: the centre ray alone
+        wide.coveragePass = thin.coveragePass = 1;  // fractional coverage's (pass 1 shades every fragment)
+        thin.pixelAngle = wide.pixelAngle * 1e-3f;
+        std::size_t grass = 0, moved = 0, thinMoved = 0;
+        double worstThin = 0;
+        for (std::size_t i = 0; i < out.fb.color.size(); ++i) {
+            if (out.coverage.draw[i] != raster::grassDrawIndex(f)) continue;
+            ++grass;
+            const sh::GrassInputs in = raster::capturedInputs(out.fb, i);
+            const float c = raster::shadeGrassSteps(f, out.shadowMap, centre, in)[coverageAt];
+            const float w = raster::shadeGrassSteps(f, out.shadowMap, wide, in)[coverageAt];
+            const float t = raster::shadeGrassSteps(f, out.shadowMap, thin, in)[coverageAt];
+            ASSERT_TRUE(w >= 0.0f && w <= 1.0f + 1e-6f) << scene << " " << i << " " << w;
+            moved += std::abs(w - c) > 0.05f;
+            thinMoved += std::abs(t - c) > 0.02f;
+            worstThin = std::max(worstThin, double(std::abs(t - c)));
+        }
+        std::printf(
+            "%s footprint: %zu of %zu grass pixels move by more than 0.05; a thousandth as wide, %zu by "
+            "more than 0.02 (worst %.4f)\n",
+            scene, moved, grass, thinMoved, worstThin);
+        EXPECT_GT(moved, 20u) << scene << ": the outline's pixels (crest 63)";
+        EXPECT_LT(moved, grass / 20) << scene << ": the outline alone";
+        EXPECT_LE(thinMoved, 2u) << scene << ": continuous in the pixel's width";
+    }
+}
