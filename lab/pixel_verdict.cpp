@@ -165,9 +165,10 @@ struct Judge {
         if (!b.certain) return ++v.stageUnknown, PixelVerdict::NoVerdict;
         const auto& values = raster::grassStepValues();
         // GL kept the fragment: keep = 1 must be allowed too.
-        const float glValue[5] = {gl.color[i][0], gl.color[i][1], gl.color[i][2], gl.depth[i], 1.0f};
-        const char* names[5] = {"red", "green", "blue", "depth", "keep"};
-        for (int c = 0; c < 5; ++c)
+        const float glValue[6] = {gl.color[i][0], gl.color[i][1], gl.color[i][2],
+                                  gl.color[i][3], gl.depth[i],    1.0f};
+        const char* names[6] = {"red", "green", "blue", "alpha", "depth", "keep"};
+        for (int c = 0; c < 6; ++c)
             for (int k = 0; k < shader::kGrassStepValues; ++k)
                 if (std::string_view(values[std::size_t(k)].name) == names[c] && !b.allows(k, glValue[c])) {
                     outside(v, x, y, std::string("stage value ") + names[c],

@@ -174,8 +174,9 @@ void printFootprint(Out& o, const sh::GrassDepth& z, const sh::GrassInputs& in, 
         o("    the pixel's footprint (grass.glsl reachFootprint): %.4g m here; %s, so the centre ray "
           "alone decides\n",
           width,
-          r.reachTiles < 0 ? "its rays never leave the layer"
-                           : "its centre ray gets no deeper than it enters");
+          r.reachTiles < 0         ? "its rays never leave the layer"
+          : !(r.px.widthTiles > 0) ? "it has no width here"
+                                   : "its centre ray gets no deeper than it enters");
         return;
     }
     o("    the pixel's footprint (grass.glsl reachFootprint): its rays' reach spreads %.4g m here (%s), so "

@@ -439,6 +439,32 @@ TEST(Silhouettes, FractionalCoverageChangesOnlyThePartialPixels) {
     EXPECT_EQ(raster::renderCpu(off).fb.color, raster::renderCpu(offPaper).fb.color);
 }
 
+// The pixel's footprint (grass.glsl reachFootprint): its width at the
+// fragment, the distance times the angle a sample spans, over sin(theta) at
+// an end wall (at least 0.1), and none with the paper's discard.
+TEST(Silhouettes, TheFootprintIsThePixelsWidthAtTheFragment) {
+    GrassUniforms p{};
+    p.eye = sh::vec3(0.0f, 0.0f, 0.0f);
+    p.pixelAngle = 0.001f;
+    p.tileSize = 0.25f;
+    p.coveragePass = 1;
+    const sh::vec3 at(3.0f, 4.0f, 0.0f);  // 5 m away: 5 mm wide, 0.02 tile units
+    const float s60 = std::sqrt(3.0f) / 2.0f;
+    const sh::vec3 sixty(s60, 0.0f, 0.5f);  // 60 degrees from the normal
+    const sh::ReachFootprint curved = sh::reachFootprint(at, sixty, 1.0f, 2.0f, p);
+    EXPECT_TRUE(curved.curved);
+    EXPECT_NEAR(curved.widthTiles, 0.02f, 1e-6f);
+    const sh::ReachFootprint wall =
+        sh::reachFootprint(at, sixty, 1.0f, 0.4f, p);  // the wall before the sagitta
+    EXPECT_FALSE(wall.curved);
+    EXPECT_NEAR(wall.widthTiles, 0.02f / s60, 1e-6f);
+    EXPECT_FALSE(sh::reachFootprint(at, sixty, -1.0f, 0.4f, p).curved) << "flat ground: a wall";
+    EXPECT_NEAR(sh::reachFootprint(at, sh::vec3(0.0f, 0.0f, 1.0f), -1.0f, 0.4f, p).widthTiles, 0.2f, 1e-6f)
+        << "sin(theta) at least 0.1";
+    p.coveragePass = 0;
+    EXPECT_EQ(sh::reachFootprint(at, sixty, 1.0f, 2.0f, p).widthTiles, 0.0f) << "the discard: the centre ray";
+}
+
 // The pixel's footprint (grass.glsl ReachFootprint): fractional coverage
 // averages four sub-rays whose reach spreads over the pixel's width. It
 // matters at the outline alone, and it is continuous: a footprint a
@@ -448,10 +474,12 @@ TEST(Silhouettes, TheFootprintSpreadsTheReachOverThePixel) {
     for (const char* scene : {"crest", "lawn_standing"}) {
         Frame f = test::loadFrame(scene);
         ASSERT_TRUE(f.effects.silhouettes) << scene;
+        f.effects.fractionalCoverage = true;  // pass 2's pixels are captured too
         raster::RenderOptions opt;
         opt.captureGrass = true;
         opt.coverage = true;
         const raster::RenderOutput out = raster::renderCpu(f, opt);
+        const int W = out.fb.width, H = out.fb.height;
         const auto& values = raster::grassStepValues();
         std::size_t coverageAt = values.size();
         for (std::size_t k = 0; k < values.size(); ++k)
@@ -461,26 +489,42 @@ TEST(Silhouettes, TheFootprintSpreadsTheReachOverThePixel) {
         centre.coveragePass = 0;                    // the paper's: the centre ray alone
         wide.coveragePass = thin.coveragePass = 1;  // fractional coverage's (pass 1 shades every fragment)
         thin.pixelAngle = wide.pixelAngle * 1e-3f;
-        std::size_t grass = 0, moved = 0, thinMoved = 0;
+        const bool wantCurved = std::string_view(scene) == "crest";
+        std::size_t grass = 0, moved = 0, thinMoved = 0, otherExit = 0, inside = 0;
         double worstThin = 0;
-        for (std::size_t i = 0; i < out.fb.color.size(); ++i) {
-            if (out.coverage.draw[i] != raster::grassDrawIndex(f)) continue;
-            ++grass;
-            const sh::GrassInputs in = raster::capturedInputs(out.fb, i);
-            const float c = raster::shadeGrassSteps(f, out.shadowMap, centre, in)[coverageAt];
-            const float w = raster::shadeGrassSteps(f, out.shadowMap, wide, in)[coverageAt];
-            const float t = raster::shadeGrassSteps(f, out.shadowMap, thin, in)[coverageAt];
-            ASSERT_TRUE(w >= 0.0f && w <= 1.0f + 1e-6f) << scene << " " << i << " " << w;
-            moved += std::abs(w - c) > 0.05f;
-            thinMoved += std::abs(t - c) > 0.02f;
-            worstThin = std::max(worstThin, double(std::abs(t - c)));
-        }
+        for (int y = 0; y < H; ++y)
+            for (int x = 0; x < W; ++x) {
+                const std::size_t i = out.fb.index(x, y);
+                if (out.coverage.draw[i] != raster::grassDrawIndex(f)) continue;
+                ++grass;
+                const sh::GrassInputs in = raster::capturedInputs(out.fb, i);
+                const float c = raster::shadeGrassSteps(f, out.shadowMap, centre, in)[coverageAt];
+                const float w = raster::shadeGrassSteps(f, out.shadowMap, wide, in)[coverageAt];
+                const float t = raster::shadeGrassSteps(f, out.shadowMap, thin, in)[coverageAt];
+                ASSERT_TRUE(w >= 0.0f && w <= 1.0f + 1e-6f) << scene << " " << i << " " << w;
+                thinMoved += std::abs(t - c) > 0.02f;
+                worstThin = std::max(worstThin, double(std::abs(t - c)));
+                if (!(std::abs(w - c) > 0.05f)) continue;
+                ++moved;
+                otherExit += sh::layerRay(in, wide).px.curved != wantCurved;
+                // Within three pixels of the outline: a pixel not wholly covered.
+                bool nearOutline = false;
+                for (int dy = -3; dy <= 3; ++dy)
+                    for (int dx = -3; dx <= 3; ++dx) {
+                        const int xx = x + dx, yy = y + dy;
+                        nearOutline = nearOutline || xx < 0 || yy < 0 || xx >= W || yy >= H ||
+                                      out.fb.color[out.fb.index(xx, yy)].w < 1.0f;
+                    }
+                inside += !nearOutline;
+            }
         std::printf(
-            "%s footprint: %zu of %zu grass pixels move by more than 0.05; a thousandth as wide, %zu by "
-            "more than 0.02 (worst %.4f)\n",
-            scene, moved, grass, thinMoved, worstThin);
-        EXPECT_GT(moved, 20u) << scene << ": the outline's pixels (crest 63)";
-        EXPECT_LT(moved, grass / 20) << scene << ": the outline alone";
-        EXPECT_LE(thinMoved, 2u) << scene << ": continuous in the pixel's width";
+            "%s footprint: %zu of %zu grass pixels move by more than 0.05 (%zu ended otherwise, %zu off "
+            "the outline); a thousandth as wide, %zu by more than 0.02 (worst %.4f)\n",
+            scene, moved, grass, otherExit, inside, thinMoved, worstThin);
+        EXPECT_GT(moved, 20u) << scene << ": the outline's pixels";
+        EXPECT_EQ(otherExit, 0u) << scene
+                                 << (wantCurved ? ": the curved top ends them" : ": the end wall does");
+        EXPECT_EQ(inside, 0u) << scene << ": the outline alone";
+        EXPECT_EQ(thinMoved, 0u) << scene << ": continuous in the pixel's width";
     }
 }
