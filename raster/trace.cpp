@@ -68,7 +68,7 @@ struct Steps {
     }
     sh::GrassDepth depth(const sh::GrassDirections& d, const sh::TexelFootprint& f, const sh::GrassInputs& in,
                          const sh::GrassParams& p) const {
-        return sh::grassDepth(d, f, in, p, t.depthSampler(), t.views.pointSampler());
+        return sh::grassDepth(d, f, in, sh::layerRay(in, p), p, t.depthSampler(), t.views.pointSampler());
     }
     sh::ViewFootprints footprints(const sh::GrassDirections& d, const sh::TexelFootprint& f,
                                   const sh::PyramidLod& lod, const sh::GrassInputs& in,

@@ -264,9 +264,66 @@ float subRayShare(float reach, float reached, float inside, float entryTiles, fl
     return pick(reach >= layerTiles, 1.0f, pick(range > 0.0f, share, 0.0f));
 }
 
+// The view ray's path through the layer, before any depth sample is read:
+// where it leaves (layerExit, layerEnd) and how deep it gets (reachDepth),
+// where it enters from the apron (layerEntry), its horizontal path inside,
+// and the pixel's footprint (reachFootprint). Tile units but the first three.
+struct LayerRay {
+    float exitDistance;   // GrassDepth's, metres
+    float reachDepth;     // GrassDepth's, metres
+    float entryDistance;  // GrassDepth's, metres
+    float entryTiles;     // how deep it enters (0 inside the field, or where it never enters)
+    float reachTiles;     // how deep it gets; -1: it never leaves; 0: it never enters
+    float along;          // its horizontal path inside
+    ReachFootprint px;
+    float shallowestTiles;  // how deep its pixel's shallowest sub-ray gets (depthCoverage's reach0)
+    float layerTiles;       // the layer's height
+};
+
+LayerRay layerRay(GrassInputs inputs, GrassParams p) {
+    LayerRay r;
+    float curvedExit = p.silhouettes != 0 ? layerExit(inputs.viewLocal, inputs.curvature, p.layerHeight) : -1.0f;
+    r.exitDistance = p.silhouettes != 0 ? layerEnd(curvedExit, inputs.worldPos, p) : -1.0f;
+    r.reachDepth = reachDepth(curvedExit, r.exitDistance, inputs.viewLocal);
+    vec3 v = normalize3(inputs.viewLocal);
+    // From the apron (outside the field) the ray enters through a side wall,
+    // as deep as v.z t there: the samples met before lie outside the field.
+    r.entryDistance = layerEntry(inputs.worldPos, p);
+    float entryTiles = max(v.z, 0.0f) * pick(r.entryDistance < 3.0e38f, r.entryDistance, 0.0f) / p.tileSize;
+    // It enters where it reaches the wall above the soil, before it leaves.
+    bool enters = r.entryDistance < 3.0e38f && !(r.exitDistance >= 0.0f && r.entryDistance >= r.exitDistance) &&
+                  entryTiles < p.layerHeight / p.tileSize;
+    r.entryTiles = pick(enters, entryTiles, 0.0f);
+    r.along = sqrt(v.x * v.x + v.y * v.y) * (r.exitDistance - pick(enters, r.entryDistance, 0.0f)) / p.tileSize;
+    float reachTiles = pick(r.reachDepth < 0.0f, -1.0f, r.reachDepth / p.tileSize);
+    r.reachTiles = pick(enters, reachTiles, 0.0f);  // it never enters: nothing is reached
+    r.px = reachFootprint(inputs.worldPos, inputs.viewLocal, curvedExit, r.exitDistance, p);
+    r.shallowestTiles = r.reachTiles - 0.375f * r.px.widthTiles;
+    r.layerTiles = p.layerHeight / p.tileSize;
+    return r;
+}
+
+// Whether fractional coverage's pass 2 may draw the fragment: false where
+// every ray of its pixel meets every sample (it never leaves the layer, or
+// reaches the soil over the whole footprint), whose coverage is the open
+// coverage to the bit (depthCoverage): not partial, so pass 2 never draws
+// it. A test on the ray alone, before any texel is read (grassSteps stops
+// there), on the values depthCoverage decides by (no arithmetic of its own,
+// so GL cannot round it otherwise than the full path's).
+bool mayBePartial(LayerRay r, GrassParams p) {
+    bool whole = r.reachTiles < 0.0f || r.shallowestTiles >= r.layerTiles;
+    return p.silhouettes != 0 && !whole;
+}
+
+// The coverage of the samples the view ray's path r meets (the comment
+// above DepthCoverage), from the depth maps of the view set vw.
 DepthCoverage depthCoverage(TexelFootprint f, DirectionWeights vw, sampler3D depthMaps, sampler2D viewPoints,
-                            float entryTiles, float reachTiles, float along, float layerTiles,
-                            ReachFootprint px) {
+                            LayerRay r) {
+    float entryTiles = r.entryTiles;
+    float reachTiles = r.reachTiles;
+    float along = r.along;
+    float layerTiles = r.layerTiles;
+    ReachFootprint px = r.px;
     DepthCoverage c;
     c.coverage = 0.0f;
     c.reached = 0.0f;
@@ -276,7 +333,7 @@ DepthCoverage depthCoverage(TexelFootprint f, DirectionWeights vw, sampler3D dep
     // The pixel's four sub-rays (ReachFootprint), where its centre ray
     // reaches past where it enters and some sub-ray does not reach the soil.
     float range = reachTiles - entryTiles;
-    float reach0 = reachTiles - 0.375f * px.widthTiles;  // the shallowest (LayerRay's shallowestTiles)
+    float reach0 = r.shallowestTiles;  // the shallowest
     bool spread = !(reachTiles < 0.0f) && range > 0.0f && px.widthTiles > 0.0f && reach0 < layerTiles;
     float reach1 = reachTiles - 0.125f * px.widthTiles;
     float reach2 = reachTiles + 0.125f * px.widthTiles;
@@ -378,66 +435,13 @@ struct GrassDepth {
     float alpha;         // the share of the open coverage reached (pass 2); 1 otherwise
 };
 
-// The view ray's path through the layer, before any depth sample is read:
-// where it leaves (layerExit, layerEnd) and how deep it gets (reachDepth),
-// where it enters from the apron (layerEntry), its horizontal path inside,
-// and the pixel's footprint (reachFootprint). Tile units but the first three.
-struct LayerRay {
-    float exitDistance;   // GrassDepth's, metres
-    float reachDepth;     // GrassDepth's, metres
-    float entryDistance;  // GrassDepth's, metres
-    float entryTiles;     // how deep it enters (0 inside the field, or where it never enters)
-    float reachTiles;     // how deep it gets; -1: it never leaves; 0: it never enters
-    float along;          // its horizontal path inside
-    ReachFootprint px;
-    float shallowestTiles;  // how deep its pixel's shallowest sub-ray gets (depthCoverage's reach0)
-    float layerTiles;       // the layer's height
-};
-
-LayerRay layerRay(GrassInputs inputs, GrassParams p) {
-    LayerRay r;
-    float curvedExit = p.silhouettes != 0 ? layerExit(inputs.viewLocal, inputs.curvature, p.layerHeight) : -1.0f;
-    r.exitDistance = p.silhouettes != 0 ? layerEnd(curvedExit, inputs.worldPos, p) : -1.0f;
-    r.reachDepth = reachDepth(curvedExit, r.exitDistance, inputs.viewLocal);
-    vec3 v = normalize3(inputs.viewLocal);
-    // From the apron (outside the field) the ray enters through a side wall,
-    // as deep as v.z t there: the samples met before lie outside the field.
-    r.entryDistance = layerEntry(inputs.worldPos, p);
-    float entryTiles = max(v.z, 0.0f) * pick(r.entryDistance < 3.0e38f, r.entryDistance, 0.0f) / p.tileSize;
-    // It enters where it reaches the wall above the soil, before it leaves.
-    bool enters = r.entryDistance < 3.0e38f && !(r.exitDistance >= 0.0f && r.entryDistance >= r.exitDistance) &&
-                  entryTiles < p.layerHeight / p.tileSize;
-    r.entryTiles = pick(enters, entryTiles, 0.0f);
-    r.along = sqrt(v.x * v.x + v.y * v.y) * (r.exitDistance - pick(enters, r.entryDistance, 0.0f)) / p.tileSize;
-    float reachTiles = pick(r.reachDepth < 0.0f, -1.0f, r.reachDepth / p.tileSize);
-    r.reachTiles = pick(enters, reachTiles, 0.0f);  // it never enters: nothing is reached
-    r.px = reachFootprint(inputs.worldPos, inputs.viewLocal, curvedExit, r.exitDistance, p);
-    r.shallowestTiles = r.reachTiles - 0.375f * r.px.widthTiles;
-    r.layerTiles = p.layerHeight / p.tileSize;
-    return r;
-}
-
-// Whether fractional coverage's pass 2 may draw the fragment: false where
-// every ray of its pixel meets every sample (it never leaves the layer, or
-// reaches the soil over the whole footprint), whose coverage is the open
-// coverage to the bit (depthCoverage): not partial, so pass 2 never draws
-// it. A test on the ray alone, before any texel is read (grassSteps stops
-// there), on the values depthCoverage decides by (no arithmetic of its own,
-// so GL cannot round it otherwise than the full path's).
-bool mayBePartial(LayerRay r, GrassParams p) {
-    bool whole = r.reachTiles < 0.0f || r.shallowestTiles >= r.layerTiles;
-    return p.silhouettes != 0 && !whole;
-}
-
-GrassDepth grassDepth(GrassDirections d, TexelFootprint f, GrassInputs inputs, GrassParams p,
+GrassDepth grassDepth(GrassDirections d, TexelFootprint f, GrassInputs inputs, LayerRay r, GrassParams p,
                       sampler3D depthMaps, sampler2D viewPoints) {
     GrassDepth z;
-    LayerRay r = layerRay(inputs, p);
     z.exitDistance = r.exitDistance;
     z.reachDepth = r.reachDepth;
     z.entryDistance = r.entryDistance;
-    DepthCoverage c = depthCoverage(f, d.view, depthMaps, viewPoints, r.entryTiles, r.reachTiles, r.along,
-                                    r.layerTiles, r.px);
+    DepthCoverage c = depthCoverage(f, d.view, depthMaps, viewPoints, r);
     vec2 cd = vec2(c.reached, c.distanceSum);
     z.coverage = c.coverage;
     z.reached = c.reached;

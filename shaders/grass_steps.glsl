@@ -130,8 +130,10 @@ GrassSteps grassSteps(GrassInputs cellInputs, GrassParams p, GrassTextures tex) 
     // Fractional coverage's pass 2 draws only fragments some ray of whose
     // pixel leaves the layer before the soil: a group with none stops here,
     // before its directions and texels (the same bits: pass 2 keeps none).
+    // The ray's path through the layer, once: the test below and the depth
+    // step read the same values.
+    LayerRay r = layerRay(inputs, p);
     if (p.coveragePass == 2) {
-        precise LayerRay r = layerRay(inputs, p);  // GL: rounded as the full path's (grass.frag's precise)
         if (!anyLane(mayBePartial(r, p))) {
             GrassDirections none;
             none.view.ids = ivec3(0, 0, 0);
@@ -146,7 +148,7 @@ GrassSteps grassSteps(GrassInputs cellInputs, GrassParams p, GrassTextures tex) 
     TexelFootprint f = pyramidFootprint(inputs.uv, lod, p);
     // The depth step first: its distance places parallax's footprints (the
     // coefficients and colour steps do not feed it, so the order changes no bit).
-    GrassDepth z = grassDepth(d, f, inputs, p, tex.depthMaps, tex.viewPoints);
+    GrassDepth z = grassDepth(d, f, inputs, r, p, tex.depthMaps, tex.viewPoints);
     GrassSteps st;
     st.cell = cell;
     // Fractional coverage's passes (grass.glsl grassDepth) each keep few of
