@@ -1,5 +1,8 @@
 #include "btf/btf_textures.h"
 
+#include <algorithm>
+#include <cmath>
+
 #include "base/error.h"
 #include "btf/shader_cpu.h"
 
@@ -44,6 +47,39 @@ struct Atlas {
     }
     int width0;
 };
+
+// The depth maps' share table (BtfTextures::depthShares): per view, the
+// share of the level-0 samples holding a distance whose blade lies less
+// than k / BINS of the layer below the top, k = 0 .. BINS, counted exactly
+// in double (the same bits on every machine).
+void packDepthShares(const BtfAsset& a, BtfTextures& t) {
+    const std::size_t T = std::size_t(a.texels());
+    const int knots = DEPTH_SHARE_BINS + 1;
+    const double h = double(bakeRecordOf(a).layerHeight);  // tile units
+    t.depthShareKnots = knots;
+    t.depthShareScale = float(double(DEPTH_SHARE_BINS) / h);
+    t.depthShares.assign(std::size_t(t.numViews) * knots, 0.0f);
+    for (int v = 0; v < t.numViews; ++v) {
+        const double z = double(a.views.directions[std::size_t(v)].z);
+        // in[b]: the samples whose depth lies in bin b, [b, b + 1) / BINS of
+        // the layer; the last also holds the deeper (the soil's).
+        std::vector<long> in(DEPTH_SHARE_BINS + 1, 0);
+        long holding = 0;
+        for (std::size_t i = 0; i < T; ++i) {
+            const float d = a.depth[std::size_t(v) * T + i];
+            if (!(d >= 0)) continue;
+            ++holding;
+            const double bin = std::floor(double(d) * z / h * DEPTH_SHARE_BINS);
+            in[std::size_t(std::clamp(bin, 0.0, double(DEPTH_SHARE_BINS)))] += 1;
+        }
+        long above = 0;  // the samples above knot k
+        for (int k = 0; k < knots; ++k) {
+            t.depthShares[std::size_t(v) * knots + k] =
+                holding > 0 ? float(double(above) / double(holding)) : 0.0f;
+            above += in[std::size_t(k)];
+        }
+    }
+}
 
 }  // namespace
 
@@ -170,6 +206,7 @@ BtfTextures packBtf(const BtfAsset& a, bool pyramid) {
         }
         place(pyramidFrom(&a.sky[std::size_t(v) * T * 3], 3, 3), t.sky, layer, 4);
     }
+    packDepthShares(a, t);
     t.views = packDirectionSet(a.views);
     t.lights = packDirectionSet(a.lights);
     return t;

@@ -29,6 +29,15 @@ struct BtfTextures {
     // the fraction reached.
     std::vector<float> depth;
     std::vector<float> sky;  // atlas x H x views x RGBA: (Y, Cb, Cr, 0), sun hidden
+    // views x (DEPTH_SHARE_BINS + 1): knot k, the share of the view's
+    // level-0 samples holding a distance whose blade lies less than k / BINS
+    // of the layer below the top (its depth d z, z the view's); 0 where none
+    // holds one. What a long skimming ray meets away from its own texels
+    // (grass.glsl pathShare, tileShare). depthShareScale: bins per tile unit
+    // of depth.
+    std::vector<float> depthShares;
+    int depthShareKnots = 0;  // DEPTH_SHARE_BINS + 1 (shaders/btf_common.glsl)
+    float depthShareScale = 0;
     // The luminance eigen-textures' energy per level: [level * counts[0] + c]
     // = sum over images of F'_c^2 times the mean square of eigen-texture c
     // at that level (level 0: its mean square, 1 / texels). What the
@@ -43,6 +52,9 @@ struct BtfTextures {
     glsl::sampler2D weightSampler(int c) const { return {weights[c].data(), groups[c], numImages, 1, 4}; }
     glsl::sampler3D depthSampler() const { return {depth.data(), atlasWidth, height, numViews, 2}; }
     glsl::sampler3D skySampler() const { return {sky.data(), atlasWidth, height, numViews, 4}; }
+    glsl::sampler2D depthShareSampler() const {
+        return {depthShares.data(), depthShareKnots, numViews, 1, 1};
+    }
 };
 
 // Levels a W x H tile can be halved into exactly: 1 + the largest k with

@@ -458,7 +458,8 @@ void Walk::explainDepth(const Rendered& r) const {
     save(dir, "depth_offset.png", offs);
     page.section(
         "The depth step: silhouettes and the depth offset", "§3.3",
-        "shaders/grass.glsl layerExit, layerEnd, reachDepth, reachFootprint, depthCoverage, offsetDepth",
+        "shaders/grass.glsl layerExit, layerEnd, reachDepth, reachFootprint, depthCoverage, pathShare, "
+        "offsetDepth",
         "A view ray may leave the blade layer: through the curved layer's top (grass.glsl layerExit: "
         "only past a convex crest, seen grazing) or through the field's end (layerEnd: the terrain's "
         "edge ends the layer). Before it leaves it gets only so deep below the top (reachDepth), and a "
@@ -471,7 +472,9 @@ void Walk::explainDepth(const Rendered& r) const {
         "pass at the share of its samples reached, over what lies behind (grass_additions.glsl "
         "coverageOver); that share is the mean over four sub-rays across the pixel, each reaching as "
         "much deeper or less deep as it lies sideways of the centre (grass.glsl reachFootprint), since "
-        "at a crest's outline one pixel spans rays from above the top to the soil. "
+        "at a crest's outline one pixel spans rays from above the top to the soil; and a long skimming "
+        "path meets what its own texels hold over its first length only, what the tile holds over the "
+        "rest (grass.glsl pathShare, from the depth maps' share table). "
         "Everywhere else the fragment's "
         "depth moves back along the view ray by the depth-map distance (brighter: moved further).",
         img("silhouettes.png", "orange: discarded by the silhouette test", 480) +

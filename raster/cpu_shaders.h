@@ -39,6 +39,7 @@ inline GrassTextures grassTextures(const BtfTextures& btf, sampler2D shadowMap) 
             btf.weightSampler(2),
             btf.depthSampler(),
             btf.skySampler(),
+            btf.depthShareSampler(),
             shadowMap};
 }
 }  // namespace turf::shader

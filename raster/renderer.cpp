@@ -209,9 +209,11 @@ GrassGroupCounts partialPass(const Frame& fr, const RenderOptions& opt, const Pa
     out.stats.fragmentsShaded += stats.fragmentsShaded;
     out.stats.fragmentsEarlyRejected += stats.fragmentsEarlyRejected;
     const int grassDraw = int(u.occluders.size());
+    if (opt.captureGrass) out.behindPartial.assign(fb.color.size(), glm::vec4(0.0f));
     for (std::size_t i = 0; i < fb.color.size(); ++i) {
         const glm::vec4 p = fb.color[i], b = out.fb.color[i];
         if (!(p.w > 0.0f)) continue;
+        if (opt.captureGrass) out.behindPartial[i] = b;
         const sh::vec4 o = sh::coverageOver(sh::vec4(p.x, p.y, p.z, p.w), sh::vec4(b.x, b.y, b.z, b.w));
         out.fb.color[i] = glm::vec4(o.x, o.y, o.z, o.w);
         out.fb.depth[i] = fb.depth[i];
@@ -276,7 +278,7 @@ RenderOutput renderCpu(const Frame& fr, const RenderOptions& opt) {
     DenormalsFlushed denormals;  // the vertex stage too
     auto t0 = std::chrono::steady_clock::now();
     const int samples = fr.scene.camera.samples;
-    RenderOutput out{renderShadowMap(fr, opt.clip), Framebuffer(0, 0, glm::vec4(0)), {}, {}, {}, 0, 0, {}};
+    RenderOutput out{renderShadowMap(fr, opt.clip), Framebuffer(0, 0, glm::vec4(0)), {}, {}, {}, 0, 0, {}, {}};
     if (samples == 1) {
         out.captureUniforms = samplePass(fr, 0).grass;
         renderPass(fr, opt, samplePass(fr, 0), out);
@@ -293,7 +295,7 @@ RenderOutput renderCpu(const Frame& fr, const RenderOptions& opt) {
             throwIfInterrupted();  // between passes: a long supersampled render stops cleanly
             RenderOptions o = opt;
             o.captureGrass = opt.captureGrass && s == 0;
-            RenderOutput pass{{}, Framebuffer(0, 0, glm::vec4(0)), {}, {}, {}, 0, 0, {}};
+            RenderOutput pass{{}, Framebuffer(0, 0, glm::vec4(0)), {}, {}, {}, 0, 0, {}, {}};
             pass.shadowMap = std::move(out.shadowMap);
             const PassUniforms u = samplePass(fr, s);
             renderPass(fr, o, u, pass);

@@ -56,6 +56,9 @@ struct RenderOutput {
     double milliseconds = 0;
     std::uint64_t grassFragments = 0;
     GrassGroupCounts grassGroups;  // the wide stage (RenderOptions::lanes > 1)
+    // Fractional coverage, with captureGrass and one sample: pass 1's colour
+    // where pass 2 drew (what its fragment was composited over), else empty.
+    std::vector<glm::vec4> behindPartial;
 };
 
 RenderOutput renderCpu(const Frame& frame, const RenderOptions& options = {});

@@ -68,7 +68,8 @@ struct Steps {
     }
     sh::GrassDepth depth(const sh::GrassDirections& d, const sh::TexelFootprint& f, const sh::GrassInputs& in,
                          const sh::GrassParams& p) const {
-        return sh::grassDepth(d, f, in, sh::layerRay(in, p), p, t.depthSampler(), t.views.pointSampler());
+        return sh::grassDepth(d, f, in, sh::layerRay(in, p), p, t.depthSampler(), t.depthShareSampler(),
+                              t.views.pointSampler());
     }
     sh::ViewFootprints footprints(const sh::GrassDirections& d, const sh::TexelFootprint& f,
                                   const sh::PyramidLod& lod, const sh::GrassInputs& in,
@@ -167,8 +168,25 @@ void printFootprint(Out& o, const sh::PyramidLod& lod, const sh::TexelFootprint&
 // Fractional coverage's footprint (grass.glsl ReachFootprint): the spread
 // of the pixel's rays' reach at the fragment and how deep each of its four
 // sub-rays gets, as depthCoverage judges them, and the pass's coverage.
-void printFootprint(Out& o, const sh::GrassDepth& z, const sh::GrassInputs& in, const sh::GrassParams& p) {
+void printFootprint(Out& o, const sh::GrassDepth& z, const sh::GrassInputs& in, const sh::GrassParams& p,
+                    const sh::GrassDirections& d, const BtfTextures& t) {
     const sh::LayerRay r = sh::layerRay(in, p);
+    if (r.reachTiles >= 0 && r.reachTiles < r.layerTiles && r.reachTiles - r.entryTiles > 0) {
+        // The path's share, for the view of most weight (grass.glsl pathShare).
+        int b = 0;
+        for (int k = 1; k < 3; ++k)
+            if (d.view.w[k] > d.view.w[b]) b = k;
+        const int id = d.view.ids[b];
+        const sh::vec3 sampled = sh::directionOfPoint(sh::pointAt(t.views.pointSampler(), id));
+        const float tanSampled =
+            std::sqrt(sampled.x * sampled.x + sampled.y * sampled.y) / std::max(sampled.z, 0.01f);
+        const float m = sh::pathMultiplicity(r.reachTiles - r.entryTiles, r.along, tanSampled);
+        o("    the path's share (grass.glsl pathShare): its path inside is %.3g lengths of view %d's rays; "
+          "the "
+          "first meets what its texels hold, the rest what the tile holds: a share %.4f of view %d's blades "
+          "lies above its reach (tileShare)\n",
+          double(m), id, double(sh::tileShare(t.depthShareSampler(), id, r.reachTiles, p)), id);
+    }
     const double tile = double(p.tileSize), width = double(r.px.widthTiles) * tile;
     if (r.reachTiles < 0 || !(r.reachTiles - r.entryTiles > 0) || !(r.px.widthTiles > 0)) {
         o("    the pixel's footprint (grass.glsl reachFootprint): %.4g m here; %s, so the centre ray "
@@ -225,8 +243,13 @@ void printDepth(Out& o, const sh::GrassDepth& z, const sh::GrassInputs& in, cons
     o("    coverage %.6f (the share of the weight its ray meets blades in), reached weight %.6f, mean "
       "distance %.6f tile units\n",
       double(z.coverage), double(z.reached), z.reached > 0 ? double(z.distanceSum / z.reached) : -1.0);
-    o("    silhouette test %s: %s\n", p.silhouettes ? "on" : "off",
-      z.keep ? "kept" : "discarded (coverage below 0.5)");
+    if (p.coveragePass == 0)
+        o("    silhouette test %s: %s\n", p.silhouettes ? "on" : "off",
+          z.keep ? "kept" : "discarded (coverage below 0.5)");
+    else
+        o("    fractional coverage, pass %d (docs/design.md §1.4): %s\n", p.coveragePass,
+          p.coveragePass == 1 ? (z.keep ? "drawn whole: its rays meet every sample" : "not this pass's")
+                              : (z.keep ? "drawn at alpha the share met" : "not this pass's"));
     o("    depth offset %s: window depth %.9g -> %.9g\n", p.depthOffset ? "on" : "off", double(in.fragCoordZ),
       double(z.depth));
 
@@ -396,7 +419,6 @@ std::string tracePixel(const Frame& fr, int x, int yTop) {
     // The steps of grassFragment (shaders/grass_steps.glsl), called in its order;
     // every decision is made inside them, this only prints what they return.
     DenormalsFlushed denormals;
-    const sh::GrassParams& p = fr.grass;
     const Steps steps{fr.btf};
     const FirstSteps first = printFirstSteps(o, fr, capturedInputs(r.fb, pix));
     const sh::GrassInputs& in = first.in;
@@ -406,22 +428,25 @@ std::string tracePixel(const Frame& fr, int x, int yTop) {
 
     // The depth step runs before the coefficients, as in grassSteps (parallax
     // reads its distance).
+    // Fractional coverage (docs/design.md §1.4): the pass whose fragment the
+    // pixel shows, pass 2's where it draws one (its capture is kept there).
+    const bool fractional = fr.effects.fractionalCoverage;
+    sh::GrassParams drawn = fr.grass;
+    if (fractional) {
+        drawn.coveragePass = 2;
+        if (!steps.depth(d, f, in, drawn).keep) drawn.coveragePass = 1;
+    }
+    const sh::GrassParams& p = drawn;
     const sh::GrassDepth z = steps.depth(d, f, in, p);
     printDepth(o, z, in, p);
-    if (fr.effects.fractionalCoverage) {
-        // Fractional coverage's passes (docs/design.md §1.4): which draws it.
-        sh::GrassParams second = p;
-        second.coveragePass = 2;
-        const sh::GrassDepth z2 = steps.depth(d, f, in, second);
-        printFootprint(o, z2, in, second);
-        if (z2.keep)
+    if (fractional) {
+        printFootprint(o, z, in, p, d, fr.btf);
+        if (p.coveragePass == 2)
             o("    fractional coverage: the pixel's rays reach a share %.6f of its samples' coverage: pass 2 "
               "draws it at that alpha over what pass 1 drew behind (grass_additions.glsl coverageOver)\n",
-              double(z2.alpha));
+              double(z.alpha));
         else
-            o("    fractional coverage: %s\n",
-              z.keep ? "the ray reaches every sample: pass 1 draws it whole"
-                     : "neither pass draws it (no sample reached, or under half with none cut by the layer)");
+            o("    fractional coverage: the ray reaches every sample: pass 1 draws it whole\n");
     }
 
     const sh::ViewFootprints vf = steps.footprints(d, f, lod, in, z, p);
@@ -433,12 +458,23 @@ std::string tracePixel(const Frame& fr, int x, int yTop) {
 
     const sh::GrassFragment frag = sh::grassOutput(sh::sunlit(ycbcr, sun, p), z, p);
     o("\nStep output: YCbCr -> linear RGB under the sun (grass.glsl grassOutput)\n");
-    o("    rgb = (%.7g, %.7g, %.7g)\n", double(frag.color.x), double(frag.color.y), double(frag.color.z));
-    bool same = std::bit_cast<std::uint32_t>(frag.color.x) == std::bit_cast<std::uint32_t>(written.x) &&
-                std::bit_cast<std::uint32_t>(frag.color.y) == std::bit_cast<std::uint32_t>(written.y) &&
-                std::bit_cast<std::uint32_t>(frag.color.z) == std::bit_cast<std::uint32_t>(written.z);
-    o("\nturf render wrote (%s, %s, %s): %s\n", bits(written.x).c_str(), bits(written.y).c_str(),
-      bits(written.z).c_str(), same ? "the same bits" : "DIFFERENT BITS (a bug)");
+    o("    rgb = (%.7g, %.7g, %.7g), alpha %.7g\n", double(frag.color.x), double(frag.color.y),
+      double(frag.color.z), double(frag.color.w));
+    sh::vec4 pixel = frag.color;
+    if (p.coveragePass == 2) {
+        // Pass 2's fragment over pass 1's pixel (coverage.frag, the oracle's partialPass).
+        const glm::vec4 b = r.behindPartial[pix];
+        pixel = sh::coverageOver(frag.color, sh::vec4(b.x, b.y, b.z, b.w));
+        o("    composited over pass 1's pixel (%.7g, %.7g, %.7g, alpha %.7g) (grass_additions.glsl "
+          "coverageOver):\n    (%.7g, %.7g, %.7g), alpha %.7g\n",
+          double(b.x), double(b.y), double(b.z), double(b.w), double(pixel.x), double(pixel.y),
+          double(pixel.z), double(pixel.w));
+    }
+    bool same = true;
+    for (int c = 0; c < 4; ++c)
+        same = same && std::bit_cast<std::uint32_t>(pixel[c]) == std::bit_cast<std::uint32_t>(written[c]);
+    o("\nturf render wrote (%s, %s, %s, %s): %s\n", bits(written.x).c_str(), bits(written.y).c_str(),
+      bits(written.z).c_str(), bits(written.w).c_str(), same ? "the same bits" : "DIFFERENT BITS (a bug)");
     return o.text;
 }
 

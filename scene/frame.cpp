@@ -57,6 +57,7 @@ Frame prepareFrame(const Scene& s, const BtfAsset& a) {
     g.sunRadiance = s.sunRadiance;
     g.tileSize = s.grass.tileSize;
     g.layerHeight = f.layerHeight;
+    g.depthShareScale = f.btf.depthShareScale;
     g.btfWidth = a.width;
     g.btfHeight = a.height;
     g.numViews = a.views.size();
@@ -70,7 +71,8 @@ Frame prepareFrame(const Scene& s, const BtfAsset& a) {
     g.nearestDirection = s.grass.nearestDirection ? 1 : 0;
     g.parallax = s.grass.parallax ? 1 : 0;
     // auto: as the asset was baked (its texels saw turned neighbours or the tile's own copies).
-    g.tiling = s.grass.tiling == "turned" || (s.grass.tiling == "auto" && bakeRecordOf(a).turnedContext) ? 1 : 0;
+    g.tiling =
+        s.grass.tiling == "turned" || (s.grass.tiling == "auto" && bakeRecordOf(a).turnedContext) ? 1 : 0;
     g.selfShadows = f.effects.selfShadows ? 1 : 0;
     g.lowestLightZ = 1.0f;
     for (const glm::vec3& l : a.lights.directions) g.lowestLightZ = std::min(g.lowestLightZ, l.z);

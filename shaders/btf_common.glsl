@@ -5,6 +5,12 @@
 // by field (no constructor syntax: C++20's parenthesised aggregate
 // initialisation is missing from clang 14, which builds the fuzzers).
 
+// The depth maps' share table (TURF_GRASS_TEXTURES depthShares, packed by
+// btf/btf_textures.cpp): knot k = 0 .. BINS of view v is the share of the
+// tile's level-0 samples holding a distance whose blade lies less than
+// k / BINS of the asset's layer below the top (grass.glsl tileShare).
+#define DEPTH_SHARE_BINS 64
+
 // ---- Small vector helpers with a fixed evaluation order -------------------
 // GLSL's dot() and normalize() leave the order of operations to the driver;
 // these spell it out so the CPU oracle can reproduce every bit.

@@ -208,11 +208,32 @@ struct DepthCoverage {
 // One view's share of its samples met (the skimming ray's 1 - (1 - q)^m
 // above) for a ray that gets `range` deeper than where it enters, `along`
 // its horizontal path inside: `reached` of the `inside` weight reached.
-float metShare(float reached, float inside, float range, float along, float tanSampled) {
+float pathMultiplicity(float range, float along, float tanSampled) {
     // No path inside (past a crest, heading out): m = 0, nothing met.
-    float m = pick(along > 0.0f, min(along / max(range * tanSampled, along / 64.0f), 64.0f), 0.0f);
+    return pick(along > 0.0f, min(along / max(range * tanSampled, along / 64.0f), 64.0f), 0.0f);
+}
+
+float metShare(float reached, float inside, float range, float along, float tanSampled) {
+    float m = pathMultiplicity(range, along, tanSampled);
     float q = reached / pick(inside > 0.0f, inside, 1.0f);
     return 1.0f - powerOfMiss(1.0f - q, m);
+}
+
+// Fractional coverage's share met (docs/design.md §1.4, the path's
+// share): metShare's m lengths are not all the fragment's own. The first
+// starts at its texels and meets what they hold (the share q of `inside`
+// reached); the other m - 1 start further along the path, at texels the
+// fragment's footprint does not know, and meet what the tile holds:
+// tileQ, the tile's share of its samples inside the field reached
+// (tileShare). 1 - (1 - q)^min(m, 1) (1 - tileQ)^max(m - 1, 0). metShare
+// raised the fragment's own q to the m-th power, and a q of 0 or 1 (a
+// footprint of about one texel) stays 0 or 1 at any m: a skimming ray
+// whose own texel's blade lies deeper than its reach met nothing however
+// long its path.
+float pathShare(float reached, float inside, float tileQ, float range, float along, float tanSampled) {
+    float m = pathMultiplicity(range, along, tanSampled);
+    float q = reached / pick(inside > 0.0f, inside, 1.0f);
+    return 1.0f - powerOfMiss(1.0f - q, min(m, 1.0f)) * powerOfMiss(1.0f - tileQ, max(m - 1.0f, 0.0f));
 }
 
 // The ray's reach over the pixel (docs/design.md §1.4, the pixel's footprint).
@@ -252,15 +273,34 @@ ReachFootprint reachFootprint(vec3 worldPos, vec3 viewLocal, float curvedExit, f
     return px;
 }
 
+// The tile's share of view `view`'s samples whose blade lies above `depth`
+// (tile units): depthShares between the knots about that depth (linear, so
+// continuous in it), the deepest knot's past the layer.
+float tileShare(sampler2D depthShares, int view, float depth, GrassParams p) {
+    float x = depth * p.depthShareScale;
+    float k = min(max(floor(x), 0.0f), float(DEPTH_SHARE_BINS - 1));
+    float t = min(max(x - k, 0.0f), 1.0f);
+    float above = texelFetch(depthShares, ivec2(int(k), view), 0).x;
+    float next = texelFetch(depthShares, ivec2(int(k) + 1, view), 0).x;
+    return above + (next - above) * t;
+}
+
+// Of the tile's samples inside the field (their blade deeper than the ray
+// enters, a share 1 - entered of them; toShare = 1 / that), the share a
+// ray reaching `reach` reaches.
+float tileShareInside(sampler2D depthShares, int view, float reach, float entered, float toShare, GrassParams p) {
+    return max(tileShare(depthShares, view, reach, p) - entered, 0.0f) * toShare;
+}
+
 // One sub-ray's share met: nothing where it reaches no deeper than it
-// enters, its samples for sure where it reaches the soil, else metShare
+// enters, its samples for sure where it reaches the soil, else pathShare
 // with its horizontal path scaled to its reach (ReachFootprint).
-float subRayShare(float reach, float reached, float inside, float entryTiles, float centreRange, float along,
-                  bool curved, float tanSampled, float layerTiles) {
+float subRayShare(float reach, float reached, float tileQ, float inside, float entryTiles, float centreRange,
+                  float along, bool curved, float tanSampled, float layerTiles) {
     float range = reach - entryTiles;
     float ratio = range / pick(centreRange > 0.0f, centreRange, 1.0f);
     float alongHere = along * pick(curved, sqrt(max(ratio, 0.0f)), ratio);
-    float share = metShare(reached, inside, range, alongHere, tanSampled);
+    float share = pathShare(reached, inside, tileQ, range, alongHere, tanSampled);
     return pick(reach >= layerTiles, 1.0f, pick(range > 0.0f, share, 0.0f));
 }
 
@@ -317,8 +357,8 @@ bool mayBePartial(LayerRay r, GrassParams p) {
 
 // The coverage of the samples the view ray's path r meets (the comment
 // above DepthCoverage), from the depth maps of the view set vw.
-DepthCoverage depthCoverage(TexelFootprint f, DirectionWeights vw, sampler3D depthMaps, sampler2D viewPoints,
-                            LayerRay r) {
+DepthCoverage depthCoverage(TexelFootprint f, DirectionWeights vw, sampler3D depthMaps, sampler2D depthShares,
+                            sampler2D viewPoints, LayerRay r, GrassParams p) {
     float entryTiles = r.entryTiles;
     float reachTiles = r.reachTiles;
     float along = r.along;
@@ -369,16 +409,30 @@ DepthCoverage depthCoverage(TexelFootprint f, DirectionWeights vw, sampler3D dep
         }
         float tanSampled = sqrt(sampled.x * sampled.x + sampled.y * sampled.y) / max(sampled.z, 0.01f);
         float share = metShare(reachedB, insideB, range, along, tanSampled);
-        if (anySpread) {
-            float sum = subRayShare(reach0, reachedSub.x, insideB, entryTiles, range, along, px.curved, tanSampled,
-                                    layerTiles);
-            sum = sum + subRayShare(reach1, reachedSub.y, insideB, entryTiles, range, along, px.curved, tanSampled,
-                                    layerTiles);
-            sum = sum + subRayShare(reach2, reachedSub.z, insideB, entryTiles, range, along, px.curved, tanSampled,
-                                    layerTiles);
-            sum = sum + subRayShare(reach3, reachedSub.w, insideB, entryTiles, range, along, px.curved, tanSampled,
-                                    layerTiles);
-            share = pick(spread, 0.25f * sum, share);
+        if (p.coveragePass != 0) {
+            // Fractional coverage: the path's share (pathShare), the tile's
+            // shares of the samples inside the field (deeper than the entry).
+            int view = vw.ids[b];
+            float entered = pick(entryTiles > 0.0f, tileShare(depthShares, view, entryTiles, p), 0.0f);
+            float insideTile = 1.0f - entered;
+            float toShare = 1.0f / pick(insideTile > 0.0f, insideTile, 1.0f);
+            float tileQ = tileShareInside(depthShares, view, reachTiles, entered, toShare, p);
+            share = pathShare(reachedB, insideB, tileQ, range, along, tanSampled);
+            if (anySpread) {
+                vec4 tileSub = vec4(tileShareInside(depthShares, view, reach0, entered, toShare, p),
+                                    tileShareInside(depthShares, view, reach1, entered, toShare, p),
+                                    tileShareInside(depthShares, view, reach2, entered, toShare, p),
+                                    tileShareInside(depthShares, view, reach3, entered, toShare, p));
+                float sum = subRayShare(reach0, reachedSub.x, tileSub.x, insideB, entryTiles, range, along,
+                                        px.curved, tanSampled, layerTiles);
+                sum = sum + subRayShare(reach1, reachedSub.y, tileSub.y, insideB, entryTiles, range, along,
+                                        px.curved, tanSampled, layerTiles);
+                sum = sum + subRayShare(reach2, reachedSub.z, tileSub.z, insideB, entryTiles, range, along,
+                                        px.curved, tanSampled, layerTiles);
+                sum = sum + subRayShare(reach3, reachedSub.w, tileSub.w, insideB, entryTiles, range, along,
+                                        px.curved, tanSampled, layerTiles);
+                share = pick(spread, 0.25f * sum, share);
+            }
         }
         c.coverage = c.coverage + vw.w[b] * (openB * share);
     }
@@ -436,12 +490,12 @@ struct GrassDepth {
 };
 
 GrassDepth grassDepth(GrassDirections d, TexelFootprint f, GrassInputs inputs, LayerRay r, GrassParams p,
-                      sampler3D depthMaps, sampler2D viewPoints) {
+                      sampler3D depthMaps, sampler2D depthShares, sampler2D viewPoints) {
     GrassDepth z;
     z.exitDistance = r.exitDistance;
     z.reachDepth = r.reachDepth;
     z.entryDistance = r.entryDistance;
-    DepthCoverage c = depthCoverage(f, d.view, depthMaps, viewPoints, r);
+    DepthCoverage c = depthCoverage(f, d.view, depthMaps, depthShares, viewPoints, r, p);
     vec2 cd = vec2(c.reached, c.distanceSum);
     z.coverage = c.coverage;
     z.reached = c.reached;

@@ -132,7 +132,7 @@ GrassSteps grassSteps(GrassInputs cellInputs, GrassParams p, GrassTextures tex) 
     // before its directions and texels (the same bits: pass 2 keeps none).
     // The ray's path through the layer, once: the test below and the depth
     // step read the same values.
-    LayerRay r = layerRay(inputs, p);
+    precise LayerRay r = layerRay(inputs, p);
     if (p.coveragePass == 2) {
         if (!anyLane(mayBePartial(r, p))) {
             GrassDirections none;
@@ -148,7 +148,7 @@ GrassSteps grassSteps(GrassInputs cellInputs, GrassParams p, GrassTextures tex) 
     TexelFootprint f = pyramidFootprint(inputs.uv, lod, p);
     // The depth step first: its distance places parallax's footprints (the
     // coefficients and colour steps do not feed it, so the order changes no bit).
-    GrassDepth z = grassDepth(d, f, inputs, r, p, tex.depthMaps, tex.viewPoints);
+    GrassDepth z = grassDepth(d, f, inputs, r, p, tex.depthMaps, tex.depthShares, tex.viewPoints);
     GrassSteps st;
     st.cell = cell;
     // Fractional coverage's passes (grass.glsl grassDepth) each keep few of

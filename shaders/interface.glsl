@@ -41,6 +41,7 @@
     FIELD(vec3, layerMin)       /* world x, y of that rectangle's corners (z unused) */      \
     FIELD(vec3, layerMax)                                                                 \
     FIELD(int, coveragePass)    /* 0 the paper's discard; 1, 2 fractional coverage's passes */ \
+    FIELD(float, depthShareScale) /* depthShares' bins per tile unit of depth (DEPTH_SHARE_BINS over the asset's layer) */ \
     FIELD(int, tiling)          /* 0 the periodic tile; 1 turned and shifted per cell (btf_common.glsl cellHash) */
 
 #define TURF_LAMBERT_PARAMS(FIELD)                                \
@@ -78,6 +79,7 @@
     FIELD(sampler3D, depthMaps)      /* W x H x views, RG32F: distance to the first hit     \
                                         (blade or soil) or -1, and the coverage (pyramid) */  \
     FIELD(sampler3D, skyMaps)        /* W x H x views, RGBA32F: (Y, Cb, Cr, 0), sun hidden */ \
+    FIELD(sampler2D, depthShares)    /* (DEPTH_SHARE_BINS + 1) x views, R32F (btf_common.glsl) */ \
     FIELD(sampler2D, shadowMap)      /* the sun's shadow map (sun.glsl) */
 
 #define TURF_DECLARE_FIELD(type, name) type name;

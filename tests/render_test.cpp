@@ -106,6 +106,32 @@ TEST(Trace, EndsInTheValueRenderWrote) {
     }
 }
 
+// With fractional coverage a partial pixel is pass 2's fragment composited
+// over pass 1's pixel: trace follows the pass that drew it and ends in the
+// composite's bits, alpha included (it compared pass 0's colour before).
+TEST(Trace, EndsInTheCompositeWithFractionalCoverage) {
+    Frame f = test::loadFrame("crest");
+    f.effects.fractionalCoverage = true;
+    const raster::RenderOutput r = raster::renderCpu(f);
+    const int W = r.fb.width, H = r.fb.height;
+    int partial = 0, whole = 0;
+    for (int yTop = 0; yTop < H; ++yTop)
+        for (int x = 0; x < W; x += 3) {
+            const float a = r.fb.color[r.fb.index(x, H - 1 - yTop)].w;
+            const bool isPartial = a > 0.0f && a < 1.0f;
+            if (isPartial ? partial >= 12 : (a != 1.0f || whole >= 6 || (x + yTop) % 29 != 0)) continue;
+            const std::string t = raster::tracePixel(f, x, yTop);
+            if (t.find("no grass fragment") != std::string::npos) continue;
+            (isPartial ? partial : whole) += 1;
+            EXPECT_NE(t.find("the same bits"), std::string::npos) << x << "," << yTop << "\n" << t;
+            EXPECT_NE(t.find(isPartial ? "pass 2 draws it" : "pass 1 draws it whole"), std::string::npos)
+                << x << "," << yTop << "\n"
+                << t;
+        }
+    EXPECT_GE(partial, 12);
+    EXPECT_GE(whole, 3);
+}
+
 // A sky pixel where the grass was cut as a silhouette: trace shows the
 // fragment silhouettes off would draw and the depth step that discarded it;
 // a sky pixel no proxy covers says so.

@@ -345,14 +345,92 @@ TEST(Silhouettes, TheCrestStandsWhereTheBladesEnd) {
     std::printf("crest against the truth: discard %+.3f px, band RMSE %.4f; fractional %+.3f px, %.4f\n",
                 a.signedPositionError, a.bandRmse, b.signedPositionError, b.bandRmse);
     // Measured with the render's A (toImageWithCoverage): discard -0.24 px,
-    // 0.152; fractional -0.21 px, 0.101, and -0.24 px, 0.132 with the
-    // pixel's centre ray alone (no footprint), 0.86 of the discard's.
+    // 0.152; fractional -0.02 px, 0.048. Before the path's share (pathShare:
+    // the fragment's own texels alone for the whole path) -0.21 px, 0.101;
+    // with the pixel's centre ray alone too (no footprint) -0.24 px, 0.132.
     EXPECT_LT(std::abs(a.signedPositionError), 0.3);
-    EXPECT_LT(std::abs(b.signedPositionError), std::abs(a.signedPositionError) + 0.02);
-    EXPECT_LT(b.bandRmse, 0.12);
-    EXPECT_LT(b.bandRmse, 0.72 * a.bandRmse)
-        << "the pixel's footprint carries the outline's partial coverage";
+    EXPECT_LT(std::abs(b.signedPositionError), 0.1) << "the edge where the truth's is";
+    EXPECT_LT(b.bandRmse, 0.07);
+    EXPECT_LT(b.bandRmse, 0.45 * a.bandRmse)
+        << "the pixel's footprint and the path's share carry the outline's partial coverage";
     EXPECT_EQ(a.interiorRmse, b.interiorRmse);
+}
+
+// Fractional coverage's share met along a path (grass.glsl pathShare): the
+// first of its m lengths meets what the fragment's texels hold, the other
+// m - 1 what the tile holds.
+TEST(Silhouettes, ThePathShareMeetsWhatTheTileHolds) {
+    const float tanSampled = 2.0f, range = 0.05f;  // one length: 0.1 along
+    auto share = [&](float q, float tileQ, float along) {
+        return sh::pathShare(q, 1.0f, tileQ, range, along, tanSampled);
+    };
+    // Up to one length, the fragment's texels alone: the paper's metShare.
+    for (float tileQ : {0.0f, 0.5f, 1.0f})
+        EXPECT_EQ(share(0.3f, tileQ, 0.07f), sh::metShare(0.3f, 1.0f, range, 0.07f, tanSampled));
+    // A texel whose blade lies deeper than the reach, on a path eleven
+    // lengths long through a tile a fifth of whose blades it reaches:
+    // 1 - 0.8^10, where metShare meets nothing.
+    EXPECT_NEAR(share(0.0f, 0.2f, 1.1f), 1.0 - std::pow(0.8, 10.0), 1e-5);
+    EXPECT_EQ(sh::metShare(0.0f, 1.0f, range, 1.1f, tanSampled), 0.0f);
+    EXPECT_EQ(share(0.0f, 0.0f, 1.1f), 0.0f) << "a tile with nothing that high";
+    EXPECT_EQ(share(1.0f, 0.0f, 1.1f), 1.0f) << "its own texel's blade, met first";
+    // Where the tile is the fragment's texels (q = tileQ), metShare's power.
+    for (float q : {0.1f, 0.4f, 0.9f})
+        EXPECT_NEAR(share(q, q, 0.5f), sh::metShare(q, 1.0f, range, 0.5f, tanSampled), 1e-6) << q;
+    // More of the tile reached, or a longer path, never meets less.
+    float last = 0.0f;
+    for (int k = 0; k <= 20; ++k) {
+        const float s = share(0.2f, float(k) / 20.0f, 0.8f);
+        EXPECT_GE(s, last) << k;
+        last = s;
+    }
+    last = 0.0f;
+    for (int k = 1; k <= 40; ++k) {
+        const float s = share(0.2f, 0.3f, 0.05f * float(k));
+        EXPECT_GE(s, last) << k;
+        last = s;
+    }
+}
+
+// The depth maps' share table (btf/btf_textures.cpp packDepthShares; grass.glsl
+// tileShare): knot k of view v is the share of v's level-0 samples holding a
+// distance whose blade lies less than k / BINS of the layer below the top,
+// and tileShare is linear between the knots.
+TEST(Silhouettes, TheDepthSharesCountTheTilesBladesAboveEachKnot) {
+    Scene s;
+    const Frame f = test::loadFrame("crest", &s);
+    const BtfAsset a = loadAsset(s.grass.btf);
+    const BtfTextures& t = f.btf;
+    const int knots = DEPTH_SHARE_BINS + 1, T = a.texels();
+    ASSERT_EQ(t.depthShareKnots, knots);
+    ASSERT_EQ(t.depthShares.size(), std::size_t(a.views.size()) * knots);
+    const double h = double(bakeRecordOf(a).layerHeight);
+    EXPECT_FLOAT_EQ(t.depthShareScale, float(DEPTH_SHARE_BINS / h));
+    const sh::sampler2D table = t.depthShareSampler();
+    for (int v = 0; v < a.views.size(); ++v) {
+        const double z = double(a.views.directions[std::size_t(v)].z);
+        for (int k = 0; k < knots; ++k) {
+            const double depth = double(k) / DEPTH_SHARE_BINS * h;
+            long holding = 0, above = 0;
+            for (int i = 0; i < T; ++i) {
+                const float d = a.depth[std::size_t(v) * T + i];
+                if (!(d >= 0)) continue;
+                ++holding;
+                above += double(d) * z < depth - 1e-9 * h;
+            }
+            const float want = holding > 0 ? float(double(above) / double(holding)) : 0.0f;
+            ASSERT_NEAR(t.depthShares[std::size_t(v) * knots + k], want, 1.5 / double(T)) << v << " " << k;
+        }
+        // Linear between the knots: halfway between knots 10 and 11, and
+        // the deepest knot's past the layer.
+        const float k10 = t.depthShares[std::size_t(v) * knots + 10],
+                    k11 = t.depthShares[std::size_t(v) * knots + 11];
+        const float mid = sh::tileShare(table, v, float(10.5 * h / DEPTH_SHARE_BINS), f.grass);
+        EXPECT_NEAR(mid, 0.5f * (k10 + k11), 1e-6f) << v;
+        EXPECT_EQ(sh::tileShare(table, v, float(3.0 * h), f.grass),
+                  t.depthShares[std::size_t(v) * knots + knots - 1]);
+        EXPECT_EQ(sh::tileShare(table, v, -1.0f, f.grass), 0.0f) << "nothing above the top";
+    }
 }
 
 // The render's coverage channel (toImageWithCoverage's A): 0 where only the
@@ -486,8 +564,10 @@ TEST(Silhouettes, TheFootprintSpreadsTheReachOverThePixel) {
             if (std::string_view(values[k].name) == "coverage") coverageAt = k;
         ASSERT_LT(coverageAt, values.size());
         GrassUniforms centre = f.grass, wide = f.grass, thin = f.grass;
-        centre.coveragePass = 0;                    // the paper's: the centre ray alone
-        wide.coveragePass = thin.coveragePass = 1;  // fractional coverage's (pass 1 shades every fragment)
+        // Fractional coverage's (pass 1 shades every fragment); the centre
+        // ray alone where the pixel has no width.
+        centre.coveragePass = wide.coveragePass = thin.coveragePass = 1;
+        centre.pixelAngle = 0.0f;
         thin.pixelAngle = wide.pixelAngle * 1e-3f;
         const bool wantCurved = std::string_view(scene) == "crest";
         std::size_t grass = 0, moved = 0, thinMoved = 0, otherExit = 0, inside = 0;
