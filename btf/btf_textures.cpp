@@ -51,7 +51,8 @@ struct Atlas {
 // The depth maps' share table (BtfTextures::depthShares): per view, the
 // share of the level-0 samples holding a distance whose blade lies less
 // than k / BINS of the layer below the top, k = 0 .. BINS, counted exactly
-// in double (the same bits on every machine).
+// in double (the same bits on every machine); texel k holds knots k and
+// k + 1.
 void packDepthShares(const BtfAsset& a, BtfTextures& t) {
     const std::size_t T = std::size_t(a.texels());
     const int knots = DEPTH_SHARE_BINS + 1;
@@ -59,6 +60,7 @@ void packDepthShares(const BtfAsset& a, BtfTextures& t) {
     t.depthShareKnots = knots;
     t.depthShareScale = float(double(DEPTH_SHARE_BINS) / h);
     t.depthShares.assign(std::size_t(t.numViews) * knots, 0.0f);
+    t.depthShareTexels.assign(std::size_t(t.numViews) * DEPTH_SHARE_BINS * 2, 0.0f);
     for (int v = 0; v < t.numViews; ++v) {
         const double z = double(a.views.directions[std::size_t(v)].z);
         // in[b]: the samples whose depth lies in bin b, [b, b + 1) / BINS of
@@ -78,6 +80,10 @@ void packDepthShares(const BtfAsset& a, BtfTextures& t) {
                 holding > 0 ? float(double(above) / double(holding)) : 0.0f;
             above += in[std::size_t(k)];
         }
+        for (int k = 0; k < DEPTH_SHARE_BINS; ++k)
+            for (int c = 0; c < 2; ++c)
+                t.depthShareTexels[(std::size_t(v) * DEPTH_SHARE_BINS + k) * 2 + c] =
+                    t.depthShares[std::size_t(v) * knots + k + c];
     }
 }
 

@@ -38,6 +38,8 @@ struct BtfTextures {
     std::vector<float> depthShares;
     int depthShareKnots = 0;  // DEPTH_SHARE_BINS + 1 (shaders/btf_common.glsl)
     float depthShareScale = 0;
+    // The texture: views x DEPTH_SHARE_BINS x RG, texel k = knots k, k + 1.
+    std::vector<float> depthShareTexels;
     // The luminance eigen-textures' energy per level: [level * counts[0] + c]
     // = sum over images of F'_c^2 times the mean square of eigen-texture c
     // at that level (level 0: its mean square, 1 / texels). What the
@@ -53,7 +55,7 @@ struct BtfTextures {
     glsl::sampler3D depthSampler() const { return {depth.data(), atlasWidth, height, numViews, 2}; }
     glsl::sampler3D skySampler() const { return {sky.data(), atlasWidth, height, numViews, 4}; }
     glsl::sampler2D depthShareSampler() const {
-        return {depthShares.data(), depthShareKnots, numViews, 1, 1};
+        return {depthShareTexels.data(), depthShareKnots - 1, numViews, 1, 2};
     }
 };
 

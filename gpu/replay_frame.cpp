@@ -84,8 +84,8 @@ std::vector<ReplayTexture> grassTextures(const Frame& f) {
                         t.height, t.numViews, t.depth));
     v.push_back(texture("u_textures.skyMaps", GL_TEXTURE_3D, GL_RGBA32F, GL_RGBA, GL_FLOAT, t.atlasWidth,
                         t.height, t.numViews, t.sky));
-    v.push_back(texture("u_textures.depthShares", GL_TEXTURE_2D, GL_R32F, GL_RED, GL_FLOAT, t.depthShareKnots,
-                        t.numViews, 1, t.depthShares));
+    v.push_back(texture("u_textures.depthShares", GL_TEXTURE_2D, GL_RG32F, GL_RG, GL_FLOAT,
+                        t.depthShareKnots - 1, t.numViews, 1, t.depthShareTexels));
     return v;
 }
 

@@ -11,8 +11,8 @@
 namespace turf::gpu {
 
 // The grass fragment stage's samplers, unit i for entry i: the view and
-// light sets, the mean, eigen-textures and weights, depth and sky maps
-// (spec.data points into the frame). The renderer and replay upload these.
+// light sets, the mean, eigen-textures and weights, depth and sky maps, the
+// depth maps' share table (spec.data points into the frame). The renderer and replay upload these.
 std::vector<ReplayTexture> grassTextures(const Frame& frame);
 
 // The GrassParams fields as uniforms "u_grass.NAME", from the one field list,

@@ -25,8 +25,9 @@ struct KitError : std::runtime_error {
 };
 
 inline constexpr const char* kKitFormat = "turf-replay-kit";
-inline constexpr int kKitVersion = 5;  // 2: the steps carry their allowance; 3: the whole frame;
-                                       // 4: the depth step's reach; 5: the cell step, the tiling uniform
+inline constexpr int kKitVersion = 6;  // 2: the steps carry their allowance; 3: the whole frame;
+                                       // 4: the depth step's reach; 5: the cell step, the tiling uniform;
+                                       // 6: the depth maps' share table, its uniform depthShareScale
 // The outputs of replay.frag, attachment i named kKitOutputs[i].
 inline constexpr const char* kKitOutputs[] = {"color", "depth_keep"};
 // Values per fragment of the steps' replay (replay_steps.frag writes

@@ -160,9 +160,9 @@ All binary files are little-endian, tightly packed, bottom row first.
 
 | file | what |
 |---|---|
-| kit.json | the format ("turf-replay-kit", version 3), the grid, the frame, the program's files, every texture (sampler, unit = index, GL target and formats by name, size, bytes, file) and every uniform (name, GLSL type, the components' bits as hex) |
+| kit.json | the format ("turf-replay-kit" and its version), the grid, the frame, the program's files, every texture (sampler, unit = index, GL target and formats by name, size, bytes, file) and every uniform (name, GLSL type, the components' bits as hex) |
 | shaders/replay.vert, replay.frag | the complete stage sources, exactly as turf gives them to its own driver |
-| textures/NN-SAMPLER.bin | texture unit NN: the BTF (view and light sets, mean, eigen-textures, weights, depth and sky maps), the oracle's shadow map, and u_inputs (the captured inputs: 4 RGBA32F layers over the grid) |
+| textures/NN-SAMPLER.bin | texture unit NN: the BTF (view and light sets, mean, eigen-textures, weights, depth and sky maps, the depth maps' share table), the oracle's shadow map, and u_inputs (the captured inputs: 4 RGBA32F layers over the grid) |
 | pixels.u32 | for fragment k (grid pixel k, row-major from the bottom row), the frame pixel y * width + x it came from |
 | oracle/color.f32, oracle/depth_keep.f32 | the oracle's outputs over the grid, RGBA32F: colour; (depth, keep, 0, 1) |
 | steps (in kit.json), shaders/replay_steps.frag, textures/steps-u_inputs.bin, oracle/steps.f32 | the replay of every step on every `stride`-th fragment: its own grid of inputs, and `values` floats per fragment (the intermediates TURF_GRASS_STEP_VALUES lists in turf's shaders/grass_steps.glsl, in that order) |

@@ -181,11 +181,15 @@ void printFootprint(Out& o, const sh::GrassDepth& z, const sh::GrassInputs& in, 
         const float tanSampled =
             std::sqrt(sampled.x * sampled.x + sampled.y * sampled.y) / std::max(sampled.z, 0.01f);
         const float m = sh::pathMultiplicity(r.reachTiles - r.entryTiles, r.along, tanSampled);
+        // Of the samples inside the field, as depthCoverage conditions them.
+        const sh::sampler2D table = t.depthShareSampler();
+        const float entered = r.entryTiles > 0.0f ? sh::tileShare(table, id, r.entryTiles, p) : 0.0f;
+        const float toShare = 1.0f / (1.0f - entered > 0.0f ? 1.0f - entered : 1.0f);
         o("    the path's share (grass.glsl pathShare): its path inside is %.3g lengths of view %d's rays; "
           "the "
           "first meets what its texels hold, the rest what the tile holds: a share %.4f of view %d's blades "
           "lies above its reach (tileShare)\n",
-          double(m), id, double(sh::tileShare(t.depthShareSampler(), id, r.reachTiles, p)), id);
+          double(m), id, double(sh::tileShareInside(table, id, r.reachTiles, entered, toShare, p)), id);
     }
     const double tile = double(p.tileSize), width = double(r.px.widthTiles) * tile;
     if (r.reachTiles < 0 || !(r.reachTiles - r.entryTiles > 0) || !(r.px.widthTiles > 0)) {
@@ -387,9 +391,15 @@ void traceCutFragment(Out& o, const Frame& fr, std::size_t pix) {
     DenormalsFlushed denormals;
     o("  the grass was a silhouette: the nearest proxy fragment here, cut by the depth step:\n\n");
     const FirstSteps s = printFirstSteps(o, fr, capturedInputs(r.fb, pix));
-    printDepth(o, Steps{fr.btf}.depth(s.d, s.f, s.in, fr.grass), s.in, fr.grass);
-    if (fr.effects.fractionalCoverage)
+    // With fractional coverage, pass 2's depth step: the share it met.
+    sh::GrassParams p = fr.grass;
+    if (fr.effects.fractionalCoverage) p.coveragePass = 2;
+    const sh::GrassDepth z = Steps{fr.btf}.depth(s.d, s.f, s.in, p);
+    printDepth(o, z, s.in, p);
+    if (fr.effects.fractionalCoverage) {
+        printFootprint(o, z, s.in, p, s.d, fr.btf);
         o("    fractional coverage: no sample reached, so neither pass draws it\n");
+    }
 }
 
 }  // namespace
@@ -461,7 +471,7 @@ std::string tracePixel(const Frame& fr, int x, int yTop) {
     o("    rgb = (%.7g, %.7g, %.7g), alpha %.7g\n", double(frag.color.x), double(frag.color.y),
       double(frag.color.z), double(frag.color.w));
     sh::vec4 pixel = frag.color;
-    if (p.coveragePass == 2) {
+    if (p.coveragePass == 2 && pix < r.behindPartial.size()) {
         // Pass 2's fragment over pass 1's pixel (coverage.frag, the oracle's partialPass).
         const glm::vec4 b = r.behindPartial[pix];
         pixel = sh::coverageOver(frag.color, sh::vec4(b.x, b.y, b.z, b.w));

@@ -196,7 +196,8 @@ float powerOfMiss(float base, float m) {
 // field through a side wall, layerEntry) meets only the samples whose blade
 // lies deeper than that, and the share grows with its path inside. The
 // distance is the weighted mean of the reached samples alone. With
-// fractional coverage the coverage is the mean over the pixel's four
+// fractional coverage the path's later lengths meet what the tile holds
+// (pathShare below), and the coverage is the mean over the pixel's four
 // sub-rays (ReachFootprint below), each with its own reach.
 struct DepthCoverage {
     float coverage;     // the share of the weight the view's ray meets blades in
@@ -205,14 +206,17 @@ struct DepthCoverage {
     float open;         // the weight of the samples that hold a distance
 };
 
-// One view's share of its samples met (the skimming ray's 1 - (1 - q)^m
-// above) for a ray that gets `range` deeper than where it enters, `along`
-// its horizontal path inside: `reached` of the `inside` weight reached.
+// The skimming ray's multiplicity m (above): how many of the sampled view's
+// rays, each `range` deep, its horizontal path `along` holds, up to 64.
 float pathMultiplicity(float range, float along, float tanSampled) {
     // No path inside (past a crest, heading out): m = 0, nothing met.
     return pick(along > 0.0f, min(along / max(range * tanSampled, along / 64.0f), 64.0f), 0.0f);
 }
 
+// One view's share of its samples met (the skimming ray's 1 - (1 - q)^m
+// above; the paper's discard) for a ray that gets `range` deeper than where
+// it enters, `along` its horizontal path inside: `reached` of the `inside`
+// weight reached. Fractional coverage takes pathShare.
 float metShare(float reached, float inside, float range, float along, float tanSampled) {
     float m = pathMultiplicity(range, along, tanSampled);
     float q = reached / pick(inside > 0.0f, inside, 1.0f);
@@ -274,22 +278,23 @@ ReachFootprint reachFootprint(vec3 worldPos, vec3 viewLocal, float curvedExit, f
 }
 
 // The tile's share of view `view`'s samples whose blade lies above `depth`
-// (tile units): depthShares between the knots about that depth (linear, so
-// continuous in it), the deepest knot's past the layer.
+// (tile units): linear between the knots about that depth (texel k of
+// depthShares holds knots k and k + 1: one fetch), so continuous in it; 0
+// above the top, the deepest knot's past the layer. The bin is chosen by
+// comparisons, so a NaN depth takes bin 0 (int() sees a whole number).
 float tileShare(sampler2D depthShares, int view, float depth, GrassParams p) {
     float x = depth * p.depthShareScale;
-    float k = min(max(floor(x), 0.0f), float(DEPTH_SHARE_BINS - 1));
+    float k = pick(x >= 1.0f, min(floor(x), float(DEPTH_SHARE_BINS - 1)), 0.0f);
     float t = min(max(x - k, 0.0f), 1.0f);
-    float above = texelFetch(depthShares, ivec2(int(k), view), 0).x;
-    float next = texelFetch(depthShares, ivec2(int(k) + 1, view), 0).x;
-    return above + (next - above) * t;
+    vec4 knots = texelFetch(depthShares, ivec2(int(k), view), 0);
+    return knots.x + (knots.y - knots.x) * t;
 }
 
 // Of the tile's samples inside the field (their blade deeper than the ray
 // enters, a share 1 - entered of them; toShare = 1 / that), the share a
 // ray reaching `reach` reaches.
 float tileShareInside(sampler2D depthShares, int view, float reach, float entered, float toShare, GrassParams p) {
-    return max(tileShare(depthShares, view, reach, p) - entered, 0.0f) * toShare;
+    return min(max(tileShare(depthShares, view, reach, p) - entered, 0.0f) * toShare, 1.0f);
 }
 
 // One sub-ray's share met: nothing where it reaches no deeper than it
@@ -409,15 +414,18 @@ DepthCoverage depthCoverage(TexelFootprint f, DirectionWeights vw, sampler3D dep
         }
         float tanSampled = sqrt(sampled.x * sampled.x + sampled.y * sampled.y) / max(sampled.z, 0.01f);
         float share = metShare(reachedB, insideB, range, along, tanSampled);
-        if (p.coveragePass != 0) {
-            // Fractional coverage: the path's share (pathShare), the tile's
-            // shares of the samples inside the field (deeper than the entry).
+        // Fractional coverage: the path's share (pathShare), the tile's
+        // shares of the samples inside the field (deeper than the entry).
+        // Not where every ray of the pixel meets every sample (the coverage
+        // is `open` then, below: the same bits without the fetches).
+        if (p.coveragePass != 0 && anyLane(!everything || spread)) {
             int view = vw.ids[b];
             float entered = pick(entryTiles > 0.0f, tileShare(depthShares, view, entryTiles, p), 0.0f);
             float insideTile = 1.0f - entered;
             float toShare = 1.0f / pick(insideTile > 0.0f, insideTile, 1.0f);
             float tileQ = tileShareInside(depthShares, view, reachTiles, entered, toShare, p);
-            share = pathShare(reachedB, insideB, tileQ, range, along, tanSampled);
+            // A ray no deeper than it enters meets nothing (as a sub-ray).
+            share = pick(range > 0.0f, pathShare(reachedB, insideB, tileQ, range, along, tanSampled), 0.0f);
             if (anySpread) {
                 vec4 tileSub = vec4(tileShareInside(depthShares, view, reach0, entered, toShare, p),
                                     tileShareInside(depthShares, view, reach1, entered, toShare, p),

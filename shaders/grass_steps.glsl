@@ -131,7 +131,8 @@ GrassSteps grassSteps(GrassInputs cellInputs, GrassParams p, GrassTextures tex) 
     // pixel leaves the layer before the soil: a group with none stops here,
     // before its directions and texels (the same bits: pass 2 keeps none).
     // The ray's path through the layer, once: the test below and the depth
-    // step read the same values.
+    // step read the same values (precise: on GL, rounded as the full path's
+    // whatever the pass).
     precise LayerRay r = layerRay(inputs, p);
     if (p.coveragePass == 2) {
         if (!anyLane(mayBePartial(r, p))) {

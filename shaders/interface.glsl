@@ -79,7 +79,7 @@
     FIELD(sampler3D, depthMaps)      /* W x H x views, RG32F: distance to the first hit     \
                                         (blade or soil) or -1, and the coverage (pyramid) */  \
     FIELD(sampler3D, skyMaps)        /* W x H x views, RGBA32F: (Y, Cb, Cr, 0), sun hidden */ \
-    FIELD(sampler2D, depthShares)    /* (DEPTH_SHARE_BINS + 1) x views, R32F (btf_common.glsl) */ \
+    FIELD(sampler2D, depthShares)    /* DEPTH_SHARE_BINS x views, RG32F: knots k, k + 1 */ \
     FIELD(sampler2D, shadowMap)      /* the sun's shadow map (sun.glsl) */
 
 #define TURF_DECLARE_FIELD(type, name) type name;
