@@ -118,7 +118,7 @@ struct ReplayCapture {
     std::vector<std::vector<float>> oracle;  // colour; (depth, keep, 0, 1): RGBA per grid pixel
 };
 
-ReplayCapture captureReplay(const Frame& frame, const raster::RenderOutput& cpu) {
+ReplayCapture captureReplay(const Frame& frame, const raster::RenderOutput& cpu, const GrassUniforms& u) {
     ReplayCapture c;
     const int drawId = raster::grassDrawIndex(frame);
     for (std::size_t i = 0; i < cpu.coverage.draw.size(); ++i)
@@ -134,7 +134,7 @@ ReplayCapture captureReplay(const Frame& frame, const raster::RenderOutput& cpu)
         std::copy_n(&cpu.fb.capture[i * shader::kCaptureFloats], shader::kCaptureFloats,
                     &c.inputs[k * shader::kCaptureFloats]);
         const shader::GrassFragment o =
-            raster::shadeGrass(frame, cpu.shadowMap, cpu.captureUniforms, raster::capturedInputs(cpu.fb, i));
+            raster::shadeGrass(frame, cpu.shadowMap, u, raster::capturedInputs(cpu.fb, i));
         for (int j = 0; j < 4; ++j) c.oracle[0][4 * k + std::size_t(j)] = o.color[j];
         c.oracle[1][4 * k] = o.depth;
         c.oracle[1][4 * k + 1] = o.keep ? 1.0f : 0.0f;
@@ -173,15 +173,16 @@ ReplayCapture aloneInQuads(const ReplayCapture& c, const std::vector<std::size_t
 // Of the replayed fragments that differ, those that are the oracle's bits
 // when each is alone in its quad (aloneInQuads; all four copies must agree).
 void checkAloneInQuads(ParityReport& r, const Frame& frame, const raster::RenderOutput& cpu,
-                       const ReplayCapture& c, const std::vector<std::vector<float>>& gl) {
+                       const GrassUniforms& u, const ReplayCapture& c,
+                       const std::vector<std::vector<float>>& gl) {
     const std::vector<gpu::FragmentDifference> diff = gpu::fragmentDifferences(c.oracle, gl, c.pixels.size());
     std::vector<std::size_t> differing;
     for (std::size_t k = 0; k < diff.size(); ++k)
         if (diff[k].bits) differing.push_back(k);
     if (differing.empty()) return;
     const ReplayCapture a = aloneInQuads(c, differing);
-    const gpu::ReplayResult rep = gpu::runReplayJob(gpu::makeReplayJob(
-        frame, cpu.captureUniforms, a.inputs, a.width, a.height, cpu.shadowMap.depth, cpu.shadowMap.size));
+    const gpu::ReplayResult rep = gpu::runReplayJob(
+        gpu::makeReplayJob(frame, u, a.inputs, a.width, a.height, cpu.shadowMap.depth, cpu.shadowMap.size));
     const std::size_t W = std::size_t(a.width), cells = W * std::size_t(a.height), perRow = W / 2;
     const std::vector<gpu::FragmentDifference> alone = gpu::fragmentDifferences(a.oracle, rep.outputs, cells);
     r.replayAloneChecked = differing.size();
@@ -208,8 +209,8 @@ struct StepsCapture {
 
 constexpr std::size_t kAllowancePerFragment = 2 * shader::kGrassStepValues;
 
-StepsCapture captureSteps(const Frame& frame, const raster::RenderOutput& cpu, const ReplayCapture& c,
-                          std::uint32_t stride) {
+StepsCapture captureSteps(const Frame& frame, const raster::RenderOutput& cpu, const GrassUniforms& u,
+                          const ReplayCapture& c, std::uint32_t stride) {
     StepsCapture st;
     const std::size_t n = (c.pixels.size() + stride - 1) / stride;
     st.fragments = n;
@@ -224,8 +225,8 @@ StepsCapture captureSteps(const Frame& frame, const raster::RenderOutput& cpu, c
         st.pixels[k] = c.pixels[f];
         std::copy_n(&c.inputs[f * shader::kCaptureFloats], shader::kCaptureFloats,
                     &st.inputs[k * shader::kCaptureFloats]);
-        const auto v = raster::shadeGrassSteps(frame, cpu.shadowMap, cpu.captureUniforms,
-                                               raster::capturedInputs(cpu.fb, c.pixels[f]));
+        const auto v =
+            raster::shadeGrassSteps(frame, cpu.shadowMap, u, raster::capturedInputs(cpu.fb, c.pixels[f]));
         std::copy(v.begin(), v.end(), &st.oracle[k * shader::kGrassStepValues]);
     });
     return st;
@@ -234,15 +235,15 @@ StepsCapture captureSteps(const Frame& frame, const raster::RenderOutput& cpu, c
 // The allowance of the fragments `which` (indices into st), the others'
 // left as no verdict: the verdict costs 1 to 16 runs of the shader over
 // intervals, so in process only the fragments that differ get one.
-void addAllowance(const Frame& frame, const raster::RenderOutput& cpu, StepsCapture& st,
-                  const std::vector<std::size_t>& which) {
+void addAllowance(const Frame& frame, const raster::RenderOutput& cpu, const GrassUniforms& u,
+                  StepsCapture& st, const std::vector<std::size_t>& which) {
     st.allowance.resize(st.fragments * kAllowancePerFragment);
     for (std::size_t k = 0; k < st.fragments; ++k)
         raster::encodeNoVerdict(&st.allowance[k * kAllowancePerFragment]);
     tbb::parallel_for(std::size_t(0), which.size(), [&](std::size_t i) {
         const std::size_t k = which[i];
         const raster::GrassStepBounds b = raster::shadeGrassStepBounds(
-            frame, cpu.shadowMap, cpu.captureUniforms, raster::capturedInputs(cpu.fb, st.pixels[k]));
+            frame, cpu.shadowMap, u, raster::capturedInputs(cpu.fb, st.pixels[k]));
         std::uint16_t* out = &st.allowance[k * kAllowancePerFragment];
         if (b.certain)
             raster::encodeAllowance(b, out);
@@ -545,19 +546,36 @@ ParityReport runParity(const Frame& frame, const fs::path& dir, ParityClipper cl
     const std::size_t N = std::size_t(W) * H;
     std::vector<glm::vec3> replayHeat(N, kNotReplayed);
     {
-        const ReplayCapture c = captureReplay(frame, cpu);
-        const gpu::ReplayResult rep =
-            gpu::runReplayJob(gpu::makeReplayJob(frame, cpu.captureUniforms, c.inputs, c.width, c.height,
-                                                 cpu.shadowMap.depth, cpu.shadowMap.size));
+        // Fractional coverage (docs/design.md §1.4): the capture holds pass
+        // 1's fragments and, where it drew, pass 2's; pass 1's stage runs on
+        // all of them here, and pass 2's below.
+        GrassUniforms first = cpu.captureUniforms;
+        if (frame.effects.fractionalCoverage) first.coveragePass = 1;
+        const ReplayCapture c = captureReplay(frame, cpu, first);
+        const gpu::ReplayResult rep = gpu::runReplayJob(gpu::makeReplayJob(
+            frame, first, c.inputs, c.width, c.height, cpu.shadowMap.depth, cpu.shadowMap.size));
         addReplay(r, c.oracle, rep.outputs, c.pixels, replayHeat);
-        checkAloneInQuads(r, frame, cpu, c, rep.outputs);
+        checkAloneInQuads(r, frame, cpu, first, c, rep.outputs);
         // Every step of every fragment.
-        StepsCapture st = captureSteps(frame, cpu, c, 1);
-        const gpu::ReplayResult steps =
-            gpu::runReplayJob(gpu::makeReplayJob(frame, cpu.captureUniforms, st.inputs, st.width, st.height,
-                                                 cpu.shadowMap.depth, cpu.shadowMap.size, true));
-        addAllowance(frame, cpu, st, differingFragments(st.oracle, steps.storage, st.fragments));
+        StepsCapture st = captureSteps(frame, cpu, first, c, 1);
+        const gpu::ReplayResult steps = gpu::runReplayJob(gpu::makeReplayJob(
+            frame, first, st.inputs, st.width, st.height, cpu.shadowMap.depth, cpu.shadowMap.size, true));
+        addAllowance(frame, cpu, first, st, differingFragments(st.oracle, steps.storage, st.fragments));
         addSteps(r, st.oracle, steps.storage, st.allowance, st.fragments, 1);
+        if (frame.effects.fractionalCoverage) {
+            GrassUniforms second = cpu.captureUniforms;
+            second.coveragePass = 2;
+            const ReplayCapture c2 = captureReplay(frame, cpu, second);
+            const gpu::ReplayResult rep2 = gpu::runReplayJob(gpu::makeReplayJob(
+                frame, second, c2.inputs, c2.width, c2.height, cpu.shadowMap.depth, cpu.shadowMap.size));
+            const auto diff = gpu::fragmentDifferences(c2.oracle, rep2.outputs, c2.pixels.size());
+            for (std::size_t k = 0; k < diff.size(); ++k) {
+                ++r.replayPass2Pixels;
+                r.replayPass2Differing += diff[k].bits;
+                r.replayPass2MaxUlp = std::max(r.replayPass2MaxUlp, diff[k].ulp);
+                if (diff[k].bits) replayHeat[c2.pixels[k]] = heat(bucket(diff[k]));
+            }
+        }
     }
 
     // 2. and 3. The whole pipeline, and a verdict for every differing pixel.
@@ -586,7 +604,7 @@ ParityReport runParity(const Frame& frame, const fs::path& dir, ParityClipper cl
 std::uint64_t writeParityKit(const Frame& frame, const fs::path& dir, const fs::path& runner,
                              const nlohmann::json& about, const KitScene& scene) {
     const raster::RenderOutput cpu = renderForParity(frame);
-    ReplayCapture c = captureReplay(frame, cpu);
+    ReplayCapture c = captureReplay(frame, cpu, cpu.captureUniforms);
     gpu::ReplayKit kit;
     kit.job = gpu::makeReplayJob(frame, cpu.captureUniforms, c.inputs, c.width, c.height, cpu.shadowMap.depth,
                                  cpu.shadowMap.size);
@@ -597,12 +615,12 @@ std::uint64_t writeParityKit(const Frame& frame, const fs::path& dir, const fs::
     // kKitStepSample): all of them would multiply the kit's size by four.
     const std::uint32_t stride =
         std::uint32_t(std::max<std::uint64_t>(1, (kit.fragments + kKitStepSample - 1) / kKitStepSample));
-    StepsCapture st = captureSteps(frame, cpu, c, stride);
+    StepsCapture st = captureSteps(frame, cpu, cpu.captureUniforms, c, stride);
     // A kit does not know which fragments a GPU will change: all get their
     // allowance.
     std::vector<std::size_t> all(st.fragments);
     for (std::size_t k = 0; k < all.size(); ++k) all[k] = k;
-    addAllowance(frame, cpu, st, all);
+    addAllowance(frame, cpu, cpu.captureUniforms, st, all);
     kit.hasSteps = true;
     kit.stepsJob = gpu::makeReplayJob(frame, cpu.captureUniforms, st.inputs, st.width, st.height,
                                       cpu.shadowMap.depth, cpu.shadowMap.size, true);
@@ -736,6 +754,10 @@ nlohmann::json ParityReport::toJson() const {
           // The differing fragments replayed again, each alone in a 2x2 quad.
           {"alone_in_quad", {{"checked", replayAloneChecked}, {"identical", replayAloneIdentical}}}}},
         {"gl_ms", glMs}};
+    if (replayPass2Pixels > 0)  // fractional coverage: pass 2's stage on the same fragments
+        j["replay_pass2"] = {{"pixels", replayPass2Pixels},
+                             {"differing", replayPass2Differing},
+                             {"max_ulp", replayPass2MaxUlp}};
     if (hasPipeline) {  // a kit's comparison ran no oracle and no clipper here
         j["clipper"] = clipper;
         j["cpu_ms"] = cpuMs;
@@ -811,7 +833,7 @@ nlohmann::json ParityReport::toJson() const {
 }
 
 bool ParityReport::passes() const {
-    if (replayDiffering != 0) return false;
+    if (replayDiffering + replayPass2Differing != 0) return false;
     if (!hasPipeline) return true;  // a kit's comparison: replay alone
     // With llvmpipe's clipper the whole pipeline to the bit, and the
     // render's default within GL's rules; elsewhere no pixel outside them
@@ -846,6 +868,13 @@ std::string ParityReport::reportMarkdown() const {
         md +=
             "- None of them gives the oracle's bits alone in a 2x2 quad either: each difference is the "
             "fragment's own.\n";
+    if (replayPass2Pixels > 0)
+        md += "- Fractional coverage's pass 2 (its stage on the same fragments; the above ran pass 1's): " +
+              (replayPass2Differing == 0
+                   ? "all give the oracle's bits."
+                   : n(replayPass2Differing) + " of " + n(replayPass2Pixels) + " differ, by up to " +
+                         std::to_string(replayPass2MaxUlp) + " ULP.") +
+              "\n";
     if (hasVerdict) {
         md += "- The whole pipeline: " + n(verdictDiffering) + " of " + n(pixels) +
               " pixels differ from the oracle. ";
@@ -891,6 +920,10 @@ std::string ParityReport::summary() const {
             ? "the fragment stage gives the oracle's bits on all " + n(replayPixels) + " grass fragments"
             : n(replayDiffering) + "/" + n(replayPixels) + " fragments differ (max " +
                   std::to_string(replayMaxUlp) + " ULP) from the oracle's bits";
+    if (replayPass2Pixels > 0)
+        text += replayPass2Differing == 0 ? " (pass 1's and pass 2's alike)"
+                                          : "; pass 2's stage on them: " + n(replayPass2Differing) +
+                                                " differ (max " + std::to_string(replayPass2MaxUlp) + " ULP)";
     if (replayAloneIdentical > 0)
         text += " (" + n(replayAloneIdentical) + " of the " + n(replayAloneChecked) +
                 " are the oracle's bits when each is alone in a 2x2 quad: their neighbours changed them, "

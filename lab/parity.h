@@ -22,6 +22,10 @@ struct ParityReport {
     // The differing fragments replayed again, each alone in a 2x2 quad, and
     // those that are the oracle's bits then: changed by their neighbours.
     std::uint64_t replayAloneChecked = 0, replayAloneIdentical = 0;
+    // Fractional coverage: pass 2's stage on the same fragments (the replay
+    // above runs pass 1's; the capture holds each pixel's drawn fragment).
+    std::uint64_t replayPass2Pixels = 0, replayPass2Differing = 0;
+    std::uint32_t replayPass2MaxUlp = 0;
     // Replay of every step (raster::grassStepValues) on every stepStride-th
     // fragment: the fragments whose every value is the oracle's bits; per
     // step name (raster::kGrassSteps), the fragments whose first differing

@@ -164,6 +164,9 @@ void expectParity(const Frame& f, const std::string& name) {
     SCOPED_TRACE(r.summary());
     EXPECT_GT(r.replayPixels, 1000u);
     EXPECT_EQ(r.replayDiffering, 0u);
+    // Fractional coverage: pass 2's stage replayed on the same fragments.
+    EXPECT_EQ(r.replayPass2Pixels, f.effects.fractionalCoverage ? r.replayPixels : 0u);
+    EXPECT_EQ(r.replayPass2Differing, 0u);
     // Every step of every fragment replayed.
     EXPECT_EQ(r.stepFragments, r.replayPixels);
     EXPECT_EQ(r.stepMaxUlp.at("output"), 0u);  // replay's own
