@@ -320,6 +320,15 @@ void addSteps(ParityReport& r, const std::vector<float>& oracle, const std::vect
     }
 }
 
+// The uniforms the fragment replay runs the captured fragments with: the
+// frame's, and with fractional coverage pass 1's (docs/parity.md; pass 2's
+// are replayed as well by runParity).
+GrassUniforms replayUniforms(const Frame& frame, const raster::RenderOutput& cpu) {
+    GrassUniforms u = cpu.captureUniforms;
+    if (frame.effects.fractionalCoverage) u.coveragePass = 1;
+    return u;
+}
+
 raster::RenderOutput renderForParity(const Frame& frame,
                                      raster::ClipMode clip = raster::ClipMode::GuardBand) {
     raster::RenderOptions opt;
@@ -549,8 +558,7 @@ ParityReport runParity(const Frame& frame, const fs::path& dir, ParityClipper cl
         // Fractional coverage (docs/design.md §1.4): the capture holds pass
         // 1's fragments and, where it drew, pass 2's; pass 1's stage runs on
         // all of them here, and pass 2's below.
-        GrassUniforms first = cpu.captureUniforms;
-        if (frame.effects.fractionalCoverage) first.coveragePass = 1;
+        const GrassUniforms first = replayUniforms(frame, cpu);
         const ReplayCapture c = captureReplay(frame, cpu, first);
         const gpu::ReplayResult rep = gpu::runReplayJob(gpu::makeReplayJob(
             frame, first, c.inputs, c.width, c.height, cpu.shadowMap.depth, cpu.shadowMap.size));
@@ -569,11 +577,14 @@ ParityReport runParity(const Frame& frame, const fs::path& dir, ParityClipper cl
             const gpu::ReplayResult rep2 = gpu::runReplayJob(gpu::makeReplayJob(
                 frame, second, c2.inputs, c2.width, c2.height, cpu.shadowMap.depth, cpu.shadowMap.size));
             const auto diff = gpu::fragmentDifferences(c2.oracle, rep2.outputs, c2.pixels.size());
+            const auto diff1 = gpu::fragmentDifferences(c.oracle, rep.outputs, c.pixels.size());
             for (std::size_t k = 0; k < diff.size(); ++k) {
                 ++r.replayPass2Pixels;
+                r.replayPass2Kept += c2.oracle[1][4 * k + 1] != 0.0f;  // the oracle's keep
                 r.replayPass2Differing += diff[k].bits;
                 r.replayPass2MaxUlp = std::max(r.replayPass2MaxUlp, diff[k].ulp);
-                if (diff[k].bits) replayHeat[c2.pixels[k]] = heat(bucket(diff[k]));
+                // The heat-map keeps each pixel's larger difference of the two.
+                if (bucket(diff[k]) > bucket(diff1[k])) replayHeat[c2.pixels[k]] = heat(bucket(diff[k]));
             }
         }
     }
@@ -604,10 +615,13 @@ ParityReport runParity(const Frame& frame, const fs::path& dir, ParityClipper cl
 std::uint64_t writeParityKit(const Frame& frame, const fs::path& dir, const fs::path& runner,
                              const nlohmann::json& about, const KitScene& scene) {
     const raster::RenderOutput cpu = renderForParity(frame);
-    ReplayCapture c = captureReplay(frame, cpu, cpu.captureUniforms);
+    // With fractional coverage a kit replays pass 1's stage (runParity also
+    // pass 2's).
+    const GrassUniforms u = replayUniforms(frame, cpu);
+    ReplayCapture c = captureReplay(frame, cpu, u);
     gpu::ReplayKit kit;
-    kit.job = gpu::makeReplayJob(frame, cpu.captureUniforms, c.inputs, c.width, c.height, cpu.shadowMap.depth,
-                                 cpu.shadowMap.size);
+    kit.job =
+        gpu::makeReplayJob(frame, u, c.inputs, c.width, c.height, cpu.shadowMap.depth, cpu.shadowMap.size);
     kit.fragments = c.pixels.size();
     kit.frameWidth = frame.scene.camera.width;
     kit.frameHeight = frame.scene.camera.height;
@@ -615,12 +629,12 @@ std::uint64_t writeParityKit(const Frame& frame, const fs::path& dir, const fs::
     // kKitStepSample): all of them would multiply the kit's size by four.
     const std::uint32_t stride =
         std::uint32_t(std::max<std::uint64_t>(1, (kit.fragments + kKitStepSample - 1) / kKitStepSample));
-    StepsCapture st = captureSteps(frame, cpu, cpu.captureUniforms, c, stride);
+    StepsCapture st = captureSteps(frame, cpu, u, c, stride);
     // A kit does not know which fragments a GPU will change: all get their
     // allowance.
     std::vector<std::size_t> all(st.fragments);
     for (std::size_t k = 0; k < all.size(); ++k) all[k] = k;
-    addAllowance(frame, cpu, cpu.captureUniforms, st, all);
+    addAllowance(frame, cpu, u, st, all);
     kit.hasSteps = true;
     kit.stepsJob = gpu::makeReplayJob(frame, cpu.captureUniforms, st.inputs, st.width, st.height,
                                       cpu.shadowMap.depth, cpu.shadowMap.size, true);
@@ -756,6 +770,7 @@ nlohmann::json ParityReport::toJson() const {
         {"gl_ms", glMs}};
     if (replayPass2Pixels > 0)  // fractional coverage: pass 2's stage on the same fragments
         j["replay_pass2"] = {{"pixels", replayPass2Pixels},
+                             {"kept", replayPass2Kept},
                              {"differing", replayPass2Differing},
                              {"max_ulp", replayPass2MaxUlp}};
     if (hasPipeline) {  // a kit's comparison ran no oracle and no clipper here
@@ -915,20 +930,23 @@ std::string ParityReport::reportMarkdown() const {
 std::string ParityReport::summary() const {
     auto n = [](std::uint64_t v) { return std::to_string(v); };
     // The fragment stage on the oracle's inputs, said as a verdict.
-    std::string text =
-        replayDiffering == 0
-            ? "the fragment stage gives the oracle's bits on all " + n(replayPixels) + " grass fragments"
-            : n(replayDiffering) + "/" + n(replayPixels) + " fragments differ (max " +
-                  std::to_string(replayMaxUlp) + " ULP) from the oracle's bits";
-    if (replayPass2Pixels > 0)
-        text += replayPass2Differing == 0 ? " (pass 1's and pass 2's alike)"
-                                          : "; pass 2's stage on them: " + n(replayPass2Differing) +
-                                                " differ (max " + std::to_string(replayPass2MaxUlp) + " ULP)";
+    // With fractional coverage: pass 1's stage, then pass 2's on the same fragments.
+    const bool twoPasses = replayPass2Pixels > 0;
+    const std::string stage = twoPasses ? "pass 1's stage" : "the fragment stage";
+    std::string text = replayDiffering == 0
+                           ? stage + " gives the oracle's bits on all " + n(replayPixels) + " grass fragments"
+                           : n(replayDiffering) + "/" + n(replayPixels) + " fragments differ (max " +
+                                 std::to_string(replayMaxUlp) + " ULP) from the oracle's bits" +
+                                 (twoPasses ? " in pass 1's stage" : "");
     if (replayAloneIdentical > 0)
         text += " (" + n(replayAloneIdentical) + " of the " + n(replayAloneChecked) +
                 " are the oracle's bits when each is alone in a 2x2 quad: their neighbours changed them, "
                 "which GL "
                 "does not allow in a stage without derivatives, a fault of this implementation)";
+    if (twoPasses)
+        text += replayPass2Differing == 0 ? ", and pass 2's on all of them"
+                                          : "; pass 2's stage on them: " + n(replayPass2Differing) +
+                                                " differ (max " + std::to_string(replayPass2MaxUlp) + " ULP)";
     // Every step: how many fragments leave the oracle's bits, where first,
     // and whether GLSL allows it.
     if (stepFragments > 0) {

@@ -24,7 +24,8 @@ struct ParityReport {
     std::uint64_t replayAloneChecked = 0, replayAloneIdentical = 0;
     // Fractional coverage: pass 2's stage on the same fragments (the replay
     // above runs pass 1's; the capture holds each pixel's drawn fragment).
-    std::uint64_t replayPass2Pixels = 0, replayPass2Differing = 0;
+    std::uint64_t replayPass2Pixels = 0, replayPass2Kept = 0,
+                  replayPass2Differing = 0;  // kept: pass 2 draws it
     std::uint32_t replayPass2MaxUlp = 0;
     // Replay of every step (raster::grassStepValues) on every stepStride-th
     // fragment: the fragments whose every value is the oracle's bits; per

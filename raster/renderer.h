@@ -52,7 +52,10 @@ struct RenderOutput {
     Framebuffer fb;       // supersampled: the resolved colour, the nearest depth
     RasterStats stats;    // summed over the passes
     CoverageIds coverage;
-    GrassUniforms captureUniforms;  // the grass uniforms of the pass fb.capture holds
+    // The grass uniforms of the pass fb.capture holds: the frame's (with
+    // fractional coverage each pixel's fragment is pass 1's or pass 2's, as
+    // coveragePass 1 or 2 of these).
+    GrassUniforms captureUniforms;
     double milliseconds = 0;
     std::uint64_t grassFragments = 0;
     GrassGroupCounts grassGroups;  // the wide stage (RenderOptions::lanes > 1)

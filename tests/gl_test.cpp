@@ -164,8 +164,12 @@ void expectParity(const Frame& f, const std::string& name) {
     SCOPED_TRACE(r.summary());
     EXPECT_GT(r.replayPixels, 1000u);
     EXPECT_EQ(r.replayDiffering, 0u);
-    // Fractional coverage: pass 2's stage replayed on the same fragments.
+    // Fractional coverage: pass 2's stage replayed on the same fragments,
+    // some of which it draws (not every one taking its early stop).
     EXPECT_EQ(r.replayPass2Pixels, f.effects.fractionalCoverage ? r.replayPixels : 0u);
+    if (f.effects.fractionalCoverage) {
+        EXPECT_GT(r.replayPass2Kept, 20u);
+    }
     EXPECT_EQ(r.replayPass2Differing, 0u);
     // Every step of every fragment replayed.
     EXPECT_EQ(r.stepFragments, r.replayPixels);
