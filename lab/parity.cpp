@@ -171,28 +171,33 @@ ReplayCapture aloneInQuads(const ReplayCapture& c, const std::vector<std::size_t
 }
 
 // Of the replayed fragments that differ, those that are the oracle's bits
-// when each is alone in its quad (aloneInQuads; all four copies must agree).
-void checkAloneInQuads(ParityReport& r, const Frame& frame, const raster::RenderOutput& cpu,
-                       const GrassUniforms& u, const ReplayCapture& c,
-                       const std::vector<std::vector<float>>& gl) {
+// when each is alone in its quad (aloneInQuads; all four copies must agree):
+// how many were checked, and how many were.
+struct AloneInQuads {
+    std::uint64_t checked = 0, identical = 0;
+};
+AloneInQuads checkAloneInQuads(const Frame& frame, const raster::RenderOutput& cpu, const GrassUniforms& u,
+                               const ReplayCapture& c, const std::vector<std::vector<float>>& gl) {
+    AloneInQuads r;
     const std::vector<gpu::FragmentDifference> diff = gpu::fragmentDifferences(c.oracle, gl, c.pixels.size());
     std::vector<std::size_t> differing;
     for (std::size_t k = 0; k < diff.size(); ++k)
         if (diff[k].bits) differing.push_back(k);
-    if (differing.empty()) return;
+    if (differing.empty()) return r;
     const ReplayCapture a = aloneInQuads(c, differing);
     const gpu::ReplayResult rep = gpu::runReplayJob(
         gpu::makeReplayJob(frame, u, a.inputs, a.width, a.height, cpu.shadowMap.depth, cpu.shadowMap.size));
     const std::size_t W = std::size_t(a.width), cells = W * std::size_t(a.height), perRow = W / 2;
     const std::vector<gpu::FragmentDifference> alone = gpu::fragmentDifferences(a.oracle, rep.outputs, cells);
-    r.replayAloneChecked = differing.size();
+    r.checked = differing.size();
     for (std::size_t q = 0; q < differing.size(); ++q) {
         const std::size_t x = 2 * (q % perRow), y = 2 * (q / perRow);
         bool same = true;
         for (std::size_t cell : {y * W + x, y * W + x + 1, (y + 1) * W + x, (y + 1) * W + x + 1})
             same = same && !alone[cell].bits;
-        r.replayAloneIdentical += same;
+        r.identical += same;
     }
+    return r;
 }
 
 // The oracle's values of every step on every `stride`-th fragment of a
@@ -563,7 +568,9 @@ ParityReport runParity(const Frame& frame, const fs::path& dir, ParityClipper cl
         const gpu::ReplayResult rep = gpu::runReplayJob(gpu::makeReplayJob(
             frame, first, c.inputs, c.width, c.height, cpu.shadowMap.depth, cpu.shadowMap.size));
         addReplay(r, c.oracle, rep.outputs, c.pixels, replayHeat);
-        checkAloneInQuads(r, frame, cpu, first, c, rep.outputs);
+        const AloneInQuads alone = checkAloneInQuads(frame, cpu, first, c, rep.outputs);
+        r.replayAloneChecked = alone.checked;
+        r.replayAloneIdentical = alone.identical;
         // Every step of every fragment.
         StepsCapture st = captureSteps(frame, cpu, first, c, 1);
         const gpu::ReplayResult steps = gpu::runReplayJob(gpu::makeReplayJob(
@@ -586,6 +593,9 @@ ParityReport runParity(const Frame& frame, const fs::path& dir, ParityClipper cl
                 // The heat-map keeps each pixel's larger difference of the two.
                 if (bucket(diff[k]) > bucket(diff1[k])) replayHeat[c2.pixels[k]] = heat(bucket(diff[k]));
             }
+            const AloneInQuads alone2 = checkAloneInQuads(frame, cpu, second, c2, rep2.outputs);
+            r.replayPass2AloneChecked = alone2.checked;
+            r.replayPass2AloneIdentical = alone2.identical;
         }
     }
 
@@ -769,10 +779,13 @@ nlohmann::json ParityReport::toJson() const {
           {"alone_in_quad", {{"checked", replayAloneChecked}, {"identical", replayAloneIdentical}}}}},
         {"gl_ms", glMs}};
     if (replayPass2Pixels > 0)  // fractional coverage: pass 2's stage on the same fragments
-        j["replay_pass2"] = {{"pixels", replayPass2Pixels},
-                             {"kept", replayPass2Kept},
-                             {"differing", replayPass2Differing},
-                             {"max_ulp", replayPass2MaxUlp}};
+        j["replay_pass2"] = {
+            {"pixels", replayPass2Pixels},
+            {"kept", replayPass2Kept},
+            {"alone_in_quad",
+             {{"checked", replayPass2AloneChecked}, {"identical", replayPass2AloneIdentical}}},
+            {"differing", replayPass2Differing},
+            {"max_ulp", replayPass2MaxUlp}};
     if (hasPipeline) {  // a kit's comparison ran no oracle and no clipper here
         j["clipper"] = clipper;
         j["cpu_ms"] = cpuMs;
@@ -944,9 +957,12 @@ std::string ParityReport::summary() const {
                 "which GL "
                 "does not allow in a stage without derivatives, a fault of this implementation)";
     if (twoPasses)
-        text += replayPass2Differing == 0 ? ", and pass 2's on all of them"
-                                          : "; pass 2's stage on them: " + n(replayPass2Differing) +
-                                                " differ (max " + std::to_string(replayPass2MaxUlp) + " ULP)";
+        text += replayPass2Differing == 0
+                    ? ", and pass 2's on all of them"
+                    : "; pass 2's stage on them: " + n(replayPass2Differing) + " differ (max " +
+                          std::to_string(replayPass2MaxUlp) + " ULP; " + n(replayPass2AloneIdentical) +
+                          " of them the oracle's bits alone "
+                          "in a 2x2 quad)";
     // Every step: how many fragments leave the oracle's bits, where first,
     // and whether GLSL allows it.
     if (stepFragments > 0) {

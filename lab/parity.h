@@ -27,6 +27,7 @@ struct ParityReport {
     std::uint64_t replayPass2Pixels = 0, replayPass2Kept = 0,
                   replayPass2Differing = 0;  // kept: pass 2 draws it
     std::uint32_t replayPass2MaxUlp = 0;
+    std::uint64_t replayPass2AloneChecked = 0, replayPass2AloneIdentical = 0;
     // Replay of every step (raster::grassStepValues) on every stepStride-th
     // fragment: the fragments whose every value is the oracle's bits; per
     // step name (raster::kGrassSteps), the fragments whose first differing

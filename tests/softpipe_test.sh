@@ -25,8 +25,10 @@ export GALLIUM_DRIVER=softpipe MESA_GL_VERSION_OVERRIDE=4.5FC MESA_GLSL_VERSION_
 # level walk and blend, parallax's per-view skips); far off (up to 1e9 ULP).
 # Every such fragment is the oracle's bits when replayed alone in its 2x2
 # quad: softpipe lets a fragment's neighbours change its result, and the
-# test requires parity to say so of each one. Measured on Mesa 22.3.6.
-known=" far_field_lod pyramid_far parallax_samples "
+# test requires parity to say so of each one. lawn_fractional: fractional
+# coverage's passes stop some fragments of a quad early (grassSteps), in
+# both passes' replays. Measured on Mesa 22.3.6.
+known=" far_field_lod pyramid_far parallax_samples lawn_fractional "
 out="$(mktemp -d)"
 trap 'rm -rf "$out"' EXIT
 failed=0
@@ -91,6 +93,14 @@ else:
                    f'in a quad ({alone["checked"]} checked): not all the neighbours\' doing')
     else: print(f'  (softpipe\'s fault: {r["differing"]} fragments differ beside their neighbours, all identical alone '
           f'in a 2x2 quad)')
+# Fractional coverage: pass 2's replay on the same fragments, alike.
+r2 = j.get("replay_pass2")
+if r2 is not None and r2["differing"] != 0:
+    alone = r2["alone_in_quad"]
+    if expect == "clean" or alone["checked"] != r2["differing"] or alone["identical"] != r2["differing"]:
+        bad.append(f'pass 2\'s replay: of {r2["differing"]} differing fragments {alone["identical"]} are the '
+                   f'oracle\'s bits alone in a quad ({alone["checked"]} checked)')
+    else: print(f'  (softpipe\'s fault in pass 2\'s replay: {r2["differing"]} fragments, all identical alone in a 2x2 quad)')
 for b in bad: print(f'FAIL: {name}: {b}')
 sys.exit(1 if bad else 0)
 PY
