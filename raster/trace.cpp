@@ -178,18 +178,15 @@ void printFootprint(Out& o, const sh::GrassDepth& z, const sh::GrassInputs& in, 
             if (d.view.w[k] > d.view.w[b]) b = k;
         const int id = d.view.ids[b];
         const sh::vec3 sampled = sh::directionOfPoint(sh::pointAt(t.views.pointSampler(), id));
-        const float tanSampled =
-            std::sqrt(sampled.x * sampled.x + sampled.y * sampled.y) / std::max(sampled.z, 0.01f);
-        const float m = sh::pathMultiplicity(r.reachTiles - r.entryTiles, r.along, tanSampled);
+        const float m = sh::pathMultiplicity(r.reachTiles - r.entryTiles, r.along, sh::tanOfSampled(sampled));
         // Of the samples inside the field, as depthCoverage conditions them.
         const sh::sampler2D table = t.depthShareSampler();
-        const float entered = r.entryTiles > 0.0f ? sh::tileShare(table, id, r.entryTiles, p) : 0.0f;
-        const float toShare = 1.0f / (1.0f - entered > 0.0f ? 1.0f - entered : 1.0f);
+        const sh::TileEntry entry = sh::tileEntry(table, id, r.entryTiles, p);
         o("    the path's share (grass.glsl pathShare): its path inside is %.3g lengths of view %d's rays; "
           "the "
           "first meets what its texels hold, the rest what the tile holds: a share %.4f of view %d's blades "
           "lies above its reach (tileShare)\n",
-          double(m), id, double(sh::tileShareInside(table, id, r.reachTiles, entered, toShare, p)), id);
+          double(m), id, double(sh::tileShareInside(table, id, r.reachTiles, entry, p)), id);
     }
     const double tile = double(p.tileSize), width = double(r.px.widthTiles) * tile;
     if (r.reachTiles < 0 || !(r.reachTiles - r.entryTiles > 0) || !(r.px.widthTiles > 0)) {

@@ -290,11 +290,31 @@ float tileShare(sampler2D depthShares, int view, float depth, GrassParams p) {
     return knots.x + (knots.y - knots.x) * t;
 }
 
-// Of the tile's samples inside the field (their blade deeper than the ray
-// enters, a share 1 - entered of them; toShare = 1 / that), the share a
-// ray reaching `reach` reaches.
-float tileShareInside(sampler2D depthShares, int view, float reach, float entered, float toShare, GrassParams p) {
-    return min(max(tileShare(depthShares, view, reach, p) - entered, 0.0f) * toShare, 1.0f);
+// The tile's samples inside the field, for a ray that enters `entryTiles`
+// deep (from the apron; 0 inside): their blade lies deeper than that, a
+// share 1 - entered of them; toShare = 1 / that share.
+struct TileEntry {
+    float entered;
+    float toShare;
+};
+
+TileEntry tileEntry(sampler2D depthShares, int view, float entryTiles, GrassParams p) {
+    TileEntry e;
+    e.entered = pick(entryTiles > 0.0f, tileShare(depthShares, view, entryTiles, p), 0.0f);
+    float insideTile = 1.0f - e.entered;
+    e.toShare = 1.0f / pick(insideTile > 0.0f, insideTile, 1.0f);
+    return e;
+}
+
+// Of the tile's samples inside the field (TileEntry), the share a ray
+// reaching `reach` reaches: pathShare's tileQ.
+float tileShareInside(sampler2D depthShares, int view, float reach, TileEntry e, GrassParams p) {
+    return min(max(tileShare(depthShares, view, reach, p) - e.entered, 0.0f) * e.toShare, 1.0f);
+}
+
+// tan(theta_s) of a sampled view direction (metShare's m), at most 100.
+float tanOfSampled(vec3 sampled) {
+    return sqrt(sampled.x * sampled.x + sampled.y * sampled.y) / max(sampled.z, 0.01f);
 }
 
 // One sub-ray's share met: nothing where it reaches no deeper than it
@@ -412,7 +432,7 @@ DepthCoverage depthCoverage(TexelFootprint f, DirectionWeights vw, sampler3D dep
                                   pick(inside && depth < reach3, reachedSub.w + ws, reachedSub.w));
             }
         }
-        float tanSampled = sqrt(sampled.x * sampled.x + sampled.y * sampled.y) / max(sampled.z, 0.01f);
+        float tanSampled = tanOfSampled(sampled);
         float share = metShare(reachedB, insideB, range, along, tanSampled);
         // Fractional coverage: the path's share (pathShare), the tile's
         // shares of the samples inside the field (deeper than the entry).
@@ -420,17 +440,15 @@ DepthCoverage depthCoverage(TexelFootprint f, DirectionWeights vw, sampler3D dep
         // is `open` then, below: the same bits without the fetches).
         if (p.coveragePass != 0 && anyLane(!everything || spread)) {
             int view = vw.ids[b];
-            float entered = pick(entryTiles > 0.0f, tileShare(depthShares, view, entryTiles, p), 0.0f);
-            float insideTile = 1.0f - entered;
-            float toShare = 1.0f / pick(insideTile > 0.0f, insideTile, 1.0f);
-            float tileQ = tileShareInside(depthShares, view, reachTiles, entered, toShare, p);
+            TileEntry entry = tileEntry(depthShares, view, entryTiles, p);
+            float tileQ = tileShareInside(depthShares, view, reachTiles, entry, p);
             // A ray no deeper than it enters meets nothing (as a sub-ray).
             share = pick(range > 0.0f, pathShare(reachedB, insideB, tileQ, range, along, tanSampled), 0.0f);
             if (anySpread) {
-                vec4 tileSub = vec4(tileShareInside(depthShares, view, reach0, entered, toShare, p),
-                                    tileShareInside(depthShares, view, reach1, entered, toShare, p),
-                                    tileShareInside(depthShares, view, reach2, entered, toShare, p),
-                                    tileShareInside(depthShares, view, reach3, entered, toShare, p));
+                vec4 tileSub = vec4(tileShareInside(depthShares, view, reach0, entry, p),
+                                    tileShareInside(depthShares, view, reach1, entry, p),
+                                    tileShareInside(depthShares, view, reach2, entry, p),
+                                    tileShareInside(depthShares, view, reach3, entry, p));
                 float sum = subRayShare(reach0, reachedSub.x, tileSub.x, insideB, entryTiles, range, along,
                                         px.curved, tanSampled, layerTiles);
                 sum = sum + subRayShare(reach1, reachedSub.y, tileSub.y, insideB, entryTiles, range, along,
