@@ -474,14 +474,15 @@ GlImage GlRenderer::render(bool readBack, int windowWidth, int windowHeight) {
     return img;
 }
 
-GlCapture GlRenderer::renderCapture() {
+GlCapture GlRenderer::renderCapture(CapturedPass pass) {
     Impl& m = *impl_;
     const Frame& f = *m.frame;
     if (f.scene.camera.samples != 1)
         throw std::runtime_error("the GL capture takes one sample per pixel (camera.samples is " +
                                  std::to_string(f.scene.camera.samples) + ")");
-    if (f.effects.fractionalCoverage)
-        throw std::runtime_error("the GL capture is of one grass pass (fractional coverage draws two)");
+    if (pass == CapturedPass::Partial && !f.effects.fractionalCoverage)
+        throw std::runtime_error(
+            "the GL capture of pass 2 needs fractional coverage (the frame draws one pass)");
     if (!m.captureProgram) {
         m.captureProgram = buildProgram(programStages(Program::GrassCapture));
         m.captureDepthProgram =
@@ -493,7 +494,22 @@ GlCapture GlRenderer::renderCapture() {
     glDisable(GL_BLEND);
     glDisable(GL_MULTISAMPLE);
     m.drawShadowMap();
-    m.drawPass(samplePass(f, 0), W, H, target, true);
+    const PassUniforms u = samplePass(f, 0);
+    m.drawPass(u, W, H, target, true);
+    if (pass == CapturedPass::Partial) {
+        // Pass 2 over pass 1's depth, its colour and inputs alone: every
+        // attachment cleared, the depth kept (drawPartialAndComposite's state).
+        const float zero[4] = {0, 0, 0, 0};
+        for (int i = 0; i < 5; ++i) glClearBufferfv(GL_COLOR, i, zero);
+        GrassUniforms second = u.grass;
+        second.coveragePass = 2;
+        const GLuint grass = second.depthOffset ? m.captureDepthProgram : m.captureProgram;
+        setGrassUniforms(grass, second);
+        glUseProgram(grass);
+        m.bindGrassTextures(grass);
+        glBindVertexArray(m.proxy.vao);
+        glDrawElements(GL_TRIANGLES, m.proxy.count, GL_UNSIGNED_INT, nullptr);
+    }
     glFinish();
     GlCapture c;
     c.width = W;
@@ -501,6 +517,9 @@ GlCapture GlRenderer::renderCapture() {
     glGetIntegerv(GL_SUBPIXEL_BITS, &c.subpixelBits);
     c.color = target.readColor(0, W, H);
     const std::size_t N = std::size_t(W) * H;
+    c.depth.assign(N, 0.0f);
+    glBindFramebuffer(GL_FRAMEBUFFER, target.fbo);
+    glReadPixels(0, 0, W, H, GL_DEPTH_COMPONENT, GL_FLOAT, c.depth.data());
     c.inputs.assign(N * shader::kCaptureFloats, 0.0f);
     c.grass.assign(N, 0);
     for (int t = 0; t < 4; ++t) {

@@ -32,6 +32,7 @@ struct GlImage {
 struct GlCapture {
     int width = 0, height = 0;
     std::vector<glm::vec4> color;  // bottom row first
+    std::vector<float> depth;      // the depth buffer after the pass
     std::vector<float> inputs;
     std::vector<std::uint8_t> grass;
     int subpixelBits = 0;  // GL_SUBPIXEL_BITS of the context
@@ -51,8 +52,13 @@ public:
     // Draws the frame; reads it back unless told not to, and blits it to the
     // current window's framebuffer when a window size is given.
     GlImage render(bool readBack = true, int windowWidth = 0, int windowHeight = 0);
+    // Which grass pass a capture keeps: the frame's (with fractional
+    // coverage its pass 1, the frame before the composite), or fractional
+    // coverage's pass 2 alone over pass 1's depth (colour 0 where it draws
+    // nothing; docs/design.md §1.4).
+    enum class CapturedPass { Frame, Partial };
     // The pass again through the capture program (one sample per pixel).
-    GlCapture renderCapture();
+    GlCapture renderCapture(CapturedPass pass = CapturedPass::Frame);
     // The GrassParams fields as the C++ side sets them, and the ones the
     // linked GL program has (sorted): a test holds the two equal.
     static std::vector<std::string> grassUniformNames();

@@ -19,6 +19,7 @@
 #include "gpu/replay_frame.h"
 #include "gpu/replay_kit.h"
 #include "lab/asset_cache.h"
+#include "raster/cpu_shaders.h"
 #include "raster/interval_grass.h"
 #include "raster/renderer.h"
 
@@ -340,6 +341,7 @@ raster::RenderOutput renderForParity(const Frame& frame,
     opt.captureGrass = true;
     opt.coverage = true;
     opt.clip = clip;
+    opt.keepPasses = true;  // fractional coverage: each grass pass for the per-pixel verdict
     return raster::renderCpu(frame, opt);
 }
 
@@ -403,8 +405,16 @@ void writeReplayHeatmap(const fs::path& p, int W, int H, const std::vector<glm::
 // heat-maps and both frames into `dir` when it is not empty. `llvmpipe`: the
 // oracle clipped as llvmpipe does, so the render's default is judged too.
 void addPipeline(ParityReport& r, const Frame& frame, const raster::RenderOutput& cpu, bool llvmpipe,
-                 const gpu::GlImage& img, const gpu::GlCapture* capture, const std::vector<float>& glShadow,
-                 const fs::path& dir) {
+                 const gpu::GlImage& img, const std::vector<gpu::GlCapture>& captures,
+                 const std::vector<float>& glShadow, const fs::path& dir) {
+    // One capture of the frame's grass pass, or fractional coverage's two.
+    const gpu::GlCapture* capture = captures.empty() ? nullptr : &captures[0];
+    const bool fractional = captures.size() == 2;
+    // The verdict of every differing pixel against an oracle's render.
+    auto judge = [&](const raster::RenderOutput& oracle) {
+        return fractional ? judgeFractionalPixels(frame, oracle, img, {captures[0], captures[1]}, glShadow)
+                          : judgePixels(frame, oracle, img, *capture, glShadow, oracle.captureUniforms);
+    };
     const int W = frame.scene.camera.width, H = frame.scene.camera.height;
     const std::size_t N = std::size_t(W) * H;
     std::vector<glm::vec3> pipeHeat(N, glm::vec3(0));
@@ -461,10 +471,19 @@ void addPipeline(ParityReport& r, const Frame& frame, const raster::RenderOutput
     std::vector<glm::vec3> verdictHeat(N, glm::vec3(0));
     if (capture) {
         const auto verdictStart = std::chrono::steady_clock::now();
-        for (std::size_t i = 0; i < N; ++i)
-            for (int k = 0; k < 4; ++k)
-                r.captureUnlikeRender += bitsDiffer(capture->color[i][k], img.color[i][k]);
-        const PixelVerdicts v = judgePixels(frame, cpu, img, *capture, glShadow, cpu.captureUniforms);
+        // The capture's colour is the render's: with fractional coverage
+        // the composite of its two passes (coverageOver, the oracle's).
+        for (std::size_t i = 0; i < N; ++i) {
+            glm::vec4 c = capture->color[i];
+            if (fractional && captures[1].color[i].w > 0.0f) {
+                const glm::vec4 p = captures[1].color[i];
+                const shader::vec4 o =
+                    shader::coverageOver(shader::vec4(p.x, p.y, p.z, p.w), shader::vec4(c.x, c.y, c.z, c.w));
+                c = glm::vec4(o.x, o.y, o.z, o.w);
+            }
+            for (int k = 0; k < 4; ++k) r.captureUnlikeRender += bitsDiffer(c[k], img.color[i][k]);
+        }
+        const PixelVerdicts v = judge(cpu);
         r.hasVerdict = true;
         r.verdictDiffering = v.differing;
         r.verdictInterpolation = v.interpolation;
@@ -489,8 +508,7 @@ void addPipeline(ParityReport& r, const Frame& frame, const raster::RenderOutput
         // a user who renders on both back ends learns why the two differ.
         if (llvmpipe) {
             const raster::RenderOutput byDefault = renderForParity(frame, raster::ClipMode::GuardBand);
-            const PixelVerdicts d =
-                judgePixels(frame, byDefault, img, *capture, glShadow, byDefault.captureUniforms);
+            const PixelVerdicts d = judge(byDefault);
             r.hasRenderDefault = true;
             r.renderDefaultDiffering = d.differing;
             r.renderDefaultWithin = d.interpolation + d.stage + d.coverageEdge;
@@ -601,18 +619,18 @@ ParityReport runParity(const Frame& frame, const fs::path& dir, ParityClipper cl
 
     // 2. and 3. The whole pipeline, and a verdict for every differing pixel.
     const auto captureStart = std::chrono::steady_clock::now();
-    // The capture is one grass pass of one sample: no verdict for a
-    // supersampled frame or fractional coverage's two passes.
-    const bool capturable = frame.scene.camera.samples == 1 && !frame.effects.fractionalCoverage;
-    const gpu::GlCapture capture = capturable ? gl.renderCapture() : gpu::GlCapture{};
+    // A capture is one grass pass of one sample: no verdict for a
+    // supersampled frame; fractional coverage's two passes, a capture each.
+    const bool capturable = frame.scene.camera.samples == 1;
+    std::vector<gpu::GlCapture> captures;
+    if (capturable) captures.push_back(gl.renderCapture());
+    if (capturable && frame.effects.fractionalCoverage)
+        captures.push_back(gl.renderCapture(gpu::GlRenderer::CapturedPass::Partial));
     const double captureMs =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - captureStart).count();
-    addPipeline(r, frame, cpu, llvmpipe, img, capturable ? &capture : nullptr, gl.shadowMap(), dir);
+    addPipeline(r, frame, cpu, llvmpipe, img, captures, gl.shadowMap(), dir);
     if (r.hasVerdict) r.verdictAllMs += captureMs;
-    if (!capturable)
-        r.noVerdictWhy = frame.scene.camera.samples != 1
-                             ? "supersampled: its passes are resolved, and no pass is captured"
-                             : "fractional coverage: two grass passes and their composite, one capture pass";
+    if (!capturable) r.noVerdictWhy = "supersampled: its passes are resolved, and no pass is captured";
     if (!dir.empty()) {
         fs::create_directories(dir);
         writeReplayHeatmap(dir / "replay_ulp.png", W, H, replayHeat);
@@ -707,7 +725,7 @@ void addKitPipeline(ParityReport& r, const fs::path& kitDir, const gpu::ReplayKi
         renderForParity(frame, llvmpipe ? raster::ClipMode::Llvmpipe : raster::ClipMode::GuardBand);
     r.cpuMs = cpu.milliseconds;
     r.glMs = g.render.milliseconds;
-    addPipeline(r, frame, cpu, llvmpipe, g.render, &g.capture, g.shadowMap, out);
+    addPipeline(r, frame, cpu, llvmpipe, g.render, {g.capture}, g.shadowMap, out);
 }
 
 }  // namespace

@@ -31,20 +31,21 @@ double ulpOf(float v) {
 
 struct Judge {
     const Frame& frame;
-    const raster::RenderOutput& oracle;
+    const raster::Framebuffer& oracleFb;  // the oracle's pass: its colour, depth and capture
+    const raster::CoverageIds& coverage;  // ... and which draw won each pixel
     const gpu::GlImage& gl;
     const gpu::GlCapture& capture;
     raster::ShadowMap glShadow;
     const GrassUniforms& u;
     int W, H, grassDraw;
-    double delta;  // how far GL may move the sample point, per axis, in pixels
+    double delta;              // how far GL may move the sample point, per axis, in pixels
+    bool partialPass = false;  // fractional coverage's pass 2: its fragments lie over pass 1's frame
 
     bool oracleGrass(int x, int y) const {
-        return x >= 0 && y >= 0 && x < W && y < H &&
-               oracle.coverage.draw[std::size_t(y) * W + x] == grassDraw;
+        return x >= 0 && y >= 0 && x < W && y < H && coverage.draw[std::size_t(y) * W + x] == grassDraw;
     }
     float oracleInput(int x, int y, int k) const {
-        return oracle.fb.capture[(std::size_t(y) * W + x) * shader::kCaptureFloats + std::size_t(k)];
+        return oracleFb.capture[(std::size_t(y) * W + x) * shader::kCaptureFloats + std::size_t(k)];
     }
 
     // The interpolation allowance of input k at (x, y): the sample point
@@ -191,7 +192,99 @@ struct Judge {
         return *glFb;
     }
     mutable std::shared_ptr<raster::Framebuffer> glFb{};
+
+    // Whether the oracle's pass and GL's differ at pixel i (colour, the
+    // coverage in alpha, or depth), as parity counts them.
+    bool differs(std::size_t i) const {
+        bool d = bitsDiffer(oracleFb.depth[i], gl.depth[i]);
+        for (int c = 0; c < 4; ++c) d = d || bitsDiffer(oracleFb.color[i][c], gl.color[i][c]);
+        return d;
+    }
+
+    // The verdict of a differing pixel, counted in v.
+    PixelVerdict judgePixel(PixelVerdicts& v, int x, int y) const {
+        const std::size_t i = std::size_t(y) * W + x;
+        const bool og = oracleGrass(x, y), gg = capture.grass[i] != 0;
+        if (og != gg && partialPass) {
+            // A partial fragment on one side only: at a triangle's edge the
+            // coverage rule allows it; elsewhere pass 2's own test (coverage
+            // above 0 and below the open coverage) decided otherwise, which
+            // no rule here judges.
+            if (nearGrassEdge(x, y)) return ++v.coverageEdge, PixelVerdict::Coverage;
+            return ++v.silhouette, PixelVerdict::NoVerdict;
+        }
+        if (og != gg) {
+            // Grass on one side only. Against an occluder it is the depth
+            // test that differs (no verdict); against the background
+            // the coverage rule decides.
+            const bool occluderThere = og ? gl.depth[i] < 1.0f : oracleFb.depth[i] < 1.0f;
+            if (occluderThere) return ++v.depthOrder, PixelVerdict::NoVerdict;
+            if (nearGrassEdge(x, y)) return ++v.coverageEdge, PixelVerdict::Coverage;
+            // Inside the proxy a silhouette discards: the depth maps'
+            // coverage crossed 0.5 on one side only (no rule here).
+            if (u.silhouettes != 0) return ++v.silhouette, PixelVerdict::NoVerdict;
+            // A triangle behind the eye: its edges are not known here.
+            if (anyClipped) return ++v.coverage, PixelVerdict::NoVerdict;
+            ++v.outsideCoverage;
+            outside(v, x, y,
+                    og ? "coverage: the oracle's grass, GL's background, no edge near"
+                       : "coverage: GL's grass, the oracle's background, no edge near",
+                    0);
+            return PixelVerdict::Outside;
+        }
+        if (!og) return ++v.notGrass, PixelVerdict::NoVerdict;
+        return judgeGrass(v, x, y);
+    }
 };
+
+// From most to least telling: outside GL's rules, no verdict, then the
+// freedoms within them; a pixel whose two passes differ takes the first.
+int severity(PixelVerdict p) {
+    switch (p) {
+        case PixelVerdict::Outside:
+            return 5;
+        case PixelVerdict::NoVerdict:
+            return 4;
+        case PixelVerdict::Stage:
+            return 3;
+        case PixelVerdict::Coverage:
+            return 2;
+        case PixelVerdict::Interpolation:
+            return 1;
+        case PixelVerdict::Same:
+            return 0;
+    }
+    return 5;
+}
+
+// One pixel's counts (judgePixel's, into a PixelVerdicts of its own) added
+// to the frame's; an outside pixel's `what` names its pass.
+void addCounts(PixelVerdicts& to, const PixelVerdicts& from, const char* pass) {
+    to.interpolation += from.interpolation;
+    to.stage += from.stage;
+    to.coverageEdge += from.coverageEdge;
+    to.outside += from.outside;
+    to.outsideCoverage += from.outsideCoverage;
+    to.coverage += from.coverage;
+    to.depthOrder += from.depthOrder;
+    to.silhouette += from.silhouette;
+    to.unexplained += from.unexplained;
+    to.notGrass += from.notGrass;
+    to.stageUnknown += from.stageUnknown;
+    if (to.firstX < 0 && from.firstX >= 0) {
+        to.firstX = from.firstX, to.firstY = from.firstY, to.firstBy = from.firstBy;
+        to.firstWhat = std::string(pass) + ": " + from.firstWhat;
+    }
+}
+
+raster::ShadowMap shadowMapOf(const std::vector<float>& glShadow) {
+    raster::ShadowMap sm;
+    if (!glShadow.empty()) {
+        sm.size = int(std::lround(std::sqrt(double(glShadow.size()))));
+        sm.depth = glShadow;
+    }
+    return sm;
+}
 
 }  // namespace
 
@@ -200,16 +293,12 @@ PixelVerdicts judgePixels(const Frame& frame, const raster::RenderOutput& oracle
                           const GrassUniforms& u) {
     const auto t0 = std::chrono::steady_clock::now();
     const int W = frame.scene.camera.width, H = frame.scene.camera.height;
-    raster::ShadowMap sm;
-    if (!glShadow.empty()) {
-        sm.size = int(std::lround(std::sqrt(double(glShadow.size()))));
-        sm.depth = glShadow;
-    }
     Judge j{frame,
-            oracle,
+            oracle.fb,
+            oracle.coverage,
             gl,
             capture,
-            sm,
+            shadowMapOf(glShadow),
             u,
             W,
             H,
@@ -221,46 +310,76 @@ PixelVerdicts judgePixels(const Frame& frame, const raster::RenderOutput& oracle
     for (int y = 0; y < H; ++y)
         for (int x = 0; x < W; ++x) {
             const std::size_t i = std::size_t(y) * W + x;
+            if (!j.differs(i)) continue;
+            ++v.differing;
+            v.pixel[i] = j.judgePixel(v, x, y);
+        }
+    v.milliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    return v;
+}
+
+PixelVerdicts judgeFractionalPixels(const Frame& frame, const raster::RenderOutput& oracle,
+                                    const gpu::GlImage& gl, const std::array<gpu::GlCapture, 2>& passes,
+                                    const std::vector<float>& glShadow) {
+    const auto t0 = std::chrono::steady_clock::now();
+    if (oracle.grassPasses.size() != 2)
+        throw std::runtime_error("the oracle's render kept no grass passes (RenderOptions::keepPasses)");
+    const int W = frame.scene.camera.width, H = frame.scene.camera.height;
+    const std::size_t N = std::size_t(W) * H;
+    const raster::ShadowMap sm = shadowMapOf(glShadow);
+    // Each pass's GL image is its capture's colour and depth.
+    std::array<gpu::GlImage, 2> glPass;
+    for (int k = 0; k < 2; ++k) {
+        glPass[std::size_t(k)].width = W, glPass[std::size_t(k)].height = H;
+        glPass[std::size_t(k)].color = passes[std::size_t(k)].color;
+        glPass[std::size_t(k)].depth = passes[std::size_t(k)].depth;
+    }
+    auto judge = [&](int k) {
+        const raster::GrassPassOutput& o = oracle.grassPasses[std::size_t(k)];
+        return Judge{frame,
+                     o.fb,
+                     o.coverage,
+                     glPass[std::size_t(k)],
+                     passes[std::size_t(k)],
+                     sm,
+                     o.uniforms,
+                     W,
+                     H,
+                     raster::grassDrawIndex(frame),
+                     std::ldexp(1.0, -passes[std::size_t(k)].subpixelBits),
+                     k == 1};
+    };
+    const std::array<Judge, 2> j = {judge(0), judge(1)};
+    const char* names[2] = {"pass 1", "pass 2"};
+    PixelVerdicts v;
+    v.subpixelBits = passes[0].subpixelBits;
+    v.pixel.assign(N, PixelVerdict::Same);
+    for (int y = 0; y < H; ++y)
+        for (int x = 0; x < W; ++x) {
+            const std::size_t i = std::size_t(y) * W + x;
             bool differs = bitsDiffer(oracle.fb.depth[i], gl.depth[i]);
-            for (int c = 0; c < 4; ++c)  // R, G, B and the coverage (alpha), as parity counts them
+            for (int c = 0; c < 4; ++c)
                 differs = differs || bitsDiffer(oracle.fb.color[i][c], gl.color[i][c]);
             if (!differs) continue;
             ++v.differing;
-            const bool og = j.oracleGrass(x, y), gg = capture.grass[i] != 0;
-            PixelVerdict& p = v.pixel[i];
-            if (og != gg) {
-                // Grass on one side only. Against an occluder it is the depth
-                // test that differs (no verdict); against the background
-                // the coverage rule decides.
-                const bool occluderThere = og ? gl.depth[i] < 1.0f : oracle.fb.depth[i] < 1.0f;
-                if (occluderThere) {
-                    ++v.depthOrder;
-                    p = PixelVerdict::NoVerdict;
-                } else if (j.nearGrassEdge(x, y)) {
-                    ++v.coverageEdge;
-                    p = PixelVerdict::Coverage;
-                } else if (u.silhouettes != 0) {
-                    // Inside the proxy a silhouette discards: the depth maps'
-                    // coverage crossed 0.5 on one side only (no rule here).
-                    ++v.silhouette;
-                    p = PixelVerdict::NoVerdict;
-                } else if (j.anyClipped) {
-                    ++v.coverage;  // a triangle behind the eye: its edges are not known here
-                    p = PixelVerdict::NoVerdict;
-                } else {
-                    ++v.outsideCoverage;
-                    j.outside(v, x, y,
-                              og ? "coverage: the oracle's grass, GL's background, no edge near"
-                                 : "coverage: GL's grass, the oracle's background, no edge near",
-                              0);
-                    p = PixelVerdict::Outside;
-                }
-            } else if (!og) {
-                ++v.notGrass;
-                p = PixelVerdict::NoVerdict;
-            } else {
-                p = j.judgeGrass(v, x, y);
+            std::array<PixelVerdicts, 2> own;
+            std::array<PixelVerdict, 2> p = {PixelVerdict::Same, PixelVerdict::Same};
+            for (int k = 0; k < 2; ++k) {
+                const Judge& pass = j[std::size_t(k)];
+                // Where neither side's pass 2 drew, its depth is pass 1's:
+                // any difference there is pass 1's.
+                const bool drew = k == 0 || pass.oracleGrass(x, y) || passes[1].grass[i] != 0;
+                if (drew && pass.differs(i)) p[std::size_t(k)] = pass.judgePixel(own[std::size_t(k)], x, y);
             }
+            const int worse = severity(p[1]) > severity(p[0]) ? 1 : 0;
+            if (p[std::size_t(worse)] == PixelVerdict::Same) {
+                // Both passes the oracle's bits, the frame not: the composite.
+                ++v.unexplained;
+                v.pixel[i] = PixelVerdict::NoVerdict;
+                continue;
+            }
+            addCounts(v, own[std::size_t(worse)], names[worse]);
+            v.pixel[i] = p[std::size_t(worse)];
         }
     v.milliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     return v;

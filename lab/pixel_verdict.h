@@ -6,6 +6,7 @@
 // grass inputs (gpu::GlRenderer::renderCapture), not the oracle's.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -51,5 +52,17 @@ struct PixelVerdicts {
 PixelVerdicts judgePixels(const Frame& frame, const raster::RenderOutput& oracle, const gpu::GlImage& gl,
                           const gpu::GlCapture& capture, const std::vector<float>& glShadow,
                           const GrassUniforms& u);
+
+// The same for a frame of fractional coverage (docs/design.md §1.4), whose
+// pixels are pass 2's partial fragments composited over pass 1's frame:
+// `oracle` rendered with RenderOptions::keepPasses, `passes` GL's captures
+// of pass 1 and pass 2 (GlRenderer::CapturedPass). Each pass is judged on
+// its own capture with its own uniforms; a pixel of the frame that differs
+// takes the verdict of the pass that tells most (outside, then no verdict,
+// then the freedoms), and one whose passes both hold the oracle's bits is
+// unexplained (the composite).
+PixelVerdicts judgeFractionalPixels(const Frame& frame, const raster::RenderOutput& oracle,
+                                    const gpu::GlImage& gl, const std::array<gpu::GlCapture, 2>& passes,
+                                    const std::vector<float>& glShadow);
 
 }  // namespace turf

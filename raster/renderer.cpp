@@ -205,10 +205,16 @@ GrassGroupCounts partialPass(const Frame& fr, const RenderOptions& opt, const Pa
     RasterStats stats;
     CoverageIds ids;
     rasterize(fb, draws, &stats, opt.coverage ? &ids : nullptr, opt.clip);
+    const int grassDraw = int(u.occluders.size());
+    if (opt.keepPasses && fr.scene.camera.samples == 1) {
+        GrassPassOutput kept{fb, ids, second};
+        for (std::int16_t& d : kept.coverage.draw)
+            if (d == 0) d = std::int16_t(grassDraw);  // its one draw, the frame's grass draw
+        out.grassPasses.push_back(std::move(kept));
+    }
     out.grassFragments += stats.shadedPerDraw[0];
     out.stats.fragmentsShaded += stats.fragmentsShaded;
     out.stats.fragmentsEarlyRejected += stats.fragmentsEarlyRejected;
-    const int grassDraw = int(u.occluders.size());
     if (opt.captureGrass) out.behindPartial.assign(fb.color.size(), glm::vec4(0.0f));
     for (std::size_t i = 0; i < fb.color.size(); ++i) {
         const glm::vec4 p = fb.color[i], b = out.fb.color[i];
@@ -263,6 +269,8 @@ void renderPass(const Frame& fr, const RenderOptions& opt, const PassUniforms& u
     rasterize(out.fb, draws, &out.stats, opt.coverage ? &out.coverage : nullptr, opt.clip);
     out.grassFragments += out.stats.shadedPerDraw[u.occluders.size()];
     GrassGroupCounts c = grass.counts();
+    if (fr.effects.fractionalCoverage && opt.keepPasses && fr.scene.camera.samples == 1)
+        out.grassPasses.push_back({out.fb, out.coverage, first});
     if (fr.effects.fractionalCoverage) {
         const GrassGroupCounts c2 = partialPass(fr, opt, u, out);
         c.groups += c2.groups;
@@ -278,7 +286,8 @@ RenderOutput renderCpu(const Frame& fr, const RenderOptions& opt) {
     DenormalsFlushed denormals;  // the vertex stage too
     auto t0 = std::chrono::steady_clock::now();
     const int samples = fr.scene.camera.samples;
-    RenderOutput out{renderShadowMap(fr, opt.clip), Framebuffer(0, 0, glm::vec4(0)), {}, {}, {}, 0, 0, {}, {}};
+    RenderOutput out{
+        renderShadowMap(fr, opt.clip), Framebuffer(0, 0, glm::vec4(0)), {}, {}, {}, 0, 0, {}, {}, {}};
     if (samples == 1) {
         out.captureUniforms = samplePass(fr, 0).grass;
         renderPass(fr, opt, samplePass(fr, 0), out);
@@ -295,7 +304,7 @@ RenderOutput renderCpu(const Frame& fr, const RenderOptions& opt) {
             throwIfInterrupted();  // between passes: a long supersampled render stops cleanly
             RenderOptions o = opt;
             o.captureGrass = opt.captureGrass && s == 0;
-            RenderOutput pass{{}, Framebuffer(0, 0, glm::vec4(0)), {}, {}, {}, 0, 0, {}, {}};
+            RenderOutput pass{{}, Framebuffer(0, 0, glm::vec4(0)), {}, {}, {}, 0, 0, {}, {}, {}};
             pass.shadowMap = std::move(out.shadowMap);
             const PassUniforms u = samplePass(fr, s);
             renderPass(fr, o, u, pass);

@@ -26,6 +26,9 @@ struct RenderOptions {
     // fragment at a time (as trace does); 4 or 16, that many at once; 0,
     // the fastest this machine runs (autoGrassLanes). The bits are the same.
     int lanes = 0;
+    // Fractional coverage with one sample: keep each grass pass as it drew
+    // (RenderOutput::grassPasses), for parity's per-pixel verdict.
+    bool keepPasses = false;
 };
 
 // Groups the wide fragment stage shaded, and those it shaded again lane by
@@ -47,6 +50,18 @@ struct ShadowMap {
 // The casters of frame.shadow drawn from the sun with the main pass's rules.
 ShadowMap renderShadowMap(const Frame& frame, ClipMode clip = ClipMode::GuardBand);
 
+// One of fractional coverage's grass passes as it drew (docs/design.md
+// §1.4): pass 1's frame before the composite, or pass 2's partial fragments
+// alone over pass 1's depth (colour 0, and pass 1's depth, where it drew
+// none), with the capture and coverage RenderOptions asked for (pass 2's
+// triangles in its own setup order, its draw the grass's index) and the
+// pass's uniforms.
+struct GrassPassOutput {
+    Framebuffer fb;
+    CoverageIds coverage;
+    GrassUniforms uniforms;
+};
+
 struct RenderOutput {
     ShadowMap shadowMap;  // the frame's, drawn first
     Framebuffer fb;       // supersampled: the resolved colour, the nearest depth
@@ -62,6 +77,9 @@ struct RenderOutput {
     // Fractional coverage, with captureGrass and one sample: pass 1's colour
     // where pass 2 drew (what its fragment was composited over), else empty.
     std::vector<glm::vec4> behindPartial;
+    // Fractional coverage with RenderOptions::keepPasses and one sample:
+    // pass 1's and pass 2's outputs, in that order; else empty.
+    std::vector<GrassPassOutput> grassPasses;
 };
 
 RenderOutput renderCpu(const Frame& frame, const RenderOptions& options = {});

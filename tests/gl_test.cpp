@@ -21,6 +21,8 @@
 #include "gpu/replay_kit.h"
 #include "gpu/viewer.h"
 #include "lab/parity.h"
+#include "lab/pixel_verdict.h"
+#include "raster/cpu_shaders.h"
 #include "raster/renderer.h"
 #include "test_support.h"
 
@@ -327,6 +329,80 @@ TEST(Parity, CoverageOffTheEdgeIsOutside) {
     EXPECT_GT(r.verdictOutsideCoverage, 10u);
 }
 
+// A fractional frame is judged pass by pass (lab/pixel_verdict.h): with
+// the oracle's own passes as "GL's" captures nothing differs; a pass-2
+// fragment's alpha moved far, or a pass-1 pixel's red, is outside and named
+// by its pass; a frame pixel whose passes both hold the oracle's bits is
+// the composite's, unexplained. No GL needed.
+TEST(ParityVerdict, FractionalFramesAreJudgedPassByPass) {
+    Scene s;
+    test::loadFrame("crest", &s);
+    s.camera.width = 120;
+    s.camera.height = 80;
+    s.effects.coverage = "fractional";
+    const Frame f = prepareFrame(s, loadAsset(s.grass.btf));
+    ASSERT_TRUE(f.effects.fractionalCoverage);
+    raster::RenderOptions opt;
+    opt.captureGrass = opt.coverage = opt.keepPasses = true;
+    const raster::RenderOutput o = raster::renderCpu(f, opt);
+    ASSERT_EQ(o.grassPasses.size(), 2u);
+    const int grassDraw = raster::grassDrawIndex(f);
+    std::array<gpu::GlCapture, 2> passes;
+    for (std::size_t k = 0; k < 2; ++k) {
+        const raster::GrassPassOutput& p = o.grassPasses[k];
+        passes[k].width = f.scene.camera.width, passes[k].height = f.scene.camera.height;
+        passes[k].color = p.fb.color;
+        passes[k].depth = p.fb.depth;
+        passes[k].inputs = p.fb.capture;
+        passes[k].subpixelBits = 8;
+        for (std::size_t i = 0; i < p.coverage.draw.size(); ++i) {
+            passes[k].grass.push_back(p.coverage.draw[i] == grassDraw);
+            passes[k].inputs[i * shader::kCaptureFloats + 14] =
+                0.0f;  // the mark's float, as GL's capture leaves it
+        }
+    }
+    gpu::GlImage gl;
+    gl.width = f.scene.camera.width, gl.height = f.scene.camera.height;
+    gl.color = o.fb.color;
+    gl.depth = o.fb.depth;
+    const PixelVerdicts same = judgeFractionalPixels(f, o, gl, passes, {});
+    EXPECT_EQ(same.differing, 0u);
+    // A partial pixel (pass 2 drew) and a pixel pass 2 left alone.
+    std::size_t partial = 0, whole = 0;
+    for (std::size_t i = 0; i < passes[1].grass.size(); ++i) {
+        if (passes[1].grass[i] && passes[1].color[i].w > 0.1f && passes[1].color[i].w < 0.9f) partial = i;
+        if (!passes[1].grass[i] && passes[0].grass[i]) whole = i;
+    }
+    ASSERT_GT(partial, 0u);
+    ASSERT_GT(whole, 0u);
+    auto over = [](glm::vec4 p, glm::vec4 b) {
+        const shader::vec4 c =
+            shader::coverageOver(shader::vec4(p.x, p.y, p.z, p.w), shader::vec4(b.x, b.y, b.z, b.w));
+        return glm::vec4(c.x, c.y, c.z, c.w);
+    };
+    std::array<gpu::GlCapture, 2> moved = passes;
+    gpu::GlImage movedGl = gl;
+    moved[1].color[partial].w += 0.25f;
+    movedGl.color[partial] = over(moved[1].color[partial], moved[0].color[partial]);
+    moved[0].color[whole].x += 0.25f;
+    movedGl.color[whole] = moved[0].color[whole];
+    const PixelVerdicts v = judgeFractionalPixels(f, o, movedGl, moved, {});
+    EXPECT_EQ(v.differing, 2u);
+    EXPECT_EQ(v.outside, 2u);
+    EXPECT_EQ(v.pixel[partial], PixelVerdict::Outside);
+    EXPECT_EQ(v.pixel[whole], PixelVerdict::Outside);
+    // Row-major from the bottom: the first outside pixel is the lower one.
+    const char* first = partial < whole ? "pass 2: stage value alpha" : "pass 1: stage value red";
+    EXPECT_EQ(v.firstWhat, first);
+    // The frame alone moved: both passes the oracle's.
+    gpu::GlImage composite = gl;
+    composite.color[partial].y += 0.25f;
+    const PixelVerdicts c = judgeFractionalPixels(f, o, composite, passes, {});
+    EXPECT_EQ(c.differing, 1u);
+    EXPECT_EQ(c.unexplained, 1u);
+    EXPECT_EQ(c.pixel[partial], PixelVerdict::NoVerdict);
+}
+
 // The verdict can say "outside": each deliberate fault of the GL side
 // (gpu/gl_program.cpp, TURF_GL_MUTATION) puts pixels outside GL's rules,
 // with the first one named. tests/softpipe_test.sh does the same on softpipe.
@@ -335,17 +411,26 @@ TEST(Parity, GlMutationsAreReportedOutside) {
     Scene s;
     test::loadFrame("crest", &s);
     const Frame f = prepareFrame(s, loadAsset(s.grass.btf));
-    for (const char* m : {"varying", "coefficient", "coverage", "ycbcr"}) {
-        ::setenv("TURF_GL_MUTATION", m, 1);
-        const ParityReport r = runParity(f, "");
-        ::unsetenv("TURF_GL_MUTATION");
-        SCOPED_TRACE(std::string(m) + ": " + r.summary());
-        ASSERT_TRUE(r.hasVerdict);
-        EXPECT_GT(r.verdictOutside, 100u);
-        EXPECT_GE(r.firstOutsideX, 0);
-        EXPECT_FALSE(r.firstOutsideWhat.empty());
-        EXPECT_GT(r.firstOutsideBy, 0.0);
-    }
+    // With fractional coverage each pass is judged on its own capture, and
+    // the first outside pixel names its pass.
+    s.effects.coverage = "fractional";
+    const Frame fractional = prepareFrame(s, loadAsset(s.grass.btf));
+    for (const Frame* frame : {&f, &fractional})
+        for (const char* m : {"varying", "coefficient", "coverage", "ycbcr"}) {
+            if (frame == &fractional && (m == std::string("coverage") || m == std::string("ycbcr"))) continue;
+            ::setenv("TURF_GL_MUTATION", m, 1);
+            const ParityReport r = runParity(*frame, "");
+            ::unsetenv("TURF_GL_MUTATION");
+            SCOPED_TRACE(std::string(m) + (frame == &f ? "" : ", fractional") + ": " + r.summary());
+            ASSERT_TRUE(r.hasVerdict);
+            EXPECT_GT(r.verdictOutside, 100u);
+            EXPECT_GE(r.firstOutsideX, 0);
+            EXPECT_FALSE(r.firstOutsideWhat.empty());
+            if (frame == &fractional) {
+                EXPECT_EQ(r.firstOutsideWhat.rfind("pass ", 0), 0u) << r.firstOutsideWhat;
+            }
+            EXPECT_GT(r.firstOutsideBy, 0.0);
+        }
 }
 
 // llvmpipe's clipper on cameras the scenes do not have: low, wide, looking
