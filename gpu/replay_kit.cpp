@@ -315,6 +315,10 @@ void readKitPipeline(const Fields& p, const fs::path& dir, ReplayKit& kit) {
     if (f.scene.camera.width != kit.frameWidth || f.scene.camera.height != kit.frameHeight)
         p.fail("width", "and height must be the frame's");
     f.scene.camera.samples = 1;
+    const std::string coverage = p.str("coverage");
+    if (coverage != "fractional" && coverage != "discard")
+        p.fail("coverage", "must be \"fractional\" or \"discard\"");
+    f.effects.fractionalCoverage = coverage == "fractional";
     floatsFromBits(p, "background", 3, &f.background.x);
     const Fields sh = p.at(p.get("shadow"), "shadow");
     f.effects.shadows = flag(sh, "on");
@@ -459,8 +463,15 @@ void writeGpuPipeline(const fs::path& dir, const GpuPipeline& g) {
     writeVector(out / "render_color.f32", g.render.color);
     writeVector(out / "render_depth.f32", g.render.depth);
     writeVector(out / "capture_color.f32", g.capture.color);
+    writeVector(out / "capture_depth.f32", g.capture.depth);
     writeVector(out / "capture_inputs.f32", g.capture.inputs);
     writeVector(out / "capture_grass.u8", g.capture.grass);
+    if (!g.partial.color.empty()) {  // fractional coverage: pass 2's capture
+        writeVector(out / "partial_color.f32", g.partial.color);
+        writeVector(out / "partial_depth.f32", g.partial.depth);
+        writeVector(out / "partial_inputs.f32", g.partial.inputs);
+        writeVector(out / "partial_grass.u8", g.partial.grass);
+    }
     writeVector(out / "shadow_map.f32", g.shadowMap);
     const nlohmann::json about = {{"subpixel_bits", g.capture.subpixelBits},
                                   {"milliseconds", g.render.milliseconds},
@@ -500,10 +511,19 @@ GpuPipeline readGpuPipeline(const fs::path& dir, const ReplayKit& kit) {
     g.render.milliseconds = ms.is_number() ? ms.get<double>() : 0.0;
     g.render.color = readVector<glm::vec4>(in / "render_color.f32", N, "the GPU's render");
     g.render.depth = readVector<float>(in / "render_depth.f32", N, "the GPU's depth");
-    g.capture.color = readVector<glm::vec4>(in / "capture_color.f32", N, "the GPU's capture pass");
-    g.capture.inputs =
-        readVector<float>(in / "capture_inputs.f32", N * shader::kCaptureFloats, "the GPU's grass inputs");
-    g.capture.grass = readVector<std::uint8_t>(in / "capture_grass.u8", N, "the GPU's grass mask");
+    // The capture pass, and with fractional coverage pass 2's as well.
+    auto readCapture = [&](GlCapture& c, const std::string& prefix, const std::string& what) {
+        c.width = W, c.height = H;
+        c.subpixelBits = g.capture.subpixelBits;
+        c.color = readVector<glm::vec4>(in / (prefix + "_color.f32"), N, "the GPU's " + what);
+        c.depth = readVector<float>(in / (prefix + "_depth.f32"), N, "the GPU's " + what + " depth");
+        c.inputs = readVector<float>(in / (prefix + "_inputs.f32"), N * shader::kCaptureFloats,
+                                     "the GPU's " + what + " grass inputs");
+        c.grass =
+            readVector<std::uint8_t>(in / (prefix + "_grass.u8"), N, "the GPU's " + what + " grass mask");
+    };
+    readCapture(g.capture, "capture", "capture pass");
+    if (kit.pipeline.effects.fractionalCoverage) readCapture(g.partial, "partial", "pass-2 capture");
     g.shadowMap = readVector<float>(in / "shadow_map.f32", shadowFloats, "the GPU's shadow map");
     return g;
 }

@@ -25,9 +25,10 @@ struct KitError : std::runtime_error {
 };
 
 inline constexpr const char* kKitFormat = "turf-replay-kit";
-inline constexpr int kKitVersion = 6;  // 2: the steps carry their allowance; 3: the whole frame;
+inline constexpr int kKitVersion = 7;  // 2: the steps carry their allowance; 3: the whole frame;
                                        // 4: the depth step's reach; 5: the cell step, the tiling uniform;
-                                       // 6: the depth maps' share table, its uniform depthShareScale
+                                       // 6: the depth maps' share table, its uniform depthShareScale;
+                                       // 7: the whole frame of fractional coverage, both passes captured
 // The outputs of replay.frag, attachment i named kKitOutputs[i].
 inline constexpr const char* kKitOutputs[] = {"color", "depth_keep"};
 // Values per fragment of the steps' replay (replay_steps.frag writes
@@ -57,7 +58,7 @@ struct ReplayKit {
     // The whole frame (docs/parity.md, "the verdict on a machine you never
     // see"): what turf's GL renderer draws, so that the runner draws it with
     // that renderer and captures its own grass inputs. `pipeline` holds the
-    // camera's size, effects.shadows, the shadow's projection, the meshes,
+    // camera's size, effects.shadows and fractionalCoverage, the shadow's projection, the meshes,
     // both uniform sets and the background; its BTF is the job's textures.
     bool hasPipeline = false;
     Frame pipeline;
@@ -66,10 +67,12 @@ struct ReplayKit {
 };
 
 // What the runner's GL drew of a kit's whole frame: the render, the capture
-// pass with its inputs, and the shadow map (empty without shadows).
+// pass with its inputs (with fractional coverage pass 1's, and pass 2's
+// in `partial`; else `partial` is empty), and the shadow map (empty
+// without shadows).
 struct GpuPipeline {
     GlImage render;
-    GlCapture capture;
+    GlCapture capture, partial;
     std::vector<float> shadowMap;
 };
 

@@ -124,6 +124,7 @@ nlohmann::json writePipeline(const fs::path& tmp, const ReplayKit& kit) {
                              {"uniforms", uniformsJson(lambertUniforms(f.occluders[i]))}});
     return {{"width", f.scene.camera.width},
             {"height", f.scene.camera.height},
+            {"coverage", f.effects.fractionalCoverage ? "fractional" : "discard"},
             {"background", floatBits(&f.background.x, 3)},
             {"shadow",
              {{"on", f.effects.shadows},
@@ -169,7 +170,7 @@ All binary files are little-endian, tightly packed, bottom row first.
 | oracle/steps_allowance.u16 | for each of the steps' `fragments` and each value, two little-endian uint16: how many ULP below and above the oracle's value GLSL's precision rules allow (turf's raster/interval_grass.h); 65535 on a side: no bound there (on both: NaN allowed too); 65534 on both sides: no verdict for that value (a bound too far to count in 16 bits), on every value: none for the fragment |
 | pipeline (in kit.json), pipeline/*.mesh, pipeline/scene.json | the whole frame, which turf-replay draws with turf's own GL renderer (the shaders compiled into it): the frame's size, background, the sun's shadow projection, the grass and each occluder's uniforms (bits as hex), and each mesh as one file (its arrays in the order `arrays` lists, each of the vertex count or empty, then uint32 indices); scene.json is the scene, for `turf parity --compare` to prepare the oracle's frame again |
 | gpu/ | written by turf-replay: the same files from the GPU (color.f32, depth_keep.f32, steps.f32), and run.json (renderer, context, time, the count of differing fragments) |
-| gpu/pipeline/ | the GPU's whole frame: render_color.f32 (RGBA32F) and render_depth.f32, the capture pass (capture_color.f32, capture_inputs.f32: 16 floats per pixel in turf's capture layout, capture_grass.u8: 1 where grass won the pixel), shadow_map.f32, and pipeline.json (GL_SUBPIXEL_BITS, time) |
+| gpu/pipeline/ | the GPU's whole frame: render_color.f32 (RGBA32F) and render_depth.f32, the capture pass (capture_color.f32, capture_depth.f32, capture_inputs.f32: 16 floats per pixel in turf's capture layout, capture_grass.u8: 1 where grass won the pixel), with fractional coverage ("coverage" in the pipeline) that of pass 1 and pass 2's alone over its depth as partial_color.f32, partial_depth.f32, partial_inputs.f32 and partial_grass.u8, shadow_map.f32, and pipeline.json (GL_SUBPIXEL_BITS, time) |
 
 Grid pixels past the kit's `fragments` hold no fragment; they are shaded and ignored.
 )";

@@ -103,6 +103,8 @@ int main(int argc, char** argv) {
             GpuPipeline g;
             g.render = gl.render();
             g.capture = gl.renderCapture();
+            if (kit.pipeline.effects.fractionalCoverage)
+                g.partial = gl.renderCapture(GlRenderer::CapturedPass::Partial);
             g.shadowMap = gl.shadowMap();
             writeGpuPipeline(kitDir, g);
             char line[160];

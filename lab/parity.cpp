@@ -676,10 +676,11 @@ std::uint64_t writeParityKit(const Frame& frame, const fs::path& dir, const fs::
     kit.about = about;
     // The whole frame, for the per-pixel verdict (one sample per pixel,
     // as the capture pass takes).
-    if (frame.scene.camera.samples == 1 && !frame.effects.fractionalCoverage) {
+    if (frame.scene.camera.samples == 1) {
         kit.hasPipeline = true;
         kit.pipeline.scene.camera = frame.scene.camera;
         kit.pipeline.effects.shadows = frame.effects.shadows;
+        kit.pipeline.effects.fractionalCoverage = frame.effects.fractionalCoverage;
         kit.pipeline.shadow = frame.shadow;
         kit.pipeline.geometry = frame.geometry;
         kit.pipeline.grass = frame.grass;
@@ -725,7 +726,9 @@ void addKitPipeline(ParityReport& r, const fs::path& kitDir, const gpu::ReplayKi
         renderForParity(frame, llvmpipe ? raster::ClipMode::Llvmpipe : raster::ClipMode::GuardBand);
     r.cpuMs = cpu.milliseconds;
     r.glMs = g.render.milliseconds;
-    addPipeline(r, frame, cpu, llvmpipe, g.render, {g.capture}, g.shadowMap, out);
+    std::vector<gpu::GlCapture> captures = {g.capture};
+    if (frame.effects.fractionalCoverage) captures.push_back(g.partial);
+    addPipeline(r, frame, cpu, llvmpipe, g.render, captures, g.shadowMap, out);
 }
 
 }  // namespace
@@ -767,7 +770,7 @@ ParityReport compareParityKit(const fs::path& kitDir, const fs::path& out) {
     if (kit.hasPipeline)
         addKitPipeline(r, kitDir, kit, out);
     else
-        r.noVerdictWhy = "the kit carries no whole frame (supersampled, or fractional coverage's two passes)";
+        r.noVerdictWhy = "the kit carries no whole frame (supersampled)";
     writeReplayHeatmap(out / "replay_ulp.png", W, H, heatmap);
     nlohmann::json j = r.toJson();
     j["kit"] = kit.about;

@@ -259,12 +259,12 @@ bundle)
   # verdict): none outside.
   [ "$(grep -c '| [0-9]* | 0 | [0-9]* | none |$' "$out/replay-table.md")" = 18 ] || fail "report.md: a step outside GLSL's precision"
   # The whole frame of every scene of one grass pass and one sample per
-  # pixel, drawn there: on llvmpipe every pixel the oracle's bits (0
-  # differing, 0 outside); the supersampled one and the one of fractional
-  # coverage say they have none.
-  [ "$(grep -c '^| [a-z_]* | llvmpipe | [0-9]* | 0 | 0 | 0 | 0 | 0 | 0 | 0 | 0 | 0 | 0 | 0 | none |$' "$out/frame-table.md")" = 16 ] &&
-    grep -q '^| parallax_samples | (no whole frame' "$out/frame-table.md" &&
-    grep -q '^| lawn_fractional | (no whole frame' "$out/frame-table.md" ||
+  # pixel, drawn there (fractional coverage's two passes included): on
+  # llvmpipe every pixel the oracle's bits (0 differing, 0 outside); the
+  # supersampled one says it has none.
+  [ "$(grep -c '^| [a-z_]* | llvmpipe | [0-9]* | 0 | 0 | 0 | 0 | 0 | 0 | 0 | 0 | 0 | 0 | 0 | none |$' "$out/frame-table.md")" = 17 ] &&
+    grep -q '^| lawn_fractional | llvmpipe |' "$out/frame-table.md" &&
+    grep -q '^| parallax_samples | (no whole frame' "$out/frame-table.md" ||
     fail "report.md, the whole frame: $(cat "$out/frame-table.md")"
   ;;
 *) fail "unknown part $part" ;;

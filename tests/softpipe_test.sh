@@ -58,7 +58,7 @@ j = json.load(open(sys.argv[1])); name, expect, bound = sys.argv[2], sys.argv[3]
 p, r, s = j["pipeline"], j["replay"], j["steps"]
 v = j.get("pipeline_verdict")
 absent = j.get("pipeline_verdict_absent")
-if v is None:  # supersampled, or fractional coverage: no capture of its passes, and summary.json says which
+if v is None:  # supersampled: no capture of its passes, and summary.json says so
     v = {"differing": p["color_differing"], "within_interpolation": 0, "within_stage_precision": 0, "outside": 0,
          "ms": 0, "no_verdict": {"occluder": 0, "stage_without_verdict": 0, "whole_frame": p["color_differing"]}}
 nv = v["no_verdict"]
@@ -74,9 +74,9 @@ outside = s["precision"]["outside_glsl"]
 unjudged = sum(nv.values())
 if "whole_frame" in nv:
     print(f'  ({unjudged} pixels without a verdict: {absent})')
-    # Only the two scenes built so: a frame of another scene without a
-    # verdict is a regression of the verdict.
-    if name not in ("parallax_samples", "lawn_fractional") or not absent:
+    # Only the scene built so: a frame of another scene without a verdict
+    # is a regression of the verdict.
+    if name != "parallax_samples" or not absent:
         bad.append(f'no per-pixel verdict ({absent})')
 elif unjudged > int(bound):
     bad.append(f'{unjudged} pixels without a verdict, more than the {bound} this scene allows: {nv}')
