@@ -83,7 +83,9 @@ TexelFootprint texelFootprint(vec2 uv, GrassParams p) {
 float layerExit(vec3 viewLocal, vec3 curvature, float layerHeight) {
     vec3 v = normalize3(viewLocal);
     float sin2 = v.x * v.x + v.y * v.y;
-    float k = (curvature.x * v.x * v.x + 2.0f * curvature.y * v.x * v.y + curvature.z * v.y * v.y) / sin2;
+    // The cross term grouped as llvmpipe computes it, (2 kTB)(v.x v.y): left
+    // to right ((2 kTB) v.x) v.y it gave 1 to 4 ULP other exits (docs/parity.md).
+    float k = (curvature.x * v.x * v.x + 2.0f * curvature.y * (v.x * v.y) + curvature.z * v.y * v.y) / sin2;
     float g = 1.0f + layerHeight * k;
     // The tests in the order they decide, the last outermost.
     float exit = pick(sin2 * g * g < 1.0f, -1.0f, 2.0f * v.z * g / k);

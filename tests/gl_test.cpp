@@ -177,19 +177,11 @@ void expectParity(const Frame& f, const std::string& name) {
     EXPECT_EQ(r.stepFragments, r.replayPixels);
     EXPECT_EQ(r.stepMaxUlp.at("output"), 0u);  // replay's own
     if (r.renderer.find("llvmpipe") != std::string::npos) {
-        // On llvmpipe every step's value is the oracle's but the layer's
-        // exit distance, which the program that stores it computes up to a
-        // few ULP apart in ~0.1 % of fragments (docs/parity.md), and the two
-        // the depth step computes from it (the reach below the top, the
-        // coverage); no output differs.
+        // On llvmpipe every step's value is the oracle's, the layer's exit
+        // distance included since layerExit groups its cross term as
+        // llvmpipe computes it (docs/parity.md).
         const auto& names = raster::grassStepValues();
-        for (std::size_t k = 0; k < names.size(); ++k) {
-            const std::string n = names[k].name;
-            const bool fromExit = n == "exit_distance" || n == "reach_depth" || n == "coverage";
-            EXPECT_LE(r.stepValueMaxUlp[k], fromExit ? 8u : 0u) << n;
-        }
-        // ... and each of those differences is one GLSL allows
-        // (raster/interval_grass.h), or without a verdict.
+        for (std::size_t k = 0; k < names.size(); ++k) EXPECT_EQ(r.stepValueMaxUlp[k], 0u) << names[k].name;
         EXPECT_EQ(r.stepOutsideGlsl, 0u);
         EXPECT_EQ(r.clipper, "llvmpipe");
         EXPECT_EQ(r.coverageDiffering, 0u);
@@ -272,6 +264,23 @@ TEST(Parity, SupersampledFractionalCoverage) {
     const Frame f = prepareFrame(s, loadAsset(s.grass.btf));
     ASSERT_TRUE(f.effects.fractionalCoverage);
     expectParity(f, "supersampled fractional coverage");
+}
+
+// Fractional coverage at a crest's curved top, where pass 2's alpha follows
+// the layer's exit distance continuously: the whole pipeline to the bit on
+// llvmpipe, both passes judged (5 pixels differed while layerExit grouped
+// its cross term otherwise than llvmpipe).
+TEST(Parity, FractionalCoverageAtACrest) {
+    NEED_GL();
+    Scene s;
+    test::loadFrame("crest", &s);
+    s.effects.coverage = "fractional";
+    const Frame f = prepareFrame(s, loadAsset(s.grass.btf));
+    ASSERT_TRUE(f.effects.fractionalCoverage);
+    expectParity(f, "crest_fractional");
+    const ParityReport r = runParity(f, "");
+    EXPECT_TRUE(r.hasVerdict);
+    EXPECT_GT(r.replayPass2Kept, 100u);  // the crest's outline is partial
 }
 
 // The guard-band oracle (what a GPU is compared with) against llvmpipe: the
