@@ -422,12 +422,24 @@ ReplayKit readReplayKit(const fs::path& dir) {
                            std::to_string(kit.frameWidth) + " x " + std::to_string(kit.frameHeight) +
                            " frame");
     if (j.contains("steps")) readKitSteps(top.at(top.get("steps"), "steps"), dir, kit);
+    if (j.contains("pass2")) {
+        const Fields p2 = top.at(top.get("pass2"), "pass2");
+        kit.pass2Uniforms = readUniformList(p2, "uniforms");
+        if (kit.pass2Uniforms.size() != kit.job.uniforms.size())
+            p2.fail("uniforms",
+                    "must be the job's uniforms (" + std::to_string(kit.job.uniforms.size()) + ")");
+        for (const char* name : kKitOutputs)
+            kit.oraclePass2.push_back(
+                asFloats(readSized(dir / "oracle" / ("pass2_" + std::string(name) + ".f32"), outputBytes,
+                                   "the oracle's pass-2 " + std::string(name))));
+    }
     if (j.contains("pipeline")) readKitPipeline(top.at(top.get("pipeline"), "pipeline"), dir, kit);
     return kit;
 }
 
 void writeGpuOutputs(const fs::path& dir, const std::vector<std::vector<float>>& outputs,
-                     const std::vector<float>& steps, const nlohmann::json& run) {
+                     const std::vector<float>& steps, const nlohmann::json& run,
+                     const std::vector<std::vector<float>>& pass2) {
     const fs::path out = dir / "gpu";
     fs::create_directories(out);
     // run.json last: its presence says the outputs beside it are complete.
@@ -436,6 +448,9 @@ void writeGpuOutputs(const fs::path& dir, const std::vector<std::vector<float>>&
         writeFileReplacing(out / (std::string(kKitOutputs[i]) + ".f32"), outputs[i].data(),
                            outputs[i].size() * 4);
     if (!steps.empty()) writeFileReplacing(out / "steps.f32", steps.data(), steps.size() * 4);
+    for (std::size_t i = 0; i < pass2.size() && i < std::size(kKitOutputs); ++i)
+        writeFileReplacing(out / ("pass2_" + std::string(kKitOutputs[i]) + ".f32"), pass2[i].data(),
+                           pass2[i].size() * 4);
     const std::string text = run.dump(2) + "\n";
     writeFileReplacing(out / "run.json", text.data(), text.size());
 }
@@ -591,7 +606,8 @@ std::string pipelineDifference(const Frame& a, const Frame& b) {
 }
 
 std::vector<std::vector<float>> readGpuOutputs(const fs::path& dir, const ReplayKit& kit, nlohmann::json* run,
-                                               std::vector<float>* steps) {
+                                               std::vector<float>* steps,
+                                               std::vector<std::vector<float>>* pass2) {
     const fs::path runFile = dir / "gpu" / "run.json";
     if (!fs::exists(runFile))
         throw KitError(runFile.string() + ": missing; run " + (dir / "turf-replay").string() + " first");
@@ -610,6 +626,12 @@ std::vector<std::vector<float>> readGpuOutputs(const fs::path& dir, const Replay
     if (steps && kit.hasSteps)
         *steps =
             asFloats(readSized(dir / "gpu" / "steps.f32", kit.oracleSteps.size() * 4, "the GPU's steps"));
+    if (pass2 && kit.hasPass2()) {
+        pass2->clear();
+        for (const char* name : kKitOutputs)
+            pass2->push_back(asFloats(readSized(dir / "gpu" / ("pass2_" + std::string(name) + ".f32"), bytes,
+                                                "the GPU's pass-2 " + std::string(name))));
+    }
     return v;
 }
 

@@ -25,10 +25,11 @@ struct KitError : std::runtime_error {
 };
 
 inline constexpr const char* kKitFormat = "turf-replay-kit";
-inline constexpr int kKitVersion = 7;  // 2: the steps carry their allowance; 3: the whole frame;
-                                       // 4: the depth step's reach; 5: the cell step, the tiling uniform;
-                                       // 6: the depth maps' share table, its uniform depthShareScale;
-                                       // 7: the whole frame of fractional coverage, both passes captured
+inline constexpr int kKitVersion =
+    7;  // 2: the steps carry their allowance; 3: the whole frame;
+        // 4: the depth step's reach; 5: the cell step, the tiling uniform;
+        // 6: the depth maps' share table, its uniform depthShareScale;
+        // 7: fractional coverage: pass 2's replay, the whole frame's two passes
 // The outputs of replay.frag, attachment i named kKitOutputs[i].
 inline constexpr const char* kKitOutputs[] = {"color", "depth_keep"};
 // Values per fragment of the steps' replay (replay_steps.frag writes
@@ -55,6 +56,12 @@ struct ReplayKit {
     // stepFragments (turf's raster/interval_grass.h): 2 per value, the ULP
     // GLSL allows below and above the oracle's value.
     std::vector<std::uint16_t> stepAllowance;
+    // Fractional coverage (docs/design.md §1.4): pass 2's stage replayed on
+    // the same fragments, the job's program and inputs with these uniforms
+    // (coveragePass 2), and the oracle's outputs of it; else both empty.
+    std::vector<ReplayUniform> pass2Uniforms;
+    std::vector<std::vector<float>> oraclePass2;
+    bool hasPass2() const { return !oraclePass2.empty(); }
     // The whole frame (docs/parity.md, "the verdict on a machine you never
     // see"): what turf's GL renderer draws, so that the runner draws it with
     // that renderer and captures its own grass inputs. `pipeline` holds the
@@ -84,9 +91,11 @@ void writeReplayKit(const std::filesystem::path& dir, const ReplayKit& kit,
 ReplayKit readReplayKit(const std::filesystem::path& dir);
 
 // turf-replay's outputs: DIR/gpu/<output>.f32 and DIR/gpu/run.json.
-// `steps`: the steps job's storage (empty when the kit has none).
+// `steps`: the steps job's storage (empty when the kit has none); `pass2`:
+// pass 2's replay, DIR/gpu/pass2_<output>.f32 (empty when the kit has none).
 void writeGpuOutputs(const std::filesystem::path& dir, const std::vector<std::vector<float>>& outputs,
-                     const std::vector<float>& steps, const nlohmann::json& run);
+                     const std::vector<float>& steps, const nlohmann::json& run,
+                     const std::vector<std::vector<float>>& pass2 = {});
 // The runner's whole frame: DIR/gpu/pipeline/ (written before run.json).
 void writeGpuPipeline(const std::filesystem::path& dir, const GpuPipeline& p);
 GpuPipeline readGpuPipeline(const std::filesystem::path& dir, const ReplayKit& kit);
@@ -98,7 +107,8 @@ std::string pipelineDifference(const Frame& a, const Frame& b);
 
 std::vector<std::vector<float>> readGpuOutputs(const std::filesystem::path& dir, const ReplayKit& kit,
                                                nlohmann::json* run = nullptr,
-                                               std::vector<float>* steps = nullptr);
+                                               std::vector<float>* steps = nullptr,
+                                               std::vector<std::vector<float>>* pass2 = nullptr);
 
 // How each fragment differs between two sets of outputs (colour's four
 // channels, depth, and keep): whether any bit does (base/ulp.h), and the

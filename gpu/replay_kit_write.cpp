@@ -166,6 +166,7 @@ All binary files are little-endian, tightly packed, bottom row first.
 | textures/NN-SAMPLER.bin | texture unit NN: the BTF (view and light sets, mean, eigen-textures, weights, depth and sky maps, the depth maps' share table), the oracle's shadow map, and u_inputs (the captured inputs: 4 RGBA32F layers over the grid) |
 | pixels.u32 | for fragment k (grid pixel k, row-major from the bottom row), the frame pixel y * width + x it came from |
 | oracle/color.f32, oracle/depth_keep.f32 | the oracle's outputs over the grid, RGBA32F: colour; (depth, keep, 0, 1) |
+| pass2 (in kit.json), oracle/pass2_color.f32, oracle/pass2_depth_keep.f32 | fractional coverage only: the same program and inputs with pass 2's uniforms (`u_grass.coveragePass` 2), and the oracle's outputs of it; the GPU's go to gpu/pass2_*.f32 |
 | steps (in kit.json), shaders/replay_steps.frag, textures/steps-u_inputs.bin, oracle/steps.f32 | the replay of every step on every `stride`-th fragment: its own grid of inputs, and `values` floats per fragment (the intermediates TURF_GRASS_STEP_VALUES lists in turf's shaders/grass_steps.glsl, in that order) |
 | oracle/steps_allowance.u16 | for each of the steps' `fragments` and each value, two little-endian uint16: how many ULP below and above the oracle's value GLSL's precision rules allow (turf's raster/interval_grass.h); 65535 on a side: no bound there (on both: NaN allowed too); 65534 on both sides: no verdict for that value (a bound too far to count in 16 bits), on every value: none for the fragment |
 | pipeline (in kit.json), pipeline/*.mesh, pipeline/scene.json | the whole frame, which turf-replay draws with turf's own GL renderer (the shaders compiled into it): the frame's size, background, the sun's shadow projection, the grass and each occluder's uniforms (bits as hex), and each mesh as one file (its arrays in the order `arrays` lists, each of the vertex count or empty, then uint32 indices); scene.json is the scene, for `turf parity --compare` to prepare the oracle's frame again |
@@ -262,6 +263,18 @@ void writeReplayKit(const fs::path& dir, const ReplayKit& kit, const fs::path& r
             {"outputs", outputs},
             {"pixels", "pixels.u32"}};
         if (kit.hasSteps) j["steps"] = steps;
+        if (kit.hasPass2()) {
+            nlohmann::json pass2Outputs = nlohmann::json::array();
+            for (std::size_t i = 0; i < std::size(kKitOutputs); ++i) {
+                const std::string f = "pass2_" + std::string(kKitOutputs[i]) + ".f32";
+                writeBytes(tmp / "oracle" / f, kit.oraclePass2[i].data(), kit.oraclePass2[i].size() * 4);
+                pass2Outputs.push_back({{"attachment", i},
+                                        {"name", kKitOutputs[i]},
+                                        {"oracle", "oracle/" + f},
+                                        {"gpu", "gpu/" + f}});
+            }
+            j["pass2"] = {{"uniforms", uniformsJson(kit.pass2Uniforms)}, {"outputs", pass2Outputs}};
+        }
         if (kit.hasPipeline) j["pipeline"] = writePipeline(tmp, kit);
         const std::string text = j.dump(1) + "\n";
         writeBytes(tmp / "kit.json", text.data(), text.size());

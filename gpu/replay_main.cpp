@@ -78,6 +78,13 @@ int main(int argc, char** argv) {
         if (!missing.empty()) throw std::runtime_error("the GL driver lacks " + missing);
         const ReplayResult r = runReplayJob(kit.job);
         const ReplayResult steps = kit.hasSteps ? runReplayJob(kit.stepsJob) : ReplayResult{};
+        // Fractional coverage: pass 2's stage on the same fragments.
+        ReplayResult pass2;
+        if (kit.hasPass2()) {
+            ReplayJob second = kit.job;
+            second.uniforms = kit.pass2Uniforms;
+            pass2 = runReplayJob(second);
+        }
         std::uint64_t differing = 0;
         std::uint32_t maxUlp = 0;
         for (const FragmentDifference& d : fragmentDifferences(kit.oracle, r.outputs, kit.fragments))
@@ -114,7 +121,17 @@ int main(int argc, char** argv) {
         }
         nlohmann::json withPipeline = run;
         withPipeline["pipeline"] = kit.hasPipeline;
-        writeGpuOutputs(kitDir, r.outputs, steps.storage, withPipeline);
+        if (kit.hasPass2()) {
+            std::uint64_t differing2 = 0;
+            for (const FragmentDifference& d :
+                 fragmentDifferences(kit.oraclePass2, pass2.outputs, kit.fragments))
+                differing2 += d.bits;
+            withPipeline["pass2_differing"] = differing2;
+            char line[96];
+            std::snprintf(line, sizeof line, "; pass 2's stage: %s differ", grouped(differing2).c_str());
+            pipeline = line + pipeline;
+        }
+        writeGpuOutputs(kitDir, r.outputs, steps.storage, withPipeline, pass2.outputs);
         if (!quiet)
             std::printf(
                 "turf-replay: %s (%s): %s of %s fragments differ from the oracle's bits (max %u ULP), "

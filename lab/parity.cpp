@@ -345,6 +345,25 @@ raster::RenderOutput renderForParity(const Frame& frame,
     return raster::renderCpu(frame, opt);
 }
 
+// Fractional coverage's pass 2 replayed on the same fragments (its oracle
+// and GL outputs; pass 1's to compare each fragment's bucket): counted in
+// replayPass2*, the heat-map keeping each pixel's larger difference.
+void addReplayPass2(ParityReport& r, const std::vector<std::vector<float>>& oracle2,
+                    const std::vector<std::vector<float>>& gl2,
+                    const std::vector<std::vector<float>>& oracle1,
+                    const std::vector<std::vector<float>>& gl1, const std::vector<std::uint32_t>& pixels,
+                    std::vector<glm::vec3>& heatmap) {
+    const auto diff = gpu::fragmentDifferences(oracle2, gl2, pixels.size());
+    const auto diff1 = gpu::fragmentDifferences(oracle1, gl1, pixels.size());
+    for (std::size_t k = 0; k < diff.size(); ++k) {
+        ++r.replayPass2Pixels;
+        r.replayPass2Kept += oracle2[1][4 * k + 1] != 0.0f;  // the oracle's keep
+        r.replayPass2Differing += diff[k].bits;
+        r.replayPass2MaxUlp = std::max(r.replayPass2MaxUlp, diff[k].ulp);
+        if (bucket(diff[k]) > bucket(diff1[k])) heatmap[pixels[k]] = heat(bucket(diff[k]));
+    }
+}
+
 // Replay's statistics and heat-map: each fragment's worst ULP, and its
 // largest difference in 8-bit sRGB (what a viewer of the picture sees).
 void addReplay(ParityReport& r, const std::vector<std::vector<float>>& oracle,
@@ -601,16 +620,7 @@ ParityReport runParity(const Frame& frame, const fs::path& dir, ParityClipper cl
             const ReplayCapture c2 = captureReplay(frame, cpu, second);
             const gpu::ReplayResult rep2 = gpu::runReplayJob(gpu::makeReplayJob(
                 frame, second, c2.inputs, c2.width, c2.height, cpu.shadowMap.depth, cpu.shadowMap.size));
-            const auto diff = gpu::fragmentDifferences(c2.oracle, rep2.outputs, c2.pixels.size());
-            const auto diff1 = gpu::fragmentDifferences(c.oracle, rep.outputs, c.pixels.size());
-            for (std::size_t k = 0; k < diff.size(); ++k) {
-                ++r.replayPass2Pixels;
-                r.replayPass2Kept += c2.oracle[1][4 * k + 1] != 0.0f;  // the oracle's keep
-                r.replayPass2Differing += diff[k].bits;
-                r.replayPass2MaxUlp = std::max(r.replayPass2MaxUlp, diff[k].ulp);
-                // The heat-map keeps each pixel's larger difference of the two.
-                if (bucket(diff[k]) > bucket(diff1[k])) replayHeat[c2.pixels[k]] = heat(bucket(diff[k]));
-            }
+            addReplayPass2(r, c2.oracle, rep2.outputs, c.oracle, rep.outputs, c2.pixels, replayHeat);
             const AloneInQuads alone2 = checkAloneInQuads(frame, cpu, second, c2, rep2.outputs);
             r.replayPass2AloneChecked = alone2.checked;
             r.replayPass2AloneIdentical = alone2.identical;
@@ -643,8 +653,8 @@ ParityReport runParity(const Frame& frame, const fs::path& dir, ParityClipper cl
 std::uint64_t writeParityKit(const Frame& frame, const fs::path& dir, const fs::path& runner,
                              const nlohmann::json& about, const KitScene& scene) {
     const raster::RenderOutput cpu = renderForParity(frame);
-    // With fractional coverage a kit replays pass 1's stage (runParity also
-    // pass 2's).
+    // With fractional coverage the job is pass 1's stage, and pass 2's
+    // replay rides along below (kit.pass2Uniforms), as in runParity.
     const GrassUniforms u = replayUniforms(frame, cpu);
     ReplayCapture c = captureReplay(frame, cpu, u);
     gpu::ReplayKit kit;
@@ -671,6 +681,16 @@ std::uint64_t writeParityKit(const Frame& frame, const fs::path& dir, const fs::
     kit.stepValues = shader::kGrassStepValues;
     kit.oracleSteps = std::move(st.oracle);
     kit.stepAllowance = std::move(st.allowance);
+    if (frame.effects.fractionalCoverage) {
+        // Pass 2's stage on the same fragments (runParity's second replay).
+        GrassUniforms second = cpu.captureUniforms;
+        second.coveragePass = 2;
+        ReplayCapture c2 = captureReplay(frame, cpu, second);
+        kit.pass2Uniforms = gpu::makeReplayJob(frame, second, c2.inputs, c2.width, c2.height,
+                                               cpu.shadowMap.depth, cpu.shadowMap.size)
+                                .uniforms;
+        kit.oraclePass2 = std::move(c2.oracle);
+    }
     kit.pixels = std::move(c.pixels);
     kit.oracle = std::move(c.oracle);
     kit.about = about;
@@ -738,9 +758,10 @@ ParityReport compareParityKit(const fs::path& kitDir, const fs::path& out) {
     nlohmann::json run;
     std::vector<std::vector<float>> gpuOut;
     std::vector<float> gpuSteps;
+    std::vector<std::vector<float>> gpuPass2;
     try {
         kit = gpu::readReplayKit(kitDir);
-        gpuOut = gpu::readGpuOutputs(kitDir, kit, &run, &gpuSteps);
+        gpuOut = gpu::readGpuOutputs(kitDir, kit, &run, &gpuSteps, &gpuPass2);
     } catch (const gpu::KitError& e) {
         throw InputError(kitDir.string(), "--compare", e.what());
     }
@@ -757,6 +778,7 @@ ParityReport compareParityKit(const fs::path& kitDir, const fs::path& out) {
     const int W = kit.frameWidth, H = kit.frameHeight;
     std::vector<glm::vec3> heatmap(std::size_t(W) * H, kNotReplayed);
     addReplay(r, kit.oracle, gpuOut, kit.pixels, heatmap);
+    if (kit.hasPass2()) addReplayPass2(r, kit.oraclePass2, gpuPass2, kit.oracle, gpuOut, kit.pixels, heatmap);
     if (kit.hasSteps) {
         if (kit.stepValues != shader::kGrassStepValues)
             throw InputError(kitDir.string(), "--compare",
@@ -981,9 +1003,12 @@ std::string ParityReport::summary() const {
         text += replayPass2Differing == 0
                     ? ", and pass 2's on all of them"
                     : "; pass 2's stage on them: " + n(replayPass2Differing) + " differ (max " +
-                          std::to_string(replayPass2MaxUlp) + " ULP; " + n(replayPass2AloneIdentical) +
-                          " of them the oracle's bits alone "
-                          "in a 2x2 quad)";
+                          std::to_string(replayPass2MaxUlp) + " ULP" +
+                          // A kit's runner replays no fragment alone.
+                          (replayPass2AloneChecked > 0 ? "; " + n(replayPass2AloneIdentical) +
+                                                             " of them the oracle's bits alone in a 2x2 quad"
+                                                       : std::string()) +
+                          ")";
     // Every step: how many fragments leave the oracle's bits, where first,
     // and whether GLSL allows it.
     if (stepFragments > 0) {

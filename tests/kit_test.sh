@@ -266,6 +266,13 @@ bundle)
     grep -q '^| lawn_fractional | llvmpipe |' "$out/frame-table.md" &&
     grep -q '^| parallax_samples | (no whole frame' "$out/frame-table.md" ||
     fail "report.md, the whole frame: $(cat "$out/frame-table.md")"
+  # Fractional coverage's kit replays pass 2's stage too, on every fragment.
+  python3 - "$out/report/lawn_fractional/summary.json" <<'PY' || fail "lawn_fractional: pass 2's replay"
+import json, sys
+j = json.load(open(sys.argv[1]))
+p2, r = j.get("replay_pass2"), j["replay"]
+sys.exit(0 if p2 and p2["pixels"] == r["pixels"] > 1000 and p2["differing"] == 0 and p2["kept"] > 20 else 1)
+PY
   ;;
 *) fail "unknown part $part" ;;
 esac
