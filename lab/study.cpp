@@ -210,22 +210,16 @@ std::string psnrText(double p) {
 }
 
 // Every knob of the study, in the order of study.md's tables.
-const std::vector<std::string> kKnobs = {std::string("luma"),
-                                         std::string("chroma"),
-                                         std::string("seam_blending"),
-                                         std::string("direction_interpolation"),
-                                         std::string("samples"),
-                                         std::string("lod"),
-                                         std::string("pyramid"),
-                                         std::string("btf_resolution"),
-                                         std::string("btf_resolution_pyramid"),
-                                         std::string("direction_set"),
-                                         std::string("bake_samples"),
-                                         std::string("shadows"),
-                                         std::string("shadow_map"),
-                                         std::string("self_shadowing"),
-                                         std::string("luma_shadow_free"),
-                                         std::string("combined")};
+const std::vector<std::string> kKnobs = {
+    std::string("luma"),           std::string("chroma"),
+    std::string("seam_blending"),  std::string("direction_interpolation"),
+    std::string("samples"),        std::string("lod"),
+    std::string("coverage"),       std::string("pyramid"),
+    std::string("btf_resolution"), std::string("btf_resolution_pyramid"),
+    std::string("direction_set"),  std::string("bake_samples"),
+    std::string("shadows"),        std::string("shadow_map"),
+    std::string("self_shadowing"), std::string("luma_shadow_free"),
+    std::string("combined")};
 
 }  // namespace
 
@@ -456,6 +450,11 @@ void addRenderRows(PlanRows& p, int all, int shadowFreeAll, int many) {
     for (int n : {4, 16})
         if (n <= many) p.add("samples", std::to_string(n)).samples = n;
     p.add("lod", "on").lod = Toggle::On;
+    // Where silhouettes cut (docs/design.md §1.4): the paper's discard at
+    // half the samples reached, or the share reached, composited (its
+    // edge band is what it changes).
+    p.add("coverage", "discard");
+    p.add("coverage", "fractional").coverage = std::string("fractional");
 }
 
 // Filtering, the bake-side knobs and the knobs together.

@@ -17,6 +17,7 @@ Scene withKnobs(Scene s, const RenderKnobs& k) {
     set(s.grass.parallax, k.parallax);
     set(s.shadowMapSize, k.shadowMapSize);
     set(s.camera.samples, k.samples);
+    set(s.effects.coverage, k.coverage);
     return s;
 }
 

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <optional>
+#include <string>
 
 #include "scene/scene.h"
 
@@ -18,6 +19,7 @@ struct RenderKnobs {
     std::optional<bool> parallax{};          // parallax-corrected view interpolation
     std::optional<int> shadowMapSize{};      // sun.shadow_map_size
     std::optional<int> samples{};            // camera.samples
+    std::optional<std::string> coverage{};   // effects.coverage: "discard" or "fractional"
 };
 
 // The scene with every set knob applied.
