@@ -425,9 +425,20 @@ ReplayKit readReplayKit(const fs::path& dir) {
     if (j.contains("pass2")) {
         const Fields p2 = top.at(top.get("pass2"), "pass2");
         kit.pass2Uniforms = readUniformList(p2, "uniforms");
+        // The job's uniforms, name for name, but coveragePass: 1 there, 2 here.
         if (kit.pass2Uniforms.size() != kit.job.uniforms.size())
             p2.fail("uniforms",
                     "must be the job's uniforms (" + std::to_string(kit.job.uniforms.size()) + ")");
+        for (std::size_t i = 0; i < kit.pass2Uniforms.size(); ++i) {
+            const ReplayUniform &a = kit.job.uniforms[i], &b = kit.pass2Uniforms[i];
+            const bool pass = a.name == "u_grass.coveragePass";
+            if (a.name != b.name || a.type != b.type)
+                p2.fail("uniforms", "[" + std::to_string(i) + "] must be the job's " + a.name);
+            if (pass ? !(a.bits == std::vector<std::uint32_t>{1} && b.bits == std::vector<std::uint32_t>{2})
+                     : a.bits != b.bits)
+                p2.fail("uniforms", "[" + std::to_string(i) + "] (" + a.name + ") " +
+                                        (pass ? "must be 2, the job's 1" : "must be the job's"));
+        }
         for (const char* name : kKitOutputs)
             kit.oraclePass2.push_back(
                 asFloats(readSized(dir / "oracle" / ("pass2_" + std::string(name) + ".f32"), outputBytes,

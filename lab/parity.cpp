@@ -431,7 +431,7 @@ void addPipeline(ParityReport& r, const Frame& frame, const raster::RenderOutput
     const bool fractional = captures.size() == 2;
     // The verdict of every differing pixel against an oracle's render.
     auto judge = [&](const raster::RenderOutput& oracle) {
-        return fractional ? judgeFractionalPixels(frame, oracle, img, {captures[0], captures[1]}, glShadow)
+        return fractional ? judgeFractionalPixels(frame, oracle, img, captures[0], captures[1], glShadow)
                           : judgePixels(frame, oracle, img, *capture, glShadow, oracle.captureUniforms);
     };
     const int W = frame.scene.camera.width, H = frame.scene.camera.height;
@@ -956,7 +956,8 @@ std::string ParityReport::reportMarkdown() const {
               " by coverage at a grass edge. Outside: " + n(verdictOutside) +
               ". Without a verdict: " + n(verdictNone()) +
               " (coverage where a grass triangle is behind the eye " + n(verdictNoCoverageRule) +
-              ", grass against an occluder " + n(verdictDepthOrder) + ", a silhouette's discard " +
+              ", grass against an occluder " + n(verdictDepthOrder) +
+              ", a silhouette's test (the discard's half, or fractional coverage's partial share) " +
               n(verdictSilhouette) + ", the same inputs with another output " + n(verdictUnexplained) +
               ", occluder pixels " + n(verdictOccluder) + ", the stage's precision unknown " +
               n(verdictStageUnknown) + ").\n";
@@ -1001,7 +1002,7 @@ std::string ParityReport::summary() const {
                 "does not allow in a stage without derivatives, a fault of this implementation)";
     if (twoPasses)
         text += replayPass2Differing == 0
-                    ? ", and pass 2's on all of them"
+                    ? "; pass 2's stage gives the oracle's bits on all of them"
                     : "; pass 2's stage on them: " + n(replayPass2Differing) + " differ (max " +
                           std::to_string(replayPass2MaxUlp) + " ULP" +
                           // A kit's runner replays no fragment alone.
@@ -1070,7 +1071,7 @@ std::string ParityReport::summary() const {
             verdict += "; " + n(verdictNone()) +
                        " without a verdict (coverage of clipped triangles: " + n(verdictNoCoverageRule) +
                        ", depth order against occluders: " + n(verdictDepthOrder) +
-                       ", silhouette discards: " + n(verdictSilhouette) +
+                       ", silhouette tests: " + n(verdictSilhouette) +
                        ", same inputs, other output: " + n(verdictUnexplained) +
                        ", occluders: " + n(verdictOccluder) + ", stage: " + n(verdictStageUnknown) + ")";
     }

@@ -55,7 +55,7 @@ struct ParityReport {
     // inputs: within the rules by interpolation or by GLSL's precision of the
     // stage; outside; without a verdict by reason. The first outside pixel.
     bool hasVerdict = false;   // one sample per pixel, a pipeline run
-    std::string noVerdictWhy;  // without the verdict: why (supersampled, fractional coverage)
+    std::string noVerdictWhy;  // without the verdict: why (supersampled)
     std::uint64_t verdictDiffering = 0, verdictInterpolation = 0, verdictStage = 0, verdictOutside = 0;
     std::uint64_t verdictCoverage = 0;         // within: grass on one side only, at a grass edge
     std::uint64_t verdictOutsideCoverage = 0;  // of verdictOutside: the same with no grass edge near

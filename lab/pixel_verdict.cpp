@@ -207,9 +207,10 @@ struct Judge {
         const bool og = oracleGrass(x, y), gg = capture.grass[i] != 0;
         if (og != gg && partialPass) {
             // A partial fragment on one side only: at a triangle's edge the
-            // coverage rule allows it; elsewhere pass 2's own test (coverage
-            // above 0 and below the open coverage) decided otherwise, which
-            // no rule here judges.
+            // coverage rule allows it; elsewhere the silhouette's test of
+            // pass 2 (coverage above 0 and below the open coverage) decided
+            // otherwise, or its depth test against pass 1's, which no rule
+            // here judges (counted with the discard's, as a silhouette).
             if (nearGrassEdge(x, y)) return ++v.coverageEdge, PixelVerdict::Coverage;
             return ++v.silhouette, PixelVerdict::NoVerdict;
         }
@@ -319,20 +320,33 @@ PixelVerdicts judgePixels(const Frame& frame, const raster::RenderOutput& oracle
 }
 
 PixelVerdicts judgeFractionalPixels(const Frame& frame, const raster::RenderOutput& oracle,
-                                    const gpu::GlImage& gl, const std::array<gpu::GlCapture, 2>& passes,
-                                    const std::vector<float>& glShadow) {
+                                    const gpu::GlImage& gl, const gpu::GlCapture& first,
+                                    const gpu::GlCapture& partial, const std::vector<float>& glShadow) {
     const auto t0 = std::chrono::steady_clock::now();
-    if (oracle.grassPasses.size() != 2)
-        throw std::runtime_error("the oracle's render kept no grass passes (RenderOptions::keepPasses)");
     const int W = frame.scene.camera.width, H = frame.scene.camera.height;
     const std::size_t N = std::size_t(W) * H;
+    // Every pass and capture of the frame's size (a caller's mistake, not input).
+    if (oracle.grassPasses.size() != 2)
+        throw std::invalid_argument("the oracle's render kept no grass passes (RenderOptions::keepPasses)");
+    for (const raster::GrassPassOutput& o : oracle.grassPasses)
+        if (o.fb.color.size() != N || o.fb.depth.size() != N || o.coverage.draw.size() != N ||
+            o.fb.capture.size() != N * shader::kCaptureFloats)
+            throw std::invalid_argument("the oracle's grass passes lack their capture or coverage");
+    for (const gpu::GlCapture* c : {&first, &partial})
+        if (c->color.size() != N || c->depth.size() != N || c->grass.size() != N ||
+            c->inputs.size() != N * shader::kCaptureFloats)
+            throw std::invalid_argument("a GL capture is not of the frame's size");
+    if (gl.color.size() != N || gl.depth.size() != N || oracle.fb.color.size() != N ||
+        oracle.fb.depth.size() != N)
+        throw std::invalid_argument("a frame is not of the camera's size");
+    const std::array<const gpu::GlCapture*, 2> passes = {&first, &partial};
     const raster::ShadowMap sm = shadowMapOf(glShadow);
     // Each pass's GL image is its capture's colour and depth.
     std::array<gpu::GlImage, 2> glPass;
     for (int k = 0; k < 2; ++k) {
         glPass[std::size_t(k)].width = W, glPass[std::size_t(k)].height = H;
-        glPass[std::size_t(k)].color = passes[std::size_t(k)].color;
-        glPass[std::size_t(k)].depth = passes[std::size_t(k)].depth;
+        glPass[std::size_t(k)].color = passes[std::size_t(k)]->color;
+        glPass[std::size_t(k)].depth = passes[std::size_t(k)]->depth;
     }
     auto judge = [&](int k) {
         const raster::GrassPassOutput& o = oracle.grassPasses[std::size_t(k)];
@@ -340,19 +354,19 @@ PixelVerdicts judgeFractionalPixels(const Frame& frame, const raster::RenderOutp
                      o.fb,
                      o.coverage,
                      glPass[std::size_t(k)],
-                     passes[std::size_t(k)],
+                     *passes[std::size_t(k)],
                      sm,
                      o.uniforms,
                      W,
                      H,
                      raster::grassDrawIndex(frame),
-                     std::ldexp(1.0, -passes[std::size_t(k)].subpixelBits),
+                     std::ldexp(1.0, -passes[std::size_t(k)]->subpixelBits),
                      k == 1};
     };
     const std::array<Judge, 2> j = {judge(0), judge(1)};
     const char* names[2] = {"pass 1", "pass 2"};
     PixelVerdicts v;
-    v.subpixelBits = passes[0].subpixelBits;
+    v.subpixelBits = first.subpixelBits;
     v.pixel.assign(N, PixelVerdict::Same);
     for (int y = 0; y < H; ++y)
         for (int x = 0; x < W; ++x) {
@@ -368,7 +382,7 @@ PixelVerdicts judgeFractionalPixels(const Frame& frame, const raster::RenderOutp
                 const Judge& pass = j[std::size_t(k)];
                 // Where neither side's pass 2 drew, its depth is pass 1's:
                 // any difference there is pass 1's.
-                const bool drew = k == 0 || pass.oracleGrass(x, y) || passes[1].grass[i] != 0;
+                const bool drew = k == 0 || pass.oracleGrass(x, y) || partial.grass[i] != 0;
                 if (drew && pass.differs(i)) p[std::size_t(k)] = pass.judgePixel(own[std::size_t(k)], x, y);
             }
             const int worse = severity(p[1]) > severity(p[0]) ? 1 : 0;

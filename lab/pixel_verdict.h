@@ -6,7 +6,6 @@
 // grass inputs (gpu::GlRenderer::renderCapture), not the oracle's.
 #pragma once
 
-#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -31,10 +30,15 @@ struct PixelVerdicts {
     std::uint64_t differing = 0, interpolation = 0, stage = 0, coverageEdge = 0, outside = 0;
     std::uint64_t outsideCoverage = 0;  // of `outside`: grass against the background with no edge near
     // Without a verdict, by reason.
-    std::uint64_t coverage = 0;      // grass against the background where a grass triangle is clipped
-    std::uint64_t depthOrder = 0;    // grass on one side, an occluder on the other: the depth test
-    std::uint64_t silhouette = 0;    // grass on one side off any proxy edge, silhouettes on: a discard
-    std::uint64_t unexplained = 0;   // the same inputs and stage bits, other output: shadow map or uniforms
+    std::uint64_t coverage = 0;    // grass against the background where a grass triangle is clipped
+    std::uint64_t depthOrder = 0;  // grass on one side, an occluder on the other: the depth test
+    // Grass on one side off any proxy edge, silhouettes on: the silhouette's
+    // test decided otherwise (the discard's half, or pass 2's partial share).
+    std::uint64_t silhouette = 0;
+    // The same inputs and stage bits, other output: the shadow map or the
+    // uniforms; with fractional coverage also both passes the oracle's bits
+    // and the frame not (the composite).
+    std::uint64_t unexplained = 0;
     std::uint64_t notGrass = 0;      // an occluder on both sides: Lambert's inputs are not captured
     std::uint64_t stageUnknown = 0;  // the stage differs and the precision verdict has none
     // The first outside pixel (row-major from the bottom row): where, what, by how much.
@@ -55,14 +59,16 @@ PixelVerdicts judgePixels(const Frame& frame, const raster::RenderOutput& oracle
 
 // The same for a frame of fractional coverage (docs/design.md §1.4), whose
 // pixels are pass 2's partial fragments composited over pass 1's frame:
-// `oracle` rendered with RenderOptions::keepPasses, `passes` GL's captures
-// of pass 1 and pass 2 (GlRenderer::CapturedPass). Each pass is judged on
-// its own capture with its own uniforms; a pixel of the frame that differs
-// takes the verdict of the pass that tells most (outside, then no verdict,
-// then the freedoms), and one whose passes both hold the oracle's bits is
-// unexplained (the composite).
+// `oracle` rendered with RenderOptions::keepPasses (and its capture and
+// coverage), `first` and `partial` GL's captures of pass 1 and pass 2
+// (GlRenderer::CapturedPass). Each pass is judged on its own capture with
+// its own uniforms; a pixel of the frame that differs takes the verdict of
+// the pass that tells most (outside, then no verdict, then the freedoms),
+// and one whose passes both hold the oracle's bits is unexplained (the
+// composite). Throws std::invalid_argument where a pass or capture is
+// missing or of another size than the frame.
 PixelVerdicts judgeFractionalPixels(const Frame& frame, const raster::RenderOutput& oracle,
-                                    const gpu::GlImage& gl, const std::array<gpu::GlCapture, 2>& passes,
-                                    const std::vector<float>& glShadow);
+                                    const gpu::GlImage& gl, const gpu::GlCapture& first,
+                                    const gpu::GlCapture& partial, const std::vector<float>& glShadow);
 
 }  // namespace turf

@@ -374,7 +374,7 @@ TEST(ParityVerdict, FractionalFramesAreJudgedPassByPass) {
     gl.width = f.scene.camera.width, gl.height = f.scene.camera.height;
     gl.color = o.fb.color;
     gl.depth = o.fb.depth;
-    const PixelVerdicts same = judgeFractionalPixels(f, o, gl, passes, {});
+    const PixelVerdicts same = judgeFractionalPixels(f, o, gl, passes[0], passes[1], {});
     EXPECT_EQ(same.differing, 0u);
     // A partial pixel (pass 2 drew) and a pixel pass 2 left alone.
     std::size_t partial = 0, whole = 0;
@@ -395,7 +395,7 @@ TEST(ParityVerdict, FractionalFramesAreJudgedPassByPass) {
     movedGl.color[partial] = over(moved[1].color[partial], moved[0].color[partial]);
     moved[0].color[whole].x += 0.25f;
     movedGl.color[whole] = moved[0].color[whole];
-    const PixelVerdicts v = judgeFractionalPixels(f, o, movedGl, moved, {});
+    const PixelVerdicts v = judgeFractionalPixels(f, o, movedGl, moved[0], moved[1], {});
     EXPECT_EQ(v.differing, 2u);
     EXPECT_EQ(v.outside, 2u);
     EXPECT_EQ(v.pixel[partial], PixelVerdict::Outside);
@@ -406,7 +406,7 @@ TEST(ParityVerdict, FractionalFramesAreJudgedPassByPass) {
     // The frame alone moved: both passes the oracle's.
     gpu::GlImage composite = gl;
     composite.color[partial].y += 0.25f;
-    const PixelVerdicts c = judgeFractionalPixels(f, o, composite, passes, {});
+    const PixelVerdicts c = judgeFractionalPixels(f, o, composite, passes[0], passes[1], {});
     EXPECT_EQ(c.differing, 1u);
     EXPECT_EQ(c.unexplained, 1u);
     EXPECT_EQ(c.pixel[partial], PixelVerdict::NoVerdict);
@@ -426,7 +426,6 @@ TEST(Parity, GlMutationsAreReportedOutside) {
     const Frame fractional = prepareFrame(s, loadAsset(s.grass.btf));
     for (const Frame* frame : {&f, &fractional})
         for (const char* m : {"varying", "coefficient", "coverage", "ycbcr"}) {
-            if (frame == &fractional && (m == std::string("coverage") || m == std::string("ycbcr"))) continue;
             ::setenv("TURF_GL_MUTATION", m, 1);
             const ParityReport r = runParity(*frame, "");
             ::unsetenv("TURF_GL_MUTATION");

@@ -10,7 +10,7 @@
 #           is found; a truncated texture, a bad field, a kit of another
 #           version and a folder that is not a kit are refused by name;
 #   bundle  scripts/gpu-parity make / run / report over every parity scene:
-#           under 33 MB, every scene bit-identical on this machine's GL,
+#           under 35 MB, every scene bit-identical on this machine's GL,
 #           replay and the whole frame.
 # Exit 77 (skipped) without a GL context unless TURF_REQUIRE_GL=1.
 set -euo pipefail
@@ -236,6 +236,39 @@ EOF
   # A kit over an earlier kit is replaced whole.
   "$turf" parity "$src/tests/scenes/pole.json" --kit "$out/made/occ" >/dev/null
   grep -q '"fragments": 19200' "$out/made/occ/kit.json" || fail "the earlier kit was not replaced"
+  # Fractional coverage: pass 2's replay and both passes of the whole frame
+  # travel. A flipped bit of the GPU's pass-2 colour is found (exit 2); a
+  # truncated pass-2 oracle and a pass-2 uniform set otherwise are refused.
+  "$turf" parity "$src/tests/scenes/lawn_fractional.json" --kit "$out/frac" >/dev/null
+  "$out/frac/turf-replay" >"$out/frac.txt"
+  grep -q "pass 2's stage: 0 differ" "$out/frac.txt" || fail "fractional kit, the runner: $(cat "$out/frac.txt")"
+  "$turf" parity --compare "$out/frac" >"$out/frac-compare.txt" || fail "fractional --compare: $(cat "$out/frac-compare.txt")"
+  grep -q "pass 2's stage gives the oracle's bits on all of them" "$out/frac-compare.txt" ||
+    fail "fractional --compare: $(cat "$out/frac-compare.txt")"
+  cp "$out/frac/gpu/pass2_color.f32" "$out/pass2_color.f32"
+  python3 - "$out/frac/gpu/pass2_color.f32" <<'EOF'
+import sys
+with open(sys.argv[1], "r+b") as f:
+    b = bytearray(f.read(1)); b[0] ^= 1; f.seek(0); f.write(b)
+EOF
+  rc=0
+  "$turf" parity --compare "$out/frac" >"$out/frac-flipped.txt" || rc=$?
+  [ $rc = 2 ] || fail "a flipped bit of pass 2: --compare exit $rc, not 2"
+  grep -q "pass 2's stage on them: 1 differ (max 1 ULP)" "$out/frac-flipped.txt" ||
+    fail "a flipped bit of pass 2 not found: $(cat "$out/frac-flipped.txt")"
+  cp "$out/pass2_color.f32" "$out/frac/gpu/"
+  cp "$out/frac/oracle/pass2_color.f32" "$out/pass2_oracle.f32"
+  truncate -s 1000 "$out/frac/oracle/pass2_color.f32"
+  refuse "truncated pass-2 oracle" "pass2_color.f32 (the oracle's pass-2 color): 1000 bytes" "$out/frac/turf-replay"
+  cp "$out/pass2_oracle.f32" "$out/frac/oracle/pass2_color.f32"
+  python3 - "$out/frac/kit.json" <<'EOF'
+import json, sys
+j = json.load(open(sys.argv[1]))
+for u in j["pass2"]["uniforms"]:
+    if u["name"] == "u_grass.coveragePass": u["bits"] = [b.replace("2", "1") for b in u["bits"]]
+json.dump(j, open(sys.argv[1], "w"), indent=1)
+EOF
+  refuse "pass 2's uniforms" "(u_grass.coveragePass) must be 2, the job's 1" "$out/frac/turf-replay"
   ;;
 bundle)
   TURF="$turf" "$src/scripts/gpu-parity" make "$out/bundle.tar.xz"
