@@ -61,7 +61,11 @@ const NamedKnobs kRenderKnobs[] = {
     {"parallax", {.pyramid = Toggle::Off, .parallax = true, .samples = 1}},
     {"pyramid", {.pyramid = Toggle::On, .parallax = false, .samples = 1}},
     {"pyramid + parallax", {.pyramid = Toggle::On, .parallax = true, .samples = 1}},
-    {"pyramid + parallax + 16 samples", {.pyramid = Toggle::On, .parallax = true, .samples = 16}}};
+    {"pyramid + parallax + 16 samples", {.pyramid = Toggle::On, .parallax = true, .samples = 16}},
+    // Fractional coverage (docs/design.md §1.4): the edge band's term.
+    {"fractional", {.pyramid = Toggle::Off, .parallax = false, .samples = 1, .coverage = "fractional"}},
+    {"pyramid + parallax + fractional",
+     {.pyramid = Toggle::On, .parallax = true, .samples = 1, .coverage = "fractional"}}};
 
 double rmse(const Pixels& a, const Pixels& b) {
     double s = 0;
@@ -618,7 +622,8 @@ void BudgetRun::writeBudgetReport(const std::vector<SceneBudget>& rows) const {
     }
     md << "\n## The render knobs closer to the truth\n\n"
        << "The same bake, pixels and truth, rendered with parallax-corrected view interpolation, the BTF "
-          "pyramid and supersampling (docs/design.md §1.4). *total*: against the truth, noise included (the "
+          "pyramid, supersampling and fractional coverage (docs/design.md §1.4). *total*: against the truth, "
+          "noise included (the "
           "paper's configuration is the table above's total); *texels*: the uncompressed BTF rendered so "
           "against the sampled tile truth — the term the pyramid and the samples address (the sampled tile "
           "truth averages the pixel's footprint through the nine pairs the paper blends, so parallax, which "

@@ -61,16 +61,18 @@ awk -F, 'NR == 2 { if (!($34 < 1.5 * $35)) { print "FAIL: turned flat_top: F " $
 grep -q '^Tiling: turned' "$out/turned/budget.md" || { echo "FAIL: the turned budget does not say so"; exit 1; }
 grep -q '| crest |' "$out/budget.md" || { echo "FAIL: budget.md has no crest row"; exit 1; }
 grep -q '^## Edges and interior' "$out/budget.md" || { echo "FAIL: budget.md has no edges table"; exit 1; }
-# The render knobs' table: every scene, the paper's row and four knobs,
+# The render knobs' table: every scene, the paper's row and six knobs,
 # numbers in (0, 1); on crest all the knobs together beat the paper's
 # configuration (measured 0.0332 against 0.0410; 0.0406 against 0.0612
-# before reachDepth, whose crest edge the 16 samples had smoothed).
+# before reachDepth, whose crest edge the 16 samples had smoothed), and so
+# does fractional coverage alone (its edge band).
 [ "$(head -1 "$out/budget_knobs.csv")" = "scene,knob,total,texels" ] || { echo "FAIL: budget_knobs.csv header"; exit 1; }
 awk -F, 'function number(v) { return v ~ /^[0-9]+(\.[0-9]*)?([eE][-+]?[0-9]+)?$/ }
          NR > 1 { n[$1]++; if (!(number($3) && number($4) && $3 > 0 && $3 < 1 && $4 > 0 && $4 < 1)) { print "FAIL: " $0; bad = 1 }
                   total[$1 "," $2] = $3 }
-         END { if (n["flat_top"] != 5 || n["crest"] != 5) { print "FAIL: knob rows " n["flat_top"] ", " n["crest"]; bad = 1 }
+         END { if (n["flat_top"] != 7 || n["crest"] != 7) { print "FAIL: knob rows " n["flat_top"] ", " n["crest"]; bad = 1 }
                if (!(total["crest,pyramid + parallax + 16 samples"] < 0.9 * total["crest,paper"])) { print "FAIL: the knobs on crest"; bad = 1 }
+               if (!(total["crest,fractional"] < total["crest,paper"])) { print "FAIL: fractional coverage on crest"; bad = 1 }
                exit bad }' "$out/budget_knobs.csv"
 grep -q '^## The render knobs closer to the truth' "$out/budget.md" || { echo "FAIL: no knob table"; exit 1; }
 echo "budget: ok"
