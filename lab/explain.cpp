@@ -458,7 +458,9 @@ void Walk::explainDepth(const Rendered& r) const {
     save(dir, "depth_offset.png", offs);
     page.section(
         "The depth step: silhouettes and the depth offset", "§3.3",
-        "shaders/grass.glsl layerExit, layerEnd, reachDepth, reachFootprint, depthCoverage, pathShare, "
+        "shaders/grass.glsl layerExit, layerEnd, layerPassedAbove, reachDepth, reachFootprint, "
+        "depthCoverage, "
+        "pathShare, "
         "offsetDepth",
         "A view ray may leave the blade layer: through the curved layer's top (grass.glsl layerExit: "
         "only past a convex crest, seen grazing) or through the field's end (layerEnd: the terrain's "

@@ -189,13 +189,22 @@ void printFootprint(Out& o, const sh::GrassDepth& z, const sh::GrassInputs& in, 
           double(m), id, double(sh::tileShareInside(table, id, r.reachTiles, entry, p)), id);
     }
     const double tile = double(p.tileSize), width = double(r.px.widthTiles) * tile;
-    if (r.reachTiles < 0 || !(r.reachTiles - r.entryTiles > 0) || !(r.px.widthTiles > 0)) {
+    // Over the field's wall (layerPassedAbove): the reach centred above the top.
+    const bool above = r.passedAbove;
+    const float centre = above ? -r.aboveTiles : r.reachTiles;
+    if (above)
+        o("    its ray passed %.4g m above the field's wall on the way (grass.glsl layerPassedAbove): its "
+          "pixel's reach is centred that far above the top\n",
+          double(r.aboveTiles) * tile);
+    const bool spreads = above ? centre + 0.375f * r.px.widthTiles > 0 : r.reachTiles - r.entryTiles > 0;
+    if ((!above && r.reachTiles < 0) || !spreads || !(r.px.widthTiles > 0)) {
         o("    the pixel's footprint (grass.glsl reachFootprint): %.4g m here; %s, so the centre ray "
           "alone decides\n",
           width,
-          r.reachTiles < 0         ? "its rays never leave the layer"
-          : !(r.px.widthTiles > 0) ? "it has no width here"
-                                   : "its centre ray gets no deeper than it enters");
+          !above && r.reachTiles < 0 ? "its rays never leave the layer"
+          : !(r.px.widthTiles > 0)   ? "it has no width here"
+          : above                    ? "no ray of it passes below the wall's top"
+                                     : "its centre ray gets no deeper than it enters");
         return;
     }
     o("    the pixel's footprint (grass.glsl reachFootprint): its rays' reach spreads %.4g m here (%s), so "
@@ -203,7 +212,7 @@ void printFootprint(Out& o, const sh::GrassDepth& z, const sh::GrassInputs& in, 
       width, r.px.curved ? "under the curved top" : "at an end wall");
     const char* sep = "";
     for (float u : {-0.375f, -0.125f, 0.125f, 0.375f}) {
-        const float reach = r.reachTiles + u * r.px.widthTiles;
+        const float reach = centre + u * r.px.widthTiles;
         o("%s %.4g m (%s)", sep, double(reach) * tile,
           reach >= r.layerTiles         ? "the soil"
           : reach - r.entryTiles > 0.0f ? "partial"
@@ -227,7 +236,7 @@ void printDepth(Out& o, const sh::GrassDepth& z, const sh::GrassInputs& in, cons
     if (z.entryDistance >= 3e38f)
         o("    the fragment lies on the proxy's apron, outside the field, and its ray never enters it "
           "(grass.glsl "
-          "layerEntry): nothing is reached\n");
+          "layerEntry): its centre ray reaches nothing\n");
     else if (z.entryDistance > 0)
         o("    the fragment lies on the proxy's apron, outside the field: its ray enters through the side "
           "wall "

@@ -139,6 +139,49 @@ float layerEntry(vec3 worldPos, GrassParams p) {
     return pick(!outside, 0.0f, pick(t < 3.0e38f && within, t, 3.0e38f));
 }
 
+// The field's walls from beyond (docs/design.md §1.4, the field's end): a
+// fragment of the apron whose ray heads away from the field passed over
+// its wall on the way: `passed`, and the distance back along the ray
+// (metres) to where it crossed into the rectangle above the wall (not
+// inside the rectangle, heading back in, or passing the field by). Its
+// pixel's footprint may still reach into the field: those of its sub-rays
+// that pass below the wall's top enter the layer there (depthCoverage). A
+// flag, not a distance tested against 0: the precision verdict allows a
+// zero its denormal neighbours, which no comparison with 0 decides.
+struct PassedAbove {
+    bool passed;
+    float distance;
+};
+
+PassedAbove layerPassedAbove(vec3 worldPos, GrassParams p) {
+    PassedAbove a;
+    a.passed = false;
+    a.distance = 0.0f;
+    if (p.layerBounded == 0) return a;
+    vec3 ray = normalize3(worldPos - p.eye);
+    bool belowX = worldPos.x < p.layerMin.x, aboveX = worldPos.x > p.layerMax.x;
+    bool belowY = worldPos.y < p.layerMin.y, aboveY = worldPos.y > p.layerMax.y;
+    bool outside = belowX || aboveX || belowY || aboveY;
+    if (!anyLane(outside)) return a;
+    // Per axis: back to that axis's wall where the fragment lies beyond it
+    // and the ray heads away (forward it would never come back), else 0.
+    bool awayX = pick(belowX, ray.x < 0.0f, ray.x > 0.0f), awayY = pick(belowY, ray.y < 0.0f, ray.y > 0.0f);
+    float wallX = pick(belowX, p.layerMin.x, p.layerMax.x);
+    float wallY = pick(belowY, p.layerMin.y, p.layerMax.y);
+    float sx = pick((belowX || aboveX) && awayX, (worldPos.x - wallX) / pick(awayX, ray.x, 1.0f), 0.0f);
+    float sy = pick((belowY || aboveY) && awayY, (worldPos.y - wallY) / pick(awayY, ray.y, 1.0f), 0.0f);
+    // Beyond a wall but heading back in on either axis: layerEntry's.
+    bool back = ((belowX || aboveX) && !awayX) || ((belowY || aboveY) && !awayY);
+    float s = max(sx, sy);
+    vec3 q = worldPos - ray * s;
+    float margin = 1.0e-4f;
+    bool within = q.x >= p.layerMin.x - margin && q.x <= p.layerMax.x + margin && q.y >= p.layerMin.y - margin &&
+                  q.y <= p.layerMax.y + margin;
+    a.passed = outside && !back && within;
+    a.distance = pick(a.passed, s, 0.0f);
+    return a;
+}
+
 // How deep below the proxy's top the view ray gets before it leaves the
 // layer (docs/design.md §1.4), metres. Under the curved top (radius R + h)
 // the chord's depth at distance s is v.z s (1 - s / exit), deepest at
@@ -325,7 +368,8 @@ float tanOfSampled(vec3 sampled) {
 float subRayShare(float reach, float reached, float tileQ, float inside, float entryTiles, float centreRange,
                   float along, bool curved, float tanSampled, float layerTiles) {
     float range = reach - entryTiles;
-    float ratio = range / pick(centreRange > 0.0f, centreRange, 1.0f);
+    // (Over a wall passed above, centreRange and along are both negative.)
+    float ratio = range / pick(centreRange > 0.0f || centreRange < 0.0f, centreRange, 1.0f);
     float alongHere = along * pick(curved, sqrt(max(ratio, 0.0f)), ratio);
     float share = pathShare(reached, inside, tileQ, range, alongHere, tanSampled);
     return pick(reach >= layerTiles, 1.0f, pick(range > 0.0f, share, 0.0f));
@@ -345,6 +389,11 @@ struct LayerRay {
     ReachFootprint px;
     float shallowestTiles;  // how deep its pixel's shallowest sub-ray gets (depthCoverage's reach0)
     float layerTiles;       // the layer's height
+    // From beyond a wall (layerPassedAbove): whether the ray passed over
+    // the field's wall, and how far above its top, tile units, its pixel's
+    // reach centred that far above the top (0 where it did not).
+    bool passedAbove;
+    float aboveTiles;
 };
 
 LayerRay layerRay(GrassInputs inputs, GrassParams p) {
@@ -365,7 +414,15 @@ LayerRay layerRay(GrassInputs inputs, GrassParams p) {
     float reachTiles = pick(r.reachDepth < 0.0f, -1.0f, r.reachDepth / p.tileSize);
     r.reachTiles = pick(enters, reachTiles, 0.0f);  // it never enters: nothing is reached
     r.px = reachFootprint(inputs.worldPos, inputs.viewLocal, curvedExit, r.exitDistance, p);
-    r.shallowestTiles = r.reachTiles - 0.375f * r.px.widthTiles;
+    // A ray that never enters because it passed over the field's wall: its
+    // reach is negative, that far above the wall's top, and its horizontal
+    // path with it (the wall's proportion, tan theta: a sub-ray reaching
+    // depth x below the top there has a path x tan theta long inside).
+    PassedAbove wall = layerPassedAbove(inputs.worldPos, p);
+    r.passedAbove = !(r.entryDistance < 3.0e38f) && v.z > 0.0f && wall.passed;
+    r.aboveTiles = pick(r.passedAbove, v.z * wall.distance / p.tileSize, 0.0f);
+    r.along = pick(r.passedAbove, -sqrt(v.x * v.x + v.y * v.y) * wall.distance / p.tileSize, r.along);
+    r.shallowestTiles = pick(r.passedAbove, -r.aboveTiles, r.reachTiles) - 0.375f * r.px.widthTiles;
     r.layerTiles = p.layerHeight / p.tileSize;
     return r;
 }
@@ -398,13 +455,18 @@ DepthCoverage depthCoverage(TexelFootprint f, DirectionWeights vw, sampler3D dep
     c.open = 0.0f;
     bool everything = reachTiles < 0.0f || reachTiles >= layerTiles;
     // The pixel's four sub-rays (ReachFootprint), where its centre ray
-    // reaches past where it enters and some sub-ray does not reach the soil.
-    float range = reachTiles - entryTiles;
+    // reaches past where it enters and some sub-ray does not reach the soil,
+    // or where it passed over the field's wall and its deepest sub-ray
+    // passes below the wall's top (its reach centred above the top).
+    bool passedAbove = r.passedAbove;
+    float centre = pick(passedAbove, -r.aboveTiles, reachTiles);
+    float range = centre - entryTiles;
     float reach0 = r.shallowestTiles;  // the shallowest
-    bool spread = !(reachTiles < 0.0f) && range > 0.0f && px.widthTiles > 0.0f && reach0 < layerTiles;
-    float reach1 = reachTiles - 0.125f * px.widthTiles;
-    float reach2 = reachTiles + 0.125f * px.widthTiles;
-    float reach3 = reachTiles + 0.375f * px.widthTiles;
+    float reach3 = centre + 0.375f * px.widthTiles;
+    bool spread = px.widthTiles > 0.0f && reach0 < layerTiles &&
+                  ((!(reachTiles < 0.0f) && range > 0.0f) || (passedAbove && reach3 > 0.0f));
+    float reach1 = centre - 0.125f * px.widthTiles;
+    float reach2 = centre + 0.125f * px.widthTiles;
     bool anySpread = anyLane(spread);
     for (uniformInt b = 0; b < 3; ++b) {
         vec3 sampled = directionOfPoint(pointAt(viewPoints, vw.ids[b]));

@@ -356,6 +356,38 @@ TEST(Silhouettes, TheCrestStandsWhereTheBladesEnd) {
     EXPECT_EQ(a.interiorRmse, b.interiorRmse);
 }
 
+// The field's end seen from beyond its wall (grass.glsl layerPassedAbove):
+// at 480 x 320 the pixel that straddles walking_height's far wall has its
+// centre on the apron, whose ray never enters the layer. Its footprint
+// still reaches into the field, so it is partial: before, the row came out
+// empty, the edge a staircase (band 0.094 against a 32-path truth, edge
+// 0.23 px below the truth's; with the footprint from beyond, 0.044 and
+// +0.06 px).
+TEST(Silhouettes, TheFieldsEndIsPartialFromBeyondItsWall) {
+    Scene s;
+    test::loadFrame("walking_height", &s);
+    s.camera.width = 480;
+    s.camera.height = 320;
+    s.effects.coverage = "fractional";
+    const Frame f = prepareFrame(s, loadAsset(s.grass.btf));
+    ASSERT_TRUE(f.effects.fractionalCoverage);
+    const FloatImage img = raster::toImageWithCoverage(raster::renderCpu(f).fb);
+    const std::vector<float> a = coverageOf(img, "render");
+    int partial = 0;
+    for (float c : a) partial += c > 0.0f && c < 1.0f;
+    EXPECT_GE(partial, 400) << "the far end's row, across the frame";
+    Frame paper = f;
+    paper.effects.fractionalCoverage = false;
+    const EdgesAgainstTruth edges(paper, s);
+    const EdgeBandError d = edges(paper), b = edges(f);
+    std::printf(
+        "walking_height 480x320 against the truth: discard %+.3f px, band %.4f; fractional %+.3f px, %.4f\n",
+        d.signedPositionError, d.bandRmse, b.signedPositionError, b.bandRmse);
+    EXPECT_LT(b.bandRmse, 0.6 * d.bandRmse);
+    EXPECT_LT(std::abs(b.signedPositionError), 0.12);
+    EXPECT_EQ(d.interiorRmse, b.interiorRmse);
+}
+
 // Fractional coverage's share met along a path (grass.glsl pathShare): the
 // first of its m lengths meets what the fragment's texels hold, the other
 // m - 1 what the tile holds.
