@@ -458,7 +458,7 @@ void Walk::explainDepth(const Rendered& r) const {
     save(dir, "depth_offset.png", offs);
     page.section(
         "The depth step: silhouettes and the depth offset", "§3.3",
-        "shaders/grass.glsl layerExit, layerEnd, layerPassedAbove, reachDepth, reachFootprint, "
+        "shaders/grass.glsl layerExit, layerEnd, layerWalls, reachDepth, reachFootprint, "
         "depthCoverage, "
         "pathShare, "
         "offsetDepth",

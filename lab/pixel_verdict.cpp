@@ -238,24 +238,13 @@ struct Judge {
     }
 };
 
-// From most to least telling: outside GL's rules, no verdict, then the
-// freedoms within them; a pixel whose two passes differ takes the first.
+// From least to most telling: the freedoms within GL's rules, no verdict,
+// outside them; a pixel whose two passes differ takes the later.
+constexpr std::array kBySeverity = {PixelVerdict::Same,  PixelVerdict::Interpolation, PixelVerdict::Coverage,
+                                    PixelVerdict::Stage, PixelVerdict::NoVerdict,     PixelVerdict::Outside};
+
 int severity(PixelVerdict p) {
-    switch (p) {
-        case PixelVerdict::Outside:
-            return 5;
-        case PixelVerdict::NoVerdict:
-            return 4;
-        case PixelVerdict::Stage:
-            return 3;
-        case PixelVerdict::Coverage:
-            return 2;
-        case PixelVerdict::Interpolation:
-            return 1;
-        case PixelVerdict::Same:
-            return 0;
-    }
-    return 5;
+    return int(std::find(kBySeverity.begin(), kBySeverity.end(), p) - kBySeverity.begin());
 }
 
 // One pixel's counts (judgePixel's, into a PixelVerdicts of its own) added

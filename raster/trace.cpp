@@ -189,22 +189,22 @@ void printFootprint(Out& o, const sh::GrassDepth& z, const sh::GrassInputs& in, 
           double(m), id, double(sh::tileShareInside(table, id, r.reachTiles, entry, p)), id);
     }
     const double tile = double(p.tileSize), width = double(r.px.widthTiles) * tile;
-    // Over the field's wall (layerPassedAbove): the reach centred above the top.
+    // Over the field's wall (layerWalls): the reach centred above the top.
     const bool above = r.passedAbove;
-    const float centre = above ? -r.aboveTiles : r.reachTiles;
+    const float centre = r.centreTiles;
     if (above)
-        o("    its ray passed %.4g m above the field's wall on the way (grass.glsl layerPassedAbove): its "
+        o("    its ray passed %.4g m above the field's wall on the way (grass.glsl layerWalls): its "
           "pixel's reach is centred that far above the top\n",
           double(r.aboveTiles) * tile);
-    const bool spreads = above ? centre + 0.375f * r.px.widthTiles > 0 : r.reachTiles - r.entryTiles > 0;
-    if ((!above && r.reachTiles < 0) || !spreads || !(r.px.widthTiles > 0)) {
+    if (!r.spreads) {
         o("    the pixel's footprint (grass.glsl reachFootprint): %.4g m here; %s, so the centre ray "
           "alone decides\n",
           width,
-          !above && r.reachTiles < 0 ? "its rays never leave the layer"
-          : !(r.px.widthTiles > 0)   ? "it has no width here"
-          : above                    ? "no ray of it passes below the wall's top"
-                                     : "its centre ray gets no deeper than it enters");
+          !above && r.reachTiles < 0            ? "its rays never leave the layer"
+          : !(r.px.widthTiles > 0)              ? "it has no width here"
+          : !(r.shallowestTiles < r.layerTiles) ? "every ray of it reaches the soil"
+          : above                               ? "no ray of it passes below the wall's top"
+                                                : "its centre ray gets no deeper than it enters");
         return;
     }
     o("    the pixel's footprint (grass.glsl reachFootprint): its rays' reach spreads %.4g m here (%s), so "
@@ -236,11 +236,11 @@ void printDepth(Out& o, const sh::GrassDepth& z, const sh::GrassInputs& in, cons
     if (z.entryDistance >= 3e38f)
         o("    the fragment lies on the proxy's apron, outside the field, and its ray never enters it "
           "(grass.glsl "
-          "layerEntry): its centre ray reaches nothing\n");
+          "layerWalls): its centre ray reaches nothing\n");
     else if (z.entryDistance > 0)
         o("    the fragment lies on the proxy's apron, outside the field: its ray enters through the side "
           "wall "
-          "after %.6g m (grass.glsl layerEntry); the samples met before lie outside\n",
+          "after %.6g m (grass.glsl layerWalls); the samples met before lie outside\n",
           double(z.entryDistance));
     if (z.reachDepth >= 0 && z.reachDepth < p.layerHeight)
         o("    before that it gets %.4g m below the top, %.0f %% of the layer (grass.glsl reachDepth): a "

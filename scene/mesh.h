@@ -46,7 +46,7 @@ std::vector<glm::vec3> curvaturesFromNormals(const Mesh& m);
 // its rectangle (docs/design.md §1.4, the field's walls): a view ray that
 // enters the layer through a side wall came through the proxy's plane
 // outside the field, so the proxy reaches out that far and the depth step
-// (layerEntry in shaders/grass.glsl) keeps only what lies inside. A mesh
+// (layerWalls in shaders/grass.glsl) keeps only what lies inside. A mesh
 // terrain gets none.
 Mesh withApron(const Mesh& proxy, const Terrain& t, float tileSize, float width);
 // The same surface lifted by `height` along its normals: the grass proxy

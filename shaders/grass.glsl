@@ -98,10 +98,10 @@ float layerExit(vec3 viewLocal, vec3 curvature, float layerHeight) {
 // rectangle, a view ray that enters the top leaves through the field's end
 // wall after the distance to the rectangle's edge along it, whatever the
 // curvature says. Returns the nearer of that and `exit` (layerExit's; -1:
-// never). A ray along an axis never meets that axis's walls.
-float layerEnd(float exit, vec3 worldPos, GrassParams p) {
+// never). `ray` is the world view ray, normalised. A ray along an axis never
+// meets that axis's walls.
+float layerEnd(float exit, vec3 worldPos, vec3 ray, GrassParams p) {
     if (p.layerBounded == 0) return exit;
-    vec3 ray = normalize3(worldPos - p.eye);
     bool alongX = abs(ray.x) > 1.0e-6f, alongY = abs(ray.y) > 1.0e-6f;
     float wallX = pick(ray.x > 0.0f, p.layerMax.x, p.layerMin.x);
     float wallY = pick(ray.y > 0.0f, p.layerMax.y, p.layerMin.y);
@@ -111,75 +111,59 @@ float layerEnd(float exit, vec3 worldPos, GrassParams p) {
     return pick(wall >= 3.0e38f, exit, pick(exit < 0.0f, wall, min(exit, wall)));
 }
 
-// The field's walls from outside (docs/design.md §1.4): a fragment of the
-// proxy's apron, outside the rectangle, belongs to a view ray that enters the
-// layer through a side wall. Returns the distance along the ray to that
-// wall (metres): 0 for a fragment inside the rectangle (the same bits
-// everywhere there), 3e38 where the ray never enters.
-float layerEntry(vec3 worldPos, GrassParams p) {
-    if (p.layerBounded == 0) return 0.0f;
-    vec3 ray = normalize3(worldPos - p.eye);
-    bool belowX = worldPos.x < p.layerMin.x, aboveX = worldPos.x > p.layerMax.x;
-    bool belowY = worldPos.y < p.layerMin.y, aboveY = worldPos.y > p.layerMax.y;
-    bool outside = belowX || aboveX || belowY || aboveY;
-    if (!anyLane(outside)) return 0.0f;
-    float wallX = pick(belowX, p.layerMin.x, p.layerMax.x);
-    float wallY = pick(belowY, p.layerMin.y, p.layerMax.y);
-    // Per axis: the entry through that axis's wall where the fragment lies
-    // beyond it (the ray must head back), else 0.
-    bool headsX = pick(belowX, ray.x > 0.0f, ray.x < 0.0f), headsY = pick(belowY, ray.y > 0.0f, ray.y < 0.0f);
-    float tx = pick(belowX || aboveX, pick(headsX, (wallX - worldPos.x) / pick(headsX, ray.x, 1.0f), 3.0e38f), 0.0f);
-    float ty = pick(belowY || aboveY, pick(headsY, (wallY - worldPos.y) / pick(headsY, ray.y, 1.0f), 3.0e38f), 0.0f);
-    float t = max(tx, ty);
-    // Inside on the other axis there, else it passes the field by.
-    vec3 q = worldPos + ray * pick(t < 3.0e38f, t, 0.0f);
-    float margin = 1.0e-4f;
-    bool within = q.x >= p.layerMin.x - margin && q.x <= p.layerMax.x + margin && q.y >= p.layerMin.y - margin &&
-                  q.y <= p.layerMax.y + margin;
-    return pick(!outside, 0.0f, pick(t < 3.0e38f && within, t, 3.0e38f));
-}
-
-// The field's walls from beyond (docs/design.md §1.4, the field's end): a
-// fragment of the apron whose ray heads away from the field passed over
-// its wall on the way: `passed`, and the distance back along the ray
-// (metres) to where it crossed into the rectangle above the wall (not
-// inside the rectangle, heading back in, or passing the field by). Its
-// pixel's footprint may still reach into the field: those of its sub-rays
-// that pass below the wall's top enter the layer there (depthCoverage). A
-// flag, not a distance tested against 0: the precision verdict allows a
-// zero its denormal neighbours, which no comparison with 0 decides.
-struct PassedAbove {
-    bool passed;
-    float distance;
+// The field's walls from the apron (docs/design.md §1.4). A fragment of the
+// proxy's apron, outside the rectangle, lies on a view ray that crosses the
+// rectangle's edge ahead of it or behind it. Ahead, where the ray heads
+// back: it enters the layer through that side wall (`entryDistance`, the
+// distance along the ray to the wall, metres). Behind, where it heads away:
+// it passed over the wall on its way (`passedAbove`, and `aboveDistance`
+// back along the ray to where it crossed into the rectangle); its pixel's
+// footprint may still reach into the field, through those of its sub-rays
+// that pass below the wall's top (depthCoverage). A fragment inside the
+// rectangle: entry 0 (the same bits everywhere there), not passed; a ray
+// that passes the field by: entry 3e38, not passed. A flag, not a distance
+// tested against 0: the precision verdict allows a zero its denormal
+// neighbours, which no comparison with 0 decides.
+struct LayerWalls {
+    float entryDistance;
+    bool passedAbove;
+    float aboveDistance;
 };
 
-PassedAbove layerPassedAbove(vec3 worldPos, GrassParams p) {
-    PassedAbove a;
-    a.passed = false;
-    a.distance = 0.0f;
-    if (p.layerBounded == 0) return a;
-    vec3 ray = normalize3(worldPos - p.eye);
+LayerWalls layerWalls(vec3 worldPos, vec3 ray, GrassParams p) {
+    LayerWalls w;
+    w.entryDistance = 0.0f;
+    w.passedAbove = false;
+    w.aboveDistance = 0.0f;
+    if (p.layerBounded == 0) return w;
     bool belowX = worldPos.x < p.layerMin.x, aboveX = worldPos.x > p.layerMax.x;
     bool belowY = worldPos.y < p.layerMin.y, aboveY = worldPos.y > p.layerMax.y;
-    bool outside = belowX || aboveX || belowY || aboveY;
-    if (!anyLane(outside)) return a;
-    // Per axis: back to that axis's wall where the fragment lies beyond it
-    // and the ray heads away (forward it would never come back), else 0.
-    bool awayX = pick(belowX, ray.x < 0.0f, ray.x > 0.0f), awayY = pick(belowY, ray.y < 0.0f, ray.y > 0.0f);
+    bool beyondX = belowX || aboveX, beyondY = belowY || aboveY;
+    bool outside = beyondX || beyondY;
+    if (!anyLane(outside)) return w;
     float wallX = pick(belowX, p.layerMin.x, p.layerMax.x);
     float wallY = pick(belowY, p.layerMin.y, p.layerMax.y);
-    float sx = pick((belowX || aboveX) && awayX, (worldPos.x - wallX) / pick(awayX, ray.x, 1.0f), 0.0f);
-    float sy = pick((belowY || aboveY) && awayY, (worldPos.y - wallY) / pick(awayY, ray.y, 1.0f), 0.0f);
-    // Beyond a wall but heading back in on either axis: layerEntry's.
-    bool back = ((belowX || aboveX) && !awayX) || ((belowY || aboveY) && !awayY);
-    float s = max(sx, sy);
-    vec3 q = worldPos - ray * s;
+    // Per axis beyond its wall: the signed distance along the ray to it,
+    // ahead where the ray heads back, behind where it heads away.
+    bool headsX = pick(belowX, ray.x > 0.0f, ray.x < 0.0f), headsY = pick(belowY, ray.y > 0.0f, ray.y < 0.0f);
+    bool awayX = pick(belowX, ray.x < 0.0f, ray.x > 0.0f), awayY = pick(belowY, ray.y < 0.0f, ray.y > 0.0f);
+    float dx = (wallX - worldPos.x) / pick(headsX || awayX, ray.x, 1.0f);
+    float dy = (wallY - worldPos.y) / pick(headsY || awayY, ray.y, 1.0f);
+    // Ahead: the last wall it reaches heading back on every axis it lies
+    // beyond (3e38 where it heads away on one: it never comes back).
+    float t = max(pick(beyondX, pick(headsX, dx, 3.0e38f), 0.0f), pick(beyondY, pick(headsY, dy, 3.0e38f), 0.0f));
+    // Behind: the last wall it crossed heading away on every axis.
+    bool back = (beyondX && !awayX) || (beyondY && !awayY);
+    float s = max(pick(beyondX && awayX, -dx, 0.0f), pick(beyondY && awayY, -dy, 0.0f));
+    // Inside on the other axis there, else it passes the field by.
+    vec3 q = worldPos + ray * pick(t < 3.0e38f, t, -s);
     float margin = 1.0e-4f;
     bool within = q.x >= p.layerMin.x - margin && q.x <= p.layerMax.x + margin && q.y >= p.layerMin.y - margin &&
                   q.y <= p.layerMax.y + margin;
-    a.passed = outside && !back && within;
-    a.distance = pick(a.passed, s, 0.0f);
-    return a;
+    w.entryDistance = pick(!outside, 0.0f, pick(t < 3.0e38f && within, t, 3.0e38f));
+    w.passedAbove = outside && !back && within;
+    w.aboveDistance = pick(w.passedAbove, s, 0.0f);
+    return w;
 }
 
 // How deep below the proxy's top the view ray gets before it leaves the
@@ -238,7 +222,7 @@ float powerOfMiss(float base, float m) {
 // meets a blade or the soil for sure: its coverage is `open` to the bit
 // (with fractional coverage, where every ray of the pixel does).
 // A ray from the apron (entryTiles > 0, the depth at which it enters the
-// field through a side wall, layerEntry) meets only the samples whose blade
+// field through a side wall, layerWalls) meets only the samples whose blade
 // lies deeper than that, and the share grows with its path inside. The
 // distance is the weighted mean of the reached samples alone. With
 // fractional coverage the path's later lengths meet what the tile holds
@@ -377,7 +361,7 @@ float subRayShare(float reach, float reached, float tileQ, float inside, float e
 
 // The view ray's path through the layer, before any depth sample is read:
 // where it leaves (layerExit, layerEnd) and how deep it gets (reachDepth),
-// where it enters from the apron (layerEntry), its horizontal path inside,
+// where it enters from the apron (layerWalls), its horizontal path inside,
 // and the pixel's footprint (reachFootprint). Tile units but the first three.
 struct LayerRay {
     float exitDistance;   // GrassDepth's, metres
@@ -387,24 +371,28 @@ struct LayerRay {
     float reachTiles;     // how deep it gets; -1: it never leaves; 0: it never enters
     float along;          // its horizontal path inside
     ReachFootprint px;
-    float shallowestTiles;  // how deep its pixel's shallowest sub-ray gets (depthCoverage's reach0)
-    float layerTiles;       // the layer's height
-    // From beyond a wall (layerPassedAbove): whether the ray passed over
-    // the field's wall, and how far above its top, tile units, its pixel's
-    // reach centred that far above the top (0 where it did not).
+    float layerTiles;  // the layer's height
+    // From beyond a wall (layerWalls): whether the ray passed over the
+    // field's wall, and how far above its top, tile units (0 where it did not).
     bool passedAbove;
     float aboveTiles;
+    float centreTiles;      // the reach its pixel's footprint is centred on: reachTiles, or -aboveTiles
+    float shallowestTiles;  // how deep its pixel's shallowest sub-ray gets (depthCoverage's reach0)
+    bool spreads;           // its pixel's four sub-rays decide the coverage, not the centre ray alone
 };
 
 LayerRay layerRay(GrassInputs inputs, GrassParams p) {
     LayerRay r;
+    // The world view ray, for the field's walls alone (unbounded: unused).
+    vec3 ray = p.layerBounded != 0 ? normalize3(inputs.worldPos - p.eye) : vec3(0.0f, 0.0f, 1.0f);
     float curvedExit = p.silhouettes != 0 ? layerExit(inputs.viewLocal, inputs.curvature, p.layerHeight) : -1.0f;
-    r.exitDistance = p.silhouettes != 0 ? layerEnd(curvedExit, inputs.worldPos, p) : -1.0f;
+    r.exitDistance = p.silhouettes != 0 ? layerEnd(curvedExit, inputs.worldPos, ray, p) : -1.0f;
     r.reachDepth = reachDepth(curvedExit, r.exitDistance, inputs.viewLocal);
     vec3 v = normalize3(inputs.viewLocal);
     // From the apron (outside the field) the ray enters through a side wall,
     // as deep as v.z t there: the samples met before lie outside the field.
-    r.entryDistance = layerEntry(inputs.worldPos, p);
+    LayerWalls walls = layerWalls(inputs.worldPos, ray, p);
+    r.entryDistance = walls.entryDistance;
     float entryTiles = max(v.z, 0.0f) * pick(r.entryDistance < 3.0e38f, r.entryDistance, 0.0f) / p.tileSize;
     // It enters where it reaches the wall above the soil, before it leaves.
     bool enters = r.entryDistance < 3.0e38f && !(r.exitDistance >= 0.0f && r.entryDistance >= r.exitDistance) &&
@@ -418,12 +406,20 @@ LayerRay layerRay(GrassInputs inputs, GrassParams p) {
     // reach is negative, that far above the wall's top, and its horizontal
     // path with it (the wall's proportion, tan theta: a sub-ray reaching
     // depth x below the top there has a path x tan theta long inside).
-    PassedAbove wall = layerPassedAbove(inputs.worldPos, p);
-    r.passedAbove = !(r.entryDistance < 3.0e38f) && v.z > 0.0f && wall.passed;
-    r.aboveTiles = pick(r.passedAbove, v.z * wall.distance / p.tileSize, 0.0f);
-    r.along = pick(r.passedAbove, -sqrt(v.x * v.x + v.y * v.y) * wall.distance / p.tileSize, r.along);
-    r.shallowestTiles = pick(r.passedAbove, -r.aboveTiles, r.reachTiles) - 0.375f * r.px.widthTiles;
+    r.passedAbove = v.z > 0.0f && walls.passedAbove;
+    r.aboveTiles = pick(r.passedAbove, v.z * walls.aboveDistance / p.tileSize, 0.0f);
+    r.along = pick(r.passedAbove, -sqrt(v.x * v.x + v.y * v.y) * walls.aboveDistance / p.tileSize, r.along);
     r.layerTiles = p.layerHeight / p.tileSize;
+    // The pixel's footprint: its sub-rays' reach, centred on the centre
+    // ray's (above the wall's top where it passed over it), spreads where
+    // the centre ray reaches past where it enters and some sub-ray does not
+    // reach the soil, or where it passed over the wall and its deepest
+    // sub-ray passes below the wall's top.
+    r.centreTiles = pick(r.passedAbove, -r.aboveTiles, r.reachTiles);
+    r.shallowestTiles = r.centreTiles - 0.375f * r.px.widthTiles;
+    r.spreads = r.px.widthTiles > 0.0f && r.shallowestTiles < r.layerTiles &&
+                ((!(r.reachTiles < 0.0f) && r.centreTiles - r.entryTiles > 0.0f) ||
+                 (r.passedAbove && r.centreTiles + 0.375f * r.px.widthTiles > 0.0f));
     return r;
 }
 
@@ -454,17 +450,12 @@ DepthCoverage depthCoverage(TexelFootprint f, DirectionWeights vw, sampler3D dep
     c.distanceSum = 0.0f;
     c.open = 0.0f;
     bool everything = reachTiles < 0.0f || reachTiles >= layerTiles;
-    // The pixel's four sub-rays (ReachFootprint), where its centre ray
-    // reaches past where it enters and some sub-ray does not reach the soil,
-    // or where it passed over the field's wall and its deepest sub-ray
-    // passes below the wall's top (its reach centred above the top).
-    bool passedAbove = r.passedAbove;
-    float centre = pick(passedAbove, -r.aboveTiles, reachTiles);
+    // The pixel's four sub-rays (ReachFootprint), where they spread (layerRay).
+    float centre = r.centreTiles;
     float range = centre - entryTiles;
+    bool spread = r.spreads;
     float reach0 = r.shallowestTiles;  // the shallowest
     float reach3 = centre + 0.375f * px.widthTiles;
-    bool spread = px.widthTiles > 0.0f && reach0 < layerTiles &&
-                  ((!(reachTiles < 0.0f) && range > 0.0f) || (passedAbove && reach3 > 0.0f));
     float reach1 = centre - 0.125f * px.widthTiles;
     float reach2 = centre + 0.125f * px.widthTiles;
     bool anySpread = anyLane(spread);
@@ -569,7 +560,7 @@ float offsetDepth(vec3 point, vec2 coverageDist, float fragCoordZ, GrassParams p
 struct GrassDepth {
     float exitDistance;  // layerExit or layerEnd, metres; -1: the ray never leaves (or silhouettes off)
     float reachDepth;    // how deep below the top it gets before that, metres (reachDepth); -1: never leaves
-    float entryDistance; // from the apron: the distance to the side wall it enters by (layerEntry); 0 inside
+    float entryDistance; // from the apron: the distance to the side wall it enters by (layerWalls); 0 inside
     float coverage;      // the share of the weight its ray meets blades in (depthCoverage)
     float reached;       // the weight of the samples it reaches
     float distanceSum;   // their weighted distance sum, tile units

@@ -272,10 +272,7 @@ TEST(Parity, SupersampledFractionalCoverage) {
 // its cross term otherwise than llvmpipe).
 TEST(Parity, FractionalCoverageAtACrest) {
     NEED_GL();
-    Scene s;
-    test::loadFrame("crest", &s);
-    s.effects.coverage = "fractional";
-    const Frame f = prepareFrame(s, loadAsset(s.grass.btf));
+    const Frame f = test::fractionalFrame("crest");
     ASSERT_TRUE(f.effects.fractionalCoverage);
     expectParity(f, "crest_fractional");
     const ParityReport r = runParity(f, "");
@@ -344,12 +341,7 @@ TEST(Parity, CoverageOffTheEdgeIsOutside) {
 // by its pass; a frame pixel whose passes both hold the oracle's bits is
 // the composite's, unexplained. No GL needed.
 TEST(ParityVerdict, FractionalFramesAreJudgedPassByPass) {
-    Scene s;
-    test::loadFrame("crest", &s);
-    s.camera.width = 120;
-    s.camera.height = 80;
-    s.effects.coverage = "fractional";
-    const Frame f = prepareFrame(s, loadAsset(s.grass.btf));
+    const Frame f = test::fractionalFrame("crest", 120, 80);
     ASSERT_TRUE(f.effects.fractionalCoverage);
     raster::RenderOptions opt;
     opt.captureGrass = opt.coverage = opt.keepPasses = true;
@@ -417,13 +409,10 @@ TEST(ParityVerdict, FractionalFramesAreJudgedPassByPass) {
 // with the first one named. tests/softpipe_test.sh does the same on softpipe.
 TEST(Parity, GlMutationsAreReportedOutside) {
     NEED_GL();
-    Scene s;
-    test::loadFrame("crest", &s);
-    const Frame f = prepareFrame(s, loadAsset(s.grass.btf));
+    const Frame f = test::loadFrame("crest");
     // With fractional coverage each pass is judged on its own capture, and
     // the first outside pixel names its pass.
-    s.effects.coverage = "fractional";
-    const Frame fractional = prepareFrame(s, loadAsset(s.grass.btf));
+    const Frame fractional = test::fractionalFrame("crest");
     for (const Frame* frame : {&f, &fractional})
         for (const char* m : {"varying", "coefficient", "coverage", "ycbcr"}) {
             ::setenv("TURF_GL_MUTATION", m, 1);

@@ -299,6 +299,18 @@ bundle)
     grep -q '^| lawn_fractional | llvmpipe |' "$out/frame-table.md" &&
     grep -q '^| parallax_samples | (no whole frame' "$out/frame-table.md" ||
     fail "report.md, the whole frame: $(cat "$out/frame-table.md")"
+  # The replay table's pass-2 group: lawn_fractional's fragments, none
+  # differing; "-" where a scene has one grass pass.
+  python3 - "$out/replay-table.md" <<'PY' || fail "report.md, pass 2's replay: $(cat "$out/replay-table.md")"
+import sys
+rows = [[c.strip() for c in l.strip().strip('|').split('|')] for l in open(sys.argv[1]) if l.startswith('| ')]
+head, body = rows[0], [r for r in rows[1:] if not r[0].startswith('-')]
+i = head.index("pass 2: fragments")
+two = {r[0]: r[i:i + 3] for r in body}
+one = [n for n, c in two.items() if c == ['-', '-', '-']]
+frac = two.get("lawn_fractional", ['0'])
+sys.exit(0 if len(body) == 18 and len(one) == 17 and int(frac[0]) > 1000 and frac[1:] == ['0', '0'] else 1)
+PY
   # Fractional coverage's kit replays pass 2's stage too, on every fragment.
   python3 - "$out/report/lawn_fractional/summary.json" <<'PY' || fail "lawn_fractional: pass 2's replay"
 import json, sys

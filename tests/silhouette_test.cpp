@@ -170,7 +170,8 @@ TEST(Silhouettes, FlatGroundDiscardsOnlyAtTheFieldsEnd) {
             ASSERT_EQ(b.coverage.draw[i], raster::grassDrawIndex(off)) << name;
             const sh::GrassInputs in = raster::capturedInputs(b.fb, i);
             const float exit = sh::layerExit(in.viewLocal, in.curvature, on.grass.layerHeight);
-            const float end = sh::layerEnd(exit, in.worldPos, on.grass);
+            const float end =
+                sh::layerEnd(exit, in.worldPos, sh::normalize3(in.worldPos - on.grass.eye), on.grass);
             EXPECT_EQ(exit, -1.0f) << name << " " << i;
             EXPECT_GE(end, 0.0f) << name << " " << i << ": the ray meets the field's end";
             EXPECT_LT(sh::reachDepth(exit, end, in.viewLocal), on.grass.layerHeight) << name << " " << i;
@@ -206,7 +207,8 @@ TEST(Silhouettes, HillsDiscardOnlyWhereTheRayLeavesTheLayer) {
             ASSERT_EQ(b.coverage.draw[i], raster::grassDrawIndex(off)) << name;
             sh::GrassInputs in = raster::capturedInputs(b.fb, i);
             const float exit = sh::layerExit(in.viewLocal, in.curvature, on.grass.layerHeight);
-            const float end = sh::layerEnd(exit, in.worldPos, on.grass);
+            const float end =
+                sh::layerEnd(exit, in.worldPos, sh::normalize3(in.worldPos - on.grass.eye), on.grass);
             EXPECT_GE(end, 0.0f) << name << " " << i;
             EXPECT_LT(sh::reachDepth(exit, end, in.viewLocal), on.grass.layerHeight) << name << " " << i;
             EXPECT_TRUE(nearOutline(b, off, i, 3)) << name << " " << i << ": at the outline";
@@ -282,7 +284,7 @@ TEST(Silhouettes, TheFieldEndsWhereTheTerrainDoes) {
     EXPECT_EQ(soft.interiorRmse, withEnd.interiorRmse);
 }
 
-// The field's near wall seen from outside (layerEntry, the proxy's apron):
+// The field's near wall seen from outside (layerWalls, the proxy's apron):
 // rays that enter the layer through the side walls meet the blades there,
 // and the near edge lies where the truth's does instead of a strip of blade
 // sides short. Measured against this 16-path truth: the edge +0.13 px from
@@ -356,7 +358,7 @@ TEST(Silhouettes, TheCrestStandsWhereTheBladesEnd) {
     EXPECT_EQ(a.interiorRmse, b.interiorRmse);
 }
 
-// The field's end seen from beyond its wall (grass.glsl layerPassedAbove):
+// The field's end seen from beyond its wall (grass.glsl layerWalls):
 // at 480 x 320 the pixel that straddles walking_height's far wall has its
 // centre on the apron, whose ray never enters the layer. Its footprint
 // still reaches into the field, so it is partial: before, the row came out
@@ -364,12 +366,7 @@ TEST(Silhouettes, TheCrestStandsWhereTheBladesEnd) {
 // 0.23 px below the truth's; with the footprint from beyond, 0.044 and
 // +0.06 px).
 TEST(Silhouettes, TheFieldsEndIsPartialFromBeyondItsWall) {
-    Scene s;
-    test::loadFrame("walking_height", &s);
-    s.camera.width = 480;
-    s.camera.height = 320;
-    s.effects.coverage = "fractional";
-    const Frame f = prepareFrame(s, loadAsset(s.grass.btf));
+    const Frame f = test::fractionalFrame("walking_height", 480, 320);
     ASSERT_TRUE(f.effects.fractionalCoverage);
     const FloatImage img = raster::toImageWithCoverage(raster::renderCpu(f).fb);
     const std::vector<float> a = coverageOf(img, "render");
@@ -378,7 +375,7 @@ TEST(Silhouettes, TheFieldsEndIsPartialFromBeyondItsWall) {
     EXPECT_GE(partial, 400) << "the far end's row, across the frame";
     Frame paper = f;
     paper.effects.fractionalCoverage = false;
-    const EdgesAgainstTruth edges(paper, s);
+    const EdgesAgainstTruth edges(paper, f.scene);
     const EdgeBandError d = edges(paper), b = edges(f);
     std::printf(
         "walking_height 480x320 against the truth: discard %+.3f px, band %.4f; fractional %+.3f px, %.4f\n",

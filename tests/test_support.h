@@ -75,6 +75,15 @@ inline Frame loadFrame(const std::string& name, Scene* out = nullptr) {
     return prepareFrame(s, loadAsset(s.grass.btf));
 }
 
+// A test scene with fractional coverage (docs/design.md §1.4), at
+// width x height where both are given (0: the scene's own size).
+inline Frame fractionalFrame(const std::string& name, int width = 0, int height = 0) {
+    Scene s = readScene(sceneFile(name));
+    if (width > 0 && height > 0) s.camera.width = width, s.camera.height = height;
+    s.effects.coverage = "fractional";
+    return prepareFrame(s, loadAsset(s.grass.btf));
+}
+
 // Every scene of tests/scenes, by name, sorted.
 inline std::vector<std::string> allScenes() {
     std::vector<std::string> names;
