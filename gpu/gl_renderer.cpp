@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdint>
 #include <cstring>
 #include <iterator>
 #include <stdexcept>
@@ -273,8 +274,7 @@ struct GlRenderer::Impl {
         setGrassUniforms(grass, second);
         glUseProgram(grass);
         bindGrassTextures(grass);
-        glBindVertexArray(proxy.vao);
-        glDrawElements(GL_TRIANGLES, proxy.count, GL_UNSIGNED_INT, nullptr);
+        drawPartialTriangles();
         glDrawBuffers(1, firstOnly);
         glBindFramebuffer(GL_FRAMEBUFFER, out.fbo);
         glViewport(0, 0, W, H);
@@ -291,6 +291,28 @@ struct GlRenderer::Impl {
         glEnable(GL_DEPTH_TEST);
     }
     std::unique_ptr<Target> composite;  // fractional coverage's output, kept like `target`
+
+    // Fractional coverage's pass 2 draws the proxy's triangles that may hold
+    // a partial fragment (Frame::partialPassIndices; unset: all of them),
+    // stored after the proxy's own indices in its element buffer.
+    GLsizei partialFirst = 0, partialCount = 0;
+    void uploadPartialPass(const Frame& f) {
+        partialFirst = 0;
+        partialCount = proxy.count;
+        if (!f.partialPassIndices) return;
+        std::vector<std::uint32_t> all = f.geometry.proxy.indices;
+        all.insert(all.end(), f.partialPassIndices->begin(), f.partialPassIndices->end());
+        glBindVertexArray(proxy.vao);
+        glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(all.size() * 4), all.data(), GL_STATIC_DRAW);
+        glBindVertexArray(0);
+        partialFirst = proxy.count;
+        partialCount = GLsizei(f.partialPassIndices->size());
+    }
+    void drawPartialTriangles() {
+        glBindVertexArray(proxy.vao);
+        glDrawElements(GL_TRIANGLES, partialCount, GL_UNSIGNED_INT,
+                       reinterpret_cast<const void*>(std::uintptr_t(partialFirst) * 4));
+    }
 
     void bindGrassTextures(GLuint prog) {
         for (int i = 0; i <= kShadowUnit; ++i) {
@@ -386,6 +408,7 @@ std::vector<float> GlRenderer::shadowMap() const {
 
 void GlRenderer::updateUniforms(const Frame& f) {
     impl_->frame = &f;
+    impl_->uploadPartialPass(f);
     setGrassUniforms(impl_->grassProgram, f.grass);
     setGrassUniforms(impl_->grassDepthProgram, f.grass);
 }
@@ -507,8 +530,7 @@ GlCapture GlRenderer::renderCapture(CapturedPass pass) {
         setGrassUniforms(grass, second);
         glUseProgram(grass);
         m.bindGrassTextures(grass);
-        glBindVertexArray(m.proxy.vao);
-        glDrawElements(GL_TRIANGLES, m.proxy.count, GL_UNSIGNED_INT, nullptr);
+        m.drawPartialTriangles();
     }
     glFinish();
     GlCapture c;

@@ -201,6 +201,8 @@ GrassGroupCounts partialPass(const Frame& fr, const RenderOptions& opt, const Pa
     fb.captureStride = out.fb.captureStride;
     fb.capture.assign(out.fb.capture.size(), 0.0f);
     std::vector<Draw> draws{grassDraw(fr.geometry.proxy, second, &grass)};
+    // The triangles that may hold a partial fragment (the same bits).
+    if (fr.partialPassIndices) draws.back().indices = *fr.partialPassIndices;
     draws.back().capture = opt.captureGrass;
     RasterStats stats;
     CoverageIds ids;

@@ -195,19 +195,37 @@ bool triangleMayExitLayer(const Mesh& proxy, std::size_t t, glm::vec3 eye, float
 // convex), so the vertices bound it; 1 % and 1e-3 m cover the interpolated
 // normals and float rounding. An apron vertex lies outside: always.
 bool triangleMayReachLayerEnd(const Mesh& proxy, std::size_t t, glm::vec3 eye, glm::vec2 lo, glm::vec2 hi,
-                              float h) {
+                              float h, float shortfall) {
     float cosMin = 1.0f;
     for (int c = 0; c < 3; ++c) {
         const std::uint32_t v = proxy.indices[3 * t + c];
         cosMin = std::min(cosMin, glm::dot(glm::normalize(eye - proxy.positions[v]), proxy.normals[v]));
     }
     if (!(cosMin > 1e-4f)) return true;  // seen edge-on or from below
-    const float reach = 1.01f * h / cosMin + 1e-3f;
+    const float reach = 1.01f * (h + shortfall) / cosMin + 1e-3f;
     for (int c = 0; c < 3; ++c) {
         const glm::vec3 p = proxy.positions[proxy.indices[3 * t + c]];
         if (p.x - lo.x < reach || hi.x - p.x < reach || p.y - lo.y < reach || hi.y - p.y < reach) return true;
     }
     return false;
+}
+
+// Fractional coverage's pass 2 draws a fragment only where some ray of its
+// pixel may leave the layer before the soil (mayBePartial): the centre ray
+// through a curved exit (triangleMayExitLayer), or a ray of its footprint
+// at the field's end. The footprint's shallowest sub-ray gets 3/8 of the
+// pixel's width less deep than the centre ray (reachFootprint: the
+// distance times the pixel's angle, over sin(theta) at a wall, sin(theta)
+// taken as at least 0.1), the distance at most a vertex's (it is convex).
+bool triangleMayHoldPartial(const Mesh& proxy, std::size_t t, glm::vec3 eye, const glm::vec2 field[2],
+                            float h, float pixelAngle) {
+    if (triangleMayExitLayer(proxy, t, eye, h)) return true;
+    if (!field) return false;
+    float distance = 0.0f;
+    for (int c = 0; c < 3; ++c)
+        distance = std::max(distance, glm::length(proxy.positions[proxy.indices[3 * t + c]] - eye));
+    const float shortfall = 0.375f * distance * pixelAngle / 0.1f;
+    return triangleMayReachLayerEnd(proxy, t, eye, field[0], field[1], h, shortfall);
 }
 
 namespace {

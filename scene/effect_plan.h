@@ -58,7 +58,16 @@ EffectPlan planEffects(const Scene& scene, const SceneGeometry& geometry, float 
 bool triangleMayExitLayer(const Mesh& proxy, std::size_t t, glm::vec3 eye, float layerHeight);
 // ... or meet the field's end wall (layerEnd) before it gets as deep as the
 // soil, the terrain being a graph over [lo, hi] and the layer h metres deep?
+// `shortfall` (metres) lengthens the depth to reach: how much less deep
+// than the centre ray a ray of its pixel may get (triangleMayHoldPartial).
 bool triangleMayReachLayerEnd(const Mesh& proxy, std::size_t t, glm::vec3 eye, glm::vec2 lo, glm::vec2 hi,
-                              float layerHeight);
+                              float layerHeight, float shortfall = 0.0f);
+// Can a fragment of triangle `t` be partial with fractional coverage, some
+// ray of its pixel leaving the layer before the soil (mayBePartial in
+// shaders/grass.glsl)? Conservative as the two above, the pixel's footprint
+// included (`pixelAngle` radians per pixel; `field` null where the terrain
+// has no rectangle).
+bool triangleMayHoldPartial(const Mesh& proxy, std::size_t t, glm::vec3 eye, const glm::vec2 field[2],
+                            float layerHeight, float pixelAngle);
 
 }  // namespace turf

@@ -113,6 +113,7 @@ Frame prepareFrame(const Scene& s, const BtfAsset& a) {
         f.occluders.push_back(u);
     }
     refreshShadow(f);
+    refreshPartialPass(f);
     return f;
 }
 
@@ -161,6 +162,20 @@ void refreshShadow(Frame& f) {
     }
 }
 
+void refreshPartialPass(Frame& f) {
+    f.partialPassIndices.reset();
+    if (!f.effects.fractionalCoverage) return;
+    const Mesh& proxy = f.geometry.proxy;
+    glm::vec2 field[2];
+    const bool bounded = terrainRectangle(f.scene.terrain, field[0], field[1]);
+    std::vector<std::uint32_t> kept;
+    for (std::size_t t = 0; t < proxy.indices.size() / 3; ++t)
+        if (triangleMayHoldPartial(proxy, t, f.scene.camera.position, bounded ? field : nullptr,
+                                   f.layerHeight, f.grass.pixelAngle))
+            kept.insert(kept.end(), &proxy.indices[3 * t], &proxy.indices[3 * t] + 3);
+    f.partialPassIndices = std::move(kept);
+}
+
 void refreshCameraAndSun(Frame& f) {
     const Scene& s = f.scene;
     const glm::mat4 vp = s.camera.viewProjection();
@@ -172,6 +187,7 @@ void refreshCameraAndSun(Frame& f) {
         o.sunDirection = s.sunDirection;
     }
     refreshShadow(f);
+    refreshPartialPass(f);
 }
 
 }  // namespace turf

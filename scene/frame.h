@@ -3,6 +3,7 @@
 // back ends only copy these into their shader parameters.
 #pragma once
 
+#include <optional>
 #include <vector>
 
 #include <glm/mat4x4.hpp>
@@ -33,6 +34,12 @@ struct Frame {
     std::vector<LambertUniforms> occluders;
     glm::vec3 background{0};  // the sky behind everything
     SunShadow shadow;         // with effects.shadows: the casters and the sun's projection
+    // Fractional coverage's pass 2 draws these triangles of the proxy alone
+    // (its indices, in its order): those that may hold a partial fragment
+    // (triangleMayHoldPartial). The others' fragments would all stop
+    // undrawn (mayBePartial), so the bits are the same. Unset: every
+    // triangle (a replay kit's frame).
+    std::optional<std::vector<std::uint32_t>> partialPassIndices;
 };
 
 Frame prepareFrame(const Scene& scene, const BtfAsset& asset);
@@ -55,6 +62,8 @@ PassUniforms samplePass(const Frame& frame, int s);
 // After the camera or the sun of frame.scene changed (the viewer): recompute
 // the uniforms that depend on them; effects and coefficient counts stay.
 void refreshCameraAndSun(Frame& frame);
+// Frame::partialPassIndices for the frame's camera and effects.
+void refreshPartialPass(Frame& frame);
 // The shadow map's projection and uniforms from frame.effects and the sun.
 void refreshShadow(Frame& frame);
 

@@ -637,3 +637,43 @@ TEST(Silhouettes, TheFootprintSpreadsTheReachOverThePixel) {
         EXPECT_EQ(thinMoved, 0u) << scene << ": continuous in the pixel's width";
     }
 }
+
+// Fractional coverage's pass 2 draws only the proxy's triangles that may
+// hold a partial fragment (Frame::partialPassIndices,
+// triangleMayHoldPartial): on every test scene, at its own size and at
+// 480 x 320, the frame's colour, depth and coverage ids are the bits of
+// pass 2 over every triangle, and most triangles are left out (on a plane
+// all but those near the field's walls).
+TEST(Silhouettes, PassTwoDrawsOnlyTrianglesThatMayHoldAPartialFragment) {
+    std::size_t kept = 0, total = 0;
+    for (const std::string& name : test::allScenes())
+        for (int size : {0, 1}) {
+            Frame f = size ? test::fractionalFrame(name, 480, 320) : test::fractionalFrame(name);
+            if (!f.effects.fractionalCoverage) continue;
+            ASSERT_TRUE(f.partialPassIndices) << name;
+            Frame every = f;
+            every.partialPassIndices.reset();
+            raster::RenderOptions opt;
+            opt.coverage = true;
+            const raster::RenderOutput a = raster::renderCpu(f, opt), b = raster::renderCpu(every, opt);
+            const std::string at = name + (size ? " 480x320" : "");
+            EXPECT_EQ(
+                std::memcmp(a.fb.color.data(), b.fb.color.data(), a.fb.color.size() * sizeof(glm::vec4)), 0)
+                << at;
+            EXPECT_TRUE(test::sameBits(a.fb.depth, b.fb.depth)) << at;
+            EXPECT_EQ(a.coverage.draw, b.coverage.draw) << at;
+            const std::size_t k = f.partialPassIndices->size() / 3, n = f.geometry.proxy.indices.size() / 3;
+            std::printf(
+                "%s: pass 2 draws %zu of %zu triangles; the frame shades %llu fragments, %llu with all\n",
+                at.c_str(), k, n, (unsigned long long)a.stats.fragmentsShaded,
+                (unsigned long long)b.stats.fragmentsShaded);
+            kept += k;
+            total += n;
+            // With the depth offset every pass-2 fragment is shaded: there
+            // the left-out triangles were most of the frame's work (31439
+            // fragments against 58320 at 240 x 160).
+            if (name == "occluders")
+                EXPECT_LT(double(a.stats.fragmentsShaded), 0.6 * double(b.stats.fragmentsShaded));
+        }
+    EXPECT_LT(kept, total);
+}
