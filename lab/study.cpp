@@ -853,14 +853,16 @@ struct StudyTables {
     std::string md, bladesCsv, scalingCsv;
 };
 
-StudyTables studyTables(bool quick, const fs::path& dir, int reps, int truthSpp,
-                        const std::vector<std::string>& scenes, const std::vector<Row>& rows,
+StudyTables studyTables(bool quick, const fs::path& dir, const std::vector<std::string>& knobs, int reps,
+                        int truthSpp, const std::vector<std::string>& scenes, const std::vector<Row>& rows,
                         const std::map<std::string, StudyBake>& bakes,
                         std::map<std::string, double>& truthNoise, const std::vector<BladeRow>& bladeRows,
                         const std::vector<ScaleRow>& scaleRows) {
     std::ostringstream md;
-    md << "Made by `turf study" << (quick ? " --quick" : "") << " -o " << dir.filename().string()
-       << "`: " << scenes.size() << " scenes, " << reps
+    // The command as it was given (the knobs chosen, the folder as named).
+    md << "Made by `turf study" << (quick ? " --quick" : "");
+    for (const std::string& k : knobs) md << " --knob " << k;
+    md << " -o " << dir.string() << "`: " << scenes.size() << " scenes, " << reps
        << " timed runs per row, interleaved (one run of every row of a scene per round), median with the "
           "interquartile range in brackets; ground truth at "
        << truthSpp
@@ -887,6 +889,8 @@ StudyTables studyTables(bool quick, const fs::path& dir, int reps, int truthSpp,
         if (r.knob == "btf_resolution" && r.bake == "base") baseCpu[r.scene] = r.cpu;
     std::string knob;
     for (const std::string& k : kKnobs) {
+        // With --knob, the sections of the knobs chosen alone.
+        if (!knobs.empty() && std::find(knobs.begin(), knobs.end(), k) == knobs.end()) continue;
         md << "### " << k
            << "\n\n| scene | value | Y/C coeffs | CPU ms | CPU vs base | GL ms | MiB | RMSE truth | RMSE "
               "edges / "
@@ -906,9 +910,11 @@ StudyTables studyTables(bool quick, const fs::path& dir, int reps, int truthSpp,
         }
         md << "\n";
     }
-    md << "### render time against blades per tile (" << scenes.front()
-       << ", 40/6/6)\n\n| blades | CPU ms | GL ms | truth planting s | truth tracing s "
-          "|\n|---|---|---|---|---|\n";
+    // The two scaling sections are the whole study's (none with --knob).
+    if (!bladeRows.empty())
+        md << "### render time against blades per tile (" << scenes.front()
+           << ", 40/6/6)\n\n| blades | CPU ms | GL ms | truth planting s | truth tracing s "
+              "|\n|---|---|---|---|---|\n";
     std::ostringstream bcsv;
     bcsv << "blades,cpu_ms,gl_ms,truth_build_s,truth_trace_s\n";
     for (const BladeRow& br : bladeRows) {
@@ -917,9 +923,10 @@ StudyTables studyTables(bool quick, const fs::path& dir, int reps, int truthSpp,
         bcsv << br.blades << "," << fmt("%.3f", br.cpuMs) << "," << fmt("%.3f", br.glMs) << ","
              << fmt("%.4f", br.truthBuildS) << "," << fmt("%.4f", br.truthTraceS) << "\n";
     }
-    md << "\n### render time against pixels x coefficients (" << scenes.front()
-       << ", chroma 6)\n\n| size | luma | grass fragments | G multiply-adds | CPU ms | us per fragment "
-          "|\n|---|---|---|---|---|---|\n";
+    if (!scaleRows.empty())
+        md << "\n### render time against pixels x coefficients (" << scenes.front()
+           << ", chroma 6)\n\n| size | luma | grass fragments | G multiply-adds | CPU ms | us per fragment "
+              "|\n|---|---|---|---|---|---|\n";
     std::ostringstream scsv;
     scsv << "width,height,luma_coefficients,fragments,products,cpu_ms\n";
     for (const ScaleRow& sr : scaleRows) {
@@ -1015,8 +1022,8 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
     // Outputs: CSV, Markdown, plots, the strip.
     writeStudyCsv(rows, bakes.baked, truthNoise, dir);
 
-    StudyTables tables =
-        studyTables(quick, dir, reps, truthSpp, scenes, rows, bakes.baked, truthNoise, bladeRows, scaleRows);
+    StudyTables tables = studyTables(quick, dir, knobs, reps, truthSpp, scenes, rows, bakes.baked, truthNoise,
+                                     bladeRows, scaleRows);
     std::ostringstream md;
     md << tables.md;
     if (everything) studyShadowFree(b0, bakeOf("shadow-free"), rows, scenes, dir, md);
