@@ -293,20 +293,22 @@ struct GlRenderer::Impl {
     std::unique_ptr<Target> composite;  // fractional coverage's output, kept like `target`
 
     // Fractional coverage's pass 2 draws the proxy's triangles that may hold
-    // a partial fragment (Frame::partialPassIndices; unset: all of them),
-    // stored after the proxy's own indices in its element buffer.
+    // a partial fragment (Frame::partialPass; unset: all of them), stored
+    // after the proxy's own indices in its element buffer (again after each
+    // change of the camera: the viewer).
     GLsizei partialFirst = 0, partialCount = 0;
     void uploadPartialPass(const Frame& f) {
         partialFirst = 0;
         partialCount = proxy.count;
-        if (!f.partialPassIndices) return;
+        const PartialPass* only = partialPassFor(f, f.grass);
+        if (!only) return;
         std::vector<std::uint32_t> all = f.geometry.proxy.indices;
-        all.insert(all.end(), f.partialPassIndices->begin(), f.partialPassIndices->end());
+        all.insert(all.end(), only->indices.begin(), only->indices.end());
         glBindVertexArray(proxy.vao);
-        glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(all.size() * 4), all.data(), GL_STATIC_DRAW);
+        glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(all.size() * 4), all.data(), GL_DYNAMIC_DRAW);
         glBindVertexArray(0);
         partialFirst = proxy.count;
-        partialCount = GLsizei(f.partialPassIndices->size());
+        partialCount = GLsizei(only->indices.size());
     }
     void drawPartialTriangles() {
         glBindVertexArray(proxy.vao);

@@ -754,6 +754,7 @@ void writeStudyPlots(const std::vector<Row>& rows, const std::vector<std::string
            << i + 1 << " title '" << scenes[i] << ": the paper''s 81 x 21'";
     gp << "\n";
     writeFileAtomic(dir / "pareto.gp", gp.str());
+    if (scaleRows.empty()) return;  // --knob: no scaling sections, so no plots of them
     std::ostringstream bgp;
     bgp << "set terminal pngcairo noenhanced size 900,560\nset output out\nset logscale xy\nset datafile "
            "separator ','\n"
@@ -859,7 +860,7 @@ StudyTables studyTables(bool quick, const fs::path& dir, const std::vector<std::
                         std::map<std::string, double>& truthNoise, const std::vector<BladeRow>& bladeRows,
                         const std::vector<ScaleRow>& scaleRows) {
     std::ostringstream md;
-    // The command as it was given (the knobs chosen, the folder as named).
+    // The command: the knobs chosen and the folder as named (not --scene or --repeats).
     md << "Made by `turf study" << (quick ? " --quick" : "");
     for (const std::string& k : knobs) md << " --knob " << k;
     md << " -o " << dir.string() << "`: " << scenes.size() << " scenes, " << reps
@@ -875,18 +876,20 @@ StudyTables studyTables(bool quick, const fs::path& dir, const std::vector<std::
           "different "
           "seeds): ";
     for (const std::string& name : scenes) md << name << " " << fmt("%.4f", truthNoise[name]) << "; ";
-    md << "no render can score much below it.\n\n*vs base* compares a row's CPU time with the base row of "
-          "its "
-          "scene (the base bake, 140/6 coefficients, seams on, three directions: the first `btf_resolution` "
-          "row): a saving, or a cost, only where the two interquartile ranges do not overlap.\n\n*RMSE edges "
+    md << "no render can score much below it.\n\n";
+    std::map<std::string, Spread> baseCpu;
+    for (const Row& r : rows)
+        if (r.knob == "btf_resolution" && r.bake == "base") baseCpu[r.scene] = r.cpu;
+    if (!baseCpu.empty())  // --knob without btf_resolution: no base row, the column is all "-"
+        md << "*vs base* compares a row's CPU time with the base row of its scene (the base bake, 140/6 "
+              "coefficients, seams on, three directions: the first `btf_resolution` row): a saving, or a "
+              "cost, only where the two interquartile ranges do not overlap.\n\n";
+    md << "*RMSE edges "
           "/ "
           "interior* splits the RMSE against the truth into the edge band (the truth's partial coverage "
           "grown "
           "by 2 px) and every other pixel; *edge px* is where the render's edge lies against the truth's, in "
           "pixels, + where the render covers more (`compareEdgeBand`, base/image_metrics.h).\n\n";
-    std::map<std::string, Spread> baseCpu;
-    for (const Row& r : rows)
-        if (r.knob == "btf_resolution" && r.bake == "base") baseCpu[r.scene] = r.cpu;
     std::string knob;
     for (const std::string& k : kKnobs) {
         // With --knob, the sections of the knobs chosen alone.
@@ -1029,8 +1032,10 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
     if (everything) studyShadowFree(b0, bakeOf("shadow-free"), rows, scenes, dir, md);
 
     writeFileAtomic(dir / "study.md", md.str());
-    writeFileAtomic(dir / "scaling.csv", tables.scalingCsv);
-    writeFileAtomic(dir / "blades.csv", tables.bladesCsv);
+    if (everything) {  // a knob filter leaves the scaling sections out
+        writeFileAtomic(dir / "scaling.csv", tables.scalingCsv);
+        writeFileAtomic(dir / "blades.csv", tables.bladesCsv);
+    }
 
     writeStudyPlots(rows, scenes, scaleRows, gl, dir);
     gnuplot(dir, "pareto.gp", "pareto.png");
@@ -1040,10 +1045,10 @@ int runStudy(bool quick, const fs::path& dir, int repeats, std::vector<std::stri
         gnuplot(dir, "shadow_free.gp", "shadow_free.png");
     }
     if (strip.width > 0) writePngSrgb(dir / "figure5.png", strip);
-    std::printf(
-        "study: %.0f s; wrote %s (study.csv, study.md, pareto.png, blades.png, scaling.png, shadow_free.png, "
-        "figure5.png)\n",
-        std::chrono::duration<double>(Clock::now() - started).count(), dir.c_str());
+    std::printf("study: %.0f s; wrote %s (study.csv, study.md, pareto.png%s%s)\n",
+                std::chrono::duration<double>(Clock::now() - started).count(), dir.c_str(),
+                everything ? ", blades.png, scaling.png, shadow_free.png" : "",
+                strip.width > 0 ? ", figure5.png" : "");
     return 0;
 }
 

@@ -202,7 +202,8 @@ GrassGroupCounts partialPass(const Frame& fr, const RenderOptions& opt, const Pa
     fb.capture.assign(out.fb.capture.size(), 0.0f);
     std::vector<Draw> draws{grassDraw(fr.geometry.proxy, second, &grass)};
     // The triangles that may hold a partial fragment (the same bits).
-    if (fr.partialPassIndices) draws.back().indices = *fr.partialPassIndices;
+    const PartialPass* only = partialPassFor(fr, second);
+    if (only) draws.back().indices = only->indices;
     draws.back().capture = opt.captureGrass;
     RasterStats stats;
     CoverageIds ids;
@@ -229,9 +230,11 @@ GrassGroupCounts partialPass(const Frame& fr, const RenderOptions& opt, const Pa
             std::copy_n(&fb.capture[i * std::size_t(fb.captureStride)], fb.captureStride,
                         &out.fb.capture[i * std::size_t(fb.captureStride)]);
         if (opt.coverage) {
-            // Pass 2's triangles after pass 1's in the ids (their own setup order).
+            // Pass 2's triangles after pass 1's in the ids (their own setup
+            // order); the source is the proxy's own triangle number.
             out.coverage.triangle[i] = ids.triangle[i] + (1 << 24);
-            out.coverage.source[i] = ids.source[i];
+            out.coverage.source[i] =
+                only ? std::int32_t(only->triangles[std::size_t(ids.source[i])]) : ids.source[i];
             out.coverage.clipped[i] = ids.clipped[i];
             out.coverage.draw[i] = std::int16_t(grassDraw);
         }

@@ -11,6 +11,7 @@
 #include <glm/geometric.hpp>
 
 #include "base/error.h"
+#include "scene/pixel_samples.h"
 #include "scene/sun_shadow.h"
 
 namespace turf {
@@ -259,12 +260,19 @@ void PlanInputs::planSilhouettes(EffectPlan& p) const {
     if (fx.silhouettes == Toggle::Auto) {
         const std::size_t inView = inViewTriangles.size();
         std::size_t mayExit = 0;
-        glm::vec2 lo, hi;
-        const bool bounded = terrainRectangle(scene.terrain, lo, hi);
+        glm::vec2 field[2];
+        const bool bounded = terrainRectangle(scene.terrain, field[0], field[1]);
+        // With fractional coverage a pixel is partial where any ray of its
+        // footprint leaves the layer before the soil, not its centre's alone.
+        const bool fractional = fx.coverage == "fractional";
+        const Camera& c = scene.camera;
+        const float angle = pixelAngle(c.fovYDeg, c.height, c.samples);
         for (std::size_t t : inViewTriangles)
-            mayExit +=
-                triangleMayExitLayer(proxy, t, scene.camera.position, layerHeight) ||
-                (bounded && triangleMayReachLayerEnd(proxy, t, scene.camera.position, lo, hi, layerHeight));
+            mayExit += fractional ? triangleMayHoldPartial(proxy, t, c.position, bounded ? field : nullptr,
+                                                           layerHeight, angle)
+                                  : triangleMayExitLayer(proxy, t, c.position, layerHeight) ||
+                                        (bounded && triangleMayReachLayerEnd(proxy, t, c.position, field[0],
+                                                                             field[1], layerHeight));
         p.silhouettes = inView > 0 && (mayExit > 0 || btf.emptyDepth > 0);
         std::string why;
         if (inView == 0)

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include <glm/trigonometric.hpp>
 
@@ -78,8 +79,7 @@ Frame prepareFrame(const Scene& s, const BtfAsset& a) {
     for (const glm::vec3& l : a.lights.directions) g.lowestLightZ = std::min(g.lowestLightZ, l.z);
     // Radians per pixel at the image centre: the footprint the LoD rule
     // reads. Supersampled, a sample stands for 1/n of the pixel's side.
-    g.pixelAngle = 2.0f * std::tan(glm::radians(s.camera.fovYDeg) * 0.5f) /
-                   float(s.camera.height * samplesPerSide(s.camera.samples));
+    g.pixelAngle = pixelAngle(s.camera.fovYDeg, s.camera.height, s.camera.samples);
     if (f.effects.lod) g.lodPixelAngle = g.pixelAngle;
     g.pyramidLevels = f.btf.levels > 1 ? f.btf.levels : 0;
     glm::vec2 lo, hi;
@@ -163,17 +163,22 @@ void refreshShadow(Frame& f) {
 }
 
 void refreshPartialPass(Frame& f) {
-    f.partialPassIndices.reset();
+    f.partialPass.reset();
     if (!f.effects.fractionalCoverage) return;
     const Mesh& proxy = f.geometry.proxy;
-    glm::vec2 field[2];
-    const bool bounded = terrainRectangle(f.scene.terrain, field[0], field[1]);
-    std::vector<std::uint32_t> kept;
+    const GrassUniforms& g = f.grass;
+    // The field the shader's layerEnd and layerWalls read.
+    const glm::vec2 field[2] = {glm::vec2(g.layerMin), glm::vec2(g.layerMax)};
+    PartialPass pass;
+    pass.eye = g.eye;
+    pass.pixelAngle = g.pixelAngle;
     for (std::size_t t = 0; t < proxy.indices.size() / 3; ++t)
-        if (triangleMayHoldPartial(proxy, t, f.scene.camera.position, bounded ? field : nullptr,
-                                   f.layerHeight, f.grass.pixelAngle))
-            kept.insert(kept.end(), &proxy.indices[3 * t], &proxy.indices[3 * t] + 3);
-    f.partialPassIndices = std::move(kept);
+        if (triangleMayHoldPartial(proxy, t, g.eye, g.layerBounded ? field : nullptr, f.layerHeight,
+                                   g.pixelAngle)) {
+            pass.triangles.push_back(std::uint32_t(t));
+            pass.indices.insert(pass.indices.end(), &proxy.indices[3 * t], &proxy.indices[3 * t] + 3);
+        }
+    f.partialPass = std::move(pass);
 }
 
 void refreshCameraAndSun(Frame& f) {

@@ -3,7 +3,9 @@
 // back ends only copy these into their shader parameters.
 #pragma once
 
+#include <cstdint>
 #include <optional>
+#include <stdexcept>
 #include <vector>
 
 #include <glm/mat4x4.hpp>
@@ -23,6 +25,18 @@ namespace turf {
 using GrassUniforms = shader::GrassParams;
 using LambertUniforms = shader::LambertParams;
 
+// The proxy's triangles that may hold a partial fragment with fractional
+// coverage (triangleMayHoldPartial), for the eye and pixel angle they were
+// chosen for. Pass 2 keeps no fragment of the others (mayBePartial stops
+// them, or in a group that runs on, keeps none of them), so drawing these
+// alone gives the same bits.
+struct PartialPass {
+    std::vector<std::uint32_t> triangles;  // the proxy's triangle numbers, ascending
+    std::vector<std::uint32_t> indices;    // their vertices, three each: pass 2's draw
+    glm::vec3 eye{0.0f};
+    float pixelAngle = 0.0f;
+};
+
 struct Frame {
     Scene scene;
     BtfTextures btf;
@@ -35,11 +49,8 @@ struct Frame {
     glm::vec3 background{0};  // the sky behind everything
     SunShadow shadow;         // with effects.shadows: the casters and the sun's projection
     // Fractional coverage's pass 2 draws these triangles of the proxy alone
-    // (its indices, in its order): those that may hold a partial fragment
-    // (triangleMayHoldPartial). The others' fragments would all stop
-    // undrawn (mayBePartial), so the bits are the same. Unset: every
-    // triangle (a replay kit's frame).
-    std::optional<std::vector<std::uint32_t>> partialPassIndices;
+    // (PartialPass). Unset: every triangle (a replay kit's frame).
+    std::optional<PartialPass> partialPass;
 };
 
 Frame prepareFrame(const Scene& scene, const BtfAsset& asset);
@@ -62,8 +73,20 @@ PassUniforms samplePass(const Frame& frame, int s);
 // After the camera or the sun of frame.scene changed (the viewer): recompute
 // the uniforms that depend on them; effects and coefficient counts stay.
 void refreshCameraAndSun(Frame& frame);
-// Frame::partialPassIndices for the frame's camera and effects.
+// Frame::partialPass for the frame's camera and effects.
 void refreshPartialPass(Frame& frame);
+// The list pass 2 draws, or null for every triangle; throws
+// std::logic_error where it was chosen for another eye or pixel angle than
+// `grass`'s (a camera changed without refreshPartialPass).
+// (Inline: turf-replay's GL renderer links no more of scene/ than this.)
+inline const PartialPass* partialPassFor(const Frame& frame, const GrassUniforms& grass) {
+    if (!frame.partialPass) return nullptr;
+    if (frame.partialPass->eye != grass.eye || frame.partialPass->pixelAngle != grass.pixelAngle)
+        throw std::logic_error(
+            "fractional coverage's pass 2: its triangles were chosen for another camera "
+            "(refreshPartialPass after a change of the camera)");
+    return &*frame.partialPass;
+}
 // The shadow map's projection and uniforms from frame.effects and the sun.
 void refreshShadow(Frame& frame);
 

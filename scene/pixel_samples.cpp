@@ -1,7 +1,10 @@
 #include "scene/pixel_samples.h"
 
+#include <cmath>
 #include <stdexcept>
 #include <string>
+
+#include <glm/trigonometric.hpp>
 
 namespace turf {
 
@@ -48,6 +51,10 @@ void addSample(std::vector<glm::vec4>& sum, const std::vector<glm::vec4>& pass) 
 void finishResolve(std::vector<glm::vec4>& sum, int samples) {
     const float k = 1.0f / float(samples);
     for (glm::vec4& v : sum) v = v * k;
+}
+
+float pixelAngle(float fovYDeg, int height, int samples) {
+    return 2.0f * std::tan(glm::radians(fovYDeg) * 0.5f) / float(height * samplesPerSide(samples));
 }
 
 }  // namespace turf

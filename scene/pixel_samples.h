@@ -17,6 +17,11 @@ namespace turf {
 // 1, 4 or 16 samples: 1, 2 or 4 per side.
 int samplesPerSide(int samples);
 
+// Radians per pixel at the image centre (a sample's share of it when
+// supersampled): what the level of detail and fractional coverage's
+// footprint read (GrassParams pixelAngle).
+float pixelAngle(float fovYDeg, int height, int samples);
+
 // Sample s (row-major from the bottom-left, s = j n + i) of the n x n grid,
 // in pixels from the pixel's centre, window axes (x right, y up):
 // ((i + 1/2) / n - 1/2, (j + 1/2) / n - 1/2). Exact binary fractions; a

@@ -287,7 +287,6 @@ bundle)
   TURF="$turf" "$src/scripts/gpu-parity" report "$out/bundle.tar.xz" "$out/there/OUT/results.tar.xz" "$out/report"
   sed '/^The whole frame/,$d' "$out/report/report.md" >"$out/replay-table.md"
   sed -n '/^The whole frame/,$p' "$out/report/report.md" >"$out/frame-table.md"
-  [ "$(grep -c '^| [a-z_]* | .* | [0-9]* | 0 | 0 |' "$out/replay-table.md")" = 18 ] || fail "report.md"
   # Every step difference on this GL within GLSL's precision (or without a
   # verdict): none outside.
   [ "$(grep -c '| [0-9]* | 0 | [0-9]* | none |$' "$out/replay-table.md")" = 18 ] || fail "report.md: a step outside GLSL's precision"
@@ -299,9 +298,10 @@ bundle)
     grep -q '^| lawn_fractional | llvmpipe |' "$out/frame-table.md" &&
     grep -q '^| parallax_samples | (no whole frame' "$out/frame-table.md" ||
     fail "report.md, the whole frame: $(cat "$out/frame-table.md")"
-  # The replay table's pass-2 group: lawn_fractional's fragments, none
-  # differing; "-" where a scene has one grass pass.
-  python3 - "$out/replay-table.md" <<'PY' || fail "report.md, pass 2's replay: $(cat "$out/replay-table.md")"
+  # The replay table: on every scene none of the fragments differs; its
+  # pass-2 group, lawn_fractional's fragments, none differing; "-" where a
+  # scene has one grass pass.
+  python3 - "$out/replay-table.md" <<'PY' || fail "report.md, replay (pass 2's too): $(cat "$out/replay-table.md")"
 import sys
 rows = [[c.strip() for c in l.strip().strip('|').split('|')] for l in open(sys.argv[1]) if l.startswith('| ')]
 head, body = rows[0], [r for r in rows[1:] if not r[0].startswith('-')]
@@ -309,7 +309,8 @@ i = head.index("pass 2: fragments")
 two = {r[0]: r[i:i + 3] for r in body}
 one = [n for n, c in two.items() if c == ['-', '-', '-']]
 frac = two.get("lawn_fractional", ['0'])
-sys.exit(0 if len(body) == 18 and len(one) == 17 and int(frac[0]) > 1000 and frac[1:] == ['0', '0'] else 1)
+clean = all(int(r[2]) > 1000 and r[3:5] == ['0', '0'] for r in body)  # fragments, differing, max ULP
+sys.exit(0 if clean and len(body) == 18 and len(one) == 17 and int(frac[0]) > 1000 and frac[1:] == ['0', '0'] else 1)
 PY
   # Fractional coverage's kit replays pass 2's stage too, on every fragment.
   python3 - "$out/report/lawn_fractional/summary.json" <<'PY' || fail "lawn_fractional: pass 2's replay"

@@ -639,20 +639,21 @@ TEST(Silhouettes, TheFootprintSpreadsTheReachOverThePixel) {
 }
 
 // Fractional coverage's pass 2 draws only the proxy's triangles that may
-// hold a partial fragment (Frame::partialPassIndices,
-// triangleMayHoldPartial): on every test scene, at its own size and at
-// 480 x 320, the frame's colour, depth and coverage ids are the bits of
-// pass 2 over every triangle, and most triangles are left out (on a plane
-// all but those near the field's walls).
+// hold a partial fragment (Frame::partialPass, triangleMayHoldPartial): on
+// every test scene, at its own size and at 480 x 320, the frame's colour,
+// depth, draw and source triangle ids are the bits of pass 2 over every
+// triangle, some triangles are left out, and on occluders (the depth offset
+// on) most of pass 2's fragments with them. A camera moved without
+// refreshPartialPass is refused, not drawn with a stale list.
 TEST(Silhouettes, PassTwoDrawsOnlyTrianglesThatMayHoldAPartialFragment) {
     std::size_t kept = 0, total = 0;
     for (const std::string& name : test::allScenes())
         for (int size : {0, 1}) {
             Frame f = size ? test::fractionalFrame(name, 480, 320) : test::fractionalFrame(name);
             if (!f.effects.fractionalCoverage) continue;
-            ASSERT_TRUE(f.partialPassIndices) << name;
+            ASSERT_TRUE(f.partialPass) << name;
             Frame every = f;
-            every.partialPassIndices.reset();
+            every.partialPass.reset();
             raster::RenderOptions opt;
             opt.coverage = true;
             const raster::RenderOutput a = raster::renderCpu(f, opt), b = raster::renderCpu(every, opt);
@@ -662,7 +663,8 @@ TEST(Silhouettes, PassTwoDrawsOnlyTrianglesThatMayHoldAPartialFragment) {
                 << at;
             EXPECT_TRUE(test::sameBits(a.fb.depth, b.fb.depth)) << at;
             EXPECT_EQ(a.coverage.draw, b.coverage.draw) << at;
-            const std::size_t k = f.partialPassIndices->size() / 3, n = f.geometry.proxy.indices.size() / 3;
+            EXPECT_EQ(a.coverage.source, b.coverage.source) << at;
+            const std::size_t k = f.partialPass->triangles.size(), n = f.geometry.proxy.indices.size() / 3;
             std::printf(
                 "%s: pass 2 draws %zu of %zu triangles; the frame shades %llu fragments, %llu with all\n",
                 at.c_str(), k, n, (unsigned long long)a.stats.fragmentsShaded,
@@ -672,8 +674,15 @@ TEST(Silhouettes, PassTwoDrawsOnlyTrianglesThatMayHoldAPartialFragment) {
             // With the depth offset every pass-2 fragment is shaded: there
             // the left-out triangles were most of the frame's work (31439
             // fragments against 58320 at 240 x 160).
-            if (name == "occluders")
+            if (name == "occluders") {
                 EXPECT_LT(double(a.stats.fragmentsShaded), 0.6 * double(b.stats.fragmentsShaded));
+            }
         }
     EXPECT_LT(kept, total);
+    Frame moved = test::fractionalFrame("crest");
+    moved.scene.camera.position += glm::vec3(0.5f, 0.0f, 0.0f);
+    refreshCameraAndSun(moved);
+    EXPECT_NO_THROW(raster::renderCpu(moved));
+    moved.grass.eye += glm::vec3(0.5f, 0.0f, 0.0f);
+    EXPECT_THROW(raster::renderCpu(moved), std::logic_error);
 }
