@@ -476,7 +476,9 @@ void Walk::explainDepth(const Rendered& r) const {
         "much deeper or less deep as it lies sideways of the centre (grass.glsl reachFootprint), since "
         "at a crest's outline one pixel spans rays from above the top to the soil; and a long skimming "
         "path meets what its own texels hold over its first length only, what the tile holds over the "
-        "rest (grass.glsl pathShare, from the depth maps' share table). "
+        "rest (grass.glsl pathShare, from the depth maps' share table). The second pass draws only the "
+        "proxy's triangles where some pixel may be partial (scene/effect_plan.cpp triangleMayHoldPartial): "
+        "the others' fragments would all come out whole. "
         "Everywhere else the fragment's "
         "depth moves back along the view ray by the depth-map distance (brighter: moved further).",
         img("silhouettes.png", "orange: discarded by the silhouette test", 480) +

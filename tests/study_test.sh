@@ -39,4 +39,19 @@ done
 [ "$(wc -l < "$out/blades.csv")" -ge 4 ] || { echo "FAIL: blades.csv has too few rows"; exit 1; }
 # Figure 5's captions and the plot scripts' labels, on this same output.
 TURF_STUDY_OUT="$out" "$(dirname "$0")/labels_test.sh" "$1" "$(cd "$(dirname "$0")/.." && pwd)" study
+# One knob alone (--knob coverage, crest): study.md names the command and
+# holds that knob's section only, no scaling files are written, the CSV has
+# the knob's two rows, and fractional coverage's edge band is below the
+# paper's discard's against the truth (the knob measures what it names).
+"$1" study --quick --repeats 1 --scene crest --knob coverage -o "$out/knob" >/dev/null
+head -1 "$out/knob/study.md" | grep -q "^Made by \`turf study --quick --knob coverage -o $out/knob\`" ||
+  { echo "FAIL: --knob: study.md does not name the command"; exit 1; }
+[ "$(grep '^### ' "$out/knob/study.md")" = "### coverage" ] || { echo "FAIL: --knob: other sections in study.md"; exit 1; }
+[ ! -e "$out/knob/blades.csv" ] && [ ! -e "$out/knob/scaling.gp" ] || { echo "FAIL: --knob wrote the scaling files"; exit 1; }
+python3 - "$out/knob/study.csv" <<'PY' || { echo "FAIL: --knob coverage rows"; exit 1; }
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+band = {r["value"]: float(r["edge_rmse_vs_truth"]) for r in rows if r["knob"] == "coverage"}
+sys.exit(0 if len(rows) == 2 and set(band) == {"discard", "fractional"} and band["fractional"] < 0.5 * band["discard"] else 1)
+PY
 echo "1 passed, 0 failed"
