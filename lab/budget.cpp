@@ -353,6 +353,7 @@ SceneBudget BudgetRun::budgetScene(const std::string& name) const {
     s.grass.lumaCoefficients = std::min(140, all);
     s.grass.chromaCoefficients = std::min(6, all);
     s.grass.tiling = opt.turnedTiles ? "turned" : "periodic";
+    s.effects.coverage = "discard";  // the paper's chain; fractional coverage is a knob below
     Scene full = s;
     full.grass.lumaCoefficients = full.grass.chromaCoefficients = all;
 

@@ -534,6 +534,7 @@ void addPipeline(ParityReport& r, const Frame& frame, const raster::RenderOutput
             r.renderDefaultOutside = d.outside;
             r.renderDefaultNone =
                 d.coverage + d.depthOrder + d.silhouette + d.unexplained + d.notGrass + d.stageUnknown;
+            r.renderDefaultSilhouette = d.silhouette;
         }
         // What the verdict adds to `turf parity`: the judging, and on
         // llvmpipe the render's default and its judging (runParity adds
@@ -861,7 +862,8 @@ nlohmann::json ParityReport::toJson() const {
         j["render_default_guard_band"] = {{"differing", renderDefaultDiffering},
                                           {"within", renderDefaultWithin},
                                           {"outside", renderDefaultOutside},
-                                          {"no_verdict", renderDefaultNone}};
+                                          {"no_verdict", renderDefaultNone},
+                                          {"no_verdict_silhouette", renderDefaultSilhouette}};
     if (stepFragments > 0) {
         nlohmann::json first = {{"none", stepsSame}}, maxUlp;
         for (const char* step : raster::kGrassSteps) {  // the steps with values, in their order

@@ -72,6 +72,11 @@ struct ParityReport {
     bool hasRenderDefault = false;
     std::uint64_t renderDefaultDiffering = 0, renderDefaultWithin = 0, renderDefaultOutside = 0,
                   renderDefaultNone = 0;
+    // Of renderDefaultNone: grass on one side only, off any proxy edge,
+    // where a silhouette's test decided (the discard's half, or pass 2's
+    // partial share) on inputs the two clippers interpolate apart; no rule
+    // here judges a keep that flips within the interpolation allowance.
+    std::uint64_t renderDefaultSilhouette = 0;
     std::uint64_t verdictNone() const {
         return verdictNoCoverageRule + verdictDepthOrder + verdictSilhouette + verdictUnexplained +
                verdictOccluder + verdictStageUnknown;

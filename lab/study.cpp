@@ -98,10 +98,10 @@ struct StudyBake {
 struct Row {
     std::string scene, knob, value, bake = "base";
     // What the row changes from the study's base configuration (140 luma
-    // and 6 chroma coefficients, seams blended, the rest the paper's);
-    // coefficients < 0: all the bake has.
+    // and 6 chroma coefficients, seams blended, the rest the paper's, its
+    // discard at silhouettes included); coefficients < 0: all the bake has.
     RenderKnobs knobs{140,   6,  Toggle::On, Toggle::Off, Toggle::Off, Toggle::Auto, Toggle::Auto, false,
-                      false, {}, 1};
+                      false, {}, 1,  std::string("discard")};
     // Measured.
     int usedY = 0, usedC = 0;
     double cpuMs = 0, glMs = -1, memoryMiB = 0;  // medians

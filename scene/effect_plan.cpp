@@ -292,10 +292,9 @@ void PlanInputs::planSilhouettes(EffectPlan& p) const {
     // Fractional coverage acts where silhouettes cut; with them off there
     // is nothing to cut.
     p.fractionalCoverage = p.silhouettes && fx.coverage == "fractional";
-    if (fx.coverage != byDefault.coverage || p.fractionalCoverage)
-        p.reasons.push_back(std::string("coverage: ") + (p.fractionalCoverage ? "fractional" : "discard") +
-                            " (scene" +
-                            (fx.coverage == "fractional" && !p.silhouettes ? "; silhouettes off" : "") + ")");
+    p.reasons.push_back(std::string("coverage: ") + (p.fractionalCoverage ? "fractional" : "discard") + " (" +
+                        (fx.coverage == byDefault.coverage ? "default" : "scene") +
+                        (fx.coverage == "fractional" && !p.silhouettes ? "; silhouettes off" : "") + ")");
 }
 
 // External occlusion: the offset depth decides which of two fragments

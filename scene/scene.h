@@ -52,10 +52,10 @@ struct Effects {
     Toggle silhouettes = Toggle::Auto, externalOcclusion = Toggle::Auto, seamBlending = Toggle::Auto,
            chroma = Toggle::Auto, lod = Toggle::Off, shadows = Toggle::Auto, selfShadows = Toggle::Auto,
            pyramid = Toggle::Off;  // the BTF pyramid (docs/design.md §1.4, filtering)
-    // Where silhouettes cut a fragment: "discard" (the paper's: kept at half
-    // its samples reached) or "fractional" (the reached share, composited
-    // over what lies behind; docs/design.md §1.4).
-    std::string coverage = "discard";
+    // Where silhouettes cut a fragment: "fractional" (the default: the
+    // reached share, composited over what lies behind) or "discard" (the
+    // paper's: kept at half its samples reached); docs/design.md §1.4.
+    std::string coverage = "fractional";
 };
 
 struct Grass {

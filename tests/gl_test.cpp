@@ -139,6 +139,11 @@ TEST(GlProbe, SharedFunctionsAgreeBitForBit) {
 struct ParityScene {
     const char* name;
     int tessellation;
+    // Fractional coverage's pass 2 keeps at least this many replayed
+    // fragments (about half of what was measured: the scene's outline is
+    // partial); -1 where the scene has one grass pass (silhouettes off, or
+    // the paper's discard).
+    int pass2Kept = -1;
 };
 std::ostream& operator<<(std::ostream& o, const ParityScene& p) {
     return o << p.name;
@@ -147,8 +152,9 @@ std::ostream& operator<<(std::ostream& o, const ParityScene& p) {
 class Parity : public ::testing::TestWithParam<ParityScene> {};
 
 // Replay bit-identical; on llvmpipe, with its clipper in the oracle, the
-// whole pipeline too, on every pixel.
-void expectParity(const Frame& f, const std::string& name) {
+// whole pipeline too, on every pixel. Returns the report, for what a test
+// asks of its own scene.
+ParityReport expectParity(const Frame& f, const std::string& name) {
     ParityReport r = runParity(f, "");
     // A failure leaves the heat-maps, both frames and summary.json (a second
     // run of the same, deterministic comparison, into the failure folder).
@@ -164,14 +170,14 @@ void expectParity(const Frame& f, const std::string& name) {
         }
     } onFailure{f, name};
     SCOPED_TRACE(r.summary());
+    std::printf("%s: pass 2 keeps %zu of %zu replayed fragments\n", name.c_str(), std::size_t(r.replayPass2Kept),
+                std::size_t(r.replayPass2Pixels));
     EXPECT_GT(r.replayPixels, 1000u);
     EXPECT_EQ(r.replayDiffering, 0u);
-    // Fractional coverage: pass 2's stage replayed on the same fragments,
-    // some of which it draws (not every one taking its early stop).
+    // Fractional coverage: pass 2's stage replayed on the same fragments
+    // (how many it keeps is the scene's: none where no ray leaves the
+    // layer; the fractional tests below ask for some).
     EXPECT_EQ(r.replayPass2Pixels, f.effects.fractionalCoverage ? r.replayPixels : 0u);
-    if (f.effects.fractionalCoverage) {
-        EXPECT_GT(r.replayPass2Kept, 20u);
-    }
     EXPECT_EQ(r.replayPass2Differing, 0u);
     // Every step of every fragment replayed.
     EXPECT_EQ(r.stepFragments, r.replayPixels);
@@ -194,10 +200,16 @@ void expectParity(const Frame& f, const std::string& name) {
         if (r.hasVerdict) {
             EXPECT_TRUE(r.hasRenderDefault);
             EXPECT_EQ(r.renderDefaultOutside, 0u);
-            EXPECT_EQ(r.renderDefaultNone, 0u);
+            // Without a verdict only pass 2's keep on one side at a few
+            // pixels (measured with fractional coverage the default: 0-5
+            // of 17,000-38,000 covered, at the image's sides, where
+            // llvmpipe clips triangles the guard band keeps whole).
+            EXPECT_EQ(r.renderDefaultNone, r.renderDefaultSilhouette);
+            EXPECT_LE(r.renderDefaultSilhouette * 4000, r.coveredPixels);
         }
     }
     EXPECT_LT(r.maxColorError, 0.05);
+    return r;
 }
 
 // Replay counts bits (base/ulp.h): a fragment whose colour is -0 where the
@@ -219,10 +231,13 @@ TEST(Replay, ASignedZeroIsADifferenceOfZeroUlp) {
 
 TEST_P(Parity, ReplayAndWholePipelineBitIdentical) {
     NEED_GL();
-    Scene s;
-    test::loadFrame(GetParam().name, &s);
-    for (int& r : s.terrain.resolution) r *= GetParam().tessellation;
-    expectParity(prepareFrame(s, loadAsset(s.grass.btf)), GetParam().name);
+    const ParityScene& p = GetParam();
+    Scene s = readScene(test::sceneFile(p.name));
+    for (int& r : s.terrain.resolution) r *= p.tessellation;
+    const Frame f = prepareFrame(s, loadAsset(s.grass.btf));
+    const ParityReport r = expectParity(f, p.name);
+    EXPECT_EQ(f.effects.fractionalCoverage, p.pass2Kept >= 0);
+    EXPECT_GE(r.replayPass2Kept, std::uint64_t(std::max(p.pass2Kept, 0)));
 }
 
 // Self-shadowing at run time (a BTF baked without shadows) on the tall
@@ -263,21 +278,7 @@ TEST(Parity, SupersampledFractionalCoverage) {
     s.camera.height /= 2;
     const Frame f = prepareFrame(s, loadAsset(s.grass.btf));
     ASSERT_TRUE(f.effects.fractionalCoverage);
-    expectParity(f, "supersampled fractional coverage");
-}
-
-// Fractional coverage at a crest's curved top, where pass 2's alpha follows
-// the layer's exit distance continuously: the whole pipeline to the bit on
-// llvmpipe, both passes judged (5 pixels differed while layerExit grouped
-// its cross term otherwise than llvmpipe).
-TEST(Parity, FractionalCoverageAtACrest) {
-    NEED_GL();
-    const Frame f = test::fractionalFrame("crest");
-    ASSERT_TRUE(f.effects.fractionalCoverage);
-    expectParity(f, "crest_fractional");
-    const ParityReport r = runParity(f, "");
-    EXPECT_TRUE(r.hasVerdict);
-    EXPECT_GT(r.replayPass2Kept, 100u);  // the crest's outline is partial
+    EXPECT_GT(expectParity(f, "supersampled fractional coverage").replayPass2Kept, 20u);
 }
 
 // The guard-band oracle (what a GPU is compared with) against llvmpipe: the
@@ -409,7 +410,7 @@ TEST(ParityVerdict, FractionalFramesAreJudgedPassByPass) {
 // with the first one named. tests/softpipe_test.sh does the same on softpipe.
 TEST(Parity, GlMutationsAreReportedOutside) {
     NEED_GL();
-    const Frame f = test::loadFrame("crest");
+    const Frame f = test::discardFrame("crest");
     // With fractional coverage each pass is judged on its own capture, and
     // the first outside pixel names its pass.
     const Frame fractional = test::fractionalFrame("crest");
@@ -465,21 +466,23 @@ TEST(Parity, LlvmpipeClipperOnRandomCameras) {
 // the level of detail and nearest-direction interpolation; the study's
 // walking height, low-sun hillside and half-sunk ball; parallax-corrected
 // view interpolation with 4 samples per pixel; the pyramid with its level
-// of detail far away; the lawns (the field's end), one with fractional
-// coverage's two passes and composite, one seen from outside, one with
-// turned tiling (the pyramid and a rock's grass shadow in turned cells).
-INSTANTIATE_TEST_SUITE_P(Scenes, Parity,
-                         ::testing::Values(ParityScene{"flat_top", 1}, ParityScene{"grazing", 4},
-                                           ParityScene{"crest", 1}, ParityScene{"occluders", 2},
-                                           ParityScene{"pole", 8}, ParityScene{"low_sun", 2},
-                                           ParityScene{"far_field_lod", 4}, ParityScene{"nearest", 4},
-                                           ParityScene{"walking_height", 4},
-                                           ParityScene{"hillside_low_sun", 1},
-                                           ParityScene{"ball_close_up", 4}, ParityScene{"tall_shadow", 4},
-                                           ParityScene{"parallax_samples", 1}, ParityScene{"pyramid_far", 4},
-                                           ParityScene{"lawn_standing", 2}, ParityScene{"lawn_fractional", 2},
-                                           ParityScene{"lawn_outside", 2}, ParityScene{"lawn_turned", 2}),
-                         [](const auto& info) { return std::string(info.param.name); });
+// of detail far away; the lawns (the field's end), one that sets fractional
+// coverage in its file, one seen from outside, one with turned tiling (the
+// pyramid and a rock's grass shadow in turned cells); the crest with the
+// paper's discard. Fractional coverage, the default, draws two grass
+// passes wherever silhouettes are on (the pole's pass 2 keeps none).
+INSTANTIATE_TEST_SUITE_P(
+    Scenes, Parity,
+    ::testing::Values(ParityScene{"flat_top", 1}, ParityScene{"grazing", 4}, ParityScene{"crest", 1, 120},
+                      ParityScene{"occluders", 2, 300}, ParityScene{"pole", 8, 0}, ParityScene{"low_sun", 2, 80},
+                      ParityScene{"far_field_lod", 4, 100}, ParityScene{"nearest", 4, 200},
+                      ParityScene{"walking_height", 4, 120}, ParityScene{"hillside_low_sun", 1, 150},
+                      ParityScene{"ball_close_up", 4, 450}, ParityScene{"tall_shadow", 4, 180},
+                      ParityScene{"parallax_samples", 1, 120}, ParityScene{"pyramid_far", 4, 110},
+                      ParityScene{"lawn_standing", 2, 200}, ParityScene{"lawn_fractional", 2, 190},
+                      ParityScene{"lawn_outside", 2, 190}, ParityScene{"lawn_turned", 2, 180},
+                      ParityScene{"crest_discard", 1}),
+    [](const auto& info) { return std::string(info.param.name); });
 
 // The sun's shadow map of both back ends, texel for texel: the same
 // rasterization rules (llvmpipe's) give the same bits; elsewhere the

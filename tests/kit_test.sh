@@ -10,7 +10,7 @@
 #           is found; a truncated texture, a bad field, a kit of another
 #           version and a folder that is not a kit are refused by name;
 #   bundle  scripts/gpu-parity make / run / report over every parity scene:
-#           under 35 MB, every scene bit-identical on this machine's GL,
+#           under 38 MB, every scene bit-identical on this machine's GL,
 #           replay and the whole frame.
 # Exit 77 (skipped) without a GL context unless TURF_REQUIRE_GL=1.
 set -euo pipefail
@@ -91,7 +91,10 @@ assert j["clipper"] == "llvmpipe" and pl["pixels"] == 240 * 160, j
 assert pl["coverage_differing"] == pl["color_differing"] == pl["depth_differing"] == 0, pl
 assert v["differing"] == 0 and v["outside"] == 0 and v["capture_unlike_render"] == 0 and v["subpixel_bits"] > 0, v
 d = j["render_default_guard_band"]
-assert d["differing"] > 0 and d["outside"] == 0 and d["no_verdict"] == 0, d
+# Without a verdict only pass 2's keep on one side at a pixel or two
+# (fractional coverage, the default; tests/gl_test.cpp's bound).
+assert d["differing"] > 0 and d["outside"] == 0, d
+assert d["no_verdict"] == d["no_verdict_silhouette"] and d["no_verdict"] * 4000 <= pl["covered"], d
 s = j["steps"]
 assert 0 < s["fragments"] <= 4096 and s["stride"] >= 1, s
 assert s["first_divergence"]["output"] == 0 and s["max_ulp"]["output"] == 0, s
@@ -275,32 +278,34 @@ bundle)
   bytes=$(stat -c %s "$out/bundle.tar.xz")
   echo "bundle: $bytes bytes"
   # 30.2 MB for sixteen scenes (27.8 MB for fourteen), 31.4 MB for
-  # seventeen, 33.9 MB for eighteen with lawn_turned: a bound with room for it, not for
-  # a kit that grows.
-  [ "$bytes" -lt 35000000 ] || fail "the bundle of the parity scenes is $bytes bytes (over 35 MB)"
+  # seventeen, 33.9 MB for eighteen with lawn_turned, 35.8 MB for nineteen
+  # with crest_discard and fractional coverage the default (pass 2's files
+  # in sixteen kits): a bound with room for a scene, not for a kit that
+  # grows (a device machine carries 64 MiB).
+  [ "$bytes" -lt 38000000 ] || fail "the bundle of the parity scenes is $bytes bytes (over 38 MB)"
   # As on the GPU machine: only the bundle, the script unpacked from it, no turf.
   mkdir "$out/there"
   cp "$out/bundle.tar.xz" "$out/there/"
   (cd "$out/there" && tar -xJf bundle.tar.xz ./gpu-parity && "${clean_env[@]}" PATH=/usr/bin:/bin bash gpu-parity run bundle.tar.xz OUT)
-  [ "$(grep -c "fragments differ from the oracle's bits (max 0 ULP)" "$out/there/OUT/replay.txt")" = 18 ] ||
+  [ "$(grep -c "fragments differ from the oracle's bits (max 0 ULP)" "$out/there/OUT/replay.txt")" = 19 ] ||
     fail "not every scene replayed bit-identical: $(cat "$out/there/OUT/replay.txt")"
   TURF="$turf" "$src/scripts/gpu-parity" report "$out/bundle.tar.xz" "$out/there/OUT/results.tar.xz" "$out/report"
   sed '/^The whole frame/,$d' "$out/report/report.md" >"$out/replay-table.md"
   sed -n '/^The whole frame/,$p' "$out/report/report.md" >"$out/frame-table.md"
   # Every step difference on this GL within GLSL's precision (or without a
   # verdict): none outside.
-  [ "$(grep -c '| [0-9]* | 0 | [0-9]* | none |$' "$out/replay-table.md")" = 18 ] || fail "report.md: a step outside GLSL's precision"
+  [ "$(grep -c '| [0-9]* | 0 | [0-9]* | none |$' "$out/replay-table.md")" = 19 ] || fail "report.md: a step outside GLSL's precision"
   # The whole frame of every scene of one grass pass and one sample per
   # pixel, drawn there (fractional coverage's two passes included): on
   # llvmpipe every pixel the oracle's bits (0 differing, 0 outside); the
   # supersampled one says it has none.
-  [ "$(grep -c '^| [a-z_]* | llvmpipe | [0-9]* | 0 | 0 | 0 | 0 | 0 | 0 | 0 | 0 | 0 | 0 | 0 | none |$' "$out/frame-table.md")" = 17 ] &&
+  [ "$(grep -c '^| [a-z_]* | llvmpipe | [0-9]* | 0 | 0 | 0 | 0 | 0 | 0 | 0 | 0 | 0 | 0 | 0 | none |$' "$out/frame-table.md")" = 18 ] &&
     grep -q '^| lawn_fractional | llvmpipe |' "$out/frame-table.md" &&
     grep -q '^| parallax_samples | (no whole frame' "$out/frame-table.md" ||
     fail "report.md, the whole frame: $(cat "$out/frame-table.md")"
   # The replay table: on every scene none of the fragments differs; its
-  # pass-2 group, lawn_fractional's fragments, none differing; "-" where a
-  # scene has one grass pass.
+  # pass-2 group (fractional coverage, the default), lawn_fractional's
+  # fragments, none differing; "-" where a scene has one grass pass.
   python3 - "$out/replay-table.md" <<'PY' || fail "report.md, replay (pass 2's too): $(cat "$out/replay-table.md")"
 import sys
 rows = [[c.strip() for c in l.strip().strip('|').split('|')] for l in open(sys.argv[1]) if l.startswith('| ')]
@@ -310,7 +315,8 @@ two = {r[0]: r[i:i + 3] for r in body}
 one = [n for n, c in two.items() if c == ['-', '-', '-']]
 frac = two.get("lawn_fractional", ['0'])
 clean = all(int(r[2]) > 1000 and r[3:5] == ['0', '0'] for r in body)  # fragments, differing, max ULP
-sys.exit(0 if clean and len(body) == 18 and len(one) == 17 and int(frac[0]) > 1000 and frac[1:] == ['0', '0'] else 1)
+one_pass = {"flat_top", "grazing", "crest_discard"}  # silhouettes off, or the paper's discard
+sys.exit(0 if clean and len(body) == 19 and set(one) == one_pass and int(frac[0]) > 1000 and frac[1:] == ['0', '0'] else 1)
 PY
   # Fractional coverage's kit replays pass 2's stage too, on every fragment.
   python3 - "$out/report/lawn_fractional/summary.json" <<'PY' || fail "lawn_fractional: pass 2's replay"

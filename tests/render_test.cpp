@@ -136,7 +136,7 @@ TEST(Trace, EndsInTheCompositeWithFractionalCoverage) {
 // fragment silhouettes off would draw and the depth step that discarded it;
 // a sky pixel no proxy covers says so.
 TEST(Trace, ShowsTheFragmentASilhouetteCut) {
-    Frame on = test::loadFrame("crest");
+    Frame on = test::discardFrame("crest");  // the paper's cut; fractional's trace is below
     ASSERT_EQ(on.grass.silhouettes, 1);
     Frame off = on;
     off.grass.silhouettes = 0;
@@ -243,7 +243,9 @@ TEST(Capture, RoundTripsAndKeepsFragCoordZLast) {
 // A render's captured inputs are the fragment's own: shading them again
 // gives the pixel render wrote, bit for bit, on every grass pixel.
 TEST(Capture, ShadingTheCaptureGivesThePixel) {
-    Frame f = test::loadFrame("occluders");
+    // The paper's discard: with fractional coverage an outline pixel is
+    // pass 2's composite, not pass 1's fragment alone.
+    Frame f = test::discardFrame("occluders");
     raster::RenderOptions opt;
     opt.captureGrass = true;
     opt.coverage = true;

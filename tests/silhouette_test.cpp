@@ -156,7 +156,7 @@ bool nearOutline(const raster::RenderOutput& off, const Frame& f, std::size_t i,
 // false holes: 26,349 of 38,400 proxy fragments).
 TEST(Silhouettes, FlatGroundDiscardsOnlyAtTheFieldsEnd) {
     for (const char* name : {"flat_top", "grazing", "walking_height"}) {
-        Frame on = test::loadFrame(name), off = on;
+        Frame on = test::discardFrame(name), off = on;
         on.grass.silhouettes = 1;
         off.grass.silhouettes = 0;
         raster::RenderOptions opt;
@@ -193,7 +193,7 @@ TEST(Silhouettes, FlatGroundDiscardsOnlyAtTheFieldsEnd) {
 // one auto keeps the test for.
 TEST(Silhouettes, HillsDiscardOnlyWhereTheRayLeavesTheLayer) {
     for (const char* name : {"crest", "hillside_low_sun"}) {
-        Frame on = test::loadFrame(name), off = on;
+        Frame on = test::discardFrame(name), off = on;
         on.grass.silhouettes = 1;
         off.grass.silhouettes = 0;
         raster::RenderOptions opt;
@@ -257,7 +257,7 @@ struct EdgesAgainstTruth {
 // wall, 0.08 px below it with it; the edge band's RMSE 0.272 against 0.107.
 TEST(Silhouettes, TheFieldEndsWhereTheTerrainDoes) {
     Scene s;
-    const Frame on = test::loadFrame("lawn_standing", &s);
+    const Frame on = test::discardFrame("lawn_standing", &s);
     ASSERT_TRUE(on.effects.silhouettes) << "auto must see the field's end";
     ASSERT_EQ(on.grass.layerBounded, 1);
     Frame open = on;  // the same frame with a layer that never ends
@@ -293,7 +293,9 @@ TEST(Silhouettes, TheFieldEndsWhereTheTerrainDoes) {
 // frame 0.045 against 0.134).
 TEST(Silhouettes, TheFieldsNearWallShowsItsBlades) {
     Scene s;
-    const Frame on = test::loadFrame("lawn_outside", &s);
+    // The paper's discard, as measured: with fractional coverage the
+    // apron's partial fragments composite over pixels the bare proxy drew.
+    const Frame on = test::discardFrame("lawn_outside", &s);
     ASSERT_TRUE(on.effects.silhouettes);
     Frame bare = on;  // the proxy without its apron
     bare.geometry.proxy = liftAlongNormals(on.geometry.soil, on.layerHeight);

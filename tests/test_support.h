@@ -75,13 +75,24 @@ inline Frame loadFrame(const std::string& name, Scene* out = nullptr) {
     return prepareFrame(s, loadAsset(s.grass.btf));
 }
 
-// A test scene with fractional coverage (docs/design.md §1.4), at
-// width x height where both are given (0: the scene's own size).
-inline Frame fractionalFrame(const std::string& name, int width = 0, int height = 0) {
+// A test scene with effects.coverage set ("fractional", the default, or
+// the paper's "discard"; docs/design.md §1.4), at width x height where both
+// are given (0: the scene's own size).
+inline Frame coverageFrame(const std::string& name, const std::string& coverage, int width = 0, int height = 0,
+                           Scene* out = nullptr) {
     Scene s = readScene(sceneFile(name));
     if (width > 0 && height > 0) s.camera.width = width, s.camera.height = height;
-    s.effects.coverage = "fractional";
+    s.effects.coverage = coverage;
+    if (out) *out = s;
     return prepareFrame(s, loadAsset(s.grass.btf));
+}
+inline Frame fractionalFrame(const std::string& name, int width = 0, int height = 0) {
+    return coverageFrame(name, "fractional", width, height);
+}
+// The paper's silhouettes: a fragment kept at half its samples reached, or
+// discarded; for the tests of that rule.
+inline Frame discardFrame(const std::string& name, Scene* out = nullptr) {
+    return coverageFrame(name, "discard", 0, 0, out);
 }
 
 // Every scene of tests/scenes, by name, sorted.
@@ -138,6 +149,6 @@ inline void expectTheSamePictureToRounding(const FloatImage& a, const FloatImage
 inline const char* const kGoldenScenes[] = {
     "flat_top",         "grazing",       "crest",       "occluders",        "walking_height",
     "hillside_low_sun", "ball_close_up", "tall_shadow", "parallax_samples", "pyramid_far",
-    "lawn_fractional",  "lawn_outside",  "lawn_turned"};
+    "lawn_fractional",  "lawn_outside",  "lawn_turned", "crest_discard"};
 
 }  // namespace turf::test
