@@ -100,8 +100,17 @@ struct Row {
     // What the row changes from the study's base configuration (140 luma
     // and 6 chroma coefficients, seams blended, the rest the paper's, its
     // discard at silhouettes included); coefficients < 0: all the bake has.
-    RenderKnobs knobs{140,   6,  Toggle::On, Toggle::Off, Toggle::Off, Toggle::Auto, Toggle::Auto, false,
-                      false, {}, 1,  std::string("discard")};
+    RenderKnobs knobs{.lumaCoefficients = 140,
+                      .chromaCoefficients = 6,
+                      .seamBlending = Toggle::On,
+                      .lod = Toggle::Off,
+                      .pyramid = Toggle::Off,
+                      .shadows = Toggle::Auto,
+                      .selfShadows = Toggle::Auto,
+                      .nearestDirection = false,
+                      .parallax = false,
+                      .samples = 1,
+                      .coverage = std::string("discard")};
     // Measured.
     int usedY = 0, usedC = 0;
     double cpuMs = 0, glMs = -1, memoryMiB = 0;  // medians

@@ -170,8 +170,8 @@ ParityReport expectParity(const Frame& f, const std::string& name) {
         }
     } onFailure{f, name};
     SCOPED_TRACE(r.summary());
-    std::printf("%s: pass 2 keeps %zu of %zu replayed fragments\n", name.c_str(), std::size_t(r.replayPass2Kept),
-                std::size_t(r.replayPass2Pixels));
+    std::printf("%s: pass 2 keeps %zu of %zu replayed fragments\n", name.c_str(),
+                std::size_t(r.replayPass2Kept), std::size_t(r.replayPass2Pixels));
     EXPECT_GT(r.replayPixels, 1000u);
     EXPECT_EQ(r.replayDiffering, 0u);
     // Fractional coverage: pass 2's stage replayed on the same fragments
@@ -474,14 +474,14 @@ TEST(Parity, LlvmpipeClipperOnRandomCameras) {
 INSTANTIATE_TEST_SUITE_P(
     Scenes, Parity,
     ::testing::Values(ParityScene{"flat_top", 1}, ParityScene{"grazing", 4}, ParityScene{"crest", 1, 120},
-                      ParityScene{"occluders", 2, 300}, ParityScene{"pole", 8, 0}, ParityScene{"low_sun", 2, 80},
-                      ParityScene{"far_field_lod", 4, 100}, ParityScene{"nearest", 4, 200},
-                      ParityScene{"walking_height", 4, 120}, ParityScene{"hillside_low_sun", 1, 150},
-                      ParityScene{"ball_close_up", 4, 450}, ParityScene{"tall_shadow", 4, 180},
-                      ParityScene{"parallax_samples", 1, 120}, ParityScene{"pyramid_far", 4, 110},
-                      ParityScene{"lawn_standing", 2, 200}, ParityScene{"lawn_fractional", 2, 190},
-                      ParityScene{"lawn_outside", 2, 190}, ParityScene{"lawn_turned", 2, 180},
-                      ParityScene{"crest_discard", 1}),
+                      ParityScene{"occluders", 2, 300}, ParityScene{"pole", 8, 0},
+                      ParityScene{"low_sun", 2, 80}, ParityScene{"far_field_lod", 4, 100},
+                      ParityScene{"nearest", 4, 200}, ParityScene{"walking_height", 4, 120},
+                      ParityScene{"hillside_low_sun", 1, 150}, ParityScene{"ball_close_up", 4, 450},
+                      ParityScene{"tall_shadow", 4, 180}, ParityScene{"parallax_samples", 1, 120},
+                      ParityScene{"pyramid_far", 4, 110}, ParityScene{"lawn_standing", 2, 200},
+                      ParityScene{"lawn_fractional", 2, 190}, ParityScene{"lawn_outside", 2, 190},
+                      ParityScene{"lawn_turned", 2, 180}, ParityScene{"crest_discard", 1}),
     [](const auto& info) { return std::string(info.param.name); });
 
 // The sun's shadow map of both back ends, texel for texel: the same

@@ -78,8 +78,8 @@ inline Frame loadFrame(const std::string& name, Scene* out = nullptr) {
 // A test scene with effects.coverage set ("fractional", the default, or
 // the paper's "discard"; docs/design.md §1.4), at width x height where both
 // are given (0: the scene's own size).
-inline Frame coverageFrame(const std::string& name, const std::string& coverage, int width = 0, int height = 0,
-                           Scene* out = nullptr) {
+inline Frame coverageFrame(const std::string& name, const std::string& coverage, int width = 0,
+                           int height = 0, Scene* out = nullptr) {
     Scene s = readScene(sceneFile(name));
     if (width > 0 && height > 0) s.camera.width = width, s.camera.height = height;
     s.effects.coverage = coverage;
