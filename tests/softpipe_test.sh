@@ -25,10 +25,15 @@ export GALLIUM_DRIVER=softpipe MESA_GL_VERSION_OVERRIDE=4.5FC MESA_GLSL_VERSION_
 # level walk and blend, parallax's per-view skips); far off (up to 1e9 ULP).
 # Every such fragment is the oracle's bits when replayed alone in its 2x2
 # quad: softpipe lets a fragment's neighbours change its result, and the
-# test requires parity to say so of each one. lawn_fractional: fractional
-# coverage's passes stop some fragments of a quad early (grassSteps), in
-# both passes' replays. Measured on Mesa 22.3.6.
-known=" far_field_lod pyramid_far parallax_samples lawn_fractional "
+# test requires parity to say so of each one. Fractional coverage, the
+# default wherever silhouettes are on, does the same on every scene that has
+# it: its passes stop some fragments of a quad early (grassSteps), in both
+# passes' replays, and the whole pipeline then has pixels outside GL's rules
+# (the neighbours' doing, which the per-pixel verdict cannot tell), as many
+# as at most the fragments the fault changes in the two replays. Measured
+# on Mesa 22.3.6: 20-130 fragments in pass 1's replay and 57-229 in pass
+# 2's per fractional scene; the frame's outside pixels 0.2-0.8 of their sum.
+known=" far_field_lod pyramid_far parallax_samples "
 out="$(mktemp -d)"
 trap 'rm -rf "$out"' EXIT
 failed=0
@@ -50,12 +55,18 @@ for scene in "$src"/tests/scenes/*.json; do
   case "$name" in
     ball_close_up) bound=3200 ;; occluders) bound=950 ;; tall_shadow) bound=260 ;; low_sun) bound=120 ;;
     lawn_turned) bound=360 ;;  # its rock: 294 occluder pixels
+    shadow_behind) bound=60 ;;  # 46 of pass 2's stage without a verdict (the quad fault's values)
     *) bound=10 ;;
   esac
-  python3 - "$out/$name/summary.json" "$name" "$expect" "$bound" <<'PY' || failed=1
+  python3 - "$out/$name/summary.json" "$name" "$expect" "$bound" "$out/quad-fault.txt" <<'PY' || failed=1
 import json, sys
 j = json.load(open(sys.argv[1])); name, expect, bound = sys.argv[2], sys.argv[3], sys.argv[4]
 p, r, s = j["pipeline"], j["replay"], j["steps"]
+r2 = j.get("replay_pass2")  # fractional coverage: pass 2's replay
+quad = r["differing"] + (r2["differing"] if r2 else 0)
+if r2 is not None and quad > 0:
+    expect = "fractional"
+    open(sys.argv[5], "a").write(name + "\n")
 v = j.get("pipeline_verdict")
 absent = j.get("pipeline_verdict_absent")
 if v is None:  # supersampled: no capture of its passes, and summary.json says so
@@ -84,17 +95,20 @@ if expect == "clean":
     if r["differing"] != 0: bad.append(f'replay: {r["differing"]} fragments differ (max {r["max_ulp"]} ULP)')
     if outside != 0: bad.append(f'steps: {outside} outside GLSL\'s precision')
     if v["outside"] != 0: bad.append(f'pipeline: {v["outside"]} pixels outside GL\'s rules: {v["first_outside"]}')
-elif r["differing"] == 0:
+elif expect == "known" and r["differing"] == 0:
     bad.append('a known softpipe difference is gone: take the scene off the list (tests/softpipe_test.sh)')
 else:
+    if expect == "fractional" and v["outside"] > quad:
+        bad.append(f'pipeline: {v["outside"]} pixels outside GL\'s rules, more than the {quad} fragments the quad '
+                   f'fault changes in the replays: {v["first_outside"]}')
     alone = r["alone_in_quad"]
-    if alone["checked"] != r["differing"] or alone["identical"] != r["differing"]:
+    if r["differing"] == 0: pass
+    elif alone["checked"] != r["differing"] or alone["identical"] != r["differing"]:
         bad.append(f'of {r["differing"]} differing fragments {alone["identical"]} are the oracle\'s bits alone '
                    f'in a quad ({alone["checked"]} checked): not all the neighbours\' doing')
     else: print(f'  (softpipe\'s fault: {r["differing"]} fragments differ beside their neighbours, all identical alone '
           f'in a 2x2 quad)')
 # Fractional coverage: pass 2's replay on the same fragments, alike.
-r2 = j.get("replay_pass2")
 if r2 is not None and r2["differing"] != 0:
     alone = r2["alone_in_quad"]
     if expect == "clean" or alone["checked"] != r2["differing"] or alone["identical"] != r2["differing"]:
@@ -105,6 +119,13 @@ for b in bad: print(f'FAIL: {name}: {b}')
 sys.exit(1 if bad else 0)
 PY
 done
+# Not stale: fractional coverage's quad fault shows on softpipe somewhere
+# (else softpipe changed, and the rule above should go).
+if [ ! -s "$out/quad-fault.txt" ]; then
+  echo "FAIL: no fractional scene shows softpipe's quad fault: tighten tests/softpipe_test.sh"; failed=1
+else
+  echo "fractional coverage's quad fault on $(wc -l <"$out/quad-fault.txt") scenes, every fragment the oracle's bits alone in its quad"
+fi
 # The verdict can say "outside" here too: each deliberate fault of the GL
 # side (gpu/gl_program.cpp kGlMutations) on crest must put pixels outside.
 for mutation in varying coefficient coverage ycbcr; do
@@ -118,4 +139,4 @@ for mutation in varying coefficient coverage ycbcr; do
   fi
 done
 [ $failed = 0 ] || exit 1
-echo "softpipe: replay bit-identical, every step within GLSL's precision and no pixel outside GL's rules on every scene but the listed ones, where every difference is its neighbours' doing; every mutation outside"
+echo "softpipe: replay bit-identical, every step within GLSL's precision and no pixel outside GL's rules on every scene but the listed ones and those with fractional coverage, where every replayed difference is its neighbours' doing; every mutation outside"
