@@ -83,8 +83,17 @@ double multiplyAddFloor(double seconds) {
     return double(total.load()) / std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-Frame benchFrame(const BtfAsset& asset, int w, int h) {
+// The default scene in the paper's configuration (its discard at
+// silhouettes; fractional coverage is a knob row, benchKnobs), so that
+// the figures measure the paper's method.
+Scene paperScene() {
     Scene s = defaultScene();
+    s.effects.coverage = "discard";
+    return s;
+}
+
+Frame benchFrame(const BtfAsset& asset, int w, int h) {
+    Scene s = paperScene();
     s.camera.width = w;
     s.camera.height = h;
     return prepareFrame(s, asset);
@@ -276,7 +285,7 @@ void BenchRun::benchAutoSkips() const {
 //     on against off (pass and lookups together), interleaved, on the
 //     CPU oracle and on GL.
 void BenchRun::benchShadows() const {
-    Scene s = defaultScene();
+    Scene s = paperScene();
     s.camera.width = 640;
     s.camera.height = 480;
     s.effects.shadows = Toggle::On;
@@ -334,7 +343,7 @@ void BenchRun::benchShadows() const {
 //     interleaved (ABAB...), medians with their interquartile ranges,
 //     on the CPU oracle and on GL.
 void BenchRun::benchKnobs() const {
-    Scene base = defaultScene();
+    Scene base = paperScene();
     base.camera.width = 640;
     base.camera.height = 480;
     struct Knob {
@@ -345,6 +354,7 @@ void BenchRun::benchKnobs() const {
         {"parallax-corrected view interpolation", {.parallax = true}},
         {"the BTF pyramid", {.pyramid = Toggle::On}},
         {"4 samples per pixel", {.samples = 4}},
+        {"fractional coverage", {.coverage = std::string("fractional")}},
         {"pyramid + parallax + 4 samples", {.pyramid = Toggle::On, .parallax = true, .samples = 4}},
     };
     const Frame paper = prepareFrame(base, asset);

@@ -136,4 +136,7 @@ target_link_libraries(precision_test PRIVATE turf_raster)
 if(TURF_SANITIZE)
   target_compile_definitions(precision_test PRIVATE TURF_PRECISION_STRIDE=32)
   target_compile_definitions(interrupt_test PRIVATE TURF_SANITIZED_BUILD=1)
+  # The Release suite's sizes and frames; here what runs is for memory and UB.
+  target_compile_definitions(silhouette_test PRIVATE TURF_SANITIZED_BUILD=1)
+  target_compile_definitions(gl_test PRIVATE TURF_SANITIZED_BUILD=1)
 endif()

@@ -414,7 +414,13 @@ TEST(Parity, GlMutationsAreReportedOutside) {
     // With fractional coverage each pass is judged on its own capture, and
     // the first outside pixel names its pass.
     const Frame fractional = test::fractionalFrame("crest");
+#ifdef TURF_SANITIZED_BUILD
+    // Under the sanitizers the fractional frame alone (its pass 1 runs the
+    // same stage; both frames: a minute there).
+    for (const Frame* frame : {&fractional})
+#else
     for (const Frame* frame : {&f, &fractional})
+#endif
         for (const char* m : {"varying", "coefficient", "coverage", "ycbcr"}) {
             ::setenv("TURF_GL_MUTATION", m, 1);
             const ParityReport r = runParity(*frame, "");

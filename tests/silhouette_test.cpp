@@ -649,8 +649,13 @@ TEST(Silhouettes, TheFootprintSpreadsTheReachOverThePixel) {
 // refreshPartialPass is refused, not drawn with a stale list.
 TEST(Silhouettes, PassTwoDrawsOnlyTrianglesThatMayHoldAPartialFragment) {
     std::size_t kept = 0, total = 0;
+#ifdef TURF_SANITIZED_BUILD
+    const int sizes = 1;  // under the sanitizers each scene at its own size (the 480 x 320 frames: a minute)
+#else
+    const int sizes = 2;
+#endif
     for (const std::string& name : test::allScenes())
-        for (int size : {0, 1}) {
+        for (int size = 0; size < sizes; ++size) {
             Frame f = size ? test::fractionalFrame(name, 480, 320) : test::fractionalFrame(name);
             if (!f.effects.fractionalCoverage) continue;
             ASSERT_TRUE(f.partialPass) << name;
