@@ -243,6 +243,7 @@ void BenchRun::benchAutoSkips() const {
     for (const char* name : {"flat_top", "grazing", "walking_height", "occluders", "ball_close_up", "crest",
                              "hillside_low_sun"}) {
         NamedScene ns = findScene(name);
+        ns.scene.effects.coverage = "discard";  // the paper's configuration, as paperScene
         BtfAsset sceneAsset = loadGrassAsset(ns.scene, true);
         struct Knob {
             const char* what;

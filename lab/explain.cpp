@@ -448,9 +448,12 @@ void Walk::explainDepth(const Rendered& r) const {
             float* p = mask.at(x, y);
             bool discarded = d < 0 && noSilhouettes.coverage.draw[i] == raster::grassDrawIndex(frame);
             bool sky = d < 0 && !discarded;
-            p[0] = discarded ? 1.0f : sky ? 0.8f : 0.1f;
-            p[1] = discarded ? 0.2f : sky ? 0.85f : 0.35f;
-            p[2] = discarded ? 0.1f : sky ? 0.95f : 0.1f;
+            // Fractional coverage: a pixel drawn at its share (alpha below 1).
+            const float alpha = out.fb.color[i].w;
+            bool partial = !discarded && !sky && alpha > 0.0f && alpha < 1.0f;
+            p[0] = discarded ? 1.0f : partial ? 1.0f : sky ? 0.8f : 0.1f;
+            p[1] = discarded ? 0.2f : partial ? 0.85f : sky ? 0.85f : 0.35f;
+            p[2] = discarded ? 0.1f : partial ? 0.2f : sky ? 0.95f : 0.1f;
             float o = std::abs(out.fb.depth[i] - noOffset.fb.depth[i]) / maxOff;
             offs.at(x, y)[0] = offs.at(x, y)[1] = offs.at(x, y)[2] = std::sqrt(o);
         }
@@ -467,12 +470,13 @@ void Walk::explainDepth(const Rendered& r) const {
         "edge ends the layer). Before it leaves it gets only so deep below the top (reachDepth), and a "
         "depth-map sample is reached when the blade it met lies no deeper; a ray that skims the top "
         "for longer than the sampled one meets more, so the share reached grows with its path "
-        "(depthCoverage). Where the coverage is under half, the proxy's fragment is discarded (orange) and "
-        "what lies behind shows: the crest's ragged edge against the sky, and the far end of a field "
-        "where its blades end, below the proxy's top. Flat ground inside the field never discards. With "
-        "fractional coverage (effects.coverage) such a fragment is not discarded but drawn in a second "
-        "pass at the share of its samples reached, over what lies behind (grass_additions.glsl "
-        "coverageOver); that share is the mean over four sub-rays across the pixel, each reaching as "
+        "(depthCoverage). The paper (effects.coverage \"discard\") discards the proxy's fragment where the "
+        "coverage is under half, and what lies behind shows: the crest's ragged edge against the sky, and "
+        "the far end of a field where its blades end, below the proxy's top. Flat ground inside the field "
+        "never discards. With fractional coverage, turf's default, such a fragment is drawn in a second "
+        "pass at the share of its samples reached (yellow), over what lies behind (grass_additions.glsl "
+        "coverageOver), and only one that reaches none is gone (orange); that share is the mean over four "
+        "sub-rays across the pixel, each reaching as "
         "much deeper or less deep as it lies sideways of the centre (grass.glsl reachFootprint), since "
         "at a crest's outline one pixel spans rays from above the top to the soil; and a long skimming "
         "path meets what its own texels hold over its first length only, what the tile holds over the "
@@ -481,7 +485,8 @@ void Walk::explainDepth(const Rendered& r) const {
         "the others' fragments would all come out whole. "
         "Everywhere else the fragment's "
         "depth moves back along the view ray by the depth-map distance (brighter: moved further).",
-        img("silhouettes.png", "orange: discarded by the silhouette test", 480) +
+        img("silhouettes.png",
+            "orange: cut by the silhouette test; yellow: drawn at its share (fractional coverage)", 480) +
             img("depth_offset.png", "depth offset (square root of the change)", 480));
 }
 

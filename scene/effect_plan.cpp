@@ -292,9 +292,9 @@ void PlanInputs::planSilhouettes(EffectPlan& p) const {
     // Fractional coverage acts where silhouettes cut; with them off there
     // is nothing to cut.
     p.fractionalCoverage = p.silhouettes && fx.coverage == "fractional";
-    p.reasons.push_back(std::string("coverage: ") + (p.fractionalCoverage ? "fractional" : "discard") + " (" +
+    p.reasons.push_back("coverage: " + fx.coverage + " (" +
                         (fx.coverage == byDefault.coverage ? "default" : "scene") +
-                        (fx.coverage == "fractional" && !p.silhouettes ? "; silhouettes off" : "") + ")");
+                        (p.silhouettes ? "" : "; silhouettes off: nothing to cut") + ")");
 }
 
 // External occlusion: the offset depth decides which of two fragments

@@ -204,7 +204,7 @@ ParityReport expectParity(const Frame& f, const std::string& name) {
             // pixels (measured with fractional coverage the default: 0-5
             // of 17,000-38,000 covered, at the image's sides, where
             // llvmpipe clips triangles the guard band keeps whole).
-            EXPECT_EQ(r.renderDefaultNone, r.renderDefaultSilhouette);
+            EXPECT_EQ(r.renderDefaultNone, f.effects.fractionalCoverage ? r.renderDefaultSilhouette : 0u);
             EXPECT_LE(r.renderDefaultSilhouette * 4000, r.coveredPixels);
         }
     }

@@ -4,7 +4,8 @@
 # llvmpipe's, whose clipper and interpolation the oracle does not copy. On
 # every scene of tests/scenes, fragment replay must be bit-identical and no
 # step may leave GLSL's precision, except on the scenes listed in `known`
-# below, which must still differ (so that a change on either side shows);
+# below, which must still differ (so that a change on either side shows),
+# and on those with fractional coverage (softpipe's quad fault, below);
 # the whole pipeline's differences are printed per scene. softpipe is GL 3.3 core; turf needs 4.5 (docs/parity.md
 # says which features), so Mesa's version override is set. Its EGL device
 # refuses a 4.5 context: the context comes from GLFW on the X display that
@@ -62,11 +63,17 @@ for scene in "$src"/tests/scenes/*.json; do
 import json, sys
 j = json.load(open(sys.argv[1])); name, expect, bound = sys.argv[2], sys.argv[3], sys.argv[4]
 p, r, s = j["pipeline"], j["replay"], j["steps"]
+bad = []
 r2 = j.get("replay_pass2")  # fractional coverage: pass 2's replay
 quad = r["differing"] + (r2["differing"] if r2 else 0)
+listed = expect == "known"
 if r2 is not None and quad > 0:
     expect = "fractional"
     open(sys.argv[5], "a").write(name + "\n")
+# A listed scene's own fault (a loop's trip count) shows in pass 1's replay
+# whatever its coverage.
+if listed and r["differing"] == 0:
+    bad.append('a known softpipe difference is gone: take the scene off the list (tests/softpipe_test.sh)')
 v = j.get("pipeline_verdict")
 absent = j.get("pipeline_verdict_absent")
 if v is None:  # supersampled: no capture of its passes, and summary.json says so
@@ -78,7 +85,6 @@ print(f'{name:18s} {r["pixels"]:8d} {r["differing"]:6d} {s["precision"]["outside
       f'{v.get("within_coverage_at_an_edge", 0):7d} {v["outside"]:7d} '
       f'{nv.get("coverage_of_a_clipped_triangle", 0):7d} {nv.get("depth_order_against_an_occluder", 0):7d} '
       f'{nv["occluder"]:7d} {nv["stage_without_verdict"]:7d} {v["ms"]:7.0f}')
-bad = []
 if j["renderer"] != "softpipe": bad.append(f'ran on {j["renderer"]}, not softpipe')
 if r["pixels"] < 1000: bad.append(f'only {r["pixels"]} grass fragments replayed')
 outside = s["precision"]["outside_glsl"]
@@ -95,12 +101,13 @@ if expect == "clean":
     if r["differing"] != 0: bad.append(f'replay: {r["differing"]} fragments differ (max {r["max_ulp"]} ULP)')
     if outside != 0: bad.append(f'steps: {outside} outside GLSL\'s precision')
     if v["outside"] != 0: bad.append(f'pipeline: {v["outside"]} pixels outside GL\'s rules: {v["first_outside"]}')
-elif expect == "known" and r["differing"] == 0:
-    bad.append('a known softpipe difference is gone: take the scene off the list (tests/softpipe_test.sh)')
 else:
     if expect == "fractional" and v["outside"] > quad:
         bad.append(f'pipeline: {v["outside"]} pixels outside GL\'s rules, more than the {quad} fragments the quad '
                    f'fault changes in the replays: {v["first_outside"]}')
+    if expect == "fractional" and outside > quad:
+        bad.append(f'steps: {outside} outside GLSL\'s precision, more than the {quad} fragments the quad fault '
+                   f'changes in the replays')
     alone = r["alone_in_quad"]
     if r["differing"] == 0: pass
     elif alone["checked"] != r["differing"] or alone["identical"] != r["differing"]:
@@ -127,10 +134,12 @@ else
   echo "fractional coverage's quad fault on $(wc -l <"$out/quad-fault.txt") scenes, every fragment the oracle's bits alone in its quad"
 fi
 # The verdict can say "outside" here too: each deliberate fault of the GL
-# side (gpu/gl_program.cpp kGlMutations) on crest must put pixels outside.
+# side (gpu/gl_program.cpp kGlMutations) on crest with the paper's discard,
+# clean here without one (fractional crest has the quad fault's outside
+# pixels already), must put pixels outside.
 for mutation in varying coefficient coverage ycbcr; do
   rc=0
-  TURF_GL_MUTATION=$mutation "$turf" parity "$src/tests/scenes/crest.json" -o "$out/m-$mutation" >"$out/m-$mutation.txt" 2>&1 || rc=$?
+  TURF_GL_MUTATION=$mutation "$turf" parity "$src/tests/scenes/crest_discard.json" -o "$out/m-$mutation" >"$out/m-$mutation.txt" 2>&1 || rc=$?
   line=$(grep -o "[0-9]* of the [0-9]* differing pixels are OUTSIDE[^;]*" "$out/m-$mutation.txt" || true)
   if [ $rc != 2 ] || [ -z "$line" ]; then
     echo "FAIL: mutation $mutation: exit $rc, not reported outside: $(head -c 600 "$out/m-$mutation.txt")"; failed=1
