@@ -138,5 +138,7 @@ if(TURF_SANITIZE)
   target_compile_definitions(interrupt_test PRIVATE TURF_SANITIZED_BUILD=1)
   # The Release suite's sizes and frames; here what runs is for memory and UB.
   target_compile_definitions(silhouette_test PRIVATE TURF_SANITIZED_BUILD=1)
-  target_compile_definitions(gl_test PRIVATE TURF_SANITIZED_BUILD=1)
+  if(TARGET gl_test)  # not in a build without GL (the ThreadSanitizer one)
+    target_compile_definitions(gl_test PRIVATE TURF_SANITIZED_BUILD=1)
+  endif()
 endif()
