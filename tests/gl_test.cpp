@@ -237,6 +237,12 @@ TEST_P(Parity, ReplayAndWholePipelineBitIdentical) {
     const Frame f = prepareFrame(s, loadAsset(s.grass.btf));
     const ParityReport r = expectParity(f, p.name);
     EXPECT_EQ(f.effects.fractionalCoverage, p.pass2Kept >= 0);
+    // Every frame of one sample per pixel is judged pixel by pixel, both
+    // passes where there are two (Parity.FractionalCoverageAtACrest asked
+    // this of crest before fractional coverage was the default).
+    if (s.camera.samples == 1 && r.renderer.find("llvmpipe") != std::string::npos) {
+        EXPECT_TRUE(r.hasVerdict);
+    }
     EXPECT_GE(r.replayPass2Kept, std::uint64_t(std::max(p.pass2Kept, 0)));
 }
 
